@@ -1,0 +1,230 @@
+/*
+ * base — status codes, error records and the user-system descriptor.
+ *
+ * Everything else in ridecont depends on this module and it depends on nothing but libc and
+ * libm. It holds:
+ *   - rc_status: one enum built from an X-macro list, with rc_status_str();
+ *     negative = error, positive = informative stop, zero = ok.
+ *   - rc_error: the error record every handle carries as its first member, so rc_errmsg()
+ *     works on any handle. The library never prints, exits or aborts: it records and returns.
+ *   - rc_system: the description of an ODE system u' = f(t, u, p) with its parameters,
+ *     optional analytic Jacobians, forcing period, starting guess and outputs. Users build one
+ *     with rc_system_create() and the rc_system_set_*() setters (in their own program, or in the
+ *     `ridecont_system()` entry point of a C file that `ridecont run` compiles and loads).
+ *
+ * Callback contract (SUNDIALS/NLopt style): the user pointer `ctx` comes last; a NULL output
+ * pointer means "not needed"; return 0 on success, > 0 for a recoverable failure (the
+ * continuation halves its step and retries), < 0 to abort.
+ */
+#ifndef RC_BASE_H
+#define RC_BASE_H
+
+#include <stdarg.h>
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------------------------------------
+ * Status codes
+ * ------------------------------------------------------------------------------------------- */
+#define RC_STATUS_LIST(X)                                                                      \
+    X(RC_OK, 0, "ok")                                                                          \
+    X(RC_DONE, 1, "end of branch reached")                                                     \
+    X(RC_STOPPED, 2, "stopped by the caller")                                                  \
+    X(RC_ERR_ARG, -1, "invalid argument")                                                      \
+    X(RC_ERR_NOMEM, -2, "out of memory")                                                       \
+    X(RC_ERR_IO, -3, "input/output error")                                                     \
+    X(RC_ERR_CONFIG, -4, "invalid input")                                                      \
+    X(RC_ERR_CONVERGENCE, -5, "no convergence")                                                \
+    X(RC_ERR_NAN, -6, "non-finite value")                                                      \
+    X(RC_ERR_USER, -7, "user callback failed")                                                 \
+    X(RC_ERR_LAPACK, -8, "linear algebra failure")                                             \
+    X(RC_ERR_SINGULAR, -9, "singular system")                                                  \
+    X(RC_ERR_STATE, -10, "call out of sequence")                                               \
+    X(RC_ERR_COMPILE, -11, "compilation failed")                                               \
+    X(RC_ERR_NOTFOUND, -12, "not found")                                                       \
+    X(RC_ERR_OPTIMIZER, -13, "optimizer failure")
+
+typedef enum {
+#define RC_STATUS_ENUM_(name, value, text) name = value,
+    RC_STATUS_LIST(RC_STATUS_ENUM_)
+#undef RC_STATUS_ENUM_
+} rc_status;
+
+/* A short English description of a status code; never NULL. */
+const char *rc_status_str(int status);
+
+/* ---------------------------------------------------------------------------------------------
+ * Error records
+ * ------------------------------------------------------------------------------------------- */
+#define RC_ERRMSG_MAX 1024
+
+typedef struct rc_error {
+    int status;             /* RC_OK when no error is recorded */
+    const char *src_file;   /* where in ridecont the error was recorded (for bug reports) */
+    int src_line;
+    char msg[RC_ERRMSG_MAX]; /* one line, complete: "bus.ini:12: unknown key 'foo'" */
+} rc_error;
+
+void rc_error_clear(rc_error *e);
+/* Records an error and returns `status` so callers can write `return RC_ERR(...)`. */
+int rc_error_set(rc_error *e, int status, const char *src_file, int src_line, const char *fmt,
+                 ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+int rc_error_vset(rc_error *e, int status, const char *src_file, int src_line, const char *fmt,
+                  va_list ap);
+/* Copies `from` into `to` (used when a handle reports an error of a handle it owns). */
+int rc_error_copy(rc_error *to, const rc_error *from);
+/* Prefixes the recorded message with `prefix` ("while starting: ..."). */
+void rc_error_prefix(rc_error *e, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+#define RC_ERR(e, status, ...) rc_error_set((e), (status), __FILE__, __LINE__, __VA_ARGS__)
+
+/* The message recorded on any ridecont handle (every handle's first member is an rc_error);
+ * "" when there is none. The pointer is valid until the next call on that handle. */
+const char *rc_errmsg(const void *handle);
+/* The status recorded on any ridecont handle. */
+int rc_errstatus(const void *handle);
+
+/* ---------------------------------------------------------------------------------------------
+ * Small helpers shared by all modules (not part of the stable API)
+ * ------------------------------------------------------------------------------------------- */
+void *rc_calloc(size_t count, size_t size);
+char *rc_strdup(const char *s);
+/* Case-insensitive ASCII string comparison. */
+int rc_strcasecmp(const char *a, const char *b);
+/* 1 when every value is finite. */
+int rc_all_finite(const double *x, size_t count);
+
+/* ---------------------------------------------------------------------------------------------
+ * User systems
+ * ------------------------------------------------------------------------------------------- */
+
+/* Right-hand side u' = f(t, u, p).
+ *   t      time (seconds for vehicle models)
+ *   u[n]   state, p[npar] all parameters
+ *   f[n]   output, never NULL
+ *   dfdu   n x n column-major Jacobian df_i/du_j (dfdu[i + n*j]); NULL = not needed
+ *   dfdp   n x npar column-major df_i/dp_k; NULL = not needed
+ * Only fill dfdu/dfdp when the system declared them with RC_DERIV_DFDU/RC_DERIV_DFDP;
+ * otherwise ridecont computes them by central differences (see rc_system_set_rhs). */
+typedef int (*rc_rhs_fn)(double t, const double *u, const double *p, double *f, double *dfdu,
+                         double *dfdp, void *ctx);
+
+/* Forcing period T_F(p) > 0 of a forced (non-autonomous) system. */
+typedef int (*rc_period_fn)(const double *p, double *period, void *ctx);
+
+/* Starting guess: u(t) for t in [0, T) at the starting parameters (T = response period for
+ * forced systems, the guessed period for autonomous ones; for equilibria t = 0). */
+typedef int (*rc_start_fn)(double t, const double *p, double *u, void *ctx);
+
+/* Outputs y[nout] = g(t, u, p): the quantities whose max, min, rms (and weighted rms) per
+ * response period become monitor columns of the branch file. */
+typedef int (*rc_output_fn)(double t, const double *u, const double *p, double *y, void *ctx);
+
+/* Frequency weighting |W(f)| for f in cycles per time unit (Hz when time is in seconds). */
+typedef double (*rc_weight_fn)(double f, void *ctx);
+
+enum {
+    RC_DERIV_DFDU = 1u << 0, /* the rhs fills dfdu */
+    RC_DERIV_DFDP = 1u << 1  /* the rhs fills dfdp */
+};
+
+typedef struct rc_system rc_system;
+
+/* A system with n >= 1 states and npar >= 0 parameters. Parameters are named p1..pnpar and
+ * zero until set. Returns NULL when out of memory or n < 1 or npar < 0. */
+rc_system *rc_system_create(int n, int npar);
+/* Frees the system (and calls the context destructor, if one was given). NULL is a no-op. */
+void rc_system_free(rc_system *sys);
+
+/* The right-hand side and which derivatives it provides (RC_DERIV_* flags). Derivatives it
+ * does not provide are computed by central differences with steps
+ *     h_i = eps^(1/3) * max(|x_i|, 1)       (eps = DBL_EPSILON, x = u, p or t)
+ * which balances truncation O(h^2) against rounding O(eps/h): about 1e-10 relative accuracy
+ * for smooth f. */
+int rc_system_set_rhs(rc_system *sys, rc_rhs_fn f, unsigned derivs);
+/* Name and value of parameter `index` (0-based). The name is copied. */
+int rc_system_set_par(rc_system *sys, int index, const char *name, double value);
+/* Name of state `index` (0-based; default u1..un). The name is copied. */
+int rc_system_set_state_name(rc_system *sys, int index, const char *name);
+/* A model name, used in file headers and plot titles. Copied. */
+int rc_system_set_name(rc_system *sys, const char *name);
+/* Makes the system forced: its forcing period is T_F(p). */
+int rc_system_set_forcing_period(rc_system *sys, rc_period_fn period);
+/* A starting guess; without one, forced orbits start from the linear response about the
+ * equilibrium, computed in the frequency domain. */
+int rc_system_set_start(rc_system *sys, rc_start_fn start);
+/* Outputs: nout functions of (t, u, p), computed together by `fn`. Names are copied. Without
+ * outputs the states themselves are the outputs. */
+int rc_system_set_outputs(rc_system *sys, int nout, const char *const *names, rc_output_fn fn);
+/* A frequency weighting for output `index`; its weighted RMS becomes a wrms(NAME) column.
+ * `wctx` is borrowed. */
+int rc_system_set_output_weight(rc_system *sys, int index, rc_weight_fn weight, void *wctx);
+/* The parameter (0-based index) that scales the excitation from zero (no forcing) to its value:
+ * used to reach the first forced orbit by continuation when Newton from the linear response
+ * fails. */
+int rc_system_set_excitation_par(rc_system *sys, int index);
+/* The user pointer passed to every callback; borrowed unless `destroy` is non-NULL, in which
+ * case rc_system_free calls destroy(ctx). */
+int rc_system_set_context(rc_system *sys, void *ctx, void (*destroy)(void *ctx));
+
+/* Read-only accessors. */
+int rc_system_dim(const rc_system *sys);
+int rc_system_npar(const rc_system *sys);
+int rc_system_nout(const rc_system *sys);
+const char *rc_system_name(const rc_system *sys);
+const char *rc_system_par_name(const rc_system *sys, int index);
+double rc_system_par_value(const rc_system *sys, int index);
+const char *rc_system_state_name(const rc_system *sys, int index);
+const char *rc_system_output_name(const rc_system *sys, int index);
+int rc_system_output_weighted(const rc_system *sys, int index);
+int rc_system_is_forced(const rc_system *sys);
+int rc_system_excitation_par(const rc_system *sys);
+/* Index of the parameter called `name` (case-insensitive), or -1. */
+int rc_system_find_par(const rc_system *sys, const char *name);
+/* Copies all parameter values into p[npar]. */
+void rc_system_get_pars(const rc_system *sys, double *p);
+
+
+/* ---------------------------------------------------------------------------------------------
+ * Evaluation (used by the engine; users normally do not call these)
+ * ------------------------------------------------------------------------------------------- */
+typedef struct rc_syswork rc_syswork;
+/* Workspace for evaluations with finite-difference derivatives; one per thread of use. */
+rc_syswork *rc_syswork_create(const rc_system *sys);
+void rc_syswork_free(rc_syswork *w);
+
+/* f(t,u,p) and, where non-NULL, J = df/du (n x n), Jp = df/dp for the nip parameters listed in
+ * ip (n x nip) and ft = df/dt. Analytic derivatives are used where the system declared them,
+ * central differences otherwise. Returns 0; 1 for a recoverable failure (the callback returned
+ * > 0 or produced a non-finite value); a negative status when the callback asked to abort. The
+ * reason is recorded in err. */
+int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *u,
+                   const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
+                   double *ft, rc_error *err);
+/* Outputs y[nout] (the states when the system has no output function). */
+int rc_system_eval_outputs(const rc_system *sys, double t, const double *u, const double *p,
+                           double *y, rc_error *err);
+/* Frequency weighting of output `index` at frequency f (1 when it has none). */
+double rc_system_output_weight(const rc_system *sys, int index, double f);
+/* Forcing period T_F(p) (error when the system is not forced or T_F is not positive). */
+int rc_system_eval_period(const rc_system *sys, const double *p, double *period, rc_error *err);
+/* 1 when a starting guess function is set; rc_system_eval_start calls it. */
+int rc_system_has_start(const rc_system *sys);
+int rc_system_eval_start(const rc_system *sys, double t, const double *p, double *u,
+                         rc_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

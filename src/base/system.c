@@ -1,0 +1,497 @@
+/* base — the user-system descriptor and its evaluation with finite-difference fallbacks. */
+#include "base.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct rc_system {
+    rc_error err;
+    int n, npar;
+    char *name;
+    char **par_names;
+    double *par_values;
+    char **state_names;
+    rc_rhs_fn rhs;
+    unsigned derivs;
+    rc_period_fn period;
+    rc_start_fn start;
+    int nout;
+    char **out_names;
+    rc_output_fn out_fn;
+    rc_weight_fn *weights;
+    void **wctx;
+    int excitation;
+    void *ctx;
+    void (*destroy)(void *);
+};
+
+struct rc_syswork {
+    int n, npar;
+    double *u, *p, *fa, *fb, *jp_all;
+};
+
+static void free_names(char **v, int count)
+{
+    if (!v)
+        return;
+    for (int i = 0; i < count; i++)
+        free(v[i]);
+    free(v);
+}
+
+static char **default_names(const char *prefix, int count)
+{
+    char **v = rc_calloc((size_t)count, sizeof *v);
+    if (!v)
+        return NULL;
+    for (int i = 0; i < count; i++) {
+        char buf[32];
+        snprintf(buf, sizeof buf, "%s%d", prefix, i + 1);
+        if (!(v[i] = rc_strdup(buf))) {
+            free_names(v, count);
+            return NULL;
+        }
+    }
+    return v;
+}
+
+rc_system *rc_system_create(int n, int npar)
+{
+    if (n < 1 || npar < 0)
+        return NULL;
+    rc_system *s = rc_calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    s->n = n;
+    s->npar = npar;
+    s->excitation = -1;
+    s->name = rc_strdup("system");
+    s->par_names = default_names("p", npar);
+    s->par_values = rc_calloc((size_t)npar, sizeof(double));
+    s->state_names = default_names("u", n);
+    if (!s->name || !s->par_names || !s->par_values || !s->state_names) {
+        rc_system_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+void rc_system_free(rc_system *s)
+{
+    if (!s)
+        return;
+    if (s->destroy)
+        s->destroy(s->ctx);
+    free(s->name);
+    free_names(s->par_names, s->npar);
+    free(s->par_values);
+    free_names(s->state_names, s->n);
+    free_names(s->out_names, s->nout);
+    free(s->weights);
+    free(s->wctx);
+    free(s);
+}
+
+static int valid_name(const char *name)
+{
+    if (!name || !*name)
+        return 0;
+    for (const char *c = name; *c; c++)
+        if (*c == ' ' || *c == '\t' || *c == '=' || *c == '#' || *c == ';' || *c == ',' ||
+            *c == '(' || *c == ')')
+            return 0;
+    return 1;
+}
+
+static int replace_name(rc_system *s, char **slot, const char *name)
+{
+    if (!valid_name(name))
+        return RC_ERR(&s->err, RC_ERR_ARG,
+                      "invalid name '%s' (names are non-empty, without blanks, '=', ',', "
+                      "'#', ';' or parentheses)",
+                      name ? name : "(null)");
+    char *d = rc_strdup(name);
+    if (!d)
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    free(*slot);
+    *slot = d;
+    return RC_OK;
+}
+
+int rc_system_set_rhs(rc_system *s, rc_rhs_fn f, unsigned derivs)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (!f)
+        return RC_ERR(&s->err, RC_ERR_ARG, "the right-hand side function is NULL");
+    if (derivs & ~(unsigned)(RC_DERIV_DFDU | RC_DERIV_DFDP))
+        return RC_ERR(&s->err, RC_ERR_ARG, "unknown derivative flags 0x%x", derivs);
+    s->rhs = f;
+    s->derivs = derivs;
+    return RC_OK;
+}
+
+int rc_system_set_par(rc_system *s, int index, const char *name, double value)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (index < 0 || index >= s->npar)
+        return RC_ERR(&s->err, RC_ERR_ARG, "parameter index %d outside 0..%d", index,
+                      s->npar - 1);
+    if (!isfinite(value))
+        return RC_ERR(&s->err, RC_ERR_ARG, "parameter '%s' is not a finite number",
+                      name ? name : "?");
+    if (name) {
+        for (int i = 0; i < s->npar; i++)
+            if (i != index && !rc_strcasecmp(s->par_names[i], name))
+                return RC_ERR(&s->err, RC_ERR_ARG, "parameter name '%s' is used twice", name);
+        int st = replace_name(s, &s->par_names[index], name);
+        if (st)
+            return st;
+    }
+    s->par_values[index] = value;
+    return RC_OK;
+}
+
+int rc_system_set_state_name(rc_system *s, int index, const char *name)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (index < 0 || index >= s->n)
+        return RC_ERR(&s->err, RC_ERR_ARG, "state index %d outside 0..%d", index, s->n - 1);
+    return replace_name(s, &s->state_names[index], name);
+}
+
+int rc_system_set_name(rc_system *s, const char *name)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (!name || !*name)
+        return RC_ERR(&s->err, RC_ERR_ARG, "empty system name");
+    char *d = rc_strdup(name);
+    if (!d)
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    free(s->name);
+    s->name = d;
+    return RC_OK;
+}
+
+int rc_system_set_forcing_period(rc_system *s, rc_period_fn period)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    s->period = period;
+    return RC_OK;
+}
+
+int rc_system_set_start(rc_system *s, rc_start_fn start)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    s->start = start;
+    return RC_OK;
+}
+
+int rc_system_set_outputs(rc_system *s, int nout, const char *const *names, rc_output_fn fn)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (nout < 0 || (nout > 0 && (!names || !fn)))
+        return RC_ERR(&s->err, RC_ERR_ARG, "outputs need a count >= 0, names and a function");
+    char **v = rc_calloc((size_t)nout, sizeof *v);
+    rc_weight_fn *w = rc_calloc((size_t)nout, sizeof *w);
+    void **wc = rc_calloc((size_t)nout, sizeof *wc);
+    if (!v || !w || !wc) {
+        free(v);
+        free(w);
+        free(wc);
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < nout; i++) {
+        if (!valid_name(names[i]) || !(v[i] = rc_strdup(names[i]))) {
+            const char *bad = names[i] ? names[i] : "(null)";
+            free_names(v, nout);
+            free(w);
+            free(wc);
+            return RC_ERR(&s->err, RC_ERR_ARG, "invalid output name '%s'", bad);
+        }
+    }
+    free_names(s->out_names, s->nout);
+    free(s->weights);
+    free(s->wctx);
+    s->nout = nout;
+    s->out_names = v;
+    s->out_fn = nout ? fn : NULL;
+    s->weights = w;
+    s->wctx = wc;
+    return RC_OK;
+}
+
+int rc_system_set_output_weight(rc_system *s, int index, rc_weight_fn weight, void *wctx)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (index < 0 || index >= s->nout)
+        return RC_ERR(&s->err, RC_ERR_ARG, "output index %d outside 0..%d", index, s->nout - 1);
+    s->weights[index] = weight;
+    s->wctx[index] = wctx;
+    return RC_OK;
+}
+
+int rc_system_set_excitation_par(rc_system *s, int index)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (index < -1 || index >= s->npar)
+        return RC_ERR(&s->err, RC_ERR_ARG, "parameter index %d outside 0..%d", index,
+                      s->npar - 1);
+    s->excitation = index;
+    return RC_OK;
+}
+
+int rc_system_set_context(rc_system *s, void *ctx, void (*destroy)(void *))
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (s->destroy && s->ctx != ctx)
+        s->destroy(s->ctx);
+    s->ctx = ctx;
+    s->destroy = destroy;
+    return RC_OK;
+}
+
+int rc_system_dim(const rc_system *s) { return s ? s->n : 0; }
+int rc_system_npar(const rc_system *s) { return s ? s->npar : 0; }
+int rc_system_nout(const rc_system *s) { return s ? (s->nout ? s->nout : s->n) : 0; }
+const char *rc_system_name(const rc_system *s) { return s ? s->name : ""; }
+int rc_system_is_forced(const rc_system *s) { return s && s->period; }
+int rc_system_excitation_par(const rc_system *s) { return s ? s->excitation : -1; }
+int rc_system_has_start(const rc_system *s) { return s && s->start; }
+
+const char *rc_system_par_name(const rc_system *s, int i)
+{
+    return (s && i >= 0 && i < s->npar) ? s->par_names[i] : NULL;
+}
+
+double rc_system_par_value(const rc_system *s, int i)
+{
+    return (s && i >= 0 && i < s->npar) ? s->par_values[i] : NAN;
+}
+
+const char *rc_system_state_name(const rc_system *s, int i)
+{
+    return (s && i >= 0 && i < s->n) ? s->state_names[i] : NULL;
+}
+
+const char *rc_system_output_name(const rc_system *s, int i)
+{
+    if (!s || i < 0)
+        return NULL;
+    if (!s->nout)
+        return i < s->n ? s->state_names[i] : NULL;
+    return i < s->nout ? s->out_names[i] : NULL;
+}
+
+int rc_system_output_weighted(const rc_system *s, int i)
+{
+    return s && s->nout && i >= 0 && i < s->nout && s->weights[i];
+}
+
+double rc_system_output_weight(const rc_system *s, int i, double f)
+{
+    if (!rc_system_output_weighted(s, i))
+        return 1.0;
+    return s->weights[i](f, s->wctx[i]);
+}
+
+int rc_system_find_par(const rc_system *s, const char *name)
+{
+    if (!s || !name)
+        return -1;
+    for (int i = 0; i < s->npar; i++)
+        if (!rc_strcasecmp(s->par_names[i], name))
+            return i;
+    return -1;
+}
+
+void rc_system_get_pars(const rc_system *s, double *p)
+{
+    if (s && p && s->npar)
+        memcpy(p, s->par_values, (size_t)s->npar * sizeof *p);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Evaluation
+ * ------------------------------------------------------------------------------------------- */
+rc_syswork *rc_syswork_create(const rc_system *s)
+{
+    if (!s)
+        return NULL;
+    rc_syswork *w = rc_calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    w->n = s->n;
+    w->npar = s->npar;
+    w->u = rc_calloc((size_t)s->n, sizeof(double));
+    w->p = rc_calloc((size_t)s->npar, sizeof(double));
+    w->fa = rc_calloc((size_t)s->n, sizeof(double));
+    w->fb = rc_calloc((size_t)s->n, sizeof(double));
+    w->jp_all = rc_calloc((size_t)s->n * (size_t)(s->npar ? s->npar : 1), sizeof(double));
+    if (!w->u || !w->p || !w->fa || !w->fb || !w->jp_all) {
+        rc_syswork_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void rc_syswork_free(rc_syswork *w)
+{
+    if (!w)
+        return;
+    free(w->u);
+    free(w->p);
+    free(w->fa);
+    free(w->fb);
+    free(w->jp_all);
+    free(w);
+}
+
+/* The step of the documented central-difference rule. */
+static double fd_step(double x)
+{
+    static const double cbrt_eps = 6.0554544523933395e-06; /* DBL_EPSILON^(1/3) */
+    return cbrt_eps * fmax(fabs(x), 1.0);
+}
+
+static int call_rhs(const rc_system *s, double t, const double *u, const double *p, double *f,
+                    double *J, double *Jp, rc_error *err)
+{
+    int st = s->rhs(t, u, p, f, J, Jp, s->ctx);
+    if (st < 0)
+        return RC_ERR(err, RC_ERR_USER, "the right-hand side asked to stop (status %d) at t = %g",
+                      st, t);
+    if (st > 0) {
+        RC_ERR(err, RC_ERR_USER, "the right-hand side reported a failure (status %d) at t = %g",
+               st, t);
+        return 1;
+    }
+    if (!rc_all_finite(f, (size_t)s->n)) {
+        RC_ERR(err, RC_ERR_NAN, "the right-hand side returned a non-finite value at t = %g", t);
+        return 1;
+    }
+    return 0;
+}
+
+/* Central difference of f along one perturbed scalar: col = (f(x+h) - f(x-h)) / 2h, where the
+ * caller perturbs through *slot (a component of u, p or t). */
+static int fd_column(const rc_system *s, rc_syswork *w, double *t, double *slot, const double *u,
+                     const double *p, double *col, rc_error *err)
+{
+    double x0 = *slot, h = fd_step(x0);
+    volatile double xp = x0 + h, xm = x0 - h; /* the exact steps taken */
+    *slot = xp;
+    int st = call_rhs(s, *t, u, p, w->fa, NULL, NULL, err);
+    if (!st) {
+        *slot = xm;
+        st = call_rhs(s, *t, u, p, w->fb, NULL, NULL, err);
+    }
+    *slot = x0;
+    if (st)
+        return st;
+    double inv = 1.0 / (xp - xm);
+    for (int i = 0; i < s->n; i++)
+        col[i] = (w->fa[i] - w->fb[i]) * inv;
+    return 0;
+}
+
+int rc_system_eval(const rc_system *s, rc_syswork *w, double t, const double *u,
+                   const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
+                   double *ft, rc_error *err)
+{
+    if (!s->rhs)
+        return RC_ERR(err, RC_ERR_STATE, "the system has no right-hand side");
+    int n = s->n;
+    int want_jp_analytic = Jp && nip > 0 && (s->derivs & RC_DERIV_DFDP);
+    double *Ja = (J && (s->derivs & RC_DERIV_DFDU)) ? J : NULL;
+    int st = call_rhs(s, t, u, p, f, Ja, want_jp_analytic ? w->jp_all : NULL, err);
+    if (st)
+        return st;
+    if (Ja && !rc_all_finite(Ja, (size_t)n * (size_t)n)) {
+        RC_ERR(err, RC_ERR_NAN, "the Jacobian df/du is not finite at t = %g", t);
+        return 1;
+    }
+    if (J && !Ja) {
+        memcpy(w->u, u, (size_t)n * sizeof *u);
+        for (int j = 0; j < n; j++)
+            if ((st = fd_column(s, w, &t, &w->u[j], w->u, p, J + (size_t)n * j, err)))
+                return st;
+    }
+    if (Jp && nip > 0) {
+        if (want_jp_analytic) {
+            for (int k = 0; k < nip; k++)
+                memcpy(Jp + (size_t)n * k, w->jp_all + (size_t)n * ip[k], (size_t)n * sizeof *Jp);
+            if (!rc_all_finite(Jp, (size_t)n * (size_t)nip)) {
+                RC_ERR(err, RC_ERR_NAN, "the Jacobian df/dp is not finite at t = %g", t);
+                return 1;
+            }
+        } else {
+            if (s->npar)
+                memcpy(w->p, p, (size_t)s->npar * sizeof *p);
+            for (int k = 0; k < nip; k++)
+                if ((st = fd_column(s, w, &t, &w->p[ip[k]], u, w->p, Jp + (size_t)n * k, err)))
+                    return st;
+        }
+    }
+    if (ft) {
+        double tt = t;
+        if ((st = fd_column(s, w, &tt, &tt, u, p, ft, err)))
+            return st;
+    }
+    return 0;
+}
+
+int rc_system_eval_outputs(const rc_system *s, double t, const double *u, const double *p,
+                           double *y, rc_error *err)
+{
+    if (!s->nout) {
+        memcpy(y, u, (size_t)s->n * sizeof *y);
+        return 0;
+    }
+    int st = s->out_fn(t, u, p, y, s->ctx);
+    if (st)
+        return RC_ERR(err, RC_ERR_USER, "the output function failed (status %d) at t = %g", st,
+                      t);
+    if (!rc_all_finite(y, (size_t)s->nout))
+        return RC_ERR(err, RC_ERR_NAN, "an output is not finite at t = %g", t);
+    return 0;
+}
+
+int rc_system_eval_period(const rc_system *s, const double *p, double *period, rc_error *err)
+{
+    if (!s->period)
+        return RC_ERR(err, RC_ERR_STATE, "the system has no forcing period");
+    int st = s->period(p, period, s->ctx);
+    if (st)
+        return RC_ERR(err, RC_ERR_USER, "the forcing-period function failed (status %d)", st);
+    if (!isfinite(*period) || *period <= 0)
+        return RC_ERR(err, RC_ERR_ARG,
+                      "the forcing period is %g; it must be positive (is the forcing "
+                      "frequency zero or negative?)",
+                      *period);
+    return 0;
+}
+
+int rc_system_eval_start(const rc_system *s, double t, const double *p, double *u, rc_error *err)
+{
+    if (!s->start)
+        return RC_ERR(err, RC_ERR_STATE, "the system has no starting guess");
+    int st = s->start(t, p, u, s->ctx);
+    if (st)
+        return RC_ERR(err, RC_ERR_USER, "the starting-guess function failed (status %d)", st);
+    if (!rc_all_finite(u, (size_t)s->n))
+        return RC_ERR(err, RC_ERR_NAN, "the starting guess is not finite at t = %g", t);
+    return 0;
+}

@@ -1,0 +1,31 @@
+/* cli — the ridecont command: argument handling and printing only; all numerics live in the
+ * library. Exit status: 0 ok, 1 runtime failure, 2 bad input (command line or constants
+ * file), 3 the branch ended at an MX point. */
+#ifndef RC_CLI_H
+#define RC_CLI_H
+
+#include "../ridecont.h"
+
+enum { RC_EXIT_OK = 0, RC_EXIT_FAIL = 1, RC_EXIT_INPUT = 2, RC_EXIT_MX = 3 };
+
+/* Prints "ridecont: msg" to stderr. */
+void rc_cli_error(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+/* Exit status for a library status (configuration errors are input errors). */
+int rc_cli_exit_for(int status);
+/* The directory holding ridecont.h for compiling user systems. */
+void rc_cli_include_dir(char *buf, size_t len);
+/* mkdir -p */
+int rc_cli_mkdirs(const char *path);
+/* Applies "NAME=VALUE" to a continuation. */
+int rc_cli_apply_set(rc_cont *c, const char *arg);
+
+int rc_cli_run(int argc, char **argv);
+int rc_cli_modes(int argc, char **argv);
+int rc_cli_plot(int argc, char **argv);
+int rc_cli_fit(int argc, char **argv);
+
+#endif

@@ -1,0 +1,145 @@
+/* cli — command dispatch and shared helpers. */
+#include <cblas.h>
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+void rc_cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("ridecont: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+int rc_cli_exit_for(int status)
+{
+    if (status == RC_OK || status == RC_DONE || status == RC_STOPPED)
+        return RC_EXIT_OK;
+    if (status == RC_ERR_CONFIG || status == RC_ERR_ARG || status == RC_ERR_COMPILE ||
+        status == RC_ERR_NOTFOUND)
+        return RC_EXIT_INPUT;
+    return RC_EXIT_FAIL;
+}
+
+static int file_exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+void rc_cli_include_dir(char *buf, size_t len)
+{
+    const char *env = getenv("RIDECONT_INCLUDE");
+    if (env && *env) {
+        snprintf(buf, len, "%s", env);
+        return;
+    }
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+        exe[n] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash)
+            *slash = '\0';
+        char cand[4200 + 64];
+        snprintf(cand, sizeof cand, "%s/../src/ridecont.h", exe);
+        if (file_exists(cand)) {
+            snprintf(buf, len, "%s/../src", exe);
+            return;
+        }
+        snprintf(cand, sizeof cand, "%s/../include/ridecont/ridecont.h", exe);
+        if (file_exists(cand)) {
+            snprintf(buf, len, "%s/../include/ridecont", exe);
+            return;
+        }
+    }
+    snprintf(buf, len, "%s", RIDECONT_INCLUDEDIR);
+}
+
+int rc_cli_mkdirs(const char *path)
+{
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(tmp, 0755) && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return (mkdir(tmp, 0755) && errno != EEXIST) ? -1 : 0;
+}
+
+int rc_cli_apply_set(rc_cont *c, const char *arg)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg) {
+        rc_cli_error("--set %s: expected NAME=VALUE", arg);
+        return RC_ERR_CONFIG;
+    }
+    char key[256];
+    snprintf(key, sizeof key, "%.*s", (int)(eq - arg), arg);
+    int st = rc_cont_set(c, key, eq + 1);
+    if (st)
+        rc_cli_error("--set %s: %s", arg, rc_errmsg(c));
+    return st;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: ridecont COMMAND [ARGS]\n"
+            "\n"
+            "  run FILE.ini [--set NAME=VALUE]... [--out DIR] [--name NAME]\n"
+            "               [--restart LABEL [--from S-FILE]] [--force] [--quiet|--verbose]\n"
+            "        continue a branch; writes DIR/b.NAME, s.NAME, d.NAME\n"
+            "  modes FILE.ini [--set NAME=VALUE]...\n"
+            "        natural frequencies, damping ratios and mode shapes of a vehicle model\n"
+            "  plot DIR/b.NAME... [--x COL] [--y COL]... [-o FILE.png|.svg|.pdf] [--script F]\n"
+            "  plot DIR/s.NAME --label N [--y OUTPUT]... [-o FILE]\n"
+            "        plot branches or a solution with gnuplot\n"
+            "  fit FILE.ini [--set NAME=VALUE]... [-o FITTED.ini]\n"
+            "        model updating and identification with NLopt\n"
+            "  help | version\n"
+            "\n"
+            "Exit status: 0 ok, 1 failure, 2 bad input, 3 branch ended at an MX point.\n"
+            "See `man ridecont` or doc/manual.md.\n");
+}
+
+int main(int argc, char **argv)
+{
+    /* the matrices are small: BLAS threads only add overhead */
+    openblas_set_num_threads(1);
+    if (argc < 2) {
+        usage(stderr);
+        return RC_EXIT_INPUT;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "run"))
+        return rc_cli_run(argc - 1, argv + 1);
+    if (!strcmp(cmd, "modes"))
+        return rc_cli_modes(argc - 1, argv + 1);
+    if (!strcmp(cmd, "plot"))
+        return rc_cli_plot(argc - 1, argv + 1);
+    if (!strcmp(cmd, "fit"))
+        return rc_cli_fit(argc - 1, argv + 1);
+    if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
+        usage(stdout);
+        return RC_EXIT_OK;
+    }
+    if (!strcmp(cmd, "version") || !strcmp(cmd, "--version")) {
+        printf("ridecont %s\n", RIDECONT_VERSION);
+        return RC_EXIT_OK;
+    }
+    rc_cli_error("unknown command '%s' (try: ridecont help)", cmd);
+    return RC_EXIT_INPUT;
+}

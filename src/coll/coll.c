@@ -1,0 +1,989 @@
+/* coll — the collocation engine: residual, Jacobian, condensation, solves, conversions. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../la/la.h"
+#include "coll_impl.h"
+
+const char *rc_problem_name(int kind)
+{
+    switch (kind) {
+    case RC_PROBLEM_EQUILIBRIUM:
+        return "equilibrium";
+    case RC_PROBLEM_FORCED:
+        return "forced";
+    case RC_PROBLEM_AUTONOMOUS:
+        return "autonomous";
+    default:
+        return "unknown";
+    }
+}
+
+static int is_orbit(const rc_coll *c) { return c->kind != RC_PROBLEM_EQUILIBRIUM; }
+
+int rc_coll_kind(const rc_coll *c) { return c->kind; }
+int rc_coll_ntst(const rc_coll *c) { return is_orbit(c) ? c->ntst : 0; }
+int rc_coll_ncol(const rc_coll *c) { return is_orbit(c) ? c->s : 0; }
+int rc_coll_dim(const rc_coll *c) { return c->n; }
+int rc_coll_mult(const rc_coll *c) { return c->mult; }
+int rc_coll_nq(const rc_coll *c) { return c->nq; }
+const double *rc_coll_mesh(const rc_coll *c) { return c->mesh; }
+
+int rc_coll_nstage(const rc_coll *c)
+{
+    return is_orbit(c) ? c->ntst * c->s * c->n : c->n;
+}
+
+int rc_coll_size(const rc_coll *c)
+{
+    if (!is_orbit(c))
+        return c->n + c->nq;
+    return c->ntst * c->n * (1 + c->s) + c->nq;
+}
+
+/* offsets into X */
+static double *Uof(const rc_coll *c, const double *X, int j)
+{
+    return (double *)X + (size_t)j * c->n;
+}
+static double *Kof(const rc_coll *c, const double *X, int j)
+{
+    return (double *)X + (size_t)c->ntst * c->n + (size_t)j * c->s * c->n;
+}
+static double *qof(const rc_coll *c, const double *X)
+{
+    return (double *)X + (rc_coll_size(c) - c->nq);
+}
+
+rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int mult, int nfree,
+                        const int *ifree)
+{
+    if (!sys || kind < RC_PROBLEM_EQUILIBRIUM || kind > RC_PROBLEM_AUTONOMOUS || nfree < 0 ||
+        (nfree > 0 && !ifree))
+        return NULL;
+    int orbit = kind != RC_PROBLEM_EQUILIBRIUM;
+    if (orbit && (ntst < 1 || ncol < RC_NCOL_MIN || ncol > RC_NCOL_MAX))
+        return NULL;
+    if (kind == RC_PROBLEM_FORCED && (mult < 1 || !rc_system_is_forced(sys)))
+        return NULL;
+    int npar = rc_system_npar(sys);
+    for (int k = 0; k < nfree; k++) {
+        if (ifree[k] < 0 || ifree[k] >= npar)
+            return NULL;
+        for (int m = 0; m < k; m++)
+            if (ifree[m] == ifree[k])
+                return NULL;
+    }
+    rc_coll *c = rc_calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->sys = sys;
+    c->kind = kind;
+    c->n = rc_system_dim(sys);
+    c->npar = npar;
+    c->ntst = orbit ? ntst : 1;
+    c->s = orbit ? ncol : 1;
+    c->mult = kind == RC_PROBLEM_FORCED ? mult : 1;
+    c->nfree = nfree;
+    c->nq = nfree + (kind == RC_PROBLEM_AUTONOMOUS);
+    if (orbit && rc_gauss_init(&c->g, ncol)) {
+        free(c);
+        return NULL;
+    }
+    int n = c->n, N = c->ntst, s = c->s, nq = c->nq, sn = s * n;
+    int nst = rc_coll_nstage(c);
+    size_t nqa = (size_t)(nq ? nq : 1);
+    c->sw = rc_syswork_create(sys);
+    c->ifree = rc_calloc((size_t)(nfree ? nfree : 1), sizeof(int));
+    c->mesh = rc_calloc((size_t)N + 1, sizeof(double));
+    c->par = rc_calloc((size_t)(npar ? npar : 1), sizeof(double));
+    c->bwY = rc_calloc(nqa * nst, sizeof(double));
+    c->bwq = rc_calloc(nqa * nqa, sizeof(double));
+    c->brhs = rc_calloc(nqa, sizeof(double));
+    c->Tp = rc_calloc((size_t)(nfree ? nfree : 1), sizeof(double));
+    c->Y = rc_calloc((size_t)nst, sizeof(double));
+    c->Fv = rc_calloc((size_t)nst, sizeof(double));
+    c->G = rc_calloc((size_t)nst, sizeof(double));
+    c->C = rc_calloc((size_t)N * n, sizeof(double));
+    c->bres = rc_calloc(nqa, sizeof(double));
+    c->Jk = rc_calloc((size_t)n * n, sizeof(double));
+    c->Jpk = rc_calloc((size_t)n * (nfree ? nfree : 1), sizeof(double));
+    c->ftk = rc_calloc((size_t)n, sizeof(double));
+    c->qs = rc_calloc(nqa, sizeof(double));
+    int ok = c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
+             c->Y && c->Fv && c->G && c->C && c->bres && c->Jk && c->Jpk && c->ftk && c->qs;
+    if (ok && orbit) {
+        c->D = rc_calloc((size_t)N * sn * sn, sizeof(double));
+        c->piv = rc_calloc((size_t)N * sn, sizeof(int));
+        c->W = rc_calloc((size_t)N * sn * (n + nq), sizeof(double));
+        c->WG = rc_calloc((size_t)N * sn, sizeof(double));
+        c->Z = rc_calloc((size_t)N * sn * nqa, sizeof(double));
+        c->Phi = rc_calloc((size_t)N * n * n, sizeof(double));
+        c->r = rc_calloc((size_t)N * n, sizeof(double));
+        c->rho = rc_calloc(nqa, sizeof(double));
+        c->xs = rc_calloc((size_t)N * n, sizeof(double));
+        c->cy = rc_cyclic_create(N, n, nq, nq);
+        ok = c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r && c->rho && c->xs &&
+             c->cy;
+    } else if (ok) {
+        c->Je = rc_calloc((size_t)n * n, sizeof(double));
+        c->Jfull = rc_calloc((size_t)(n + nq) * (n + nq), sizeof(double));
+        c->jpiv = rc_calloc((size_t)(n + nq), sizeof(int));
+        c->xs = rc_calloc((size_t)(n + nq), sizeof(double));
+        ok = c->Je && c->Jfull && c->jpiv && c->xs;
+    }
+    if (!ok) {
+        rc_coll_free(c);
+        return NULL;
+    }
+    for (int k = 0; k < nfree; k++)
+        c->ifree[k] = ifree[k];
+    for (int j = 0; j <= N; j++)
+        c->mesh[j] = (double)j / N;
+    rc_system_get_pars(sys, c->par);
+    return c;
+}
+
+void rc_coll_free(rc_coll *c)
+{
+    if (!c)
+        return;
+    rc_syswork_free(c->sw);
+    free(c->ifree);
+    free(c->mesh);
+    free(c->par);
+    free(c->bwY);
+    free(c->bwq);
+    free(c->brhs);
+    free(c->Tp);
+    free(c->Y);
+    free(c->Fv);
+    free(c->G);
+    free(c->C);
+    free(c->bres);
+    free(c->Jk);
+    free(c->Jpk);
+    free(c->ftk);
+    free(c->qs);
+    free(c->D);
+    free(c->piv);
+    free(c->W);
+    free(c->WG);
+    free(c->Z);
+    free(c->Phi);
+    free(c->r);
+    free(c->rho);
+    free(c->xs);
+    rc_cyclic_free(c->cy);
+    rc_cyclic_free(c->cy_anti);
+    free(c->Je);
+    free(c->Jfull);
+    free(c->jpiv);
+    free(c);
+}
+
+int rc_coll_set_mesh(rc_coll *c, const double *mesh)
+{
+    if (!is_orbit(c))
+        return RC_OK;
+    int N = c->ntst;
+    if (mesh[0] != 0 || mesh[N] != 1)
+        return RC_ERR(&c->err, RC_ERR_ARG, "a mesh must run from 0 to 1");
+    for (int j = 0; j < N; j++)
+        if (!(mesh[j + 1] > mesh[j]))
+            return RC_ERR(&c->err, RC_ERR_ARG, "mesh points must increase");
+    memcpy(c->mesh, mesh, sizeof(double) * (size_t)(N + 1));
+    c->have_factor = 0;
+    return RC_OK;
+}
+
+int rc_coll_set_pars(rc_coll *c, const double *p)
+{
+    if (c->npar)
+        memcpy(c->par, p, sizeof(double) * (size_t)c->npar);
+    return RC_OK;
+}
+
+static int qpar_offset(const rc_coll *c) { return c->kind == RC_PROBLEM_AUTONOMOUS ? 1 : 0; }
+
+static void load_pars(rc_coll *c, const double *X)
+{
+    const double *q = qof(c, X);
+    int off = qpar_offset(c);
+    for (int k = 0; k < c->nfree; k++)
+        c->par[c->ifree[k]] = q[off + k];
+}
+
+void rc_coll_pars(const rc_coll *c, const double *X, double *p)
+{
+    if (c->npar)
+        memcpy(p, c->par, sizeof(double) * (size_t)c->npar);
+    const double *q = qof(c, X);
+    int off = qpar_offset(c);
+    for (int k = 0; k < c->nfree; k++)
+        p[c->ifree[k]] = q[off + k];
+}
+
+/* Response period and, for forced orbits, its derivatives with respect to the free parameters
+ * (central differences of T_F). */
+static int period_of(rc_coll *c, const double *X, int want_derivs)
+{
+    if (c->kind == RC_PROBLEM_EQUILIBRIUM) {
+        c->T = 0;
+        return 0;
+    }
+    if (c->kind == RC_PROBLEM_AUTONOMOUS) {
+        c->T = qof(c, X)[0];
+        if (!(c->T > 0) || !isfinite(c->T)) {
+            RC_ERR(&c->err, RC_ERR_CONVERGENCE, "the period became %g", c->T);
+            return 1;
+        }
+        return 0;
+    }
+    double TF;
+    int st = rc_system_eval_period(c->sys, c->par, &TF, &c->err);
+    if (st)
+        return st == RC_ERR_USER ? -1 : 1;
+    c->T = c->mult * TF;
+    for (int k = 0; k < c->nfree; k++) {
+        c->Tp[k] = 0;
+        if (!want_derivs)
+            continue;
+        double *pk = &c->par[c->ifree[k]], p0 = *pk;
+        double h = 6.0554544523933395e-06 * fmax(fabs(p0), 1.0), Ta, Tb;
+        volatile double pa = p0 + h, pb = p0 - h;
+        *pk = pa;
+        st = rc_system_eval_period(c->sys, c->par, &Ta, &c->err);
+        *pk = pb;
+        if (!st)
+            st = rc_system_eval_period(c->sys, c->par, &Tb, &c->err);
+        *pk = p0;
+        if (st)
+            return st == RC_ERR_USER ? -1 : 1;
+        c->Tp[k] = c->mult * (Ta - Tb) / (pa - pb);
+    }
+    return 0;
+}
+
+int rc_coll_period(rc_coll *c, const double *X, double *T)
+{
+    load_pars(c, X);
+    int st = period_of(c, X, 0);
+    *T = c->T;
+    return st;
+}
+
+int rc_coll_set_border(rc_coll *c, int i, const double *wY, const double *wq, double rhs)
+{
+    if (i < 0 || i >= c->nq)
+        return RC_ERR(&c->err, RC_ERR_ARG, "border row %d outside 0..%d", i, c->nq - 1);
+    int nst = rc_coll_nstage(c);
+    memcpy(c->bwY + (size_t)i * nst, wY, sizeof(double) * (size_t)nst);
+    for (int k = 0; k < c->nq; k++)
+        c->bwq[i + (size_t)c->nq * k] = wq ? wq[k] : 0;
+    c->brhs[i] = rhs;
+    return RC_OK;
+}
+
+void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
+{
+    int n = c->n, s = c->s;
+    if (!is_orbit(c)) {
+        memcpy(Y, X, sizeof(double) * (size_t)n);
+        return;
+    }
+    for (int j = 0; j < c->ntst; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        const double *U = Uof(c, X, j), *K = Kof(c, X, j);
+        for (int k = 0; k < s; k++) {
+            double *y = Y + ((size_t)j * s + k) * n;
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int l = 0; l < s; l++)
+                    acc += c->g.a[k * s + l] * K[l * n + i];
+                y[i] = U[i] + h * acc;
+            }
+        }
+    }
+}
+
+void rc_coll_stage_weights(const rc_coll *c, double *w)
+{
+    int n = c->n, s = c->s;
+    if (!is_orbit(c)) {
+        for (int i = 0; i < n; i++)
+            w[i] = 1;
+        return;
+    }
+    for (int j = 0; j < c->ntst; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        for (int k = 0; k < s; k++)
+            for (int i = 0; i < n; i++)
+                w[((size_t)j * s + k) * n + i] = h * c->g.b[k];
+    }
+}
+
+void rc_coll_stage_derivs(const rc_coll *c, const double *X, double *dY)
+{
+    if (!is_orbit(c)) {
+        memset(dY, 0, sizeof(double) * (size_t)c->n);
+        return;
+    }
+    memcpy(dY, Kof(c, X, 0), sizeof(double) * (size_t)rc_coll_nstage(c));
+}
+
+double rc_coll_resnorm(const rc_coll *c) { return c->resnorm; }
+
+static double maxabs(const double *v, size_t len)
+{
+    double m = 0;
+    for (size_t i = 0; i < len; i++)
+        if (fabs(v[i]) > m)
+            m = fabs(v[i]);
+    return m;
+}
+
+static void border_residuals(rc_coll *c, const double *X)
+{
+    int nst = rc_coll_nstage(c), nq = c->nq;
+    const double *q = qof(c, X);
+    for (int i = 0; i < nq; i++) {
+        const double *wY = c->bwY + (size_t)i * nst;
+        double acc = -c->brhs[i];
+        for (int k = 0; k < nst; k++)
+            acc += wY[k] * c->Y[k];
+        for (int k = 0; k < nq; k++)
+            acc += c->bwq[i + (size_t)nq * k] * q[k];
+        c->bres[i] = acc;
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Equilibria
+ * ------------------------------------------------------------------------------------------- */
+static int eval_equilibrium(rc_coll *c, const double *X, int want_jac)
+{
+    int n = c->n, nq = c->nq, nf = n + nq, nfree = c->nfree;
+    if (want_jac)
+        c->have_factor = 0;
+    memcpy(c->Y, X, sizeof(double) * (size_t)n);
+    int st = rc_system_eval(c->sys, c->sw, 0.0, X, c->par, c->Fv, want_jac ? c->Je : NULL,
+                            nfree, c->ifree, want_jac ? c->Jpk : NULL, NULL, &c->err);
+    if (st)
+        return st;
+    border_residuals(c, X);
+    c->resnorm = fmax(maxabs(c->Fv, (size_t)n), maxabs(c->bres, (size_t)nq));
+    if (!want_jac)
+        return 0;
+    double *J = c->Jfull;
+    for (int j = 0; j < n; j++) {
+        for (int i = 0; i < n; i++)
+            J[i + (size_t)nf * j] = c->Je[i + (size_t)n * j];
+        for (int i = 0; i < nq; i++)
+            J[n + i + (size_t)nf * j] = c->bwY[(size_t)i * n + j];
+    }
+    for (int k = 0; k < nq; k++) {
+        for (int i = 0; i < n; i++)
+            J[i + (size_t)nf * (n + k)] = c->Jpk[i + (size_t)n * k];
+        for (int i = 0; i < nq; i++)
+            J[n + i + (size_t)nf * (n + k)] = c->bwq[i + (size_t)nq * k];
+    }
+    int info = rc_la_lu(nf, nf, J, nf, c->jpiv);
+    if (info < 0)
+        return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of the equilibrium Jacobian failed");
+    c->sign_D = rc_la_lu_det_sign(nf, J, nf, c->jpiv, NULL);
+    double tr = 0;
+    for (int i = 0; i < n; i++)
+        tr += c->Je[i + (size_t)n * i];
+    c->trace_int = tr;
+    if (info > 0) {
+        RC_ERR(&c->err, RC_ERR_SINGULAR, "the equilibrium Jacobian is singular");
+        return 1;
+    }
+    c->have_factor = 1;
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Periodic orbits
+ * ------------------------------------------------------------------------------------------- */
+
+/* Residual and (optionally) condensed Jacobian of interval j. */
+static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int want_ft)
+{
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n, nfree = c->nfree;
+    double h = c->mesh[j + 1] - c->mesh[j], T = c->T;
+    const double *U = Uof(c, X, j), *K = Kof(c, X, j);
+    double *Yj = c->Y + (size_t)j * sn, *Fj = c->Fv + (size_t)j * sn, *Gj = c->G + (size_t)j * sn;
+    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
+    int aut = c->kind == RC_PROBLEM_AUTONOMOUS, off = qpar_offset(c);
+    double tr = 0;
+    for (int k = 0; k < s; k++) {
+        double tau = c->mesh[j] + c->g.c[k] * h;
+        double *y = Yj + (size_t)k * n, *f = Fj + (size_t)k * n;
+        int st = rc_system_eval(c->sys, c->sw, T * tau, y, c->par, f, want_jac ? c->Jk : NULL,
+                                nfree, c->ifree, want_jac ? c->Jpk : NULL,
+                                want_jac && want_ft ? c->ftk : NULL, &c->err);
+        if (st)
+            return st;
+        for (int i = 0; i < n; i++)
+            Gj[(size_t)k * n + i] = K[(size_t)k * n + i] - T * f[i];
+        if (!want_jac)
+            continue;
+        const double *Jk = c->Jk;
+        for (int i = 0; i < n; i++)
+            tr += c->g.b[k] * h * Jk[i + (size_t)n * i];
+        /* D block row k: delta_kl I - T h a_kl J_k */
+        for (int l = 0; l < s; l++) {
+            double fac = -T * h * c->g.a[k * s + l];
+            for (int m = 0; m < n; m++) {
+                double *col = D + (size_t)sn * (l * n + m) + (size_t)k * n;
+                const double *Jc = Jk + (size_t)n * m;
+                for (int i = 0; i < n; i++)
+                    col[i] = fac * Jc[i];
+                if (l == k)
+                    col[m] += 1.0;
+            }
+        }
+        /* E (columns 0..n-1 of W): -T J_k */
+        for (int m = 0; m < n; m++)
+            for (int i = 0; i < n; i++)
+                W[(size_t)sn * m + (size_t)k * n + i] = -T * Jk[i + (size_t)n * m];
+        /* g (columns n..n+nq-1): derivatives with respect to q */
+        if (aut)
+            for (int i = 0; i < n; i++)
+                W[(size_t)sn * n + (size_t)k * n + i] = -f[i];
+        for (int p = 0; p < nfree; p++) {
+            double *col = W + (size_t)sn * (n + off + p) + (size_t)k * n;
+            double Tp = aut ? 0 : c->Tp[p];
+            for (int i = 0; i < n; i++) {
+                double v = T * c->Jpk[i + (size_t)n * p];
+                if (Tp != 0)
+                    v += Tp * f[i] + T * c->ftk[i] * tau * Tp;
+                col[i] = -v;
+            }
+        }
+    }
+    /* continuity */
+    const double *Un = Uof(c, X, (j + 1) % c->ntst);
+    double *Cj = c->C + (size_t)j * n;
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int k = 0; k < s; k++)
+            acc += c->g.b[k] * K[(size_t)k * n + i];
+        Cj[i] = Un[i] - U[i] - h * acc;
+    }
+    if (!want_jac)
+        return 0;
+    c->trace_int += T * tr;
+    int *piv = c->piv + (size_t)j * sn;
+    int info = rc_la_lu(sn, sn, D, sn, piv);
+    if (info < 0)
+        return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of a collocation block failed");
+    if (info > 0) {
+        RC_ERR(&c->err, RC_ERR_SINGULAR,
+               "a collocation block is singular (interval %d); the step h*T*|df/du| may be too "
+               "large: increase NTST",
+               j + 1);
+        return 1;
+    }
+    c->sign_D *= rc_la_lu_det_sign(sn, D, sn, piv, NULL);
+    rc_la_lu_solve('N', sn, n + nq, D, sn, piv, W, sn);
+    /* transfer matrix and parameter columns of the relation */
+    double *Phi = c->Phi + (size_t)j * n * n;
+    double *A = c->cy->A + (size_t)j * n * n, *B = c->cy->B + (size_t)j * n * n;
+    double *P = c->cy->P + (size_t)j * n * nq;
+    for (int m = 0; m < n + nq; m++) {
+        for (int i = 0; i < n; i++) {
+            double acc = 0;
+            for (int k = 0; k < s; k++)
+                acc += c->g.b[k] * W[(size_t)sn * m + (size_t)k * n + i];
+            acc *= h;
+            if (m < n) {
+                Phi[i + (size_t)n * m] = (i == m ? 1.0 : 0.0) - acc;
+                A[i + (size_t)n * m] = -Phi[i + (size_t)n * m];
+                B[i + (size_t)n * m] = (i == m) ? 1.0 : 0.0;
+            } else {
+                P[i + (size_t)n * (m - n)] = acc;
+            }
+        }
+    }
+    /* border rows: z_i = h (A^T (x) I) wY_i; Cb_j = sum_k wY_ik - z_i^T W_E; Dq -= z_i^T W_g */
+    int nst = rc_coll_nstage(c);
+    double *Z = c->Z + (size_t)j * sn * nq;
+    double *Cb = c->cy->Cb + (size_t)j * nq * n;
+    for (int ib = 0; ib < nq; ib++) {
+        const double *wY = c->bwY + (size_t)ib * nst + (size_t)j * sn;
+        double *z = Z + (size_t)ib * sn;
+        for (int l = 0; l < s; l++)
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int k = 0; k < s; k++)
+                    acc += c->g.a[k * s + l] * wY[(size_t)k * n + i];
+                z[(size_t)l * n + i] = h * acc;
+            }
+        for (int m = 0; m < n; m++) {
+            double acc = 0;
+            for (int k = 0; k < s; k++)
+                acc += wY[(size_t)k * n + m];
+            const double *Wc = W + (size_t)sn * m;
+            for (int r = 0; r < sn; r++)
+                acc -= z[r] * Wc[r];
+            Cb[ib + (size_t)nq * m] = acc;
+        }
+        for (int p = 0; p < nq; p++) {
+            const double *Wc = W + (size_t)sn * (n + p);
+            double acc = 0;
+            for (int r = 0; r < sn; r++)
+                acc += z[r] * Wc[r];
+            c->cy->Dq[ib + (size_t)nq * p] -= acc;
+        }
+    }
+    return 0;
+}
+
+int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
+{
+    rc_error_clear(&c->err);
+    if (!rc_all_finite(X, (size_t)rc_coll_size(c))) {
+        RC_ERR(&c->err, RC_ERR_NAN, "the solution vector is not finite");
+        return 1;
+    }
+    load_pars(c, X);
+    if (!is_orbit(c))
+        return eval_equilibrium(c, X, want_jac);
+    if (want_jac)
+        c->have_factor = 0;
+    int st = period_of(c, X, want_jac);
+    if (st)
+        return st;
+    int want_ft = 0;
+    if (c->kind == RC_PROBLEM_FORCED)
+        for (int k = 0; k < c->nfree; k++)
+            if (c->Tp[k] != 0)
+                want_ft = 1;
+    rc_coll_stage_values(c, X, c->Y);
+    int nq = c->nq;
+    if (want_jac) {
+        c->sign_D = 1;
+        c->trace_int = 0;
+        for (int i = 0; i < nq; i++)
+            for (int k = 0; k < nq; k++)
+                c->cy->Dq[i + (size_t)nq * k] = c->bwq[i + (size_t)nq * k];
+    }
+    for (int j = 0; j < c->ntst; j++)
+        if ((st = eval_interval(c, X, j, want_jac, want_ft)))
+            return st;
+    border_residuals(c, X);
+    size_t nst = (size_t)rc_coll_nstage(c);
+    c->resnorm = fmax(fmax(maxabs(c->G, nst), maxabs(c->C, (size_t)c->ntst * c->n)),
+                      maxabs(c->bres, (size_t)nq));
+    if (!isfinite(c->resnorm)) {
+        RC_ERR(&c->err, RC_ERR_NAN, "the residual is not finite");
+        return 1;
+    }
+    if (!want_jac)
+        return 0;
+    st = rc_cyclic_factor(c->cy, 1);
+    if (st < 0)
+        return RC_ERR(&c->err, RC_ERR_LAPACK, "the reduced cyclic system could not be factored");
+    if (st > 0) {
+        RC_ERR(&c->err, RC_ERR_SINGULAR, "the Jacobian of the orbit problem is singular");
+        return 1;
+    }
+    c->have_factor = 1;
+    return 0;
+}
+
+int rc_coll_det_sign(const rc_coll *c)
+{
+    if (!c->have_factor)
+        return 0;
+    return is_orbit(c) ? c->sign_D * c->cy->sign : c->sign_D;
+}
+
+/* J dX = -(G, C, bres) with the stored factorization and the given residual pieces. */
+static int solve_with(rc_coll *c, const double *G, const double *C, const double *bres,
+                      double *dX)
+{
+    if (!c->have_factor)
+        return RC_ERR(&c->err, RC_ERR_STATE, "no factorization to solve with");
+    int n = c->n, nq = c->nq;
+    if (!is_orbit(c)) {
+        int nf = n + nq;
+        for (int i = 0; i < n; i++)
+            dX[i] = G ? -G[i] : 0;
+        for (int i = 0; i < nq; i++)
+            dX[n + i] = -bres[i];
+        if (rc_la_lu_solve('N', nf, 1, c->Jfull, nf, c->jpiv, dX, nf))
+            return RC_ERR(&c->err, RC_ERR_LAPACK, "equilibrium solve failed");
+        return 0;
+    }
+    int s = c->s, sn = s * n, N = c->ntst;
+    for (int i = 0; i < nq; i++)
+        c->rho[i] = -bres[i];
+    for (int j = 0; j < N; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        double *WG = c->WG + (size_t)j * sn;
+        if (G) {
+            memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
+            rc_la_lu_solve('N', sn, 1, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn,
+                           WG, sn);
+        } else {
+            memset(WG, 0, sizeof(double) * (size_t)sn);
+        }
+        double *rj = c->r + (size_t)j * n;
+        for (int i = 0; i < n; i++) {
+            double acc = 0;
+            for (int k = 0; k < s; k++)
+                acc += c->g.b[k] * WG[(size_t)k * n + i];
+            rj[i] = -(C ? C[(size_t)j * n + i] : 0) - h * acc;
+        }
+        const double *Z = c->Z + (size_t)j * sn * nq;
+        for (int ib = 0; ib < nq; ib++) {
+            double acc = 0;
+            for (int r = 0; r < sn; r++)
+                acc += Z[(size_t)ib * sn + r] * WG[r];
+            c->rho[ib] += acc;
+        }
+    }
+    if (rc_cyclic_solve(c->cy, c->r, c->rho, c->xs, c->qs))
+        return RC_ERR(&c->err, RC_ERR_LAPACK, "the reduced cyclic solve failed");
+    double *dq = qof(c, dX);
+    for (int k = 0; k < nq; k++)
+        dq[k] = c->qs[k];
+    for (int j = 0; j < N; j++) {
+        memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
+        const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;
+        double *dK = Kof(c, dX, j);
+        for (int r = 0; r < sn; r++)
+            dK[r] = -WG[r];
+        rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 1.0, dK);
+        if (nq > 0)
+            rc_la_gemv('N', sn, nq, -1.0, W + (size_t)sn * n, sn, c->qs, 1.0, dK);
+    }
+    return 0;
+}
+
+int rc_coll_solve(rc_coll *c, double *dX)
+{
+    return solve_with(c, is_orbit(c) ? c->G : c->Fv, is_orbit(c) ? c->C : NULL, c->bres, dX);
+}
+
+int rc_coll_solve_border(rc_coll *c, const double *brhs, double *dX)
+{
+    double *neg = c->bres; /* reuse as scratch: the residual is re-evaluated before use */
+    double saved[64];
+    int nq = c->nq;
+    if (nq > 64)
+        return RC_ERR(&c->err, RC_ERR_ARG, "too many border rows");
+    for (int i = 0; i < nq; i++) {
+        saved[i] = neg[i];
+        neg[i] = -brhs[i];
+    }
+    int st = solve_with(c, NULL, NULL, neg, dX);
+    for (int i = 0; i < nq; i++)
+        neg[i] = saved[i];
+    return st;
+}
+
+const double *rc_coll_transfer(const rc_coll *c)
+{
+    return (is_orbit(c) && c->have_factor) ? c->Phi : NULL;
+}
+
+const double *rc_coll_equilibrium_jacobian(const rc_coll *c)
+{
+    return (!is_orbit(c) && c->have_factor) ? c->Je : NULL;
+}
+
+double rc_coll_trace_integral(const rc_coll *c) { return c->trace_int; }
+
+/* ---------------------------------------------------------------------------------------------
+ * Evaluation and conversions
+ * ------------------------------------------------------------------------------------------- */
+static int find_interval(const double *mesh, int N, double tau)
+{
+    int lo = 0, hi = N - 1;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (mesh[mid] <= tau)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
+static double wrap01(double tau)
+{
+    double t = tau - floor(tau);
+    return t >= 1 ? 0 : t;
+}
+
+void rc_coll_eval_u(const rc_coll *c, const double *X, double tau, double *u)
+{
+    int n = c->n, s = c->s;
+    if (!is_orbit(c)) {
+        memcpy(u, X, sizeof(double) * (size_t)n);
+        return;
+    }
+    tau = wrap01(tau);
+    int j = find_interval(c->mesh, c->ntst, tau);
+    double h = c->mesh[j + 1] - c->mesh[j], L[RC_NCOL_MAX];
+    rc_gauss_basis(&c->g, (tau - c->mesh[j]) / h, NULL, L);
+    const double *U = Uof(c, X, j), *K = Kof(c, X, j);
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int l = 0; l < s; l++)
+            acc += L[l] * K[(size_t)l * n + i];
+        u[i] = U[i] + h * acc;
+    }
+}
+
+static void vec_to_rows(const rc_coll *c, const double *X, rc_sol *s)
+{
+    int n = c->n, sc = c->s;
+    if (!is_orbit(c)) {
+        memcpy(s->u, X, sizeof(double) * (size_t)n);
+        return;
+    }
+    memcpy(s->mesh, c->mesh, sizeof(double) * (size_t)(c->ntst + 1));
+    for (int j = 0; j < c->ntst; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        const double *U = Uof(c, X, j), *K = Kof(c, X, j);
+        for (int r = 0; r < sc; r++) {
+            double L[RC_NCOL_MAX], *row = s->u + ((size_t)j * sc + r) * n;
+            rc_gauss_basis(&c->g, (double)r / sc, NULL, L);
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int l = 0; l < sc; l++)
+                    acc += L[l] * K[(size_t)l * n + i];
+                row[i] = U[i] + h * acc;
+            }
+        }
+    }
+    memcpy(s->u + (size_t)c->ntst * sc * n, Uof(c, X, 0), sizeof(double) * (size_t)n);
+}
+
+static int check_shape(rc_coll *c, const rc_sol *s)
+{
+    if (s->n != c->n || s->npar != c->npar)
+        return RC_ERR(&c->err, RC_ERR_ARG, "solution has %d states and %d parameters, the "
+                                           "system %d and %d",
+                      s->n, s->npar, c->n, c->npar);
+    return RC_OK;
+}
+
+int rc_coll_vec_to_sol(rc_coll *c, const double *dX, rc_sol *s)
+{
+    if (s->ntst != rc_coll_ntst(c) || s->ncol != rc_coll_ncol(c) || s->n != c->n)
+        return RC_ERR(&c->err, RC_ERR_ARG, "solution sizes do not match the discretization");
+    vec_to_rows(c, dX, s);
+    return RC_OK;
+}
+
+int rc_coll_to_sol(rc_coll *c, const double *X, rc_sol *s)
+{
+    int st = check_shape(c, s);
+    if (st)
+        return st;
+    if ((st = rc_coll_vec_to_sol(c, X, s)))
+        return st;
+    rc_coll_pars(c, X, s->par);
+    s->kind = c->kind;
+    s->mult = c->mult;
+    load_pars(c, X);
+    if (period_of(c, X, 0) < 0)
+        return c->err.status;
+    s->period = c->T;
+    return RC_OK;
+}
+
+static void rows_to_vec(rc_coll *c, const rc_sol *s, double *dX)
+{
+    int n = c->n, sc = c->s;
+    if (!is_orbit(c)) {
+        if (s->ntst == 0)
+            memcpy(dX, s->u, sizeof(double) * (size_t)n);
+        else
+            rc_sol_eval(s, 0.0, dX, NULL);
+        return;
+    }
+    int constant = s->ntst == 0;
+    for (int j = 0; j < c->ntst; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        double *U = Uof(c, dX, j), *K = Kof(c, dX, j);
+        if (constant) {
+            memcpy(U, s->u, sizeof(double) * (size_t)n);
+            memset(K, 0, sizeof(double) * (size_t)sc * n);
+            continue;
+        }
+        rc_sol_eval(s, c->mesh[j], U, NULL);
+        for (int k = 0; k < sc; k++)
+            rc_sol_eval(s, c->mesh[j] + c->g.c[k] * h, NULL, K + (size_t)k * n);
+    }
+}
+
+int rc_coll_vec_from_sol(rc_coll *c, const rc_sol *s, double *dX)
+{
+    if (s->n != c->n)
+        return RC_ERR(&c->err, RC_ERR_ARG, "solution has %d states, the system %d", s->n, c->n);
+    rows_to_vec(c, s, dX);
+    return RC_OK;
+}
+
+int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X)
+{
+    int st = check_shape(c, s);
+    if (st)
+        return st;
+    rows_to_vec(c, s, X);
+    double *q = qof(c, X);
+    int off = qpar_offset(c);
+    if (c->kind == RC_PROBLEM_AUTONOMOUS)
+        q[0] = s->period;
+    for (int k = 0; k < c->nfree; k++)
+        q[off + k] = s->par[c->ifree[k]];
+    memcpy(c->par, s->par, sizeof(double) * (size_t)c->npar);
+    return RC_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Mesh adaptation
+ * ------------------------------------------------------------------------------------------- */
+int rc_coll_adapted_mesh(rc_coll *c, const double *X, int ntst_new, double *mesh_new,
+                         double *err_est)
+{
+    if (!is_orbit(c) || ntst_new < 1)
+        return RC_ERR(&c->err, RC_ERR_ARG, "mesh adaptation needs an orbit and NTST >= 1");
+    int N = c->ntst, n = c->n, s = c->s;
+    double *Dv = malloc(sizeof(double) * (size_t)N * n);
+    double *dens = malloc(sizeof(double) * (size_t)N);
+    double *cum = malloc(sizeof(double) * (size_t)(N + 1));
+    if (!Dv || !dens || !cum) {
+        free(Dv);
+        free(dens);
+        free(cum);
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    }
+    double fact = 1; /* (s-1)! */
+    for (int k = 2; k < s; k++)
+        fact *= k;
+    double umax = 0;
+    for (int j = 0; j < N; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        const double *K = Kof(c, X, j), *U = Uof(c, X, j);
+        for (int i = 0; i < n; i++) {
+            double acc = 0;
+            for (int l = 0; l < s; l++)
+                acc += c->g.lead[l] * K[(size_t)l * n + i];
+            Dv[(size_t)j * n + i] = pow(h, 1 - s) * fact * acc;
+            if (fabs(U[i]) > umax)
+                umax = fabs(U[i]);
+        }
+    }
+    /* (s+1)-th derivative at mesh point j from the jump of the s-th between intervals j-1, j */
+    double errmax = 0, sfact = fact * s * (s + 1); /* (s+1)! */
+    for (int j = 0; j < N; j++) {
+        int jm = (j + N - 1) % N, jp = (j + 1) % N;
+        double hm = c->mesh[jm + 1] - c->mesh[jm], h = c->mesh[j + 1] - c->mesh[j];
+        double hp = c->mesh[jp + 1] - c->mesh[jp];
+        double dl = 0, dr = 0;
+        for (int i = 0; i < n; i++) {
+            double a = fabs(Dv[(size_t)j * n + i] - Dv[(size_t)jm * n + i]) / (0.5 * (hm + h));
+            double b = fabs(Dv[(size_t)jp * n + i] - Dv[(size_t)j * n + i]) / (0.5 * (h + hp));
+            if (a > dl)
+                dl = a;
+            if (b > dr)
+                dr = b;
+        }
+        double d = 0.5 * (dl + dr);
+        dens[j] = pow(d, 1.0 / (s + 1));
+        double e = pow(h, s + 1) * d / sfact;
+        if (e > errmax)
+            errmax = e;
+    }
+    if (err_est)
+        *err_est = errmax / (1 + umax);
+    double total = 0, mean;
+    for (int j = 0; j < N; j++)
+        total += dens[j] * (c->mesh[j + 1] - c->mesh[j]);
+    mean = total;
+    /* a floor keeps intervals from growing without bound where the solution is polynomial */
+    double floor_d = 0.05 * mean;
+    cum[0] = 0;
+    for (int j = 0; j < N; j++)
+        cum[j + 1] = cum[j] + (dens[j] + floor_d) * (c->mesh[j + 1] - c->mesh[j]);
+    double tot = cum[N];
+    mesh_new[0] = 0;
+    mesh_new[ntst_new] = 1;
+    if (!(tot > 0) || !isfinite(tot)) {
+        for (int i = 1; i < ntst_new; i++)
+            mesh_new[i] = (double)i / ntst_new;
+    } else {
+        int j = 0;
+        for (int i = 1; i < ntst_new; i++) {
+            double target = tot * i / ntst_new;
+            while (j < N - 1 && cum[j + 1] < target)
+                j++;
+            double seg = cum[j + 1] - cum[j];
+            double frac = seg > 0 ? (target - cum[j]) / seg : 0;
+            mesh_new[i] = c->mesh[j] + frac * (c->mesh[j + 1] - c->mesh[j]);
+        }
+        for (int i = 1; i <= ntst_new; i++)
+            if (!(mesh_new[i] > mesh_new[i - 1])) {
+                for (int k = 1; k < ntst_new; k++)
+                    mesh_new[k] = (double)k / ntst_new;
+                break;
+            }
+    }
+    free(Dv);
+    free(dens);
+    free(cum);
+    return RC_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Floquet mode of a multiplier -1
+ * ------------------------------------------------------------------------------------------- */
+int rc_coll_antiperiodic_mode(rc_coll *c, double *dX)
+{
+    if (!is_orbit(c) || !c->have_factor)
+        return RC_ERR(&c->err, RC_ERR_STATE, "no orbit factorization for the Floquet mode");
+    int N = c->ntst, n = c->n, sn = c->s * n, nq = c->nq;
+    if (!c->cy_anti && !(c->cy_anti = rc_cyclic_create(N, n, 0, 0)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    for (int j = 0; j < N; j++) {
+        double *A = c->cy_anti->A + (size_t)j * n * n, *B = c->cy_anti->B + (size_t)j * n * n;
+        const double *Phi = c->Phi + (size_t)j * n * n;
+        for (int k = 0; k < n * n; k++) {
+            A[k] = -Phi[k];
+            B[k] = 0;
+        }
+        for (int i = 0; i < n; i++)
+            B[i + (size_t)n * i] = 1;
+    }
+    int st = rc_cyclic_factor(c->cy_anti, -1);
+    if (st)
+        return RC_ERR(&c->err, RC_ERR_SINGULAR, "the antiperiodic reduction failed");
+    if (rc_cyclic_nullvec(c->cy_anti, c->xs, NULL))
+        return RC_ERR(&c->err, RC_ERR_LAPACK, "SVD for the Floquet mode failed");
+    memset(dX, 0, sizeof(double) * (size_t)rc_coll_size(c));
+    double mx = 0;
+    for (int j = 0; j < N; j++) {
+        memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
+        const double *W = c->W + (size_t)j * sn * (n + nq);
+        double *dK = Kof(c, dX, j);
+        rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 0.0, dK);
+        for (int i = 0; i < n; i++)
+            if (fabs(c->xs[(size_t)j * n + i]) > mx)
+                mx = fabs(c->xs[(size_t)j * n + i]);
+    }
+    if (mx > 0)
+        for (int k = 0; k < rc_coll_size(c); k++)
+            dX[k] /= mx;
+    return RC_OK;
+}

@@ -1,0 +1,91 @@
+/* coll — private parts shared by the module's files. */
+#ifndef RC_COLL_IMPL_H
+#define RC_COLL_IMPL_H
+
+#include "coll.h"
+
+/* Gauss-Legendre collocation tables on [0, 1] (up to RC_GAUSS_MAX points: one more than the
+ * largest NCOL, for quadratures exact on squares of the collocation polynomials). */
+#define RC_GAUSS_MAX (RC_NCOL_MAX + 1)
+typedef struct rc_gauss {
+    int s;
+    double c[RC_GAUSS_MAX];                /* nodes */
+    double b[RC_GAUSS_MAX];                /* weights */
+    double a[RC_GAUSS_MAX * RC_GAUSS_MAX]; /* a[k*s + l] = int_0^{c_k} l_l */
+    double lead[RC_GAUSS_MAX];             /* leading coefficient of l_l: 1/prod_{m!=l}(c_l-c_m) */
+} rc_gauss;
+
+/* s = 1..RC_GAUSS_MAX */
+int rc_gauss_init(rc_gauss *g, int s);
+/* Lagrange basis on the nodes at sigma: l[l] = l_l(sigma) and L[l] = int_0^sigma l_l (either
+ * may be NULL). */
+void rc_gauss_basis(const rc_gauss *g, double sigma, double *l, double *L);
+
+/* Cyclic block system
+ *     A_j x_j + B_j x_{j+1} + P_j q = r_j     j = 0..N-1,   x_N = sigma * x_0
+ *     sum_j Cb_j x_j + Dq q = rho             (nb border rows)
+ * solved by cyclic reduction with QR of each eliminated block column. */
+typedef struct rc_cyclic {
+    int N, n, nq, nb;
+    double *A, *B, *P; /* N blocks: n x n, n x n, n x nq (inputs; overwritten by factor) */
+    double *Cb;        /* N + 1 blocks nb x n (input for 0..N-1; block N is set to zero) */
+    double *Dq;        /* nb x nq */
+    int nmerge;
+    int *mg;           /* per merge: slot a, slot b, left, mid, right */
+    double *qr, *tau, *T, *w;
+    int ldT;           /* 2n: T blocks are 2n x (2n + nq) per merge */
+    double *Fm;        /* final (n + nb) x (n + nq) */
+    int *fpiv;
+    int *slot_left, *slot_right;
+    int root;          /* slot holding the final relation */
+    int sign;          /* sign of the determinant (up to a sign fixed by N, n, nq) */
+    double *work, *v, *rho, *fr, *rr, *tr, *x;
+    int *list;
+    int closure;
+} rc_cyclic;
+
+rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb);
+void rc_cyclic_free(rc_cyclic *cy);
+/* Factors the system currently in A, B, P, Cb, Dq; closure is sigma (+1 periodic, -1
+ * antiperiodic). Returns 0, 1 when the final system is singular, < 0 on LAPACK errors. */
+int rc_cyclic_factor(rc_cyclic *cy, int closure);
+/* Solves for right-hand sides r (N blocks of n) and rho (nb); x receives N blocks, q nq. */
+int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho, double *x, double *q);
+/* For nq = nb = 0: the null vector of the factored (singular) system, x (N blocks), and the
+ * smallest singular value of the final block relative to its largest (may be NULL). */
+int rc_cyclic_nullvec(rc_cyclic *cy, double *x, double *rel_sigma);
+
+struct rc_coll {
+    rc_error err;
+    const rc_system *sys;
+    rc_syswork *sw;
+    int kind, n, npar, ntst, s, mult, nfree, nq;
+    int *ifree;
+    rc_gauss g;
+    double *mesh;
+    double *par;
+    /* borders: nq rows */
+    double *bwY, *bwq, *brhs;
+    /* last evaluation */
+    double T, *Tp;
+    double *Y, *Fv, *G, *C, *bres;
+    double resnorm;
+    /* factorization */
+    int have_factor;
+    double *D;
+    int *piv;
+    double *W;    /* per interval sn x (n + nq) */
+    double *WG;   /* per interval sn (solve scratch) */
+    double *Z;    /* per interval sn x nq: column i = h (A^T (x) I) wY_i */
+    double *Phi;  /* per interval n x n */
+    rc_cyclic *cy, *cy_anti;
+    int sign_D;
+    double trace_int;
+    /* equilibria */
+    double *Je, *Jfull;
+    int *jpiv;
+    /* scratch */
+    double *Jk, *Jpk, *ftk, *r, *rho, *xs, *qs;
+};
+
+#endif

@@ -1,0 +1,325 @@
+/* coll — cyclic reduction of the condensed block system.
+ *
+ * Relations are merged pairwise, level by level (log2 N levels): the shared unknown of two
+ * neighbouring relations is eliminated with a Householder QR of its 2n x n block column, which
+ * is the structured QR factorization shown stable by Wright (1992) for two-point BVPs. The
+ * border rows are eliminated alongside with the triangular factor, and the last relation,
+ * closed by x_N = sigma x_0 and bordered, is solved densely with partial pivoting. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../la/la.h"
+#include "coll_impl.h"
+
+enum { MG_A, MG_B, MG_L, MG_MID, MG_R, MG_LEN };
+
+rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
+{
+    if (N < 1 || n < 1 || nq < 0 || nb < 0)
+        return NULL;
+    rc_cyclic *cy = rc_calloc(1, sizeof *cy);
+    if (!cy)
+        return NULL;
+    cy->N = N;
+    cy->n = n;
+    cy->nq = nq;
+    cy->nb = nb;
+    cy->ldT = 2 * n;
+    size_t nn = (size_t)n * n, M = (size_t)(N > 1 ? N - 1 : 1);
+    int ncolT = 2 * n + nq;
+    cy->A = rc_calloc((size_t)N * nn, sizeof(double));
+    cy->B = rc_calloc((size_t)N * nn, sizeof(double));
+    cy->P = rc_calloc((size_t)N * n * (nq ? nq : 1), sizeof(double));
+    cy->Cb = rc_calloc((size_t)(N + 1) * (nb ? nb : 1) * n, sizeof(double));
+    cy->Dq = rc_calloc((size_t)(nb ? nb : 1) * (nq ? nq : 1), sizeof(double));
+    cy->mg = rc_calloc(M * MG_LEN, sizeof(int));
+    cy->qr = rc_calloc(M * 2 * nn, sizeof(double));
+    cy->tau = rc_calloc(M * n, sizeof(double));
+    cy->T = rc_calloc(M * 2 * n * ncolT, sizeof(double));
+    cy->w = rc_calloc(M * n * (nb ? nb : 1), sizeof(double));
+    cy->Fm = rc_calloc((size_t)(n + nb) * (n + nq), sizeof(double));
+    cy->fpiv = rc_calloc((size_t)(n + nb), sizeof(int));
+    cy->slot_left = rc_calloc((size_t)N, sizeof(int));
+    cy->slot_right = rc_calloc((size_t)N, sizeof(int));
+    cy->work = rc_calloc((size_t)ncolT + 8, sizeof(double));
+    cy->v = rc_calloc((size_t)2 * n, sizeof(double));
+    cy->rho = rc_calloc((size_t)(nb ? nb : 1), sizeof(double));
+    cy->fr = rc_calloc((size_t)(n + nb), sizeof(double));
+    cy->list = rc_calloc((size_t)N, sizeof(int));
+    cy->rr = rc_calloc((size_t)N * n, sizeof(double));
+    cy->tr = rc_calloc(M * n, sizeof(double));
+    cy->x = rc_calloc((size_t)(N + 1) * n, sizeof(double));
+    if (!cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->qr || !cy->tau ||
+        !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
+        !cy->work || !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr ||
+        !cy->x) {
+        rc_cyclic_free(cy);
+        return NULL;
+    }
+    return cy;
+}
+
+void rc_cyclic_free(rc_cyclic *cy)
+{
+    if (!cy)
+        return;
+    free(cy->A);
+    free(cy->B);
+    free(cy->P);
+    free(cy->Cb);
+    free(cy->Dq);
+    free(cy->mg);
+    free(cy->qr);
+    free(cy->tau);
+    free(cy->T);
+    free(cy->w);
+    free(cy->Fm);
+    free(cy->fpiv);
+    free(cy->slot_left);
+    free(cy->slot_right);
+    free(cy->work);
+    free(cy->v);
+    free(cy->rho);
+    free(cy->fr);
+    free(cy->list);
+    free(cy->rr);
+    free(cy->tr);
+    free(cy->x);
+    free(cy);
+}
+
+/* One merge: eliminate the unknown shared by the relations in slots a and b. */
+static int merge(rc_cyclic *cy, int g, int a, int b)
+{
+    int n = cy->n, nq = cy->nq, nb = cy->nb, ld = 2 * n, ncolT = 2 * n + nq;
+    size_t nn = (size_t)n * n;
+    int *mg = cy->mg + (size_t)g * MG_LEN;
+    int L = cy->slot_left[a], mid = cy->slot_right[a], R = cy->slot_right[b];
+    mg[MG_A] = a;
+    mg[MG_B] = b;
+    mg[MG_L] = L;
+    mg[MG_MID] = mid;
+    mg[MG_R] = R;
+    double *qr = cy->qr + (size_t)g * 2 * nn, *tau = cy->tau + (size_t)g * n;
+    double *T = cy->T + (size_t)g * ld * ncolT;
+    double *Aa = cy->A + a * nn, *Ba = cy->B + a * nn, *Pa = cy->P + (size_t)a * n * nq;
+    double *Ab = cy->A + b * nn, *Bb = cy->B + b * nn, *Pb = cy->P + (size_t)b * n * nq;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            qr[i + ld * j] = Ba[i + n * j];
+            qr[n + i + ld * j] = Ab[i + n * j];
+            T[i + ld * j] = Aa[i + n * j];
+            T[n + i + ld * j] = 0;
+            T[i + ld * (n + j)] = 0;
+            T[n + i + ld * (n + j)] = Bb[i + n * j];
+        }
+    for (int k = 0; k < nq; k++)
+        for (int i = 0; i < n; i++) {
+            T[i + ld * (2 * n + k)] = Pa[i + n * k];
+            T[n + i + ld * (2 * n + k)] = Pb[i + n * k];
+        }
+    if (rc_la_qr(ld, n, qr, ld, tau, cy->work))
+        return -1;
+    if (rc_la_qr_apply_qt(ld, ncolT, n, qr, ld, tau, T, ld, cy->work))
+        return -1;
+    int sg = rc_la_qr_det_sign(n, tau);
+    for (int i = 0; i < n; i++) {
+        double r = qr[i + ld * i];
+        if (r == 0)
+            return 1; /* rank-deficient block column: the system is singular */
+        if (r < 0)
+            sg = -sg;
+    }
+    cy->sign *= sg;
+    /* the new relation (bottom rows) goes to slot a */
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            Aa[i + n * j] = T[n + i + ld * j];
+            Ba[i + n * j] = T[n + i + ld * (n + j)];
+        }
+    for (int k = 0; k < nq; k++)
+        for (int i = 0; i < n; i++)
+            Pa[i + n * k] = T[n + i + ld * (2 * n + k)];
+    cy->slot_right[a] = R;
+    /* border rows: w = R^{-T} Cb_mid^T, then Cb_L -= w^T T_L, Cb_R -= w^T T_R, Dq -= w^T T_P */
+    if (nb > 0) {
+        double *w = cy->w + (size_t)g * n * nb;
+        double *Cm = cy->Cb + (size_t)mid * nb * n;
+        for (int i = 0; i < nb; i++)
+            for (int j = 0; j < n; j++)
+                w[j + n * i] = Cm[i + nb * j];
+        rc_la_trsm_upper('T', n, nb, qr, ld, w, n);
+        double *CL = cy->Cb + (size_t)L * nb * n, *CR = cy->Cb + (size_t)R * nb * n;
+        rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
+        rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
+        if (nq > 0)
+            rc_la_gemm('T', 'N', nb, nq, n, -1.0, w, n, T + (size_t)ld * 2 * n, ld, 1.0, cy->Dq,
+                       nb);
+        memset(Cm, 0, sizeof(double) * (size_t)nb * n);
+    }
+    return 0;
+}
+
+int rc_cyclic_factor(rc_cyclic *cy, int closure)
+{
+    int N = cy->N, n = cy->n, nq = cy->nq, nb = cy->nb;
+    size_t nn = (size_t)n * n;
+    cy->closure = closure;
+    cy->sign = 1;
+    if (nb > 0)
+        memset(cy->Cb + (size_t)N * nb * n, 0, sizeof(double) * (size_t)nb * n);
+    int *list = cy->list; /* slots of the live relations, in order */
+    for (int j = 0; j < N; j++) {
+        list[j] = j;
+        cy->slot_left[j] = j;
+        cy->slot_right[j] = j + 1;
+    }
+    int m = N, g = 0, st = 0;
+    while (m > 1 && st == 0) {
+        int newm = 0;
+        for (int i = 0; i < m; i += 2) {
+            if (i + 1 < m) {
+                st = merge(cy, g++, list[i], list[i + 1]);
+                if (st)
+                    break;
+            }
+            list[newm++] = list[i];
+        }
+        m = newm;
+    }
+    cy->nmerge = g;
+    cy->root = list[0];
+    if (st < 0)
+        return st;
+    if (st > 0) {
+        cy->sign = 0;
+        return 1;
+    }
+    /* final bordered system [A + sB, P; Cb_0 + s Cb_N, Dq] */
+    int nf = n + nb, ldf = nf;
+    double *Ar = cy->A + (size_t)cy->root * nn, *Br = cy->B + (size_t)cy->root * nn;
+    double *Pr = cy->P + (size_t)cy->root * n * nq;
+    double *C0 = cy->Cb, *CN = cy->Cb + (size_t)N * nb * n;
+    for (int j = 0; j < n; j++) {
+        for (int i = 0; i < n; i++)
+            cy->Fm[i + ldf * j] = Ar[i + n * j] + closure * Br[i + n * j];
+        for (int i = 0; i < nb; i++)
+            cy->Fm[n + i + ldf * j] = C0[i + nb * j] + closure * CN[i + nb * j];
+    }
+    for (int k = 0; k < nq; k++) {
+        for (int i = 0; i < n; i++)
+            cy->Fm[i + ldf * (n + k)] = Pr[i + n * k];
+        for (int i = 0; i < nb; i++)
+            cy->Fm[n + i + ldf * (n + k)] = cy->Dq[i + nb * k];
+    }
+    if (nb != nq)
+        return -1;
+    if (nb == 0 && closure == -1) {
+        /* null-vector mode: keep Fm unfactored for the SVD */
+        return 0;
+    }
+    int info = rc_la_lu(nf, nf, cy->Fm, ldf, cy->fpiv);
+    if (info < 0)
+        return -1;
+    int sg = rc_la_lu_det_sign(nf, cy->Fm, ldf, cy->fpiv, NULL);
+    cy->sign *= sg;
+    return (info > 0 || sg == 0) ? 1 : 0;
+}
+
+/* Forward pass over the merges for a right-hand side in cy->rr and rho (both updated). */
+static void forward(rc_cyclic *cy, double *rho)
+{
+    int n = cy->n, nb = cy->nb, ld = 2 * n;
+    size_t nn = (size_t)n * n;
+    double *v = cy->v;
+    for (int g = 0; g < cy->nmerge; g++) {
+        const int *mg = cy->mg + (size_t)g * MG_LEN;
+        double *ra = cy->rr + (size_t)mg[MG_A] * n, *rb = cy->rr + (size_t)mg[MG_B] * n;
+        memcpy(v, ra, sizeof(double) * n);
+        memcpy(v + n, rb, sizeof(double) * n);
+        rc_la_qr_apply_qt(ld, 1, n, cy->qr + (size_t)g * 2 * nn, ld, cy->tau + (size_t)g * n, v,
+                          ld, cy->work);
+        double *tr = cy->tr + (size_t)g * n;
+        memcpy(tr, v, sizeof(double) * n);
+        memcpy(ra, v + n, sizeof(double) * n);
+        if (nb > 0)
+            rc_la_gemv('T', n, nb, -1.0, cy->w + (size_t)g * n * nb, n, tr, 1.0, rho);
+    }
+}
+
+/* Back substitution: x (N+1 blocks) with x_0 and x_N set; q known. */
+static void backward(rc_cyclic *cy, const double *q)
+{
+    int n = cy->n, nq = cy->nq, ld = 2 * n, ncolT = 2 * n + nq;
+    size_t nn = (size_t)n * n;
+    for (int g = cy->nmerge - 1; g >= 0; g--) {
+        const int *mg = cy->mg + (size_t)g * MG_LEN;
+        const double *T = cy->T + (size_t)g * ld * ncolT;
+        double *xm = cy->x + (size_t)mg[MG_MID] * n;
+        const double *xl = cy->x + (size_t)mg[MG_L] * n, *xr = cy->x + (size_t)mg[MG_R] * n;
+        memcpy(xm, cy->tr + (size_t)g * n, sizeof(double) * n);
+        rc_la_gemv('N', n, n, -1.0, T, ld, xl, 1.0, xm);
+        rc_la_gemv('N', n, n, -1.0, T + (size_t)ld * n, ld, xr, 1.0, xm);
+        if (nq > 0)
+            rc_la_gemv('N', n, nq, -1.0, T + (size_t)ld * 2 * n, ld, q, 1.0, xm);
+        rc_la_trsm_upper('N', n, 1, cy->qr + (size_t)g * 2 * nn, ld, xm, n);
+    }
+}
+
+int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho_in, double *x, double *q)
+{
+    int N = cy->N, n = cy->n, nq = cy->nq, nb = cy->nb, nf = n + nb;
+    memcpy(cy->rr, r, sizeof(double) * (size_t)N * n);
+    double *rho = cy->rho, *fr = cy->fr;
+    for (int i = 0; i < nb; i++)
+        rho[i] = rho_in[i];
+    forward(cy, rho);
+    memcpy(fr, cy->rr + (size_t)cy->root * n, sizeof(double) * n);
+    for (int i = 0; i < nb; i++)
+        fr[n + i] = rho[i];
+    if (rc_la_lu_solve('N', nf, 1, cy->Fm, nf, cy->fpiv, fr, nf))
+        return -1;
+    for (int i = 0; i < n; i++) {
+        cy->x[i] = fr[i];
+        cy->x[(size_t)N * n + i] = cy->closure * fr[i];
+    }
+    for (int k = 0; k < nq; k++)
+        q[k] = fr[n + k];
+    backward(cy, q);
+    memcpy(x, cy->x, sizeof(double) * (size_t)N * n);
+    return 0;
+}
+
+int rc_cyclic_nullvec(rc_cyclic *cy, double *x, double *rel_sigma)
+{
+    int N = cy->N, n = cy->n;
+    if (cy->nq || cy->nb)
+        return -1;
+    double *s = malloc(sizeof(double) * (size_t)n), *VT = malloc(sizeof(double) * (size_t)n * n);
+    int lw = rc_la_svd_lwork(n, n);
+    double *work = malloc(sizeof(double) * (size_t)lw);
+    if (!s || !VT || !work) {
+        free(s);
+        free(VT);
+        free(work);
+        return -2;
+    }
+    int info = rc_la_svd(n, n, cy->Fm, n, s, VT, n, work, lw);
+    if (!info) {
+        /* right singular vector of the smallest singular value: last row of VT */
+        for (int i = 0; i < n; i++) {
+            cy->x[i] = VT[(n - 1) + (size_t)n * i];
+            cy->x[(size_t)N * n + i] = cy->closure * cy->x[i];
+        }
+        if (rel_sigma)
+            *rel_sigma = s[0] > 0 ? s[n - 1] / s[0] : 0;
+        memset(cy->tr, 0, sizeof(double) * (size_t)(N > 1 ? N - 1 : 1) * n);
+        backward(cy, NULL);
+        memcpy(x, cy->x, sizeof(double) * (size_t)N * n);
+    }
+    free(s);
+    free(VT);
+    free(work);
+    return info ? -1 : 0;
+}

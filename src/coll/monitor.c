@@ -1,0 +1,286 @@
+/* coll — monitors: max, min, rms and frequency-weighted rms of the outputs over one response
+ * period, and the L2 norm of the orbit. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../la/la.h"
+#include "coll_impl.h"
+
+struct rc_monitor {
+    rc_error err;
+    const rc_system *sys;
+    int n, npar, nout, count;
+    char **names;
+    int *kind, *out; /* per monitor: 0 max, 1 min, 2 rms, 3 wrms; and its output */
+    rc_gauss quad;   /* quadrature rule (set per evaluation from NCOL) */
+    int quad_s;
+    rc_la_fft *fft;
+    double *ys;      /* samples: ns x nout */
+    int ns;
+    double *u, *y, *pbuf;
+};
+
+enum { MON_MAX, MON_MIN, MON_RMS, MON_WRMS };
+
+rc_monitor *rc_monitor_create(const rc_system *sys)
+{
+    if (!sys)
+        return NULL;
+    rc_monitor *m = rc_calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    m->sys = sys;
+    m->n = rc_system_dim(sys);
+    m->npar = rc_system_npar(sys);
+    m->nout = rc_system_nout(sys);
+    int cnt = 0;
+    for (int i = 0; i < m->nout; i++)
+        cnt += 3 + (rc_system_output_weighted(sys, i) ? 1 : 0);
+    m->count = cnt;
+    m->names = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(char *));
+    m->kind = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(int));
+    m->out = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(int));
+    m->u = rc_calloc((size_t)m->n, sizeof(double));
+    m->y = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
+    m->pbuf = rc_calloc((size_t)(m->npar ? m->npar : 1), sizeof(double));
+    if (!m->names || !m->kind || !m->out || !m->u || !m->y || !m->pbuf) {
+        rc_monitor_free(m);
+        return NULL;
+    }
+    static const char *const fmt[] = {"max(%s)", "min(%s)", "rms(%s)", "wrms(%s)"};
+    int k = 0;
+    for (int i = 0; i < m->nout; i++) {
+        int nk = rc_system_output_weighted(sys, i) ? 4 : 3;
+        for (int t = 0; t < nk; t++, k++) {
+            const char *nm = rc_system_output_name(sys, i);
+            size_t len = strlen(nm) + 8;
+            m->names[k] = malloc(len);
+            if (!m->names[k]) {
+                rc_monitor_free(m);
+                return NULL;
+            }
+            snprintf(m->names[k], len, fmt[t], nm);
+            m->kind[k] = t;
+            m->out[k] = i;
+        }
+    }
+    return m;
+}
+
+void rc_monitor_free(rc_monitor *m)
+{
+    if (!m)
+        return;
+    if (m->names)
+        for (int k = 0; k < m->count; k++)
+            free(m->names[k]);
+    free(m->names);
+    free(m->kind);
+    free(m->out);
+    rc_la_fft_free(m->fft);
+    free(m->ys);
+    free(m->u);
+    free(m->y);
+    free(m->pbuf);
+    free(m);
+}
+
+int rc_monitor_count(const rc_monitor *m) { return m ? m->count : 0; }
+
+const char *rc_monitor_name(const rc_monitor *m, int k)
+{
+    return (m && k >= 0 && k < m->count) ? m->names[k] : NULL;
+}
+
+/* Output `out` of solution s at tau. */
+static int output_at(rc_monitor *m, const rc_sol *s, double tau, int out, double *val)
+{
+    rc_sol_eval(s, tau, m->u, NULL);
+    int st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y, &m->err);
+    if (st)
+        return st;
+    *val = m->y[out];
+    return 0;
+}
+
+/* Golden-section refinement of an extremum of output `out` bracketed by [a, b] (sign = +1 for
+ * a maximum, -1 for a minimum), starting from the sampled best value. */
+static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double sign,
+                  double *best)
+{
+    const double gr = 0.6180339887498949;
+    double x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1, f2;
+    int st;
+    if ((st = output_at(m, s, x1, out, &f1)) || (st = output_at(m, s, x2, out, &f2)))
+        return st;
+    f1 *= sign;
+    f2 *= sign;
+    for (int it = 0; it < 40 && b - a > 1e-13; it++) {
+        if (f1 > f2) {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - gr * (b - a);
+            if ((st = output_at(m, s, x1, out, &f1)))
+                return st;
+            f1 *= sign;
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + gr * (b - a);
+            if ((st = output_at(m, s, x2, out, &f2)))
+                return st;
+            f2 *= sign;
+        }
+    }
+    double f = fmax(f1, f2) * sign;
+    if (sign * f > sign * *best)
+        *best = f;
+    return 0;
+}
+
+static int ensure_samples(rc_monitor *m, int ns)
+{
+    if (m->ns == ns)
+        return 0;
+    rc_la_fft_free(m->fft);
+    free(m->ys);
+    m->fft = rc_la_fft_create(ns);
+    m->ys = malloc(sizeof(double) * (size_t)ns * (m->nout ? m->nout : 1));
+    m->ns = (m->fft && m->ys) ? ns : 0;
+    return m->ns ? 0 : RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+}
+
+int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *l2)
+{
+    int n = m->n, nout = m->nout, st;
+    rc_error_clear(&m->err);
+    if (s->ntst == 0) {
+        if ((st = rc_system_eval_outputs(m->sys, 0.0, s->u, s->par, m->y, &m->err)))
+            return st;
+        for (int k = 0; k < m->count; k++) {
+            double y = m->y[m->out[k]];
+            switch (m->kind[k]) {
+            case MON_MAX:
+            case MON_MIN:
+                values[k] = y;
+                break;
+            case MON_RMS:
+                values[k] = fabs(y);
+                break;
+            default:
+                values[k] = fabs(y) * rc_system_output_weight(m->sys, m->out[k], 0.0);
+            }
+        }
+        if (l2) {
+            double acc = 0;
+            for (int i = 0; i < n; i++)
+                acc += s->u[i] * s->u[i];
+            *l2 = sqrt(acc);
+        }
+        return 0;
+    }
+    /* quadrature exact for squares of the degree-NCOL polynomials */
+    int qs = s->ncol + 1 > RC_GAUSS_MAX ? RC_GAUSS_MAX : s->ncol + 1;
+    if (m->quad_s != qs) {
+        if (rc_gauss_init(&m->quad, qs))
+            return RC_ERR(&m->err, RC_ERR_LAPACK, "quadrature rule failed");
+        m->quad_s = qs;
+    }
+    double *sq = calloc((size_t)(nout ? nout : 1), sizeof(double));
+    if (!sq)
+        return RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+    double l2acc = 0;
+    for (int j = 0; j < s->ntst; j++) {
+        double h = s->mesh[j + 1] - s->mesh[j];
+        for (int k = 0; k < qs; k++) {
+            double tau = s->mesh[j] + m->quad.c[k] * h, w = m->quad.b[k] * h;
+            rc_sol_eval(s, tau, m->u, NULL);
+            for (int i = 0; i < n; i++)
+                l2acc += w * m->u[i] * m->u[i];
+            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
+                                             &m->err))) {
+                free(sq);
+                return st;
+            }
+            for (int i = 0; i < nout; i++)
+                sq[i] += w * m->y[i] * m->y[i];
+        }
+    }
+    if (l2)
+        *l2 = sqrt(l2acc);
+    /* dense equispaced samples: seeds for the extrema and the DFT */
+    int want = 8 * s->ntst * s->ncol, ns = 512;
+    while (ns < want && ns < (1 << 16))
+        ns *= 2;
+    if ((st = ensure_samples(m, ns))) {
+        free(sq);
+        return st;
+    }
+    for (int r = 0; r < ns; r++) {
+        double tau = (double)r / ns;
+        rc_sol_eval(s, tau, m->u, NULL);
+        if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
+                                         &m->err))) {
+            free(sq);
+            return st;
+        }
+        for (int i = 0; i < nout; i++)
+            m->ys[(size_t)i * ns + r] = m->y[i];
+    }
+    for (int k = 0; k < m->count; k++) {
+        int o = m->out[k];
+        const double *ys = m->ys + (size_t)o * ns;
+        if (m->kind[k] == MON_RMS) {
+            values[k] = sqrt(sq[o]);
+            continue;
+        }
+        if (m->kind[k] == MON_WRMS) {
+            double *in = rc_la_fft_in(m->fft);
+            memcpy(in, ys, sizeof(double) * (size_t)ns);
+            const double *X = rc_la_fft_exec(m->fft);
+            double acc = 0, T = s->period;
+            for (int q = 0; q <= ns / 2; q++) {
+                double re = X[2 * q], im = X[2 * q + 1];
+                double w = rc_system_output_weight(m->sys, o, T > 0 ? q / T : 0.0);
+                double mult = (q == 0 || q == ns / 2) ? 1.0 : 2.0;
+                acc += mult * (re * re + im * im) * w * w;
+            }
+            values[k] = sqrt(acc) / ns;
+            continue;
+        }
+        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0;
+        int best = 0;
+        for (int r = 1; r < ns; r++)
+            if (sign * ys[r] > sign * ys[best])
+                best = r;
+        double v = ys[best];
+        if ((st = refine(m, s, o, (double)(best - 1) / ns, (double)(best + 1) / ns, sign, &v))) {
+            free(sq);
+            return st;
+        }
+        values[k] = v;
+    }
+    free(sq);
+    return 0;
+}
+
+int rc_monitor_eval(rc_monitor *m, rc_coll *c, const double *X, double *values, double *l2)
+{
+    rc_sol *s = rc_sol_create(rc_coll_kind(c), rc_coll_dim(c), rc_system_npar(m->sys),
+                              rc_coll_ntst(c), rc_coll_ncol(c));
+    if (!s)
+        return RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+    int st = rc_coll_to_sol(c, X, s);
+    if (st) {
+        rc_error_copy(&m->err, (const rc_error *)c);
+        rc_sol_free(s);
+        return st;
+    }
+    st = rc_monitor_eval_sol(m, s, values, l2);
+    rc_sol_free(s);
+    return st;
+}

@@ -1,0 +1,140 @@
+/* coll — stored solutions: creation, copies, evaluation by the interval polynomials. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "coll_impl.h"
+
+rc_sol *rc_sol_create(int kind, int n, int npar, int ntst, int ncol)
+{
+    if (n < 1 || npar < 0)
+        return NULL;
+    if (kind == RC_PROBLEM_EQUILIBRIUM) {
+        ntst = 0;
+        ncol = 0;
+    } else if (ntst < 1 || ncol < 1 || ncol > RC_NCOL_MAX) {
+        return NULL;
+    }
+    rc_sol *s = rc_calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    s->kind = kind;
+    s->n = n;
+    s->npar = npar;
+    s->ntst = ntst;
+    s->ncol = ncol;
+    s->mult = 1;
+    s->mesh = rc_calloc((size_t)ntst + 1, sizeof(double));
+    s->u = rc_calloc((size_t)rc_sol_rows(s) * n, sizeof(double));
+    s->par = rc_calloc((size_t)(npar ? npar : 1), sizeof(double));
+    if (!s->mesh || !s->u || !s->par) {
+        rc_sol_free(s);
+        return NULL;
+    }
+    for (int j = 0; j <= ntst; j++)
+        s->mesh[j] = ntst ? (double)j / ntst : 0;
+    return s;
+}
+
+void rc_sol_free(rc_sol *s)
+{
+    if (!s)
+        return;
+    free(s->mesh);
+    free(s->u);
+    free(s->par);
+    free(s);
+}
+
+rc_sol *rc_sol_copy(const rc_sol *s)
+{
+    if (!s)
+        return NULL;
+    rc_sol *d = rc_sol_create(s->kind, s->n, s->npar, s->ntst, s->ncol);
+    if (!d)
+        return NULL;
+    d->mult = s->mult;
+    d->period = s->period;
+    memcpy(d->mesh, s->mesh, sizeof(double) * (size_t)(s->ntst + 1));
+    memcpy(d->u, s->u, sizeof(double) * (size_t)rc_sol_rows(s) * s->n);
+    if (s->npar)
+        memcpy(d->par, s->par, sizeof(double) * (size_t)s->npar);
+    return d;
+}
+
+int rc_sol_rows(const rc_sol *s) { return s->ntst ? s->ntst * s->ncol + 1 : 1; }
+
+double rc_sol_tau(const rc_sol *s, int r)
+{
+    if (!s->ntst)
+        return 0;
+    int j = r / s->ncol, i = r % s->ncol;
+    if (j >= s->ntst)
+        return 1;
+    return s->mesh[j] + (double)i / s->ncol * (s->mesh[j + 1] - s->mesh[j]);
+}
+
+void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
+{
+    int n = s->n;
+    if (!s->ntst) {
+        if (u)
+            memcpy(u, s->u, sizeof(double) * (size_t)n);
+        if (du)
+            memset(du, 0, sizeof(double) * (size_t)n);
+        return;
+    }
+    tau -= floor(tau);
+    if (tau >= 1)
+        tau = 0;
+    int lo = 0, hi = s->ntst - 1;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (s->mesh[mid] <= tau)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    int j = lo, m = s->ncol;
+    double h = s->mesh[j + 1] - s->mesh[j], x = (tau - s->mesh[j]) / h;
+    /* Lagrange basis on the equally spaced points i/m, i = 0..m, and its derivative */
+    double w[RC_NCOL_MAX + 1], dw[RC_NCOL_MAX + 1];
+    for (int i = 0; i <= m; i++) {
+        double xi = (double)i / m, num = 1, den = 1, dsum = 0;
+        int zero = -1;
+        for (int k = 0; k <= m; k++) {
+            if (k == i)
+                continue;
+            double xk = (double)k / m, d = x - xk;
+            den *= xi - xk;
+            if (d == 0)
+                zero = k;
+            else
+                dsum += 1 / d;
+            num *= d;
+        }
+        w[i] = num / den;
+        if (zero < 0) {
+            dw[i] = w[i] * dsum;
+        } else {
+            /* x sits on node `zero`: the derivative is the product of the other factors */
+            double p = 1;
+            for (int k = 0; k <= m; k++)
+                if (k != i && k != zero)
+                    p *= x - (double)k / m;
+            dw[i] = p / den;
+        }
+    }
+    const double *rows = s->u + (size_t)j * m * n;
+    for (int c = 0; c < n; c++) {
+        double v = 0, dv = 0;
+        for (int i = 0; i <= m; i++) {
+            v += w[i] * rows[(size_t)i * n + c];
+            dv += dw[i] * rows[(size_t)i * n + c];
+        }
+        if (u)
+            u[c] = v;
+        if (du)
+            du[c] = dv / h;
+    }
+}

@@ -1,0 +1,85 @@
+/*
+ * conf — constants files: INI syntax read with inih, kept with line numbers so that every
+ * error is reported as "file:line: message".
+ *
+ * Syntax: `[type name]` sections (name optional), `key = value` lines, comments starting with
+ * ';' or '#' (at the start of a line, or after a blank inside a line), continuation lines
+ * (indented) append to the previous value. Keys, section types and names compare
+ * case-insensitively. A key given twice in one section, or two sections of the same type and
+ * name, are errors.
+ *
+ * Consumers look values up with rc_conf_get*(), which mark them used; rc_conf_check_unused()
+ * then reports the first key or section nobody asked for as "unknown".
+ */
+#ifndef RC_CONF_H
+#define RC_CONF_H
+
+#include "../base/base.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct rc_conf_kv {
+    char *key, *value;
+    int line, used;
+} rc_conf_kv;
+
+typedef struct rc_conf_sec {
+    char *type, *name; /* name may be "" */
+    int line, used;
+    int nkv, cap;
+    rc_conf_kv *kv;
+} rc_conf_sec;
+
+typedef struct rc_conf {
+    rc_error err;
+    char *path;
+    int nsec, cap;
+    rc_conf_sec *sec;
+} rc_conf;
+
+/* Reads a constants file. NULL on error (err holds "file:line: message"). */
+rc_conf *rc_conf_read(const char *path, rc_error *err);
+/* Parses constants from a string (path is used in messages). */
+rc_conf *rc_conf_read_string(const char *text, const char *path, rc_error *err);
+void rc_conf_free(rc_conf *c);
+
+/* The first section of `type` and `name` (name NULL: any name), or NULL. Marks it used. */
+rc_conf_sec *rc_conf_find(rc_conf *c, const char *type, const char *name);
+/* Number of sections of a type. */
+int rc_conf_count(const rc_conf *c, const char *type);
+
+/* The entry for key in sec (marking it used), or NULL. */
+rc_conf_kv *rc_conf_get(rc_conf_sec *sec, const char *key);
+/* String value; required: missing is an error "file:line: [type name]: missing key". */
+int rc_conf_str(rc_conf *c, rc_conf_sec *sec, const char *key, int required, const char **out,
+                rc_error *err);
+/* A plain number (no parameter names). */
+int rc_conf_num(rc_conf *c, rc_conf_sec *sec, const char *key, int required, double *out,
+                rc_error *err);
+int rc_conf_int(rc_conf *c, rc_conf_sec *sec, const char *key, int required, int *out,
+                rc_error *err);
+/* A list of numbers separated by commas and/or blanks; *count receives how many (at most
+ * max). */
+int rc_conf_numlist(rc_conf *c, rc_conf_sec *sec, const char *key, int required, double *out,
+                    int max, int *count, rc_error *err);
+/* Reports "file:line: ..." for a key (or the section when kv is NULL). Returns status. */
+int rc_conf_error(rc_conf *c, const rc_conf_sec *sec, const rc_conf_kv *kv, int status,
+                  const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+/* First unused section or key, as an error; RC_OK when all were used. */
+int rc_conf_check_unused(rc_conf *c, rc_error *err);
+/* "[type name]" of a section, for messages. */
+const char *rc_conf_secname(const rc_conf_sec *sec, char *buf, size_t len);
+
+/* Parses a whole string as a finite number: 0 or -1. */
+int rc_conf_parse_number(const char *s, double *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

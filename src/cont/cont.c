@@ -1,0 +1,436 @@
+/* cont — the pseudo-arclength driver: predictor, Newton corrector, step control, test
+ * functions, location of special points, reporting. */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../floquet/floquet.h"
+#include "cont_impl.h"
+#include "../la/la.h"
+
+const char *rc_point_type_str(int type)
+{
+    switch (type) {
+#define RC_PT_CASE_(name, text)                                                                \
+    case name:                                                                                 \
+        return text;
+        RC_POINT_TYPES(RC_PT_CASE_)
+#undef RC_PT_CASE_
+    default:
+        return "??";
+    }
+}
+
+int rc_point_type_from_str(const char *s)
+{
+    for (int t = 0; t < RC_PT_COUNT; t++)
+        if (!rc_strcasecmp(s, rc_point_type_str(t)))
+            return t;
+    return -1;
+}
+
+rc_cont *rc_cont_create(const rc_system *sys)
+{
+    if (!sys)
+        return NULL;
+    rc_cont *c = rc_calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->sys = sys;
+    rc_cont_opts_default(&c->o);
+    c->npar = rc_system_npar(sys);
+    c->n = rc_system_dim(sys);
+    c->par = rc_calloc((size_t)(c->npar ? c->npar : 1), sizeof(double));
+    c->par_set = rc_calloc((size_t)(c->npar ? c->npar : 1), sizeof(int));
+    c->pbuf = rc_calloc((size_t)(c->npar ? c->npar : 1), sizeof(double));
+    if (!c->par || !c->par_set || !c->pbuf) {
+        free(c->par);
+        free(c->pbuf);
+        free(c->par_set);
+        free(c);
+        return NULL;
+    }
+    rc_system_get_pars(sys, c->par);
+    c->icp = -1;
+    return c;
+}
+
+static void state_free(rc_state *S)
+{
+    free(S->X);
+    free(S->Xdot);
+    free(S->mr);
+    free(S->mi);
+    free(S->tf);
+    memset(S, 0, sizeof *S);
+}
+
+static void free_engine(rc_cont *c)
+{
+    rc_coll_free(c->coll);
+    rc_floquet_free(c->flq);
+    c->coll = NULL;
+    c->flq = NULL;
+    state_free(&c->cur);
+    state_free(&c->nxt);
+    state_free(&c->loc);
+    free(c->Xa);
+    free(c->dira);
+    free(c->Yb);
+    free(c->Yd);
+    free(c->wst);
+    free(c->Kref);
+    free(c->bw);
+    free(c->dX);
+    free(c->Xprev);
+    c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->bw = c->dX = c->Xprev = NULL;
+    rc_sol_free(c->sol);
+    c->sol = NULL;
+}
+
+void rc_cont_free(rc_cont *c)
+{
+    if (!c)
+        return;
+    free_engine(c);
+    rc_monitor_free(c->mon);
+    rc_sol_free(c->restart);
+    free(c->thq);
+    free(c->monv);
+    free(c->par);
+    free(c->pbuf);
+    free(c->par_set);
+    free(c);
+}
+
+int rc_cont_set(rc_cont *c, const char *key, const char *value)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    if (c->started)
+        return RC_ERR(&c->err, RC_ERR_STATE, "run keys must be set before the run starts");
+    if (!key || !*key)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "empty key");
+    if (rc_cont_is_key(key))
+        return rc_cont_opts_set(&c->o, c->sys, key, value, &c->err);
+    int ip = rc_system_find_par(c->sys, key);
+    if (ip < 0)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "'%s' is neither a run key nor a parameter", key);
+    char *end;
+    double v = value ? strtod(value, &end) : 0;
+    if (!value || end == value || !isfinite(v))
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "parameter %s: '%s' is not a number", key,
+                      value ? value : "");
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (*end)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "parameter %s: '%s' is not a number", key, value);
+    c->par[ip] = v;
+    c->par_set[ip] = 1;
+    return RC_OK;
+}
+
+int rc_cont_set_callback(rc_cont *c, rc_point_fn fn, void *ctx)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    c->cb = fn;
+    c->cb_ctx = ctx;
+    return RC_OK;
+}
+
+int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    if (!sol || sol->n != c->n || sol->npar != c->npar)
+        return RC_ERR(&c->err, RC_ERR_ARG,
+                      "the restart solution does not belong to this system (%d states, %d "
+                      "parameters expected)",
+                      c->n, c->npar);
+    rc_sol_free(c->restart);
+    c->restart = rc_sol_copy(sol);
+    c->restart_type = type;
+    return c->restart ? RC_OK : RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+}
+
+int rc_cont_monitor_count(const rc_cont *c) { return c ? rc_monitor_count(c->mon) : 0; }
+const char *rc_cont_monitor_name(const rc_cont *c, int k) { return rc_monitor_name(c->mon, k); }
+int rc_cont_problem(const rc_cont *c) { return c->kind; }
+int rc_cont_parameter(const rc_cont *c) { return c->icp; }
+int rc_cont_points(const rc_cont *c) { return c->pt; }
+
+const rc_sol *rc_cont_solution(rc_cont *c)
+{
+    if (!c->started || !c->coll)
+        return NULL;
+    if (rc_coll_to_sol(c->coll, c->cur.X, c->sol))
+        return NULL;
+    return c->sol;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Engine setup
+ * ------------------------------------------------------------------------------------------- */
+static int state_alloc(rc_cont *c, rc_state *S)
+{
+    S->X = rc_calloc((size_t)c->nX, sizeof(double));
+    S->Xdot = rc_calloc((size_t)c->nX, sizeof(double));
+    S->mr = rc_calloc((size_t)c->n, sizeof(double));
+    S->mi = rc_calloc((size_t)c->n, sizeof(double));
+    S->tf = rc_calloc((size_t)c->ntf, sizeof(double));
+    return (S->X && S->Xdot && S->mr && S->mi && S->tf) ? 0 : -1;
+}
+
+/* (Re)creates the discretization with ntst intervals. */
+int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
+{
+    free_engine(c);
+    int nfree = c->icp >= 0 ? 1 : 0;
+    c->coll = rc_coll_create(c->sys, c->kind, ntst, ncol, mult, nfree, &c->icp);
+    if (!c->coll)
+        return RC_ERR(&c->err, RC_ERR_NOMEM,
+                      "could not create the discretization (NTST %d, NCOL %d): out of memory",
+                      ntst, ncol);
+    rc_coll_set_pars(c->coll, c->par);
+    c->nX = rc_coll_size(c->coll);
+    int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
+    if (c->kind != RC_PROBLEM_EQUILIBRIUM && !(c->flq = rc_floquet_create(c->n, ntst)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    c->Xa = rc_calloc((size_t)c->nX, sizeof(double));
+    c->dira = rc_calloc((size_t)c->nX, sizeof(double));
+    c->dX = rc_calloc((size_t)c->nX, sizeof(double));
+    c->Xprev = rc_calloc((size_t)c->nX, sizeof(double));
+    c->Yb = rc_calloc((size_t)nst, sizeof(double));
+    c->Yd = rc_calloc((size_t)nst, sizeof(double));
+    c->wst = rc_calloc((size_t)nst, sizeof(double));
+    c->Kref = rc_calloc((size_t)nst, sizeof(double));
+    c->bw = rc_calloc((size_t)nst + (size_t)nq + 1, sizeof(double));
+    c->sol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
+    if (!c->Xa || !c->dira || !c->dX || !c->Xprev || !c->Yb || !c->Yd || !c->wst || !c->Kref ||
+        !c->bw || !c->sol || state_alloc(c, &c->cur) || state_alloc(c, &c->nxt) ||
+        state_alloc(c, &c->loc))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    rc_coll_stage_weights(c->coll, c->wst);
+    return RC_OK;
+}
+
+static double *qpart(const rc_cont *c, const double *X)
+{
+    return (double *)X + (c->nX - rc_coll_nq(c->coll));
+}
+
+/* index of the continued parameter within q */
+static int qcp(const rc_cont *c) { return c->kind == RC_PROBLEM_AUTONOMOUS ? 1 : 0; }
+
+/* The AUTO inner product: THU * integral of u.v + sum THL_k q_k r_k. */
+double rc_cont_dot(rc_cont *c, const double *X1, const double *X2)
+{
+    int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
+    rc_coll_stage_values(c->coll, X1, c->Yb);
+    rc_coll_stage_values(c->coll, X2, c->Yd);
+    double acc = 0;
+    for (int k = 0; k < nst; k++)
+        acc += c->wst[k] * c->Yb[k] * c->Yd[k];
+    acc *= c->o.thu;
+    const double *q1 = qpart(c, X1), *q2 = qpart(c, X2);
+    for (int k = 0; k < nq; k++)
+        acc += c->thq[k] * q1[k] * q2[k];
+    return acc;
+}
+
+void rc_cont_normalize(rc_cont *c, double *V)
+{
+    double nv = sqrt(fabs(rc_cont_dot(c, V, V)));
+    if (nv > 0)
+        for (int i = 0; i < c->nX; i++)
+            V[i] /= nv;
+}
+
+static int arclength_row(rc_cont *c) { return c->kind == RC_PROBLEM_AUTONOMOUS ? 1 : 0; }
+
+/* Border: <X - base, dir> = s. */
+void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir, double s)
+{
+    int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
+    rc_coll_stage_values(c->coll, dir, c->Yd);
+    for (int k = 0; k < nst; k++)
+        c->bw[k] = c->o.thu * c->wst[k] * c->Yd[k];
+    const double *qd = qpart(c, dir);
+    double *wq = c->bw + nst;
+    for (int k = 0; k < nq; k++)
+        wq[k] = c->thq[k] * qd[k];
+    double rhs = rc_cont_dot(c, base, dir) + s;
+    rc_coll_set_border(c->coll, arclength_row(c), c->bw, wq, rhs);
+}
+
+/* Border: the continued parameter fixed at `value`. */
+void rc_cont_border_fix(rc_cont *c, double value)
+{
+    int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
+    memset(c->bw, 0, sizeof(double) * (size_t)(nst + nq));
+    c->bw[nst + qcp(c)] = 1;
+    rc_coll_set_border(c->coll, arclength_row(c), c->bw, c->bw + nst, value);
+}
+
+/* Border: integral phase condition against the stage derivatives in c->Kref. */
+void rc_cont_border_phase(rc_cont *c)
+{
+    if (c->kind != RC_PROBLEM_AUTONOMOUS)
+        return;
+    int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
+    for (int k = 0; k < nst; k++)
+        c->bw[k] = c->wst[k] * c->Kref[k];
+    memset(c->bw + nst, 0, sizeof(double) * (size_t)nq);
+    rc_coll_set_border(c->coll, 0, c->bw, c->bw + nst, 0.0);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Newton corrector and point evaluation
+ * ------------------------------------------------------------------------------------------- */
+
+/* Relative size of a correction: states (mesh values) and free scalars. */
+static void correction_size(rc_cont *c, const double *X, const double *dX, double *du,
+                            double *dq)
+{
+    int nu = c->kind == RC_PROBLEM_EQUILIBRIUM ? c->n : rc_coll_ntst(c->coll) * c->n;
+    double mx = 0, mu = 0;
+    for (int i = 0; i < nu; i++) {
+        mx = fmax(mx, fabs(X[i]));
+        mu = fmax(mu, fabs(dX[i]));
+    }
+    *du = mu / (1 + mx);
+    int nq = rc_coll_nq(c->coll);
+    const double *q = qpart(c, X), *d = qpart(c, dX);
+    *dq = 0;
+    for (int k = 0; k < nq; k++)
+        *dq = fmax(*dq, fabs(d[k]) / (1 + fabs(q[k])));
+}
+
+/* Newton (full for the first NWTN iterations, chord after) on the current borders. On success
+ * the factorization is at X (to 1e-10), as the tangent and multipliers need. Returns 0, 1 when
+ * not converged (reason recorded), < 0 on fatal errors. */
+int rc_cont_correct(rc_cont *c, double *X, int *iters)
+{
+    double prev = INFINITY;
+    int fresh = 0;
+    for (int it = 1; it <= c->o.itnw + 1; it++) {
+        int full = it <= c->o.nwtn || it > c->o.itnw;
+        int st = rc_coll_eval(c->coll, X, full);
+        if (st) {
+            rc_error_copy(&c->err, (const rc_error *)c->coll);
+            return st < 0 ? st : 1;
+        }
+        if ((st = rc_coll_solve(c->coll, c->dX))) {
+            rc_error_copy(&c->err, (const rc_error *)c->coll);
+            return 1;
+        }
+        for (int i = 0; i < c->nX; i++)
+            X[i] += c->dX[i];
+        double du, dq;
+        correction_size(c, X, c->dX, &du, &dq);
+        if (!isfinite(du) || !isfinite(dq)) {
+            RC_ERR(&c->err, RC_ERR_NAN, "Newton produced a non-finite correction");
+            return 1;
+        }
+        fresh = full;
+        if (du < c->o.epsu && dq < c->o.epsl) {
+            if (iters)
+                *iters = it;
+            if (fresh && du < 1e-10 && dq < 1e-10)
+                return 0;
+            /* one more full iteration puts the factorization at the solution */
+            if ((st = rc_coll_eval(c->coll, X, 1))) {
+                rc_error_copy(&c->err, (const rc_error *)c->coll);
+                return st < 0 ? st : 1;
+            }
+            if ((st = rc_coll_solve(c->coll, c->dX))) {
+                rc_error_copy(&c->err, (const rc_error *)c->coll);
+                return 1;
+            }
+            for (int i = 0; i < c->nX; i++)
+                X[i] += c->dX[i];
+            return 0;
+        }
+        double size = fmax(du, dq);
+        if (it >= 3 && size > 2 * prev) {
+            RC_ERR(&c->err, RC_ERR_CONVERGENCE, "Newton diverged (correction %.3g after %d "
+                                                "iterations)",
+                   size, it);
+            return 1;
+        }
+        prev = size;
+        if (it == c->o.itnw) {
+            RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+                   "Newton did not converge in ITNW = %d iterations (last correction %.3g)",
+                   c->o.itnw, size);
+            return 1;
+        }
+    }
+    RC_ERR(&c->err, RC_ERR_CONVERGENCE, "Newton did not converge");
+    return 1;
+}
+
+/* With the factorization at S->X and the borders of the last solve (arclength along `dir`, or
+ * the fixed parameter at the start): tangent, multipliers, stability, test functions. */
+int rc_cont_finalize(rc_cont *c, rc_state *S)
+{
+    int nq = rc_coll_nq(c->coll);
+    double brhs[4] = {0, 0, 0, 0};
+    brhs[arclength_row(c)] = 1;
+    if (nq > 0) {
+        if (rc_coll_solve_border(c->coll, brhs, S->Xdot)) {
+            rc_error_copy(&c->err, (const rc_error *)c->coll);
+            return 1;
+        }
+        rc_cont_normalize(c, S->Xdot);
+    }
+    S->det_sign = rc_coll_det_sign(c->coll);
+    int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
+    if (c->kind == RC_PROBLEM_EQUILIBRIUM) {
+        double *work = malloc(sizeof(double) * ((size_t)n * n + (size_t)rc_la_eig_lwork(n)));
+        if (!work)
+            return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        int st = rc_floquet_eigenvalues(n, rc_coll_equilibrium_jacobian(c->coll), S->mr, S->mi,
+                                        work);
+        free(work);
+        if (st)
+            return RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvalues of the Jacobian failed");
+        S->mu = rc_floquet_max_real(n, S->mr);
+        S->stable = S->mu < 0;
+    } else {
+        int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
+        if (st)
+            return rc_error_copy(&c->err, (const rc_error *)c->flq);
+        S->mu = rc_floquet_max_modulus(n, S->mr, S->mi, aut);
+        S->stable = S->mu < 1;
+    }
+    /* test functions */
+    unsigned det = c->o.detect;
+    for (int k = 0; k < c->ntf; k++)
+        S->tf[k] = NAN;
+    int skip = aut ? rc_floquet_trivial_index(n, S->mr, S->mi) : -1;
+    if (nq > 0 && (det & (1u << RC_PT_LP)))
+        S->tf[TF_LP] = qpart(c, S->Xdot)[qcp(c)];
+    if (nq > 0 && (det & (1u << RC_PT_BP)))
+        S->tf[TF_BP] = S->det_sign;
+    if (c->kind == RC_PROBLEM_EQUILIBRIUM) {
+        if (det & (1u << RC_PT_HB))
+            S->tf[TF_HB] = rc_floquet_test_hb(n, S->mr, S->mi);
+    } else {
+        if (det & (1u << RC_PT_PD))
+            S->tf[TF_PD] = rc_floquet_test_pd(n, S->mr, S->mi, skip);
+        if (det & (1u << RC_PT_TR))
+            S->tf[TF_TR] = rc_floquet_test_tr(n, S->mr, S->mi, skip);
+    }
+    double *p = c->pbuf;
+    rc_coll_pars(c->coll, S->X, p);
+    int k = TF_NFIXED;
+    for (int i = 0; i < c->o.nuzr; i++)
+        S->tf[k++] = p[c->o.uzr[i].ipar] - c->o.uzr[i].value;
+    for (int i = 0; i < c->o.nstop; i++)
+        S->tf[k++] = p[c->o.stop[i].ipar] - c->o.stop[i].value;
+    return 0;
+}

@@ -1,0 +1,137 @@
+/*
+ * cont — pseudo-arclength continuation of equilibria, forced and autonomous periodic orbits,
+ * with stability, special points and branch switching.
+ *
+ * Usage (caller-driven iteration, as GSL's evolve/step):
+ *     rc_cont *c = rc_cont_create(sys);              // sys is borrowed
+ *     rc_cont_set(c, "parameter", "omega");          // any run key, by name (see below)
+ *     rc_cont_set(c, "STOP", "3");
+ *     rc_cont_set_callback(c, write_point, ctx);     // every computed point, in order
+ *     int st = rc_cont_start(c);                     // the first point (type EP)
+ *     while (st == RC_OK) st = rc_cont_step(c);      // RC_DONE at the end of the branch
+ *     rc_cont_free(c);
+ * rc_cont_run() is that loop. Progress display belongs in the caller's loop.
+ *
+ * Run keys (AUTO's names where they exist; values are words, numbers or lists):
+ *   parameter  continued parameter (name)            problem  forced|autonomous|equilibrium
+ *   NTST (40)  mesh intervals                        NCOL (4)  collocation points 2..7
+ *   M (1)      response period in forcing periods    IAD (3)   mesh adaptation every IAD steps
+ *   NMX (2000) maximum number of steps               NPR (0)   label every NPR steps
+ *   DS (0.01)  first step (its sign sets the direction) DSMIN (1e-6) DSMAX (0.1)
+ *   EPSL, EPSU (1e-8) Newton tolerances (parameters, states, relative)
+ *   EPSS (1e-7) special-point location tolerance (relative to the step)
+ *   ITMX (16)  location iterations   ITNW (8) Newton iterations   NWTN (3) full Newton steps
+ *   THL (1)    parameter weight(s) "1" or "omega:1,T:0"   THU (1) state weight
+ *   UZR        user values: "1.5, 2.0" (continued parameter) or "name=value, ..."
+ *   STOP       end points: "3" or "0.2, 3" or "name=value, ..."
+ *   detect (all)  special points to detect: all|none or a list of LP BP PD TR HB
+ *   predictor (tangent)  tangent|secant
+ *   MESH_TOL (0) adaptive NTST against this error estimate (0 = off); NTST_MAX (1000)
+ *   period     starting guess of the period of an autonomous orbit
+ *   branch (1) branch number written to the BR column
+ *   switch (auto) branch switching at the restart point: auto|none|hopf|pd
+ */
+#ifndef RC_CONT_H
+#define RC_CONT_H
+
+#include "../base/base.h"
+#include "../coll/coll.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RC_POINT_TYPES(X)                                                                      \
+    X(RC_PT_NONE, "--")                                                                        \
+    X(RC_PT_EP, "EP")                                                                          \
+    X(RC_PT_LP, "LP")                                                                          \
+    X(RC_PT_BP, "BP")                                                                          \
+    X(RC_PT_PD, "PD")                                                                          \
+    X(RC_PT_TR, "TR")                                                                          \
+    X(RC_PT_HB, "HB")                                                                          \
+    X(RC_PT_UZ, "UZ")                                                                          \
+    X(RC_PT_MX, "MX")
+
+typedef enum {
+#define RC_PT_ENUM_(name, text) name,
+    RC_POINT_TYPES(RC_PT_ENUM_)
+#undef RC_PT_ENUM_
+        RC_PT_COUNT
+} rc_point_type;
+
+/* Two-letter code of a point type ("--" for ordinary points). */
+const char *rc_point_type_str(int type);
+/* Type from its two-letter code (case-insensitive), or -1. */
+int rc_point_type_from_str(const char *s);
+
+/* One computed point, handed to the callback. Pointers are valid during the callback only. */
+typedef struct rc_point {
+    int br, pt, label, type;   /* label 0 = unlabelled */
+    int kind;                  /* rc_problem */
+    int icp;                   /* index of the continued parameter (-1: none) */
+    int npar;
+    const double *par;         /* all parameter values */
+    double period;             /* response period (0 for equilibria) */
+    double l2;                 /* L2 norm of the orbit (|u| for equilibria) */
+    int nmon;
+    const double *mon;         /* monitor values, named by rc_cont_monitor_name */
+    int stable;                /* 1 stable, 0 unstable */
+    double mu;                 /* largest multiplier modulus (orbits) or eigenvalue real part */
+    int nmult;
+    const double *mult_re, *mult_im; /* multipliers (orbits) or eigenvalues (equilibria) */
+    int iters;                 /* Newton iterations of this point */
+    double ds;                 /* step that led to it */
+    double arclength;          /* arclength from the start */
+    int ntst, ncol;
+    const char *reason;        /* MX: why the branch ended; other points: a note or "" */
+    const rc_sol *sol;         /* the solution */
+} rc_point;
+
+/* Called for each point in branch order. Return 0 to go on, non-zero to stop the run (the
+ * step then returns RC_STOPPED). */
+typedef int (*rc_point_fn)(const rc_point *pt, void *ctx);
+
+typedef struct rc_cont rc_cont;
+
+/* A continuation for `sys` (borrowed; must outlive the handle). NULL when out of memory. */
+rc_cont *rc_cont_create(const rc_system *sys);
+void rc_cont_free(rc_cont *c);
+
+/* Sets a run key (see the header comment) or a parameter value by name. Keys are
+ * case-insensitive. Errors: unknown key, malformed value, value out of range. */
+int rc_cont_set(rc_cont *c, const char *key, const char *value);
+/* 1 when `key` is a run key (not a parameter). */
+int rc_cont_is_key(const char *key);
+/* The list of run keys (NULL-terminated), for documentation checks. */
+const char *const *rc_cont_keys(void);
+
+int rc_cont_set_callback(rc_cont *c, rc_point_fn fn, void *ctx);
+/* Start from a stored solution (copied) instead of computing the first point; `type` is its
+ * point type (an HB or PD point enables branch switching). */
+int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type);
+
+/* Computes (or loads) the first point and reports it. RC_OK, or an error (no branch). */
+int rc_cont_start(rc_cont *c);
+/* One step; reports special points located in it and the new point. RC_OK to go on, RC_DONE
+ * when the branch ended (EP or MX reported), RC_STOPPED when the callback asked, < 0 on errors
+ * that prevented even an MX report. */
+int rc_cont_step(rc_cont *c);
+/* rc_cont_start and rc_cont_step until the branch ends. Returns RC_DONE, RC_STOPPED or an
+ * error. */
+int rc_cont_run(rc_cont *c);
+
+/* Monitors: count and names (valid while c lives; after rc_cont_start). */
+int rc_cont_monitor_count(const rc_cont *c);
+const char *rc_cont_monitor_name(const rc_cont *c, int k);
+/* Problem class and continued parameter (after rc_cont_start). */
+int rc_cont_problem(const rc_cont *c);
+int rc_cont_parameter(const rc_cont *c);
+/* The current solution (after rc_cont_start), valid until the next step. */
+const rc_sol *rc_cont_solution(rc_cont *c);
+/* Number of points reported so far. */
+int rc_cont_points(const rc_cont *c);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,100 @@
+/* cont — private parts. */
+#ifndef RC_CONT_IMPL_H
+#define RC_CONT_IMPL_H
+
+#include "../floquet/floquet.h"
+#include "cont.h"
+
+#define RC_MAX_LIST 32
+
+typedef struct rc_parval {
+    int ipar;     /* parameter index; -1 = the continued parameter */
+    double value;
+} rc_parval;
+
+typedef struct rc_cont_opts {
+    int kind;       /* -1 = default (forced when the system is forced, else equilibrium) */
+    char parname[128];
+    int ntst, ncol, mult, iad, nmx, npr;
+    double ds, dsmin, dsmax;
+    double epsl, epsu, epss;
+    int itmx, itnw, nwtn;
+    double thu;
+    int nthl;
+    rc_parval thl[RC_MAX_LIST]; /* ipar = -2 means the period T */
+    int nuzr;
+    rc_parval uzr[RC_MAX_LIST];
+    int nstop;
+    rc_parval stop[RC_MAX_LIST];
+    unsigned detect; /* bit per rc_point_type */
+    int secant;
+    double mesh_tol;
+    int ntst_max;
+    double period;
+    int branch;
+    int sw;          /* 0 auto, 1 none, 2 hopf, 3 pd */
+    int ntst_set;
+} rc_cont_opts;
+
+/* Test functions, in location priority. */
+enum { TF_LP, TF_BP, TF_PD, TF_TR, TF_HB, TF_NFIXED };
+
+/* A fully evaluated point: solution, tangent and what was derived from them. */
+typedef struct rc_state {
+    double *X, *Xdot;
+    double *mr, *mi;
+    double *tf; /* TF_NFIXED + nuzr + nstop values */
+    int det_sign;
+    int stable;
+    double mu;
+    int iters;
+    double s; /* arclength position within the current step */
+} rc_state;
+
+struct rc_cont {
+    rc_error err;
+    const rc_system *sys;
+    rc_cont_opts o;
+    rc_point_fn cb;
+    void *cb_ctx;
+    rc_sol *restart;
+    int restart_type;
+    /* resolved at start */
+    int kind, icp, n, npar, ntf;
+    rc_coll *coll;
+    rc_floquet *flq;
+    rc_monitor *mon;
+    int nX;
+    rc_state cur, nxt, loc;
+    double *Xa, *dira;        /* base point and direction of the current step */
+    double *Yb, *Yd, *wst, *Kref, *bw, *dX, *Xprev;
+    double *thq;              /* weight per q entry of the inner product */
+    double *par, *pbuf, *monv, l2;
+    int *par_set;             /* parameters set by rc_cont_set (they override a restart) */
+    int have_prev;
+    rc_sol *sol;
+    double ds, arclength;
+    int pt, label, steps, since_adapt, started, done, first_step_ref;
+    char reason[512];
+};
+
+/* cont.c */
+int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult);
+double rc_cont_dot(rc_cont *c, const double *X1, const double *X2);
+void rc_cont_normalize(rc_cont *c, double *V);
+void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir, double s);
+void rc_cont_border_fix(rc_cont *c, double value);
+void rc_cont_border_phase(rc_cont *c);
+int rc_cont_correct(rc_cont *c, double *X, int *iters);
+int rc_cont_finalize(rc_cont *c, rc_state *S);
+/* step.c */
+int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason);
+/* start.c */
+int rc_cont_first_point(rc_cont *c);
+
+/* options.c */
+void rc_cont_opts_default(rc_cont_opts *o);
+int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, const char *value,
+                     rc_error *err);
+
+#endif

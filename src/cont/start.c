@@ -1,0 +1,660 @@
+/* cont — the first point of a branch: starting guesses (the linear response in the frequency
+ * domain), a damped Newton, the excitation homotopy, restarts and branch switching at Hopf and
+ * period-doubling points. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../la/la.h"
+#include "cont_impl.h"
+
+static const double kPi = 3.14159265358979323846;
+
+/* ---------------------------------------------------------------------------------------------
+ * Damped Newton for the first point (the continued parameter fixed by the border)
+ * ------------------------------------------------------------------------------------------- */
+static int newton_damped(rc_cont *c, double *X, int *iters)
+{
+    int nX = c->nX, maxit = c->o.itnw > 40 ? c->o.itnw : 40;
+    double *Xt = malloc(sizeof(double) * (size_t)nX);
+    if (!Xt)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    int st = 0;
+    for (int it = 1; it <= maxit; it++) {
+        if ((st = rc_coll_eval(c->coll, X, 1)))
+            break;
+        double r0 = rc_coll_resnorm(c->coll);
+        if ((st = rc_coll_solve(c->coll, c->dX)))
+            break;
+        /* converged when the full Newton correction is negligible */
+        double mx = 0, md = 0;
+        for (int i = 0; i < nX; i++) {
+            mx = fmax(mx, fabs(X[i]));
+            md = fmax(md, fabs(c->dX[i]));
+        }
+        if (md <= 1e-10 * (1 + mx)) {
+            for (int i = 0; i < nX; i++)
+                X[i] += c->dX[i];
+            if (iters)
+                *iters = it;
+            /* the factorization must be at X for the tangent and multipliers */
+            st = rc_coll_eval(c->coll, X, 1);
+            free(Xt);
+            if (st)
+                rc_error_copy(&c->err, (const rc_error *)c->coll);
+            return st ? (st < 0 ? st : 1) : 0;
+        }
+        double lam = 1;
+        for (;;) {
+            for (int i = 0; i < nX; i++)
+                Xt[i] = X[i] + lam * c->dX[i];
+            int e = rc_coll_eval(c->coll, Xt, 0);
+            if (e < 0) {
+                st = e;
+                break;
+            }
+            if ((e == 0 && rc_coll_resnorm(c->coll) < (1 - 0.25 * lam) * r0) || lam < 1.0 / 64)
+                break;
+            lam *= 0.5;
+        }
+        if (st < 0)
+            break;
+        memcpy(X, Xt, sizeof(double) * (size_t)nX);
+        st = 0;
+    }
+    free(Xt);
+    if (st) {
+        rc_error_copy(&c->err, (const rc_error *)c->coll);
+        return st < 0 ? st : 1;
+    }
+    RC_ERR(&c->err, RC_ERR_CONVERGENCE, "Newton did not converge from the starting guess");
+    return 1;
+}
+
+/* Borders for the first point: phase against the current guess, continued parameter fixed. */
+static void start_borders(rc_cont *c, const double *X)
+{
+    if (c->kind == RC_PROBLEM_AUTONOMOUS) {
+        rc_coll_stage_derivs(c->coll, X, c->Kref);
+        rc_cont_border_phase(c);
+    }
+    if (c->icp >= 0)
+        rc_cont_border_fix(c, c->par[c->icp]);
+}
+
+static int solve_start(rc_cont *c, double *X)
+{
+    int it = 0, st;
+    start_borders(c, X);
+    if ((st = newton_damped(c, X, &it)))
+        return st;
+    if (c->kind == RC_PROBLEM_AUTONOMOUS) {
+        /* re-anchor the phase condition at the converged orbit and polish */
+        start_borders(c, X);
+        if ((st = newton_damped(c, X, &it)))
+            return st;
+    }
+    c->cur.iters = it;
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Starting guesses
+ * ------------------------------------------------------------------------------------------- */
+
+/* The periodic response of the linearization about the equilibrium of the period-averaged
+ * system, computed in the frequency domain:
+ *     u(t) = ubar + 2 Re sum_k uh_k exp(i k W t),   (i k W I - A) uh_k = bh_k
+ * where A is the averaged Jacobian at ubar and bh_k the Fourier coefficients of f(t, ubar). It
+ * is the exact periodic solution for a linear system with additive forcing. */
+static int linear_response(rc_cont *c, rc_sol *s)
+{
+    const rc_system *sys = c->sys;
+    int n = c->n, ns = 256 * s->mult;
+    double T;
+    int st = rc_system_eval_period(sys, c->par, &T, &c->err);
+    if (st)
+        return st;
+    T *= s->mult;
+    rc_syswork *w = rc_syswork_create(sys);
+    double *u = calloc((size_t)n, sizeof(double)), *f = calloc((size_t)n, sizeof(double));
+    double *J = calloc((size_t)n * n, sizeof(double)), *A = calloc((size_t)n * n, sizeof(double));
+    double *g = calloc((size_t)n, sizeof(double));
+    double *b = calloc((size_t)ns * n, sizeof(double));
+    int *piv = calloc((size_t)n, sizeof(int));
+    int K = ns / 2 - 1;
+    double complex *uh = calloc((size_t)K * n, sizeof(double complex));
+    double complex *M = calloc((size_t)n * n, sizeof(double complex));
+    if (!w || !u || !f || !J || !A || !g || !b || !piv || !uh || !M) {
+        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    /* equilibrium of the averaged system by Newton */
+    for (int it = 0; it < 50; it++) {
+        memset(g, 0, sizeof(double) * (size_t)n);
+        memset(A, 0, sizeof(double) * (size_t)n * n);
+        for (int i = 0; i < ns; i++) {
+            if ((st = rc_system_eval(sys, w, T * i / ns, u, c->par, f, J, 0, NULL, NULL, NULL,
+                                     &c->err)))
+                goto out;
+            for (int k = 0; k < n; k++)
+                g[k] += f[k] / ns;
+            for (int k = 0; k < n * n; k++)
+                A[k] += J[k] / ns;
+        }
+        memcpy(J, A, sizeof(double) * (size_t)n * n);
+        if (rc_la_lu(n, n, J, n, piv)) {
+            st = RC_ERR(&c->err, RC_ERR_SINGULAR,
+                        "the averaged Jacobian is singular (is the model fixed to the ground?)");
+            goto out;
+        }
+        rc_la_lu_solve('N', n, 1, J, n, piv, g, n);
+        double mu = 0, mg = 0;
+        for (int k = 0; k < n; k++) {
+            u[k] -= g[k];
+            mu = fmax(mu, fabs(u[k]));
+            mg = fmax(mg, fabs(g[k]));
+        }
+        if (mg <= 1e-13 * (1 + mu))
+            break;
+    }
+    /* forcing samples and their Fourier coefficients */
+    for (int i = 0; i < ns; i++)
+        if ((st = rc_system_eval(sys, w, T * i / ns, u, c->par, b + (size_t)i * n, NULL, 0, NULL,
+                                 NULL, NULL, &c->err)))
+            goto out;
+    double W = 2 * kPi / T;
+    for (int k = 1; k <= K; k++) {
+        double complex *bk = uh + (size_t)(k - 1) * n;
+        for (int i = 0; i < ns; i++) {
+            double complex e = cexp(-I * 2 * kPi * (double)k * i / ns) / ns;
+            for (int m = 0; m < n; m++)
+                bk[m] += b[(size_t)i * n + m] * e;
+        }
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                M[i + (size_t)n * j] = (i == j ? I * k * W : 0) - A[i + (size_t)n * j];
+        if (rc_la_zgesv(n, 1, (double *)M, n, piv, (double *)bk, n)) {
+            memset(bk, 0, sizeof(double complex) * (size_t)n); /* resonance: drop harmonic */
+            continue;
+        }
+    }
+    for (int r = 0; r < rc_sol_rows(s); r++) {
+        double tau = rc_sol_tau(s, r), *row = s->u + (size_t)r * n;
+        for (int m = 0; m < n; m++)
+            row[m] = u[m];
+        for (int k = 1; k <= K; k++) {
+            double complex e = cexp(I * 2 * kPi * k * tau);
+            for (int m = 0; m < n; m++)
+                row[m] += 2 * creal(uh[(size_t)(k - 1) * n + m] * e);
+        }
+    }
+    s->period = T;
+out:
+    rc_syswork_free(w);
+    free(u);
+    free(f);
+    free(J);
+    free(A);
+    free(g);
+    free(b);
+    free(piv);
+    free(uh);
+    free(M);
+    return st;
+}
+
+/* A user's starting guess u(t), t in [0, T), sampled on the rows of s. */
+static int user_guess(rc_cont *c, rc_sol *s, double T)
+{
+    for (int r = 0; r < rc_sol_rows(s); r++) {
+        double tau = rc_sol_tau(s, r);
+        int st = rc_system_eval_start(c->sys, T * tau, c->par, s->u + (size_t)r * c->n, &c->err);
+        if (st)
+            return st;
+    }
+    s->period = T;
+    return 0;
+}
+
+/* Reach the first forced orbit by continuation in the excitation parameter from zero. */
+typedef struct {
+    rc_sol *last;
+    int type;
+} homotopy_ctx;
+
+static int homotopy_cb(const rc_point *p, void *ctx)
+{
+    homotopy_ctx *h = ctx;
+    rc_sol_free(h->last);
+    h->last = rc_sol_copy(p->sol);
+    h->type = p->type;
+    return h->last ? 0 : 1;
+}
+
+static int excitation_homotopy(rc_cont *c, double *X)
+{
+    int ie = rc_system_excitation_par(c->sys);
+    if (ie < 0 || c->par[ie] == 0)
+        return 1;
+    double target = c->par[ie];
+    rc_cont *h = rc_cont_create(c->sys);
+    if (!h)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    char buf[64];
+    h->o = c->o;
+    h->o.nuzr = 0;
+    h->o.nstop = 0;
+    h->o.npr = 0;
+    h->o.detect = 0;
+    h->o.nmx = 400;
+    h->o.kind = RC_PROBLEM_FORCED;
+    h->o.ds = target / 20;
+    h->o.dsmax = fabs(target) / 4;
+    h->o.dsmin = fabs(target) * 1e-7;
+    h->o.branch = 0;
+    snprintf(h->o.parname, sizeof h->o.parname, "%s", rc_system_par_name(c->sys, ie));
+    memcpy(h->par, c->par, sizeof(double) * (size_t)c->npar);
+    h->par[ie] = 0;
+    snprintf(buf, sizeof buf, "%.17g", target);
+    int st = rc_cont_opts_set(&h->o, c->sys, "STOP", buf, &c->err);
+    homotopy_ctx hc = {NULL, 0};
+    rc_cont_set_callback(h, homotopy_cb, &hc);
+    if (!st)
+        st = rc_cont_run(h);
+    int ok = hc.last && fabs(hc.last->par[ie] - target) <= 1e-9 * (1 + fabs(target));
+    if (!ok)
+        RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+               "continuation in the excitation '%s' from 0 did not reach %g: %s",
+               rc_system_par_name(c->sys, ie), target, rc_errmsg(h));
+    else
+        st = rc_coll_from_sol(c->coll, hc.last, X);
+    rc_sol_free(hc.last);
+    rc_cont_free(h);
+    if (!ok)
+        return 1;
+    return st;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Branch switching
+ * ------------------------------------------------------------------------------------------- */
+
+/* Periodic orbits from a Hopf point of an equilibrium: u = u* + eps Re(q exp(2 pi i tau)),
+ * T = 2 pi / omega, along the critical eigenvector q. */
+static int hopf_start(rc_cont *c, const rc_sol *r, int ntst, int ncol)
+{
+    int n = c->n, st;
+    rc_syswork *w = rc_syswork_create(c->sys);
+    double *f = calloc((size_t)n, sizeof(double)), *J = calloc((size_t)n * n, sizeof(double));
+    double *VR = calloc((size_t)n * n, sizeof(double));
+    double *er = calloc((size_t)n, sizeof(double)), *ei = calloc((size_t)n, sizeof(double));
+    int lw = rc_la_eig_lwork(n);
+    double *work = calloc((size_t)lw, sizeof(double));
+    rc_sol *s = NULL, *d = NULL;
+    if (!w || !f || !J || !VR || !er || !ei || !work) {
+        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    if ((st = rc_system_eval(c->sys, w, 0.0, r->u, c->par, f, J, 0, NULL, NULL, NULL,
+                             &c->err)))
+        goto out;
+    if (rc_la_eig(n, J, n, er, ei, VR, n, work, lw)) {
+        st = RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvectors at the Hopf point failed");
+        goto out;
+    }
+    int best = -1;
+    for (int i = 0; i < n; i++)
+        if (ei[i] > 0 && (best < 0 || fabs(er[i]) < fabs(er[best])))
+            best = i;
+    if (best < 0) {
+        st = RC_ERR(&c->err, RC_ERR_CONFIG,
+                    "the restart point has no complex pair of eigenvalues: not a Hopf point");
+        goto out;
+    }
+    double om = ei[best], T0 = 2 * kPi / om;
+    const double *vr = VR + (size_t)n * best, *vi = VR + (size_t)n * (best + 1);
+    if ((st = rc_cont_engine(c, ntst, ncol, 1)))
+        goto out;
+    s = rc_sol_create(RC_PROBLEM_AUTONOMOUS, n, c->npar, ntst, ncol);
+    d = rc_sol_create(RC_PROBLEM_AUTONOMOUS, n, c->npar, ntst, ncol);
+    if (!s || !d) {
+        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    memcpy(s->par, c->par, sizeof(double) * (size_t)c->npar);
+    s->period = T0;
+    for (int rr = 0; rr < rc_sol_rows(s); rr++) {
+        double tau = rc_sol_tau(s, rr), cs = cos(2 * kPi * tau), sn = sin(2 * kPi * tau);
+        for (int m = 0; m < n; m++) {
+            s->u[(size_t)rr * n + m] = r->u[m];
+            d->u[(size_t)rr * n + m] = vr[m] * cs - vi[m] * sn;
+        }
+    }
+    rc_coll_from_sol(c->coll, s, c->cur.X);
+    rc_coll_vec_from_sol(c->coll, d, c->cur.Xdot);
+    rc_cont_normalize(c, c->cur.Xdot);
+    /* the constant orbit's multipliers are exp(lambda T0) */
+    for (int i = 0; i < n; i++) {
+        double complex m = cexp((er[i] + I * ei[i]) * T0);
+        c->cur.mr[i] = creal(m);
+        c->cur.mi[i] = cimag(m);
+    }
+    rc_floquet_sort(n, c->cur.mr, c->cur.mi, 1);
+    c->cur.mu = rc_floquet_max_modulus(n, c->cur.mr, c->cur.mi, 1);
+    c->cur.stable = c->cur.mu < 1;
+    c->first_step_ref = 1;
+out:
+    rc_syswork_free(w);
+    free(f);
+    free(J);
+    free(VR);
+    free(er);
+    free(ei);
+    free(work);
+    rc_sol_free(s);
+    rc_sol_free(d);
+    return st;
+}
+
+/* The doubled-period branch from a period-doubling point: the old orbit traversed twice, with
+ * the antiperiodic Floquet mode (multiplier -1) as the direction. */
+static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
+{
+    int n = c->n, st, N = r->ntst, m = r->ncol;
+    rc_sol *sx = NULL, *sm = NULL, *s2 = NULL, *d2 = NULL;
+    if ((st = rc_cont_engine(c, N, m, r->mult)))
+        return st;
+    if ((st = rc_coll_from_sol(c->coll, r, c->cur.X)) || (st = solve_start(c, c->cur.X)))
+        return st;
+    if ((st = rc_coll_antiperiodic_mode(c->coll, c->dX)))
+        return rc_error_copy(&c->err, (const rc_error *)c->coll);
+    double mr[64], mi[64];
+    if (n > 64)
+        return RC_ERR(&c->err, RC_ERR_ARG, "period-doubling switch supports up to 64 states");
+    if ((st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), mr, mi)))
+        return rc_error_copy(&c->err, (const rc_error *)c->flq);
+    sx = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, N, m);
+    sm = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, N, m);
+    if (!sx || !sm) {
+        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    rc_coll_to_sol(c->coll, c->cur.X, sx);
+    rc_coll_vec_to_sol(c->coll, c->dX, sm);
+    int ncol2 = ncol;
+    if (ntst2 % 2 || ncol2 != m) {
+        /* keep the interval structure: the doubled orbit uses 2 N intervals of the same order */
+        ntst2 = 2 * N;
+        ncol2 = m;
+    }
+    s2 = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, 2 * N, m);
+    d2 = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, 2 * N, m);
+    if (!s2 || !d2) {
+        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    for (int j = 0; j <= N; j++) {
+        s2->mesh[j] = 0.5 * sx->mesh[j];
+        s2->mesh[N + j] = 0.5 + 0.5 * sx->mesh[j];
+    }
+    int rows = N * m;
+    for (int rr = 0; rr < 2 * rows; rr++) {
+        int src = rr % rows;
+        double sg = rr < rows ? 1.0 : -1.0;
+        for (int k = 0; k < n; k++) {
+            s2->u[(size_t)rr * n + k] = sx->u[(size_t)src * n + k];
+            d2->u[(size_t)rr * n + k] = sg * sm->u[(size_t)src * n + k];
+        }
+    }
+    for (int k = 0; k < n; k++) {
+        s2->u[(size_t)2 * rows * n + k] = sx->u[k];
+        d2->u[(size_t)2 * rows * n + k] = sm->u[k];
+    }
+    memcpy(s2->par, sx->par, sizeof(double) * (size_t)c->npar);
+    s2->mult = 2 * r->mult;
+    s2->period = 2 * sx->period;
+    if ((st = rc_cont_engine(c, ntst2, ncol2, 2 * r->mult)))
+        goto out;
+    rc_coll_set_mesh(c->coll, s2->mesh);
+    rc_coll_from_sol(c->coll, s2, c->cur.X);
+    rc_coll_vec_from_sol(c->coll, d2, c->cur.Xdot);
+    rc_cont_normalize(c, c->cur.Xdot);
+    /* multipliers of the doubled orbit: squares of the old ones */
+    for (int i = 0; i < n; i++) {
+        double complex q = (mr[i] + I * mi[i]) * (mr[i] + I * mi[i]);
+        c->cur.mr[i] = creal(q);
+        c->cur.mi[i] = cimag(q);
+    }
+    rc_floquet_sort(n, c->cur.mr, c->cur.mi, 1);
+    c->cur.mu = rc_floquet_max_modulus(n, c->cur.mr, c->cur.mi, 0);
+    c->cur.stable = c->cur.mu < 1;
+out:
+    rc_sol_free(sx);
+    rc_sol_free(sm);
+    rc_sol_free(s2);
+    rc_sol_free(d2);
+    return st;
+}
+
+/* Test-function values at a switching start: only those that follow from the multipliers. */
+static void switch_tests(rc_cont *c)
+{
+    int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
+    int skip = aut ? rc_floquet_trivial_index(n, c->cur.mr, c->cur.mi) : -1;
+    for (int k = 0; k < c->ntf; k++)
+        c->cur.tf[k] = NAN;
+    if (c->o.detect & (1u << RC_PT_PD))
+        c->cur.tf[TF_PD] = rc_floquet_test_pd(n, c->cur.mr, c->cur.mi, skip);
+    if (c->o.detect & (1u << RC_PT_TR))
+        c->cur.tf[TF_TR] = rc_floquet_test_tr(n, c->cur.mr, c->cur.mi, skip);
+    rc_coll_pars(c->coll, c->cur.X, c->pbuf);
+    int k = TF_NFIXED;
+    for (int i = 0; i < c->o.nuzr; i++)
+        c->cur.tf[k++] = c->pbuf[c->o.uzr[i].ipar] - c->o.uzr[i].value;
+    for (int i = 0; i < c->o.nstop; i++)
+        c->cur.tf[k++] = c->pbuf[c->o.stop[i].ipar] - c->o.stop[i].value;
+    /* a switching start sits on the old branch: a PD there must not be found again */
+    c->cur.tf[TF_PD] = NAN;
+    c->cur.tf[TF_TR] = NAN;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * The first point
+ * ------------------------------------------------------------------------------------------- */
+int rc_cont_first_point(rc_cont *c)
+{
+    const rc_sol *r = c->restart;
+    int ntst = c->o.ntst, ncol = c->o.ncol, mult = c->o.mult, st;
+    if (r && r->ntst > 0 && !c->o.ntst_set)
+        ntst = r->ntst;
+    if (r && r->kind == RC_PROBLEM_FORCED && c->o.mult == 1)
+        mult = r->mult;
+    int sw = c->o.sw;
+    if (r && c->kind == RC_PROBLEM_AUTONOMOUS && r->kind == RC_PROBLEM_EQUILIBRIUM) {
+        if (sw == 1)
+            return RC_ERR(&c->err, RC_ERR_CONFIG,
+                          "an autonomous branch cannot start from an equilibrium without "
+                          "switching (switch = none)");
+        if (c->restart_type != RC_PT_HB && sw != 2)
+            return RC_ERR(&c->err, RC_ERR_CONFIG,
+                          "periodic orbits start from a Hopf (HB) point; the restart point is "
+                          "%s",
+                          rc_point_type_str(c->restart_type));
+        if ((st = hopf_start(c, r, ntst, ncol)))
+            return st;
+        switch_tests(c);
+        c->cur.iters = 0;
+        return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a Hopf point");
+    }
+    if (r && c->kind == RC_PROBLEM_FORCED && r->kind == RC_PROBLEM_FORCED &&
+        ((c->restart_type == RC_PT_PD && sw == 0) || sw == 3)) {
+        if ((st = pd_start(c, r, c->o.ntst_set ? ntst : 2 * r->ntst, ncol)))
+            return st;
+        switch_tests(c);
+        c->cur.iters = 0;
+        return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
+    }
+    if (sw == 2 || sw == 3)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "switch = %s needs a restart from an %s point", sw == 2 ? "hopf" : "pd",
+                      sw == 2 ? "HB point of an equilibrium branch" : "PD point");
+    if (r && r->kind != c->kind)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "cannot start a%s %s branch from a%s %s solution", "n",
+                      rc_problem_name(c->kind), "n", rc_problem_name(r->kind));
+    if ((st = rc_cont_engine(c, ntst, ncol, mult)))
+        return st;
+    double *X = c->cur.X;
+    if (r) {
+        if ((st = rc_coll_from_sol(c->coll, r, X)))
+            return rc_error_copy(&c->err, (const rc_error *)c->coll);
+        rc_coll_set_pars(c->coll, c->par);
+        if (c->icp >= 0)
+            X[c->nX - rc_coll_nq(c->coll) + (c->kind == RC_PROBLEM_AUTONOMOUS)] = c->par[c->icp];
+        st = solve_start(c, X);
+        if (st)
+            rc_error_prefix(&c->err, "restart: ");
+    } else if (c->kind == RC_PROBLEM_EQUILIBRIUM) {
+        rc_sol *s = rc_sol_create(RC_PROBLEM_EQUILIBRIUM, c->n, c->npar, 0, 0);
+        if (!s)
+            return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        memcpy(s->par, c->par, sizeof(double) * (size_t)c->npar);
+        if (rc_system_has_start(c->sys))
+            st = rc_system_eval_start(c->sys, 0.0, c->par, s->u, &c->err);
+        if (!st)
+            st = rc_coll_from_sol(c->coll, s, X);
+        rc_sol_free(s);
+        if (!st)
+            st = solve_start(c, X);
+    } else {
+        rc_sol *s = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
+        if (!s)
+            return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        s->mult = mult;
+        memcpy(s->par, c->par, sizeof(double) * (size_t)c->npar);
+        memcpy(s->mesh, rc_coll_mesh(c->coll), sizeof(double) * (size_t)(ntst + 1));
+        if (c->kind == RC_PROBLEM_AUTONOMOUS) {
+            if (!rc_system_has_start(c->sys) || !(c->o.period > 0))
+                st = RC_ERR(&c->err, RC_ERR_CONFIG,
+                            "an autonomous periodic orbit starts from a Hopf point (restart from "
+                            "an HB label) or from a starting guess with the run key 'period'");
+            else
+                st = user_guess(c, s, c->o.period);
+        } else if (rc_system_has_start(c->sys)) {
+            double TF;
+            if (!(st = rc_system_eval_period(c->sys, c->par, &TF, &c->err)))
+                st = user_guess(c, s, mult * TF);
+        } else {
+            st = linear_response(c, s);
+        }
+        if (!st)
+            st = rc_coll_from_sol(c->coll, s, X);
+        rc_sol_free(s);
+        if (!st) {
+            st = solve_start(c, X);
+            if (st > 0 && c->kind == RC_PROBLEM_FORCED) {
+                char first[RC_ERRMSG_MAX];
+                snprintf(first, sizeof first, "%s", rc_errmsg(c));
+                int h = excitation_homotopy(c, X);
+                if (h == 0)
+                    st = solve_start(c, X);
+                else if (h > 0 && rc_system_excitation_par(c->sys) < 0)
+                    RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+                           "no first orbit: Newton from the linear response failed (%s)", first);
+                if (h < 0)
+                    st = h;
+            }
+        }
+    }
+    if (st)
+        return st < 0 ? st : RC_ERR_CONVERGENCE;
+    if ((st = rc_cont_finalize(c, &c->cur)))
+        return st < 0 ? st : RC_ERR_CONVERGENCE;
+    c->cur.s = 0;
+    return rc_cont_report(c, &c->cur, RC_PT_EP, r ? "restart" : "");
+}
+
+int rc_cont_start(rc_cont *c)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    if (c->started)
+        return RC_ERR(&c->err, RC_ERR_STATE, "the run has already started");
+    rc_error_clear(&c->err);
+    rc_cont_opts *o = &c->o;
+    int forced = rc_system_is_forced(c->sys);
+    c->kind = o->kind >= 0 ? o->kind
+                           : (c->restart ? c->restart->kind
+                                         : (forced ? RC_PROBLEM_FORCED : RC_PROBLEM_EQUILIBRIUM));
+    if (c->kind == RC_PROBLEM_FORCED && !forced)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "problem = forced needs a forced system (it has no forcing period)");
+    c->icp = -1;
+    if (o->parname[0])
+        c->icp = rc_system_find_par(c->sys, o->parname);
+    else if (o->nmx > 0)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "no continuation parameter: set the run key 'parameter' (or NMX = 0 for a "
+                      "single point)");
+    for (int i = 0; i < o->nuzr; i++)
+        if (o->uzr[i].ipar == -1)
+            o->uzr[i].ipar = c->icp;
+    for (int i = 0; i < o->nstop; i++)
+        if (o->stop[i].ipar == -1)
+            o->stop[i].ipar = c->icp;
+    if ((o->nuzr || o->nstop) && c->icp < 0)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "UZR and STOP values need a continued parameter");
+    if (o->dsmin > o->dsmax)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "DSMIN (%g) is larger than DSMAX (%g)", o->dsmin,
+                      o->dsmax);
+    if (c->kind == RC_PROBLEM_EQUILIBRIUM)
+        o->detect &= (1u << RC_PT_LP) | (1u << RC_PT_BP) | (1u << RC_PT_HB);
+    else
+        o->detect &= ~(1u << RC_PT_HB);
+    double a = fmin(fmax(fabs(o->ds), o->dsmin), o->dsmax);
+    c->ds = o->ds < 0 ? -a : a;
+    c->ntf = TF_NFIXED + o->nuzr + o->nstop;
+    /* restart parameters, unless set explicitly */
+    if (c->restart)
+        for (int i = 0; i < c->npar; i++)
+            if (!c->par_set[i])
+                c->par[i] = c->restart->par[i];
+    /* inner-product weights of q */
+    int aut = c->kind == RC_PROBLEM_AUTONOMOUS;
+    int nq = (c->icp >= 0) + aut;
+    free(c->thq);
+    c->thq = rc_calloc((size_t)(nq ? nq : 1), sizeof(double));
+    if (!c->thq)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    if (aut)
+        c->thq[0] = 0; /* AUTO's convention: the period does not enter the arclength */
+    if (c->icp >= 0)
+        c->thq[aut] = 1;
+    for (int i = 0; i < o->nthl; i++) {
+        if (o->thl[i].ipar == -2 && aut)
+            c->thq[0] = o->thl[i].value;
+        else if (o->thl[i].ipar == -1 || (o->thl[i].ipar == c->icp && c->icp >= 0))
+            c->thq[aut] = o->thl[i].value;
+    }
+    if (!(c->mon = rc_monitor_create(c->sys)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    c->monv = rc_calloc((size_t)(rc_monitor_count(c->mon) + 1), sizeof(double));
+    if (!c->monv)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    c->started = 1;
+    int st = rc_cont_first_point(c);
+    if (st == RC_STOPPED)
+        return st;
+    if (st) {
+        c->done = 1;
+        if (c->err.status == RC_OK)
+            RC_ERR(&c->err, st < 0 ? st : RC_ERR_CONVERGENCE, "the first point failed");
+        if (c->err.status > 0)
+            c->err.status = RC_ERR_CONVERGENCE;
+        return c->err.status;
+    }
+    return RC_OK;
+}

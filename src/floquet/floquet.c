@@ -1,0 +1,266 @@
+/* floquet — multipliers by periodic Schur, stability and test functions. */
+#include "floquet.h"
+
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../la/la.h"
+
+struct rc_floquet {
+    rc_error err;
+    int n, ntst;
+    rc_la_periodic *per;
+    double *prod, *tmp, *work;
+    int fallback;
+};
+
+rc_floquet *rc_floquet_create(int n, int ntst)
+{
+    if (n < 1 || ntst < 1)
+        return NULL;
+    rc_floquet *f = rc_calloc(1, sizeof *f);
+    if (!f)
+        return NULL;
+    f->n = n;
+    f->ntst = ntst;
+    f->per = rc_la_periodic_create(n, ntst);
+    f->prod = rc_calloc((size_t)n * n, sizeof(double));
+    f->tmp = rc_calloc((size_t)n * n, sizeof(double));
+    f->work = rc_calloc((size_t)rc_la_eig_lwork(n), sizeof(double));
+    if (!f->per || !f->prod || !f->tmp || !f->work) {
+        rc_floquet_free(f);
+        return NULL;
+    }
+    return f;
+}
+
+void rc_floquet_free(rc_floquet *f)
+{
+    if (!f)
+        return;
+    rc_la_periodic_free(f->per);
+    free(f->prod);
+    free(f->tmp);
+    free(f->work);
+    free(f);
+}
+
+int rc_floquet_used_fallback(const rc_floquet *f) { return f ? f->fallback : 0; }
+
+/* Explicit product with the scale factored out per step; eigenvalues by dgeev, then scaled
+ * back. Only used if the periodic QR fails. */
+static int fallback(rc_floquet *f, const double *Phi, double *mr, double *mi)
+{
+    int n = f->n;
+    size_t nn = (size_t)n * n;
+    memcpy(f->prod, Phi, sizeof(double) * nn);
+    double logscale = 0;
+    for (int j = 1; j < f->ntst; j++) {
+        rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, f->prod, n, 0.0, f->tmp, n);
+        double mx = 0;
+        for (size_t k = 0; k < nn; k++)
+            mx = fmax(mx, fabs(f->tmp[k]));
+        if (mx > 0) {
+            for (size_t k = 0; k < nn; k++)
+                f->tmp[k] /= mx;
+            logscale += log(mx);
+        }
+        memcpy(f->prod, f->tmp, sizeof(double) * nn);
+    }
+    int info = rc_la_eig(n, f->prod, n, mr, mi, NULL, 0, f->work, rc_la_eig_lwork(n));
+    if (info)
+        return RC_ERR(&f->err, RC_ERR_LAPACK, "eigenvalues of the monodromy matrix failed");
+    double sc = exp(logscale);
+    for (int i = 0; i < n; i++) {
+        mr[i] *= sc;
+        mi[i] *= sc;
+    }
+    return 0;
+}
+
+int rc_floquet_multipliers(rc_floquet *f, const double *Phi, double *mr, double *mi)
+{
+    int n = f->n, N = f->ntst;
+    size_t nn = (size_t)n * n;
+    rc_error_clear(&f->err);
+    f->fallback = 0;
+    /* SLICOT wants A_1 A_2 ... A_p with A_1 the leftmost factor: A_1 = Phi_{N-1}. */
+    double *mats = rc_la_periodic_mats(f->per);
+    for (int j = 0; j < N; j++)
+        memcpy(mats + (size_t)j * nn, Phi + (size_t)(N - 1 - j) * nn, sizeof(double) * nn);
+    int info = rc_la_periodic_eig(f->per, mr, mi);
+    if (info < 0)
+        return RC_ERR(&f->err, RC_ERR_LAPACK, "periodic Schur: bad argument %d", -info);
+    if (info > 0 || !rc_all_finite(mr, (size_t)n) || !rc_all_finite(mi, (size_t)n)) {
+        f->fallback = 1;
+        int st = fallback(f, Phi, mr, mi);
+        if (st)
+            return st;
+    }
+    rc_floquet_sort(n, mr, mi, 1);
+    return 0;
+}
+
+int rc_floquet_eigenvalues(int n, const double *A, double *er, double *ei, double *work)
+{
+    double *Ac = work, *w = work + (size_t)n * n;
+    memcpy(Ac, A, sizeof(double) * (size_t)n * n);
+    int info = rc_la_eig(n, Ac, n, er, ei, NULL, 0, w, rc_la_eig_lwork(n));
+    if (info)
+        return RC_ERR_LAPACK;
+    rc_floquet_sort(n, er, ei, 0);
+    return 0;
+}
+
+void rc_floquet_sort(int n, double *re, double *im, int by_modulus)
+{
+    /* insertion sort: n is small; keeps conjugate pairs adjacent (positive imaginary first) */
+    for (int i = 1; i < n; i++) {
+        double r = re[i], m = im[i];
+        double key = by_modulus ? hypot(r, m) : r;
+        int j = i - 1;
+        while (j >= 0) {
+            double kj = by_modulus ? hypot(re[j], im[j]) : re[j];
+            int before = kj < key || (kj == key && im[j] < m);
+            if (!before)
+                break;
+            re[j + 1] = re[j];
+            im[j + 1] = im[j];
+            j--;
+        }
+        re[j + 1] = r;
+        im[j + 1] = m;
+    }
+}
+
+int rc_floquet_trivial_index(int n, const double *mr, const double *mi)
+{
+    int best = -1;
+    double bd = INFINITY;
+    for (int i = 0; i < n; i++) {
+        double d = hypot(mr[i] - 1, mi[i]);
+        if (d < bd) {
+            bd = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
+double rc_floquet_max_modulus(int n, const double *mr, const double *mi, int autonomous)
+{
+    int skip = autonomous ? rc_floquet_trivial_index(n, mr, mi) : -1;
+    double mx = 0;
+    for (int i = 0; i < n; i++)
+        if (i != skip)
+            mx = fmax(mx, hypot(mr[i], mi[i]));
+    return mx;
+}
+
+int rc_floquet_stable(int n, const double *mr, const double *mi, int autonomous)
+{
+    return rc_floquet_max_modulus(n, mr, mi, autonomous) < 1.0;
+}
+
+double rc_floquet_max_real(int n, const double *er)
+{
+    double mx = -INFINITY;
+    for (int i = 0; i < n; i++)
+        mx = fmax(mx, er[i]);
+    return mx;
+}
+
+double rc_floquet_test_pd(int n, const double *mr, const double *mi, int skip)
+{
+    double complex acc = 1;
+    for (int i = 0; i < n; i++) {
+        if (i == skip)
+            continue;
+        double complex mu = mr[i] + I * mi[i];
+        acc *= (1 + mu) / fmax(1.0, cabs(mu));
+    }
+    return creal(acc);
+}
+
+double rc_floquet_test_tr(int n, const double *mr, const double *mi, int skip)
+{
+    double complex acc = 1;
+    for (int i = 0; i < n; i++) {
+        if (i == skip)
+            continue;
+        for (int j = i + 1; j < n; j++) {
+            if (j == skip)
+                continue;
+            double complex p = (mr[i] + I * mi[i]) * (mr[j] + I * mi[j]);
+            acc *= (p - 1) / fmax(1.0, cabs(p));
+        }
+    }
+    return creal(acc);
+}
+
+double rc_floquet_test_hb(int n, const double *er, const double *ei)
+{
+    double complex acc = 1;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            double complex a = er[i] + I * ei[i], b = er[j] + I * ei[j];
+            acc *= (a + b) / fmax(1.0, cabs(a) + cabs(b));
+        }
+    return creal(acc);
+}
+
+double rc_floquet_dist_to(int n, const double *mr, const double *mi, double target, int skip)
+{
+    double best = INFINITY;
+    for (int i = 0; i < n; i++)
+        if (i != skip)
+            best = fmin(best, hypot(mr[i] - target, mi[i]));
+    return best;
+}
+
+int rc_floquet_torus_pair(int n, const double *mr, const double *mi, int skip, double *dist,
+                          double *angle)
+{
+    int best = -1;
+    double bd = INFINITY;
+    for (int i = 0; i < n; i++) {
+        if (i == skip || mi[i] <= 0)
+            continue;
+        double d = fabs(hypot(mr[i], mi[i]) - 1);
+        if (d < bd) {
+            bd = d;
+            best = i;
+        }
+    }
+    if (best >= 0) {
+        if (dist)
+            *dist = bd;
+        if (angle)
+            *angle = atan2(mi[best], mr[best]);
+    }
+    return best;
+}
+
+int rc_floquet_hopf_pair(int n, const double *er, const double *ei, double *re, double *im)
+{
+    int best = -1;
+    double bd = INFINITY;
+    for (int i = 0; i < n; i++) {
+        if (ei[i] <= 0)
+            continue;
+        if (fabs(er[i]) < bd) {
+            bd = fabs(er[i]);
+            best = i;
+        }
+    }
+    if (best >= 0) {
+        if (re)
+            *re = er[best];
+        if (im)
+            *im = ei[best];
+    }
+    return best;
+}

@@ -1,0 +1,327 @@
+/* la — LAPACK/BLAS/SLICOT/FFTW wrappers. Fortran routines are declared here with the gfortran
+ * calling convention (hidden character lengths as size_t after the last argument). */
+#include "la.h"
+
+#include <cblas.h>
+#include <fftw3.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../base/base.h"
+
+/* LAPACK */
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a,
+                    const int *lda, const int *ipiv, double *b, const int *ldb, int *info,
+                    size_t);
+extern void dgeqr2_(const int *m, const int *n, double *a, const int *lda, double *tau,
+                    double *work, int *info);
+extern void dorm2r_(const char *side, const char *trans, const int *m, const int *n,
+                    const int *k, const double *a, const int *lda, const double *tau, double *c,
+                    const int *ldc, double *work, int *info, size_t, size_t);
+extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
+                   double *wr, double *wi, double *vl, const int *ldvl, double *vr,
+                   const int *ldvr, double *work, const int *lwork, int *info, size_t, size_t);
+extern void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
+                   const int *lda, double *b, const int *ldb, double *w, double *work,
+                   const int *lwork, int *info, size_t, size_t);
+extern void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n, double *a,
+                    const int *lda, double *s, double *u, const int *ldu, double *vt,
+                    const int *ldvt, double *work, const int *lwork, int *info, size_t, size_t);
+extern void dstev_(const char *jobz, const int *n, double *d, double *e, double *z,
+                   const int *ldz, double *work, int *info, size_t);
+extern void zgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv,
+                   double *b, const int *ldb, int *info);
+/* SLICOT */
+extern void mb03vd_(const int *n, const int *p, const int *ilo, const int *ihi, double *a,
+                    const int *lda1, const int *lda2, double *tau, const int *ldtau,
+                    double *dwork, int *info);
+extern void mb03wd_(const char *job, const char *compz, const int *n, const int *p,
+                    const int *ilo, const int *ihi, const int *iloz, const int *ihiz, double *h,
+                    const int *ldh1, const int *ldh2, double *z, const int *ldz1,
+                    const int *ldz2, double *wr, double *wi, double *dwork, const int *ldwork,
+                    int *info, size_t, size_t);
+
+static CBLAS_TRANSPOSE tr(char t) { return (t == 'T' || t == 't') ? CblasTrans : CblasNoTrans; }
+
+void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
+                const double *B, int ldb, double beta, double *C, int ldc)
+{
+    if (m <= 0 || n <= 0)
+        return;
+    if (k <= 0) {
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < m; i++)
+                C[i + (size_t)ldc * j] = beta == 0 ? 0 : beta * C[i + (size_t)ldc * j];
+        return;
+    }
+    cblas_dgemm(CblasColMajor, tr(ta), tr(tb), m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
+}
+
+void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda, const double *x,
+                double beta, double *y)
+{
+    if (m <= 0 || n <= 0) {
+        int len = (ta == 'T' || ta == 't') ? n : m;
+        for (int i = 0; i < len; i++)
+            y[i] = beta == 0 ? 0 : beta * y[i];
+        return;
+    }
+    cblas_dgemv(CblasColMajor, tr(ta), m, n, alpha, A, lda, x, 1, beta, y, 1);
+}
+
+void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double *B, int ldb)
+{
+    if (n <= 0 || nrhs <= 0)
+        return;
+    cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, tr(ta), CblasNonUnit, n, nrhs, 1.0, R, ldr,
+                B, ldb);
+}
+
+int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
+{
+    int info = 0;
+    if (m <= 0 || n <= 0)
+        return 0;
+    dgetrf_(&m, &n, A, &lda, ipiv, &info);
+    return info;
+}
+
+int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
+                   double *B, int ldb)
+{
+    int info = 0;
+    if (n <= 0 || nrhs <= 0)
+        return 0;
+    dgetrs_(&trans, &n, &nrhs, LU, &lda, ipiv, B, &ldb, &info, 1);
+    return info;
+}
+
+int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs)
+{
+    int sign = 1;
+    double la = 0;
+    for (int i = 0; i < n; i++) {
+        double d = LU[i + (size_t)lda * i];
+        if (d == 0) {
+            if (logabs)
+                *logabs = -INFINITY;
+            return 0;
+        }
+        if (d < 0)
+            sign = -sign;
+        if (ipiv[i] != i + 1)
+            sign = -sign;
+        la += log(fabs(d));
+    }
+    if (logabs)
+        *logabs = la;
+    return sign;
+}
+
+int rc_la_qr(int m, int n, double *A, int lda, double *tau, double *work)
+{
+    int info = 0;
+    if (m <= 0 || n <= 0)
+        return 0;
+    dgeqr2_(&m, &n, A, &lda, tau, work, &info);
+    return info;
+}
+
+int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const double *tau,
+                      double *C, int ldc, double *work)
+{
+    int info = 0;
+    if (m <= 0 || ncol <= 0 || k <= 0)
+        return 0;
+    dorm2r_("L", "T", &m, &ncol, &k, QR, &lda, tau, C, &ldc, work, &info, 1, 1);
+    return info;
+}
+
+int rc_la_qr_det_sign(int k, const double *tau)
+{
+    int sign = 1;
+    for (int i = 0; i < k; i++)
+        if (tau[i] != 0)
+            sign = -sign;
+    return sign;
+}
+
+int rc_la_eig_lwork(int n) { return n < 1 ? 4 : 8 * n + 64; }
+
+int rc_la_eig(int n, double *A, int lda, double *wr, double *wi, double *VR, int ldvr,
+              double *work, int lwork)
+{
+    int info = 0, one = 1;
+    if (n <= 0)
+        return 0;
+    double dummy = 0;
+    dgeev_("N", VR ? "V" : "N", &n, A, &lda, wr, wi, &dummy, &one, VR ? VR : &dummy,
+           VR ? &ldvr : &one, work, &lwork, &info, 1, 1);
+    return info;
+}
+
+int rc_la_sygv_lwork(int n) { return n < 1 ? 4 : 8 * n + 64; }
+
+int rc_la_sygv(int n, double *K, int ldk, double *M, int ldm, double *w, int want_vectors,
+               double *work, int lwork)
+{
+    int info = 0, itype = 1;
+    if (n <= 0)
+        return 0;
+    dsygv_(&itype, want_vectors ? "V" : "N", "U", &n, K, &ldk, M, &ldm, w, work, &lwork, &info,
+           1, 1);
+    return info;
+}
+
+int rc_la_svd_lwork(int m, int n)
+{
+    int mx = m > n ? m : n, mn = m < n ? m : n;
+    return 5 * mn + 3 * mx + 64;
+}
+
+int rc_la_svd(int m, int n, double *A, int lda, double *s, double *VT, int ldvt, double *work,
+              int lwork)
+{
+    int info = 0, one = 1;
+    if (m <= 0 || n <= 0)
+        return 0;
+    double dummy = 0;
+    dgesvd_("N", VT ? "A" : "N", &m, &n, A, &lda, s, &dummy, &one, VT ? VT : &dummy,
+            VT ? &ldvt : &one, work, &lwork, &info, 1, 1);
+    return info;
+}
+
+int rc_la_stev(int n, double *d, double *e, double *Z, int ldz, double *work)
+{
+    int info = 0, one = 1;
+    if (n <= 0)
+        return 0;
+    double dummy = 0;
+    dstev_(Z ? "V" : "N", &n, d, e, Z ? Z : &dummy, Z ? &ldz : &one, work, &info, 1);
+    return info;
+}
+
+int rc_la_zgesv(int n, int nrhs, double *A, int lda, int *ipiv, double *B, int ldb)
+{
+    int info = 0;
+    if (n <= 0 || nrhs <= 0)
+        return 0;
+    zgesv_(&n, &nrhs, A, &lda, ipiv, B, &ldb, &info);
+    return info;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Periodic eigenvalues
+ * ------------------------------------------------------------------------------------------- */
+struct rc_la_periodic {
+    int n, p;
+    double *mats, *tau, *dwork;
+    int ldwork;
+};
+
+rc_la_periodic *rc_la_periodic_create(int n, int p)
+{
+    if (n < 1 || p < 1)
+        return NULL;
+    rc_la_periodic *w = rc_calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    w->n = n;
+    w->p = p;
+    w->ldwork = (n + p + 8 > 2 * n ? n + p + 8 : 2 * n);
+    w->mats = rc_calloc((size_t)n * n * p, sizeof(double));
+    w->tau = rc_calloc((size_t)(n > 1 ? n - 1 : 1) * p, sizeof(double));
+    w->dwork = rc_calloc((size_t)w->ldwork, sizeof(double));
+    if (!w->mats || !w->tau || !w->dwork) {
+        rc_la_periodic_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void rc_la_periodic_free(rc_la_periodic *w)
+{
+    if (!w)
+        return;
+    free(w->mats);
+    free(w->tau);
+    free(w->dwork);
+    free(w);
+}
+
+double *rc_la_periodic_mats(rc_la_periodic *w) { return w ? w->mats : NULL; }
+
+int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi)
+{
+    int n = w->n, p = w->p, ilo = 1, ihi = n, info = 0;
+    int ldtau = n > 1 ? n - 1 : 1, one = 1;
+    if (n == 1) {
+        double prod = 1;
+        for (int k = 0; k < p; k++)
+            prod *= w->mats[k];
+        wr[0] = prod;
+        wi[0] = 0;
+        return 0;
+    }
+    mb03vd_(&n, &p, &ilo, &ihi, w->mats, &n, &n, w->tau, &ldtau, w->dwork, &info);
+    if (info)
+        return info < 0 ? info : 1000 + info;
+    double dummy = 0;
+    mb03wd_("E", "N", &n, &p, &ilo, &ihi, &ilo, &ihi, w->mats, &n, &n, &dummy, &one, &one, wr,
+            wi, w->dwork, &w->ldwork, &info, 1, 1);
+    return info;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * FFT
+ * ------------------------------------------------------------------------------------------- */
+struct rc_la_fft {
+    int len;
+    double *in;
+    fftw_complex *out;
+    fftw_plan plan;
+};
+
+rc_la_fft *rc_la_fft_create(int len)
+{
+    if (len < 2)
+        return NULL;
+    rc_la_fft *f = rc_calloc(1, sizeof *f);
+    if (!f)
+        return NULL;
+    f->len = len;
+    f->in = fftw_malloc(sizeof(double) * (size_t)len);
+    f->out = fftw_malloc(sizeof(fftw_complex) * (size_t)(len / 2 + 1));
+    if (!f->in || !f->out) {
+        rc_la_fft_free(f);
+        return NULL;
+    }
+    f->plan = fftw_plan_dft_r2c_1d(len, f->in, f->out, FFTW_ESTIMATE);
+    if (!f->plan) {
+        rc_la_fft_free(f);
+        return NULL;
+    }
+    return f;
+}
+
+void rc_la_fft_free(rc_la_fft *f)
+{
+    if (!f)
+        return;
+    if (f->plan)
+        fftw_destroy_plan(f->plan);
+    fftw_free(f->in);
+    fftw_free(f->out);
+    free(f);
+}
+
+int rc_la_fft_len(const rc_la_fft *f) { return f ? f->len : 0; }
+double *rc_la_fft_in(rc_la_fft *f) { return f->in; }
+
+const double *rc_la_fft_exec(rc_la_fft *f)
+{
+    fftw_execute(f->plan);
+    return (const double *)f->out;
+}

@@ -1,0 +1,106 @@
+/*
+ * la — dense linear algebra over LAPACK/BLAS (OpenBLAS), the periodic eigenvalue problem over
+ * SLICOT, and real FFTs over FFTW.
+ *
+ * Contract: thin wrappers; matrices are column-major with explicit leading dimensions; no
+ * function allocates memory except the *_create functions, whose workspaces are then reused.
+ * Return values are LAPACK's INFO (0 ok, < 0 bad argument, > 0 numerical failure) unless said
+ * otherwise.
+ */
+#ifndef RC_LA_H
+#define RC_LA_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Element (i, j) of a column-major matrix with leading dimension ld. */
+static inline double *rc_la_at(double *a, int ld, int i, int j)
+{
+    return a + (size_t)i + (size_t)ld * (size_t)j;
+}
+
+/* C = alpha * op(A) * op(B) + beta * C, op = 'N' or 'T' (BLAS dgemm). */
+void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
+                const double *B, int ldb, double beta, double *C, int ldc);
+/* y = alpha * op(A) * x + beta * y (BLAS dgemv). */
+void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda, const double *x,
+                double beta, double *y);
+/* Solves op(R) X = B in place, R upper triangular n x n, B n x nrhs (BLAS dtrsm). */
+void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double *B, int ldb);
+
+/* LU with partial pivoting of an m x n matrix (dgetrf); ipiv has min(m,n) entries. */
+int rc_la_lu(int m, int n, double *A, int lda, int *ipiv);
+/* Solves op(A) X = B with the LU from rc_la_lu (dgetrs). */
+int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
+                   double *B, int ldb);
+/* Sign of det(A) and log|det(A)| from an LU of a square matrix. Sign 0 when singular. */
+int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs);
+
+/* Householder QR of an m x n matrix, m >= n (dgeqr2); tau[n], work[n]. */
+int rc_la_qr(int m, int n, double *A, int lda, double *tau, double *work);
+/* C := Q^T C for the Q of rc_la_qr; C is m x ncol; work[ncol] (dorm2r). */
+int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const double *tau,
+                      double *C, int ldc, double *work);
+/* Sign of det(Q) for the Q of rc_la_qr (each reflector with tau != 0 contributes -1). */
+int rc_la_qr_det_sign(int k, const double *tau);
+
+/* Eigenvalues (and optionally right eigenvectors, VR n x n) of a general n x n matrix
+ * (dgeev). A is overwritten. work needs rc_la_eig_lwork(n) doubles. */
+int rc_la_eig_lwork(int n);
+int rc_la_eig(int n, double *A, int lda, double *wr, double *wi, double *VR, int ldvr,
+              double *work, int lwork);
+/* Generalized symmetric-definite eigenproblem K x = lambda M x (dsygv, itype 1), eigenvalues
+ * ascending in w, eigenvectors in K (M-orthonormal) when want_vectors. work needs
+ * rc_la_sygv_lwork(n) doubles. */
+int rc_la_sygv_lwork(int n);
+int rc_la_sygv(int n, double *K, int ldk, double *M, int ldm, double *w, int want_vectors,
+               double *work, int lwork);
+/* Singular values of an m x n matrix and the right singular vectors (VT n x n, rows) (dgesvd,
+ * A overwritten). work needs rc_la_svd_lwork(m, n) doubles. */
+int rc_la_svd_lwork(int m, int n);
+int rc_la_svd(int m, int n, double *A, int lda, double *s, double *VT, int ldvt, double *work,
+              int lwork);
+/* Eigenvalues (ascending, in d) and orthonormal eigenvectors (Z n x n, when non-NULL) of the
+ * symmetric tridiagonal matrix with diagonal d[n] and off-diagonal e[n-1] (dstev; e is
+ * destroyed). work needs max(1, 2n-2) doubles. */
+int rc_la_stev(int n, double *d, double *e, double *Z, int ldz, double *work);
+/* Complex linear solve (zgesv); A and B are interleaved (re, im) column-major. */
+int rc_la_zgesv(int n, int nrhs, double *A, int lda, int *ipiv, double *B, int ldb);
+
+/* ---------------------------------------------------------------------------------------------
+ * Periodic eigenvalue problem: the eigenvalues of the product A_1 A_2 ... A_p of p real n x n
+ * matrices without forming it, by SLICOT's periodic Hessenberg reduction (MB03VD) and periodic
+ * QR algorithm (MB03WD) [Bojanczyk, Golub & Van Dooren 1992]. Eigenvalues whose moduli differ
+ * by many orders of magnitude keep their relative accuracy.
+ * ------------------------------------------------------------------------------------------- */
+typedef struct rc_la_periodic rc_la_periodic;
+rc_la_periodic *rc_la_periodic_create(int n, int p);
+void rc_la_periodic_free(rc_la_periodic *w);
+/* The array where the caller stores A_k (k = 1..p) as n x n column-major blocks:
+ * A_k starts at mats + (k-1)*n*n. It is overwritten by rc_la_periodic_eig. */
+double *rc_la_periodic_mats(rc_la_periodic *w);
+/* Computes the eigenvalues (wr, wi of length n) of the product. Returns 0, > 0 when the QR
+ * iteration did not converge, < 0 on a bad argument. */
+int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi);
+
+/* ---------------------------------------------------------------------------------------------
+ * Real FFT of a fixed length (FFTW). Creating a plan is not thread-safe (FFTW's planner);
+ * executing one is.
+ * ------------------------------------------------------------------------------------------- */
+typedef struct rc_la_fft rc_la_fft;
+rc_la_fft *rc_la_fft_create(int len);
+void rc_la_fft_free(rc_la_fft *f);
+int rc_la_fft_len(const rc_la_fft *f);
+/* The input buffer (len doubles) to fill before rc_la_fft_exec. */
+double *rc_la_fft_in(rc_la_fft *f);
+/* Forward transform; out holds len/2 + 1 complex values (re, im interleaved), unnormalized:
+ * X_k = sum_j x_j exp(-2 pi i j k / len). */
+const double *rc_la_fft_exec(rc_la_fft *f);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

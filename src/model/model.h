@@ -1,0 +1,35 @@
+/*
+ * model — systems described by constants files.
+ *
+ * A constants file either names a user system written in C
+ *     [system]
+ *     source = duffing.c      ; relative to the constants file
+ * or describes a vehicle model (bodies, elements, inputs, outputs: see doc/models.md). In both
+ * cases `[parameter NAME]` sections give parameter values (for C systems they may only set
+ * parameters the C file defines) and the `[run]` section holds run keys, which the caller hands
+ * to rc_cont_set().
+ */
+#ifndef RC_MODEL_H
+#define RC_MODEL_H
+
+#include "../base/base.h"
+#include "../conf/conf.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct rc_model rc_model;
+
+/* Builds the system of a constants file. incdir is where ridecont.h lives (for compiling user
+ * C systems). Sections it uses are marked used in conf. On error NULL, with "file:line: ..." in
+ * err; *log receives a compiler log when a C system does not compile (caller frees; may be
+ * NULL). */
+rc_model *rc_model_load(rc_conf *conf, const char *incdir, char **log, rc_error *err);
+rc_system *rc_model_system(rc_model *m);
+void rc_model_free(rc_model *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,39 @@
+/*
+ * ridecont — numerical continuation of periodic vehicle responses (the public API).
+ *
+ * Include this one header. It brings the modules in dependency order:
+ *   base     status codes, error records, the user-system descriptor rc_system
+ *   la       LAPACK/BLAS, SLICOT periodic Schur and FFTW wrappers
+ *   coll     orthogonal collocation for forced/autonomous periodic orbits and equilibria
+ *   floquet  multipliers, stability, bifurcation test functions
+ *   cont     pseudo-arclength continuation with special points (rc_cont)
+ *   conf     constants files (INI) with file:line errors
+ *   model    systems from constants files: user C systems and vehicle models
+ *   io       branch/solution/diagnostic files and restarts
+ *
+ * A minimal program (see doc/manual.md, "The C API"):
+ *     rc_system *sys = ridecont_system();          // your system, as for `ridecont run`
+ *     rc_cont *c = rc_cont_create(sys);
+ *     rc_cont_set(c, "parameter", "omega");
+ *     rc_cont_set(c, "STOP", "3");
+ *     rc_cont_set_callback(c, on_point, NULL);
+ *     if (rc_cont_run(c) < 0) fprintf(stderr, "%s\n", rc_errmsg(c));
+ *     rc_cont_free(c);
+ *     rc_system_free(sys);
+ */
+#ifndef RIDECONT_H
+#define RIDECONT_H
+
+#define RIDECONT_VERSION "0.1.0"
+
+#include "base/base.h"
+#include "la/la.h"
+#include "coll/coll.h"
+#include "floquet/floquet.h"
+#include "cont/cont.h"
+#include "conf/conf.h"
+#include "model/usersys.h"
+#include "model/model.h"
+#include "io/io.h"
+
+#endif
