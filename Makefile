@@ -1,19 +1,24 @@
 # ridecont — plain Makefile. `make help` lists the targets.
+#
+#   make demo      city-bus frequency response (installs dependencies first when missing)
+#   make check     the test suite (installs dependencies first when missing)
+#
 PREFIX  ?= /usr/local
 DESTDIR ?=
 CC      ?= cc
 OPT     ?= -O2 -g
-WERROR  ?=
+WERROR  ?= -Werror
+SANFLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 VERSION := 0.1.0
+SOVER   := 0
 
-BINDIR  := bin
-BUILD   := build
+BINDIR  ?= bin
+BUILD   ?= build
 MODULES := base la coll floquet cont conf model modal fit io sim
-PKGS    := nlopt inih cmocka fftw3
 
 RC_CFLAGS := -std=c11 -Wall -Wextra -pedantic $(WERROR) -fPIC -D_POSIX_C_SOURCE=200809L \
              -D_DEFAULT_SOURCE $(OPT) -Isrc -I/usr/include/x86_64-linux-gnu/openblas-pthread \
-             -DRIDECONT_INCLUDEDIR='"$(PREFIX)/include/ridecont"' 
+             -DRIDECONT_INCLUDEDIR='"$(PREFIX)/include/ridecont"'
 LIBS := -lslicot -llapack -lopenblas -lsundials_cvode -lsundials_nvecserial -lnlopt -linih \
         -lfftw3 -lgfortran -ldl -lm
 
@@ -22,9 +27,30 @@ LIB_OBJ := $(patsubst src/%.c,$(BUILD)/%.o,$(LIB_SRC))
 CLI_SRC := $(wildcard src/cli/*.c)
 CLI_OBJ := $(patsubst src/%.c,$(BUILD)/%.o,$(CLI_SRC))
 HDRS    := $(wildcard src/*.h src/*/*.h)
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+BENCH_SRC := $(wildcard tests/bench/*.c)
+BENCH_BIN := $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: all clean
+# the commands a newcomer types first install what is missing
+DEPS_OK = ./tools/deps.sh --check >/dev/null 2>&1 || $(MAKE) --no-print-directory deps
+
+.PHONY: all deps check check-only sanitize demo bench install uninstall clean help tests
+
 all: $(BINDIR)/ridecont $(BUILD)/libridecont.a $(BUILD)/libridecont.so
+
+help:
+	@echo "make              build bin/ridecont, libridecont.a and libridecont.so"
+	@echo "make deps         install the Debian packages ridecont needs (apt-get; sudo if not root)"
+	@echo "make check        run the test suite"
+	@echo "make demo         the city-bus frequency-response diagram (files and PNG)"
+	@echo "make bench        speed measurements (ratios against a baseline in the same run)"
+	@echo "make sanitize     the test suite under AddressSanitizer and UBSan"
+	@echo "make install      install under PREFIX=$(PREFIX) (DESTDIR supported); make uninstall"
+	@echo "make clean        remove build products"
+
+deps:
+	./tools/deps.sh
 
 $(BUILD)/%.o: src/%.c $(HDRS)
 	@mkdir -p $(dir $@)
@@ -35,12 +61,68 @@ $(BUILD)/libridecont.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
 $(BUILD)/libridecont.so: $(LIB_OBJ)
-	$(CC) -shared -o $@ $^ $(LIBS)
+	$(CC) -shared -Wl,-soname,libridecont.so.$(SOVER) $(LDFLAGS) -o $@ $^ $(LIBS)
 
 $(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a
 	@mkdir -p $(BINDIR)
-	$(CC) -rdynamic -o $@ $(CLI_OBJ) -Wl,--whole-archive $(BUILD)/libridecont.a \
+	$(CC) -rdynamic $(LDFLAGS) -o $@ $(CLI_OBJ) -Wl,--whole-archive $(BUILD)/libridecont.a \
 	    -Wl,--no-whole-archive $(LIBS)
 
+$(BUILD)/tests/%: tests/%.c tests/*.h $(BUILD)/libridecont.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(RC_CFLAGS) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libridecont.a -lcmocka $(LIBS)
+
+$(BUILD)/bench/%: tests/bench/%.c $(BUILD)/libridecont.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(RC_CFLAGS) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libridecont.a $(LIBS)
+
+tests: all $(TEST_BIN)
+
+check:
+	@$(DEPS_OK)
+	@$(MAKE) --no-print-directory check-only
+
+check-only: tests
+	@BUILD=$(BUILD) BINDIR=$(BINDIR) ./tests/run.sh
+
+sanitize:
+	@$(DEPS_OK)
+	@$(MAKE) --no-print-directory BUILD=build-san BINDIR=build-san/bin \
+	    OPT="-O1 -g $(SANFLAGS)" LDFLAGS="$(SANFLAGS)" check-only
+
+demo:
+	@$(DEPS_OK)
+	@$(MAKE) --no-print-directory all
+	@./demos/run-demo.sh
+
+bench:
+	@$(DEPS_OK)
+	@$(MAKE) --no-print-directory all $(BENCH_BIN)
+	@BUILD=$(BUILD) ./tests/bench/run.sh
+
+INC_DEST := $(DESTDIR)$(PREFIX)/include/ridecont
+LIB_DEST := $(DESTDIR)$(PREFIX)/lib
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(LIB_DEST)/pkgconfig $(INC_DEST) \
+	    $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/doc/ridecont
+	install -m 755 $(BINDIR)/ridecont $(DESTDIR)$(PREFIX)/bin/ridecont
+	install -m 644 $(BUILD)/libridecont.a $(LIB_DEST)/libridecont.a
+	install -m 755 $(BUILD)/libridecont.so $(LIB_DEST)/libridecont.so.$(VERSION)
+	ln -sf libridecont.so.$(VERSION) $(LIB_DEST)/libridecont.so.$(SOVER)
+	ln -sf libridecont.so.$(VERSION) $(LIB_DEST)/libridecont.so
+	install -m 644 src/ridecont.h $(INC_DEST)/ridecont.h
+	for m in $(MODULES); do install -d $(INC_DEST)/$$m; \
+	    for h in src/$$m/*.h; do case $$h in *_impl.h) ;; *) install -m 644 $$h $(INC_DEST)/$$m/;; esac; done; done
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' ridecont.pc.in > $(LIB_DEST)/pkgconfig/ridecont.pc
+	install -m 644 doc/ridecont.1 $(DESTDIR)$(PREFIX)/share/man/man1/ridecont.1
+	install -m 644 doc/*.md $(DESTDIR)$(PREFIX)/share/doc/ridecont/
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/ridecont $(LIB_DEST)/libridecont.a \
+	    $(LIB_DEST)/libridecont.so $(LIB_DEST)/libridecont.so.$(SOVER) \
+	    $(LIB_DEST)/libridecont.so.$(VERSION) $(LIB_DEST)/pkgconfig/ridecont.pc \
+	    $(DESTDIR)$(PREFIX)/share/man/man1/ridecont.1
+	rm -rf $(INC_DEST) $(DESTDIR)$(PREFIX)/share/doc/ridecont
+
 clean:
-	rm -rf $(BUILD) $(BINDIR)
+	rm -rf $(BUILD) build-san $(BINDIR) demo-out tests/out

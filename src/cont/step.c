@@ -178,6 +178,26 @@ static int locate(rc_cont *c, int k, rc_state *L)
             break;
         s_last = s;
     }
+    if (k >= TF_NFIXED) {
+        /* a user value or end point of the continued parameter: land on it exactly */
+        int i = k - TF_NFIXED;
+        const rc_parval *pv = i < c->o.nuzr ? &c->o.uzr[i] : &c->o.stop[i - c->o.nuzr];
+        if (pv->ipar == c->icp) {
+            memcpy(c->dX, L->X, sizeof(double) * (size_t)c->nX);
+            rc_cont_border_fix(c, pv->value);
+            int it = 0;
+            if (rc_cont_correct(c, L->X, &it) == 0) {
+                rc_cont_finalize(c, L);
+                /* keep the direction of travel */
+                if (rc_cont_dot(c, L->Xdot, c->dira) < 0)
+                    for (int m = 0; m < c->nX; m++)
+                        L->Xdot[m] = -L->Xdot[m];
+            } else {
+                memcpy(L->X, c->dX, sizeof(double) * (size_t)c->nX);
+                point_at(c, L->s, L);
+            }
+        }
+    }
     return 0;
 }
 

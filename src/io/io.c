@@ -453,7 +453,8 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
             break;
         }
         const char *p = r.line + 6;
-        for (int k = 0; k < npar && st == RC_ERR_NOTFOUND; k++) {
+        st = 0;
+        for (int k = 0; k < npar && !st; k++) {
             while (isspace((unsigned char)*p))
                 p++;
             const char *eq = strchr(p, '=');
@@ -480,7 +481,7 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
             s->par[ip] = v;
             p = end;
         }
-        if (st != RC_ERR_NOTFOUND)
+        if (st)
             break;
         if (!next_line(&r) || strncmp(r.line, "#@ mesh", 7)) {
             st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected the '#@ mesh' line", path,
@@ -514,7 +515,7 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
             got++;
         }
         free(row);
-        if (st && st != RC_ERR_NOTFOUND)
+        if (st)
             break;
         if (got < rows) {
             st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: label %d has %d solution rows, expected %d",

@@ -269,9 +269,38 @@ int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi)
     if (info)
         return info < 0 ? info : 1000 + info;
     double dummy = 0;
-    mb03wd_("E", "N", &n, &p, &ilo, &ihi, &ilo, &ihi, w->mats, &n, &n, &dummy, &one, &one, wr,
+    /* The full periodic Schur form (JOB = 'S') is computed so that the modulus of each complex
+     * pair can be recomputed from the factors' 2 x 2 diagonal blocks: MB03WD takes the pair
+     * from the explicitly formed 2 x 2 product block, whose entries can exceed the pair's
+     * modulus by many orders when the factors are non-normal; the product of the blocks'
+     * determinants keeps full relative accuracy. */
+    mb03wd_("S", "N", &n, &p, &ilo, &ihi, &ilo, &ihi, w->mats, &n, &n, &dummy, &one, &one, wr,
             wi, w->dwork, &w->ldwork, &info, 1, 1);
-    return info;
+    if (info)
+        return info;
+    size_t nn = (size_t)n * n;
+    for (int i = 0; i + 1 < n; i++) {
+        if (wi[i] == 0 || wi[i + 1] != -wi[i])
+            continue;
+        const double *T1 = w->mats;
+        double d1 = T1[i + (size_t)n * i] * T1[i + 1 + (size_t)n * (i + 1)] -
+                    T1[i + (size_t)n * (i + 1)] * T1[i + 1 + (size_t)n * i];
+        double logdet = log(fabs(d1));
+        for (int k = 1; k < p; k++) {
+            const double *Tk = w->mats + (size_t)k * nn;
+            logdet += log(fabs(Tk[i + (size_t)n * i])) + log(fabs(Tk[i + 1 + (size_t)n * (i + 1)]));
+        }
+        double mod = exp(0.5 * logdet), old = hypot(wr[i], wi[i]);
+        if (old > 0 && isfinite(mod)) {
+            double sc = mod / old;
+            wr[i] *= sc;
+            wi[i] *= sc;
+            wr[i + 1] *= sc;
+            wi[i + 1] *= sc;
+        }
+        i++;
+    }
+    return 0;
 }
 
 /* ---------------------------------------------------------------------------------------------

@@ -1,0 +1,245 @@
+/* Test systems with known answers. Each builder returns a new rc_system. */
+#ifndef RC_TEST_SYSTEMS_H
+#define RC_TEST_SYSTEMS_H
+
+#include <math.h>
+#include <string.h>
+
+#include "ridecont.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* ---- forced linear oscillator x'' + 2 zeta wn x' + wn^2 x = cos(Omega t) ---- */
+static int lin_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                   void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double z = p[0], wn = p[1], W = p[2];
+    f[0] = u[1];
+    f[1] = -2 * z * wn * u[1] - wn * wn * u[0] + cos(W * t);
+    if (J) {
+        J[0] = 0;
+        J[1] = -wn * wn;
+        J[2] = 1;
+        J[3] = -2 * z * wn;
+    }
+    return 0;
+}
+static int lin_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[2];
+    return 0;
+}
+static inline rc_system *sys_linear(double zeta, double wn, double Omega)
+{
+    rc_system *s = rc_system_create(2, 3);
+    rc_system_set_rhs(s, lin_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "zeta", zeta);
+    rc_system_set_par(s, 1, "wn", wn);
+    rc_system_set_par(s, 2, "Omega", Omega);
+    rc_system_set_forcing_period(s, lin_period);
+    return s;
+}
+
+/* ---- stiff coupled linear system u' = S B S^-1 u + b cos(Omega t), three modes ---- */
+typedef struct stiff_ctx {
+    double A[36];
+    double lam_re[6], lam_im[6];
+} stiff_ctx;
+
+static int stiff_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)Jp;
+    const stiff_ctx *c = ctx;
+    for (int i = 0; i < 6; i++) {
+        double acc = 0;
+        for (int j = 0; j < 6; j++)
+            acc += c->A[i + 6 * j] * u[j];
+        f[i] = acc + (i == 1 ? cos(p[0] * t) : 0) + (i == 4 ? 0.3 * sin(p[0] * t) : 0);
+    }
+    if (J)
+        memcpy(J, c->A, sizeof c->A);
+    return 0;
+}
+static int stiff_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[0];
+    return 0;
+}
+/* modes (zeta_k, wn_k); coupled by a fixed non-orthogonal similarity S */
+static inline rc_system *sys_stiff(stiff_ctx *c, const double *zeta, const double *wn)
+{
+    double B[36] = {0}, S[36], Si[36];
+    for (int k = 0; k < 3; k++) {
+        int i = 2 * k;
+        B[i + 6 * (i + 1)] = 1;
+        B[i + 1 + 6 * i] = -wn[k] * wn[k];
+        B[i + 1 + 6 * (i + 1)] = -2 * zeta[k] * wn[k];
+        double re = -zeta[k] * wn[k], im = wn[k] * sqrt(1 - zeta[k] * zeta[k]);
+        c->lam_re[i] = c->lam_re[i + 1] = re;
+        c->lam_im[i] = im;
+        c->lam_im[i + 1] = -im;
+    }
+    /* S = I + 0.3 * (a fixed pattern): well conditioned, not orthogonal */
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++)
+            S[i + 6 * j] = (i == j) + 0.3 * sin(1.7 * i + 2.3 * j + 0.5);
+    /* Si = S^-1 by Gauss-Jordan (6x6, test only) */
+    double M[72];
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 12; j++)
+            M[i * 12 + j] = j < 6 ? S[i + 6 * j] : (j - 6 == i);
+    for (int col = 0; col < 6; col++) {
+        int piv = col;
+        for (int r = col + 1; r < 6; r++)
+            if (fabs(M[r * 12 + col]) > fabs(M[piv * 12 + col]))
+                piv = r;
+        for (int j = 0; j < 12; j++) {
+            double t = M[col * 12 + j];
+            M[col * 12 + j] = M[piv * 12 + j];
+            M[piv * 12 + j] = t;
+        }
+        double d = M[col * 12 + col];
+        for (int j = 0; j < 12; j++)
+            M[col * 12 + j] /= d;
+        for (int r = 0; r < 6; r++)
+            if (r != col) {
+                double fct = M[r * 12 + col];
+                for (int j = 0; j < 12; j++)
+                    M[r * 12 + j] -= fct * M[col * 12 + j];
+            }
+    }
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++)
+            Si[i + 6 * j] = M[i * 12 + 6 + j];
+    double SB[36];
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double acc = 0;
+            for (int k = 0; k < 6; k++)
+                acc += S[i + 6 * k] * B[k + 6 * j];
+            SB[i + 6 * j] = acc;
+        }
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double acc = 0;
+            for (int k = 0; k < 6; k++)
+                acc += SB[i + 6 * k] * Si[k + 6 * j];
+            c->A[i + 6 * j] = acc;
+        }
+    rc_system *s = rc_system_create(6, 1);
+    rc_system_set_rhs(s, stiff_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "Omega", 1.0);
+    rc_system_set_forcing_period(s, stiff_period);
+    rc_system_set_context(s, c, NULL);
+    return s;
+}
+
+/* ---- damped Mathieu equation x'' + 2 zeta x' + (delta + eps cos t) x = 0 ---- */
+static int mathieu_rhs(double t, const double *u, const double *p, double *f, double *J,
+                       double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double d = p[0], e = p[1], z = p[2];
+    f[0] = u[1];
+    f[1] = -2 * z * u[1] - (d + e * cos(t)) * u[0];
+    if (J) {
+        J[0] = 0;
+        J[1] = -(d + e * cos(t));
+        J[2] = 1;
+        J[3] = -2 * z;
+    }
+    return 0;
+}
+static int mathieu_period(const double *p, double *T, void *ctx)
+{
+    (void)p;
+    (void)ctx;
+    *T = 2 * M_PI;
+    return 0;
+}
+static inline rc_system *sys_mathieu(double delta, double eps, double zeta)
+{
+    rc_system *s = rc_system_create(2, 3);
+    rc_system_set_rhs(s, mathieu_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "delta", delta);
+    rc_system_set_par(s, 1, "eps", eps);
+    rc_system_set_par(s, 2, "zeta", zeta);
+    rc_system_set_forcing_period(s, mathieu_period);
+    return s;
+}
+
+/* ---- x'' + c x' + x + x^3 = A (cos^3 t - c sin t): exact solution x = cos t at A = 1 ----
+ * The linear response about x = 0 is resonant (amplitude 2.5), so the first orbit is reached
+ * through the excitation homotopy in A. */
+static int exact_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double c = p[0], A = p[1], ct = cos(t);
+    f[0] = u[1];
+    f[1] = -c * u[1] - u[0] - u[0] * u[0] * u[0] + A * (ct * ct * ct - c * sin(t));
+    if (J) {
+        J[0] = 0;
+        J[1] = -1 - 3 * u[0] * u[0];
+        J[2] = 1;
+        J[3] = -c;
+    }
+    return 0;
+}
+static inline rc_system *sys_exact(void)
+{
+    rc_system *s = rc_system_create(2, 2);
+    rc_system_set_rhs(s, exact_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "c", 0.3);
+    rc_system_set_par(s, 1, "A", 1.0);
+    rc_system_set_excitation_par(s, 1);
+    rc_system_set_forcing_period(s, mathieu_period);
+    return s;
+}
+
+/* ---- Brusselator x' = a - (b+1) x + x^2 y, y' = b x - x^2 y: Hopf at b = 1 + a^2 ---- */
+static int bruss_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    double a = p[0], b = p[1], x = u[0], y = u[1];
+    f[0] = a - (b + 1) * x + x * x * y;
+    f[1] = b * x - x * x * y;
+    if (J) {
+        J[0] = -(b + 1) + 2 * x * y;
+        J[1] = b - 2 * x * y;
+        J[2] = x * x;
+        J[3] = -x * x;
+    }
+    return 0;
+}
+static int bruss_start(double t, const double *p, double *u, void *ctx)
+{
+    (void)t;
+    (void)ctx;
+    u[0] = p[0];
+    u[1] = p[1] / p[0];
+    return 0;
+}
+static inline rc_system *sys_brusselator(double a, double b)
+{
+    rc_system *s = rc_system_create(2, 2);
+    rc_system_set_rhs(s, bruss_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "a", a);
+    rc_system_set_par(s, 1, "b", b);
+    rc_system_set_start(s, bruss_start);
+    return s;
+}
+
+#endif

@@ -1,0 +1,555 @@
+/* Engine regression tests against known answers: Duffing folds and stability, Liouville,
+ * exact multipliers of linear systems (including a stiff one), Mathieu period doubling, order
+ * of accuracy, Hopf points and branch switching, restarts, independence of handles, and error
+ * paths. Tolerances are stated (and justified) next to each assertion. */
+#include "test_util.h"
+
+#include "systems.h"
+#include "../demos/duffing/duffing.c"
+
+static const char *const duffing_keys[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.5",
+                                           "NTST=40",         "NCOL=4",     "DSMAX=0.02",
+                                           NULL};
+
+/* First-harmonic amplitude of component 0 of a solution, by a 4096-point rectangle rule
+ * (spectrally accurate for a periodic signal). */
+static double first_harmonic(const rc_sol *s)
+{
+    double c = 0, sn = 0, u[8];
+    int M = 4096;
+    for (int i = 0; i < M; i++) {
+        double tau = (double)i / M;
+        rc_sol_eval(s, tau, u, NULL);
+        c += u[0] * cos(2 * M_PI * tau) * 2.0 / M;
+        sn += u[0] * sin(2 * M_PI * tau) * 2.0 / M;
+    }
+    return hypot(c, sn);
+}
+
+static void test_duffing_folds_and_stability(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    recorder r = {0};
+    r.keep_sols = 1;
+    int st = run_branch(sys, duffing_keys, &r, NULL, 0);
+    assert_int_equal(st, RC_DONE);
+    /* exactly two folds between omega 0.2 and 3 (duffing.json, shooting_folds) */
+    assert_int_equal(rec_count(&r, RC_PT_LP), 2);
+    rec_point *up = rec_find(&r, RC_PT_LP, 0), *lo = rec_find(&r, RC_PT_LP, 1);
+    /* fold frequencies to 1e-6 relative (the tolerance; measured ~2e-12) */
+    assert_rel(up->par[OMEGA], 2.211935317018751, 1e-6);
+    assert_rel(lo->par[OMEGA], 1.4386701455142763, 1e-6);
+    /* max|x| at the folds: monitor 0 is max(x); 1e-5 relative (the reference's digits) */
+    assert_rel(up->mon[0], 2.3159797108207556, 1e-5);
+    assert_rel(lo->mon[0], 0.6996717585289307, 1e-5);
+    /* one multiplier at +1 at each fold: 1e-5 (location tolerance EPSS squared away) */
+    for (int k = 0; k < 2; k++) {
+        rec_point *f = k ? lo : up;
+        double d = INFINITY;
+        for (int i = 0; i < f->nmult; i++)
+            d = fmin(d, hypot(f->mr[i] - 1, f->mi[i]));
+        assert_true(d < 1e-5);
+    }
+    /* the middle branch (strictly between the folds) is unstable, the outer ones stable */
+    int iu = (int)(up - r.p), il = (int)(lo - r.p);
+    for (int i = 0; i < r.n; i++) {
+        if (i == iu || i == il)
+            continue;
+        int middle = i > iu && i < il;
+        assert_int_equal(r.p[i].stable, !middle);
+    }
+    /* omega = 1.5: three orbits (upper stable, middle unstable, lower stable) */
+    assert_int_equal(rec_count(&r, RC_PT_UZ), 3);
+    const double a1[3] = {1.42215, 1.01181, 0.45179};
+    const int stab[3] = {1, 0, 1};
+    for (int k = 0; k < 3; k++) {
+        rec_point *u = rec_find(&r, RC_PT_UZ, k);
+        assert_rel(u->par[OMEGA], 1.5, 1e-12);
+        assert_int_equal(u->stable, stab[k]);
+        /* amplitudes given to 5 decimals in duffing.json: half a unit of the last digit */
+        assert_non_null(u->sol);
+        assert_true(fabs(first_harmonic(u->sol) - a1[k]) <= 5e-6 + 1e-9);
+    }
+    /* |mu|max of the unstable orbit: 2.1405 (5 digits): 5e-5 relative */
+    assert_rel(rec_find(&r, RC_PT_UZ, 1)->mu, 2.1405, 5e-5);
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
+/* det(monodromy) = exp(integral of trace df/du) = exp(-2 zeta T) at every point. */
+static void test_duffing_liouville(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    /* The discrete monodromy of Gauss collocation satisfies Liouville's formula to O(h^2NCOL):
+     * at NTST 40, NCOL 4 the worst point (omega = 0.2, T = 31) is 5e-7 off; NTST 60, NCOL 5
+     * brings every point below 1e-9. */
+    const char *const kv[] = {"parameter=omega", "STOP=0.2,3", "NTST=60", "NCOL=5",
+                              "DSMAX=0.02",      NULL};
+    recorder r = {0};
+    assert_int_equal(run_branch(sys, kv, &r, NULL, 0), RC_DONE);
+    assert_true(r.n > 300);
+    for (int i = 0; i < r.n; i++) {
+        double re = 1, im = 0;
+        for (int k = 0; k < r.p[i].nmult; k++) {
+            double a = re * r.p[i].mr[k] - im * r.p[i].mi[k];
+            im = re * r.p[i].mi[k] + im * r.p[i].mr[k];
+            re = a;
+        }
+        assert_rel(re, exp(-2 * 0.05 * r.p[i].period), 1e-9);
+        assert_true(fabs(im) <= 1e-12);
+    }
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
+/* Finite-difference Jacobians (the documented step rule) give the same branch. */
+static int duffing_rhs_noderiv(double t, const double *u, const double *p, double *f,
+                               double *dfdu, double *dfdp, void *ctx)
+{
+    (void)dfdu;
+    (void)dfdp;
+    return rhs(t, u, p, f, NULL, NULL, ctx);
+}
+
+static void test_finite_differences(void **state)
+{
+    (void)state;
+    rc_system *a = ridecont_system(), *b = ridecont_system();
+    rc_system_set_rhs(b, duffing_rhs_noderiv, 0);
+    /* Jacobians: central differences agree with the analytic ones to ~1e-10 relative */
+    rc_syswork *wa = rc_syswork_create(a), *wb = rc_syswork_create(b);
+    double p[NPAR], u[2] = {0.7313, -1.2417}, fa[2], fb[2], Ja[4], Jb[4], Pa[2], Pb[2];
+    rc_system_get_pars(a, p);
+    int ip = OMEGA;
+    rc_error e;
+    assert_int_equal(rc_system_eval(a, wa, 1.37, u, p, fa, Ja, 1, &ip, Pa, NULL, &e), 0);
+    assert_int_equal(rc_system_eval(b, wb, 1.37, u, p, fb, Jb, 1, &ip, Pb, NULL, &e), 0);
+    for (int k = 0; k < 4; k++)
+        assert_rel_floor(Jb[k], Ja[k], 1e-9, 1.0);
+    for (int k = 0; k < 2; k++)
+        assert_rel_floor(Pb[k], Pa[k], 1e-9, 1.0);
+    rc_syswork_free(wa);
+    rc_syswork_free(wb);
+    /* and the same folds: to 1e-8 relative (Newton converges to the same discrete solution;
+     * only the tangent and step sequence feel the 1e-10 Jacobian error) */
+    recorder ra = {0}, rb = {0};
+    assert_int_equal(run_branch(a, duffing_keys, &ra, NULL, 0), RC_DONE);
+    assert_int_equal(run_branch(b, duffing_keys, &rb, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&rb, RC_PT_LP), 2);
+    for (int k = 0; k < 2; k++)
+        assert_rel(rec_find(&rb, RC_PT_LP, k)->par[OMEGA], rec_find(&ra, RC_PT_LP, k)->par[OMEGA],
+                   1e-8);
+    rec_free(&ra);
+    rec_free(&rb);
+    rc_system_free(a);
+    rc_system_free(b);
+}
+
+/* Damped linear oscillators: multipliers exp(lambda T) (quarter_car_linear.json,
+ * floquet_linear) to 1e-8 relative. */
+static void test_linear_multipliers(void **state)
+{
+    (void)state;
+    const double cases[4][3] = {{0.05, 1.0, 1.0}, {0.05, 1.0, 2.0}, {0.2, 3 * M_PI, 2 * M_PI},
+                                {0.0, 1.0, 1.3}};
+    for (int c = 0; c < 4; c++) {
+        rc_system *s = sys_linear(cases[c][0], cases[c][1], cases[c][2]);
+        const char *const kv[] = {"NMX=0", "NTST=40", "NCOL=4", NULL};
+        recorder r = {0};
+        assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+        assert_int_equal(r.n, 1);
+        double z = cases[c][0], wn = cases[c][1], T = 2 * M_PI / cases[c][2];
+        double re = exp(-z * wn * T), ang = wn * sqrt(1 - z * z) * T;
+        /* both multipliers: modulus and (for the complex pair) the argument */
+        for (int k = 0; k < 2; k++) {
+            double mod = hypot(r.p[0].mr[k], r.p[0].mi[k]);
+            assert_rel(mod, re, 1e-8);
+            double got = atan2(fabs(r.p[0].mi[k]), r.p[0].mr[k]);
+            double want = atan2(fabs(sin(ang)), cos(ang));
+            assert_rel_floor(got, want, 1e-8, 1.0);
+        }
+        rec_free(&r);
+        rc_system_free(s);
+    }
+}
+
+/* A stiff coupled system: multipliers spread over > 20 decades; every multiplier above
+ * 1e-14 * max must be right to 1e-6 relative (the periodic Schur method keeps small
+ * multipliers accurate; an explicit product would lose those below ~1e-10). */
+static void test_stiff_multipliers(void **state)
+{
+    (void)state;
+    static stiff_ctx ctx;
+    /* Re(lambda) T = -0.314, -28.9, -60.0 at T = 2 pi */
+    const double zeta[3] = {0.05, 0.5766, 0.2387}, wn[3] = {1.0, 8.0, 40.0};
+    rc_system *s = sys_stiff(&ctx, zeta, wn);
+    const char *const kv[] = {"NMX=0", "NTST=200", "NCOL=4", NULL};
+    recorder r = {0};
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    double T = 2 * M_PI, mx = 0, mn = INFINITY;
+    for (int k = 0; k < 6; k++) {
+        double m = hypot(r.p[0].mr[k], r.p[0].mi[k]);
+        mx = fmax(mx, m);
+        mn = fmin(mn, m);
+    }
+    assert_true(mx / mn > 1e20);
+    /* exact: exp(lambda_k T), matched by modulus */
+    double ex[6];
+    for (int k = 0; k < 6; k++)
+        ex[k] = exp(ctx.lam_re[k] * T);
+    int checked = 0;
+    for (int k = 0; k < 6; k++) {
+        double m = hypot(r.p[0].mr[k], r.p[0].mi[k]);
+        if (m <= 1e-14 * mx)
+            continue;
+        double best = INFINITY;
+        for (int i = 0; i < 6; i++)
+            best = fmin(best, fabs(m - ex[i]) / ex[i]);
+        assert_true(best <= 1e-6);
+        checked++;
+    }
+    assert_int_equal(checked, 4); /* the slow and the middle pair */
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* Mathieu: the trivial solution loses stability through a multiplier -1 on the boundaries of
+ * the first tongue (mathieu.json, pd_tongue: delta_lo/hi_floquet) — located to 1e-7. */
+static void test_mathieu_pd(void **state)
+{
+    (void)state;
+    const double eps[3] = {0.1, 0.5, 1.0};
+    const double lo[3] = {0.19878096702098144, -0.027562204247954886, -0.3476691253062536};
+    const double hi[3] = {0.2987185148011215, 0.46477701812862426, 0.5947999701222103};
+    for (int c = 0; c < 3; c++) {
+        rc_system *s = sys_mathieu(lo[c] - 0.1, eps[c], 0.0);
+        char stop[64];
+        snprintf(stop, sizeof stop, "STOP=%.17g", hi[c] + 0.1);
+        /* an undamped Hill equation has its multipliers on the unit circle outside the
+         * tongue, so only PD is detected (TR would be degenerate) */
+        const char *const kv[] = {"parameter=delta", stop, "detect=PD", "NTST=40", "NCOL=4",
+                                  "DSMAX=0.02",      "EPSS=1e-9", NULL};
+        recorder r = {0};
+        assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+        assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+        /* boundaries to 1e-7 absolute in delta (the tolerance) */
+        assert_true(fabs(rec_find(&r, RC_PT_PD, 0)->par[0] - lo[c]) < 1e-7);
+        assert_true(fabs(rec_find(&r, RC_PT_PD, 1)->par[0] - hi[c]) < 1e-7);
+        /* inside the tongue the trivial solution is unstable, outside (neutrally) not */
+        rec_free(&r);
+        rc_system_free(s);
+    }
+}
+
+/* With damping the period-doubling test is det(M + I) = 0 (not trace = -2): at the located
+ * PD, 1 + trace + det vanishes and a real multiplier sits at -1 while trace != -2. */
+static void test_mathieu_damped(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(-0.08, 0.5, 0.05);
+    const char *const kv[] = {"parameter=delta", "STOP=0.6", "NTST=40", "NCOL=4",
+                              "DSMAX=0.02",      "EPSS=1e-9", NULL};
+    recorder r = {0};
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+    for (int k = 0; k < 2; k++) {
+        rec_point *p = rec_find(&r, RC_PT_PD, k);
+        double tr = p->mr[0] + p->mr[1];
+        double det = p->mr[0] * p->mr[1] - p->mi[0] * p->mi[1];
+        /* det(M) = exp(-2 zeta 2 pi) by Liouville (1e-9), det(M + I) = 0 (1e-7) */
+        assert_rel(det, exp(-2 * 0.05 * 2 * M_PI), 1e-9);
+        assert_true(fabs(1 + tr + det) < 1e-7);
+        assert_true(fabs(tr + 2) > 0.1);
+        double d = fmin(hypot(p->mr[0] + 1, p->mi[0]), hypot(p->mr[1] + 1, p->mi[1]));
+        assert_true(d < 1e-6);
+    }
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* Mesh-point error h^(2 NCOL) on a problem with the exact solution x = cos t. */
+static double mesh_error(int ntst, int ncol)
+{
+    rc_system *s = sys_exact();
+    char a[32], b[32];
+    snprintf(a, sizeof a, "NTST=%d", ntst);
+    snprintf(b, sizeof b, "NCOL=%d", ncol);
+    const char *const kv[] = {"NMX=0", a, b, NULL};
+    recorder r = {0};
+    r.keep_sols = 2;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    const rc_sol *sol = r.p[0].sol;
+    double err = 0;
+    for (int j = 0; j <= sol->ntst; j++) {
+        double tau = sol->mesh[j], t = 2 * M_PI * tau;
+        const double *u = sol->u + (size_t)j * sol->ncol * 2;
+        err = fmax(err, fmax(fabs(u[0] - cos(t)), fabs(u[1] + sin(t))));
+    }
+    rec_free(&r);
+    rc_system_free(s);
+    return err;
+}
+
+static void test_order_of_accuracy(void **state)
+{
+    (void)state;
+    /* meshes in the asymptotic range and with errors well above rounding (> 1e-12) */
+    const int meshes[4][3] = {{16, 32, 64}, {16, 32, 64}, {8, 16, 32}, {8, 12, 16}};
+    for (int ncol = 2; ncol <= 5; ncol++) {
+        const int *m = meshes[ncol - 2];
+        double x[3], y[3];
+        for (int k = 0; k < 3; k++) {
+            x[k] = log(1.0 / m[k]);
+            y[k] = log(mesh_error(m[k], ncol));
+        }
+        /* least-squares slope of log(error) against log(h) */
+        double mx = (x[0] + x[1] + x[2]) / 3, my = (y[0] + y[1] + y[2]) / 3, sxy = 0, sxx = 0;
+        for (int k = 0; k < 3; k++) {
+            sxy += (x[k] - mx) * (y[k] - my);
+            sxx += (x[k] - mx) * (x[k] - mx);
+        }
+        double slope = sxy / sxx;
+        print_message("NCOL %d: mesh-point error slope %.3f (theory %d)\n", ncol, slope,
+                      2 * ncol);
+        /* within 0.3 of 2 NCOL (the tolerance) */
+        assert_true(fabs(slope - 2 * ncol) <= 0.3);
+    }
+}
+
+/* Brusselator: Hopf at b = 1 + a^2 with omega0 = a; the emanating orbits' period tends to
+ * 2 pi / a. */
+static void test_hopf_and_switch(void **state)
+{
+    (void)state;
+    double a = 1.5, b_hopf = 1 + a * a, T0 = 2 * M_PI / a;
+    rc_system *s = sys_brusselator(a, 2.0);
+    const char *const kv[] = {"parameter=b", "STOP=4", "DSMAX=0.05", "EPSS=1e-10", NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&r, RC_PT_HB), 1);
+    rec_point *hb = rec_find(&r, RC_PT_HB, 0);
+    /* located to 1e-8 of the analytic value (the tolerance) */
+    assert_true(fabs(hb->par[1] - b_hopf) < 1e-8);
+    /* the equilibrium is stable before and unstable after */
+    assert_int_equal(r.p[0].stable, 1);
+    assert_int_equal(r.p[r.n - 1].stable, 0);
+    /* periodic orbits from the Hopf point */
+    rc_cont *c = rc_cont_create(s);
+    const char *const kv2[] = {"problem=autonomous", "parameter=b", "NMX=30", "DS=0.01",
+                               "DSMAX=0.05",         "NTST=30",     NULL};
+    set_keys(c, kv2);
+    assert_int_equal(rc_cont_set_restart(c, hb->sol, RC_PT_HB), RC_OK);
+    recorder o = {0};
+    rc_cont_set_callback(c, rec_cb, &o);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    rc_cont_free(c);
+    assert_true(o.n > 10);
+    /* the first point is the Hopf point itself with period 2 pi / omega0 */
+    assert_rel(o.p[0].period, T0, 1e-12);
+    /* amplitude grows along the branch, the period departs from T0 like amplitude^2:
+     * extrapolating T(amp^2) linearly from the first two orbits hits T0 within 1e-5 */
+    double a1 = o.p[1].l2 - o.p[0].l2, a2 = o.p[2].l2 - o.p[0].l2;
+    assert_true(a1 > 0 && a2 > a1);
+    double A1 = 0, A2 = 0;
+    for (int k = 1; k <= 2; k++) {
+        /* the orbit's amplitude: max of x minus min of x (monitors 0, 1) */
+        double amp = o.p[k].mon[0] - o.p[k].mon[1];
+        if (k == 1)
+            A1 = amp * amp;
+        else
+            A2 = amp * amp;
+    }
+    double T1 = o.p[1].period, T2 = o.p[2].period;
+    double Tint = T1 - (T2 - T1) / (A2 - A1) * A1;
+    assert_rel(Tint, T0, 1e-5);
+    assert_rel(T1, T0, 1e-2);
+    /* a supercritical Hopf: the orbits are stable */
+    assert_int_equal(o.p[5].stable, 1);
+    rec_free(&o);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* Restarting from a labelled point reproduces the branch (here: the second fold). */
+static void test_restart_reproduces(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    const char *const kv[] = {"parameter=omega", "STOP=0.2,3", "NTST=40", "NCOL=4",
+                              "DSMAX=0.02",      "NPR=100",    NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(sys, kv, &r, NULL, 0), RC_DONE);
+    rec_point *up = rec_find(&r, RC_PT_LP, 0), *lo = rec_find(&r, RC_PT_LP, 1);
+    /* a labelled regular point between the folds */
+    rec_point *start = NULL;
+    for (int i = (int)(up - r.p) + 1; i < (int)(lo - r.p); i++)
+        if (r.p[i].label > 0 && r.p[i].type == RC_PT_NONE) {
+            start = &r.p[i];
+            break;
+        }
+    assert_non_null(start);
+    rc_cont *c = rc_cont_create(sys);
+    const char *const kv2[] = {"parameter=omega", "STOP=0.2,3", "NTST=40", "NCOL=4",
+                               "DSMAX=0.02",      "DS=-0.01",   NULL};
+    set_keys(c, kv2);
+    assert_int_equal(rc_cont_set_restart(c, start->sol, start->type), RC_OK);
+    recorder q = {0};
+    rc_cont_set_callback(c, rec_cb, &q);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    rc_cont_free(c);
+    /* the restart point itself is the stored solution: same parameter to 1e-12 */
+    assert_rel(q.p[0].par[OMEGA], start->par[OMEGA], 1e-12);
+    assert_rel(q.p[0].l2, start->l2, 1e-10);
+    /* continuing with DS < 0 from the middle branch reaches the lower fold again: same
+     * location to 1e-9 relative */
+    assert_int_equal(rec_count(&q, RC_PT_LP), 1);
+    assert_rel(rec_find(&q, RC_PT_LP, 0)->par[OMEGA], lo->par[OMEGA], 1e-9);
+    rec_free(&q);
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
+/* Two continuations stepped alternately in one process give exactly what each gives alone. */
+static void test_two_continuations(void **state)
+{
+    (void)state;
+    rc_system *s1 = ridecont_system(), *s2 = ridecont_system();
+    rc_system_set_par(s2, FORCE, "F", 0.3);
+    recorder alone1 = {0}, alone2 = {0}, both1 = {0}, both2 = {0};
+    assert_int_equal(run_branch(s1, duffing_keys, &alone1, NULL, 0), RC_DONE);
+    assert_int_equal(run_branch(s2, duffing_keys, &alone2, NULL, 0), RC_DONE);
+    rc_cont *a = rc_cont_create(s1), *b = rc_cont_create(s2);
+    set_keys(a, duffing_keys);
+    set_keys(b, duffing_keys);
+    rc_cont_set_callback(a, rec_cb, &both1);
+    rc_cont_set_callback(b, rec_cb, &both2);
+    int sa = rc_cont_start(a), sb = rc_cont_start(b);
+    while (sa == RC_OK || sb == RC_OK) {
+        if (sa == RC_OK)
+            sa = rc_cont_step(a);
+        if (sb == RC_OK)
+            sb = rc_cont_step(b);
+    }
+    assert_int_equal(both1.n, alone1.n);
+    assert_int_equal(both2.n, alone2.n);
+    for (int i = 0; i < both1.n; i++) {
+        assert_true(both1.p[i].par[OMEGA] == alone1.p[i].par[OMEGA]);
+        assert_true(both1.p[i].l2 == alone1.p[i].l2);
+    }
+    for (int i = 0; i < both2.n; i++)
+        assert_true(both2.p[i].mu == alone2.p[i].mu);
+    rc_cont_free(a);
+    rc_cont_free(b);
+    rec_free(&alone1);
+    rec_free(&alone2);
+    rec_free(&both1);
+    rec_free(&both2);
+    rc_system_free(s1);
+    rc_system_free(s2);
+}
+
+/* ---- error paths ---- */
+static void test_bad_keys(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_cont *c = rc_cont_create(sys);
+    assert_int_equal(rc_cont_set(c, "NOSUCH", "1"), RC_ERR_CONFIG);
+    assert_non_null(strstr(rc_errmsg(c), "NOSUCH"));
+    assert_int_equal(rc_cont_set(c, "NTST", "0"), RC_ERR_CONFIG);
+    assert_non_null(strstr(rc_errmsg(c), "NTST"));
+    assert_int_equal(rc_cont_set(c, "NTST", "-3"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "NCOL", "8"), RC_ERR_CONFIG);
+    assert_non_null(strstr(rc_errmsg(c), "between 2 and 7"));
+    assert_int_equal(rc_cont_set(c, "NCOL", "1"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "DS", "0"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "DSMAX", "abc"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "parameter", "nonexistent"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "UZR", "omega=1, bogus=2"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "detect", "LP, XX"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "omega", "1.0x"), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set(c, "omega", "0.7"), RC_OK);
+    /* no continuation parameter: a clear error, no point reported */
+    recorder r = {0};
+    rc_cont_set_callback(c, rec_cb, &r);
+    assert_int_equal(rc_cont_start(c), RC_ERR_CONFIG);
+    assert_non_null(strstr(rc_errmsg(c), "parameter"));
+    assert_int_equal(r.n, 0);
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
+/* A right-hand side that returns NaN beyond omega = 1: the branch ends with an MX point and
+ * the reason; no point carries a non-finite value. */
+static int nan_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
+                   double *dfdp, void *ctx)
+{
+    rhs(t, u, p, f, dfdu, dfdp, ctx);
+    if (p[OMEGA] > 1.0)
+        f[1] = sqrt(-1.0 - p[OMEGA]);
+    return 0;
+}
+
+static void test_nan_rhs_ends_with_mx(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_system_set_rhs(sys, nan_rhs, RC_DERIV_DFDU);
+    recorder r = {0};
+    char err[1024];
+    assert_int_equal(run_branch(sys, duffing_keys, &r, err, sizeof err), RC_DONE);
+    assert_true(r.n > 10);
+    rec_point *last = &r.p[r.n - 1];
+    assert_int_equal(last->type, RC_PT_MX);
+    assert_true(last->par[OMEGA] <= 1.0);
+    assert_non_null(strstr(err, "non-finite"));
+    for (int i = 0; i < r.n; i++) {
+        assert_true(isfinite(r.p[i].l2) && isfinite(r.p[i].mu));
+        for (int k = 0; k < r.p[i].nmon; k++)
+            assert_true(isfinite(r.p[i].mon[k]));
+    }
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
+/* Newton that cannot converge (one iteration allowed on a nonlinear problem) halves the step
+ * down to DSMIN and ends the branch with MX and the reason. */
+static void test_dsmin_failure(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    const char *const kv[] = {"parameter=omega", "STOP=3", "ITNW=1", "NWTN=1", "DSMIN=1e-3",
+                              "EPSU=1e-14",      "EPSL=1e-14", NULL};
+    recorder r = {0};
+    char err[1024];
+    assert_int_equal(run_branch(sys, kv, &r, err, sizeof err), RC_DONE);
+    assert_int_equal(r.p[r.n - 1].type, RC_PT_MX);
+    assert_non_null(strstr(err, "DSMIN"));
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_duffing_folds_and_stability),
+        cmocka_unit_test(test_duffing_liouville),
+        cmocka_unit_test(test_finite_differences),
+        cmocka_unit_test(test_linear_multipliers),
+        cmocka_unit_test(test_stiff_multipliers),
+        cmocka_unit_test(test_mathieu_pd),
+        cmocka_unit_test(test_mathieu_damped),
+        cmocka_unit_test(test_order_of_accuracy),
+        cmocka_unit_test(test_hopf_and_switch),
+        cmocka_unit_test(test_restart_reproduces),
+        cmocka_unit_test(test_two_continuations),
+        cmocka_unit_test(test_bad_keys),
+        cmocka_unit_test(test_nan_rhs_ends_with_mx),
+        cmocka_unit_test(test_dsmin_failure),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

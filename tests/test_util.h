@@ -1,0 +1,145 @@
+/* Shared helpers for the cmocka tests: relative comparisons with stated tolerances and a
+ * recorder that keeps every point of a continuation run. */
+#ifndef RC_TEST_UTIL_H
+#define RC_TEST_UTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "ridecont.h"
+
+/* |a - b| <= tol * max(|b|, floor): fails with both values and the tolerance. */
+#define assert_rel(a, b, tol) assert_rel_((a), (b), (tol), 1e-300, #a, __FILE__, __LINE__)
+#define assert_rel_floor(a, b, tol, floor)                                                     \
+    assert_rel_((a), (b), (tol), (floor), #a, __FILE__, __LINE__)
+
+static inline void assert_rel_(double a, double b, double tol, double floor_, const char *what,
+                               const char *file, int line)
+{
+    double scale = fmax(fabs(b), floor_);
+    double err = fabs(a - b) / scale;
+    if (!(err <= tol)) {
+        print_error("%s = %.15g, expected %.15g: relative error %.3g > tolerance %.3g\n", what,
+                    a, b, err, tol);
+        _fail(file, line);
+    }
+}
+
+/* Every point of a run. */
+typedef struct rec_point {
+    int type, label, stable, pt;
+    double par[16], period, l2, mu;
+    double mr[16], mi[16];
+    int nmult;
+    double mon[32];
+    int nmon;
+    rc_sol *sol;
+} rec_point;
+
+typedef struct recorder {
+    rec_point *p;
+    int n, cap;
+    int keep_sols;
+} recorder;
+
+static inline int rec_cb(const rc_point *p, void *ctx)
+{
+    recorder *r = ctx;
+    if (r->n == r->cap) {
+        r->cap = r->cap ? 2 * r->cap : 256;
+        r->p = realloc(r->p, sizeof *r->p * (size_t)r->cap);
+    }
+    rec_point *q = &r->p[r->n++];
+    memset(q, 0, sizeof *q);
+    q->type = p->type;
+    q->label = p->label;
+    q->stable = p->stable;
+    q->pt = p->pt;
+    for (int i = 0; i < p->npar && i < 16; i++)
+        q->par[i] = p->par[i];
+    q->period = p->period;
+    q->l2 = p->l2;
+    q->mu = p->mu;
+    q->nmult = p->nmult < 16 ? p->nmult : 16;
+    for (int i = 0; i < q->nmult; i++) {
+        q->mr[i] = p->mult_re[i];
+        q->mi[i] = p->mult_im[i];
+    }
+    q->nmon = p->nmon < 32 ? p->nmon : 32;
+    for (int i = 0; i < q->nmon; i++)
+        q->mon[i] = p->mon[i];
+    if (r->keep_sols == 2 || (r->keep_sols && p->label > 0))
+        q->sol = rc_sol_copy(p->sol);
+    return 0;
+}
+
+static inline void rec_free(recorder *r)
+{
+    for (int i = 0; i < r->n; i++)
+        rc_sol_free(r->p[i].sol);
+    free(r->p);
+    memset(r, 0, sizeof *r);
+}
+
+static inline int rec_count(const recorder *r, int type)
+{
+    int k = 0;
+    for (int i = 0; i < r->n; i++)
+        k += r->p[i].type == type;
+    return k;
+}
+
+/* i-th point of a type (0-based), or NULL. */
+static inline rec_point *rec_find(recorder *r, int type, int i)
+{
+    for (int k = 0; k < r->n; k++)
+        if (r->p[k].type == type && i-- == 0)
+            return &r->p[k];
+    return NULL;
+}
+
+/* Sets run keys from "KEY=VALUE" strings; NULL-terminated. */
+static inline void set_keys(rc_cont *c, const char *const *kv)
+{
+    for (; *kv; kv++) {
+        char key[64];
+        const char *eq = strchr(*kv, '=');
+        snprintf(key, sizeof key, "%.*s", (int)(eq - *kv), *kv);
+        int st = rc_cont_set(c, key, eq + 1);
+        if (st)
+            print_error("rc_cont_set(%s): %s\n", *kv, rc_errmsg(c));
+        assert_int_equal(st, RC_OK);
+    }
+}
+
+/* Runs a whole branch and returns the final status. */
+static inline int run_branch(const rc_system *sys, const char *const *kv, recorder *r,
+                             char *errbuf, size_t errlen)
+{
+    rc_cont *c = rc_cont_create(sys);
+    assert_non_null(c);
+    set_keys(c, kv);
+    rc_cont_set_callback(c, rec_cb, r);
+    int st = rc_cont_run(c);
+    if (errbuf)
+        snprintf(errbuf, errlen, "%s", rc_errmsg(c));
+    rc_cont_free(c);
+    return st;
+}
+
+/* Path of a file in ../shared/reference (or $RIDECONT_SHARED/reference). */
+static inline const char *shared_path(const char *rel, char *buf, size_t len)
+{
+    const char *e = getenv("RIDECONT_SHARED");
+    snprintf(buf, len, "%s/%s", e && *e ? e : "../shared", rel);
+    return buf;
+}
+
+#endif

@@ -1,0 +1,33 @@
+#!/bin/sh
+# Installs the Debian packages ridecont needs to build, test and plot (idempotent: only what
+# is missing is installed). With --check it only reports and exits 1 when something is missing.
+set -eu
+PKGS="gcc make libc6-dev pkg-config libopenblas-dev liblapack-dev libslicot-dev libfftw3-dev
+libsundials-dev libnlopt-dev libinih-dev libcmocka-dev gnuplot-nox"
+missing=""
+for p in $PKGS; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing="$missing $p"
+    fi
+done
+if [ -z "$missing" ]; then
+    [ "${1:-}" = --check ] || echo "deps: all packages are installed"
+    exit 0
+fi
+if [ "${1:-}" = --check ]; then
+    echo "deps: missing:$missing"
+    exit 1
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then
+        SUDO="sudo"
+    else
+        echo "deps: need root (or sudo) to install:$missing" >&2
+        exit 1
+    fi
+fi
+echo "deps: installing$missing"
+$SUDO apt-get update -q
+# shellcheck disable=SC2086
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends $missing
