@@ -174,6 +174,13 @@ int rc_system_set_output_weight(rc_system *sys, int index, rc_weight_fn weight, 
  * used to reach the first forced orbit by continuation when Newton from the linear response
  * fails. */
 int rc_system_set_excitation_par(rc_system *sys, int index);
+/* Units, for file headers and plot axes ("Hz", "m/s^2"; copied; "" = none). The time unit is
+ * that of t (vehicle models use "s"); it labels periods and fixes the frequency unit of output
+ * weightings (1/time unit). */
+int rc_system_set_par_unit(rc_system *sys, int index, const char *unit);
+int rc_system_set_output_unit(rc_system *sys, int index, const char *unit);
+int rc_system_set_time_unit(rc_system *sys, const char *unit);
+
 /* The user pointer passed to every callback; borrowed unless `destroy` is non-NULL, in which
  * case rc_system_free calls destroy(ctx). */
 int rc_system_set_context(rc_system *sys, void *ctx, void (*destroy)(void *ctx));
@@ -188,6 +195,10 @@ double rc_system_par_value(const rc_system *sys, int index);
 const char *rc_system_state_name(const rc_system *sys, int index);
 const char *rc_system_output_name(const rc_system *sys, int index);
 int rc_system_output_weighted(const rc_system *sys, int index);
+/* Units ("" when not set; never NULL). */
+const char *rc_system_par_unit(const rc_system *sys, int index);
+const char *rc_system_output_unit(const rc_system *sys, int index);
+const char *rc_system_time_unit(const rc_system *sys);
 int rc_system_is_forced(const rc_system *sys);
 int rc_system_excitation_par(const rc_system *sys);
 /* Index of the parameter called `name` (case-insensitive), or -1. */

@@ -12,6 +12,7 @@ struct rc_system {
     int n, npar;
     char *name;
     char **par_names;
+    char **par_units;
     double *par_values;
     char **state_names;
     rc_rhs_fn rhs;
@@ -20,6 +21,8 @@ struct rc_system {
     rc_start_fn start;
     int nout;
     char **out_names;
+    char **out_units;
+    char *time_unit;
     rc_output_fn out_fn;
     rc_weight_fn *weights;
     void **wctx;
@@ -71,8 +74,11 @@ rc_system *rc_system_create(int n, int npar)
     s->name = rc_strdup("system");
     s->par_names = default_names("p", npar);
     s->par_values = rc_calloc((size_t)npar, sizeof(double));
+    s->par_units = rc_calloc((size_t)npar, sizeof(char *));
     s->state_names = default_names("u", n);
-    if (!s->name || !s->par_names || !s->par_values || !s->state_names) {
+    s->time_unit = rc_strdup("");
+    if (!s->name || !s->par_names || !s->par_values || !s->state_names || !s->par_units ||
+        !s->time_unit) {
         rc_system_free(s);
         return NULL;
     }
@@ -87,9 +93,12 @@ void rc_system_free(rc_system *s)
         s->destroy(s->ctx);
     free(s->name);
     free_names(s->par_names, s->npar);
+    free_names(s->par_units, s->npar);
     free(s->par_values);
     free_names(s->state_names, s->n);
     free_names(s->out_names, s->nout);
+    free_names(s->out_units, s->nout);
+    free(s->time_unit);
     free(s->weights);
     free(s->wctx);
     free(s);
@@ -202,10 +211,12 @@ int rc_system_set_outputs(rc_system *s, int nout, const char *const *names, rc_o
     if (nout < 0 || (nout > 0 && (!names || !fn)))
         return RC_ERR(&s->err, RC_ERR_ARG, "outputs need a count >= 0, names and a function");
     char **v = rc_calloc((size_t)nout, sizeof *v);
+    char **un = rc_calloc((size_t)nout, sizeof *un);
     rc_weight_fn *w = rc_calloc((size_t)nout, sizeof *w);
     void **wc = rc_calloc((size_t)nout, sizeof *wc);
-    if (!v || !w || !wc) {
+    if (!v || !w || !wc || !un) {
         free(v);
+        free(un);
         free(w);
         free(wc);
         return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
@@ -214,16 +225,19 @@ int rc_system_set_outputs(rc_system *s, int nout, const char *const *names, rc_o
         if (!valid_name(names[i]) || !(v[i] = rc_strdup(names[i]))) {
             const char *bad = names[i] ? names[i] : "(null)";
             free_names(v, nout);
+            free(un);
             free(w);
             free(wc);
             return RC_ERR(&s->err, RC_ERR_ARG, "invalid output name '%s'", bad);
         }
     }
     free_names(s->out_names, s->nout);
+    free_names(s->out_units, s->nout);
     free(s->weights);
     free(s->wctx);
     s->nout = nout;
     s->out_names = v;
+    s->out_units = un;
     s->out_fn = nout ? fn : NULL;
     s->weights = w;
     s->wctx = wc;
@@ -240,6 +254,59 @@ int rc_system_set_output_weight(rc_system *s, int index, rc_weight_fn weight, vo
     s->wctx[index] = wctx;
     return RC_OK;
 }
+
+static int set_unit(rc_system *s, char **slot, const char *unit)
+{
+    if (!unit)
+        unit = "";
+    for (const char *c = unit; *c; c++)
+        if (*c == ' ' || *c == '\t')
+            return RC_ERR(&s->err, RC_ERR_ARG, "a unit has no blanks ('%s')", unit);
+    char *d = rc_strdup(unit);
+    if (!d)
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    free(*slot);
+    *slot = d;
+    return RC_OK;
+}
+
+int rc_system_set_par_unit(rc_system *s, int index, const char *unit)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (index < 0 || index >= s->npar)
+        return RC_ERR(&s->err, RC_ERR_ARG, "parameter index %d outside 0..%d", index,
+                      s->npar - 1);
+    return set_unit(s, &s->par_units[index], unit);
+}
+
+int rc_system_set_output_unit(rc_system *s, int index, const char *unit)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (index < 0 || index >= s->nout)
+        return RC_ERR(&s->err, RC_ERR_ARG, "output index %d outside 0..%d", index, s->nout - 1);
+    return set_unit(s, &s->out_units[index], unit);
+}
+
+int rc_system_set_time_unit(rc_system *s, const char *unit)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    return set_unit(s, &s->time_unit, unit);
+}
+
+const char *rc_system_par_unit(const rc_system *s, int i)
+{
+    return (s && i >= 0 && i < s->npar && s->par_units[i]) ? s->par_units[i] : "";
+}
+
+const char *rc_system_output_unit(const rc_system *s, int i)
+{
+    return (s && s->nout && i >= 0 && i < s->nout && s->out_units[i]) ? s->out_units[i] : "";
+}
+
+const char *rc_system_time_unit(const rc_system *s) { return s ? s->time_unit : ""; }
 
 int rc_system_set_excitation_par(rc_system *s, int index)
 {

@@ -23,6 +23,10 @@ int rc_cli_mkdirs(const char *path);
 /* Applies "NAME=VALUE" to a continuation. */
 int rc_cli_apply_set(rc_cont *c, const char *arg);
 
+/* The `model` key (nonlinear | linear) from [run] or a --set, into opt->linear. */
+int rc_cli_model_key(rc_conf *conf, const char *const *sets, int nsets, rc_model_options *opt,
+                     rc_error *err);
+
 int rc_cli_run(int argc, char **argv);
 int rc_cli_modes(int argc, char **argv);
 int rc_cli_plot(int argc, char **argv);

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -92,6 +93,32 @@ int rc_cli_apply_set(rc_cont *c, const char *arg)
     if (st)
         rc_cli_error("--set %s: %s", arg, rc_errmsg(c));
     return st;
+}
+
+static int model_word(const char *v, int *linear)
+{
+    if (!rc_strcasecmp(v, "linear"))
+        *linear = 1;
+    else if (!rc_strcasecmp(v, "nonlinear"))
+        *linear = 0;
+    else
+        return -1;
+    return 0;
+}
+
+int rc_cli_model_key(rc_conf *conf, const char *const *sets, int nsets, rc_model_options *opt,
+                     rc_error *err)
+{
+    rc_conf_sec *run = rc_conf_find(conf, "run", NULL);
+    rc_conf_kv *kv = run ? rc_conf_get(run, "model") : NULL;
+    if (kv && model_word(kv->value, &opt->linear))
+        return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: [run]: model = '%s' is not linear or nonlinear",
+                      conf->path, kv->line, kv->value);
+    for (int i = 0; i < nsets; i++)
+        if (!strncasecmp(sets[i], "model=", 6) && model_word(sets[i] + 6, &opt->linear))
+            return RC_ERR(err, RC_ERR_CONFIG, "--set %s: expected model=linear or model=nonlinear",
+                          sets[i]);
+    return RC_OK;
 }
 
 static void usage(FILE *f)

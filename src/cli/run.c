@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -224,8 +225,14 @@ int rc_cli_run(int argc, char **argv)
     }
     char incdir[4096];
     rc_cli_include_dir(incdir, sizeof incdir);
+    rc_model_options mopt = {incdir, 0};
+    if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
+        rc_cli_error("%s", err.msg);
+        rc_conf_free(conf);
+        return RC_EXIT_INPUT;
+    }
     char *log = NULL;
-    rc_model *model = rc_model_load(conf, incdir, &log, &err);
+    rc_model *model = rc_model_load(conf, &mopt, &log, &err);
     if (!model) {
         if (log) {
             fputs(log, stderr);
@@ -249,6 +256,8 @@ int rc_cli_run(int argc, char **argv)
     for (int k = 0; run && k < run->nkv; k++) {
         rc_conf_kv *kv = &run->kv[k];
         kv->used = 1;
+        if (!rc_strcasecmp(kv->key, "model"))
+            continue; /* consumed by rc_cli_model_key */
         if (rc_cont_set(c, kv->key, kv->value)) {
             rc_cli_error("%s:%d: [run]: %s", conf->path, kv->line, rc_errmsg(c));
             code = RC_EXIT_INPUT;
@@ -261,7 +270,7 @@ int rc_cli_run(int argc, char **argv)
         goto out;
     }
     for (int i = 0; i < nsets; i++)
-        if (rc_cli_apply_set(c, sets[i])) {
+        if (strncasecmp(sets[i], "model=", 6) && rc_cli_apply_set(c, sets[i])) {
             code = RC_EXIT_INPUT;
             goto out;
         }

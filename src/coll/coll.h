@@ -180,6 +180,8 @@ void rc_monitor_free(rc_monitor *m);
 int rc_monitor_count(const rc_monitor *m);
 /* Column name of monitor k ("max(x)"); valid while m lives. */
 const char *rc_monitor_name(const rc_monitor *m, int k);
+/* The output index monitor k reduces. */
+int rc_monitor_output(const rc_monitor *m, int k);
 /* Computes the monitors of X. max/min come from a dense evaluation of the polynomials refined
  * by golden-section search; rms from Gauss quadrature; wrms from the DFT of the periodic
  * signal weighted by the output's frequency weighting. l2 (may be NULL) receives the L2 norm

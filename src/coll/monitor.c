@@ -89,6 +89,11 @@ void rc_monitor_free(rc_monitor *m)
 
 int rc_monitor_count(const rc_monitor *m) { return m ? m->count : 0; }
 
+int rc_monitor_output(const rc_monitor *m, int k)
+{
+    return (m && k >= 0 && k < m->count) ? m->out[k] : -1;
+}
+
 const char *rc_monitor_name(const rc_monitor *m, int k)
 {
     return (m && k >= 0 && k < m->count) ? m->names[k] : NULL;

@@ -21,6 +21,8 @@ struct rc_output {
     int header_done;
     int kind, icp, nmon;
     char **monnames;
+    int *monout;
+    double *ybuf;
     char note[1024];
 };
 
@@ -116,13 +118,17 @@ rc_output *rc_output_open(const char *dir, const char *name, const rc_system *sy
     o->icp = rc_cont_parameter(c);
     o->nmon = rc_cont_monitor_count(c);
     o->monnames = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(char *));
-    if (!o->monnames) {
+    o->monout = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(int));
+    o->ybuf = rc_calloc((size_t)rc_system_nout(sys) + 1, sizeof(double));
+    if (!o->monnames || !o->monout || !o->ybuf) {
         rc_output_close(o);
         RC_ERR(err, RC_ERR_NOMEM, "out of memory");
         return NULL;
     }
-    for (int k = 0; k < o->nmon; k++)
+    for (int k = 0; k < o->nmon; k++) {
         o->monnames[k] = rc_strdup(rc_cont_monitor_name(c, k));
+        o->monout[k] = rc_cont_monitor_output(c, k);
+    }
     return o;
 }
 
@@ -146,6 +152,8 @@ void rc_output_close(rc_output *o)
         for (int k = 0; k < o->nmon; k++)
             free(o->monnames[k]);
     free(o->monnames);
+    free(o->monout);
+    free(o->ybuf);
     free(o);
 }
 
@@ -189,6 +197,20 @@ static void write_headers(rc_output *o, const rc_point *p)
         if (o->note[0])
             fprintf(f[i], "# %s\n", o->note);
     }
+    /* units, one per column ("-" for none), then the column names */
+    fprintf(o->b, "# units: %s %s %s %s", "-", "-", "-", "-");
+    for (int k = 0; k < npar; k++) {
+        const char *u = rc_system_par_unit(sys, par_at(o, npar, k));
+        fprintf(o->b, " %s", *u ? u : "-");
+    }
+    if (orbit)
+        fprintf(o->b, " %s", *rc_system_time_unit(sys) ? rc_system_time_unit(sys) : "-");
+    fprintf(o->b, " -");
+    for (int k = 0; k < o->nmon; k++) {
+        const char *u = rc_system_output_unit(sys, o->monout[k]);
+        fprintf(o->b, " %s", *u ? u : "-");
+    }
+    fprintf(o->b, " - -\n");
     fprintf(o->b, "# %4s %6s %3s %5s", "BR", "PT", "TY", "LAB");
     for (int k = 0; k < npar; k++)
         fprintf(o->b, " %21s", rc_system_par_name(sys, par_at(o, npar, k)));
@@ -240,14 +262,32 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
     fprintf(f, "\n#@ mesh");
     for (int j = 0; j <= s->ntst; j++)
         fprintf(f, " %.17g", s->mesh[j]);
-    fprintf(f, "\n# %22s", "tau");
+    /* the outputs at each row, when they can all be evaluated, follow the states */
+    int nout = rc_system_nout(sys), with_out = 1;
+    double *y = o->ybuf;
+    rc_error e;
+    for (int r = 0; r < rc_sol_rows(s) && with_out; r++)
+        if (rc_system_eval_outputs(sys, s->period * rc_sol_tau(s, r), s->u + (size_t)r * s->n,
+                                   s->par, y, &e))
+            with_out = 0;
+    fprintf(f, "\n#@ columns tau=1 states=2-%d", s->n + 1);
+    if (with_out)
+        fprintf(f, " outputs=%d-%d", s->n + 2, s->n + 1 + nout);
+    fprintf(f, " time=tau*period\n# %22s", "tau");
     for (int i = 0; i < s->n; i++)
         fprintf(f, " %24s", rc_system_state_name(sys, i));
+    for (int i = 0; with_out && i < nout; i++)
+        fprintf(f, " %24s", rc_system_output_name(sys, i));
     fprintf(f, "\n");
     for (int r = 0; r < rc_sol_rows(s); r++) {
-        fprintf(f, "  %24.17e", rc_sol_tau(s, r));
+        const double *u = s->u + (size_t)r * s->n;
+        double tau = rc_sol_tau(s, r);
+        fprintf(f, "  %24.17e", tau);
         for (int i = 0; i < s->n; i++)
-            fprintf(f, " %24.17e", s->u[(size_t)r * s->n + i]);
+            fprintf(f, " %24.17e", u[i]);
+        if (with_out && !rc_system_eval_outputs(sys, s->period * tau, u, s->par, y, &e))
+            for (int i = 0; i < nout; i++)
+                fprintf(f, " %24.17e", y[i]);
         fprintf(f, "\n");
     }
     fprintf(f, "\n\n");
@@ -364,7 +404,8 @@ int rc_io_list_labels(const char *path, int *labels, int *types, int max, rc_err
     return n < max ? n : max;
 }
 
-static int parse_doubles(reader *r, const char *text, double *out, int count, rc_error *err)
+static int parse_doubles_(reader *r, const char *text, double *out, int count, int strict,
+                          rc_error *err)
 {
     const char *p = text;
     for (int i = 0; i < count; i++) {
@@ -379,10 +420,15 @@ static int parse_doubles(reader *r, const char *text, double *out, int count, rc
     }
     while (isspace((unsigned char)*p))
         p++;
-    if (*p)
+    if (*p && strict)
         return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: unexpected text '%.20s'", r->path, r->lineno,
                       p);
     return 0;
+}
+
+static int parse_doubles(reader *r, const char *text, double *out, int count, rc_error *err)
+{
+    return parse_doubles_(r, text, out, count, 1, err);
 }
 
 int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, int *branch,
@@ -509,7 +555,7 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
         while (got < rows && next_line(&r)) {
             if (r.line[0] == '#')
                 continue;
-            if ((st = parse_doubles(&r, r.line, row, n + 1, err)))
+            if ((st = parse_doubles_(&r, r.line, row, n + 1, 0, err)))
                 break;
             memcpy(s->u + (size_t)got * n, row + 1, sizeof(double) * (size_t)n);
             got++;
@@ -544,7 +590,12 @@ void rc_table_free(rc_table *t)
     if (t->names)
         for (int i = 0; i < t->ncol; i++)
             free(t->names[i]);
+    if (t->units)
+        for (int i = 0; i < t->ncol; i++)
+            free(t->units[i]);
     free(t->names);
+    free(t->units);
+    free(t->units_line);
     free(t->v);
     free(t->branch_start);
     free(t);
@@ -578,6 +629,10 @@ rc_table *rc_table_read(const char *path, rc_error *err)
         if (l[0] == '#') {
             if (!strncmp(l, "# model: ", 9))
                 snprintf(t->model, sizeof t->model, "%s", l + 9);
+            if (!strncmp(l, "# units: ", 9) && !t->units_line) {
+                t->units_line = rc_strdup(l + 9);
+                continue;
+            }
             char *q = l + 1;
             while (isspace((unsigned char)*q))
                 q++;
@@ -604,6 +659,15 @@ rc_table *rc_table_read(const char *path, rc_error *err)
                      tok = strtok_r(NULL, " \t", &save))
                     t->names[i++] = rc_strdup(tok);
                 free(copy);
+                t->units = rc_calloc((size_t)nc, sizeof(char *));
+                char *ucopy = t->units_line ? rc_strdup(t->units_line) : NULL;
+                i = 0;
+                for (char *tok = ucopy ? strtok_r(ucopy, " \t", &save) : NULL; tok && i < nc;
+                     tok = strtok_r(NULL, " \t", &save), i++)
+                    t->units[i] = rc_strdup(strcmp(tok, "-") ? tok : "");
+                for (; i < nc; i++)
+                    t->units[i] = rc_strdup("");
+                free(ucopy);
             }
             if (t->nbranch + 2 > capb) {
                 capb = capb ? 2 * capb : 8;

@@ -4,9 +4,11 @@
  * For a run called NAME in directory DIR:
  *   DIR/b.NAME  one row per point; '#' header lines, the last naming every column:
  *               BR PT TY LAB <parameters> [PERIOD] L2 <monitors> STAB MU
+ *               and the one before it ("# units: ...") giving each column's unit ("-": none)
  *   DIR/s.NAME  one block per labelled point (label, type, parameters, NTST, NCOL, period,
- *               mesh and the solution rows tau u_1 .. u_n); blocks are separated by two blank
- *               lines, so gnuplot's `index` selects them
+ *               mesh and the solution rows tau u_1 .. u_n y_1 .. y_m, the outputs y at time
+ *               t = tau * period); blocks are separated by two blank lines, so gnuplot's
+ *               `index` selects them
  *   DIR/d.NAME  per point: Newton iterations, step, arclength, NTST and all multipliers
  *               (eigenvalues for equilibria), and the reason of an MX
  * Rows are appended and flushed point by point, so an interrupted run keeps every completed
@@ -62,6 +64,8 @@ int rc_io_list_labels(const char *path, int *labels, int *types, int max, rc_err
 typedef struct rc_table {
     int ncol, nrow;
     char **names;  /* ncol names */
+    char **units;  /* ncol units ("" when none) */
+    char *units_line;
     double *v;     /* nrow x ncol, row-major; TY is stored as its type code, -1 if unknown */
     int *branch_start; /* row index where each branch starts (nbranch + 1 entries) */
     int nbranch;

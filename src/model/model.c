@@ -48,7 +48,7 @@ static int apply_parameters(rc_conf *conf, rc_system *sys, rc_error *err)
     return RC_OK;
 }
 
-rc_model *rc_model_load(rc_conf *conf, const char *incdir, char **log, rc_error *err)
+rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, rc_error *err)
 {
     if (log)
         *log = NULL;
@@ -70,7 +70,15 @@ rc_model *rc_model_load(rc_conf *conf, const char *incdir, char **log, rc_error 
             snprintf(path, sizeof path, "%s", src);
         else
             snprintf(path, sizeof path, "%s/%s", dir, src);
-        m->user = rc_usersys_load(path, incdir, log, err);
+        if (opt->linear) {
+            RC_ERR(err, RC_ERR_CONFIG,
+                   "%s:%d: model = linear is for vehicle models; a C system defines its own "
+                   "equations",
+                   conf->path, sys->line);
+            free(m);
+            return NULL;
+        }
+        m->user = rc_usersys_load(path, opt->incdir, log, err);
         if (!m->user) {
             rc_conf_kv *kv = rc_conf_get(sys, "source");
             char msg[RC_ERRMSG_MAX];

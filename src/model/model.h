@@ -21,11 +21,15 @@ extern "C" {
 
 typedef struct rc_model rc_model;
 
-/* Builds the system of a constants file. incdir is where ridecont.h lives (for compiling user
- * C systems). Sections it uses are marked used in conf. On error NULL, with "file:line: ..." in
- * err; *log receives a compiler log when a C system does not compile (caller frees; may be
- * NULL). */
-rc_model *rc_model_load(rc_conf *conf, const char *incdir, char **log, rc_error *err);
+typedef struct rc_model_options {
+    const char *incdir; /* where ridecont.h lives, for compiling user C systems */
+    int linear;         /* 1: the linearized model (run key `model = linear`), 0: nonlinear */
+} rc_model_options;
+
+/* Builds the system of a constants file. Sections it uses are marked used in conf. On error
+ * NULL, with "file:line: ..." in err; *log receives a compiler log when a C system does not
+ * compile (caller frees; may be NULL). */
+rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, rc_error *err);
 rc_system *rc_model_system(rc_model *m);
 void rc_model_free(rc_model *m);
 
