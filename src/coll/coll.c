@@ -92,6 +92,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         free(c);
         return NULL;
     }
+    for (int r = 0; orbit && r < ncol; r++)
+        rc_gauss_basis(&c->g, (double)r / ncol, NULL, c->Lrow + r * ncol);
     int n = c->n, N = c->ntst, s = c->s, nq = c->nq, sn = s * n;
     int nst = rc_coll_nstage(c);
     size_t nqa = (size_t)(nq ? nq : 1);
@@ -335,6 +337,7 @@ void rc_coll_stage_derivs(const rc_coll *c, const double *X, double *dY)
 }
 
 double rc_coll_resnorm(const rc_coll *c) { return c->resnorm; }
+int rc_coll_has_factor(const rc_coll *c) { return c->have_factor; }
 
 static double maxabs(const double *v, size_t len)
 {
@@ -755,8 +758,8 @@ static void vec_to_rows(const rc_coll *c, const double *X, rc_sol *s)
         double h = c->mesh[j + 1] - c->mesh[j];
         const double *U = Uof(c, X, j), *K = Kof(c, X, j);
         for (int r = 0; r < sc; r++) {
-            double L[RC_NCOL_MAX], *row = s->u + ((size_t)j * sc + r) * n;
-            rc_gauss_basis(&c->g, (double)r / sc, NULL, L);
+            const double *L = c->Lrow + r * sc;
+            double *row = s->u + ((size_t)j * sc + r) * n;
             for (int i = 0; i < n; i++) {
                 double acc = 0;
                 for (int l = 0; l < sc; l++)

@@ -117,6 +117,8 @@ int rc_coll_set_border(rc_coll *c, int i, const double *wY, const double *wq, do
  * factorization. Returns 0; 1 when a user callback failed recoverably or the Jacobian is
  * singular (reason in rc_errmsg); < 0 on fatal errors. */
 int rc_coll_eval(rc_coll *c, const double *X, int want_jac);
+/* 1 when a factorization is available (from any earlier point with the current mesh). */
+int rc_coll_has_factor(const rc_coll *c);
 /* Max-norm of the residual of the last rc_coll_eval (including border rows). */
 double rc_coll_resnorm(const rc_coll *c);
 /* dX = -J^{-1} F(X) for the residual of the last evaluation and the last factorization

@@ -62,6 +62,7 @@ struct rc_coll {
     int kind, n, npar, ntst, s, mult, nfree, nq;
     int *ifree;
     rc_gauss g;
+    double Lrow[RC_NCOL_MAX * RC_NCOL_MAX]; /* Lrow[r*s + l] = int_0^{r/s} l_l, r = 0..s-1 */
     double *mesh;
     double *par;
     /* borders: nq rows */

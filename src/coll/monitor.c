@@ -18,6 +18,8 @@ struct rc_monitor {
     int quad_s;
     rc_la_fft *fft;
     double *ys;      /* samples: ns x nout */
+    double *taus;    /* sample times of the extremum seeds */
+    double *sq;      /* integrals of the squared outputs */
     int ns;
     double *u, *y, *pbuf;
 };
@@ -45,7 +47,8 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
     m->u = rc_calloc((size_t)m->n, sizeof(double));
     m->y = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
     m->pbuf = rc_calloc((size_t)(m->npar ? m->npar : 1), sizeof(double));
-    if (!m->names || !m->kind || !m->out || !m->u || !m->y || !m->pbuf) {
+    m->sq = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
+    if (!m->names || !m->kind || !m->out || !m->u || !m->y || !m->pbuf || !m->sq) {
         rc_monitor_free(m);
         return NULL;
     }
@@ -81,6 +84,8 @@ void rc_monitor_free(rc_monitor *m)
     free(m->out);
     rc_la_fft_free(m->fft);
     free(m->ys);
+    free(m->taus);
+    free(m->sq);
     free(m->u);
     free(m->y);
     free(m->pbuf);
@@ -122,7 +127,7 @@ static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, d
         return st;
     f1 *= sign;
     f2 *= sign;
-    for (int it = 0; it < 40 && b - a > 1e-13; it++) {
+    for (int it = 0; it < 60 && b - a > 1e-10 * (b - a + 1e-300) + 1e-11; it++) {
         if (f1 > f2) {
             b = x2;
             x2 = x1;
@@ -147,15 +152,16 @@ static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, d
     return 0;
 }
 
+/* sample buffers for at least ns samples per output */
 static int ensure_samples(rc_monitor *m, int ns)
 {
-    if (m->ns == ns)
+    if (m->ns >= ns)
         return 0;
-    rc_la_fft_free(m->fft);
     free(m->ys);
-    m->fft = rc_la_fft_create(ns);
+    free(m->taus);
     m->ys = malloc(sizeof(double) * (size_t)ns * (m->nout ? m->nout : 1));
-    m->ns = (m->fft && m->ys) ? ns : 0;
+    m->taus = malloc(sizeof(double) * (size_t)ns);
+    m->ns = (m->ys && m->taus) ? ns : 0;
     return m->ns ? 0 : RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
 }
 
@@ -195,58 +201,86 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             return RC_ERR(&m->err, RC_ERR_LAPACK, "quadrature rule failed");
         m->quad_s = qs;
     }
-    double *sq = calloc((size_t)(nout ? nout : 1), sizeof(double));
-    if (!sq)
-        return RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
-    double l2acc = 0;
+    /* One pass over the mesh points and the quadrature nodes of every interval: the squares
+     * integrate by the Gauss rule, and the samples seed the search for the extrema. */
+    int per = qs + 1, nseed = s->ntst * per;
+    int any_w = 0;
+    for (int k = 0; k < m->count; k++)
+        any_w |= m->kind[k] == MON_WRMS;
+    /* uniform samples for the DFT of weighted outputs (enough for the mesh's resolution) */
+    int ns = 256;
+    while (any_w && ns < 4 * s->ntst * s->ncol && ns < (1 << 16))
+        ns *= 2;
+    if ((st = ensure_samples(m, nseed > ns ? nseed : ns)))
+        return st;
+    double *sq = m->sq, *taus = m->taus, l2acc = 0;
+    memset(sq, 0, sizeof(double) * (size_t)(nout ? nout : 1));
     for (int j = 0; j < s->ntst; j++) {
         double h = s->mesh[j + 1] - s->mesh[j];
-        for (int k = 0; k < qs; k++) {
-            double tau = s->mesh[j] + m->quad.c[k] * h, w = m->quad.b[k] * h;
+        for (int k = 0; k < per; k++) {
+            double tau = s->mesh[j] + (k ? m->quad.c[k - 1] * h : 0);
+            double w = k ? m->quad.b[k - 1] * h : 0;
+            int r = j * per + k;
+            taus[r] = tau;
             rc_sol_eval(s, tau, m->u, NULL);
+            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
+                                             &m->err)))
+                return st;
             for (int i = 0; i < n; i++)
                 l2acc += w * m->u[i] * m->u[i];
-            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
-                                             &m->err))) {
-                free(sq);
-                return st;
-            }
-            for (int i = 0; i < nout; i++)
+            for (int i = 0; i < nout; i++) {
                 sq[i] += w * m->y[i] * m->y[i];
+                m->ys[(size_t)i * m->ns + r] = m->y[i];
+            }
         }
     }
     if (l2)
         *l2 = sqrt(l2acc);
-    /* dense equispaced samples: seeds for the extrema and the DFT */
-    int want = 8 * s->ntst * s->ncol, ns = 512;
-    while (ns < want && ns < (1 << 16))
-        ns *= 2;
-    if ((st = ensure_samples(m, ns))) {
-        free(sq);
-        return st;
-    }
-    for (int r = 0; r < ns; r++) {
-        double tau = (double)r / ns;
-        rc_sol_eval(s, tau, m->u, NULL);
-        if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
-                                         &m->err))) {
-            free(sq);
-            return st;
-        }
-        for (int i = 0; i < nout; i++)
-            m->ys[(size_t)i * ns + r] = m->y[i];
-    }
     for (int k = 0; k < m->count; k++) {
         int o = m->out[k];
-        const double *ys = m->ys + (size_t)o * ns;
+        const double *ys = m->ys + (size_t)o * m->ns;
         if (m->kind[k] == MON_RMS) {
             values[k] = sqrt(sq[o]);
             continue;
         }
-        if (m->kind[k] == MON_WRMS) {
-            double *in = rc_la_fft_in(m->fft);
-            memcpy(in, ys, sizeof(double) * (size_t)ns);
-            const double *X = rc_la_fft_exec(m->fft);
+        if (m->kind[k] == MON_WRMS)
+            continue;
+        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0;
+        int best = 0;
+        for (int r = 1; r < nseed; r++)
+            if (sign * ys[r] > sign * ys[best])
+                best = r;
+        double v = ys[best];
+        double a = best > 0 ? taus[best - 1] : taus[nseed - 1] - 1;
+        double b = best + 1 < nseed ? taus[best + 1] : 1 + taus[0];
+        if ((st = refine(m, s, o, a, b, sign, &v)))
+            return st;
+        values[k] = v;
+    }
+    if (any_w) {
+        for (int r = 0; r < ns; r++) {
+            double tau = (double)r / ns;
+            rc_sol_eval(s, tau, m->u, NULL);
+            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
+                                             &m->err)))
+                return st;
+            for (int i = 0; i < nout; i++)
+                m->ys[(size_t)i * m->ns + r] = m->y[i];
+        }
+        rc_la_fft *fft = m->fft;
+        if (rc_la_fft_len(fft) != ns) {
+            rc_la_fft_free(m->fft);
+            fft = m->fft = rc_la_fft_create(ns);
+            if (!fft)
+                return RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+        }
+        for (int k = 0; k < m->count; k++) {
+            if (m->kind[k] != MON_WRMS)
+                continue;
+            int o = m->out[k];
+            double *in = rc_la_fft_in(fft);
+            memcpy(in, m->ys + (size_t)o * m->ns, sizeof(double) * (size_t)ns);
+            const double *X = rc_la_fft_exec(fft);
             double acc = 0, T = s->period;
             for (int q = 0; q <= ns / 2; q++) {
                 double re = X[2 * q], im = X[2 * q + 1];
@@ -255,21 +289,8 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
                 acc += mult * (re * re + im * im) * w * w;
             }
             values[k] = sqrt(acc) / ns;
-            continue;
         }
-        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0;
-        int best = 0;
-        for (int r = 1; r < ns; r++)
-            if (sign * ys[r] > sign * ys[best])
-                best = r;
-        double v = ys[best];
-        if ((st = refine(m, s, o, (double)(best - 1) / ns, (double)(best + 1) / ns, sign, &v))) {
-            free(sq);
-            return st;
-        }
-        values[k] = v;
     }
-    free(sq);
     return 0;
 }
 

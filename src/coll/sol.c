@@ -74,6 +74,16 @@ double rc_sol_tau(const rc_sol *s, int r)
     return s->mesh[j] + (double)i / s->ncol * (s->mesh[j + 1] - s->mesh[j]);
 }
 
+/* Barycentric weights of the equally spaced nodes i/m: (-1)^i binom(m, i). */
+static void bary_weights(int m, double *w)
+{
+    double b = 1;
+    for (int i = 0; i <= m; i++) {
+        w[i] = (i % 2 ? -b : b);
+        b = b * (m - i) / (i + 1);
+    }
+}
+
 void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
 {
     int n = s->n;
@@ -97,8 +107,36 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
     }
     int j = lo, m = s->ncol;
     double h = s->mesh[j + 1] - s->mesh[j], x = (tau - s->mesh[j]) / h;
-    /* Lagrange basis on the equally spaced points i/m, i = 0..m, and its derivative */
-    double w[RC_NCOL_MAX + 1], dw[RC_NCOL_MAX + 1];
+    const double *rows = s->u + (size_t)j * m * n;
+    double bw[RC_NCOL_MAX + 1], w[RC_NCOL_MAX + 1];
+    bary_weights(m, bw);
+    if (!du) {
+        /* second barycentric formula; exact at the nodes */
+        int node = -1;
+        double den = 0;
+        for (int i = 0; i <= m; i++) {
+            double d = x - (double)i / m;
+            if (d == 0) {
+                node = i;
+                break;
+            }
+            w[i] = bw[i] / d;
+            den += w[i];
+        }
+        if (node >= 0) {
+            memcpy(u, rows + (size_t)node * n, sizeof(double) * (size_t)n);
+            return;
+        }
+        for (int c = 0; c < n; c++) {
+            double v = 0;
+            for (int i = 0; i <= m; i++)
+                v += w[i] * rows[(size_t)i * n + c];
+            u[c] = v / den;
+        }
+        return;
+    }
+    /* value and derivative from the Lagrange basis and its derivative */
+    double dw[RC_NCOL_MAX + 1];
     for (int i = 0; i <= m; i++) {
         double xi = (double)i / m, num = 1, den = 1, dsum = 0;
         int zero = -1;
@@ -125,7 +163,6 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
             dw[i] = p / den;
         }
     }
-    const double *rows = s->u + (size_t)j * m * n;
     for (int c = 0; c < n; c++) {
         double v = 0, dv = 0;
         for (int i = 0; i <= m; i++) {
@@ -134,7 +171,6 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
         }
         if (u)
             u[c] = v;
-        if (du)
-            du[c] = dv / h;
+        du[c] = dv / h;
     }
 }

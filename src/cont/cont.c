@@ -310,20 +310,24 @@ static void correction_size(rc_cont *c, const double *X, const double *dX, doubl
         *dq = fmax(*dq, fabs(d[k]) / (1 + fabs(q[k])));
 }
 
-/* Newton (full for the first NWTN iterations, chord after) on the current borders. On success
- * the factorization is at X (to 1e-10), as the tangent and multipliers need. Returns 0, 1 when
- * not converged (reason recorded), < 0 on fatal errors. */
+/* The corrector on the current borders. chord: iterations on the last factorization (that
+ * of the previous point, normally), refactoring whenever an iteration contracts by less than a
+ * factor 4; newton: full Newton for the first NWTN iterations, chord after (AUTO). On success
+ * the factorization is at X (to 1e-10), as the tangent and the multipliers need. Returns 0, 1
+ * when not converged (reason recorded), < 0 on fatal errors. */
 int rc_cont_correct(rc_cont *c, double *X, int *iters)
 {
     double prev = INFINITY;
-    int fresh = 0;
-    for (int it = 1; it <= c->o.itnw + 1; it++) {
-        int full = it <= c->o.nwtn || it > c->o.itnw;
+    int refactor_next = !c->o.chord || !rc_coll_has_factor(c->coll);
+    int fresh = 0, nfac = 0;
+    for (int it = 1; it <= c->o.itnw; it++) {
+        int full = c->o.chord ? refactor_next : (it <= c->o.nwtn);
         int st = rc_coll_eval(c->coll, X, full);
         if (st) {
             rc_error_copy(&c->err, (const rc_error *)c->coll);
             return st < 0 ? st : 1;
         }
+        nfac += full;
         if ((st = rc_coll_solve(c->coll, c->dX))) {
             rc_error_copy(&c->err, (const rc_error *)c->coll);
             return 1;
@@ -333,14 +337,15 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
         double du, dq;
         correction_size(c, X, c->dX, &du, &dq);
         if (!isfinite(du) || !isfinite(dq)) {
-            RC_ERR(&c->err, RC_ERR_NAN, "Newton produced a non-finite correction");
+            RC_ERR(&c->err, RC_ERR_NAN, "the corrector produced a non-finite correction");
             return 1;
         }
         fresh = full;
+        double size = fmax(du, dq);
         if (du < c->o.epsu && dq < c->o.epsl) {
             if (iters)
                 *iters = it;
-            if (fresh && du < 1e-10 && dq < 1e-10)
+            if (fresh && size < 1e-10)
                 return 0;
             /* one more full iteration puts the factorization at the solution */
             if ((st = rc_coll_eval(c->coll, X, 1))) {
@@ -355,22 +360,25 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
                 X[i] += c->dX[i];
             return 0;
         }
-        double size = fmax(du, dq);
-        if (it >= 3 && size > 2 * prev) {
+        /* a fresh Newton step that does not contract: diverging */
+        if (it >= 3 && size > 2 * prev && fresh) {
             RC_ERR(&c->err, RC_ERR_CONVERGENCE, "Newton diverged (correction %.3g after %d "
                                                 "iterations)",
                    size, it);
             return 1;
         }
-        prev = size;
-        if (it == c->o.itnw) {
+        refactor_next = c->o.chord && !(size < 0.25 * prev);
+        if (c->o.chord && nfac >= 3 && size > 0.5 * prev) {
             RC_ERR(&c->err, RC_ERR_CONVERGENCE,
-                   "Newton did not converge in ITNW = %d iterations (last correction %.3g)",
-                   c->o.itnw, size);
+                   "the corrector does not converge (correction %.3g after %d iterations)",
+                   size, it);
             return 1;
         }
+        prev = size;
     }
-    RC_ERR(&c->err, RC_ERR_CONVERGENCE, "Newton did not converge");
+    RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+           "the corrector did not converge in ITNW = %d iterations (last correction %.3g)",
+           c->o.itnw, prev);
     return 1;
 }
 

@@ -20,7 +20,10 @@
  *   DS (0.01)  first step (its sign sets the direction) DSMIN (1e-6) DSMAX (0.1)
  *   EPSL, EPSU (1e-8) Newton tolerances (parameters, states, relative)
  *   EPSS (1e-7) special-point location tolerance (relative to the step)
- *   ITMX (16)  location iterations   ITNW (8) Newton iterations   NWTN (3) full Newton steps
+ *   ITMX (16)  location iterations   ITNW (8) corrector iterations
+ *   corrector (chord)  chord: iterate on the factorization of the last point, refactoring
+ *              when an iteration contracts by less than 4; newton: AUTO's scheme, full Newton
+ *              for the first NWTN (3) iterations, chord after
  *   THL (1)    parameter weight(s) "1" or "omega:1,T:0"   THU (1) state weight
  *   UZR        user values: "1.5, 2.0" (continued parameter) or "name=value, ..."
  *   STOP       end points: "3" or "0.2, 3" or "name=value, ..."

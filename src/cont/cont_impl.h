@@ -19,6 +19,7 @@ typedef struct rc_cont_opts {
     double ds, dsmin, dsmax;
     double epsl, epsu, epss;
     int itmx, itnw, nwtn;
+    int chord;      /* corrector: 1 chord on the last factorization, 0 AUTO's Newton */
     double thu;
     int nthl;
     rc_parval thl[RC_MAX_LIST]; /* ipar = -2 means the period T */

@@ -13,7 +13,7 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    NULL};
+    "corrector", NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
@@ -45,6 +45,7 @@ void rc_cont_opts_default(rc_cont_opts *o)
     o->itnw = 8;
     o->nwtn = 3;
     o->thu = 1;
+    o->chord = 1;
     o->detect = ~0u;
     o->ntst_max = 1000;
     o->branch = 1;
@@ -290,6 +291,15 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
             o->secant = 1;
         else
             return RC_ERR(err, RC_ERR_CONFIG, "predictor: '%s' is not tangent or secant", v);
+        return RC_OK;
+    }
+    if (IS("corrector")) {
+        if (!rc_strcasecmp(v, "chord"))
+            o->chord = 1;
+        else if (!rc_strcasecmp(v, "newton"))
+            o->chord = 0;
+        else
+            return RC_ERR(err, RC_ERR_CONFIG, "corrector: '%s' is not chord or newton", v);
         return RC_OK;
     }
     if (IS("switch")) {

@@ -349,7 +349,8 @@ static int specials(rc_cont *c, char *note, size_t notelen)
 
 static void adapt_step(rc_cont *c)
 {
-    int it = c->cur.iters;
+    /* chord iterations converge linearly: one more iteration is the norm */
+    int it = c->cur.iters - (c->o.chord ? 1 : 0);
     double fac = 1;
     if (it <= 2)
         fac = 2;

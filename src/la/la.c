@@ -44,6 +44,13 @@ extern void mb03wd_(const char *job, const char *compz, const int *n, const int 
                     int *info, size_t, size_t);
 
 static CBLAS_TRANSPOSE tr(char t) { return (t == 'T' || t == 't') ? CblasTrans : CblasNoTrans; }
+static int is_t(char t) { return t == 'T' || t == 't'; }
+
+/* Below these sizes the wrappers use plain loops: the call overhead of the optimized BLAS
+ * (argument checks, buffer allocation under a lock) exceeds the arithmetic for the 2..16-state
+ * blocks that dominate small models. The loops are the textbook kernels, nothing more. */
+#define RC_LA_SMALL2 1024 /* m*n for level-2 */
+#define RC_LA_SMALL3 8192 /* m*n*k for level-3 */
 
 void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
                 const double *B, int ldb, double beta, double *C, int ldc)
@@ -54,6 +61,21 @@ void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const doubl
         for (int j = 0; j < n; j++)
             for (int i = 0; i < m; i++)
                 C[i + (size_t)ldc * j] = beta == 0 ? 0 : beta * C[i + (size_t)ldc * j];
+        return;
+    }
+    if ((long)m * n * k <= RC_LA_SMALL3) {
+        int at = is_t(ta), bt = is_t(tb);
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < m; i++) {
+                double acc = 0;
+                for (int l = 0; l < k; l++) {
+                    double a = at ? A[l + (size_t)lda * i] : A[i + (size_t)lda * l];
+                    double b = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
+                    acc += a * b;
+                }
+                double *cij = &C[i + (size_t)ldc * j];
+                *cij = alpha * acc + (beta == 0 ? 0 : beta * *cij);
+            }
         return;
     }
     cblas_dgemm(CblasColMajor, tr(ta), tr(tb), m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
@@ -68,6 +90,31 @@ void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda, c
             y[i] = beta == 0 ? 0 : beta * y[i];
         return;
     }
+    if ((long)m * n <= RC_LA_SMALL2) {
+        if (is_t(ta)) {
+            for (int j = 0; j < n; j++) {
+                double acc = 0;
+                const double *a = A + (size_t)lda * j;
+                for (int i = 0; i < m; i++)
+                    acc += a[i] * x[i];
+                y[j] = alpha * acc + (beta == 0 ? 0 : beta * y[j]);
+            }
+        } else {
+            if (beta == 0)
+                for (int i = 0; i < m; i++)
+                    y[i] = 0;
+            else if (beta != 1)
+                for (int i = 0; i < m; i++)
+                    y[i] *= beta;
+            for (int j = 0; j < n; j++) {
+                double xj = alpha * x[j];
+                const double *a = A + (size_t)lda * j;
+                for (int i = 0; i < m; i++)
+                    y[i] += a[i] * xj;
+            }
+        }
+        return;
+    }
     cblas_dgemv(CblasColMajor, tr(ta), m, n, alpha, A, lda, x, 1, beta, y, 1);
 }
 
@@ -75,6 +122,27 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
 {
     if (n <= 0 || nrhs <= 0)
         return;
+    if ((long)n * n * nrhs <= RC_LA_SMALL3) {
+        for (int c = 0; c < nrhs; c++) {
+            double *b = B + (size_t)ldb * c;
+            if (!is_t(ta)) {
+                for (int i = n - 1; i >= 0; i--) {
+                    double acc = b[i];
+                    for (int k = i + 1; k < n; k++)
+                        acc -= R[i + (size_t)ldr * k] * b[k];
+                    b[i] = acc / R[i + (size_t)ldr * i];
+                }
+            } else {
+                for (int i = 0; i < n; i++) {
+                    double acc = b[i];
+                    for (int k = 0; k < i; k++)
+                        acc -= R[k + (size_t)ldr * i] * b[k];
+                    b[i] = acc / R[i + (size_t)ldr * i];
+                }
+            }
+        }
+        return;
+    }
     cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, tr(ta), CblasNonUnit, n, nrhs, 1.0, R, ldr,
                 B, ldb);
 }
@@ -94,6 +162,37 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
     int info = 0;
     if (n <= 0 || nrhs <= 0)
         return 0;
+    if (!is_t(trans) && (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
+        /* dgetrs' algorithm: row interchanges, unit-lower then upper substitution */
+        for (int c = 0; c < nrhs; c++) {
+            double *b = B + (size_t)ldb * c;
+            for (int i = 0; i < n; i++) {
+                int p = ipiv[i] - 1;
+                if (p != i) {
+                    double t = b[i];
+                    b[i] = b[p];
+                    b[p] = t;
+                }
+            }
+            for (int k = 0; k < n; k++) {
+                double bk = b[k];
+                if (bk != 0) {
+                    const double *l = LU + (size_t)lda * k;
+                    for (int i = k + 1; i < n; i++)
+                        b[i] -= l[i] * bk;
+                }
+            }
+            for (int k = n - 1; k >= 0; k--) {
+                const double *u = LU + (size_t)lda * k;
+                b[k] /= u[k];
+                double bk = b[k];
+                if (bk != 0)
+                    for (int i = 0; i < k; i++)
+                        b[i] -= u[i] * bk;
+            }
+        }
+        return 0;
+    }
     dgetrs_(&trans, &n, &nrhs, LU, &lda, ipiv, B, &ldb, &info, 1);
     return info;
 }
@@ -135,6 +234,27 @@ int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const d
     int info = 0;
     if (m <= 0 || ncol <= 0 || k <= 0)
         return 0;
+    if ((long)m * ncol * k <= RC_LA_SMALL3) {
+        /* dorm2r('L', 'T'): apply H_1 .. H_k in turn, H_i = I - tau_i v_i v_i^T with
+         * v_i = (0..0, 1, QR(i+1:m, i)) */
+        for (int i = 0; i < k; i++) {
+            double t = tau[i];
+            if (t == 0)
+                continue;
+            const double *v = QR + (size_t)lda * i;
+            for (int c = 0; c < ncol; c++) {
+                double *x = C + (size_t)ldc * c;
+                double d = x[i];
+                for (int r = i + 1; r < m; r++)
+                    d += v[r] * x[r];
+                d *= t;
+                x[i] -= d;
+                for (int r = i + 1; r < m; r++)
+                    x[r] -= d * v[r];
+            }
+        }
+        return 0;
+    }
     dorm2r_("L", "T", &m, &ncol, &k, QR, &lda, tau, C, &ldc, work, &info, 1, 1);
     return info;
 }
