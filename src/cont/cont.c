@@ -367,7 +367,10 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
                    size, it);
             return 1;
         }
-        refactor_next = c->o.chord && !(size < 0.25 * prev);
+        /* refactor unless the chord contracts well and will converge in a few iterations */
+        double ratio = size / prev, tol = fmin(c->o.epsu, c->o.epsl);
+        refactor_next = c->o.chord &&
+                        !(ratio < 0.25 && (it == 1 || log(tol / size) / log(ratio) <= 3));
         if (c->o.chord && nfac >= 3 && size > 0.5 * prev) {
             RC_ERR(&c->err, RC_ERR_CONVERGENCE,
                    "the corrector does not converge (correction %.3g after %d iterations)",
