@@ -141,18 +141,18 @@ static inline rc_system *sys_stiff(stiff_ctx *c, const double *zeta, const doubl
     return s;
 }
 
-/* ---- damped Mathieu equation x'' + 2 zeta x' + (delta + eps cos t) x = 0 ---- */
+/* ---- damped Mathieu equation x'' + 2 zeta x' + (delta + eps cos t) x + beta x^3 = 0 ---- */
 static int mathieu_rhs(double t, const double *u, const double *p, double *f, double *J,
                        double *Jp, void *ctx)
 {
     (void)Jp;
     (void)ctx;
-    double d = p[0], e = p[1], z = p[2];
+    double d = p[0], e = p[1], z = p[2], b = p[3];
     f[0] = u[1];
-    f[1] = -2 * z * u[1] - (d + e * cos(t)) * u[0];
+    f[1] = -2 * z * u[1] - (d + e * cos(t)) * u[0] - b * u[0] * u[0] * u[0];
     if (J) {
         J[0] = 0;
-        J[1] = -(d + e * cos(t));
+        J[1] = -(d + e * cos(t)) - 3 * b * u[0] * u[0];
         J[2] = 1;
         J[3] = -2 * z;
     }
@@ -167,11 +167,12 @@ static int mathieu_period(const double *p, double *T, void *ctx)
 }
 static inline rc_system *sys_mathieu(double delta, double eps, double zeta)
 {
-    rc_system *s = rc_system_create(2, 3);
+    rc_system *s = rc_system_create(2, 4);
     rc_system_set_rhs(s, mathieu_rhs, RC_DERIV_DFDU);
     rc_system_set_par(s, 0, "delta", delta);
     rc_system_set_par(s, 1, "eps", eps);
     rc_system_set_par(s, 2, "zeta", zeta);
+    rc_system_set_par(s, 3, "beta", 0.0);
     rc_system_set_forcing_period(s, mathieu_period);
     return s;
 }

@@ -452,6 +452,84 @@ static void test_two_continuations(void **state)
     rc_system_free(s2);
 }
 
+/* Adaptive NTST: from a coarse mesh (NTST 8, where the upper fold is 3e-6 off), MESH_TOL
+ * refines until the error estimate is met, and the folds land on the reference. */
+static void test_adaptive_ntst(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    const char *const coarse[] = {"parameter=omega", "STOP=0.2,3", "DSMAX=0.02", "NTST=8",
+                                  NULL};
+    const char *const adaptive[] = {"parameter=omega", "STOP=0.2,3", "DSMAX=0.02", "NTST=8",
+                                    "MESH_TOL=1e-9",   NULL};
+    recorder a = {0}, b = {0};
+    assert_int_equal(run_branch(sys, coarse, &a, NULL, 0), RC_DONE);
+    assert_int_equal(run_branch(sys, adaptive, &b, NULL, 0), RC_DONE);
+    double ref = 2.211935317018751;
+    /* the coarse mesh misses by more than the 1e-6 ... */
+    assert_true(fabs(rec_find(&a, RC_PT_LP, 0)->par[OMEGA] / ref - 1) > 1e-6);
+    /* ... the adapted one is within 1e-9 and used more intervals */
+    assert_rel(rec_find(&b, RC_PT_LP, 0)->par[OMEGA], ref, 1e-9);
+    assert_rel(rec_find(&b, RC_PT_LP, 1)->par[OMEGA], 1.4386701455142763, 1e-9);
+    int nmax = 0;
+    for (int i = 0; i < b.n; i++)
+        nmax = b.p[i].ntst > nmax ? b.p[i].ntst : nmax;
+    assert_true(nmax > 8);
+    rec_free(&a);
+    rec_free(&b);
+    rc_system_free(sys);
+}
+
+/* Period-doubling branch switching: x'' + 2 zeta x' + (delta + eps cos t) x + x^3 = 0. The
+ * trivial solution loses stability at a PD; the switched branch has twice the period, is
+ * antisymmetric (x(t + 2 pi) = -x(t)), and its amplitude grows like sqrt|delta - delta_PD|. */
+static void test_pd_switch(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(0.6, 0.5, 0.02);
+    rc_system_set_par(s, 3, NULL, 1.0); /* beta: a hardening cubic stiffness */
+    const char *const kv[] = {"parameter=delta", "STOP=0.3", "DS=-0.01", "DSMAX=0.02",
+                              "EPSS=1e-10", NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 1);
+    rec_point *pd = rec_find(&r, RC_PT_PD, 0);
+    double dpd = pd->par[0];
+    rc_cont *c = rc_cont_create(s);
+    const char *const kv2[] = {"parameter=delta", "STOP=0.2", "NMX=12", "DS=0.002",
+                               "DSMAX=0.002", "IAD=0", NULL};
+    set_keys(c, kv2);
+    assert_int_equal(rc_cont_set_restart(c, pd->sol, RC_PT_PD), RC_OK);
+    recorder q = {0};
+    q.keep_sols = 2;
+    rc_cont_set_callback(c, rec_cb, &q);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    rc_cont_free(c);
+    assert_true(q.n >= 8);
+    /* doubled response period */
+    assert_rel(q.p[3].period, 4 * M_PI, 1e-12);
+    /* antisymmetry of the doubled orbit: |x(tau) + x(tau + 1/2)| << |x| */
+    const rc_sol *sol = q.p[5].sol;
+    double worst = 0, amp = 0, u1[2], u2[2];
+    for (int i = 0; i < 200; i++) {
+        rc_sol_eval(sol, i / 400.0, u1, NULL);
+        rc_sol_eval(sol, i / 400.0 + 0.5, u2, NULL);
+        worst = fmax(worst, fabs(u1[0] + u2[0]));
+        amp = fmax(amp, fabs(u1[0]));
+    }
+    assert_true(amp > 1e-3);
+    assert_true(worst < 1e-8 * amp + 1e-12);
+    /* amplitude^2 / |delta - delta_PD| tends to a constant near the bifurcation (a square-root
+     * law, not a linear one): measured constant to 1e-4 over the first points; 2 % allowed */
+    double k1 = q.p[2].mon[0] * q.p[2].mon[0] / fabs(q.p[2].par[0] - dpd);
+    double k2 = q.p[4].mon[0] * q.p[4].mon[0] / fabs(q.p[4].par[0] - dpd);
+    assert_rel(k2, k1, 0.02);
+    rec_free(&q);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* ---- error paths ---- */
 static void test_bad_keys(void **state)
 {
@@ -547,6 +625,8 @@ int main(void)
         cmocka_unit_test(test_hopf_and_switch),
         cmocka_unit_test(test_restart_reproduces),
         cmocka_unit_test(test_two_continuations),
+        cmocka_unit_test(test_adaptive_ntst),
+        cmocka_unit_test(test_pd_switch),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
         cmocka_unit_test(test_dsmin_failure),
