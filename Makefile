@@ -72,6 +72,12 @@ $(BUILD)/tests/%: tests/%.c tests/*.h $(BUILD)/libridecont.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(RC_CFLAGS) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libridecont.a -lcmocka $(LIBS)
 
+# counts allocations in the inner loops through the linker's --wrap
+$(BUILD)/tests/test_alloc: tests/test_alloc.c tests/*.h $(BUILD)/libridecont.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(RC_CFLAGS) $(CFLAGS) -Itests $(LDFLAGS) -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc \
+	    -o $@ $< $(BUILD)/libridecont.a -lcmocka $(LIBS)
+
 $(BUILD)/bench/%: tests/bench/%.c $(BUILD)/libridecont.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(RC_CFLAGS) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libridecont.a $(LIBS)

@@ -88,6 +88,8 @@ static void free_engine(rc_cont *c)
     c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->bw = c->dX = c->Xprev = NULL;
     rc_sol_free(c->sol);
     c->sol = NULL;
+    free(c->eigwork);
+    c->eigwork = NULL;
 }
 
 void rc_cont_free(rc_cont *c)
@@ -210,7 +212,8 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->Kref = rc_calloc((size_t)nst, sizeof(double));
     c->bw = rc_calloc((size_t)nst + (size_t)nq + 1, sizeof(double));
     c->sol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
-    if (!c->Xa || !c->dira || !c->dX || !c->Xprev || !c->Yb || !c->Yd || !c->wst || !c->Kref ||
+    c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
+    if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->Yb || !c->Yd || !c->wst || !c->Kref ||
         !c->bw || !c->sol || state_alloc(c, &c->cur) || state_alloc(c, &c->nxt) ||
         state_alloc(c, &c->loc))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
@@ -402,12 +405,8 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
     S->det_sign = rc_coll_det_sign(c->coll);
     int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     if (c->kind == RC_PROBLEM_EQUILIBRIUM) {
-        double *work = malloc(sizeof(double) * ((size_t)n * n + (size_t)rc_la_eig_lwork(n)));
-        if (!work)
-            return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
         int st = rc_floquet_eigenvalues(n, rc_coll_equilibrium_jacobian(c->coll), S->mr, S->mi,
-                                        work);
-        free(work);
+                                        c->eigwork);
         if (st)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvalues of the Jacobian failed");
         S->mu = rc_floquet_max_real(n, S->mr);

@@ -68,7 +68,7 @@ struct rc_cont {
     int nX;
     rc_state cur, nxt, loc;
     double *Xa, *dira;        /* base point and direction of the current step */
-    double *Yb, *Yd, *wst, *Kref, *bw, *dX, *Xprev;
+    double *Yb, *Yd, *wst, *Kref, *bw, *dX, *Xprev, *eigwork;
     double *thq;              /* weight per q entry of the inner product */
     double *par, *pbuf, *monv, l2;
     int *par_set;             /* parameters set by rc_cont_set (they override a restart) */
