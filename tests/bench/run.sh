@@ -1,0 +1,48 @@
+#!/bin/sh
+# make bench: speed measurements, printed; nothing here is asserted.
+set -u
+cd "$(dirname "$0")/../.."
+BUILD=${BUILD:-build}
+export OPENBLAS_NUM_THREADS=1
+for b in "$BUILD"/bench/*; do
+    [ -x "$b" ] || continue
+    echo "## $(basename "$b")"
+    "$b"
+    echo
+done
+best() { # best wall time of N runs of a command, in seconds
+    n=$1; shift
+    bestt=""
+    i=0
+    while [ $i -lt "$n" ]; do
+        t0=$(date +%s.%N)
+        "$@" >/dev/null 2>&1
+        t1=$(date +%s.%N)
+        t=$(echo "$t1 - $t0" | bc -l)
+        if [ -z "$bestt" ] || [ "$(echo "$t < $bestt" | bc -l)" = 1 ]; then bestt=$t; fi
+        i=$((i + 1))
+    done
+    printf '%.4f' "$bestt"
+}
+echo "## whole process: bin/ridecont run demos/duffing/duffing.ini (compiled system cached)"
+out=$(mktemp -d)
+bin/ridecont run demos/duffing/duffing.ini --out "$out" --quiet --force >/dev/null 2>&1
+tr=$(best 5 bin/ridecont run demos/duffing/duffing.ini --out "$out" --quiet --force)
+pts=$(grep -v '^#' "$out/b.duffing" | grep -c .)
+echo "  ridecont: $pts points, best of 5: $tr s"
+if command -v auto-07p >/dev/null 2>&1; then
+    a=$(mktemp -d)
+    cp tests/bench/auto/* "$a/"
+    (cd "$a" && auto-07p duf.auto >log 2>&1)
+    ta=$(grep 'Total Time' "$a/log" | awk '{print $3}')
+    apts=$(grep -E '^ +1 +[0-9]+ +UZ' "$a/log" | awk '{print $2}' | tail -1)
+    if [ -n "$ta" ]; then
+        ta=$(printf '%.4f' "$ta")
+        echo "  AUTO-07p (same branch, its own Total Time, appended oscillator): $apts points, $ta s"
+        echo "  ratio AUTO / ridecont: $(echo "$ta / $tr" | bc -l | cut -c1-5) (goal: 5)"
+    fi
+    rm -rf "$a"
+else
+    echo "  AUTO-07p not installed (apt-get install auto-07p) - the issue quotes 0.284 s for AUTO"
+fi
+rm -rf "$out"
