@@ -1,0 +1,43 @@
+#!/bin/sh
+# make install into a staging directory, then build and run the manual's C API example
+# against the installed header, library and pkg-config file.
+. "$(dirname "$0")/lib.sh"
+BUILD=${BUILD:-build}
+BINDIR=${BINDIR:-bin}
+case "$BUILD" in build) ;; *) echo "ok skipped (install test runs on the default build)"; finish;; esac
+STAGE="$TMP/stage"
+PREFIX=/opt/ridecont-test
+if make --no-print-directory -s install DESTDIR="$STAGE" PREFIX="$PREFIX" >"$TMP/install.log" 2>&1; then
+    ok "make install"
+else
+    notok "make install" "$(tail -3 "$TMP/install.log")"
+    finish
+fi
+R="$STAGE$PREFIX"
+for f in bin/ridecont lib/libridecont.a lib/libridecont.so lib/pkgconfig/ridecont.pc \
+    include/ridecont/ridecont.h include/ridecont/base/base.h share/man/man1/ridecont.1; do
+    [ -e "$R/$f" ] && ok "installed $f" || notok "installed $f" "missing"
+done
+# pkg-config with the staged prefix
+PC="$TMP/pc"
+mkdir -p "$PC"
+sed "s|^prefix=.*|prefix=$R|" "$R/lib/pkgconfig/ridecont.pc" > "$PC/ridecont.pc"
+flags=$(PKG_CONFIG_PATH="$PC" pkg-config --cflags --libs --static ridecont)
+if cc -std=c11 -D_DEFAULT_SOURCE -o "$TMP/own" doc/examples/own_program.c demos/duffing/duffing.c \
+    $flags -lm -Wl,-rpath,"$R/lib" >"$TMP/cc.log" 2>&1; then
+    ok "example builds with pkg-config"
+else
+    notok "example builds with pkg-config" "$(head -5 "$TMP/cc.log")"
+    finish
+fi
+out=$(OPENBLAS_NUM_THREADS=1 "$TMP/own" 2>&1)
+n=$(echo "$out" | grep -c "fold at omega")
+[ "$n" -eq 2 ] && ok "example finds the two folds" || notok "example finds the two folds" "$out"
+echo "$out" | grep -q "2.2119353" && ok "upper fold value" || notok "upper fold value" "$out"
+# the installed command compiles user systems against the installed header
+out=$("$R/bin/ridecont" run demos/duffing/duffing.ini --out "$TMP/run" --quiet 2>&1) && ok "installed ridecont runs a C system" || notok "installed ridecont runs a C system" "$out"
+# uninstall removes everything it installed
+make --no-print-directory -s uninstall DESTDIR="$STAGE" PREFIX="$PREFIX" >/dev/null 2>&1
+left=$(find "$R" -type f 2>/dev/null | wc -l)
+[ "$left" -eq 0 ] && ok "make uninstall" || notok "make uninstall" "$left files left"
+finish
