@@ -63,6 +63,13 @@ void rc_cli_include_dir(char *buf, size_t len)
             return;
         }
     }
+    /* a build outside bin/ (make sanitize, BINDIR=...): the source tree it was built from */
+    char cand[4200];
+    snprintf(cand, sizeof cand, "%s/ridecont.h", RIDECONT_SRCDIR);
+    if (file_exists(cand)) {
+        snprintf(buf, len, "%s", RIDECONT_SRCDIR);
+        return;
+    }
     snprintf(buf, len, "%s", RIDECONT_INCLUDEDIR);
 }
 

@@ -1,10 +1,187 @@
-/* cli — `ridecont plot`. */
+/* cli — `ridecont plot`: branch files or solutions to PNG/SVG/PDF through gnuplot. The
+ * script and the gnuplot call are the library's (rc_plot in io.h); this file only handles
+ * arguments, defaults and messages. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cli.h"
+
+#define MAX_ITEMS 256
+
+static const char usage_text[] =
+    "usage: ridecont plot DIR/b.NAME [DIR/b.OTHER ...] [--x COL] [--y COL]... [-o FILE]\n"
+    "       ridecont plot DIR/s.NAME --label N [--label M]... [--x NAME] [--y NAME]... [-o FILE]\n"
+    "  -o FILE        image: .png, .svg or .pdf (default: the first input file + .png)\n"
+    "  --x COL        x column: name (case-insensitive) or 1-based number\n"
+    "                 (default: column 5, the continued parameter; for solutions t)\n"
+    "  --y COL        y column, repeatable (default: the first monitor column, or L2;\n"
+    "                 for solutions every output)\n"
+    "  --label N      plot the solution with label N of an s-file (repeatable)\n"
+    "  --script F.gp  write the gnuplot script instead of running gnuplot\n"
+    "  --title TEXT   title (default: the model name)\n"
+    "  --size WxH     image size in pixels (default 900x600)\n"
+    "  --quiet        no message on success\n"
+    "gnuplot is taken from PATH, or from $RIDECONT_GNUPLOT.\n";
+
+/* 1 when the file starts like an s-file ("#@ label=..."). */
+static int looks_like_sfile(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    char line[16] = "";
+    int yes = fgets(line, sizeof line, f) && !strncmp(line, "#@ label=", 9);
+    fclose(f);
+    return yes;
+}
+
+static void sfile_hint(const char *path)
+{
+    int labels[64], types[64];
+    rc_error e;
+    rc_error_clear(&e);
+    int n = rc_io_list_labels(path, labels, types, 64, &e);
+    char list[512] = "";
+    size_t len = 0;
+    for (int i = 0; i < n && len < sizeof list - 16; i++)
+        len += (size_t)snprintf(list + len, sizeof list - len, "%s%d %s", i ? ", " : "", labels[i],
+                                types[i] >= 0 ? rc_point_type_str(types[i]) : "?");
+    rc_cli_error("%s is a solution file: give --label N (labels: %s)", path, n > 0 ? list : "none");
+}
 
 int rc_cli_plot(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    rc_cli_error("plot: not available in this build yet");
-    return RC_EXIT_FAIL;
+    const char *files[MAX_ITEMS], *ys[MAX_ITEMS];
+    int labels[MAX_ITEMS];
+    int nfiles = 0, ny = 0, nlabels = 0, quiet = 0, width = 0, height = 0;
+    const char *x = NULL, *out = NULL, *script = NULL, *title = NULL;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+        if ((!strcmp(a, "--x") || !strcmp(a, "-x")) && more)
+            x = argv[++i];
+        else if ((!strcmp(a, "--y") || !strcmp(a, "-y")) && more) {
+            if (ny == MAX_ITEMS) {
+                rc_cli_error("plot: too many --y options");
+                return RC_EXIT_INPUT;
+            }
+            ys[ny++] = argv[++i];
+        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && more)
+            out = argv[++i];
+        else if (!strcmp(a, "--script") && more)
+            script = argv[++i];
+        else if (!strcmp(a, "--title") && more)
+            title = argv[++i];
+        else if (!strcmp(a, "--label") && more) {
+            char *end;
+            long v = strtol(argv[++i], &end, 10);
+            if (*end || end == argv[i] || v < 1 || v > 1000000000L) {
+                rc_cli_error("--label %s: expected a positive label number", argv[i]);
+                return RC_EXIT_INPUT;
+            }
+            if (nlabels == MAX_ITEMS) {
+                rc_cli_error("plot: too many --label options");
+                return RC_EXIT_INPUT;
+            }
+            labels[nlabels++] = (int)v;
+        } else if (!strcmp(a, "--size") && more) {
+            if (sscanf(argv[++i], "%dx%d", &width, &height) != 2) {
+                rc_cli_error("--size %s: expected WIDTHxHEIGHT in pixels, e.g. 1200x800", argv[i]);
+                return RC_EXIT_INPUT;
+            }
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q"))
+            quiet = 1;
+        else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            fputs(usage_text, stdout);
+            return RC_EXIT_OK;
+        } else if (a[0] == '-' && a[1]) {
+            int needs = !strcmp(a, "--x") || !strcmp(a, "--y") || !strcmp(a, "-o") ||
+                        !strcmp(a, "--output") || !strcmp(a, "--script") || !strcmp(a, "--title") ||
+                        !strcmp(a, "--label") || !strcmp(a, "--size");
+            rc_cli_error("plot: unknown option '%s'%s", a, needs ? " (it needs a value)" : "");
+            return RC_EXIT_INPUT;
+        } else {
+            if (nfiles == MAX_ITEMS) {
+                rc_cli_error("plot: too many files");
+                return RC_EXIT_INPUT;
+            }
+            files[nfiles++] = a;
+        }
+    }
+    if (!nfiles) {
+        rc_cli_error("plot: no file (usage: ridecont plot DIR/b.NAME [options]; "
+                     "ridecont plot --help)");
+        return RC_EXIT_INPUT;
+    }
+    rc_plot *pl = rc_plot_create();
+    if (!pl) {
+        rc_cli_error("out of memory");
+        return RC_EXIT_FAIL;
+    }
+    int code = RC_EXIT_OK;
+    /* the image: -o, or beside the first input */
+    char defout[4200];
+    if (!out) {
+        if (nlabels)
+            snprintf(defout, sizeof defout, "%s.%d.png", files[0], labels[0]);
+        else
+            snprintf(defout, sizeof defout, "%s.png", files[0]);
+        out = defout;
+    }
+    if (rc_plot_set_output(pl, out)) {
+        rc_cli_error("-o %s", rc_errmsg(pl));
+        code = RC_EXIT_INPUT;
+        goto done;
+    }
+    /* the inputs */
+    for (int f = 0; f < nfiles; f++) {
+        if (nlabels) {
+            for (int k = 0; k < nlabels; k++)
+                if (rc_plot_add_solution(pl, files[f], labels[k])) {
+                    rc_cli_error("%s", rc_errmsg(pl));
+                    code = RC_EXIT_INPUT;
+                    goto done;
+                }
+        } else if (looks_like_sfile(files[f])) {
+            sfile_hint(files[f]);
+            code = RC_EXIT_INPUT;
+            goto done;
+        } else if (rc_plot_add_branch_file(pl, files[f])) {
+            rc_cli_error("%s", rc_errmsg(pl));
+            code = RC_EXIT_INPUT;
+            goto done;
+        }
+    }
+    int st = x ? rc_plot_set_x(pl, x) : RC_OK;
+    for (int k = 0; k < ny && !st; k++)
+        st = rc_plot_add_y(pl, ys[k]);
+    if (!st && title)
+        st = rc_plot_set_title(pl, title);
+    if (!st && (width || height))
+        st = rc_plot_set_size(pl, width, height);
+    const char *gp = getenv("RIDECONT_GNUPLOT");
+    if (!st && gp && *gp)
+        st = rc_plot_set_gnuplot(pl, gp);
+    if (st) {
+        rc_cli_error("%s", rc_errmsg(pl));
+        code = rc_cli_exit_for(st);
+        goto done;
+    }
+    if (script) {
+        st = rc_plot_write_script(pl, script);
+        if (!st && !quiet)
+            printf("ridecont: wrote %s (for %s; run: gnuplot %s)\n", script, out, script);
+    } else {
+        st = rc_plot_render(pl);
+        if (!st && !quiet)
+            printf("ridecont: wrote %s\n", out);
+    }
+    if (st) {
+        rc_cli_error("%s", rc_errmsg(pl));
+        code = rc_cli_exit_for(st);
+    }
+done:
+    rc_plot_free(pl);
+    return code;
 }

@@ -77,6 +77,83 @@ void rc_table_free(rc_table *t);
 /* Column index by name (case-insensitive) or by 1-based number given as a string; -1 if none. */
 int rc_table_column(const rc_table *t, const char *name);
 
+/* ---- plotting (src/io/plot.c) ------------------------------------------------------------
+ * gnuplot scripts for branch files and solution files, and running gnuplot on them.
+ *
+ * Branch plots (rc_plot_add_branch_file / rc_plot_add_table): one curve per file, branch and
+ * y column, each in its own colour with a legend entry; rows with STAB = 1 solid, STAB = 0
+ * dashed. Where the stability changes, the row where it changes ends the previous part and
+ * starts the next, so the curve has no gap. Rows whose TY is a special point (not "--") are
+ * marked with a dot and "TY LAB" (just "TY" when unlabelled). Axis labels are "NAME [UNIT]"
+ * with units from the "# units:" header line ("NAME" alone when a column has none). The title
+ * is the model name ("# model:" line) unless set. Defaults: x = column 5 (the continued
+ * parameter), y = the first monitor column (the one after L2), or L2 when there is none.
+ *
+ * Solution plots (rc_plot_add_solution): the rows of one s-file block against time
+ * t = tau * period (the x column "t"), y = the named states or outputs (default: every
+ * output, or every state when the block has no outputs). Names are looked up among the
+ * outputs first, then the states. When the branch file of the same run (DIR/b.NAME beside
+ * DIR/s.NAME) exists, it supplies the model name, the time unit (unit of PERIOD), the output
+ * units (of the max(NAME) columns) and the continued parameter and stability for the title.
+ *
+ * The script is self-contained: every number is inline (gnuplot datablocks), so it can be
+ * edited and run with `gnuplot FILE.gp` (gnuplot 5.2.6 or later: datablocks, keyentry).
+ * Strings are written in single quotes, which gnuplot takes literally (text mode noenhanced).
+ */
+typedef struct rc_plot rc_plot;
+
+enum { RC_PLOT_PNG = 1, RC_PLOT_SVG = 2, RC_PLOT_PDF = 3 };
+
+#define RC_PLOT_WIDTH_DEFAULT 900
+#define RC_PLOT_HEIGHT_DEFAULT 600
+
+/* An empty plot. NULL when out of memory. */
+rc_plot *rc_plot_create(void);
+/* Frees the plot and every table it read itself. NULL is a no-op. */
+void rc_plot_free(rc_plot *pl);
+
+/* Reads a branch file (rc_table_read) and adds its branches. The legend names it by `path`. */
+int rc_plot_add_branch_file(rc_plot *pl, const char *path);
+/* Adds the branches of a table the caller owns (borrowed: it must outlive the plot's last
+ * script), named `name` (copied) in the legend. */
+int rc_plot_add_table(rc_plot *pl, const rc_table *t, const char *name);
+/* Adds the solution with `label` from an s-file (read and kept by the plot). Branch tables and
+ * solutions cannot be mixed in one plot. RC_ERR_NOTFOUND when there is no such label. */
+int rc_plot_add_solution(rc_plot *pl, const char *spath, int label);
+
+/* x column: a name (case-insensitive) or a 1-based column number; NULL = the default. For
+ * solutions also "t" (time, the default) or a state/output name (a phase portrait). Copied;
+ * checked against every source when the script is made. */
+int rc_plot_set_x(rc_plot *pl, const char *col);
+/* Adds a y column (as for x). Without any, the default described above. Copied. */
+int rc_plot_add_y(rc_plot *pl, const char *col);
+/* The title (copied); NULL = the default. */
+int rc_plot_set_title(rc_plot *pl, const char *title);
+/* The image file; its extension chooses the format (.png pngcairo, .svg svg, .pdf pdfcairo).
+ * RC_ERR_ARG for any other extension. Copied. */
+int rc_plot_set_output(rc_plot *pl, const char *path);
+/* Image size in pixels (PDF: width/100 by height/100 inches); 100..10000 each. */
+int rc_plot_set_size(rc_plot *pl, int width, int height);
+/* The gnuplot program (default "gnuplot", searched on PATH). Copied. */
+int rc_plot_set_gnuplot(rc_plot *pl, const char *program);
+
+/* The gnuplot script (caller frees), or NULL with the reason on the handle: RC_ERR_NOTFOUND
+ * for an unknown column, RC_ERR_ARG when nothing was added or no output is set. */
+char *rc_plot_script(rc_plot *pl);
+/* Writes the script to `path`. */
+int rc_plot_write_script(rc_plot *pl, const char *path);
+/* Makes the script and runs gnuplot on it; RC_OK once the image file exists and is not empty.
+ * gnuplot missing or failing is RC_ERR_IO with gnuplot's own message. */
+int rc_plot_render(rc_plot *pl);
+
+/* The RC_PLOT_* format of a file name by its extension (case-insensitive), or -1. */
+int rc_plot_format(const char *path);
+/* Runs `program` (NULL: "gnuplot") on a script text: the script goes to a temporary file,
+ * gnuplot's stdout and stderr are captured. RC_OK when it exits with status 0; otherwise
+ * RC_ERR_IO with a one-line message (gnuplot not found, or its error with the script line). */
+int rc_gnuplot_run(const char *program, const char *script, rc_error *err);
+/* ---- end of plotting ---------------------------------------------------------------------- */
+
 #ifdef __cplusplus
 }
 #endif

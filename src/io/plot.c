@@ -1,0 +1,1521 @@
+/* io — gnuplot scripts for branch and solution files, and running gnuplot. */
+#include "io.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char **environ;
+
+/* ---------------------------------------------------------------------------------------------
+ * A growing string
+ * ------------------------------------------------------------------------------------------- */
+typedef struct sbuf {
+    char *s;
+    size_t len, cap;
+    int oom;
+} sbuf;
+
+static void sb_vadd(sbuf *b, const char *fmt, va_list ap)
+{
+    if (b->oom)
+        return;
+    for (;;) {
+        va_list aq;
+        va_copy(aq, ap);
+        size_t room = b->cap - b->len;
+        int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? room : 0, fmt, aq);
+        va_end(aq);
+        if (n < 0) {
+            b->oom = 1;
+            return;
+        }
+        if (b->s && (size_t)n < room) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap - b->len <= (size_t)n)
+            cap *= 2;
+        char *ns = realloc(b->s, cap);
+        if (!ns) {
+            b->oom = 1;
+            return;
+        }
+        b->s = ns;
+        b->cap = cap;
+    }
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+static void
+sb_add(sbuf *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    sb_vadd(b, fmt, ap);
+    va_end(ap);
+}
+
+/* A gnuplot single-quoted string: taken literally, '' for a quote. */
+static void sb_quote(sbuf *b, const char *s)
+{
+    sb_add(b, "'");
+    for (; s && *s; s++) {
+        if (*s == '\'')
+            sb_add(b, "''");
+        else if (*s == '\n' || *s == '\r')
+            sb_add(b, " ");
+        else
+            sb_add(b, "%c", *s);
+    }
+    sb_add(b, "'");
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Sources
+ * ------------------------------------------------------------------------------------------- */
+/* One s-file block with what the branch file of the run tells about it. */
+typedef struct soldata {
+    int label, type;
+    double period;
+    int ncol, nrow; /* file columns: tau, states, outputs */
+    int st0, nst;   /* first state column (0-based) and count */
+    int out0, nout; /* first output column and count */
+    char **names;   /* ncol */
+    char **units;   /* ncol, "" when unknown; units[0] is the time unit */
+    double *v;      /* nrow x ncol, row-major */
+    char model[256];
+    char pname[160]; /* continued parameter (from the b-file), "" when unknown */
+    double pvalue;
+    int stab; /* 1, 0, or -1 when unknown */
+} soldata;
+
+typedef struct plot_src {
+    char *name;
+    rc_table *owned;
+    const rc_table *t;
+    char ***bnames, ***bunits; /* per branch (t->nbranch), or NULL: t->names, t->units */
+    soldata *sol;
+} plot_src;
+
+struct rc_plot {
+    rc_error err;
+    plot_src *src;
+    int nsrc, capsrc;
+    char *xcol, *title, *output, *gnuplot;
+    char **ycols;
+    int ny, capy;
+    int format, width, height;
+};
+
+static void sol_free(soldata *d)
+{
+    if (!d)
+        return;
+    for (int i = 0; i < d->ncol; i++) {
+        if (d->names)
+            free(d->names[i]);
+        if (d->units)
+            free(d->units[i]);
+    }
+    free(d->names);
+    free(d->units);
+    free(d->v);
+    free(d);
+}
+
+static char *read_line(FILE *f, char **buf, size_t *cap, int *lineno);
+
+static void free_headers(char ***h, int nb, int nc)
+{
+    if (!h)
+        return;
+    for (int b = 0; b < nb; b++) {
+        for (int i = 0; h[b] && i < nc; i++)
+            free(h[b][i]);
+        free(h[b]);
+    }
+    free(h);
+}
+
+/* The column names and units of every branch of a branch file (each branch has its own
+ * "# units:" and column header lines). 0, or -1 when they do not match the table. */
+static int read_headers(const char *path, const rc_table *t, char ****names, char ****units)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    char ***nm = rc_calloc((size_t)t->nbranch, sizeof(char **));
+    char ***un = rc_calloc((size_t)t->nbranch, sizeof(char **));
+    char *buf = NULL, *pending = NULL;
+    size_t cap = 0;
+    int lineno = 0, nb = 0, ok = nm && un;
+    while (ok && read_line(f, &buf, &cap, &lineno)) {
+        if (buf[0] != '#')
+            continue;
+        if (!strncmp(buf, "# units: ", 9)) {
+            free(pending);
+            pending = rc_strdup(buf + 9);
+            continue;
+        }
+        const char *q = buf + 1;
+        while (isspace((unsigned char)*q))
+            q++;
+        if (strncmp(q, "BR ", 3))
+            continue;
+        if (nb == t->nbranch) {
+            ok = 0;
+            break;
+        }
+        nm[nb] = rc_calloc((size_t)t->ncol, sizeof(char *));
+        un[nb] = rc_calloc((size_t)t->ncol, sizeof(char *));
+        if (!nm[nb] || !un[nb]) {
+            nb++;
+            ok = 0;
+            break;
+        }
+        char *save, *copy = rc_strdup(q), *ucopy = pending ? rc_strdup(pending) : NULL;
+        int i = 0;
+        for (char *tok = copy ? strtok_r(copy, " \t", &save) : NULL; tok && ok;
+             tok = strtok_r(NULL, " \t", &save), i++)
+            if (i >= t->ncol || !(nm[nb][i] = rc_strdup(tok)))
+                ok = 0;
+        ok &= i == t->ncol;
+        i = 0;
+        for (char *tok = ucopy ? strtok_r(ucopy, " \t", &save) : NULL; tok && i < t->ncol;
+             tok = strtok_r(NULL, " \t", &save), i++)
+            un[nb][i] = rc_strdup(strcmp(tok, "-") ? tok : "");
+        for (; i < t->ncol; i++)
+            un[nb][i] = rc_strdup("");
+        for (i = 0; i < t->ncol; i++)
+            ok &= un[nb][i] != NULL;
+        free(copy);
+        free(ucopy);
+        free(pending);
+        pending = NULL;
+        nb++;
+    }
+    free(buf);
+    free(pending);
+    fclose(f);
+    if (!ok || nb != t->nbranch) {
+        free_headers(nm, nb, t->ncol);
+        free_headers(un, nb, t->ncol);
+        return -1;
+    }
+    *names = nm;
+    *units = un;
+    return 0;
+}
+
+rc_plot *rc_plot_create(void)
+{
+    rc_plot *pl = rc_calloc(1, sizeof *pl);
+    if (!pl)
+        return NULL;
+    pl->width = RC_PLOT_WIDTH_DEFAULT;
+    pl->height = RC_PLOT_HEIGHT_DEFAULT;
+    return pl;
+}
+
+void rc_plot_free(rc_plot *pl)
+{
+    if (!pl)
+        return;
+    for (int i = 0; i < pl->nsrc; i++) {
+        plot_src *s = &pl->src[i];
+        free(s->name);
+        free_headers(s->bnames, s->t ? s->t->nbranch : 0, s->t ? s->t->ncol : 0);
+        free_headers(s->bunits, s->t ? s->t->nbranch : 0, s->t ? s->t->ncol : 0);
+        rc_table_free(s->owned);
+        sol_free(s->sol);
+    }
+    free(pl->src);
+    for (int i = 0; i < pl->ny; i++)
+        free(pl->ycols[i]);
+    free(pl->ycols);
+    free(pl->xcol);
+    free(pl->title);
+    free(pl->output);
+    free(pl->gnuplot);
+    free(pl);
+}
+
+static int set_str(rc_plot *pl, char **dst, const char *v)
+{
+    char *c = NULL;
+    if (v && !(c = rc_strdup(v)))
+        return RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+    free(*dst);
+    *dst = c;
+    return RC_OK;
+}
+
+static int n_solutions(const rc_plot *pl)
+{
+    int k = 0;
+    for (int i = 0; i < pl->nsrc; i++)
+        k += pl->src[i].sol != NULL;
+    return k;
+}
+
+static plot_src *new_src(rc_plot *pl, const char *name, int is_sol)
+{
+    if (pl->nsrc && (n_solutions(pl) > 0) != is_sol) {
+        RC_ERR(&pl->err, RC_ERR_ARG,
+               "%s: branch files and solution files cannot be mixed in one plot", name);
+        return NULL;
+    }
+    if (pl->nsrc == pl->capsrc) {
+        int cap = pl->capsrc ? 2 * pl->capsrc : 4;
+        plot_src *ns = realloc(pl->src, sizeof *ns * (size_t)cap);
+        if (!ns) {
+            RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+            return NULL;
+        }
+        pl->src = ns;
+        pl->capsrc = cap;
+    }
+    plot_src *s = &pl->src[pl->nsrc];
+    memset(s, 0, sizeof *s);
+    if (!(s->name = rc_strdup(name ? name : "table"))) {
+        RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    return s;
+}
+
+int rc_plot_add_table(rc_plot *pl, const rc_table *t, const char *name)
+{
+    rc_error_clear(&pl->err);
+    if (!t || t->ncol < 1)
+        return RC_ERR(&pl->err, RC_ERR_ARG, "no table");
+    plot_src *s = new_src(pl, name, 0);
+    if (!s)
+        return pl->err.status;
+    s->t = t;
+    pl->nsrc++;
+    return RC_OK;
+}
+
+int rc_plot_add_branch_file(rc_plot *pl, const char *path)
+{
+    rc_error_clear(&pl->err);
+    rc_table *t = rc_table_read(path, &pl->err);
+    if (!t)
+        return pl->err.status;
+    if (t->nrow == 0) {
+        rc_table_free(t);
+        return RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: no rows to plot", path);
+    }
+    plot_src *s = new_src(pl, path, 0);
+    if (!s) {
+        rc_table_free(t);
+        return pl->err.status;
+    }
+    s->t = s->owned = t;
+    if (t->nbranch > 1 && read_headers(path, t, &s->bnames, &s->bunits)) {
+        s->bnames = s->bunits = NULL;
+        free(s->name);
+        rc_table_free(t);
+        return RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: cannot read the branch headers", path);
+    }
+    pl->nsrc++;
+    return RC_OK;
+}
+
+/* ---- reading one s-file block ---- */
+static char *read_line(FILE *f, char **buf, size_t *cap, int *lineno)
+{
+    ssize_t n = getline(buf, cap, f);
+    if (n < 0)
+        return NULL;
+    (*lineno)++;
+    while (n > 0 && ((*buf)[n - 1] == '\n' || (*buf)[n - 1] == '\r'))
+        (*buf)[--n] = '\0';
+    return *buf;
+}
+
+/* value of " key=" in a "#@" line, copied into out */
+static int hdr_field(const char *line, const char *key, char *out, size_t len)
+{
+    size_t kl = strlen(key);
+    for (const char *p = line; (p = strstr(p, key)); p++)
+        if ((p == line || isspace((unsigned char)p[-1])) && p[kl] == '=') {
+            const char *v = p + kl + 1;
+            size_t n = strcspn(v, " \t");
+            snprintf(out, len, "%.*s", (int)(n < len ? n : len - 1), v);
+            return 1;
+        }
+    return 0;
+}
+
+static int parse_range(const char *s, int *a, int *b)
+{
+    char *end;
+    long x = strtol(s, &end, 10), y = x;
+    if (end == s)
+        return -1;
+    if (*end == '-') {
+        const char *q = end + 1;
+        y = strtol(q, &end, 10);
+        if (end == q)
+            return -1;
+    }
+    if (*end || x < 1 || y < x)
+        return -1;
+    *a = (int)x;
+    *b = (int)y;
+    return 0;
+}
+
+/* Units, model, continued parameter and stability from DIR/b.NAME beside DIR/s.NAME. */
+static void sibling_info(soldata *d, const char *spath, const char *parline)
+{
+    const char *base = strrchr(spath, '/');
+    base = base ? base + 1 : spath;
+    if (strncmp(base, "s.", 2))
+        return;
+    char bpath[4096];
+    snprintf(bpath, sizeof bpath, "%.*sb.%s", (int)(base - spath), spath, base + 2);
+    rc_error e;
+    rc_table *t = rc_table_read(bpath, &e);
+    if (!t)
+        return;
+    snprintf(d->model, sizeof d->model, "%s", t->model);
+    int cp = rc_table_column(t, "PERIOD");
+    if (cp >= 0 && t->units[cp][0]) {
+        free(d->units[0]);
+        d->units[0] = rc_strdup(t->units[cp]);
+    }
+    for (int i = 0; i < d->nout; i++) {
+        char mx[300];
+        snprintf(mx, sizeof mx, "max(%s)", d->names[d->out0 + i]);
+        int c = rc_table_column(t, mx);
+        if (c >= 0 && t->units[c][0]) {
+            free(d->units[d->out0 + i]);
+            d->units[d->out0 + i] = rc_strdup(t->units[c]);
+        }
+    }
+    /* the stability at this label, and the continued parameter: column 5 of the header of
+     * the label's branch (an appended branch may continue another parameter); its value from
+     * the '#@ par' line */
+    int cl = rc_table_column(t, "LAB"), cs = rc_table_column(t, "STAB"), row = -1;
+    for (int r = 0; cl >= 0 && r < t->nrow; r++)
+        if ((int)t->v[(size_t)r * t->ncol + cl] == d->label)
+            row = r;
+    if (row >= 0 && cs >= 0)
+        d->stab = (int)t->v[(size_t)row * t->ncol + cs];
+    const char *pn = t->ncol >= 5 ? t->names[4] : NULL;
+    char ***hn = NULL, ***hu = NULL;
+    if (row >= 0 && t->nbranch > 1 && !read_headers(bpath, t, &hn, &hu)) {
+        int br = 0;
+        while (br + 1 < t->nbranch && t->branch_start[br + 1] <= row)
+            br++;
+        pn = hn[br][4];
+    }
+    char val[64];
+    if (pn && parline && hdr_field(parline, pn, val, sizeof val)) {
+        snprintf(d->pname, sizeof d->pname, "%s", pn);
+        d->pvalue = strtod(val, NULL);
+    }
+    free_headers(hn, t->nbranch, t->ncol);
+    free_headers(hu, t->nbranch, t->ncol);
+    rc_table_free(t);
+}
+
+static soldata *read_solution_block(const char *path, int label, rc_error *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        RC_ERR(err, RC_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    char *buf = NULL, *parline = NULL;
+    size_t cap = 0, vcap = 0;
+    int lineno = 0, found = 0, ok = 1, nlabels = 0;
+    char labels[256] = "";
+    soldata *d = rc_calloc(1, sizeof *d);
+    if (!d)
+        ok = 0;
+    while (ok && read_line(f, &buf, &cap, &lineno)) {
+        if (strncmp(buf, "#@ label=", 9))
+            continue;
+        char v[64];
+        int lab = atoi(buf + 9);
+        if (nlabels++ < 40) {
+            size_t l = strlen(labels);
+            snprintf(labels + l, sizeof labels - l, "%s%d", l ? " " : "", lab);
+        }
+        if (lab != label || found)
+            continue;
+        found = 1;
+        d->label = lab;
+        d->stab = -1;
+        d->type = hdr_field(buf, "type", v, sizeof v) ? rc_point_type_from_str(v) : -1;
+        if (hdr_field(buf, "problem", v, sizeof v) && !strcmp(v, "equilibrium")) {
+            RC_ERR(err, RC_ERR_ARG, "%s: label %d is an equilibrium: it has no time history", path,
+                   label);
+            ok = 0;
+            break;
+        }
+        if (!hdr_field(buf, "period", v, sizeof v) || !((d->period = strtod(v, NULL)) > 0)) {
+            RC_ERR(err, RC_ERR_CONFIG, "%s:%d: label %d has no positive period", path, lineno,
+                   label);
+            ok = 0;
+            break;
+        }
+        /* '#@ par', '#@ mesh', '#@ columns', the column names, then the rows */
+        int have_cols = 0;
+        while (ok && read_line(f, &buf, &cap, &lineno)) {
+            if (!strncmp(buf, "#@ par", 6)) {
+                free(parline);
+                parline = rc_strdup(buf + 6);
+            } else if (!strncmp(buf, "#@ columns", 10)) {
+                int a, b;
+                if (hdr_field(buf, "states", v, sizeof v) && !parse_range(v, &a, &b)) {
+                    d->st0 = a - 1;
+                    d->nst = b - a + 1;
+                }
+                if (hdr_field(buf, "outputs", v, sizeof v) && !parse_range(v, &a, &b)) {
+                    d->out0 = a - 1;
+                    d->nout = b - a + 1;
+                }
+                have_cols = 1;
+            } else if (!strncmp(buf, "#@", 2)) {
+                if (!strncmp(buf, "#@ label=", 9))
+                    break;
+            } else if (buf[0] == '#' && have_cols && !d->names) {
+                int nc = 0;
+                char *save, *copy = rc_strdup(buf + 1);
+                for (char *tok = copy ? strtok_r(copy, " \t", &save) : NULL; tok;
+                     tok = strtok_r(NULL, " \t", &save))
+                    nc++;
+                free(copy);
+                if (nc < 2 || d->st0 + d->nst > nc || d->out0 + d->nout > nc) {
+                    RC_ERR(err, RC_ERR_CONFIG, "%s:%d: column names do not match '#@ columns'",
+                           path, lineno);
+                    ok = 0;
+                    break;
+                }
+                d->ncol = nc;
+                d->names = rc_calloc((size_t)nc, sizeof(char *));
+                d->units = rc_calloc((size_t)nc, sizeof(char *));
+                copy = rc_strdup(buf + 1);
+                if (!d->names || !d->units || !copy) {
+                    free(copy);
+                    RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+                    ok = 0;
+                    break;
+                }
+                int i = 0;
+                for (char *tok = strtok_r(copy, " \t", &save); tok;
+                     tok = strtok_r(NULL, " \t", &save), i++) {
+                    d->names[i] = rc_strdup(tok);
+                    d->units[i] = rc_strdup("");
+                }
+                free(copy);
+            } else if (buf[0] == '#') {
+                continue;
+            } else {
+                const char *p = buf;
+                while (isspace((unsigned char)*p))
+                    p++;
+                if (!*p) {
+                    if (d->nrow)
+                        break; /* the blank lines that end the block */
+                    continue;
+                }
+                if (!d->names) {
+                    RC_ERR(err, RC_ERR_CONFIG, "%s:%d: solution rows before the column names", path,
+                           lineno);
+                    ok = 0;
+                    break;
+                }
+                if ((size_t)(d->nrow + 1) * d->ncol > vcap) {
+                    vcap = vcap ? 2 * vcap : (size_t)d->ncol * 256;
+                    double *nv = realloc(d->v, sizeof(double) * vcap);
+                    if (!nv) {
+                        RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+                        ok = 0;
+                        break;
+                    }
+                    d->v = nv;
+                }
+                double *row = d->v + (size_t)d->nrow * d->ncol;
+                for (int i = 0; i < d->ncol; i++) {
+                    char *end;
+                    row[i] = strtod(p, &end);
+                    if (end == p || !isfinite(row[i])) {
+                        RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected %d numbers", path, lineno,
+                               d->ncol);
+                        ok = 0;
+                        break;
+                    }
+                    p = end;
+                }
+                if (ok)
+                    d->nrow++;
+            }
+        }
+        if (ok && d->nrow < 2) {
+            RC_ERR(err, RC_ERR_CONFIG, "%s: label %d has no solution rows", path, label);
+            ok = 0;
+        }
+        break;
+    }
+    free(buf);
+    fclose(f);
+    if (ok && !found) {
+        if (nlabels)
+            RC_ERR(err, RC_ERR_NOTFOUND, "%s: no label %d (labels: %s%s)", path, label, labels,
+                   nlabels > 40 ? " ..." : "");
+        else
+            RC_ERR(err, RC_ERR_NOTFOUND, "%s: no label %d (no solution blocks: is it an s-file?)",
+                   path, label);
+        ok = 0;
+    }
+    if (ok && d->nst == 0) {
+        RC_ERR(err, RC_ERR_CONFIG, "%s: label %d: missing '#@ columns' line", path, label);
+        ok = 0;
+    }
+    if (ok)
+        sibling_info(d, path, parline);
+    free(parline);
+    if (!ok) {
+        sol_free(d);
+        return NULL;
+    }
+    return d;
+}
+
+int rc_plot_add_solution(rc_plot *pl, const char *spath, int label)
+{
+    rc_error_clear(&pl->err);
+    if (!spath)
+        return RC_ERR(&pl->err, RC_ERR_ARG, "no s-file");
+    if (pl->nsrc && !n_solutions(pl))
+        return RC_ERR(&pl->err, RC_ERR_ARG,
+                      "%s: branch files and solution files cannot be mixed in one plot", spath);
+    soldata *d = read_solution_block(spath, label, &pl->err);
+    if (!d)
+        return pl->err.status;
+    plot_src *s = new_src(pl, spath, 1);
+    if (!s) {
+        sol_free(d);
+        return pl->err.status;
+    }
+    s->sol = d;
+    pl->nsrc++;
+    return RC_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Settings
+ * ------------------------------------------------------------------------------------------- */
+int rc_plot_set_x(rc_plot *pl, const char *col)
+{
+    rc_error_clear(&pl->err);
+    return set_str(pl, &pl->xcol, col);
+}
+
+int rc_plot_add_y(rc_plot *pl, const char *col)
+{
+    rc_error_clear(&pl->err);
+    if (!col || !*col)
+        return RC_ERR(&pl->err, RC_ERR_ARG, "empty y column");
+    if (pl->ny == pl->capy) {
+        int cap = pl->capy ? 2 * pl->capy : 4;
+        char **ny = realloc(pl->ycols, sizeof *ny * (size_t)cap);
+        if (!ny)
+            return RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+        pl->ycols = ny;
+        pl->capy = cap;
+    }
+    if (!(pl->ycols[pl->ny] = rc_strdup(col)))
+        return RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+    pl->ny++;
+    return RC_OK;
+}
+
+int rc_plot_set_title(rc_plot *pl, const char *title)
+{
+    rc_error_clear(&pl->err);
+    return set_str(pl, &pl->title, title);
+}
+
+int rc_plot_format(const char *path)
+{
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    const char *slash = path ? strrchr(path, '/') : NULL;
+    if (!dot || (slash && dot < slash))
+        return -1;
+    if (!rc_strcasecmp(dot, ".png"))
+        return RC_PLOT_PNG;
+    if (!rc_strcasecmp(dot, ".svg"))
+        return RC_PLOT_SVG;
+    if (!rc_strcasecmp(dot, ".pdf"))
+        return RC_PLOT_PDF;
+    return -1;
+}
+
+int rc_plot_set_output(rc_plot *pl, const char *path)
+{
+    rc_error_clear(&pl->err);
+    int fmt = rc_plot_format(path);
+    if (fmt < 0) {
+        const char *dot = path ? strrchr(path, '.') : NULL;
+        return RC_ERR(&pl->err, RC_ERR_ARG,
+                      "%s: unsupported image type%s%s%s (use .png, .svg or .pdf)",
+                      path ? path : "(null)", dot ? " '" : "", dot ? dot : "", dot ? "'" : "");
+    }
+    int st = set_str(pl, &pl->output, path);
+    if (!st)
+        pl->format = fmt;
+    return st;
+}
+
+int rc_plot_set_size(rc_plot *pl, int width, int height)
+{
+    rc_error_clear(&pl->err);
+    if (width < 100 || width > 10000 || height < 100 || height > 10000)
+        return RC_ERR(&pl->err, RC_ERR_ARG, "plot size %dx%d: each side must be 100..10000", width,
+                      height);
+    pl->width = width;
+    pl->height = height;
+    return RC_OK;
+}
+
+int rc_plot_set_gnuplot(rc_plot *pl, const char *program)
+{
+    rc_error_clear(&pl->err);
+    return set_str(pl, &pl->gnuplot, program && *program ? program : NULL);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Script generation
+ * ------------------------------------------------------------------------------------------- */
+/* Colour-blind-safe (Okabe-Ito) line colours, then further distinct ones. */
+static const char *const colours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00",
+                                      "#56B4E9", "#000000", "#8C564B", "#7F7F7F", "#BCBD22"};
+#define NCOLOURS ((int)(sizeof colours / sizeof colours[0]))
+
+static void axis_label(sbuf *b, const char *name, const char *unit)
+{
+    char text[600];
+    if (unit && *unit)
+        snprintf(text, sizeof text, "%s [%s]", name, unit);
+    else
+        snprintf(text, sizeof text, "%s", name);
+    sb_quote(b, text);
+}
+
+/* "a, b [m]" when the units agree; "a [m], b [s]" otherwise */
+static void multi_label(sbuf *b, int n, const char *const *names, const char *const *units)
+{
+    int same = 1;
+    for (int i = 1; i < n; i++)
+        same &= !strcmp(units[i], units[0]);
+    sbuf t = {0};
+    for (int i = 0; i < n; i++) {
+        sb_add(&t, "%s%s", i ? ", " : "", names[i]);
+        if (!same && units[i][0])
+            sb_add(&t, " [%s]", units[i]);
+    }
+    if (same && units[0][0])
+        sb_add(&t, " [%s]", units[0]);
+    sb_quote(b, t.s ? t.s : "");
+    free(t.s);
+}
+
+/* room around the data: branch plots for the special-point labels at the ends, time
+ * histories only vertically */
+static void preamble(const rc_plot *pl, sbuf *b, int branch)
+{
+    sb_add(b, "# gnuplot script written by ridecont plot; run it with: gnuplot THIS_FILE\n"
+              "# Self-contained: the data are the datablocks ($NAME << EOD ... EOD) below.\n"
+              "# Edit the settings, the colours (lc) and dash types (dt) in the plot command\n"
+              "# freely; change the terminal line for another format or size.\n");
+    switch (pl->format) {
+    case RC_PLOT_SVG:
+        sb_add(b,
+               "set terminal svg size %d,%d font 'sans,11' noenhanced background rgb "
+               "'white'\n",
+               pl->width, pl->height);
+        break;
+    case RC_PLOT_PDF:
+        sb_add(b, "set terminal pdfcairo size %gin,%gin font 'sans,10' noenhanced\n",
+               pl->width / 100.0, pl->height / 100.0);
+        break;
+    default:
+        sb_add(b, "set terminal pngcairo size %d,%d font 'sans,11' noenhanced\n", pl->width,
+               pl->height);
+    }
+    sb_add(b, "set output ");
+    sb_quote(b, pl->output);
+    sb_add(b, "\nset encoding utf8\nset grid\nset key below\nset autoscale fix\n");
+    if (branch)
+        sb_add(b, "set offsets graph 0.02, graph 0.08, graph 0.08, graph 0.04\n");
+    else
+        sb_add(b, "set offsets 0, 0, graph 0.05, graph 0.05\n");
+}
+
+/* The column names and units of one branch of a source: a branch file records them in the
+ * header of every branch (an appended branch may be continued in another parameter, so its
+ * column 5 is another one); a table added by the caller has one set. */
+static char **bnames(const plot_src *s, int br)
+{
+    return s->bnames ? s->bnames[br] : s->t->names;
+}
+
+static char **bunits(const plot_src *s, int br)
+{
+    return s->bunits ? s->bunits[br] : s->t->units;
+}
+
+/* Column by name (case-insensitive) or 1-based number; -1 if none. */
+static int col_lookup(char *const *names, int ncol, const char *spec)
+{
+    for (int i = 0; i < ncol; i++)
+        if (!rc_strcasecmp(names[i], spec))
+            return i;
+    char *end;
+    long k = strtol(spec, &end, 10);
+    if (*spec && !*end && k >= 1 && k <= ncol)
+        return (int)k - 1;
+    return -1;
+}
+
+static int column_list(rc_error *err, const char *what, char *const *names, int ncol,
+                       const char *col)
+{
+    sbuf b = {0};
+    for (int i = 0; i < ncol && b.len < 600; i++)
+        sb_add(&b, "%s%s", i ? " " : "", names[i]);
+    RC_ERR(err, RC_ERR_NOTFOUND, "%s: no column '%s' (columns: %s)", what, col, b.s ? b.s : "");
+    free(b.s);
+    return RC_ERR_NOTFOUND;
+}
+
+/* Default y column: the first monitor after L2, or L2 itself. */
+static int default_y(char *const *names, int ncol)
+{
+    int l2 = col_lookup(names, ncol, "L2");
+    if (l2 < 0)
+        return -1;
+    if (l2 + 1 < ncol && rc_strcasecmp(names[l2 + 1], "STAB") && rc_strcasecmp(names[l2 + 1], "MU"))
+        return l2 + 1;
+    return l2;
+}
+
+/* Writes the rows r of [a, b] (inclusive) as "x y1 .. yk". */
+static void write_rows(sbuf *b, const rc_table *t, int a, int e, int cx, const int *cy, int ny)
+{
+    for (int r = a; r <= e; r++) {
+        const double *row = t->v + (size_t)r * t->ncol;
+        sb_add(b, "%.12g", row[cx]);
+        for (int k = 0; k < ny; k++)
+            sb_add(b, " %.12g", row[cy[k]]);
+        sb_add(b, "\n");
+    }
+}
+
+typedef struct plot_item {
+    char block[64];
+    int ycol; /* using column of y (2..) */
+    int colour, dashed, labels;
+    char title[512]; /* "" = notitle */
+} plot_item;
+
+typedef struct item_list {
+    plot_item *v;
+    int n, cap, oom;
+} item_list;
+
+static plot_item *add_item(item_list *l)
+{
+    if (l->n == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 16;
+        plot_item *nv = realloc(l->v, sizeof *nv * (size_t)cap);
+        if (!nv) {
+            l->oom = 1;
+            return NULL;
+        }
+        l->v = nv;
+        l->cap = cap;
+    }
+    plot_item *it = &l->v[l->n++];
+    memset(it, 0, sizeof *it);
+    return it;
+}
+
+static void plot_command(sbuf *b, const item_list *items, int with_keys)
+{
+    sb_add(b, "plot ");
+    for (int i = 0; i < items->n; i++) {
+        const plot_item *it = &items->v[i];
+        if (i)
+            sb_add(b, ", \\\n     ");
+        const char *col = colours[it->colour % NCOLOURS];
+        if (it->labels)
+            sb_add(b,
+                   "%s using 1:%d:%d with labels point pt 7 ps 0.8 lc rgb '%s' "
+                   "tc rgb 'black' offset char 0.6,0.6 left notitle",
+                   it->block, it->ycol, it->labels, col);
+        else {
+            sb_add(b, "%s using 1:%d with lines lw 2 lc rgb '%s' dt %d ", it->block, it->ycol, col,
+                   it->dashed ? 2 : 1);
+            if (it->title[0]) {
+                sb_add(b, "title ");
+                sb_quote(b, it->title);
+            } else
+                sb_add(b, "notitle");
+        }
+    }
+    if (with_keys)
+        sb_add(b, ", \\\n     keyentry with lines lw 2 lc rgb 'black' dt 1 title 'stable'"
+                  ", \\\n     keyentry with lines lw 2 lc rgb 'black' dt 2 title 'unstable'");
+    sb_add(b, "\nunset output\n");
+}
+
+/* Two rows drawn at the same place: every plotted coordinate equal to 1e-5 relative (far
+ * below what a plot resolves; a restart recomputes its first point only to the Newton
+ * tolerance). */
+static int near(double a, double b)
+{
+    return fabs(a - b) <= 1e-5 * fmax(fmax(fabs(a), fabs(b)), 1e-12);
+}
+
+static int same_point(const rc_table *t, int r, int q, int cx, const int *cy, int ny)
+{
+    const double *a = t->v + (size_t)r * t->ncol, *c = t->v + (size_t)q * t->ncol;
+    if (!near(a[cx], c[cx]))
+        return 0;
+    for (int k = 0; k < ny; k++)
+        if (!near(a[cy[k]], c[cy[k]]))
+            return 0;
+    return 1;
+}
+
+/* The special points of rows r0..r1 as "x y1 .. yk "TY LAB"": consecutive points at the same
+ * place (the EP where a run restarted from an LP and that LP found again) share one label
+ * "EP 8, LP 9". Returns the number of labels. */
+static int special_block(sbuf *b, const char *base, const rc_table *t, int r0, int r1, int cx,
+                         const int *cy, int ny, int cty, int clab)
+{
+    int nsp = 0;
+    for (int r = r0; r <= r1 && cty >= 0; r++) {
+        int ty = (int)t->v[(size_t)r * t->ncol + cty];
+        if (ty <= RC_PT_NONE || ty >= RC_PT_COUNT)
+            continue;
+        if (!nsp++)
+            sb_add(b, "%s_P << EOD\n", base);
+        write_rows(b, t, r, r, cx, cy, ny);
+        if (!b->oom)
+            b->len--; /* the label goes after the numbers, before the newline */
+        sb_add(b, " \"");
+        for (int q = r, n = 0; q <= r1; q++) {
+            int tq = (int)t->v[(size_t)q * t->ncol + cty];
+            if (tq <= RC_PT_NONE || tq >= RC_PT_COUNT)
+                continue;
+            if (q > r && !same_point(t, r, q, cx, cy, ny))
+                break;
+            int lab = clab >= 0 ? (int)t->v[(size_t)q * t->ncol + clab] : 0;
+            sb_add(b, "%s%s", n++ ? ", " : "", rc_point_type_str(tq));
+            if (lab > 0)
+                sb_add(b, " %d", lab);
+            r = q;
+        }
+        sb_add(b, "\"\n");
+    }
+    if (nsp)
+        sb_add(b, "EOD\n");
+    return nsp;
+}
+
+static int branch_script(rc_plot *pl, sbuf *b)
+{
+    /* The columns, by name from the first branch of the first source (x: its column 5, the
+     * continued parameter; y: its first monitor), or as given, then found in every branch. */
+    const plot_src *s0 = &pl->src[0];
+    const rc_table *t0 = s0->t;
+    int ny = pl->ny ? pl->ny : 1, nb_total = 0;
+    for (int s = 0; s < pl->nsrc; s++)
+        nb_total += pl->src[s].t->nbranch;
+    int *cx = rc_calloc((size_t)nb_total, sizeof(int));
+    int *cy = rc_calloc((size_t)nb_total * (size_t)ny, sizeof(int));
+    const char **yspec = rc_calloc((size_t)ny, sizeof(char *));
+    item_list items = {0};
+    int st = RC_OK;
+    if (!cx || !cy || !yspec) {
+        st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    char *const *n0 = bnames(s0, 0);
+    const char *xspec = pl->xcol;
+    if (!xspec) {
+        if (t0->ncol < 5) {
+            st = RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: fewer than 5 columns; give the x column",
+                        s0->name);
+            goto out;
+        }
+        xspec = n0[4];
+    }
+    for (int k = 0; k < ny; k++) {
+        yspec[k] = pl->ny ? pl->ycols[k] : NULL;
+        if (!yspec[k]) {
+            int c = default_y(n0, t0->ncol);
+            if (c < 0) {
+                st = RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: no L2 column; give the y column",
+                            s0->name);
+                goto out;
+            }
+            yspec[k] = n0[c];
+        }
+    }
+    for (int s = 0, ib = 0; s < pl->nsrc; s++)
+        for (int br = 0; br < pl->src[s].t->nbranch; br++, ib++) {
+            char *const *nm = bnames(&pl->src[s], br);
+            int nc = pl->src[s].t->ncol;
+            char what[600];
+            if (pl->src[s].t->nbranch > 1)
+                snprintf(what, sizeof what, "%s, branch %d", pl->src[s].name, br + 1);
+            else
+                snprintf(what, sizeof what, "%s", pl->src[s].name);
+            if ((cx[ib] = col_lookup(nm, nc, xspec)) < 0) {
+                st = column_list(&pl->err, what, nm, nc, xspec);
+                goto out;
+            }
+            for (int k = 0; k < ny; k++)
+                if ((cy[(size_t)ib * ny + k] = col_lookup(nm, nc, yspec[k])) < 0) {
+                    st = column_list(&pl->err, what, nm, nc, yspec[k]);
+                    goto out;
+                }
+        }
+    preamble(pl, b, 1);
+    /* title */
+    sb_add(b, "set title ");
+    if (pl->title)
+        sb_quote(b, pl->title);
+    else {
+        sbuf tt = {0};
+        for (int s = 0; s < pl->nsrc; s++) {
+            const char *m = pl->src[s].t->model;
+            int dup = 0;
+            for (int q = 0; q < s; q++)
+                dup |= !strcmp(pl->src[q].t->model, m);
+            if (!dup && *m)
+                sb_add(&tt, "%s%s", tt.len ? " / " : "", m);
+        }
+        sb_quote(b, tt.s ? tt.s : s0->name);
+        free(tt.s);
+    }
+    char *const *u0 = bunits(s0, 0);
+    sb_add(b, "\nset xlabel ");
+    axis_label(b, n0[cx[0]], u0[cx[0]]);
+    sb_add(b, "\nset ylabel ");
+    {
+        const char *names[64], *units[64];
+        int m = ny < 64 ? ny : 64;
+        for (int k = 0; k < m; k++) {
+            names[k] = n0[cy[k]];
+            units[k] = u0[cy[k]];
+        }
+        multi_label(b, m, names, units);
+    }
+    sb_add(b, "\n\n");
+    /* datablocks: per source and branch the stable parts, the unstable parts (segments
+     * separated by a blank line, each extended to the first row of the next part so the
+     * curve is continuous) and the special points */
+    int colour = 0, any_unstable = 0, any_stab = 0;
+    for (int s = 0, ib = 0; s < pl->nsrc; s++) {
+        const plot_src *src = &pl->src[s];
+        const rc_table *t = src->t;
+        for (int br = 0; br < t->nbranch; br++, ib++) {
+            char *const *nm = bnames(src, br);
+            int cs = col_lookup(nm, t->ncol, "STAB"), cty = col_lookup(nm, t->ncol, "TY");
+            int clab = col_lookup(nm, t->ncol, "LAB"), cbr = col_lookup(nm, t->ncol, "BR");
+            const int *ys = cy + (size_t)ib * ny;
+            int xc = cx[ib];
+            int r0 = t->branch_start[br], r1 = t->branch_start[br + 1] - 1;
+            if (r1 < r0)
+                continue;
+            any_stab |= cs >= 0;
+            int brno = cbr >= 0 ? (int)t->v[(size_t)r0 * t->ncol + cbr] : br + 1;
+            char base[48];
+            snprintf(base, sizeof base, "$F%d_B%d", s + 1, br + 1);
+            sb_add(b, "# %s, branch %d: rows %d to %d, columns %s", src->name, brno, r0 + 1, r1 + 1,
+                   nm[xc]);
+            for (int k = 0; k < ny; k++)
+                sb_add(b, " %s", nm[ys[k]]);
+            sb_add(b, "\n");
+            int nstab[2] = {0, 0};
+            for (int part = 1; part >= 0; part--) { /* stable, then unstable */
+                sbuf blk = {0};
+                int first = 1;
+                for (int r = r0; r <= r1;) {
+                    int stab = cs >= 0 ? t->v[(size_t)r * t->ncol + cs] != 0 : 1, e = r;
+                    while (e + 1 <= r1 &&
+                           (cs >= 0 ? t->v[(size_t)(e + 1) * t->ncol + cs] != 0 : 1) == stab)
+                        e++;
+                    if (stab == part) {
+                        if (!first)
+                            sb_add(&blk, "\n");
+                        first = 0;
+                        write_rows(&blk, t, r, e < r1 ? e + 1 : e, xc, ys, ny);
+                        nstab[part]++;
+                    }
+                    r = e + 1;
+                }
+                if (nstab[part]) {
+                    sb_add(b, "%s_%s << EOD\n%sEOD\n", base, part ? "S" : "U", blk.s);
+                    if (!part)
+                        any_unstable = 1;
+                }
+                free(blk.s);
+            }
+            int nsp = special_block(b, base, t, r0, r1, xc, ys, ny, cty, clab);
+            for (int k = 0; k < ny; k++, colour++) {
+                char title[512];
+                size_t tl = 0;
+                title[0] = '\0';
+                if (ny > 1)
+                    tl += (size_t)snprintf(title + tl, sizeof title - tl, "%s, ", nm[ys[k]]);
+                snprintf(title + tl, sizeof title - tl, "%s", src->name);
+                if (t->nbranch > 1) {
+                    tl = strlen(title);
+                    snprintf(title + tl, sizeof title - tl, ", branch %d", brno);
+                }
+                for (int part = 1; part >= 0; part--) {
+                    if (!nstab[part])
+                        continue;
+                    plot_item *it = add_item(&items);
+                    if (!it)
+                        break;
+                    snprintf(it->block, sizeof it->block, "%s_%s", base, part ? "S" : "U");
+                    it->ycol = 2 + k;
+                    it->colour = colour;
+                    it->dashed = !part;
+                    /* the legend entry on the first part drawn */
+                    if (part == 1 || !nstab[1])
+                        snprintf(it->title, sizeof it->title, "%s", title);
+                }
+                if (nsp) {
+                    plot_item *it = add_item(&items);
+                    if (!it)
+                        break;
+                    snprintf(it->block, sizeof it->block, "%s_P", base);
+                    it->ycol = 2 + k;
+                    it->colour = colour;
+                    it->labels = 2 + ny;
+                }
+            }
+        }
+    }
+    if (items.oom) {
+        st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    if (!items.n) {
+        st = RC_ERR(&pl->err, RC_ERR_CONFIG, "nothing to plot: the branch files have no rows");
+        goto out;
+    }
+    sb_add(b, "\n");
+    plot_command(b, &items, any_stab && any_unstable);
+out:
+    free(cx);
+    free(cy);
+    free(yspec);
+    free(items.v);
+    return st;
+}
+
+/* Column of a solution by name: "t"/"time" (-1), outputs first, then states, or a 1-based
+ * number of the s-file columns (1 = tau, given as t). -2 when none. */
+static int sol_column(const soldata *d, const char *name)
+{
+    if (!rc_strcasecmp(name, "t") || !rc_strcasecmp(name, "time"))
+        return -1;
+    for (int i = 0; i < d->nout; i++)
+        if (!rc_strcasecmp(d->names[d->out0 + i], name))
+            return d->out0 + i;
+    for (int i = 0; i < d->nst; i++)
+        if (!rc_strcasecmp(d->names[d->st0 + i], name))
+            return d->st0 + i;
+    char *end;
+    long k = strtol(name, &end, 10);
+    if (*name && !*end && k >= 1 && k <= d->ncol)
+        return k == 1 ? -1 : (int)k - 1;
+    return -2;
+}
+
+static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
+{
+    const soldata *d = s->sol;
+    sbuf b = {0};
+    sb_add(&b, "t");
+    for (int i = 0; i < d->nout; i++)
+        sb_add(&b, " %s", d->names[d->out0 + i]);
+    if (d->nst) {
+        sb_add(&b, "; states:");
+        for (int i = 0; i < d->nst; i++)
+            sb_add(&b, " %s", d->names[d->st0 + i]);
+    }
+    RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s, label %d: no output or state '%s' (outputs: %s)",
+           s->name, d->label, name, b.s ? b.s : "");
+    free(b.s);
+    return RC_ERR_NOTFOUND;
+}
+
+static double sol_value(const soldata *d, int r, int c)
+{
+    const double *row = d->v + (size_t)r * d->ncol;
+    return c < 0 ? row[0] * d->period : row[c];
+}
+
+static const char *sol_name(const soldata *d, int c)
+{
+    return c < 0 ? "t" : d->names[c];
+}
+
+static const char *sol_unit(const soldata *d, int c)
+{
+    return c < 0 ? d->units[0] : d->units[c];
+}
+
+static int solution_script(rc_plot *pl, sbuf *b)
+{
+    const soldata *d0 = pl->src[0].sol;
+    int ny = pl->ny ? pl->ny : (d0->nout ? d0->nout : d0->nst);
+    int *cy = rc_calloc((size_t)pl->nsrc * (size_t)ny, sizeof(int));
+    int *cx = rc_calloc((size_t)pl->nsrc, sizeof(int));
+    item_list items = {0};
+    int st = RC_OK;
+    if (!cy || !cx) {
+        st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    for (int s = 0; s < pl->nsrc; s++) {
+        const soldata *d = pl->src[s].sol;
+        cx[s] = pl->xcol ? sol_column(d, pl->xcol) : -1;
+        if (cx[s] == -2) {
+            st = sol_unknown(pl, &pl->src[s], pl->xcol);
+            goto out;
+        }
+        for (int k = 0; k < ny; k++) {
+            int c;
+            if (pl->ny) {
+                if ((c = sol_column(d, pl->ycols[k])) == -2) {
+                    st = sol_unknown(pl, &pl->src[s], pl->ycols[k]);
+                    goto out;
+                }
+            } else {
+                int dn = d->nout ? d->nout : d->nst;
+                if (dn != ny) {
+                    st = RC_ERR(&pl->err, RC_ERR_CONFIG,
+                                "%s, label %d: other outputs than the first solution; name "
+                                "the y columns",
+                                pl->src[s].name, d->label);
+                    goto out;
+                }
+                c = d->nout ? d->out0 + k : d->st0 + k;
+            }
+            cy[(size_t)s * ny + k] = c;
+        }
+    }
+    preamble(pl, b, 0);
+    sb_add(b, "set title ");
+    if (pl->title)
+        sb_quote(b, pl->title);
+    else {
+        /* one label: "MODEL: label 4 (UZ, omega = 1.5, unstable)"; several at the same
+         * parameter value: "MODEL, omega = 1.5: labels 2 (UZ, stable), 4 (UZ, unstable)" */
+        int common = d0->pname[0] != '\0' && pl->nsrc > 1;
+        for (int s = 1; s < pl->nsrc && common; s++)
+            common =
+                !strcmp(pl->src[s].sol->pname, d0->pname) && pl->src[s].sol->pvalue == d0->pvalue;
+        sbuf tt = {0};
+        sb_add(&tt, "%s", d0->model[0] ? d0->model : pl->src[0].name);
+        if (common)
+            sb_add(&tt, ", %s = %.6g", d0->pname, d0->pvalue);
+        sb_add(&tt, ": label%s ", pl->nsrc > 1 ? "s" : "");
+        for (int s = 0; s < pl->nsrc; s++) {
+            const soldata *d = pl->src[s].sol;
+            sb_add(&tt, "%s%d (%s", s ? ", " : "", d->label,
+                   d->type >= 0 ? rc_point_type_str(d->type) : "?");
+            if (d->pname[0] && !common)
+                sb_add(&tt, ", %s = %.6g", d->pname, d->pvalue);
+            if (d->stab >= 0)
+                sb_add(&tt, ", %s", d->stab ? "stable" : "unstable");
+            sb_add(&tt, ")");
+        }
+        sb_quote(b, tt.s ? tt.s : "");
+        free(tt.s);
+    }
+    sb_add(b, "\nset xlabel ");
+    axis_label(b, sol_name(d0, cx[0]), sol_unit(d0, cx[0]));
+    sb_add(b, "\nset ylabel ");
+    {
+        const char *names[64], *units[64];
+        int m = ny < 64 ? ny : 64;
+        for (int k = 0; k < m; k++) {
+            names[k] = sol_name(d0, cy[k]);
+            units[k] = sol_unit(d0, cy[k]);
+        }
+        multi_label(b, m, names, units);
+    }
+    sb_add(b, "\n\n");
+    int colour = 0;
+    for (int s = 0; s < pl->nsrc; s++) {
+        const soldata *d = pl->src[s].sol;
+        const int *ys = cy + (size_t)s * ny;
+        sb_add(b, "# %s, label %d: period %.12g; columns %s", pl->src[s].name, d->label, d->period,
+               sol_name(d, cx[s]));
+        for (int k = 0; k < ny; k++)
+            sb_add(b, " %s", sol_name(d, ys[k]));
+        sb_add(b, "\n$S%d << EOD\n", s + 1);
+        for (int r = 0; r < d->nrow; r++) {
+            sb_add(b, "%.12g", sol_value(d, r, cx[s]));
+            for (int k = 0; k < ny; k++)
+                sb_add(b, " %.12g", sol_value(d, r, ys[k]));
+            sb_add(b, "\n");
+        }
+        sb_add(b, "EOD\n");
+        for (int k = 0; k < ny; k++, colour++) {
+            plot_item *it = add_item(&items);
+            if (!it)
+                break;
+            snprintf(it->block, sizeof it->block, "$S%d", s + 1);
+            it->ycol = 2 + k;
+            it->colour = colour;
+            if (pl->nsrc > 1)
+                snprintf(it->title, sizeof it->title, "%s, label %d", sol_name(d, ys[k]), d->label);
+            else
+                snprintf(it->title, sizeof it->title, "%s", sol_name(d, ys[k]));
+        }
+    }
+    if (items.oom) {
+        st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    sb_add(b, "\n");
+    plot_command(b, &items, 0);
+out:
+    free(cx);
+    free(cy);
+    free(items.v);
+    return st;
+}
+
+char *rc_plot_script(rc_plot *pl)
+{
+    rc_error_clear(&pl->err);
+    if (!pl->nsrc) {
+        RC_ERR(&pl->err, RC_ERR_ARG, "nothing to plot: add a branch file or a solution");
+        return NULL;
+    }
+    if (!pl->output) {
+        RC_ERR(&pl->err, RC_ERR_ARG, "no output file set (rc_plot_set_output)");
+        return NULL;
+    }
+    sbuf b = {0};
+    int st = n_solutions(pl) ? solution_script(pl, &b) : branch_script(pl, &b);
+    if (!st && b.oom)
+        st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
+    if (st) {
+        free(b.s);
+        return NULL;
+    }
+    return b.s;
+}
+
+int rc_plot_write_script(rc_plot *pl, const char *path)
+{
+    char *s = rc_plot_script(pl);
+    if (!s)
+        return pl->err.status;
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        free(s);
+        return RC_ERR(&pl->err, RC_ERR_IO, "cannot write %s: %s", path, strerror(errno));
+    }
+    size_t n = strlen(s);
+    int bad = fwrite(s, 1, n, f) != n;
+    bad |= fclose(f) != 0;
+    free(s);
+    if (bad)
+        return RC_ERR(&pl->err, RC_ERR_IO, "writing %s failed: %s", path, strerror(errno));
+    return RC_OK;
+}
+
+int rc_plot_render(rc_plot *pl)
+{
+    char *s = rc_plot_script(pl);
+    if (!s)
+        return pl->err.status;
+    /* a stale image must not pass for a new one */
+    if (unlink(pl->output) && errno != ENOENT) {
+        free(s);
+        return RC_ERR(&pl->err, RC_ERR_IO, "cannot replace %s: %s", pl->output, strerror(errno));
+    }
+    int st = rc_gnuplot_run(pl->gnuplot, s, &pl->err);
+    free(s);
+    if (st)
+        return st;
+    struct stat sb;
+    if (stat(pl->output, &sb) || sb.st_size == 0)
+        return RC_ERR(&pl->err, RC_ERR_IO, "gnuplot wrote no image to %s", pl->output);
+    return RC_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Running gnuplot
+ * ------------------------------------------------------------------------------------------- */
+/* The most useful line of gnuplot's output: the one naming the script line, else the last. */
+static void gnuplot_message(char *out, size_t len, const char *text, const char *script_path)
+{
+    const char *best = NULL, *last = NULL;
+    size_t best_n = 0, last_n = 0;
+    for (const char *p = text; *p;) {
+        size_t n = strcspn(p, "\n");
+        const char *q = p;
+        while (q < p + n && isspace((unsigned char)*q))
+            q++;
+        if (q < p + n && strncmp(q, "^", 1)) {
+            last = p;
+            last_n = n;
+            if (strstr(p, " line ") && strstr(p, " line ") < p + n && memchr(p, ':', n)) {
+                best = p;
+                best_n = n;
+            }
+        }
+        p += n;
+        if (*p)
+            p++;
+    }
+    if (!best) {
+        best = last;
+        best_n = last_n;
+    }
+    if (!best) {
+        snprintf(out, len, "no message");
+        return;
+    }
+    /* the temporary file's name means nothing to the reader: call it "script" */
+    char line[1024];
+    snprintf(line, sizeof line, "%.*s", (int)(best_n < sizeof line ? best_n : sizeof line - 1),
+             best);
+    char *hit = strstr(line, script_path);
+    if (hit) {
+        char tmp[1024];
+        size_t pre = (size_t)(hit - line);
+        const char *after = hit + strlen(script_path);
+        if (pre > 0 && line[pre - 1] == '"' && *after == '"') {
+            pre--;
+            after++;
+        }
+        snprintf(tmp, sizeof tmp, "%.*sscript%s", (int)pre, line, after);
+        snprintf(line, sizeof line, "%s", tmp);
+    }
+    snprintf(out, len, "%s", line);
+}
+
+int rc_gnuplot_run(const char *program, const char *script, rc_error *err)
+{
+    if (!program || !*program)
+        program = "gnuplot";
+    const char *tmpdir = getenv("TMPDIR");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/ridecont-plot-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
+    int fd = mkstemp(path);
+    if (fd < 0)
+        return RC_ERR(err, RC_ERR_IO, "cannot create a temporary script in %s: %s",
+                      tmpdir && *tmpdir ? tmpdir : "/tmp", strerror(errno));
+    size_t n = strlen(script), done = 0;
+    while (done < n) {
+        ssize_t w = write(fd, script + done, n - done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            close(fd);
+            unlink(path);
+            return RC_ERR(err, RC_ERR_IO, "cannot write the temporary script %s", path);
+        }
+        done += (size_t)w;
+    }
+    close(fd);
+
+    int pipefd[2];
+    if (pipe(pipefd)) {
+        unlink(path);
+        return RC_ERR(err, RC_ERR_IO, "pipe: %s", strerror(errno));
+    }
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, pipefd[1], 1);
+    posix_spawn_file_actions_adddup2(&fa, pipefd[1], 2);
+    posix_spawn_file_actions_addclose(&fa, pipefd[0]);
+    posix_spawn_file_actions_addclose(&fa, pipefd[1]);
+    char *argv[3] = {(char *)program, path, NULL};
+    pid_t pid;
+    int sp = posix_spawnp(&pid, program, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(pipefd[1]);
+    if (sp) {
+        close(pipefd[0]);
+        unlink(path);
+        if (sp == ENOENT)
+            return RC_ERR(err, RC_ERR_IO,
+                          "%s: not found; plotting needs gnuplot (Debian: apt-get install "
+                          "gnuplot-nox)",
+                          program);
+        return RC_ERR(err, RC_ERR_IO, "cannot run %s: %s", program, strerror(sp));
+    }
+    /* everything gnuplot says, up to 64 KiB (the rest is read and dropped) */
+    size_t cap = 65536, len = 0;
+    char *text = malloc(cap + 1), chunk[4096];
+    for (;;) {
+        ssize_t r = read(pipefd[0], chunk, sizeof chunk);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            break;
+        size_t take = text && len < cap ? ((size_t)r < cap - len ? (size_t)r : cap - len) : 0;
+        if (take)
+            memcpy(text + len, chunk, take);
+        len += take;
+    }
+    close(pipefd[0]);
+    if (text)
+        text[len] = '\0';
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+        ;
+    int st = RC_OK;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        char msg[1024];
+        gnuplot_message(msg, sizeof msg, text ? text : "", path);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && (!text || !len))
+            st = RC_ERR(err, RC_ERR_IO, "%s: not found; plotting needs gnuplot", program);
+        else if (WIFEXITED(status))
+            st = RC_ERR(err, RC_ERR_IO, "gnuplot failed (exit %d): %s", WEXITSTATUS(status), msg);
+        else
+            st = RC_ERR(err, RC_ERR_IO, "gnuplot was killed by signal %d",
+                        WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    }
+    free(text);
+    unlink(path);
+    return st;
+}
