@@ -530,6 +530,41 @@ static void test_pd_switch(void **state)
     rc_system_free(s);
 }
 
+/* Several special points inside one step are all located and reported in arclength order:
+ * two user values 2e-4 apart, and a user value 1.8e-7 below the upper fold, crossed twice
+ * within the step that passes the fold (UZ, LP, UZ). */
+static void test_several_specials_in_one_step(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    const char *const kv[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.0, 1.0002, 2.2119351",
+                              "DSMAX=0.02", NULL};
+    recorder r = {0};
+    assert_int_equal(run_branch(sys, kv, &r, NULL, 0), RC_DONE);
+    /* the two close user values: consecutive rows, in order */
+    rec_point *a = rec_find(&r, RC_PT_UZ, 0);
+    int ia = (int)(a - r.p);
+    assert_rel(r.p[ia].par[OMEGA], 1.0, 1e-12);
+    assert_int_equal(r.p[ia + 1].type, RC_PT_UZ);
+    assert_rel(r.p[ia + 1].par[OMEGA], 1.0002, 1e-12);
+    assert_int_equal(r.p[ia - 1].type, RC_PT_NONE);
+    assert_int_equal(r.p[ia + 2].type, RC_PT_NONE);
+    /* UZ, LP, UZ at the upper fold, with no regular point between them */
+    int ilp = (int)(rec_find(&r, RC_PT_LP, 0) - r.p);
+    assert_int_equal(r.p[ilp - 1].type, RC_PT_UZ);
+    assert_int_equal(r.p[ilp + 1].type, RC_PT_UZ);
+    assert_rel(r.p[ilp - 1].par[OMEGA], 2.2119351, 1e-12);
+    assert_rel(r.p[ilp + 1].par[OMEGA], 2.2119351, 1e-12);
+    assert_int_equal(r.p[ilp - 2].type, RC_PT_NONE);
+    assert_int_equal(r.p[ilp + 2].type, RC_PT_NONE);
+    /* upper branch before the fold, middle branch after it */
+    assert_true(r.p[ilp - 1].l2 > r.p[ilp + 1].l2);
+    assert_rel(r.p[ilp].par[OMEGA], 2.211935317018751, 1e-6);
+    assert_int_equal(rec_count(&r, RC_PT_LP), 2);
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
 /* ---- error paths ---- */
 static void test_bad_keys(void **state)
 {
@@ -627,6 +662,7 @@ int main(void)
         cmocka_unit_test(test_two_continuations),
         cmocka_unit_test(test_adaptive_ntst),
         cmocka_unit_test(test_pd_switch),
+        cmocka_unit_test(test_several_specials_in_one_step),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
         cmocka_unit_test(test_dsmin_failure),

@@ -268,6 +268,10 @@ void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir,
         wq[k] = c->thq[k] * qd[k];
     double rhs = rc_cont_dot(c, base, dir) + s;
     rc_coll_set_border(c->coll, arclength_row(c), c->bw, wq, rhs);
+    if (c->border_fixed) {
+        c->border_changed = 1;
+        c->border_fixed = 0;
+    }
 }
 
 /* Border: the continued parameter fixed at `value`. */
@@ -277,6 +281,9 @@ void rc_cont_border_fix(rc_cont *c, double value)
     memset(c->bw, 0, sizeof(double) * (size_t)(nst + nq));
     c->bw[nst + qcp(c)] = 1;
     rc_coll_set_border(c->coll, arclength_row(c), c->bw, c->bw + nst, value);
+    /* a factorization made with another kind of border row is no chord matrix for this one */
+    c->border_changed = 1;
+    c->border_fixed = 1;
 }
 
 /* Border: integral phase condition against the stage derivatives in c->Kref. */
@@ -321,7 +328,8 @@ static void correction_size(rc_cont *c, const double *X, const double *dX, doubl
 int rc_cont_correct(rc_cont *c, double *X, int *iters)
 {
     double prev = INFINITY;
-    int refactor_next = !c->o.chord || !rc_coll_has_factor(c->coll);
+    int refactor_next = !c->o.chord || !rc_coll_has_factor(c->coll) || c->border_changed;
+    c->border_changed = 0;
     int fresh = 0, nfac = 0;
     for (int it = 1; it <= c->o.itnw; it++) {
         int full = c->o.chord ? refactor_next : (it <= c->o.nwtn);

@@ -73,6 +73,7 @@ struct rc_cont {
     double *par, *pbuf, *monv, l2;
     int *par_set;             /* parameters set by rc_cont_set (they override a restart) */
     int have_prev;
+    int border_fixed, border_changed; /* border row kind, for the chord corrector */
     rc_sol *sol;
     double ds, arclength;
     int pt, label, steps, since_adapt, started, done, first_step_ref;

@@ -132,10 +132,11 @@ static int tf_type(const rc_cont *c, int k)
     }
 }
 
-/* Illinois regula falsi (bisection for the sign-only BP test) on the arclength of the step. */
-static int locate(rc_cont *c, int k, rc_state *L)
+/* Illinois regula falsi (bisection for the sign-only BP test) for test function k on the
+ * bracket [sa, sb] of the step's arclength (values fa, fb). */
+static int locate_in(rc_cont *c, int k, double sa, double fa, double sb, double fb,
+                     rc_state *L)
 {
-    double sa = 0, fa = c->cur.tf[k], sb = c->ds, fb = c->nxt.tf[k];
     int sign_only = k == TF_BP, side = 0;
     double s = sb, s_last = sb, tol = c->o.epss * fabs(c->ds);
     double ftol = 0;
@@ -201,6 +202,11 @@ static int locate(rc_cont *c, int k, rc_state *L)
     return 0;
 }
 
+static int locate(rc_cont *c, int k, rc_state *L)
+{
+    return locate_in(c, k, 0, c->cur.tf[k], c->ds, c->nxt.tf[k], L);
+}
+
 /* Is the located point what its test function says? Writes a note when not. */
 static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
 {
@@ -256,6 +262,41 @@ typedef struct located {
     rc_state S;
 } located;
 
+static int state_alloc_local(rc_cont *c, rc_state *S)
+{
+    S->X = malloc(sizeof(double) * (size_t)c->nX);
+    S->Xdot = malloc(sizeof(double) * (size_t)c->nX);
+    S->mr = malloc(sizeof(double) * (size_t)c->n);
+    S->mi = malloc(sizeof(double) * (size_t)c->n);
+    S->tf = malloc(sizeof(double) * (size_t)c->ntf);
+    return (S->X && S->Xdot && S->mr && S->mi && S->tf) ? 0 : -1;
+}
+
+static void state_free_local(rc_state *S)
+{
+    free(S->X);
+    free(S->Xdot);
+    free(S->mr);
+    free(S->mi);
+    free(S->tf);
+    memset(S, 0, sizeof *S);
+}
+
+/* room for one more located point (zeroed) */
+static located *realloc_located(located **L, int *cap, int n)
+{
+    if (n < *cap)
+        return *L;
+    int nc = *cap ? 2 * *cap : 4;
+    located *T = realloc(*L, sizeof *T * (size_t)nc);
+    if (!T)
+        return NULL;
+    memset(T + *cap, 0, sizeof *T * (size_t)(nc - *cap));
+    *L = T;
+    *cap = nc;
+    return T;
+}
+
 /* Finds, confirms, sorts and reports the special points between cur and nxt. Returns 0,
  * RC_DONE when a STOP point ended the branch, RC_STOPPED, or an error. */
 static int specials(rc_cont *c, char *note, size_t notelen)
@@ -268,19 +309,15 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     }
     if (!nc)
         return 0;
-    located *L = rc_calloc((size_t)nc, sizeof *L);
+    int cap = nc;
+    located *L = rc_calloc((size_t)cap, sizeof *L);
     if (!L)
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     int nl = 0, ret = 0;
     for (int i = 0; i < nc; i++) {
         int k = cand[i];
         rc_state *S = &L[nl].S;
-        S->X = malloc(sizeof(double) * (size_t)c->nX);
-        S->Xdot = malloc(sizeof(double) * (size_t)c->nX);
-        S->mr = malloc(sizeof(double) * (size_t)c->n);
-        S->mi = malloc(sizeof(double) * (size_t)c->n);
-        S->tf = malloc(sizeof(double) * (size_t)c->ntf);
-        if (!S->X || !S->Xdot || !S->mr || !S->mi || !S->tf) {
+        if (state_alloc_local(c, S)) {
             ret = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
             nl++;
             break;
@@ -297,18 +334,53 @@ static int specials(rc_cont *c, char *note, size_t notelen)
             /* report it at the end of the step rather than lose it */
             state_copy(c, &c->loc, &c->nxt);
         } else if (!confirm(c, k, &c->loc, note, notelen)) {
-            free(S->X);
-            free(S->Xdot);
-            free(S->mr);
-            free(S->mi);
-            free(S->tf);
-            memset(S, 0, sizeof *S);
+            state_free_local(S);
             continue;
         }
         state_copy(c, S, &c->loc);
         L[nl].k = k;
         L[nl].type = tf_type(c, k);
         nl++;
+    }
+    /* A user value or end point close to a fold can be crossed twice within the step over
+     * the fold: no sign change at the ends, but one at the located fold. */
+    int nlp = nl;
+    for (int i = 0; i < nlp && !ret; i++) {
+        if (L[i].k != TF_LP || !L[i].S.X)
+            continue;
+        double slp = L[i].S.s;
+        for (int k = TF_NFIXED; k < c->ntf && !ret; k++) {
+            double fa = c->cur.tf[k], fb = c->nxt.tf[k], fl = L[i].S.tf[k];
+            if (!(isfinite(fa) && isfinite(fb) && isfinite(fl)) || fa * fb < 0 ||
+                !(fa * fl < 0))
+                continue;
+            for (int side = 0; side < 2 && !ret; side++) {
+                located *T = realloc_located(&L, &cap, nl);
+                if (!T) {
+                    ret = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+                    break;
+                }
+                L = T;
+                rc_state *S = &L[nl].S;
+                if (state_alloc_local(c, S)) {
+                    ret = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+                    break;
+                }
+                int st = side == 0 ? locate_in(c, k, 0, fa, slp, fl, &c->loc)
+                                   : locate_in(c, k, slp, fl, c->ds, fb, &c->loc);
+
+                if (st < 0) {
+                    ret = st;
+                    break;
+                }
+                if (st > 0)
+                    continue;
+                state_copy(c, S, &c->loc);
+                L[nl].k = k;
+                L[nl].type = tf_type(c, k);
+                nl++;
+            }
+        }
     }
     if (!ret) {
         /* order along the step */
@@ -336,13 +408,8 @@ static int specials(rc_cont *c, char *note, size_t notelen)
             }
         }
     }
-    for (int i = 0; i < nc; i++) {
-        free(L[i].S.X);
-        free(L[i].S.Xdot);
-        free(L[i].S.mr);
-        free(L[i].S.mi);
-        free(L[i].S.tf);
-    }
+    for (int i = 0; i < cap; i++)
+        state_free_local(&L[i].S);
     free(L);
     return ret;
 }
