@@ -127,8 +127,11 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->rho = rc_calloc(nqa, sizeof(double));
         c->xs = rc_calloc((size_t)N * n, sizeof(double));
         c->cy = rc_cyclic_create(N, n, nq, nq);
+        c->sgn = rc_calloc((size_t)N, sizeof(int));
+        c->dqpart = rc_calloc((size_t)N * nqa * nqa, sizeof(double));
+        c->rhopart = rc_calloc((size_t)N * nqa, sizeof(double));
         ok = c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r && c->rho && c->xs &&
-             c->cy;
+             c->cy && c->sgn && c->dqpart && c->rhopart;
     } else if (ok) {
         c->Je = rc_calloc((size_t)n * n, sizeof(double));
         c->Jfull = rc_calloc((size_t)(n + nq) * (n + nq), sizeof(double));
@@ -180,6 +183,9 @@ void rc_coll_free(rc_coll *c)
     free(c->xs);
     rc_cyclic_free(c->cy);
     rc_cyclic_free(c->cy_anti);
+    free(c->sgn);
+    free(c->dqpart);
+    free(c->rhopart);
     free(c->Je);
     free(c->Jfull);
     free(c->jpiv);
@@ -481,18 +487,24 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
     if (!want_jac)
         return 0;
     c->trace_int += T * tr;
+    return 0;
+}
+
+/* The dense part of interval j's condensation: independent of the other intervals (it writes
+ * only interval j's blocks), so intervals run in parallel. Returns 0, 1 when the stage block is
+ * singular, -1 on a LAPACK argument error. */
+static int factor_interval(rc_coll *c, int j)
+{
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n;
+    double h = c->mesh[j + 1] - c->mesh[j];
+    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
     int *piv = c->piv + (size_t)j * sn;
     int info = rc_la_lu(sn, sn, D, sn, piv);
     if (info < 0)
-        return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of a collocation block failed");
-    if (info > 0) {
-        RC_ERR(&c->err, RC_ERR_SINGULAR,
-               "a collocation block is singular (interval %d); the step h*T*|df/du| may be too "
-               "large: increase NTST",
-               j + 1);
+        return -1;
+    if (info > 0)
         return 1;
-    }
-    c->sign_D *= rc_la_lu_det_sign(sn, D, sn, piv, NULL);
+    c->sgn[j] = rc_la_lu_det_sign(sn, D, sn, piv, NULL);
     rc_la_lu_solve('N', sn, n + nq, D, sn, piv, W, sn);
     /* transfer matrix and parameter columns of the relation */
     double *Phi = c->Phi + (size_t)j * n * n;
@@ -513,10 +525,12 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
             }
         }
     }
-    /* border rows: z_i = h (A^T (x) I) wY_i; Cb_j = sum_k wY_ik - z_i^T W_E; Dq -= z_i^T W_g */
+    /* border rows: z_i = h (A^T (x) I) wY_i; Cb_j = sum_k wY_ik - z_i^T W_E; Dq -= z_i^T W_g
+     * (the Dq part is summed over the intervals afterwards) */
     int nst = rc_coll_nstage(c);
     double *Z = c->Z + (size_t)j * sn * nq;
     double *Cb = c->cy->Cb + (size_t)j * nq * n;
+    double *dq = c->dqpart + (size_t)j * nq * nq;
     for (int ib = 0; ib < nq; ib++) {
         const double *wY = c->bwY + (size_t)ib * nst + (size_t)j * sn;
         double *z = Z + (size_t)ib * sn;
@@ -541,7 +555,7 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
             double acc = 0;
             for (int r = 0; r < sn; r++)
                 acc += z[r] * Wc[r];
-            c->cy->Dq[ib + (size_t)nq * p] -= acc;
+            dq[ib + (size_t)nq * p] = acc;
         }
     }
     return 0;
@@ -579,6 +593,38 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     for (int j = 0; j < c->ntst; j++)
         if ((st = eval_interval(c, X, j, want_jac, want_ft)))
             return st;
+    if (want_jac) {
+        int N = c->ntst, sn = c->s * c->n, bad = 0, badj = 0;
+        /* threads pay off once an interval's LU is substantial (n >= 8 at NCOL 4) */
+#pragma omp parallel for schedule(static) if ((long)sn * sn * sn * N > 4000000L)
+        for (int j = 0; j < N; j++) {
+            int r = factor_interval(c, j);
+            if (r) {
+#pragma omp critical
+                {
+                    if (!bad || r < 0) {
+                        bad = r;
+                        badj = j;
+                    }
+                }
+            }
+        }
+        if (bad < 0)
+            return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of a collocation block failed");
+        if (bad > 0) {
+            RC_ERR(&c->err, RC_ERR_SINGULAR,
+                   "a collocation block is singular (interval %d); the step h*T*|df/du| may be "
+                   "too large: increase NTST",
+                   badj + 1);
+            return 1;
+        }
+        int nq2 = nq * nq;
+        for (int j = 0; j < N; j++) {
+            c->sign_D *= c->sgn[j];
+            for (int k = 0; k < nq2; k++)
+                c->cy->Dq[k] -= c->dqpart[(size_t)j * nq2 + k];
+        }
+    }
     border_residuals(c, X);
     size_t nst = (size_t)rc_coll_nstage(c);
     c->resnorm = fmax(fmax(maxabs(c->G, nst), maxabs(c->C, (size_t)c->ntst * c->n)),
@@ -625,8 +671,8 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
         return 0;
     }
     int s = c->s, sn = s * n, N = c->ntst;
-    for (int i = 0; i < nq; i++)
-        c->rho[i] = -bres[i];
+    int par = (long)sn * sn * N > 200000L; /* threads for the larger models only */
+#pragma omp parallel for schedule(static) if (par)
     for (int j = 0; j < N; j++) {
         double h = c->mesh[j + 1] - c->mesh[j];
         double *WG = c->WG + (size_t)j * sn;
@@ -649,14 +695,21 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
             double acc = 0;
             for (int r = 0; r < sn; r++)
                 acc += Z[(size_t)ib * sn + r] * WG[r];
-            c->rho[ib] += acc;
+            c->rhopart[(size_t)j * nq + ib] = acc;
         }
+    }
+    for (int i = 0; i < nq; i++) {
+        double acc = -bres[i];
+        for (int j = 0; j < N; j++)
+            acc += c->rhopart[(size_t)j * nq + i];
+        c->rho[i] = acc;
     }
     if (rc_cyclic_solve(c->cy, c->r, c->rho, c->xs, c->qs))
         return RC_ERR(&c->err, RC_ERR_LAPACK, "the reduced cyclic solve failed");
     double *dq = qof(c, dX);
     for (int k = 0; k < nq; k++)
         dq[k] = c->qs[k];
+#pragma omp parallel for schedule(static) if (par)
     for (int j = 0; j < N; j++) {
         memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
         const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;

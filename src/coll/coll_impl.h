@@ -81,6 +81,9 @@ struct rc_coll {
     double *Phi;  /* per interval n x n */
     rc_cyclic *cy, *cy_anti;
     int sign_D;
+    int *sgn;        /* per interval: sign of det(D_j) */
+    double *dqpart;  /* per interval: its part of the border's q block */
+    double *rhopart; /* per interval: its part of the border right-hand side */
     double trace_int;
     /* equilibria */
     double *Je, *Jfull;
