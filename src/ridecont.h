@@ -9,7 +9,9 @@
  *   cont     pseudo-arclength continuation with special points (rc_cont)
  *   conf     constants files (INI) with file:line errors
  *   model    systems from constants files: user C systems and vehicle models
- *   io       branch/solution/diagnostic files and restarts
+ *   modal    eigen-analysis of vehicle models, mode names, comfort checks
+ *   io       branch/solution/diagnostic files and restarts; gnuplot plots
+ *   sim      time integration with SUNDIALS CVODE (cross-checks, steady states)
  *
  * A minimal program (see doc/manual.md, "The C API"):
  *     rc_system *sys = ridecont_system();          // your system, as for `ridecont run`
@@ -33,7 +35,11 @@
 #include "cont/cont.h"
 #include "conf/conf.h"
 #include "model/usersys.h"
+#include "model/vehicle.h"
+#include "model/iso2631.h"
 #include "model/model.h"
+#include "modal/modal.h"
 #include "io/io.h"
+#include "sim/sim.h"
 
 #endif

@@ -200,6 +200,8 @@ const char *rc_system_par_unit(const rc_system *sys, int index);
 const char *rc_system_output_unit(const rc_system *sys, int index);
 const char *rc_system_time_unit(const rc_system *sys);
 int rc_system_is_forced(const rc_system *sys);
+/* The RC_DERIV_* flags given with the right-hand side. */
+unsigned rc_system_derivs(const rc_system *sys);
 int rc_system_excitation_par(const rc_system *sys);
 /* Index of the parameter called `name` (case-insensitive), or -1. */
 int rc_system_find_par(const rc_system *sys, const char *name);

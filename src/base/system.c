@@ -335,6 +335,7 @@ int rc_system_npar(const rc_system *s) { return s ? s->npar : 0; }
 int rc_system_nout(const rc_system *s) { return s ? (s->nout ? s->nout : s->n) : 0; }
 const char *rc_system_name(const rc_system *s) { return s ? s->name : ""; }
 int rc_system_is_forced(const rc_system *s) { return s && s->period; }
+unsigned rc_system_derivs(const rc_system *s) { return s ? s->derivs : 0; }
 int rc_system_excitation_par(const rc_system *s) { return s ? s->excitation : -1; }
 int rc_system_has_start(const rc_system *s) { return s && s->start; }
 

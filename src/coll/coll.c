@@ -114,7 +114,15 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->Jpk = rc_calloc((size_t)n * (nfree ? nfree : 1), sizeof(double));
     c->ftk = rc_calloc((size_t)n, sizeof(double));
     c->qs = rc_calloc(nqa, sizeof(double));
-    int ok = c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
+    size_t nfa = (size_t)(nfree ? nfree : 1);
+    c->Tpl = rc_calloc(nfa, sizeof(double));
+    c->Tmi = rc_calloc(nfa, sizeof(double));
+    c->ppl = rc_calloc(nfa, sizeof(double));
+    c->pmi = rc_calloc(nfa, sizeof(double));
+    c->fa = rc_calloc((size_t)n, sizeof(double));
+    c->fb = rc_calloc((size_t)n, sizeof(double));
+    c->pwork = rc_calloc((size_t)(npar ? npar : 1), sizeof(double));
+    int ok = c->Tpl && c->Tmi && c->ppl && c->pmi && c->fa && c->fb && c->pwork && c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
              c->Y && c->Fv && c->G && c->C && c->bres && c->Jk && c->Jpk && c->ftk && c->qs;
     if (ok && orbit) {
         c->D = rc_calloc((size_t)N * sn * sn, sizeof(double));
@@ -172,6 +180,13 @@ void rc_coll_free(rc_coll *c)
     free(c->Jpk);
     free(c->ftk);
     free(c->qs);
+    free(c->Tpl);
+    free(c->Tmi);
+    free(c->ppl);
+    free(c->pmi);
+    free(c->fa);
+    free(c->fb);
+    free(c->pwork);
     free(c->D);
     free(c->piv);
     free(c->W);
@@ -271,6 +286,10 @@ static int period_of(rc_coll *c, const double *X, int want_derivs)
         if (st)
             return st == RC_ERR_USER ? -1 : 1;
         c->Tp[k] = c->mult * (Ta - Tb) / (pa - pb);
+        c->Tpl[k] = c->mult * Ta;
+        c->Tmi[k] = c->mult * Tb;
+        c->ppl[k] = pa;
+        c->pmi[k] = pb;
     }
     return 0;
 }
@@ -419,6 +438,40 @@ static int eval_equilibrium(rc_coll *c, const double *X, int want_jac)
  * Periodic orbits
  * ------------------------------------------------------------------------------------------- */
 
+/* Without analytic df/dp: the columns of the free parameters by central differences, the
+ * ones that change the forcing period as the total derivative d/dp f(T(p) tau, u, p). */
+static int combined_dp(rc_coll *c, double tau, const double *y)
+{
+    int n = c->n;
+    memcpy(c->pwork, c->par, sizeof(double) * (size_t)c->npar);
+    for (int p = 0; p < c->nfree; p++) {
+        int ip = c->ifree[p];
+        double *col = c->Jpk + (size_t)n * p;
+        double ta = tau, tb = tau;
+        if (c->Tp[p] != 0) {
+            ta *= c->Tpl[p];
+            tb *= c->Tmi[p];
+        } else {
+            ta *= c->T;
+            tb *= c->T;
+        }
+        c->pwork[ip] = c->ppl[p];
+        int st = rc_system_eval(c->sys, c->sw, ta, y, c->pwork, c->fa, NULL, 0, NULL, NULL, NULL,
+                                &c->err);
+        c->pwork[ip] = c->pmi[p];
+        if (!st)
+            st = rc_system_eval(c->sys, c->sw, tb, y, c->pwork, c->fb, NULL, 0, NULL, NULL, NULL,
+                                &c->err);
+        c->pwork[ip] = c->par[ip];
+        if (st)
+            return st;
+        double inv = 1.0 / (c->ppl[p] - c->pmi[p]);
+        for (int i = 0; i < n; i++)
+            col[i] = (c->fa[i] - c->fb[i]) * inv;
+    }
+    return 0;
+}
+
 /* Residual and (optionally) condensed Jacobian of interval j. */
 static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int want_ft)
 {
@@ -432,10 +485,13 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
     for (int k = 0; k < s; k++) {
         double tau = c->mesh[j] + c->g.c[k] * h;
         double *y = Yj + (size_t)k * n, *f = Fj + (size_t)k * n;
+        int comb = want_jac && c->combined;
         int st = rc_system_eval(c->sys, c->sw, T * tau, y, c->par, f, want_jac ? c->Jk : NULL,
-                                nfree, c->ifree, want_jac ? c->Jpk : NULL,
-                                want_jac && want_ft ? c->ftk : NULL, &c->err);
+                                comb ? 0 : nfree, c->ifree, want_jac && !comb ? c->Jpk : NULL,
+                                want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
         if (st)
+            return st;
+        if (comb && (st = combined_dp(c, tau, y)))
             return st;
         for (int i = 0; i < n; i++)
             Gj[(size_t)k * n + i] = K[(size_t)k * n + i] - T * f[i];
@@ -468,9 +524,10 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
             double *col = W + (size_t)sn * (n + off + p) + (size_t)k * n;
             double Tp = aut ? 0 : c->Tp[p];
             for (int i = 0; i < n; i++) {
+                /* Jpk holds df/dp, or with comb the total d/dp f(T(p) tau, u, p) */
                 double v = T * c->Jpk[i + (size_t)n * p];
                 if (Tp != 0)
-                    v += Tp * f[i] + T * c->ftk[i] * tau * Tp;
+                    v += Tp * f[i] + (comb ? 0 : T * c->ftk[i] * tau * Tp);
                 col[i] = -v;
             }
         }
@@ -581,6 +638,8 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
         for (int k = 0; k < c->nfree; k++)
             if (c->Tp[k] != 0)
                 want_ft = 1;
+    c->combined = c->kind == RC_PROBLEM_FORCED && c->nfree > 0 &&
+                  !(rc_system_derivs(c->sys) & RC_DERIV_DFDP);
     rc_coll_stage_values(c, X, c->Y);
     int nq = c->nq;
     if (want_jac) {

@@ -69,6 +69,12 @@ struct rc_coll {
     double *bwY, *bwq, *brhs;
     /* last evaluation */
     double T, *Tp;
+    /* perturbed periods and parameters of the central differences behind Tp: when the system
+     * gives no df/dp, a parameter that changes the period is differentiated in one go, as
+     * d/dp f(T(p) tau, u, p) (2 evaluations instead of 4 for df/dp and df/dt, no cancellation
+     * between the two) */
+    double *Tpl, *Tmi, *ppl, *pmi, *fa, *fb, *pwork;
+    int combined;
     double *Y, *Fv, *G, *C, *bres;
     double resnorm;
     /* factorization */

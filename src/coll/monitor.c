@@ -127,7 +127,8 @@ static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, d
         return st;
     f1 *= sign;
     f2 *= sign;
-    for (int it = 0; it < 60 && b - a > 1e-10 * (b - a + 1e-300) + 1e-11; it++) {
+    /* the extremum's value converges quadratically in the bracket: 1e-9 of tau is plenty */
+    for (int it = 0; it < 60 && b - a > 1e-9; it++) {
         if (f1 > f2) {
             b = x2;
             x2 = x1;
@@ -209,7 +210,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         any_w |= m->kind[k] == MON_WRMS;
     /* uniform samples for the DFT of weighted outputs (enough for the mesh's resolution) */
     int ns = 256;
-    while (any_w && ns < 4 * s->ntst * s->ncol && ns < (1 << 16))
+    while (any_w && ns < 2 * s->ntst * s->ncol && ns < (1 << 16))
         ns *= 2;
     if ((st = ensure_samples(m, nseed > ns ? nseed : ns)))
         return st;

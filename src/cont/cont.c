@@ -54,6 +54,7 @@ rc_cont *rc_cont_create(const rc_system *sys)
     }
     rc_system_get_pars(sys, c->par);
     c->icp = -1;
+    c->old_good = 1;
     return c;
 }
 
@@ -328,7 +329,14 @@ static void correction_size(rc_cont *c, const double *X, const double *dX, doubl
 int rc_cont_correct(rc_cont *c, double *X, int *iters)
 {
     double prev = INFINITY;
-    int refactor_next = !c->o.chord || !rc_coll_has_factor(c->coll) || c->border_changed;
+    /* chord: start on the factorization of the last point while that has been contracting
+     * well (cheap for small steps); otherwise factor at the predicted point first, and retry
+     * the old factorization every 8 steps */
+    int old = c->o.chord && rc_coll_has_factor(c->coll) && !c->border_changed &&
+              (c->old_good || ++c->old_retry >= 8);
+    if (old)
+        c->old_retry = 0;
+    int refactor_next = !old;
     c->border_changed = 0;
     int fresh = 0, nfac = 0;
     for (int it = 1; it <= c->o.itnw; it++) {
@@ -380,6 +388,8 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
         }
         /* refactor unless the chord contracts well and will converge in a few iterations */
         double ratio = size / prev, tol = fmin(c->o.epsu, c->o.epsl);
+        if (old && it == 2)
+            c->old_good = ratio < 0.1;
         refactor_next = c->o.chord &&
                         !(ratio < 0.25 && (it == 1 || log(tol / size) / log(ratio) <= 3));
         if (c->o.chord && nfac >= 3 && size > 0.5 * prev) {

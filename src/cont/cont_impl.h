@@ -74,6 +74,7 @@ struct rc_cont {
     int *par_set;             /* parameters set by rc_cont_set (they override a restart) */
     int have_prev;
     int border_fixed, border_changed; /* border row kind, for the chord corrector */
+    int old_good, old_retry;          /* does the last point's factorization contract well? */
     rc_sol *sol;
     double ds, arclength;
     int pt, label, steps, since_adapt, started, done, first_step_ref;

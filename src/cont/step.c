@@ -498,11 +498,17 @@ static int adapt_mesh(rc_cont *c)
     rc_coll_from_sol(c->coll, sx, c->cur.X);
     rc_coll_vec_from_sol(c->coll, sd, c->cur.Xdot);
     memcpy(c->cur.Xdot + c->nX - nq, qd, sizeof(double) * (size_t)nq);
-    memcpy(c->Xa, c->cur.X, sizeof(double) * (size_t)c->nX);
-    memcpy(c->dira, c->cur.Xdot, sizeof(double) * (size_t)c->nX);
-    set_phase_ref(c);
-    if (!(st = point_at(c, 0.0, &c->cur)))
-        c->cur.iters = iters;
+    if (ntst_new != ntst) {
+        /* a new discretization: converge the point on it (its test functions, the BP sign
+         * above all, must come from the new one) */
+        memcpy(c->Xa, c->cur.X, sizeof(double) * (size_t)c->nX);
+        memcpy(c->dira, c->cur.Xdot, sizeof(double) * (size_t)c->nX);
+        set_phase_ref(c);
+        if (!(st = point_at(c, 0.0, &c->cur)))
+            c->cur.iters = iters;
+    }
+    /* with the same NTST the interpolated point is the next step's base: its corrector
+     * converges the new point on the new mesh, which saves a factorization here */
 out:
     free(mesh);
     rc_sol_free(sx);

@@ -9,9 +9,15 @@
 
 #include "../la/la.h"
 
+/* Consecutive transfer matrices are multiplied in groups of RC_FLOQUET_GROUP before the
+ * periodic Schur method: a product over a few mesh intervals (a small fraction of the period)
+ * is well conditioned, so nothing is lost, and the periodic QR's cost drops by the group size.
+ * The monodromy matrix itself is never formed. */
+#define RC_FLOQUET_GROUP 4
+
 struct rc_floquet {
     rc_error err;
-    int n, ntst;
+    int n, ntst, p;
     rc_la_periodic *per;
     double *prod, *tmp, *work;
     int fallback;
@@ -26,7 +32,8 @@ rc_floquet *rc_floquet_create(int n, int ntst)
         return NULL;
     f->n = n;
     f->ntst = ntst;
-    f->per = rc_la_periodic_create(n, ntst);
+    f->p = (ntst + RC_FLOQUET_GROUP - 1) / RC_FLOQUET_GROUP;
+    f->per = rc_la_periodic_create(n, f->p);
     f->prod = rc_calloc((size_t)n * n, sizeof(double));
     f->tmp = rc_calloc((size_t)n * n, sizeof(double));
     f->work = rc_calloc((size_t)rc_la_eig_lwork(n), sizeof(double));
@@ -87,10 +94,20 @@ int rc_floquet_multipliers(rc_floquet *f, const double *Phi, double *mr, double 
     size_t nn = (size_t)n * n;
     rc_error_clear(&f->err);
     f->fallback = 0;
-    /* SLICOT wants A_1 A_2 ... A_p with A_1 the leftmost factor: A_1 = Phi_{N-1}. */
+    /* SLICOT wants A_1 A_2 ... A_p with A_1 the leftmost factor: the group of the last
+     * intervals comes first. Group g holds Phi_{4g+3} Phi_{4g+2} Phi_{4g+1} Phi_{4g}. */
     double *mats = rc_la_periodic_mats(f->per);
-    for (int j = 0; j < N; j++)
-        memcpy(mats + (size_t)j * nn, Phi + (size_t)(N - 1 - j) * nn, sizeof(double) * nn);
+    for (int g = 0; g < f->p; g++) {
+        int j0 = g * RC_FLOQUET_GROUP, j1 = j0 + RC_FLOQUET_GROUP;
+        if (j1 > N)
+            j1 = N;
+        double *A = mats + (size_t)(f->p - 1 - g) * nn;
+        memcpy(A, Phi + (size_t)j0 * nn, sizeof(double) * nn);
+        for (int j = j0 + 1; j < j1; j++) {
+            rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
+            memcpy(A, f->tmp, sizeof(double) * nn);
+        }
+    }
     int info = rc_la_periodic_eig(f->per, mr, mi);
     if (info < 0)
         return RC_ERR(&f->err, RC_ERR_LAPACK, "periodic Schur: bad argument %d", -info);

@@ -820,6 +820,16 @@ static int default_y(char *const *names, int ncol)
 }
 
 /* Writes the rows r of [a, b] (inclusive) as "x y1 .. yk". */
+/* Is row r a bifurcation point (LP, BP, PD, TR, HB)? cty is the TY column (or -1). */
+static int bifurcation_row(const rc_table *t, int cty, int r)
+{
+    if (cty < 0)
+        return 0;
+    int ty = (int)t->v[(size_t)r * t->ncol + cty];
+    return ty == RC_PT_LP || ty == RC_PT_BP || ty == RC_PT_PD || ty == RC_PT_TR ||
+           ty == RC_PT_HB;
+}
+
 static void write_rows(sbuf *b, const rc_table *t, int a, int e, int cx, const int *cy, int ny)
 {
     for (int r = a; r <= e; r++) {
@@ -1063,19 +1073,28 @@ static int branch_script(rc_plot *pl, sbuf *b)
             int nstab[2] = {0, 0};
             for (int part = 1; part >= 0; part--) { /* stable, then unstable */
                 sbuf blk = {0};
-                int first = 1;
+                int first = 1, from = r0;
                 for (int r = r0; r <= r1;) {
                     int stab = cs >= 0 ? t->v[(size_t)r * t->ncol + cs] != 0 : 1, e = r;
                     while (e + 1 <= r1 &&
                            (cs >= 0 ? t->v[(size_t)(e + 1) * t->ncol + cs] != 0 : 1) == stab)
                         e++;
+                    /* the row both parts share at the change: a bifurcation point there (whose
+                     * own STAB is marginal: a multiplier on the unit circle) or else the first
+                     * row of the next part */
+                    int shared = e;
+                    if (e < r1)
+                        shared = (bifurcation_row(t, cty, e) && !bifurcation_row(t, cty, e + 1))
+                                     ? e
+                                     : e + 1;
                     if (stab == part) {
                         if (!first)
                             sb_add(&blk, "\n");
                         first = 0;
-                        write_rows(&blk, t, r, e < r1 ? e + 1 : e, xc, ys, ny);
+                        write_rows(&blk, t, from, shared, xc, ys, ny);
                         nstab[part]++;
                     }
+                    from = shared;
                     r = e + 1;
                 }
                 if (nstab[part]) {

@@ -6,11 +6,13 @@
 #include <string.h>
 
 #include "usersys.h"
+#include "vehicle.h"
 
 struct rc_model {
     rc_error err;
     rc_usersys *user;
-    rc_system *sys; /* owned through user, or directly */
+    rc_vehicle *veh;
+    rc_system *sys; /* owned through user or veh, or directly */
 };
 
 static void dir_of(const char *path, char *buf, size_t len)
@@ -35,8 +37,8 @@ static int apply_parameters(rc_conf *conf, rc_system *sys, rc_error *err)
                    rc_error_copy(err, &conf->err);
         int ip = rc_system_find_par(sys, s->name);
         if (ip < 0) {
-            rc_conf_error(conf, s, NULL, RC_ERR_CONFIG,
-                          "'%s' is not a parameter of the system", s->name);
+            rc_conf_error(conf, s, NULL, RC_ERR_CONFIG, "'%s' is not a parameter of the system",
+                          s->name);
             return rc_error_copy(err, &conf->err);
         }
         double v;
@@ -99,12 +101,31 @@ rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, 
         }
         return m;
     }
-    RC_ERR(err, RC_ERR_CONFIG, "%s:1: no [system] section and no vehicle model", conf->path);
+    if (rc_vehicle_is_vehicle_file(conf)) {
+        m->veh = rc_vehicle_load(conf, opt->linear, err);
+        if (!m->veh) {
+            free(m);
+            return NULL;
+        }
+        m->sys = rc_vehicle_system(m->veh);
+        return m;
+    }
+    RC_ERR(err, RC_ERR_CONFIG,
+           "%s:1: no [system] section and no vehicle model (a vehicle needs [body] sections)",
+           conf->path);
     free(m);
     return NULL;
 }
 
-rc_system *rc_model_system(rc_model *m) { return m ? m->sys : NULL; }
+rc_system *rc_model_system(rc_model *m)
+{
+    return m ? m->sys : NULL;
+}
+
+rc_vehicle *rc_model_vehicle(rc_model *m)
+{
+    return m ? m->veh : NULL;
+}
 
 void rc_model_free(rc_model *m)
 {
@@ -112,6 +133,8 @@ void rc_model_free(rc_model *m)
         return;
     if (m->user)
         rc_usersys_free(m->user);
+    else if (m->veh)
+        rc_vehicle_free(m->veh);
     else
         rc_system_free(m->sys);
     free(m);

@@ -4,7 +4,8 @@
  * A constants file either names a user system written in C
  *     [system]
  *     source = duffing.c      ; relative to the constants file
- * or describes a vehicle model (bodies, elements, inputs, outputs: see doc/models.md). In both
+ * or describes a vehicle model (bodies, elements, inputs, outputs: see model/vehicle.h and
+ * doc/models.md); a file with [body] sections is a vehicle model. In both
  * cases `[parameter NAME]` sections give parameter values (for C systems they may only set
  * parameters the C file defines) and the `[run]` section holds run keys, which the caller hands
  * to rc_cont_set().
@@ -14,6 +15,7 @@
 
 #include "../base/base.h"
 #include "../conf/conf.h"
+#include "vehicle.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -31,6 +33,8 @@ typedef struct rc_model_options {
  * compile (caller frees; may be NULL). */
 rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, rc_error *err);
 rc_system *rc_model_system(rc_model *m);
+/* The vehicle model behind the system (owned by m), or NULL for a user C system. */
+rc_vehicle *rc_model_vehicle(rc_model *m);
 void rc_model_free(rc_model *m);
 
 #ifdef __cplusplus

@@ -1,0 +1,61 @@
+/* model/iso2631 — ISO 2631-1 weighting filters evaluated on the imaginary axis. */
+#include "iso2631.h"
+
+#include <complex.h>
+#include <math.h>
+
+typedef struct wdef {
+    double f1, f2, f3, f4, q4, f5, q5, f6, q6, k;
+} wdef;
+
+/* 0 marks an absent corner frequency */
+static const wdef kWk = {0.4, 100, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0};
+static const wdef kWd = {0.4, 100, 2.0, 2.0, 0.63, 0, 1, 0, 1, 1.0};
+
+static double gain(const wdef *d, double f)
+{
+    const double tp = 2 * 3.14159265358979323846;
+    double complex s = I * tp * f;
+    double complex h = d->k;
+    const double q12 = 1 / sqrt(2.0);
+    if (d->f1 > 0) {
+        double w1 = tp * d->f1;
+        h *= s * s / (s * s + s * w1 / q12 + w1 * w1);
+    }
+    if (d->f2 > 0) {
+        double w2 = tp * d->f2;
+        h *= w2 * w2 / (s * s + s * w2 / q12 + w2 * w2);
+    }
+    if (d->f4 > 0) {
+        double w4 = tp * d->f4;
+        double complex num = d->f3 > 0 ? 1 + s / (tp * d->f3) : 1;
+        h *= num / (1 + s / (d->q4 * w4) + s * s / (w4 * w4));
+    }
+    if (d->f5 > 0 && d->f6 > 0) {
+        double w5 = tp * d->f5, w6 = tp * d->f6;
+        h *= (s * s + s * w5 / d->q5 + w5 * w5) / (s * s + s * w6 / d->q6 + w6 * w6);
+    }
+    return cabs(h);
+}
+
+double rc_iso2631_gain(rc_iso_weighting w, double f)
+{
+    return gain(w == RC_ISO_WK ? &kWk : &kWd, fabs(f));
+}
+
+double rc_iso2631_wk(double f, void *ctx)
+{
+    (void)ctx;
+    return gain(&kWk, fabs(f));
+}
+
+double rc_iso2631_wd(double f, void *ctx)
+{
+    (void)ctx;
+    return gain(&kWd, fabs(f));
+}
+
+const char *rc_iso2631_name(rc_iso_weighting w)
+{
+    return w == RC_ISO_WK ? "Wk" : "Wd";
+}

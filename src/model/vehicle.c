@@ -1,0 +1,1057 @@
+/* model/vehicle — assembly: kinematic vectors, the right-hand side with its analytic Jacobian,
+ * inputs, outputs, static equilibrium, linearization and the rc_system handed to the engine.
+ *
+ * Everything that depends on parameters only (inverse mass blocks, kinematic vectors, resolved
+ * law coefficients, input phases and, for the linear model, the static equilibrium and the
+ * Taylor coefficients) is prepared once per parameter vector and cached in the workspace; an
+ * evaluation at the same parameters then costs one pass over the elements and allocates
+ * nothing. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../la/la.h"
+#include "iso2631.h"
+#include "vehicle_impl.h"
+
+static const double kPi = 3.14159265358979323846;
+
+enum { MODE_LINEAR = 1, MODE_INPUTS = 2 };
+
+const char *rc_dof_name(int dof)
+{
+    static const char *const names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    return dof >= 0 && dof < 6 ? names[dof] : "?";
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * workspace
+ * ------------------------------------------------------------------------------------------- */
+void rc_vehicle_work_free(rc_vehicle_work *w)
+{
+    if (!w)
+        return;
+    if (w->el)
+        for (int i = 0; i < w->v->ne; i++)
+            free(w->el[i].c);
+    if (w->in)
+        for (int i = 0; i < w->v->ni; i++) {
+            free(w->in[i].hva);
+            free(w->in[i].hvp);
+        }
+    free(w->el);
+    free(w->in);
+    free(w->out);
+    free(w->pc);
+    free(w->pe);
+    free(w->u);
+    free(w->f);
+    free(w->J);
+    free(w->du);
+    free(w->Jt);
+    free(w->ipiv);
+    free(w->q0);
+    free(w->ftmp);
+    free(w->se);
+    free(w->Fe);
+    free(w->Minv);
+    free(w->gstart);
+    free(w->gmem);
+    free(w->glead);
+    free(w);
+}
+
+rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
+{
+    if (!v)
+        return NULL;
+    rc_vehicle_work *w = rc_calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    w->v = v;
+    size_t n = (size_t)v->n;
+    w->pc = rc_calloc((size_t)v->npar + 1, sizeof(double));
+    w->pe = rc_calloc((size_t)v->npar + 1, sizeof(double));
+    w->u = rc_calloc(n, sizeof(double));
+    w->f = rc_calloc(n, sizeof(double));
+    w->J = rc_calloc(n * n, sizeof(double));
+    w->du = rc_calloc(n, sizeof(double));
+    w->Jt = rc_calloc(n * n, sizeof(double));
+    w->ipiv = rc_calloc(n, sizeof(int));
+    w->q0 = rc_calloc(n, sizeof(double));
+    w->ftmp = rc_calloc(n, sizeof(double));
+    w->se = rc_calloc((size_t)v->ne + 1, sizeof(double));
+    w->Fe = rc_calloc((size_t)v->ne + 1, sizeof(double));
+    w->Minv = rc_calloc((size_t)v->nb * 36, sizeof(double));
+    w->el = rc_calloc((size_t)v->ne + 1, sizeof *w->el);
+    w->in = rc_calloc((size_t)v->ni + 1, sizeof *w->in);
+    w->out = rc_calloc((size_t)v->no + 1, sizeof *w->out);
+    w->gstart = rc_calloc((size_t)v->ne + 2, sizeof(int));
+    w->gmem = rc_calloc((size_t)v->ne + 1, sizeof(int));
+    w->glead = rc_calloc((size_t)v->ne + 1, sizeof(int));
+    int ok = w->gstart && w->gmem && w->glead && w->pc && w->pe && w->u && w->f && w->J && w->du &&
+             w->Jt && w->ipiv && w->q0 && w->ftmp && w->se && w->Fe && w->Minv && w->el && w->in &&
+             w->out;
+    if (ok) {
+        memcpy(w->el, v->e, sizeof *w->el * (size_t)v->ne);
+        memcpy(w->in, v->in, sizeof *w->in * (size_t)v->ni);
+        memcpy(w->out, v->out, sizeof *w->out * (size_t)v->no);
+        for (int i = 0; i < v->ne; i++)
+            w->el[i].c = NULL;
+        for (int i = 0; i < v->ni; i++)
+            w->in[i].hva = w->in[i].hvp = NULL;
+        for (int i = 0; ok && i < v->ne; i++)
+            ok = (w->el[i].c = rc_calloc((size_t)v->e[i].ncoef + 1, sizeof(double))) != NULL;
+        for (int i = 0; ok && i < v->ni; i++) {
+            w->in[i].hva = rc_calloc((size_t)v->in[i].nh + 1, sizeof(double));
+            w->in[i].hvp = rc_calloc((size_t)v->in[i].nh + 1, sizeof(double));
+            ok = w->in[i].hva && w->in[i].hvp;
+        }
+    }
+    if (!ok) {
+        rc_vehicle_work_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * preparation at a parameter vector
+ * ------------------------------------------------------------------------------------------- */
+
+/* Inverse of the body's active mass block (ncoord x ncoord, ld 6) by Gauss-Jordan. */
+static int body_minv(const vbody *b, const double *p, double *Mi)
+{
+    int m = b->ncoord;
+    double A[6][12];
+    int dofs[6], k = 0;
+    for (int d = 0; d < 6; d++)
+        if (b->coord[d] >= 0)
+            dofs[k++] = d;
+    double mass = vref_eval(&b->mass, p);
+    double I[3][3] = {{vref_eval(&b->I[0], p), -vref_eval(&b->I[3], p), -vref_eval(&b->I[4], p)},
+                      {-vref_eval(&b->I[3], p), vref_eval(&b->I[1], p), -vref_eval(&b->I[5], p)},
+                      {-vref_eval(&b->I[4], p), -vref_eval(&b->I[5], p), vref_eval(&b->I[2], p)}};
+    if (!(mass > 0))
+        return 1;
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < 2 * m; j++) {
+            double x = 0;
+            if (j < m) {
+                int a = dofs[i], c = dofs[j];
+                if (a < 3 || c < 3)
+                    x = a == c ? mass : 0;
+                else
+                    x = I[a - 3][c - 3];
+            } else {
+                x = (j - m == i);
+            }
+            A[i][j] = x;
+        }
+    for (int c = 0; c < m; c++) {
+        int piv = c;
+        for (int i = c + 1; i < m; i++)
+            if (fabs(A[i][c]) > fabs(A[piv][c]))
+                piv = i;
+        if (!(fabs(A[piv][c]) > 0))
+            return 1;
+        if (piv != c)
+            for (int j = 0; j < 2 * m; j++) {
+                double t = A[c][j];
+                A[c][j] = A[piv][j];
+                A[piv][j] = t;
+            }
+        double d = A[c][c];
+        if (!(d > 0) && c < m) {
+            /* a positive definite block never needs a non-positive pivot after pivoting on
+             * the diagonal; a negative one means the inertia is not positive definite */
+            if (piv == c)
+                return 1;
+        }
+        for (int j = 0; j < 2 * m; j++)
+            A[c][j] /= d;
+        for (int i = 0; i < m; i++)
+            if (i != c && A[i][c] != 0) {
+                double f = A[i][c];
+                for (int j = 0; j < 2 * m; j++)
+                    A[i][j] -= f * A[c][j];
+            }
+    }
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < m; j++)
+            Mi[i + 6 * j] = A[i][m + j];
+    return 0;
+}
+
+/* Appends the kinematic entries of one body end: d(n . u_P)/dq for a translational direction n
+ * at a point with arm r from the CG, or d(n . theta)/dq for a rotational one; times sign. */
+static void add_end(const rc_vehicle *v, const double *Minv, int bi, const double *r,
+                    const double *n, int rot, double sign, gvec *gv)
+{
+    const vbody *b = &v->b[bi];
+    double full[6];
+    if (rot) {
+        full[0] = full[1] = full[2] = 0;
+        full[3] = n[0];
+        full[4] = n[1];
+        full[5] = n[2];
+    } else {
+        full[0] = n[0];
+        full[1] = n[1];
+        full[2] = n[2];
+        full[3] = r[1] * n[2] - r[2] * n[1];
+        full[4] = r[2] * n[0] - r[0] * n[2];
+        full[5] = r[0] * n[1] - r[1] * n[0];
+    }
+    double g[6];
+    int m = 0;
+    for (int d = 0; d < 6; d++)
+        if (b->coord[d] >= 0)
+            g[m++] = sign * full[d];
+    const double *Mi = Minv + 36 * bi;
+    for (int i = 0; i < m; i++) {
+        double h = 0;
+        for (int j = 0; j < m; j++)
+            h += Mi[i + 6 * j] * g[j];
+        if (g[i] == 0 && h == 0)
+            continue;
+        gv->i[gv->nz] = b->first + i;
+        gv->g[gv->nz] = g[i];
+        gv->h[gv->nz] = h;
+        gv->nz++;
+    }
+}
+
+static int unit_dir(const vdir *d, const double *p, double *n)
+{
+    double nn = 0;
+    for (int k = 0; k < 3; k++) {
+        n[k] = vref_eval(&d->c[k], p);
+        nn += n[k] * n[k];
+    }
+    if (!(nn > 0))
+        return 1;
+    nn = sqrt(nn);
+    for (int k = 0; k < 3; k++)
+        n[k] /= nn;
+    return 0;
+}
+
+static void point_arm(const vbody *b, const vref *pt, const double *p, double *r)
+{
+    for (int k = 0; k < 3; k++)
+        r[k] = vref_eval(&pt[k], p) - vref_eval(&b->cg[k], p);
+}
+
+static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
+                     double *J, int mode);
+static int equilibrium_solve(const rc_vehicle *v, rc_vehicle_work *w, double *u0);
+static int ensure_equilibrium(const rc_vehicle *v, rc_vehicle_work *w);
+
+/* the damper velocity v with F_d(v) = F (F_d increasing) and 1/F_d'(v) */
+static double invert_damper(const rc_law_type *law, const double *c, double F, double *dphi)
+{
+    double G, Fs, Fv;
+    law->eval(0, 0, c, &G, &Fs, &Fv);
+    if (law == &rc_law_damper) {
+        *dphi = 1 / c[0];
+        return F / c[0];
+    }
+    double x = Fv > 0 ? (F - G) / Fv : 0;
+    double lo = -INFINITY, hi = INFINITY;
+    for (int it = 0; it < 200; it++) {
+        law->eval(0, x, c, &G, &Fs, &Fv);
+        double r = G - F;
+        if (r == 0)
+            break;
+        if (r < 0)
+            lo = x;
+        else
+            hi = x;
+        double xn = Fv > 0 ? x - r / Fv : NAN;
+        if (!(xn > lo && xn < hi)) {
+            if (isfinite(lo) && isfinite(hi))
+                xn = 0.5 * (lo + hi);
+            else if (isfinite(lo))
+                xn = lo + fmax(1.0, 2 * fabs(lo));
+            else
+                xn = hi - fmax(1.0, 2 * fabs(hi));
+        }
+        double dx = xn - x;
+        x = xn;
+        if (fabs(dx) <= 1e-15 * (1e-6 + fabs(x)))
+            break;
+    }
+    law->eval(0, x, c, &G, &Fs, &Fv);
+    *dphi = Fv > 0 ? 1 / Fv : 0;
+    return x;
+}
+
+static int prep_fail(rc_vehicle_work *w, const char *fmt, const char *name)
+{
+    RC_ERR(&w->err, RC_ERR_USER, fmt, name);
+    w->prepared = 0;
+    return 1;
+}
+
+static int same_kinematics(const velem *a, const velem *b)
+{
+    if (a->maxwell || b->maxwell || a->to_kind != b->to_kind || a->gv.nz != b->gv.nz)
+        return 0;
+    if (a->to_kind == END_ROAD && (a->to != b->to || a->road_c != b->road_c ||
+                                   a->road_x != b->road_x || a->road_y != b->road_y))
+        return 0;
+    for (int j = 0; j < a->gv.nz; j++)
+        if (a->gv.i[j] != b->gv.i[j] || a->gv.g[j] != b->gv.g[j] || a->gv.h[j] != b->gv.h[j])
+            return 0;
+    return 1;
+}
+
+/* groups of elements in parallel (identical kinematic vectors): each group listed from its
+ * first element, members in element order */
+static void group_elements(const rc_vehicle *v, rc_vehicle_work *w)
+{
+    int ne = v->ne, *lead = w->glead, pos = 0, g = 0;
+    for (int k = 0; k < ne; k++) {
+        lead[k] = k;
+        for (int j = 0; j < k; j++)
+            if (lead[j] == j && same_kinematics(&w->el[j], &w->el[k])) {
+                lead[k] = j;
+                break;
+            }
+    }
+    for (int k = 0; k < ne; k++) {
+        if (lead[k] != k)
+            continue;
+        w->gstart[g++] = pos;
+        for (int j = k; j < ne; j++)
+            if (lead[j] == k)
+                w->gmem[pos++] = j;
+    }
+    w->gstart[g] = pos;
+    w->ngroup = g;
+}
+
+/* masses, kinematic vectors and positions: what depends on the geometry parameters only */
+static int prepare_geometry(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
+{
+    for (int b = 0; b < v->nb; b++)
+        if (body_minv(&v->b[b], p, w->Minv + 36 * b))
+            return prep_fail(w, "body '%s': mass or inertia not positive", v->b[b].name);
+    for (int i = 0; i < v->ni; i++) {
+        vinput *in = &w->in[i];
+        in->gv.nz = 0;
+        if (in->type == INPUT_FORCE) {
+            double n[3], r[3];
+            if (unit_dir(&in->dir, p, n))
+                return prep_fail(w, "input '%s': zero direction", in->name);
+            point_arm(&v->b[in->body], in->pt, p, r);
+            add_end(v, w->Minv, in->body, r, n, in->dir.kind == DIR_ROT, 1.0, &in->gv);
+        }
+    }
+    for (int k = 0; k < v->ne; k++) {
+        velem *e = &w->el[k];
+        double n[3], r[3];
+        if (unit_dir(&e->dir, p, n))
+            return prep_fail(w, "element '%s': zero direction", e->name);
+        e->gv.nz = 0;
+        int rot = e->dir.kind == DIR_ROT;
+        point_arm(&v->b[e->from], e->pa, p, r);
+        add_end(v, w->Minv, e->from, r, n, rot, 1.0, &e->gv);
+        if (e->to_kind == END_BODY) {
+            point_arm(&v->b[e->to], e->pb, p, r);
+            add_end(v, w->Minv, e->to, r, n, rot, -1.0, &e->gv);
+        }
+        e->road_c = 0;
+        if (e->to_kind == END_ROAD) {
+            double d[3];
+            if (unit_dir(&w->in[e->to].dir, p, d))
+                return prep_fail(w, "input '%s': zero direction", w->in[e->to].name);
+            e->road_c = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+            e->road_x = vref_eval(&e->pb[0], p);
+            e->road_y = vref_eval(&e->pb[1], p);
+        }
+    }
+    for (int k = 0; k < v->no; k++) {
+        voutput *o = &w->out[k];
+        o->gv.nz = 0;
+        if (o->body < 0)
+            continue;
+        double n[3], r[3];
+        if (unit_dir(&o->dir, p, n))
+            return prep_fail(w, "output '%s': zero direction", o->name);
+        point_arm(&v->b[o->body], o->pt, p, r);
+        add_end(v, w->Minv, o->body, r, n, o->dir.kind == DIR_ROT, 1.0, &o->gv);
+    }
+    group_elements(v, w);
+    return 0;
+}
+
+int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
+{
+    size_t np = (size_t)v->npar;
+    if (w->prepared && !memcmp(p, w->pc, sizeof(double) * np))
+        return 0;
+    int geo = !w->geo_done;
+    for (size_t i = 0; !geo && i < np; i++)
+        geo = v->geo_par[i] && p[i] != w->pc[i];
+    memcpy(w->pc, p, sizeof(double) * np);
+    w->prepared = 0;
+    if (geo) {
+        w->geo_done = 0;
+        if (prepare_geometry(v, w, p))
+            return 1;
+        w->geo_done = 1;
+    }
+    double exc = p[v->exc_par];
+    w->g = vref_eval(&v->gref, p);
+    for (int i = 0; i < v->ni; i++) {
+        vinput *in = &w->in[i];
+        double x = vref_eval(&in->freq, p), fr;
+        in->lam = in->has_wavelength ? vref_eval(&in->wavelength, p) : 0;
+        if (in->fkind == FREQ_HZ)
+            fr = x;
+        else if (in->fkind == FREQ_RAD)
+            fr = x / (2 * kPi);
+        else
+            fr = in->lam > 0 ? x * in->speed_factor / in->lam : NAN;
+        if (!(fr > 0) || (in->has_wavelength && !(in->lam > 0)))
+            return prep_fail(w, "input '%s': the forcing frequency is not positive", in->name);
+        in->omega = 2 * kPi * fr;
+        in->V = in->fkind == FREQ_SPEED ? x * in->speed_factor : (in->lam > 0 ? fr * in->lam : 0);
+        in->A = vref_eval(&in->amp, p) * exc;
+        in->ph = vref_eval(&in->phase, p) * in->phase_scale;
+        in->sw = vref_eval(&in->smooth, p);
+        for (int k = 0; k < in->nh; k++) {
+            in->hva[k] = vref_eval(&in->ha[k], p);
+            in->hvp[k] = vref_eval(&in->hp[k], p);
+        }
+    }
+    for (int k = 0; k < v->ne; k++) {
+        velem *e = &w->el[k];
+        for (int j = 0; j < e->ncoef; j++)
+            e->c[j] = vref_eval(&e->coef[j], p);
+        e->sc = vref_eval(&e->scale, p);
+        e->ks = e->maxwell ? vref_eval(&e->kser, p) : 0;
+        if (e->maxwell && !(e->ks > 0))
+            return prep_fail(w, "element '%s': k_series must be positive", e->name);
+        e->road_ph = 0;
+        if (e->to_kind == END_ROAD) {
+            const vinput *in = &w->in[e->to];
+            double xref = -INFINITY;
+            if (in->has_xref)
+                xref = vref_eval(&in->xref, p);
+            else
+                for (int j = 0; j < v->ne; j++)
+                    if (w->el[j].to_kind == END_ROAD && w->el[j].to == e->to)
+                        xref = fmax(xref, w->el[j].road_x);
+            double tau = in->V > 0 ? (xref - e->road_x) / in->V : 0;
+            e->road_ph = in->ph - in->omega * tau;
+            if (e->road_y < 0 && in->has_phase_right)
+                e->road_ph += vref_eval(&in->phase_right, p) * in->phase_right_scale;
+        }
+    }
+    w->prepared = 1;
+    w->have_eq = 0;
+    return v->linear ? ensure_equilibrium(v, w) : 0;
+}
+
+/* the static equilibrium at the prepared parameters and the laws' Taylor coefficients there */
+static int ensure_equilibrium(const rc_vehicle *v, rc_vehicle_work *w)
+{
+    if (w->have_eq)
+        return 0;
+    if (equilibrium_solve(v, w, w->q0)) {
+        w->prepared = 0;
+        return 1;
+    }
+    int nq = v->nq;
+    for (int k = 0; k < v->ne; k++) {
+        velem *e = &w->el[k];
+        double s0 = 0;
+        for (int j = 0; j < e->gv.nz; j++)
+            s0 += e->gv.g[j] * w->q0[e->gv.i[j]];
+        e->s0 = s0;
+        double Fs, Fv;
+        if (!e->maxwell) {
+            e->law->eval(s0, 0, e->c, &e->F0, &Fs, &Fv);
+            e->Ks = Fs;
+            e->Kv = Fv;
+        } else {
+            e->e0 = w->q0[2 * nq + e->state];
+            double G;
+            e->law->eval(0, 0, e->c, &G, &Fs, &Fv);
+            e->phi0 = G;   /* F_d(0) */
+            e->dphi0 = Fv; /* F_d'(0) */
+            if (v->linear && !(Fv > 0))
+                return prep_fail(w,
+                                 "element '%s': the damper has no slope at zero velocity "
+                                 "(cannot linearize the Maxwell element)",
+                                 e->name);
+        }
+    }
+    w->have_eq = 1;
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * evaluation
+ * ------------------------------------------------------------------------------------------- */
+static inline double ramp_corr(double d, double w, double *dd)
+{
+    /* rounded ramp minus the sharp one: nonzero only for |d| < w/2 */
+    double h = 0.5 * w;
+    if (w <= 0 || d <= -h || d >= h) {
+        *dd = 0;
+        return 0;
+    }
+    double r = (d + h) * (d + h) / (2 * w), dr = (d + h) / w;
+    if (d > 0) {
+        r -= d;
+        dr -= 1;
+    }
+    *dd = dr;
+    return r;
+}
+
+static inline int imod(int j, int n)
+{
+    return ((j % n) + n) % n;
+}
+static inline double table_x(const vinput *in, int j)
+{
+    int n = in->nh;
+    return in->hva[imod(j, n)] + in->lam * floor((double)j / n);
+}
+static inline double table_slope(const vinput *in, int j)
+{
+    int n = in->nh;
+    return (in->hvp[imod(j + 1, n)] - in->hvp[imod(j, n)]) / (table_x(in, j + 1) - table_x(in, j));
+}
+
+/* road profile R(theta) and dR/dtheta */
+static double profile(const vinput *in, double th, double *dR)
+{
+    if (in->prof == PROF_SINE) {
+        *dR = cos(th);
+        return sin(th);
+    }
+    if (in->prof == PROF_HARMONICS) {
+        double R = 0, D = 0;
+        for (int k = 0; k < in->nh; k++) {
+            double a = (k + 1) * th + in->hvp[k];
+            R += in->hva[k] * sin(a);
+            D += (k + 1) * in->hva[k] * cos(a);
+        }
+        *dR = D;
+        return R;
+    }
+    /* periodic table over one wavelength: point j (any integer) is at X(j), height H(j) */
+    int n = in->nh;
+    double lam = in->lam, x0 = in->hva[0];
+    double x = lam * th / (2 * kPi) - x0;
+    x = x0 + (x - lam * floor(x / lam));
+    int k = 0;
+    while (k < n - 1 && x >= in->hva[k + 1])
+        k++;
+    double m0 = table_slope(in, k - 1), m1 = table_slope(in, k), m2 = table_slope(in, k + 1);
+    double xa = table_x(in, k), xb = table_x(in, k + 1);
+    double R = in->hvp[k] + m1 * (x - xa), D = m1, dd;
+    R += (m1 - m0) * ramp_corr(x - xa, in->sw, &dd);
+    D += (m1 - m0) * dd;
+    R += (m2 - m1) * ramp_corr(x - xb, in->sw, &dd);
+    D += (m2 - m1) * dd;
+    *dR = D * lam / (2 * kPi);
+    return R;
+}
+
+static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
+                     double *J, int mode)
+{
+    const int nq = v->nq, n = v->n;
+    const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
+    double *fv = f + nq, *fe = f + 2 * nq;
+    int lin = mode & MODE_LINEAR, inputs = mode & MODE_INPUTS;
+    memcpy(f, qd, sizeof(double) * (size_t)nq);
+    memset(fv, 0, sizeof(double) * (size_t)(nq + v->nm));
+    if (J) {
+        memset(J, 0, sizeof(double) * (size_t)n * (size_t)n);
+        for (int i = 0; i < nq; i++)
+            J[i + (size_t)n * (size_t)(nq + i)] = 1;
+    }
+    if (v->gravity)
+        for (int b = 0; b < v->nb; b++)
+            if (v->b[b].coord[RC_DOF_Z] >= 0)
+                fv[v->b[b].coord[RC_DOF_Z]] -= w->g;
+    if (inputs)
+        for (int i = 0; i < v->ni; i++) {
+            const vinput *in = &w->in[i];
+            if (in->type != INPUT_FORCE)
+                continue;
+            double F = in->A * cos(in->omega * t + in->ph);
+            for (int j = 0; j < in->gv.nz; j++)
+                fv[in->gv.i[j]] += F * in->gv.h[j];
+        }
+    for (int gi = 0; gi < w->ngroup; gi++) {
+        const velem *e = &w->el[w->gmem[w->gstart[gi]]];
+        const gvec *g = &e->gv;
+        double s = 0, sd = 0;
+        for (int j = 0; j < g->nz; j++) {
+            s += g->g[j] * q[g->i[j]];
+            sd += g->g[j] * qd[g->i[j]];
+        }
+        if (e->to_kind == END_ROAD && inputs) {
+            const vinput *in = &w->in[e->to];
+            double dR, R = profile(in, in->omega * t + e->road_ph, &dR);
+            s -= e->road_c * in->A * R;
+            sd -= e->road_c * in->A * in->omega * dR;
+        }
+        if (e->maxwell) {
+            int k = w->gmem[w->gstart[gi]];
+            w->se[k] = s;
+            int m = e->state;
+            double Fi = e->ks * ee[m], vd, dphi;
+            if (lin) {
+                dphi = 1 / e->dphi0;
+                vd = (Fi - e->phi0) * dphi;
+            } else {
+                vd = invert_damper(e->law, e->c, Fi, &dphi);
+            }
+            fe[m] = sd - vd;
+            double F = e->sc * Fi;
+            w->Fe[k] = F;
+            for (int a = 0; a < g->nz; a++)
+                fv[g->i[a]] -= F * g->h[a];
+            if (J) {
+                size_t col = (size_t)n * (size_t)(2 * nq + m), row = (size_t)(2 * nq + m);
+                for (int a = 0; a < g->nz; a++) {
+                    J[nq + g->i[a] + col] -= e->sc * e->ks * g->h[a];
+                    J[row + (size_t)n * (size_t)(nq + g->i[a])] += g->g[a];
+                }
+                J[row + col] = -dphi * e->ks;
+            }
+            continue;
+        }
+        /* the elements of the group act in parallel: their forces and rates add */
+        double Ft = 0, Fst = 0, Fvt = 0;
+        for (int mi = w->gstart[gi]; mi < w->gstart[gi + 1]; mi++) {
+            int k = w->gmem[mi];
+            const velem *el = &w->el[k];
+            double F, Fs, Fv;
+            if (lin) {
+                F = el->F0 + el->Ks * (s - el->s0) + el->Kv * sd;
+                Fs = el->Ks;
+                Fv = el->Kv;
+            } else {
+                el->law->eval(s, sd, el->c, &F, &Fs, &Fv);
+            }
+            w->se[k] = s;
+            w->Fe[k] = F * el->sc;
+            Ft += F * el->sc;
+            Fst += Fs * el->sc;
+            Fvt += Fv * el->sc;
+        }
+        for (int a = 0; a < g->nz; a++)
+            fv[g->i[a]] -= Ft * g->h[a];
+        if (J) {
+            for (int b = 0; b < g->nz; b++) {
+                double *cq = J + nq + (size_t)n * (size_t)g->i[b];
+                double *cv = J + nq + (size_t)n * (size_t)(nq + g->i[b]);
+                double gs = Fst * g->g[b], gd = Fvt * g->g[b];
+                for (int a = 0; a < g->nz; a++) {
+                    cq[g->i[a]] -= gs * g->h[a];
+                    cv[g->i[a]] -= gd * g->h[a];
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+int rc_vehicle_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u,
+                    const double *p, double *f, double *J)
+{
+    if (!v || !w || !u || !p || !f)
+        return RC_ERR_ARG;
+    if (rc_veh_prepare(v, w, p))
+        return 1;
+    eval_core(v, w, t, u, f, J, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
+    return 0;
+}
+
+/* damped Newton for f(0, u) = 0 with the inputs off and the nonlinear laws */
+static int equilibrium_solve(const rc_vehicle *v, rc_vehicle_work *w, double *u0)
+{
+    int n = v->n;
+    double *u = w->u, *f = w->f, *J = w->J, *du = w->du;
+    memset(u, 0, sizeof(double) * (size_t)n);
+    eval_core(v, w, 0, u, f, J, 0);
+    double res = 0;
+    for (int i = 0; i < n; i++)
+        res = fmax(res, fabs(f[i]));
+    if (!(res > 1e-12)) {
+        memset(u0, 0, sizeof(double) * (size_t)n);
+        return 0;
+    }
+    for (int it = 0; it < 100; it++) {
+        memcpy(w->Jt, J, sizeof(double) * (size_t)n * n);
+        if (rc_la_lu(n, n, w->Jt, n, w->ipiv)) {
+            RC_ERR(&w->err, RC_ERR_SINGULAR,
+                   "static equilibrium: the stiffness is singular (a coordinate without "
+                   "elastic support?)");
+            return 1;
+        }
+        for (int i = 0; i < n; i++)
+            du[i] = -f[i];
+        rc_la_lu_solve('N', n, 1, w->Jt, n, w->ipiv, du, n);
+        double mu = 0, md = 0;
+        for (int i = 0; i < n; i++) {
+            mu = fmax(mu, fabs(u[i]));
+            md = fmax(md, fabs(du[i]));
+        }
+        double lam = 1, r1 = res;
+        for (;;) {
+            for (int i = 0; i < n; i++)
+                u0[i] = u[i] + lam * du[i];
+            eval_core(v, w, 0, u0, f, J, 0);
+            r1 = 0;
+            for (int i = 0; i < n; i++)
+                r1 = fmax(r1, fabs(f[i]));
+            if (r1 < (1 - 0.25 * lam) * res || lam < 1.0 / 256 || md <= 1e-13 * (1 + mu))
+                break;
+            lam *= 0.5;
+        }
+        memcpy(u, u0, sizeof(double) * (size_t)n);
+        res = r1;
+        if (md <= 1e-12 * (1 + mu) || res == 0)
+            return 0;
+    }
+    RC_ERR(&w->err, RC_ERR_CONVERGENCE, "static equilibrium: Newton did not converge");
+    return 1;
+}
+
+int rc_vehicle_equilibrium(const rc_vehicle *v, rc_vehicle_work *w, const double *p, double *u0)
+{
+    if (!v || !w || !p || !u0)
+        return RC_ERR_ARG;
+    if (rc_veh_prepare(v, w, p) || ensure_equilibrium(v, w))
+        return 1;
+    memcpy(u0, w->q0, sizeof(double) * (size_t)v->n);
+    return 0;
+}
+
+int rc_vehicle_matrices(const rc_vehicle *v, rc_vehicle_work *w, const double *p, double *M,
+                        double *C, double *K)
+{
+    if (!v || !w || !p)
+        return RC_ERR_ARG;
+    if (rc_veh_prepare(v, w, p) || ensure_equilibrium(v, w))
+        return 1;
+    int nq = v->nq;
+    size_t nn = (size_t)nq * (size_t)nq;
+    if (M) {
+        memset(M, 0, sizeof(double) * nn);
+        for (int b = 0; b < v->nb; b++) {
+            const vbody *bd = &v->b[b];
+            double mass = vref_eval(&bd->mass, p);
+            double I[3][3] = {
+                {vref_eval(&bd->I[0], p), -vref_eval(&bd->I[3], p), -vref_eval(&bd->I[4], p)},
+                {-vref_eval(&bd->I[3], p), vref_eval(&bd->I[1], p), -vref_eval(&bd->I[5], p)},
+                {-vref_eval(&bd->I[4], p), -vref_eval(&bd->I[5], p), vref_eval(&bd->I[2], p)}};
+            for (int a = 0; a < 6; a++)
+                for (int c = 0; c < 6; c++) {
+                    int ia = bd->coord[a], ic = bd->coord[c];
+                    if (ia < 0 || ic < 0)
+                        continue;
+                    double x = (a < 3 || c < 3) ? (a == c ? mass : 0) : I[a - 3][c - 3];
+                    M[ia + (size_t)nq * ic] = x;
+                }
+        }
+    }
+    if (C)
+        memset(C, 0, sizeof(double) * nn);
+    if (K)
+        memset(K, 0, sizeof(double) * nn);
+    for (int k = 0; k < v->ne; k++) {
+        const velem *e = &w->el[k];
+        if (e->maxwell)
+            continue;
+        double F, Fs, Fv;
+        e->law->eval(e->s0, 0, e->c, &F, &Fs, &Fv);
+        Fs *= e->sc;
+        Fv *= e->sc;
+        const gvec *g = &e->gv;
+        for (int a = 0; a < g->nz; a++)
+            for (int b = 0; b < g->nz; b++) {
+                size_t ij = (size_t)g->i[a] + (size_t)nq * g->i[b];
+                if (K)
+                    K[ij] += Fs * g->g[a] * g->g[b];
+                if (C)
+                    C[ij] += Fv * g->g[a] * g->g[b];
+            }
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * the system
+ * ------------------------------------------------------------------------------------------- */
+static int sys_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
+                   double *dfdp, void *ctx)
+{
+    (void)dfdp;
+    const rc_vehicle *v = ctx;
+    if (rc_veh_prepare(v, v->w, p))
+        return 1;
+    eval_core(v, v->w, t, u, f, dfdu, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
+    return 0;
+}
+
+static int sys_period(const double *p, double *T, void *ctx)
+{
+    const rc_vehicle *v = ctx;
+    const vinput *in = &v->in[0];
+    double x = vref_eval(&in->freq, p), fr;
+    if (in->fkind == FREQ_HZ)
+        fr = x;
+    else if (in->fkind == FREQ_RAD)
+        fr = x / (2 * kPi);
+    else
+        fr = x * in->speed_factor / vref_eval(&in->wavelength, p);
+    if (!(fr > 0) || !isfinite(fr))
+        return 1;
+    *T = 1 / fr;
+    return 0;
+}
+
+static int sys_outputs(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    const rc_vehicle *v = ctx;
+    rc_vehicle_work *w = v->w;
+    if (rc_veh_prepare(v, w, p))
+        return 1;
+    eval_core(v, w, t, u, w->ftmp, NULL, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
+    int nq = v->nq;
+    const double *src[3] = {u, u + nq, w->ftmp + nq};
+    for (int k = 0; k < v->no; k++) {
+        const voutput *o = &w->out[k];
+        if (o->quantity == OUT_DEFL) {
+            y[k] = w->se[o->elem];
+        } else if (o->quantity == OUT_FORCE) {
+            y[k] = w->Fe[o->elem];
+        } else {
+            const double *x = src[o->quantity];
+            double acc = 0;
+            for (int j = 0; j < o->gv.nz; j++)
+                acc += o->gv.g[j] * x[o->gv.i[j]];
+            y[k] = acc;
+        }
+    }
+    return 0;
+}
+
+static int build_system(rc_vehicle *v, rc_error *err)
+{
+    rc_system *s = v->sys;
+    rc_system_set_name(s, v->name);
+    rc_system_set_time_unit(s, "s");
+    rc_system_set_rhs(s, sys_rhs, RC_DERIV_DFDU);
+    rc_system_set_context(s, v, NULL);
+    char buf[600];
+    int nq = v->nq;
+    for (int i = 0; i < nq; i++) {
+        const char *bn = v->b[v->coord_body[i]].name, *dn = rc_dof_name(v->coord_dof[i]);
+        snprintf(buf, sizeof buf, "%s.%s", bn, dn);
+        rc_system_set_state_name(s, i, buf);
+        snprintf(buf, sizeof buf, "%s.v%s", bn, dn);
+        rc_system_set_state_name(s, nq + i, buf);
+    }
+    for (int k = 0; k < v->ne; k++)
+        if (v->e[k].maxwell) {
+            snprintf(buf, sizeof buf, "%s.e", v->e[k].name);
+            rc_system_set_state_name(s, 2 * nq + v->e[k].state, buf);
+        }
+    if (v->forced)
+        rc_system_set_forcing_period(s, sys_period);
+    rc_system_set_excitation_par(s, v->exc_par);
+    if (v->no > 0) {
+        v->out_names = rc_calloc((size_t)v->no, sizeof(char *));
+        if (!v->out_names)
+            return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        for (int k = 0; k < v->no; k++)
+            v->out_names[k] = v->out[k].name;
+        if (rc_system_set_outputs(s, v->no, (const char *const *)v->out_names, sys_outputs))
+            return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        for (int k = 0; k < v->no; k++) {
+            const voutput *o = &v->out[k];
+            int rot = o->body >= 0 ? o->dir.kind == DIR_ROT : v->e[o->elem].dir.kind == DIR_ROT;
+            static const char *const tu[5] = {"m", "m/s", "m/s^2", "m", "N"};
+            static const char *const ru[5] = {"rad", "rad/s", "rad/s^2", "rad", "N m"};
+            rc_system_set_output_unit(s, k, rot ? ru[o->quantity] : tu[o->quantity]);
+            if (o->weighting == W_K)
+                rc_system_set_output_weight(s, k, rc_iso2631_wk, NULL);
+            else if (o->weighting == W_D)
+                rc_system_set_output_weight(s, k, rc_iso2631_wd, NULL);
+        }
+    }
+    return RC_OK;
+}
+
+static void mark(rc_vehicle *v, const vref *r, int count)
+{
+    for (int k = 0; k < count; k++)
+        if (r[k].par >= 0)
+            v->geo_par[r[k].par] = 1;
+}
+
+static void mark_geometry(rc_vehicle *v)
+{
+    for (int b = 0; b < v->nb; b++) {
+        mark(v, &v->b[b].mass, 1);
+        mark(v, v->b[b].cg, 3);
+        mark(v, v->b[b].I, 6);
+    }
+    for (int k = 0; k < v->ne; k++) {
+        mark(v, v->e[k].pa, 3);
+        mark(v, v->e[k].pb, 3);
+        mark(v, v->e[k].dir.c, 3);
+    }
+    for (int i = 0; i < v->ni; i++) {
+        mark(v, v->in[i].pt, 3);
+        mark(v, v->in[i].dir.c, 3);
+    }
+    for (int k = 0; k < v->no; k++) {
+        mark(v, v->out[k].pt, 3);
+        mark(v, v->out[k].dir.c, 3);
+    }
+}
+
+int rc_vehicle_is_vehicle_file(const rc_conf *conf)
+{
+    return conf && rc_conf_count(conf, "body") > 0;
+}
+
+rc_vehicle *rc_vehicle_load(rc_conf *conf, int linear, rc_error *err)
+{
+    rc_vehicle *v = rc_calloc(1, sizeof *v);
+    if (!v) {
+        RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    v->linear = linear ? 1 : 0;
+    v->path = rc_strdup(conf->path);
+    if (rc_veh_read(v, conf, err) || build_system(v, err)) {
+        rc_vehicle_free(v);
+        return NULL;
+    }
+    v->geo_par = rc_calloc((size_t)v->npar + 1, 1);
+    v->w = v->geo_par ? rc_vehicle_work_create(v) : NULL;
+    if (!v->w) {
+        RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        rc_vehicle_free(v);
+        return NULL;
+    }
+    mark_geometry(v);
+    /* the starting parameters must give a valid model (and, if needed, an equilibrium) */
+    double *p = rc_calloc((size_t)v->npar + 1, sizeof(double));
+    if (!p) {
+        RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        rc_vehicle_free(v);
+        return NULL;
+    }
+    rc_system_get_pars(v->sys, p);
+    int st = rc_veh_prepare(v, v->w, p);
+    free(p);
+    if (st) {
+        RC_ERR(err, RC_ERR_CONFIG, "%s:1: at the starting parameters: %s", conf->path,
+               rc_errmsg(v->w));
+        rc_vehicle_free(v);
+        return NULL;
+    }
+    return v;
+}
+
+void rc_vehicle_free(rc_vehicle *v)
+{
+    if (!v)
+        return;
+    rc_vehicle_work_free(v->w);
+    rc_system_free(v->sys);
+    for (int i = 0; i < v->nb; i++)
+        free(v->b[i].name);
+    for (int i = 0; i < v->ne; i++) {
+        free(v->e[i].name);
+        free(v->e[i].coef);
+    }
+    for (int i = 0; i < v->ni; i++) {
+        free(v->in[i].name);
+        free(v->in[i].ha);
+        free(v->in[i].hp);
+    }
+    for (int i = 0; i < v->no; i++)
+        free(v->out[i].name);
+    free(v->b);
+    free(v->e);
+    free(v->in);
+    free(v->out);
+    free(v->out_names);
+    free(v->coord_body);
+    free(v->coord_dof);
+    free(v->geo_par);
+    free(v->name);
+    free(v->path);
+    free(v);
+}
+
+rc_system *rc_vehicle_system(rc_vehicle *v)
+{
+    return v ? v->sys : NULL;
+}
+const char *rc_vehicle_name(const rc_vehicle *v)
+{
+    return v ? v->name : "";
+}
+int rc_vehicle_is_linear(const rc_vehicle *v)
+{
+    return v ? v->linear : 0;
+}
+int rc_vehicle_nq(const rc_vehicle *v)
+{
+    return v ? v->nq : 0;
+}
+int rc_vehicle_nmaxwell(const rc_vehicle *v)
+{
+    return v ? v->nm : 0;
+}
+int rc_vehicle_nbodies(const rc_vehicle *v)
+{
+    return v ? v->nb : 0;
+}
+const char *rc_vehicle_body_name(const rc_vehicle *v, int b)
+{
+    return v && b >= 0 && b < v->nb ? v->b[b].name : "";
+}
+int rc_vehicle_coord_body(const rc_vehicle *v, int i)
+{
+    return v && i >= 0 && i < v->nq ? v->coord_body[i] : -1;
+}
+int rc_vehicle_coord_dof(const rc_vehicle *v, int i)
+{
+    return v && i >= 0 && i < v->nq ? v->coord_dof[i] : -1;
+}
+int rc_vehicle_coord_index(const rc_vehicle *v, int b, int dof)
+{
+    if (!v || b < 0 || b >= v->nb || dof < 0 || dof >= RC_DOF_COUNT)
+        return -1;
+    return v->b[b].coord[dof];
+}
+
+const char *rc_vehicle_maxwell_name(const rc_vehicle *v, int m)
+{
+    if (v)
+        for (int k = 0; k < v->ne; k++)
+            if (v->e[k].maxwell && v->e[k].state == m)
+                return v->e[k].name;
+    return "";
+}

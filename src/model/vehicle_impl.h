@@ -1,0 +1,168 @@
+/* model/vehicle — private structures shared by the reader, the assembly and the outputs. */
+#ifndef RC_MODEL_VEHICLE_IMPL_H
+#define RC_MODEL_VEHICLE_IMPL_H
+
+#include "vehicle.h"
+
+/* A numeric value: a constant, or (minus) a parameter. */
+typedef struct vref {
+    double val;
+    int par; /* -1: constant */
+    int neg;
+} vref;
+
+static inline double vref_eval(const vref *r, const double *p)
+{
+    if (r->par < 0)
+        return r->val;
+    return r->neg ? -p[r->par] : p[r->par];
+}
+
+enum { END_BODY, END_GROUND, END_ROAD };
+enum { DIR_TRANS, DIR_ROT };
+enum { FREQ_HZ, FREQ_RAD, FREQ_SPEED };
+enum { PROF_SINE, PROF_HARMONICS, PROF_TABLE };
+enum { INPUT_ROAD, INPUT_FORCE };
+enum { OUT_DISP, OUT_VEL, OUT_ACC, OUT_DEFL, OUT_FORCE };
+enum { W_NONE, W_K, W_D };
+
+/* A direction: translational or rotational, three components (normalized when prepared). */
+typedef struct vdir {
+    int kind;
+    vref c[3];
+} vdir;
+
+typedef struct vbody {
+    char *name;
+    int line;
+    vref mass, cg[3], I[6];  /* Ixx Iyy Izz Ixy Ixz Iyz */
+    int coord[RC_DOF_COUNT]; /* coordinate index or -1 */
+    int ncoord, first;       /* active coordinates are first .. first+ncoord-1 */
+} vbody;
+
+/* Sparse kinematic vector: coordinates and values (at most two bodies of 6 dofs). */
+#define GMAX 12
+typedef struct gvec {
+    int nz;
+    int i[GMAX];
+    double g[GMAX]; /* ds/dq_i */
+    double h[GMAX]; /* (M^-1 g)_i over the same coordinates */
+} gvec;
+
+typedef struct velem {
+    char *name;
+    int line;
+    const rc_law_type *law; /* for Maxwell elements: the damper law */
+    int maxwell;
+    int ncoef;
+    vref *coef;      /* ncoef refs (tables: counts are constants stored as refs too) */
+    vref kser;       /* Maxwell series stiffness */
+    vref scale;      /* 1 unless scale = PARAM */
+    int from;        /* body */
+    int to_kind, to; /* END_*, body or input index */
+    vref pa[3], pb[3];
+    vdir dir;
+    int state; /* Maxwell: state index of e */
+    /* prepared at the current parameters */
+    double *c; /* resolved coefficients (ncoef) */
+    gvec gv;
+    double road_c;          /* n . d_input (road ends) */
+    double road_x, road_y;  /* position of the road end */
+    double road_ph;         /* phase offset of the road signal at this element */
+    double sc, ks;          /* scale and series stiffness */
+    double s0, F0, Ks, Kv;  /* static deflection and the law's Taylor coefficients there */
+    double e0, phi0, dphi0; /* Maxwell: static bushing deflection, damper inverse there */
+} velem;
+
+typedef struct vinput {
+    char *name;
+    int line;
+    int type;
+    int prof;
+    int fkind;
+    vref freq;           /* Hz, rad/s, or speed (FREQ_SPEED) */
+    double speed_factor; /* to m/s */
+    vref wavelength;
+    int has_wavelength;
+    vref amp, phase, phase_right, xref;
+    double phase_scale, phase_right_scale; /* to radians (1, or pi/180 for _deg keys) */
+    int has_xref, has_phase_right;
+    int nh;        /* harmonics / table points */
+    vref *ha, *hp; /* harmonics: amplitudes, phases; table: positions, heights */
+    vref smooth;
+    vdir dir; /* road: direction of the road displacement; force: direction */
+    int body; /* force input */
+    vref pt[3];
+    int freq_line;
+    /* prepared */
+    double omega, V, A, ph, lam, sw;
+    double *hva, *hvp; /* resolved harmonics (amplitudes, phases) or table (positions,
+                          heights) */
+    gvec gv;           /* force input: generalized force direction */
+} vinput;
+
+typedef struct voutput {
+    char *name;
+    int line;
+    int quantity;
+    int body, elem;
+    vref pt[3];
+    vdir dir;
+    int weighting;
+    gvec gv; /* prepared kinematic vector of the point (no M^-1 part used) */
+} voutput;
+
+struct rc_vehicle_work {
+    rc_error err;
+    const rc_vehicle *v;
+    double *pc; /* parameters the prepared data belong to */
+    int prepared, have_eq, geo_done;
+    double g;                    /* gravitational acceleration at pc */
+    double *pe;                  /* parameters with excitation off (equilibrium) */
+    double *u, *f, *J, *du, *Jt; /* Newton workspace */
+    int *ipiv;
+    double *q0;         /* static equilibrium state */
+    double *ftmp;       /* outputs: accelerations */
+    double *rho, *rhod; /* road signal per element (value, rate) */
+    double *Fe;         /* element forces (outputs) */
+    double *se;         /* element deflections */
+    /* element data prepared at pc; separate copies per workspace */
+    velem *el;
+    vinput *in;
+    voutput *out;
+    double *Minv; /* per body 6x6 blocks (active part) */
+    /* elements with the same kinematic vector (same ends, points and direction) share one
+     * deflection and one Jacobian update: gstart[g] .. gstart[g+1]-1 index gmem */
+    int ngroup;
+    int *gstart, *gmem, *glead;
+};
+
+struct rc_vehicle {
+    rc_error err;
+    char *name;
+    char *path;
+    int linear;
+    int gravity;
+    double g;
+    vref gref;
+    int npar, exc_par;
+    int nb, ne, ni, no;
+    vbody *b;
+    velem *e;
+    vinput *in;
+    voutput *out;
+    int nq, nm, n;
+    int *coord_body, *coord_dof;
+    int forced;
+    unsigned char *geo_par; /* parameters the geometry (masses, points, directions) uses */
+    rc_system *sys;
+    rc_vehicle_work *w; /* the system's workspace */
+    char **out_names;
+};
+
+/* reader (vehicle_read.c): fills the definition and creates v->sys with the parameters */
+int rc_veh_read(rc_vehicle *v, rc_conf *conf, rc_error *err);
+/* assembly (vehicle.c) */
+int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p);
+
+#endif

@@ -1,0 +1,961 @@
+/* Vehicle models from constants files: force-law conformance (analytic derivatives against
+ * finite differences), the assembled Jacobian, the Duffing oscillator as a one-body model
+ * (against shared/reference/duffing.json and the C system of demos/duffing), the linear quarter
+ * car against its closed-form frequency response, Maxwell and stop limits, road inputs
+ * (delays, phases, profiles, speed units), continuation in frequency and in speed, the bus-half
+ * wheelbase delay against a closed-form response, static equilibrium with gravity, outputs
+ * and ISO 2631 weightings. Tolerances are stated next to each assertion. */
+#include <complex.h>
+
+#include "test_util.h"
+
+#include "../demos/duffing/duffing.c"
+
+static rc_model *load_text(const char *text, const char *name, int linear, rc_conf **confp)
+{
+    rc_error err;
+    rc_error_clear(&err);
+    rc_conf *conf = rc_conf_read_string(text, name, &err);
+    if (!conf)
+        print_error("%s\n", err.msg);
+    assert_non_null(conf);
+    rc_model_options opt = {"", linear};
+    rc_model *m = rc_model_load(conf, &opt, NULL, &err);
+    if (!m)
+        print_error("%s\n", err.msg);
+    assert_non_null(m);
+    *confp = conf;
+    return m;
+}
+
+static rc_model *load_file(const char *path, int linear, rc_conf **confp)
+{
+    rc_error err;
+    rc_error_clear(&err);
+    rc_conf *conf = rc_conf_read(path, &err);
+    if (!conf)
+        print_error("%s\n", err.msg);
+    assert_non_null(conf);
+    rc_model_options opt = {"", linear};
+    rc_model *m = rc_model_load(conf, &opt, NULL, &err);
+    if (!m)
+        print_error("%s\n", err.msg);
+    assert_non_null(m);
+    *confp = conf;
+    return m;
+}
+
+/* Runs the branch of the file's [run] section with extra "KEY=VALUE" keys (NULL-terminated). */
+static int run_conf(rc_model *m, rc_conf *conf, const char *const *extra, recorder *r)
+{
+    rc_cont *c = rc_cont_create(rc_model_system(m));
+    assert_non_null(c);
+    rc_conf_sec *run = rc_conf_find(conf, "run", NULL);
+    for (int k = 0; run && k < run->nkv; k++) {
+        run->kv[k].used = 1;
+        if (!rc_strcasecmp(run->kv[k].key, "model"))
+            continue;
+        int st = rc_cont_set(c, run->kv[k].key, run->kv[k].value);
+        if (st)
+            print_error("%s: %s\n", run->kv[k].key, rc_errmsg(c));
+        assert_int_equal(st, RC_OK);
+    }
+    rc_error err;
+    if (rc_conf_check_unused(conf, &err))
+        print_error("%s\n", err.msg);
+    assert_int_equal(rc_conf_check_unused(conf, &err), RC_OK);
+    if (extra)
+        set_keys(c, extra);
+    rc_cont_set_callback(c, rec_cb, r);
+    int st = rc_cont_run(c);
+    if (st < 0)
+        print_error("%s\n", rc_errmsg(c));
+    rc_cont_free(c);
+    return st;
+}
+
+static int mon_index(rc_model *m, const char *name)
+{
+    /* monitors are max, min, rms (+ wrms) per output, in output order */
+    rc_system *s = rc_model_system(m);
+    int k = 0;
+    for (int i = 0; i < rc_system_nout(s); i++) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "max(%s)", rc_system_output_name(s, i));
+        if (!strcmp(buf, name))
+            return k;
+        snprintf(buf, sizeof buf, "min(%s)", rc_system_output_name(s, i));
+        if (!strcmp(buf, name))
+            return k + 1;
+        k += 3 + rc_system_output_weighted(s, i);
+    }
+    fail_msg("no monitor %s", name);
+    return -1;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * force laws
+ * ------------------------------------------------------------------------------------------- */
+typedef struct law_case {
+    const rc_law_type *law;
+    double c[16];
+} law_case;
+
+/* Every law with coefficients that are not round numbers, smooth and sharp variants; sample
+ * points avoid the kinks of the sharp ones. */
+static void test_law_derivatives(void **state)
+{
+    (void)state;
+    const law_case cases[] = {
+        {&rc_law_spring, {2.17e5, -3.1e3}},
+        {&rc_law_poly, {1.3, -0.71, 2.9}},
+        {&rc_law_table, {4, 0.013, -0.1, -0.02, 0.03, 0.11, -2.1e3, -170, 260, 4.4e3}},
+        {&rc_law_table, {3, 0, -0.1, 0.013, 0.11, -2.1e3, 0, 4.4e3}},
+        {&rc_law_stop_bump, {0.071, 1.53e6, 0.0021}},
+        {&rc_law_stop_rebound, {0.083, 2.1e6, 0.0017}},
+        {&rc_law_stop_bump, {0.071, 1.53e6, 0}},
+        {&rc_law_stop_rebound, {0.083, 2.1e6, 0}},
+        {&rc_law_damper, {1234.5}},
+        {&rc_law_asymmetric, {1.83e4, 7.1e3, 0.0113}},
+        {&rc_law_asymmetric, {1.83e4, 7.1e3, 0}},
+        {&rc_law_digressive, {1.21e4, 3.3e3, 0.27, 0.041}},
+        {&rc_law_asym_digressive, {1.83e4, 7.1e3, 6.3e3, 2.4e3, 0.29, 0.047}},
+        {&rc_law_asym_digressive, {1.83e4, 7.1e3, 6.3e3, 2.4e3, 0.29, 0}},
+        {&rc_law_damper_table,
+         {5, 0.047, -1.5, -0.31, 0.002, 0.29, 1.6, -4650, -1650, 3, 3900, 11100}},
+    };
+    const double pts[] = {-0.1731, -0.0913, -0.0712, -0.0701, -0.0251, 0.00417, 0.0193,
+                          0.0529,  0.0827,  0.0839,  0.1212,  0.2734,  0.6121,  -0.4417};
+    int ncase = (int)(sizeof cases / sizeof cases[0]);
+    /* every registered law has a case */
+    for (const rc_law_type *const *l = rc_law_all(); *l; l++) {
+        int found = 0;
+        for (int i = 0; i < ncase; i++)
+            found |= cases[i].law == *l;
+        if (!found)
+            fail_msg("law %s has no conformance case", (*l)->name);
+    }
+    for (int i = 0; i < ncase; i++) {
+        const law_case *lc = &cases[i];
+        for (size_t a = 0; a < sizeof pts / sizeof pts[0]; a++)
+            for (size_t b = 0; b < sizeof pts / sizeof pts[0]; b += 3) {
+                double s = pts[a], v = pts[b] * 3.1, F, Fs, Fv;
+                lc->law->eval(s, v, lc->c, &F, &Fs, &Fv);
+                assert_true(isfinite(F) && isfinite(Fs) && isfinite(Fv));
+                /* central differences, h = 1e-6: truncation O(h^2 F''') and rounding
+                 * O(eps F / h) keep the error below 1e-6 of the force scale; where a smooth
+                 * corner's parabola ends (a jump in F''), the error is O(h F'') ~ 1e-6 too */
+                double h = 1e-6, Fp, Fm, d1, d2;
+                lc->law->eval(s + h, v, lc->c, &Fp, &d1, &d2);
+                lc->law->eval(s - h, v, lc->c, &Fm, &d1, &d2);
+                double fds = (Fp - Fm) / (2 * h);
+                lc->law->eval(s, v + h, lc->c, &Fp, &d1, &d2);
+                lc->law->eval(s, v - h, lc->c, &Fm, &d1, &d2);
+                double fdv = (Fp - Fm) / (2 * h);
+                double scale = fmax(fabs(Fs) + fabs(Fv), 1e-3 * (fabs(F) + 1));
+                if (fabs(fds - Fs) > 1e-6 * scale || fabs(fdv - Fv) > 1e-6 * scale)
+                    fail_msg("%s case %d at s=%g v=%g: dF/ds %.10g (fd %.10g), dF/dv %.10g "
+                             "(fd %.10g)",
+                             lc->law->name, i, s, v, Fs, fds, Fv, fdv);
+                /* the law depends on what it says it depends on */
+                if (lc->law->depends == RC_LAW_OF_S)
+                    assert_true(Fv == 0);
+                else
+                    assert_true(Fs == 0);
+            }
+    }
+}
+
+/* The contract formulas at chosen points (design.md), and softplus without overflow. */
+static void test_law_formulas(void **state)
+{
+    (void)state;
+    double F, Fs, Fv;
+    /* stop bump: F = -k w softplus((-s - d)/w), exactly (1e-14: a few roundings) */
+    const double cb[3] = {0.07, 1.5e6, 0.002};
+    rc_law_stop_bump.eval(-0.0731, 0, cb, &F, &Fs, &Fv);
+    assert_rel(F, -1.5e6 * 0.002 * log1p(exp((0.0731 - 0.07) / 0.002)), 1e-14);
+    const double cr[3] = {0.08, 2e6, 0.003};
+    rc_law_stop_rebound.eval(0.0777, 0, cr, &F, &Fs, &Fv);
+    assert_rel(F, 2e6 * 0.003 * log1p(exp((0.0777 - 0.08) / 0.003)), 1e-14);
+    /* softplus at +-800 (exp would overflow): y and ~e^-800 = 0 */
+    assert_true(rc_softplus(800.0) == 800.0);
+    assert_true(rc_softplus(-800.0) >= 0 && rc_softplus(-800.0) < 1e-300);
+    assert_true(rc_sigmoid(-800.0) >= 0 && rc_sigmoid(800.0) == 1.0);
+    /* asymmetric damper: c(v) = (cr + cj)/2 + (cr - cj)/2 tanh(v / v0) */
+    const double ca[3] = {1.8e4, 7.0e3, 0.01};
+    rc_law_asymmetric.eval(0, 0.0137, ca, &F, &Fs, &Fv);
+    assert_rel(F, (1.25e4 + 5.5e3 * tanh(1.37)) * 0.0137, 1e-14);
+    /* table: through its points outside the rounded corners, linear extrapolation */
+    const double ct[10] = {4, 0.01, -0.1, -0.02, 0.03, 0.11, -2.1e3, -170, 260, 4.4e3};
+    rc_law_table.eval(-0.02 - 0.0051, 0, ct, &F, &Fs, &Fv);
+    assert_rel(F, -170 + (-170 + 2.1e3) / 0.08 * (-0.0051), 1e-13);
+    rc_law_table.eval(0.2, 0, ct, &F, &Fs, &Fv);
+    assert_rel(F, 4.4e3 + (4.4e3 - 260) / 0.08 * 0.09, 1e-13);
+    /* at a corner the parabola lies w/8 times the slope change below/above the point */
+    rc_law_table.eval(0.03, 0, ct, &F, &Fs, &Fv);
+    double m1 = (260 + 170) / 0.05, m2 = (4.4e3 - 260) / 0.08;
+    assert_rel(F, 260 + (m2 - m1) * 0.01 / 8, 1e-13);
+    /* digressive: slope c below the knee, c_high above */
+    const double cd[4] = {1.2e4, 3e3, 0.3, 0.02};
+    rc_law_digressive.eval(0, 0.5, cd, &F, &Fs, &Fv);
+    assert_rel(F, 1.2e4 * 0.3 + 3e3 * 0.2, 1e-14);
+    rc_law_digressive.eval(0, -0.1, cd, &F, &Fs, &Fv);
+    assert_rel(F, -1.2e3, 1e-14);
+}
+
+/* A stop with smoothing w -> 0 converges to the sharp law: 0 <= F_w - F_0 <= k w log 2 for the
+ * rebound side (softplus(y) - max(y, 0) in (0, log 2]), and the largest gap is at s = d. */
+static void test_stop_converges(void **state)
+{
+    (void)state;
+    double prev = INFINITY;
+    for (double w = 1e-2; w >= 1e-7; w /= 10) {
+        const double c[3] = {0.07, 1.5e6, w}, c0[3] = {0.07, 1.5e6, 0};
+        double gap = 0;
+        for (int i = 0; i <= 4000; i++) {
+            double s = -0.2 + 0.4 * i / 4000.0, F, F0, d1, d2;
+            rc_law_stop_rebound.eval(s, 0, c, &F, &d1, &d2);
+            rc_law_stop_rebound.eval(s, 0, c0, &F0, &d1, &d2);
+            assert_true(F - F0 >= -1e-13 * fabs(F0)); /* >= 0 up to rounding */
+            gap = fmax(gap, F - F0);
+            rc_law_stop_bump.eval(-s, 0, c, &F, &d1, &d2);
+            rc_law_stop_bump.eval(-s, 0, c0, &F0, &d1, &d2);
+            gap = fmax(gap, F0 - F);
+        }
+        /* the bound k w log 2 (1e-12 relative: rounding of the softplus) */
+        assert_true(gap <= 1.5e6 * w * log(2.0) * (1 + 1e-12));
+        assert_true(gap < prev / 9.9); /* linear convergence in w */
+        prev = gap;
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * assembly: analytic Jacobian against finite differences on whole models
+ * ------------------------------------------------------------------------------------------- */
+static void check_model_jacobian(const char *path, int linear)
+{
+    rc_conf *conf;
+    rc_model *m = load_file(path, linear, &conf);
+    rc_system *sys = rc_model_system(m);
+    rc_vehicle *v = rc_model_vehicle(m);
+    assert_non_null(v);
+    int n = rc_system_dim(sys), np = rc_system_npar(sys);
+    double *p = calloc((size_t)np, sizeof *p), *u = calloc((size_t)n, sizeof *u);
+    double *f = calloc((size_t)n, sizeof *f), *J = calloc((size_t)n * n, sizeof *J);
+    double *fp = calloc((size_t)n, sizeof *fp), *fm = calloc((size_t)n, sizeof *fm);
+    rc_system_get_pars(sys, p);
+    rc_vehicle_work *w = rc_vehicle_work_create(v);
+    /* states large enough to reach the stops and the damper tables' digressive branches */
+    for (int trial = 0; trial < 5; trial++) {
+        for (int i = 0; i < n; i++)
+            u[i] = 0.04 * sin(1.7 * i + 2.3 * trial + 0.4) * (i < rc_vehicle_nq(v) ? 1 : 10);
+        double t = 0.137 + 0.31 * trial;
+        assert_int_equal(rc_vehicle_eval(v, w, t, u, p, f, J), 0);
+        for (int j = 0; j < n; j++) {
+            double h = 1e-7, keep = u[j];
+            u[j] = keep + h;
+            rc_vehicle_eval(v, w, t, u, p, fp, NULL);
+            u[j] = keep - h;
+            rc_vehicle_eval(v, w, t, u, p, fm, NULL);
+            u[j] = keep;
+            for (int i = 0; i < n; i++) {
+                double fd = (fp[i] - fm[i]) / (2 * h), an = J[i + (size_t)n * j];
+                /* 1e-5 of the column's scale: central differences with h = 1e-7 on forces of
+                 * order 1e5 N and stop rates 1e6 N/m */
+                double scale = 1e-5 * (fabs(an) + 1);
+                if (fabs(fd - an) > scale)
+                    fail_msg("%s: J[%d,%d] = %.10g, finite differences %.10g", path, i, j, an, fd);
+            }
+        }
+    }
+    rc_vehicle_work_free(w);
+    free(p);
+    free(u);
+    free(f);
+    free(J);
+    free(fp);
+    free(fm);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+static void test_model_jacobians(void **state)
+{
+    (void)state;
+    const char *files[] = {"constants/bus-quarter.ini", "constants/bus-half.ini",
+                           "constants/bus-full.ini",    "constants/rail-quarter.ini",
+                           "constants/rail-half.ini",   "constants/rail-full.ini"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        check_model_jacobian(files[i], 0);
+        check_model_jacobian(files[i], 1);
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Duffing as a one-body model (design.md's second example, as written)
+ * ------------------------------------------------------------------------------------------- */
+static const char *const kDuffingIni =
+    "[parameter omega]\nvalue = 0.5\n[parameter F]\nvalue = 0.5\n"
+    "[body mass]\nmass = 1\ndofs = z\n"
+    "[element spring]\nlaw = poly\nfrom = mass\nto = ground\ndirection = z\nk1 = 1\nk3 = 1\n"
+    "[element damper]\nlaw = damper\nfrom = mass\nto = ground\ndirection = z\nc = 0.1\n"
+    "[input push]\ntype = force\nbody = mass\ndirection = z\namplitude = F\n"
+    "angular_frequency = omega\n"
+    "[output x]\nquantity = displacement\nbody = mass\ndirection = z\n"
+    "[run]\nparameter = omega\nstop = 3\n"
+    "UZR = 1.5, 2.0          ; label points where the continued parameter takes these values\n";
+
+static void test_duffing_model(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_text(kDuffingIni, "duffing-model.ini", 0, &conf);
+    const char *const extra[] = {"NTST=40", "NCOL=4", "DSMAX=0.02", NULL};
+    recorder r = {0};
+    assert_int_equal(run_conf(m, conf, extra, &r), RC_DONE);
+    /* the C system of demos/duffing from the same start with the same keys */
+    rc_system *cs = ridecont_system();
+    rc_system_set_par(cs, OMEGA, NULL, 0.5);
+    const char *const ckeys[] = {"parameter=omega", "STOP=3",     "UZR=1.5,2.0", "NTST=40",
+                                 "NCOL=4",          "DSMAX=0.02", NULL};
+    recorder rc = {0};
+    assert_int_equal(run_branch(cs, ckeys, &rc, NULL, 0), RC_DONE);
+    int iom = rc_system_find_par(rc_model_system(m), "omega");
+    assert_int_equal(rec_count(&r, RC_PT_LP), 2);
+    assert_int_equal(rec_count(&rc, RC_PT_LP), 2);
+    /* folds of duffing.json (shooting, rtol 1e-11) to 1e-6 relative (the issue's tolerance) */
+    assert_rel(rec_find(&r, RC_PT_LP, 0)->par[iom], 2.211935317018751, 1e-6);
+    assert_rel(rec_find(&r, RC_PT_LP, 1)->par[iom], 1.4386701455142763, 1e-6);
+    /* the same special points as the C system to 1e-8 (the same equations and discretization;
+     * only the finite-difference parameter derivatives of the model differ, which move the
+     * located points by far less) */
+    for (int k = 0; k < 2; k++) {
+        assert_rel(rec_find(&r, RC_PT_LP, k)->par[iom], rec_find(&rc, RC_PT_LP, k)->par[OMEGA],
+                   1e-8);
+        assert_rel(rec_find(&r, RC_PT_LP, k)->mon[0], rec_find(&rc, RC_PT_LP, k)->mon[0], 1e-8);
+    }
+    assert_int_equal(rec_count(&r, RC_PT_UZ), rec_count(&rc, RC_PT_UZ));
+    assert_int_equal(rec_count(&r, RC_PT_UZ), 6);
+    for (int k = 0; k < rec_count(&r, RC_PT_UZ); k++) {
+        rec_point *a = rec_find(&r, RC_PT_UZ, k), *b = rec_find(&rc, RC_PT_UZ, k);
+        assert_rel(a->par[iom], b->par[OMEGA], 1e-12);
+        for (int j = 0; j < 3; j++) /* max, min, rms of x */
+            assert_rel_floor(a->mon[j], b->mon[j], 1e-8, 1e-3);
+        assert_rel(a->mu, b->mu, 1e-8);
+    }
+    rec_free(&r);
+    rec_free(&rc);
+    rc_system_free(cs);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * the linear quarter car (shared/reference/quarter_car_linear.json)
+ * ------------------------------------------------------------------------------------------- */
+static const char *const kQuarterIni =
+    "[model]\nname = linear quarter car\n"
+    "[parameter freq]\nvalue = 0.5\nunit = Hz\n"
+    "[body sprung]\nmass = 250\ndofs = z\n[body wheel]\nmass = 35\ndofs = z\n"
+    "[element spring]\nlaw = spring\nfrom = sprung\nto = wheel\ndirection = z\nk = 16e3\n"
+    "[element damper]\nlaw = damper\nfrom = sprung\nto = wheel\ndirection = z\nc = 1.0e3\n"
+    "[element tyre]\nlaw = spring\nfrom = wheel\nto = road r\ndirection = z\nk = 160e3\n"
+    "[input r]\ntype = road\namplitude = 0.0123\nfrequency = freq\n"
+    "[output zs]\nquantity = displacement\nbody = sprung\ndirection = z\n"
+    "[output as]\nquantity = acceleration\nbody = sprung\ndirection = z\n"
+    "[output tyre]\nquantity = force\nelement = tyre\n"
+    "[run]\nparameter = freq\nSTOP = 20.5\nUZR = 1.0, 1.5, 2.0, 5.0, 10.0, 15.0, 20.0\n"
+    "NTST = 60\nNCOL = 4\nDSMAX = 0.5\n";
+
+static double complex quarter_hs(double f)
+{
+    const double ms = 250, mu = 35, ks = 16e3, cs = 1e3, kt = 160e3;
+    double w = 2 * M_PI * f;
+    double complex Ks = ks + I * w * cs;
+    double complex D = (Ks - ms * w * w) * (Ks + kt - mu * w * w) - Ks * Ks;
+    return kt * Ks / D;
+}
+
+static void test_quarter_car_linear(void **state)
+{
+    (void)state;
+    /* |Zs/Zr| of quarter_car_linear.json at its tabulated frequencies: the closed form here
+     * reproduces them (1e-12) */
+    const double fs[] = {0.5, 1.0, 1.5, 2.0, 5.0, 10.0, 15.0, 20.0};
+    const double hs[] = {1.1979497303424704,  2.218516303100656,   1.6166209969253114,
+                         0.7238648469030285,  0.17033978723895477, 0.14605216071330984,
+                         0.04113683653610602, 0.01284345862361049};
+    for (int i = 0; i < 8; i++)
+        assert_rel(cabs(quarter_hs(fs[i])), hs[i], 1e-12);
+    for (int linear = 0; linear < 2; linear++) {
+        rc_conf *conf;
+        rc_model *m = load_text(kQuarterIni, "quarter.ini", linear, &conf);
+        recorder r = {0};
+        assert_int_equal(run_conf(m, conf, NULL, &r), RC_DONE);
+        int izs = mon_index(m, "max(zs)"), ias = mon_index(m, "max(as)"),
+            ift = mon_index(m, "max(tyre)");
+        const double A = 0.0123;
+        /* the starting point (0.5 Hz) and the user points */
+        assert_int_equal(rec_count(&r, RC_PT_UZ), 7);
+        for (int k = 0; k < 8; k++) {
+            rec_point *q = k ? rec_find(&r, RC_PT_UZ, k - 1) : &r.p[0];
+            double f = q->par[0], w = 2 * M_PI * f;
+            assert_rel(f, fs[k], 1e-12);
+            double complex H = quarter_hs(f);
+            /* periodic response amplitude = |Zs/Zr| A to 1e-7 (the issue's tolerance; the
+             * collocation error at NTST 60, NCOL 4 is ~1e-10 here) */
+            assert_rel(q->mon[izs], cabs(H) * A, 1e-7);
+            assert_rel(q->mon[ias], w * w * cabs(H) * A, 1e-7);
+            /* the tyre force kt (Zu - Zr): tension positive */
+            double complex Hu =
+                160e3 * ((16e3 + I * w * 1e3) - 250 * w * w) /
+                ((16e3 + I * w * 1e3 - 250 * w * w) * (16e3 + I * w * 1e3 + 160e3 - 35 * w * w) -
+                 (16e3 + I * w * 1e3) * (16e3 + I * w * 1e3));
+            assert_rel(q->mon[ift], 160e3 * cabs(Hu - 1) * A, 1e-7);
+        }
+        rec_free(&r);
+        rc_model_free(m);
+        rc_conf_free(conf);
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Maxwell element: frequency response of the linearization
+ * ------------------------------------------------------------------------------------------- */
+static const char *const kMaxwellIni =
+    "[parameter freq]\nvalue = 1\n"
+    "[body mass]\nmass = 3.7\ndofs = z\n"
+    "[element mx]\nlaw = maxwell\nfrom = mass\nto = ground\ndirection = z\n"
+    "c_rebound = 1300\nc_jounce = 1100\nsmooth = 0.05\nk_series = 2.3e5\n"
+    "[input push]\ntype = force\nbody = mass\ndirection = z\namplitude = 10\nfrequency = freq\n";
+
+/* Z(w) = F / X of the element from the model's linear state space: the mass is driven by the
+ * force input; X/F = 1 / (Z - m w^2). The state-space response is (i w I - A)^-1 b. */
+static double complex maxwell_impedance(rc_vehicle *v, const double *p, double w)
+{
+    rc_vehicle_work *wk = rc_vehicle_work_create(v);
+    double u0[3], f[3], J[9], fb[3];
+    assert_int_equal(rc_vehicle_equilibrium(v, wk, p, u0), 0);
+    assert_int_equal(rc_vehicle_eval(v, wk, 0, u0, p, f, J), 0);
+    /* b: the force input at t = 0 (cos = 1) is 10 N on the mass */
+    assert_int_equal(rc_vehicle_eval(v, wk, 0, u0, p, fb, NULL), 0);
+    double complex M[9], b[3] = {0, fb[1] / 10.0 * 3.7 / 3.7, 0};
+    for (int i = 0; i < 9; i++)
+        M[i] = -J[i];
+    for (int i = 0; i < 3; i++)
+        M[i + 3 * i] += I * w;
+    /* solve 3x3 by Cramer */
+    double complex a = M[0], bb = M[3], c = M[6], d = M[1], e = M[4], ff = M[7], g = M[2], h = M[5],
+                   k = M[8];
+    double complex det = a * (e * k - ff * h) - bb * (d * k - ff * g) + c * (d * h - e * g);
+    double complex x0 =
+        (b[0] * (e * k - ff * h) - bb * (b[1] * k - ff * b[2]) + c * (b[1] * h - e * b[2])) / det;
+    rc_vehicle_work_free(wk);
+    /* x0 = X per unit force divided by the mass (b holds 1/m): X/F = x0 */
+    double complex XF = x0;
+    return 1.0 / XF + 3.7 * w * w;
+}
+
+static void test_maxwell_limits(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_text(kMaxwellIni, "maxwell.ini", 1, &conf);
+    rc_vehicle *v = rc_model_vehicle(m);
+    assert_int_equal(rc_vehicle_nmaxwell(v), 1);
+    double p[2];
+    rc_system_get_pars(rc_model_system(m), p);
+    /* the linearized damper is c = (cr + cj)/2 = 1200 N s/m; k = 2.3e5 N/m; corner w = k/c */
+    const double c = 1200, k = 2.3e5, wc = k / c;
+    for (int i = -3; i <= 3; i++) {
+        double w = wc * pow(10.0, i);
+        double complex Z = maxwell_impedance(v, p, w);
+        /* exactly the series combination k c i w / (k + c i w) (1e-9: LAPACK-free 3x3
+         * solve in double precision) */
+        double complex Zx = k * c * I * w / (k + c * I * w);
+        assert_true(cabs(Z - Zx) <= 1e-9 * cabs(Zx));
+        if (i == -3) /* a pure damper: Z = c i w to 1e-3 (the next term is w / wc) */
+            assert_true(cabs(Z - c * I * w) <= 1.1e-3 * c * w);
+        if (i == 3) /* a pure spring: Z = k to 1e-3 (the next term is wc / w) */
+            assert_true(cabs(Z - k) <= 1.1e-3 * k);
+    }
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * inputs: delays, phases, profiles, speed units (the tyre deflection at u = 0 is -r(t))
+ * ------------------------------------------------------------------------------------------- */
+static const char *const kRoadIni =
+    "[parameter V]\nvalue = 36\nunit = km/h\n"
+    "[body b]\nmass = 1000\ndofs = z, roll, pitch\nIxx = 400\nIyy = 900\n"
+    "[element front_left]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, 0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[element front_right]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, -0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[element rear_left]\nlaw = spring\nfrom = b\nto = road r\npoint = -1.7, 0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[input r]\ntype = road\nprofile = sine\namplitude = 0.02\nphase_deg = 30\n"
+    "speed = V\nwavelength = 2.5\nphase_right = 1.1\n"
+    "[output dfl]\nquantity = deflection\nelement = front_left\n"
+    "[output dfr]\nquantity = deflection\nelement = front_right\n"
+    "[output drl]\nquantity = deflection\nelement = rear_left\n";
+
+static void test_road_delays(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_text(kRoadIni, "road.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    double p[2], u[6] = {0}, y[3], T;
+    rc_system_get_pars(sys, p);
+    rc_error err;
+    /* f = V / lambda = 10 m/s / 2.5 m = 4 Hz (km/h taken from the parameter's unit) */
+    assert_int_equal(rc_system_eval_period(sys, p, &T, &err), 0);
+    assert_rel(T, 0.25, 1e-15);
+    for (int i = 0; i < 7; i++) {
+        double t = 0.0313 * i, w = 2 * M_PI * 4;
+        assert_int_equal(rc_system_eval_outputs(sys, t, u, p, y, &err), 0);
+        double ph = 30 * M_PI / 180;
+        /* front wheels: no delay (the front-most wheel is the reference); the right one has
+         * the extra phase; the rear wheel is delayed by the wheelbase 3 m / V (1e-14) */
+        assert_rel_floor(y[0], -0.02 * sin(w * t + ph), 1e-13, 0.02);
+        assert_rel_floor(y[1], -0.02 * sin(w * t + ph + 1.1), 1e-13, 0.02);
+        assert_rel_floor(y[2], -0.02 * sin(w * (t - 3.0 / 10.0) + ph), 1e-13, 0.02);
+    }
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+static void test_road_profiles(void **state)
+{
+    (void)state;
+    const char *ini =
+        "[parameter f]\nvalue = 2\n"
+        "[body b]\nmass = 10\ndofs = z\n"
+        "[element t1]\nlaw = spring\nfrom = b\nto = road h\ndirection = z\nk = 1e4\n"
+        "[element t2]\nlaw = spring\nfrom = b\nto = road tab\ndirection = z\nk = 1e4\n"
+        "[element t3]\nlaw = damper\nfrom = b\nto = road tab\ndirection = z\nc = 1\n"
+        "[input h]\ntype = road\nprofile = harmonics\namplitudes = 0.01, 0.003, 0.002\n"
+        "phases = 0.3, -1.2, 2.0\nfrequency = f\n"
+        "[input tab]\ntype = road\nprofile = table\npositions = 0, 1, 2.5\n"
+        "heights = 0, 0.02, -0.01\nwavelength = 4\nfrequency = f\nsmooth = 0.2\n"
+        "[output d1]\nquantity = deflection\nelement = t1\n"
+        "[output d2]\nquantity = deflection\nelement = t2\n"
+        "[output F3]\nquantity = force\nelement = t3\n";
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "profiles.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    double p[2], u[2] = {0, 0}, y[3];
+    rc_system_get_pars(sys, p);
+    rc_error err;
+    for (int i = 0; i < 40; i++) {
+        double t = 0.5 * i / 40, th = 2 * M_PI * 2 * t;
+        assert_int_equal(rc_system_eval_outputs(sys, t, u, p, y, &err), 0);
+        double r = 0.01 * sin(th + 0.3) + 0.003 * sin(2 * th - 1.2) + 0.002 * sin(3 * th + 2.0);
+        assert_rel_floor(y[0], -r, 1e-13, 0.01); /* the series, exactly */
+        /* the table: position x = lambda f t (mod 4 m), linear between the points away from
+         * the rounded corners (|x - x_i| >= 0.1 m) */
+        double x = fmod(4 * 2 * t, 4.0), rt;
+        if (x < 1)
+            rt = 0.02 * x;
+        else if (x < 2.5)
+            rt = 0.02 - 0.03 * (x - 1) / 1.5;
+        else
+            rt = -0.01 + 0.01 * (x - 2.5) / 1.5;
+        int near = fabs(x - 1) < 0.1 || fabs(x - 2.5) < 0.1 || x < 0.1 || x > 3.9;
+        if (!near) {
+            assert_rel_floor(y[1], -rt, 1e-12, 0.01);
+            /* the damper sees -r'(t) = -lambda f dr/dx: the segment slope times 8 m/s */
+            double slope = x < 1 ? 0.02 : (x < 2.5 ? -0.02 : 0.01 / 1.5);
+            assert_rel_floor(y[2], -8 * slope, 1e-12, 0.01);
+        }
+    }
+    /* at a corner: the parabola is w/8 (slope change) off the point (x = 1 at t = 1/8 s) */
+    assert_int_equal(rc_system_eval_outputs(sys, 0.125, u, p, y, &err), 0);
+    assert_rel_floor(-y[1], 0.02 + (-0.02 - 0.02) * 0.2 / 8, 1e-12, 0.01);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * the same branch continued in frequency and in speed
+ * ------------------------------------------------------------------------------------------- */
+static const char *const kHalfFreq =
+    "[parameter f]\nvalue = 1.0\n[parameter V]\nvalue = 3.0\n"
+    "[body body]\nmass = 1200\ndofs = z, pitch\nIyy = 1500\n"
+    "[body fa]\nmass = 60\ndofs = z\ncg = 1.2, 0, 0\n[body ra]\nmass = 70\ndofs = z\n"
+    "cg = -1.4, 0, 0\n"
+    "[element fs]\nlaw = spring\nfrom = body\nto = fa\npoint = 1.2, 0, 0\ndirection = z\n"
+    "k = 3e4\n"
+    "[element fd]\nlaw = damper\nfrom = body\nto = fa\npoint = 1.2, 0, 0\ndirection = z\n"
+    "c_rebound = 2600\nc_jounce = 1100\nsmooth = 0.02\n"
+    "[element fstop]\nlaw = stop\nside = bump\nfrom = body\nto = fa\npoint = 1.2, 0, 0\n"
+    "direction = z\nclearance = 0.02\nk = 4e5\nsmooth = 0.003\n"
+    "[element rs]\nlaw = spring\nfrom = body\nto = ra\npoint = -1.4, 0, 0\ndirection = z\n"
+    "k = 3.3e4\n"
+    "[element rd]\nlaw = damper\nfrom = body\nto = ra\npoint = -1.4, 0, 0\ndirection = z\n"
+    "c = 1500\n"
+    "[element ft]\nlaw = spring\nfrom = fa\nto = road r\npoint = 1.2, 0, 0\ndirection = z\n"
+    "k = 2e5\n"
+    "[element rt]\nlaw = spring\nfrom = ra\nto = road r\npoint = -1.4, 0, 0\ndirection = z\n"
+    "k = 2e5\n"
+    "[output zf]\nquantity = displacement\nbody = body\npoint = 1.9, 0, 0\ndirection = z\n"
+    "[output tr]\nquantity = deflection\nelement = fs\n";
+
+static void test_frequency_vs_speed(void **state)
+{
+    (void)state;
+    char a[4096], b[4096];
+    /* wavelength 3 m: f = V / 3; the start and the user points are the same orbits */
+    snprintf(a, sizeof a,
+             "%s[input r]\ntype = road\namplitude = 0.015\nfrequency = f\n"
+             "wavelength = 3\n[run]\nparameter = f\nSTOP = 6\nUZR = 1.5, 2.25, 3.4, 5.2\n"
+             "NTST = 50\nDSMAX = 0.1\nIAD = 0\nEPSU = 1e-11\nEPSL = 1e-11\n",
+             kHalfFreq);
+    snprintf(b, sizeof b,
+             "%s[input r]\ntype = road\namplitude = 0.015\nspeed = V\n"
+             "wavelength = 3\n[run]\nparameter = V\nSTOP = 18\nUZR = 4.5, 6.75, 10.2, 15.6\n"
+             "NTST = 50\nDSMAX = 0.3\nIAD = 0\nEPSU = 1e-11\nEPSL = 1e-11\n",
+             kHalfFreq);
+    rc_conf *ca, *cb;
+    rc_model *ma = load_text(a, "freq.ini", 0, &ca), *mb = load_text(b, "speed.ini", 0, &cb);
+    recorder ra = {0}, rb = {0};
+    assert_int_equal(run_conf(ma, ca, NULL, &ra), RC_DONE);
+    assert_int_equal(run_conf(mb, cb, NULL, &rb), RC_DONE);
+    assert_int_equal(rec_count(&ra, RC_PT_UZ), 4);
+    assert_int_equal(rec_count(&rb, RC_PT_UZ), 4);
+    for (int k = -1; k < 4; k++) {
+        rec_point *x = k < 0 ? &ra.p[0] : rec_find(&ra, RC_PT_UZ, k);
+        rec_point *y = k < 0 ? &rb.p[0] : rec_find(&rb, RC_PT_UZ, k);
+        /* the same orbit of the same discretization (fixed uniform mesh, IAD = 0): periods to
+         * 1e-12, monitors to 1e-8 (each is converged to EPSU 1e-11 on its own path) */
+        assert_rel(x->period, y->period, 1e-12);
+        for (int j = 0; j < x->nmon; j++)
+            assert_rel_floor(x->mon[j], y->mon[j], 1e-8, 1e-6);
+        assert_rel(x->mu, y->mu, 1e-7);
+    }
+    rec_free(&ra);
+    rec_free(&rb);
+    rc_model_free(ma);
+    rc_model_free(mb);
+    rc_conf_free(ca);
+    rc_conf_free(cb);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * bus-half: the rear wheel's delay wheelbase / V against the closed-form linear response
+ * ------------------------------------------------------------------------------------------- */
+/* the linearized bus-half.ini written out by hand: q = (z, theta, zf, zr); a body point at x
+ * moves z - x theta; the asymmetric dampers linearize to (c_rebound + c_jounce)/2 (the knees at
+ * 0.3 m/s are far from v = 0); the stops contribute k sigmoid(-d/w) */
+static void bus_half_closed(double Vkmh, double lambda, double A, double *drv, double *trf)
+{
+    const double M[4] = {12000, 1.45e5, 700, 1200};
+    const double a = 3.658, b = 2.242, kf = 3.0e5, kr = 5.0e5, ktf = 1.9e6, ktr = 3.8e6;
+    const double cf = 0.5 * (26000 + 11000), cr = 0.5 * (41600 + 17600);
+    const double w_stop = 0.002;
+    double kstf = 3.0e6 * rc_sigmoid(-0.06 / w_stop) + 4.0e6 * rc_sigmoid(-0.08 / w_stop);
+    double kstr = 4.0e6 * rc_sigmoid(-0.06 / w_stop) + 5.0e6 * rc_sigmoid(-0.08 / w_stop);
+    double V = Vkmh / 3.6, f = V / lambda, w = 2 * M_PI * f;
+    /* kinematic vectors: front suspension g = (1, -a, -1, 0), rear (1, b, 0, -1) */
+    const double gf[4] = {1, -a, -1, 0}, gr[4] = {1, b, 0, -1};
+    double complex D[16] = {0}, B[4] = {0};
+    for (int i = 0; i < 4; i++) {
+        D[i + 4 * i] += -w * w * M[i];
+        for (int j = 0; j < 4; j++) {
+            D[i + 4 * j] += (kf + kstf + I * w * cf) * gf[i] * gf[j];
+            D[i + 4 * j] += (kr + kstr + I * w * cr) * gr[i] * gr[j];
+        }
+    }
+    D[2 + 4 * 2] += ktf;
+    D[3 + 4 * 3] += ktr;
+    /* road r = A sin(w t) at the front, A sin(w (t - L/V)) at the rear: phasors */
+    double tau = (a + b) / V;
+    B[2] = ktf * A;
+    B[3] = ktr * A * cexp(-I * w * tau);
+    /* Gaussian elimination */
+    for (int c = 0; c < 4; c++) {
+        for (int r = c + 1; r < 4; r++) {
+            double complex fct = D[r + 4 * c] / D[c + 4 * c];
+            for (int k = c; k < 4; k++)
+                D[r + 4 * k] -= fct * D[c + 4 * k];
+            B[r] -= fct * B[c];
+        }
+    }
+    double complex X[4];
+    for (int r = 3; r >= 0; r--) {
+        double complex s = B[r];
+        for (int k = r + 1; k < 4; k++)
+            s -= D[r + 4 * k] * X[k];
+        X[r] = s / D[r + 4 * r];
+    }
+    /* driver: 1 m ahead of the front axle; accelerations are w^2 times displacements */
+    *drv = w * w * cabs(X[0] - 4.658 * X[1]);
+    *trf = cabs(X[0] - a * X[1] - X[2]);
+}
+
+static void test_bus_half_delay(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_file("constants/bus-half.ini", 1, &conf);
+    const char *const extra[] = {"STOP=120", "UZR=20, 37.5, 55, 80, 110", NULL};
+    recorder r = {0};
+    assert_int_equal(run_conf(m, conf, extra, &r), RC_DONE);
+    int idr = mon_index(m, "max(driver)"), itr = mon_index(m, "max(front_travel)");
+    assert_int_equal(rec_count(&r, RC_PT_UZ), 5);
+    int iV = rc_system_find_par(rc_model_system(m), "V");
+    for (int k = 0; k < 5; k++) {
+        rec_point *q = rec_find(&r, RC_PT_UZ, k);
+        double drv, trf;
+        bus_half_closed(q->par[iV], 1.5, 0.01, &drv, &trf);
+        /* 1e-7 relative: the linear model's periodic response is sinusoidal; the collocation
+         * error at NTST 60, NCOL 4 is far below */
+        assert_rel(q->mon[idr], drv, 1e-7);
+        assert_rel(q->mon[itr], trf, 1e-7);
+        /* without the delay the response would differ by far more than the tolerance */
+        double d0, t0;
+        bus_half_closed(q->par[iV] * 1e9, 1.5 * 1e9, 0.01, &d0, &t0); /* same f, ~no delay */
+        assert_true(fabs(d0 - drv) > 1e-3 * drv);
+    }
+    rec_free(&r);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * static equilibrium with gravity, the linear model, outputs and weightings
+ * ------------------------------------------------------------------------------------------- */
+static void test_gravity_equilibrium(void **state)
+{
+    (void)state;
+    /* two bodies on springs under gravity: static deflections -m g / k (tension positive),
+     * and a spring preloaded by the weight it carries stays at zero deflection */
+    const char *ini = "[model]\ngravity = on\ng = 9.81\n"
+                      "[body a]\nmass = 250\ndofs = z\n[body b]\nmass = 35\ndofs = z\n"
+                      "[element s]\nlaw = spring\nfrom = a\nto = b\ndirection = z\nk = 16e3\n"
+                      "[element stop]\nlaw = stop\nside = bump\nfrom = a\nto = b\n"
+                      "direction = z\nclearance = 0.12\nk = 1e6\nsmooth = 0.001\n"
+                      "[element t]\nlaw = spring\nfrom = b\nto = ground\ndirection = z\n"
+                      "k = 160e3\npreload = -343.35\n"
+                      "[output ds]\nquantity = deflection\nelement = s\n"
+                      "[output dt]\nquantity = deflection\nelement = t\n";
+    for (int linear = 0; linear < 2; linear++) {
+        rc_conf *conf;
+        rc_model *m = load_text(ini, "gravity.ini", linear, &conf);
+        rc_vehicle *v = rc_model_vehicle(m);
+        rc_vehicle_work *w = rc_vehicle_work_create(v);
+        double p[1], u0[4], y[2];
+        rc_system_get_pars(rc_model_system(m), p);
+        assert_int_equal(rc_vehicle_equilibrium(v, w, p, u0), 0);
+        rc_error err;
+        assert_int_equal(rc_system_eval_outputs(rc_model_system(m), 0, u0, p, y, &err), 0);
+        /* s = -250 g / 16e3 = -0.1533 m: 0.033 m past the bump stop's clearance, so the stop
+         * carries part of the load: solve 16e3 s + F_stop(s) = -250 g independently */
+        double s = -0.15;
+        for (int it = 0; it < 60; it++) {
+            const double c[3] = {0.12, 1e6, 0.001};
+            double F, Fs, Fv;
+            rc_law_stop_bump.eval(s, 0, c, &F, &Fs, &Fv);
+            s -= (16e3 * s + F + 250 * 9.81) / (16e3 + Fs);
+        }
+        assert_rel(y[0], s, 1e-10); /* Newton to 1e-12 relative */
+        /* the tyre: preload -343.35 N = -(35 + 250) g + ... its deflection carries the rest:
+         * 160e3 s_t - 343.35 = -285 g */
+        assert_rel(y[1], (-285 * 9.81 + 343.35) / 160e3, 1e-10);
+        rc_vehicle_work_free(w);
+        rc_model_free(m);
+        rc_conf_free(conf);
+    }
+}
+
+/* Parameters anywhere: g, a mass, a point (-a), direction components, a phase in degrees; a
+ * change of a geometry parameter is seen by the next evaluation. */
+static void test_parameters_everywhere(void **state)
+{
+    (void)state;
+    const char *ini = "[model]\ngravity = on\ng = gg\n"
+                      "[parameter gg]\nvalue = 9.81\n[parameter m]\nvalue = 20\n"
+                      "[parameter a]\nvalue = 0.5\n[parameter tilt]\nvalue = 0\n"
+                      "[parameter ph]\nvalue = 30\n"
+                      "[body b]\nmass = m\ndofs = z, pitch\nIyy = 3\n"
+                      "[element s1]\nlaw = spring\nfrom = b\nto = ground\npoint = -a, 0, 0\n"
+                      "direction = tilt, 0, 1\nk = 1e4\n"
+                      "[element s2]\nlaw = spring\nfrom = b\nto = ground\npoint = a, 0, 0\n"
+                      "direction = z\nk = 1e4\n"
+                      "[input f]\ntype = force\nbody = b\ndirection = z\namplitude = 1\n"
+                      "frequency = 1\nphase_deg = ph\n"
+                      "[output d1]\nquantity = deflection\nelement = s1\n"
+                      "[output z]\nquantity = displacement\nbody = b\npoint = -a, 0, 0\n"
+                      "direction = z\n";
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "params.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    rc_vehicle *v = rc_model_vehicle(m);
+    rc_vehicle_work *w = rc_vehicle_work_create(v);
+    double p[6], u0[4], y[2], f[4];
+    rc_system_get_pars(sys, p);
+    /* equilibrium: two springs share the weight: s = -m g / (2 k) (1e-12) */
+    assert_int_equal(rc_vehicle_equilibrium(v, w, p, u0), 0);
+    assert_rel(u0[0], -20 * 9.81 / 2e4, 1e-12);
+    p[0] = 5.0; /* g */
+    p[1] = 30;  /* mass */
+    assert_int_equal(rc_vehicle_equilibrium(v, w, p, u0), 0);
+    assert_rel(u0[0], -30 * 5.0 / 2e4, 1e-12);
+    /* a pitch of the body moves the point at x = -a by +a theta: with a = 0.8 */
+    double u[4] = {0, 0.01, 0, 0};
+    p[2] = 0.8;
+    rc_error err;
+    assert_int_equal(rc_system_eval_outputs(sys, 0, u, p, y, &err), 0);
+    assert_rel(y[1], 0.8 * 0.01, 1e-14);
+    assert_rel(y[0], 0.8 * 0.01, 1e-14);
+    /* tilting s1's direction to (1, 0, 1)/sqrt 2: its deflection is n . u_P */
+    p[3] = 1.0;
+    assert_int_equal(rc_system_eval_outputs(sys, 0, u, p, y, &err), 0);
+    assert_rel(y[0], 0.8 * 0.01 / sqrt(2.0), 1e-14);
+    /* the force phase in degrees from a parameter: F = cos(2 pi t + 30 deg) at t = 0; the
+     * body's z acceleration is F / m - g at u = 0 */
+    double z0[4] = {0, 0, 0, 0};
+    assert_int_equal(rc_vehicle_eval(v, w, 0, z0, p, f, NULL), 0);
+    assert_rel(f[2], cos(30 * M_PI / 180) / 30 - 5.0, 1e-14);
+    p[4] = 90;
+    assert_int_equal(rc_vehicle_eval(v, w, 0, z0, p, f, NULL), 0);
+    assert_rel(f[2], cos(M_PI / 2) / 30 - 5.0, 1e-14);
+    rc_vehicle_work_free(w);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+static void test_outputs_and_weights(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_text(kQuarterIni, "quarter.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    /* names, units, weighting: the vertical acceleration is Wk weighted */
+    assert_string_equal(rc_system_output_name(sys, 0), "zs");
+    assert_string_equal(rc_system_output_unit(sys, 0), "m");
+    assert_string_equal(rc_system_output_unit(sys, 1), "m/s^2");
+    assert_string_equal(rc_system_output_unit(sys, 2), "N");
+    assert_int_equal(rc_system_output_weighted(sys, 0), 0);
+    assert_int_equal(rc_system_output_weighted(sys, 1), 1);
+    assert_rel(rc_system_output_weight(sys, 1, 1.0), 0.482473354411086, 1e-12);
+    assert_string_equal(rc_system_state_name(sys, 0), "sprung.z");
+    assert_string_equal(rc_system_state_name(sys, 3), "wheel.vz");
+    assert_int_equal(rc_system_excitation_par(sys), rc_system_find_par(sys, "excitation"));
+    /* accelerations are the right-hand side's velocity rows; forces tension positive */
+    double p[2], u[4] = {0.013, -0.004, 0.21, -0.37}, y[3], f[4];
+    rc_system_get_pars(sys, p);
+    rc_error err;
+    rc_syswork *sw = rc_syswork_create(sys);
+    assert_int_equal(rc_system_eval_outputs(sys, 0.11, u, p, y, &err), 0);
+    assert_int_equal(rc_system_eval(sys, sw, 0.11, u, p, f, NULL, 0, NULL, NULL, NULL, &err), 0);
+    assert_rel(y[0], 0.013, 1e-15);
+    assert_rel(y[1], f[2], 1e-15);
+    double r = 0.0123 * sin(2 * M_PI * 0.5 * 0.11);
+    assert_rel(y[2], 160e3 * (-0.004 - r), 1e-14);
+    /* the sprung mass: -(ks (zs - zu) + cs (vs - vu)) / ms */
+    assert_rel(f[2], -(16e3 * 0.017 + 1e3 * 0.58) / 250, 1e-14);
+    /* the excitation parameter scales the input: 0 switches it off */
+    int ie = rc_system_excitation_par(sys);
+    p[ie] = 0;
+    assert_int_equal(rc_system_eval_outputs(sys, 0.11, u, p, y, &err), 0);
+    assert_rel(y[2], 160e3 * -0.004, 1e-14);
+    rc_syswork_free(sw);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * ISO 2631-1 weightings against shared/reference/iso2631_weightings.json
+ * ------------------------------------------------------------------------------------------- */
+static void test_iso2631(void **state)
+{
+    (void)state;
+    /* "checks" of iso2631_weightings.json (transcribed): to 1e-12 relative (the same
+     * formulas; only rounding differs) */
+    assert_rel(rc_iso2631_gain(RC_ISO_WK, 1), 0.482473354411086, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WK, 5), 1.0388256519858028, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WK, 6.3), 1.054377161220786, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WK, 16), 0.7686990983495536, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WD, 1), 1.0110167914793426, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WD, 8), 0.2531252198917607, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WK, 6.171205378066621), 1.054499436386037, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WD, 1.086288045019369), 1.012553503393017, 1e-12);
+    /* "bands" (one-third octaves) of the same file, Wk and Wd columns */
+    const double bf[] = {0.1, 0.315, 0.5, 0.8, 1};
+    const double bk[] = {0.031210054613063955, 0.2629240583656821, 0.418245750721612,
+                         0.47697637550700994, 0.482473354411086};
+    const double bd[] = {0.062415495455238154, 0.5299663964284835, 0.8528206639656168,
+                         0.9923223165811268, 1.0110167914793426};
+    for (int i = 0; i < 5; i++) {
+        assert_rel(rc_iso2631_gain(RC_ISO_WK, bf[i]), bk[i], 1e-12);
+        assert_rel(rc_iso2631_gain(RC_ISO_WD, bf[i]), bd[i], 1e-12);
+    }
+    assert_rel(rc_iso2631_wk(5, NULL), rc_iso2631_gain(RC_ISO_WK, 5), 1e-15);
+    assert_rel(rc_iso2631_wd(5, NULL), rc_iso2631_gain(RC_ISO_WD, 5), 1e-15);
+}
+
+/* The whole band table of iso2631_weightings.json read from the file (the "bands" object:
+ * "f": {"Wk": ..., "Wd": ...}). */
+static void test_iso2631_bands_file(void **state)
+{
+    (void)state;
+    char path[4096];
+    FILE *fp = fopen(shared_path("reference/iso2631_weightings.json", path, sizeof path), "r");
+    if (!fp) {
+        print_message("skipped: %s not found\n", path);
+        skip();
+    }
+    static char buf[1 << 16];
+    size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    fclose(fp);
+    buf[n] = '\0';
+    char *bands = strstr(buf, "\"bands\""), *end = strstr(buf, "\"checks\"");
+    assert_non_null(bands);
+    int count = 0;
+    for (char *q = bands; q && (!end || q < end);) {
+        q = strchr(q + 1, '"');
+        if (!q || (end && q > end))
+            break;
+        double f;
+        char *e;
+        f = strtod(q + 1, &e);
+        if (e == q + 1 || *e != '"')
+            continue;
+        char *wk = strstr(e, "\"Wk\""), *wd = strstr(e, "\"Wd\"");
+        assert_non_null(wk);
+        assert_non_null(wd);
+        double vk = strtod(strchr(wk, ':') + 1, NULL), vd = strtod(strchr(wd, ':') + 1, NULL);
+        assert_rel(rc_iso2631_gain(RC_ISO_WK, f), vk, 1e-12);
+        assert_rel(rc_iso2631_gain(RC_ISO_WD, f), vd, 1e-12);
+        count++;
+        q = wd + 4;
+    }
+    assert_true(count >= 20);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_law_derivatives),
+        cmocka_unit_test(test_law_formulas),
+        cmocka_unit_test(test_stop_converges),
+        cmocka_unit_test(test_model_jacobians),
+        cmocka_unit_test(test_duffing_model),
+        cmocka_unit_test(test_quarter_car_linear),
+        cmocka_unit_test(test_maxwell_limits),
+        cmocka_unit_test(test_road_delays),
+        cmocka_unit_test(test_road_profiles),
+        cmocka_unit_test(test_frequency_vs_speed),
+        cmocka_unit_test(test_bus_half_delay),
+        cmocka_unit_test(test_gravity_equilibrium),
+        cmocka_unit_test(test_parameters_everywhere),
+        cmocka_unit_test(test_outputs_and_weights),
+        cmocka_unit_test(test_iso2631),
+        cmocka_unit_test(test_iso2631_bands_file),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
