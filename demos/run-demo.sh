@@ -1,13 +1,6 @@
 #!/bin/sh
-# make demo: the main job. Runs the city-bus frequency response when its model exists;
-# until then the Duffing demo. Prints where the files are.
+# make demo: the main job, the city-bus frequency response (demos/bus-frequency-response):
+# files and PNGs in demo-out/bus-frequency-response/, a summary on stdout.
 set -eu
 cd "$(dirname "$0")/.."
-export OPENBLAS_NUM_THREADS=1
-OUT=demo-out
-mkdir -p "$OUT"
-if [ -x demos/bus-frequency-response/run.sh ]; then
-    exec demos/bus-frequency-response/run.sh "$OUT"
-fi
-bin/ridecont run demos/duffing/duffing.ini --out "$OUT/duffing" --force
-echo "demo files in $OUT/duffing/"
+exec demos/bus-frequency-response/run.sh "demo-out/bus-frequency-response"

@@ -617,8 +617,9 @@ static void test_appended_branch(void **state)
     char *s = rc_plot_script(pl);
     assert_non_null(s);
     assert_non_null(strstr(s, "\nset xlabel 'omega [rad/s]'\n"));
-    assert_non_null(strstr(s, "/b.two, branch 1'"));
-    assert_non_null(strstr(s, "/b.two, branch 2'"));
+    /* legend entries: the file name without its directory (one file: unambiguous) */
+    assert_non_null(strstr(s, "title 'b.two, branch 1'"));
+    assert_non_null(strstr(s, "title 'b.two, branch 2'"));
     /* branch 2 runs at the fold frequency omega = 1.4386701455 (its column 8) while F
      * (its column 5) goes from 0.5 to 0.17 and 0.8: every x of its datablocks is omega */
     static double v[2 * 4000];

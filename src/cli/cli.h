@@ -31,5 +31,6 @@ int rc_cli_run(int argc, char **argv);
 int rc_cli_modes(int argc, char **argv);
 int rc_cli_plot(int argc, char **argv);
 int rc_cli_fit(int argc, char **argv);
+int rc_cli_summary(int argc, char **argv);
 
 #endif

@@ -143,6 +143,8 @@ static void usage(FILE *f)
             "        plot branches or a solution with gnuplot\n"
             "  fit FILE.ini [--set NAME=VALUE]... [-o FITTED.ini]\n"
             "        model updating and identification with NLopt\n"
+            "  summary DIR/b.NAME... [--x COL] [--y COL]...\n"
+            "        special points, peaks, and the ISO 2631 comfort class of a branch\n"
             "  help | version\n"
             "\n"
             "Exit status: 0 ok, 1 failure, 2 bad input, 3 branch ended at an MX point.\n"
@@ -166,6 +168,8 @@ int main(int argc, char **argv)
         return rc_cli_plot(argc - 1, argv + 1);
     if (!strcmp(cmd, "fit"))
         return rc_cli_fit(argc - 1, argv + 1);
+    if (!strcmp(cmd, "summary"))
+        return rc_cli_summary(argc - 1, argv + 1);
     if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
         usage(stdout);
         return RC_EXIT_OK;

@@ -73,6 +73,19 @@ typedef struct rc_table {
 } rc_table;
 
 rc_table *rc_table_read(const char *path, rc_error *err);
+
+/* A local maximum of a column along a branch. */
+typedef struct rc_peak {
+    int row;
+    double x, y, prominence;
+} rc_peak;
+
+/* The local maxima of column yc along the rows r0..r1 (one branch, in branch order) whose
+ * prominence (height above the higher of the lowest values reached on either side before a
+ * higher value) is at least min_rel times the column's range there; sorted by decreasing y,
+ * at most max of them. x is column xc. Returns the count. */
+int rc_table_peaks(const rc_table *t, int xc, int yc, int r0, int r1, double min_rel,
+                   rc_peak *out, int max);
 void rc_table_free(rc_table *t);
 /* Column index by name (case-insensitive) or by 1-based number given as a string; -1 if none. */
 int rc_table_column(const rc_table *t, const char *name);

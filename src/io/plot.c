@@ -820,6 +820,13 @@ static int default_y(char *const *names, int ncol)
 }
 
 /* Writes the rows r of [a, b] (inclusive) as "x y1 .. yk". */
+/* DIR/b.NAME -> b.NAME */
+static const char *base_name(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash ? slash + 1 : path;
+}
+
 /* Is row r a bifurcation point (LP, BP, PD, TR, HB)? cty is the TY column (or -1). */
 static int bifurcation_row(const rc_table *t, int cty, int r)
 {
@@ -1049,6 +1056,14 @@ static int branch_script(rc_plot *pl, sbuf *b)
      * separated by a blank line, each extended to the first row of the next part so the
      * curve is continuous) and the special points */
     int colour = 0, any_unstable = 0, any_stab = 0;
+    /* legend entries name the files without their directories when that stays unambiguous */
+    int short_names = 1;
+    for (int i = 0; i < pl->nsrc && short_names; i++)
+        for (int j = i + 1; j < pl->nsrc; j++)
+            if (!strcmp(base_name(pl->src[i].name), base_name(pl->src[j].name))) {
+                short_names = 0;
+                break;
+            }
     for (int s = 0, ib = 0; s < pl->nsrc; s++) {
         const plot_src *src = &pl->src[s];
         const rc_table *t = src->t;
@@ -1111,7 +1126,8 @@ static int branch_script(rc_plot *pl, sbuf *b)
                 title[0] = '\0';
                 if (ny > 1)
                     tl += (size_t)snprintf(title + tl, sizeof title - tl, "%s, ", nm[ys[k]]);
-                snprintf(title + tl, sizeof title - tl, "%s", src->name);
+                snprintf(title + tl, sizeof title - tl, "%s",
+                         short_names ? base_name(src->name) : src->name);
                 if (t->nbranch > 1) {
                     tl = strlen(title);
                     snprintf(title + tl, sizeof title - tl, ", branch %d", brno);

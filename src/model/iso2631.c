@@ -3,6 +3,7 @@
 
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 
 typedef struct wdef {
     double f1, f2, f3, f4, q4, f5, q5, f6, q6, k;
@@ -58,4 +59,21 @@ double rc_iso2631_wd(double f, void *ctx)
 const char *rc_iso2631_name(rc_iso_weighting w)
 {
     return w == RC_ISO_WK ? "Wk" : "Wd";
+}
+
+const char *rc_iso2631_comfort(double aw, char *buf, size_t len)
+{
+    static const struct {
+        double lo, hi;
+        const char *name;
+    } cls[] = {{0, 0.315, "not uncomfortable"},       {0.315, 0.63, "a little uncomfortable"},
+               {0.5, 1.0, "fairly uncomfortable"},    {0.8, 1.6, "uncomfortable"},
+               {1.25, 2.5, "very uncomfortable"},     {2.0, INFINITY, "extremely uncomfortable"}};
+    size_t k = 0;
+    if (len)
+        buf[0] = '\0';
+    for (size_t i = 0; i < sizeof cls / sizeof cls[0]; i++)
+        if (aw >= cls[i].lo && aw < cls[i].hi && k + 1 < len)
+            k += (size_t)snprintf(buf + k, len - k, "%s%s", k ? " / " : "", cls[i].name);
+    return buf;
 }

@@ -18,6 +18,8 @@
 #ifndef RC_MODEL_ISO2631_H
 #define RC_MODEL_ISO2631_H
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -31,6 +33,13 @@ double rc_iso2631_wk(double f, void *ctx);
 double rc_iso2631_wd(double f, void *ctx);
 /* Name ("Wk", "Wd"). */
 const char *rc_iso2631_name(rc_iso_weighting w);
+
+/* The ISO 2631-1 (Annex C) likely comfort reactions to a weighted r.m.s. acceleration a_w in
+ * m/s^2, whose ranges overlap: < 0.315 not uncomfortable; 0.315-0.63 a little uncomfortable;
+ * 0.5-1 fairly uncomfortable; 0.8-1.6 uncomfortable; 1.25-2.5 very uncomfortable; > 2
+ * extremely uncomfortable. Writes every class whose range holds a_w ("fairly uncomfortable /
+ * uncomfortable") into buf and returns buf. */
+const char *rc_iso2631_comfort(double aw, char *buf, size_t len);
 
 #ifdef __cplusplus
 }
