@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 typedef struct feed {
     const char *text; /* string input, or NULL */
@@ -136,6 +137,7 @@ static int add_section(parse_state *ps, const char *header)
     }
     rc_conf_sec *s = &c->sec[c->nsec++];
     memset(s, 0, sizeof *s);
+    s->owner = c;
     s->type = h;
     s->name = nm;
     s->line = ps->fd->lineno;
@@ -394,10 +396,44 @@ int rc_conf_count(const rc_conf *c, const char *type)
     return n;
 }
 
+int rc_conf_declare_keys(rc_conf *c, const char *const *keys)
+{
+    if (!c || !keys)
+        return RC_ERR_ARG;
+    if (c->nreg == (int)(sizeof c->reg / sizeof c->reg[0]))
+        return RC_ERR(&c->err, RC_ERR_ARG, "too many key lists");
+    c->reg[c->nreg++] = keys;
+    return RC_OK;
+}
+
+/* 1: declared, 0: the type declares keys but not this one, -1: the type declares none */
+static int declared(const rc_conf *c, const char *type, const char *key)
+{
+    int type_known = 0;
+    size_t tl = strlen(type);
+    for (int r = 0; r < c->nreg; r++)
+        for (const char *const *k = c->reg[r]; *k; k++) {
+            const char *dot = strchr(*k, '.');
+            if (!dot || (size_t)(dot - *k) != tl || strncasecmp(*k, type, tl))
+                continue;
+            type_known = 1;
+            if (!rc_strcasecmp(dot + 1, key))
+                return 1;
+        }
+    return type_known ? 0 : -1;
+}
+
+static rc_conf *owner_of(rc_conf_sec *s) { return s->owner; }
+
 rc_conf_kv *rc_conf_get(rc_conf_sec *s, const char *key)
 {
     if (!s)
         return NULL;
+    rc_conf *c = owner_of(s);
+    if (c && c->nreg && !c->reg_err[0] && declared(c, s->type, key) == 0)
+        snprintf(c->reg_err, sizeof c->reg_err,
+                 "internal error: key '%s' of [%s] is read but not declared (rc_conf_declare_keys)",
+                 key, s->type);
     for (int i = 0; i < s->nkv; i++)
         if (!rc_strcasecmp(s->kv[i].key, key)) {
             s->kv[i].used = 1;
@@ -523,6 +559,8 @@ int rc_conf_numlist(rc_conf *c, rc_conf_sec *s, const char *key, int required, d
 int rc_conf_check_unused(rc_conf *c, rc_error *err)
 {
     char sb[600];
+    if (c->reg_err[0])
+        return RC_ERR(err, RC_ERR_STATE, "%s", c->reg_err);
     for (int i = 0; i < c->nsec; i++) {
         rc_conf_sec *s = &c->sec[i];
         if (!s->used) {

@@ -28,6 +28,7 @@ typedef struct rc_conf_kv {
 typedef struct rc_conf_sec {
     char *type, *name; /* name may be "" */
     int line, used;
+    struct rc_conf *owner;
     int nkv, cap;
     rc_conf_kv *kv;
 } rc_conf_sec;
@@ -37,6 +38,10 @@ typedef struct rc_conf {
     char *path;
     int nsec, cap;
     rc_conf_sec *sec;
+    /* key registry: "type.key" entries the readers declared (borrowed lists) */
+    const char *const *reg[8];
+    int nreg;
+    char reg_err[RC_ERRMSG_MAX];
 } rc_conf;
 
 /* Reads a constants file. NULL on error (err holds "file:line: message"). */
@@ -71,6 +76,13 @@ int rc_conf_error(rc_conf *c, const rc_conf_sec *sec, const rc_conf_kv *kv, int 
     __attribute__((format(printf, 5, 6)))
 #endif
     ;
+/* Declares the keys a reader accepts: a NULL-terminated list of "type.key" strings (borrowed;
+ * static storage). Once a section type has declared keys, reading an undeclared key of that
+ * type is an internal error reported by rc_conf_check_unused: the declared lists are what
+ * `ridecont keys` prints and what the manual is checked against, so they cannot drift from the
+ * readers. */
+int rc_conf_declare_keys(rc_conf *c, const char *const *keys);
+
 /* First unused section or key, as an error; RC_OK when all were used. */
 int rc_conf_check_unused(rc_conf *c, rc_error *err);
 /* "[type name]" of a section, for messages. */

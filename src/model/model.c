@@ -8,6 +8,29 @@
 #include "usersys.h"
 #include "vehicle.h"
 
+static const char *const model_keys[] = {
+    "system.source", "system.name",
+    "model.name", "model.gravity", "model.g",
+    "parameter.value", "parameter.unit",
+    "body.mass", "body.dofs", "body.cg", "body.Ixx", "body.Iyy", "body.Izz", "body.Ixy",
+    "body.Ixz", "body.Iyz",
+    "element.law", "element.from", "element.to", "element.point", "element.from_point",
+    "element.to_point", "element.direction", "element.scale", "element.k", "element.preload",
+    "element.k1", "element.k2", "element.k3", "element.displacements", "element.forces",
+    "element.smooth", "element.side", "element.clearance", "element.c", "element.c_rebound",
+    "element.c_jounce", "element.c_high", "element.v_knee", "element.c_rebound_high",
+    "element.c_jounce_high", "element.velocities", "element.k_series",
+    "input.type", "input.profile", "input.amplitude", "input.amplitudes", "input.phases",
+    "input.positions", "input.heights", "input.smooth", "input.frequency",
+    "input.angular_frequency", "input.speed", "input.speed_unit", "input.wavelength",
+    "input.phase", "input.phase_deg", "input.phase_right", "input.phase_right_deg",
+    "input.reference_x", "input.direction", "input.body", "input.point",
+    "output.quantity", "output.body", "output.point", "output.direction", "output.element",
+    "output.weighting",
+    NULL};
+
+const char *const *rc_model_keys(void) { return model_keys; }
+
 struct rc_model {
     rc_error err;
     rc_usersys *user;
@@ -59,6 +82,7 @@ rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, 
         RC_ERR(err, RC_ERR_NOMEM, "out of memory");
         return NULL;
     }
+    rc_conf_declare_keys(conf, model_keys);
     rc_conf_sec *sys = rc_conf_find(conf, "system", NULL);
     if (sys) {
         const char *src = NULL;

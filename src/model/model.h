@@ -33,6 +33,10 @@ typedef struct rc_model_options {
  * compile (caller frees; may be NULL). */
 rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, rc_error *err);
 rc_system *rc_model_system(rc_model *m);
+/* Every section.key a model file may contain ([system], [parameter], vehicle sections), as a
+ * NULL-terminated list of "type.key" strings (declared to the reader with
+ * rc_conf_declare_keys, printed by `ridecont keys`). */
+const char *const *rc_model_keys(void);
 /* The vehicle model behind the system (owned by m), or NULL for a user C system. */
 rc_vehicle *rc_model_vehicle(rc_model *m);
 void rc_model_free(rc_model *m);

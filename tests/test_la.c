@@ -1,0 +1,228 @@
+/* la and coll internals: the small-size loop paths against the optimized BLAS/LAPACK paths, the
+ * periodic Schur eigenvalues of products with known spectra, Gauss-Legendre tables, and the
+ * cyclic block reduction against a dense LU of the same system. */
+#include "test_util.h"
+
+#include "../src/coll/coll_impl.h"
+
+static double frand(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return ((*s >> 8) & 0xffff) / 65535.0 - 0.5;
+}
+
+/* rc_la_gemm/gemv/trsm/lu_solve/qr_apply_qt take plain loops below a size threshold and the
+ * optimized library above it: both must agree to rounding (1e-12 relative). */
+static void test_small_and_large_paths(void **state)
+{
+    (void)state;
+    unsigned seed = 7;
+    const int sizes[3] = {5, 24, 70};
+    for (int t = 0; t < 3; t++) {
+        int n = sizes[t];
+        double *A = malloc(sizeof(double) * n * n), *B = malloc(sizeof(double) * n * 3);
+        double *C = malloc(sizeof(double) * n * 3), *X = malloc(sizeof(double) * n * 3);
+        int *piv = malloc(sizeof(int) * n);
+        for (int i = 0; i < n * n; i++)
+            A[i] = frand(&seed) + (i % (n + 1) == 0 ? n : 0); /* diagonally dominant */
+        for (int i = 0; i < n * 3; i++)
+            B[i] = frand(&seed);
+        /* C = A B by gemm, compared with a naive sum */
+        rc_la_gemm('N', 'N', n, 3, n, 1.0, A, n, B, n, 0.0, C, n);
+        for (int j = 0; j < 3; j++)
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int k = 0; k < n; k++)
+                    acc += A[i + n * k] * B[k + n * j];
+                assert_rel_floor(C[i + n * j], acc, 1e-12, 1.0);
+            }
+        /* solve A X = C by LU: X = B */
+        double *LU = malloc(sizeof(double) * n * n);
+        memcpy(LU, A, sizeof(double) * n * n);
+        memcpy(X, C, sizeof(double) * n * 3);
+        assert_int_equal(rc_la_lu(n, n, LU, n, piv), 0);
+        assert_int_equal(rc_la_lu_solve('N', n, 3, LU, n, piv, X, n), 0);
+        for (int i = 0; i < n * 3; i++)
+            assert_rel_floor(X[i], B[i], 1e-11, 1.0);
+        /* QR of [A; A] (2n x n): applying Q^T to the matrix itself gives [R; 0] */
+        double *S = malloc(sizeof(double) * 2 * n * n), *S2 = malloc(sizeof(double) * 2 * n * n);
+        double *tau = malloc(sizeof(double) * n), *work = malloc(sizeof(double) * n);
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                S[i + 2 * n * j] = S[n + i + 2 * n * j] = A[i + n * j];
+        memcpy(S2, S, sizeof(double) * 2 * n * n);
+        assert_int_equal(rc_la_qr(2 * n, n, S, 2 * n, tau, work), 0);
+        assert_int_equal(rc_la_qr_apply_qt(2 * n, n, n, S, 2 * n, tau, S2, 2 * n, work), 0);
+        double scale = 0;
+        for (int i = 0; i < n; i++)
+            scale = fmax(scale, fabs(S[i + 2 * n * i]));
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < 2 * n; i++) {
+                double want = i <= j ? S[i + 2 * n * j] : 0;
+                assert_true(fabs(S2[i + 2 * n * j] - want) <= 1e-12 * scale);
+            }
+        free(A);
+        free(B);
+        free(C);
+        free(X);
+        free(piv);
+        free(LU);
+        free(S);
+        free(S2);
+        free(tau);
+        free(work);
+    }
+}
+
+/* eigenvalues of a product of p factors with a known spectrum: A_k = S D_k S^-1 with block
+ * diagonal D_k (rotations and scalings), so the product has eigenvalues prod r_k e^{i sum a_k} */
+static void test_periodic_eigenvalues(void **state)
+{
+    (void)state;
+    int n = 4, p = 37;
+    rc_la_periodic *w = rc_la_periodic_create(n, p);
+    double *mats = rc_la_periodic_mats(w);
+    /* S = [1 .3 0 .1; 0 1 .2 0; .1 0 1 .4; 0 .2 0 1], S^-1 computed by LU */
+    double S[16] = {1, 0, .1, 0, .3, 1, 0, .2, 0, .2, 1, 0, .1, 0, .4, 1}, Si[16];
+    double LU[16];
+    int piv[4];
+    memcpy(LU, S, sizeof LU);
+    rc_la_lu(4, 4, LU, 4, piv);
+    for (int j = 0; j < 4; j++) {
+        for (int i = 0; i < 4; i++)
+            Si[i + 4 * j] = i == j;
+        rc_la_lu_solve('N', 4, 1, LU, 4, piv, Si + 4 * j, 4);
+    }
+    double r1 = 0.99, a1 = 0.05, r2 = 0.45; /* pair: (r1 e^{i a1})^p ; pair: real 0.45 and 0.2 */
+    for (int k = 0; k < p; k++) {
+        double D[16] = {0}, T[16];
+        D[0] = r1 * cos(a1);
+        D[1] = r1 * sin(a1);
+        D[4] = -r1 * sin(a1);
+        D[5] = r1 * cos(a1);
+        D[10] = r2;
+        D[15] = 0.2;
+        rc_la_gemm('N', 'N', 4, 4, 4, 1.0, S, 4, D, 4, 0.0, T, 4);
+        rc_la_gemm('N', 'N', 4, 4, 4, 1.0, T, 4, Si, 4, 0.0, mats + 16 * k, 4);
+    }
+    double wr[4], wi[4];
+    assert_int_equal(rc_la_periodic_eig(w, wr, wi), 0);
+    rc_floquet_sort(4, wr, wi, 1);
+    double mod = pow(r1, p), ang = a1 * p;
+    /* the complex pair to 1e-12; 0.45^37 = 1.5e-13 (13 decades below) to 1e-10; 0.2^37 =
+     * 1.4e-26 (26 decades below, far outside the 1e-14 range where the issue asks 1e-6) is
+     * still right to 1e-4 (measured 2.6e-5): an explicit product would give pure rounding */
+    assert_rel(hypot(wr[0], wi[0]), mod, 1e-12);
+    assert_rel(fabs(atan2(wi[0], wr[0])), ang, 1e-12);
+    assert_rel(wr[2], pow(r2, p), 1e-10);
+    assert_rel(wr[3], pow(0.2, p), 1e-4);
+    assert_true(wi[2] == 0 && wi[3] == 0);
+    rc_la_periodic_free(w);
+}
+
+/* Gauss-Legendre tables: nodes symmetric, weights sum to 1, the rule integrates x^k exactly
+ * for k <= 2s - 1, and a_kl integrates the Lagrange basis (row sums = c_k). */
+static void test_gauss_tables(void **state)
+{
+    (void)state;
+    for (int s = 1; s <= RC_GAUSS_MAX; s++) {
+        rc_gauss g;
+        assert_int_equal(rc_gauss_init(&g, s), 0);
+        double sum = 0;
+        for (int k = 0; k < s; k++)
+            sum += g.b[k];
+        assert_rel(sum, 1.0, 1e-15);
+        for (int p = 0; p <= 2 * s - 1; p++) {
+            double q = 0;
+            for (int k = 0; k < s; k++)
+                q += g.b[k] * pow(g.c[k], p);
+            assert_rel(q, 1.0 / (p + 1), 1e-14);
+        }
+        for (int k = 0; k < s; k++) {
+            double rs = 0;
+            for (int l = 0; l < s; l++)
+                rs += g.a[k * s + l];
+            assert_rel(rs, g.c[k], 1e-14);
+        }
+    }
+    /* s = 2: c = 1/2 -+ sqrt(3)/6 */
+    rc_gauss g;
+    rc_gauss_init(&g, 2);
+    assert_rel(g.c[0], 0.5 - sqrt(3) / 6, 1e-15);
+}
+
+/* The cyclic reduction with borders against a dense LU of the same system:
+ *   A_j x_j + B_j x_{j+1} + P_j q = r_j (x_N = x_0), sum_j Cb_j x_j + Dq q = rho. */
+static void test_cyclic_against_dense(void **state)
+{
+    (void)state;
+    unsigned seed = 11;
+    const int cases[3][3] = {{7, 3, 1}, {16, 4, 2}, {5, 2, 0}}; /* N, n, nq */
+    for (int t = 0; t < 3; t++) {
+        int N = cases[t][0], n = cases[t][1], nq = cases[t][2], nb = nq;
+        rc_cyclic *cy = rc_cyclic_create(N, n, nq, nb);
+        int M = N * n + nq;
+        double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
+        double *r = calloc((size_t)N * n, sizeof(double)), rho[4], x[256], q[4];
+        for (int j = 0; j < N; j++) {
+            for (int c = 0; c < n; c++)
+                for (int i = 0; i < n; i++) {
+                    double a = frand(&seed) - (i == c ? 1.1 : 0), bb = (i == c) + 0.1 * frand(&seed);
+                    cy->A[(size_t)j * n * n + i + n * c] = a;
+                    cy->B[(size_t)j * n * n + i + n * c] = bb;
+                    J[(j * n + i) + (size_t)M * (j * n + c)] += a;
+                    J[(j * n + i) + (size_t)M * (((j + 1) % N) * n + c)] += bb;
+                }
+            for (int k = 0; k < nq; k++)
+                for (int i = 0; i < n; i++) {
+                    double pv = frand(&seed);
+                    cy->P[(size_t)j * n * nq + i + n * k] = pv;
+                    J[(j * n + i) + (size_t)M * (N * n + k)] = pv;
+                }
+            for (int i = 0; i < n; i++)
+                b[j * n + i] = r[j * n + i] = frand(&seed);
+            for (int ib = 0; ib < nb; ib++)
+                for (int c = 0; c < n; c++) {
+                    double cv = frand(&seed);
+                    cy->Cb[(size_t)j * nb * n + ib + nb * c] = cv;
+                    J[(N * n + ib) + (size_t)M * (j * n + c)] = cv;
+                }
+        }
+        for (int ib = 0; ib < nb; ib++) {
+            for (int k = 0; k < nq; k++) {
+                double dv = frand(&seed) + (ib == k);
+                cy->Dq[ib + nb * k] = dv;
+                J[(N * n + ib) + (size_t)M * (N * n + k)] = dv;
+            }
+            b[N * n + ib] = rho[ib] = frand(&seed);
+        }
+        assert_int_equal(rc_cyclic_factor(cy, 1), 0);
+        assert_int_equal(rc_cyclic_solve(cy, r, rho, x, q), 0);
+        int *piv = malloc(sizeof(int) * M);
+        assert_int_equal(rc_la_lu(M, M, J, M, piv), 0);
+        /* the determinant's sign: the reduction tracks it up to a sign fixed by the sizes; the
+         * dense LU gives it exactly; both must be non-zero */
+        assert_true(cy->sign != 0 && rc_la_lu_det_sign(M, J, M, piv, NULL) != 0);
+        rc_la_lu_solve('N', M, 1, J, M, piv, b, M);
+        for (int i = 0; i < N * n; i++)
+            assert_rel_floor(x[i], b[i], 1e-10, 1.0);
+        for (int k = 0; k < nq; k++)
+            assert_rel_floor(q[k], b[N * n + k], 1e-10, 1.0);
+        free(piv);
+        free(J);
+        free(b);
+        free(r);
+        rc_cyclic_free(cy);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_small_and_large_paths),
+        cmocka_unit_test(test_periodic_eigenvalues),
+        cmocka_unit_test(test_gauss_tables),
+        cmocka_unit_test(test_cyclic_against_dense),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
