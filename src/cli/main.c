@@ -145,6 +145,8 @@ static void usage(FILE *f)
             "        model updating and identification with NLopt\n"
             "  summary DIR/b.NAME... [--x COL] [--y COL]...\n"
             "        special points, peaks, and the ISO 2631 comfort class of a branch\n"
+            "  keys\n"
+            "        every constants-file and run key, one section.key per line\n"
             "  help | version\n"
             "\n"
             "Exit status: 0 ok, 1 failure, 2 bad input, 3 branch ended at an MX point.\n"
@@ -170,6 +172,8 @@ int main(int argc, char **argv)
         return rc_cli_fit(argc - 1, argv + 1);
     if (!strcmp(cmd, "summary"))
         return rc_cli_summary(argc - 1, argv + 1);
+    if (!strcmp(cmd, "keys"))
+        return rc_cli_keys(argc - 1, argv + 1);
     if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
         usage(stdout);
         return RC_EXIT_OK;
