@@ -155,6 +155,15 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* OpenMP threads that spin between the parallel condensations take the core the serial
+     * work needs (measured: 1.4-3 s instead of 0.6 s for bus-full on a loaded 2-core machine).
+     * libgomp reads its wait policy before main, so set it and start again, once. */
+    if (!getenv("OMP_WAIT_POLICY") && !getenv("RIDECONT_NO_REEXEC")) {
+        setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+        setenv("RIDECONT_NO_REEXEC", "1", 1);
+        execv("/proc/self/exe", argv);
+        /* if that fails, go on with the default policy */
+    }
     /* the matrices are small: BLAS threads only add overhead */
     openblas_set_num_threads(1);
     if (argc < 2) {
