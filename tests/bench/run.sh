@@ -45,4 +45,12 @@ if command -v auto-07p >/dev/null 2>&1; then
 else
     echo "  AUTO-07p not installed (apt-get install auto-07p) - the issue quotes 0.284 s for AUTO"
 fi
+echo
+echo "## bus-full over 0.5-30 Hz, NTST 60, NCOL 4 (goal: whole branch <= 1 s on 2 cores)"
+bin/ridecont run constants/bus-full.ini --out "$out" --quiet --force >/dev/null 2>&1
+tb=$(best 5 bin/ridecont run constants/bus-full.ini --out "$out" --quiet --force)
+bpts=$(grep -v '^#' "$out/b.bus-full" | grep -c .)
+echo "  $bpts points, best of 5: $tb s (OMP_NUM_THREADS=${OMP_NUM_THREADS:-all cores})"
+t1=$(OMP_NUM_THREADS=1 best 3 bin/ridecont run constants/bus-full.ini --out "$out" --quiet --force)
+echo "  one thread: $t1 s"
 rm -rf "$out"
