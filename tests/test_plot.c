@@ -240,6 +240,12 @@ static void test_several_branches(void **state)
     assert_int_equal(read_block(s, "$F2_B2_U", 2, v, seg, 32), 4);
     assert_rel(v[0], tv[4 * NC + 4], 1e-11); /* starts at its own first row, not before */
     assert_int_equal(read_block(s, "$F2_B1_U", 2, v, seg, 32), 1);
+    /* several curves: the end points keep their dots but not their text (they pile up at
+     * the ends of the x range); the other special points keep both */
+    assert_int_equal(count(s, " \"EP "), 0);
+    assert_true(count(s, " \"\"\n") >= 4);
+    assert_int_equal(count(s, " \"LP 2\"\n"), 2);
+    assert_int_equal(read_block(s, "$F1_B1_P", 2, v, seg, 32), 6);
     free(s);
     rc_plot_free(pl);
 

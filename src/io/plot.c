@@ -927,9 +927,11 @@ static int same_point(const rc_table *t, int r, int q, int cx, const int *cy, in
 
 /* The special points of rows r0..r1 as "x y1 .. yk "TY LAB"": consecutive points at the same
  * place (the EP where a run restarted from an LP and that LP found again) share one label
- * "EP 8, LP 9". Returns the number of labels. */
+ * "EP 8, LP 9". With quiet_ends (several curves in one plot, whose end points pile up at the
+ * ends of the x range) a point that is only an EP keeps its dot but gets no text. Returns the
+ * number of points. */
 static int special_block(sbuf *b, const char *base, const rc_table *t, int r0, int r1, int cx,
-                         const int *cy, int ny, int cty, int clab)
+                         const int *cy, int ny, int cty, int clab, int quiet_ends)
 {
     int nsp = 0;
     for (int r = r0; r <= r1 && cty >= 0; r++) {
@@ -941,7 +943,8 @@ static int special_block(sbuf *b, const char *base, const rc_table *t, int r0, i
         write_rows(b, t, r, r, cx, cy, ny);
         if (!b->oom)
             b->len--; /* the label goes after the numbers, before the newline */
-        sb_add(b, " \"");
+        sbuf txt = {0};
+        int only_ep = 1;
         for (int q = r, n = 0; q <= r1; q++) {
             int tq = (int)t->v[(size_t)q * t->ncol + cty];
             if (tq <= RC_PT_NONE || tq >= RC_PT_COUNT)
@@ -949,12 +952,15 @@ static int special_block(sbuf *b, const char *base, const rc_table *t, int r0, i
             if (q > r && !same_point(t, r, q, cx, cy, ny))
                 break;
             int lab = clab >= 0 ? (int)t->v[(size_t)q * t->ncol + clab] : 0;
-            sb_add(b, "%s%s", n++ ? ", " : "", rc_point_type_str(tq));
+            sb_add(&txt, "%s%s", n++ ? ", " : "", rc_point_type_str(tq));
             if (lab > 0)
-                sb_add(b, " %d", lab);
+                sb_add(&txt, " %d", lab);
+            only_ep &= tq == RC_PT_EP;
             r = q;
         }
-        sb_add(b, "\"\n");
+        sb_add(b, " \"%s\"\n", quiet_ends && only_ep ? "" : txt.s ? txt.s : "");
+        b->oom |= txt.oom;
+        free(txt.s);
     }
     if (nsp)
         sb_add(b, "EOD\n");
@@ -1119,7 +1125,8 @@ static int branch_script(rc_plot *pl, sbuf *b)
                 }
                 free(blk.s);
             }
-            int nsp = special_block(b, base, t, r0, r1, xc, ys, ny, cty, clab);
+            int nsp =
+                special_block(b, base, t, r0, r1, xc, ys, ny, cty, clab, nb_total * ny > 1);
             for (int k = 0; k < ny; k++, colour++) {
                 char title[512];
                 size_t tl = 0;
