@@ -22,6 +22,9 @@ void rc_cli_include_dir(char *buf, size_t len);
 int rc_cli_mkdirs(const char *path);
 /* Applies "NAME=VALUE" to a continuation. */
 int rc_cli_apply_set(rc_cont *c, const char *arg);
+/* Applies the [run] keys of conf (all but `model`) to a continuation and marks them used;
+ * prints "file:line: [run]: reason" on failure. */
+int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c);
 
 /* The `model` key (nonlinear | linear) from [run] or a --set, into opt->linear. */
 int rc_cli_model_key(rc_conf *conf, const char *const *sets, int nsets, rc_model_options *opt,

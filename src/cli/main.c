@@ -102,6 +102,23 @@ int rc_cli_apply_set(rc_cont *c, const char *arg)
     return st;
 }
 
+int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c)
+{
+    rc_conf_sec *run = rc_conf_find(conf, "run", NULL);
+    for (int k = 0; run && k < run->nkv; k++) {
+        rc_conf_kv *kv = &run->kv[k];
+        kv->used = 1;
+        if (!rc_strcasecmp(kv->key, "model"))
+            continue; /* consumed by rc_cli_model_key */
+        int st = rc_cont_set(c, kv->key, kv->value);
+        if (st) {
+            rc_cli_error("%s:%d: [run]: %s", conf->path, kv->line, rc_errmsg(c));
+            return st;
+        }
+    }
+    return RC_OK;
+}
+
 static int model_word(const char *v, int *linear)
 {
     if (!rc_strcasecmp(v, "linear"))

@@ -113,17 +113,9 @@ int rc_cli_modes(int argc, char **argv)
         code = RC_EXIT_FAIL;
         goto out;
     }
-    rc_conf_sec *run = rc_conf_find(conf, "run", NULL);
-    for (int k = 0; run && k < run->nkv; k++) {
-        rc_conf_kv *kv = &run->kv[k];
-        kv->used = 1;
-        if (!rc_strcasecmp(kv->key, "model"))
-            continue;
-        if (rc_cont_set(c, kv->key, kv->value)) {
-            rc_cli_error("%s:%d: [run]: %s", conf->path, kv->line, rc_errmsg(c));
-            code = RC_EXIT_INPUT;
-            goto out;
-        }
+    if (rc_cli_apply_run_section(conf, c)) {
+        code = RC_EXIT_INPUT;
+        goto out;
     }
     if (rc_conf_check_unused(conf, &err)) {
         rc_cli_error("%s", err.msg);
