@@ -2,6 +2,8 @@
 #include "base.h"
 
 #include <ctype.h>
+#include <errno.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -103,6 +105,20 @@ void *rc_calloc(size_t count, size_t size)
     if (count == 0 || size == 0)
         count = size = 1;
     return calloc(count, size);
+}
+
+int rc_mkdirs(const char *path)
+{
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s", path);
+    for (char *p = tmp + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(tmp, 0755) && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return (mkdir(tmp, 0755) && errno != EEXIST) ? -1 : 0;
 }
 
 char *rc_strdup(const char *s)

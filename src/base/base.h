@@ -104,6 +104,8 @@ char *rc_strdup(const char *s);
 int rc_strcasecmp(const char *a, const char *b);
 /* 1 when every value is finite. */
 int rc_all_finite(const double *x, size_t count);
+/* mkdir -p with mode 0755: 0, or -1 with errno set. */
+int rc_mkdirs(const char *path);
 
 /* ---------------------------------------------------------------------------------------------
  * User systems

@@ -18,8 +18,6 @@ void rc_cli_error(const char *fmt, ...)
 int rc_cli_exit_for(int status);
 /* The directory holding ridecont.h for compiling user systems. */
 void rc_cli_include_dir(char *buf, size_t len);
-/* mkdir -p */
-int rc_cli_mkdirs(const char *path);
 /* Applies "NAME=VALUE" to a continuation. */
 int rc_cli_apply_set(rc_cont *c, const char *arg);
 /* Applies the [run] keys of conf (all but `model`) to a continuation and marks them used;

@@ -1,6 +1,5 @@
 /* cli — command dispatch and shared helpers. */
 #include <cblas.h>
-#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,20 +70,6 @@ void rc_cli_include_dir(char *buf, size_t len)
         return;
     }
     snprintf(buf, len, "%s", RIDECONT_INCLUDEDIR);
-}
-
-int rc_cli_mkdirs(const char *path)
-{
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(tmp, 0755) && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return (mkdir(tmp, 0755) && errno != EEXIST) ? -1 : 0;
 }
 
 int rc_cli_apply_set(rc_cont *c, const char *arg)

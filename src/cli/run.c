@@ -74,7 +74,7 @@ static int on_point(const rc_point *p, void *ctx)
 {
     run_ctx *r = ctx;
     if (!r->out) {
-        if (rc_cli_mkdirs(r->dir)) {
+        if (rc_mkdirs(r->dir)) {
             RC_ERR(&r->err, RC_ERR_IO, "cannot create the output directory %s", r->dir);
             r->failed = 1;
             return 1;

@@ -58,7 +58,7 @@ rc_cont *rc_cont_create(const rc_system *sys)
     return c;
 }
 
-static void state_free(rc_state *S)
+void rc_state_free(rc_state *S)
 {
     free(S->X);
     free(S->Xdot);
@@ -74,9 +74,9 @@ static void free_engine(rc_cont *c)
     rc_floquet_free(c->flq);
     c->coll = NULL;
     c->flq = NULL;
-    state_free(&c->cur);
-    state_free(&c->nxt);
-    state_free(&c->loc);
+    rc_state_free(&c->cur);
+    rc_state_free(&c->nxt);
+    rc_state_free(&c->loc);
     free(c->Xa);
     free(c->dira);
     free(c->Yb);
@@ -178,7 +178,7 @@ const rc_sol *rc_cont_solution(rc_cont *c)
 /* ---------------------------------------------------------------------------------------------
  * Engine setup
  * ------------------------------------------------------------------------------------------- */
-static int state_alloc(rc_cont *c, rc_state *S)
+int rc_state_alloc(rc_cont *c, rc_state *S)
 {
     S->X = rc_calloc((size_t)c->nX, sizeof(double));
     S->Xdot = rc_calloc((size_t)c->nX, sizeof(double));
@@ -215,8 +215,8 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->sol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
     if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->Yb || !c->Yd || !c->wst || !c->Kref ||
-        !c->bw || !c->sol || state_alloc(c, &c->cur) || state_alloc(c, &c->nxt) ||
-        state_alloc(c, &c->loc))
+        !c->bw || !c->sol || rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||
+        rc_state_alloc(c, &c->loc))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     rc_coll_stage_weights(c->coll, c->wst);
     return RC_OK;

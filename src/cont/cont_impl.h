@@ -89,6 +89,10 @@ void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir,
 void rc_cont_border_fix(rc_cont *c, double value);
 void rc_cont_border_phase(rc_cont *c);
 int rc_cont_correct(rc_cont *c, double *X, int *iters);
+/* The arrays of a state, sized for c's discretization (0, or -1 out of memory; free with
+ * rc_state_free even then), and their release (zeroes S). */
+int rc_state_alloc(rc_cont *c, rc_state *S);
+void rc_state_free(rc_state *S);
 int rc_cont_finalize(rc_cont *c, rc_state *S);
 /* step.c */
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason);

@@ -262,26 +262,6 @@ typedef struct located {
     rc_state S;
 } located;
 
-static int state_alloc_local(rc_cont *c, rc_state *S)
-{
-    S->X = malloc(sizeof(double) * (size_t)c->nX);
-    S->Xdot = malloc(sizeof(double) * (size_t)c->nX);
-    S->mr = malloc(sizeof(double) * (size_t)c->n);
-    S->mi = malloc(sizeof(double) * (size_t)c->n);
-    S->tf = malloc(sizeof(double) * (size_t)c->ntf);
-    return (S->X && S->Xdot && S->mr && S->mi && S->tf) ? 0 : -1;
-}
-
-static void state_free_local(rc_state *S)
-{
-    free(S->X);
-    free(S->Xdot);
-    free(S->mr);
-    free(S->mi);
-    free(S->tf);
-    memset(S, 0, sizeof *S);
-}
-
 /* room for one more located point (zeroed) */
 static located *realloc_located(located **L, int *cap, int n)
 {
@@ -317,7 +297,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     for (int i = 0; i < nc; i++) {
         int k = cand[i];
         rc_state *S = &L[nl].S;
-        if (state_alloc_local(c, S)) {
+        if (rc_state_alloc(c, S)) {
             ret = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
             nl++;
             break;
@@ -334,7 +314,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
             /* report it at the end of the step rather than lose it */
             state_copy(c, &c->loc, &c->nxt);
         } else if (!confirm(c, k, &c->loc, note, notelen)) {
-            state_free_local(S);
+            rc_state_free(S);
             continue;
         }
         state_copy(c, S, &c->loc);
@@ -362,7 +342,8 @@ static int specials(rc_cont *c, char *note, size_t notelen)
                 }
                 L = T;
                 rc_state *S = &L[nl].S;
-                if (state_alloc_local(c, S)) {
+                if (rc_state_alloc(c, S)) {
+                    rc_state_free(S);
                     ret = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
                     break;
                 }
@@ -409,7 +390,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
         }
     }
     for (int i = 0; i < cap; i++)
-        state_free_local(&L[i].S);
+        rc_state_free(&L[i].S);
     free(L);
     return ret;
 }

@@ -53,20 +53,6 @@ static char *slurp(const char *path, size_t *len)
     return buf;
 }
 
-static int mkdirs(const char *path)
-{
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s", path);
-    for (char *p = tmp + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(tmp, 0755) && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return (mkdir(tmp, 0755) && errno != EEXIST) ? -1 : 0;
-}
-
 static void cache_dir(char *buf, size_t len)
 {
     const char *e = getenv("RIDECONT_CACHE");
@@ -191,7 +177,7 @@ rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, 
     free(hdr);
     char dir[4096], so[4400], tmp[4500], inc[4200];
     cache_dir(dir, sizeof dir);
-    if (mkdirs(dir)) {
+    if (rc_mkdirs(dir)) {
         RC_ERR(err, RC_ERR_IO, "cannot create the cache directory %s: %s", dir, strerror(errno));
         return NULL;
     }
