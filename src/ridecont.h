@@ -10,6 +10,7 @@
  *   conf     constants files (INI) with file:line errors
  *   model    systems from constants files: user C systems and vehicle models
  *   modal    eigen-analysis of vehicle models, mode names, comfort checks
+ *   fit      model updating and identification with NLopt
  *   io       branch/solution/diagnostic files and restarts; gnuplot plots
  *   sim      time integration with SUNDIALS CVODE (cross-checks, steady states)
  *
@@ -39,6 +40,7 @@
 #include "model/iso2631.h"
 #include "model/model.h"
 #include "modal/modal.h"
+#include "fit/fit.h"
 #include "io/io.h"
 #include "sim/sim.h"
 

@@ -1,5 +1,7 @@
 /* Modal analysis: the linear quarter car against shared/reference/quarter_car_linear.json, the
- * five carbody modes of the metro car (rail-full.ini) found and named, compared with the
+ * five carbody modes of the metro car with the values of Appendix A as printed
+ * (demos/rail-update/rail-full-appendix-a.ini; constants/rail-full.ini is the updated model,
+ * tested by tests/test_fit.c) found and named, compared with the
  * cross-check numbers of shared/reference/README.md and tabulated against the measured Table 1
  * of papers/001, mode tracking by MAC, the comfort flags, Maxwell states in the damped modes
  * and rigid-body modes. Tolerances are stated next to each assertion. */
@@ -81,7 +83,7 @@ static void test_rail_full_modes(void **state)
 {
     (void)state;
     rc_conf *conf;
-    rc_model *m = load("constants/rail-full.ini", NULL, &conf);
+    rc_model *m = load("demos/rail-update/rail-full-appendix-a.ini", NULL, &conf);
     rc_system *sys = rc_model_system(m);
     rc_modal *md = rc_modal_create(rc_model_vehicle(m));
     int np = rc_system_npar(sys);
@@ -144,7 +146,7 @@ static void test_mac_tracking_and_roll_flag(void **state)
 {
     (void)state;
     rc_conf *conf;
-    rc_model *m = load("constants/rail-full.ini", NULL, &conf);
+    rc_model *m = load("demos/rail-update/rail-full-appendix-a.ini", NULL, &conf);
     rc_system *sys = rc_model_system(m);
     rc_vehicle *v = rc_model_vehicle(m);
     rc_modal *a = rc_modal_create(v), *b = rc_modal_create(v);

@@ -419,7 +419,12 @@ int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
         if (!(fr > 0) || (in->has_wavelength && !(in->lam > 0)))
             return prep_fail(w, "input '%s': the forcing frequency is not positive", in->name);
         in->omega = 2 * kPi * fr;
-        in->V = in->fkind == FREQ_SPEED ? x * in->speed_factor : (in->lam > 0 ? fr * in->lam : 0);
+        in->V = in->fkind == FREQ_SPEED ? x * in->speed_factor
+                : in->has_speed         ? vref_eval(&in->speed, p) * in->speed_factor
+                : in->lam > 0           ? fr * in->lam
+                                        : 0;
+        if (in->has_speed && !(in->V > 0))
+            return prep_fail(w, "input '%s': the speed is not positive", in->name);
         in->A = vref_eval(&in->amp, p) * exc;
         in->ph = vref_eval(&in->phase, p) * in->phase_scale;
         in->sw = vref_eval(&in->smooth, p);
@@ -1054,4 +1059,47 @@ const char *rc_vehicle_maxwell_name(const rc_vehicle *v, int m)
             if (v->e[k].maxwell && v->e[k].state == m)
                 return v->e[k].name;
     return "";
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * elements by name and their laws (damper tests for model fitting)
+ * ------------------------------------------------------------------------------------------- */
+int rc_vehicle_nelements(const rc_vehicle *v)
+{
+    return v ? v->ne : 0;
+}
+
+const char *rc_vehicle_element_name(const rc_vehicle *v, int e)
+{
+    return v && e >= 0 && e < v->ne ? v->e[e].name : "";
+}
+
+int rc_vehicle_find_element(const rc_vehicle *v, const char *name)
+{
+    if (v && name)
+        for (int k = 0; k < v->ne; k++)
+            if (!rc_strcasecmp(v->e[k].name, name))
+                return k;
+    return -1;
+}
+
+unsigned rc_vehicle_element_depends(const rc_vehicle *v, int e)
+{
+    return v && e >= 0 && e < v->ne ? v->e[e].law->depends : 0;
+}
+
+int rc_vehicle_element_force(const rc_vehicle *v, rc_vehicle_work *w, int e, const double *p,
+                             double s, double sdot, double *F)
+{
+    if (!v || !w || !p || !F || e < 0 || e >= v->ne)
+        return RC_ERR_ARG;
+    if (rc_veh_prepare(v, w, p))
+        return 1;
+    const velem *el = &w->el[e];
+    double f, fs, fv;
+    el->law->eval(s, sdot, el->c, &f, &fs, &fv);
+    *F = el->sc * f;
+    if (!isfinite(*F))
+        return prep_fail(w, "element '%s': the force is not finite", el->name);
+    return 0;
 }

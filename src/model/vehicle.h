@@ -151,6 +151,21 @@ int rc_vehicle_equilibrium(const rc_vehicle *v, rc_vehicle_work *w, const double
 int rc_vehicle_matrices(const rc_vehicle *v, rc_vehicle_work *w, const double *p, double *M,
                         double *C, double *K);
 
+/* Elements by name (case-insensitive; -1 when there is none), their count and names. */
+int rc_vehicle_nelements(const rc_vehicle *v);
+int rc_vehicle_find_element(const rc_vehicle *v, const char *name);
+const char *rc_vehicle_element_name(const rc_vehicle *v, int e);
+/* RC_LAW_OF_S or RC_LAW_OF_V: what element e's law depends on (a Maxwell element: its
+ * damper law, RC_LAW_OF_V). */
+unsigned rc_vehicle_element_depends(const rc_vehicle *v, int e);
+/* The force of element e's law at deflection s and rate sdot, times the element's scale, at
+ * parameters p: F = scale * F_law(s, sdot). For a Maxwell element the force of its damper law
+ * alone (a damper test at constant velocity, where the series bushing carries a constant
+ * force). The law is the one in the file even for the linear model. Returns 0, 1 when p is
+ * invalid for the model (reason in rc_errmsg(w)), < 0 on bad arguments. Allocates nothing. */
+int rc_vehicle_element_force(const rc_vehicle *v, rc_vehicle_work *w, int e, const double *p,
+                             double s, double sdot, double *F);
+
 #ifdef __cplusplus
 }
 #endif

@@ -84,6 +84,8 @@ typedef struct vinput {
     double speed_factor; /* to m/s */
     vref wavelength;
     int has_wavelength;
+    vref speed; /* speed for the delays when the frequency is given (has_speed) */
+    int has_speed;
     vref amp, phase, phase_right, xref;
     double phase_scale, phase_right_scale; /* to radians (1, or pi/180 for _deg keys) */
     int has_xref, has_phase_right;

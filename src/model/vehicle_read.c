@@ -113,6 +113,7 @@ static void init_input(vinput *in)
 {
     none(&in->freq, 1);
     none(&in->wavelength, 1);
+    none(&in->speed, 1);
     none(&in->amp, 1);
     none(&in->phase, 1);
     none(&in->phase_right, 1);
@@ -629,7 +630,10 @@ static int read_frequency(reader *r, rc_conf_sec *s, vinput *in, int allow_speed
     if (allow_speed && get_ref(r, s, "wavelength", 0, 0, &in->wavelength, &pl))
         return RC_ERR_CONFIG;
     in->has_wavelength = pl;
-    int count = pf + pw + pv;
+    /* speed with frequency (no wavelength): the speed only sets the wheels' delays x/V, so a
+     * continuation in frequency keeps the speed (the wavelength V/f follows) */
+    int speed_delays = pv && (pf || pw) && !pl;
+    int count = pf + pw + pv - speed_delays;
     if (count == 0)
         return fail(r, s, NULL,
                     allow_speed
@@ -647,9 +651,15 @@ static int read_frequency(reader *r, rc_conf_sec *s, vinput *in, int allow_speed
     in->speed_factor = 1;
     if (check_sign(r, s, key, &in->freq, 1))
         return RC_ERR_CONFIG;
+    if (speed_delays) {
+        in->speed = V;
+        in->has_speed = 1;
+        if (check_sign(r, s, "speed", &in->speed, 1))
+            return RC_ERR_CONFIG;
+    }
     if (pl && check_sign(r, s, "wavelength", &in->wavelength, 1))
         return RC_ERR_CONFIG;
-    if (pv && !pl)
+    if (pv && !pl && !speed_delays)
         return fail(r, s, rc_conf_get(s, "speed"), "speed needs a wavelength (m)");
     if (allow_speed) {
         rc_conf_kv *ku = rc_conf_get(s, "speed_unit");
@@ -1258,7 +1268,7 @@ static int check_inputs(reader *r)
             return RC_ERR(r->err, RC_ERR_CONFIG,
                           "%s:%d: [input %s]: no element ends on this road input (to = road %s)",
                           r->c->path, in->line, in->name, in->name);
-        int has_speed = in->fkind == FREQ_SPEED || in->has_wavelength;
+        int has_speed = in->fkind == FREQ_SPEED || in->has_wavelength || in->has_speed;
         if (!has_speed && (xmax > xmin || in->has_xref))
             return RC_ERR(r->err, RC_ERR_CONFIG,
                           "%s:%d: [input %s]: its wheels are at different x (or reference_x is "
