@@ -3,7 +3,7 @@
  *
  * Include this one header. It brings the modules in dependency order:
  *   base     status codes, error records, the user-system descriptor rc_system
- *   la       LAPACK/BLAS, SLICOT periodic Schur and FFTW wrappers
+ *   la       LAPACK/BLAS, SLICOT periodic QZ and FFTW wrappers
  *   coll     orthogonal collocation for forced/autonomous periodic orbits and equilibria
  *   floquet  multipliers, stability, bifurcation test functions
  *   cont     pseudo-arclength continuation with special points (rc_cont)

@@ -200,6 +200,7 @@ static void test_stiff_multipliers(void **state)
     for (int k = 0; k < 6; k++)
         ex[k] = exp(ctx.lam_re[k] * T);
     int checked = 0;
+    double worst = 0;
     for (int k = 0; k < 6; k++) {
         double m = hypot(r.p[0].mr[k], r.p[0].mi[k]);
         if (m <= 1e-14 * mx)
@@ -208,9 +209,20 @@ static void test_stiff_multipliers(void **state)
         for (int i = 0; i < 6; i++)
             best = fmin(best, fabs(m - ex[i]) / ex[i]);
         assert_true(best <= 1e-6);
+        worst = fmax(worst, best);
         checked++;
     }
     assert_int_equal(checked, 4); /* the slow and the middle pair */
+    print_message("stiff multipliers (%.1e to %.1e): largest relative error %.2g above "
+                  "1e-14 max; by modulus:",
+                  mx, mn, worst);
+    for (int k = 0; k < 6; k++) {
+        double m = hypot(r.p[0].mr[k], r.p[0].mi[k]), best = INFINITY;
+        for (int i = 0; i < 6; i++)
+            best = fmin(best, fabs(m - ex[i]) / ex[i]);
+        print_message(" %.2g (%.1e)", best, m);
+    }
+    print_message("\n");
     rec_free(&r);
     rc_system_free(s);
 }

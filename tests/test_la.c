@@ -110,12 +110,16 @@ static void test_periodic_eigenvalues(void **state)
     rc_floquet_sort(4, wr, wi, 1);
     double mod = pow(r1, p), ang = a1 * p;
     /* the complex pair to 1e-12; 0.45^37 = 1.5e-13 (13 decades below) to 1e-10; 0.2^37 =
-     * 1.4e-26 (26 decades below, far outside the 1e-14 range where the issue asks 1e-6) is
-     * still right to 1e-4 (measured 2.6e-5): an explicit product would give pure rounding */
+     * 1.4e-26 (26 decades below, far outside the 1e-14 range where the issue asks 1e-6) to
+     * 1e-12: an explicit product would give pure rounding */
+    print_message("periodic eigenvalues of 37 factors: pair %.2g, 1.5e-13: %.2g, 1.4e-26: %.2g "
+                  "(relative errors)\n",
+                  fabs(hypot(wr[0], wi[0]) / mod - 1), fabs(wr[2] / pow(r2, p) - 1),
+                  fabs(wr[3] / pow(0.2, p) - 1));
     assert_rel(hypot(wr[0], wi[0]), mod, 1e-12);
     assert_rel(fabs(atan2(wi[0], wr[0])), ang, 1e-12);
     assert_rel(wr[2], pow(r2, p), 1e-10);
-    assert_rel(wr[3], pow(0.2, p), 1e-4);
+    assert_rel(wr[3], pow(0.2, p), 1e-12);
     assert_true(wi[2] == 0 && wi[3] == 0);
     rc_la_periodic_free(w);
 }

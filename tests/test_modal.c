@@ -237,6 +237,105 @@ static void test_maxwell_states_and_eps(void **state)
     rc_conf_free(conf);
 }
 
+/* The Floquet multipliers of a linear model are exp(lambda T) for the eigenvalues lambda of
+ * its linearization: collocation and periodic QZ on one side, the modal eigenvalues on the
+ * other. rail-full is the hard case: 15 lightly damped pairs, bogie modes that come in
+ * near-double pairs, and four stiff Maxwell relaxations (-665 1/s) that make the interval
+ * transfer matrices strongly non-normal. The periodic QR once returned a multiplier of 6.15
+ * at 4.0295 Hz (a near-double pair split into two reals), making the branch unstable in
+ * places and full of spurious torus points. */
+typedef struct mults {
+    int n;
+    double re[64], im[64], period;
+} mults;
+
+static int keep_first(const rc_point *pt, void *ctx)
+{
+    mults *m = ctx;
+    m->n = pt->nmult;
+    memcpy(m->re, pt->mult_re, sizeof(double) * (size_t)pt->nmult);
+    memcpy(m->im, pt->mult_im, sizeof(double) * (size_t)pt->nmult);
+    m->period = pt->period;
+    return 1;
+}
+
+static void test_rail_full_multipliers(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load("constants/rail-full.ini", NULL, &conf);
+    rc_system *sys = rc_model_system(m);
+    rc_modal *md = rc_modal_create(rc_model_vehicle(m));
+    int np = rc_system_npar(sys), n = rc_system_dim(sys);
+    double *p = calloc((size_t)np, sizeof *p);
+    rc_system_get_pars(sys, p);
+    assert_int_equal(rc_modal_compute(md, p), 0);
+    int nd = rc_modal_count(md, RC_MODES_DAMPED);
+    const double freqs[4] = {4.0295109976535, 0.7, 9.4463476459704, 25.0};
+    double worst = 0, worst_stiff = 0;
+    for (int q = 0; q < 4; q++) {
+        rc_cont *c = rc_cont_create(sys);
+        char f[64];
+        snprintf(f, sizeof f, "%.14g", freqs[q]);
+        assert_int_equal(rc_cont_set(c, "parameter", "freq"), RC_OK);
+        assert_int_equal(rc_cont_set(c, "freq", f), RC_OK);
+        /* ten intervals per period of the fastest mode (bogie yaw, 13.2 Hz), at least 20:
+         * the collocation error of the multipliers is then below 1e-7 */
+        char ntst[32];
+        snprintf(ntst, sizeof ntst, "%d", (int)fmax(20, ceil(10 * 13.3 / freqs[q])));
+        assert_int_equal(rc_cont_set(c, "NTST", ntst), RC_OK);
+        assert_int_equal(rc_cont_set(c, "NCOL", "4"), RC_OK);
+        mults got = {0};
+        rc_cont_set_callback(c, keep_first, &got);
+        int st = rc_cont_run(c);
+        assert_true(st == RC_STOPPED);
+        assert_int_equal(got.n, n);
+        assert_rel(got.period, 1 / freqs[q], 1e-12);
+        int used[64] = {0}, nsmall = 0;
+        /* every oscillatory mode's pair exp(lambda T), matched to the nearest unused
+         * multiplier: absolute error 1e-6 asked */
+        for (int k = 0; k < nd; k++) {
+            const rc_mode *r = rc_modal_mode(md, RC_MODES_DAMPED, k);
+            double mod = exp(r->re * got.period);
+            if (r->flags & RC_MODAL_REAL) {
+                assert_true(mod < 1e-10); /* the relaxations: exp(-665 T), T >= 0.04 s */
+                continue;
+            }
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                double er = mod * cos(sgn * r->im * got.period);
+                double ei = mod * sin(sgn * r->im * got.period);
+                int best = -1;
+                double bd = INFINITY;
+                for (int i = 0; i < n; i++)
+                    if (!used[i] && hypot(got.re[i] - er, got.im[i] - ei) < bd)
+                        bd = hypot(got.re[i] - er, got.im[i] - ei), best = i;
+                used[best] = 1;
+                if (bd > 1e-6)
+                    print_message("  %g Hz: %s: expected %.8f%+.8fi, got %.8f%+.8fi\n", freqs[q],
+                                  r->name, er, ei, got.re[best], got.im[best]);
+                worst = fmax(worst, bd);
+            }
+        }
+        /* the rest are the relaxations: collocation damps them, though not to exp(-665 T) */
+        for (int i = 0; i < n; i++)
+            if (!used[i]) {
+                nsmall++;
+                worst_stiff = fmax(worst_stiff, hypot(got.re[i], got.im[i]));
+            }
+        assert_int_equal(nsmall, 4);
+        rc_cont_free(c);
+    }
+    print_message("rail-full multipliers vs exp(lambda T) at 0.7-25 Hz: largest error %.2g; "
+                  "relaxation multipliers <= %.2g\n",
+                  worst, worst_stiff);
+    assert_true(worst < 1e-6);
+    assert_true(worst_stiff < 1e-3);
+    free(p);
+    rc_modal_free(md);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 /* A coordinate without stiffness is a rigid-body mode (frequency 0, flagged). */
 static void test_rigid_mode(void **state)
 {
@@ -270,6 +369,7 @@ int main(void)
         cmocka_unit_test(test_rail_full_modes),
         cmocka_unit_test(test_mac_tracking_and_roll_flag),
         cmocka_unit_test(test_maxwell_states_and_eps),
+        cmocka_unit_test(test_rail_full_multipliers),
         cmocka_unit_test(test_rigid_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,4 +1,4 @@
-/* floquet — multipliers by periodic Schur, stability and test functions. */
+/* floquet — multipliers by periodic QZ, stability and test functions. */
 #include "floquet.h"
 
 #include <complex.h>
@@ -10,8 +10,8 @@
 #include "../la/la.h"
 
 /* Consecutive transfer matrices are multiplied in groups of RC_FLOQUET_GROUP before the
- * periodic Schur method: a product over a few mesh intervals (a small fraction of the period)
- * is well conditioned, so nothing is lost, and the periodic QR's cost drops by the group size.
+ * periodic QZ method: a product over a few mesh intervals (a small fraction of the period)
+ * is well conditioned, so nothing is lost, and the periodic QZ's cost drops by the group size.
  * The monodromy matrix itself is never formed. */
 #define RC_FLOQUET_GROUP 4
 
@@ -58,7 +58,7 @@ void rc_floquet_free(rc_floquet *f)
 int rc_floquet_used_fallback(const rc_floquet *f) { return f ? f->fallback : 0; }
 
 /* Explicit product with the scale factored out per step; eigenvalues by dgeev, then scaled
- * back. Only used if the periodic QR fails. */
+ * back. Only used if the periodic QZ fails. */
 static int fallback(rc_floquet *f, const double *Phi, double *mr, double *mi)
 {
     int n = f->n;
@@ -110,7 +110,7 @@ int rc_floquet_multipliers(rc_floquet *f, const double *Phi, double *mr, double 
     }
     int info = rc_la_periodic_eig(f->per, mr, mi);
     if (info < 0)
-        return RC_ERR(&f->err, RC_ERR_LAPACK, "periodic Schur: bad argument %d", -info);
+        return RC_ERR(&f->err, RC_ERR_LAPACK, "periodic QZ: bad argument %d", -info);
     if (info > 0 || !rc_all_finite(mr, (size_t)n) || !rc_all_finite(mi, (size_t)n)) {
         f->fallback = 1;
         int st = fallback(f, Phi, mr, mi);

@@ -4,9 +4,9 @@
  *
  * The multipliers of an orbit are the eigenvalues of the monodromy matrix
  * M = Phi_{N-1} ... Phi_1 Phi_0, the product of the interval transfer matrices of the condensed
- * collocation system (coll). The product is never formed: la's periodic Schur solver (SLICOT
- * MB03VD/MB03WD) works on the factors, so multipliers spread over many decades (stiff wheel-hop
- * modes at low forcing frequency) keep their relative accuracy. Should the periodic QR fail to
+ * collocation system (coll). The product is never formed: la's periodic QZ solver (SLICOT
+ * MB03VD/MB03BD) works on the factors, so multipliers spread over many decades (stiff wheel-hop
+ * modes at low forcing frequency) keep their relative accuracy. Should the periodic QZ fail to
  * converge, the product is formed with scaling and LAPACK's dgeev used instead, and the fallback
  * is reported through rc_floquet_used_fallback().
  *

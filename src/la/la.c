@@ -37,11 +37,12 @@ extern void zgesv_(const int *n, const int *nrhs, double *a, const int *lda, int
 extern void mb03vd_(const int *n, const int *p, const int *ilo, const int *ihi, double *a,
                     const int *lda1, const int *lda2, double *tau, const int *ldtau,
                     double *dwork, int *info);
-extern void mb03wd_(const char *job, const char *compz, const int *n, const int *p,
-                    const int *ilo, const int *ihi, const int *iloz, const int *ihiz, double *h,
-                    const int *ldh1, const int *ldh2, double *z, const int *ldz1,
-                    const int *ldz2, double *wr, double *wi, double *dwork, const int *ldwork,
-                    int *info, size_t, size_t);
+extern void mb03bd_(const char *job, const char *defl, const char *compq, const int *qind,
+                    const int *k, const int *n, const int *h, const int *ilo, const int *ihi,
+                    const int *s, double *a, const int *lda1, const int *lda2, double *q,
+                    const int *ldq1, const int *ldq2, double *alphar, double *alphai,
+                    double *beta, int *scal, int *iwork, const int *liwork, double *dwork,
+                    const int *ldwork, int *iwarn, int *info, size_t, size_t, size_t);
 
 static CBLAS_TRANSPOSE tr(char t) { return (t == 'T' || t == 't') ? CblasTrans : CblasNoTrans; }
 static int is_t(char t) { return t == 'T' || t == 't'; }
@@ -336,9 +337,9 @@ int rc_la_zgesv(int n, int nrhs, double *A, int lda, int *ipiv, double *B, int l
  * Periodic eigenvalues
  * ------------------------------------------------------------------------------------------- */
 struct rc_la_periodic {
-    int n, p;
-    double *mats, *tau, *dwork;
-    int ldwork;
+    int n, p, ldwork, liwork;
+    double *mats, *tau, *dwork, *beta;
+    int *sig, *qind, *scal, *iwork;
 };
 
 rc_la_periodic *rc_la_periodic_create(int n, int p)
@@ -350,14 +351,24 @@ rc_la_periodic *rc_la_periodic_create(int n, int p)
         return NULL;
     w->n = n;
     w->p = p;
-    w->ldwork = (n + p + 8 > 2 * n ? n + p + 8 : 2 * n);
+    /* MB03BD: LDWORK >= K + max(2N, 8K), LIWORK >= 2K + N; MB03VD: N */
+    w->ldwork = p + (2 * n > 8 * p ? 2 * n : 8 * p);
+    w->liwork = 2 * p + n;
     w->mats = rc_calloc((size_t)n * n * p, sizeof(double));
     w->tau = rc_calloc((size_t)(n > 1 ? n - 1 : 1) * p, sizeof(double));
     w->dwork = rc_calloc((size_t)w->ldwork, sizeof(double));
-    if (!w->mats || !w->tau || !w->dwork) {
+    w->beta = rc_calloc((size_t)n, sizeof(double));
+    w->sig = rc_calloc((size_t)p, sizeof(int));
+    w->qind = rc_calloc((size_t)p, sizeof(int));
+    w->scal = rc_calloc((size_t)n, sizeof(int));
+    w->iwork = rc_calloc((size_t)w->liwork, sizeof(int));
+    if (!w->mats || !w->tau || !w->dwork || !w->beta || !w->sig || !w->qind || !w->scal ||
+        !w->iwork) {
         rc_la_periodic_free(w);
         return NULL;
     }
+    for (int k = 0; k < p; k++)
+        w->sig[k] = 1;
     return w;
 }
 
@@ -368,6 +379,11 @@ void rc_la_periodic_free(rc_la_periodic *w)
     free(w->mats);
     free(w->tau);
     free(w->dwork);
+    free(w->beta);
+    free(w->sig);
+    free(w->qind);
+    free(w->scal);
+    free(w->iwork);
     free(w);
 }
 
@@ -375,52 +391,38 @@ double *rc_la_periodic_mats(rc_la_periodic *w) { return w ? w->mats : NULL; }
 
 int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi)
 {
-    int n = w->n, p = w->p, ilo = 1, ihi = n, info = 0;
-    int ldtau = n > 1 ? n - 1 : 1, one = 1;
-    if (n == 1) {
-        double prod = 1;
-        for (int k = 0; k < p; k++)
-            prod *= w->mats[k];
-        wr[0] = prod;
-        wi[0] = 0;
-        return 0;
-    }
+    int n = w->n, p = w->p, ilo = 1, ihi = n, info = 0, iwarn = 0, hess = 1, one = 1;
+    int ldtau = n > 1 ? n - 1 : 1;
     mb03vd_(&n, &p, &ilo, &ihi, w->mats, &n, &n, w->tau, &ldtau, w->dwork, &info);
     if (info)
         return info < 0 ? info : 1000 + info;
-    double dummy = 0;
-    /* The full periodic Schur form (JOB = 'S') is computed so that the modulus of each complex
-     * pair can be recomputed from the factors' 2 x 2 diagonal blocks: MB03WD takes the pair
-     * from the explicitly formed 2 x 2 product block, whose entries can exceed the pair's
-     * modulus by many orders when the factors are non-normal; the product of the blocks'
-     * determinants keeps full relative accuracy. */
-    mb03wd_("S", "N", &n, &p, &ilo, &ihi, &ilo, &ihi, w->mats, &n, &n, &dummy, &one, &one, wr,
-            wi, w->dwork, &w->ldwork, &info, 1, 1);
+    /* MB03VD leaves its reflectors below the Hessenberg (A_1) and triangular (A_k, k > 1)
+     * parts; the periodic QZ reads the full factors */
+    size_t nn = (size_t)n * n;
+    for (int k = 0; k < p; k++)
+        for (int j = 0; j < n; j++)
+            for (int i = j + (k ? 1 : 2); i < n; i++)
+                w->mats[(size_t)k * nn + i + (size_t)n * j] = 0;
+    /* Kressner's periodic QZ (MB03BD) with careful deflation: its eigenvalues come as
+     * (alphar + i alphai) / beta * 2^scal, so moduli spanning any range neither overflow nor
+     * lose relative accuracy. MB03WD (periodic QR) was used before; it returned wrong
+     * eigenvalues, a complex pair split into two reals, for strongly non-normal factors with
+     * near-double pairs (the stiff Maxwell elements of rail-full). */
+    double q = 0;
+    mb03bd_("E", "C", "N", w->qind, &p, &n, &hess, &ilo, &ihi, w->sig, w->mats, &n, &n, &q, &one,
+            &one, wr, wi, w->beta, w->scal, w->iwork, &w->liwork, w->dwork, &w->ldwork, &iwarn,
+            &info, 1, 1, 1);
     if (info)
         return info;
-    size_t nn = (size_t)n * n;
-    for (int i = 0; i + 1 < n; i++) {
-        if (wi[i] == 0 || wi[i + 1] != -wi[i])
-            continue;
-        const double *T1 = w->mats;
-        double d1 = T1[i + (size_t)n * i] * T1[i + 1 + (size_t)n * (i + 1)] -
-                    T1[i + (size_t)n * (i + 1)] * T1[i + 1 + (size_t)n * i];
-        double logdet = log(fabs(d1));
-        for (int k = 1; k < p; k++) {
-            const double *Tk = w->mats + (size_t)k * nn;
-            logdet += log(fabs(Tk[i + (size_t)n * i])) + log(fabs(Tk[i + 1 + (size_t)n * (i + 1)]));
-        }
-        double mod = exp(0.5 * logdet), old = hypot(wr[i], wi[i]);
-        if (old > 0 && isfinite(mod)) {
-            double sc = mod / old;
-            wr[i] *= sc;
-            wi[i] *= sc;
-            wr[i + 1] *= sc;
-            wi[i + 1] *= sc;
-        }
-        i++;
+    for (int i = 0; i < n; i++) {
+        if (w->beta[i] == 0)
+            return 2000 + i + 1; /* an infinite eigenvalue: cannot be, the factors are finite */
+        double f = ldexp(1.0, w->scal[i]) / w->beta[i];
+        wr[i] *= f;
+        wi[i] *= f;
     }
-    return 0;
+    /* iwarn in 1..n-1: the 2 x 2 blocks revealed nothing about their eigenvalues */
+    return iwarn > 0 && iwarn < n ? 3000 + iwarn : 0;
 }
 
 /* ---------------------------------------------------------------------------------------------

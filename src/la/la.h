@@ -73,8 +73,8 @@ int rc_la_zgesv(int n, int nrhs, double *A, int lda, int *ipiv, double *B, int l
 /* ---------------------------------------------------------------------------------------------
  * Periodic eigenvalue problem: the eigenvalues of the product A_1 A_2 ... A_p of p real n x n
  * matrices without forming it, by SLICOT's periodic Hessenberg reduction (MB03VD) and periodic
- * QR algorithm (MB03WD) [Bojanczyk, Golub & Van Dooren 1992]. Eigenvalues whose moduli differ
- * by many orders of magnitude keep their relative accuracy.
+ * QZ algorithm (MB03BD) [Bojanczyk, Golub & Van Dooren 1992; Kressner 2001]. Eigenvalues whose
+ * moduli differ by many orders of magnitude keep their relative accuracy.
  * ------------------------------------------------------------------------------------------- */
 typedef struct rc_la_periodic rc_la_periodic;
 rc_la_periodic *rc_la_periodic_create(int n, int p);
@@ -82,8 +82,8 @@ void rc_la_periodic_free(rc_la_periodic *w);
 /* The array where the caller stores A_k (k = 1..p) as n x n column-major blocks:
  * A_k starts at mats + (k-1)*n*n. It is overwritten by rc_la_periodic_eig. */
 double *rc_la_periodic_mats(rc_la_periodic *w);
-/* Computes the eigenvalues (wr, wi of length n) of the product. Returns 0, > 0 when the QR
- * iteration did not converge, < 0 on a bad argument. */
+/* Computes the eigenvalues (wr, wi of length n) of the product. Returns 0, > 0 when the QZ
+ * iteration did not converge or the eigenvalues may be wrong, < 0 on a bad argument. */
 int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi);
 
 /* ---------------------------------------------------------------------------------------------
