@@ -15,11 +15,11 @@ MODEL=$top/constants/rail-full.ini
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT"
 start=$(date +%s)
-# The two branches at once (two cores). The model is linear, so it has no bifurcations:
-# detection is off (with it on, the engine reports spurious torus points here; README).
+# The two branches at once (two cores). The model is linear and damped: detection stays on
+# and must find nothing, every point stable (tests/cli/test_demo_rail_frequency.sh checks).
 for e in 1.0 0.2; do
     "$RC" run "$MODEL" --out "$OUT" --name "eps2-$e" --force --quiet --set eps2="$e" \
-        --set detect=none > "$OUT/run-eps2-$e.log" 2>&1 &
+        > "$OUT/run-eps2-$e.log" 2>&1 &
 done
 wait
 for e in 1.0 0.2; do

@@ -16,6 +16,14 @@ for e in 1.0 0.2; do
     case "$first" in "EP 2.0"*"e-01") ok "eps2 = $e starts at 0.2 Hz";; *) notok "eps2 = $e start" "$first";; esac
 done
 grep -qi 'nan\|inf' "$TMP"/fr/b.* && notok "no NaN" "found" || ok "no NaN"
+# linear and damped: detection on finds no special point but the end points, and every point
+# is stable (the periodic QR once made about 20 of them unstable, with spurious torus points)
+for e in 1.0 0.2; do
+    bad=$(awk '/^# *BR/ { for (i = 1; i <= NF; i++) if ($i == "STAB") c = i - 1 }
+        !/^#/ && NF { if (($3 != "--" && $3 != "EP") || $c != 1) n++ } END { print n + 0 }' "$TMP/fr/b.eps2-$e")
+    [ "$bad" = 0 ] && ok "eps2 = $e: all stable, no special points" ||
+        notok "eps2 = $e: all stable, no special points" "$bad rows"
+done
 # single solves: every value to 1e-6 (absolute floor 1e-12 m/s^2)
 grep '^[0-9]' "$EXP" | while read -r e f a b c d g h; do
     got=$(awk -v e="$e" -v f="$f" '$1 + 0 == e + 0 && $2 + 0 == f + 0 {print $3, $4, $5, $6, $7, $8}' "$TMP/fr/points.txt")
