@@ -641,6 +641,49 @@ static void test_nan_rhs_ends_with_mx(void **state)
     rc_system_free(sys);
 }
 
+/* A forcing-period function that has no period below omega = 0.15 (returns 1, recoverable, as
+ * a vehicle model does for a non-positive frequency): steps that overshoot are halved and the
+ * branch reaches STOP; returning < 0 stops the run. */
+static int status_beyond = 1, refused = 0;
+static int picky_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    if (p[OMEGA] < 0.15) {
+        refused++;
+        return status_beyond;
+    }
+    *T = 2 * M_PI / p[OMEGA];
+    return 0;
+}
+
+static void test_period_failure_recoverable(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_system_set_forcing_period(sys, picky_period);
+    /* from omega = 0.9 down with steps up to 0.4: predictors land below 0.15 */
+    assert_int_equal(rc_system_set_par(sys, OMEGA, NULL, 0.9), RC_OK);
+    const char *const kv[] = {"parameter=omega", "STOP=0.16", "DS=-0.1", "DSMAX=0.4",
+                              "NTST=40", "detect=none", NULL};
+    recorder r = {0};
+    char err[1024];
+    status_beyond = 1;
+    assert_int_equal(run_branch(sys, kv, &r, err, sizeof err), RC_DONE);
+    assert_true(refused > 0); /* the case happened */
+    rec_point *last = &r.p[r.n - 1];
+    assert_int_equal(last->type, RC_PT_EP);
+    assert_rel(last->par[OMEGA], 0.16, 1e-12);
+    rec_free(&r);
+    /* < 0: the run stops with the function's status in the message */
+    recorder r2 = {0};
+    status_beyond = -1;
+    int st = run_branch(sys, kv, &r2, err, sizeof err);
+    assert_true(st < 0 || r2.p[r2.n - 1].type == RC_PT_MX);
+    assert_non_null(strstr(err, "asked to stop"));
+    rec_free(&r2);
+    rc_system_free(sys);
+}
+
 /* Newton that cannot converge (one iteration allowed on a nonlinear problem) halves the step
  * down to DSMIN and ends the branch with MX and the reason. */
 static void test_dsmin_failure(void **state)
@@ -677,6 +720,7 @@ int main(void)
         cmocka_unit_test(test_several_specials_in_one_step),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
+        cmocka_unit_test(test_period_failure_recoverable),
         cmocka_unit_test(test_dsmin_failure),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -122,7 +122,8 @@ int rc_mkdirs(const char *path);
 typedef int (*rc_rhs_fn)(double t, const double *u, const double *p, double *f, double *dfdu,
                          double *dfdp, void *ctx);
 
-/* Forcing period T_F(p) > 0 of a forced (non-autonomous) system. */
+/* Forcing period T_F(p) > 0 of a forced (non-autonomous) system. Returns 0; > 0 when p has
+ * no valid period (a non-positive frequency: recoverable, the step is halved); < 0 to stop. */
 typedef int (*rc_period_fn)(const double *p, double *period, void *ctx);
 
 /* Starting guess: u(t) for t in [0, T) at the starting parameters (T = response period for
@@ -232,7 +233,8 @@ int rc_system_eval_outputs(const rc_system *sys, double t, const double *u, cons
                            double *y, rc_error *err);
 /* Frequency weighting of output `index` at frequency f (1 when it has none). */
 double rc_system_output_weight(const rc_system *sys, int index, double f);
-/* Forcing period T_F(p) (error when the system is not forced or T_F is not positive). */
+/* Forcing period T_F(p): 0; 1 when the period function reported a recoverable failure; < 0
+ * when it asked to stop, the system is not forced, or T_F is not positive and finite. */
 int rc_system_eval_period(const rc_system *sys, const double *p, double *period, rc_error *err);
 /* 1 when a starting guess function is set; rc_system_eval_start calls it. */
 int rc_system_has_start(const rc_system *sys);

@@ -542,8 +542,18 @@ int rc_system_eval_period(const rc_system *s, const double *p, double *period, r
     if (!s->period)
         return RC_ERR(err, RC_ERR_STATE, "the system has no forcing period");
     int st = s->period(p, period, s->ctx);
-    if (st)
-        return RC_ERR(err, RC_ERR_USER, "the forcing-period function failed (status %d)", st);
+    if (st < 0)
+        return RC_ERR(err, RC_ERR_USER, "the forcing-period function asked to stop (status %d)",
+                      st);
+    if (st > 0) {
+        /* recoverable, as for the right-hand side: a corrector that wandered to a negative
+         * frequency halves its step */
+        RC_ERR(err, RC_ERR_USER,
+               "the forcing-period function reported a failure (status %d): is the forcing "
+               "frequency zero or negative?",
+               st);
+        return 1;
+    }
     if (!isfinite(*period) || *period <= 0)
         return RC_ERR(err, RC_ERR_ARG,
                       "the forcing period is %g; it must be positive (is the forcing "

@@ -71,10 +71,9 @@ static int end_mx(rc_cont *c, const char *why)
     int st = rc_cont_report(c, &c->cur, RC_PT_MX, c->reason);
     if (st == RC_STOPPED)
         return RC_STOPPED;
-    if (st) /* cannot even report: the MX reason stays on the handle */
-        RC_ERR(&c->err, RC_ERR_CONVERGENCE, "%s", why);
-    else
-        RC_ERR(&c->err, RC_ERR_CONVERGENCE, "%s", why);
+    /* the reason stays on the handle, reported or not; from the copy: `why` is often the
+     * handle's own message, which RC_ERR overwrites */
+    RC_ERR(&c->err, RC_ERR_CONVERGENCE, "%s", c->reason);
     return RC_DONE;
 }
 
