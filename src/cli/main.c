@@ -143,7 +143,7 @@ static void usage(FILE *f)
             "  plot DIR/b.NAME... [--x COL] [--y COL]... [-o FILE.png|.svg|.pdf] [--script F]\n"
             "  plot DIR/s.NAME --label N [--y OUTPUT]... [-o FILE]\n"
             "        plot branches or a solution with gnuplot\n"
-            "  fit FILE.ini [--set NAME=VALUE]... [-o FITTED.ini]\n"
+            "  fit FILE.ini [--set NAME=VALUE]... [-o FITTED.ini [--force]] [--quiet|--verbose]\n"
             "        model updating and identification with NLopt\n"
             "  summary DIR/b.NAME... [--x COL] [--y COL]...\n"
             "        special points, peaks, and the ISO 2631 comfort class of a branch\n"
