@@ -1,0 +1,59 @@
+#!/bin/sh
+# demos/bus-damper-degradation: the quick run of run.sh (frequency sweeps of bus-full.ini at
+# eps = 0.6 and 0.4, their folds and jumps, the plots) reproduces
+# demos/bus-damper-degradation/expected.txt within the tolerances stated there, and the
+# hysteresis threshold stored there is confirmed by two continuations in eps: just above the
+# cusp frequency the response folds twice (the upper fold just below the threshold), just
+# below it not at all.
+. "$(dirname "$0")/lib.sh"
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+DEMO=demos/bus-damper-degradation
+EXP=$DEMO/expected.txt
+
+OUT="$TMP/out"
+if QUICK=1 RIDECONT_BIN="$RC" sh "$DEMO/run.sh" "$OUT" > "$TMP/run.log" 2>&1; then ok "run.sh (quick)"
+else notok "run.sh (quick)" "$(tail -3 "$TMP/run.log" | tr '\n' ';')"; fi
+for p in fr-driver fr-driver-body fr-travel; do
+    f="$OUT/$p.png"
+    sig=$(od -An -tx1 -N8 "$f" 2>/dev/null | tr -d ' \n')
+    size=$(wc -c < "$f" 2>/dev/null || echo 0)
+    if [ "$sig" = 89504e470d0a1a0a ] && [ "$size" -gt 10000 ]; then ok "$p.png"; else notok "$p.png" "$size bytes"; fi
+done
+grep -q '^0.4 LP .* up ' "$OUT/folds.txt" && grep -q '^0.4 LP .* down ' "$OUT/folds.txt" \
+    && ok "fold table: both jumps at eps 0.4" || notok "fold table" "$(cat "$OUT/folds.txt" | head -3)"
+
+# the quick run's keys of expected.txt within their tolerances (the keys marked "quick" must be there)
+res=$(awk 'NR == FNR { if (!/^#/ && NF >= 2) s[$1] = $2; next }
+           /^#/ || NF < 3 { next }
+           {
+               k = $1; want = $2; tol = $3; q = ($4 == "quick")
+               if (!(k in s)) { if (q) { print "not ok " k ": missing"; bad++ }; next }
+               d = s[k] - want; if (d < 0) d = -d
+               if (d <= tol) { print "ok " k " = " s[k]; n++ }
+               else { print "not ok " k " = " s[k] ", expected " want " +- " tol; bad++ }
+           }
+           END { print "checked " n + 0 " " bad + 0 }' "$OUT/summary.txt" "$EXP")
+echo "$res" | grep -v '^checked' | sed 's/^ok /ok expected: /; s/^not ok /not ok expected: /'
+set -- $(echo "$res" | grep '^checked')
+if [ "${3:-1}" -eq 0 ] && [ "${2:-0}" -ge 8 ]; then ok "expected.txt: $2 values"; else notok "expected.txt" "$2 within tolerance, $3 not"; fi
+
+# the threshold: continuation in eps from 0.7 to 0.5 at f* + 0.01 Hz and at f* - 0.02 Hz
+fs=$(awk '$1 == "threshold.f" { print $2 }' "$EXP")
+es=$(awk '$1 == "threshold.eps" { print $2 }' "$EXP")
+lp_eps() { # F: the eps values of the LP points of the continuation in eps at frequency F
+    "$RC" run constants/bus-full.ini --out "$TMP/cusp" --name "f$1" --force --quiet --set amp=0.015 \
+        --set freq="$1" --set eps=0.7 --set parameter=eps --set DS=-0.005 --set DSMAX=0.02 --set STOP=0.5 \
+        > "$TMP/cusp.log" 2>&1 || echo "failed"
+    awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$TMP/cusp/b.f$1" 2>/dev/null
+}
+above=$(awk -v f="$fs" 'BEGIN { printf "%.4f", f + 0.01 }')
+below=$(awk -v f="$fs" 'BEGIN { printf "%.4f", f - 0.02 }')
+la=$(lp_eps "$above")
+lb=$(lp_eps "$below")
+top=$(echo "$la" | sort -g | tail -1)
+if [ "$(echo "$la" | grep -c '^[0-9.e+-]*$')" -eq 2 ] &&
+    awk -v t="$top" -v e="$es" 'BEGIN { exit !(t < e && t > e - 0.006) }'; then
+    ok "two folds in eps at $above Hz, the upper at $top (threshold $es)"
+else notok "two folds in eps at $above Hz" "LP at: $(echo $la) (threshold $es)"; fi
+[ -z "$lb" ] && ok "no fold in eps at $below Hz" || notok "no fold in eps at $below Hz" "LP at: $(echo $lb)"
+finish
