@@ -336,6 +336,54 @@ static void test_rail_full_multipliers(void **state)
     rc_conf_free(conf);
 }
 
+/* The damped modes are those of the vehicle at rest: a road input that is not at zero at t = 0
+ * (here 30 mm, a cosine) must not linearize a stop about the road's position then. The stop
+ * (clearance 10 mm) is idle at the static equilibrium, so the modes are the linear quarter
+ * car's whatever the road. */
+static void test_modes_ignore_inputs(void **state)
+{
+    (void)state;
+    char text[2048];
+    snprintf(text, sizeof text,
+             "[parameter freq]\nvalue = 3\nunit = Hz\n%s"
+             "[element stop]\nlaw = stop\nside = bump\nclearance = 0.01\nk = 1e6\n"
+             "from = wheel\nto = road r\ndirection = z\n"
+             "[input r]\ntype = road\namplitude = 0.03\nphase_deg = 90\nfrequency = freq\n",
+             kQuarter);
+    /* the tyre on the road as well */
+    char *t = strstr(text, "[element tyre]\nlaw = spring\nfrom = wheel\nto = ground");
+    assert_non_null(t);
+    memcpy(strstr(t, "to = ground"), "to = road r", strlen("to = road r"));
+    rc_conf *conf;
+    rc_model *m = load("modes-input.ini", text, &conf);
+    rc_system *sys = rc_model_system(m);
+    rc_modal *md = rc_modal_create(rc_model_vehicle(m));
+    int np = rc_system_npar(sys);
+    double *p = calloc((size_t)np, sizeof *p);
+    rc_system_get_pars(sys, p);
+    assert_int_equal(rc_modal_compute(md, p), 0);
+    double re[2], im[2];
+    assert_int_equal(rc_modal_count(md, RC_MODES_DAMPED), 2);
+    for (int k = 0; k < 2; k++) {
+        re[k] = rc_modal_mode(md, RC_MODES_DAMPED, k)->re;
+        im[k] = rc_modal_mode(md, RC_MODES_DAMPED, k)->im;
+    }
+    /* the same with the excitation off */
+    p[rc_system_find_par(sys, "excitation")] = 0;
+    assert_int_equal(rc_modal_compute(md, p), 0);
+    for (int k = 0; k < 2; k++) {
+        assert_rel(rc_modal_mode(md, RC_MODES_DAMPED, k)->re, re[k], 1e-12);
+        assert_rel(rc_modal_mode(md, RC_MODES_DAMPED, k)->im, im[k], 1e-12);
+    }
+    /* and the wheel hop is the quarter car's (about 12.4 Hz with the 160 kN/m tyre), not the
+     * stiffened one (1.16 MN/m: about 30 Hz) */
+    assert_true(rc_modal_mode(md, RC_MODES_DAMPED, 1)->freq < 15);
+    free(p);
+    rc_modal_free(md);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 /* A coordinate without stiffness is a rigid-body mode (frequency 0, flagged). */
 static void test_rigid_mode(void **state)
 {
@@ -370,6 +418,7 @@ int main(void)
         cmocka_unit_test(test_mac_tracking_and_roll_flag),
         cmocka_unit_test(test_maxwell_states_and_eps),
         cmocka_unit_test(test_rail_full_multipliers),
+        cmocka_unit_test(test_modes_ignore_inputs),
         cmocka_unit_test(test_rigid_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

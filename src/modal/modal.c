@@ -211,10 +211,11 @@ int rc_modal_compute(rc_modal *m, const double *p)
         set_flags(m, md, 0);
     }
     /* damped: eigenvalues of the Jacobian at the static equilibrium */
+    /* with the inputs off: a road input moves the road ends of the elements, and a nonlinear
+     * law (a stop, a lift-off table) would be linearized about the road's position at t = 0 */
     if (rc_vehicle_equilibrium(v, m->w, p, m->u0) ||
-        rc_vehicle_eval(v, m->w, 0, m->u0, p, m->f, m->A))
+        rc_vehicle_eval_unforced(v, m->w, m->u0, p, m->f, m->A))
         return RC_ERR(&m->err, RC_ERR_CONVERGENCE, "modes: %s", rc_errmsg(m->w));
-    /* the Jacobian does not depend on the inputs: the forcing only adds to f */
     info = rc_la_eig(n, m->A, n, m->wr, m->wi, m->VR, n, m->work, m->lwork_e);
     if (info)
         return RC_ERR(&m->err, RC_ERR_LAPACK,

@@ -685,6 +685,17 @@ int rc_vehicle_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const dou
     return 0;
 }
 
+int rc_vehicle_eval_unforced(const rc_vehicle *v, rc_vehicle_work *w, const double *u,
+                             const double *p, double *f, double *J)
+{
+    if (!v || !w || !u || !p || !f)
+        return RC_ERR_ARG;
+    if (rc_veh_prepare(v, w, p))
+        return 1;
+    eval_core(v, w, 0, u, f, J, v->linear ? MODE_LINEAR : 0);
+    return 0;
+}
+
 /* damped Newton for f(0, u) = 0 with the inputs off and the nonlinear laws */
 static int equilibrium_solve(const rc_vehicle *v, rc_vehicle_work *w, double *u0)
 {

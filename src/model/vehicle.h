@@ -136,6 +136,10 @@ void rc_vehicle_work_free(rc_vehicle_work *w);
  * equilibrium for the linear model), < 0 on bad arguments; the reason in rc_errmsg(w). */
 int rc_vehicle_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u,
                     const double *p, double *f, double *J);
+/* The same with every input off (the road at rest, no applied force): the autonomous vehicle,
+ * whose Jacobian at the static equilibrium gives the damped modes. */
+int rc_vehicle_eval_unforced(const rc_vehicle *v, rc_vehicle_work *w, const double *u,
+                             const double *p, double *f, double *J);
 
 /* Static equilibrium u0 (n states) at parameters p, with every input switched off: u = 0 when
  * it already is one (gravity off and laws without force at zero deflection), otherwise a
