@@ -12,17 +12,38 @@
 static const char usage_text[] =
     "usage: ridecont plot DIR/b.NAME [DIR/b.OTHER ...] [--x COL] [--y COL]... [-o FILE]\n"
     "       ridecont plot DIR/s.NAME --label N [--label M]... [--x NAME] [--y NAME]... [-o FILE]\n"
+    "       ridecont plot DIR/s.NAME:N [DIR2/s.OTHER:M]... [--y NAME]... [-o FILE]\n"
     "  -o FILE        image: .png, .svg or .pdf (default: the first input file + .png)\n"
     "  --x COL        x column: name (case-insensitive) or 1-based number\n"
     "                 (default: column 5, the continued parameter; for solutions t)\n"
     "  --y COL        y column, repeatable (default: the first monitor column, or L2;\n"
     "                 for solutions every output)\n"
-    "  --label N      plot the solution with label N of an s-file (repeatable)\n"
+    "  --label N      plot the solution with label N of each s-file (repeatable);\n"
+    "                 S-FILE:N takes label N of that file only\n"
     "  --script F.gp  write the gnuplot script instead of running gnuplot\n"
     "  --title TEXT   title (default: the model name)\n"
     "  --size WxH     image size in pixels (default 900x600)\n"
     "  --quiet        no message on success\n"
     "gnuplot is taken from PATH, or from $RIDECONT_GNUPLOT.\n";
+
+/* "PATH:N" with an existing PATH and a positive N: the label of that file alone (else 0, and
+ * the argument is a plain path). */
+static int own_label(const char *arg, char *path, size_t len)
+{
+    const char *colon = strrchr(arg, ':');
+    if (!colon || !colon[1] || (size_t)(colon - arg) >= len)
+        return 0;
+    char *end;
+    long v = strtol(colon + 1, &end, 10);
+    if (*end || v < 1 || v > 1000000000L)
+        return 0;
+    snprintf(path, len, "%.*s", (int)(colon - arg), arg);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    fclose(f);
+    return (int)v;
+}
 
 /* 1 when the file starts like an s-file ("#@ label=..."). */
 static int looks_like_sfile(const char *path)
@@ -53,7 +74,8 @@ static void sfile_hint(const char *path)
 int rc_cli_plot(int argc, char **argv)
 {
     const char *files[MAX_ITEMS], *ys[MAX_ITEMS];
-    int labels[MAX_ITEMS];
+    int labels[MAX_ITEMS], flabel[MAX_ITEMS];
+    static char fpath[MAX_ITEMS][4096];
     int nfiles = 0, ny = 0, nlabels = 0, quiet = 0, width = 0, height = 0;
     const char *x = NULL, *out = NULL, *script = NULL, *title = NULL;
     for (int i = 1; i < argc; i++) {
@@ -106,7 +128,9 @@ int rc_cli_plot(int argc, char **argv)
                 rc_cli_error("plot: too many files");
                 return RC_EXIT_INPUT;
             }
-            files[nfiles++] = a;
+            flabel[nfiles] = own_label(a, fpath[nfiles], sizeof fpath[nfiles]);
+            files[nfiles] = flabel[nfiles] ? fpath[nfiles] : a;
+            nfiles++;
         }
     }
     if (!nfiles) {
@@ -123,7 +147,9 @@ int rc_cli_plot(int argc, char **argv)
     /* the image: -o, or beside the first input */
     char defout[4200];
     if (!out) {
-        if (nlabels)
+        if (flabel[0])
+            snprintf(defout, sizeof defout, "%s.%d.png", files[0], flabel[0]);
+        else if (nlabels)
             snprintf(defout, sizeof defout, "%s.%d.png", files[0], labels[0]);
         else
             snprintf(defout, sizeof defout, "%s.png", files[0]);
@@ -136,7 +162,13 @@ int rc_cli_plot(int argc, char **argv)
     }
     /* the inputs */
     for (int f = 0; f < nfiles; f++) {
-        if (nlabels) {
+        if (flabel[f]) {
+            if (rc_plot_add_solution(pl, files[f], flabel[f])) {
+                rc_cli_error("%s", rc_errmsg(pl));
+                code = RC_EXIT_INPUT;
+                goto done;
+            }
+        } else if (nlabels) {
             for (int k = 0; k < nlabels; k++)
                 if (rc_plot_add_solution(pl, files[f], labels[k])) {
                     rc_cli_error("%s", rc_errmsg(pl));

@@ -827,6 +827,26 @@ static const char *base_name(const char *path)
     return slash ? slash + 1 : path;
 }
 
+/* 1 when the sources' file names without their directories differ from each other: legend
+ * entries can then use those */
+static int short_legend_names(const rc_plot *pl)
+{
+    for (int i = 0; i < pl->nsrc; i++)
+        for (int j = i + 1; j < pl->nsrc; j++)
+            if (!strcmp(base_name(pl->src[i].name), base_name(pl->src[j].name)))
+                return 0;
+    return 1;
+}
+
+/* 1 when the sources are not all the same file (solutions: a label of each) */
+static int several_files(const rc_plot *pl)
+{
+    for (int i = 1; i < pl->nsrc; i++)
+        if (strcmp(pl->src[i].name, pl->src[0].name))
+            return 1;
+    return 0;
+}
+
 /* Is row r a bifurcation point (LP, BP, PD, TR, HB)? cty is the TY column (or -1). */
 static int bifurcation_row(const rc_table *t, int cty, int r)
 {
@@ -1063,13 +1083,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
      * curve is continuous) and the special points */
     int colour = 0, any_unstable = 0, any_stab = 0;
     /* legend entries name the files without their directories when that stays unambiguous */
-    int short_names = 1;
-    for (int i = 0; i < pl->nsrc && short_names; i++)
-        for (int j = i + 1; j < pl->nsrc; j++)
-            if (!strcmp(base_name(pl->src[i].name), base_name(pl->src[j].name))) {
-                short_names = 0;
-                break;
-            }
+    int short_names = short_legend_names(pl);
     for (int s = 0, ib = 0; s < pl->nsrc; s++) {
         const plot_src *src = &pl->src[s];
         const rc_table *t = src->t;
@@ -1318,7 +1332,7 @@ static int solution_script(rc_plot *pl, sbuf *b)
         multi_label(b, m, names, units);
     }
     sb_add(b, "\n\n");
-    int colour = 0;
+    int colour = 0, files = several_files(pl), short_names = short_legend_names(pl);
     for (int s = 0; s < pl->nsrc; s++) {
         const soldata *d = pl->src[s].sol;
         const int *ys = cy + (size_t)s * ny;
@@ -1341,7 +1355,11 @@ static int solution_script(rc_plot *pl, sbuf *b)
             snprintf(it->block, sizeof it->block, "$S%d", s + 1);
             it->ycol = 2 + k;
             it->colour = colour;
-            if (pl->nsrc > 1)
+            it->dashed = d->stab == 0; /* an unstable orbit dashed, as on branches */
+            if (files)
+                snprintf(it->title, sizeof it->title, "%s, %s label %d", sol_name(d, ys[k]),
+                         short_names ? base_name(pl->src[s].name) : pl->src[s].name, d->label);
+            else if (pl->nsrc > 1)
                 snprintf(it->title, sizeof it->title, "%s, label %d", sol_name(d, ys[k]), d->label);
             else
                 snprintf(it->title, sizeof it->title, "%s", sol_name(d, ys[k]));

@@ -42,6 +42,18 @@ expect_exit "plot solution" 0 "wrote $S.4.png" "$RC" plot "$S" --label 4
 png_ok "solution PNG" "$S.4.png"
 expect_exit "phase portrait" 0 "" "$RC" plot "$S" --label 2 --label 6 --x x --y v -o "$TMP/phase.png" --quiet
 png_ok "phase portrait PNG" "$TMP/phase.png"
+# labels of two files (FILE:N picks a label of that file alone): the legend names each file,
+# an unstable orbit is dashed
+expect_exit "run duffing again" 0 "" "$RC" run "$DEMO" --out "$TMP/b" --quiet --set F=0.3
+expect_exit "two s-files" 0 "" "$RC" plot "$S:2" "$TMP/b/s.duffing:4" --script "$TMP/two.gp" --quiet
+grep -q "title 'x, $TMP/a/s.duffing label 2'" "$TMP/two.gp" && grep -q "title 'x, $TMP/b/s.duffing label 4'" "$TMP/two.gp" &&
+    ok "legend names the files" || notok "legend names the files" "$(grep title "$TMP/two.gp")"
+grep -q '^plot \$S1 using 1:2 with lines lw 2 lc rgb .* dt 1 ' "$TMP/two.gp" &&
+    grep -q '^     \$S2 using 1:2 with lines lw 2 lc rgb .* dt 2 ' "$TMP/two.gp" &&
+    ok "unstable orbit dashed" || notok "unstable orbit dashed" "$(grep '\$S[12] using' "$TMP/two.gp")"
+grep -q "labels 2 (UZ, stable), 4 (UZ, unstable)'" "$TMP/two.gp" && ok "title lists both" ||
+    notok "title lists both" "$(grep 'set title' "$TMP/two.gp")"
+expect_exit "FILE:N, no such label" 2 "no label 42" "$RC" plot "$S:42"
 
 # errors: one line, exit 2 for bad input, 1 when gnuplot is missing or fails
 expect_exit "no file" 2 "no file" "$RC" plot
