@@ -108,8 +108,11 @@ static int solve_start(rc_cont *c, double *X)
  * system, computed in the frequency domain:
  *     u(t) = ubar + 2 Re sum_k uh_k exp(i k W t),   (i k W I - A) uh_k = bh_k
  * where A is the averaged Jacobian at ubar and bh_k the Fourier coefficients of f(t, ubar). It
- * is the exact periodic solution for a linear system with additive forcing. */
-static int linear_response(rc_cont *c, rc_sol *s)
+ * is the exact periodic solution for a linear system with additive forcing. With at_rest, ubar
+ * and A are those of the system at rest (the excitation parameter at 0): the linearization
+ * about the static equilibrium, which a strong input (a road that engages stops or lifts a
+ * wheel) does not distort. */
+static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
 {
     const rc_system *sys = c->sys;
     int n = c->n, ns = 256 * s->mult;
@@ -124,7 +127,8 @@ static int linear_response(rc_cont *c, rc_sol *s)
     double *g = calloc((size_t)n, sizeof(double));
     double *b = calloc((size_t)ns * n, sizeof(double));
     int *piv = calloc((size_t)n, sizeof(int));
-    int K = ns / 2 - 1;
+    int K = ns / 2 - 1, ie = at_rest ? rc_system_excitation_par(sys) : -1;
+    double pe = ie >= 0 ? c->par[ie] : 0;
     double complex *uh = calloc((size_t)K * n, sizeof(double complex));
     double complex *M = calloc((size_t)n * n, sizeof(double complex));
     if (!w || !u || !f || !J || !A || !g || !b || !piv || !uh || !M) {
@@ -132,6 +136,8 @@ static int linear_response(rc_cont *c, rc_sol *s)
         goto out;
     }
     /* equilibrium of the averaged system by Newton */
+    if (ie >= 0)
+        c->par[ie] = 0;
     for (int it = 0; it < 50; it++) {
         memset(g, 0, sizeof(double) * (size_t)n);
         memset(A, 0, sizeof(double) * (size_t)n * n);
@@ -160,6 +166,8 @@ static int linear_response(rc_cont *c, rc_sol *s)
         if (mg <= 1e-13 * (1 + mu))
             break;
     }
+    if (ie >= 0)
+        c->par[ie] = pe;
     /* forcing samples and their Fourier coefficients */
     for (int i = 0; i < ns; i++)
         if ((st = rc_system_eval(sys, w, T * i / ns, u, c->par, b + (size_t)i * n, NULL, 0, NULL,
@@ -193,6 +201,8 @@ static int linear_response(rc_cont *c, rc_sol *s)
     }
     s->period = T;
 out:
+    if (ie >= 0)
+        c->par[ie] = pe;
     rc_syswork_free(w);
     free(u);
     free(f);
@@ -548,13 +558,24 @@ int rc_cont_first_point(rc_cont *c)
             if (!(st = rc_system_eval_period(c->sys, c->par, &TF, &c->err)))
                 st = user_guess(c, s, mult * TF);
         } else {
-            st = linear_response(c, s);
+            st = linear_response(c, s, 0);
         }
         if (!st)
             st = rc_coll_from_sol(c->coll, s, X);
-        rc_sol_free(s);
         if (!st) {
             st = solve_start(c, X);
+            /* second guess: the linearization at rest (a strong input distorts the averaged
+             * one); then the homotopy from zero excitation */
+            if (st > 0 && c->kind == RC_PROBLEM_FORCED && !rc_system_has_start(c->sys) &&
+                rc_system_excitation_par(c->sys) >= 0) {
+                int st2 = linear_response(c, s, 1);
+                if (!st2)
+                    st2 = rc_coll_from_sol(c->coll, s, X);
+                if (!st2)
+                    st2 = solve_start(c, X);
+                if (st2 <= 0)
+                    st = st2;
+            }
             if (st > 0 && c->kind == RC_PROBLEM_FORCED) {
                 char first[RC_ERRMSG_MAX];
                 snprintf(first, sizeof first, "%s", rc_errmsg(c));
@@ -568,6 +589,7 @@ int rc_cont_first_point(rc_cont *c)
                     st = h;
             }
         }
+        rc_sol_free(s);
     }
     if (st)
         return st < 0 ? st : RC_ERR_CONVERGENCE;
