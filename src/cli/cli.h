@@ -28,6 +28,12 @@ int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c);
 int rc_cli_model_key(rc_conf *conf, const char *const *sets, int nsets, rc_model_options *opt,
                      rc_error *err);
 
+/* The model of conf, with the `model` key ([run] or --set) applied; need_vehicle: NULL, or the
+ * message for a file that is not a vehicle model. On failure prints the error, sets *code
+ * (RC_EXIT_INPUT or RC_EXIT_FAIL) and returns NULL. */
+rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
+                            const char *need_vehicle, int *code);
+
 int rc_cli_run(int argc, char **argv);
 int rc_cli_modes(int argc, char **argv);
 int rc_cli_plot(int argc, char **argv);

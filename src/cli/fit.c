@@ -239,23 +239,10 @@ int rc_cli_fit(int argc, char **argv)
         code = RC_EXIT_INPUT;
         goto out;
     }
-    if (!rc_vehicle_is_vehicle_file(mconf)) {
-        rc_cli_error("%s: fit needs a vehicle model ([body] sections)", mconf->path);
-        code = RC_EXIT_INPUT;
+    model = rc_cli_load_model(mconf, sets, nsets, "fit needs a vehicle model ([body] sections)",
+                              &code);
+    if (!model)
         goto out;
-    }
-    rc_model_options mopt = {"", 0};
-    if (rc_cli_model_key(mconf, sets, nsets, &mopt, &err)) {
-        rc_cli_error("%s", err.msg);
-        code = RC_EXIT_INPUT;
-        goto out;
-    }
-    model = rc_model_load(mconf, &mopt, NULL, &err);
-    if (!model) {
-        rc_cli_error("%s", err.msg);
-        code = rc_cli_exit_for(err.status) == RC_EXIT_FAIL ? RC_EXIT_FAIL : RC_EXIT_INPUT;
-        goto out;
-    }
     rc_system *sys = rc_model_system(model);
     rc_vehicle *veh = rc_model_vehicle(model);
     fit = rc_fit_create(veh);

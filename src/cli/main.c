@@ -104,6 +104,38 @@ int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c)
     return RC_OK;
 }
 
+rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
+                            const char *need_vehicle, int *code)
+{
+    rc_error err;
+    rc_error_clear(&err);
+    *code = RC_EXIT_INPUT;
+    if (need_vehicle && !rc_vehicle_is_vehicle_file(conf)) {
+        rc_cli_error("%s: %s", conf->path, need_vehicle);
+        return NULL;
+    }
+    char incdir[4096];
+    rc_cli_include_dir(incdir, sizeof incdir);
+    rc_model_options mopt = {incdir, 0};
+    if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
+        rc_cli_error("%s", err.msg);
+        return NULL;
+    }
+    char *log = NULL;
+    rc_model *model = rc_model_load(conf, &mopt, &log, &err);
+    if (!model) {
+        if (log) /* the compiler's messages */
+            fputs(log, stderr);
+        rc_cli_error("%s", err.msg);
+        if (rc_cli_exit_for(err.status) == RC_EXIT_FAIL)
+            *code = RC_EXIT_FAIL;
+    }
+    free(log);
+    if (model)
+        *code = RC_EXIT_OK;
+    return model;
+}
+
 static int model_word(const char *v, int *linear)
 {
     if (!rc_strcasecmp(v, "linear"))

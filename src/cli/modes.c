@@ -80,30 +80,17 @@ int rc_cli_modes(int argc, char **argv)
         rc_cli_error("%s", err.msg);
         return RC_EXIT_INPUT;
     }
-    rc_model_options mopt = {"", 0};
-    if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
-        rc_cli_error("%s", err.msg);
-        rc_conf_free(conf);
-        return RC_EXIT_INPUT;
-    }
     rc_model *model = NULL;
     rc_cont *c = NULL;
     rc_modal *md = NULL;
     double *p = NULL;
     int code = RC_EXIT_OK;
-    if (!rc_vehicle_is_vehicle_file(conf)) {
-        rc_cli_error("%s: modes needs a vehicle model ([body] sections); a C system has no "
-                     "mass and stiffness matrices",
-                     ini);
-        code = RC_EXIT_INPUT;
+    model = rc_cli_load_model(conf, sets, nsets,
+                              "modes needs a vehicle model ([body] sections); a C system has no "
+                              "mass and stiffness matrices",
+                              &code);
+    if (!model)
         goto out;
-    }
-    model = rc_model_load(conf, &mopt, NULL, &err);
-    if (!model) {
-        rc_cli_error("%s", err.msg);
-        code = rc_cli_exit_for(err.status) == RC_EXIT_FAIL ? RC_EXIT_FAIL : RC_EXIT_INPUT;
-        goto out;
-    }
     rc_system *sys = rc_model_system(model);
     rc_vehicle *veh = rc_model_vehicle(model);
     /* the [run] keys are validated as `run` does, though modes does not use them */

@@ -223,28 +223,14 @@ int rc_cli_run(int argc, char **argv)
         rc_cli_error("%s", err.msg);
         return RC_EXIT_INPUT;
     }
-    char incdir[4096];
-    rc_cli_include_dir(incdir, sizeof incdir);
-    rc_model_options mopt = {incdir, 0};
-    if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
-        rc_cli_error("%s", err.msg);
-        rc_conf_free(conf);
-        return RC_EXIT_INPUT;
-    }
-    char *log = NULL;
-    rc_model *model = rc_model_load(conf, &mopt, &log, &err);
+    int code;
+    rc_model *model = rc_cli_load_model(conf, sets, nsets, NULL, &code);
     if (!model) {
-        if (log) {
-            fputs(log, stderr);
-            free(log);
-        }
-        rc_cli_error("%s", err.msg);
         rc_conf_free(conf);
-        return rc_cli_exit_for(err.status) == RC_EXIT_FAIL ? RC_EXIT_FAIL : RC_EXIT_INPUT;
+        return code;
     }
     rc_system *sys = rc_model_system(model);
     rc_cont *c = rc_cont_create(sys);
-    int code = RC_EXIT_OK;
     run_ctx *r = rc_calloc(1, sizeof *r);
     rc_sol *rsol = NULL;
     if (!c || !r) {
