@@ -107,6 +107,20 @@ void *rc_calloc(size_t count, size_t size)
     return calloc(count, size);
 }
 
+int rc_contains_ci(const char *hay, const char *needle)
+{
+    size_t ln = strlen(needle);
+    for (; *hay; hay++) {
+        size_t k = 0;
+        while (k < ln && hay[k] &&
+               tolower((unsigned char)hay[k]) == tolower((unsigned char)needle[k]))
+            k++;
+        if (k == ln)
+            return 1;
+    }
+    return ln == 0;
+}
+
 int rc_mkdirs(const char *path)
 {
     char tmp[4096];

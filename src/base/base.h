@@ -102,6 +102,8 @@ void *rc_calloc(size_t count, size_t size);
 char *rc_strdup(const char *s);
 /* Case-insensitive ASCII string comparison. */
 int rc_strcasecmp(const char *a, const char *b);
+/* 1 when needle occurs in hay, ignoring ASCII case (an empty needle always does). */
+int rc_contains_ci(const char *hay, const char *needle);
 /* 1 when every value is finite. */
 int rc_all_finite(const double *x, size_t count);
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */

@@ -1653,20 +1653,6 @@ static void uncertainties(rc_fit *f, const double *Jx, const double *x)
 /* ---------------------------------------------------------------------------------------------
  * the fit
  * ------------------------------------------------------------------------------------------- */
-static int contains_ci(const char *hay, const char *needle)
-{
-    size_t ln = strlen(needle);
-    for (; *hay; hay++) {
-        size_t k = 0;
-        while (k < ln && hay[k] &&
-               tolower((unsigned char)hay[k]) == tolower((unsigned char)needle[k]))
-            k++;
-        if (k == ln)
-            return 1;
-    }
-    return 0;
-}
-
 /* resolves the mode targets against the modes at the start */
 static int resolve_modes(rc_fit *f)
 {
@@ -1691,7 +1677,7 @@ static int resolve_modes(rc_fit *f)
                 if (!rc_strcasecmp(rc_modal_mode(f->modal, t->kind, j)->name, t->mode_text))
                     sel = j;
             for (int j = 0; j < nm && sel < 0; j++)
-                if (contains_ci(rc_modal_mode(f->modal, t->kind, j)->name, t->mode_text))
+                if (rc_contains_ci(rc_modal_mode(f->modal, t->kind, j)->name, t->mode_text))
                     sel = j;
             if (sel < 0) {
                 char list[2048];

@@ -317,24 +317,10 @@ const rc_mode *rc_modal_mode(const rc_modal *m, int kind, int i)
     return kind == RC_MODES_DAMPED ? &m->dmp[i] : &m->und[i];
 }
 
-static int contains_ci(const char *hay, const char *needle)
-{
-    size_t ln = strlen(needle);
-    for (; *hay; hay++) {
-        size_t k = 0;
-        while (k < ln && hay[k] &&
-               tolower((unsigned char)hay[k]) == tolower((unsigned char)needle[k]))
-            k++;
-        if (k == ln)
-            return 1;
-    }
-    return ln == 0;
-}
-
 int rc_modal_find(const rc_modal *m, int kind, const char *text)
 {
     for (int i = 0; i < rc_modal_count(m, kind); i++)
-        if (contains_ci(rc_modal_mode(m, kind, i)->name, text))
+        if (rc_contains_ci(rc_modal_mode(m, kind, i)->name, text))
             return i;
     return -1;
 }
