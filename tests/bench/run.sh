@@ -33,8 +33,13 @@ echo "  ridecont: $pts points, best of 5: $tr s"
 if command -v auto-07p >/dev/null 2>&1; then
     a=$(mktemp -d)
     cp tests/bench/auto/* "$a/"
-    (cd "$a" && auto-07p duf.auto >log 2>&1)
-    ta=$(grep 'Total Time' "$a/log" | awk '{print $3}')
+    # best of 3 (the first run also compiles the equations; load makes single runs noisy)
+    ta=""
+    for k in 1 2 3; do
+        (cd "$a" && auto-07p duf.auto >log 2>&1)
+        tk=$(grep 'Total Time' "$a/log" | awk '{print $3}')
+        [ -n "$tk" ] && { [ -z "$ta" ] || [ "$(printf '%.6f < %.6f\n' "$tk" "$ta" | bc -l)" = 1 ]; } && ta=$tk
+    done
     apts=$(grep -E '^ +1 +[0-9]+ +UZ' "$a/log" | awk '{print $2}' | tail -1)
     if [ -n "$ta" ]; then
         ta=$(printf '%.4f' "$ta")
