@@ -9,19 +9,7 @@
 
 static rc_model *load(const char *path, const char *text, rc_conf **confp)
 {
-    rc_error err;
-    rc_error_clear(&err);
-    rc_conf *conf = text ? rc_conf_read_string(text, path, &err) : rc_conf_read(path, &err);
-    if (!conf)
-        print_error("%s\n", err.msg);
-    assert_non_null(conf);
-    rc_model_options opt = {"", 0};
-    rc_model *m = rc_model_load(conf, &opt, NULL, &err);
-    if (!m)
-        print_error("%s\n", err.msg);
-    assert_non_null(m);
-    *confp = conf;
-    return m;
+    return tu_load_model(path, text, 0, confp);
 }
 
 static const char *const kQuarter =

@@ -13,36 +13,12 @@
 
 static rc_model *load_text(const char *text, const char *name, int linear, rc_conf **confp)
 {
-    rc_error err;
-    rc_error_clear(&err);
-    rc_conf *conf = rc_conf_read_string(text, name, &err);
-    if (!conf)
-        print_error("%s\n", err.msg);
-    assert_non_null(conf);
-    rc_model_options opt = {"", linear};
-    rc_model *m = rc_model_load(conf, &opt, NULL, &err);
-    if (!m)
-        print_error("%s\n", err.msg);
-    assert_non_null(m);
-    *confp = conf;
-    return m;
+    return tu_load_model(name, text, linear, confp);
 }
 
 static rc_model *load_file(const char *path, int linear, rc_conf **confp)
 {
-    rc_error err;
-    rc_error_clear(&err);
-    rc_conf *conf = rc_conf_read(path, &err);
-    if (!conf)
-        print_error("%s\n", err.msg);
-    assert_non_null(conf);
-    rc_model_options opt = {"", linear};
-    rc_model *m = rc_model_load(conf, &opt, NULL, &err);
-    if (!m)
-        print_error("%s\n", err.msg);
-    assert_non_null(m);
-    *confp = conf;
-    return m;
+    return tu_load_model(path, NULL, linear, confp);
 }
 
 /* Runs the branch of the file's [run] section with extra "KEY=VALUE" keys (NULL-terminated). */

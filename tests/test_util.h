@@ -143,4 +143,24 @@ static inline const char *shared_path(const char *rel, char *buf, size_t len)
     return buf;
 }
 
+/* A model from a constants file (text NULL) or from text named path, nonlinear or linearized
+ * (linear); fails the test with the reader's message. The caller frees both. */
+static inline rc_model *tu_load_model(const char *path, const char *text, int linear,
+                                      rc_conf **confp)
+{
+    rc_error err;
+    rc_error_clear(&err);
+    rc_conf *conf = text ? rc_conf_read_string(text, path, &err) : rc_conf_read(path, &err);
+    if (!conf)
+        print_error("%s\n", err.msg);
+    assert_non_null(conf);
+    rc_model_options opt = {"", linear};
+    rc_model *m = rc_model_load(conf, &opt, NULL, &err);
+    if (!m)
+        print_error("%s\n", err.msg);
+    assert_non_null(m);
+    *confp = conf;
+    return m;
+}
+
 #endif
