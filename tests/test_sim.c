@@ -534,6 +534,125 @@ static void test_independent_handles(void **state)
     rc_system_free(sys);
 }
 
+
+/* ---- constants/bus-full.ini at 30 mm: lift-off, period doubling and torus region ----
+ * The continuation (demos/bus-frequency-response) finds, for the front-left road excitation of
+ * 30 mm, the period-1 response unstable between the period doublings at 13.20 and 16.14 Hz, a
+ * stable period-2 branch there, and the period-1 response unstable between the torus points at
+ * 7.72 and 8.63 Hz. Integrated from rest, the bus settles at 14.5 Hz on a period-2 orbit equal
+ * to the continuation's (its extremes below, from demos/bus-frequency-response/expected.txt),
+ * and at 8.2 Hz on no periodic response of period up to 21 forcing periods. */
+static rc_model *load_bus_full(rc_conf **confp)
+{
+    return tu_load_model("constants/bus-full.ini", NULL, 0, confp);
+}
+
+/* integrates bus-full at amp 0.03 m and frequency f from rest over np periods, then samples
+ * K periods N times each into U (K N rows of n states) and the outputs into Y (K N x nout) */
+static void bus_full_settle(rc_model *m, double f, int np, int K, int N, double *U, double *Y)
+{
+    rc_system *sys = rc_model_system(m);
+    int n = rc_system_dim(sys), nout = rc_system_nout(sys);
+    double p[16], u[14] = {0}, T = 1 / f;
+    assert_true(n == 14 && rc_system_npar(sys) <= 16);
+    rc_system_get_pars(sys, p);
+    p[rc_system_find_par(sys, "amp")] = 0.03;
+    p[rc_system_find_par(sys, "freq")] = f;
+    assert_true(p[rc_system_find_par(sys, "liftoff")] == 1);
+    rc_sim *s = rc_sim_create(sys);
+    /* the contact switches within 2 mm of tyre deflection (w_stop): steps of at most T/50 */
+    assert_int_equal(rc_sim_set_tolerances(s, 1e-9, 1e-11), RC_OK);
+    assert_int_equal(rc_sim_set_max_step_size(s, T / 50), RC_OK);
+    for (int k = 0; k < np; k++) /* period by period: at most max_steps steps per call */
+        assert_int_equal(rc_sim_integrate(s, p, k * T, u, (k + 1) * T, u), RC_OK);
+    double *ts = malloc(sizeof(double) * K * N);
+    assert_non_null(ts);
+    for (int i = 0; i < K * N; i++)
+        ts[i] = np * T + T * i / N;
+    assert_int_equal(rc_sim_sample(s, p, np * T, u, K * N, ts, U), RC_OK);
+    rc_error err;
+    for (int i = 0; i < K * N; i++)
+        assert_int_equal(rc_system_eval_outputs(sys, ts[i], U + (size_t)n * i, p, Y + (size_t)nout * i, &err), 0);
+    free(ts);
+    rc_sim_free(s);
+}
+
+/* largest |q(t + k T) - q(t)| over the positions (the first 7 states) of the samples */
+static double bus_return(const double *U, int K, int N, int k)
+{
+    double d = 0;
+    for (int i = 0; i < (K - k) * N; i++)
+        for (int j = 0; j < 7; j++)
+            d = fmax(d, fabs(U[14 * (i + k * N) + j] - U[14 * i + j]));
+    return d;
+}
+
+static int output_index(const rc_system *sys, const char *name)
+{
+    for (int i = 0; i < rc_system_nout(sys); i++)
+        if (!strcmp(rc_system_output_name(sys, i), name))
+            return i;
+    fail_msg("no output %s", name);
+    return -1;
+}
+
+static void test_bus_full_period2(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_bus_full(&conf);
+    rc_system *sys = rc_model_system(m);
+    int nout = rc_system_nout(sys);
+    enum { K = 10, N = 400 }; /* 14.5 Hz: 10 periods sampled 400 times each; 8.2 Hz: 30 x 100 */
+    double *U = malloc(sizeof(double) * 14 * K * N), *Y = malloc(sizeof(double) * nout * K * N);
+    assert_true(U && Y);
+    /* 14.5 Hz: 400 periods from rest (the slowest multiplier of the period-2 orbit is 0.94 per
+     * two periods: the transient has decayed far below the tolerances). Period 2: the state
+     * returns after two periods (measured 6e-9 m), not after one (0.044 m) */
+    bus_full_settle(m, 14.5, 400, K, N, U, Y);
+    assert_le(bus_return(U, K, N, 2), 1e-6);
+    assert_true(bus_return(U, K, N, 1) > 1e-2);
+    /* its extremes over two periods against the continuation's period-2 orbit at 14.5 Hz
+     * (UZ of demos/bus-frequency-response, NTST 120 x 2): measured within 3e-5 with 400
+     * samples a period; 3e-4 */
+    int it = output_index(sys, "travel_fl"), iy = output_index(sys, "tyre_fl");
+    double tmax = -1e300, tmin = 1e300, ymax = -1e300, ymin = 1e300;
+    for (int i = 0; i < 2 * N; i++) {
+        tmax = fmax(tmax, Y[nout * i + it]);
+        tmin = fmin(tmin, Y[nout * i + it]);
+        ymax = fmax(ymax, Y[nout * i + iy]);
+        ymin = fmin(ymin, Y[nout * i + iy]);
+    }
+    assert_relv(tmax, 0.015275350922, 3e-4);
+    assert_relv(tmin, -0.040579376162, 3e-4);
+    assert_relv(ymax, 59667.059953, 3e-4);
+    assert_relv(ymin, -46158.897120, 3e-4);
+    /* the tyre spring's force exceeds the static load: the wheel leaves the road in both
+     * periods (it would pull on it by 34 kN with a linear tyre) */
+    assert_true(ymax > 25791.5);
+    /* 8.2 Hz, between the torus points, where the secondary frequency of the torus is about
+     * 0.144 f = 1.2 Hz (the angle of the critical multipliers at the TR points, near the body
+     * modes): after 400 periods, 30 periods sampled 100 times each. No return after 1 ... 6
+     * periods (measured >= 0.05 m); after 7, 14, 21 periods a small distance that grows with
+     * the number of periods (measured 5.6, 9.4, 11.9 mm; 2.5, 4.5, 6.3 mm after 2000 periods,
+     * 8.3, 15, 20 mm after 6000): the phase drifts, the rotation number is near but not at 1/7,
+     * the motion quasi-periodic, not a locked period-7 orbit */
+    bus_full_settle(m, 8.2, 400, 30, 100, U, Y);
+    double r[22];
+    for (int k = 1; k <= 21; k++) {
+        r[k] = bus_return(U, 30, 100, k);
+        if (getenv("RIDECONT_TEST_VERBOSE"))
+            print_message("8.2 Hz: return after %d periods %.3g m\n", k, r[k]);
+    }
+    for (int k = 1; k <= 6; k++)
+        assert_true(r[k] > 1e-2);
+    assert_true(r[7] > 1e-3 && r[14] > 1.2 * r[7] && r[21] > 1.1 * r[14]);
+    free(U);
+    free(Y);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -544,6 +663,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_independent_handles),
+        cmocka_unit_test(test_bus_full_period2),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -59,48 +59,67 @@ done
 } > "$OUT/folds.txt"
 
 if [ "$QUICK" != 1 ]; then
-# 3. Where hysteresis first appears. A fold pair of a sweep at eps_lo (the "down" fold, where a
-#    downward sweep leaves the lower branch, at f_hi) is the section at eps_lo of a region of
-#    the (f, eps) plane bounded by two fold curves that meet in a cusp at (f*, eps*), the
-#    largest eps with hysteresis there. Continued in eps at fixed f from above eps* (the next
-#    sweep up has no fold), the response passes both fold curves (two LP in eps) when f is
-#    above f* and neither below it: bisection on f between a frequency without LP pair and
-#    f_hi converges to f*, and the LP pair there, which closes up, gives eps*.
+# 3. Where hysteresis first appears. A fold pair of a sweep at eps_lo (the "down" fold at
+#    f_down, where a downward sweep leaves the branch, and the "up" fold at f_up > f_down) is the
+#    section at eps_lo of a region of the (f, eps) plane bounded by two fold curves that meet
+#    in a cusp at (f*, eps*), the largest eps with hysteresis there. The region is tilted: its
+#    fold frequencies either fall as eps rises (the cusp lies below f_down: a hardening
+#    resonance, bent to higher frequency by the stops, whose bend shrinks with more damping) or
+#    rise (the cusp lies above f_up). Continued in eps at fixed f from above eps* (the next
+#    sweep up has no fold) down to eps_lo - 0.05, the response passes both fold curves (two LP
+#    in eps) for f between f* and the region's edge at the lowest eps, and neither beyond f*.
+#    At f_down the continuation crosses the down-fold curve at eps_lo and the up-fold curve
+#    above eps_lo when the frequencies fall (search downwards from f_down), below it when they
+#    rise; then from f_up it crosses the down-fold curve above eps_lo (search upwards from
+#    f_up). Steps of 5 % of f away from the start to a frequency without LP pair, then bisection
+#    on f converges to f*, and the LP pair there, which closes up, gives eps*.
 lp_pair() { # F EPS_TOP EPS_BOTTOM: the LP eps values at fixed frequency F (sorted), or nothing
     "$RC" run "$INI" --out "$OUT/cusp" --name "f$1" --force --quiet --set amp=$AMP \
         --set freq=$1 --set eps=$2 --set parameter=eps --set DS=-0.005 --set DSMAX=0.02 \
         --set STOP=$3 >/dev/null
     awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$OUT/cusp/b.f$1" | sort -g
 }
-cusp() { # NAME F_HI EPS_LO EPS_TOP: bisection; appends a line to cusps.txt (columns: its header)
-    cname=$1 fhi=$2 elo=$3 etop=$4
+npair() { echo "$1" | grep -c . || true; }
+# 1 when the LP pair (sorted, one per line) has its upper value above EPS + 0.002
+upper_above() { echo "$1" | tail -1 | awk -v e="$2" '{ exit !($1 > e + 0.002) }'; }
+cusp() { # NAME F_DOWN F_UP EPS_LO EPS_TOP: bisection; appends a line to cusps.txt (its header)
+    cname=$1 fdn=$2 fup=$3 elo=$4 etop=$5
     ebot=$(awk -v e="$elo" 'BEGIN { print e - 0.05 }')
-    step=$(awk -v f="$fhi" 'BEGIN { print 0.05 * f }')
-    pair=$(lp_pair "$fhi" "$etop" "$ebot")
-    [ "$(echo "$pair" | grep -c .)" -ge 2 ] || { echo "run.sh: no LP pair at $fhi Hz" >&2; return 1; }
+    fin=$fdn dir=-1
+    pair=$(lp_pair "$fin" "$etop" "$ebot")
+    if [ "$(npair "$pair")" -lt 2 ] || ! upper_above "$pair" "$elo"; then
+        fin=$fup dir=1
+        pair=$(lp_pair "$fin" "$etop" "$ebot")
+        { [ "$(npair "$pair")" -ge 2 ] && upper_above "$pair" "$elo"; } ||
+            { echo "run.sh: $cname: no LP pair above eps $elo at $fdn or $fup Hz" >&2; return 1; }
+    fi
+    fstart=$fin
+    step=$(awk -v f="$fin" -v d="$dir" 'BEGIN { print d * 0.05 * f }')
     for _ in 1 2 3 4 5; do
-        flo=$(awk -v f="$fhi" -v s="$step" 'BEGIN { printf "%.6f", f - s }')
-        [ "$(lp_pair "$flo" "$etop" "$ebot" | grep -c .)" -lt 2 ] && break
-        fhi=$flo
-        pair=$(lp_pair "$fhi" "$etop" "$ebot")
+        fout=$(awk -v f="$fin" -v s="$step" 'BEGIN { printf "%.6f", f + s }')
+        [ "$(npair "$(lp_pair "$fout" "$etop" "$ebot")")" -lt 2 ] && break
+        fin=$fout
+        pair=$(lp_pair "$fin" "$etop" "$ebot")
     done
-    fnone=$flo
-    while awk -v a="$flo" -v b="$fhi" -v t="$FTOL" 'BEGIN { exit !(b - a > t * b) }'; do
-        fm=$(awk -v a="$flo" -v b="$fhi" 'BEGIN { printf "%.6f", (a + b) / 2 }')
+    fnone=$fout
+    while awk -v a="$fin" -v b="$fout" -v t="$FTOL" 'BEGIN { d = b - a; if (d < 0) d = -d; exit !(d > t * a) }'; do
+        fm=$(awk -v a="$fin" -v b="$fout" 'BEGIN { printf "%.6f", (a + b) / 2 }')
         p=$(lp_pair "$fm" "$etop" "$ebot")
-        if [ "$(echo "$p" | grep -c .)" -ge 2 ]; then fhi=$fm pair=$p; else flo=$fm; fi
+        if [ "$(npair "$p")" -ge 2 ]; then fin=$fm pair=$p; else fout=$fm; fi
     done
     ea=$(echo "$pair" | head -1)
     eb=$(echo "$pair" | tail -1)
-    echo "$cname $fhi $eb $ea $flo $2 $fnone" >> "$OUT/cusps.txt"
-    echo "run.sh: $cname: hysteresis for eps < $eb (cusp near $fhi Hz)"
+    echo "$cname $fin $eb $ea $fout $fstart $fnone" >> "$OUT/cusps.txt"
+    echo "run.sh: $cname: hysteresis for eps < $eb (cusp near $fin Hz)"
 }
 rm -rf "$OUT/cusp" "$OUT/cusps.txt"
 mkdir -p "$OUT/cusp"
-echo "# region f*[Hz] eps* eps_a f_below[Hz] f_sweep[Hz] f_none[Hz]  (LP pair in eps at f*: eps_a..eps*," \
-    "none at f_below; the search started between f_none and f_sweep)" \
+echo "# region f*[Hz] eps* eps_a f_out[Hz] f_start[Hz] f_none[Hz]  (LP pair in eps at f*: eps_a..eps*," \
+    "none at f_out, just beyond f*; the search started at f_start, a fold frequency of the sweep," \
+    "and stepped to f_none)" \
     > "$OUT/cusps.txt"
-# each fold region, from the lowest eps at which it was seen: the sweep-down fold there
+# each fold region, from the lowest eps at which it was seen: its sweep-down fold there and
+# the sweep-up fold nearest to it
 prev=
 for e in $EPSS; do
     above=$prev
@@ -112,8 +131,11 @@ for e in $EPSS; do
             awk -v a="$above" -v f="$f" '$1 == a && $2 == "LP" && $4 == "down" &&
                 ($5 - f < 0.1 * f && f - $5 < 0.1 * f) { found = 1 } END { exit !found }' \
                 "$OUT/folds.txt" && continue
+            fu=$(awk -v e="$e" -v f="$f" '$1 == e && $2 == "LP" && $4 == "up" && $5 > f &&
+                (u == "" || $5 < u) { u = $5 } END { print u }' "$OUT/folds.txt")
+            [ -n "$fu" ] || fu=$f
             top=$(awk -v a="$above" 'BEGIN { print a + 0.1 }')
-            cusp "f$f-eps$e" "$f" "$e" "$top"
+            cusp "f$f-eps$e" "$f" "$fu" "$e" "$top"
         done
 done
 
@@ -146,6 +168,13 @@ cd "$OUT"
 sed 's/^set autoscale fix$/set autoscale fix\nset xrange [0.5:2]/' fr-driver-body.gp > fr-driver-body.gp.tmp
 mv fr-driver-body.gp.tmp fr-driver-body.gp
 "$GP" fr-driver-body.gp
+# the wheel-hop region enlarged: the folds and torus points of the softening resonance
+# shellcheck disable=SC2086
+"$RC" plot $ebr --y 'rms(driver)' -o fr-driver-hop.png --script fr-driver-hop.gp --quiet \
+    --title "RMS driver-seat acceleration, 7-9.5 Hz (front-left wheel hop, the wheel leaving the road)"
+sed 's/^set autoscale fix$/set autoscale fix\nset xrange [7:9.5]/' fr-driver-hop.gp > fr-driver-hop.gp.tmp
+mv fr-driver-hop.gp.tmp fr-driver-hop.gp
+"$GP" fr-driver-hop.gp
 # shellcheck disable=SC2086
 "$RC" plot $ebr --y 'max(travel_fl)' -o fr-travel.png --script fr-travel.gp --quiet \
     --title "front-left suspension travel, largest extension (rebound stop at 0.08 m, dotted)"
@@ -173,7 +202,8 @@ done < cusps.txt
     if [ -f cusps.txt ]; then
         awk '!/^#/ { print "cusp." $1 ".f " $2; print "cusp." $1 ".eps " $3 }' cusps.txt
         awk '{ print "check." $1 "." $2 ".nLP " NF - 2 }' cusp-checks.txt
-        awk '!/^#/ && $3 > m { m = $3; f = $2 } END { print "threshold.eps " m; print "threshold.f " f }' cusps.txt
+        awk '!/^#/ && $3 > m { m = $3; f = $2; fo = $5 }
+             END { print "threshold.eps " m; print "threshold.f " f; print "threshold.f_out " fo }' cusps.txt
     fi
 } > summary.txt
 echo "run.sh: files in $OUT (summary.txt, folds.txt, cusps.txt, *.png)"

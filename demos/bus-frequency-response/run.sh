@@ -1,16 +1,21 @@
 #!/bin/sh
-# The city-bus frequency response (the bus paper's Fig. 6): constants/bus-full.ini under a
-# vertical harmonic road displacement at the front-left wheel, continued in its frequency over
-# 0.5-30 Hz, nonlinear and linearized, at 10 mm and 30 mm. Writes the b/s/d files and PNGs of
-# the driver-seat and roof accelerations (rms and ISO 2631 weighted rms) into OUTDIR and prints
-# the peaks, the jump (fold) frequencies and the comfort classes.
+# The city-bus frequency response (the bus paper's Fig. 6): constants/bus-full.ini (tyres that
+# can leave the road) under a vertical harmonic road displacement at the front-left wheel,
+# continued in its frequency over 0.5-30 Hz, nonlinear and linearized, at 10 mm and 30 mm, and
+# the period-2 branch that the 30 mm response's period doublings give rise to. Writes the
+# b/s/d files and PNGs of the driver-seat and roof accelerations (rms and ISO 2631 weighted
+# rms) and of the front-left tyre's lift-off into OUTDIR and prints the peaks, the
+# bifurcations and the comfort classes.
 #   demos/bus-frequency-response/run.sh [OUTDIR]      (default demo-out/bus-frequency-response)
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
 RC=${RIDECONT_BIN:-$top/bin/ridecont}
+case $RC in /*) ;; */*) RC=$(pwd)/$RC ;; esac
+GP=${RIDECONT_GNUPLOT:-gnuplot}
 OUT=${1:-$top/demo-out/bus-frequency-response}
 MODEL=$top/constants/bus-full.ini
+TSTATIC=25791   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x 9.80665 m/s^2
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT"
 start=$(date +%s)
@@ -21,18 +26,39 @@ for a in 10 30; do
             --set amp="$amp" --set DSMAX=0.2 --set model="$m"
     done
 done
+# The period-2 branch: from the upper period doubling of the 30 mm branch (its last PD label)
+# down in frequency (the engine switches to the doubled orbit, M = 2) until it meets the
+# period-1 branch again at the lower one, near 13.2 Hz. NTST 120: the doubled orbit is
+# discretized on 2 x 120 intervals (with NTST 60 its first steps from a period doubling
+# zig-zag through spurious folds). UZ at 14.5 Hz: the orbit the test compares with a time
+# integration.
+pd=$(awk '/^#/ || !NF { next } $3 == "PD" { l = $4 } END { print l }' "$OUT/b.nonlinear-30mm")
+[ -n "$pd" ] || { echo "run.sh: no period doubling on the 30 mm branch" >&2; exit 1; }
+"$RC" run "$MODEL" --out "$OUT" --name period2-30mm --from "$OUT/s.nonlinear-30mm" \
+    --restart "$pd" --force --quiet --set amp=0.03 --set DSMAX=0.2 --set DS=-0.01 \
+    --set NTST=120 --set STOP=13.2,16.5 --set UZR=14.5
+B="$OUT/b.nonlinear-10mm $OUT/b.linear-10mm $OUT/b.nonlinear-30mm $OUT/b.linear-30mm $OUT/b.period2-30mm"
 for p in driver roof; do
     for q in wrms rms; do
-        "$RC" plot "$OUT/b.nonlinear-10mm" "$OUT/b.linear-10mm" "$OUT/b.nonlinear-30mm" \
-            "$OUT/b.linear-30mm" --y "$q($p)" -o "$OUT/$p-$q.png" --quiet \
+        # shellcheck disable=SC2086
+        "$RC" plot $B --y "$q($p)" -o "$OUT/$p-$q.png" --quiet \
             --title "12 m city bus: $p, excitation at the front-left wheel (10 and 30 mm)"
     done
 done
+# the front-left tyre: its spring force k s at its largest; above the static load (dotted) the
+# wheel is off the road (nonlinear) or the linear tyre pulls on the road (linear)
+# shellcheck disable=SC2086
+"$RC" plot $B --y 'max(tyre_fl)' -o "$OUT/tyre-fl.png" --script "$OUT/tyre-fl.gp" --quiet \
+    --title "front-left tyre: largest k s; above the static load $TSTATIC N (dotted) the wheel is off the road"
+sed "s/^plot /set arrow from graph 0, first $TSTATIC to graph 1, first $TSTATIC nohead lw 2 lc rgb \"#777777\" dt 3\nplot /" \
+    "$OUT/tyre-fl.gp" > "$OUT/tyre-fl.gp.tmp"
+mv "$OUT/tyre-fl.gp.tmp" "$OUT/tyre-fl.gp"
+"$GP" "$OUT/tyre-fl.gp"
 end=$(date +%s)
 echo "== city bus, vertical harmonic excitation at the front-left wheel, 0.5-30 Hz =="
-"$RC" summary "$OUT/b.nonlinear-10mm" "$OUT/b.linear-10mm" "$OUT/b.nonlinear-30mm" \
-    "$OUT/b.linear-30mm" --y 'wrms(driver)' --y 'wrms(roof)'
+# shellcheck disable=SC2086
+"$RC" summary $B --y 'wrms(driver)' --y 'wrms(roof)'
 echo
 echo "computed in $((end - start)) s; files in $OUT/:"
-echo "  branches  b.nonlinear-10mm b.linear-10mm b.nonlinear-30mm b.linear-30mm (and s., d.)"
-echo "  plots     driver-wrms.png driver-rms.png roof-wrms.png roof-rms.png"
+echo "  branches  b.nonlinear-10mm b.linear-10mm b.nonlinear-30mm b.linear-30mm b.period2-30mm (and s., d.)"
+echo "  plots     driver-wrms.png driver-rms.png roof-wrms.png roof-rms.png tyre-fl.png"

@@ -18,16 +18,22 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* ---- bus-full by hand: q = (z, roll, pitch, zfl, zfr, zrl, zrr) ---- */
+/* ---- bus-full by hand: q = (z, roll, pitch, zfl, zfr, zrl, zrr); each tyre with its
+ * lift-off table (scaled by the parameter liftoff) ---- */
 typedef struct corner {
     double x, y, k, cr, cj, crh, cjh, vk, w, kb, kr, mw, kt;
+    double s0, fl; /* lift-off table: the static compression and the force 0.1 m beyond it */
 } corner;
 
 static const corner kC[4] = {
-    {3.658, 0.80, 1.5e5, 13000, 5500, 6000, 2500, 0.3, 0.05, 1.5e6, 2.0e6, 350, 0.95e6},
-    {3.658, -0.80, 1.5e5, 13000, 5500, 6000, 2500, 0.3, 0.05, 1.5e6, 2.0e6, 350, 0.95e6},
-    {-2.242, 0.65, 2.5e5, 20800, 8800, 9600, 4000, 0.3, 0.05, 2.0e6, 2.5e6, 600, 1.9e6},
-    {-2.242, -0.65, 2.5e5, 20800, 8800, 9600, 4000, 0.3, 0.05, 2.0e6, 2.5e6, 600, 1.9e6}};
+    {3.658, 0.80, 1.5e5, 13000, 5500, 6000, 2500, 0.3, 0.05, 1.5e6, 2.0e6, 350, 0.95e6, 0.027149,
+     -95000},
+    {3.658, -0.80, 1.5e5, 13000, 5500, 6000, 2500, 0.3, 0.05, 1.5e6, 2.0e6, 350, 0.95e6, 0.027149,
+     -95000},
+    {-2.242, 0.65, 2.5e5, 20800, 8800, 9600, 4000, 0.3, 0.05, 2.0e6, 2.5e6, 600, 1.9e6, 0.022297,
+     -190000},
+    {-2.242, -0.65, 2.5e5, 20800, 8800, 9600, 4000, 0.3, 0.05, 2.0e6, 2.5e6, 600, 1.9e6, 0.022297,
+     -190000}};
 
 static inline double ramp(double x, double w, double *d)
 {
@@ -60,7 +66,7 @@ static void hand_rhs(double t, const double *u, const double *p, double *f, doub
 {
     const int n = 14;
     const double M = 12000, Ixx = 1.8e4, Iyy = 1.45e5, wst = 0.002;
-    double freq = p[0], A = p[1] * p[6], eps = p[2];
+    double freq = p[0], A = p[1] * p[7], eps = p[2], lift = p[5];
     const double *q = u, *v = u + 7;
     for (int i = 0; i < 7; i++)
         f[i] = v[i];
@@ -98,12 +104,15 @@ static void hand_rhs(double t, const double *u, const double *p, double *f, doub
                 J[7 + idx[a] + n * idx[bb]] -= Fs * g[a] * g[bb] / mass[a];
                 J[7 + idx[a] + n * (7 + idx[bb])] -= Fv * g[a] * g[bb] / mass[a];
             }
-        /* the wheel: +F from the suspension, the tyre */
+        /* the wheel: +F from the suspension, the tyre and its lift-off table (points s0 - 0.1,
+         * s0, s0 + 0.1 with forces 0, 0, fl: one rounded corner at s0, slope fl / 0.1 beyond) */
         double st = q[3 + c] - (c == 0 ? r : 0);
         (void)rd;
-        double Ft = k->kt * st;
+        double dl, m = k->fl / ((k->s0 + 0.1) - k->s0);
+        double Ft = k->kt * st + lift * m * ramp(st - k->s0, wst, &dl);
+        double Fts = k->kt + lift * m * dl;
         f[7 + 3 + c] = (F - Ft) / k->mw;
-        J[7 + 3 + c + n * (3 + c)] -= k->kt / k->mw;
+        J[7 + 3 + c + n * (3 + c)] -= Fts / k->mw;
     }
     f[7] = Fz / M;
     f[8] = Mx / Ixx;
@@ -130,10 +139,10 @@ int main(void)
     int n = rc_system_dim(sys), np = rc_system_npar(sys);
     double p[16], u[14], f1[14], f2[14], J1[196], J2[196];
     rc_system_get_pars(sys, p);
-    /* the hand-written function reads freq, amp, eps, ..., excitation at these indices */
-    if (n != 14 || np != 7 || rc_system_find_par(sys, "freq") != 0 ||
+    /* the hand-written function reads freq, amp, eps, liftoff, excitation at these indices */
+    if (n != 14 || np != 8 || rc_system_find_par(sys, "freq") != 0 ||
         rc_system_find_par(sys, "amp") != 1 || rc_system_find_par(sys, "eps") != 2 ||
-        rc_system_find_par(sys, "excitation") != 6) {
+        rc_system_find_par(sys, "liftoff") != 5 || rc_system_find_par(sys, "excitation") != 7) {
         fprintf(stderr, "bench_model: bus-full.ini changed; update the hand-written equations\n");
         return 1;
     }

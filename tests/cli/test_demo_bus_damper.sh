@@ -2,9 +2,9 @@
 # demos/bus-damper-degradation: the quick run of run.sh (frequency sweeps of bus-full.ini at
 # eps = 0.6 and 0.4, their folds and jumps, the plots) reproduces
 # demos/bus-damper-degradation/expected.txt within the tolerances stated there, and the
-# hysteresis threshold stored there is confirmed by two continuations in eps: just above the
-# cusp frequency the response folds twice (the upper fold just below the threshold), just
-# below it not at all.
+# hysteresis threshold stored there is confirmed by two continuations in eps: just inside the
+# fold region (on the side of the cusp frequency away from f_out) the response folds twice, the
+# upper fold just below the threshold; just outside it not at all.
 . "$(dirname "$0")/lib.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 DEMO=demos/bus-damper-degradation
@@ -13,7 +13,7 @@ EXP=$DEMO/expected.txt
 OUT="$TMP/out"
 if QUICK=1 RIDECONT_BIN="$RC" sh "$DEMO/run.sh" "$OUT" > "$TMP/run.log" 2>&1; then ok "run.sh (quick)"
 else notok "run.sh (quick)" "$(tail -3 "$TMP/run.log" | tr '\n' ';')"; fi
-for p in fr-driver fr-driver-body fr-travel; do
+for p in fr-driver fr-driver-body fr-driver-hop fr-travel; do
     f="$OUT/$p.png"
     sig=$(od -An -tx1 -N8 "$f" 2>/dev/null | tr -d ' \n')
     size=$(wc -c < "$f" 2>/dev/null || echo 0)
@@ -37,7 +37,8 @@ echo "$res" | grep -v '^checked' | sed 's/^ok /ok expected: /; s/^not ok /not ok
 set -- $(echo "$res" | grep '^checked')
 if [ "${3:-1}" -eq 0 ] && [ "${2:-0}" -ge 8 ]; then ok "expected.txt: $2 values"; else notok "expected.txt" "$2 within tolerance, $3 not"; fi
 
-# the threshold: continuation in eps from 0.7 to 0.5 at f* + 0.01 Hz and at f* - 0.02 Hz
+# the threshold: continuation in eps from 0.7 to 0.5 at 0.002 Hz from f* into the fold region
+# and at 0.02 Hz from f* out of it
 fs=$(awk '$1 == "threshold.f" { print $2 }' "$EXP")
 es=$(awk '$1 == "threshold.eps" { print $2 }' "$EXP")
 lp_eps() { # F: the eps values of the LP points of the continuation in eps at frequency F
@@ -46,14 +47,16 @@ lp_eps() { # F: the eps values of the LP points of the continuation in eps at fr
         > "$TMP/cusp.log" 2>&1 || echo "failed"
     awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$TMP/cusp/b.f$1" 2>/dev/null
 }
-above=$(awk -v f="$fs" 'BEGIN { printf "%.4f", f + 0.01 }')
-below=$(awk -v f="$fs" 'BEGIN { printf "%.4f", f - 0.02 }')
-la=$(lp_eps "$above")
-lb=$(lp_eps "$below")
+fo=$(awk '$1 == "threshold.f_out" { print $2 }' "$EXP")
+# the fold pair exists on the side of f* away from f_out (the fold curves' tilt decides which)
+inside=$(awk -v f="$fs" -v o="$fo" 'BEGIN { printf "%.4f", f + (o > f ? -0.002 : 0.002) }')
+outside=$(awk -v f="$fs" -v o="$fo" 'BEGIN { printf "%.4f", f + (o > f ? 0.02 : -0.02) }')
+la=$(lp_eps "$inside")
+lb=$(lp_eps "$outside")
 top=$(echo "$la" | sort -g | tail -1)
 if [ "$(echo "$la" | grep -c '^[0-9.e+-]*$')" -eq 2 ] &&
     awk -v t="$top" -v e="$es" 'BEGIN { exit !(t < e && t > e - 0.006) }'; then
-    ok "two folds in eps at $above Hz, the upper at $top (threshold $es)"
-else notok "two folds in eps at $above Hz" "LP at: $(echo $la) (threshold $es)"; fi
-[ -z "$lb" ] && ok "no fold in eps at $below Hz" || notok "no fold in eps at $below Hz" "LP at: $(echo $lb)"
+    ok "two folds in eps at $inside Hz, the upper at $top (threshold $es)"
+else notok "two folds in eps at $inside Hz" "LP at: $(echo $la) (threshold $es)"; fi
+[ -z "$lb" ] && ok "no fold in eps at $outside Hz" || notok "no fold in eps at $outside Hz" "LP at: $(echo $lb)"
 finish

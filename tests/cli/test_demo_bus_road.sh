@@ -10,7 +10,8 @@ INI=$DEMO/bus-road.ini
 FULL=constants/bus-full.ini
 
 # --- 1. every section shared with bus-full.ini is identical (keys and values, comments and
-#        layout aside); the documented differences are the only ones.
+#        layout aside); the documented differences are the only ones (the sections bus-road.ini
+#        replaces, and the key `to` of the tyres and their lift-off elements).
 norm() { # FILE: "section<TAB>key<TAB>value" per key, continuation lines joined
     awk '
         function flush() { if (key != "") { gsub(/[ \t]+/, " ", val); gsub(/ ?, ?/, ",", val); print sec "\t" key "\t" val }; key = "" }
@@ -38,7 +39,9 @@ drift_of() { # FILE: one line per difference from bus-full.ini outside the docum
                 split(k, p, SUBSEP)
                 if (p[1] in skip) continue
                 if (!(p[1] in rs)) { print "missing section " p[1]; continue }
-                if (p[1] ~ /^\[element tyre_/ && p[2] == "to") {
+                # the tyres and their lift-off elements end on the road (bus-full.ini: the
+                # front-left one on its excitation, the others on the ground)
+                if (p[1] ~ /^\[element (tyre|liftoff)_/ && p[2] == "to") {
                     if (r[k] != "road road") print p[1] " to = " r[k] " (expected road road)"
                     continue
                 }
@@ -58,12 +61,15 @@ else notok "bus-road.ini drifted from bus-full.ini" "$(echo "$drift" | head -5 |
 # the check itself catches a change: a copy with one altered damper coefficient, one with a
 # tyre left on the ground, one without a stop
 sed 's/^c_rebound = 20800 /c_rebound = 20801 /' "$INI" > "$TMP/a1.ini"
+sed 's/^forces = 0, 0, -190000 /forces = 0, 0, -180000 /' "$INI" > "$TMP/a4.ini"
 awk '/^\[element tyre_rr\]/ { t = 1 } t && /^to = / { print "to = ground"; t = 0; next } { print }' "$INI" > "$TMP/a2.ini"
 awk '/^\[element bump_fr\]/ { skip = 1; next } /^\[/ { skip = 0 } !skip { print }' "$INI" > "$TMP/a3.ini"
 case "$(drift_of "$TMP/a1.ini")" in *"[element damper_rl]: c_rebound = 20801"*) ok "drift check: a changed value" ;;
     *) notok "drift check: a changed value" "not seen" ;; esac
 case "$(drift_of "$TMP/a2.ini")" in *"[element tyre_rr] to = ground"*) ok "drift check: a tyre off the road" ;;
     *) notok "drift check: a tyre off the road" "not seen" ;; esac
+case "$(drift_of "$TMP/a4.ini")" in *"[element liftoff_r"*"]: forces = 0,0,-180000"*) ok "drift check: a changed lift-off table" ;;
+    *) notok "drift check: a changed lift-off table" "not seen" ;; esac
 case "$(drift_of "$TMP/a3.ini")" in *"missing section [element bump_fr]"*) ok "drift check: a missing section" ;;
     *) notok "drift check: a missing section" "not seen" ;; esac
 
