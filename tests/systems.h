@@ -243,4 +243,57 @@ static inline rc_system *sys_brusselator(double a, double b)
     return s;
 }
 
+/* ---- transcritical equilibrium u' = p u - u^2: branches u = 0 and u = p cross at p = 0 ---- */
+static int transc_rhs(double t, const double *u, const double *p, double *f, double *J,
+                      double *Jp, void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    f[0] = p[0] * u[0] - u[0] * u[0];
+    if (J)
+        J[0] = p[0] - 2 * u[0];
+    return 0;
+}
+static inline rc_system *sys_transcritical(double p0)
+{
+    rc_system *s = rc_system_create(1, 1);
+    rc_system_set_rhs(s, transc_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "p", p0);
+    return s;
+}
+
+/* ---- forced pitchfork u1' = p u1 - u1^3, u2' = -u2 + cos t: the orbits u1 = 0 and
+ * u1 = +-sqrt(p) (u2 = the forced response) meet at p = 0 ---- */
+static int pitch_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    f[0] = p[0] * u[0] - u[0] * u[0] * u[0];
+    f[1] = -u[1] + cos(t);
+    if (J) {
+        J[0] = p[0] - 3 * u[0] * u[0];
+        J[1] = 0;
+        J[2] = 0;
+        J[3] = -1;
+    }
+    return 0;
+}
+static int two_pi_period(const double *p, double *T, void *ctx)
+{
+    (void)p;
+    (void)ctx;
+    *T = 2 * M_PI;
+    return 0;
+}
+static inline rc_system *sys_forced_pitchfork(double p0)
+{
+    rc_system *s = rc_system_create(2, 1);
+    rc_system_set_rhs(s, pitch_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "p", p0);
+    rc_system_set_forcing_period(s, two_pi_period);
+    return s;
+}
+
 #endif

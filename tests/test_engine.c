@@ -385,6 +385,125 @@ static void test_hopf_and_switch(void **state)
     rc_system_free(s);
 }
 
+/* Continues the other branch from a BP point of r (its solution and direction); returns the
+ * status, the points in o. */
+static int switch_at_bp(const rc_system *s, const rec_point *bp, const char *const *kv,
+                        recorder *o)
+{
+    rc_cont *c = rc_cont_create(s);
+    set_keys(c, kv);
+    assert_int_equal(rc_cont_set_restart(c, bp->sol, RC_PT_BP), RC_OK);
+    assert_int_equal(rc_cont_set_restart_direction(c, bp->tan), RC_OK);
+    rc_cont_set_callback(c, rec_cb, o);
+    int st = rc_cont_run(c);
+    if (st != RC_DONE)
+        print_error("%s\n", rc_errmsg(c));
+    rc_cont_free(c);
+    return st;
+}
+
+/* Runs the branch of kv into r (solutions kept at labels): exactly one BP and no LP, the BP at
+ * p = 0 to 1e-9 (EPSS 1e-10 in arclength) with its direction; returns it. */
+static rec_point *one_bp_at_zero(const rc_system *s, const char *const *kv, recorder *r)
+{
+    r->keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, r, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(r, RC_PT_BP), 1);
+    assert_int_equal(rec_count(r, RC_PT_LP), 0);
+    rec_point *bp = rec_find(r, RC_PT_BP, 0);
+    assert_non_null(bp->tan);
+    assert_true(fabs(bp->par[0]) < 1e-9);
+    return bp;
+}
+
+/* every point of o on u = p (to 1e-10); the last at p_end (1e-12) with stability `stable` */
+static void assert_diagonal_branch(const recorder *o, double p_end, int stable)
+{
+    assert_true(o->n > 5);
+    for (int i = 0; i < o->n; i++)
+        assert_true(fabs(o->p[i].sol->u[0] - o->p[i].par[0]) < 1e-10);
+    assert_rel(o->p[o->n - 1].par[0], p_end, 1e-12);
+    assert_int_equal(o->p[o->n - 1].stable, stable);
+}
+
+/* Transcritical bifurcation of equilibria, u' = p u - u^2: the branch u = 0 has a BP at
+ * p = 0, and switching there follows u = p, stable for p > 0. */
+static void test_bp_switch_equilibrium(void **state)
+{
+    (void)state;
+    rc_system *s = sys_transcritical(-1.0);
+    const char *const kv[] = {"parameter=p", "STOP=1", "DSMAX=0.1", "EPSS=1e-10", NULL};
+    recorder r = {0};
+    rec_point *bp = one_bp_at_zero(s, kv, &r);
+    const char *const kv2[] = {"parameter=p", "STOP=-1,1", "DSMAX=0.1", "NMX=100", NULL};
+    recorder o = {0};
+    o.keep_sols = 2;
+    assert_int_equal(switch_at_bp(s, bp, kv2, &o), RC_DONE);
+    /* on u = p up to the STOP p = 1, stable there */
+    assert_diagonal_branch(&o, 1.0, 1);
+    /* with DS < 0 the other half of the new branch (u = p < 0, unstable) */
+    const char *const kv3[] = {"parameter=p", "STOP=-1,1", "DSMAX=0.1", "NMX=100", "DS=-0.01",
+                               NULL};
+    recorder o2 = {0};
+    o2.keep_sols = 2;
+    assert_int_equal(switch_at_bp(s, bp, kv3, &o2), RC_DONE);
+    assert_diagonal_branch(&o2, -1.0, 0);
+    rec_free(&o);
+    rec_free(&o2);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* Pitchfork of forced orbits, u1' = p u1 - u1^3, u2' = -u2 + cos t (period 2 pi): the orbit
+ * u1 = 0 loses stability at a BP at p = 0 (multiplier exp(2 pi p) through 1); switching there
+ * follows u1 = sqrt(p), stable (multiplier exp(-4 pi p)). */
+static void test_bp_switch_forced(void **state)
+{
+    (void)state;
+    rc_system *s = sys_forced_pitchfork(-0.5);
+    const char *const kv[] = {"parameter=p", "STOP=0.5", "DSMAX=0.05", "EPSS=1e-10", "NTST=20",
+                              NULL};
+    recorder r = {0};
+    rec_point *bp = one_bp_at_zero(s, kv, &r);
+    assert_int_equal(r.p[0].stable, 1);
+    assert_int_equal(r.p[r.n - 1].stable, 0);
+    const char *const kv2[] = {"parameter=p", "STOP=0.5", "DSMAX=0.05", "NMX=200", "NTST=20",
+                               NULL};
+    recorder o = {0};
+    o.keep_sols = 2;
+    assert_int_equal(switch_at_bp(s, bp, kv2, &o), RC_DONE);
+    assert_true(o.n > 5);
+    /* u1 is the constant sqrt(p) at every row of every orbit past the start (1e-9); u2 the
+     * forced response (cos t + sin t) / 2 */
+    for (int i = 1; i < o.n; i++) {
+        const rc_sol *q = o.p[i].sol;
+        double p = o.p[i].par[0];
+        assert_true(p > 0);
+        for (int k = 0; k < rc_sol_rows(q); k++) {
+            double t = 2 * M_PI * rc_sol_tau(q, k);
+            assert_true(fabs(q->u[2 * k] - sqrt(p)) < 1e-9);
+            assert_true(fabs(q->u[2 * k + 1] - 0.5 * (cos(t) + sin(t))) < 1e-7);
+        }
+        assert_int_equal(o.p[i].stable, 1);
+        /* the multiplier of u1: exp(-4 pi p) (1e-7) */
+        double m = fabs(o.p[i].mr[0] - exp(-4 * M_PI * p)) < fabs(o.p[i].mr[1] - exp(-4 * M_PI * p))
+                       ? o.p[i].mr[0]
+                       : o.p[i].mr[1];
+        assert_rel(m, exp(-4 * M_PI * p), 1e-7);
+    }
+    assert_rel(o.p[o.n - 1].par[0], 0.5, 1e-12);
+    /* without the direction the switch is refused with a clear message */
+    rc_cont *c = rc_cont_create(s);
+    set_keys(c, kv2);
+    assert_int_equal(rc_cont_set_restart(c, bp->sol, RC_PT_BP), RC_OK);
+    assert_true(rc_cont_run(c) != RC_DONE);
+    assert_non_null(strstr(rc_errmsg(c), "direction"));
+    rc_cont_free(c);
+    rec_free(&o);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* Restarting from a labelled point reproduces the branch (here: the second fold). */
 static void test_restart_reproduces(void **state)
 {
@@ -713,6 +832,8 @@ int main(void)
         cmocka_unit_test(test_mathieu_damped),
         cmocka_unit_test(test_order_of_accuracy),
         cmocka_unit_test(test_hopf_and_switch),
+        cmocka_unit_test(test_bp_switch_equilibrium),
+        cmocka_unit_test(test_bp_switch_forced),
         cmocka_unit_test(test_restart_reproduces),
         cmocka_unit_test(test_two_continuations),
         cmocka_unit_test(test_adaptive_ntst),

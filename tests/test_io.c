@@ -98,7 +98,7 @@ static void test_branch_and_solutions(void **state)
     /* a solution read back restarts exactly: the first point of the restart is that point */
     rc_sol *sol = NULL;
     int type = -1, br = 0;
-    assert_int_equal(rc_io_read_solution(s, 2, &sol, &type, &br, sys, &e), 0);
+    assert_int_equal(rc_io_read_solution(s, 2, &sol, NULL, &type, &br, sys, &e), 0);
     assert_int_equal(type, RC_PT_UZ);
     assert_int_equal(br, 1);
     assert_rel(sol->par[OMEGA], 1.5, 1e-15);
@@ -206,7 +206,7 @@ static void test_bad_solution_files(void **state)
         rc_sol *sol = NULL;
         int type = 0;
         rc_error e;
-        assert_true(rc_io_read_solution(p, 1, &sol, &type, NULL, sys, &e) != 0);
+        assert_true(rc_io_read_solution(p, 1, &sol, NULL, &type, NULL, sys, &e) != 0);
         assert_null(sol);
         if (!strstr(e.msg, cases[i][1]))
             print_error("got '%s', want '%s'\n", e.msg, cases[i][1]);
@@ -215,7 +215,7 @@ static void test_bad_solution_files(void **state)
     rc_error e;
     rc_sol *sol = NULL;
     int type;
-    assert_int_equal(rc_io_read_solution(p, 7, &sol, &type, NULL, sys, &e), RC_ERR_NOTFOUND);
+    assert_int_equal(rc_io_read_solution(p, 7, &sol, NULL, &type, NULL, sys, &e), RC_ERR_NOTFOUND);
     rc_system_free(sys);
 }
 

@@ -416,7 +416,7 @@ static int setup_run(void **state)
     int type = 0, br = 0;
     rc_error e;
     snprintf(a, sizeof a, "%s/s.two", dir);
-    if (st == RC_DONE && rc_io_read_solution(a, 5, &sol, &type, &br, sys, &e))
+    if (st == RC_DONE && rc_io_read_solution(a, 5, &sol, NULL, &type, &br, sys, &e))
         st = -1;
     if (st == RC_DONE) {
         rc_cont *c2 = rc_cont_create(sys);

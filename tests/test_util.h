@@ -40,7 +40,7 @@ typedef struct rec_point {
     int nmult;
     double mon[32];
     int nmon;
-    rc_sol *sol;
+    rc_sol *sol, *tan; /* kept with keep_sols: the solution and the branch direction */
 } rec_point;
 
 typedef struct recorder {
@@ -76,15 +76,19 @@ static inline int rec_cb(const rc_point *p, void *ctx)
     q->nmon = p->nmon < 32 ? p->nmon : 32;
     for (int i = 0; i < q->nmon; i++)
         q->mon[i] = p->mon[i];
-    if (r->keep_sols == 2 || (r->keep_sols && p->label > 0))
+    if (r->keep_sols == 2 || (r->keep_sols && p->label > 0)) {
         q->sol = rc_sol_copy(p->sol);
+        q->tan = rc_sol_copy(p->tangent);
+    }
     return 0;
 }
 
 static inline void rec_free(recorder *r)
 {
-    for (int i = 0; i < r->n; i++)
+    for (int i = 0; i < r->n; i++) {
         rc_sol_free(r->p[i].sol);
+        rc_sol_free(r->p[i].tan);
+    }
     free(r->p);
     memset(r, 0, sizeof *r);
 }

@@ -232,7 +232,7 @@ int rc_cli_run(int argc, char **argv)
     rc_system *sys = rc_model_system(model);
     rc_cont *c = rc_cont_create(sys);
     run_ctx *r = rc_calloc(1, sizeof *r);
-    rc_sol *rsol = NULL;
+    rc_sol *rsol = NULL, *rtan = NULL;
     if (!c || !r) {
         rc_cli_error("out of memory");
         code = RC_EXIT_FAIL;
@@ -260,12 +260,12 @@ int rc_cli_run(int argc, char **argv)
         else
             snprintf(spath, sizeof spath, "%s/s.%s", dir, name);
         int type = 0, br = 0;
-        if (rc_io_read_solution(spath, restart, &rsol, &type, &br, sys, &err)) {
+        if (rc_io_read_solution(spath, restart, &rsol, &rtan, &type, &br, sys, &err)) {
             rc_cli_error("--restart %d: %s", restart, err.msg);
             code = RC_EXIT_INPUT;
             goto out;
         }
-        if (rc_cont_set_restart(c, rsol, type)) {
+        if (rc_cont_set_restart(c, rsol, type) || rc_cont_set_restart_direction(c, rtan)) {
             rc_cli_error("--restart %d: %s", restart, rc_errmsg(c));
             code = RC_EXIT_INPUT;
             goto out;
@@ -310,6 +310,7 @@ out:
     rc_output_close(r ? r->out : NULL);
     free(r);
     rc_sol_free(rsol);
+    rc_sol_free(rtan);
     rc_cont_free(c);
     rc_model_free(model);
     rc_conf_free(conf);

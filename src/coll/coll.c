@@ -804,6 +804,30 @@ int rc_coll_solve_border(rc_coll *c, const double *brhs, double *dX)
     return st;
 }
 
+/* a fixed pseudo-random sequence in [-1, 1) (a 64-bit LCG): reproducible runs */
+static double lcg_next(unsigned long long *x)
+{
+    *x = *x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*x >> 11) / 4503599627370496.0 - 1.0;
+}
+
+int rc_coll_solve_random(rc_coll *c, double *dX)
+{
+    if (!c->have_factor)
+        return RC_ERR(&c->err, RC_ERR_STATE, "no factorization to solve with");
+    unsigned long long x = 0x2545F4914F6CDD1DULL;
+    /* the residual buffers as scratch: the residual is re-evaluated before any other use */
+    double *G = is_orbit(c) ? c->G : c->Fv, *C = is_orbit(c) ? c->C : NULL;
+    size_t ng = is_orbit(c) ? (size_t)c->ntst * c->s * c->n : (size_t)c->n;
+    for (size_t i = 0; i < ng; i++)
+        G[i] = lcg_next(&x);
+    for (size_t i = 0; C && i < (size_t)c->ntst * c->n; i++)
+        C[i] = lcg_next(&x);
+    for (int i = 0; i < c->nq; i++)
+        c->bres[i] = lcg_next(&x);
+    return solve_with(c, G, C, c->bres, dX);
+}
+
 const double *rc_coll_transfer(const rc_coll *c)
 {
     return (is_orbit(c) && c->have_factor) ? c->Phi : NULL;
@@ -917,6 +941,22 @@ int rc_coll_to_sol(rc_coll *c, const double *X, rc_sol *s)
     return RC_OK;
 }
 
+int rc_coll_tangent_to_sol(rc_coll *c, const double *dX, rc_sol *s)
+{
+    int st = check_shape(c, s);
+    if (st || (st = rc_coll_vec_to_sol(c, dX, s)))
+        return st;
+    const double *q = qof(c, dX);
+    int off = qpar_offset(c);
+    memset(s->par, 0, sizeof(double) * (size_t)s->npar);
+    for (int k = 0; k < c->nfree; k++)
+        s->par[c->ifree[k]] = q[off + k];
+    s->kind = c->kind;
+    s->mult = c->mult;
+    s->period = c->kind == RC_PROBLEM_AUTONOMOUS ? q[0] : 0;
+    return RC_OK;
+}
+
 static void rows_to_vec(rc_coll *c, const rc_sol *s, double *dX)
 {
     int n = c->n, sc = c->s;
@@ -950,18 +990,27 @@ int rc_coll_vec_from_sol(rc_coll *c, const rc_sol *s, double *dX)
     return RC_OK;
 }
 
-int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X)
+int rc_coll_tangent_from_sol(rc_coll *c, const rc_sol *s, double *dX)
 {
     int st = check_shape(c, s);
     if (st)
         return st;
-    rows_to_vec(c, s, X);
-    double *q = qof(c, X);
+    rows_to_vec(c, s, dX);
+    double *q = qof(c, dX);
     int off = qpar_offset(c);
     if (c->kind == RC_PROBLEM_AUTONOMOUS)
         q[0] = s->period;
     for (int k = 0; k < c->nfree; k++)
         q[off + k] = s->par[c->ifree[k]];
+    return RC_OK;
+}
+
+int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X)
+{
+    /* the same layout as a tangent; a solution also sets the fixed parameters */
+    int st = rc_coll_tangent_from_sol(c, s, X);
+    if (st)
+        return st;
     memcpy(c->par, s->par, sizeof(double) * (size_t)c->npar);
     return RC_OK;
 }

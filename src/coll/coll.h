@@ -156,6 +156,13 @@ int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X);
 int rc_coll_vec_to_sol(rc_coll *c, const double *dX, rc_sol *s);
 int rc_coll_vec_from_sol(rc_coll *c, const rc_sol *s, double *dX);
 
+/* A direction vector dX (a branch tangent) as a solution-shaped rc_sol: the u-part as rows,
+ * par the tangent's parameter components (0 for the fixed parameters), period its period
+ * component (autonomous orbits; 0 otherwise); and back (rows interpolated onto this mesh).
+ * s must have this engine's n and npar. */
+int rc_coll_tangent_to_sol(rc_coll *c, const double *dX, rc_sol *s);
+int rc_coll_tangent_from_sol(rc_coll *c, const rc_sol *s, double *dX);
+
 /* u(tau) of X (for orbits; equilibria return u). */
 void rc_coll_eval_u(const rc_coll *c, const double *X, double tau, double *u);
 
@@ -165,6 +172,11 @@ void rc_coll_eval_u(const rc_coll *c, const double *X, double tau, double *u);
  * max_j h_j^(NCOL+1) |u^(NCOL+1)|_j / (NCOL+1)!, relative to 1 + max|u|. */
 int rc_coll_adapted_mesh(rc_coll *c, const double *X, int ntst_new, double *mesh_new,
                          double *err_est);
+
+/* Solves J dX = -b with the last factorization for a fixed pseudo-random b (the same in every
+ * run): near a singular J, a branch point, dX is dominated by the null vector of J (one step
+ * of inverse iteration). Overwrites the stored residual (re-evaluate before other solves). */
+int rc_coll_solve_random(rc_coll *c, double *dX);
 
 /* Null vector of the linearized orbit problem with the antiperiodic closure dU_N = -dU_0
  * (the Floquet mode of a multiplier -1), as a direction vector dX with dq = 0, normalized to

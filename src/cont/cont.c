@@ -88,7 +88,8 @@ static void free_engine(rc_cont *c)
     free(c->Xprev);
     c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->bw = c->dX = c->Xprev = NULL;
     rc_sol_free(c->sol);
-    c->sol = NULL;
+    rc_sol_free(c->tan);
+    c->sol = c->tan = NULL;
     free(c->eigwork);
     c->eigwork = NULL;
 }
@@ -100,6 +101,7 @@ void rc_cont_free(rc_cont *c)
     free_engine(c);
     rc_monitor_free(c->mon);
     rc_sol_free(c->restart);
+    rc_sol_free(c->restart_tan);
     free(c->thq);
     free(c->monv);
     free(c->par);
@@ -154,9 +156,28 @@ int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type)
                       "parameters expected)",
                       c->n, c->npar);
     rc_sol_free(c->restart);
+    rc_sol_free(c->restart_tan); /* a direction belongs to the solution it came with */
+    c->restart_tan = NULL;
     c->restart = rc_sol_copy(sol);
     c->restart_type = type;
     return c->restart ? RC_OK : RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+}
+
+int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    if (tangent && (!c->restart || tangent->n != c->n || tangent->npar != c->npar ||
+                    tangent->kind != c->restart->kind || tangent->ntst != c->restart->ntst ||
+                    tangent->ncol != c->restart->ncol))
+        return RC_ERR(&c->err, RC_ERR_ARG,
+                      "the restart direction does not match the restart solution (set that "
+                      "first)");
+    rc_sol_free(c->restart_tan);
+    c->restart_tan = NULL;
+    if (tangent && !(c->restart_tan = rc_sol_copy(tangent)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    return RC_OK;
 }
 
 int rc_cont_monitor_count(const rc_cont *c) { return c ? rc_monitor_count(c->mon) : 0; }
@@ -213,9 +234,10 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->Kref = rc_calloc((size_t)nst, sizeof(double));
     c->bw = rc_calloc((size_t)nst + (size_t)nq + 1, sizeof(double));
     c->sol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
+    c->tan = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
     if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->Yb || !c->Yd || !c->wst || !c->Kref ||
-        !c->bw || !c->sol || rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||
+        !c->bw || !c->sol || !c->tan || rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||
         rc_state_alloc(c, &c->loc))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     rc_coll_stage_weights(c->coll, c->wst);

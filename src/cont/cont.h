@@ -32,7 +32,7 @@
  *   MESH_TOL (0) adaptive NTST against this error estimate (0 = off); NTST_MAX (1000)
  *   period     starting guess of the period of an autonomous orbit
  *   branch (1) branch number written to the BR column
- *   switch (auto) branch switching at the restart point: auto|none|hopf|pd
+ *   switch (auto) branch switching at the restart point: auto|none|hopf|pd|bp
  */
 #ifndef RC_CONT_H
 #define RC_CONT_H
@@ -88,6 +88,8 @@ typedef struct rc_point {
     int ntst, ncol;
     const char *reason;        /* MX: why the branch ended; other points: a note or "" */
     const rc_sol *sol;         /* the solution */
+    const rc_sol *tangent;     /* the branch direction there, shaped as a solution (rows: du,
+                                  par: the continued parameter's component, period: dT) */
 } rc_point;
 
 /* Called for each point in branch order. Return 0 to go on, non-zero to stop the run (the
@@ -112,6 +114,9 @@ int rc_cont_set_callback(rc_cont *c, rc_point_fn fn, void *ctx);
 /* Start from a stored solution (copied) instead of computing the first point; `type` is its
  * point type (an HB or PD point enables branch switching). */
 int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type);
+/* The branch direction at the restart point (rc_point.tangent, or the tangent block of an
+ * s-file), after rc_cont_set_restart; a BP restart needs it to switch branches. NULL clears. */
+int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent);
 
 /* Computes (or loads) the first point and reports it. RC_OK, or an error (no branch). */
 int rc_cont_start(rc_cont *c);

@@ -33,7 +33,7 @@ typedef struct rc_cont_opts {
     int ntst_max;
     double period;
     int branch;
-    int sw;          /* 0 auto, 1 none, 2 hopf, 3 pd */
+    int sw;          /* 0 auto, 1 none, 2 hopf, 3 pd, 4 bp */
     int ntst_set;
 } rc_cont_opts;
 
@@ -58,7 +58,7 @@ struct rc_cont {
     rc_cont_opts o;
     rc_point_fn cb;
     void *cb_ctx;
-    rc_sol *restart;
+    rc_sol *restart, *restart_tan; /* restart point and its branch direction (may be NULL) */
     int restart_type;
     /* resolved at start */
     int kind, icp, n, npar, ntf;
@@ -75,7 +75,7 @@ struct rc_cont {
     int have_prev;
     int border_fixed, border_changed; /* border row kind, for the chord corrector */
     int old_good, old_retry;          /* does the last point's factorization contract well? */
-    rc_sol *sol;
+    rc_sol *sol, *tan;        /* the reported point's solution and tangent */
     double ds, arclength;
     int pt, label, steps, since_adapt, started, done, first_step_ref;
     char reason[512];

@@ -303,13 +303,13 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
         return RC_OK;
     }
     if (IS("switch")) {
-        static const char *const words[] = {"auto", "none", "hopf", "pd", NULL};
+        static const char *const words[] = {"auto", "none", "hopf", "pd", "bp", NULL};
         for (int i = 0; words[i]; i++)
             if (!rc_strcasecmp(v, words[i])) {
                 o->sw = i;
                 return RC_OK;
             }
-        return RC_ERR(err, RC_ERR_CONFIG, "switch: '%s' is not one of auto, none, hopf, pd", v);
+        return RC_ERR(err, RC_ERR_CONFIG, "switch: '%s' is not one of auto, none, hopf, pd, bp", v);
     }
 #undef IS
     return RC_ERR(err, RC_ERR_CONFIG, "'%s' is neither a run key nor a parameter", key);

@@ -449,6 +449,64 @@ out:
     return st;
 }
 
+/* The other branch through a branch point (AUTO's ISW = -1). At a BP the Jacobian F_X of the
+ * discretized problem has a two-dimensional null space: the old branch's direction t1 and one
+ * more. Bordered by t1, the matrix is singular, and one solve with a fixed pseudo-random
+ * right-hand side (a step of inverse iteration) gives its null vector: the direction in that
+ * null space orthogonal to t1 in the continuation's inner product. The new branch starts from
+ * the BP along it (the sign: its largest entry positive; DS < 0 goes the other way). */
+static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
+{
+    int st;
+    if (c->kind == RC_PROBLEM_AUTONOMOUS)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "branch switching at a BP is for forced orbits and equilibria");
+    if (!t)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "switching at a branch point needs the old branch's direction, which this "
+                      "restart solution does not carry (an s-file of an older version): "
+                      "recompute the branch, or restart with switch = none");
+    for (int k = 0; k < c->npar; k++)
+        if (k != c->icp && t->par[k] != 0)
+            return RC_ERR(&c->err, RC_ERR_CONFIG,
+                          "switching at a branch point continues in the parameter of the old "
+                          "branch (%s)",
+                          rc_system_par_name(c->sys, k));
+    if ((st = rc_cont_engine(c, r->ntst, r->ncol, r->mult)))
+        return st;
+    double *X = c->cur.X, *t1 = c->dira, *phi = c->dX;
+    if (r->ntst)
+        rc_coll_set_mesh(c->coll, r->mesh);
+    if (rc_coll_from_sol(c->coll, r, X) || rc_coll_tangent_from_sol(c->coll, t, t1))
+        return rc_error_copy(&c->err, (const rc_error *)c->coll);
+    rc_cont_normalize(c, t1);
+    if (!(rc_cont_dot(c, t1, t1) > 0))
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "the stored branch direction is zero");
+    rc_cont_border_arclength(c, X, t1, 0.0);
+    if ((st = rc_coll_eval(c->coll, X, 1)) || (st = rc_coll_solve_random(c->coll, phi))) {
+        rc_error_copy(&c->err, (const rc_error *)c->coll);
+        rc_error_prefix(&c->err, "branch switching at a BP: ");
+        return st < 0 ? st : RC_ERR_CONVERGENCE;
+    }
+    double a = rc_cont_dot(c, phi, t1), big = 0;
+    for (int i = 0; i < c->nX; i++)
+        phi[i] -= a * t1[i];
+    rc_cont_normalize(c, phi);
+    for (int i = 0; i < c->nX; i++)
+        if (fabs(phi[i]) > fabs(big))
+            big = phi[i];
+    if (!isfinite(big) || big == 0)
+        return RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+                      "branch switching at a BP: no second direction (is the point a BP?)");
+    /* multipliers and the rest at the BP, from this factorization; then the new direction */
+    if ((st = rc_cont_finalize(c, &c->cur)))
+        return st < 0 ? st : RC_ERR_CONVERGENCE;
+    for (int i = 0; i < c->nX; i++)
+        c->cur.Xdot[i] = big > 0 ? phi[i] : -phi[i];
+    c->border_changed = 1; /* the chord must not reuse the singular factorization */
+    return 0;
+}
+
 /* Test-function values at a switching start: only those that follow from the multipliers. */
 static void switch_tests(rc_cont *c)
 {
@@ -507,10 +565,22 @@ int rc_cont_first_point(rc_cont *c)
         c->cur.iters = 0;
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
     }
-    if (sw == 2 || sw == 3)
-        return RC_ERR(&c->err, RC_ERR_CONFIG,
-                      "switch = %s needs a restart from an %s point", sw == 2 ? "hopf" : "pd",
-                      sw == 2 ? "HB point of an equilibrium branch" : "PD point");
+    if (r && r->kind == c->kind && c->kind != RC_PROBLEM_AUTONOMOUS &&
+        ((c->restart_type == RC_PT_BP && sw == 0) || sw == 4)) {
+        if ((st = bp_start(c, r, c->restart_tan)))
+            return st;
+        switch_tests(c);
+        c->cur.iters = 0;
+        c->cur.s = 0;
+        return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a branch point");
+    }
+    if (sw >= 2) {
+        static const char *const what[] = {"", "", "hopf", "pd", "bp"};
+        static const char *const from[] = {"", "", "an HB point of an equilibrium branch",
+                                           "a PD point", "a BP point (forced orbits, equilibria)"};
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "switch = %s needs a restart from %s", what[sw],
+                      from[sw]);
+    }
     if (r && r->kind != c->kind)
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "cannot start a%s %s branch from a%s %s solution", "n",

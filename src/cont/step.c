@@ -19,6 +19,8 @@ static int values_finite(const rc_cont *c, const rc_point *p)
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
 {
     int st = rc_coll_to_sol(c->coll, S->X, c->sol);
+    if (!st)
+        st = rc_coll_tangent_to_sol(c->coll, S->Xdot, c->tan);
     if (st)
         return rc_error_copy(&c->err, (const rc_error *)c->coll);
     st = rc_monitor_eval_sol(c->mon, c->sol, c->monv, &c->l2);
@@ -51,6 +53,7 @@ int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
     p.ncol = rc_coll_ncol(c->coll);
     p.reason = reason ? reason : "";
     p.sol = c->sol;
+    p.tangent = c->tan;
     if (!values_finite(c, &p)) {
         RC_ERR(&c->err, RC_ERR_NAN, "a value of the point is not finite; it is not written");
         return 1;
@@ -144,7 +147,9 @@ static int locate_in(rc_cont *c, int k, double sa, double fa, double sb, double 
         double v = i < c->o.nuzr ? c->o.uzr[i].value : c->o.stop[i - c->o.nuzr].value;
         ftol = 1e-12 * (1 + fabs(v));
     }
-    for (int it = 0; it < c->o.itmx; it++) {
+    /* bisection halves the bracket per iteration: enough of them to reach EPSS */
+    int itmax = sign_only ? (c->o.itmx > 64 ? c->o.itmx : 64) : c->o.itmx;
+    for (int it = 0; it < itmax; it++) {
         if (sign_only)
             s = 0.5 * (sa + sb);
         else {

@@ -262,6 +262,15 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
     fprintf(f, "\n#@ mesh");
     for (int j = 0; j <= s->ntst; j++)
         fprintf(f, " %.17g", s->mesh[j]);
+    /* the branch direction (a BP restart switches branches with it) */
+    const rc_sol *tg = p->tangent;
+    if (tg && (tg->ntst != s->ntst || tg->ncol != s->ncol || tg->n != s->n))
+        tg = NULL;
+    if (tg) {
+        fprintf(f, "\n#@ tangent period=%.17g", tg->period);
+        for (int k = 0; k < tg->npar; k++)
+            fprintf(f, " %s=%.17g", rc_system_par_name(sys, k), tg->par[k]);
+    }
     /* the outputs at each row, when they can all be evaluated, follow the states */
     int nout = rc_system_nout(sys), with_out = 1;
     double *y = o->ybuf;
@@ -271,13 +280,21 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
                                    s->par, y, &e))
             with_out = 0;
     fprintf(f, "\n#@ columns tau=1 states=2-%d", s->n + 1);
+    int tcol = s->n + 2 + (with_out ? nout : 0);
     if (with_out)
         fprintf(f, " outputs=%d-%d", s->n + 2, s->n + 1 + nout);
+    if (tg)
+        fprintf(f, " tangent=%d-%d", tcol, tcol + s->n - 1);
     fprintf(f, " time=tau*period\n# %22s", "tau");
     for (int i = 0; i < s->n; i++)
         fprintf(f, " %24s", rc_system_state_name(sys, i));
     for (int i = 0; with_out && i < nout; i++)
         fprintf(f, " %24s", rc_system_output_name(sys, i));
+    for (int i = 0; tg && i < s->n; i++) {
+        char h[80];
+        snprintf(h, sizeof h, "d(%s)", rc_system_state_name(sys, i));
+        fprintf(f, " %24s", h);
+    }
     fprintf(f, "\n");
     for (int r = 0; r < rc_sol_rows(s); r++) {
         const double *u = s->u + (size_t)r * s->n;
@@ -288,6 +305,8 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
         if (with_out && !rc_system_eval_outputs(sys, s->period * tau, u, s->par, y, &e))
             for (int i = 0; i < nout; i++)
                 fprintf(f, " %24.17e", y[i]);
+        for (int i = 0; tg && i < s->n; i++)
+            fprintf(f, " %24.17e", tg->u[(size_t)r * s->n + i]);
         fprintf(f, "\n");
     }
     fprintf(f, "\n\n");
@@ -431,10 +450,42 @@ static int parse_doubles(reader *r, const char *text, double *out, int count, rc
     return parse_doubles_(r, text, out, count, 1, err);
 }
 
-int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, int *branch,
-                        const rc_system *sys, rc_error *err)
+/* npar "name=value" pairs of a header line into par (by the system's names, else in order) */
+static int parse_pars(reader *r, const char *p, double *par, int npar, const rc_system *sys,
+                      rc_error *err)
+{
+    for (int k = 0; k < npar; k++) {
+        while (isspace((unsigned char)*p))
+            p++;
+        const char *eq = strchr(p, '=');
+        if (!eq)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected name=value", r->path, r->lineno);
+        char name[128];
+        size_t nl = (size_t)(eq - p) < sizeof name ? (size_t)(eq - p) : sizeof name - 1;
+        memcpy(name, p, nl);
+        name[nl] = '\0';
+        char *end;
+        double v = strtod(eq + 1, &end);
+        if (end == eq + 1 || !isfinite(v))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: bad value of %s", r->path, r->lineno,
+                          name);
+        int ip = sys ? rc_system_find_par(sys, name) : k;
+        if (ip < 0)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: '%s' is not a parameter of the model",
+                          r->path, r->lineno, name);
+        par[ip] = v;
+        p = end;
+    }
+    return 0;
+}
+
+int rc_io_read_solution(const char *path, int label, rc_sol **out, rc_sol **tangent,
+                        int *type, int *branch, const rc_system *sys, rc_error *err)
 {
     *out = NULL;
+    if (tangent)
+        *tangent = NULL;
+    rc_sol *tg = NULL;
     FILE *f = fopen(path, "r");
     if (!f)
         return RC_ERR(err, RC_ERR_IO, "cannot open %s: %s", path, strerror(errno));
@@ -498,36 +549,7 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
             st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected the '#@ par' line", path, r.lineno);
             break;
         }
-        const char *p = r.line + 6;
-        st = 0;
-        for (int k = 0; k < npar && !st; k++) {
-            while (isspace((unsigned char)*p))
-                p++;
-            const char *eq = strchr(p, '=');
-            if (!eq) {
-                st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected name=value", path, r.lineno);
-                break;
-            }
-            char name[128];
-            size_t nl = (size_t)(eq - p) < sizeof name ? (size_t)(eq - p) : sizeof name - 1;
-            memcpy(name, p, nl);
-            name[nl] = '\0';
-            char *end;
-            double v = strtod(eq + 1, &end);
-            if (end == eq + 1 || !isfinite(v)) {
-                st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: bad value of %s", path, r.lineno, name);
-                break;
-            }
-            int ip = sys ? rc_system_find_par(sys, name) : k;
-            if (ip < 0) {
-                st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: '%s' is not a parameter of the model",
-                            path, r.lineno, name);
-                break;
-            }
-            s->par[ip] = v;
-            p = end;
-        }
-        if (st)
+        if ((st = parse_pars(&r, r.line + 6, s->par, npar, sys, err)))
             break;
         if (!next_line(&r) || strncmp(r.line, "#@ mesh", 7)) {
             st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected the '#@ mesh' line", path,
@@ -546,21 +568,58 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
             if (st)
                 break;
         }
-        double *row = malloc(sizeof(double) * (size_t)(n + 1));
-        if (!row) {
-            st = RC_ERR(err, RC_ERR_NOMEM, "out of memory");
-            break;
-        }
+        int tcol = 0, width = n + 1; /* tcol: first tangent column (1-based), 0 = none */
         int rows = rc_sol_rows(s), got = 0;
+        double *row = NULL;
         while (got < rows && next_line(&r)) {
+            if (!strncmp(r.line, "#@ tangent", 10) && tangent) {
+                char tb[64];
+                if (!tg && !(tg = rc_sol_create(kind, n, npar, ntst, ncol))) {
+                    st = RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+                    break;
+                }
+                const char *q = r.line + 10;
+                if (!field(r.line, "period", tb, sizeof tb) || !(q = strstr(q, "period="))) {
+                    st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: expected 'period=' in the tangent "
+                                                    "line", path, r.lineno);
+                    break;
+                }
+                tg->period = strtod(tb, NULL);
+                tg->mult = mult;
+                memcpy(tg->mesh, s->mesh, sizeof(double) * (size_t)(ntst + 1));
+                if ((st = parse_pars(&r, q + 7 + strlen(tb), tg->par, npar, sys, err)))
+                    break;
+                continue;
+            }
+            if (!strncmp(r.line, "#@ columns", 10)) {
+                char cb[32];
+                int a = 0, b = 0;
+                if (field(r.line, "tangent", cb, sizeof cb) && sscanf(cb, "%d-%d", &a, &b) == 2 &&
+                    b - a + 1 == n && a > n + 1) {
+                    tcol = a;
+                    width = b;
+                }
+                continue;
+            }
             if (r.line[0] == '#')
                 continue;
-            if ((st = parse_doubles_(&r, r.line, row, n + 1, 0, err)))
+            if (!row && !(row = malloc(sizeof(double) * (size_t)width))) {
+                st = RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+                break;
+            }
+            int want = (tg && tcol) ? width : n + 1;
+            if ((st = parse_doubles_(&r, r.line, row, want, 0, err)))
                 break;
             memcpy(s->u + (size_t)got * n, row + 1, sizeof(double) * (size_t)n);
+            if (tg && tcol)
+                memcpy(tg->u + (size_t)got * n, row + tcol - 1, sizeof(double) * (size_t)n);
             got++;
         }
         free(row);
+        if (tg && !tcol) { /* a tangent line without its columns: no direction */
+            rc_sol_free(tg);
+            tg = NULL;
+        }
         if (st)
             break;
         if (got < rows) {
@@ -577,9 +636,14 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, int *type, in
         return RC_ERR(err, RC_ERR_NOTFOUND, "%s: no label %d", path, label);
     if (st) {
         rc_sol_free(s);
+        rc_sol_free(tg);
         return st;
     }
     *out = s;
+    if (tangent)
+        *tangent = tg;
+    else
+        rc_sol_free(tg);
     return 0;
 }
 

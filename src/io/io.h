@@ -53,10 +53,11 @@ const char *rc_output_path(const rc_output *o, char which);
  * point. */
 void rc_output_set_note(rc_output *o, const char *note);
 
-/* Reads the solution with `label` from an s-file. *type receives its point type, *branch its
- * branch. Returns 0, or an error with "file:line: message" in err. */
-int rc_io_read_solution(const char *path, int label, rc_sol **sol, int *type, int *branch,
-                        const rc_system *sys, rc_error *err);
+/* Reads the solution with `label` from an s-file. *tangent (NULL: not needed) receives the
+ * branch direction stored with it, or NULL when the block has none (older files); *type
+ * its point type, *branch its branch. Returns 0, or an error with "file:line: message". */
+int rc_io_read_solution(const char *path, int label, rc_sol **sol, rc_sol **tangent,
+                        int *type, int *branch, const rc_system *sys, rc_error *err);
 /* The labels in an s-file (up to max) and their count; negative on error. */
 int rc_io_list_labels(const char *path, int *labels, int *types, int max, rc_error *err);
 
