@@ -566,7 +566,7 @@ int rc_cont_first_point(rc_cont *c)
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
     }
     if (r && r->kind == c->kind && c->kind != RC_PROBLEM_AUTONOMOUS &&
-        ((c->restart_type == RC_PT_BP && sw == 0) || sw == 4)) {
+        c->restart_type == RC_PT_BP && (sw == 0 || sw == 4)) {
         if ((st = bp_start(c, r, c->restart_tan)))
             return st;
         switch_tests(c);

@@ -40,6 +40,10 @@ m3=$(rows | awk -v c="$col" '$1 == 3 { d = $c; if (d < 0) d = -d; if (d > m) m =
 awk -v m="$m3" 'BEGIN { exit !(m < 1e-10) }' && ok "switch = none: u1 stays 0 ($m3)" ||
     notok "switch = none: u1 stays 0" "$m3"
 
+# switch = bp at a point that is no BP is refused
+expect_exit "switch = bp at an EP" 2 "needs a restart from a BP point" "$RC" run "$INI" --out "$D" \
+    --quiet --restart 1 --set switch=bp
+
 # an s-file block without the tangent (an older file): a clear error, nothing appended
 grep -v '^#@ tangent' "$D/s.pitchfork" > "$TMP/s.old"
 expect_exit "no stored direction" 2 "direction" "$RC" run "$INI" --out "$TMP/o2" --quiet \
