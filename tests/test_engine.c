@@ -77,6 +77,66 @@ static void test_duffing_folds_and_stability(void **state)
     rc_system_free(sys);
 }
 
+/* The fold curve of the Duffing oscillator in (F, omega), continued from the upper fold at
+ * F = 0.5 towards smaller F: it turns at the cusp (an LP in F, where the two folds of the
+ * frequency response merge) and comes back to F = 0.5 at the lower fold. Independent checks:
+ * that end point against the lower fold of the one-parameter branch, and a point of the curve
+ * (UZ at F = 0.3) against the folds of a frequency sweep at F = 0.3. */
+static void test_duffing_fold_curve(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(sys, duffing_keys, &r, NULL, 0), RC_DONE);
+    rec_point *up = rec_find(&r, RC_PT_LP, 0);
+    assert_non_null(up);
+    assert_non_null(up->tan);
+    rc_cont *c = rc_cont_create(sys);
+    const char *const kv[] = {"parameter=F", "fold=omega", "STOP=0.01,0.5", "DS=-0.01",
+                              "DSMAX=0.02", "NTST=40", "UZR=0.3", NULL};
+    set_keys(c, kv);
+    assert_int_equal(rc_cont_set_restart(c, up->sol, RC_PT_LP), RC_OK);
+    assert_int_equal(rc_cont_set_restart_direction(c, up->tan), RC_OK);
+    recorder f = {0};
+    rc_cont_set_callback(c, rec_cb, &f);
+    int st = rc_cont_run(c);
+    if (st != RC_DONE)
+        print_error("%s\n", rc_errmsg(c));
+    assert_int_equal(st, RC_DONE);
+    /* the extended system: u and the null vector w */
+    assert_int_equal(rc_system_dim(rc_cont_system(c)), 4);
+    rc_cont_free(c);
+    /* one cusp; the end at F = 0.5 is the lower fold (duffing.json 1.4386701455142763: the
+     * one-parameter run gives it to 2e-12; the same discretization here, 1e-9) */
+    assert_int_equal(rec_count(&f, RC_PT_LP), 1);
+    rec_point *cusp = rec_find(&f, RC_PT_LP, 0), *end = &f.p[f.n - 1];
+    print_message("Duffing cusp at F = %.9f, omega = %.9f\n", cusp->par[FORCE], cusp->par[OMEGA]);
+    assert_true(cusp->par[FORCE] > 0.01 && cusp->par[FORCE] < 0.3);
+    assert_rel(end->par[FORCE], 0.5, 1e-12);
+    assert_rel(end->par[OMEGA], 1.4386701455142763, 1e-9);
+    assert_rel(f.p[0].par[OMEGA], 2.211935317018751, 1e-9);
+    /* the L2 column is that of the orbit (not of w): the same as at the folds of the sweep */
+    assert_rel(f.p[0].l2, up->l2, 1e-9);
+    /* UZ at F = 0.3 on both sides of the cusp: the folds of a sweep in omega at F = 0.3 */
+    assert_int_equal(rec_count(&f, RC_PT_UZ), 2);
+    const char *const kv2[] = {"parameter=omega", "STOP=0.2,3", "NTST=40", "DSMAX=0.02", "F=0.3",
+                               NULL};
+    recorder w = {0};
+    assert_int_equal(run_branch(sys, kv2, &w, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&w, RC_PT_LP), 2);
+    for (int k = 0; k < 2; k++) {
+        double om = rec_find(&f, RC_PT_UZ, k)->par[OMEGA];
+        double d = fmin(fabs(om - rec_find(&w, RC_PT_LP, 0)->par[OMEGA]),
+                        fabs(om - rec_find(&w, RC_PT_LP, 1)->par[OMEGA]));
+        assert_true(d < 1e-8 * om);
+    }
+    rec_free(&w);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
 /* det(monodromy) = exp(integral of trace df/du) = exp(-2 zeta T) at every point. */
 static void test_duffing_liouville(void **state)
 {
@@ -832,6 +892,7 @@ int main(void)
         cmocka_unit_test(test_mathieu_damped),
         cmocka_unit_test(test_order_of_accuracy),
         cmocka_unit_test(test_hopf_and_switch),
+        cmocka_unit_test(test_duffing_fold_curve),
         cmocka_unit_test(test_bp_switch_equilibrium),
         cmocka_unit_test(test_bp_switch_forced),
         cmocka_unit_test(test_restart_reproduces),

@@ -3,7 +3,7 @@
 # constants/bus-full.ini (a vertical harmonic road displacement under the front-left wheel,
 # papers/000 Fig. 6) for the damper states eps = 1.0, 0.8, 0.6, 0.4, 0.2; the folds (jumps)
 # with their frequencies and jump sizes; and the damper state below which hysteresis first
-# appears, located by continuation in eps at fixed frequencies. See README.md.
+# appears, located by continuation of the fold curves in (eps, freq). See README.md.
 #
 # OUTDIR defaults to demo-out/bus-damper-degradation. The binary is $RIDECONT_BIN (default:
 # bin/ridecont of this source tree); gnuplot must be on PATH (or $RIDECONT_GNUPLOT).
@@ -29,7 +29,6 @@ OUT=$(cd "$OUT" && pwd)
 AMP=0.015       # m: road amplitude under the front-left wheel (README: why this one)
 TSTATIC=25792   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x 9.80665 m/s^2
 if [ "$QUICK" = 1 ]; then EPSS="0.6 0.4"; else EPSS="1.0 0.8 0.6 0.4 0.2"; fi
-FTOL=0.0002     # relative width of the final frequency bracket of the threshold search
 
 run() { # NAME [--set ...]: bus-full.ini at the demo's amplitude into OUT/{b,s,d}.NAME
     run_name=$1
@@ -59,65 +58,42 @@ done
 } > "$OUT/folds.txt"
 
 if [ "$QUICK" != 1 ]; then
-# 3. Where hysteresis first appears. A fold pair of a sweep at eps_lo (the "down" fold at
-#    f_down, where a downward sweep leaves the branch, and the "up" fold at f_up > f_down) is the
-#    section at eps_lo of a region of the (f, eps) plane bounded by two fold curves that meet
-#    in a cusp at (f*, eps*), the largest eps with hysteresis there. The region is tilted: its
-#    fold frequencies either fall as eps rises (the cusp lies below f_down: a hardening
-#    resonance, bent to higher frequency by the stops, whose bend shrinks with more damping) or
-#    rise (the cusp lies above f_up). Continued in eps at fixed f from above eps* (the next
-#    sweep up has no fold) down to eps_lo - 0.05, the response passes both fold curves (two LP
-#    in eps) for f between f* and the region's edge at the lowest eps, and neither beyond f*.
-#    At f_down the continuation crosses the down-fold curve at eps_lo and the up-fold curve
-#    above eps_lo when the frequencies fall (search downwards from f_down), below it when they
-#    rise; then from f_up it crosses the down-fold curve above eps_lo (search upwards from
-#    f_up). Steps of 5 % of f away from the start to a frequency without LP pair, then bisection
-#    on f converges to f*, and the LP pair there, which closes up, gives eps*.
-lp_pair() { # F EPS_TOP EPS_BOTTOM: the LP eps values at fixed frequency F (sorted), or nothing
-    "$RC" run "$INI" --out "$OUT/cusp" --name "f$1" --force --quiet --set amp=$AMP \
-        --set freq=$1 --set eps=$2 --set parameter=eps --set DS=-0.005 --set DSMAX=0.02 \
-        --set STOP=$3 >/dev/null
-    awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$OUT/cusp/b.f$1" | sort -g
+# 3. Where hysteresis first appears. The two folds of a fold pair of the sweep at eps_lo lie
+#    on one fold curve in the (f, eps) plane, which turns at a cusp (f*, eps*): above eps* the
+#    region has no fold. The fold curve is continued (`fold = freq`: two-parameter
+#    continuation of the LP, freq solved for) from each fold of the pair, upwards in eps; its
+#    first LP in eps above eps_lo is the cusp. From both folds the same cusp is found when the
+#    curve is well resolved; when one of them does not get there (the curve below a cusp can
+#    wind through small spurious turns at NTST 60), the other gives it.
+col() { # FILE NAME: the column number of NAME in the header of a b-file
+    grep '^# *BR' "$1" | head -1 | tr -s ' ' '\n' | grep -v '^#$' | grep -n "^$2\$" | cut -d: -f1
 }
-npair() { echo "$1" | grep -c . || true; }
-# 1 when the LP pair (sorted, one per line) has its upper value above EPS + 0.002
-upper_above() { echo "$1" | tail -1 | awk -v e="$2" '{ exit !($1 > e + 0.002) }'; }
-cusp() { # NAME F_DOWN F_UP EPS_LO EPS_TOP: bisection; appends a line to cusps.txt (its header)
-    cname=$1 fdn=$2 fup=$3 elo=$4 etop=$5
-    ebot=$(awk -v e="$elo" 'BEGIN { print e - 0.05 }')
-    fin=$fdn dir=-1
-    pair=$(lp_pair "$fin" "$etop" "$ebot")
-    if [ "$(npair "$pair")" -lt 2 ] || ! upper_above "$pair" "$elo"; then
-        fin=$fup dir=1
-        pair=$(lp_pair "$fin" "$etop" "$ebot")
-        { [ "$(npair "$pair")" -ge 2 ] && upper_above "$pair" "$elo"; } ||
-            { echo "run.sh: $cname: no LP pair above eps $elo at $fdn or $fup Hz" >&2; return 1; }
-    fi
-    fstart=$fin
-    step=$(awk -v f="$fin" -v d="$dir" 'BEGIN { print d * 0.05 * f }')
-    for _ in 1 2 3 4 5; do
-        fout=$(awk -v f="$fin" -v s="$step" 'BEGIN { printf "%.6f", f + s }')
-        [ "$(npair "$(lp_pair "$fout" "$etop" "$ebot")")" -lt 2 ] && break
-        fin=$fout
-        pair=$(lp_pair "$fin" "$etop" "$ebot")
-    done
-    fnone=$fout
-    while awk -v a="$fin" -v b="$fout" -v t="$FTOL" 'BEGIN { d = b - a; if (d < 0) d = -d; exit !(d > t * a) }'; do
-        fm=$(awk -v a="$fin" -v b="$fout" 'BEGIN { printf "%.6f", (a + b) / 2 }')
-        p=$(lp_pair "$fm" "$etop" "$ebot")
-        if [ "$(npair "$p")" -ge 2 ]; then fin=$fm pair=$p; else fout=$fm; fi
-    done
-    ea=$(echo "$pair" | head -1)
-    eb=$(echo "$pair" | tail -1)
-    echo "$cname $fin $eb $ea $fout $fstart $fnone" >> "$OUT/cusps.txt"
-    echo "run.sh: $cname: hysteresis for eps < $eb (cusp near $fin Hz)"
+fold_curve() { # NAME EPS LABEL TOP: the fold curve from LP LABEL of the sweep at EPS, in eps
+    #            from EPS - 0.05 to TOP; prints "eps f" of its first LP above EPS, or nothing
+    "$RC" run "$INI" --out "$OUT/cusp" --name "$1" --force --quiet --set amp=$AMP \
+        --from "$OUT/s.eps$2" --restart "$3" --set parameter=eps --set fold=freq --set DS=0.002 \
+        --set DSMAX=0.05 --set NMX=400 \
+        --set STOP="$(awk -v e="$2" 'BEGIN { print e - 0.05 }'),$4" >/dev/null 2>&1 || true
+    [ -f "$OUT/cusp/b.$1" ] || return 0
+    fc=$(col "$OUT/cusp/b.$1" freq)
+    awk -v e="$2" -v fc="$fc" '/^#/ || !NF { next } $3 == "LP" && $5 > e + 0.001 {
+        print $5, $fc; exit }' "$OUT/cusp/b.$1"
+}
+cusp() { # NAME EPS_LO LAB_DOWN F_DOWN LAB_UP EPS_TOP: appends a line to cusps.txt
+    cname=$1 elo=$2 ldown=$3 fdown=$4 lup=$5 etop=$6
+    ra=$(fold_curve "$cname-up" "$elo" "$lup" "$etop")
+    rb=$(fold_curve "$cname-down" "$elo" "$ldown" "$etop")
+    best=$(printf '%s\n%s\n' "$ra" "$rb" | grep . | sort -g | tail -1)
+    [ -n "$best" ] || { echo "run.sh: $cname: no cusp on the fold curves" >&2; return 1; }
+    es=${best%% *} fs=${best#* }
+    echo "$cname $fs $es $fdown ${ra:-- -} ${rb:-- -}" >> "$OUT/cusps.txt"
+    echo "run.sh: $cname: hysteresis for eps < $es (cusp at $fs Hz)"
 }
 rm -rf "$OUT/cusp" "$OUT/cusps.txt"
 mkdir -p "$OUT/cusp"
-echo "# region f*[Hz] eps* eps_a f_out[Hz] f_start[Hz] f_none[Hz]  (LP pair in eps at f*: eps_a..eps*," \
-    "none at f_out, just beyond f*; the search started at f_start, a fold frequency of the sweep," \
-    "and stepped to f_none)" \
-    > "$OUT/cusps.txt"
+echo "# region f*[Hz] eps* f_sweep[Hz] eps_up f_up eps_down f_down  (the cusp: the first LP in eps" \
+    "of the fold curves from the sweep's up and down folds ('-': that curve did not reach it);" \
+    "f_sweep: the sweep-down fold frequency at the region's lowest eps)" > "$OUT/cusps.txt"
 # each fold region, from the lowest eps at which it was seen: its sweep-down fold there and
 # the sweep-up fold nearest to it
 prev=
@@ -125,24 +101,24 @@ for e in $EPSS; do
     above=$prev
     prev=$e
     [ -n "$above" ] || continue
-    awk -v e="$e" '$1 == e && $2 == "LP" && $4 == "down" { print $5 }' "$OUT/folds.txt" |
-        while read -r f; do
+    awk -v e="$e" '$1 == e && $2 == "LP" && $4 == "down" { print $5, $3 }' "$OUT/folds.txt" |
+        while read -r f ldown; do
             # a region already seen at the sweep above is located from there
             awk -v a="$above" -v f="$f" '$1 == a && $2 == "LP" && $4 == "down" &&
                 ($5 - f < 0.1 * f && f - $5 < 0.1 * f) { found = 1 } END { exit !found }' \
                 "$OUT/folds.txt" && continue
-            fu=$(awk -v e="$e" -v f="$f" '$1 == e && $2 == "LP" && $4 == "up" && $5 > f &&
-                (u == "" || $5 < u) { u = $5 } END { print u }' "$OUT/folds.txt")
-            [ -n "$fu" ] || fu=$f
+            lup=$(awk -v e="$e" -v f="$f" '$1 == e && $2 == "LP" && $4 == "up" && $5 > f &&
+                (u == "" || $5 < u) { u = $5; l = $3 } END { print l }' "$OUT/folds.txt")
+            [ -n "$lup" ] || lup=$ldown
             top=$(awk -v a="$above" 'BEGIN { print a + 0.1 }')
-            cusp "f$f-eps$e" "$f" "$fu" "$e" "$top"
+            cusp "f$f-eps$e" "$e" "$ldown" "$f" "$lup" "$top"
         done
 done
 
 # 4. Check of each cusp by two frequency sweeps over f* +- 3 %: a fold pair 0.005 below eps*,
 #    none 0.005 above it.
 rm -f "$OUT/cusp-checks.txt"
-while read -r cname fs es ea fb f0 fn; do
+while read -r cname fs es _; do
     case $cname in \#*) continue ;; esac
     for d in -0.005 0.005; do
         e=$(awk -v e="$es" -v d="$d" 'BEGIN { printf "%.4f", e + d }')
@@ -182,14 +158,15 @@ sed 's/^plot /set arrow from graph 0, first 0.08 to graph 1, first 0.08 nohead l
     fr-travel.gp > fr-travel.gp.tmp
 mv fr-travel.gp.tmp fr-travel.gp
 "$GP" fr-travel.gp
-# the eps-continuations at three frequencies per fold region: the sweep's fold frequency
-# (an S-curve with two folds), f* (the two folds merge) and the first one without folds
-[ -f cusps.txt ] && while read -r cname fs es ea fb f0 fn; do
+# the fold curves of each region in the (freq, eps) plane: the region with hysteresis lies
+# between its branches, below the cusp (LP)
+[ -f cusps.txt ] && while read -r cname _; do
     case $cname in \#*) continue ;; esac
-    es4=$(awk -v e="$es" 'BEGIN { printf "%.4f", e }')
-    "$RC" plot "cusp/b.f$f0" "cusp/b.f$fs" "cusp/b.f$fn" --x eps --y 'rms(driver)' \
-        -o "cusp-$cname.png" --quiet \
-        --title "continuation in eps at fixed frequency (Hz, in the file names): folds for eps < $es4 only"
+    fl=""
+    for k in up down; do [ -f "cusp/b.$cname-$k" ] && fl="$fl cusp/b.$cname-$k"; done
+    # shellcheck disable=SC2086
+    "$RC" plot $fl --x freq --y eps -o "cusp-$cname.png" --quiet \
+        --title "fold curves from the folds of the sweep ($cname): hysteresis below the cusp (LP)"
 done < cusps.txt
 
 # 6. The numbers: summary.txt, "key value" per line (compared with expected.txt by
@@ -202,8 +179,8 @@ done < cusps.txt
     if [ -f cusps.txt ]; then
         awk '!/^#/ { print "cusp." $1 ".f " $2; print "cusp." $1 ".eps " $3 }' cusps.txt
         awk '{ print "check." $1 "." $2 ".nLP " NF - 2 }' cusp-checks.txt
-        awk '!/^#/ && $3 > m { m = $3; f = $2; fo = $5 }
-             END { print "threshold.eps " m; print "threshold.f " f; print "threshold.f_out " fo }' cusps.txt
+        awk '!/^#/ && $3 > m { m = $3; f = $2; fs = $4 }
+             END { print "threshold.eps " m; print "threshold.f " f; print "threshold.f_sweep " fs }' cusps.txt
     fi
 } > summary.txt
 echo "run.sh: files in $OUT (summary.txt, folds.txt, cusps.txt, *.png)"

@@ -14,7 +14,7 @@
 
 typedef struct special {
     int lab, type, pt;
-    double par, l2, mu;
+    double par, par2, l2, mu; /* par2: the free parameter of a fold curve */
     int stable;
 } special;
 
@@ -79,7 +79,7 @@ static int on_point(const rc_point *p, void *ctx)
             r->failed = 1;
             return 1;
         }
-        r->out = rc_output_open(r->dir, r->name, r->sys, r->c, r->mode, &r->err);
+        r->out = rc_output_open(r->dir, r->name, rc_cont_system(r->c), r->c, r->mode, &r->err);
         if (!r->out) {
             r->failed = 1;
             return 1;
@@ -99,6 +99,7 @@ static int on_point(const rc_point *p, void *ctx)
         s->type = p->type;
         s->pt = p->pt;
         s->par = pv;
+        s->par2 = rc_cont_fold_parameter(r->c) >= 0 ? p->par[rc_cont_fold_parameter(r->c)] : NAN;
         s->l2 = p->l2;
         s->mu = p->mu;
         s->stable = p->stable;
@@ -130,16 +131,25 @@ static void summary(run_ctx *r)
     const char *pn = rc_cont_parameter(r->c) >= 0
                          ? rc_system_par_name(r->sys, rc_cont_parameter(r->c))
                          : "(none)";
-    printf("ridecont: %s, %s, continued in %s: %d points in %.2f s\n", rc_system_name(r->sys),
-           rc_problem_name(rc_cont_problem(r->c)), pn, r->npts, now() - r->t0);
+    int ifold = rc_cont_fold_parameter(r->c);
+    const char *fn = ifold >= 0 ? rc_system_par_name(r->sys, ifold) : "";
+    printf("ridecont: %s, %s, continued in %s%s%s%s: %d points in %.2f s\n",
+           rc_system_name(r->sys), rc_problem_name(rc_cont_problem(r->c)), pn,
+           ifold >= 0 ? " (fold curve, " : "", fn, ifold >= 0 ? " free)" : "", r->npts,
+           now() - r->t0);
     if (r->out)
         printf("  files: %s %s %s\n", rc_output_path(r->out, 'b'), rc_output_path(r->out, 's'),
                rc_output_path(r->out, 'd'));
-    printf("  %4s %2s %6s %16s %14s %8s %12s\n", "LAB", "TY", "PT", pn, "L2", "STAB", "MU");
+    printf("  %4s %2s %6s %16s", "LAB", "TY", "PT", pn);
+    if (ifold >= 0)
+        printf(" %16s", fn);
+    printf(" %14s %8s %12s\n", "L2", "STAB", "MU");
     for (int i = 0; i < r->nsp; i++) {
         const special *s = &r->sp[i];
-        printf("  %4d %2s %6d %16.9g %14.6g %8s %12.6g\n", s->lab, rc_point_type_str(s->type),
-               s->pt, s->par, s->l2, s->stable ? "stable" : "unstable", s->mu);
+        printf("  %4d %2s %6d %16.9g", s->lab, rc_point_type_str(s->type), s->pt, s->par);
+        if (ifold >= 0)
+            printf(" %16.9g", s->par2);
+        printf(" %14.6g %8s %12.6g\n", s->l2, s->stable ? "stable" : "unstable", s->mu);
     }
     if (r->mx)
         printf("  the branch ended at an MX point: %s\n", r->mxreason);

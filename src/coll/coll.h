@@ -192,6 +192,9 @@ rc_monitor *rc_monitor_create(const rc_system *sys);
 void rc_monitor_free(rc_monitor *m);
 /* Number of monitor values: per output max, min, rms (+ wrms when weighted). */
 int rc_monitor_count(const rc_monitor *m);
+/* The L2 norm over the first nl2 states only (default: all; a fold curve's extended system
+ * reports the orbit's norm, not that of the null vector). */
+void rc_monitor_set_l2_states(rc_monitor *m, int nl2);
 /* Column name of monitor k ("max(x)"); valid while m lives. */
 const char *rc_monitor_name(const rc_monitor *m, int k);
 /* The output index monitor k reduces. */

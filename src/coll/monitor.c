@@ -12,6 +12,7 @@ struct rc_monitor {
     rc_error err;
     const rc_system *sys;
     int n, npar, nout, count;
+    int nl2;         /* the L2 norm is over the first nl2 states */
     char **names;
     int *kind, *out; /* per monitor: 0 max, 1 min, 2 rms, 3 wrms; and its output */
     rc_gauss quad;   /* quadrature rule (set per evaluation from NCOL) */
@@ -35,6 +36,7 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
         return NULL;
     m->sys = sys;
     m->n = rc_system_dim(sys);
+    m->nl2 = m->n;
     m->npar = rc_system_npar(sys);
     m->nout = rc_system_nout(sys);
     int cnt = 0;
@@ -93,6 +95,12 @@ void rc_monitor_free(rc_monitor *m)
 }
 
 int rc_monitor_count(const rc_monitor *m) { return m ? m->count : 0; }
+
+void rc_monitor_set_l2_states(rc_monitor *m, int nl2)
+{
+    if (m && nl2 >= 1 && nl2 <= m->n)
+        m->nl2 = nl2;
+}
 
 int rc_monitor_output(const rc_monitor *m, int k)
 {
@@ -227,7 +235,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
                                              &m->err)))
                 return st;
-            for (int i = 0; i < n; i++)
+            for (int i = 0; i < m->nl2; i++)
                 l2acc += w * m->u[i] * m->u[i];
             for (int i = 0; i < nout; i++) {
                 sq[i] += w * m->y[i] * m->y[i];

@@ -54,6 +54,7 @@ rc_cont *rc_cont_create(const rc_system *sys)
     }
     rc_system_get_pars(sys, c->par);
     c->icp = -1;
+    c->ifold = -1;
     c->old_good = 1;
     return c;
 }
@@ -102,6 +103,7 @@ void rc_cont_free(rc_cont *c)
     rc_monitor_free(c->mon);
     rc_sol_free(c->restart);
     rc_sol_free(c->restart_tan);
+    rc_system_free(c->fsys);
     free(c->thq);
     free(c->monv);
     free(c->par);
@@ -150,7 +152,7 @@ int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type)
 {
     if (!c)
         return RC_ERR_ARG;
-    if (!sol || sol->n != c->n || sol->npar != c->npar)
+    if (!sol || (sol->n != c->n && sol->n != 2 * c->n) || sol->npar != c->npar)
         return RC_ERR(&c->err, RC_ERR_ARG,
                       "the restart solution does not belong to this system (%d states, %d "
                       "parameters expected)",
@@ -167,7 +169,7 @@ int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent)
 {
     if (!c)
         return RC_ERR_ARG;
-    if (tangent && (!c->restart || tangent->n != c->n || tangent->npar != c->npar ||
+    if (tangent && (!c->restart || tangent->n != c->restart->n || tangent->npar != c->npar ||
                     tangent->kind != c->restart->kind || tangent->ntst != c->restart->ntst ||
                     tangent->ncol != c->restart->ncol))
         return RC_ERR(&c->err, RC_ERR_ARG,
@@ -179,6 +181,9 @@ int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent)
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     return RC_OK;
 }
+
+const rc_system *rc_cont_system(const rc_cont *c) { return c ? c->sys : NULL; }
+int rc_cont_fold_parameter(const rc_cont *c) { return c ? c->ifold : -1; }
 
 int rc_cont_monitor_count(const rc_cont *c) { return c ? rc_monitor_count(c->mon) : 0; }
 const char *rc_cont_monitor_name(const rc_cont *c, int k) { return rc_monitor_name(c->mon, k); }
@@ -213,8 +218,12 @@ int rc_state_alloc(rc_cont *c, rc_state *S)
 int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
 {
     free_engine(c);
-    int nfree = c->icp >= 0 ? 1 : 0;
-    c->coll = rc_coll_create(c->sys, c->kind, ntst, ncol, mult, nfree, &c->icp);
+    int ifree[2], nfree = 0;
+    if (c->icp >= 0)
+        ifree[nfree++] = c->icp;
+    if (c->ifold >= 0)
+        ifree[nfree++] = c->ifold;
+    c->coll = rc_coll_create(c->sys, c->kind, ntst, ncol, mult, nfree, ifree);
     if (!c->coll)
         return RC_ERR(&c->err, RC_ERR_NOMEM,
                       "could not create the discretization (NTST %d, NCOL %d): out of memory",
@@ -307,6 +316,25 @@ void rc_cont_border_fix(rc_cont *c, double value)
     /* a factorization made with another kind of border row is no chord matrix for this one */
     c->border_changed = 1;
     c->border_fixed = 1;
+}
+
+void rc_cont_border_fold(rc_cont *c, const double *X)
+{
+    if (c->ifold < 0)
+        return;
+    int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll), n2 = c->n, nb = n2 / 2;
+    rc_coll_stage_values(c->coll, X, c->Yd);
+    double acc = 0;
+    for (int k = 0; k < nst; k++) {
+        double v = k % n2 >= nb ? c->Yd[k] : 0;
+        c->bw[k] = c->wst[k] * v;
+        acc += c->wst[k] * v * v;
+    }
+    if (acc > 0)
+        for (int k = 0; k < nst; k++)
+            c->bw[k] /= acc;
+    memset(c->bw + nst, 0, sizeof(double) * (size_t)nq);
+    rc_coll_set_border(c->coll, nq - 1, c->bw, c->bw + nst, 1.0);
 }
 
 /* Border: integral phase condition against the stage derivatives in c->Kref. */
@@ -428,6 +456,31 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
     return 1;
 }
 
+/* On a fold curve the extended system's multipliers are the orbit's, each twice, two of them
+ * at +1 (the fold): the largest modulus of the others says whether the fold bounds a stable
+ * branch (a sweep jumps there) or only unstable ones. */
+static double fold_mu(int n, const double *mr, const double *mi)
+{
+    int a = -1, b = -1;
+    double da = INFINITY, db = INFINITY, mx = 0;
+    for (int i = 0; i < n; i++) {
+        double d = hypot(mr[i] - 1, mi[i]);
+        if (d < da) {
+            b = a;
+            db = da;
+            a = i;
+            da = d;
+        } else if (d < db) {
+            b = i;
+            db = d;
+        }
+    }
+    for (int i = 0; i < n; i++)
+        if (i != a && i != b)
+            mx = fmax(mx, hypot(mr[i], mi[i]));
+    return mx;
+}
+
 /* With the factorization at S->X and the borders of the last solve (arclength along `dir`, or
  * the fixed parameter at the start): tangent, multipliers, stability, test functions. */
 int rc_cont_finalize(rc_cont *c, rc_state *S)
@@ -455,7 +508,8 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
         if (st)
             return rc_error_copy(&c->err, (const rc_error *)c->flq);
-        S->mu = rc_floquet_max_modulus(n, S->mr, S->mi, aut);
+        S->mu = c->ifold >= 0 ? fold_mu(n, S->mr, S->mi)
+                              : rc_floquet_max_modulus(n, S->mr, S->mi, aut);
         S->stable = S->mu < 1;
     }
     /* test functions */

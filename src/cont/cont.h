@@ -33,6 +33,8 @@
  *   period     starting guess of the period of an autonomous orbit
  *   branch (1) branch number written to the BR column
  *   switch (auto) branch switching at the restart point: auto|none|hopf|pd|bp
+ *   fold           at an LP restart: continue the fold curve in `parameter` with this
+ *                  parameter free (two-parameter continuation of the LP)
  */
 #ifndef RC_CONT_H
 #define RC_CONT_H
@@ -117,6 +119,11 @@ int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type);
 /* The branch direction at the restart point (rc_point.tangent, or the tangent block of an
  * s-file), after rc_cont_set_restart; a BP restart needs it to switch branches. NULL clears. */
 int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent);
+/* The system being continued: the one given to rc_cont_create, or after rc_cont_start of a
+ * fold curve (run key `fold`) its extended system of 2n states (u and the null vector w). */
+const rc_system *rc_cont_system(const rc_cont *c);
+/* The free parameter of a fold curve (run key `fold`), or -1. */
+int rc_cont_fold_parameter(const rc_cont *c);
 
 /* Computes (or loads) the first point and reports it. RC_OK, or an error (no branch). */
 int rc_cont_start(rc_cont *c);

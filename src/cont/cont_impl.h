@@ -15,6 +15,7 @@ typedef struct rc_parval {
 typedef struct rc_cont_opts {
     int kind;       /* -1 = default (forced when the system is forced, else equilibrium) */
     char parname[128];
+    char foldname[128]; /* fold curve: the second free parameter ("" = none) */
     int ntst, ncol, mult, iad, nmx, npr;
     double ds, dsmin, dsmax;
     double epsl, epsu, epss;
@@ -62,6 +63,8 @@ struct rc_cont {
     int restart_type;
     /* resolved at start */
     int kind, icp, n, npar, ntf;
+    int ifold;                /* fold curve: index of the second free parameter, else -1 */
+    rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
     rc_coll *coll;
     rc_floquet *flq;
     rc_monitor *mon;
@@ -88,6 +91,11 @@ void rc_cont_normalize(rc_cont *c, double *V);
 void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir, double s);
 void rc_cont_border_fix(rc_cont *c, double value);
 void rc_cont_border_phase(rc_cont *c);
+/* Fold curve: the normalization <w, w_ref> = 1 with w_ref from X (the w-part scaled so that X
+ * satisfies it). No-op otherwise. */
+void rc_cont_border_fold(rc_cont *c, const double *X);
+/* fold.c: the extended system (u, w) of the folds of base's forced orbits */
+rc_system *rc_fold_system_create(const rc_system *base);
 int rc_cont_correct(rc_cont *c, double *X, int *iters);
 /* The arrays of a state, sized for c's discretization (0, or -1 out of memory; free with
  * rc_state_free even then), and their release (zeroes S). */

@@ -13,7 +13,7 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    "corrector", NULL};
+    "corrector", "fold",  NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
@@ -300,6 +300,10 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
             o->chord = 0;
         else
             return RC_ERR(err, RC_ERR_CONFIG, "corrector: '%s' is not chord or newton", v);
+        return RC_OK;
+    }
+    if (IS("fold")) {
+        snprintf(o->foldname, sizeof o->foldname, "%s", v);
         return RC_OK;
     }
     if (IS("switch")) {

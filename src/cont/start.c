@@ -82,6 +82,7 @@ static void start_borders(rc_cont *c, const double *X)
     }
     if (c->icp >= 0)
         rc_cont_border_fix(c, c->par[c->icp]);
+    rc_cont_border_fold(c, X);
 }
 
 static int solve_start(rc_cont *c, double *X)
@@ -507,6 +508,71 @@ static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
     return 0;
 }
 
+/* Fold curve: the extended system replaces the user's, and the restart becomes its solution
+ * (u, w): from an LP point, w is the u-part of its tangent (at a fold the tangent's parameter
+ * component vanishes and its u-part spans the null space of the linearization); a point of a
+ * fold curve (2n states) is used as it is. */
+static int fold_setup(rc_cont *c)
+{
+    int n = c->n, npar = c->npar;
+    rc_sol *r = c->restart;
+    if (c->kind != RC_PROBLEM_FORCED)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "fold curves are continued for forced orbits");
+    c->ifold = rc_system_find_par(c->sys, c->o.foldname);
+    if (c->ifold < 0)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "fold: '%s' is not a parameter of the model",
+                      c->o.foldname);
+    if (c->icp < 0 || c->ifold == c->icp)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "fold = %s: the fold curve is continued in `parameter`, which must be "
+                      "another parameter",
+                      c->o.foldname);
+    if (!r)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "a fold curve starts from an LP point: restart from an LP label (or from "
+                      "a point of a fold curve)");
+    if (r->n == n) {
+        const rc_sol *t = c->restart_tan;
+        if (c->restart_type != RC_PT_LP)
+            return RC_ERR(&c->err, RC_ERR_CONFIG,
+                          "a fold curve starts from an LP point; the restart point is %s",
+                          rc_point_type_str(c->restart_type));
+        if (!t)
+            return RC_ERR(&c->err, RC_ERR_CONFIG,
+                          "a fold curve needs the direction stored with the LP point, which "
+                          "this restart solution does not carry (an s-file of an older "
+                          "version): recompute the branch");
+        rc_sol *a = rc_sol_create(RC_PROBLEM_FORCED, 2 * n, npar, r->ntst, r->ncol);
+        if (!a)
+            return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        a->mult = r->mult;
+        a->period = r->period;
+        memcpy(a->mesh, r->mesh, sizeof(double) * (size_t)(r->ntst + 1));
+        memcpy(a->par, r->par, sizeof(double) * (size_t)npar);
+        for (int row = 0; row < rc_sol_rows(r); row++) {
+            memcpy(a->u + (size_t)row * 2 * n, r->u + (size_t)row * n, sizeof(double) * n);
+            memcpy(a->u + (size_t)row * 2 * n + n, t->u + (size_t)row * n, sizeof(double) * n);
+        }
+        rc_sol_free(c->restart);
+        c->restart = a;
+    } else if (r->n != 2 * n) {
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "the restart solution has %d states, not %d",
+                      r->n, n);
+    }
+    rc_sol_free(c->restart_tan);
+    c->restart_tan = NULL;
+    c->restart_type = RC_PT_EP; /* no branch switching: the start is the curve's first point */
+    if (!(c->fsys = rc_fold_system_create(c->sys)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    c->sys = c->fsys;
+    c->n = 2 * n;
+    /* along a fold curve every orbit has a multiplier +1 (twice: the extended system's
+     * multipliers are the orbit's, each twice): only LP (extrema of the continued parameter,
+     * e.g. a cusp) and the user values are looked for */
+    c->o.detect &= 1u << RC_PT_LP;
+    return 0;
+}
+
 /* Test-function values at a switching start: only those that follow from the multipliers. */
 static void switch_tests(rc_cont *c)
 {
@@ -714,9 +780,20 @@ int rc_cont_start(rc_cont *c)
         for (int i = 0; i < c->npar; i++)
             if (!c->par_set[i])
                 c->par[i] = c->restart->par[i];
+    c->ifold = -1;
+    if (o->foldname[0]) {
+        int st = fold_setup(c);
+        if (st)
+            return st;
+    } else if (c->restart && c->restart->n != c->n) {
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "the restart solution is a point of a fold curve (%d states): continue it "
+                      "with the run key fold",
+                      c->restart->n);
+    }
     /* inner-product weights of q */
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS;
-    int nq = (c->icp >= 0) + aut;
+    int nq = (c->icp >= 0) + aut + (c->ifold >= 0);
     free(c->thq);
     c->thq = rc_calloc((size_t)(nq ? nq : 1), sizeof(double));
     if (!c->thq)
@@ -725,14 +802,20 @@ int rc_cont_start(rc_cont *c)
         c->thq[0] = 0; /* AUTO's convention: the period does not enter the arclength */
     if (c->icp >= 0)
         c->thq[aut] = 1;
+    if (c->ifold >= 0)
+        c->thq[nq - 1] = 1;
     for (int i = 0; i < o->nthl; i++) {
         if (o->thl[i].ipar == -2 && aut)
             c->thq[0] = o->thl[i].value;
         else if (o->thl[i].ipar == -1 || (o->thl[i].ipar == c->icp && c->icp >= 0))
             c->thq[aut] = o->thl[i].value;
+        else if (c->ifold >= 0 && o->thl[i].ipar == c->ifold)
+            c->thq[nq - 1] = o->thl[i].value;
     }
     if (!(c->mon = rc_monitor_create(c->sys)))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    if (c->ifold >= 0)
+        rc_monitor_set_l2_states(c->mon, c->n / 2);
     c->monv = rc_calloc((size_t)(rc_monitor_count(c->mon) + 1), sizeof(double));
     if (!c->monv)
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");

@@ -96,6 +96,7 @@ static void state_copy(rc_cont *c, rc_state *d, const rc_state *s)
 
 static void set_phase_ref(rc_cont *c)
 {
+    rc_cont_border_fold(c, c->cur.X);
     if (c->kind != RC_PROBLEM_AUTONOMOUS)
         return;
     rc_coll_stage_derivs(c->coll, c->first_step_ref ? c->cur.Xdot : c->cur.X, c->Kref);

@@ -523,7 +523,9 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, rc_sol **tang
             st = RC_ERR(err, RC_ERR_CONFIG, "%s:%d: unknown problem '%s'", path, r.lineno, kb);
             break;
         }
-        if (sys && (n != rc_system_dim(sys) || npar != rc_system_npar(sys))) {
+        /* 2n states: a point of a fold curve (the orbit and its null vector) */
+        if (sys && ((n != rc_system_dim(sys) && n != 2 * rc_system_dim(sys)) ||
+                    npar != rc_system_npar(sys))) {
             st = RC_ERR(err, RC_ERR_CONFIG,
                         "%s:%d: label %d has %d states and %d parameters; the model has %d and "
                         "%d",

@@ -2,9 +2,10 @@
 # demos/bus-damper-degradation: the quick run of run.sh (frequency sweeps of bus-full.ini at
 # eps = 0.6 and 0.4, their folds and jumps, the plots) reproduces
 # demos/bus-damper-degradation/expected.txt within the tolerances stated there, and the
-# hysteresis threshold stored there is confirmed by two continuations in eps: just inside the
-# fold region (on the side of the cusp frequency away from f_out) the response folds twice, the
-# upper fold just below the threshold; just outside it not at all.
+# hysteresis threshold stored there (the cusp of the fold curve) is confirmed by two
+# continuations in eps at fixed frequency: just inside the fold region (on the side of the cusp
+# frequency where the sweep's fold is) the response folds twice, the upper fold just below the
+# threshold; just outside it not at all.
 . "$(dirname "$0")/lib.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 DEMO=demos/bus-damper-degradation
@@ -37,7 +38,22 @@ echo "$res" | grep -v '^checked' | sed 's/^ok /ok expected: /; s/^not ok /not ok
 set -- $(echo "$res" | grep '^checked')
 if [ "${3:-1}" -eq 0 ] && [ "${2:-0}" -ge 8 ]; then ok "expected.txt: $2 values"; else notok "expected.txt" "$2 within tolerance, $3 not"; fi
 
-# the threshold: continuation in eps from 0.7 to 0.5 at 0.002 Hz from f* into the fold region
+# the threshold from the fold curve: continued from the quick run's up fold at eps 0.6 (two-
+# parameter continuation), its first LP in eps is the stored cusp (5e-4 in eps, 0.001 Hz)
+lup=$(awk '$1 == 0.6 && $2 == "LP" && $4 == "up" { print $3; exit }' "$OUT/folds.txt")
+"$RC" run constants/bus-full.ini --out "$TMP/fc" --name fc --force --quiet --set amp=0.015 \
+    --from "$OUT/s.eps0.6" --restart "$lup" --set parameter=eps --set fold=freq --set DS=0.002 \
+    --set DSMAX=0.05 --set NMX=100 --set STOP=0.55,0.7 > "$TMP/fc.log" 2>&1
+fcc=$(grep '^# *BR' "$TMP/fc/b.fc" | head -1 | tr -s ' ' '\n' | grep -v '^#$' | grep -n '^freq$' | cut -d: -f1)
+cz=$(awk -v c="$fcc" '/^#/ || !NF { next } $3 == "LP" && $5 > 0.601 { print $5, $c; exit }' "$TMP/fc/b.fc")
+ee=$(awk '$1 == "threshold.eps" { print $2 }' "$EXP")
+fe=$(awk '$1 == "threshold.f" { print $2 }' "$EXP")
+if [ -n "$cz" ] && echo "$cz" | awk -v e="$ee" -v f="$fe" '{ de = $1 - e; df = $2 - f
+        exit !(de < 5e-4 && de > -5e-4 && df < 0.001 && df > -0.001) }'; then
+    ok "fold curve: cusp at eps, f = $cz"
+else notok "fold curve: cusp" "got '$cz', expected $ee $fe ($(tail -1 "$TMP/fc.log"))"; fi
+
+# the threshold: continuation in eps from 0.7 to 0.5 at 0.001 Hz from f* into the fold region
 # and at 0.02 Hz from f* out of it
 fs=$(awk '$1 == "threshold.f" { print $2 }' "$EXP")
 es=$(awk '$1 == "threshold.eps" { print $2 }' "$EXP")
@@ -47,10 +63,10 @@ lp_eps() { # F: the eps values of the LP points of the continuation in eps at fr
         > "$TMP/cusp.log" 2>&1 || echo "failed"
     awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$TMP/cusp/b.f$1" 2>/dev/null
 }
-fo=$(awk '$1 == "threshold.f_out" { print $2 }' "$EXP")
-# the fold pair exists on the side of f* away from f_out (the fold curves' tilt decides which)
-inside=$(awk -v f="$fs" -v o="$fo" 'BEGIN { printf "%.4f", f + (o > f ? -0.002 : 0.002) }')
-outside=$(awk -v f="$fs" -v o="$fo" 'BEGIN { printf "%.4f", f + (o > f ? 0.02 : -0.02) }')
+fw=$(awk '$1 == "threshold.f_sweep" { print $2 }' "$EXP")
+# the fold region lies on the side of f* where the sweep's fold is
+inside=$(awk -v f="$fs" -v w="$fw" 'BEGIN { printf "%.4f", f + (w > f ? 0.001 : -0.001) }')
+outside=$(awk -v f="$fs" -v w="$fw" 'BEGIN { printf "%.4f", f + (w > f ? -0.02 : 0.02) }')
 la=$(lp_eps "$inside")
 lb=$(lp_eps "$outside")
 top=$(echo "$la" | sort -g | tail -1)

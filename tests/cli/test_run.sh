@@ -31,6 +31,25 @@ expect_exit "restart in another parameter" 0 "" "$RC" run "$DEMO" --out "$TMP/a"
 nbr=$(grep -v '^#' "$B" | grep . | awk '{print $1}' | sort -u | wc -l)
 [ "$nbr" -eq 2 ] && ok "appended branch" || notok "appended branch" "$nbr branches"
 
+# the fold curve from the first LP label, continued in F with omega free: it passes the cusp
+# and ends at F = 0.5 at the other fold (1.43867014551, duffing.json)
+lp1=$(grep -v '^#' "$B" | awk '$1 == 1 && $3 == "LP" {print $4}' | head -1)
+expect_exit "fold curve" 0 "" "$RC" run "$DEMO" --out "$TMP/f" --quiet --from "$TMP/a/s.duffing" \
+    --restart "$lp1" --set parameter=F --set fold=omega --set STOP=0.01,0.5 --set DS=-0.01
+fend=$(grep -v '^#' "$TMP/f/b.duffing" | grep . | tail -1 | awk '{print $3, $5, $8}')
+case "$fend" in "EP 5.0000000000000e-01 1.43867014551"*) ok "fold curve ends at the other fold";;
+    *) notok "fold curve ends at the other fold" "$fend";; esac
+grep -q "^#@ columns tau=1 states=2-5 " "$TMP/f/s.duffing" && ok "fold curve: u and w stored" ||
+    notok "fold curve: u and w stored" "$(grep -m1 '^#@ columns' "$TMP/f/s.duffing")"
+expect_exit "fold from an EP" 2 "starts from an LP point" "$RC" run "$DEMO" --out "$TMP/f2" \
+    --from "$TMP/a/s.duffing" --restart 1 --set parameter=F --set fold=omega
+expect_exit "fold without restart" 2 "restart from an LP label" "$RC" run "$DEMO" --out "$TMP/f2" \
+    --set parameter=F --set fold=omega
+expect_exit "fold in the same parameter" 2 "must be another parameter" "$RC" run "$DEMO" \
+    --out "$TMP/f2" --from "$TMP/a/s.duffing" --restart "$lp1" --set fold=omega
+expect_exit "fold point without fold" 2 "continue it with the run key fold" "$RC" run "$DEMO" \
+    --out "$TMP/f2" --from "$TMP/f/s.duffing" --restart 1
+
 # bad input: clear one-line messages, exit 2, nothing written
 expect_exit "unknown --set" 2 "neither a run key nor a parameter" "$RC" run "$DEMO" --out "$TMP/b" --set BOGUS=1
 expect_exit "NTST 0" 2 "NTST must be" "$RC" run "$DEMO" --out "$TMP/b" --set NTST=0

@@ -1,0 +1,184 @@
+/* cont — the extended system for continuing folds (LP) of forced orbits in two parameters.
+ *
+ * A fold of the forced orbits of u' = f(t, u, p) is an orbit u whose linearization has a
+ * periodic solution w != 0: w' = f_u(t, u, p) w, w(T) = w(0) (a multiplier +1 with the
+ * parameter fixed). The pair (u, w) is a forced periodic orbit of the 2n-dimensional system
+ *     u' = f(t, u, p),   w' = f_u(t, u, p) w,
+ * and with the normalization <w, w_ref> = 1 (a border row of the engine) and two free
+ * parameters it has isolated solutions along a curve: the fold curve in those parameters
+ * (AUTO's ISW = 2 at an LP). This file builds that system from the user's; the continuation
+ * treats it as any forced system. Its Jacobian is
+ *     [ f_u          0   ]
+ *     [ (f_u w)_u    f_u ],   (f_u w)_u = d/du (f_u(u) w) ~ (f_u(u + e w) - f_u(u - e w)) / 2e
+ * (the symmetric second derivative taken along w, central differences); the parameter
+ * derivatives are left to the engine's differences. Outputs, their weights and units are the
+ * base system's, evaluated on u. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cont_impl.h"
+
+typedef struct fold_out {
+    const rc_system *base;
+    int index;
+} fold_out;
+
+typedef struct fold_ctx {
+    const rc_system *base;
+    rc_syswork *w;
+    int n;
+    double *J, *Jp, *Jm, *up, *um, *f2;
+    fold_out *outs;
+    rc_error err;
+} fold_ctx;
+
+static void fold_ctx_free(void *p)
+{
+    fold_ctx *c = p;
+    if (!c)
+        return;
+    rc_syswork_free(c->w);
+    free(c->J);
+    free(c->Jp);
+    free(c->Jm);
+    free(c->up);
+    free(c->um);
+    free(c->f2);
+    free(c->outs);
+    free(c);
+}
+
+static int fold_rhs(double t, const double *x, const double *p, double *f, double *dfdu,
+                    double *dfdp, void *ctx)
+{
+    (void)dfdp;
+    fold_ctx *c = ctx;
+    int n = c->n, n2 = 2 * n;
+    const double *u = x, *w = x + n;
+    int st = rc_system_eval(c->base, c->w, t, u, p, f, c->J, 0, NULL, NULL, NULL, &c->err);
+    if (st)
+        return st;
+    /* f_u w */
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int j = 0; j < n; j++)
+            acc += c->J[i + (size_t)n * j] * w[j];
+        f[n + i] = acc;
+    }
+    if (!dfdu)
+        return 0;
+    for (int j = 0; j < n2; j++)
+        for (int i = 0; i < n2; i++)
+            dfdu[i + (size_t)n2 * j] = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double v = c->J[i + (size_t)n * j];
+            dfdu[i + (size_t)n2 * j] = v;
+            dfdu[n + i + (size_t)n2 * (n + j)] = v;
+        }
+    /* (f_u w)_u along w: step relative to the sizes of u and w */
+    double nu = 0, nw = 0;
+    for (int i = 0; i < n; i++) {
+        nu = fmax(nu, fabs(u[i]));
+        nw = fmax(nw, fabs(w[i]));
+    }
+    if (nw == 0)
+        return 0;
+    double e = 1e-5 * (1 + nu) / nw;
+    for (int i = 0; i < n; i++) {
+        c->up[i] = u[i] + e * w[i];
+        c->um[i] = u[i] - e * w[i];
+    }
+    if ((st = rc_system_eval(c->base, c->w, t, c->up, p, c->f2, c->Jp, 0, NULL, NULL, NULL,
+                             &c->err)) ||
+        (st = rc_system_eval(c->base, c->w, t, c->um, p, c->f2, c->Jm, 0, NULL, NULL, NULL,
+                             &c->err)))
+        return st;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            dfdu[n + i + (size_t)n2 * j] =
+                (c->Jp[i + (size_t)n * j] - c->Jm[i + (size_t)n * j]) / (2 * e);
+    return 0;
+}
+
+static int fold_period(const double *p, double *T, void *ctx)
+{
+    fold_ctx *c = ctx;
+    return rc_system_eval_period(c->base, p, T, &c->err);
+}
+
+static int fold_outputs(double t, const double *x, const double *p, double *y, void *ctx)
+{
+    fold_ctx *c = ctx;
+    return rc_system_eval_outputs(c->base, t, x, p, y, &c->err);
+}
+
+static double fold_weight(double f, void *wctx)
+{
+    const fold_out *o = wctx;
+    return rc_system_output_weight(o->base, o->index, f);
+}
+
+rc_system *rc_fold_system_create(const rc_system *base)
+{
+    int n = rc_system_dim(base), npar = rc_system_npar(base), nout = rc_system_nout(base);
+    rc_system *s = rc_system_create(2 * n, npar);
+    fold_ctx *c = rc_calloc(1, sizeof *c);
+    char **names = rc_calloc((size_t)(nout ? nout : 1), sizeof(char *));
+    if (!s || !c || !names) {
+        rc_system_free(s);
+        free(c);
+        free(names);
+        return NULL;
+    }
+    c->base = base;
+    c->n = n;
+    c->w = rc_syswork_create(base);
+    c->J = rc_calloc((size_t)n * n, sizeof(double));
+    c->Jp = rc_calloc((size_t)n * n, sizeof(double));
+    c->Jm = rc_calloc((size_t)n * n, sizeof(double));
+    c->up = rc_calloc((size_t)n, sizeof(double));
+    c->um = rc_calloc((size_t)n, sizeof(double));
+    c->f2 = rc_calloc((size_t)n, sizeof(double));
+    c->outs = rc_calloc((size_t)(nout ? nout : 1), sizeof(fold_out));
+    int ok = c->w && c->J && c->Jp && c->Jm && c->up && c->um && c->f2 && c->outs;
+    if (!ok) {
+        fold_ctx_free(c);
+        rc_system_free(s);
+        free(names);
+        return NULL;
+    }
+    rc_system_set_context(s, c, fold_ctx_free); /* s owns c from here */
+    char name[512];
+    snprintf(name, sizeof name, "%s, fold curve", rc_system_name(base));
+    rc_system_set_name(s, name);
+    rc_system_set_rhs(s, fold_rhs, RC_DERIV_DFDU);
+    rc_system_set_forcing_period(s, fold_period);
+    rc_system_set_time_unit(s, rc_system_time_unit(base));
+    for (int k = 0; k < npar; k++) {
+        rc_system_set_par(s, k, rc_system_par_name(base, k), rc_system_par_value(base, k));
+        rc_system_set_par_unit(s, k, rc_system_par_unit(base, k));
+    }
+    for (int i = 0; i < n; i++) {
+        char sn[160];
+        rc_system_set_state_name(s, i, rc_system_state_name(base, i));
+        snprintf(sn, sizeof sn, "w(%s)", rc_system_state_name(base, i));
+        rc_system_set_state_name(s, n + i, sn);
+    }
+    /* the base's outputs (its states when it has no output function) on u */
+    for (int k = 0; k < nout; k++)
+        names[k] = (char *)rc_system_output_name(base, k);
+    rc_system_set_outputs(s, nout, (const char *const *)names, fold_outputs);
+    free(names);
+    for (int k = 0; k < nout; k++) {
+        rc_system_set_output_unit(s, k, rc_system_output_unit(base, k));
+        if (rc_system_output_weighted(base, k)) {
+            c->outs[k].base = base;
+            c->outs[k].index = k;
+            rc_system_set_output_weight(s, k, fold_weight, &c->outs[k]);
+        }
+    }
+    return s;
+}
