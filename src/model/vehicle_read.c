@@ -431,6 +431,26 @@ static int read_model_g(reader *r)
     return RC_OK;
 }
 
+/* The [TYPE NAME] sections in file order: the next one after *i (start with -1), marked used;
+ * NULL at the end, or for a section without a name (*st then holds the reported error; else 0). */
+static rc_conf_sec *next_section(reader *r, const char *type, int *i, int *st)
+{
+    *st = 0;
+    while (++*i < r->c->nsec) {
+        rc_conf_sec *s = &r->c->sec[*i];
+        if (rc_strcasecmp(s->type, type))
+            continue;
+        s->used = 1;
+        if (!*s->name) {
+            *st = fail(r, s, NULL, "%s %s needs a name: [%s NAME]",
+                       strchr("aeiou", type[0]) ? "an" : "a", type, type);
+            return NULL;
+        }
+        return s;
+    }
+    return NULL;
+}
+
 static int read_parameters(reader *r)
 {
     int n = rc_conf_count(r->c, "parameter");
@@ -439,13 +459,9 @@ static int read_parameters(reader *r)
     r->pval = rc_calloc((size_t)n + 1, sizeof(double));
     if (!r->pname || !r->punit || !r->pval)
         return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
-    for (int i = 0; i < r->c->nsec; i++) {
-        rc_conf_sec *s = &r->c->sec[i];
-        if (rc_strcasecmp(s->type, "parameter"))
-            continue;
-        s->used = 1;
-        if (!*s->name)
-            return fail(r, s, NULL, "a parameter needs a name: [parameter NAME]");
+    int st;
+    rc_conf_sec *s;
+    for (int i = -1; (s = next_section(r, "parameter", &i, &st));) {
         if (!is_ident(s->name))
             return fail(r, s, NULL,
                         "'%s' is not a valid parameter name (letters, digits, '_' and '.', "
@@ -462,6 +478,8 @@ static int read_parameters(reader *r)
         r->pval[r->npar] = val;
         r->npar++;
     }
+    if (st)
+        return st;
     int ie = find_par(r, "excitation");
     if (ie < 0) {
         ie = r->npar;
@@ -484,13 +502,9 @@ static int read_bodies(reader *r)
         return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
     static const char *const dofn[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
     static const char *const ikey[6] = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"};
-    for (int i = 0; i < r->c->nsec; i++) {
-        rc_conf_sec *s = &r->c->sec[i];
-        if (rc_strcasecmp(s->type, "body"))
-            continue;
-        s->used = 1;
-        if (!*s->name)
-            return fail(r, s, NULL, "a body needs a name: [body NAME]");
+    int st;
+    rc_conf_sec *s;
+    for (int i = -1; (s = next_section(r, "body", &i, &st));) {
         if (!rc_strcasecmp(s->name, "ground") ||
             !(prefix_ci(s->name, "road ") && rc_strcasecmp(s->name, "road")))
             return fail(r, s, NULL, "'%s' is reserved ('ground' and 'road NAME' are element ends)",
@@ -566,6 +580,8 @@ static int read_bodies(reader *r)
                         "the inertia matrix of the active rotations is not positive "
                         "definite (check Ixx, Iyy, Izz and the products)");
     }
+    if (st)
+        return st;
     if (v->nb == 0)
         return RC_ERR(r->err, RC_ERR_CONFIG, "%s:1: a vehicle model needs at least one [body]",
                       r->c->path);
@@ -688,13 +704,9 @@ static int read_inputs(reader *r)
     v->in = rc_calloc((size_t)n + 1, sizeof *v->in);
     if (!v->in)
         return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
-    for (int i = 0; i < r->c->nsec; i++) {
-        rc_conf_sec *s = &r->c->sec[i];
-        if (rc_strcasecmp(s->type, "input"))
-            continue;
-        s->used = 1;
-        if (!*s->name)
-            return fail(r, s, NULL, "an input needs a name: [input NAME]");
+    int st;
+    rc_conf_sec *s;
+    for (int i = -1; (s = next_section(r, "input", &i, &st));) {
         vinput *in = &v->in[v->ni++];
         init_input(in);
         in->name = rc_strdup(s->name);
@@ -788,6 +800,8 @@ static int read_inputs(reader *r)
                             minseg);
         }
     }
+    if (st)
+        return st;
     return RC_OK;
 }
 
@@ -1026,13 +1040,9 @@ static int read_elements(reader *r)
     v->e = rc_calloc((size_t)n + 1, sizeof *v->e);
     if (!v->e)
         return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
-    for (int i = 0; i < r->c->nsec; i++) {
-        rc_conf_sec *s = &r->c->sec[i];
-        if (rc_strcasecmp(s->type, "element"))
-            continue;
-        s->used = 1;
-        if (!*s->name)
-            return fail(r, s, NULL, "an element needs a name: [element NAME]");
+    int st;
+    rc_conf_sec *s;
+    for (int i = -1; (s = next_section(r, "element", &i, &st));) {
         velem *e = &v->e[v->ne++];
         init_elem(e);
         e->name = rc_strdup(s->name);
@@ -1136,6 +1146,8 @@ static int read_elements(reader *r)
                         v->b[e->from].name, e->to_kind == END_BODY ? " or " : "",
                         e->to_kind == END_BODY ? v->b[e->to].name : "");
     }
+    if (st)
+        return st;
     return RC_OK;
 }
 
@@ -1146,13 +1158,9 @@ static int read_outputs(reader *r)
     v->out = rc_calloc((size_t)n + 1, sizeof *v->out);
     if (!v->out)
         return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
-    for (int i = 0; i < r->c->nsec; i++) {
-        rc_conf_sec *s = &r->c->sec[i];
-        if (rc_strcasecmp(s->type, "output"))
-            continue;
-        s->used = 1;
-        if (!*s->name)
-            return fail(r, s, NULL, "an output needs a name: [output NAME]");
+    int st;
+    rc_conf_sec *s;
+    for (int i = -1; (s = next_section(r, "output", &i, &st));) {
         if (strpbrk(s->name, " \t()"))
             return fail(r, s, NULL,
                         "an output name may not contain blanks or parentheses (it "
@@ -1205,6 +1213,8 @@ static int read_outputs(reader *r)
             }
         }
     }
+    if (st)
+        return st;
     return RC_OK;
 }
 
