@@ -20,6 +20,11 @@ int rc_cli_exit_for(int status);
 void rc_cli_include_dir(char *buf, size_t len);
 /* Applies "NAME=VALUE" to a continuation. */
 int rc_cli_apply_set(rc_cont *c, const char *arg);
+/* --set NAME=VALUE for the commands that set parameters on the system itself (modes, fit):
+ * splits it into key (klen bytes) and *value; `model` is skipped and a parameter of sys set.
+ * Returns 1 when done so, 0 when NAME is no parameter (for the caller), -1 after printing an
+ * error (no '=', not a number). */
+int rc_cli_set_par(rc_system *sys, const char *arg, char *key, size_t klen, const char **value);
 /* Applies the [run] keys of conf (all but `model`) to a continuation and marks them used;
  * prints "file:line: [run]: reason" on failure. */
 int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c);

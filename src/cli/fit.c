@@ -276,32 +276,19 @@ int rc_cli_fit(int argc, char **argv)
         goto out;
     }
     for (int i = 0; i < nsets; i++) {
-        const char *eq = strchr(sets[i], '=');
-        if (!eq || eq == sets[i]) {
-            rc_cli_error("--set %s: expected NAME=VALUE", sets[i]);
+        char key[256];
+        const char *val;
+        int st = rc_cli_set_par(sys, sets[i], key, sizeof key, &val);
+        if (st < 0) {
             code = RC_EXIT_INPUT;
             goto out;
         }
-        char key[256];
-        snprintf(key, sizeof key, "%.*s", (int)(eq - sets[i]), sets[i]);
-        if (!strcasecmp(key, "model"))
+        if (st > 0)
             continue;
-        int ip = rc_system_find_par(sys, key);
-        int st;
-        if (ip >= 0) {
-            double x;
-            if (rc_conf_parse_number(eq + 1, &x)) {
-                rc_cli_error("--set %s: '%s' is not a number", sets[i], eq + 1);
-                code = RC_EXIT_INPUT;
-                goto out;
-            }
-            rc_system_set_par(sys, ip, NULL, x);
-            continue;
-        }
         if (rc_fit_is_key(key))
-            st = rc_fit_set(fit, key, eq + 1);
+            st = rc_fit_set(fit, key, val);
         else if (rc_cont_is_key(key))
-            st = rc_fit_add_run_key(fit, key, eq + 1);
+            st = rc_fit_add_run_key(fit, key, val);
         else {
             rc_cli_error("--set %s: '%s' is neither a [fit] key, a run key nor a parameter",
                          sets[i], key);

@@ -87,6 +87,29 @@ int rc_cli_apply_set(rc_cont *c, const char *arg)
     return st;
 }
 
+int rc_cli_set_par(rc_system *sys, const char *arg, char *key, size_t klen, const char **value)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg) {
+        rc_cli_error("--set %s: expected NAME=VALUE", arg);
+        return -1;
+    }
+    snprintf(key, klen, "%.*s", (int)(eq - arg), arg);
+    *value = eq + 1;
+    if (!strcasecmp(key, "model"))
+        return 1; /* consumed by rc_cli_model_key */
+    int ip = rc_system_find_par(sys, key);
+    if (ip < 0)
+        return 0;
+    double x;
+    if (rc_conf_parse_number(eq + 1, &x)) {
+        rc_cli_error("--set %s: '%s' is not a number", arg, eq + 1);
+        return -1;
+    }
+    rc_system_set_par(sys, ip, NULL, x);
+    return 1;
+}
+
 int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c)
 {
     rc_conf_sec *run = rc_conf_find(conf, "run", NULL);

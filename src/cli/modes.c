@@ -110,26 +110,10 @@ int rc_cli_modes(int argc, char **argv)
         goto out;
     }
     for (int i = 0; i < nsets; i++) {
-        const char *eq = strchr(sets[i], '=');
-        if (!eq || eq == sets[i]) {
-            rc_cli_error("--set %s: expected NAME=VALUE", sets[i]);
-            code = RC_EXIT_INPUT;
-            goto out;
-        }
         char key[256];
-        snprintf(key, sizeof key, "%.*s", (int)(eq - sets[i]), sets[i]);
-        if (!strcasecmp(key, "model"))
-            continue;
-        int ip = rc_system_find_par(sys, key);
-        if (ip >= 0) {
-            double x;
-            if (rc_conf_parse_number(eq + 1, &x)) {
-                rc_cli_error("--set %s: '%s' is not a number", sets[i], eq + 1);
-                code = RC_EXIT_INPUT;
-                goto out;
-            }
-            rc_system_set_par(sys, ip, NULL, x);
-        } else if (rc_cli_apply_set(c, sets[i])) {
+        const char *val;
+        int st = rc_cli_set_par(sys, sets[i], key, sizeof key, &val);
+        if (st < 0 || (st == 0 && rc_cli_apply_set(c, sets[i]))) {
             code = RC_EXIT_INPUT;
             goto out;
         }
