@@ -515,6 +515,12 @@ static void test_bad_files(void **state)
     assert_int_equal(rc_flex_reduce(r), RC_ERR_ARG);
     assert_true(strstr(rc_errmsg(r), "cutoff = -3 Hz") != NULL);
     rc_flex_free(r);
+    /* a negative interface count is an argument error, not an empty interface */
+    r = rc_flex_create(fe, -1, &node2);
+    assert_non_null(r);
+    assert_int_equal(rc_flex_reduce(r), RC_ERR_ARG);
+    assert_true(strstr(rc_errmsg(r), "-1 interface nodes: the count must be >= 0") != NULL);
+    rc_flex_free(r);
     rc_flex_fe_free(fe);
 }
 

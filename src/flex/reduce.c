@@ -65,16 +65,18 @@ rc_flex *rc_flex_create(const rc_flex_fe *fe, int nnode, const int *nodes)
     r->fe = fe;
     r->nmodes_req = 10;
     r->rigid_tol = 1e-8;
-    r->nnode = nnode > 0 ? nnode : 0;
+    int bad = nnode < 0 || (nnode > 0 && !nodes);
+    r->nnode = bad ? 0 : nnode;
     r->nodes = malloc(sizeof(int) * (size_t)(r->nnode + 1));
     if (!r->nodes) {
         free(r);
         return NULL;
     }
-    if (nnode > 0 && nodes)
+    if (bad)
+        RC_ERR(&r->err, RC_ERR_ARG, "%d interface nodes%s: the count must be >= 0 and the list "
+               "given", nnode, nodes ? "" : " and no list");
+    else if (nnode > 0)
         memcpy(r->nodes, nodes, sizeof(int) * (size_t)nnode);
-    else
-        r->nnode = 0;
     qsort(r->nodes, (size_t)r->nnode, sizeof(int), cmp_int);
     return r;
 }

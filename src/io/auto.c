@@ -270,6 +270,9 @@ static int write_s(const char *path, const char *spath, const rc_table *t, const
             int pt = ((int)cell(t, row, c->pt) - 1) % 9999 + 1;
             st = s_block(f, sol, tan, br, pt, auto_type(type, sol->kind != RC_PROBLEM_EQUILIBRIUM),
                          labels[k]);
+            if (st == RC_ERR_NOMEM)
+                st = RC_ERR(err, RC_ERR_NOMEM, "%s: out of memory writing label %d", path,
+                            labels[k]);
             for (int i = 0; !*icp && tan && i < tan->npar; i++)
                 if (tan->par[i] != 0)
                     *icp = par_slot(i);
