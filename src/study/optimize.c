@@ -60,20 +60,41 @@ static int get_pair(rc_conf *c, rc_conf_sec *s, const char *key, double *v, int 
     return RC_OK;
 }
 
+/* One "COLUMN VALUE" item of the limit list: the `len` characters at p, blanks (spaces or tabs)
+ * around and between the two words. The column (at most colsz - 1 characters) goes to col, the
+ * value to v. Returns 0, or -1 when the item is not exactly two words or is too long. */
+static int parse_limit(const char *p, size_t len, char *col, size_t colsz, double *v)
+{
+    while (len && (p[len - 1] == ' ' || p[len - 1] == '\t'))
+        len--;
+    size_t w1 = strcspn(p, " \t");
+    if (w1 >= len || w1 >= colsz)
+        return -1;
+    const char *q = p + w1;
+    q += strspn(q, " \t");
+    size_t w2 = len - (size_t)(q - p);
+    char num[64];
+    if (!w2 || w2 >= sizeof num || strcspn(q, " \t") < w2)
+        return -1;
+    memcpy(col, p, w1);
+    col[w1] = 0;
+    memcpy(num, q, w2);
+    num[w2] = 0;
+    return rc_conf_parse_number(num, v) ? -1 : 0;
+}
+
 static int read_limits(rc_optim *o, rc_conf *c, rc_conf_sec *s, rc_error *err)
 {
     rc_conf_kv *kv = rc_conf_get(s, "limit");
     for (const char *p = kv ? kv->value : ""; *(p += strspn(p, " \t"));) {
         size_t len = strcspn(p, ",");
-        char item[256], col[256];
+        char col[256];
         double v;
-        snprintf(item, sizeof item, "%.*s", (int)(len < 255 ? len : 255), p);
-        char *sp = strrchr(item, ' ');
-        if (o->nlimit == MAX_LIMITS || !sp || sscanf(item, "%255s", col) != 1 ||
-            rc_conf_parse_number(sp + 1, &v) || strcspn(item, " \t") != strlen(col))
+        if (o->nlimit == MAX_LIMITS || parse_limit(p, len, col, sizeof col, &v))
             return RC_ERR(err, RC_ERR_CONFIG,
-                          "%s:%d: [optimize]: limit = '%s': expected COLUMN VALUE, ... (at most %d)",
-                          c->path, kv->line, kv->value, MAX_LIMITS);
+                          "%s:%d: [optimize]: limit = '%.*s': expected COLUMN VALUE, ... (at most "
+                          "%d limits, column names under 256 characters)",
+                          c->path, kv->line, (int)len, p, MAX_LIMITS);
         if (!(o->limit_col[o->nlimit] = rc_strdup(col)))
             return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
         o->limit_val[o->nlimit++] = v;

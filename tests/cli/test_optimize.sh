@@ -91,6 +91,20 @@ model = $MODEL
 objective = wrms(seat)
 limit = max(travel)
 $D"
+TAB=$(printf '\t')
+bad "limit with a tab: read, the next error is the design's" "e.ini:5: \[design eps\]: needs lower" "[optimize]
+model = $MODEL
+objective = wrms(seat)
+limit = max(travel)${TAB}0.1
+[design eps]
+lower = 2
+upper = 1
+start = 1"
+bad "limit of three words" "e.ini:4: .*limit = 'max(travel) 0.1 2': expected COLUMN VALUE" "[optimize]
+model = $MODEL
+objective = wrms(seat)
+limit = max(travel) 0.1 2
+$D"
 bad "no_fold" "e.ini:4: .*no_fold = 'maybe': expected yes or no" "[optimize]
 model = $MODEL
 objective = wrms(seat)
