@@ -173,14 +173,18 @@ static void row_specials(row *r, const rc_table *t)
     for (size_t k = 0; k < sizeof types / sizeof types[0]; k++) {
         char at[4096] = "";
         size_t len = 0;
-        int count = 0;
+        int count = 0, shown = 0;
         for (int i = 0; cty >= 0 && i < t->nrow; i++)
             if ((int)t->v[(size_t)i * t->ncol + cty] == types[k]) {
                 count++;
-                if (len < sizeof at - 32)
+                if (len < sizeof at - 64) {
                     len += (size_t)snprintf(at + len, sizeof at - len, "%s%.6g", len ? ";" : "",
                                             t->v[(size_t)i * t->ncol + 4]);
+                    shown++;
+                }
             }
+        if (shown < count) /* the list is cut: say how much is missing */
+            snprintf(at + len, sizeof at - len, ";...(%d more)", count - shown);
         const char *ty = rc_point_type_str(types[k]);
         row_add(r, ty, "%d", count);
         if (types[k] == RC_PT_LP || types[k] == RC_PT_PD || types[k] == RC_PT_TR) {
