@@ -154,8 +154,18 @@ static void name_mode(const rc_modal *m, rc_mode *md, const double *re, const do
     md->share = tot > 0 ? bestE / tot : 0;
     static const char *const motion[6] = {"longitudinal", "lateral", "bounce",
                                           "roll",         "pitch",   "yaw"};
-    /* coordinates of a flexbody come after the six rigid ones (interface DOFs, modes) */
-    const char *what = md->dof < RC_DOF_COUNT ? motion[md->dof] : "elastic";
+    /* the coordinates of a flexbody are the free-free modes of its reduced model: a vehicle
+     * mode dominated by one is named after it, with that mode's own frequency */
+    char flexname[64] = "";
+    if (md->dof >= RC_DOF_COUNT) {
+        int k = md->dof - RC_DOF_COUNT;
+        double hz = rc_vehicle_flex_mode_hz(v, best, k);
+        if (hz > 0)
+            snprintf(flexname, sizeof flexname, "elastic %d (%.4g Hz)", k + 1, hz);
+        else
+            snprintf(flexname, sizeof flexname, "rigid-body %d", k + 1);
+    }
+    const char *what = md->dof < RC_DOF_COUNT ? motion[md->dof] : flexname;
     int iy = rc_vehicle_coord_index(v, best, RC_DOF_Y),
         ir = rc_vehicle_coord_index(v, best, RC_DOF_ROLL);
     if (iy >= 0 && ir >= 0 && (md->dof == RC_DOF_Y || md->dof == RC_DOF_ROLL) &&

@@ -139,6 +139,9 @@ const char *rc_vehicle_body_name(const rc_vehicle *v, int body);
  * RC_DOF_COUNT + k. */
 int rc_vehicle_coord_body(const rc_vehicle *v, int i);
 int rc_vehicle_coord_dof(const rc_vehicle *v, int i);
+/* Free-free natural frequency (Hz) of mode k of flexbody `body`'s reduced model: 0 for its
+ * rigid-body modes, -1 when body is not a flexbody or k is out of range. */
+double rc_vehicle_flex_mode_hz(const rc_vehicle *v, int body, int k);
 /* Name of the element of Maxwell state m (0 .. nm-1). */
 const char *rc_vehicle_maxwell_name(const rc_vehicle *v, int m);
 /* Coordinate index of (body, dof), or -1 when that dof is not active. */

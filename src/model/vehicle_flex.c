@@ -495,6 +495,13 @@ void rc_veh_flex_matrices(const rc_vehicle *v, double *M, double *C, double *K)
     }
 }
 
+double rc_vehicle_flex_mode_hz(const rc_vehicle *v, int body, int k)
+{
+    if (!v || body < 0 || body >= v->nb || !v->b[body].flex || k < 0 || k >= v->b[body].flex->s)
+        return -1;
+    return sqrt(v->b[body].flex->om2[k]) / (2 * M_PI);
+}
+
 void rc_veh_flex_coord_name(const vbody *b, int j, char *buf, size_t len)
 {
     (void)b;

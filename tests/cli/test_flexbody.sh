@@ -27,8 +27,9 @@ spring() { # NAME NODE DIRECTION [TO]
 } > "$TMP/beam.ini"
 out=$("$RC" modes "$TMP/beam.ini" 2>&1)
 if [ $? -eq 0 ] && echo "$out" | grep -q "(14 coordinates, 28 states)" &&
-    echo "$out" | grep -q "beam elastic"; then
-    ok "modes: 14 modal coordinates of the beam below 1500 Hz"
+    echo "$out" | grep -Eq "beam elastic [0-9]+ \(106.3 Hz\)" &&
+    echo "$out" | grep -q "beam rigid-body 1 "; then
+    ok "modes: 14 modal coordinates of the beam below 1500 Hz, named by the beam's own modes"
 else
     notok "modes" "$(echo "$out" | head -5)"
 fi
