@@ -137,6 +137,28 @@ int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c)
     return RC_OK;
 }
 
+/* What the reduction progress printed last: a line per stage and per tenth. */
+typedef struct load_progress {
+    char stage[64];
+    int tenth;
+    int tty;
+} load_progress;
+
+/* Prints the progress of a flexbody reduction on stderr: on a terminal one line updated in
+ * place, otherwise a line each time the stage or the tenth done changes. */
+static int load_progress_cb(const char *body, const char *stage, double done, void *ctx)
+{
+    load_progress *lp = ctx;
+    int tenth = (int)(done * 10 + 1e-9);
+    if (!strcmp(lp->stage, stage) && tenth == lp->tenth)
+        return 0;
+    snprintf(lp->stage, sizeof lp->stage, "%s", stage);
+    lp->tenth = tenth;
+    fprintf(stderr, "%sridecont: reducing flexbody %s: %s, %3.0f %%%s", lp->tty ? "\r" : "", body,
+            stage, 100 * done, lp->tty && done < 1 ? "\033[K" : "\n");
+    return 0;
+}
+
 rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
                             const char *need_vehicle, int *code)
 {
@@ -149,7 +171,8 @@ rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
     }
     char incdir[4096];
     rc_cli_include_dir(incdir, sizeof incdir);
-    rc_model_options mopt = {incdir, 0};
+    load_progress lp = {"", -1, isatty(STDERR_FILENO)};
+    rc_model_options mopt = {incdir, 0, load_progress_cb, &lp};
     if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
         rc_cli_error("%s", err.msg);
         return NULL;

@@ -130,7 +130,7 @@ rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, 
         return m;
     }
     if (rc_vehicle_is_vehicle_file(conf)) {
-        m->veh = rc_vehicle_load(conf, opt->linear, err);
+        m->veh = rc_vehicle_load_progress(conf, opt->linear, opt->progress, opt->progress_ctx, err);
         if (!m->veh) {
             free(m);
             return NULL;

@@ -29,6 +29,8 @@ int rc_model_status(const rc_model *h);
 typedef struct rc_model_options {
     const char *incdir; /* where ridecont.h lives, for compiling user C systems */
     int linear;         /* 1: the linearized model (run key `model = linear`), 0: nonlinear */
+    rc_vehicle_progress_fn progress; /* progress of flexbody reductions (may be NULL) */
+    void *progress_ctx;
 } rc_model_options;
 
 /* Builds the system of a constants file. Sections it uses are marked used in conf. On error

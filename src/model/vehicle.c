@@ -1003,11 +1003,19 @@ int rc_vehicle_is_vehicle_file(const rc_conf *conf)
 
 rc_vehicle *rc_vehicle_load(rc_conf *conf, int linear, rc_error *err)
 {
+    return rc_vehicle_load_progress(conf, linear, NULL, NULL, err);
+}
+
+rc_vehicle *rc_vehicle_load_progress(rc_conf *conf, int linear, rc_vehicle_progress_fn fn,
+                                     void *ctx, rc_error *err)
+{
     rc_vehicle *v = rc_calloc(1, sizeof *v);
     if (!v) {
         RC_ERR(err, RC_ERR_NOMEM, "out of memory");
         return NULL;
     }
+    v->prog = fn;
+    v->pctx = ctx;
     v->linear = linear ? 1 : 0;
     v->path = rc_strdup(conf->path);
     if (rc_veh_read(v, conf, err) || build_system(v, err)) {

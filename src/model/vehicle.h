@@ -112,6 +112,14 @@ const char *rc_dof_name(int dof);
  * parameter values. Sections it reads are marked used in conf (so rc_conf_check_unused()
  * afterwards reports the unknown ones). On error NULL with "file:line: message" in err. */
 rc_vehicle *rc_vehicle_load(rc_conf *conf, int linear, rc_error *err);
+/* Progress of a long model build: the reduction of flexbody `body` is at `stage`, fraction
+ * `done` in [0, 1]. Called only when a reduction runs (not when it comes from the cache).
+ * A nonzero return stops the load with RC_STOPPED. */
+typedef int (*rc_vehicle_progress_fn)(const char *body, const char *stage, double done,
+                                      void *ctx);
+/* rc_vehicle_load with a progress callback (fn may be NULL). */
+rc_vehicle *rc_vehicle_load_progress(rc_conf *conf, int linear, rc_vehicle_progress_fn fn,
+                                     void *ctx, rc_error *err);
 /* 1 when the file describes a vehicle (has a [body] section). */
 int rc_vehicle_is_vehicle_file(const rc_conf *conf);
 /* Frees the vehicle and its system. NULL is a no-op. */

@@ -310,9 +310,23 @@ static void cache_store(const char *path, uint64_t key, vflex *f)
         remove(tmp);
 }
 
-/* Reads the matrices and reduces them. */
-static vflex *reduce_files(rc_conf *c, rc_conf_sec *s, const flex_opts *o, rc_error *err)
+/* The reduction's progress handed to the vehicle's callback with the flexbody's name. */
+typedef struct flex_progress {
+    const rc_vehicle *v;
+    const char *body;
+} flex_progress;
+
+static int flex_progress_cb(const char *stage, double done, void *ctx)
 {
+    const flex_progress *fp = ctx;
+    return fp->v->prog(fp->body, stage, done, fp->v->pctx);
+}
+
+/* Reads the matrices and reduces them, reporting progress to v's callback if it has one. */
+static vflex *reduce_files(const rc_vehicle *v, const char *body, rc_conf *c, rc_conf_sec *s,
+                           const flex_opts *o, rc_error *err)
+{
+    flex_progress fp = {v, body};
     rc_flex_fe *fe = o->mtx ? rc_flex_fe_read_mtx(o->k, o->m, o->d, err)
                             : rc_flex_fe_read_ccx(o->k, o->m, o->d, err);
     if (!fe)
@@ -327,6 +341,8 @@ static vflex *reduce_files(rc_conf *c, rc_conf_sec *s, const flex_opts *o, rc_er
         else
             rc_flex_set_cutoff(r, o->cutoff);
         rc_flex_set_damping(r, o->zeta);
+        if (v->prog)
+            rc_flex_set_progress(r, flex_progress_cb, &fp);
         if (rc_flex_reduce(r)) {
             char sn[300];
             RC_ERR(err, rc_errstatus(r), "%s:%d: %s: %s", c->path, s->line,
@@ -340,7 +356,7 @@ static vflex *reduce_files(rc_conf *c, rc_conf_sec *s, const flex_opts *o, rc_er
     return f;
 }
 
-int rc_veh_flex_read(rc_conf *c, rc_conf_sec *s, vbody *b, rc_error *err)
+int rc_veh_flex_read(const rc_vehicle *v, rc_conf *c, rc_conf_sec *s, vbody *b, rc_error *err)
 {
     flex_opts o;
     memset(&o, 0, sizeof o);
@@ -367,7 +383,7 @@ int rc_veh_flex_read(rc_conf *c, rc_conf_sec *s, vbody *b, rc_error *err)
             st = err->status;
     }
     if (!st && !b->flex) {
-        if ((b->flex = reduce_files(c, s, &o, err)) && cached)
+        if ((b->flex = reduce_files(v, b->name, c, s, &o, err)) && cached)
             cache_store(path, key, b->flex);
         st = b->flex ? 0 : (err->status ? err->status : RC_ERR_CONFIG);
     }

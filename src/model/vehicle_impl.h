@@ -165,6 +165,8 @@ typedef struct vrule {
 
 struct rc_vehicle {
     rc_error err;
+    rc_vehicle_progress_fn prog; /* progress of flexbody reductions while loading, or NULL */
+    void *pctx;
     char *name;
     char *path;
     int linear;
@@ -192,7 +194,7 @@ struct rc_vehicle {
 int rc_veh_read(rc_vehicle *v, rc_conf *conf, rc_error *err);
 /* flexbodies (vehicle_flex.c) */
 /* Reads [flexbody NAME] section s and reduces it into b->flex (b->ncoord = its size). */
-int rc_veh_flex_read(rc_conf *c, rc_conf_sec *s, vbody *b, rc_error *err);
+int rc_veh_flex_read(const rc_vehicle *v, rc_conf *c, rc_conf_sec *s, vbody *b, rc_error *err);
 void rc_veh_flex_free(vflex *f);
 /* Splits "NAME:NODE": 1 with the node, 0 without a colon (name = tok), -1 malformed. */
 int rc_veh_flex_split(const char *tok, char *name, size_t len, int *node);

@@ -569,7 +569,7 @@ static int read_flexbodies(reader *r)
         b->line = s->line;
         if (!b->name)
             return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
-        if ((st = rc_veh_flex_read(r->c, s, b, r->err)))
+        if ((st = rc_veh_flex_read(v, r->c, s, b, r->err)))
             return st;
     }
     return st;

@@ -57,9 +57,17 @@ mkdir -p "$C" && chmod 777 "$C"
 RIDECONT_CACHE="$C" expect_exit "cache writable by others refused" 1 "is writable by other users (mode 777)" \
     "$RC" modes "$TMP/beam.ini"
 C="$TMP/cache-own"
-( umask 002; RIDECONT_CACHE="$C" "$RC" modes "$TMP/beam.ini" >/dev/null 2>&1 )
-# a second load under umask 002 reads the stored body back (it was stored 0600)
+err=$( (umask 002; RIDECONT_CACHE="$C" "$RC" modes "$TMP/beam.ini" 2>&1 >/dev/null) )
+# the reduction (a cache miss) reports its stages on stderr, one line each when not a terminal
+if echo "$err" | grep -q "^ridecont: reducing flexbody beam: fixed-interface modes, *30 %" &&
+    echo "$err" | grep -q "^ridecont: reducing flexbody beam: done, 100 %"; then
+    ok "reduction progress on stderr"
+else
+    notok "reduction progress" "$err"
+fi
+# a second load under umask 002 reads the stored body back (it was stored 0600), silently
 out=$(umask 002; RIDECONT_CACHE="$C" "$RC" modes "$TMP/beam.ini" 2>&1) &&
+    ! echo "$out" | grep -q "reducing flexbody" &&
     ok "umask 002: the cached body is read back" || notok "umask 002 cache" "$(echo "$out" | head -3)"
 f=$(ls "$C"/flex-*.bin 2>/dev/null | head -1)
 if [ -n "$f" ] && [ "$(stat -c %a "$C")" = 700 ]; then ok "cache directory 0700 with the reduced body"; else notok "cache directory" "$(ls -la "$C" 2>&1 | head -3)"; fi
