@@ -504,7 +504,7 @@ int rc_fit_model_path(rc_conf *conf, char *path, size_t len, rc_error *err)
         return RC_ERR_ARG;
     rc_conf_sec *fs = rc_conf_find(conf, "fit", NULL);
     rc_conf_kv *kv = fs ? rc_conf_get(fs, "model") : NULL;
-    int here = rc_conf_count(conf, "body") > 0 || rc_conf_count(conf, "system") > 0;
+    int here = rc_vehicle_is_vehicle_file(conf) || rc_conf_count(conf, "system") > 0;
     if (kv && here)
         return RC_ERR(err, RC_ERR_CONFIG,
                       "%s:%d: [fit]: model = %s, but this file describes a model itself ([body] "

@@ -56,6 +56,22 @@ C="$TMP/cache-open"
 mkdir -p "$C" && chmod 777 "$C"
 RIDECONT_CACHE="$C" expect_exit "cache writable by others refused" 1 "is writable by other users (mode 777)" \
     "$RC" modes "$TMP/beam.ini"
+# fit with a flexbody: the support springs' stiffness recovered from the two lowest natural
+# frequencies the model gives at k = 2e5 N/m (ridecont modes above: 37.012185 Hz, dominated by
+# the beam's rigid-body mode 3, and 39.914298 Hz, by its mode 1); the targets name the modes,
+# since their order changes with k
+sed 's/^k = 2e5$/k = ks/' "$TMP/beam.ini" > "$TMP/beamfit.ini"
+printf '[parameter ks]\nvalue = 1.2e5\nunit = N/m\n[fit]\nalgorithm = LN_BOBYQA\nxtol = 1e-10\n' >> "$TMP/beamfit.ini"
+printf '[free ks]\nlower = 5e4\nupper = 1e6\nscale = log\n' >> "$TMP/beamfit.ini"
+printf '[target f1]\ntype = frequency\nmode = beam rigid-body 3\nvalue = 37.012185\n' >> "$TMP/beamfit.ini"
+printf '[target f2]\ntype = frequency\nmode = beam rigid-body 1\nvalue = 39.914298\n' >> "$TMP/beamfit.ini"
+out=$("$RC" fit "$TMP/beamfit.ini" -o "$TMP/beamfit-out.ini" 2>&1)
+ks=$(sed -n '/^\[parameter ks\]/,/^value/{s/^value *= *\([^ ;]*\).*/\1/p}' "$TMP/beamfit-out.ini" 2>/dev/null)
+if [ -n "$ks" ] && awk -v k="$ks" 'BEGIN { exit !(k > 0 && (k - 2e5) / 2e5 < 1e-5 && (2e5 - k) / 2e5 < 1e-5) }'; then
+    ok "fit: the support stiffness of a flexbody recovered from two frequencies ($ks N/m)"
+else
+    notok "fit with a flexbody" "ks = '$ks'; $(echo "$out" | tail -5)"
+fi
 C="$TMP/cache-own"
 err=$( (umask 002; RIDECONT_CACHE="$C" "$RC" modes "$TMP/beam.ini" 2>&1 >/dev/null) )
 # the reduction (a cache miss) reports its stages on stderr, one line each when not a terminal
