@@ -15,6 +15,7 @@ static const char *const model_keys[] = {
     "body.mass", "body.dofs", "body.cg", "body.Ixx", "body.Iyy", "body.Izz", "body.Ixy",
     "body.Ixz", "body.Iyz",
     "flexbody.stiffness", "flexbody.mass", "flexbody.dofs", "flexbody.interface",
+    "flexbody.output_nodes",
     "flexbody.modes", "flexbody.cutoff", "flexbody.damping", "flexbody.max_frequency",
     "element.law", "element.from", "element.to", "element.point", "element.from_point",
     "element.to_point", "element.direction", "element.scale", "element.k", "element.preload",

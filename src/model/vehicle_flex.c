@@ -48,6 +48,7 @@ typedef struct flex_opts {
     char k[4096], m[4096], d[4096]; /* matrix files and DOF map, resolved */
     int mtx;                        /* Matrix Market instead of CalculiX */
     int *nodes, nn;                 /* interface */
+    int *onodes, non;               /* output-only nodes (output_nodes), may be none */
     int modes;                      /* -1 when cutoff is given */
     double cutoff, zeta, fmax;      /* fmax 0: every mode */
 } flex_opts;
@@ -72,10 +73,18 @@ static int read_files(rc_conf *c, rc_conf_sec *s, flex_opts *o, rc_error *err)
     return 0;
 }
 
-/* interface = N1 N2 ...: positive integers */
-static int read_interface(rc_conf *c, rc_conf_sec *s, int **nodes, int *count, rc_error *err)
+/* KEY = N1 N2 ...: positive integers (interface, required; output_nodes, optional: then
+ * *nodes = NULL and *count = 0 when absent) */
+static int read_nodes(rc_conf *c, rc_conf_sec *s, const char *key, int **nodes, int *count,
+                      rc_error *err)
 {
-    rc_conf_kv *kv = rc_conf_get(s, "interface");
+    rc_conf_kv *kv = rc_conf_get(s, key);
+    int required = !strcmp(key, "interface");
+    if (!kv && !required) {
+        *nodes = NULL;
+        *count = 0;
+        return 0;
+    }
     if (!kv)
         return copied(c, err,
                       rc_conf_error(c, s, NULL, RC_ERR_CONFIG,
@@ -85,17 +94,17 @@ static int read_interface(rc_conf *c, rc_conf_sec *s, int **nodes, int *count, r
     double *x = malloc(sizeof(double) * (len / 2 + 2));
     int n = 0, st = nd && x ? 0 : RC_ERR(err, RC_ERR_NOMEM, "out of memory");
     if (!st)
-        st = rc_conf_numlist(c, s, "interface", 1, x, (int)(len / 2 + 1), &n, err);
+        st = rc_conf_numlist(c, s, key, 1, x, (int)(len / 2 + 1), &n, err);
     for (int k = 0; !st && k < n; k++) {
         if (!(x[k] >= 1 && x[k] <= 2e9 && x[k] == floor(x[k])))
             st = copied(c, err,
-                        rc_conf_error(c, s, kv, RC_ERR_CONFIG,
-                                      "interface: '%g' is not a node number", x[k]));
+                        rc_conf_error(c, s, kv, RC_ERR_CONFIG, "%s: '%g' is not a node number",
+                                      key, x[k]));
         else
             nd[k] = (int)x[k];
     }
     if (!st && n == 0)
-        st = copied(c, err, rc_conf_error(c, s, kv, RC_ERR_CONFIG, "interface: no nodes"));
+        st = copied(c, err, rc_conf_error(c, s, kv, RC_ERR_CONFIG, "%s: no nodes", key));
     free(x);
     if (st) {
         free(nd);
@@ -139,11 +148,57 @@ static int read_numbers(rc_conf *c, rc_conf_sec *s, flex_opts *o, rc_error *err)
     return 0;
 }
 
-/* The reduced model's own modes (of K_r, M_r, the body free) below fmax (all when fmax is 0)
- * become the flexbody's coordinates. */
-static vflex *keep_modes(rc_flex *r, double fmax, rc_error *err)
+/* The FE DOFs of the output-only nodes, in node order then direction: their count, and when
+ * idx is non-NULL their indexes in fe (node and direction in node[], dir[]). */
+static int output_dofs(const rc_flex_fe *fe, const flex_opts *o, int *idx, int *node, int *dir)
 {
-    const int s0 = rc_flex_size(r), nb = rc_flex_nboundary(r);
+    int n = 0;
+    for (int k = 0; k < o->non; k++)
+        for (int d = 1; d <= 6; d++) {
+            int i = rc_flex_fe_find(fe, o->onodes[k], d);
+            if (i < 0)
+                continue;
+            if (idx) {
+                idx[n] = i;
+                node[n] = o->onodes[k];
+                dir[n] = d;
+            }
+            n++;
+        }
+    return n;
+}
+
+/* Rows nbi .. nb-1 of f->phi: the displacements of the output-only DOFs in each kept mode
+ * (column k of V, in reduced coordinates, expanded to the whole mesh). */
+static int output_rows(rc_flex *r, const rc_flex_fe *fe, const flex_opts *o, const double *V,
+                       vflex *f, rc_error *err)
+{
+    int nout = f->nb - f->nbi, s0 = rc_flex_size(r);
+    int *idx = malloc(sizeof(int) * (size_t)(nout + 1));
+    double *u = malloc(sizeof(double) * (size_t)(rc_flex_fe_ndof(fe) + 1));
+    if (!idx || !u) {
+        free(idx);
+        free(u);
+        return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+    }
+    output_dofs(fe, o, idx, f->bnode + f->nbi, f->bdir + f->nbi);
+    for (int k = 0; k < f->s; k++) {
+        rc_flex_expand(r, V + (size_t)s0 * (size_t)k, u);
+        for (int j = 0; j < nout; j++)
+            f->phi[f->nbi + j + (size_t)f->nb * (size_t)k] = u[idx[j]];
+    }
+    free(idx);
+    free(u);
+    return 0;
+}
+
+/* The reduced model's own modes (of K_r, M_r, the body free) below fmax (all when fmax is 0)
+ * become the flexbody's coordinates; the output-only nodes of o get rows of their own. */
+static vflex *keep_modes(rc_flex *r, const rc_flex_fe *fe, const flex_opts *o, rc_error *err)
+{
+    const double fmax = o->fmax;
+    const int s0 = rc_flex_size(r), nbi = rc_flex_nboundary(r);
+    const int nb = nbi + output_dofs(fe, o, NULL, NULL, NULL);
     size_t ss = (size_t)s0 * (size_t)s0;
     double *hz = malloc(sizeof(double) * (size_t)s0), *V = malloc(sizeof(double) * ss);
     double *CV = malloc(sizeof(double) * ss);
@@ -163,6 +218,7 @@ static vflex *keep_modes(rc_flex *r, double fmax, rc_error *err)
     if (!st) {
         f->s = nk;
         f->nb = nb;
+        f->nbi = nbi;
         f->bnode = malloc(sizeof(int) * (size_t)(nb + 1));
         f->bdir = malloc(sizeof(int) * (size_t)(nb + 1));
         f->phi = malloc(sizeof(double) * ((size_t)nb * (size_t)nk + 1));
@@ -174,13 +230,16 @@ static vflex *keep_modes(rc_flex *r, double fmax, rc_error *err)
         rc_error_copy(err, (const rc_error *)r);
     }
     if (!st) {
-        for (int j = 0; j < nb; j++)
+        for (int j = 0; j < nbi; j++)
             rc_flex_boundary_dof(r, j, &f->bnode[j], &f->bdir[j]);
         for (int k = 0; k < nk; k++) {
             f->om2[k] = pow(2 * M_PI * hz[k], 2);
-            for (int j = 0; j < nb; j++)
+            for (int j = 0; j < nbi; j++)
                 f->phi[j + (size_t)nb * (size_t)k] = V[j + (size_t)s0 * (size_t)k];
         }
+        st = output_rows(r, fe, o, V, f, err);
+    }
+    if (!st) {
         if (nk > 0) {
             rc_la_gemm('N', 'N', s0, nk, s0, 1, rc_flex_C(r), s0, V, s0, 0, CV, s0);
             rc_la_gemm('T', 'N', nk, nk, s0, 1, V, s0, CV, s0, 0, f->C, nk);
@@ -199,7 +258,7 @@ static vflex *keep_modes(rc_flex *r, double fmax, rc_error *err)
 /* ---------------------------------------------------------------------------------------------
  * cache: the kept modes, keyed by the files' contents and the section's numbers
  * ------------------------------------------------------------------------------------------- */
-static const char kMagic[8] = "RCFLEX1";
+static const char kMagic[8] = "RCFLEX2";
 
 /* The cache file of a key: in the per-user cache directory (cache_impl.h). Returns RC_OK, or
  * RC_ERR_CONFIG when no directory is configured (the reduction then goes uncached), or an
@@ -224,6 +283,9 @@ static int cache_key(const flex_opts *o, uint64_t *key, rc_error *err)
     h = rc_flex_hash_bytes(h, kMagic, sizeof kMagic);
     h = rc_flex_hash_bytes(h, &o->mtx, sizeof o->mtx);
     h = rc_flex_hash_bytes(h, o->nodes, sizeof(int) * (size_t)o->nn);
+    h = rc_flex_hash_bytes(h, &o->non, sizeof o->non);
+    if (o->non)
+        h = rc_flex_hash_bytes(h, o->onodes, sizeof(int) * (size_t)o->non);
     h = rc_flex_hash_bytes(h, &o->modes, sizeof o->modes);
     double x[3] = {o->cutoff, o->zeta, o->fmax};
     *key = rc_flex_hash_bytes(h, x, sizeof x);
@@ -270,14 +332,16 @@ static vflex *cache_load(const char *path, uint64_t key, int *bad, rc_error *err
         return NULL;
     }
     uint64_t k = 0;
-    int dims[2];
+    int dims[3];
     vflex *f = rc_calloc(1, sizeof *f);
     int ok = f && !io_all(fp, magic, 1, 8, 0) && !memcmp(magic, kMagic, 8) &&
-             !io_all(fp, &k, sizeof k, 1, 0) && k == key && !io_all(fp, dims, sizeof(int), 2, 0) &&
-             dims[0] >= 0 && dims[1] > 0 && dims[0] < 1 << 20 && dims[1] < 1 << 20;
+             !io_all(fp, &k, sizeof k, 1, 0) && k == key && !io_all(fp, dims, sizeof(int), 3, 0) &&
+             dims[0] >= 0 && dims[1] > 0 && dims[0] < 1 << 20 && dims[1] < 1 << 20 &&
+             dims[2] > 0 && dims[2] <= dims[1];
     if (ok) {
         f->s = dims[0];
         f->nb = dims[1];
+        f->nbi = dims[2];
         size_t nb = (size_t)f->nb, sm = (size_t)f->s;
         ok = !cache_io(fp, f, 0) && rc_all_finite(f->phi, nb * sm) && rc_all_finite(f->om2, sm) &&
              rc_all_finite(f->C, sm * sm);
@@ -303,9 +367,9 @@ static void cache_store(const char *path, uint64_t key, vflex *f)
         close(fd);
     if (!fp)
         return;
-    int dims[2] = {f->s, f->nb};
+    int dims[3] = {f->s, f->nb, f->nbi};
     int bad = io_all(fp, (void *)kMagic, 1, 8, 1) || io_all(fp, &key, sizeof key, 1, 1) ||
-              io_all(fp, dims, sizeof(int), 2, 1) || cache_io(fp, f, 1);
+              io_all(fp, dims, sizeof(int), 3, 1) || cache_io(fp, f, 1);
     if (fclose(fp) || bad || rename(tmp, path))
         remove(tmp);
 }
@@ -348,7 +412,7 @@ static vflex *reduce_files(const rc_vehicle *v, const char *body, rc_conf *c, rc
             RC_ERR(err, rc_errstatus(r), "%s:%d: %s: %s", c->path, s->line,
                    rc_conf_secname(s, sn, sizeof sn), rc_errmsg(r));
         } else {
-            f = keep_modes(r, o->fmax, err);
+            f = keep_modes(r, fe, o, err);
         }
     }
     rc_flex_free(r);
@@ -363,7 +427,16 @@ int rc_veh_flex_read(const rc_vehicle *v, rc_conf *c, rc_conf_sec *s, vbody *b, 
     uint64_t key = 0;
     int st = read_files(c, s, &o, err);
     if (!st)
-        st = read_interface(c, s, &o.nodes, &o.nn, err);
+        st = read_nodes(c, s, "interface", &o.nodes, &o.nn, err);
+    if (!st)
+        st = read_nodes(c, s, "output_nodes", &o.onodes, &o.non, err);
+    for (int i = 0; !st && i < o.non; i++)
+        for (int j = 0; !st && j < o.nn; j++)
+            if (o.onodes[i] == o.nodes[j])
+                st = copied(c, err,
+                            rc_conf_error(c, s, rc_conf_get(s, "output_nodes"), RC_ERR_CONFIG,
+                                          "output_nodes: node %d is an interface node already",
+                                          o.onodes[i]));
     if (!st)
         st = read_numbers(c, s, &o, err);
     if (!st)
@@ -390,6 +463,7 @@ int rc_veh_flex_read(const rc_vehicle *v, rc_conf *c, rc_conf_sec *s, vbody *b, 
     if (!st)
         b->ncoord = b->flex->s;
     free(o.nodes);
+    free(o.onodes);
     return st;
 }
 
@@ -427,9 +501,9 @@ int rc_veh_flex_split(const char *tok, char *name, size_t len, int *node)
     return 1;
 }
 
-int rc_veh_flex_has_node(const vflex *f, int node)
+int rc_veh_flex_has_node(const vflex *f, int node, int any)
 {
-    for (int j = 0; j < f->nb; j++)
+    for (int j = 0; j < (any ? f->nb : f->nbi); j++)
         if (f->bnode[j] == node)
             return 1;
     return 0;

@@ -35,9 +35,9 @@ typedef struct vdir {
 /* A flexible body (vehicle_flex.c): its coordinates are the amplitudes of s modes of the
  * Craig–Bampton reduced model (M-normalized: unit modal mass), so M = I and K = diag(om2). */
 typedef struct vflex {
-    int s, nb;         /* kept modes; interface DOFs */
-    int *bnode, *bdir; /* node and direction (1..6) of interface DOF j */
-    double *phi;       /* nb x s: interface displacements of each kept mode */
+    int s, nb, nbi;    /* kept modes; DOF rows: the nbi interface DOFs, then output-only DOFs */
+    int *bnode, *bdir; /* node and direction (1..6) of DOF row j */
+    double *phi;       /* nb x s: displacements of each row's DOF in each kept mode */
     double *om2;       /* s: (2 pi f)^2, exactly 0 for the rigid-body modes */
     double *C;         /* s x s: modal damping V' C_r V */
 } vflex;
@@ -198,7 +198,8 @@ int rc_veh_flex_read(const rc_vehicle *v, rc_conf *c, rc_conf_sec *s, vbody *b, 
 void rc_veh_flex_free(vflex *f);
 /* Splits "NAME:NODE": 1 with the node, 0 without a colon (name = tok), -1 malformed. */
 int rc_veh_flex_split(const char *tok, char *name, size_t len, int *node);
-int rc_veh_flex_has_node(const vflex *f, int node);
+/* 1 when node has a DOF row: an interface row, or with any = 1 an output-only row too. */
+int rc_veh_flex_has_node(const vflex *f, int node, int any);
 /* 1 when the node has a DOF along n (rot: rotations) in the interface. */
 int rc_veh_flex_moves(const vbody *b, int node, const double *n, int rot);
 /* Kinematic entries of a flexbody end at an interface node (h = g: unit modal masses). */

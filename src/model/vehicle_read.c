@@ -416,9 +416,11 @@ static int find_body_node(reader *r, rc_conf_sec *s, const char *key, const char
     if (!f && has)
         return fail(r, s, kv, "%s = %s: '%s' is a rigid body (NAME:NODE is for flexbodies)", key,
                     tok, name);
-    if (f && !rc_veh_flex_has_node(f, *node))
-        return fail(r, s, kv, "%s = %s: node %d is not in the interface of flexbody '%s'", key, tok,
-                    *node, name);
+    /* outputs may read output-only nodes; elements and inputs attach at the interface */
+    int any = !rc_strcasecmp(s->type, "output");
+    if (f && !rc_veh_flex_has_node(f, *node, any))
+        return fail(r, s, kv, "%s = %s: node %d is not in the interface%s of flexbody '%s'", key,
+                    tok, *node, any ? " or output_nodes" : "", name);
     return RC_OK;
 }
 

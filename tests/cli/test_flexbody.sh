@@ -40,6 +40,32 @@ if [ "$pts" -eq 31 ] && grep -q 'max(tipz)' "$TMP/out/b.beam"; then
 else
     notok "run" "$pts points; $(echo "$out" | head -3)"
 fi
+# an output at a node outside the interface (output_nodes: its displacement recovered from the
+# reduction basis) against the same node made an interface node (a finer reduction, no element
+# there): the mid-beam acceleration at 30 Hz, far below the beam's elastic modes
+mid='[output midz]\nquantity = acceleration\nbody = beam:162\ndirection = z\n'
+sed 's/^max_frequency = 1500$/max_frequency = 1500\noutput_nodes = 162/' "$TMP/beam.ini" > "$TMP/onode.ini"
+sed 's/^interface = 1 41 83 123 247 287 329 369$/interface = 1 41 83 123 162 247 287 329 369/' "$TMP/beam.ini" > "$TMP/inode.ini"
+printf "$mid" >> "$TMP/onode.ini"
+printf "$mid" >> "$TMP/inode.ini"
+"$RC" run "$TMP/onode.ini" --out "$TMP/on" --quiet --force >/dev/null 2>&1
+"$RC" run "$TMP/inode.ini" --out "$TMP/in" --quiet --force >/dev/null 2>&1
+last() { # FILE COLUMN: the value of COLUMN in the last row
+    awk -v want="$2" '/^# *BR/ { for (i = 2; i <= NF; i++) if ($i == want) c = i - 1 }
+        !/^#/ && NF { v = $c } END { print v }' "$1"
+}
+a=$(last "$TMP/on/b.onode" 'max(midz)'); b=$(last "$TMP/in/b.inode" 'max(midz)')
+if [ -n "$a" ] && [ -n "$b" ] && awk -v a="$a" -v b="$b" 'BEGIN { d = (a - b) / b; exit !(b > 1 && d < 1e-3 && d > -1e-3) }'; then
+    ok "output_nodes: mid-beam acceleration at 30 Hz $a against $b m/s^2 as an interface node"
+else
+    notok "output_nodes" "output node '$a', interface node '$b'"
+fi
+sed 's/^max_frequency = 1500$/max_frequency = 1500\noutput_nodes = 162 41/' "$TMP/beam.ini" > "$TMP/bad.ini"
+expect_exit "output_nodes: an interface node refused" 2 "bad.ini:[0-9]*: .*output_nodes: node 41 is an interface node already" \
+    "$RC" modes "$TMP/bad.ini"
+sed 's/^from = beam:369$/from = beam:162/' "$TMP/onode.ini" > "$TMP/bad.ini"
+expect_exit "an element at an output-only node refused" 2 "from = beam:162: node 162 is not in the interface of flexbody 'beam'" \
+    "$RC" modes "$TMP/bad.ini"
 sed 's/^max_frequency = 1500/max_frequency = -1/' "$TMP/beam.ini" > "$TMP/bad.ini"
 expect_exit "max_frequency < 0" 2 "bad.ini:8: \[flexbody beam\]: max_frequency = -1 Hz must be positive" \
     "$RC" modes "$TMP/bad.ini"
