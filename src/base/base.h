@@ -151,6 +151,16 @@ typedef int (*rc_start_fn)(double t, const double *p, double *u, void *ctx);
  * response period become monitor columns of the branch file. */
 typedef int (*rc_output_fn)(double t, const double *u, const double *p, double *y, void *ctx);
 
+/* A solution of the continuation (defined by the coll module, coll.h: its states on the mesh,
+ * period and parameters; rc_sol_eval, rc_sol_integral read it). */
+typedef struct rc_sol rc_sol;
+
+/* A user column (AUTO-07p's PVLS): *value = a number computed from the whole solution `sol`
+ * (an equilibrium or one period of an orbit: e.g. a state at t = 0, the orbit's integral of a
+ * state), which becomes a b-file column and a column UZR and STOP accept. ctx is the system's
+ * context. Returns 0; > 0 recoverable (the step is halved); < 0 to abort. */
+typedef int (*rc_column_fn)(const rc_sol *sol, double *value, void *ctx);
+
 /* Frequency weighting |W(f)| for f in cycles per time unit (Hz when time is in seconds). */
 typedef double (*rc_weight_fn)(double f, void *ctx);
 
@@ -193,6 +203,10 @@ int rc_system_set_outputs(rc_system *sys, int nout, const char *const *names, rc
 /* A frequency weighting for output `index`; its weighted RMS becomes a wrms(NAME) column.
  * `wctx` is borrowed. */
 int rc_system_set_output_weight(rc_system *sys, int index, rc_weight_fn weight, void *wctx);
+/* Adds a user column `name` (a name as for parameters, without ':'; copied) with its unit
+ * ("" = none; copied), computed by fn after the output monitors on every point. Its name must
+ * differ from the parameters' and the other columns' (checked when a continuation starts). */
+int rc_system_add_column(rc_system *sys, const char *name, const char *unit, rc_column_fn fn);
 /* The parameter (0-based index) that scales the excitation from zero (no forcing) to its value:
  * used to reach the first forced orbit by continuation when Newton from the linear response
  * fails. */
@@ -218,6 +232,10 @@ double rc_system_par_value(const rc_system *sys, int index);
 const char *rc_system_state_name(const rc_system *sys, int index);
 const char *rc_system_output_name(const rc_system *sys, int index);
 int rc_system_output_weighted(const rc_system *sys, int index);
+/* User columns: count, name and unit of column `index` (NULL outside the range). */
+int rc_system_ncolumns(const rc_system *sys);
+const char *rc_system_column_name(const rc_system *sys, int index);
+const char *rc_system_column_unit(const rc_system *sys, int index);
 /* Units ("" when not set; never NULL). */
 const char *rc_system_par_unit(const rc_system *sys, int index);
 const char *rc_system_output_unit(const rc_system *sys, int index);
@@ -251,6 +269,10 @@ int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *
 /* Outputs y[nout] (the states when the system has no output function). */
 int rc_system_eval_outputs(const rc_system *sys, double t, const double *u, const double *p,
                            double *y, rc_error *err);
+/* User column `index` of sol: 0; 1 when the callback reported a recoverable failure; < 0 when it
+ * asked to stop or gave a non-finite value. The reason is recorded in err. */
+int rc_system_eval_column(const rc_system *sys, int index, const rc_sol *sol, double *value,
+                          rc_error *err);
 /* Frequency weighting of output `index` at frequency f (1 when it has none). */
 double rc_system_output_weight(const rc_system *sys, int index, double f);
 /* Forcing period T_F(p): 0; 1 when the period function reported a recoverable failure; < 0

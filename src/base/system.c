@@ -26,6 +26,9 @@ struct rc_system {
     rc_output_fn out_fn;
     rc_weight_fn *weights;
     void **wctx;
+    int ncol;
+    char **col_names, **col_units;
+    rc_column_fn *col_fn;
     int excitation;
     void *ctx;
     void (*destroy)(void *);
@@ -103,6 +106,9 @@ void rc_system_free(rc_system *s)
     free(s->time_unit);
     free(s->weights);
     free(s->wctx);
+    free_names(s->col_names, s->ncol);
+    free_names(s->col_units, s->ncol);
+    free(s->col_fn);
     free(s);
 }
 
@@ -255,6 +261,81 @@ int rc_system_set_output_weight(rc_system *s, int index, rc_weight_fn weight, vo
     s->weights[index] = weight;
     s->wctx[index] = wctx;
     return RC_OK;
+}
+
+static int set_unit(rc_system *s, char **slot, const char *unit);
+
+/* Grows a list of count entries of `size` bytes by one zeroed entry: 0, or -1 (list kept). */
+static int grow(void **list, int count, size_t size)
+{
+    void *v = realloc(*list, size * (size_t)(count + 1));
+    if (!v)
+        return -1;
+    memset((char *)v + size * (size_t)count, 0, size);
+    *list = v;
+    return 0;
+}
+
+int rc_system_add_column(rc_system *s, const char *name, const char *unit, rc_column_fn fn)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (!fn)
+        return RC_ERR(&s->err, RC_ERR_ARG, "column '%s': no function", name ? name : "(null)");
+    if (!valid_name(name) || strchr(name, ':'))
+        return RC_ERR(&s->err, RC_ERR_ARG,
+                      "invalid column name '%s' (names are non-empty, without blanks, '=', "
+                      "':', ',', '#', ';' or parentheses)",
+                      name ? name : "(null)");
+    for (int k = 0; k < s->ncol; k++)
+        if (!rc_strcasecmp(s->col_names[k], name))
+            return RC_ERR(&s->err, RC_ERR_ARG, "column '%s' is already defined", name);
+    int n = s->ncol;
+    if (grow((void **)&s->col_names, n, sizeof(char *)) ||
+        grow((void **)&s->col_units, n, sizeof(char *)) ||
+        grow((void **)&s->col_fn, n, sizeof(rc_column_fn)))
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    if (!(s->col_names[n] = rc_strdup(name)))
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    if (set_unit(s, &s->col_units[n], unit)) {
+        free(s->col_names[n]);
+        s->col_names[n] = NULL;
+        return s->err.status;
+    }
+    s->col_fn[n] = fn;
+    s->ncol = n + 1;
+    return RC_OK;
+}
+
+int rc_system_ncolumns(const rc_system *s) { return s ? s->ncol : 0; }
+
+const char *rc_system_column_name(const rc_system *s, int i)
+{
+    return s && i >= 0 && i < s->ncol ? s->col_names[i] : NULL;
+}
+
+const char *rc_system_column_unit(const rc_system *s, int i)
+{
+    return s && i >= 0 && i < s->ncol ? s->col_units[i] : NULL;
+}
+
+int rc_system_eval_column(const rc_system *s, int i, const rc_sol *sol, double *value,
+                          rc_error *err)
+{
+    if (i < 0 || i >= s->ncol)
+        return RC_ERR(err, RC_ERR_ARG, "column index %d outside 0..%d", i, s->ncol - 1);
+    int st = s->col_fn[i](sol, value, s->ctx);
+    if (st < 0)
+        return RC_ERR(err, RC_ERR_USER, "column %s: the function asked to stop (status %d)",
+                      s->col_names[i], st);
+    if (st > 0) {
+        RC_ERR(err, RC_ERR_USER, "column %s: the function reported a failure (status %d)",
+               s->col_names[i], st);
+        return 1;
+    }
+    if (!isfinite(*value))
+        return RC_ERR(err, RC_ERR_NAN, "column %s is not finite", s->col_names[i]);
+    return 0;
 }
 
 static int set_unit(rc_system *s, char **slot, const char *unit)

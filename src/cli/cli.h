@@ -47,6 +47,10 @@ rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
 /* " (did you mean 'NAME'?)" into buf when key is no run key, `model` nor parameter of sys (may
  * be NULL) but near one of them or of the [fit] keys; else "". Returns buf. */
 const char *rc_cli_key_hint(const rc_system *sys, const char *key, char *buf, size_t len);
+/* "; did you mean 'max(x)'?" when the engine's message msg says that a UZR or STOP value names
+ * an unknown column: the column of sys nearest to the first such name in value; "" else. */
+const char *rc_cli_column_hint(const rc_system *sys, const char *key, const char *value,
+                               const char *msg, char *buf, size_t len);
 /* What to try when a branch ended at an MX point with this reason (static text). */
 const char *rc_cli_mx_hint(const char *reason);
 

@@ -30,6 +30,52 @@ const char *rc_cli_key_hint(const rc_system *sys, const char *key, char *buf, si
     return buf;
 }
 
+const char *rc_cli_column_hint(const rc_system *sys, const char *key, const char *value,
+                               const char *msg, char *buf, size_t len)
+{
+    if (len)
+        buf[0] = '\0';
+    if (!sys || !value || !msg || !strstr(msg, "unknown column") ||
+        (strcasecmp(key, "UZR") && strcasecmp(key, "STOP")))
+        return buf;
+    /* the entry the engine refused: the first NAME=VALUE whose name is no column */
+    const char *p = value;
+    while (*p) {
+        size_t n = strcspn(p, ",");
+        const char *sep = memchr(p, '=', n);
+        if (!sep)
+            sep = memchr(p, ':', n);
+        if (sep) {
+            const char *a = p, *b = sep;
+            while (a < b && (*a == ' ' || *a == '\t'))
+                a++;
+            while (b > a && (b[-1] == ' ' || b[-1] == '\t'))
+                b--;
+            char name[128], cand[128], best[128] = "";
+            snprintf(name, sizeof name, "%.*s", (int)(b - a), a);
+            rc_conf_near near;
+            rc_conf_near_init(&near, name);
+            int known = 0;
+            for (int k = 0; !known && !rc_cont_column_name(sys, k, cand, sizeof cand); k++) {
+                known = !strcasecmp(cand, name);
+                const char *was = near.best;
+                rc_conf_near_offer(&near, cand);
+                if (near.best != was) { /* cand is overwritten by the next name */
+                    snprintf(best, sizeof best, "%s", cand);
+                    near.best = best;
+                }
+            }
+            if (!known) {
+                if (near.best)
+                    snprintf(buf, len, "; did you mean '%s'?", near.best);
+                return buf;
+            }
+        }
+        p += n + (p[n] == ',');
+    }
+    return buf;
+}
+
 /* What to try for an MX reason, by the words the engine uses in it (src/cont, src/coll): the
  * first rule whose word the reason contains applies. */
 typedef struct mx_rule {

@@ -88,9 +88,11 @@ int rc_cli_apply_set(rc_cont *c, const char *arg)
     char key[256];
     snprintf(key, sizeof key, "%.*s", (int)(eq - arg), arg);
     int st = rc_cont_set(c, key, eq + 1);
-    char hint[128];
+    char hint[128], chint[200];
     if (st)
-        rc_cli_error("--set %s: %s%s", arg, rc_cont_errmsg(c),
+        rc_cli_error("--set %s: %s%s%s", arg, rc_cont_errmsg(c),
+                     rc_cli_column_hint(rc_cont_system(c), key, eq + 1, rc_cont_errmsg(c), chint,
+                                        sizeof chint),
                      rc_cli_key_hint(rc_cont_system(c), key, hint, sizeof hint));
     return st;
 }
@@ -127,9 +129,11 @@ int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c)
         if (!rc_strcasecmp(kv->key, "model") || !rc_strcasecmp(kv->key, "memory_limit"))
             continue; /* consumed by rc_cli_model_key and rc_cli_run */
         int st = rc_cont_set(c, kv->key, kv->value);
-        char hint[128];
+        char hint[128], chint[200];
         if (st) {
-            rc_cli_error("%s:%d: [run]: %s%s", conf->path, kv->line, rc_cont_errmsg(c),
+            rc_cli_error("%s:%d: [run]: %s%s%s", conf->path, kv->line, rc_cont_errmsg(c),
+                         rc_cli_column_hint(rc_cont_system(c), kv->key, kv->value,
+                                            rc_cont_errmsg(c), chint, sizeof chint),
                          rc_cli_key_hint(rc_cont_system(c), kv->key, hint, sizeof hint));
             return st;
         }

@@ -76,6 +76,10 @@ double rc_sol_tau(const rc_sol *s, int r);
 /* u(tau) and du/dtau (either may be NULL) by the interval's interpolating polynomial; tau is
  * taken modulo 1 for periodic orbits. */
 void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du);
+/* The integral of state i over one period in tau, int_0^1 u_i(tau) dtau (exact for the
+ * collocation polynomials; the state itself for an equilibrium; AUTO's GETP('INT', i)); NaN
+ * for an index outside 0..n-1. A state at t = 0 is s->u[i]. */
+double rc_sol_integral(const rc_sol *s, int i);
 /* A mesh of ntst intervals (ntst + 1 points into mesh) with the point density of s's mesh: s's
  * own mesh, bit for bit, when ntst = s->ntst (orbits only, s->ntst >= 1). A restart uses it so
  * that the stored (adapted) discretization is the one the run continues on. */
@@ -207,15 +211,18 @@ int rc_monitor_status(const rc_monitor *h);
 /* Workspace for the monitors of an engine's system (outputs as declared by the system). */
 rc_monitor *rc_monitor_create(const rc_system *sys);
 void rc_monitor_free(rc_monitor *m);
-/* Number of monitor values: per output max, min, rms (+ wrms when weighted). */
+/* Number of monitor values: per output max, min, rms (+ wrms when weighted), then the
+ * system's user columns. */
 int rc_monitor_count(const rc_monitor *m);
 /* The L2 norm over the first nl2 states only (default: all; a fold curve's extended system
  * reports the orbit's norm, not that of the null vector). */
 void rc_monitor_set_l2_states(rc_monitor *m, int nl2);
 /* Column name of monitor k ("max(x)"); valid while m lives. */
 const char *rc_monitor_name(const rc_monitor *m, int k);
-/* The output index monitor k reduces. */
+/* The output index monitor k reduces (-1 for a user column: rc_system_add_column). */
 int rc_monitor_output(const rc_monitor *m, int k);
+/* The unit of monitor k's values ("" when none; valid while the system lives). */
+const char *rc_monitor_unit(const rc_monitor *m, int k);
 /* Computes the monitors of X. max/min come from a dense evaluation of the polynomials refined
  * by golden-section search; rms from Gauss quadrature; wrms from the DFT of the periodic
  * signal weighted by the output's frequency weighting. l2 (may be NULL) receives the L2 norm

@@ -1,5 +1,5 @@
 /* coll — monitors: max, min, rms and frequency-weighted rms of the outputs over one response
- * period, and the L2 norm of the orbit. */
+ * period, the system's user columns, and the L2 norm of the orbit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,7 +14,8 @@ struct rc_monitor {
     int n, npar, nout, count;
     int nl2;         /* the L2 norm is over the first nl2 states */
     char **names;
-    int *kind, *out; /* per monitor: 0 max, 1 min, 2 rms, 3 wrms; and its output */
+    int *kind, *out; /* per monitor: 0 max, 1 min, 2 rms, 3 wrms, 4 user column; and its
+                        output (the column's index for user columns) */
     rc_gauss quad;   /* quadrature rule (set per evaluation from NCOL) */
     int quad_s;
     rc_la_fft *fft;
@@ -27,7 +28,7 @@ struct rc_monitor {
 
 RC_ERROR_ACCESSORS(monitor)
 
-enum { MON_MAX, MON_MIN, MON_RMS, MON_WRMS };
+enum { MON_MAX, MON_MIN, MON_RMS, MON_WRMS, MON_USER };
 
 rc_monitor *rc_monitor_create(const rc_system *sys)
 {
@@ -44,6 +45,8 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
     int cnt = 0;
     for (int i = 0; i < m->nout; i++)
         cnt += 3 + (rc_system_output_weighted(sys, i) ? 1 : 0);
+    int nuser = rc_system_ncolumns(sys);
+    cnt += nuser;
     m->count = cnt;
     m->names = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(char *));
     m->kind = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(int));
@@ -72,6 +75,14 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
             m->kind[k] = t;
             m->out[k] = i;
         }
+    }
+    for (int i = 0; i < nuser; i++, k++) {
+        if (!(m->names[k] = rc_strdup(rc_system_column_name(sys, i)))) {
+            rc_monitor_free(m);
+            return NULL;
+        }
+        m->kind[k] = MON_USER;
+        m->out[k] = i;
     }
     return m;
 }
@@ -106,7 +117,28 @@ void rc_monitor_set_l2_states(rc_monitor *m, int nl2)
 
 int rc_monitor_output(const rc_monitor *m, int k)
 {
-    return (m && k >= 0 && k < m->count) ? m->out[k] : -1;
+    return (m && k >= 0 && k < m->count && m->kind[k] != MON_USER) ? m->out[k] : -1;
+}
+
+const char *rc_monitor_unit(const rc_monitor *m, int k)
+{
+    if (!m || k < 0 || k >= m->count)
+        return "";
+    return m->kind[k] == MON_USER ? rc_system_column_unit(m->sys, m->out[k])
+                                  : rc_system_output_unit(m->sys, m->out[k]);
+}
+
+/* The user columns of s into values (the other monitors are not touched). */
+static int user_columns(rc_monitor *m, const rc_sol *s, double *values)
+{
+    for (int k = 0; k < m->count; k++) {
+        if (m->kind[k] != MON_USER)
+            continue;
+        int st = rc_system_eval_column(m->sys, m->out[k], s, &values[k], &m->err);
+        if (st)
+            return st;
+    }
+    return 0;
 }
 
 const char *rc_monitor_name(const rc_monitor *m, int k)
@@ -184,6 +216,8 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         if ((st = rc_system_eval_outputs(m->sys, 0.0, s->u, s->par, m->y, &m->err)))
             return st;
         for (int k = 0; k < m->count; k++) {
+            if (m->kind[k] == MON_USER)
+                continue;
             double y = m->y[m->out[k]];
             switch (m->kind[k]) {
             case MON_MAX:
@@ -203,7 +237,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
                 acc += s->u[i] * s->u[i];
             *l2 = sqrt(acc);
         }
-        return 0;
+        return user_columns(m, s, values);
     }
     /* quadrature exact for squares of the degree-NCOL polynomials */
     int qs = s->ncol + 1 > RC_GAUSS_MAX ? RC_GAUSS_MAX : s->ncol + 1;
@@ -248,6 +282,8 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
     if (l2)
         *l2 = sqrt(l2acc);
     for (int k = 0; k < m->count; k++) {
+        if (m->kind[k] == MON_USER)
+            continue;
         int o = m->out[k];
         const double *ys = m->ys + (size_t)o * m->ns;
         if (m->kind[k] == MON_RMS) {
@@ -302,7 +338,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             values[k] = sqrt(acc) / ns;
         }
     }
-    return 0;
+    return user_columns(m, s, values);
 }
 
 int rc_monitor_eval(rc_monitor *m, rc_coll *c, const double *X, double *values, double *l2)

@@ -169,6 +169,48 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
     }
 }
 
+/* Integrals over [0, 1] of the Lagrange basis of the m + 1 equally spaced nodes l/m (closed
+ * Newton-Cotes weights), by a Gauss rule exact for their degree m. */
+static int newton_cotes(int m, double *W)
+{
+    rc_gauss g;
+    if (rc_gauss_init(&g, m / 2 + 1))
+        return -1;
+    double bw[RC_NCOL_MAX + 1];
+    bary_weights(m, bw);
+    for (int l = 0; l <= m; l++)
+        W[l] = 0;
+    for (int q = 0; q < g.s; q++) {
+        /* Gauss nodes are interior: never on an equally spaced node */
+        double den = 0, w[RC_NCOL_MAX + 1];
+        for (int l = 0; l <= m; l++)
+            den += w[l] = bw[l] / (g.c[q] - (double)l / m);
+        for (int l = 0; l <= m; l++)
+            W[l] += g.b[q] * w[l] / den;
+    }
+    return 0;
+}
+
+double rc_sol_integral(const rc_sol *s, int i)
+{
+    if (!s || i < 0 || i >= s->n)
+        return NAN;
+    if (!s->ntst)
+        return s->u[i];
+    int m = s->ncol, n = s->n;
+    double W[RC_NCOL_MAX + 1], acc = 0;
+    if (m < 1 || m > RC_NCOL_MAX || newton_cotes(m, W))
+        return NAN;
+    for (int j = 0; j < s->ntst; j++) {
+        const double *rows = s->u + (size_t)j * m * n;
+        double v = 0;
+        for (int l = 0; l <= m; l++)
+            v += W[l] * rows[(size_t)l * n + i];
+        acc += (s->mesh[j + 1] - s->mesh[j]) * v;
+    }
+    return acc;
+}
+
 void rc_sol_mesh_resample(const rc_sol *s, int ntst, double *mesh)
 {
     /* the mesh as a piecewise-linear function of the interval index, sampled at ntst + 1

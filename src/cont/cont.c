@@ -111,7 +111,8 @@ static void free_engine(rc_cont *c)
     c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->bw = c->dX = c->Xprev = NULL;
     rc_sol_free(c->sol);
     rc_sol_free(c->tan);
-    c->sol = c->tan = NULL;
+    rc_sol_free(c->colsol);
+    c->sol = c->tan = c->colsol = NULL;
     free(c->eigwork);
     c->eigwork = NULL;
 }
@@ -127,6 +128,7 @@ void rc_cont_free(rc_cont *c)
     rc_system_free(c->fsys);
     free(c->thq);
     free(c->monv);
+    free(c->colmon);
     free(c->par);
     free(c->pbuf);
     free(c->par_set);
@@ -211,6 +213,7 @@ int rc_cont_fold_parameter(const rc_cont *c) { return c ? c->ifold : -1; }
 int rc_cont_monitor_count(const rc_cont *c) { return c ? rc_monitor_count(c->mon) : 0; }
 const char *rc_cont_monitor_name(const rc_cont *c, int k) { return rc_monitor_name(c->mon, k); }
 int rc_cont_monitor_output(const rc_cont *c, int k) { return rc_monitor_output(c->mon, k); }
+const char *rc_cont_monitor_unit(const rc_cont *c, int k) { return rc_monitor_unit(c->mon, k); }
 int rc_cont_problem(const rc_cont *c) { return c->kind; }
 int rc_cont_parameter(const rc_cont *c) { return c->icp; }
 int rc_cont_points(const rc_cont *c) { return c->pt; }
@@ -269,9 +272,10 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->bw = rc_calloc((size_t)nst + (size_t)nq + 1, sizeof(double));
     c->sol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->tan = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
+    c->colsol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
     if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->X0 || !c->brd ||
-        !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->bw || !c->sol || !c->tan ||
+        !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->bw || !c->sol || !c->tan || !c->colsol ||
         rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||
         rc_state_alloc(c, &c->loc) || rc_state_alloc(c, &c->probe) ||
         rc_state_alloc(c, &c->bra) || rc_state_alloc(c, &c->brb))
@@ -601,12 +605,5 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         if (det & (1u << RC_PT_TR))
             S->tf[TF_TR] = rc_floquet_test_tr(n, S->mr, S->mi, skip);
     }
-    double *p = c->pbuf;
-    rc_coll_pars(c->coll, S->X, p);
-    int k = TF_NFIXED;
-    for (int i = 0; i < c->o.nuzr; i++)
-        S->tf[k++] = p[c->o.uzr[i].ipar] - c->o.uzr[i].value;
-    for (int i = 0; i < c->o.nstop; i++)
-        S->tf[k++] = p[c->o.stop[i].ipar] - c->o.stop[i].value;
-    return 0;
+    return rc_columns_eval(c, S);
 }

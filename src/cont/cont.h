@@ -26,8 +26,12 @@
  *              for the first NWTN (3) iterations, chord after; either falls back to full
  *              Newton from the same prediction when it does not converge
  *   THL (1)    parameter weight(s) "1" or "omega:1,T:0"   THU (1) state weight
- *   UZR        user values: "1.5, 2.0" (continued parameter) or "name=value, ..."
- *   STOP       end points: "3" or "0.2, 3" or "name=value, ..."
+ *   UZR        user values of any b-file column, labelled UZ: "1.5, 2.0" (continued
+ *              parameter) or "NAME=v1, v2, NAME2=v3" (a bare value belongs to the column named
+ *              last); columns: parameters, PERIOD, L2, MU, the monitors ("max(x)") and the
+ *              system's user columns (rc_system_add_column)
+ *   STOP       end points, the same syntax ("3", "0.2, 3", "PERIOD=36"), and the n-th point of
+ *              a type: "LP2" ends the branch at its second LP (LP, BP, HB, PD, TR, UZ)
  *   detect (all)  special points to detect: all|none or a list of LP BP PD TR HB
  *   predictor (tangent)  tangent|secant
  *   MESH_TOL (0) adaptive NTST against this error estimate (0 = off); NTST_MAX (1000)
@@ -162,8 +166,15 @@ int rc_cont_run(rc_cont *c);
 /* Monitors: count and names (valid while c lives; after rc_cont_start). */
 int rc_cont_monitor_count(const rc_cont *c);
 const char *rc_cont_monitor_name(const rc_cont *c, int k);
-/* The system output that monitor k reduces. */
+/* The system output that monitor k reduces (-1 for a user column). */
 int rc_cont_monitor_output(const rc_cont *c, int k);
+/* The unit of monitor k ("" when none). */
+const char *rc_cont_monitor_unit(const rc_cont *c, int k);
+/* The name of b-file column k of sys's branches that UZR and STOP accept, into buf: the
+ * parameters, PERIOD, L2, MU, the output monitors and the user columns, in that order (for
+ * listings and "did you mean" hints; a locus's extended system has its own). 0, or -1 when k
+ * is past the last. */
+int rc_cont_column_name(const rc_system *sys, int k, char *buf, size_t len);
 /* Problem class and continued parameter (after rc_cont_start). */
 int rc_cont_problem(const rc_cont *c);
 int rc_cont_parameter(const rc_cont *c);

@@ -12,6 +12,23 @@ typedef struct rc_parval {
     double value;
 } rc_parval;
 
+/* What a UZR or STOP value is a value of: a parameter or another b-file column. */
+enum { RC_COL_PAR, RC_COL_PERIOD, RC_COL_L2, RC_COL_MU, RC_COL_MON };
+
+/* A UZR or STOP value: a root of column(point) - value along the branch. */
+typedef struct rc_colval {
+    int col;       /* RC_COL_* */
+    int index;     /* RC_COL_PAR: the parameter (-1 = the continued one, until the start);
+                      RC_COL_MON: the monitor (resolved at the start) */
+    double value;
+    char name[96]; /* the column's name as given ("" for the continued parameter) */
+} rc_colval;
+
+/* A stop at the n-th point of a type (STOP = LP2). */
+typedef struct rc_typestop {
+    int type, n;
+} rc_typestop;
+
 typedef struct rc_cont_opts {
     int kind;       /* -1 = default (forced when the system is forced, else equilibrium) */
     char parname[128];
@@ -25,9 +42,11 @@ typedef struct rc_cont_opts {
     int nthl;
     rc_parval thl[RC_MAX_LIST]; /* ipar = -2 means the period T */
     int nuzr;
-    rc_parval uzr[RC_MAX_LIST];
+    rc_colval uzr[RC_MAX_LIST];
     int nstop;
-    rc_parval stop[RC_MAX_LIST];
+    rc_colval stop[RC_MAX_LIST];
+    int ntstop;
+    rc_typestop tstop[RC_MAX_LIST];
     unsigned detect; /* bit per rc_point_type */
     int secant;
     double mesh_tol;
@@ -80,6 +99,9 @@ struct rc_cont {
     double *brd;              /* location: a trial's border row; differences of points */
     double *thq;              /* weight per q entry of the inner product */
     double *par, *pbuf, *monv, l2;
+    rc_sol *colsol;           /* columns.c: the point whose columns a UZR or STOP needs */
+    double *colmon;           /* columns.c: its monitor values */
+    int ntype[RC_PT_COUNT];   /* points of each type reported on the branch (STOP = LP2) */
     int *par_set;             /* parameters set by rc_cont_set (they override a restart) */
     int have_prev;
     int border_fixed, border_changed; /* border row kind, for the chord corrector */
@@ -140,6 +162,25 @@ int rc_cont_finalize(rc_cont *c, rc_state *S);
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason);
 /* start.c */
 int rc_cont_first_point(rc_cont *c);
+
+/* columns.c: UZR and STOP on any b-file column, and stops at the n-th point of a type */
+/* The column `name` as the target of a UZR or STOP value (key names the list in messages): a
+ * parameter, PERIOD, L2, MU or a monitor of sys (outputs' and user columns). 0 or a config
+ * error ("unknown column 'NAME'"). */
+int rc_columns_lookup(const char *key, const rc_system *sys, const char *name, rc_colval *cv,
+                      rc_error *err);
+/* "LP2": a stop at the second LP (types LP, BP, HB, PD, TR, UZ). 0 or a config error. */
+int rc_columns_parse_typestop(const char *key, const char *tok, rc_typestop *ts, rc_error *err);
+/* Resolves the UZR and STOP columns against the monitors of c (after they are created) and
+ * checks user columns' names against the other columns. 0 or a config error on c. */
+int rc_columns_resolve(rc_cont *c);
+/* The UZR and STOP test functions of S (S->tf[TF_NFIXED...]): column(S) - value. Needs S->X
+ * and S->mu; evaluates the monitors only when a value is on one. 0, > 0 recoverable (an
+ * output or column callback failed), < 0 fatal; the reason on c. */
+int rc_columns_eval(rc_cont *c, rc_state *S);
+/* Counts a reported point of `type`; 1 when a STOP = TYPEn is reached by it (the reason into
+ * why), else 0. */
+int rc_columns_type_stop(rc_cont *c, int type, char *why, size_t len);
 
 /* options.c */
 void rc_cont_opts_default(rc_cont_opts *o);

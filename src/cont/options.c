@@ -93,10 +93,10 @@ static int parse_int(const char *s, int *v)
     return 0;
 }
 
-/* "v1, v2" or "name=v1, name2:v2"; bare values refer to the continued parameter (-1); the name
- * T refers to the period (-2) when allow_period. */
+/* THL: "v1, v2" or "name=v1, name2:v2"; bare values refer to the continued parameter (-1); the
+ * name T refers to the period (-2). */
 static int parse_parvals(const char *key, const char *value, const rc_system *sys,
-                         int allow_period, rc_parval *out, int *count, rc_error *err)
+                         rc_parval *out, int *count, rc_error *err)
 {
     char buf[2048];
     if (strlen(value) >= sizeof buf)
@@ -117,7 +117,7 @@ static int parse_parvals(const char *key, const char *value, const rc_system *sy
             *sep = '\0';
             char *name = trim(tok);
             num = trim(sep + 1);
-            if (allow_period && !rc_strcasecmp(name, "T"))
+            if (!rc_strcasecmp(name, "T"))
                 ip = -2;
             else if ((ip = rc_system_find_par(sys, name)) < 0)
                 return RC_ERR(err, RC_ERR_CONFIG, "%s: '%s' is not a parameter", key, name);
@@ -132,6 +132,59 @@ static int parse_parvals(const char *key, const char *value, const rc_system *sy
     if (k == 0)
         return RC_ERR(err, RC_ERR_CONFIG, "%s: no values given", key);
     *count = k;
+    return RC_OK;
+}
+
+/* "v1, v2", "NAME=v1, v2, NAME2:v3" and, for STOP, "LP2": values of b-file columns (a bare value
+ * belongs to the column named last, the continued parameter before any name) and stops at the
+ * n-th point of a type. */
+static int parse_colvals(const char *key, const char *value, const rc_system *sys,
+                         rc_colval *out, int *count, rc_typestop *ts, int *nts, rc_error *err)
+{
+    char buf[2048];
+    if (strlen(value) >= sizeof buf)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s: value too long", key);
+    strcpy(buf, value);
+    int k = 0, nt = 0;
+    rc_colval cur = {RC_COL_PAR, -1, 0, ""};
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        tok = trim(tok);
+        if (!*tok)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s: empty entry in '%s'", key, value);
+        char *sep = strpbrk(tok, "=:");
+        char *num = tok;
+        double v;
+        if (!sep && ts && parse_double(tok, &v)) {
+            if (nt >= RC_MAX_LIST)
+                return RC_ERR(err, RC_ERR_CONFIG, "%s: more than %d entries", key, RC_MAX_LIST);
+            int st = rc_columns_parse_typestop(key, tok, &ts[nt], err);
+            if (st)
+                return st;
+            nt++;
+            continue;
+        }
+        if (sep) {
+            *sep = '\0';
+            char *name = trim(tok);
+            num = trim(sep + 1);
+            int st = rc_columns_lookup(key, sys, name, &cur, err);
+            if (st)
+                return st;
+        }
+        if (k >= RC_MAX_LIST)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s: more than %d entries", key, RC_MAX_LIST);
+        if (parse_double(num, &v))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s: '%s' is not a number", key, num);
+        out[k] = cur;
+        out[k].value = v;
+        k++;
+    }
+    if (k == 0 && nt == 0)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s: no values given", key);
+    *count = k;
+    if (nts)
+        *nts = nt;
     return RC_OK;
 }
 
@@ -274,7 +327,7 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
     if (IS("period"))
         return need_pos("period", v, 0, &o->period, err);
     if (IS("THL")) {
-        int st = parse_parvals("THL", v, sys, 1, o->thl, &o->nthl, err);
+        int st = parse_parvals("THL", v, sys, o->thl, &o->nthl, err);
         if (st)
             return st;
         for (int i = 0; i < o->nthl; i++)
@@ -283,9 +336,9 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
         return RC_OK;
     }
     if (IS("UZR"))
-        return parse_parvals("UZR", v, sys, 0, o->uzr, &o->nuzr, err);
+        return parse_colvals("UZR", v, sys, o->uzr, &o->nuzr, NULL, NULL, err);
     if (IS("STOP"))
-        return parse_parvals("STOP", v, sys, 0, o->stop, &o->nstop, err);
+        return parse_colvals("STOP", v, sys, o->stop, &o->nstop, o->tstop, &o->ntstop, err);
     if (IS("detect"))
         return parse_detect(v, &o->detect, err);
     if (IS("predictor")) {

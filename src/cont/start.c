@@ -333,6 +333,7 @@ static int excitation_homotopy(rc_cont *c, double *X)
     h->o = c->o;
     h->o.nuzr = 0;
     h->o.nstop = 0;
+    h->o.ntstop = 0;
     h->o.npr = 0;
     h->o.detect = 0;
     h->o.nmx = 400;
@@ -655,8 +656,9 @@ static int fold_setup(rc_cont *c)
     return 0;
 }
 
-/* Test-function values at a switching start: only those that follow from the multipliers. */
-static void switch_tests(rc_cont *c)
+/* Test-function values at a switching start: only those that follow from the multipliers, and
+ * the columns of UZR and STOP. */
+static int switch_tests(rc_cont *c)
 {
     int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int skip = aut ? rc_floquet_trivial_index(n, c->cur.mr, c->cur.mi) : -1;
@@ -666,15 +668,10 @@ static void switch_tests(rc_cont *c)
         c->cur.tf[TF_PD] = rc_floquet_test_pd(n, c->cur.mr, c->cur.mi, skip);
     if (c->o.detect & (1u << RC_PT_TR))
         c->cur.tf[TF_TR] = rc_floquet_test_tr(n, c->cur.mr, c->cur.mi, skip);
-    rc_coll_pars(c->coll, c->cur.X, c->pbuf);
-    int k = TF_NFIXED;
-    for (int i = 0; i < c->o.nuzr; i++)
-        c->cur.tf[k++] = c->pbuf[c->o.uzr[i].ipar] - c->o.uzr[i].value;
-    for (int i = 0; i < c->o.nstop; i++)
-        c->cur.tf[k++] = c->pbuf[c->o.stop[i].ipar] - c->o.stop[i].value;
     /* a switching start sits on the old branch: a PD there must not be found again */
     c->cur.tf[TF_PD] = NAN;
     c->cur.tf[TF_TR] = NAN;
+    return rc_columns_eval(c, &c->cur);
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -712,7 +709,8 @@ int rc_cont_first_point(rc_cont *c)
                           rc_point_type_str(c->restart_type));
         if ((st = hopf_start(c, r, ntst, ncol)))
             return st;
-        switch_tests(c);
+        if ((st = switch_tests(c)))
+            return st < 0 ? st : RC_ERR_CONVERGENCE;
         c->cur.iters = 0;
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a Hopf point");
     }
@@ -725,7 +723,8 @@ int rc_cont_first_point(rc_cont *c)
             n2 = c->o.mesh_tol > 0 && n2 > c->o.ntst && n2 <= c->o.ntst_max ? n2 : c->o.ntst;
         if ((st = pd_start(c, r, n2, ncol)))
             return st;
-        switch_tests(c);
+        if ((st = switch_tests(c)))
+            return st < 0 ? st : RC_ERR_CONVERGENCE;
         c->cur.iters = 0;
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
     }
@@ -733,7 +732,8 @@ int rc_cont_first_point(rc_cont *c)
         c->restart_type == RC_PT_BP && (sw == 0 || sw == 4)) {
         if ((st = bp_start(c, r, c->restart_tan)))
             return st;
-        switch_tests(c);
+        if ((st = switch_tests(c)))
+            return st < 0 ? st : RC_ERR_CONVERGENCE;
         c->cur.iters = 0;
         c->cur.s = 0;
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a branch point");
@@ -871,13 +871,7 @@ int rc_cont_start(rc_cont *c)
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "no continuation parameter: set the run key 'parameter' (or NMX = 0 for a "
                       "single point)");
-    for (int i = 0; i < o->nuzr; i++)
-        if (o->uzr[i].ipar == -1)
-            o->uzr[i].ipar = c->icp;
-    for (int i = 0; i < o->nstop; i++)
-        if (o->stop[i].ipar == -1)
-            o->stop[i].ipar = c->icp;
-    if ((o->nuzr || o->nstop) && c->icp < 0)
+    if ((o->nuzr || o->nstop || o->ntstop) && c->icp < 0)
         return RC_ERR(&c->err, RC_ERR_CONFIG, "UZR and STOP values need a continued parameter");
     if (o->dsmin > o->dsmax)
         return RC_ERR(&c->err, RC_ERR_CONFIG, "DSMIN (%g) is larger than DSMAX (%g)", o->dsmin,
@@ -931,8 +925,12 @@ int rc_cont_start(rc_cont *c)
     if (c->ifold >= 0)
         rc_monitor_set_l2_states(c->mon, c->nl2 > 0 ? c->nl2 : c->n / 2);
     c->monv = rc_calloc((size_t)(rc_monitor_count(c->mon) + 1), sizeof(double));
-    if (!c->monv)
+    c->colmon = rc_calloc((size_t)(rc_monitor_count(c->mon) + 1), sizeof(double));
+    if (!c->monv || !c->colmon)
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    int rs = rc_columns_resolve(c);
+    if (rs)
+        return rs;
     c->started = 1;
     int st = rc_cont_first_point(c);
     if (st == RC_STOPPED)

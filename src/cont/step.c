@@ -313,7 +313,7 @@ static int probe_near(rc_cont *c, int k, double s, double tol, bracket *b, rc_st
 
 /* A user value or end point of the continued parameter: L corrected with that parameter
  * fixed, so that the point lies on the value exactly. Returns 0, or 1 with L unchanged. */
-static int land_on_value(rc_cont *c, const rc_parval *pv, rc_state *L)
+static int land_on_value(rc_cont *c, const rc_colval *pv, rc_state *L)
 {
     rc_state *P = &c->probe;
     state_copy(c, P, L);
@@ -353,7 +353,7 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
     state_copy(c, b.B, B);
     bracket_width(c, &b);
     double tol = c->o.epss * fabs(c->ds), ftol = 0;
-    const rc_parval *pv = NULL;
+    const rc_colval *pv = NULL;
     if (k >= TF_NFIXED) {
         int i = k - TF_NFIXED;
         pv = i < c->o.nuzr ? &c->o.uzr[i] : &c->o.stop[i - c->o.nuzr];
@@ -395,7 +395,7 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
         state_copy(c, L, b.A);
     }
     /* a user value or end point of the continued parameter: land on it exactly */
-    if (pv && pv->ipar == c->icp) {
+    if (pv && pv->col == RC_COL_PAR && pv->index == c->icp) {
         int st = land_on_value(c, pv, L);
         if (st < 0)
             return st;
@@ -607,14 +607,21 @@ static int specials(rc_cont *c, char *note, size_t notelen)
             }
         for (int i = 0; i < nl; i++) {
             /* the branch ends at a STOP: the step's notes go with it */
-            const char *why = is_end(&L[i]) && !L[i].note[0] ? note : L[i].note;
+            char tstop[128];
+            int nth = rc_columns_type_stop(c, L[i].type, tstop, sizeof tstop);
+            const char *why = (is_end(&L[i]) || nth) && !L[i].note[0] ? note : L[i].note;
+            char both[1024];
+            if (nth) {
+                snprintf(both, sizeof both, "%s%s%s", tstop, why[0] ? "; " : "", why);
+                why = both;
+            }
             int st = rc_cont_report(c, &L[i].S, L[i].type, why);
             if (st) {
                 ret = st > 0 ? 1 : st;
                 break;
             }
-            if (is_end(&L[i])) {
-                /* a STOP value: the branch ends here */
+            if (is_end(&L[i]) || nth) {
+                /* a STOP value or STOP = TYPEn: the branch ends here */
                 state_copy(c, &c->cur, &L[i].S);
                 c->arclength += fabs(L[i].S.s);
                 c->done = 1;
