@@ -181,12 +181,18 @@ static int newton_cotes(int m, double *W)
     for (int l = 0; l <= m; l++)
         W[l] = 0;
     for (int q = 0; q < g.s; q++) {
-        /* Gauss nodes are interior: never on an equally spaced node */
+        /* the barycentric form, or the node itself (the middle Gauss node is 1/2) */
         double den = 0, w[RC_NCOL_MAX + 1];
+        int node = -1;
+        for (int l = 0; l <= m && node < 0; l++) {
+            double d = g.c[q] - (double)l / m;
+            if (d == 0)
+                node = l;
+            else
+                den += w[l] = bw[l] / d;
+        }
         for (int l = 0; l <= m; l++)
-            den += w[l] = bw[l] / (g.c[q] - (double)l / m);
-        for (int l = 0; l <= m; l++)
-            W[l] += g.b[q] * w[l] / den;
+            W[l] += node >= 0 ? (l == node ? g.b[q] : 0) : g.b[q] * w[l] / den;
     }
     return 0;
 }
