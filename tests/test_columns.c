@@ -293,28 +293,27 @@ static void test_column_errors(void **state)
     assert_int_equal(rc_system_add_column(s, "q", "", NULL), RC_ERR_ARG);
     assert_int_equal(rc_system_ncolumns(s), 2);
     assert_null(rc_system_column_name(s, 2));
-    assert_int_equal(rc_system_add_column(s, "L2", "", rsq_column), RC_OK);
-    c = rc_cont_create(s);
-    assert_int_equal(rc_cont_set(c, "parameter", "p"), RC_OK);
-    assert_int_equal(rc_cont_start(c), RC_ERR_CONFIG);
-    assert_non_null(strstr(rc_errmsg(c), "the user column 'L2' has the name of a column"));
-    rc_cont_free(c);
     rc_system_free(s);
-    s = sys_hopf();
-    assert_int_equal(rc_system_add_column(s, "p", "", rsq_column), RC_OK);
-    c = rc_cont_create(s);
-    assert_int_equal(rc_cont_set(c, "parameter", "p"), RC_OK);
-    assert_int_equal(rc_cont_start(c), RC_ERR_CONFIG);
-    assert_non_null(strstr(rc_errmsg(c), "the user column 'p' has the name of a parameter"));
-    rc_cont_free(c);
-    rc_system_free(s);
-    s = sys_hopf();
-    assert_int_equal(rc_system_add_column(s, "bad", "", fails), RC_OK);
-    c = rc_cont_create(s);
-    assert_int_equal(rc_cont_set(c, "parameter", "p"), RC_OK);
-    assert_true(rc_cont_start(c) < 0);
-    assert_non_null(strstr(rc_errmsg(c), "column bad: the function asked to stop"));
-    rc_cont_free(c);
+    /* a user column named as another column or a parameter, or one whose function fails */
+    static const struct {
+        const char *name, *msg;
+        rc_column_fn fn;
+    } user[] = {
+        {"L2", "the user column 'L2' has the name of a column", rsq_column},
+        {"p", "the user column 'p' has the name of a parameter", rsq_column},
+        {"bad", "column bad: the function asked to stop", fails},
+    };
+    for (size_t i = 0; i < sizeof user / sizeof user[0]; i++) {
+        s = sys_hopf();
+        assert_int_equal(rc_system_add_column(s, user[i].name, "", user[i].fn), RC_OK);
+        c = rc_cont_create(s);
+        assert_int_equal(rc_cont_set(c, "parameter", "p"), RC_OK);
+        assert_true(rc_cont_start(c) < 0);
+        assert_non_null(strstr(rc_errmsg(c), user[i].msg));
+        rc_cont_free(c);
+        if (i + 1 < sizeof user / sizeof user[0])
+            rc_system_free(s);
+    }
     /* the columns UZR and STOP accept, in b-file order */
     static const char *const names[] = {"p",      "PERIOD", "L2",     "MU",     "max(x)",
                                         "min(x)", "rms(x)", "max(y)", "min(y)", "rms(y)",
