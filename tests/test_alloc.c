@@ -93,8 +93,9 @@ static void test_steps_allocation_bounded(void **state)
     (void)state;
     rc_system *sys = ridecont_system();
     rc_cont *c = rc_cont_create(sys);
-    const char *const kv[] = {"parameter=omega", "STOP=3", "IAD=0", "detect=none",
-                              "DSMAX=0.02",      NULL};
+    /* the STOP values on monitor columns, never reached, are evaluated at every point */
+    const char *const kv[] = {"parameter=omega", "STOP=3, max(x)=10, L2=50", "IAD=0",
+                              "detect=none",     "DSMAX=0.02",               NULL};
     set_keys(c, kv);
     rc_cont_set_callback(c, count_cb, NULL);
     assert_int_equal(rc_cont_start(c), RC_OK);
