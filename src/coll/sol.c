@@ -169,6 +169,54 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
     }
 }
 
+/* Integrals over [0, 1] of the Lagrange basis of the m + 1 equally spaced nodes l/m (closed
+ * Newton-Cotes weights), by a Gauss rule exact for their degree m. */
+static int newton_cotes(int m, double *W)
+{
+    rc_gauss g;
+    if (rc_gauss_init(&g, m / 2 + 1))
+        return -1;
+    double bw[RC_NCOL_MAX + 1];
+    bary_weights(m, bw);
+    for (int l = 0; l <= m; l++)
+        W[l] = 0;
+    for (int q = 0; q < g.s; q++) {
+        /* the barycentric form, or the node itself (the middle Gauss node is 1/2) */
+        double den = 0, w[RC_NCOL_MAX + 1];
+        int node = -1;
+        for (int l = 0; l <= m && node < 0; l++) {
+            double d = g.c[q] - (double)l / m;
+            if (d == 0)
+                node = l;
+            else
+                den += w[l] = bw[l] / d;
+        }
+        for (int l = 0; l <= m; l++)
+            W[l] += node >= 0 ? (l == node ? g.b[q] : 0) : g.b[q] * w[l] / den;
+    }
+    return 0;
+}
+
+double rc_sol_integral(const rc_sol *s, int i)
+{
+    if (!s || i < 0 || i >= s->n)
+        return NAN;
+    if (!s->ntst)
+        return s->u[i];
+    int m = s->ncol, n = s->n;
+    double W[RC_NCOL_MAX + 1], acc = 0;
+    if (m < 1 || m > RC_NCOL_MAX || newton_cotes(m, W))
+        return NAN;
+    for (int j = 0; j < s->ntst; j++) {
+        const double *rows = s->u + (size_t)j * m * n;
+        double v = 0;
+        for (int l = 0; l <= m; l++)
+            v += W[l] * rows[(size_t)l * n + i];
+        acc += (s->mesh[j + 1] - s->mesh[j]) * v;
+    }
+    return acc;
+}
+
 void rc_sol_mesh_resample(const rc_sol *s, int ntst, double *mesh)
 {
     /* the mesh as a piecewise-linear function of the interval index, sampled at ntst + 1
