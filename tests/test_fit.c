@@ -50,7 +50,7 @@ static int load_fit(loaded *L, const char *path, const char *text)
     else
         L->mconf = rc_conf_read(mpath, &err);
     assert_non_null(L->mconf);
-    rc_model_options opt = {"", 0};
+    rc_model_options opt = {.incdir = "", .linear = 0};
     L->model = rc_model_load(L->mconf, &opt, NULL, &err);
     if (!L->model)
         print_error("%s\n", err.msg);
@@ -318,7 +318,7 @@ static void test_updated_constants(void **state)
         rc_error_clear(&err);
         rc_conf *c = rc_conf_read(files[f], &err);
         assert_non_null(c);
-        rc_model_options opt = {"", 0};
+        rc_model_options opt = {.incdir = "", .linear = 0};
         rc_model *m = rc_model_load(c, &opt, NULL, &err);
         assert_non_null(m);
         rc_system *sys = rc_model_system(m);
@@ -352,7 +352,7 @@ static void test_damper_state(void **state)
     rc_error err;
     rc_error_clear(&err);
     rc_conf *c = rc_conf_read("constants/rail-full.ini", &err);
-    rc_model_options opt = {"", 0};
+    rc_model_options opt = {.incdir = "", .linear = 0};
     rc_model *m = rc_model_load(c, &opt, NULL, &err);
     assert_non_null(m);
     rc_system *sys = rc_model_system(m);
@@ -623,7 +623,7 @@ static void test_write(void **state)
     rc_error err;
     rc_conf *c = rc_conf_read(out, &err);
     assert_non_null(c);
-    rc_model_options opt = {"", 0};
+    rc_model_options opt = {.incdir = "", .linear = 0};
     rc_model *m = rc_model_load(c, &opt, NULL, &err);
     assert_non_null(m);
     rc_conf_find(c, "run", NULL)->kv[0].used = 1;

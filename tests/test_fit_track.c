@@ -35,7 +35,7 @@ static void solve(const char *text, double *mon)
     rc_error_clear(&err);
     rc_conf *c = rc_conf_read_string(text, "two.ini", &err);
     assert_non_null(c);
-    rc_model_options opt = {"", 0};
+    rc_model_options opt = {.incdir = "", .linear = 0};
     rc_model *m = rc_model_load(c, &opt, NULL, &err);
     if (!m)
         print_error("%s\n", err.msg);
@@ -69,7 +69,7 @@ static void test_frequency_with_speed(void **state)
     rc_error_clear(&err);
     rc_conf *c = rc_conf_read_string(TWO_AXLE("frequency = freq\nspeed = V\nwavelength = lam\n"),
                                      "three.ini", &err);
-    rc_model_options opt = {"", 0};
+    rc_model_options opt = {.incdir = "", .linear = 0};
     assert_null(rc_model_load(c, &opt, NULL, &err));
     if (!strstr(err.msg, "give only one of frequency, angular_frequency, speed"))
         fail_msg("%s", err.msg);

@@ -865,7 +865,7 @@ static void *continue_quarter(void *arg)
         rc_error err;
         rc_error_clear(&err);
         rc_conf *conf = rc_conf_read_string(kQuarterIni, "quarter.ini", &err);
-        rc_model_options opt = {"", 0};
+        rc_model_options opt = {.incdir = "", .linear = 0};
         rc_model *m = conf ? rc_model_load(conf, &opt, NULL, &err) : NULL;
         rc_cont *c = m ? rc_cont_create(rc_model_system(m)) : NULL;
         rc_conf_sec *run = conf ? rc_conf_find(conf, "run", NULL) : NULL;

@@ -166,7 +166,7 @@ static inline rc_model *tu_load_model(const char *path, const char *text, int li
     if (!conf)
         print_error("%s\n", err.msg);
     assert_non_null(conf);
-    rc_model_options opt = {"", linear};
+    rc_model_options opt = {.incdir = "", .linear = linear};
     rc_model *m = rc_model_load(conf, &opt, NULL, &err);
     if (!m)
         print_error("%s\n", err.msg);

@@ -35,7 +35,7 @@ static void check_file(const char *path, int linear)
     rc_error err;
     rc_conf *conf = rc_conf_read(path, &err);
     assert_non_null(conf);
-    rc_model_options opt = {"", linear};
+    rc_model_options opt = {.incdir = "", .linear = linear};
     rc_model *m = rc_model_load(conf, &opt, NULL, &err);
     assert_non_null(m);
     rc_system *sys = rc_model_system(m);

@@ -176,7 +176,7 @@ rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
     char incdir[4096];
     rc_cli_include_dir(incdir, sizeof incdir);
     load_progress lp = {"", -1, isatty(STDERR_FILENO)};
-    rc_model_options mopt = {incdir, 0, load_progress_cb, &lp};
+    rc_model_options mopt = {.incdir = incdir, .progress = load_progress_cb, .progress_ctx = &lp};
     if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
         rc_cli_error("%s", err.msg);
         return NULL;

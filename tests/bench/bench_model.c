@@ -127,7 +127,7 @@ int main(void)
         fprintf(stderr, "%s\n", err.msg);
         return 1;
     }
-    rc_model_options opt = {"", 0};
+    rc_model_options opt = {.incdir = "", .linear = 0};
     rc_model *m = rc_model_load(conf, &opt, NULL, &err);
     if (!m) {
         fprintf(stderr, "%s\n", err.msg);

@@ -32,7 +32,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rc_error_clear(&err);
     rc_conf *conf = rc_conf_read_string(text, "fuzz.ini", &err);
     if (conf && !rc_conf_find(conf, "system", NULL)) {
-        rc_model_options opt = {NULL, 0};
+        rc_model_options opt = {.incdir = NULL, .linear = 0};
         char *log = NULL;
         rc_model *m = rc_model_load(conf, &opt, &log, &err);
         free(log);
