@@ -784,7 +784,7 @@ static void test_vehicle_flex_cache(void **state)
     path[strcspn(path, "\n")] = 0;
     FILE *f = fopen(path, "r+b");
     assert_non_null(f);
-    long om2 = 24 + 8 * 24 + 8 * 24 * 40;
+    long om2 = 28 + 8 * 24 + 8 * 24 * 40; /* magic, key, 3 sizes; rows; phi */
     double x[40];
     fseek(f, om2, SEEK_SET);
     assert_int_equal(fread(x, sizeof(double), 40, f), 40);
