@@ -12,21 +12,30 @@
 
 #define MAX_ITEMS 256
 
-/* "PATH:N" with an existing PATH and a positive N: the label of that file alone (else 0, and
- * the argument is a plain path). */
-static int own_label(const char *arg, char *path, size_t len)
+/* "PATH:N" with an existing PATH and a positive N: the label of that file alone, with *path
+ * set to a copy of PATH (the caller frees it). Else 0 and *path NULL: the argument is a plain
+ * path. -1 when out of memory. */
+static int own_label(const char *arg, char **path)
 {
+    *path = NULL;
     const char *colon = strrchr(arg, ':');
-    if (!colon || !colon[1] || (size_t)(colon - arg) >= len)
+    if (!colon || !colon[1])
         return 0;
     int v;
     if (rc_io_parse_label(colon + 1, &v))
         return 0;
-    snprintf(path, len, "%.*s", (int)(colon - arg), arg);
-    FILE *f = fopen(path, "r");
-    if (!f)
+    char *p = malloc((size_t)(colon - arg) + 1);
+    if (!p)
+        return -1;
+    memcpy(p, arg, (size_t)(colon - arg));
+    p[colon - arg] = '\0';
+    FILE *f = fopen(p, "r");
+    if (!f) {
+        free(p);
         return 0;
+    }
     fclose(f);
+    *path = p;
     return v;
 }
 
@@ -169,97 +178,154 @@ static int apply_axis(rc_plot *pl, const axis_opts *o)
     return RC_EXIT_OK;
 }
 
-int rc_cli_plot(int argc, char **argv)
-{
-    const char *files[MAX_ITEMS], *ys[MAX_ITEMS], *legends[MAX_ITEMS] = {0};
-    axis_opts ax = {0};
+/* The command line: files (each a plain path, or PATH:N whose PATH copy `owned` holds),
+ * options as given. plot_args_free frees the copies. */
+typedef struct plot_args {
+    const char *files[MAX_ITEMS], *ys[MAX_ITEMS], *legends[MAX_ITEMS];
+    char *owned[MAX_ITEMS];
     int labels[MAX_ITEMS], flabel[MAX_ITEMS];
-    static char fpath[MAX_ITEMS][4096];
-    int nfiles = 0, ny = 0, nlabels = 0, quiet = 0, width = 0, height = 0;
-    const char *x = NULL, *out = NULL, *script = NULL, *title = NULL;
+    int nfiles, ny, nlabels, quiet, width, height;
+    const char *x, *out, *script, *title;
+    axis_opts ax;
+} plot_args;
+
+static void plot_args_free(plot_args *a)
+{
+    for (int f = 0; f < a->nfiles; f++)
+        free(a->owned[f]);
+}
+
+/* Reads argv into *a (zeroed by the caller); RC_EXIT_OK, or the exit code after printing the
+ * error. What it copied is in a->owned, also after an error. */
+static int parse_args(int argc, char **argv, plot_args *a)
+{
     for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int more = i + 1 < argc, axis = axis_option(argc, argv, &i, &ax);
+        const char *o = argv[i];
+        int more = i + 1 < argc, axis = axis_option(argc, argv, &i, &a->ax);
         if (axis < 0)
             return RC_EXIT_INPUT;
         if (axis)
             continue;
-        if (!strcmp(a, "--legend") && more) {
-            if (!nfiles) {
+        if (!strcmp(o, "--legend") && more) {
+            if (!a->nfiles) {
                 rc_cli_error("--legend %s: give it after the file it names", argv[i + 1]);
                 return RC_EXIT_INPUT;
             }
-            legends[nfiles - 1] = argv[++i];
-        } else if ((!strcmp(a, "--x") || !strcmp(a, "-x")) && more)
-            x = argv[++i];
-        else if ((!strcmp(a, "--y") || !strcmp(a, "-y")) && more) {
-            if (ny == MAX_ITEMS) {
+            a->legends[a->nfiles - 1] = argv[++i];
+        } else if ((!strcmp(o, "--x") || !strcmp(o, "-x")) && more)
+            a->x = argv[++i];
+        else if ((!strcmp(o, "--y") || !strcmp(o, "-y")) && more) {
+            if (a->ny == MAX_ITEMS) {
                 rc_cli_error("plot: too many --y options");
                 return RC_EXIT_INPUT;
             }
-            ys[ny++] = argv[++i];
-        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && more)
-            out = argv[++i];
-        else if (!strcmp(a, "--script") && more)
-            script = argv[++i];
-        else if (!strcmp(a, "--title") && more)
-            title = argv[++i];
-        else if (!strcmp(a, "--label") && more) {
+            a->ys[a->ny++] = argv[++i];
+        } else if ((!strcmp(o, "-o") || !strcmp(o, "--output")) && more)
+            a->out = argv[++i];
+        else if (!strcmp(o, "--script") && more)
+            a->script = argv[++i];
+        else if (!strcmp(o, "--title") && more)
+            a->title = argv[++i];
+        else if (!strcmp(o, "--label") && more) {
             int v;
             if (rc_io_parse_label(argv[++i], &v)) {
                 rc_cli_error("--label %s: expected a label number (1 to %d)", argv[i], INT_MAX);
                 return RC_EXIT_INPUT;
             }
-            if (nlabels == MAX_ITEMS) {
+            if (a->nlabels == MAX_ITEMS) {
                 rc_cli_error("plot: too many --label options");
                 return RC_EXIT_INPUT;
             }
-            labels[nlabels++] = v;
-        } else if (!strcmp(a, "--size") && more) {
-            if (sscanf(argv[++i], "%dx%d", &width, &height) != 2) {
+            a->labels[a->nlabels++] = v;
+        } else if (!strcmp(o, "--size") && more) {
+            if (sscanf(argv[++i], "%dx%d", &a->width, &a->height) != 2) {
                 rc_cli_error("--size %s: expected WIDTHxHEIGHT in pixels, e.g. 1200x800", argv[i]);
                 return RC_EXIT_INPUT;
             }
-        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q"))
-            quiet = 1;
-        else if (a[0] == '-' && a[1]) {
-            int needs = !strcmp(a, "--x") || !strcmp(a, "--y") || !strcmp(a, "-o") ||
-                        !strcmp(a, "--output") || !strcmp(a, "--script") || !strcmp(a, "--title") ||
-                        !strcmp(a, "--label") || !strcmp(a, "--size") ||
-                        !strcmp(a, "--xrange") || !strcmp(a, "--yrange") || !strcmp(a, "--db") ||
-                        !strcmp(a, "--ref") || !strcmp(a, "--branch") || !strcmp(a, "--legend");
-            rc_cli_error("plot: unknown option '%s'%s", a, needs ? " (it needs a value)" : "");
+        } else if (!strcmp(o, "--quiet") || !strcmp(o, "-q"))
+            a->quiet = 1;
+        else if (o[0] == '-' && o[1]) {
+            int needs = !strcmp(o, "--x") || !strcmp(o, "--y") || !strcmp(o, "-o") ||
+                        !strcmp(o, "--output") || !strcmp(o, "--script") || !strcmp(o, "--title") ||
+                        !strcmp(o, "--label") || !strcmp(o, "--size") ||
+                        !strcmp(o, "--xrange") || !strcmp(o, "--yrange") || !strcmp(o, "--db") ||
+                        !strcmp(o, "--ref") || !strcmp(o, "--branch") || !strcmp(o, "--legend");
+            rc_cli_error("plot: unknown option '%s'%s", o, needs ? " (it needs a value)" : "");
             return RC_EXIT_INPUT;
         } else {
-            if (nfiles == MAX_ITEMS) {
+            if (a->nfiles == MAX_ITEMS) {
                 rc_cli_error("plot: too many files");
                 return RC_EXIT_INPUT;
             }
-            flabel[nfiles] = own_label(a, fpath[nfiles], sizeof fpath[nfiles]);
-            files[nfiles] = flabel[nfiles] ? fpath[nfiles] : a;
-            nfiles++;
+            int f = a->nfiles++, lab = own_label(o, &a->owned[f]);
+            if (lab < 0) {
+                rc_cli_error("out of memory");
+                return RC_EXIT_FAIL;
+            }
+            a->flabel[f] = lab;
+            a->files[f] = lab ? a->owned[f] : o;
         }
     }
-    if (!nfiles) {
+    if (!a->nfiles) {
         rc_cli_error("plot: no file (usage: ridecont plot DIR/b.NAME [options]; "
                      "ridecont plot --help)");
         return RC_EXIT_INPUT;
     }
+    return RC_EXIT_OK;
+}
+
+/* Adds the inputs to the plot: PATH:N solutions, every --label of an s-file, branch files. */
+static int add_inputs(rc_plot *pl, const plot_args *a)
+{
+    for (int f = 0; f < a->nfiles; f++) {
+        const char *file = a->files[f], *legend = a->legends[f];
+        if (a->flabel[f]) {
+            if (rc_plot_add_solution(pl, file, a->flabel[f]) ||
+                (legend && rc_plot_set_legend(pl, legend)))
+                goto fail;
+        } else if (a->nlabels) {
+            for (int k = 0; k < a->nlabels; k++)
+                if (rc_plot_add_solution(pl, file, a->labels[k]) ||
+                    (legend && rc_plot_set_legend(pl, legend)))
+                    goto fail;
+        } else if (looks_like_sfile(file)) {
+            sfile_hint(file);
+            return RC_EXIT_INPUT;
+        } else if (rc_plot_add_branch_file(pl, file) ||
+                   (legend && rc_plot_set_legend(pl, legend)))
+            goto fail;
+    }
+    return RC_EXIT_OK;
+fail:
+    rc_cli_error("%s", rc_plot_errmsg(pl));
+    return RC_EXIT_INPUT;
+}
+
+int rc_cli_plot(int argc, char **argv)
+{
+    plot_args a;
+    memset(&a, 0, sizeof a);
+    int code = parse_args(argc, argv, &a);
+    if (code) {
+        plot_args_free(&a);
+        return code;
+    }
     rc_plot *pl = rc_plot_create();
     if (!pl) {
         rc_cli_error("out of memory");
+        plot_args_free(&a);
         return RC_EXIT_FAIL;
     }
-    int code = RC_EXIT_OK;
     /* the image: -o, or beside the first input */
     char defout[4200];
+    const char *out = a.out;
     if (!out) {
-        if (flabel[0])
-            snprintf(defout, sizeof defout, "%s.%d.png", files[0], flabel[0]);
-        else if (nlabels)
-            snprintf(defout, sizeof defout, "%s.%d.png", files[0], labels[0]);
+        if (a.flabel[0])
+            snprintf(defout, sizeof defout, "%s.%d.png", a.files[0], a.flabel[0]);
+        else if (a.nlabels)
+            snprintf(defout, sizeof defout, "%s.%d.png", a.files[0], a.labels[0]);
         else
-            snprintf(defout, sizeof defout, "%s.png", files[0]);
+            snprintf(defout, sizeof defout, "%s.png", a.files[0]);
         out = defout;
     }
     if (rc_plot_set_output(pl, out)) {
@@ -267,43 +333,15 @@ int rc_cli_plot(int argc, char **argv)
         code = RC_EXIT_INPUT;
         goto done;
     }
-    /* the inputs */
-    for (int f = 0; f < nfiles; f++) {
-        if (flabel[f]) {
-            if (rc_plot_add_solution(pl, files[f], flabel[f]) ||
-                (legends[f] && rc_plot_set_legend(pl, legends[f]))) {
-                rc_cli_error("%s", rc_plot_errmsg(pl));
-                code = RC_EXIT_INPUT;
-                goto done;
-            }
-        } else if (nlabels) {
-            for (int k = 0; k < nlabels; k++)
-                if (rc_plot_add_solution(pl, files[f], labels[k]) ||
-                    (legends[f] && rc_plot_set_legend(pl, legends[f]))) {
-                    rc_cli_error("%s", rc_plot_errmsg(pl));
-                    code = RC_EXIT_INPUT;
-                    goto done;
-                }
-        } else if (looks_like_sfile(files[f])) {
-            sfile_hint(files[f]);
-            code = RC_EXIT_INPUT;
-            goto done;
-        } else if (rc_plot_add_branch_file(pl, files[f]) ||
-                   (legends[f] && rc_plot_set_legend(pl, legends[f]))) {
-            rc_cli_error("%s", rc_plot_errmsg(pl));
-            code = RC_EXIT_INPUT;
-            goto done;
-        }
-    }
-    if ((code = apply_axis(pl, &ax)))
+    if ((code = add_inputs(pl, &a)) || (code = apply_axis(pl, &a.ax)))
         goto done;
-    int st = x ? rc_plot_set_x(pl, x) : RC_OK;
-    for (int k = 0; k < ny && !st; k++)
-        st = rc_plot_add_y(pl, ys[k]);
-    if (!st && title)
-        st = rc_plot_set_title(pl, title);
-    if (!st && (width || height))
-        st = rc_plot_set_size(pl, width, height);
+    int st = a.x ? rc_plot_set_x(pl, a.x) : RC_OK;
+    for (int k = 0; k < a.ny && !st; k++)
+        st = rc_plot_add_y(pl, a.ys[k]);
+    if (!st && a.title)
+        st = rc_plot_set_title(pl, a.title);
+    if (!st && (a.width || a.height))
+        st = rc_plot_set_size(pl, a.width, a.height);
     const char *gp = getenv("RIDECONT_GNUPLOT");
     if (!st && gp && *gp)
         st = rc_plot_set_gnuplot(pl, gp);
@@ -312,13 +350,13 @@ int rc_cli_plot(int argc, char **argv)
         code = rc_cli_exit_for(st);
         goto done;
     }
-    if (script) {
-        st = rc_plot_write_script(pl, script);
-        if (!st && !quiet)
-            printf("ridecont: wrote %s (for %s; run: gnuplot %s)\n", script, out, script);
+    if (a.script) {
+        st = rc_plot_write_script(pl, a.script);
+        if (!st && !a.quiet)
+            printf("ridecont: wrote %s (for %s; run: gnuplot %s)\n", a.script, out, a.script);
     } else {
         st = rc_plot_render(pl);
-        if (!st && !quiet)
+        if (!st && !a.quiet)
             printf("ridecont: wrote %s\n", out);
     }
     if (st) {
@@ -327,5 +365,6 @@ int rc_cli_plot(int argc, char **argv)
     }
 done:
     rc_plot_free(pl);
+    plot_args_free(&a);
     return code;
 }
