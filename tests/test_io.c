@@ -347,7 +347,9 @@ static void test_table_rules(void **state)
         {hb, "1.5 1 EP 1 0.2 1 1 0.5\n", "b.rules:4: column 1 (BR) must be an integer"},
         {hb, "1 1 EP -1 0.2 1 1 0.5\n", "b.rules:4: column 4 (LAB) must be a label number"},
         {hb, "1 1 EP 1 0.2 1 1 0.5", "b.rules:4: the last line is incomplete"},
-        {hb, "\n\n#   BR PT TY LAB omega L2 MU\n", "b.rules:6: branches with different columns (7, the first has 8)"},
+        {hb, "\n\n#   BR PT TY LAB omega L2 MU\n", "b.rules:6: a branch file's last columns are STAB MU"},
+        {hb, "\n\n#   BR PT TY LAB omega PERIOD L2 STAB MU\n2 1 EP 3 0.3 6.1 1 1\n",
+         "b.rules:7: 8 values, expected 9"},
         {"# ridecont 0.1 branch file\n# units: - -\n#   BR PT TY LAB omega L2 STAB MU\n", "",
          "b.rules:3: 2 units for 8 columns"},
         {"# ridecont 0.1 branch file\n#   BR PT TY omega L2 STAB MU\n", "", "b.rules:2: column 4 must be LAB"},
@@ -372,18 +374,42 @@ static void test_table_rules(void **state)
             print_error("case %zu: got '%s', want '%s'\n", i, e.msg, cases[i].want);
         assert_non_null(strstr(e.msg, cases[i].want));
     }
-    /* an equilibrium branch, then orbits (one more column): not a table, but its BR scan works */
+    /* an equilibrium branch, then orbits from its Hopf point (one more column, PERIOD), then
+     * equilibria again: one table, each branch with its own columns */
     snprintf(buf, sizeof buf, "%s1 1 EP 1 0.2 1 1 0.5\n1 2 HB 2 0.3 1 0 0.1\n\n\n"
-                              "# ridecont 0.1 branch file\n#   BR PT TY LAB omega PERIOD L2 STAB MU\n"
-                              "2 1 EP 3 0.3 6.1 1 1 1\n",
-             hb);
+                              "# ridecont 0.1 branch file\n# units: - - - - - s - - -\n"
+                              "#   BR PT TY LAB omega PERIOD L2 STAB MU\n"
+                              "2 1 EP 3 0.3 6.1 1.5 1 0.9\n2 2 EP 4 0.35 6.2 1.7 1 0.8\n\n\n%s"
+                              "3 1 EP 5 0.4 2 0 0.2\n",
+             hb, hb);
     write_text(p, buf, strlen(buf));
     rc_error e;
-    assert_null(rc_table_read(p, &e));
-    assert_non_null(strstr(e.msg, "branches with different columns"));
+    rc_table *th = rc_table_read(p, &e);
+    assert_non_null(th);
+    assert_int_equal(th->nbranch, 3);
+    assert_int_equal(th->ncol, 9);
+    assert_int_equal(rc_table_branch_ncol(th, 0), 8);
+    assert_int_equal(rc_table_branch_ncol(th, 1), 9);
+    assert_int_equal(rc_table_branch_ncol(th, 2), 8);
+    assert_int_equal(rc_table_branch_column(th, 0, "PERIOD"), -1);
+    assert_int_equal(rc_table_branch_column(th, 1, "PERIOD"), 5);
+    assert_int_equal(rc_table_branch_column(th, 1, "STAB"), 7);
+    assert_int_equal(rc_table_branch_column(th, 0, "STAB"), 6);
+    assert_int_equal(rc_table_branch_column(th, 0, "9"), -1); /* past its own columns */
+    assert_int_equal(rc_table_branch_column(th, 1, "9"), 8);
+    assert_int_equal(rc_table_column(th, "L2"), 5);
+    assert_string_equal(th->branch_units[1][5], "s");
+    assert_string_equal(th->branch_names[0][8], ""); /* padded */
+    /* the rows read before the wider branch were re-laid: values in place, NaN past them */
+    assert_true(th->v[1 * 9 + 4] == 0.3 && th->v[1 * 9 + 7] == 0.1 && isnan(th->v[1 * 9 + 8]));
+    assert_true(th->v[3 * 9 + 5] == 6.2 && th->v[3 * 9 + 8] == 0.8);
+    assert_true(th->v[4 * 9 + 4] == 0.4 && th->v[4 * 9 + 7] == 0.2 && isnan(th->v[4 * 9 + 8]));
+    assert_int_equal(th->branch_start[1], 2);
+    assert_int_equal(th->branch_start[2], 4);
+    rc_table_free(th);
     int maxbr = -1;
     assert_int_equal(rc_table_max_branch(p, &maxbr, &e), RC_OK);
-    assert_int_equal(maxbr, 2);
+    assert_int_equal(maxbr, 3);
     /* a d-file with the error estimate ERR between NTST and the multipliers */
     snprintf(buf, sizeof buf, "# ridecont 0.1 diagnostics file\n"
                               "#   BR PT TY LAB ITERS DS ARCLENGTH NTST ERR re(mu1) im(mu1)\n"

@@ -30,7 +30,7 @@ static double val(const sbranch *s, int r, int c)
 /* column index by name (case-insensitive) in branch s's own header, or -1 */
 static int bcolumn(const sbranch *s, const char *name)
 {
-    for (int c = 0; c < s->t->ncol; c++)
+    for (int c = 0; c < rc_table_branch_ncol(s->t, s->b); c++)
         if (!rc_strcasecmp(s->names[c], name))
             return c;
     return -1;
@@ -67,8 +67,9 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->fold_curve = strstr(s->model, ", fold curve") != NULL;
     s->ys = ys;
     s->nys = 0;
+    int nc = rc_table_branch_ncol(t, b); /* the branches may differ: equilibria, then orbits */
     s->xc = xname ? bcolumn(s, xname) : 4;
-    if (s->xc < 0 || s->xc >= t->ncol) {
+    if (s->xc < 0 || s->xc >= nc) {
         rc_cli_error(xname ? "%s: branch %d has no column '%s'"
                            : "%s: branch %d has fewer than 5 columns; give the x column (--x)",
                      path, b + 1, xname);
@@ -76,11 +77,11 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     }
     if (ny == 0) {
         /* default: every weighted acceleration, else the first monitor column */
-        for (int c = 0; c < t->ncol; c++)
+        for (int c = 0; c < nc; c++)
             if (is_accel_wrms(s, c))
                 ys[s->nys++] = c;
         int l2 = bcolumn(s, "L2");
-        if (!s->nys && l2 >= 0 && l2 + 1 < t->ncol - 2)
+        if (!s->nys && l2 >= 0 && l2 + 1 < nc - 2)
             ys[s->nys++] = l2 + 1;
         return 0;
     }

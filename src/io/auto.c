@@ -88,13 +88,29 @@ typedef struct cols {
     int br, pt, ty, lab, stab, period, l2;
 } cols;
 
-static cols find_cols(const rc_table *t)
+/* The columns of branch b (the branches of a file may differ: equilibria, then orbits). */
+static cols find_cols(const rc_table *t, int b)
 {
-    cols c = {rc_table_column(t, "BR"),   rc_table_column(t, "PT"),
-              rc_table_column(t, "TY"),   rc_table_column(t, "LAB"),
-              rc_table_column(t, "STAB"), rc_table_column(t, "PERIOD"),
-              rc_table_column(t, "L2")};
+    cols c = {rc_table_branch_column(t, b, "BR"),   rc_table_branch_column(t, b, "PT"),
+              rc_table_branch_column(t, b, "TY"),   rc_table_branch_column(t, b, "LAB"),
+              rc_table_branch_column(t, b, "STAB"), rc_table_branch_column(t, b, "PERIOD"),
+              rc_table_branch_column(t, b, "L2")};
     return c;
+}
+
+/* The branch holding row r. */
+static int row_branch(const rc_table *t, int r)
+{
+    int b = 0;
+    while (b + 1 < t->nbranch && t->branch_start[b + 1] <= r)
+        b++;
+    return b;
+}
+
+/* Branch b's column names. */
+static char *const *branch_names(const rc_table *t, int b)
+{
+    return t->branch_names ? t->branch_names[b] : t->names;
 }
 
 static double cell(const rc_table *t, int row, int col) { return t->v[(size_t)row * t->ncol + col]; }
@@ -102,8 +118,10 @@ static double cell(const rc_table *t, int row, int col) { return t->v[(size_t)ro
 /* the exported columns: everything after LAB but STAB (which goes into the sign of PT) */
 static int exported(const cols *c, int i) { return i > c->lab && i != c->stab; }
 
-static void b_header(FILE *f, const rc_table *t, const cols *c, int r0, int r1, int icp)
+static void b_header(FILE *f, const rc_table *t, int b, const cols *c, int icp)
 {
+    int r0 = t->branch_start[b], r1 = t->branch_start[b + 1], nc = rc_table_branch_ncol(t, b);
+    char *const *names = branch_names(t, b);
     double lo = INFINITY, hi = -INFINITY, l2lo = INFINITY, l2hi = -INFINITY;
     for (int r = r0; r < r1; r++) {
         lo = fmin(lo, cell(t, r, c->lab + 1));
@@ -121,14 +139,15 @@ static void b_header(FILE *f, const rc_table *t, const cols *c, int r0, int r1, 
     fprintf(f, "\n   0   User-specified parameter:  %d\n", icp);
     fprintf(f, "   0   Active continuation parameter:  %d\n", icp);
     fprintf(f, "   0    PT  TY  LAB ");
-    for (int i = 0; i < t->ncol; i++)
+    for (int i = 0; i < nc; i++)
         if (exported(c, i))
-            fprintf(f, "%-19.18s", i == c->l2 ? "L2-NORM" : t->names[i]);
+            fprintf(f, "%-19.18s", i == c->l2 ? "L2-NORM" : names[i]);
     fprintf(f, "\n");
 }
 
-static void b_rows(FILE *f, const rc_table *t, const cols *c, int r0, int r1)
+static void b_rows(FILE *f, const rc_table *t, int b, const cols *c)
 {
+    int r0 = t->branch_start[b], r1 = t->branch_start[b + 1], nc = rc_table_branch_ncol(t, b);
     int periodic = c->period >= 0;
     for (int r = r0; r < r1; r++) {
         int pt = ((int)cell(t, r, c->pt) - 1) % 9999 + 1;
@@ -136,7 +155,7 @@ static void b_rows(FILE *f, const rc_table *t, const cols *c, int r0, int r1)
         int lab = (int)cell(t, r, c->lab);
         int ty = lab > 0 ? auto_type((int)cell(t, r, c->ty), periodic) : 0;
         fprintf(f, "%4d%6d%4d%5d", (int)cell(t, r, c->br), stable ? -pt : pt, ty, lab);
-        for (int i = 0; i < t->ncol; i++)
+        for (int i = 0; i < nc; i++)
             if (exported(c, i))
                 put19(f, cell(t, r, i));
         fprintf(f, "\n");
@@ -228,14 +247,15 @@ static int s_block(FILE *f, const rc_sol *sol, const rc_sol *tan, int br, int pt
     return RC_OK;
 }
 
-static int write_b(const char *path, const rc_table *t, const cols *c, int icp, rc_error *err)
+static int write_b(const char *path, const rc_table *t, int icp, rc_error *err)
 {
     FILE *f = fopen(path, "w");
     if (!f)
         return RC_ERR(err, RC_ERR_IO, "%s: cannot write", path);
     for (int b = 0; b < t->nbranch; b++) {
-        b_header(f, t, c, t->branch_start[b], t->branch_start[b + 1], icp);
-        b_rows(f, t, c, t->branch_start[b], t->branch_start[b + 1]);
+        cols c = find_cols(t, b);
+        b_header(f, t, b, &c, icp);
+        b_rows(f, t, b, &c);
     }
     return fclose(f) ? RC_ERR(err, RC_ERR_IO, "%s: write error", path) : RC_OK;
 }
@@ -290,15 +310,17 @@ static int write_d(const char *path, const rc_table *d, rc_error *err)
     FILE *f = fopen(path, "w");
     if (!f)
         return RC_ERR(err, RC_ERR_IO, "%s: cannot write", path);
-    cols c = find_cols(d);
+    cols c = find_cols(d, 0); /* BR PT TY LAB ITERS: the first columns of every branch */
     int iters = rc_table_column(d, "ITERS");
     for (int r = 0; r < d->nrow; r++) {
+        int b = row_branch(d, r), nc = rc_table_branch_ncol(d, b);
+        char *const *names = branch_names(d, b);
         int ty = (int)cell(d, r, c.ty);
         fprintf(f, "  BR    PT  TY  LAB  ITERS\n%4d%6d  %2s%5d%7d\n", (int)cell(d, r, c.br),
                 (int)cell(d, r, c.pt), ty > RC_PT_NONE ? rc_point_type_str(ty) : "0",
                 (int)cell(d, r, c.lab), iters >= 0 ? (int)cell(d, r, iters) : 0);
-        for (int i = 0, k = 1; i + 1 < d->ncol; i++) {
-            const char *nm = d->names[i];
+        for (int i = 0, k = 1; i + 1 < nc; i++) {
+            const char *nm = names[i];
             int mult = !strncmp(nm, "re(mu", 5), eig = !strncmp(nm, "re(lambda", 9);
             if (!mult && !eig)
                 continue;
@@ -348,7 +370,7 @@ int rc_auto_export(const char *bpath, const char *outdir, const char *name, int 
     rc_table *t = rc_table_read(bpath, err);
     if (!t)
         return err->status;
-    cols c = find_cols(t);
+    cols c = find_cols(t, 0); /* BR PT TY LAB: the first columns of every branch */
     int icp = 0, s = c.br < 0 || c.pt < 0 || c.ty < 0 || c.lab < 0 || t->nrow == 0
                          ? RC_ERR(err, RC_ERR_CONFIG, "%s: no BR, PT, TY, LAB columns or no rows",
                                   bpath)
@@ -356,7 +378,7 @@ int rc_auto_export(const char *bpath, const char *outdir, const char *name, int 
     if (!s && !stat(spath, &st))
         s = write_s(out[1], spath, t, &c, &icp, err);
     if (!s)
-        s = write_b(out[0], t, &c, icp ? icp : 1, err);
+        s = write_b(out[0], t, icp ? icp : 1, err);
     rc_table *d = !s && !stat(dpath, &st) ? rc_table_read(dpath, err) : NULL;
     if (!s && !stat(dpath, &st))
         s = d ? write_d(out[2], d, err) : err->status;

@@ -141,17 +141,23 @@ int rc_io_read_solution(const char *path, int label, rc_sol **sol, rc_sol **tang
 /* The labels in an s-file (the first `max`) and their count; negative on error. */
 int rc_io_list_labels(const char *path, int *labels, int *types, int max, rc_error *err);
 
-/* A branch file (or a diagnostics file: the same layout) read back. */
+/* A branch file (or a diagnostics file: the same layout) read back. Its branches may have
+ * different columns (an equilibrium branch and the orbits from its Hopf point, which have a
+ * PERIOD column; a branch appended in another parameter): each has its own header, and a
+ * column is found by name in the header of the branch (rc_table_branch_column). */
 typedef struct rc_table {
-    int ncol, nrow;
+    int ncol, nrow; /* ncol: the widest branch's column count, the row stride of v */
     char **names;  /* ncol names (those of branch 0) */
     char **units;  /* ncol units ("" when none) */
     char *units_line;
     double *v;     /* nrow x ncol, row-major; TY is stored as its type code (an unlocated
-                      point, "BP?", as RC_PT_BP + RC_PT_UNLOCATED), -1 if unknown */
+                      point, "BP?", as RC_PT_BP + RC_PT_UNLOCATED), -1 if unknown. A row of
+                      a branch with fewer columns has NaN past them. */
     int *branch_start; /* row index where each branch starts (nbranch + 1 entries) */
     int nbranch;
-    char ***branch_names, ***branch_units; /* each branch's own header (NULL: names, units) */
+    char ***branch_names, ***branch_units; /* each branch's own header, ncol entries each, ""
+                                              past the branch's own columns (NULL: names, units) */
+    int *branch_ncol;     /* each branch's own column count (NULL: ncol for every branch) */
     char **branch_models; /* each branch's "# model:" line (NULL when it has none) */
     char kind;     /* 'b' or 'd' (from the first line; 'b' when it does not say) */
     char model[256];
@@ -159,9 +165,8 @@ typedef struct rc_table {
 
 /* Reads a b- or d-file. NULL with "file:line: message" in err. */
 rc_table *rc_table_read(const char *path, rc_error *err);
-/* Checks a b- or d-file as rc_table_read does, except that its branches may have different
- * columns (an equilibrium branch and the orbits from its Hopf point), and gives its largest BR
- * (0 when it has no rows). */
+/* Checks a b- or d-file as rc_table_read does, without keeping its rows, and gives its
+ * largest BR (0 when it has no rows). */
 int rc_table_max_branch(const char *path, int *max_branch, rc_error *err);
 /* The same check, giving the largest BR and the largest LAB (either pointer may be NULL). */
 int rc_table_scan_max(const char *path, int *max_branch, int *max_label, rc_error *err);
@@ -179,8 +184,14 @@ typedef struct rc_peak {
 int rc_table_peaks(const rc_table *t, int xc, int yc, int r0, int r1, double min_rel,
                    rc_peak *out, int max);
 void rc_table_free(rc_table *t);
-/* Column index by name (case-insensitive) or by 1-based number given as a string; -1 if none. */
+/* Column index in the first branch by name (case-insensitive) or by 1-based number given as
+ * a string; -1 if none. */
 int rc_table_column(const rc_table *t, const char *name);
+/* The same in the header of branch b (0-based, < t->nbranch); the index is into that
+ * branch's rows and its names and units. */
+int rc_table_branch_column(const rc_table *t, int b, const char *name);
+/* The number of columns branch b has (its header's; t->ncol when branch_ncol is NULL). */
+int rc_table_branch_ncol(const rc_table *t, int b);
 
 /* ---- plotting (src/io/plot.c) ------------------------------------------------------------
  * gnuplot scripts for branch files and solution files, and running gnuplot on them.
@@ -194,6 +205,12 @@ int rc_table_column(const rc_table *t, const char *name);
  * units from the "# units:" header line ("NAME" alone when a column has none). The title
  * is the model name ("# model:" line) unless set. Defaults: x = column 5 (the continued
  * parameter), y = the first monitor column (the one after L2), or L2 when there is none.
+ * Columns are found by name in each branch's own header. Hopf diagrams: when the branches
+ * drawn include equilibria and orbits (a PERIOD column), an orbit branch's max(NAME) is drawn
+ * with its min(NAME) (same colour and style), the y label says so and the legend marks
+ * "(equilibria)" and "(orbits)". A branch's first row that is marginal (MU within 1e-6 of 1
+ * for orbits, of 0 for equilibria: the start at a Hopf point or a switched period doubling)
+ * is drawn with the stability of its second row.
  *
  * Solution plots (rc_plot_add_solution): the rows of one s-file block against time
  * t = tau * period (the x column "t"), y = the named states or outputs (default: every

@@ -288,6 +288,17 @@ int rc_plot_add_branch_file(rc_plot *pl, const char *path)
     return RC_OK;
 }
 
+/* A column ridecont itself names (PERIOD, L2, STAB, MU): matched exactly and searched from
+ * the end, so that a parameter named "mu" or "period" (matched without regard to case when a
+ * user names a column) is not taken for it; -1 if none. */
+static int reserved_col(char *const *names, int ncol, const char *name)
+{
+    for (int i = ncol - 1; i >= 0; i--)
+        if (!strcmp(names[i], name))
+            return i;
+    return -1;
+}
+
 /* ---- one s-file block (rc_sfile_read_block) with what the run's branch file adds ---- */
 /* Units, model, continued parameter and stability from DIR/b.NAME beside DIR/s.NAME (when it
  * can be read; a plot of the solution does not need it). */
@@ -303,34 +314,39 @@ static void sibling_info(soldata *d, const char *spath, const rc_sblock *blk)
     rc_table *t = rc_table_read(bpath, &e);
     if (!t)
         return;
-    snprintf(d->model, sizeof d->model, "%s", t->model);
-    int cp = rc_table_column(t, "PERIOD");
-    if (cp >= 0 && t->units[cp][0]) {
+    /* the label's row and branch first: the branches may have different columns (an
+     * equilibrium branch, then the orbits from its Hopf point) */
+    int row = -1, br = 0;
+    for (int r = 0; r < t->nrow; r++)
+        if ((int)t->v[(size_t)r * t->ncol + 3] == d->label) /* LAB, column 4 of every branch */
+            row = r;
+    while (row >= 0 && br + 1 < t->nbranch && t->branch_start[br + 1] <= row)
+        br++;
+    char **units = t->branch_units[br];
+    snprintf(d->model, sizeof d->model, "%s",
+             t->branch_models[br] ? t->branch_models[br] : t->model);
+    int nc = rc_table_branch_ncol(t, br);
+    int cp = reserved_col(t->branch_names[br], nc, "PERIOD");
+    if (cp >= 0 && units[cp][0]) {
         free(d->units[0]);
-        d->units[0] = rc_strdup(t->units[cp]);
+        d->units[0] = rc_strdup(units[cp]);
     }
     for (int i = 0; i < d->nout; i++) {
         char mx[300];
         snprintf(mx, sizeof mx, "max(%s)", d->names[d->out0 + i]);
-        int c = rc_table_column(t, mx);
-        if (c >= 0 && t->units[c][0]) {
+        int c = rc_table_branch_column(t, br, mx);
+        if (c >= 0 && units[c][0]) {
             free(d->units[d->out0 + i]);
-            d->units[d->out0 + i] = rc_strdup(t->units[c]);
+            d->units[d->out0 + i] = rc_strdup(units[c]);
         }
     }
     /* the stability at this label, and the continued parameter: column 5 of the header of
      * the label's branch (an appended branch may continue another parameter); its value from
      * the block's parameters */
-    int cl = rc_table_column(t, "LAB"), cs = rc_table_column(t, "STAB"), row = -1;
-    for (int r = 0; cl >= 0 && r < t->nrow; r++)
-        if ((int)t->v[(size_t)r * t->ncol + cl] == d->label)
-            row = r;
+    int cs = reserved_col(t->branch_names[br], nc, "STAB");
     if (row >= 0 && cs >= 0)
         d->stab = (int)t->v[(size_t)row * t->ncol + cs];
-    int br = 0;
-    while (row >= 0 && br + 1 < t->nbranch && t->branch_start[br + 1] <= row)
-        br++;
-    const char *pn = t->ncol >= 5 ? t->branch_names[br][4] : NULL;
+    const char *pn = rc_table_branch_ncol(t, br) >= 5 ? t->branch_names[br][4] : NULL;
     for (int k = 0; pn && k < blk->npar; k++)
         if (!strcmp(blk->par_names[k], pn)) {
             snprintf(d->pname, sizeof d->pname, "%s", pn);
@@ -678,6 +694,12 @@ static char **bunits(const plot_src *s, int br)
     return s->t->branch_units ? s->t->branch_units[br] : s->t->units;
 }
 
+/* The number of columns of that branch's own header. */
+static int bncol(const plot_src *s, int br)
+{
+    return rc_table_branch_ncol(s->t, br);
+}
+
 /* Column by name (case-insensitive) or 1-based number; -1 if none. */
 static int col_lookup(char *const *names, int ncol, const char *spec)
 {
@@ -705,15 +727,14 @@ static int column_list(rc_error *err, const char *what, char *const *names, int 
 /* Default y column: the first monitor after L2, or L2 itself. */
 static int default_y(char *const *names, int ncol)
 {
-    int l2 = col_lookup(names, ncol, "L2");
+    int l2 = reserved_col(names, ncol, "L2");
     if (l2 < 0)
         return -1;
-    if (l2 + 1 < ncol && rc_strcasecmp(names[l2 + 1], "STAB") && rc_strcasecmp(names[l2 + 1], "MU"))
+    if (l2 + 1 < ncol && strcmp(names[l2 + 1], "STAB") && strcmp(names[l2 + 1], "MU"))
         return l2 + 1;
     return l2;
 }
 
-/* Writes the rows r of [a, b] (inclusive) as "x y1 .. yk". */
 /* DIR/b.NAME -> b.NAME */
 static const char *base_name(const char *path)
 {
@@ -751,14 +772,18 @@ static int bifurcation_row(const rc_table *t, int cty, int r)
            ty == RC_PT_HB;
 }
 
+/* Writes the rows a..e (inclusive) as "x y1 .. yk", then, with envelopes (cm not NULL), k
+ * more columns: the envelope column cm[k] of y k, or y k again where it has none. */
 static void write_rows(const rc_plot *pl, sbuf *b, const rc_table *t, int a, int e, int cx,
-                       const int *cy, int ny)
+                       const int *cy, const int *cm, int ny)
 {
     for (int r = a; r <= e; r++) {
         const double *row = t->v + (size_t)r * t->ncol;
         sb_add(b, "%.12g", row[cx]);
         for (int k = 0; k < ny; k++)
             sb_add(b, " %.12g", y_drawn(pl, row[cy[k]]));
+        for (int k = 0; cm && k < ny; k++)
+            sb_add(b, " %.12g", y_drawn(pl, row[cm[k] >= 0 ? cm[k] : cy[k]]));
         sb_add(b, "\n");
     }
 }
@@ -1020,7 +1045,7 @@ static int special_block(const rc_plot *pl, sbuf *b, const char *base, const rc_
             continue;
         if (!nsp++)
             sb_add(b, "%s_P << EOD\n", base);
-        write_rows(pl, b, t, r, r, cx, cy, ny);
+        write_rows(pl, b, t, r, r, cx, cy, NULL, ny);
         if (!b->oom)
             b->len--; /* the label goes after the numbers, before the newline */
         sbuf txt = {0};
@@ -1055,7 +1080,8 @@ static int branch_selected(const rc_plot *pl, const rc_table *t, int br);
 
 /* The x and y range drawn (r: xlo xhi ylo yhi): the ranges set, else the data's over the
  * branches drawn (positive values only on a log axis); never empty. */
-static void drawn_range(const rc_plot *pl, const int *cx, const int *cy, int ny, double *r)
+static void drawn_range(const rc_plot *pl, const int *cx, const int *cy, const int *cm, int ny,
+                        double *r)
 {
     r[0] = r[2] = INFINITY;
     r[1] = r[3] = -INFINITY;
@@ -1070,9 +1096,10 @@ static void drawn_range(const rc_plot *pl, const int *cx, const int *cy, int ny,
                     r[0] = fmin(r[0], v[cx[ib]]);
                     r[1] = fmax(r[1], v[cx[ib]]);
                 }
-                for (int k = 0; k < ny; k++) {
-                    double y = y_drawn(pl, v[cy[(size_t)ib * ny + k]]);
-                    if (!pl->logy || y > 0) {
+                for (int k = 0; k < 2 * ny; k++) { /* the y columns, then their envelopes */
+                    int c = k < ny ? cy[(size_t)ib * ny + k] : cm[(size_t)ib * ny + k - ny];
+                    double y = c >= 0 ? y_drawn(pl, v[c]) : NAN;
+                    if (isfinite(y) && (!pl->logy || y > 0)) {
                         r[2] = fmin(r[2], y);
                         r[3] = fmax(r[3], y);
                     }
@@ -1102,7 +1129,7 @@ static int branch_selected(const rc_plot *pl, const rc_table *t, int br)
         return 1;
     if (r0 >= t->branch_start[br + 1])
         return 0;
-    int cbr = col_lookup(t->branch_names ? t->branch_names[br] : t->names, t->ncol, "BR");
+    int cbr = rc_table_branch_column(t, br, "BR");
     return cbr >= 0 ? (int)t->v[(size_t)r0 * t->ncol + cbr] == pl->branch : br + 1 == pl->branch;
 }
 
@@ -1119,6 +1146,90 @@ static int db_check(rc_plot *pl, const char *what, const rc_table *t, int br, co
     return RC_OK;
 }
 
+/* A periodic branch (orbits) has a PERIOD column; an equilibrium branch has none. */
+static int periodic_branch(const plot_src *s, int br)
+{
+    return reserved_col(bnames(s, br), bncol(s, br), "PERIOD") >= 0;
+}
+
+/* A Hopf diagram: the branches drawn include equilibria and orbits (the orbits from a Hopf
+ * point, in the same file or another). */
+static int hopf_diagram(const rc_plot *pl)
+{
+    int eq = 0, po = 0;
+    for (int s = 0; s < pl->nsrc; s++)
+        for (int br = 0; br < pl->src[s].t->nbranch; br++)
+            if (branch_selected(pl, pl->src[s].t, br)) {
+                int p = periodic_branch(&pl->src[s], br);
+                po |= p;
+                eq |= !p;
+            }
+    return eq && po;
+}
+
+/* In a Hopf diagram an orbit's y column max(NAME) is drawn with its min(NAME), the envelope
+ * of the oscillation about the equilibrium's NAME (whose max and min are NAME itself): the
+ * column of min(NAME) in branch br, or -1 (not a Hopf diagram, not an orbit, no such column,
+ * min(NAME) drawn as a y column of its own, or dB, where a minimum has no meaning). */
+static int envelope_column(const rc_plot *pl, const plot_src *s, int br, const char *yname,
+                           int hopf)
+{
+    size_t n = strlen(yname);
+    char head[5];
+    snprintf(head, sizeof head, "%s", yname);
+    if (!hopf || pl->db || !periodic_branch(s, br) || n < 6 || rc_strcasecmp(head, "max(") ||
+        yname[n - 1] != ')')
+        return -1;
+    char mn[300];
+    snprintf(mn, sizeof mn, "min(%.*s)", (int)(n - 5), yname + 4);
+    for (int k = 0; k < pl->ny; k++)
+        if (!rc_strcasecmp(pl->ycols[k], mn))
+            return -1;
+    return col_lookup(bnames(s, br), bncol(s, br), mn);
+}
+
+/* The y axis label: the columns' names and units; in a Hopf diagram an enveloped max(NAME)
+ * reads "NAME; orbits: max(NAME), min(NAME)". */
+static void branch_ylabel(const rc_plot *pl, sbuf *b, char *const *n0, char *const *u0,
+                          const int *cy0, const int *env, int ny)
+{
+    const char *names[64], *units[64];
+    char text[64][320], dbu[64][160];
+    int m = ny < 64 ? ny : 64;
+    for (int k = 0; k < m; k++) {
+        const char *nm = n0[cy0[k]];
+        size_t n = strlen(nm);
+        if (env[k] && n > 5)
+            snprintf(text[k], sizeof text[k], "%.*s; orbits: %s, min(%.*s)", (int)(n - 5), nm + 4,
+                     nm, (int)(n - 5), nm + 4);
+        else
+            snprintf(text[k], sizeof text[k], "%s", nm);
+        names[k] = text[k];
+        units[k] = u0[cy0[k]];
+        if (pl->db) {
+            snprintf(dbu[k], sizeof dbu[k], "dB re %g%s%s", pl->db_ref, *units[k] ? " " : "",
+                     units[k]);
+            units[k] = dbu[k];
+        }
+    }
+    multi_label(b, m, names, units);
+}
+
+/* The stability a row is drawn with: its STAB (1 when there is no STAB column), except for a
+ * branch's first row when it is marginal, a multiplier on the unit circle (MU within 1e-6 of
+ * 1 for orbits, of 0 for equilibria): a branch started at a bifurcation (the orbits from a
+ * Hopf point, a branch switched at a period doubling) is drawn from its start with the
+ * stability of its second row, not with a dashed first step. */
+static int drawn_stab(const rc_table *t, int cs, int cmu, int periodic, int r, int r0, int r1)
+{
+    if (cs < 0)
+        return 1;
+    if (r == r0 && r0 < r1 && cmu >= 0 &&
+        fabs(t->v[(size_t)r * t->ncol + cmu] - (periodic ? 1 : 0)) <= 1e-6)
+        r = r0 + 1;
+    return t->v[(size_t)r * t->ncol + cs] != 0;
+}
+
 static int branch_script(rc_plot *pl, sbuf *b)
 {
     /* The columns, by name from the first branch of the first source (x: its column 5, the
@@ -1130,14 +1241,15 @@ static int branch_script(rc_plot *pl, sbuf *b)
                 fs = s, fb = br, ib0 = nb_total;
     /* the defaults and axis labels come from the first branch drawn */
     const plot_src *s0 = &pl->src[fs < 0 ? 0 : fs];
-    const rc_table *t0 = s0->t;
     int *cx = rc_calloc((size_t)nb_total, sizeof(int));
     int *cy = rc_calloc((size_t)nb_total * (size_t)ny, sizeof(int));
+    int *cm = rc_calloc((size_t)nb_total * (size_t)ny, sizeof(int)); /* envelopes, or -1 */
+    int *env = rc_calloc((size_t)ny, sizeof(int)); /* y column k has an envelope somewhere */
     const char **yspec = rc_calloc((size_t)ny, sizeof(char *));
     item_list items = {0};
     label_list ll = {0};
     int st = RC_OK;
-    if (!cx || !cy || !yspec) {
+    if (!cx || !cy || !cm || !env || !yspec) {
         st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
         goto out;
     }
@@ -1147,8 +1259,9 @@ static int branch_script(rc_plot *pl, sbuf *b)
     }
     char *const *n0 = bnames(s0, fb);
     const char *xspec = pl->xcol;
+    int hopf = hopf_diagram(pl);
     if (!xspec) {
-        if (t0->ncol < 5) {
+        if (bncol(s0, fb) < 5) {
             st = RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: fewer than 5 columns; give the x column",
                         s0->name);
             goto out;
@@ -1158,7 +1271,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     for (int k = 0; k < ny; k++) {
         yspec[k] = pl->ny ? pl->ycols[k] : NULL;
         if (!yspec[k]) {
-            int c = default_y(n0, t0->ncol);
+            int c = default_y(n0, bncol(s0, fb));
             if (c < 0) {
                 st = RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: no L2 column; give the y column",
                             s0->name);
@@ -1170,7 +1283,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     for (int s = 0, ib = 0; s < pl->nsrc; s++)
         for (int br = 0; br < pl->src[s].t->nbranch; br++, ib++) {
             char *const *nm = bnames(&pl->src[s], br);
-            int nc = pl->src[s].t->ncol;
+            int nc = bncol(&pl->src[s], br);
             if (!branch_selected(pl, pl->src[s].t, br))
                 continue;
             char what[600];
@@ -1182,11 +1295,14 @@ static int branch_script(rc_plot *pl, sbuf *b)
                 st = column_list(&pl->err, what, nm, nc, xspec);
                 goto out;
             }
-            for (int k = 0; k < ny; k++)
+            for (int k = 0; k < ny; k++) {
                 if ((cy[(size_t)ib * ny + k] = col_lookup(nm, nc, yspec[k])) < 0) {
                     st = column_list(&pl->err, what, nm, nc, yspec[k]);
                     goto out;
                 }
+                cm[(size_t)ib * ny + k] = envelope_column(pl, &pl->src[s], br, nm[cy[(size_t)ib * ny + k]], hopf);
+                env[k] |= cm[(size_t)ib * ny + k] >= 0;
+            }
             if ((st = db_check(pl, what, pl->src[s].t, br, cy + (size_t)ib * ny, ny, nm)))
                 goto out;
         }
@@ -1212,21 +1328,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     sb_add(b, "\nset xlabel ");
     axis_label(b, n0[cx[ib0]], u0[cx[ib0]]);
     sb_add(b, "\nset ylabel ");
-    {
-        const char *names[64], *units[64];
-        char dbu[64][160];
-        int m = ny < 64 ? ny : 64;
-        for (int k = 0; k < m; k++) {
-            names[k] = n0[cy[(size_t)ib0 * ny + k]];
-            units[k] = u0[cy[(size_t)ib0 * ny + k]];
-            if (pl->db) {
-                snprintf(dbu[k], sizeof dbu[k], "dB re %g%s%s", pl->db_ref, *units[k] ? " " : "",
-                         units[k]);
-                units[k] = dbu[k];
-            }
-        }
-        multi_label(b, m, names, units);
-    }
+    branch_ylabel(pl, b, n0, u0, cy + (size_t)ib0 * ny, env, ny);
     if ((st = axis_settings(pl, b)))
         goto out;
     sb_add(b, "\n\n");
@@ -1241,10 +1343,14 @@ static int branch_script(rc_plot *pl, sbuf *b)
         const rc_table *t = src->t;
         for (int br = 0; br < t->nbranch; br++, ib++) {
             char *const *nm = bnames(src, br);
-            int cs = col_lookup(nm, t->ncol, "STAB"), cty = col_lookup(nm, t->ncol, "TY");
-            int clab = col_lookup(nm, t->ncol, "LAB"), cbr = col_lookup(nm, t->ncol, "BR");
-            const int *ys = cy + (size_t)ib * ny;
-            int xc = cx[ib];
+            int nc = bncol(src, br);
+            int cs = reserved_col(nm, nc, "STAB"), cty = col_lookup(nm, nc, "TY");
+            int clab = col_lookup(nm, nc, "LAB"), cbr = col_lookup(nm, nc, "BR");
+            int cmu = reserved_col(nm, nc, "MU"), po = periodic_branch(src, br);
+            const int *ys = cy + (size_t)ib * ny, *ms = cm + (size_t)ib * ny;
+            int xc = cx[ib], nenv = 0;
+            for (int k = 0; k < ny; k++)
+                nenv += ms[k] >= 0;
             int r0 = t->branch_start[br], r1 = t->branch_start[br + 1] - 1;
             if (r1 < r0 || !branch_selected(pl, t, br))
                 continue;
@@ -1258,15 +1364,16 @@ static int branch_script(rc_plot *pl, sbuf *b)
             sb_comment_column(b, nm[xc]);
             for (int k = 0; k < ny; k++)
                 sb_comment_column(b, nm[ys[k]]);
+            for (int k = 0; k < ny && nenv; k++)
+                sb_comment_column(b, nm[ms[k] >= 0 ? ms[k] : ys[k]]);
             sb_add(b, "\n");
             int nstab[2] = {0, 0};
             for (int part = 1; part >= 0; part--) { /* stable, then unstable */
                 sbuf blk = {0};
                 int first = 1, from = r0;
                 for (int r = r0; r <= r1;) {
-                    int stab = cs >= 0 ? t->v[(size_t)r * t->ncol + cs] != 0 : 1, e = r;
-                    while (e + 1 <= r1 &&
-                           (cs >= 0 ? t->v[(size_t)(e + 1) * t->ncol + cs] != 0 : 1) == stab)
+                    int stab = drawn_stab(t, cs, cmu, po, r, r0, r1), e = r;
+                    while (e + 1 <= r1 && drawn_stab(t, cs, cmu, po, e + 1, r0, r1) == stab)
                         e++;
                     /* the row both parts share at the change: a bifurcation point there (whose
                      * own STAB is marginal: a multiplier on the unit circle) or else the first
@@ -1280,7 +1387,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
                         if (!first)
                             sb_add(&blk, "\n");
                         first = 0;
-                        write_rows(pl, &blk, t, from, shared, xc, ys, ny);
+                        write_rows(pl, &blk, t, from, shared, xc, ys, nenv ? ms : NULL, ny);
                         nstab[part]++;
                     }
                     from = shared;
@@ -1309,6 +1416,11 @@ static int branch_script(rc_plot *pl, sbuf *b)
                     tl = strlen(title);
                     snprintf(title + tl, sizeof title - tl, ", branch %d", brno);
                 }
+                if (hopf) {
+                    tl = strlen(title);
+                    snprintf(title + tl, sizeof title - tl, "%s",
+                             periodic_branch(src, br) ? " (orbits)" : " (equilibria)");
+                }
                 for (int part = 1; part >= 0; part--) {
                     if (!nstab[part])
                         continue;
@@ -1322,6 +1434,12 @@ static int branch_script(rc_plot *pl, sbuf *b)
                     /* the legend entry on the first part drawn */
                     if (part == 1 || !nstab[1])
                         snprintf(it->title, sizeof it->title, "%s", title);
+                    if (ms[k] >= 0 && (it = add_item(&items))) { /* the envelope: no entry */
+                        snprintf(it->block, sizeof it->block, "%s_%s", base, part ? "S" : "U");
+                        it->ycol = 2 + ny + k;
+                        it->colour = colour;
+                        it->dashed = !part;
+                    }
                 }
                 if (nsp) {
                     plot_item *it = add_item(&items);
@@ -1341,7 +1459,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     }
     {
         double r[4];
-        drawn_range(pl, cx, cy, ny, r);
+        drawn_range(pl, cx, cy, cm, ny, r);
         place_labels(pl, &ll, r[0], r[1], r[2], r[3]);
     }
     label_blocks(b, &ll, &items);
@@ -1354,6 +1472,8 @@ static int branch_script(rc_plot *pl, sbuf *b)
 out:
     free(cx);
     free(cy);
+    free(cm);
+    free(env);
     free(yspec);
     free(items.v);
     free(ll.v);

@@ -915,6 +915,7 @@ void rc_table_free(rc_table *t)
             free(t->branch_models[b]);
     }
     free(t->branch_models);
+    free(t->branch_ncol);
     free(t->branch_names);
     free(t->branch_units);
     free(t->units_line);
@@ -923,15 +924,27 @@ void rc_table_free(rc_table *t)
     free(t);
 }
 
-int rc_table_column(const rc_table *t, const char *name)
+int rc_table_branch_ncol(const rc_table *t, int b)
 {
-    for (int i = 0; i < t->ncol; i++)
-        if (!rc_strcasecmp(t->names[i], name))
+    return t->branch_ncol ? t->branch_ncol[b] : t->ncol;
+}
+
+int rc_table_branch_column(const rc_table *t, int b, const char *name)
+{
+    char *const *names = t->branch_names ? t->branch_names[b] : t->names;
+    int nc = rc_table_branch_ncol(t, b);
+    for (int i = 0; i < nc; i++)
+        if (!rc_strcasecmp(names[i], name))
             return i;
     int k;
-    if (!parse_int(name, &k) && k >= 1 && k <= t->ncol)
+    if (!parse_int(name, &k) && k >= 1 && k <= nc)
         return k - 1;
     return -1;
+}
+
+int rc_table_column(const rc_table *t, const char *name)
+{
+    return rc_table_branch_column(t, 0, name);
 }
 
 /* the reader's state: the table, the pending units line, capacities */
@@ -946,6 +959,7 @@ typedef struct treader {
     char kind;         /* 'b' or 'd', from the first line; 0 unknown */
     int scan;          /* 1: rows are checked, not kept; branches may differ in columns */
     char **cur_names;  /* the current branch's column names */
+    int cur_ncol;      /* and their count (t->ncol is the widest branch's) */
     double *scratch;   /* scan: one row */
     int max_branch;    /* scan: the largest BR */
     int max_label;     /* scan: the largest LAB */
@@ -981,6 +995,101 @@ static int check_header(treader *tr, char **names, int nc)
     return 0;
 }
 
+/* A new array of m strings: the n pointers of v (moved, not copied; m >= n), then "". NULL
+ * when out of memory, v untouched. */
+static char **grown_strings(char *const *v, int n, int m)
+{
+    char **nv = rc_calloc((size_t)(m > 0 ? m : 1), sizeof(char *));
+    int ok = nv != NULL;
+    for (int i = n; ok && i < m; i++)
+        ok = (nv[i] = rc_strdup("")) != NULL;
+    if (!ok) {
+        for (int i = n; nv && i < m; i++)
+            free(nv[i]);
+        free(nv);
+        return NULL;
+    }
+    if (n > 0)
+        memcpy(nv, v, sizeof(char *) * (size_t)n);
+    return nv;
+}
+
+/* Replaces the array *v of n strings by its grown copy of m; 0, or -1 (then *v unchanged). */
+static int grow_strings(char ***v, int n, int m)
+{
+    char **nv = grown_strings(*v, n, m);
+    if (!nv)
+        return -1;
+    free(*v);
+    *v = nv;
+    return 0;
+}
+
+/* A branch of `width` columns joins a table of t->ncol: the narrower side is padded, so that
+ * every branch's names and units arrays have t->ncol entries ("" past the branch's own count)
+ * and every row t->ncol values (NaN past its branch's count; they are never read: every
+ * lookup is within the branch's own count). A wider branch re-lays the rows read so far.
+ * *names and *units (width each) may be replaced by padded arrays. */
+static int widen(treader *tr, char ***names, char ***units, int width)
+{
+    rc_table *t = tr->t;
+    int old = t->ncol;
+    if (width < old) {
+        if (grow_strings(names, width, old))
+            return RC_ERR(tr->err, RC_ERR_NOMEM, "out of memory");
+        if (grow_strings(units, width, old)) {
+            for (int i = width; i < old; i++) /* back to width entries for the caller */
+                free((*names)[i]);
+            return RC_ERR(tr->err, RC_ERR_NOMEM, "out of memory");
+        }
+        return 0;
+    }
+    if (width == old)
+        return 0;
+    /* every new array first, then the swap: a failure leaves the table as it was */
+    int nb = t->nbranch, ok = 1;
+    char ***nn = rc_calloc((size_t)nb, sizeof *nn), ***nu = rc_calloc((size_t)nb, sizeof *nu);
+    double *nv = t->nrow ? realloc(t->v, sizeof(double) * (size_t)t->nrow * (size_t)width) : t->v;
+    if (nv)
+        t->v = nv; /* larger, same contents */
+    ok = nn && nu && (nv || !t->nrow);
+    for (int b = 0; ok && b < nb; b++)
+        ok = (nn[b] = grown_strings(t->branch_names[b], old, width)) &&
+             (nu[b] = grown_strings(t->branch_units[b], old, width));
+    for (int b = 0; b < nb && nn && nu; b++) {
+        if (ok) {
+            free(t->branch_names[b]);
+            free(t->branch_units[b]);
+            t->branch_names[b] = nn[b];
+            t->branch_units[b] = nu[b];
+            continue;
+        }
+        for (int i = old; i < width; i++) {
+            if (nn[b])
+                free(nn[b][i]);
+            if (nu[b])
+                free(nu[b][i]);
+        }
+        free(nn[b]);
+        free(nu[b]);
+    }
+    free(nn);
+    free(nu);
+    if (!ok)
+        return RC_ERR(tr->err, RC_ERR_NOMEM, "out of memory");
+    for (int r = t->nrow - 1; r >= 0; r--) { /* from the end: a row only moves up */
+        memmove(t->v + (size_t)r * width, t->v + (size_t)r * old, sizeof(double) * (size_t)old);
+        for (int c = old; c < width; c++)
+            t->v[(size_t)r * width + c] = NAN;
+    }
+    if (t->nrow)
+        tr->vcap = (size_t)t->nrow * (size_t)width;
+    t->ncol = width;
+    t->names = t->branch_names[0];
+    t->units = t->branch_units[0];
+    return 0;
+}
+
 /* a column header "# BR PT ...": a new branch */
 static int table_header(treader *tr, const char *q)
 {
@@ -989,9 +1098,6 @@ static int table_header(treader *tr, const char *q)
     int st = 0;
     if (split(q, &nm))
         st = RC_ERR(tr->err, RC_ERR_NOMEM, "out of memory");
-    if (!st && t->nbranch && (int)nm.n != t->ncol && !tr->scan)
-        st = T_FAIL(tr, "%s:%d: branches with different columns (%zu, the first has %d)",
-                    tr->lr->path, tr->lr->lineno, nm.n, t->ncol);
     if (!st && tr->have_units && tr->units.n != nm.n)
         st = T_FAIL(tr, "%s:%d: %zu units for %zu columns", tr->lr->path, tr->lr->lineno,
                     tr->units.n, nm.n);
@@ -1011,7 +1117,10 @@ static int table_header(treader *tr, const char *q)
         char **bm = bu ? realloc(t->branch_models, sizeof(char *) * (size_t)cap) : NULL;
         if (bm)
             t->branch_models = bm;
-        if (!bm)
+        int *bc = bm ? realloc(t->branch_ncol, sizeof(int) * (size_t)cap) : NULL;
+        if (bc)
+            t->branch_ncol = bc;
+        if (!bc)
             st = RC_ERR(tr->err, RC_ERR_NOMEM, "out of memory");
         else
             tr->bcap = cap;
@@ -1040,13 +1149,19 @@ static int table_header(treader *tr, const char *q)
         strings_free(t->branch_units[t->nbranch - 1], (size_t)t->ncol);
         t->branch_names[t->nbranch - 1] = t->branch_units[t->nbranch - 1] = NULL;
     }
+    int width = (int)nm.n;
+    if (!st && !tr->scan && t->nbranch)
+        st = widen(tr, &nm.v, &un, width);
     if (st) {
         strings_free(nm.v, nm.n);
         strings_free(un, nm.n);
         return st;
     }
-    t->ncol = (int)nm.n;
+    if (tr->scan || !t->nbranch)
+        t->ncol = width;
     tr->cur_names = nm.v;
+    tr->cur_ncol = width;
+    t->branch_ncol[t->nbranch] = width;
     t->branch_names[t->nbranch] = nm.v;
     t->branch_units[t->nbranch] = un;
     t->branch_models[t->nbranch] = tr->model; /* handed over */
@@ -1112,10 +1227,11 @@ static int table_row(treader *tr, const char *p)
     double *row = tr->scan ? tr->scratch : t->v + (size_t)t->nrow * t->ncol;
     char **names = tr->cur_names;
     char tok[RC_TOKEN_MAX];
-    for (int i = 0; i < t->ncol; i++) {
+    for (int i = 0; i < tr->cur_ncol; i++) {
         int st = next_token(&p, tok, sizeof tok);
         if (st == 0)
-            return T_FAIL(tr, "%s:%d: %d values, expected %d", path, lineno, i, t->ncol);
+            return T_FAIL(tr, "%s:%d: %d values, expected %d", path, lineno, i,
+                          tr->cur_ncol);
         if (st < 0)
             return T_FAIL(tr, "%s:%d: column %d (%s): overlong word", path, lineno, i + 1,
                           names[i]);
@@ -1135,7 +1251,9 @@ static int table_row(treader *tr, const char *p)
             return T_FAIL(tr, "%s:%d: column 4 (LAB) must be a label number", path, lineno);
     }
     if (next_token(&p, tok, sizeof tok))
-        return T_FAIL(tr, "%s:%d: more than %d values", path, lineno, t->ncol);
+        return T_FAIL(tr, "%s:%d: more than %d values", path, lineno, tr->cur_ncol);
+    for (int i = tr->cur_ncol; i < t->ncol; i++)
+        row[i] = NAN;
     if (row[0] > tr->max_branch)
         tr->max_branch = (int)row[0];
     if (t->ncol > 3 && row[3] > tr->max_label)
@@ -1152,7 +1270,7 @@ static rc_table *table_read(const char *path, int scan, int *max_branch, int *ma
     if (!lr)
         return NULL;
     rc_table *t = rc_calloc(1, sizeof *t);
-    treader tr = {lr, t, err, {0}, 0, 0, 0, 0, scan, NULL, NULL, 0, 0, NULL};
+    treader tr = {lr, t, err, {0}, 0, 0, 0, 0, scan, NULL, 0, NULL, 0, 0, NULL};
     int st = t ? 0 : RC_ERR(err, RC_ERR_NOMEM, "out of memory");
     const char *l;
     while (!st && (st = rc_linereader_next(lr, &l, err)) > 0) {

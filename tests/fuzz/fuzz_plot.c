@@ -93,7 +93,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         memcpy(v + 9 * r, row, sizeof row);
     }
     int starts[2] = {0, 5};
-    rc_table t = {9, 5, names, units, NULL, v, starts, 1, NULL, NULL, NULL, 'b', ""};
+    rc_table t = {9, 5, names, units, NULL, v, starts, 1, NULL, NULL, NULL, NULL, 'b', ""};
     snprintf(t.model, sizeof t.model, "%s", f[6]);
     rc_plot *pl = rc_plot_create();
     char out[600];

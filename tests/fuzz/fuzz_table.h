@@ -15,9 +15,9 @@ static void fuzz_table(const char *name, const uint8_t *data, size_t size)
     for (int b = 0; b < t->nbranch; b++) {
         rc_peak pk[3];
         int r0 = t->branch_start[b], r1 = t->branch_start[b + 1] - 1;
-        for (int c = 0; c < t->ncol; c++)
+        for (int c = 0; c < rc_table_branch_ncol(t, b); c++) /* branches may differ */
             if (rc_table_peaks(t, 0, c, r0, r1, 0.05, pk, 3) > 3 ||
-                (b == 0 && rc_table_column(t, t->names[c]) < 0))
+                rc_table_branch_column(t, b, t->branch_names[b][c]) < 0)
                 abort();
     }
     rc_table_free(t);
