@@ -39,18 +39,6 @@ static int own_label(const char *arg, char **path)
     return v;
 }
 
-/* 1 when the file starts like an s-file ("#@ label=..."). */
-static int looks_like_sfile(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return 0;
-    char line[16] = "";
-    int yes = fgets(line, sizeof line, f) && !strncmp(line, "#@ label=", 9);
-    fclose(f);
-    return yes;
-}
-
 static void sfile_hint(const char *path)
 {
     rc_error e;
@@ -186,6 +174,7 @@ typedef struct plot_args {
     int labels[MAX_ITEMS], flabel[MAX_ITEMS];
     int nfiles, ny, nlabels, quiet, width, height;
     const char *x, *out, *script, *title;
+    char *phase; /* --phase X,Y: a copy, cut at the comma into x and ys[0] */
     axis_opts ax;
 } plot_args;
 
@@ -193,6 +182,30 @@ static void plot_args_free(plot_args *a)
 {
     for (int f = 0; f < a->nfiles; f++)
         free(a->owned[f]);
+    free(a->phase);
+}
+
+/* --phase X,Y: x = X and the one y column Y; neither --x nor --y besides. */
+static int phase_option(plot_args *a, const char *v)
+{
+    const char *comma = strchr(v, ',');
+    if (!comma || comma == v || !comma[1] || strchr(comma + 1, ',')) {
+        rc_cli_error("--phase %s: expected X,Y (two column names, e.g. x,v)", v);
+        return RC_EXIT_INPUT;
+    }
+    if (a->phase || a->x || a->ny) {
+        rc_cli_error("--phase %s: give the phase portrait's columns once, without --x or --y", v);
+        return RC_EXIT_INPUT;
+    }
+    if (!(a->phase = malloc(strlen(v) + 1))) {
+        rc_cli_error("out of memory");
+        return RC_EXIT_FAIL;
+    }
+    strcpy(a->phase, v);
+    a->phase[comma - v] = '\0';
+    a->x = a->phase;
+    a->ys[a->ny++] = a->phase + (comma - v) + 1;
+    return RC_EXIT_OK;
 }
 
 /* Reads argv into *a (zeroed by the caller); RC_EXIT_OK, or the exit code after printing the
@@ -212,9 +225,21 @@ static int parse_args(int argc, char **argv, plot_args *a)
                 return RC_EXIT_INPUT;
             }
             a->legends[a->nfiles - 1] = argv[++i];
-        } else if ((!strcmp(o, "--x") || !strcmp(o, "-x")) && more)
+        } else if (!strcmp(o, "--phase") && more) {
+            int code = phase_option(a, argv[++i]);
+            if (code)
+                return code;
+        } else if ((!strcmp(o, "--x") || !strcmp(o, "-x")) && more) {
+            if (a->phase) {
+                rc_cli_error("--x %s: --phase gave the x column already", argv[i + 1]);
+                return RC_EXIT_INPUT;
+            }
             a->x = argv[++i];
-        else if ((!strcmp(o, "--y") || !strcmp(o, "-y")) && more) {
+        } else if ((!strcmp(o, "--y") || !strcmp(o, "-y")) && more) {
+            if (a->phase) {
+                rc_cli_error("--y %s: --phase gave the y column already", argv[i + 1]);
+                return RC_EXIT_INPUT;
+            }
             if (a->ny == MAX_ITEMS) {
                 rc_cli_error("plot: too many --y options");
                 return RC_EXIT_INPUT;
@@ -249,7 +274,8 @@ static int parse_args(int argc, char **argv, plot_args *a)
                         !strcmp(o, "--output") || !strcmp(o, "--script") || !strcmp(o, "--title") ||
                         !strcmp(o, "--label") || !strcmp(o, "--size") ||
                         !strcmp(o, "--xrange") || !strcmp(o, "--yrange") || !strcmp(o, "--db") ||
-                        !strcmp(o, "--ref") || !strcmp(o, "--branch") || !strcmp(o, "--legend");
+                        !strcmp(o, "--ref") || !strcmp(o, "--branch") || !strcmp(o, "--legend") ||
+                        !strcmp(o, "--phase");
             rc_cli_error("plot: unknown option '%s'%s", o, needs ? " (it needs a value)" : "");
             return RC_EXIT_INPUT;
         } else {
@@ -274,12 +300,16 @@ static int parse_args(int argc, char **argv, plot_args *a)
     return RC_EXIT_OK;
 }
 
-/* Adds the inputs to the plot: PATH:N solutions, every --label of an s-file, branch files. */
+/* Adds the inputs to the plot: sim histories, PATH:N solutions, every --label of an s-file,
+ * branch files. */
 static int add_inputs(rc_plot *pl, const plot_args *a)
 {
     for (int f = 0; f < a->nfiles; f++) {
         const char *file = a->files[f], *legend = a->legends[f];
-        if (a->flabel[f]) {
+        if (!a->flabel[f] && rc_plot_file_kind(file) == 'h') {
+            if (rc_plot_add_history(pl, file) || (legend && rc_plot_set_legend(pl, legend)))
+                goto fail;
+        } else if (a->flabel[f]) {
             if (rc_plot_add_solution(pl, file, a->flabel[f]) ||
                 (legend && rc_plot_set_legend(pl, legend)))
                 goto fail;
@@ -288,7 +318,7 @@ static int add_inputs(rc_plot *pl, const plot_args *a)
                 if (rc_plot_add_solution(pl, file, a->labels[k]) ||
                     (legend && rc_plot_set_legend(pl, legend)))
                     goto fail;
-        } else if (looks_like_sfile(file)) {
+        } else if (rc_plot_file_kind(file) == 's') {
             sfile_hint(file);
             return RC_EXIT_INPUT;
         } else if (rc_plot_add_branch_file(pl, file) ||

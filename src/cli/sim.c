@@ -408,7 +408,9 @@ static void print_lines(const sim_opts *o, const sim_run *r, const double *amp, 
 
 static void header_line(FILE *f, const sim_run *r, int units)
 {
-    fprintf(f, units ? "# units: %s" : "#%21s", units ? rc_system_time_unit(r->sys) : "t");
+    const char *tu = rc_system_time_unit(r->sys);
+    /* "-" for a system without a time unit: one entry per column */
+    fprintf(f, units ? "# units: %s" : "#%21s", units ? (*tu ? tu : "-") : "t");
     for (int j = 0; j < r->n; j++)
         fprintf(f, units ? " -" : " %22s", rc_system_state_name(r->sys, j));
     for (int j = 0; j < r->nout; j++) {

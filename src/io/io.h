@@ -247,6 +247,15 @@ int rc_plot_add_table(rc_plot *pl, const rc_table *t, const char *name);
  * solutions cannot be mixed in one plot. RC_ERR_NOTFOUND when there is no such label. */
 int rc_plot_add_solution(rc_plot *pl, const char *spath, int label);
 
+/* Adds a `ridecont sim` time history (h.NAME, doc/files.md; read and kept by the plot): the
+ * rows of its last `record` forcing periods, the settled motion sim classified, against t, or
+ * a phase portrait (x a column name) with its Poincare points (t = k T_F) marked. Its y
+ * columns must be named. It mixes with s-file solutions, not with branch tables. */
+int rc_plot_add_history(rc_plot *pl, const char *path);
+/* What a file is by its first line: 'h' a `ridecont sim` history, 's' an s-file ("#@ label="),
+ * 'b' anything else (a branch file, or not a ridecont file), 0 when it cannot be read. */
+int rc_plot_file_kind(const char *path);
+
 /* x column: a name (case-insensitive) or a 1-based column number; NULL = the default. For
  * solutions also "t" (time, the default) or a state/output name (a phase portrait). Copied;
  * checked against every source when the script is made. */

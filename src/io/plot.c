@@ -129,6 +129,11 @@ typedef struct soldata {
     char pname[160]; /* continued parameter (from the b-file), "" when unknown */
     double pvalue;
     int stab; /* 1, 0, or -1 when unknown */
+    /* a `ridecont sim` time history (rc_plot_add_history): column 0 is t itself (period 1),
+     * the rows are the last `record` forcing periods, `samples` rows each, so every
+     * samples-th row from row 0 is a Poincare point (t = k T_F); result and order are sim's */
+    int history, samples, record, order;
+    char result[64];
 } soldata;
 
 typedef struct plot_src {
@@ -400,6 +405,22 @@ static soldata *read_solution_block(const char *path, int label, rc_error *err)
     return d;
 }
 
+/* Adds a solution or history read for `path` (d NULL: reading failed, the error is set);
+ * the plot keeps d. */
+static int add_soldata(rc_plot *pl, const char *path, soldata *d)
+{
+    if (!d)
+        return pl->err.status;
+    plot_src *s = new_src(pl, path, 1);
+    if (!s) {
+        sol_free(d);
+        return pl->err.status;
+    }
+    s->sol = d;
+    pl->nsrc++;
+    return RC_OK;
+}
+
 int rc_plot_add_solution(rc_plot *pl, const char *spath, int label)
 {
     rc_error_clear(&pl->err);
@@ -408,17 +429,175 @@ int rc_plot_add_solution(rc_plot *pl, const char *spath, int label)
     if (pl->nsrc && !n_solutions(pl))
         return RC_ERR(&pl->err, RC_ERR_ARG,
                       "%s: branch files and solution files cannot be mixed in one plot", spath);
-    soldata *d = read_solution_block(spath, label, &pl->err);
-    if (!d)
-        return pl->err.status;
-    plot_src *s = new_src(pl, spath, 1);
-    if (!s) {
-        sol_free(d);
-        return pl->err.status;
+    return add_soldata(pl, spath, read_solution_block(spath, label, &pl->err));
+}
+
+/* ---- a `ridecont sim` time history (h.NAME, doc/files.md) ---- */
+/* One header line of a history into d (model, forcing period and counts, result, units,
+ * column names); 0, or an error for a malformed one. */
+static int history_header(soldata *d, const char *l, const char *path, int lineno, double *tf,
+                          int *periods, rc_error *err)
+{
+    if (lineno == 1) {
+        if (strncmp(l, "# ridecont sim history: ", 24))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:1: not a ridecont sim history", path);
+        snprintf(d->model, sizeof d->model, "%s", l + 24);
+    } else if (!strncmp(l, "# forcing_period=", 17)) {
+        if (sscanf(l + 17, "%lf samples=%d periods=%d record=%d", tf, &d->samples, periods,
+                   &d->record) != 4 ||
+            !(*tf > 0) || !isfinite(*tf) || d->samples < 1 || d->record < 1 || *periods < 1)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: bad forcing period line", path, lineno);
+    } else if (!strncmp(l, "# result: ", 10)) {
+        const char *o = strstr(l, " order=");
+        if (!o || sscanf(o, " order=%d", &d->order) != 1)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: bad result line", path, lineno);
+        snprintf(d->result, sizeof d->result, "%.*s", (int)(o - l - 10), l + 10);
+    } else if (!strncmp(l, "# units: ", 9) || (d->units && !d->names)) {
+        /* the units line, then the column names */
+        int names = d->units != NULL, n = 0;
+        char **v = NULL;
+        for (const char *q = l + (names ? 1 : 9);;) {
+            while (isspace((unsigned char)*q))
+                q++;
+            if (!*q)
+                break;
+            size_t len = strcspn(q, " \t");
+            char **nv = realloc(v, sizeof *nv * (size_t)(n + 1));
+            if (nv)
+                v = nv;
+            if (!nv || !(v[n] = malloc(len + 1))) {
+                for (int i = 0; i < n; i++)
+                    free(v[i]);
+                free(v);
+                return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+            }
+            snprintf(v[n], len + 1, "%.*s", (int)len, q);
+            if (!names && !strcmp(v[n], "-"))
+                v[n][0] = '\0';
+            n++;
+            q += len;
+        }
+        if (names && n != d->ncol) {
+            for (int i = 0; i < n; i++)
+                free(v[i]);
+            free(v);
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: %d column names for %d units", path,
+                          lineno, n, d->ncol);
+        }
+        if (names)
+            d->names = v;
+        else {
+            d->units = v;
+            d->ncol = n;
+        }
     }
-    s->sol = d;
-    pl->nsrc++;
     return RC_OK;
+}
+
+/* One data row of a history appended to d->v (capacity *cap rows). */
+static int history_row(soldata *d, const char *l, const char *path, int lineno, size_t *cap,
+                       rc_error *err)
+{
+    if (!d->names || d->ncol < 2)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: data before the units and column names", path,
+                      lineno);
+    if ((size_t)d->nrow == *cap) {
+        size_t nc = *cap ? 2 * *cap : 1024;
+        double *nv = realloc(d->v, sizeof *nv * nc * (size_t)d->ncol);
+        if (!nv)
+            return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        d->v = nv;
+        *cap = nc;
+    }
+    double *row = d->v + (size_t)d->nrow * d->ncol;
+    const char *q = l;
+    for (int i = 0; i < d->ncol; i++) {
+        char *end;
+        row[i] = strtod(q, &end);
+        if (end == q || !isfinite(row[i]))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: column %d (%s): %s", path, lineno, i + 1,
+                          d->names[i], end == q ? "missing or not a number" : "not finite");
+        q = end;
+    }
+    while (isspace((unsigned char)*q))
+        q++;
+    if (*q)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: more than %d values", path, lineno, d->ncol);
+    d->nrow++;
+    return RC_OK;
+}
+
+/* Reads a history; keeps the rows of its last `record` forcing periods. */
+static soldata *read_history(const char *path, rc_error *err)
+{
+    rc_linereader *lr = rc_linereader_open(path, err);
+    if (!lr)
+        return NULL;
+    soldata *d = rc_calloc(1, sizeof *d);
+    int st = d ? RC_OK : RC_ERR(err, RC_ERR_NOMEM, "out of memory"), periods = 0;
+    double tf = 0;
+    size_t cap = 0;
+    const char *l;
+    while (!st && (st = rc_linereader_next(lr, &l, err)) > 0) {
+        int lineno = rc_linereader_lineno(lr);
+        if (l[0] == '#' || lineno == 1)
+            st = history_header(d, l, path, lineno, &tf, &periods, err);
+        else if (l[strspn(l, " \t")])
+            st = history_row(d, l, path, lineno, &cap, err);
+    }
+    rc_linereader_close(lr);
+    if (!st && (!d->samples || !d->result[0] || !d->names))
+        st = RC_ERR(err, RC_ERR_CONFIG,
+                    "%s: no forcing period, result or column lines (is it a ridecont sim "
+                    "history?)",
+                    path);
+    if (!st && d->nrow < 2)
+        st = RC_ERR(err, RC_ERR_CONFIG, "%s: no rows to plot", path);
+    if (st) {
+        sol_free(d);
+        return NULL;
+    }
+    /* the recorded periods: the last record * samples + 1 rows */
+    int keep = d->record * d->samples + 1;
+    if (keep < d->nrow) {
+        memmove(d->v, d->v + (size_t)(d->nrow - keep) * d->ncol,
+                sizeof(double) * (size_t)keep * d->ncol);
+        d->nrow = keep;
+    }
+    d->history = 1;
+    d->label = 0;
+    d->type = -1;
+    d->stab = -1;
+    d->period = tf;
+    d->st0 = 1;
+    d->nst = d->ncol - 1; /* states and outputs alike: looked up by name */
+    return d;
+}
+
+int rc_plot_add_history(rc_plot *pl, const char *path)
+{
+    rc_error_clear(&pl->err);
+    if (!path)
+        return RC_ERR(&pl->err, RC_ERR_ARG, "no history file");
+    if (pl->nsrc && !n_solutions(pl))
+        return RC_ERR(&pl->err, RC_ERR_ARG,
+                      "%s: branch files and solution files cannot be mixed in one plot", path);
+    return add_soldata(pl, path, read_history(path, &pl->err));
+}
+
+int rc_plot_file_kind(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    char line[32] = "";
+    int kind = fgets(line, sizeof line, f) ? 'b' : 0;
+    if (!strncmp(line, "# ridecont sim history: ", 24))
+        kind = 'h';
+    else if (!strncmp(line, "#@ label=", 9))
+        kind = 's';
+    fclose(f);
+    return kind;
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -791,12 +970,13 @@ static void write_rows(const rc_plot *pl, sbuf *b, const rc_table *t, int a, int
 typedef struct plot_item {
     char block[64];
     int ycol; /* using column of y (2..) */
-    int colour, dashed, labels;
-    int kind; /* ITEM_LINES (or labels when `labels`), ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS */
+    int colour, dashed, labels, thin; /* thin: lw 1 (a long trajectory), else lw 2 */
+    int kind; /* ITEM_LINES (or labels when `labels`), ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS,
+                 ITEM_POINTS (dots with a legend entry) */
     char title[512]; /* "" = notitle */
 } plot_item;
 
-enum { ITEM_LINES, ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS };
+enum { ITEM_LINES, ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS, ITEM_POINTS };
 
 typedef struct item_list {
     plot_item *v;
@@ -835,14 +1015,21 @@ static void plot_line(sbuf *b, const item_list *items, int with_keys)
             sb_add(b, "%s using 1:2:3:4 with labels left tc rgb variable notitle", it->block);
         else if (it->kind == ITEM_LEADERS)
             sb_add(b, "%s using 1:2 with lines lw 0.5 lc rgb '#999999' notitle", it->block);
+        else if (it->kind == ITEM_POINTS) { /* black, to stand out on the curve; a shape
+                                                 * per source (filled circle, square, ...) */
+            static const int shapes[] = {7, 5, 9, 11, 13};
+            sb_add(b, "%s using 1:%d with points pt %d ps 1.1 lc rgb '#000000' title ", it->block,
+                   it->ycol, shapes[it->colour % 5]);
+            sb_quote(b, it->title);
+        }
         else if (it->labels)
             sb_add(b,
                    "%s using 1:%d:%d with labels point pt 7 ps 0.8 lc rgb '%s' "
                    "tc rgb 'black' offset char 0.6,0.6 left notitle",
                    it->block, it->ycol, it->labels, col);
         else {
-            sb_add(b, "%s using 1:%d with lines lw 2 lc rgb '%s' dt %d ", it->block, it->ycol, col,
-                   it->dashed ? 2 : 1);
+            sb_add(b, "%s using 1:%d with lines lw %d lc rgb '%s' dt %d ", it->block, it->ycol,
+                   it->thin ? 1 : 2, col, it->dashed ? 2 : 1);
             if (it->title[0]) {
                 sb_add(b, "title ");
                 sb_quote(b, it->title);
@@ -1499,6 +1686,8 @@ static int sol_column(const soldata *d, const char *name)
     return -2;
 }
 
+/* An unknown column, or (name NULL) a history plotted without naming its y columns: the
+ * error lists the columns there are. */
 static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
 {
     const soldata *d = s->sol;
@@ -1507,12 +1696,21 @@ static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
     for (int i = 0; i < d->nout; i++)
         sb_add(&b, " %s", d->names[d->out0 + i]);
     if (d->nst) {
-        sb_add(&b, "; states:");
+        sb_add(&b, "%s", d->history ? "" : "; states:");
         for (int i = 0; i < d->nst; i++)
             sb_add(&b, " %s", d->names[d->st0 + i]);
     }
-    RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s, label %d: no output or state '%s' (outputs: %s)",
-           s->name, d->label, name, b.s ? b.s : "");
+    if (!name)
+        RC_ERR(&pl->err, RC_ERR_NOTFOUND,
+               "%s: a time history; name the y column (or x and y for a phase portrait; "
+               "columns: %s)",
+               s->name, b.s ? b.s : "");
+    else if (d->history)
+        RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s: no column '%s' (columns: %s)", s->name, name,
+               b.s ? b.s : "");
+    else
+        RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s, label %d: no output or state '%s' (outputs: %s)",
+               s->name, d->label, name, b.s ? b.s : "");
     free(b.s);
     return RC_ERR_NOTFOUND;
 }
@@ -1520,7 +1718,22 @@ static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
 static double sol_value(const soldata *d, int r, int c)
 {
     const double *row = d->v + (size_t)r * d->ncol;
-    return c < 0 ? row[0] * d->period : row[c];
+    return c < 0 ? (d->history ? row[0] : row[0] * d->period) : row[c];
+}
+
+/* A phase portrait of a history: its Poincare points (every samples-th row from the first,
+ * t = k T_F) as datablock $P<s+1>; 1 when written. */
+static int poincare_block(sbuf *b, const soldata *d, int s, int cx, const int *ys, int ny)
+{
+    sb_add(b, "$P%d << EOD\n", s + 1);
+    for (int r = 0; r < d->nrow; r += d->samples) {
+        sb_add(b, "%.12g", sol_value(d, r, cx));
+        for (int k = 0; k < ny; k++)
+            sb_add(b, " %.12g", sol_value(d, r, ys[k]));
+        sb_add(b, "\n");
+    }
+    sb_add(b, "EOD\n");
+    return 1;
 }
 
 static const char *sol_name(const soldata *d, int c)
@@ -1597,6 +1810,59 @@ static int unit_panels(rc_plot *pl, sbuf *b, const item_list *items, const solda
     return st;
 }
 
+/* A history's part of a title: "period 2 (h.bus, last 64 forcing periods)". */
+static void history_title(sbuf *tt, const plot_src *src)
+{
+    const soldata *d = src->sol;
+    if (!strcmp(d->result, "periodic"))
+        sb_add(tt, "period %d", d->order);
+    else
+        sb_add(tt, "%s", d->result);
+    sb_add(tt, " (%s, last %d forcing periods)", base_name(src->name), d->record);
+}
+
+/* The title: as set, or "MODEL: label 4 (UZ, omega = 1.5, unstable)" for one label, "MODEL,
+ * omega = 1.5: labels 2 (UZ, stable), 4 (UZ, unstable)" for several at the same parameter
+ * value; a sim history is described by its result (history_title). */
+static void solution_title(const rc_plot *pl, sbuf *b)
+{
+    const soldata *d0 = pl->src[0].sol;
+    if (pl->title) {
+        sb_quote(b, pl->title);
+        return;
+    }
+    int common = d0->pname[0] != '\0' && pl->nsrc > 1, nlab = 0;
+    for (int s = 1; s < pl->nsrc && common; s++)
+        common =
+            !strcmp(pl->src[s].sol->pname, d0->pname) && pl->src[s].sol->pvalue == d0->pvalue;
+    for (int s = 0; s < pl->nsrc; s++)
+        nlab += !pl->src[s].sol->history;
+    sbuf tt = {0};
+    sb_add(&tt, "%s", d0->model[0] ? d0->model : pl->src[0].name);
+    if (common)
+        sb_add(&tt, ", %s = %.6g", d0->pname, d0->pvalue);
+    sb_add(&tt, ": ");
+    if (nlab)
+        sb_add(&tt, "label%s ", nlab > 1 ? "s" : "");
+    for (int s = 0, n = 0; s < pl->nsrc; s++) {
+        const soldata *d = pl->src[s].sol;
+        if (d->history) {
+            sb_add(&tt, "%s", s ? "; " : "");
+            history_title(&tt, &pl->src[s]);
+            continue;
+        }
+        sb_add(&tt, "%s%d (%s", n++ ? ", " : s ? "; label " : "", d->label,
+               d->type >= 0 ? rc_point_type_str(d->type) : "?");
+        if (d->pname[0] && !common)
+            sb_add(&tt, ", %s = %.6g", d->pname, d->pvalue);
+        if (d->stab >= 0)
+            sb_add(&tt, ", %s", d->stab ? "stable" : "unstable");
+        sb_add(&tt, ")");
+    }
+    sb_quote(b, tt.s ? tt.s : "");
+    free(tt.s);
+}
+
 static int solution_script(rc_plot *pl, sbuf *b)
 {
     const soldata *d0 = pl->src[0].sol;
@@ -1611,6 +1877,10 @@ static int solution_script(rc_plot *pl, sbuf *b)
     }
     for (int s = 0; s < pl->nsrc; s++) {
         const soldata *d = pl->src[s].sol;
+        if (d->history && !pl->ny) {
+            st = sol_unknown(pl, &pl->src[s], NULL);
+            goto out;
+        }
         cx[s] = pl->xcol ? sol_column(d, pl->xcol) : -1;
         if (cx[s] == -2) {
             st = sol_unknown(pl, &pl->src[s], pl->xcol);
@@ -1639,33 +1909,7 @@ static int solution_script(rc_plot *pl, sbuf *b)
     }
     preamble(pl, b, 0);
     sb_add(b, "set title ");
-    if (pl->title)
-        sb_quote(b, pl->title);
-    else {
-        /* one label: "MODEL: label 4 (UZ, omega = 1.5, unstable)"; several at the same
-         * parameter value: "MODEL, omega = 1.5: labels 2 (UZ, stable), 4 (UZ, unstable)" */
-        int common = d0->pname[0] != '\0' && pl->nsrc > 1;
-        for (int s = 1; s < pl->nsrc && common; s++)
-            common =
-                !strcmp(pl->src[s].sol->pname, d0->pname) && pl->src[s].sol->pvalue == d0->pvalue;
-        sbuf tt = {0};
-        sb_add(&tt, "%s", d0->model[0] ? d0->model : pl->src[0].name);
-        if (common)
-            sb_add(&tt, ", %s = %.6g", d0->pname, d0->pvalue);
-        sb_add(&tt, ": label%s ", pl->nsrc > 1 ? "s" : "");
-        for (int s = 0; s < pl->nsrc; s++) {
-            const soldata *d = pl->src[s].sol;
-            sb_add(&tt, "%s%d (%s", s ? ", " : "", d->label,
-                   d->type >= 0 ? rc_point_type_str(d->type) : "?");
-            if (d->pname[0] && !common)
-                sb_add(&tt, ", %s = %.6g", d->pname, d->pvalue);
-            if (d->stab >= 0)
-                sb_add(&tt, ", %s", d->stab ? "stable" : "unstable");
-            sb_add(&tt, ")");
-        }
-        sb_quote(b, tt.s ? tt.s : "");
-        free(tt.s);
-    }
+    solution_title(pl, b);
     sb_add(b, "\nset xlabel ");
     axis_label(b, sol_name(d0, cx[0]), sol_unit(d0, cx[0]));
     sb_add(b, "\nset ylabel ");
@@ -1687,8 +1931,12 @@ static int solution_script(rc_plot *pl, sbuf *b)
     for (int s = 0; s < pl->nsrc; s++) {
         const soldata *d = pl->src[s].sol;
         const int *ys = cy + (size_t)s * ny;
-        char what[96];
-        snprintf(what, sizeof what, ", label %d: period %.12g", d->label, d->period);
+        char what[160];
+        if (d->history)
+            snprintf(what, sizeof what, ": sim history, the last %d forcing periods of %.12g",
+                     d->record, d->period);
+        else
+            snprintf(what, sizeof what, ", label %d: period %.12g", d->label, d->period);
         sb_comment(b, pl->src[s].name, what);
         sb_comment_column(b, sol_name(d, cx[s]));
         for (int k = 0; k < ny; k++)
@@ -1701,6 +1949,7 @@ static int solution_script(rc_plot *pl, sbuf *b)
             sb_add(b, "\n");
         }
         sb_add(b, "EOD\n");
+        int poincare = d->history && cx[s] >= 0 && poincare_block(b, d, s, cx[s], ys, ny);
         for (int k = 0; k < ny; k++, colour++) {
             plot_item *it = add_item(&items);
             if (!it)
@@ -1708,8 +1957,23 @@ static int solution_script(rc_plot *pl, sbuf *b)
             snprintf(it->block, sizeof it->block, "$S%d", s + 1);
             it->ycol = 2 + k;
             it->colour = colour;
+            it->thin = d->history;
             it->dashed = d->stab == 0; /* an unstable orbit dashed, as on branches */
-            if (pl->src[s].legend)
+            if (poincare && (it = add_item(&items))) {
+                snprintf(it->block, sizeof it->block, "$P%d", s + 1);
+                it->ycol = 2 + k;
+                it->colour = s;
+                it->kind = ITEM_POINTS;
+                snprintf(it->title, sizeof it->title, "Poincare section (t = k T_F), %s",
+                         pl->nsrc > 1 ? base_name(pl->src[s].name) : sol_name(d, ys[k]));
+                it = &items.v[items.n - 2]; /* the curve's entry, below */
+            }
+            if (d->history)
+                snprintf(it->title, sizeof it->title, "%s, %s", sol_name(d, ys[k]),
+                         pl->src[s].legend ? pl->src[s].legend
+                                           : short_names ? base_name(pl->src[s].name)
+                                                         : pl->src[s].name);
+            else if (pl->src[s].legend)
                 snprintf(it->title, sizeof it->title, "%s, %s", sol_name(d, ys[k]),
                          pl->src[s].legend);
             else if (files)
