@@ -13,7 +13,6 @@ top=$(cd "$here/../.." && pwd)
 RC=${RIDECONT_BIN:-$top/bin/ridecont}
 case $RC in /*) ;; */*) RC=$(pwd)/$RC ;; esac
 CCX=${RIDECONT_CCX:-ccx}
-GP=${RIDECONT_GNUPLOT:-gnuplot}
 OUT=${1:-$top/demo-out/bus-flex}
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT"
@@ -33,12 +32,9 @@ printf '[model]\nname = bus body, free-free\n' >> free.ini
     --set DSMAX=0.2
 "$RC" run bus-flex.ini --out "$OUT" --name flexible --force --quiet
 # log scale: the flexible body's resonances are ten times the rigid body's response
-"$RC" plot b.rigid b.flexible --y 'rms(driver)' --y 'rms(roof)' -o response.png --quiet \
-    --script response.gp \
-    --title "12 m city bus, 10 mm at the front-left wheel: rigid (bus-full) and flexible body (bus-flex)"
-sed 's/^plot /set logscale y\nplot /' response.gp > response.gp.tmp
-mv response.gp.tmp response.gp
-"$GP" response.gp
+"$RC" plot b.rigid --legend "rigid body (bus-full)" b.flexible --legend "flexible body (bus-flex)" \
+    --y 'rms(driver)' --y 'rms(roof)' --logy -o response.png --quiet \
+    --title "12 m city bus, 10 mm at the front-left wheel: rigid and flexible body (flexible: 0.5 Hz steps)"
 end=$(date +%s)
 echo "== the body frame (gen-bus.py) =="
 cat gen.txt

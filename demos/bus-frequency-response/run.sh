@@ -37,19 +37,26 @@ pd=$(awk '/^#/ || !NF { next } $3 == "PD" { l = $4 } END { print l }' "$OUT/b.no
     --restart "$pd" --force --quiet --set amp=0.03 --set DSMAX=0.2 --set DS=-0.01 \
     --set NTST=120 --set STOP=13.2,16.5 --set UZR=14.5
 B="$OUT/b.nonlinear-10mm $OUT/b.linear-10mm $OUT/b.nonlinear-30mm $OUT/b.linear-30mm $OUT/b.period2-30mm"
+# each branch file with its legend name (plot's --legend after the file it names)
+plot_all() {
+    "$RC" plot "$OUT/b.nonlinear-10mm" --legend "nonlinear, 10 mm" \
+        "$OUT/b.linear-10mm" --legend "linearized, 10 mm" \
+        "$OUT/b.nonlinear-30mm" --legend "nonlinear, 30 mm" \
+        "$OUT/b.linear-30mm" --legend "linearized, 30 mm" \
+        "$OUT/b.period2-30mm" --legend "nonlinear, 30 mm, period 2" --quiet "$@"
+}
 for p in driver roof; do
     for q in wrms rms; do
-        # shellcheck disable=SC2086
-        "$RC" plot $B --y "$q($p)" -o "$OUT/$p-$q.png" --quiet \
-            --title "12 m city bus: $p, excitation at the front-left wheel (10 and 30 mm)"
+        case $q in wrms) what="ISO 2631-1 Wk-weighted rms";; rms) what="rms";; esac
+        plot_all --y "$q($p)" -o "$OUT/$p-$q.png" \
+            --title "12 m city bus, road input at the front-left wheel: $p acceleration, $what"
     done
 done
 # the front-left tyre: its spring force k s at its largest; above the static load (dotted) the
 # wheel is off the road (nonlinear) or the linear tyre pulls on the road (linear)
-# shellcheck disable=SC2086
-"$RC" plot $B --y 'max(tyre_fl)' -o "$OUT/tyre-fl.png" --quiet \
+plot_all --y 'max(tyre_fl)' -o "$OUT/tyre-fl.png" \
     --ref "$TSTATIC=static load $TSTATIC N: above it the wheel is off the road" \
-    --title "front-left tyre: largest spring force k s (nonlinear and linearized models)"
+    --title "12 m city bus, road input at the front-left wheel: front-left tyre, largest force k s"
 end=$(date +%s)
 echo "== city bus, vertical harmonic excitation at the front-left wheel, 0.5-30 Hz =="
 # shellcheck disable=SC2086

@@ -84,44 +84,28 @@ else
     done
 fi
 
-# 2. Histories over one response period: driver (blue) and passenger (orange), the first file
-#    solid, the second dashed (the city-bus paper: nonlinear solid, linearized broken).
-history() { # PNG TITLE A LEGEND-A B LEGEND-B [VA VB]: with speeds VA, VB (km/h) against distance
-    png=$1 title=$2
-    "$RC" plot "$OUT/s.$3" "$OUT/s.$5" --label 1 --y zdriver --y zpassenger --title "$title" \
-        -o "$OUT/$png" --script "$OUT/$png.gp" --quiet
-    awk -v a="$4" -v b="$6" -v va="${7:-}" -v vb="${8:-}" '
-        BEGIN { xa = "1"; xb = "1"; if (va != "") { xa = "($1*" va "/3.6)"; xb = "($1*" vb "/3.6)" } }
-        /^plot / { skip = 1 }
-        skip && !/\\$/ {
-            skip = 0
-            print "plot $S1 using " xa ":2 with lines lw 2 lc rgb \"#0072B2\" dt 1 title \"driver, " a "\", \\"
-            print "     $S1 using " xa ":3 with lines lw 2 lc rgb \"#D55E00\" dt 1 title \"passenger, " a "\", \\"
-            print "     $S2 using " xb ":2 with lines lw 2 lc rgb \"#0072B2\" dt 2 title \"driver, " b "\", \\"
-            print "     $S2 using " xb ":3 with lines lw 2 lc rgb \"#D55E00\" dt 2 title \"passenger, " b "\""
-            next
-        }
-        skip { next }
-        /^set ylabel/ { print "set ylabel \"vertical displacement [m]\""; next }
-        /^set xlabel/ && va != "" { print "set xlabel \"distance travelled over one period [m] (= V t)\""; next }
-        { print }' "$OUT/$png.gp" > "$OUT/$png.gp.tmp"
-    mv "$OUT/$png.gp.tmp" "$OUT/$png.gp"
-    "$GP" "$OUT/$png.gp"
+# 2. Histories over one response period: driver and passenger of two orbits (label 1 of two
+#    single-orbit files) on one plot, each curve in its own colour, against t, or against the
+#    phase tau = t / T (0 to 1: one road period, 100 m) when the speeds differ.
+history() { # PNG TITLE A LEGEND-A B LEGEND-B [tau]
+    "$RC" plot "$OUT/s.$3:1" --legend "$4" "$OUT/s.$5:1" --legend "$6" --y zdriver --y zpassenger \
+        ${7:+--x "$7"} --title "12 m city bus on the periodic rough road: $2" -o "$OUT/$1" --quiet
 }
-history fig3-50kmh.png "City-bus paper, Fig. 3: 50 km/h, nominal springs" nl-50 nonlinear lin-50 linearized
-history fig4-50kmh-half.png "City-bus paper, Fig. 4: 50 km/h, main springs at half stiffness" \
+history fig3-50kmh.png "50 km/h, nominal springs (city-bus paper, Fig. 3)" nl-50 nonlinear lin-50 linearized
+history fig4-50kmh-half.png "50 km/h, main springs at half stiffness (Fig. 4)" \
     half-50 nonlinear half-lin-50 linearized
-history fig5-20kmh.png "20 km/h, nominal springs (the city-bus paper's Fig. 5 speed)" nl-20 nonlinear lin-20 linearized
+history fig5-20kmh.png "20 km/h, nominal springs (the speed of Fig. 5)" nl-20 nonlinear lin-20 linearized
 history fig4-20kmh-half.png "20 km/h, main springs at half stiffness" half-20 nonlinear half-lin-20 linearized
-history fig5-50-vs-20kmh.png "City-bus paper, Fig. 5: nonlinear, 50 km/h (solid) and 20 km/h (dashed)" \
-    nl-50 "50 km/h" nl-20 "20 km/h" 50 20
-history fig4-nominal-vs-half.png "50 km/h, nonlinear: nominal (solid) and half-stiffness (dashed) springs" \
+history fig5-50-vs-20kmh.png "nonlinear, 50 and 20 km/h over one road period, 100 m (Fig. 5)" \
+    nl-50 "50 km/h" nl-20 "20 km/h" tau
+history fig4-nominal-vs-half.png "50 km/h, nonlinear: nominal and half-stiffness springs" \
     nl-50 nominal half-50 "half stiffness"
 
 # 3. The speed branches.
 if [ "$QUICK" = 1 ]; then
-    "$RC" plot "$OUT/b.speed-nl" --y 'rms(zdriver)' --y 'rms(zpassenger)' -o "$OUT/speed.png" --quiet \
-        --title "nominal springs, nonlinear: 88.9-90.2 km/h"
+    "$RC" plot "$OUT/b.speed-nl" --legend "nonlinear" --y 'rms(zdriver)' --y 'rms(zpassenger)' \
+        -o "$OUT/speed.png" --quiet \
+        --title "12 m city bus on the periodic rough road, nominal springs: 88.9-90.2 km/h"
 else
     (cd "$OUT" &&
         "$RC" plot b.speed-nl b.speed-lin --y 'rms(zdriver)' --y 'rms(zpassenger)' -o speed.png --quiet \

@@ -39,9 +39,11 @@ for p in front mid rear; do
         -o "$OUT/floor-$p.png" --quiet --size 1000x600 --logy \
         --title "Metro car, 80 km/h, 1 mm track irregularity: floor acceleration $where, eps2 = 1.0 and 0.2"
 done
-"$RC" plot "$OUT/b.eps2-1.0" --y 'max(floor_front_z)' --y 'max(floor_mid_z)' --y 'max(floor_rear_z)' \
-    -o "$OUT/floor-nominal.png" --quiet --size 1000x600 --logy \
-    --title "Metro car, 80 km/h, 1 mm track irregularity: floor acceleration, nominal dampers (eps2 = 1.0)"
+# front and rear lie on top of each other almost everywhere (the car is nearly symmetric):
+# the rear is drawn first, so that the front stays visible
+"$RC" plot "$OUT/b.eps2-1.0" --legend "nominal dampers" --y 'max(floor_rear_z)' --y 'max(floor_mid_z)' \
+    --y 'max(floor_front_z)' -o "$OUT/floor-nominal.png" --quiet --size 1000x600 --logy \
+    --title "Metro car, 80 km/h, 1 mm track irregularity: floor acceleration, eps2 = 1.0 (nominal); front and rear nearly coincide"
 end=$(date +%s)
 echo "== metro car at 80 km/h on a 1 mm periodic track irregularity, 0.2-30 Hz =="
 "$RC" summary "$OUT/b.eps2-1.0" "$OUT/b.eps2-0.2" --y 'max(floor_front_z)' --y 'max(floor_mid_z)' \

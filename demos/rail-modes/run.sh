@@ -83,24 +83,27 @@ if command -v gnuplot >/dev/null 2>&1; then
     for stage in 1 2; do
         fig=$((stage + 4))
         [ $stage = 1 ] && what="primary vertical dampers eps1 (eps2 = 1)" || what="secondary vertical dampers eps2 (eps1 = 1)"
+        [ $stage = 1 ] && xl="technical state eps1 of the primary vertical dampers" || xl="technical state eps2 of the secondary vertical dampers"
         gnuplot <<EOG
 set terminal pngcairo size 1000,800 noenhanced
 set output '$OUT/fig$fig.png'
 set multiplot layout 2,1 title 'Metro car (Martinod et al. 2012, Fig. $fig): carbody modes against the $what'
 set grid
 set key outside right
-set xlabel 'technical state eps'
+set xlabel '$xl'
 set ylabel 'damped natural frequency f_d [Hz]'
 set xrange [-0.05:1.05]
 set offsets 0, 0, graph 0.05, graph 0.05
 names = 'lower-roll bounce yaw upper-roll pitch'
+# colour-blind-safe colours (Okabe-Ito), as ridecont plot draws
+colours = '#0072B2 #D55E00 #009E73 #CC79A7 #E69F00'
 plot for [k=0:4] '$OUT/fig$fig.dat' using 1:(column(2+3*k)) with linespoints pt 7 lw 2 \
-     title word(names, k+1)
-set ylabel 'damping ratio'
+     lc rgb word(colours, k+1) title word(names, k+1)
+set ylabel 'damping ratio zeta [-]'
 set yrange [0:*]
 set offsets 0, 0, graph 0.05, 0
 plot for [k=0:4] '$OUT/fig$fig.dat' using 1:(column(3+3*k)) with linespoints pt 7 lw 2 \
-     title word(names, k+1)
+     lc rgb word(colours, k+1) title word(names, k+1)
 unset multiplot
 EOG
     done

@@ -151,7 +151,8 @@ static void final_plot(opt_ctx *c, const double *x0, const double *xb, const cha
     rc_plot *pl = rc_plot_create();
     char title[256];
     snprintf(title, sizeof title, "%s: the start (m0001) and the optimum (m0002)", ycol);
-    int st = !pl || rc_plot_add_branch_file(pl, b0) || rc_plot_add_branch_file(pl, b1) ||
+    int st = !pl || rc_plot_add_branch_file(pl, b0) || rc_plot_set_legend(pl, "start (m0001)") ||
+             rc_plot_add_branch_file(pl, b1) || rc_plot_set_legend(pl, "optimum (m0002)") ||
              rc_plot_add_y(pl, ycol) || rc_plot_set_title(pl, title) ||
              rc_plot_set_output(pl, png);
     if (!st && getenv("RIDECONT_GNUPLOT"))

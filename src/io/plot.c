@@ -774,10 +774,12 @@ static int axis_settings(rc_plot *pl, sbuf *b)
         sb_add(b, "\nset xrange [%.12g:%.12g]", pl->xlo, pl->xhi);
     if (pl->yrange)
         sb_add(b, "\nset yrange [%.12g:%.12g]", pl->ylo, pl->yhi);
+    /* on a log axis '%g' labels decades 1, 0.1, 0.0001 (gnuplot's default format can print
+     * 1.00000 and 0.00010 there) */
     if (pl->logx)
-        sb_add(b, "\nset logscale x");
+        sb_add(b, "\nset logscale x\nset format x '%%g'");
     if (pl->logy)
-        sb_add(b, "\nset logscale y");
+        sb_add(b, "\nset logscale y\nset format y '%%g'");
     for (int i = 0; i < pl->nref; i++) {
         if (pl->logy && pl->refs[i] <= 0)
             return RC_ERR(&pl->err, RC_ERR_ARG, "reference line at %g on a log y axis",
@@ -1667,12 +1669,15 @@ out:
     return st;
 }
 
-/* Column of a solution by name: "t"/"time" (-1), outputs first, then states, or a 1-based
- * number of the s-file columns (1 = tau, given as t). -2 when none. */
+/* Column of a solution by name: "t"/"time" (-1), "tau" (0, an s-file's phase t / period),
+ * outputs first, then states, or a 1-based number of the s-file columns (1 = tau, given as
+ * t). -2 when none. */
 static int sol_column(const soldata *d, const char *name)
 {
     if (!rc_strcasecmp(name, "t") || !rc_strcasecmp(name, "time"))
         return -1;
+    if (!d->history && !rc_strcasecmp(name, "tau")) /* the phase t / period, 0 to 1 */
+        return 0;
     for (int i = 0; i < d->nout; i++)
         if (!rc_strcasecmp(d->names[d->out0 + i], name))
             return d->out0 + i;
@@ -1741,9 +1746,11 @@ static const char *sol_name(const soldata *d, int c)
     return c < 0 ? "t" : d->names[c];
 }
 
+/* units[0] is the time unit, that of t (c < 0); tau = t / period (an s-file's column 0) has
+ * none */
 static const char *sol_unit(const soldata *d, int c)
 {
-    return c < 0 ? d->units[0] : d->units[c];
+    return c < 0 ? d->units[0] : c == 0 && !d->history ? "" : d->units[c];
 }
 
 /* The default time history: outputs in different units (m/s^2, m, N) on one axis would hide
@@ -1863,6 +1870,28 @@ static void solution_title(const rc_plot *pl, sbuf *b)
     free(tt.s);
 }
 
+/* A solution curve's legend entry: "NAME, " (the y column; NULL: a phase portrait of one y,
+ * whose axes name it) and what the source is: its --legend name, a history's file, or the
+ * label (with the file when the labels come from several files). */
+static void solution_legend(const rc_plot *pl, int s, const char *yname, int files,
+                            int short_names, char *out, size_t len)
+{
+    const plot_src *src = &pl->src[s];
+    const char *file = short_names ? base_name(src->name) : src->name;
+    char what[400];
+    if (src->legend)
+        snprintf(what, sizeof what, "%s", src->legend);
+    else if (src->sol->history)
+        snprintf(what, sizeof what, "%s", file);
+    else if (files)
+        snprintf(what, sizeof what, "%s label %d", file, src->sol->label);
+    else if (pl->nsrc > 1 || !yname)
+        snprintf(what, sizeof what, "label %d", src->sol->label);
+    else
+        what[0] = '\0';
+    snprintf(out, len, "%s%s%s", yname ? yname : "", yname && what[0] ? ", " : "", what);
+}
+
 static int solution_script(rc_plot *pl, sbuf *b)
 {
     const soldata *d0 = pl->src[0].sol;
@@ -1964,25 +1993,12 @@ static int solution_script(rc_plot *pl, sbuf *b)
                 it->ycol = 2 + k;
                 it->colour = s;
                 it->kind = ITEM_POINTS;
-                snprintf(it->title, sizeof it->title, "Poincare section (t = k T_F), %s",
-                         pl->nsrc > 1 ? base_name(pl->src[s].name) : sol_name(d, ys[k]));
+                snprintf(it->title, sizeof it->title, "Poincare section (t = k T_F)%s%s",
+                         pl->nsrc > 1 ? ", " : "", pl->nsrc > 1 ? base_name(pl->src[s].name) : "");
                 it = &items.v[items.n - 2]; /* the curve's entry, below */
             }
-            if (d->history)
-                snprintf(it->title, sizeof it->title, "%s, %s", sol_name(d, ys[k]),
-                         pl->src[s].legend ? pl->src[s].legend
-                                           : short_names ? base_name(pl->src[s].name)
-                                                         : pl->src[s].name);
-            else if (pl->src[s].legend)
-                snprintf(it->title, sizeof it->title, "%s, %s", sol_name(d, ys[k]),
-                         pl->src[s].legend);
-            else if (files)
-                snprintf(it->title, sizeof it->title, "%s, %s label %d", sol_name(d, ys[k]),
-                         short_names ? base_name(pl->src[s].name) : pl->src[s].name, d->label);
-            else if (pl->nsrc > 1)
-                snprintf(it->title, sizeof it->title, "%s, label %d", sol_name(d, ys[k]), d->label);
-            else
-                snprintf(it->title, sizeof it->title, "%s", sol_name(d, ys[k]));
+            solution_legend(pl, s, cx[s] >= 0 && ny == 1 ? NULL : sol_name(d, ys[k]), files,
+                            short_names, it->title, sizeof it->title);
         }
     }
     if (items.oom) {

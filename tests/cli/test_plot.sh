@@ -86,6 +86,7 @@ g="$TMP/ax.gp"
 grep -qx "set xrange \[0.5:2.5\]" "$g" && grep -qx "set yrange \[0.05:3\]" "$g" && ok "ranges" ||
     notok "ranges" "$(grep range "$g")"
 grep -qx "set logscale y" "$g" && ! grep -q "logscale x" "$g" && ok "log y only" || notok "log y only" "$(grep logscale "$g")"
+grep -qx "set format y '%g'" "$g" && ok "log y: decades as 1, 0.1" || notok "log y format" "$(grep 'format' "$g")"
 [ "$(grep -c '^set arrow from graph 0, first ' "$g")" -eq 2 ] && ok "two reference lines" ||
     notok "two reference lines" "$(grep arrow "$g")"
 grep -q "^set label 'a little uncomfortable' at graph 0.01, first 0.315 " "$g" && ok "reference label" ||

@@ -106,8 +106,13 @@ expect_exit "plot --phase of labels" 0 "" "$RC" plot "$TMP/d/s.duffing" --label 
     --phase x,v --script "$TMP/duf.gp" -o "$TMP/duf.png" --quiet
 [ "$(grep -c '^\$S[123] << EOD' "$TMP/duf.gp")" -eq 3 ] && grep -q "^set xlabel 'x'$" "$TMP/duf.gp" &&
     grep -q "^set ylabel 'v'$" "$TMP/duf.gp" && ok "three orbits, x and v" || notok "Duffing phase portrait" "$(grep -c EOD "$TMP/duf.gp")"
-grep -q "S2 using 1:2 with lines lw 2 lc rgb '#D55E00' dt 2 title 'v, label 4'" "$TMP/duf.gp" &&
+grep -q "S2 using 1:2 with lines lw 2 lc rgb '#D55E00' dt 2 title 'label 4'" "$TMP/duf.gp" &&
     ok "the unstable orbit (label 4) dashed" || notok "unstable orbit dashed" "$(grep 'S2 using' "$TMP/duf.gp")"
+
+# x = tau, the phase t / period (orbits of different periods over one period): no unit
+"$RC" plot "$TMP/d/s.duffing" --label 2 --x tau --y x --script "$TMP/tau.gp" -o "$TMP/tau.png" --quiet
+grep -q "^set xlabel 'tau'$" "$TMP/tau.gp" && block '$S1' "$TMP/tau.gp" | awk 'NR == 1 { a = $1 } { b = $1 } END { exit !(a == 0 && b == 1) }' &&
+    ok "x = tau from 0 to 1, no unit" || notok "x = tau" "$(grep xlabel "$TMP/tau.gp")"
 
 # errors
 expect_exit "history: y not named" 2 "a time history; name the y column .*columns: t x v pos vel" "$RC" plot "$TMP/o/h.tor"
