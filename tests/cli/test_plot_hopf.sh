@@ -103,6 +103,13 @@ grep -qi nan "$TMP/auto/b.sl" && notok "export: no NaN" "$(grep -i nan "$TMP/aut
 grep -q 'PT  TY  LAB mu  *w  *PERIOD' "$TMP/auto/b.sl" && ok "export: the orbits' own header" ||
     notok "export: the orbits' own header" "$(grep 'PT  TY' "$TMP/auto/b.sl")"
 
+# an equilibrium branch without monitor columns before a wider orbit branch: summary takes each
+# branch's own last columns (STAB MU), not the widest branch's
+printf '# ridecont 0.1 branch file\n#   BR PT TY LAB p L2 STAB MU\n1 1 EP 1 0.1 0 1 -0.5\n1 2 HB 2 0.2 0 0 0\n1 3 EP 3 0.3 0 0 0.1\n\n\n#   BR PT TY LAB p PERIOD L2 max(x) STAB MU\n2 1 EP 4 0.2 6.3 0 0 1 1\n2 2 EP 5 0.25 6.3 0.5 0.2 1 0.9\n' > "$TMP/mixed.b"
+out=$("$RC" summary "$TMP/mixed.b" 2>&1)
+echo "$out" | grep -q 'STAB\|MU:' && notok "summary: own columns per branch" "$out" ||
+    { echo "$out" | grep -q 'max(x): peaks 0.2 at p = 0.25' && ok "summary: own columns per branch" || notok "summary per branch" "$out"; }
+
 # phase portrait of the last orbit (label 5, mu = 0.45): the circle x^2 + y^2 = 0.45, from the
 # b-file beside it its stability and parameter
 expect_exit "phase portrait" 0 "" "$RC" plot "$TMP/o/s.sl" --label 5 --x x --y y --script "$TMP/ph.gp" -o "$TMP/ph.png" --quiet
