@@ -129,6 +129,11 @@ typedef struct soldata {
     char pname[160]; /* continued parameter (from the b-file), "" when unknown */
     double pvalue;
     int stab; /* 1, 0, or -1 when unknown */
+    /* a `ridecont sim` time history (rc_plot_add_history): column 0 is t itself (period 1),
+     * the rows are the last `record` forcing periods, `samples` rows each, so every
+     * samples-th row from row 0 is a Poincare point (t = k T_F); result and order are sim's */
+    int history, samples, record, order;
+    char result[64];
 } soldata;
 
 typedef struct plot_src {
@@ -288,6 +293,17 @@ int rc_plot_add_branch_file(rc_plot *pl, const char *path)
     return RC_OK;
 }
 
+/* A column ridecont itself names (PERIOD, L2, STAB, MU): matched exactly and searched from
+ * the end, so that a parameter named "mu" or "period" (matched without regard to case when a
+ * user names a column) is not taken for it; -1 if none. */
+static int reserved_col(char *const *names, int ncol, const char *name)
+{
+    for (int i = ncol - 1; i >= 0; i--)
+        if (!strcmp(names[i], name))
+            return i;
+    return -1;
+}
+
 /* ---- one s-file block (rc_sfile_read_block) with what the run's branch file adds ---- */
 /* Units, model, continued parameter and stability from DIR/b.NAME beside DIR/s.NAME (when it
  * can be read; a plot of the solution does not need it). */
@@ -303,34 +319,39 @@ static void sibling_info(soldata *d, const char *spath, const rc_sblock *blk)
     rc_table *t = rc_table_read(bpath, &e);
     if (!t)
         return;
-    snprintf(d->model, sizeof d->model, "%s", t->model);
-    int cp = rc_table_column(t, "PERIOD");
-    if (cp >= 0 && t->units[cp][0]) {
+    /* the label's row and branch first: the branches may have different columns (an
+     * equilibrium branch, then the orbits from its Hopf point) */
+    int row = -1, br = 0;
+    for (int r = 0; r < t->nrow; r++)
+        if ((int)t->v[(size_t)r * t->ncol + 3] == d->label) /* LAB, column 4 of every branch */
+            row = r;
+    while (row >= 0 && br + 1 < t->nbranch && t->branch_start[br + 1] <= row)
+        br++;
+    char **units = t->branch_units[br];
+    snprintf(d->model, sizeof d->model, "%s",
+             t->branch_models[br] ? t->branch_models[br] : t->model);
+    int nc = rc_table_branch_ncol(t, br);
+    int cp = reserved_col(t->branch_names[br], nc, "PERIOD");
+    if (cp >= 0 && units[cp][0]) {
         free(d->units[0]);
-        d->units[0] = rc_strdup(t->units[cp]);
+        d->units[0] = rc_strdup(units[cp]);
     }
     for (int i = 0; i < d->nout; i++) {
         char mx[300];
         snprintf(mx, sizeof mx, "max(%s)", d->names[d->out0 + i]);
-        int c = rc_table_column(t, mx);
-        if (c >= 0 && t->units[c][0]) {
+        int c = rc_table_branch_column(t, br, mx);
+        if (c >= 0 && units[c][0]) {
             free(d->units[d->out0 + i]);
-            d->units[d->out0 + i] = rc_strdup(t->units[c]);
+            d->units[d->out0 + i] = rc_strdup(units[c]);
         }
     }
     /* the stability at this label, and the continued parameter: column 5 of the header of
      * the label's branch (an appended branch may continue another parameter); its value from
      * the block's parameters */
-    int cl = rc_table_column(t, "LAB"), cs = rc_table_column(t, "STAB"), row = -1;
-    for (int r = 0; cl >= 0 && r < t->nrow; r++)
-        if ((int)t->v[(size_t)r * t->ncol + cl] == d->label)
-            row = r;
+    int cs = reserved_col(t->branch_names[br], nc, "STAB");
     if (row >= 0 && cs >= 0)
         d->stab = (int)t->v[(size_t)row * t->ncol + cs];
-    int br = 0;
-    while (row >= 0 && br + 1 < t->nbranch && t->branch_start[br + 1] <= row)
-        br++;
-    const char *pn = t->ncol >= 5 ? t->branch_names[br][4] : NULL;
+    const char *pn = rc_table_branch_ncol(t, br) >= 5 ? t->branch_names[br][4] : NULL;
     for (int k = 0; pn && k < blk->npar; k++)
         if (!strcmp(blk->par_names[k], pn)) {
             snprintf(d->pname, sizeof d->pname, "%s", pn);
@@ -384,6 +405,22 @@ static soldata *read_solution_block(const char *path, int label, rc_error *err)
     return d;
 }
 
+/* Adds a solution or history read for `path` (d NULL: reading failed, the error is set);
+ * the plot keeps d. */
+static int add_soldata(rc_plot *pl, const char *path, soldata *d)
+{
+    if (!d)
+        return pl->err.status;
+    plot_src *s = new_src(pl, path, 1);
+    if (!s) {
+        sol_free(d);
+        return pl->err.status;
+    }
+    s->sol = d;
+    pl->nsrc++;
+    return RC_OK;
+}
+
 int rc_plot_add_solution(rc_plot *pl, const char *spath, int label)
 {
     rc_error_clear(&pl->err);
@@ -392,17 +429,175 @@ int rc_plot_add_solution(rc_plot *pl, const char *spath, int label)
     if (pl->nsrc && !n_solutions(pl))
         return RC_ERR(&pl->err, RC_ERR_ARG,
                       "%s: branch files and solution files cannot be mixed in one plot", spath);
-    soldata *d = read_solution_block(spath, label, &pl->err);
-    if (!d)
-        return pl->err.status;
-    plot_src *s = new_src(pl, spath, 1);
-    if (!s) {
-        sol_free(d);
-        return pl->err.status;
+    return add_soldata(pl, spath, read_solution_block(spath, label, &pl->err));
+}
+
+/* ---- a `ridecont sim` time history (h.NAME, doc/files.md) ---- */
+/* One header line of a history into d (model, forcing period and counts, result, units,
+ * column names); 0, or an error for a malformed one. */
+static int history_header(soldata *d, const char *l, const char *path, int lineno, double *tf,
+                          int *periods, rc_error *err)
+{
+    if (lineno == 1) {
+        if (strncmp(l, "# ridecont sim history: ", 24))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:1: not a ridecont sim history", path);
+        snprintf(d->model, sizeof d->model, "%s", l + 24);
+    } else if (!strncmp(l, "# forcing_period=", 17)) {
+        if (sscanf(l + 17, "%lf samples=%d periods=%d record=%d", tf, &d->samples, periods,
+                   &d->record) != 4 ||
+            !(*tf > 0) || !isfinite(*tf) || d->samples < 1 || d->record < 1 || *periods < 1)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: bad forcing period line", path, lineno);
+    } else if (!strncmp(l, "# result: ", 10)) {
+        const char *o = strstr(l, " order=");
+        if (!o || sscanf(o, " order=%d", &d->order) != 1)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: bad result line", path, lineno);
+        snprintf(d->result, sizeof d->result, "%.*s", (int)(o - l - 10), l + 10);
+    } else if (!strncmp(l, "# units: ", 9) || (d->units && !d->names)) {
+        /* the units line, then the column names */
+        int names = d->units != NULL, n = 0;
+        char **v = NULL;
+        for (const char *q = l + (names ? 1 : 9);;) {
+            while (isspace((unsigned char)*q))
+                q++;
+            if (!*q)
+                break;
+            size_t len = strcspn(q, " \t");
+            char **nv = realloc(v, sizeof *nv * (size_t)(n + 1));
+            if (nv)
+                v = nv;
+            if (!nv || !(v[n] = malloc(len + 1))) {
+                for (int i = 0; i < n; i++)
+                    free(v[i]);
+                free(v);
+                return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+            }
+            snprintf(v[n], len + 1, "%.*s", (int)len, q);
+            if (!names && !strcmp(v[n], "-"))
+                v[n][0] = '\0';
+            n++;
+            q += len;
+        }
+        if (names && n != d->ncol) {
+            for (int i = 0; i < n; i++)
+                free(v[i]);
+            free(v);
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: %d column names for %d units", path,
+                          lineno, n, d->ncol);
+        }
+        if (names)
+            d->names = v;
+        else {
+            d->units = v;
+            d->ncol = n;
+        }
     }
-    s->sol = d;
-    pl->nsrc++;
     return RC_OK;
+}
+
+/* One data row of a history appended to d->v (capacity *cap rows). */
+static int history_row(soldata *d, const char *l, const char *path, int lineno, size_t *cap,
+                       rc_error *err)
+{
+    if (!d->names || d->ncol < 2)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: data before the units and column names", path,
+                      lineno);
+    if ((size_t)d->nrow == *cap) {
+        size_t nc = *cap ? 2 * *cap : 1024;
+        double *nv = realloc(d->v, sizeof *nv * nc * (size_t)d->ncol);
+        if (!nv)
+            return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        d->v = nv;
+        *cap = nc;
+    }
+    double *row = d->v + (size_t)d->nrow * d->ncol;
+    const char *q = l;
+    for (int i = 0; i < d->ncol; i++) {
+        char *end;
+        row[i] = strtod(q, &end);
+        if (end == q || !isfinite(row[i]))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: column %d (%s): %s", path, lineno, i + 1,
+                          d->names[i], end == q ? "missing or not a number" : "not finite");
+        q = end;
+    }
+    while (isspace((unsigned char)*q))
+        q++;
+    if (*q)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: more than %d values", path, lineno, d->ncol);
+    d->nrow++;
+    return RC_OK;
+}
+
+/* Reads a history; keeps the rows of its last `record` forcing periods. */
+static soldata *read_history(const char *path, rc_error *err)
+{
+    rc_linereader *lr = rc_linereader_open(path, err);
+    if (!lr)
+        return NULL;
+    soldata *d = rc_calloc(1, sizeof *d);
+    int st = d ? RC_OK : RC_ERR(err, RC_ERR_NOMEM, "out of memory"), periods = 0;
+    double tf = 0;
+    size_t cap = 0;
+    const char *l;
+    while (!st && (st = rc_linereader_next(lr, &l, err)) > 0) {
+        int lineno = rc_linereader_lineno(lr);
+        if (l[0] == '#' || lineno == 1)
+            st = history_header(d, l, path, lineno, &tf, &periods, err);
+        else if (l[strspn(l, " \t")])
+            st = history_row(d, l, path, lineno, &cap, err);
+    }
+    rc_linereader_close(lr);
+    if (!st && (!d->samples || !d->result[0] || !d->names))
+        st = RC_ERR(err, RC_ERR_CONFIG,
+                    "%s: no forcing period, result or column lines (is it a ridecont sim "
+                    "history?)",
+                    path);
+    if (!st && d->nrow < 2)
+        st = RC_ERR(err, RC_ERR_CONFIG, "%s: no rows to plot", path);
+    if (st) {
+        sol_free(d);
+        return NULL;
+    }
+    /* the recorded periods: the last record * samples + 1 rows */
+    int keep = d->record * d->samples + 1;
+    if (keep < d->nrow) {
+        memmove(d->v, d->v + (size_t)(d->nrow - keep) * d->ncol,
+                sizeof(double) * (size_t)keep * d->ncol);
+        d->nrow = keep;
+    }
+    d->history = 1;
+    d->label = 0;
+    d->type = -1;
+    d->stab = -1;
+    d->period = tf;
+    d->st0 = 1;
+    d->nst = d->ncol - 1; /* states and outputs alike: looked up by name */
+    return d;
+}
+
+int rc_plot_add_history(rc_plot *pl, const char *path)
+{
+    rc_error_clear(&pl->err);
+    if (!path)
+        return RC_ERR(&pl->err, RC_ERR_ARG, "no history file");
+    if (pl->nsrc && !n_solutions(pl))
+        return RC_ERR(&pl->err, RC_ERR_ARG,
+                      "%s: branch files and solution files cannot be mixed in one plot", path);
+    return add_soldata(pl, path, read_history(path, &pl->err));
+}
+
+int rc_plot_file_kind(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    char line[32] = "";
+    int kind = fgets(line, sizeof line, f) ? 'b' : 0;
+    if (!strncmp(line, "# ridecont sim history: ", 24))
+        kind = 'h';
+    else if (!strncmp(line, "#@ label=", 9))
+        kind = 's';
+    fclose(f);
+    return kind;
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -579,10 +774,12 @@ static int axis_settings(rc_plot *pl, sbuf *b)
         sb_add(b, "\nset xrange [%.12g:%.12g]", pl->xlo, pl->xhi);
     if (pl->yrange)
         sb_add(b, "\nset yrange [%.12g:%.12g]", pl->ylo, pl->yhi);
+    /* on a log axis '%g' labels decades 1, 0.1, 0.0001 (gnuplot's default format can print
+     * 1.00000 and 0.00010 there) */
     if (pl->logx)
-        sb_add(b, "\nset logscale x");
+        sb_add(b, "\nset logscale x\nset format x '%%g'");
     if (pl->logy)
-        sb_add(b, "\nset logscale y");
+        sb_add(b, "\nset logscale y\nset format y '%%g'");
     for (int i = 0; i < pl->nref; i++) {
         if (pl->logy && pl->refs[i] <= 0)
             return RC_ERR(&pl->err, RC_ERR_ARG, "reference line at %g on a log y axis",
@@ -678,6 +875,12 @@ static char **bunits(const plot_src *s, int br)
     return s->t->branch_units ? s->t->branch_units[br] : s->t->units;
 }
 
+/* The number of columns of that branch's own header. */
+static int bncol(const plot_src *s, int br)
+{
+    return rc_table_branch_ncol(s->t, br);
+}
+
 /* Column by name (case-insensitive) or 1-based number; -1 if none. */
 static int col_lookup(char *const *names, int ncol, const char *spec)
 {
@@ -705,15 +908,14 @@ static int column_list(rc_error *err, const char *what, char *const *names, int 
 /* Default y column: the first monitor after L2, or L2 itself. */
 static int default_y(char *const *names, int ncol)
 {
-    int l2 = col_lookup(names, ncol, "L2");
+    int l2 = reserved_col(names, ncol, "L2");
     if (l2 < 0)
         return -1;
-    if (l2 + 1 < ncol && rc_strcasecmp(names[l2 + 1], "STAB") && rc_strcasecmp(names[l2 + 1], "MU"))
+    if (l2 + 1 < ncol && strcmp(names[l2 + 1], "STAB") && strcmp(names[l2 + 1], "MU"))
         return l2 + 1;
     return l2;
 }
 
-/* Writes the rows r of [a, b] (inclusive) as "x y1 .. yk". */
 /* DIR/b.NAME -> b.NAME */
 static const char *base_name(const char *path)
 {
@@ -751,14 +953,18 @@ static int bifurcation_row(const rc_table *t, int cty, int r)
            ty == RC_PT_HB;
 }
 
+/* Writes the rows a..e (inclusive) as "x y1 .. yk", then, with envelopes (cm not NULL), k
+ * more columns: the envelope column cm[k] of y k, or y k again where it has none. */
 static void write_rows(const rc_plot *pl, sbuf *b, const rc_table *t, int a, int e, int cx,
-                       const int *cy, int ny)
+                       const int *cy, const int *cm, int ny)
 {
     for (int r = a; r <= e; r++) {
         const double *row = t->v + (size_t)r * t->ncol;
         sb_add(b, "%.12g", row[cx]);
         for (int k = 0; k < ny; k++)
             sb_add(b, " %.12g", y_drawn(pl, row[cy[k]]));
+        for (int k = 0; cm && k < ny; k++)
+            sb_add(b, " %.12g", y_drawn(pl, row[cm[k] >= 0 ? cm[k] : cy[k]]));
         sb_add(b, "\n");
     }
 }
@@ -766,12 +972,13 @@ static void write_rows(const rc_plot *pl, sbuf *b, const rc_table *t, int a, int
 typedef struct plot_item {
     char block[64];
     int ycol; /* using column of y (2..) */
-    int colour, dashed, labels;
-    int kind; /* ITEM_LINES (or labels when `labels`), ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS */
+    int colour, dashed, labels, thin; /* thin: lw 1 (a long trajectory), else lw 2 */
+    int kind; /* ITEM_LINES (or labels when `labels`), ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS,
+                 ITEM_POINTS (dots with a legend entry) */
     char title[512]; /* "" = notitle */
 } plot_item;
 
-enum { ITEM_LINES, ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS };
+enum { ITEM_LINES, ITEM_DOTS, ITEM_TEXT, ITEM_LEADERS, ITEM_POINTS };
 
 typedef struct item_list {
     plot_item *v;
@@ -810,14 +1017,21 @@ static void plot_line(sbuf *b, const item_list *items, int with_keys)
             sb_add(b, "%s using 1:2:3:4 with labels left tc rgb variable notitle", it->block);
         else if (it->kind == ITEM_LEADERS)
             sb_add(b, "%s using 1:2 with lines lw 0.5 lc rgb '#999999' notitle", it->block);
+        else if (it->kind == ITEM_POINTS) { /* black, to stand out on the curve; a shape
+                                                 * per source (filled circle, square, ...) */
+            static const int shapes[] = {7, 5, 9, 11, 13};
+            sb_add(b, "%s using 1:%d with points pt %d ps 1.1 lc rgb '#000000' title ", it->block,
+                   it->ycol, shapes[it->colour % 5]);
+            sb_quote(b, it->title);
+        }
         else if (it->labels)
             sb_add(b,
                    "%s using 1:%d:%d with labels point pt 7 ps 0.8 lc rgb '%s' "
                    "tc rgb 'black' offset char 0.6,0.6 left notitle",
                    it->block, it->ycol, it->labels, col);
         else {
-            sb_add(b, "%s using 1:%d with lines lw 2 lc rgb '%s' dt %d ", it->block, it->ycol, col,
-                   it->dashed ? 2 : 1);
+            sb_add(b, "%s using 1:%d with lines lw %d lc rgb '%s' dt %d ", it->block, it->ycol,
+                   it->thin ? 1 : 2, col, it->dashed ? 2 : 1);
             if (it->title[0]) {
                 sb_add(b, "title ");
                 sb_quote(b, it->title);
@@ -1020,7 +1234,7 @@ static int special_block(const rc_plot *pl, sbuf *b, const char *base, const rc_
             continue;
         if (!nsp++)
             sb_add(b, "%s_P << EOD\n", base);
-        write_rows(pl, b, t, r, r, cx, cy, ny);
+        write_rows(pl, b, t, r, r, cx, cy, NULL, ny);
         if (!b->oom)
             b->len--; /* the label goes after the numbers, before the newline */
         sbuf txt = {0};
@@ -1055,7 +1269,8 @@ static int branch_selected(const rc_plot *pl, const rc_table *t, int br);
 
 /* The x and y range drawn (r: xlo xhi ylo yhi): the ranges set, else the data's over the
  * branches drawn (positive values only on a log axis); never empty. */
-static void drawn_range(const rc_plot *pl, const int *cx, const int *cy, int ny, double *r)
+static void drawn_range(const rc_plot *pl, const int *cx, const int *cy, const int *cm, int ny,
+                        double *r)
 {
     r[0] = r[2] = INFINITY;
     r[1] = r[3] = -INFINITY;
@@ -1070,9 +1285,10 @@ static void drawn_range(const rc_plot *pl, const int *cx, const int *cy, int ny,
                     r[0] = fmin(r[0], v[cx[ib]]);
                     r[1] = fmax(r[1], v[cx[ib]]);
                 }
-                for (int k = 0; k < ny; k++) {
-                    double y = y_drawn(pl, v[cy[(size_t)ib * ny + k]]);
-                    if (!pl->logy || y > 0) {
+                for (int k = 0; k < 2 * ny; k++) { /* the y columns, then their envelopes */
+                    int c = k < ny ? cy[(size_t)ib * ny + k] : cm[(size_t)ib * ny + k - ny];
+                    double y = c >= 0 ? y_drawn(pl, v[c]) : NAN;
+                    if (isfinite(y) && (!pl->logy || y > 0)) {
                         r[2] = fmin(r[2], y);
                         r[3] = fmax(r[3], y);
                     }
@@ -1102,7 +1318,7 @@ static int branch_selected(const rc_plot *pl, const rc_table *t, int br)
         return 1;
     if (r0 >= t->branch_start[br + 1])
         return 0;
-    int cbr = col_lookup(t->branch_names ? t->branch_names[br] : t->names, t->ncol, "BR");
+    int cbr = rc_table_branch_column(t, br, "BR");
     return cbr >= 0 ? (int)t->v[(size_t)r0 * t->ncol + cbr] == pl->branch : br + 1 == pl->branch;
 }
 
@@ -1119,6 +1335,90 @@ static int db_check(rc_plot *pl, const char *what, const rc_table *t, int br, co
     return RC_OK;
 }
 
+/* A periodic branch (orbits) has a PERIOD column; an equilibrium branch has none. */
+static int periodic_branch(const plot_src *s, int br)
+{
+    return reserved_col(bnames(s, br), bncol(s, br), "PERIOD") >= 0;
+}
+
+/* A Hopf diagram: the branches drawn include equilibria and orbits (the orbits from a Hopf
+ * point, in the same file or another). */
+static int hopf_diagram(const rc_plot *pl)
+{
+    int eq = 0, po = 0;
+    for (int s = 0; s < pl->nsrc; s++)
+        for (int br = 0; br < pl->src[s].t->nbranch; br++)
+            if (branch_selected(pl, pl->src[s].t, br)) {
+                int p = periodic_branch(&pl->src[s], br);
+                po |= p;
+                eq |= !p;
+            }
+    return eq && po;
+}
+
+/* In a Hopf diagram an orbit's y column max(NAME) is drawn with its min(NAME), the envelope
+ * of the oscillation about the equilibrium's NAME (whose max and min are NAME itself): the
+ * column of min(NAME) in branch br, or -1 (not a Hopf diagram, not an orbit, no such column,
+ * min(NAME) drawn as a y column of its own, or dB, where a minimum has no meaning). */
+static int envelope_column(const rc_plot *pl, const plot_src *s, int br, const char *yname,
+                           int hopf)
+{
+    size_t n = strlen(yname);
+    char head[5];
+    snprintf(head, sizeof head, "%s", yname);
+    if (!hopf || pl->db || !periodic_branch(s, br) || n < 6 || rc_strcasecmp(head, "max(") ||
+        yname[n - 1] != ')')
+        return -1;
+    char mn[300];
+    snprintf(mn, sizeof mn, "min(%.*s)", (int)(n - 5), yname + 4);
+    for (int k = 0; k < pl->ny; k++)
+        if (!rc_strcasecmp(pl->ycols[k], mn))
+            return -1;
+    return col_lookup(bnames(s, br), bncol(s, br), mn);
+}
+
+/* The y axis label: the columns' names and units; in a Hopf diagram an enveloped max(NAME)
+ * reads "NAME; orbits: max(NAME), min(NAME)". */
+static void branch_ylabel(const rc_plot *pl, sbuf *b, char *const *n0, char *const *u0,
+                          const int *cy0, const int *env, int ny)
+{
+    const char *names[64], *units[64];
+    char text[64][320], dbu[64][160];
+    int m = ny < 64 ? ny : 64;
+    for (int k = 0; k < m; k++) {
+        const char *nm = n0[cy0[k]];
+        size_t n = strlen(nm);
+        if (env[k] && n > 5)
+            snprintf(text[k], sizeof text[k], "%.*s; orbits: %s, min(%.*s)", (int)(n - 5), nm + 4,
+                     nm, (int)(n - 5), nm + 4);
+        else
+            snprintf(text[k], sizeof text[k], "%s", nm);
+        names[k] = text[k];
+        units[k] = u0[cy0[k]];
+        if (pl->db) {
+            snprintf(dbu[k], sizeof dbu[k], "dB re %g%s%s", pl->db_ref, *units[k] ? " " : "",
+                     units[k]);
+            units[k] = dbu[k];
+        }
+    }
+    multi_label(b, m, names, units);
+}
+
+/* The stability a row is drawn with: its STAB (1 when there is no STAB column), except for a
+ * branch's first row when it is marginal, a multiplier on the unit circle (MU within 1e-6 of
+ * 1 for orbits, of 0 for equilibria): a branch started at a bifurcation (the orbits from a
+ * Hopf point, a branch switched at a period doubling) is drawn from its start with the
+ * stability of its second row, not with a dashed first step. */
+static int drawn_stab(const rc_table *t, int cs, int cmu, int periodic, int r, int r0, int r1)
+{
+    if (cs < 0)
+        return 1;
+    if (r == r0 && r0 < r1 && cmu >= 0 &&
+        fabs(t->v[(size_t)r * t->ncol + cmu] - (periodic ? 1 : 0)) <= 1e-6)
+        r = r0 + 1;
+    return t->v[(size_t)r * t->ncol + cs] != 0;
+}
+
 static int branch_script(rc_plot *pl, sbuf *b)
 {
     /* The columns, by name from the first branch of the first source (x: its column 5, the
@@ -1130,14 +1430,15 @@ static int branch_script(rc_plot *pl, sbuf *b)
                 fs = s, fb = br, ib0 = nb_total;
     /* the defaults and axis labels come from the first branch drawn */
     const plot_src *s0 = &pl->src[fs < 0 ? 0 : fs];
-    const rc_table *t0 = s0->t;
     int *cx = rc_calloc((size_t)nb_total, sizeof(int));
     int *cy = rc_calloc((size_t)nb_total * (size_t)ny, sizeof(int));
+    int *cm = rc_calloc((size_t)nb_total * (size_t)ny, sizeof(int)); /* envelopes, or -1 */
+    int *env = rc_calloc((size_t)ny, sizeof(int)); /* y column k has an envelope somewhere */
     const char **yspec = rc_calloc((size_t)ny, sizeof(char *));
     item_list items = {0};
     label_list ll = {0};
     int st = RC_OK;
-    if (!cx || !cy || !yspec) {
+    if (!cx || !cy || !cm || !env || !yspec) {
         st = RC_ERR(&pl->err, RC_ERR_NOMEM, "out of memory");
         goto out;
     }
@@ -1147,8 +1448,9 @@ static int branch_script(rc_plot *pl, sbuf *b)
     }
     char *const *n0 = bnames(s0, fb);
     const char *xspec = pl->xcol;
+    int hopf = hopf_diagram(pl);
     if (!xspec) {
-        if (t0->ncol < 5) {
+        if (bncol(s0, fb) < 5) {
             st = RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: fewer than 5 columns; give the x column",
                         s0->name);
             goto out;
@@ -1158,7 +1460,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     for (int k = 0; k < ny; k++) {
         yspec[k] = pl->ny ? pl->ycols[k] : NULL;
         if (!yspec[k]) {
-            int c = default_y(n0, t0->ncol);
+            int c = default_y(n0, bncol(s0, fb));
             if (c < 0) {
                 st = RC_ERR(&pl->err, RC_ERR_CONFIG, "%s: no L2 column; give the y column",
                             s0->name);
@@ -1170,7 +1472,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     for (int s = 0, ib = 0; s < pl->nsrc; s++)
         for (int br = 0; br < pl->src[s].t->nbranch; br++, ib++) {
             char *const *nm = bnames(&pl->src[s], br);
-            int nc = pl->src[s].t->ncol;
+            int nc = bncol(&pl->src[s], br);
             if (!branch_selected(pl, pl->src[s].t, br))
                 continue;
             char what[600];
@@ -1182,11 +1484,14 @@ static int branch_script(rc_plot *pl, sbuf *b)
                 st = column_list(&pl->err, what, nm, nc, xspec);
                 goto out;
             }
-            for (int k = 0; k < ny; k++)
+            for (int k = 0; k < ny; k++) {
                 if ((cy[(size_t)ib * ny + k] = col_lookup(nm, nc, yspec[k])) < 0) {
                     st = column_list(&pl->err, what, nm, nc, yspec[k]);
                     goto out;
                 }
+                cm[(size_t)ib * ny + k] = envelope_column(pl, &pl->src[s], br, nm[cy[(size_t)ib * ny + k]], hopf);
+                env[k] |= cm[(size_t)ib * ny + k] >= 0;
+            }
             if ((st = db_check(pl, what, pl->src[s].t, br, cy + (size_t)ib * ny, ny, nm)))
                 goto out;
         }
@@ -1212,21 +1517,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     sb_add(b, "\nset xlabel ");
     axis_label(b, n0[cx[ib0]], u0[cx[ib0]]);
     sb_add(b, "\nset ylabel ");
-    {
-        const char *names[64], *units[64];
-        char dbu[64][160];
-        int m = ny < 64 ? ny : 64;
-        for (int k = 0; k < m; k++) {
-            names[k] = n0[cy[(size_t)ib0 * ny + k]];
-            units[k] = u0[cy[(size_t)ib0 * ny + k]];
-            if (pl->db) {
-                snprintf(dbu[k], sizeof dbu[k], "dB re %g%s%s", pl->db_ref, *units[k] ? " " : "",
-                         units[k]);
-                units[k] = dbu[k];
-            }
-        }
-        multi_label(b, m, names, units);
-    }
+    branch_ylabel(pl, b, n0, u0, cy + (size_t)ib0 * ny, env, ny);
     if ((st = axis_settings(pl, b)))
         goto out;
     sb_add(b, "\n\n");
@@ -1241,10 +1532,14 @@ static int branch_script(rc_plot *pl, sbuf *b)
         const rc_table *t = src->t;
         for (int br = 0; br < t->nbranch; br++, ib++) {
             char *const *nm = bnames(src, br);
-            int cs = col_lookup(nm, t->ncol, "STAB"), cty = col_lookup(nm, t->ncol, "TY");
-            int clab = col_lookup(nm, t->ncol, "LAB"), cbr = col_lookup(nm, t->ncol, "BR");
-            const int *ys = cy + (size_t)ib * ny;
-            int xc = cx[ib];
+            int nc = bncol(src, br);
+            int cs = reserved_col(nm, nc, "STAB"), cty = col_lookup(nm, nc, "TY");
+            int clab = col_lookup(nm, nc, "LAB"), cbr = col_lookup(nm, nc, "BR");
+            int cmu = reserved_col(nm, nc, "MU"), po = periodic_branch(src, br);
+            const int *ys = cy + (size_t)ib * ny, *ms = cm + (size_t)ib * ny;
+            int xc = cx[ib], nenv = 0;
+            for (int k = 0; k < ny; k++)
+                nenv += ms[k] >= 0;
             int r0 = t->branch_start[br], r1 = t->branch_start[br + 1] - 1;
             if (r1 < r0 || !branch_selected(pl, t, br))
                 continue;
@@ -1258,15 +1553,16 @@ static int branch_script(rc_plot *pl, sbuf *b)
             sb_comment_column(b, nm[xc]);
             for (int k = 0; k < ny; k++)
                 sb_comment_column(b, nm[ys[k]]);
+            for (int k = 0; k < ny && nenv; k++)
+                sb_comment_column(b, nm[ms[k] >= 0 ? ms[k] : ys[k]]);
             sb_add(b, "\n");
             int nstab[2] = {0, 0};
             for (int part = 1; part >= 0; part--) { /* stable, then unstable */
                 sbuf blk = {0};
                 int first = 1, from = r0;
                 for (int r = r0; r <= r1;) {
-                    int stab = cs >= 0 ? t->v[(size_t)r * t->ncol + cs] != 0 : 1, e = r;
-                    while (e + 1 <= r1 &&
-                           (cs >= 0 ? t->v[(size_t)(e + 1) * t->ncol + cs] != 0 : 1) == stab)
+                    int stab = drawn_stab(t, cs, cmu, po, r, r0, r1), e = r;
+                    while (e + 1 <= r1 && drawn_stab(t, cs, cmu, po, e + 1, r0, r1) == stab)
                         e++;
                     /* the row both parts share at the change: a bifurcation point there (whose
                      * own STAB is marginal: a multiplier on the unit circle) or else the first
@@ -1280,7 +1576,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
                         if (!first)
                             sb_add(&blk, "\n");
                         first = 0;
-                        write_rows(pl, &blk, t, from, shared, xc, ys, ny);
+                        write_rows(pl, &blk, t, from, shared, xc, ys, nenv ? ms : NULL, ny);
                         nstab[part]++;
                     }
                     from = shared;
@@ -1309,6 +1605,11 @@ static int branch_script(rc_plot *pl, sbuf *b)
                     tl = strlen(title);
                     snprintf(title + tl, sizeof title - tl, ", branch %d", brno);
                 }
+                if (hopf) {
+                    tl = strlen(title);
+                    snprintf(title + tl, sizeof title - tl, "%s",
+                             periodic_branch(src, br) ? " (orbits)" : " (equilibria)");
+                }
                 for (int part = 1; part >= 0; part--) {
                     if (!nstab[part])
                         continue;
@@ -1322,6 +1623,12 @@ static int branch_script(rc_plot *pl, sbuf *b)
                     /* the legend entry on the first part drawn */
                     if (part == 1 || !nstab[1])
                         snprintf(it->title, sizeof it->title, "%s", title);
+                    if (ms[k] >= 0 && (it = add_item(&items))) { /* the envelope: no entry */
+                        snprintf(it->block, sizeof it->block, "%s_%s", base, part ? "S" : "U");
+                        it->ycol = 2 + ny + k;
+                        it->colour = colour;
+                        it->dashed = !part;
+                    }
                 }
                 if (nsp) {
                     plot_item *it = add_item(&items);
@@ -1341,7 +1648,7 @@ static int branch_script(rc_plot *pl, sbuf *b)
     }
     {
         double r[4];
-        drawn_range(pl, cx, cy, ny, r);
+        drawn_range(pl, cx, cy, cm, ny, r);
         place_labels(pl, &ll, r[0], r[1], r[2], r[3]);
     }
     label_blocks(b, &ll, &items);
@@ -1354,18 +1661,23 @@ static int branch_script(rc_plot *pl, sbuf *b)
 out:
     free(cx);
     free(cy);
+    free(cm);
+    free(env);
     free(yspec);
     free(items.v);
     free(ll.v);
     return st;
 }
 
-/* Column of a solution by name: "t"/"time" (-1), outputs first, then states, or a 1-based
- * number of the s-file columns (1 = tau, given as t). -2 when none. */
+/* Column of a solution by name: "t"/"time" (-1), "tau" (0, an s-file's phase t / period),
+ * outputs first, then states, or a 1-based number of the s-file columns (1 = tau, given as
+ * t). -2 when none. */
 static int sol_column(const soldata *d, const char *name)
 {
     if (!rc_strcasecmp(name, "t") || !rc_strcasecmp(name, "time"))
         return -1;
+    if (!d->history && !rc_strcasecmp(name, "tau")) /* the phase t / period, 0 to 1 */
+        return 0;
     for (int i = 0; i < d->nout; i++)
         if (!rc_strcasecmp(d->names[d->out0 + i], name))
             return d->out0 + i;
@@ -1379,6 +1691,8 @@ static int sol_column(const soldata *d, const char *name)
     return -2;
 }
 
+/* An unknown column, or (name NULL) a history plotted without naming its y columns: the
+ * error lists the columns there are. */
 static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
 {
     const soldata *d = s->sol;
@@ -1387,12 +1701,21 @@ static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
     for (int i = 0; i < d->nout; i++)
         sb_add(&b, " %s", d->names[d->out0 + i]);
     if (d->nst) {
-        sb_add(&b, "; states:");
+        sb_add(&b, "%s", d->history ? "" : "; states:");
         for (int i = 0; i < d->nst; i++)
             sb_add(&b, " %s", d->names[d->st0 + i]);
     }
-    RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s, label %d: no output or state '%s' (outputs: %s)",
-           s->name, d->label, name, b.s ? b.s : "");
+    if (!name)
+        RC_ERR(&pl->err, RC_ERR_NOTFOUND,
+               "%s: a time history; name the y column (or x and y for a phase portrait; "
+               "columns: %s)",
+               s->name, b.s ? b.s : "");
+    else if (d->history)
+        RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s: no column '%s' (columns: %s)", s->name, name,
+               b.s ? b.s : "");
+    else
+        RC_ERR(&pl->err, RC_ERR_NOTFOUND, "%s, label %d: no output or state '%s' (outputs: %s)",
+               s->name, d->label, name, b.s ? b.s : "");
     free(b.s);
     return RC_ERR_NOTFOUND;
 }
@@ -1400,7 +1723,22 @@ static int sol_unknown(rc_plot *pl, const plot_src *s, const char *name)
 static double sol_value(const soldata *d, int r, int c)
 {
     const double *row = d->v + (size_t)r * d->ncol;
-    return c < 0 ? row[0] * d->period : row[c];
+    return c < 0 ? (d->history ? row[0] : row[0] * d->period) : row[c];
+}
+
+/* A phase portrait of a history: its Poincare points (every samples-th row from the first,
+ * t = k T_F) as datablock $P<s+1>; 1 when written. */
+static int poincare_block(sbuf *b, const soldata *d, int s, int cx, const int *ys, int ny)
+{
+    sb_add(b, "$P%d << EOD\n", s + 1);
+    for (int r = 0; r < d->nrow; r += d->samples) {
+        sb_add(b, "%.12g", sol_value(d, r, cx));
+        for (int k = 0; k < ny; k++)
+            sb_add(b, " %.12g", sol_value(d, r, ys[k]));
+        sb_add(b, "\n");
+    }
+    sb_add(b, "EOD\n");
+    return 1;
 }
 
 static const char *sol_name(const soldata *d, int c)
@@ -1408,9 +1746,11 @@ static const char *sol_name(const soldata *d, int c)
     return c < 0 ? "t" : d->names[c];
 }
 
+/* units[0] is the time unit, that of t (c < 0); tau = t / period (an s-file's column 0) has
+ * none */
 static const char *sol_unit(const soldata *d, int c)
 {
-    return c < 0 ? d->units[0] : d->units[c];
+    return c < 0 ? d->units[0] : c == 0 && !d->history ? "" : d->units[c];
 }
 
 /* The default time history: outputs in different units (m/s^2, m, N) on one axis would hide
@@ -1477,6 +1817,81 @@ static int unit_panels(rc_plot *pl, sbuf *b, const item_list *items, const solda
     return st;
 }
 
+/* A history's part of a title: "period 2 (h.bus, last 64 forcing periods)". */
+static void history_title(sbuf *tt, const plot_src *src)
+{
+    const soldata *d = src->sol;
+    if (!strcmp(d->result, "periodic"))
+        sb_add(tt, "period %d", d->order);
+    else
+        sb_add(tt, "%s", d->result);
+    sb_add(tt, " (%s, last %d forcing periods)", base_name(src->name), d->record);
+}
+
+/* The title: as set, or "MODEL: label 4 (UZ, omega = 1.5, unstable)" for one label, "MODEL,
+ * omega = 1.5: labels 2 (UZ, stable), 4 (UZ, unstable)" for several at the same parameter
+ * value; a sim history is described by its result (history_title). */
+static void solution_title(const rc_plot *pl, sbuf *b)
+{
+    const soldata *d0 = pl->src[0].sol;
+    if (pl->title) {
+        sb_quote(b, pl->title);
+        return;
+    }
+    int common = d0->pname[0] != '\0' && pl->nsrc > 1, nlab = 0;
+    for (int s = 1; s < pl->nsrc && common; s++)
+        common =
+            !strcmp(pl->src[s].sol->pname, d0->pname) && pl->src[s].sol->pvalue == d0->pvalue;
+    for (int s = 0; s < pl->nsrc; s++)
+        nlab += !pl->src[s].sol->history;
+    sbuf tt = {0};
+    sb_add(&tt, "%s", d0->model[0] ? d0->model : pl->src[0].name);
+    if (common)
+        sb_add(&tt, ", %s = %.6g", d0->pname, d0->pvalue);
+    sb_add(&tt, ": ");
+    if (nlab)
+        sb_add(&tt, "label%s ", nlab > 1 ? "s" : "");
+    for (int s = 0, n = 0; s < pl->nsrc; s++) {
+        const soldata *d = pl->src[s].sol;
+        if (d->history) {
+            sb_add(&tt, "%s", s ? "; " : "");
+            history_title(&tt, &pl->src[s]);
+            continue;
+        }
+        sb_add(&tt, "%s%d (%s", n++ ? ", " : s ? "; label " : "", d->label,
+               d->type >= 0 ? rc_point_type_str(d->type) : "?");
+        if (d->pname[0] && !common)
+            sb_add(&tt, ", %s = %.6g", d->pname, d->pvalue);
+        if (d->stab >= 0)
+            sb_add(&tt, ", %s", d->stab ? "stable" : "unstable");
+        sb_add(&tt, ")");
+    }
+    sb_quote(b, tt.s ? tt.s : "");
+    free(tt.s);
+}
+
+/* A solution curve's legend entry: "NAME, " (the y column; NULL: a phase portrait of one y,
+ * whose axes name it) and what the source is: its --legend name, a history's file, or the
+ * label (with the file when the labels come from several files). */
+static void solution_legend(const rc_plot *pl, int s, const char *yname, int files,
+                            int short_names, char *out, size_t len)
+{
+    const plot_src *src = &pl->src[s];
+    const char *file = short_names ? base_name(src->name) : src->name;
+    char what[400];
+    if (src->legend)
+        snprintf(what, sizeof what, "%s", src->legend);
+    else if (src->sol->history)
+        snprintf(what, sizeof what, "%s", file);
+    else if (files)
+        snprintf(what, sizeof what, "%s label %d", file, src->sol->label);
+    else if (pl->nsrc > 1 || !yname)
+        snprintf(what, sizeof what, "label %d", src->sol->label);
+    else
+        what[0] = '\0';
+    snprintf(out, len, "%s%s%s", yname ? yname : "", yname && what[0] ? ", " : "", what);
+}
+
 static int solution_script(rc_plot *pl, sbuf *b)
 {
     const soldata *d0 = pl->src[0].sol;
@@ -1491,6 +1906,10 @@ static int solution_script(rc_plot *pl, sbuf *b)
     }
     for (int s = 0; s < pl->nsrc; s++) {
         const soldata *d = pl->src[s].sol;
+        if (d->history && !pl->ny) {
+            st = sol_unknown(pl, &pl->src[s], NULL);
+            goto out;
+        }
         cx[s] = pl->xcol ? sol_column(d, pl->xcol) : -1;
         if (cx[s] == -2) {
             st = sol_unknown(pl, &pl->src[s], pl->xcol);
@@ -1519,33 +1938,7 @@ static int solution_script(rc_plot *pl, sbuf *b)
     }
     preamble(pl, b, 0);
     sb_add(b, "set title ");
-    if (pl->title)
-        sb_quote(b, pl->title);
-    else {
-        /* one label: "MODEL: label 4 (UZ, omega = 1.5, unstable)"; several at the same
-         * parameter value: "MODEL, omega = 1.5: labels 2 (UZ, stable), 4 (UZ, unstable)" */
-        int common = d0->pname[0] != '\0' && pl->nsrc > 1;
-        for (int s = 1; s < pl->nsrc && common; s++)
-            common =
-                !strcmp(pl->src[s].sol->pname, d0->pname) && pl->src[s].sol->pvalue == d0->pvalue;
-        sbuf tt = {0};
-        sb_add(&tt, "%s", d0->model[0] ? d0->model : pl->src[0].name);
-        if (common)
-            sb_add(&tt, ", %s = %.6g", d0->pname, d0->pvalue);
-        sb_add(&tt, ": label%s ", pl->nsrc > 1 ? "s" : "");
-        for (int s = 0; s < pl->nsrc; s++) {
-            const soldata *d = pl->src[s].sol;
-            sb_add(&tt, "%s%d (%s", s ? ", " : "", d->label,
-                   d->type >= 0 ? rc_point_type_str(d->type) : "?");
-            if (d->pname[0] && !common)
-                sb_add(&tt, ", %s = %.6g", d->pname, d->pvalue);
-            if (d->stab >= 0)
-                sb_add(&tt, ", %s", d->stab ? "stable" : "unstable");
-            sb_add(&tt, ")");
-        }
-        sb_quote(b, tt.s ? tt.s : "");
-        free(tt.s);
-    }
+    solution_title(pl, b);
     sb_add(b, "\nset xlabel ");
     axis_label(b, sol_name(d0, cx[0]), sol_unit(d0, cx[0]));
     sb_add(b, "\nset ylabel ");
@@ -1567,8 +1960,12 @@ static int solution_script(rc_plot *pl, sbuf *b)
     for (int s = 0; s < pl->nsrc; s++) {
         const soldata *d = pl->src[s].sol;
         const int *ys = cy + (size_t)s * ny;
-        char what[96];
-        snprintf(what, sizeof what, ", label %d: period %.12g", d->label, d->period);
+        char what[160];
+        if (d->history)
+            snprintf(what, sizeof what, ": sim history, the last %d forcing periods of %.12g",
+                     d->record, d->period);
+        else
+            snprintf(what, sizeof what, ", label %d: period %.12g", d->label, d->period);
         sb_comment(b, pl->src[s].name, what);
         sb_comment_column(b, sol_name(d, cx[s]));
         for (int k = 0; k < ny; k++)
@@ -1581,6 +1978,7 @@ static int solution_script(rc_plot *pl, sbuf *b)
             sb_add(b, "\n");
         }
         sb_add(b, "EOD\n");
+        int poincare = d->history && cx[s] >= 0 && poincare_block(b, d, s, cx[s], ys, ny);
         for (int k = 0; k < ny; k++, colour++) {
             plot_item *it = add_item(&items);
             if (!it)
@@ -1588,17 +1986,19 @@ static int solution_script(rc_plot *pl, sbuf *b)
             snprintf(it->block, sizeof it->block, "$S%d", s + 1);
             it->ycol = 2 + k;
             it->colour = colour;
+            it->thin = d->history;
             it->dashed = d->stab == 0; /* an unstable orbit dashed, as on branches */
-            if (pl->src[s].legend)
-                snprintf(it->title, sizeof it->title, "%s, %s", sol_name(d, ys[k]),
-                         pl->src[s].legend);
-            else if (files)
-                snprintf(it->title, sizeof it->title, "%s, %s label %d", sol_name(d, ys[k]),
-                         short_names ? base_name(pl->src[s].name) : pl->src[s].name, d->label);
-            else if (pl->nsrc > 1)
-                snprintf(it->title, sizeof it->title, "%s, label %d", sol_name(d, ys[k]), d->label);
-            else
-                snprintf(it->title, sizeof it->title, "%s", sol_name(d, ys[k]));
+            if (poincare && (it = add_item(&items))) {
+                snprintf(it->block, sizeof it->block, "$P%d", s + 1);
+                it->ycol = 2 + k;
+                it->colour = s;
+                it->kind = ITEM_POINTS;
+                snprintf(it->title, sizeof it->title, "Poincare section (t = k T_F)%s%s",
+                         pl->nsrc > 1 ? ", " : "", pl->nsrc > 1 ? base_name(pl->src[s].name) : "");
+                it = &items.v[items.n - 2]; /* the curve's entry, below */
+            }
+            solution_legend(pl, s, cx[s] >= 0 && ny == 1 ? NULL : sol_name(d, ys[k]), files,
+                            short_names, it->title, sizeof it->title);
         }
     }
     if (items.oom) {
