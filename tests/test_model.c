@@ -398,6 +398,48 @@ static void test_quarter_car_linear(void **state)
     }
 }
 
+/* The [output] measures and [comfort] index of a vehicle, on the linear quarter car whose
+ * sprung acceleration is the sine (2 pi f)^2 |Zs/Zr| A: crest sqrt 2, VDV, Cc (EN 12299 Wb),
+ * Sperling's Wz and N_MV = 6 Cc_z in closed form at the user points */
+static void test_vehicle_comfort_columns(void **state)
+{
+    (void)state;
+    char ini[4096];
+    const char *cut = strstr(kQuarterIni, "[output tyre]");
+    snprintf(ini, sizeof ini, "%.*smeasures = crest, vdv, cc, wz\nvdv_time = 3600\n%s"
+             "[comfort seat]\nz = as\n",
+             (int)(cut - kQuarterIni), kQuarterIni, cut);
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "quarter.ini", 1, &conf);
+    rc_system *sys = rc_model_system(m);
+    assert_int_equal(rc_system_measure_count(sys), 5);
+    const char *const names[] = {"crest(as)", "vdv(as)", "cc(as)", "wz(as)", "nmv(seat)"};
+    const char *const units[] = {"", "m/s^1.75", "m/s^2", "", ""};
+    for (int k = 0; k < 5; k++) {
+        assert_string_equal(rc_system_measure(sys, k)->name, names[k]);
+        assert_string_equal(rc_system_measure(sys, k)->unit, units[k]);
+    }
+    recorder r = {0};
+    assert_int_equal(run_conf(m, conf, NULL, &r), RC_DONE);
+    const int base = 10; /* zs 3, as 4 (weighted), tyre 3 columns */
+    for (int k = 0; k < 7; k++) {
+        rec_point *q = rec_find(&r, RC_PT_UZ, k);
+        double f = q->par[0], w = 2 * M_PI * f;
+        double a = w * w * cabs(quarter_hs(f)) * 0.0123;
+        double ak = a * rc_iso2631_gain(RC_ISO_WK, f), cc = a * rc_iso2631_gain(RC_ISO_WB, f);
+        /* the collocation orbit matches the sine to about 1e-10 */
+        assert_rel(q->mon[base], sqrt(2.0), 1e-8);
+        assert_rel(q->mon[base + 1], ak * pow(3 * 3600 / 8.0, 0.25), 1e-7);
+        assert_rel(q->mon[base + 2], cc / sqrt(2.0), 1e-7);
+        assert_rel(q->mon[base + 3],
+                   0.896 * pow(pow(100 * a, 3) * rc_sperling_weight(0, f) / f, 0.1), 1e-7);
+        assert_rel(q->mon[base + 4], 6 * cc / sqrt(2.0), 1e-7);
+    }
+    rec_free(&r);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 /* ---------------------------------------------------------------------------------------------
  * Maxwell element: frequency response of the linearization
  * ------------------------------------------------------------------------------------------- */
@@ -946,12 +988,20 @@ static void test_iso2631(void **state)
         assert_rel(rc_iso2631_gain(RC_ISO_WK, bf[i]), bk[i], 1e-12);
         assert_rel(rc_iso2631_gain(RC_ISO_WD, bf[i]), bd[i], 1e-12);
     }
+    /* EN 12299's Wb ("WbEN_4Hz", "WbEN_16Hz"), and the phase: W(-f) = conj W(f) */
+    assert_rel(rc_iso2631_gain(RC_ISO_WB, 4), 0.8217891389193546, 1e-12);
+    assert_rel(rc_iso2631_gain(RC_ISO_WB, 16), 0.918252382270899, 1e-12);
+    double re, im, re2, im2;
+    rc_iso2631_response(RC_ISO_WK, 3.7, &re, &im);
+    rc_iso2631_response(RC_ISO_WK, -3.7, &re2, &im2);
+    assert_rel(hypot(re, im), rc_iso2631_gain(RC_ISO_WK, 3.7), 1e-15);
+    assert_true(re2 == re && im2 == -im && im != 0);
     assert_rel(rc_iso2631_wk(5, NULL), rc_iso2631_gain(RC_ISO_WK, 5), 1e-15);
     assert_rel(rc_iso2631_wd(5, NULL), rc_iso2631_gain(RC_ISO_WD, 5), 1e-15);
 }
 
 /* The whole band table of iso2631_weightings.json read from the file (the "bands" object:
- * "f": {"Wk": ..., "Wd": ...}). */
+ * "f": {"Wk": ..., "Wd": ..., "Wb_EN12299": ...}). */
 static void test_iso2631_bands_file(void **state)
 {
     (void)state;
@@ -981,10 +1031,175 @@ static void test_iso2631_bands_file(void **state)
         double vk = strtod(strchr(wk, ':') + 1, NULL), vd = strtod(strchr(wd, ':') + 1, NULL);
         assert_rel(rc_iso2631_gain(RC_ISO_WK, f), vk, 1e-12);
         assert_rel(rc_iso2631_gain(RC_ISO_WD, f), vd, 1e-12);
+        char *wb = strstr(e, "\"Wb_EN12299\"");
+        assert_non_null(wb);
+        assert_rel(rc_iso2631_gain(RC_ISO_WB, f), strtod(strchr(wb, ':') + 1, NULL), 1e-12);
         count++;
-        q = wd + 4;
+        q = wb + 12;
     }
     assert_true(count >= 20);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Comfort measures of the monitors on prescribed periodic signals (the outputs depend on t
+ * only), against closed forms
+ * ------------------------------------------------------------------------------------------- */
+typedef struct sig_ctx {
+    double f;
+} sig_ctx;
+
+/* y0 = 1.7 sin(2 pi f t), y1 = 0.9 cos(2 pi 3f t), y2 = sin(2 pi f t) + 0.8 sin(2 pi 3f t) */
+static int sig_outputs(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)u;
+    (void)p;
+    double w = 2 * M_PI * ((const sig_ctx *)ctx)->f;
+    y[0] = 1.7 * sin(w * t);
+    y[1] = 0.9 * cos(3 * w * t);
+    y[2] = sin(w * t) + 0.8 * sin(3 * w * t);
+    return 0;
+}
+
+static int sig_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                   void *ctx)
+{
+    (void)t, (void)u, (void)p, (void)J, (void)Jp, (void)ctx;
+    f[0] = 0;
+    return 0;
+}
+
+/* |W(f)| alone, to show what ignoring the phase would give */
+static void wk_magnitude(double f, double *re, double *im, void *ctx)
+{
+    (void)ctx;
+    *re = rc_iso2631_gain(RC_ISO_WK, f);
+    *im = 0;
+}
+
+/* the Wk-filtered y2 at t: |W| sin(wt + arg W) per harmonic (magnitude only when `mag`) */
+static double y2_filtered(double f, double t, int mag)
+{
+    double r1, i1, r3, i3;
+    rc_iso2631_response(RC_ISO_WK, f, &r1, &i1);
+    rc_iso2631_response(RC_ISO_WK, 3 * f, &r3, &i3);
+    double p1 = mag ? 0 : atan2(i1, r1), p3 = mag ? 0 : atan2(i3, r3);
+    return hypot(r1, i1) * sin(2 * M_PI * f * t + p1) +
+           0.8 * hypot(r3, i3) * sin(6 * M_PI * f * t + p3);
+}
+
+static void test_comfort_measures(void **state)
+{
+    (void)state;
+    sig_ctx sc = {2.3};
+    const double f = sc.f, T = 1 / f, texp = 28800;
+    rc_system *sys = rc_system_create(1, 1);
+    const char *const names[] = {"a", "b", "c"};
+    assert_int_equal(rc_system_set_rhs(sys, sig_rhs, 0), RC_OK);
+    assert_int_equal(rc_system_set_outputs(sys, 3, names, sig_outputs), RC_OK);
+    rc_system_set_context(sys, &sc, NULL);
+    rc_system_set_output_weight(sys, 0, rc_iso2631_wk, NULL);
+    rc_response_fn wk = rc_iso2631_wk_response, wb = rc_iso2631_wb_response,
+                   wd = rc_iso2631_wd_response, sv = rc_sperling_vertical, wm = wk_magnitude;
+    int o0 = 0, o2 = 2, o01[2] = {0, 1};
+    rc_response_fn w01[2] = {wd, wb};
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_CREST, "crest(a)", "", 0, 1, &o0, &wk,
+                                           NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_VDV, "vdv(a)", "m/s^1.75", texp, 1,
+                                           &o0, &wk, NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_RMS, "cc(a)", "m/s^2", 0, 1, &o0, &wb,
+                                           NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_SPERLING, "wz(a)", "", 100, 1, &o0,
+                                           &sv, NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_RSS, "nmv(ab)", "", 6, 2, o01, w01,
+                                           NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_CREST, "crest(c)", "", 0, 1, &o2, &wk,
+                                           NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_CREST, "crestmag(c)", "", 0, 1, &o2,
+                                           &wm, NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_VDV, "vdv(c)", "", texp, 1, &o2, &wk,
+                                           NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_SPERLING, "wz(c)", "", 100, 1, &o2,
+                                           &sv, NULL), RC_OK);
+    /* bad measures are refused */
+    int o9 = 9;
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_VDV, "v", "", 0, 1, &o0, &wk, NULL),
+                     RC_ERR_ARG);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_RMS, "v", "", 0, 1, &o9, &wk, NULL),
+                     RC_ERR_ARG);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_RMS, "v", "", 0, 2, o01, w01, NULL),
+                     RC_ERR_ARG);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_RMS, "a b", "", 0, 1, &o0, &wk, NULL),
+                     RC_ERR_ARG);
+    assert_int_equal(rc_system_measure_count(sys), 9);
+
+    rc_monitor *m = rc_monitor_create(sys);
+    assert_non_null(m);
+    /* 3 x (max, min, rms) + wrms(a), then the measures in order */
+    assert_int_equal(rc_monitor_count(m), 19);
+    assert_string_equal(rc_monitor_name(m, 10), "crest(a)");
+    assert_string_equal(rc_monitor_unit(m, 11), "m/s^1.75");
+    assert_string_equal(rc_monitor_unit(m, 0), "");
+    rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 1, 1, 20, 4);
+    sol->period = T;
+    double v[19], l2;
+    assert_int_equal(rc_monitor_eval_sol(m, sol, v, &l2), 0);
+    double gk = rc_iso2631_gain(RC_ISO_WK, f), gb = rc_iso2631_gain(RC_ISO_WB, f);
+    double gd = rc_iso2631_gain(RC_ISO_WD, f), gb3 = rc_iso2631_gain(RC_ISO_WB, 3 * f);
+    /* a sine: crest factor sqrt 2 after any weighting (the peak is refined to 1e-10 in tau:
+     * 1e-9 relative); VDV = a_w,peak (3 T_exp / 8)^(1/4) exactly (the mean of a^4 of a sine
+     * is 3/8 of its peak^4); rms = peak / sqrt 2 */
+    assert_rel(v[3], 1.7 * gk / sqrt(2.0), 1e-12);
+    assert_rel(v[10], sqrt(2.0), 1e-9);
+    assert_rel(v[11], 1.7 * gk * pow(3 * texp / 8, 0.25), 1e-12);
+    assert_rel(v[12], 1.7 * gb / sqrt(2.0), 1e-12);
+    /* Sperling of one harmonic by hand: Wz = 0.896 ((170 cm/s^2)^3 F(f) / f)^(1/10), with
+     * F(2.3) = 0.588 sqrt((1.911 f^2 + (0.25 f^2)^2) / ((1 - 0.277 f^2)^2 +
+     * (1.563 f - 0.0368 f^3)^2)) = 0.588 sqrt(11.85820 / 10.12111) = 0.636462 (by hand from the
+     * formula, 6 digits) */
+    double F = 0.588 * sqrt((1.911 * f * f + pow(0.25 * f * f, 2)) /
+                            (pow(1 - 0.277 * f * f, 2) + pow(1.563 * f - 0.0368 * f * f * f, 2)));
+    assert_rel(F, 0.636462, 1e-6);
+    assert_rel(rc_sperling_weight(0, f), F, 1e-15);
+    assert_rel(rc_sperling_weight(1, f), 1.25 * F, 1e-15);
+    assert_rel(v[13], 0.896 * pow(pow(170.0, 3) * F / f, 0.1), 1e-12);
+    /* N_MV = 6 sqrt(Cc_a^2 + Cc_b^2) with Wd on a and Wb on b (at 3f) */
+    assert_rel(v[14], 6 * sqrt(pow(1.7 * gd, 2) / 2 + pow(0.9 * gb3, 2) / 2), 1e-12);
+    /* two harmonics: the peak and the fourth power depend on the weighting's phase; against
+     * the filtered signal summed on 200000 points (peak to 1e-9 after a parabola through the
+     * best three samples; VDV by the rectangle rule, exact for a trigonometric polynomial) */
+    int np = 200000, best = 0;
+    double s2 = 0, s4 = 0, s2m = 0, pk = 0, pkm = 0;
+    for (int i = 0; i < np; i++) {
+        double t = T * i / np, a = y2_filtered(f, t, 0), am = y2_filtered(f, t, 1);
+        s2 += a * a / np;
+        s4 += a * a * a * a / np;
+        s2m += am * am / np;
+        if (fabs(a) > pk)
+            pk = fabs(a), best = i;
+        pkm = fmax(pkm, fabs(am));
+    }
+    double ym = fabs(y2_filtered(f, T * (best - 1) / np, 0)),
+           yp = fabs(y2_filtered(f, T * (best + 1) / np, 0));
+    pk += 0.125 * (yp - ym) * (yp - ym) / (2 * pk - ym - yp);
+    assert_rel(v[15], pk / sqrt(s2), 1e-8);
+    assert_rel(v[16], pkm / sqrt(s2m), 1e-6);
+    assert_true(fabs(v[15] - v[16]) > 0.01); /* ignoring the phase would be visibly wrong */
+    assert_rel(v[17], pow(texp * s4, 0.25), 1e-12);
+    double gv1 = rc_sperling_weight(0, f), gv3 = rc_sperling_weight(0, 3 * f);
+    assert_rel(v[18], 0.896 * pow(pow(100.0, 3) * gv1 / f + pow(80.0, 3) * gv3 / (3 * f), 0.1),
+               1e-12);
+    /* an equilibrium: the ISO and EN weightings remove a constant (W(0) = 0): all zero */
+    rc_sol *eq = rc_sol_create(RC_PROBLEM_EQUILIBRIUM, 1, 1, 0, 0);
+    assert_int_equal(rc_monitor_eval_sol(m, eq, v, &l2), 0);
+    for (int k = 10; k < 19; k++)
+        assert_true(v[k] == 0);
+    rc_sol_free(eq);
+    rc_sol_free(sol);
+    rc_monitor_free(m);
+    /* outputs redefined: the measures are gone with them */
+    assert_int_equal(rc_system_set_outputs(sys, 3, names, sig_outputs), RC_OK);
+    assert_int_equal(rc_system_measure_count(sys), 0);
+    rc_system_free(sys);
 }
 
 int main(void)
@@ -1007,6 +1222,8 @@ int main(void)
         cmocka_unit_test(test_two_problems_in_threads),
         cmocka_unit_test(test_iso2631),
         cmocka_unit_test(test_iso2631_bands_file),
+        cmocka_unit_test(test_comfort_measures),
+        cmocka_unit_test(test_vehicle_comfort_columns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

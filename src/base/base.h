@@ -153,6 +153,44 @@ typedef int (*rc_output_fn)(double t, const double *u, const double *p, double *
 
 /* Frequency weighting |W(f)| for f in cycles per time unit (Hz when time is in seconds). */
 typedef double (*rc_weight_fn)(double f, void *ctx);
+/* Complex frequency response W(f) = *re + i *im of a weighting filter, f in cycles per time
+ * unit: the phase matters for measures of the weighted time signal (peak, fourth power). */
+typedef void (*rc_response_fn)(double f, double *re, double *im, void *ctx);
+
+/* Measures of outputs over one response period, beyond max, min, rms and wrms; each becomes one
+ * monitor column. With a_w the output filtered by W (its harmonics multiplied by W(q/T)):
+ *   RC_MEASURE_RMS       rms of a_w (|W| only)
+ *   RC_MEASURE_CREST     max |a_w| / rms of a_w (0 when a_w is identically 0)
+ *   RC_MEASURE_VDV       (param * mean of a_w^4)^(1/4): the vibration dose value of a_w
+ *                        repeated over an exposure of `param` time units
+ *   RC_MEASURE_SPERLING  0.896 (sum over harmonics q >= 1 of (param A_q)^3 |W(f_q)| / f_q)^(1/10),
+ *                        A_q the peak amplitude of harmonic q of the output (unfiltered), f_q
+ *                        = q/T: Sperling's ride index with A in cm/s^2 when param converts the
+ *                        output to cm/s^2 and f is in Hz
+ *   RC_MEASURE_RSS       param * sqrt(sum over the measure's outputs i of rms(W_i y_i)^2)
+ * For an equilibrium (a constant y) a_w = W(0) y: rms |a_w|, crest 1 (0 if a_w = 0), VDV
+ * param^(1/4) |a_w|, Sperling 0. */
+typedef enum {
+    RC_MEASURE_RMS,
+    RC_MEASURE_CREST,
+    RC_MEASURE_VDV,
+    RC_MEASURE_SPERLING,
+    RC_MEASURE_RSS
+} rc_measure_kind;
+
+enum { RC_MEASURE_MAX_OUTPUTS = 3 };
+
+/* One measure as the system holds it (read-only for callers). */
+typedef struct rc_measure_def {
+    rc_measure_kind kind;
+    const char *name; /* the column name */
+    const char *unit; /* its unit ("" none) */
+    double param;
+    int nout;                                 /* 1, or 1..RC_MEASURE_MAX_OUTPUTS for RSS */
+    int out[RC_MEASURE_MAX_OUTPUTS];          /* output indices */
+    rc_response_fn w[RC_MEASURE_MAX_OUTPUTS]; /* their weightings (NULL: W = 1) */
+    void *wctx[RC_MEASURE_MAX_OUTPUTS];       /* borrowed */
+} rc_measure_def;
 
 enum {
     RC_DERIV_DFDU = 1u << 0, /* the rhs fills dfdu */
@@ -193,6 +231,22 @@ int rc_system_set_outputs(rc_system *sys, int nout, const char *const *names, rc
 /* A frequency weighting for output `index`; its weighted RMS becomes a wrms(NAME) column.
  * `wctx` is borrowed. */
 int rc_system_set_output_weight(rc_system *sys, int index, rc_weight_fn weight, void *wctx);
+/* Adds a measure column (rc_measure_kind) called `name` (copied; unit copied, "" none) of
+ * outputs out[0..nout-1] (nout = 1 except for RC_MEASURE_RSS, which takes 1..3) with the
+ * weightings w[i] (NULL: none) and their borrowed contexts wctx[i] (wctx may be NULL). The
+ * measures are kept in the order added, after the max/min/rms/wrms columns of every output;
+ * rc_system_set_outputs removes them. RC_ERR_ARG for a bad kind, index, count, name or param
+ * (VDV: param > 0; Sperling: param > 0). */
+int rc_system_add_measure(rc_system *sys, rc_measure_kind kind, const char *name,
+                          const char *unit, double param, int nout, const int *out,
+                          const rc_response_fn *w, void *const *wctx);
+/* Number of measures and measure k (valid until the measures or outputs change; NULL outside
+ * 0..count-1). */
+int rc_system_measure_count(const rc_system *sys);
+const rc_measure_def *rc_system_measure(const rc_system *sys, int k);
+/* Copies the measures of src onto dst, whose outputs must have the same indices (the
+ * weighting contexts stay borrowed from src's owner). */
+int rc_system_copy_measures(rc_system *dst, const rc_system *src);
 /* The parameter (0-based index) that scales the excitation from zero (no forcing) to its value:
  * used to reach the first forced orbit by continuation when Newton from the linear response
  * fails. */

@@ -26,6 +26,8 @@ struct rc_system {
     rc_output_fn out_fn;
     rc_weight_fn *weights;
     void **wctx;
+    rc_measure_def *measures; /* names and units owned */
+    int nmeasures;
     int excitation;
     void *ctx;
     void (*destroy)(void *);
@@ -61,6 +63,17 @@ static char **default_names(const char *prefix, int count)
         }
     }
     return v;
+}
+
+static void free_measures(rc_system *s)
+{
+    for (int k = 0; k < s->nmeasures; k++) {
+        free((char *)s->measures[k].name);
+        free((char *)s->measures[k].unit);
+    }
+    free(s->measures);
+    s->measures = NULL;
+    s->nmeasures = 0;
 }
 
 rc_system *rc_system_create(int n, int npar)
@@ -103,6 +116,7 @@ void rc_system_free(rc_system *s)
     free(s->time_unit);
     free(s->weights);
     free(s->wctx);
+    free_measures(s);
     free(s);
 }
 
@@ -237,6 +251,7 @@ int rc_system_set_outputs(rc_system *s, int nout, const char *const *names, rc_o
     free_names(s->out_units, s->nout);
     free(s->weights);
     free(s->wctx);
+    free_measures(s);
     s->nout = nout;
     s->out_names = v;
     s->out_units = un;
@@ -254,6 +269,72 @@ int rc_system_set_output_weight(rc_system *s, int index, rc_weight_fn weight, vo
         return RC_ERR(&s->err, RC_ERR_ARG, "output index %d outside 0..%d", index, s->nout - 1);
     s->weights[index] = weight;
     s->wctx[index] = wctx;
+    return RC_OK;
+}
+
+int rc_system_add_measure(rc_system *s, rc_measure_kind kind, const char *name,
+                          const char *unit, double param, int nout, const int *out,
+                          const rc_response_fn *w, void *const *wctx)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (kind < RC_MEASURE_RMS || kind > RC_MEASURE_RSS)
+        return RC_ERR(&s->err, RC_ERR_ARG, "unknown measure kind %d", (int)kind);
+    int maxn = kind == RC_MEASURE_RSS ? RC_MEASURE_MAX_OUTPUTS : 1;
+    if (nout < 1 || nout > maxn || !out)
+        return RC_ERR(&s->err, RC_ERR_ARG, "measure '%s': %d outputs (1..%d allowed)",
+                      name ? name : "(null)", nout, maxn);
+    if (!name || !*name || strpbrk(name, " \t"))
+        return RC_ERR(&s->err, RC_ERR_ARG, "invalid measure name '%s'", name ? name : "(null)");
+    if ((kind == RC_MEASURE_VDV || kind == RC_MEASURE_SPERLING || kind == RC_MEASURE_RSS) &&
+        !(param > 0 && isfinite(param)))
+        return RC_ERR(&s->err, RC_ERR_ARG, "measure '%s': parameter %g is not positive", name,
+                      param);
+    for (int i = 0; i < nout; i++)
+        if (out[i] < 0 || out[i] >= rc_system_nout(s))
+            return RC_ERR(&s->err, RC_ERR_ARG, "measure '%s': output index %d outside 0..%d",
+                          name, out[i], rc_system_nout(s) - 1);
+    rc_measure_def *v = realloc(s->measures, sizeof *v * (size_t)(s->nmeasures + 1));
+    if (!v)
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    s->measures = v;
+    rc_measure_def *d = &v[s->nmeasures];
+    memset(d, 0, sizeof *d);
+    d->kind = kind;
+    d->param = param;
+    d->nout = nout;
+    for (int i = 0; i < nout; i++) {
+        d->out[i] = out[i];
+        d->w[i] = w ? w[i] : NULL;
+        d->wctx[i] = wctx ? wctx[i] : NULL;
+    }
+    d->name = rc_strdup(name);
+    d->unit = rc_strdup(unit ? unit : "");
+    if (!d->name || !d->unit) {
+        free((char *)d->name);
+        free((char *)d->unit);
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    }
+    s->nmeasures++;
+    return RC_OK;
+}
+
+int rc_system_measure_count(const rc_system *s) { return s ? s->nmeasures : 0; }
+
+const rc_measure_def *rc_system_measure(const rc_system *s, int k)
+{
+    return (s && k >= 0 && k < s->nmeasures) ? &s->measures[k] : NULL;
+}
+
+int rc_system_copy_measures(rc_system *dst, const rc_system *src)
+{
+    for (int k = 0; k < rc_system_measure_count(src); k++) {
+        const rc_measure_def *d = &src->measures[k];
+        int st = rc_system_add_measure(dst, d->kind, d->name, d->unit, d->param, d->nout, d->out,
+                                       d->w, d->wctx);
+        if (st)
+            return st;
+    }
     return RC_OK;
 }
 

@@ -207,14 +207,18 @@ int rc_monitor_status(const rc_monitor *h);
 /* Workspace for the monitors of an engine's system (outputs as declared by the system). */
 rc_monitor *rc_monitor_create(const rc_system *sys);
 void rc_monitor_free(rc_monitor *m);
-/* Number of monitor values: per output max, min, rms (+ wrms when weighted). */
+/* Number of monitor values: per output max, min, rms (+ wrms when weighted), then the
+ * system's measures (rc_system_add_measure). */
 int rc_monitor_count(const rc_monitor *m);
 /* The L2 norm over the first nl2 states only (default: all; a fold curve's extended system
  * reports the orbit's norm, not that of the null vector). */
 void rc_monitor_set_l2_states(rc_monitor *m, int nl2);
 /* Column name of monitor k ("max(x)"); valid while m lives. */
 const char *rc_monitor_name(const rc_monitor *m, int k);
-/* The output index monitor k reduces. */
+/* Unit of monitor k's column: the measure's for a system measure, else its output's ("" none;
+ * valid while m lives). */
+const char *rc_monitor_unit(const rc_monitor *m, int k);
+/* The output index monitor k reduces (a measure's first output). */
 int rc_monitor_output(const rc_monitor *m, int k);
 /* Computes the monitors of X. max/min come from a dense evaluation of the polynomials refined
  * by golden-section search; rms from Gauss quadrature; wrms from the DFT of the periodic

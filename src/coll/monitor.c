@@ -1,5 +1,6 @@
 /* coll — monitors: max, min, rms and frequency-weighted rms of the outputs over one response
- * period, and the L2 norm of the orbit. */
+ * period, the system's further measures (crest factor, vibration dose value, Sperling's index,
+ * root-sum-square combinations; base.h rc_measure_kind), and the L2 norm of the orbit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,7 +15,8 @@ struct rc_monitor {
     int n, npar, nout, count;
     int nl2;         /* the L2 norm is over the first nl2 states */
     char **names;
-    int *kind, *out; /* per monitor: 0 max, 1 min, 2 rms, 3 wrms; and its output */
+    int *kind, *out; /* per monitor: 0 max, 1 min, 2 rms, 3 wrms, 4 a measure; its output */
+    int *meas;       /* per monitor: the system's measure index (kind 4), else -1 */
     rc_gauss quad;   /* quadrature rule (set per evaluation from NCOL) */
     int quad_s;
     rc_la_fft *fft;
@@ -22,12 +24,16 @@ struct rc_monitor {
     double *taus;    /* sample times of the extremum seeds */
     double *sq;      /* integrals of the squared outputs */
     int ns;
+    rc_la_fft *fft2; /* length 2 ns: the weighted signals of the measures */
+    double *spec;    /* a weighted spectrum, ns/2 + 1 complex values */
+    double *aw;      /* a weighted signal at 2 ns uniform times */
+    int nsm;         /* ns the measure buffers are sized for */
     double *u, *y, *pbuf;
 };
 
 RC_ERROR_ACCESSORS(monitor)
 
-enum { MON_MAX, MON_MIN, MON_RMS, MON_WRMS };
+enum { MON_MAX, MON_MIN, MON_RMS, MON_WRMS, MON_MEASURE };
 
 rc_monitor *rc_monitor_create(const rc_system *sys)
 {
@@ -44,15 +50,18 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
     int cnt = 0;
     for (int i = 0; i < m->nout; i++)
         cnt += 3 + (rc_system_output_weighted(sys, i) ? 1 : 0);
+    int nmeas = rc_system_measure_count(sys);
+    cnt += nmeas;
     m->count = cnt;
     m->names = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(char *));
     m->kind = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(int));
     m->out = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(int));
+    m->meas = rc_calloc((size_t)(cnt ? cnt : 1), sizeof(int));
     m->u = rc_calloc((size_t)m->n, sizeof(double));
     m->y = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
     m->pbuf = rc_calloc((size_t)(m->npar ? m->npar : 1), sizeof(double));
     m->sq = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
-    if (!m->names || !m->kind || !m->out || !m->u || !m->y || !m->pbuf || !m->sq) {
+    if (!m->names || !m->kind || !m->out || !m->meas || !m->u || !m->y || !m->pbuf || !m->sq) {
         rc_monitor_free(m);
         return NULL;
     }
@@ -71,7 +80,18 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
             snprintf(m->names[k], len, fmt[t], nm);
             m->kind[k] = t;
             m->out[k] = i;
+            m->meas[k] = -1;
         }
+    }
+    for (int j = 0; j < nmeas; j++, k++) {
+        const rc_measure_def *d = rc_system_measure(sys, j);
+        if (!(m->names[k] = rc_strdup(d->name))) {
+            rc_monitor_free(m);
+            return NULL;
+        }
+        m->kind[k] = MON_MEASURE;
+        m->out[k] = d->out[0];
+        m->meas[k] = j;
     }
     return m;
 }
@@ -86,7 +106,11 @@ void rc_monitor_free(rc_monitor *m)
     free(m->names);
     free(m->kind);
     free(m->out);
+    free(m->meas);
     rc_la_fft_free(m->fft);
+    rc_la_fft_free(m->fft2);
+    free(m->spec);
+    free(m->aw);
     free(m->ys);
     free(m->taus);
     free(m->sq);
@@ -114,6 +138,15 @@ const char *rc_monitor_name(const rc_monitor *m, int k)
     return (m && k >= 0 && k < m->count) ? m->names[k] : NULL;
 }
 
+const char *rc_monitor_unit(const rc_monitor *m, int k)
+{
+    if (!m || k < 0 || k >= m->count)
+        return "";
+    if (m->kind[k] == MON_MEASURE)
+        return rc_system_measure(m->sys, m->meas[k])->unit;
+    return rc_system_output_unit(m->sys, m->out[k]);
+}
+
 /* Output `out` of solution s at tau. */
 static int output_at(rc_monitor *m, const rc_sol *s, double tau, int out, double *val)
 {
@@ -125,41 +158,67 @@ static int output_at(rc_monitor *m, const rc_sol *s, double tau, int out, double
     return 0;
 }
 
-/* Golden-section refinement of an extremum of output `out` bracketed by [a, b] (sign = +1 for
- * a maximum, -1 for a minimum), starting from the sampled best value. */
-static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double sign,
-                  double *best)
+/* Golden-section search for the maximum of g(x) (evaluated by g(ctx, x, &v): 0, or a status
+ * that ends the search and is returned) on the bracket [a, b], to a bracket of tol; the
+ * largest value found into *vmax. */
+typedef int (*golden_fn)(void *ctx, double x, double *v);
+static int golden_max(golden_fn g, void *ctx, double a, double b, double tol, double *vmax)
 {
     const double gr = 0.6180339887498949;
     double x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1, f2;
     int st;
-    if ((st = output_at(m, s, x1, out, &f1)) || (st = output_at(m, s, x2, out, &f2)))
+    if ((st = g(ctx, x1, &f1)) || (st = g(ctx, x2, &f2)))
         return st;
-    f1 *= sign;
-    f2 *= sign;
-    /* the extremum's value converges quadratically in the bracket: 1e-9 of tau is plenty */
-    for (int it = 0; it < 60 && b - a > 1e-9; it++) {
+    for (int it = 0; it < 60 && b - a > tol; it++) {
         if (f1 > f2) {
             b = x2;
             x2 = x1;
             f2 = f1;
             x1 = b - gr * (b - a);
-            if ((st = output_at(m, s, x1, out, &f1)))
+            if ((st = g(ctx, x1, &f1)))
                 return st;
-            f1 *= sign;
         } else {
             a = x1;
             x1 = x2;
             f1 = f2;
             x2 = a + gr * (b - a);
-            if ((st = output_at(m, s, x2, out, &f2)))
+            if ((st = g(ctx, x2, &f2)))
                 return st;
-            f2 *= sign;
         }
     }
-    double f = fmax(f1, f2) * sign;
-    if (sign * f > sign * *best)
-        *best = f;
+    *vmax = fmax(f1, f2);
+    return 0;
+}
+
+/* sign * output `out` of s at tau, for golden_max */
+typedef struct extremum_ctx {
+    rc_monitor *m;
+    const rc_sol *s;
+    int out;
+    double sign;
+} extremum_ctx;
+
+static int signed_output(void *ctx, double tau, double *v)
+{
+    extremum_ctx *e = ctx;
+    int st = output_at(e->m, e->s, tau, e->out, v);
+    *v *= e->sign;
+    return st;
+}
+
+/* Golden-section refinement of an extremum of output `out` bracketed by [a, b] (sign = +1 for
+ * a maximum, -1 for a minimum), starting from the sampled best value. */
+static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double sign,
+                  double *best)
+{
+    extremum_ctx e = {m, s, out, sign};
+    double v;
+    /* the extremum's value converges quadratically in the bracket: 1e-9 of tau is plenty */
+    int st = golden_max(signed_output, &e, a, b, 1e-9, &v);
+    if (st)
+        return st;
+    if (v > sign * *best)
+        *best = sign * v;
     return 0;
 }
 
@@ -174,6 +233,187 @@ static int ensure_samples(rc_monitor *m, int ns)
     m->taus = malloc(sizeof(double) * (size_t)ns);
     m->ns = (m->ys && m->taus) ? ns : 0;
     return m->ns ? 0 : RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+}
+
+/* W(f) of weighting i of measure d (1 when it has none). */
+static void response(const rc_measure_def *d, int i, double f, double *re, double *im)
+{
+    *re = 1;
+    *im = 0;
+    if (d->w[i])
+        d->w[i](f, re, im, d->wctx[i]);
+}
+
+/* Value of measure d for an equilibrium, whose outputs are m->y (base.h: a_w = W(0) y). */
+static double measure_const(const rc_monitor *m, const rc_measure_def *d)
+{
+    double acc = 0;
+    for (int i = 0; i < d->nout; i++) {
+        double re, im;
+        response(d, i, 0.0, &re, &im);
+        double a = hypot(re, im) * fabs(m->y[d->out[i]]);
+        acc += a * a;
+    }
+    double a = sqrt(acc);
+    switch (d->kind) {
+    case RC_MEASURE_CREST:
+        return a > 0 ? 1.0 : 0.0;
+    case RC_MEASURE_VDV:
+        return pow(d->param, 0.25) * a;
+    case RC_MEASURE_SPERLING:
+        return 0.0;
+    case RC_MEASURE_RSS:
+        return d->param * a;
+    default:
+        return a;
+    }
+}
+
+/* Buffers and the second transform of the measures for ns samples per period (allocated when
+ * ns grows, not per evaluation). */
+static int ensure_measure_ws(rc_monitor *m, int ns)
+{
+    if (m->nsm == ns)
+        return 0;
+    rc_la_fft_free(m->fft2);
+    free(m->spec);
+    free(m->aw);
+    m->fft2 = rc_la_fft_create(2 * ns);
+    m->spec = malloc(sizeof(double) * (size_t)(ns + 2));
+    m->aw = malloc(sizeof(double) * (size_t)(2 * ns));
+    m->nsm = (m->fft2 && m->spec && m->aw) ? ns : 0;
+    return m->nsm ? 0 : RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+}
+
+/* m->spec = the DFT X_q = sum_r y_r e^(-2 pi i q r/ns), q = 0..ns/2, of output o's ns uniform
+ * samples (m->ys), times W(q/T) of weighting i of d when `weighted`. */
+static void spectrum(rc_monitor *m, const rc_measure_def *d, int i, int weighted, double T,
+                     int ns)
+{
+    double *in = rc_la_fft_in(m->fft);
+    memcpy(in, m->ys + (size_t)d->out[i] * m->ns, sizeof(double) * (size_t)ns);
+    const double *X = rc_la_fft_exec(m->fft);
+    for (int q = 0; q <= ns / 2; q++) {
+        double re = 1, im = 0, xr = X[2 * q], xi = X[2 * q + 1];
+        if (weighted)
+            response(d, i, T > 0 ? q / T : 0.0, &re, &im);
+        m->spec[2 * q] = re * xr - im * xi;
+        m->spec[2 * q + 1] = re * xi + im * xr;
+    }
+}
+
+/* Mean square of the signal whose DFT is m->spec (Parseval). */
+static double spec_ms(const rc_monitor *m, int ns)
+{
+    double acc = 0;
+    for (int q = 0; q <= ns / 2; q++) {
+        double mult = (q == 0 || q == ns / 2) ? 1.0 : 2.0;
+        acc += mult * (m->spec[2 * q] * m->spec[2 * q] + m->spec[2 * q + 1] * m->spec[2 * q + 1]);
+    }
+    return acc / ((double)ns * ns);
+}
+
+/* The signal of m->spec without its Nyquist term, a(tau) = (Y_0 + 2 sum_{q=1}^{ns/2-1}
+ * Re(Y_q e^(2 pi i q tau)))/ns, at tau = r/(2 ns) into m->aw, by one real forward transform:
+ * for Z Hermitian (Z_k = A_k + i B_k, A even, B odd in k) the real sequence g = A - B has
+ * the transform G_r = sum A_k cos(2 pi k r/N) + i sum B_k sin(2 pi k r/N), so that
+ * sum_k Z_k e^(+2 pi i k r/N) = Re G_r - Im G_r. On 2 ns points the mean of a^4 (degree
+ * 2 ns - 4) is exact. */
+static void synthesise(rc_monitor *m, int ns)
+{
+    int n2 = 2 * ns, h = ns / 2 - 1;
+    double *g = rc_la_fft_in(m->fft2);
+    memset(g, 0, sizeof(double) * (size_t)n2);
+    g[0] = m->spec[0];
+    for (int q = 1; q <= h; q++) {
+        g[q] = m->spec[2 * q] - m->spec[2 * q + 1];
+        g[n2 - q] = m->spec[2 * q] + m->spec[2 * q + 1];
+    }
+    const double *G = rc_la_fft_exec(m->fft2);
+    for (int r = 0; r <= ns; r++)
+        m->aw[r] = (G[2 * r] - G[2 * r + 1]) / ns;
+    /* G of a real sequence is Hermitian: G_{n2-r} = conj(G_r) */
+    for (int r = ns + 1; r < n2; r++)
+        m->aw[r] = (G[2 * (n2 - r)] + G[2 * (n2 - r) + 1]) / ns;
+}
+
+/* |a(tau)| of m->spec's signal (as in synthesise), summed directly. */
+static double abs_at(const rc_monitor *m, int ns, double tau)
+{
+    const double tp = 2 * 3.14159265358979323846;
+    double c1 = cos(tp * tau), s1 = sin(tp * tau), c = 1, sn = 0, acc = m->spec[0];
+    for (int q = 1; q < ns / 2; q++) {
+        double cn = c * c1 - sn * s1;
+        sn = sn * c1 + c * s1;
+        c = cn;
+        acc += 2 * (m->spec[2 * q] * c - m->spec[2 * q + 1] * sn);
+    }
+    return fabs(acc) / ns;
+}
+
+typedef struct abs_ctx {
+    const rc_monitor *m;
+    int ns;
+} abs_ctx;
+
+/* abs_at for golden_max */
+static int abs_signal(void *ctx, double tau, double *v)
+{
+    const abs_ctx *a = ctx;
+    *v = abs_at(a->m, a->ns, tau);
+    return 0;
+}
+
+/* max |a| over the period: the largest of the 2 ns samples, refined by golden-section search
+ * between its neighbours (the peak lies there when the weighted signal's harmonics are well
+ * below the sampling's ns/2, as the weightings' low-pass makes them). */
+static double peak(const rc_monitor *m, int ns)
+{
+    int n2 = 2 * ns, best = 0;
+    for (int r = 1; r < n2; r++)
+        if (fabs(m->aw[r]) > fabs(m->aw[best]))
+            best = r;
+    abs_ctx ac = {m, ns};
+    double v = 0;
+    golden_max(abs_signal, &ac, (best - 1.0) / n2, (best + 1.0) / n2, 1e-10, &v);
+    return fmax(fabs(m->aw[best]), v);
+}
+
+/* Value of measure d of an orbit of period T from the ns uniform samples in m->ys. */
+static double measure_orbit(rc_monitor *m, const rc_measure_def *d, double T, int ns)
+{
+    if (d->kind == RC_MEASURE_RSS || d->kind == RC_MEASURE_RMS) {
+        double acc = 0;
+        for (int i = 0; i < d->nout; i++) {
+            spectrum(m, d, i, 1, T, ns);
+            acc += spec_ms(m, ns);
+        }
+        return (d->kind == RC_MEASURE_RSS ? d->param : 1.0) * sqrt(acc);
+    }
+    if (d->kind == RC_MEASURE_SPERLING) {
+        spectrum(m, d, 0, 0, T, ns);
+        double acc = 0;
+        for (int q = 1; q < ns / 2 && T > 0; q++) {
+            double f = q / T, re, im;
+            response(d, 0, f, &re, &im);
+            double amp = d->param * 2 * hypot(m->spec[2 * q], m->spec[2 * q + 1]) / ns;
+            acc += amp * amp * amp * hypot(re, im) / f;
+        }
+        return 0.896 * pow(acc, 0.1);
+    }
+    spectrum(m, d, 0, 1, T, ns);
+    synthesise(m, ns);
+    double s2 = 0, s4 = 0;
+    for (int r = 0; r < 2 * ns; r++) {
+        double a2 = m->aw[r] * m->aw[r];
+        s2 += a2;
+        s4 += a2 * a2;
+    }
+    s2 /= 2 * ns;
+    s4 /= 2 * ns;
+    if (d->kind == RC_MEASURE_VDV)
+        return pow(d->param * s4, 0.25);
+    return s2 > 0 ? peak(m, ns) / sqrt(s2) : 0.0;
 }
 
 int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *l2)
@@ -192,6 +432,9 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
                 break;
             case MON_RMS:
                 values[k] = fabs(y);
+                break;
+            case MON_MEASURE:
+                values[k] = measure_const(m, rc_system_measure(m->sys, m->meas[k]));
                 break;
             default:
                 values[k] = fabs(y) * rc_system_output_weight(m->sys, m->out[k], 0.0);
@@ -217,7 +460,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
     int per = qs + 1, nseed = s->ntst * per;
     int any_w = 0;
     for (int k = 0; k < m->count; k++)
-        any_w |= m->kind[k] == MON_WRMS;
+        any_w |= m->kind[k] == MON_WRMS || m->kind[k] == MON_MEASURE;
     /* uniform samples for the DFT of weighted outputs (enough for the mesh's resolution) */
     int ns = 256;
     while (any_w && ns < 2 * s->ntst * s->ncol && ns < (1 << 16))
@@ -254,7 +497,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             values[k] = sqrt(sq[o]);
             continue;
         }
-        if (m->kind[k] == MON_WRMS)
+        if (m->kind[k] == MON_WRMS || m->kind[k] == MON_MEASURE)
             continue;
         double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0;
         int best = 0;
@@ -285,7 +528,12 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             if (!fft)
                 return RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
         }
+        if (rc_system_measure_count(m->sys) && (st = ensure_measure_ws(m, ns)))
+            return st;
         for (int k = 0; k < m->count; k++) {
+            if (m->kind[k] == MON_MEASURE)
+                values[k] = measure_orbit(m, rc_system_measure(m->sys, m->meas[k]), s->period,
+                                          ns);
             if (m->kind[k] != MON_WRMS)
                 continue;
             int o = m->out[k];

@@ -211,6 +211,10 @@ int rc_cont_fold_parameter(const rc_cont *c) { return c ? c->ifold : -1; }
 int rc_cont_monitor_count(const rc_cont *c) { return c ? rc_monitor_count(c->mon) : 0; }
 const char *rc_cont_monitor_name(const rc_cont *c, int k) { return rc_monitor_name(c->mon, k); }
 int rc_cont_monitor_output(const rc_cont *c, int k) { return rc_monitor_output(c->mon, k); }
+const char *rc_cont_monitor_unit(const rc_cont *c, int k)
+{
+    return c ? rc_monitor_unit(c->mon, k) : "";
+}
 int rc_cont_problem(const rc_cont *c) { return c->kind; }
 int rc_cont_parameter(const rc_cont *c) { return c->icp; }
 int rc_cont_points(const rc_cont *c) { return c->pt; }

@@ -164,6 +164,8 @@ int rc_cont_monitor_count(const rc_cont *c);
 const char *rc_cont_monitor_name(const rc_cont *c, int k);
 /* The system output that monitor k reduces. */
 int rc_cont_monitor_output(const rc_cont *c, int k);
+/* Unit of monitor column k ("" none). */
+const char *rc_cont_monitor_unit(const rc_cont *c, int k);
 /* Problem class and continued parameter (after rc_cont_start). */
 int rc_cont_problem(const rc_cont *c);
 int rc_cont_parameter(const rc_cont *c);

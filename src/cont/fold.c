@@ -147,7 +147,7 @@ int rc_locus_inherit(rc_system *s, rc_locus_head *h, const char *what)
             rc_system_set_output_weight(s, k, locus_weight, &h->outs[k]);
         }
     }
-    return 0;
+    return rc_system_copy_measures(s, base) ? -1 : 0;
 }
 
 rc_system *rc_fold_system_create(const rc_system *base)

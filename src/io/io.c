@@ -22,7 +22,7 @@ struct rc_output {
     int header_done;
     int kind, icp, nmon;
     char **monnames;
-    int *monout;
+    char **monunits;
     double *ybuf;
     char note[1024];
     char notice[RC_ERRMSG_MAX]; /* what opening repaired, "" when nothing */
@@ -203,16 +203,21 @@ rc_output *rc_output_open(const char *dir, const char *name, const rc_system *sy
     o->icp = rc_cont_parameter(c);
     o->nmon = rc_cont_monitor_count(c);
     o->monnames = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(char *));
-    o->monout = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(int));
+    o->monunits = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(char *));
     o->ybuf = rc_calloc((size_t)rc_system_nout(sys) + 1, sizeof(double));
-    if (!o->monnames || !o->monout || !o->ybuf) {
+    if (!o->monnames || !o->monunits || !o->ybuf) {
         rc_output_close(o);
         RC_ERR(err, RC_ERR_NOMEM, "out of memory");
         return NULL;
     }
     for (int k = 0; k < o->nmon; k++) {
         o->monnames[k] = rc_strdup(rc_cont_monitor_name(c, k));
-        o->monout[k] = rc_cont_monitor_output(c, k);
+        o->monunits[k] = rc_strdup(rc_cont_monitor_unit(c, k));
+        if (!o->monnames[k] || !o->monunits[k]) {
+            rc_output_close(o);
+            RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+            return NULL;
+        }
     }
     return o;
 }
@@ -246,11 +251,14 @@ void rc_output_close(rc_output *o)
         close(o->fd_d);
     if (o->fd_b >= 0)
         close(o->fd_b);
-    if (o->monnames)
-        for (int k = 0; k < o->nmon; k++)
+    for (int k = 0; k < o->nmon; k++) {
+        if (o->monnames)
             free(o->monnames[k]);
+        if (o->monunits)
+            free(o->monunits[k]);
+    }
     free(o->monnames);
-    free(o->monout);
+    free(o->monunits);
     free(o->ybuf);
     free(o);
 }
@@ -308,7 +316,7 @@ static void write_headers(rc_output *o, const rc_point *p, FILE *fb, FILE *fd)
         fprintf(fb, " %s", *rc_system_time_unit(sys) ? rc_system_time_unit(sys) : "-");
     fprintf(fb, " -");
     for (int k = 0; k < o->nmon; k++) {
-        const char *u = rc_system_output_unit(sys, o->monout[k]);
+        const char *u = o->monunits[k];
         fprintf(fb, " %s", *u ? u : "-");
     }
     fprintf(fb, " - -\n");

@@ -1,4 +1,5 @@
-/* model/iso2631 — ISO 2631-1 weighting filters evaluated on the imaginary axis. */
+/* model/iso2631 — ISO 2631-1 and EN 12299 weighting filters evaluated on the imaginary axis;
+ * Sperling's frequency weighting. */
 #include "iso2631.h"
 
 #include <complex.h>
@@ -12,8 +13,15 @@ typedef struct wdef {
 /* 0 marks an absent corner frequency */
 static const wdef kWk = {0.4, 100, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0};
 static const wdef kWd = {0.4, 100, 2.0, 2.0, 0.63, 0, 1, 0, 1, 1.0};
+static const wdef kWb = {0.4, 100, 16.0, 16.0, 0.63, 2.5, 0.8, 4.0, 0.8, 1.024};
 
-static double gain(const wdef *d, double f)
+static const wdef *def_of(rc_iso_weighting w)
+{
+    return w == RC_ISO_WK ? &kWk : w == RC_ISO_WD ? &kWd : &kWb;
+}
+
+/* W(i 2 pi f) of a filter definition (the product of iso2631.h). */
+static double complex response(const wdef *d, double f)
 {
     const double tp = 2 * 3.14159265358979323846;
     double complex s = I * tp * f;
@@ -36,29 +44,78 @@ static double gain(const wdef *d, double f)
         double w5 = tp * d->f5, w6 = tp * d->f6;
         h *= (s * s + s * w5 / d->q5 + w5 * w5) / (s * s + s * w6 / d->q6 + w6 * w6);
     }
-    return cabs(h);
+    return h;
 }
 
 double rc_iso2631_gain(rc_iso_weighting w, double f)
 {
-    return gain(w == RC_ISO_WK ? &kWk : &kWd, fabs(f));
+    return cabs(response(def_of(w), fabs(f)));
+}
+
+void rc_iso2631_response(rc_iso_weighting w, double f, double *re, double *im)
+{
+    /* a real filter: W(-f) = conj W(f) */
+    double complex h = response(def_of(w), fabs(f));
+    *re = creal(h);
+    *im = f < 0 ? -cimag(h) : cimag(h);
 }
 
 double rc_iso2631_wk(double f, void *ctx)
 {
     (void)ctx;
-    return gain(&kWk, fabs(f));
+    return rc_iso2631_gain(RC_ISO_WK, f);
 }
 
 double rc_iso2631_wd(double f, void *ctx)
 {
     (void)ctx;
-    return gain(&kWd, fabs(f));
+    return rc_iso2631_gain(RC_ISO_WD, f);
+}
+
+void rc_iso2631_wk_response(double f, double *re, double *im, void *ctx)
+{
+    (void)ctx;
+    rc_iso2631_response(RC_ISO_WK, f, re, im);
+}
+
+void rc_iso2631_wd_response(double f, double *re, double *im, void *ctx)
+{
+    (void)ctx;
+    rc_iso2631_response(RC_ISO_WD, f, re, im);
+}
+
+void rc_iso2631_wb_response(double f, double *re, double *im, void *ctx)
+{
+    (void)ctx;
+    rc_iso2631_response(RC_ISO_WB, f, re, im);
 }
 
 const char *rc_iso2631_name(rc_iso_weighting w)
 {
-    return w == RC_ISO_WK ? "Wk" : "Wd";
+    return w == RC_ISO_WK ? "Wk" : w == RC_ISO_WD ? "Wd" : "Wb";
+}
+
+double rc_sperling_weight(int lateral, double f)
+{
+    f = fabs(f);
+    double f2 = f * f, num = 1.911 * f2 + 0.0625 * f2 * f2;
+    double d1 = 1 - 0.277 * f2, d2 = 1.563 * f - 0.0368 * f2 * f;
+    double fv = 0.588 * sqrt(num / (d1 * d1 + d2 * d2));
+    return lateral ? 1.25 * fv : fv;
+}
+
+void rc_sperling_vertical(double f, double *re, double *im, void *ctx)
+{
+    (void)ctx;
+    *re = rc_sperling_weight(0, f);
+    *im = 0;
+}
+
+void rc_sperling_lateral(double f, double *re, double *im, void *ctx)
+{
+    (void)ctx;
+    *re = rc_sperling_weight(1, f);
+    *im = 0;
 }
 
 const char *rc_iso2631_comfort(double aw, char *buf, size_t len)

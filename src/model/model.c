@@ -28,7 +28,8 @@ static const char *const model_keys[] = {
     "input.phase", "input.phase_deg", "input.phase_right", "input.phase_right_deg",
     "input.reference_x", "input.direction", "input.body", "input.point",
     "output.quantity", "output.body", "output.point", "output.direction", "output.element",
-    "output.weighting",
+    "output.weighting", "output.measures", "output.vdv_time",
+    "comfort.x", "comfort.y", "comfort.z",
     NULL};
 
 const char *const *rc_model_keys(void) { return model_keys; }

@@ -914,6 +914,52 @@ static int sys_outputs(double t, const double *u, const double *p, double *y, vo
     return 0;
 }
 
+/* The columns of [output] measures (models.md §7): crest(NAME) and vdv(NAME) of the ISO 2631-1
+ * weighted signal, cc(NAME) the EN 12299 continuous comfort (Wb vertical, Wd horizontal),
+ * wz(NAME) Sperling's index (acceleration converted to cm/s^2). */
+static int add_measures(rc_system *s, const voutput *o, int k)
+{
+    rc_response_fn iso = o->weighting == W_K ? rc_iso2631_wk_response : rc_iso2631_wd_response;
+    rc_response_fn en = o->vertical ? rc_iso2631_wb_response : rc_iso2631_wd_response;
+    rc_response_fn sp = o->vertical ? rc_sperling_vertical : rc_sperling_lateral;
+    static const struct {
+        unsigned flag;
+        rc_measure_kind kind;
+        const char *fmt, *unit;
+    } tab[] = {{M_CREST, RC_MEASURE_CREST, "crest(%s)", ""},
+               {M_VDV, RC_MEASURE_VDV, "vdv(%s)", "m/s^1.75"},
+               {M_CC, RC_MEASURE_RMS, "cc(%s)", "m/s^2"},
+               {M_WZ, RC_MEASURE_SPERLING, "wz(%s)", ""}};
+    for (size_t t = 0; t < sizeof tab / sizeof tab[0]; t++) {
+        if (!(o->measures & tab[t].flag))
+            continue;
+        char name[300];
+        snprintf(name, sizeof name, tab[t].fmt, o->name);
+        rc_response_fn w = tab[t].flag == M_CC ? en : tab[t].flag == M_WZ ? sp : iso;
+        double param = tab[t].flag == M_VDV ? o->vdv_time : tab[t].flag == M_WZ ? 100.0 : 0.0;
+        int st = rc_system_add_measure(s, tab[t].kind, name, tab[t].unit, param, 1, &k, &w, NULL);
+        if (st)
+            return st;
+    }
+    return 0;
+}
+
+/* nmv(NAME) = 6 sqrt(Cc_x^2 + Cc_y^2 + Cc_z^2) of [comfort NAME] (EN 12299's simplified
+ * method with the 95th percentiles of a periodic steady state, which equal its rms). */
+static int add_comfort_index(rc_system *s, const vcomfort *c)
+{
+    int out[3], n = 0;
+    rc_response_fn w[3];
+    for (int d = 0; d < 3; d++)
+        if (c->out[d] >= 0) {
+            out[n] = c->out[d];
+            w[n++] = d == 2 ? rc_iso2631_wb_response : rc_iso2631_wd_response;
+        }
+    char name[300];
+    snprintf(name, sizeof name, "nmv(%s)", c->name);
+    return rc_system_add_measure(s, RC_MEASURE_RSS, name, "", 6.0, n, out, w, NULL);
+}
+
 static int build_system(rc_vehicle *v, rc_error *err)
 {
     rc_system *s = v->sys;
@@ -963,6 +1009,12 @@ static int build_system(rc_vehicle *v, rc_error *err)
             else if (o->weighting == W_D)
                 rc_system_set_output_weight(s, k, rc_iso2631_wd, NULL);
         }
+        for (int k = 0; k < v->no; k++)
+            if (add_measures(s, &v->out[k], k))
+                return rc_error_copy(err, (const rc_error *)s);
+        for (int k = 0; k < v->ncf; k++)
+            if (add_comfort_index(s, &v->cf[k]))
+                return rc_error_copy(err, (const rc_error *)s);
     }
     return RC_OK;
 }
@@ -1062,6 +1114,9 @@ void rc_vehicle_free(rc_vehicle *v)
     }
     for (int i = 0; i < v->no; i++)
         free(v->out[i].name);
+    for (int i = 0; i < v->ncf; i++)
+        free(v->cf[i].name);
+    free(v->cf);
     free(v->b);
     free(v->e);
     free(v->in);

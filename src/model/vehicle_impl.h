@@ -25,6 +25,8 @@ enum { PROF_SINE, PROF_HARMONICS, PROF_TABLE };
 enum { INPUT_ROAD, INPUT_FORCE };
 enum { OUT_DISP, OUT_VEL, OUT_ACC, OUT_DEFL, OUT_FORCE };
 enum { W_NONE, W_K, W_D };
+/* comfort measures of an acceleration output ([output] measures = ...) */
+enum { M_CREST = 1u << 0, M_VDV = 1u << 1, M_CC = 1u << 2, M_WZ = 1u << 3 };
 
 /* A direction: translational or rotational, three components (normalized when prepared). */
 typedef struct vdir {
@@ -127,6 +129,9 @@ typedef struct voutput {
     vref pt[3];
     vdir dir;
     int weighting;
+    unsigned measures; /* M_* flags */
+    double vdv_time;   /* exposure of the VDV, s */
+    int vertical;      /* translational and mostly along z */
     gvec gv; /* prepared kinematic vector of the point (no M^-1 part used) */
 } voutput;
 
@@ -163,6 +168,12 @@ typedef struct vrule {
     char *where; /* "file:line: [type name]: key" */
 } vrule;
 
+/* [comfort NAME]: the EN 12299 comfort index N_MV of three floor accelerations */
+typedef struct vcomfort {
+    char *name;
+    int out[3]; /* x, y, z outputs, -1 when absent */
+} vcomfort;
+
 struct rc_vehicle {
     rc_error err;
     char *name;
@@ -177,6 +188,8 @@ struct rc_vehicle {
     velem *e;
     vinput *in;
     voutput *out;
+    vcomfort *cf;
+    int ncf;
     int nq, nm, n;
     int *coord_body, *coord_dof;
     int forced;

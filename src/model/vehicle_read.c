@@ -1251,6 +1251,50 @@ static int read_elements(reader *r)
     return RC_OK;
 }
 
+/* measures = crest, vdv, cc, wz (any of them) and vdv_time of an acceleration output. */
+static int read_measures(reader *r, rc_conf_sec *s, voutput *o)
+{
+    o->vdv_time = 28800;
+    rc_conf_kv *kv = rc_conf_get(s, "measures");
+    rc_conf_kv *kt = rc_conf_get(s, "vdv_time");
+    if (!kv && !kt)
+        return RC_OK;
+    if (o->quantity != OUT_ACC || o->dir.kind != DIR_TRANS)
+        return fail(r, s, kv ? kv : kt,
+                    "comfort measures need a translational acceleration (quantity = "
+                    "acceleration, direction x, y, z or a vector)");
+    double a[3];
+    for (int k = 0; k < 3; k++)
+        a[k] = fabs(ref_start(r, &o->dir.c[k]));
+    o->vertical = a[2] >= a[0] && a[2] >= a[1];
+    static const char *const words[] = {"crest", "vdv", "cc", "wz", NULL};
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", kv ? kv->value : "");
+    for (char *save = NULL, *tok = strtok_r(buf, ", \t", &save); tok;
+         tok = strtok_r(NULL, ", \t", &save)) {
+        int k = 0;
+        while (words[k] && rc_strcasecmp(tok, words[k]))
+            k++;
+        if (!words[k])
+            return fail(r, s, kv, "measures = %s: '%s' is not one of crest, vdv, cc, wz",
+                        kv->value, tok);
+        o->measures |= 1u << k;
+    }
+    if ((o->measures & (M_CREST | M_VDV)) && o->weighting == W_NONE)
+        return fail(r, s, kv,
+                    "crest and vdv are of the ISO 2631-1 weighted acceleration, and this output "
+                    "has weighting = none");
+    if (kt) {
+        if (rc_conf_num(r->c, s, "vdv_time", 0, &o->vdv_time, r->err))
+            return RC_ERR_CONFIG;
+        if (!(o->vdv_time > 0))
+            return fail(r, s, kt, "vdv_time = %s: an exposure must be positive (s)", kt->value);
+        if (!(o->measures & M_VDV))
+            return fail(r, s, kt, "vdv_time without vdv in measures");
+    }
+    return RC_OK;
+}
+
 static int read_outputs(reader *r)
 {
     rc_vehicle *v = r->v;
@@ -1283,6 +1327,8 @@ static int read_outputs(reader *r)
             o->elem = find_elem(v, tok);
             if (o->elem < 0)
                 return fail(r, s, rc_conf_get(s, "element"), "element = %s: no such element", tok);
+            if (read_measures(r, s, o))
+                return RC_ERR_CONFIG;
             continue;
         }
         if (get_body(r, s, "body", &o->body, &o->node))
@@ -1312,10 +1358,63 @@ static int read_outputs(reader *r)
                 o->weighting = w == 1 ? W_K : w == 2 ? W_D : W_NONE;
             }
         }
+        if (read_measures(r, s, o))
+            return RC_ERR_CONFIG;
     }
     if (st)
         return st;
     return RC_OK;
+}
+
+static int find_output(const rc_vehicle *v, const char *name)
+{
+    for (int i = 0; i < v->no; i++)
+        if (!rc_strcasecmp(v->out[i].name, name))
+            return i;
+    return -1;
+}
+
+/* [comfort NAME] x, y, z = acceleration outputs (at least one) along those directions. */
+static int read_comfort(reader *r)
+{
+    rc_vehicle *v = r->v;
+    int n = rc_conf_count(r->c, "comfort"), st;
+    v->cf = rc_calloc((size_t)n + 1, sizeof *v->cf);
+    if (!v->cf)
+        return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
+    rc_conf_sec *s;
+    for (int i = -1; (s = next_section(r, "comfort", &i, &st));) {
+        if (strpbrk(s->name, " \t()"))
+            return fail(r, s, NULL, "a comfort name may not contain blanks or parentheses (it "
+                                    "names a branch-file column)");
+        for (int j = 0; j < v->ncf; j++)
+            if (!rc_strcasecmp(v->cf[j].name, s->name))
+                return fail(r, s, NULL, "a second [comfort %s]", s->name);
+        vcomfort *c = &v->cf[v->ncf++];
+        c->name = rc_strdup(s->name);
+        if (!c->name)
+            return RC_ERR(r->err, RC_ERR_NOMEM, "out of memory");
+        static const char *const keys[3] = {"x", "y", "z"};
+        int any = 0;
+        for (int d = 0; d < 3; d++) {
+            c->out[d] = -1;
+            rc_conf_kv *kv = rc_conf_get(s, keys[d]);
+            if (!kv)
+                continue;
+            char tok[256];
+            trim_into(tok, sizeof tok, kv->value);
+            int o = find_output(v, tok);
+            if (o < 0)
+                return fail(r, s, kv, "%s = %s: no such output", keys[d], tok);
+            if (v->out[o].quantity != OUT_ACC || v->out[o].dir.kind != DIR_TRANS)
+                return fail(r, s, kv, "%s = %s: not a translational acceleration", keys[d], tok);
+            c->out[d] = o;
+            any = 1;
+        }
+        if (!any)
+            return fail(r, s, NULL, "a comfort index needs at least one of x, y, z (outputs)");
+    }
+    return st;
 }
 
 /* all inputs share one forcing frequency definition */
@@ -1408,6 +1507,8 @@ int rc_veh_read(rc_vehicle *v, rc_conf *conf, rc_error *err)
         st = read_elements(&r);
     if (!st)
         st = read_outputs(&r);
+    if (!st)
+        st = read_comfort(&r);
     if (!st)
         st = check_inputs(&r);
     if (!st) {
