@@ -325,6 +325,92 @@ static int holey_rhs(double t, const double *u, const double *p, double *f, doub
 
 static char dir[256];
 
+/* The typed setters give the run the text keys give, and one handle reused through
+ * rc_cont_reset runs exactly as a new one (pp2 from the fish-only equilibrium, as above) */
+static void same_points(const recorder *a, const recorder *b)
+{
+    assert_int_equal(a->n, b->n);
+    for (int i = 0; i < a->n; i++) {
+        assert_int_equal(a->p[i].type, b->p[i].type);
+        assert_true(a->p[i].par[0] == b->p[i].par[0]); /* bit for bit */
+        assert_true(a->p[i].l2 == b->p[i].l2);
+    }
+}
+
+static void set_typed(rc_cont *c)
+{
+    assert_int_equal(rc_cont_set(c, "parameter", "quota"), RC_OK);
+    assert_int_equal(rc_cont_set_double(c, "DS", 0.02), RC_OK);
+    assert_int_equal(rc_cont_set_double(c, "dsmin", 0.01), RC_OK);
+    assert_int_equal(rc_cont_set_double(c, "DSMAX", 0.06), RC_OK);
+    assert_int_equal(rc_cont_set_int(c, "NMX", 100), RC_OK);
+    assert_int_equal(rc_cont_set_double(c, "STOP", 1), RC_OK);
+}
+
+static void test_typed_setters_and_reset(void **state)
+{
+    (void)state;
+    double fish = 1;
+    rc_system *s = sys_pp2(0, &fish);
+    const char *const kv[] = {"parameter=quota", "DS=0.02", "DSMIN=0.01", "DSMAX=0.06",
+                              "NMX=100",         "STOP=1",  NULL};
+    recorder ref = {0}, r1 = {0}, r2 = {0}, r3 = {0}, r4 = {0};
+    assert_int_equal(run_branch(s, kv, &ref, NULL, 0), RC_DONE);
+    assert_true(ref.n > 10 && rec_count(&ref, RC_PT_LP) == 1);
+    rc_cont *c = rc_cont_create(s);
+    assert_int_equal(rc_cont_reset(c), RC_OK); /* before a start: nothing to do */
+    set_typed(c);
+    rc_cont_set_callback(c, rec_cb, &r1);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    same_points(&ref, &r1);
+    /* set after the start: refused until a reset */
+    assert_int_equal(rc_cont_set_double(c, "DS", 0.03), RC_ERR_STATE);
+    assert_int_equal(rc_cont_reset(c), RC_OK);
+    rc_cont_set_callback(c, rec_cb, &r2);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    same_points(&ref, &r2);
+    /* reset, another parameter value (by index and by name): as a new handle given it */
+    int iq = rc_system_find_par(s, "quota");
+    assert_int_equal(rc_cont_reset(c), RC_OK);
+    assert_int_equal(rc_cont_set_par(c, iq, 0.1), RC_OK);
+    rc_cont_set_callback(c, rec_cb, &r3);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    rc_cont *fresh = rc_cont_create(s);
+    set_keys(fresh, kv);
+    assert_int_equal(rc_cont_set_double(fresh, "quota", 0.1), RC_OK);
+    assert_int_equal(run_and_free(fresh, &r4, NULL, 0), RC_DONE);
+    assert_true(r3.p[0].par[0] == 0.1);
+    same_points(&r3, &r4);
+    /* the checks and messages of the text keys */
+    assert_int_equal(rc_cont_reset(c), RC_OK);
+    assert_int_equal(rc_cont_set_double(c, "DS", 0), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "DS must not be zero (its sign sets the direction)");
+    assert_int_equal(rc_cont_set_double(c, "DSMAX", -1), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "DSMAX must be positive (got -1)");
+    assert_int_equal(rc_cont_set(c, "DSMAX", "-1"), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "DSMAX must be positive (got -1)");
+    assert_int_equal(rc_cont_set_int(c, "NTST", 0), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "NTST must be between 1 and 100000 (got 0)");
+    assert_int_equal(rc_cont_set(c, "ntst", "x"), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "NTST: 'x' is not an integer");
+    assert_int_equal(rc_cont_set_double(c, "NTST", 30), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "NTST does not take a number (rc_cont_set or "
+                                      "rc_cont_set_int)");
+    assert_int_equal(rc_cont_set_int(c, "DS", 1), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set_double(c, "detect", 1), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set_double(c, "nosuch", 1), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set_double(c, "quota", NAN), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set_par(c, 99, 1), RC_ERR_CONFIG);
+    assert_int_equal(rc_cont_set_double(c, "THU", 0), RC_OK);
+    rc_cont_free(c);
+    rec_free(&ref);
+    rec_free(&r1);
+    rec_free(&r2);
+    rec_free(&r3);
+    rec_free(&r4);
+    rc_system_free(s);
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -460,6 +546,7 @@ int main(void)
         cmocka_unit_test(test_tor_folds_not_branch_points),
         cmocka_unit_test(test_plp_planar_orbits),
         cmocka_unit_test(test_two_folds_in_one_step),
+        cmocka_unit_test(test_typed_setters_and_reset),
         cmocka_unit_test_setup_teardown(test_unlocated_branch_point, setup, teardown),
         cmocka_unit_test_setup_teardown(test_branch_numbers_mixed_kinds, setup, teardown),
     };

@@ -293,10 +293,52 @@ static void test_locus_errors(void **state)
     rc_system_free(s);
 }
 
+/* One handle, two LP loci of the cusp through rc_cont_reset: the locus's extended system
+ * replaced the handle's system during the first run, and the reset gives the user's system
+ * back, so the second run (its restart set again) repeats the first bit for bit */
+static void test_reset_after_locus(void **state)
+{
+    (void)state;
+    rc_system *s = sys_cusp(1.3);
+    const char *const kv[] = {"parameter=a", "STOP=-2,2", "DSMAX=0.05", NULL};
+    recorder r = {0}, f[2] = {{0}, {0}};
+    rec_point *lp = first_of(s, kv, RC_PT_LP, &r);
+    const char *const kl[] = {"parameter=b", "free=a", "DS=-0.01", "DSMAX=0.05", "STOP=1.3",
+                              NULL};
+    rc_cont *c = rc_cont_create(s);
+    set_keys(c, kl);
+    for (int k = 0; k < 2; k++) {
+        if (k)
+            assert_int_equal(rc_cont_reset(c), RC_OK);
+        assert_ptr_equal(rc_cont_system(c), s);
+        assert_int_equal(rc_cont_set_restart(c, lp->sol, lp->type), RC_OK);
+        assert_int_equal(rc_cont_set_restart_direction(c, lp->tan), RC_OK);
+        rc_cont_set_callback(c, rec_cb, &f[k]);
+        int st = rc_cont_run(c);
+        if (st != RC_DONE)
+            print_message("%s\n", rc_errmsg(c));
+        assert_int_equal(st, RC_DONE);
+        assert_ptr_not_equal(rc_cont_system(c), s);
+    }
+    assert_true(f[0].n > 20);
+    assert_int_equal(f[0].n, f[1].n);
+    for (int i = 0; i < f[0].n; i++) {
+        assert_true(f[0].p[i].par[0] == f[1].p[i].par[0]);
+        assert_true(f[0].p[i].par[1] == f[1].p[i].par[1]);
+        assert_int_equal(f[0].p[i].type, f[1].p[i].type);
+    }
+    rc_cont_free(c);
+    rec_free(&f[0]);
+    rec_free(&f[1]);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cusp_lp_locus),
+        cmocka_unit_test(test_reset_after_locus),
         cmocka_unit_test(test_brusselator_hb_locus),
         cmocka_unit_test(test_hb_locus_through_bt),
         cmocka_unit_test(test_locus_errors),

@@ -46,6 +46,17 @@ int rc_point_type_from_str(const char *s)
     return -1;
 }
 
+/* The fields of a handle that has not run, on the zeroed c (the arrays aside). */
+static void init_fields(rc_cont *c, const rc_system *sys)
+{
+    c->sys = c->base = sys;
+    c->npar = rc_system_npar(sys);
+    c->n = rc_system_dim(sys);
+    c->icp = -1;
+    c->ifold = -1;
+    c->old_good = 1;
+}
+
 rc_cont *rc_cont_create(const rc_system *sys)
 {
     if (!sys)
@@ -53,10 +64,8 @@ rc_cont *rc_cont_create(const rc_system *sys)
     rc_cont *c = rc_calloc(1, sizeof *c);
     if (!c)
         return NULL;
-    c->sys = sys;
+    init_fields(c, sys);
     rc_cont_opts_default(&c->o);
-    c->npar = rc_system_npar(sys);
-    c->n = rc_system_dim(sys);
     c->par = rc_calloc((size_t)(c->npar ? c->npar : 1), sizeof(double));
     c->par_set = rc_calloc((size_t)(c->npar ? c->npar : 1), sizeof(int));
     c->pbuf = rc_calloc((size_t)(c->npar ? c->npar : 1), sizeof(double));
@@ -68,9 +77,6 @@ rc_cont *rc_cont_create(const rc_system *sys)
         return NULL;
     }
     rc_system_get_pars(sys, c->par);
-    c->icp = -1;
-    c->ifold = -1;
-    c->old_good = 1;
     return c;
 }
 
@@ -116,10 +122,9 @@ static void free_engine(rc_cont *c)
     c->eigwork = NULL;
 }
 
-void rc_cont_free(rc_cont *c)
+/* everything but the parameter arrays and c */
+static void free_run(rc_cont *c)
 {
-    if (!c)
-        return;
     free_engine(c);
     rc_monitor_free(c->mon);
     rc_sol_free(c->restart);
@@ -127,6 +132,13 @@ void rc_cont_free(rc_cont *c)
     rc_system_free(c->fsys);
     free(c->thq);
     free(c->monv);
+}
+
+void rc_cont_free(rc_cont *c)
+{
+    if (!c)
+        return;
+    free_run(c);
     free(c->par);
     free(c->pbuf);
     free(c->par_set);
@@ -157,6 +169,84 @@ int rc_cont_set(rc_cont *c, const char *key, const char *value)
         return RC_ERR(&c->err, RC_ERR_CONFIG, "parameter %s: '%s' is not a number", key, value);
     c->par[ip] = v;
     c->par_set[ip] = 1;
+    return RC_OK;
+}
+
+/* the common checks of the setters */
+static int settable(rc_cont *c, const char *key)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    if (c->started)
+        return RC_ERR(&c->err, RC_ERR_STATE, "run keys must be set before the run starts");
+    if (key && !*key)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "empty key");
+    return RC_OK;
+}
+
+int rc_cont_set_par(rc_cont *c, int index, double value)
+{
+    int st = settable(c, NULL);
+    if (st)
+        return st;
+    if (index < 0 || index >= c->npar)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "parameter index %d outside 0..%d", index,
+                      c->npar - 1);
+    if (!isfinite(value))
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "parameter %s: %g is not a finite number",
+                      rc_system_par_name(c->sys, index), value);
+    c->par[index] = value;
+    c->par_set[index] = 1;
+    return RC_OK;
+}
+
+int rc_cont_set_double(rc_cont *c, const char *key, double value)
+{
+    int st = settable(c, key);
+    if (st || !key)
+        return st ? st : RC_ERR(&c->err, RC_ERR_CONFIG, "empty key");
+    if (rc_cont_is_key(key))
+        return rc_cont_opts_set_double(&c->o, key, value, &c->err);
+    int ip = rc_system_find_par(c->sys, key);
+    if (ip < 0)
+        return RC_ERR(&c->err, RC_ERR_CONFIG, "'%s' is neither a run key nor a parameter", key);
+    return rc_cont_set_par(c, ip, value);
+}
+
+int rc_cont_set_int(rc_cont *c, const char *key, int value)
+{
+    int st = settable(c, key);
+    if (st || !key)
+        return st ? st : RC_ERR(&c->err, RC_ERR_CONFIG, "empty key");
+    return rc_cont_opts_set_int(&c->o, key, value, &c->err);
+}
+
+int rc_cont_reset(rc_cont *c)
+{
+    if (!c)
+        return RC_ERR_ARG;
+    if (!c->started)
+        return RC_OK;
+    /* what rc_cont_create and the setters established */
+    const rc_system *sys = c->base;
+    rc_cont_opts o = c->o_user;
+    double *par = c->par, *pbuf = c->pbuf;
+    int *par_set = c->par_set;
+    rc_point_fn cb = c->cb;
+    void *cb_ctx = c->cb_ctx;
+    free_run(c);
+    rc_system_get_pars(sys, pbuf);
+    for (int i = 0; i < rc_system_npar(sys); i++)
+        if (!par_set[i])
+            par[i] = pbuf[i];
+    memset(c, 0, sizeof *c);
+    init_fields(c, sys);
+    c->o = o;
+    c->par = par;
+    c->pbuf = pbuf;
+    c->par_set = par_set;
+    c->cb = cb;
+    c->cb_ctx = cb_ctx;
     return RC_OK;
 }
 

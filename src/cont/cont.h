@@ -5,7 +5,7 @@
  * Usage (caller-driven iteration, as GSL's evolve/step):
  *     rc_cont *c = rc_cont_create(sys);              // sys is borrowed
  *     rc_cont_set(c, "parameter", "omega");          // any run key, by name (see below)
- *     rc_cont_set(c, "STOP", "3");
+ *     rc_cont_set(c, "STOP", "3");                   // or rc_cont_set_double(c, "STOP", 3)
  *     rc_cont_set_callback(c, write_point, ctx);     // every computed point, in order
  *     int st = rc_cont_start(c);                     // the first point (type EP)
  *     while (st == RC_OK) st = rc_cont_step(c);      // RC_DONE at the end, RC_ENDED_MX at an MX
@@ -126,6 +126,25 @@ void rc_cont_free(rc_cont *c);
 /* Sets a run key (see the header comment) or a parameter value by name. Keys are
  * case-insensitive. Errors: unknown key, malformed value, value out of range. */
 int rc_cont_set(rc_cont *c, const char *key, const char *value);
+/* Typed forms of rc_cont_set, with the same checks and messages, for programs that set values
+ * they computed (no formatting to text and back):
+ *   rc_cont_set_double  a parameter by name, or a run key holding one number: DS, DSMIN, DSMAX,
+ *                       EPSL, EPSU, EPSS, THU, MESH_TOL, ERR_TOL, period, and STOP or UZR (one
+ *                       value of the continued parameter, replacing the list)
+ *   rc_cont_set_int     NTST, NCOL, M, IAD, NMX, NPR, ITMX, ITNW, NWTN, NTST_MAX, branch
+ *   rc_cont_set_par     parameter `index` (0-based) to `value` (finite)
+ * RC_ERR_CONFIG for a key that does not take that type, or a value out of range; RC_ERR_STATE
+ * after the run started (rc_cont_reset first). */
+int rc_cont_set_double(rc_cont *c, const char *key, double value);
+int rc_cont_set_int(rc_cont *c, const char *key, int value);
+int rc_cont_set_par(rc_cont *c, int index, double value);
+/* Makes c ready for another run on the same system, as if re-created and given the same
+ * rc_cont_set* calls as before its last start: the run keys and parameter values set stay (the
+ * parameters not set return to the system's values), the callback stays; the run's points,
+ * solutions and workspaces are released, and the restart solution and its direction are
+ * cleared. Points, solutions and monitor names obtained from c become invalid. A no-op before
+ * the first start. */
+int rc_cont_reset(rc_cont *c);
 /* 1 when `key` is a run key (not a parameter). */
 int rc_cont_is_key(const char *key);
 /* The list of run keys (NULL-terminated), for documentation checks. */

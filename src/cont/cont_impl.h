@@ -58,6 +58,8 @@ struct rc_cont {
     rc_error err;
     const rc_system *sys;
     rc_cont_opts o;
+    rc_cont_opts o_user;      /* the options as set, saved at start (rc_cont_start adapts o) */
+    const rc_system *base;    /* the system of rc_cont_create (sys may become a locus's) */
     rc_point_fn cb;
     void *cb_ctx;
     rc_sol *restart, *restart_tan; /* restart point and its branch direction (may be NULL) */
@@ -94,6 +96,9 @@ struct rc_cont {
     char reason[512];
 };
 
+/* options.c: the typed setters' option part (RC_ERR_CONFIG when key takes no such value) */
+int rc_cont_opts_set_double(rc_cont_opts *o, const char *key, double v, rc_error *err);
+int rc_cont_opts_set_int(rc_cont_opts *o, const char *key, int v, rc_error *err);
 /* cont.c */
 int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult);
 /* A new mesh (ntst + 1 points) for the discretization, with the inner product's weights. */

@@ -2,6 +2,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -163,38 +164,118 @@ static int parse_detect(const char *value, unsigned *mask, rc_error *err)
     return RC_OK;
 }
 
-static int need_int(const char *key, const char *value, int lo, int hi, int *out, rc_error *err)
+/* The one-number run keys: name, field, and the rule of the text form (need_pos's allow_zero,
+ * or 2 for DS: any value but zero). */
+typedef struct dbl_key {
+    const char *name;
+    size_t off;
+    int rule;
+} dbl_key;
+
+static const dbl_key dbl_keys[] = {
+        {"DS", offsetof(rc_cont_opts, ds), 2},
+        {"DSMIN", offsetof(rc_cont_opts, dsmin), 0},
+        {"DSMAX", offsetof(rc_cont_opts, dsmax), 0},
+        {"EPSL", offsetof(rc_cont_opts, epsl), 0},
+        {"EPSU", offsetof(rc_cont_opts, epsu), 0},
+        {"EPSS", offsetof(rc_cont_opts, epss), 0},
+        {"THU", offsetof(rc_cont_opts, thu), 1},
+        {"MESH_TOL", offsetof(rc_cont_opts, mesh_tol), 1},
+        {"ERR_TOL", offsetof(rc_cont_opts, err_tol), 1},
+        {"period", offsetof(rc_cont_opts, period), 0},
+};
+
+/* The integer run keys: name, field, range. */
+typedef struct int_key {
+    const char *name;
+    size_t off;
+    int lo, hi;
+} int_key;
+
+static const int_key int_keys[] = {
+    {"NTST", offsetof(rc_cont_opts, ntst), 1, 100000},
+    {"NCOL", offsetof(rc_cont_opts, ncol), RC_NCOL_MIN, RC_NCOL_MAX},
+    {"M", offsetof(rc_cont_opts, mult), 1, 64},
+    {"IAD", offsetof(rc_cont_opts, iad), 0, 1000000000},
+    {"NMX", offsetof(rc_cont_opts, nmx), 0, 1000000000},
+    {"NPR", offsetof(rc_cont_opts, npr), 0, 1000000000},
+    {"ITMX", offsetof(rc_cont_opts, itmx), 1, 1000},
+    {"ITNW", offsetof(rc_cont_opts, itnw), 1, 1000},
+    {"NWTN", offsetof(rc_cont_opts, nwtn), 1, 1000},
+    {"NTST_MAX", offsetof(rc_cont_opts, ntst_max), 1, 100000},
+    {"branch", offsetof(rc_cont_opts, branch), 0, 1000000000},
+};
+
+#define NKEYS(t) (sizeof(t) / sizeof((t)[0]))
+
+/* Index of key in dbl_keys / int_keys, or -1. */
+static int dbl_index(const char *key)
 {
-    int v;
-    if (parse_int(value, &v))
-        return RC_ERR(err, RC_ERR_CONFIG, "%s: '%s' is not an integer", key, value);
-    if (v < lo || v > hi) {
-        if (hi >= 1000000000)
-            return RC_ERR(err, RC_ERR_CONFIG, "%s must be at least %d (got %d)", key, lo, v);
-        return RC_ERR(err, RC_ERR_CONFIG, "%s must be between %d and %d (got %d)", key, lo, hi,
-                      v);
-    }
-    *out = v;
-    return RC_OK;
+    for (size_t i = 0; i < NKEYS(dbl_keys); i++)
+        if (!rc_strcasecmp(key, dbl_keys[i].name))
+            return (int)i;
+    return -1;
 }
 
-static int need_pos(const char *key, const char *value, int allow_zero, double *out,
-                    rc_error *err)
+static int int_index(const char *key)
 {
-    double v;
-    if (parse_double(value, &v))
-        return RC_ERR(err, RC_ERR_CONFIG, "%s: '%s' is not a number", key, value);
-    if (allow_zero ? v < 0 : v <= 0)
-        return RC_ERR(err, RC_ERR_CONFIG, "%s must be %s (got %g)", key,
-                      allow_zero ? "zero or positive" : "positive", v);
-    *out = v;
+    for (size_t i = 0; i < NKEYS(int_keys); i++)
+        if (!rc_strcasecmp(key, int_keys[i].name))
+            return (int)i;
+    return -1;
+}
+
+int rc_cont_opts_set_double(rc_cont_opts *o, const char *key, double v, rc_error *err)
+{
+    if (!isfinite(v))
+        return RC_ERR(err, RC_ERR_CONFIG, "%s: %g is not a finite number", key, v);
+    if (!rc_strcasecmp(key, "STOP") || !rc_strcasecmp(key, "UZR")) {
+        int stop = !rc_strcasecmp(key, "STOP");
+        rc_parval *pv = stop ? o->stop : o->uzr;
+        *(stop ? &o->nstop : &o->nuzr) = 1;
+        pv[0].ipar = -1;
+        pv[0].value = v;
+        return RC_OK;
+    }
+    int i = dbl_index(key);
+    if (i >= 0) {
+        const dbl_key *k = &dbl_keys[i];
+        if (k->rule == 2 && v == 0)
+            return RC_ERR(err, RC_ERR_CONFIG, "DS must not be zero (its sign sets the direction)");
+        if (k->rule == 0 && v <= 0)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s must be positive (got %g)", k->name, v);
+        if (k->rule == 1 && v < 0)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s must be zero or positive (got %g)", k->name, v);
+        *(double *)((char *)o + k->off) = v;
+        return RC_OK;
+    }
+    return RC_ERR(err, RC_ERR_CONFIG, "%s does not take a number (rc_cont_set%s)", key,
+                  rc_cont_is_key(key) ? " or rc_cont_set_int" : "_par");
+}
+
+int rc_cont_opts_set_int(rc_cont_opts *o, const char *key, int v, rc_error *err)
+{
+    int i = int_index(key);
+    if (i < 0)
+        return RC_ERR(err, RC_ERR_CONFIG, "%s does not take an integer (rc_cont_set%s)", key,
+                      rc_cont_is_key(key) ? " or rc_cont_set_double" : "_double");
+    const int_key *k = &int_keys[i];
+    if (v < k->lo || v > k->hi) {
+        if (k->hi >= 1000000000)
+            return RC_ERR(err, RC_ERR_CONFIG, "%s must be at least %d (got %d)", k->name, k->lo,
+                          v);
+        return RC_ERR(err, RC_ERR_CONFIG, "%s must be between %d and %d (got %d)", k->name,
+                      k->lo, k->hi, v);
+    }
+    if (i == 0)
+        o->ntst_set = 1;
+    *(int *)((char *)o + k->off) = v;
     return RC_OK;
 }
 
 int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, const char *value,
                      rc_error *err)
 {
-    const int BIG = 1000000000;
 #define IS(k) (!rc_strcasecmp(key, (k)))
     if (!value)
         return RC_ERR(err, RC_ERR_CONFIG, "%s: no value", key);
@@ -222,57 +303,18 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
                           "problem: '%s' is not one of forced, autonomous, equilibrium", v);
         return RC_OK;
     }
-    if (IS("NTST")) {
-        o->ntst_set = 1;
-        return need_int("NTST", v, 1, 100000, &o->ntst, err);
+    int ik = int_index(key), dk = dbl_index(key), iv;
+    double dv;
+    if (ik >= 0) {
+        if (parse_int(v, &iv))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s: '%s' is not an integer", int_keys[ik].name, v);
+        return rc_cont_opts_set_int(o, key, iv, err);
     }
-    if (IS("NCOL"))
-        return need_int("NCOL", v, RC_NCOL_MIN, RC_NCOL_MAX, &o->ncol, err);
-    if (IS("M"))
-        return need_int("M", v, 1, 64, &o->mult, err);
-    if (IS("IAD"))
-        return need_int("IAD", v, 0, BIG, &o->iad, err);
-    if (IS("NMX"))
-        return need_int("NMX", v, 0, BIG, &o->nmx, err);
-    if (IS("NPR"))
-        return need_int("NPR", v, 0, BIG, &o->npr, err);
-    if (IS("ITMX"))
-        return need_int("ITMX", v, 1, 1000, &o->itmx, err);
-    if (IS("ITNW"))
-        return need_int("ITNW", v, 1, 1000, &o->itnw, err);
-    if (IS("NWTN"))
-        return need_int("NWTN", v, 1, 1000, &o->nwtn, err);
-    if (IS("NTST_MAX"))
-        return need_int("NTST_MAX", v, 1, 100000, &o->ntst_max, err);
-    if (IS("branch"))
-        return need_int("branch", v, 0, BIG, &o->branch, err);
-    if (IS("DS")) {
-        double d;
-        if (parse_double(v, &d))
-            return RC_ERR(err, RC_ERR_CONFIG, "DS: '%s' is not a number", v);
-        if (d == 0)
-            return RC_ERR(err, RC_ERR_CONFIG, "DS must not be zero (its sign sets the direction)");
-        o->ds = d;
-        return RC_OK;
+    if (dk >= 0) {
+        if (parse_double(v, &dv))
+            return RC_ERR(err, RC_ERR_CONFIG, "%s: '%s' is not a number", dbl_keys[dk].name, v);
+        return rc_cont_opts_set_double(o, key, dv, err);
     }
-    if (IS("DSMIN"))
-        return need_pos("DSMIN", v, 0, &o->dsmin, err);
-    if (IS("DSMAX"))
-        return need_pos("DSMAX", v, 0, &o->dsmax, err);
-    if (IS("EPSL"))
-        return need_pos("EPSL", v, 0, &o->epsl, err);
-    if (IS("EPSU"))
-        return need_pos("EPSU", v, 0, &o->epsu, err);
-    if (IS("EPSS"))
-        return need_pos("EPSS", v, 0, &o->epss, err);
-    if (IS("THU"))
-        return need_pos("THU", v, 1, &o->thu, err);
-    if (IS("MESH_TOL"))
-        return need_pos("MESH_TOL", v, 1, &o->mesh_tol, err);
-    if (IS("ERR_TOL"))
-        return need_pos("ERR_TOL", v, 1, &o->err_tol, err);
-    if (IS("period"))
-        return need_pos("period", v, 0, &o->period, err);
     if (IS("THL")) {
         int st = parse_parvals("THL", v, sys, 1, o->thl, &o->nthl, err);
         if (st)
@@ -336,3 +378,4 @@ size_t rc_cont_memory_estimate(const rc_cont *c)
     double bytes = 8 * ntst * per + 16e6; /* 16 MB: the program and its libraries */
     return bytes < (double)SIZE_MAX ? (size_t)bytes : SIZE_MAX;
 }
+

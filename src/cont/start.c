@@ -856,6 +856,7 @@ int rc_cont_start(rc_cont *c)
     if (c->started)
         return RC_ERR(&c->err, RC_ERR_STATE, "the run has already started");
     rc_error_clear(&c->err);
+    c->o_user = c->o;
     rc_cont_opts *o = &c->o;
     int forced = rc_system_is_forced(c->sys);
     c->kind = o->kind >= 0 ? o->kind

@@ -110,7 +110,9 @@ typedef struct ftarget {
     double *vel, *force;
     double value, sigma, weight;
     int has_sigma;
-    int r0; /* first residual */
+    int r0;     /* first residual */
+    rc_cont *c; /* response: the continuation, made at the first evaluation, reset for the
+                   next (owned) */
 } ftarget;
 
 typedef struct fstart {
@@ -219,6 +221,7 @@ void rc_fit_free(rc_fit *f)
         free(f->t[i].output);
         free(f->t[i].vel);
         free(f->t[i].force);
+        rc_cont_free(f->t[i].c);
     }
     free(f->t);
     free(f->res);
@@ -1176,42 +1179,45 @@ static int resp_cb(const rc_point *pt, void *ctx)
     return rc->t->method == METHOD_SOLVE; /* a single solve: stop after the first point */
 }
 
-static int eval_response(rc_fit *f, ftarget *t, const double *p, double *y)
+/* Target t's continuation ready for a run at p: made with the run keys and the continued
+ * parameter at the first evaluation, reset at the next ones; the parameter values, and for a
+ * continuation to `at` its STOP and the direction of DS, set for p. */
+static int response_cont(rc_fit *f, ftarget *t, const double *p)
 {
-    rc_cont *c = rc_cont_create(f->sys);
-    if (!c)
-        return RC_ERR(&f->err, RC_ERR_NOMEM, "out of memory");
-    char buf[64];
-    int st = RC_OK;
-    for (int i = 0; i < f->nrk && !st; i++)
-        st = rc_cont_set(c, f->rk_key[i], f->rk_val[i]);
-    int icp = t->ipar;
-    if (!st && icp >= 0)
-        st = rc_cont_set(c, "parameter", rc_system_par_name(f->sys, icp));
-    for (int i = 0; i < f->npar && !st; i++) {
-        double val = p[i];
-        if (i == icp && t->method == METHOD_SOLVE)
-            val = t->at;
-        snprintf(buf, sizeof buf, "%.17g", val);
-        st = rc_cont_set(c, rc_system_par_name(f->sys, i), buf);
+    int icp = t->ipar, st = RC_OK;
+    rc_cont *c = t->c;
+    if (c) {
+        st = rc_cont_reset(c);
+    } else {
+        if (!(c = t->c = rc_cont_create(f->sys)))
+            return RC_ERR(&f->err, RC_ERR_NOMEM, "out of memory");
+        for (int i = 0; i < f->nrk && !st; i++)
+            st = rc_cont_set(c, f->rk_key[i], f->rk_val[i]);
+        if (!st && icp >= 0)
+            st = rc_cont_set(c, "parameter", rc_system_par_name(f->sys, icp));
     }
+    for (int i = 0; i < f->npar && !st; i++)
+        st = rc_cont_set_par(c, i, i == icp && t->method == METHOD_SOLVE ? t->at : p[i]);
     double ds = 0.01;
     for (int i = 0; i < f->nrk; i++)
         if (!rc_strcasecmp(f->rk_key[i], "DS"))
             parse_num(f->rk_val[i], &ds);
     if (!st && t->method == METHOD_CONT && icp >= 0) {
-        snprintf(buf, sizeof buf, "%.17g", t->at);
-        st = rc_cont_set(c, "STOP", buf);
-        if (!st) {
-            snprintf(buf, sizeof buf, "%.17g", p[icp] > t->at ? -fabs(ds) : fabs(ds));
-            st = rc_cont_set(c, "DS", buf);
-        }
+        st = rc_cont_set_double(c, "STOP", t->at);
+        if (!st)
+            st = rc_cont_set_double(c, "DS", p[icp] > t->at ? -fabs(ds) : fabs(ds));
     }
-    if (st) {
-        RC_ERR(&f->err, RC_ERR_CONFIG, "target %s: %s", t->name, rc_errmsg(c));
-        rc_cont_free(c);
-        return RC_ERR_CONFIG;
-    }
+    if (st)
+        return RC_ERR(&f->err, RC_ERR_CONFIG, "target %s: %s", t->name, rc_errmsg(c));
+    return RC_OK;
+}
+
+static int eval_response(rc_fit *f, ftarget *t, const double *p, double *y)
+{
+    int st = response_cont(f, t, p), icp = t->ipar;
+    if (st)
+        return st;
+    rc_cont *c = t->c;
     resp_ctx rc = {f, c, t, 0, {0, 0}, NAN};
     t->mon[0] = t->mon[1] = -1;
     rc_cont_set_callback(c, resp_cb, &rc);
@@ -1231,7 +1237,6 @@ static int eval_response(rc_fit *f, ftarget *t, const double *p, double *y)
                    "was not found (%s)",
                    t->name, icp >= 0 ? rc_system_par_name(f->sys, icp) : "?", t->at,
                    *rc_errmsg(c) ? rc_errmsg(c) : "the branch did not reach it");
-        rc_cont_free(c);
         return RC_ERR_CONVERGENCE;
     }
     double mx = rc.v[0], mn = rc.v[1];
@@ -1245,7 +1250,6 @@ static int eval_response(rc_fit *f, ftarget *t, const double *p, double *y)
     default:
         *y = mx;
     }
-    rc_cont_free(c);
     return RC_OK;
 }
 
