@@ -86,6 +86,12 @@ static void test_duffing_fold_curve(void **state)
 {
     (void)state;
     rc_system *sys = ridecont_system();
+    /* a measure of x (the crest factor, unweighted): the fold curve's extended system carries
+     * it, with the orbit's value */
+    int ox = 0;
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_CREST, "crest(x)", "", 0, 1, &ox,
+                                           NULL, NULL),
+                     RC_OK);
     recorder r = {0};
     r.keep_sols = 1;
     assert_int_equal(run_branch(sys, duffing_keys, &r, NULL, 0), RC_DONE);
@@ -106,7 +112,12 @@ static void test_duffing_fold_curve(void **state)
     assert_int_equal(st, RC_DONE);
     /* the extended system: u and the null vector w */
     assert_int_equal(rc_system_dim(rc_cont_system(c)), 4);
+    int nmon = rc_cont_monitor_count(c);
+    assert_int_equal(nmon, 4); /* max, min, rms of the output x, crest(x) */
+    assert_string_equal(rc_cont_monitor_name(c, 3), "crest(x)");
     rc_cont_free(c);
+    assert_rel(f.p[0].mon[3], up->mon[3], 1e-9);
+    assert_true(up->mon[3] > 1.2 && up->mon[3] < 1.6);
     /* one cusp; the end at F = 0.5 is the lower fold (duffing.json 1.4386701455142763: the
      * one-parameter run gives it to 2e-12; the same discretization here, 1e-9) */
     assert_int_equal(rec_count(&f, RC_PT_LP), 1);
