@@ -212,16 +212,17 @@ int rc_monitor_status(const rc_monitor *h);
 rc_monitor *rc_monitor_create(const rc_system *sys);
 void rc_monitor_free(rc_monitor *m);
 /* Number of monitor values: per output max, min, rms (+ wrms when weighted), then the
- * system's user columns. */
+ * system's measures (rc_system_add_measure), then its user columns (rc_system_add_column). */
 int rc_monitor_count(const rc_monitor *m);
 /* The L2 norm over the first nl2 states only (default: all; a fold curve's extended system
  * reports the orbit's norm, not that of the null vector). */
 void rc_monitor_set_l2_states(rc_monitor *m, int nl2);
 /* Column name of monitor k ("max(x)"); valid while m lives. */
 const char *rc_monitor_name(const rc_monitor *m, int k);
-/* The output index monitor k reduces (-1 for a user column: rc_system_add_column). */
+/* The output index monitor k reduces (a measure's first output; -1 for a user column). */
 int rc_monitor_output(const rc_monitor *m, int k);
-/* The unit of monitor k's values ("" when none; valid while the system lives). */
+/* Unit of monitor k's column: the measure's for a system measure, the column's for a user
+ * column, else its output's ("" when none; valid while the system lives). */
 const char *rc_monitor_unit(const rc_monitor *m, int k);
 /* Computes the monitors of X. max/min come from a dense evaluation of the polynomials refined
  * by golden-section search; rms from Gauss quadrature; wrms from the DFT of the periodic
