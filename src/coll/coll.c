@@ -138,11 +138,12 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->xs = rc_calloc((size_t)N * n, sizeof(double));
         c->cy = rc_cyclic_create(N, n, nq, nq);
         c->sgn = rc_calloc((size_t)N, sizeof(int));
+        c->lgd = rc_calloc((size_t)N, sizeof(double));
         c->dqpart = rc_calloc((size_t)N * nqa * nqa, sizeof(double));
         c->rhopart = rc_calloc((size_t)N * nqa, sizeof(double));
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
         ok = c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r && c->rho && c->xs &&
-             c->cy && c->sgn && c->dqpart && c->rhopart && c->errwork;
+             c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart && c->errwork;
     } else if (ok) {
         c->Je = rc_calloc((size_t)n * n, sizeof(double));
         c->Jfull = rc_calloc((size_t)(n + nq) * (n + nq), sizeof(double));
@@ -203,6 +204,7 @@ void rc_coll_free(rc_coll *c)
     rc_cyclic_free(c->cy);
     rc_cyclic_free(c->cy_anti);
     free(c->sgn);
+    free(c->lgd);
     free(c->dqpart);
     free(c->rhopart);
     free(c->Je);
@@ -425,7 +427,7 @@ static int eval_equilibrium(rc_coll *c, const double *X, int want_jac)
     int info = rc_la_lu(nf, nf, J, nf, c->jpiv);
     if (info < 0)
         return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of the equilibrium Jacobian failed");
-    c->sign_D = rc_la_lu_det_sign(nf, J, nf, c->jpiv, NULL);
+    c->sign_D = rc_la_lu_det_sign(nf, J, nf, c->jpiv, &c->logdet_D);
     double tr = 0;
     for (int i = 0; i < n; i++)
         tr += c->Je[i + (size_t)n * i];
@@ -565,7 +567,7 @@ static int factor_interval(rc_coll *c, int j)
         return -1;
     if (info > 0)
         return 1;
-    c->sgn[j] = rc_la_lu_det_sign(sn, D, sn, piv, NULL);
+    c->sgn[j] = rc_la_lu_det_sign(sn, D, sn, piv, &c->lgd[j]);
     rc_la_lu_solve('N', sn, n + nq, D, sn, piv, W, sn);
     /* transfer matrix and parameter columns of the relation */
     double *Phi = c->Phi + (size_t)j * n * n;
@@ -648,6 +650,7 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     int nq = c->nq;
     if (want_jac) {
         c->sign_D = 1;
+        c->logdet_D = 0;
         c->trace_int = 0;
         for (int i = 0; i < nq; i++)
             for (int k = 0; k < nq; k++)
@@ -684,6 +687,7 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
         int nq2 = nq * nq;
         for (int j = 0; j < N; j++) {
             c->sign_D *= c->sgn[j];
+            c->logdet_D += c->lgd[j];
             for (int k = 0; k < nq2; k++)
                 c->cy->Dq[k] -= c->dqpart[(size_t)j * nq2 + k];
         }
@@ -714,6 +718,13 @@ int rc_coll_det_sign(const rc_coll *c)
     if (!c->have_factor)
         return 0;
     return is_orbit(c) ? c->sign_D * c->cy->sign : c->sign_D;
+}
+
+double rc_coll_det_log(const rc_coll *c)
+{
+    if (!c->have_factor)
+        return -INFINITY;
+    return is_orbit(c) ? c->logdet_D + c->cy->logabs : c->logdet_D;
 }
 
 /* J dX = -(G, C, bres) with the stored factorization and the given residual pieces. */

@@ -139,6 +139,10 @@ int rc_coll_solve_border(rc_coll *c, const double *brhs, double *dX);
 /* Sign of det of the factored Jacobian (0 when singular); comparable between evaluations with
  * the same ntst, ncol and nq. */
 int rc_coll_det_sign(const rc_coll *c);
+/* log|det| of the factored Jacobian (-inf when there is no factorization): with the sign, the
+ * determinant's value, a smooth function along a branch whose zeros are its branch points
+ * (comparable under the same conditions as the sign). */
+double rc_coll_det_log(const rc_coll *c);
 
 /* Stage values Y (length rc_coll_nstage) of X; for equilibria a copy of u. */
 void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y);

@@ -39,6 +39,7 @@ typedef struct rc_cyclic {
     int *slot_left, *slot_right;
     int root;          /* slot holding the final relation */
     int sign;          /* sign of the determinant (up to a sign fixed by N, n, nq) */
+    double logabs;     /* log|det| of the reduced system (R diagonals and the final LU) */
     double *work, *v, *rho, *fr, *rr, *tr, *x;
     int *list;
     int closure;
@@ -88,6 +89,8 @@ struct rc_coll {
     rc_cyclic *cy, *cy_anti;
     int sign_D;
     int *sgn;        /* per interval: sign of det(D_j) */
+    double *lgd;     /* per interval: log|det(D_j)| */
+    double logdet_D; /* log|det| of the Jacobian: sum of lgd and the reduced system's */
     double *dqpart;  /* per interval: its part of the border's q block */
     double *rhopart; /* per interval: its part of the border right-hand side */
     double trace_int;

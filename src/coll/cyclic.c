@@ -130,6 +130,7 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
             return 1; /* rank-deficient block column: the system is singular */
         if (r < 0)
             sg = -sg;
+        cy->logabs += log(fabs(r));
     }
     cy->sign *= sg;
     /* the new relation (bottom rows) goes to slot a */
@@ -167,6 +168,7 @@ int rc_cyclic_factor(rc_cyclic *cy, int closure)
     size_t nn = (size_t)n * n;
     cy->closure = closure;
     cy->sign = 1;
+    cy->logabs = 0;
     if (nb > 0)
         memset(cy->Cb + (size_t)N * nb * n, 0, sizeof(double) * (size_t)nb * n);
     int *list = cy->list; /* slots of the live relations, in order */
@@ -222,8 +224,10 @@ int rc_cyclic_factor(rc_cyclic *cy, int closure)
     int info = rc_la_lu(nf, nf, cy->Fm, ldf, cy->fpiv);
     if (info < 0)
         return -1;
-    int sg = rc_la_lu_det_sign(nf, cy->Fm, ldf, cy->fpiv, NULL);
+    double lf = 0;
+    int sg = rc_la_lu_det_sign(nf, cy->Fm, ldf, cy->fpiv, &lf);
     cy->sign *= sg;
+    cy->logabs += lf;
     return (info > 0 || sg == 0) ? 1 : 0;
 }
 

@@ -548,6 +548,31 @@ static double fold_mu(int n, const double *mr, const double *mi)
     return mx;
 }
 
+/* The bordered Jacobian of an autonomous orbit has the phase condition's row psi, and its
+ * determinant the factor psi . u' (the phase condition applied to the phase shift u', the
+ * direction it removes), whose sign follows the reference orbit's: the first step from a Hopf
+ * point takes the reference from the Hopf eigenvector, the next ones from the orbit, and with
+ * the opposite sign there the determinant's sign flipped one step after every Hopf point (a
+ * spurious BP). Divided out of S's determinant, the BP test no longer depends on the phase
+ * row. Uses c->Yd. */
+static void phase_factor_out(rc_cont *c, rc_state *S)
+{
+    if (c->kind != RC_PROBLEM_AUTONOMOUS)
+        return;
+    int nst = rc_coll_nstage(c->coll);
+    rc_coll_stage_derivs(c->coll, S->X, c->Yd);
+    double pf = 0;
+    for (int k = 0; k < nst; k++)
+        pf += c->wst[k] * c->Kref[k] * c->Yd[k];
+    if (!(pf != 0)) {
+        S->det_sign = 0;
+        return;
+    }
+    if (pf < 0)
+        S->det_sign = -S->det_sign;
+    S->det_log -= log(fabs(pf));
+}
+
 /* With the factorization at S->X and the borders of the last solve (arclength along `dir`, or
  * the fixed parameter at the start): tangent, multipliers, stability, test functions. */
 int rc_cont_finalize(rc_cont *c, rc_state *S)
@@ -563,6 +588,8 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         rc_cont_normalize(c, S->Xdot);
     }
     S->det_sign = rc_coll_det_sign(c->coll);
+    S->det_log = rc_coll_det_log(c->coll);
+    phase_factor_out(c, S);
     int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     if (c->kind == RC_PROBLEM_EQUILIBRIUM && c->nl2 > 0) {
         int st = rc_locus_equilibrium_eigen(c, rc_coll_equilibrium_jacobian(c->coll), S);

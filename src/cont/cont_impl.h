@@ -48,6 +48,7 @@ typedef struct rc_state {
     double *mr, *mi;
     double *tf; /* TF_NFIXED + nuzr + nstop values */
     int det_sign;
+    double det_log; /* log|det| of the bordered Jacobian: with det_sign, the BP test's value */
     int stable;
     double mu;
     int iters;

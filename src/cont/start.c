@@ -566,8 +566,11 @@ static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
     for (int i = 0; i < c->nX; i++)
         phi[i] -= a * t1[i];
     rc_cont_normalize(c, phi);
+    /* the direction whose largest component is positive; among components within 0.1 % of
+     * each other (the mirror-image states of a symmetric pitchfork, equal up to the location
+     * error) the first, so that the choice does not depend on where in EPSS the BP landed */
     for (int i = 0; i < c->nX; i++)
-        if (fabs(phi[i]) > fabs(big))
+        if (fabs(phi[i]) > fabs(big) * (1 + 1e-3))
             big = phi[i];
     if (!isfinite(big) || big == 0)
         return RC_ERR(&c->err, RC_ERR_CONVERGENCE,

@@ -118,6 +118,7 @@ static void state_copy(rc_cont *c, rc_state *d, const rc_state *s)
     memcpy(d->mi, s->mi, sizeof(double) * (size_t)c->n);
     memcpy(d->tf, s->tf, sizeof(double) * (size_t)c->ntf);
     d->det_sign = s->det_sign;
+    d->det_log = s->det_log;
     d->stable = s->stable;
     d->mu = s->mu;
     d->iters = s->iters;
@@ -166,6 +167,12 @@ static void orient_tangent(rc_cont *c, rc_state *S)
     S->tf[TF_LP] = -S->tf[TF_LP];
 }
 
+/* The continued parameter's index in X. */
+static int par_index(const rc_cont *c)
+{
+    return c->nX - rc_coll_nq(c->coll) + (c->kind == RC_PROBLEM_AUTONOMOUS);
+}
+
 static int tf_type(const rc_cont *c, int k)
 {
     switch (k) {
@@ -193,7 +200,19 @@ typedef struct bracket {
     double width;          /* |Xb - Xa| in the continuation's norm */
     int side;              /* Illinois: which end moved last (-1 b, +1 a) */
     int have;              /* the output state holds a converged point inside the bracket */
+    double ref;            /* the BP test's scale: log|det| at the bracket's first start */
 } bracket;
+
+/* Test function k's value at S for the location. The BP test is the bordered Jacobian's
+ * determinant, scaled by exp(-ref) (the determinant itself under- or overflows on fine
+ * meshes): a smooth function with a simple zero at a branch point, where its sign alone
+ * allows only bisection. */
+static double tf_value(int k, const rc_state *S, double ref)
+{
+    if (k != TF_BP)
+        return S->tf[k];
+    return S->det_sign * exp(fmin(fmax(S->det_log - ref, -700.0), 700.0));
+}
 
 static void bracket_width(rc_cont *c, bracket *b)
 {
@@ -248,7 +267,7 @@ static int probe(rc_cont *c, int k, double s, bracket *b, rc_state *L, int illin
         return 1;
     }
     orient_tangent(c, P);
-    double f = P->tf[k];
+    double f = tf_value(k, P, b->ref);
     if (!isfinite(f)) {
         RC_ERR(&c->err, RC_ERR_NAN, "the test function is not finite");
         return 1;
@@ -338,17 +357,22 @@ static int land_on_value(rc_cont *c, const rc_parval *pv, rc_state *L)
 enum { LOC_OK = 0, LOC_FAILED = 2 };
 
 /* Locates the zero of test function k between the points A and B of the step (values fa,
- * fb; their arclengths A->s, B->s bracket it) to EPSS * |DS|: Illinois regula falsi for
- * ITMX iterations (continuous test functions), then bisection for up to max(ITMX, 64)
- * halvings (the sign-only BP test, and the fallback when regula falsi stalls or meets a point
- * that does not converge); the corrector itself falls back to Newton. A zero landed on
+ * fb; their arclengths A->s, B->s bracket it) to EPSS * |DS|: Illinois regula falsi on the
+ * test function's value (tf_value; the BP test's is the scaled determinant, not the sign
+ * that detects it) for ITMX iterations, then bisection for up to max(ITMX, 64) halvings (the
+ * fallback when regula falsi stalls or meets a point that does not converge); the corrector
+ * itself falls back to Newton. A zero landed on
  * exactly is located. Returns LOC_OK with the point in L, LOC_FAILED with L the start of the
  * final bracket (A, or the last point found before the zero) and the reason on the handle,
  * or < 0 on fatal errors. */
 static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_state *B,
                      double fb, rc_state *L)
 {
-    bracket b = {A->s, fa, B->s, fb, &c->bra, &c->brb, 0, 0, 0};
+    bracket b = {A->s, fa, B->s, fb, &c->bra, &c->brb, 0, 0, 0, A->det_log};
+    if (k == TF_BP) {
+        b.fa = tf_value(k, A, b.ref);
+        b.fb = tf_value(k, B, b.ref);
+    }
     state_copy(c, b.A, A);
     state_copy(c, b.B, B);
     bracket_width(c, &b);
@@ -360,7 +384,7 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
         ftol = 1e-12 * (1 + fabs(pv->value));
     }
     int located = 0;
-    for (int pass = k == TF_BP; pass < 2 && !located; pass++) {
+    for (int pass = 0; pass < 2 && !located; pass++) {
         int itmax = pass ? (c->o.itmx > 64 ? c->o.itmx : 64) : c->o.itmx;
         double s_last = NAN;
         for (int it = 0; it < itmax; it++) {
@@ -550,7 +574,7 @@ static void note_fold_pair(rc_cont *c, char *note, size_t notelen)
     if (!(c->o.detect & (1u << RC_PT_LP)) || rc_coll_nq(c->coll) == 0)
         return;
     double dir = c->ds < 0 ? -1 : 1, ra = dir * c->cur.tf[TF_LP], rb = dir * c->nxt.tf[TF_LP];
-    int ip = c->nX - rc_coll_nq(c->coll) + (c->kind == RC_PROBLEM_AUTONOMOUS);
+    int ip = par_index(c);
     double dp = c->nxt.X[ip] - c->cur.X[ip], m = dp / fabs(c->ds);
     if (!(ra * rb > 0) || !isfinite(m))
         return;
@@ -569,6 +593,58 @@ static void note_fold_pair(rc_cont *c, char *note, size_t notelen)
              len ? "; " : "", ra, rb);
 }
 
+/* Is the sign change of test function k between the values a and b rounding? The fold test
+ * is the parameter component of the unit tangent: on a vertical branch (a family of orbits at
+ * one parameter value) it is rounding noise, 1e-17, of either sign. A fold moves the parameter
+ * by about |p'| |DS| / 2 within the step; with |p'| at most EPSS * EPSL at both ends that is
+ * a fraction EPSS of the parameter's resolution by the corrector, EPSL: no fold that the
+ * points could show. */
+static int tf_noise(const rc_cont *c, int k, double a, double b)
+{
+    return k == TF_LP && fmax(fabs(a), fabs(b)) <= c->o.epss * c->o.epsl;
+}
+
+/* A branch point where the branch is tangent to parameter = const (the asymmetric branch of
+ * a pitchfork, seen from it) zeroes both the fold test and the BP test. It is a branch point:
+ * at a fold the bordered Jacobian is regular. The two located points are one when they cannot
+ * be told apart: their parameters within the location tolerance tol = EPSS * |DS|, and their
+ * places along the branch within sqrt(EPSS) * |DS|, which is where the parameter stays within
+ * tol of a fold whose curvature the step control has kept below about 1 / |DS|. (Along the
+ * branch the BP itself is located no better: next to a branch point the location's
+ * hyperplanes meet both branches. A fold next to a distinct branch point, as tor's orbits
+ * have them, is kept.) Such an LP is dropped from L, and the BP notes the fold. */
+static void merge_fold_into_bp(rc_cont *c, located *L, int *nl)
+{
+    double tol = c->o.epss * fabs(c->ds), near = sqrt(c->o.epss) * fabs(c->ds);
+    int ip = par_index(c);
+    for (int i = 0; i < *nl; i++) {
+        if (L[i].type != RC_PT_LP)
+            continue;
+        int bp = -1;
+        for (int j = 0; j < *nl && bp < 0; j++) {
+            if (L[j].type != RC_PT_BP || !(fabs(L[i].S.X[ip] - L[j].S.X[ip]) <= tol))
+                continue;
+            for (int m = 0; m < c->nX; m++)
+                c->brd[m] = L[i].S.X[m] - L[j].S.X[m];
+            if (sqrt(fabs(rc_cont_dot(c, c->brd, c->brd))) <= near)
+                bp = j;
+        }
+        if (bp < 0)
+            continue;
+        size_t len = strlen(L[bp].note);
+        snprintf(L[bp].note + len, sizeof L[bp].note - len,
+                 "%sthe branch is tangent to %s = const here (its fold test changes sign too): "
+                 "a branch point, not a fold",
+                 len ? "; " : "", rc_system_par_name(c->sys, c->icp));
+        rc_state_free(&L[i].S);
+        for (int m = i + 1; m < *nl; m++)
+            L[m - 1] = L[m];
+        memset(&L[*nl - 1], 0, sizeof L[0]);
+        (*nl)--;
+        i--;
+    }
+}
+
 static int specials(rc_cont *c, char *note, size_t notelen)
 {
     int cap = 0, nl = 0, ret = 0;
@@ -576,7 +652,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     note_fold_pair(c, note, notelen);
     for (int k = 0; k < c->ntf && !ret; k++) {
         double a = c->cur.tf[k], b = c->nxt.tf[k];
-        if (isfinite(a) && isfinite(b) && a * b < 0)
+        if (isfinite(a) && isfinite(b) && a * b < 0 && !tf_noise(c, k, a, b))
             ret = add_special(c, k, &c->cur, a, &c->nxt, b, &L, &cap, &nl, note, notelen);
     }
     /* A user value or end point close to a fold can be crossed twice within the step over
@@ -598,6 +674,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
         }
     }
     if (!ret) {
+        merge_fold_into_bp(c, L, &nl);
         /* order along the step; an end point first among points at one place */
         for (int i = 1; i < nl; i++)
             for (int j = i; j > 0 && before(&L[j], &L[j - 1]); j--) {
