@@ -155,17 +155,18 @@ static void test_pp3_stop_after_bp(void **state)
     rc_system_free(s);
 }
 
-/* tor's symmetric orbits from the HB (its demo's constants, IAD = 0): strongly unstable
- * orbits (multipliers up to 1e3) with folds where the near-Jordan pair of multipliers is
- * resolved poorly. The folds are found as LP (AUTO: -0.584335, -0.832514, -0.787590), the one
- * branch point of orbits (AUTO -0.587029) is located, and no BP is reported where the
- * determinant's sign flips next to a fold without a second multiplier at +1 (before: BPs at
- * -0.832299 and -0.787597, written at the ends of their steps). */
+/* tor's symmetric orbits from the HB (its demo's constants): strongly unstable orbits
+ * (multipliers up to 1e3) with folds where the near-Jordan pair of multipliers is resolved
+ * poorly. The folds are found as LP (AUTO: -0.584335, -0.832514, -0.787590, -0.799899) and
+ * the branch points of orbits are located: AUTO's two (-0.587029, -0.832438) and the two next
+ * to its folds at -0.787590 and -0.799899, which AUTO does not report and mesh refinement
+ * confirms (NTST 80 and 160: -0.7875928462, -0.7998991433, two multipliers at +1). Before,
+ * the BP at -0.78759 was rejected: its multiplier pair came out 0.028 from +1 at NTST 20. */
 static void test_tor_folds_not_branch_points(void **state)
 {
     (void)state;
     rc_system *s = sys_tor();
-    const char *const kv[] = {"parameter=rn", "NTST=25",   "ITMX=8",     "ITNW=5",
+    const char *const kv[] = {"parameter=rn", "NTST=20",   "ITMX=8",     "ITNW=5",
                               "NWTN=3",       "EPSL=1e-7", "EPSU=1e-7",  "EPSS=1e-5",
                               "DS=0.001",     "DSMIN=1e-5", "DSMAX=0.01", "NMX=125",
                               "STOP=-0.9,-0.4", NULL};
@@ -175,19 +176,23 @@ static void test_tor_folds_not_branch_points(void **state)
     rec_point *hb = rec_find(&r, RC_PT_HB, 0);
     assert_non_null(hb);
     assert_true(fabs(hb->par[0] - -0.589337) < 1e-6);
-    const char *const kv2[] = {"problem=autonomous", "parameter=rn", "NTST=25",   "IAD=0",
+    const char *const kv2[] = {"problem=autonomous", "parameter=rn", "NTST=20",   "IAD=3",
                                "ITMX=8",             "ITNW=5",       "NWTN=3",    "EPSL=1e-7",
                                "EPSU=1e-7",          "EPSS=1e-5",    "DS=0.001",  "DSMIN=1e-5",
-                               "DSMAX=0.01",         "NMX=100",      NULL};
+                               "DSMAX=0.01",         "NMX=103",       NULL};
     recorder o = {0};
     assert_int_equal(run_from_restart(s, kv2, hb->sol, RC_PT_HB, NULL, &o, NULL, 0), RC_DONE);
-    static const double lp[3] = {-0.584335, -0.832514, -0.787590};
-    assert_true(rec_count(&o, RC_PT_LP) >= 3);
-    for (int k = 0; k < 3; k++)
-        assert_true(fabs(rec_find(&o, RC_PT_LP, k)->par[0] - lp[k]) < 2e-6);
-    assert_int_equal(rec_count(&o, RC_PT_BP), 1);
+    static const double lp[4] = {-0.584335, -0.832514, -0.787590, -0.799899};
+    static const double bp[4] = {-0.587029, -0.8324379313, -0.7875928462, -0.7998991433};
+    /* NTST 20 resolves the period-39 orbits of the last pair to about 2e-6 in rn */
+    static const double tol[4] = {2e-6, 2e-6, 2e-6, 5e-6};
+    assert_int_equal(rec_count(&o, RC_PT_LP), 4);
+    for (int k = 0; k < 4; k++)
+        assert_true(fabs(rec_find(&o, RC_PT_LP, k)->par[0] - lp[k]) < tol[k]);
+    assert_int_equal(rec_count(&o, RC_PT_BP), 4);
     assert_int_equal(rec_count(&o, RC_PT_BP + RC_PT_UNLOCATED), 0);
-    assert_true(fabs(rec_find(&o, RC_PT_BP, 0)->par[0] - -0.587029) < 2e-6);
+    for (int k = 0; k < 4; k++)
+        assert_true(fabs(rec_find(&o, RC_PT_BP, k)->par[0] - bp[k]) < tol[k]);
     /* the branch goes on past the folds: no reversal at a regular point, the parameter
      * moves monotonically from one fold to the next */
     double dir = 0;

@@ -450,17 +450,23 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
         return 0;
     }
     if (k == TF_BP && c->kind != RC_PROBLEM_EQUILIBRIUM && c->ifold < 0) {
-        /* the determinant's sign also flips from rounding where the collocation system of a
-         * strongly unstable orbit is ill-conditioned (next to folds above all); a branch
-         * point of orbits has a (second, for autonomous ones) multiplier at +1, and the pair
-         * at a branch point is semisimple, so it is computed accurately */
+        /* a branch point of orbits has a (second, for autonomous ones) multiplier at +1; but
+         * next to a fold of a strongly unstable orbit (tor's) that multiplier and the trivial
+         * one form a near-Jordan pair, which the monodromy matrix resolves no better than to
+         * sqrt(rounding * its condition): 1.137 at a branch point that mesh refinement
+         * confirms with 1 - 3e-6. The determinant's value decides as well: at a branch point
+         * it falls through zero (to about EPSS of its values at the step's ends once located),
+         * whereas a sign that flips from rounding leaves it of their order */
         double d = rc_floquet_dist_to(n, L->mr, L->mi, 1.0, skip);
-        if (d < 2e-2)
+        double ref = c->cur.det_log, fl = fabs(tf_value(k, L, ref));
+        double fe = fmax(fabs(tf_value(k, &c->cur, ref)), fabs(tf_value(k, &c->nxt, ref)));
+        if (d < 2e-2 || fl <= sqrt(c->o.epss) * fe)
             return 1;
         snprintf(note, len,
-                 "branch-point candidate rejected: the determinant changed sign but no %s"
+                 "branch-point candidate rejected: the determinant changed sign but did not "
+                 "fall through zero (%.2g of its value at the step's ends) and no %s"
                  "multiplier is at +1 (nearest at distance %.2g)",
-                 aut ? "nontrivial " : "", d);
+                 fl / fe, aut ? "nontrivial " : "", d);
         return 0;
     }
     if (k == TF_PD) {
