@@ -28,8 +28,9 @@ static void test_lrz_pitchfork(void **state)
     assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
     assert_int_equal(rec_count(&r, RC_PT_BP), 1);
     assert_int_equal(rec_count(&r, RC_PT_BP + RC_PT_UNLOCATED), 0);
-    /* to EPSS * |DS| = 1e-4 * 0.8 (the sign-only test is bisected to that) */
-    assert_true(fabs(rec_find(&r, RC_PT_BP, 0)->par[0] - 1.0) < 8e-5);
+    /* regula falsi on the determinant's value, linear in rho along the trivial branch:
+     * 1.00000008 (the sign alone, bisected to EPSS * |DS| = 1e-4 * 0.8, gave 0.99995117) */
+    assert_true(fabs(rec_find(&r, RC_PT_BP, 0)->par[0] - 1.0) < 1e-6);
     assert_rel(r.p[r.n - 1].par[0], 30.0, 1e-14);
     rec_free(&r);
     rc_system_free(s);

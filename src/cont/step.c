@@ -383,11 +383,10 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
         pv = i < c->o.nuzr ? &c->o.uzr[i] : &c->o.stop[i - c->o.nuzr];
         ftol = 1e-12 * (1 + fabs(pv->value));
     }
-    int located = 0;
+    int located = 0, itlong = c->o.itmx > 64 ? c->o.itmx : 64;
     for (int pass = 0; pass < 2 && !located; pass++) {
-        int itmax = pass ? (c->o.itmx > 64 ? c->o.itmx : 64) : c->o.itmx;
-        double s_last = NAN;
-        for (int it = 0; it < itmax; it++) {
+        double s_last = NAN, f_last = INFINITY;
+        for (int it = 0; it < itlong; it++) {
             double s = 0.5 * (b.sa + b.sb);
             if (!pass) {
                 double rf = (b.sa * b.fb - b.sb * b.fa) / (b.fb - b.fa);
@@ -404,7 +403,15 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
                 located = 1;
                 break;
             }
+            /* regula falsi goes on past ITMX iterations while it converges (each trial's
+             * value below 3/4 of the last one's): next to a branch point that a fold
+             * accompanies it converges slowly, and bisection from the whole bracket would
+             * meet the crossing branch (tor at NTST 25: an LP? and a BP? at ITMX = 8) */
+            double f = fabs(tf_value(k, L, b.ref));
+            if (!pass && it + 1 >= c->o.itmx && !(f <= 0.75 * f_last))
+                break;
             s_last = s;
+            f_last = f;
         }
     }
     if (!located) {
