@@ -359,10 +359,10 @@ enum { LOC_OK = 0, LOC_FAILED = 2 };
 /* Locates the zero of test function k between the points A and B of the step (values fa,
  * fb; their arclengths A->s, B->s bracket it) to EPSS * |DS|: Illinois regula falsi on the
  * test function's value (tf_value; the BP test's is the scaled determinant, not the sign
- * that detects it) for ITMX iterations, then bisection for up to max(ITMX, 64) halvings (the
- * fallback when regula falsi stalls or meets a point that does not converge); the corrector
- * itself falls back to Newton. A zero landed on
- * exactly is located. Returns LOC_OK with the point in L, LOC_FAILED with L the start of the
+ * that detects it) for ITMX iterations and on while it converges, up to max(ITMX, 64), then
+ * bisection for up to max(ITMX, 64) halvings (the fallback when regula falsi stalls or meets
+ * a point that does not converge); the corrector itself falls back to Newton. A zero landed
+ * on exactly is located. Returns LOC_OK with the point in L, LOC_FAILED with L the start of the
  * final bracket (A, or the last point found before the zero) and the reason on the handle,
  * or < 0 on fatal errors. */
 static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_state *B,
