@@ -515,6 +515,12 @@ static void test_bad_files(void **state)
     assert_int_equal(rc_flex_reduce(r), RC_ERR_ARG);
     assert_true(strstr(rc_errmsg(r), "cutoff = -3 Hz") != NULL);
     rc_flex_free(r);
+    /* a negative interface count is an argument error, not an empty interface */
+    r = rc_flex_create(fe, -1, &node2);
+    assert_non_null(r);
+    assert_int_equal(rc_flex_reduce(r), RC_ERR_ARG);
+    assert_true(strstr(rc_errmsg(r), "-1 interface nodes: the count must be >= 0") != NULL);
+    rc_flex_free(r);
     rc_flex_fe_free(fe);
 }
 
@@ -778,7 +784,7 @@ static void test_vehicle_flex_cache(void **state)
     path[strcspn(path, "\n")] = 0;
     FILE *f = fopen(path, "r+b");
     assert_non_null(f);
-    long om2 = 24 + 8 * 24 + 8 * 24 * 40;
+    long om2 = 28 + 8 * 24 + 8 * 24 * 40; /* magic, key, 3 sizes; rows; phi */
     double x[40];
     fseek(f, om2, SEEK_SET);
     assert_int_equal(fread(x, sizeof(double), 40, f), 40);

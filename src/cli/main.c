@@ -88,9 +88,11 @@ int rc_cli_apply_set(rc_cont *c, const char *arg)
     char key[256];
     snprintf(key, sizeof key, "%.*s", (int)(eq - arg), arg);
     int st = rc_cont_set(c, key, eq + 1);
-    char hint[128];
+    char hint[128], chint[200];
     if (st)
-        rc_cli_error("--set %s: %s%s", arg, rc_cont_errmsg(c),
+        rc_cli_error("--set %s: %s%s%s", arg, rc_cont_errmsg(c),
+                     rc_cli_column_hint(rc_cont_system(c), key, eq + 1, rc_cont_errmsg(c), chint,
+                                        sizeof chint),
                      rc_cli_key_hint(rc_cont_system(c), key, hint, sizeof hint));
     return st;
 }
@@ -127,14 +129,38 @@ int rc_cli_apply_run_section(rc_conf *conf, rc_cont *c)
         if (!rc_strcasecmp(kv->key, "model") || !rc_strcasecmp(kv->key, "memory_limit"))
             continue; /* consumed by rc_cli_model_key and rc_cli_run */
         int st = rc_cont_set(c, kv->key, kv->value);
-        char hint[128];
+        char hint[128], chint[200];
         if (st) {
-            rc_cli_error("%s:%d: [run]: %s%s", conf->path, kv->line, rc_cont_errmsg(c),
+            rc_cli_error("%s:%d: [run]: %s%s%s", conf->path, kv->line, rc_cont_errmsg(c),
+                         rc_cli_column_hint(rc_cont_system(c), kv->key, kv->value,
+                                            rc_cont_errmsg(c), chint, sizeof chint),
                          rc_cli_key_hint(rc_cont_system(c), kv->key, hint, sizeof hint));
             return st;
         }
     }
     return RC_OK;
+}
+
+/* What the reduction progress printed last: a line per stage and per tenth. */
+typedef struct load_progress {
+    char stage[64];
+    int tenth;
+    int tty;
+} load_progress;
+
+/* Prints the progress of a flexbody reduction on stderr: on a terminal one line updated in
+ * place, otherwise a line each time the stage or the tenth done changes. */
+static int load_progress_cb(const char *body, const char *stage, double done, void *ctx)
+{
+    load_progress *lp = ctx;
+    int tenth = (int)(done * 10 + 1e-9);
+    if (!strcmp(lp->stage, stage) && tenth == lp->tenth)
+        return 0;
+    snprintf(lp->stage, sizeof lp->stage, "%s", stage);
+    lp->tenth = tenth;
+    fprintf(stderr, "%sridecont: reducing flexbody %s: %s, %3.0f %%%s", lp->tty ? "\r" : "", body,
+            stage, 100 * done, lp->tty && done < 1 ? "\033[K" : "\n");
+    return 0;
 }
 
 rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
@@ -149,7 +175,8 @@ rc_model *rc_cli_load_model(rc_conf *conf, const char *const *sets, int nsets,
     }
     char incdir[4096];
     rc_cli_include_dir(incdir, sizeof incdir);
-    rc_model_options mopt = {incdir, 0};
+    load_progress lp = {"", -1, isatty(STDERR_FILENO)};
+    rc_model_options mopt = {.incdir = incdir, .progress = load_progress_cb, .progress_ctx = &lp};
     if (rc_cli_model_key(conf, sets, nsets, &mopt, &err)) {
         rc_cli_error("%s", err.msg);
         return NULL;

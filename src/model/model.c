@@ -15,6 +15,7 @@ static const char *const model_keys[] = {
     "body.mass", "body.dofs", "body.cg", "body.Ixx", "body.Iyy", "body.Izz", "body.Ixy",
     "body.Ixz", "body.Iyz",
     "flexbody.stiffness", "flexbody.mass", "flexbody.dofs", "flexbody.interface",
+    "flexbody.output_nodes",
     "flexbody.modes", "flexbody.cutoff", "flexbody.damping", "flexbody.max_frequency",
     "element.law", "element.from", "element.to", "element.point", "element.from_point",
     "element.to_point", "element.direction", "element.scale", "element.k", "element.preload",
@@ -130,7 +131,7 @@ rc_model *rc_model_load(rc_conf *conf, const rc_model_options *opt, char **log, 
         return m;
     }
     if (rc_vehicle_is_vehicle_file(conf)) {
-        m->veh = rc_vehicle_load(conf, opt->linear, err);
+        m->veh = rc_vehicle_load_progress(conf, opt->linear, opt->progress, opt->progress_ctx, err);
         if (!m->veh) {
             free(m);
             return NULL;
