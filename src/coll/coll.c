@@ -124,7 +124,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->fa = rc_calloc((size_t)n, sizeof(double));
     c->fb = rc_calloc((size_t)n, sizeof(double));
     c->pwork = rc_calloc((size_t)(npar ? npar : 1), sizeof(double));
-    int ok = c->Tpl && c->Tmi && c->ppl && c->pmi && c->fa && c->fb && c->pwork && c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
+    c->Jpall = rc_calloc((size_t)nst * nfa, sizeof(double));
+    int ok = c->Jpall && c->Tpl && c->Tmi && c->ppl && c->pmi && c->fa && c->fb && c->pwork && c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
              c->Y && c->Fv && c->G && c->C && c->bres && c->Jk && c->Jpk && c->ftk && c->qs;
     if (ok && orbit) {
         c->D = rc_calloc((size_t)N * sn * sn, sizeof(double));
@@ -190,6 +191,7 @@ void rc_coll_free(rc_coll *c)
     free(c->fa);
     free(c->fb);
     free(c->pwork);
+    free(c->Jpall);
     free(c->D);
     free(c->piv);
     free(c->W);
@@ -443,35 +445,38 @@ static int eval_equilibrium(rc_coll *c, const double *X, int want_jac)
  * ------------------------------------------------------------------------------------------- */
 
 /* Without analytic df/dp: the columns of the free parameters by central differences, the
- * ones that change the forcing period as the total derivative d/dp f(T(p) tau, u, p). */
-static int combined_dp(rc_coll *c, double tau, const double *y)
+ * ones that change the forcing period as the total derivative d/dp f(T(p) tau, u, p), at every
+ * stage (c->Y) into c->Jpall. The stages are swept once per perturbed parameter set: a model
+ * that caches what it derives from the parameters (the vehicle) then derives it 2 nfree times
+ * per Jacobian, not 2 nfree times per stage. */
+static int combined_dp(rc_coll *c)
 {
-    int n = c->n;
+    int n = c->n, s = c->s, nst = rc_coll_nstage(c);
     memcpy(c->pwork, c->par, sizeof(double) * (size_t)c->npar);
     for (int p = 0; p < c->nfree; p++) {
         int ip = c->ifree[p];
-        double *col = c->Jpk + (size_t)n * p;
-        double ta = tau, tb = tau;
-        if (c->Tp[p] != 0) {
-            ta *= c->Tpl[p];
-            tb *= c->Tmi[p];
-        } else {
-            ta *= c->T;
-            tb *= c->T;
+        double Ta = c->Tp[p] != 0 ? c->Tpl[p] : c->T, Tb = c->Tp[p] != 0 ? c->Tmi[p] : c->T;
+        double *col = c->Jpall + (size_t)nst * p, inv = 1.0 / (c->ppl[p] - c->pmi[p]);
+        for (int side = 0; side < 2; side++) {
+            c->pwork[ip] = side ? c->pmi[p] : c->ppl[p];
+            for (int j = 0; j < c->ntst; j++) {
+                double h = c->mesh[j + 1] - c->mesh[j];
+                for (int k = 0; k < s; k++) {
+                    double tau = c->mesh[j] + c->g.c[k] * h;
+                    size_t at = ((size_t)j * s + k) * n;
+                    int st = rc_system_eval(c->sys, c->sw, (side ? Tb : Ta) * tau, c->Y + at,
+                                            c->pwork, c->fa, NULL, 0, NULL, NULL, NULL, &c->err);
+                    if (st) {
+                        c->pwork[ip] = c->par[ip];
+                        return st;
+                    }
+                    /* the same operations as (fa - fb) * inv */
+                    for (int i = 0; i < n; i++)
+                        col[at + i] = side ? (col[at + i] - c->fa[i]) * inv : c->fa[i];
+                }
+            }
         }
-        c->pwork[ip] = c->ppl[p];
-        int st = rc_system_eval(c->sys, c->sw, ta, y, c->pwork, c->fa, NULL, 0, NULL, NULL, NULL,
-                                &c->err);
-        c->pwork[ip] = c->pmi[p];
-        if (!st)
-            st = rc_system_eval(c->sys, c->sw, tb, y, c->pwork, c->fb, NULL, 0, NULL, NULL, NULL,
-                                &c->err);
         c->pwork[ip] = c->par[ip];
-        if (st)
-            return st;
-        double inv = 1.0 / (c->ppl[p] - c->pmi[p]);
-        for (int i = 0; i < n; i++)
-            col[i] = (c->fa[i] - c->fb[i]) * inv;
     }
     return 0;
 }
@@ -494,8 +499,6 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
                                 comb ? 0 : nfree, c->ifree, want_jac && !comb ? c->Jpk : NULL,
                                 want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
         if (st)
-            return st;
-        if (comb && (st = combined_dp(c, tau, y)))
             return st;
         for (int i = 0; i < n; i++)
             Gj[(size_t)k * n + i] = K[(size_t)k * n + i] - T * f[i];
@@ -527,9 +530,12 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
         for (int p = 0; p < nfree; p++) {
             double *col = W + (size_t)sn * (n + off + p) + (size_t)k * n;
             double Tp = aut ? 0 : c->Tp[p];
+            const double *jp = comb ? c->Jpall + (size_t)rc_coll_nstage(c) * p +
+                                          ((size_t)j * s + k) * n
+                                    : c->Jpk + (size_t)n * p;
             for (int i = 0; i < n; i++) {
-                /* Jpk holds df/dp, or with comb the total d/dp f(T(p) tau, u, p) */
-                double v = T * c->Jpk[i + (size_t)n * p];
+                /* df/dp, or with comb the total d/dp f(T(p) tau, u, p) */
+                double v = T * jp[i];
                 if (Tp != 0)
                     v += Tp * f[i] + (comb ? 0 : T * c->ftk[i] * tau * Tp);
                 col[i] = -v;
@@ -645,6 +651,8 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     c->combined = c->kind == RC_PROBLEM_FORCED && c->nfree > 0 &&
                   !(rc_system_derivs(c->sys) & RC_DERIV_DFDP);
     rc_coll_stage_values(c, X, c->Y);
+    if (want_jac && c->combined && (st = combined_dp(c)))
+        return st;
     int nq = c->nq;
     if (want_jac) {
         c->sign_D = 1;

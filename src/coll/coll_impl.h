@@ -75,6 +75,10 @@ struct rc_coll {
      * between the two) */
     double *Tpl, *Tmi, *ppl, *pmi, *fa, *fb, *pwork;
     int combined;
+    /* with `combined`: the total derivatives at every stage, nst x nfree (one pass over the
+     * stages per perturbed parameter set, so that a model that prepares per parameter set,
+     * as the vehicle does, prepares 2 nfree times per evaluation instead of at every stage) */
+    double *Jpall;
     double *Y, *Fv, *G, *C, *bres;
     double resnorm;
     /* factorization */
