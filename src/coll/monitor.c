@@ -125,39 +125,83 @@ static int output_at(rc_monitor *m, const rc_sol *s, double tau, int out, double
     return 0;
 }
 
-/* Golden-section refinement of an extremum of output `out` bracketed by [a, b] (sign = +1 for
- * a maximum, -1 for a minimum), starting from the sampled best value. */
-static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double sign,
-                  double *best)
+/* Refinement of an extremum of output `out` bracketed by [a, b] (sign = +1 for a maximum, -1
+ * for a minimum) from the best sample, at x0 inside the bracket with value f0: Brent's method
+ * (R. P. Brent, Algorithms for Minimization without Derivatives, Prentice-Hall, 1973, ch. 5),
+ * parabolic steps through the three best points while they shrink the bracket fast enough,
+ * golden sections otherwise. On a smooth output the parabola converges superlinearly (6-10
+ * evaluations where golden sections alone took 34 for the same 1e-9 in tau); at a kink (a
+ * stop's corner) it falls back to golden sections. *best becomes the best value seen when that
+ * beats it. Returns 0 or the output evaluation's status. */
+static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double x0,
+                  double f0, double sign, double *best)
 {
-    const double gr = 0.6180339887498949;
-    double x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1, f2;
-    int st;
-    if ((st = output_at(m, s, x1, out, &f1)) || (st = output_at(m, s, x2, out, &f2)))
-        return st;
-    f1 *= sign;
-    f2 *= sign;
-    /* the extremum's value converges quadratically in the bracket: 1e-9 of tau is plenty */
-    for (int it = 0; it < 60 && b - a > 1e-9; it++) {
-        if (f1 > f2) {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - gr * (b - a);
-            if ((st = output_at(m, s, x1, out, &f1)))
-                return st;
-            f1 *= sign;
+    const double cgold = 0.3819660112501051; /* (3 - sqrt 5) / 2 */
+    const double tol = 2.5e-10;              /* in tau: the final bracket is within 1e-9 */
+    /* minimize g = -sign f: x the best point, w the second best, v the previous w */
+    double x = x0, w = x0, v = x0, gx = -sign * f0, gw = gx, gv = gx;
+    double d = 0, e = 0;
+    for (int it = 0; it < 100; it++) {
+        double mid = 0.5 * (a + b);
+        if (fabs(x - mid) <= 2 * tol - 0.5 * (b - a))
+            break;
+        int parabolic = 0;
+        if (fabs(e) > tol) {
+            double r = (x - w) * (gx - gv), q = (x - v) * (gx - gw);
+            double p = (x - v) * q - (x - w) * r;
+            q = 2 * (q - r);
+            if (q > 0)
+                p = -p;
+            else
+                q = -q;
+            double eprev = e;
+            e = d;
+            /* accepted when inside the bracket and less than half the step before last */
+            if (fabs(p) < fabs(0.5 * q * eprev) && p > q * (a - x) && p < q * (b - x)) {
+                d = p / q;
+                parabolic = 1;
+                double u = x + d;
+                if (u - a < 2 * tol || b - u < 2 * tol)
+                    d = x < mid ? tol : -tol;
+            }
+        }
+        if (!parabolic) {
+            e = x < mid ? b - x : a - x;
+            d = cgold * e;
+        }
+        double u = fabs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol), fu;
+        int st = output_at(m, s, u, out, &fu);
+        if (st)
+            return st;
+        double gu = -sign * fu;
+        if (gu <= gx) {
+            if (u >= x)
+                a = x;
+            else
+                b = x;
+            v = w;
+            gv = gw;
+            w = x;
+            gw = gx;
+            x = u;
+            gx = gu;
         } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + gr * (b - a);
-            if ((st = output_at(m, s, x2, out, &f2)))
-                return st;
-            f2 *= sign;
+            if (u < x)
+                a = u;
+            else
+                b = u;
+            if (gu <= gw || w == x) {
+                v = w;
+                gv = gw;
+                w = u;
+                gw = gu;
+            } else if (gu <= gv || v == x || v == w) {
+                v = u;
+                gv = gu;
+            }
         }
     }
-    double f = fmax(f1, f2) * sign;
+    double f = -sign * gx;
     if (sign * f > sign * *best)
         *best = f;
     return 0;
@@ -264,7 +308,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         double v = ys[best];
         double a = best > 0 ? taus[best - 1] : taus[nseed - 1] - 1;
         double b = best + 1 < nseed ? taus[best + 1] : 1 + taus[0];
-        if ((st = refine(m, s, o, a, b, sign, &v)))
+        if ((st = refine(m, s, o, a, b, taus[best], v, sign, &v)))
             return st;
         values[k] = v;
     }
