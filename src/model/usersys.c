@@ -191,6 +191,83 @@ static int compile_step(char *const argv[], const char *source, const char *cc, 
     return RC_OK;
 }
 
+/* The path of the dependency manifest of source (the output of its last cc -M) in the cache:
+ * named by the compiler, its include directory, the working directory and the source's name,
+ * the things that decide which files the name and its includes resolve to. Returns RC_OK, or
+ * RC_ERR_IO in err when the working directory is unknown. */
+static int dep_manifest_path(char *path, size_t len, const char *dir, const char *stem,
+                             const char *cc, const char *incdir, const char *source,
+                             rc_error *err)
+{
+    char cwd[4096];
+    if (!getcwd(cwd, sizeof cwd))
+        return RC_ERR(err, RC_ERR_IO, "cannot read the working directory: %s", strerror(errno));
+    uint64_t k = 1469598103934665603ull;
+    k = fnv1a(k, cc, strlen(cc) + 1);
+    k = fnv1a(k, incdir, strlen(incdir) + 1);
+    k = fnv1a(k, cwd, strlen(cwd) + 1);
+    k = fnv1a(k, source, strlen(source) + 1);
+    snprintf(path, len, "%s/%s-%016llx.deps", dir, stem, (unsigned long long)k);
+    return RC_OK;
+}
+
+/* The recorded dependency list at path into *rule (malloc'ed), or *rule = NULL when none is
+ * recorded. Returns RC_OK, or an error in err for a list that is not the user's alone (as for
+ * a compiled object) or cannot be read. */
+static int read_manifest(const char *path, char **rule, rc_error *err)
+{
+    *rule = NULL;
+    struct stat sb;
+    if (lstat(path, &sb) != 0)
+        return RC_OK;
+    int fd = rc_model_cache_open(path, "the dependency list", err);
+    if (fd < 0)
+        return RC_ERR_IO;
+    char fdpath[64];
+    snprintf(fdpath, sizeof fdpath, "/proc/self/fd/%d", fd);
+    *rule = slurp(fdpath, NULL);
+    close(fd);
+    return *rule ? RC_OK : RC_ERR(err, RC_ERR_IO, "cannot read the dependency list %s", path);
+}
+
+/* The cached object's path for the dependency list `rule`: a hash of the compiler, its include
+ * directory and the names and current contents of the files the list names. */
+static void object_path(char *so, size_t len, const char *dir, const char *stem, const char *cc,
+                        const char *incdir, const char *rule)
+{
+    uint64_t h = 1469598103934665603ull;
+    h = fnv1a(h, cc, strlen(cc) + 1);
+    h = fnv1a(h, incdir, strlen(incdir) + 1);
+    h = hash_rule(h, rule);
+    snprintf(so, len, "%s/%s-%016llx.so", dir, stem, (unsigned long long)h);
+}
+
+/* Runs cc -M on source and records its output as the manifest at dmf (mode 0600, replaced
+ * atomically). Returns the list (malloc'ed), or NULL with the reason in err (and *log). */
+static char *list_dependencies(const char *dir, const char *stem, const char *cc,
+                               const char *inc, const char *source, const char *dmf,
+                               char **log, rc_error *err)
+{
+    char tmp[4500];
+    snprintf(tmp, sizeof tmp, "%s/%s.%ld.d", dir, stem, (long)getpid());
+    char *deps_argv[] = {(char *)cc, "-std=c11", "-D_DEFAULT_SOURCE", "-O2", "-fPIC",
+                         (char *)inc, "-M", "-MF", tmp, (char *)source, NULL};
+    if (compile_step(deps_argv, source, cc, log, err)) {
+        unlink(tmp);
+        return NULL;
+    }
+    char *rule = slurp(tmp, NULL);
+    if (!rule) {
+        unlink(tmp);
+        RC_ERR(err, RC_ERR_IO, "cannot read the dependency list of %s", source);
+        return NULL;
+    }
+    /* a list that cannot be recorded costs the next run another cc -M, nothing else */
+    if (chmod(tmp, 0600) || rename(tmp, dmf))
+        unlink(tmp);
+    return rule;
+}
+
 rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, rc_error *err)
 {
     if (log)
@@ -221,26 +298,26 @@ rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, 
     snprintf(stem, sizeof stem, "%.*s", (int)strcspn(base, "."), base);
     snprintf(inc, sizeof inc, "-I%s", incdir);
     /* the key: the compiler, its include directory, the source and every file it includes
-     * (the compiler's own dependency list), so an edited header is a new object */
-    snprintf(tmp, sizeof tmp, "%s/%s.%ld.d", dir, stem, (long)getpid());
-    char *deps_argv[] = {(char *)cc, "-std=c11", "-D_DEFAULT_SOURCE", "-O2", "-fPIC", inc,
-                         "-M", "-MF", tmp, (char *)source, NULL};
-    if (compile_step(deps_argv, source, cc, log, err)) {
-        unlink(tmp);
+     * (the compiler's own dependency list), so an edited header is a new object. The list of
+     * the last run is reused: while the files it names are unchanged the includes are the
+     * same, and an object for them exists; when one changed (no object for the new contents)
+     * the compiler lists the includes again, which may now be others. */
+    char dmf[4500];
+    char *rule = NULL;
+    if (dep_manifest_path(dmf, sizeof dmf, dir, stem, cc, incdir, source, err) ||
+        read_manifest(dmf, &rule, err))
         return NULL;
-    }
-    char *rule = slurp(tmp, NULL);
-    unlink(tmp);
-    if (!rule) {
-        RC_ERR(err, RC_ERR_IO, "cannot read the dependency list of %s", source);
+    int fresh = !rule;
+    if (fresh && !(rule = list_dependencies(dir, stem, cc, inc, source, dmf, log, err)))
         return NULL;
-    }
-    uint64_t h = 1469598103934665603ull;
-    h = fnv1a(h, cc, strlen(cc) + 1);
-    h = fnv1a(h, incdir, strlen(incdir) + 1);
-    h = hash_rule(h, rule);
+    object_path(so, sizeof so, dir, stem, cc, incdir, rule);
     free(rule);
-    snprintf(so, sizeof so, "%s/%s-%016llx.so", dir, stem, (unsigned long long)h);
+    if (!fresh && lstat(so, &stt) != 0) {
+        if (!(rule = list_dependencies(dir, stem, cc, inc, source, dmf, log, err)))
+            return NULL;
+        object_path(so, sizeof so, dir, stem, cc, incdir, rule);
+        free(rule);
+    }
     if (lstat(so, &stt) != 0) {
         snprintf(tmp, sizeof tmp, "%s.%ld.tmp", so, (long)getpid());
         char *argv[] = {(char *)cc, "-std=c11", "-D_DEFAULT_SOURCE", "-O2", "-fPIC",

@@ -149,6 +149,25 @@ RIDECONT_CACHE="$C" expect_exit "header: edited" 0 "" "$RC" run "$TMP/hdr/duffin
 a=$(l2 "$TMP/h1/b.duffing") b=$(l2 "$TMP/h2/b.duffing")
 [ -n "$a" ] && [ "$a" != "$b" ] && ok "edited header recompiled (L2 $a -> $b)" ||
     notok "edited header recompiled" "L2 $a and $b"
+# the dependency list of the last run is reused (no cc -M while nothing changed); when a
+# header changes its includes are listed again: a header it now includes is part of the key
+echo '#include "scale2.h"' > "$TMP/hdr/scale.h"
+echo '#define FORCE_SCALE 3.0' > "$TMP/hdr/scale2.h"
+RIDECONT_CACHE="$C" expect_exit "header: includes a new header" 0 "" "$RC" run "$TMP/hdr/duffing.ini" --out "$TMP/h4" --quiet --set STOP=0.2,0.3
+echo '#define FORCE_SCALE 4.0' > "$TMP/hdr/scale2.h"
+RIDECONT_CACHE="$C" expect_exit "header: the new header edited" 0 "" "$RC" run "$TMP/hdr/duffing.ini" --out "$TMP/h5" --quiet --set STOP=0.2,0.3
+c=$(l2 "$TMP/h4/b.duffing") d=$(l2 "$TMP/h5/b.duffing")
+[ -n "$c" ] && [ "$c" != "$b" ] && [ "$c" != "$d" ] && ok "a newly included header is in the key (L2 $b -> $c -> $d)" ||
+    notok "a newly included header is in the key" "L2 $b, $c and $d"
+n1=$(ls "$C"/duffing-*.so | wc -l)
+RIDECONT_CACHE="$C" expect_exit "header: unchanged rerun" 0 "" "$RC" run "$TMP/hdr/duffing.ini" --out "$TMP/h6" --quiet --set STOP=0.2,0.3
+[ "$(ls "$C"/duffing-*.so | wc -l)" = "$n1" ] && [ "$(l2 "$TMP/h6/b.duffing")" = "$d" ] &&
+    ok "unchanged sources: the cached object is used" || notok "unchanged sources reuse" "$(ls "$C")"
+mf=$(ls "$C"/duffing-*.deps | head -1)
+chmod g+w "$mf"
+RIDECONT_CACHE="$C" expect_exit "dependency list writable by others refused" 1 "dependency list .* is writable by other users" \
+    "$RC" run "$TMP/hdr/duffing.ini" --out "$TMP/h3" --quiet --set STOP=0.2,0.3 --force
+chmod g-w "$mf"
 mode=$(stat -c %a "$C")
 [ "$mode" = 700 ] && ok "cache directory created with mode 700" || notok "cache directory mode 700" "$mode"
 expect_exit "no cache directory without HOME" 2 "set RIDECONT_CACHE, XDG_CACHE_HOME or HOME" \
