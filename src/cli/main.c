@@ -278,8 +278,12 @@ int main(int argc, char **argv)
 {
     /* OpenMP threads that spin between the parallel condensations take the core the serial
      * work needs (measured: 1.4-3 s instead of 0.6 s for bus-full on a loaded 2-core machine).
-     * libgomp reads its wait policy before main, so set it and start again, once. */
-    if (!getenv("OMP_WAIT_POLICY") && !getenv("RIDECONT_NO_REEXEC")) {
+     * libgomp reads its wait policy before main, so set it and start again, once. With
+     * OMP_NUM_THREADS=1 there are no workers to spin, and the second start (the dynamic linking
+     * of every library again, 10-20 ms) is skipped. */
+    const char *omp_threads = getenv("OMP_NUM_THREADS");
+    int one_thread = omp_threads && !strcmp(omp_threads, "1");
+    if (!one_thread && !getenv("OMP_WAIT_POLICY") && !getenv("RIDECONT_NO_REEXEC")) {
         setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
         setenv("RIDECONT_NO_REEXEC", "1", 1);
         execv("/proc/self/exe", argv);
