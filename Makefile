@@ -91,6 +91,9 @@ $(BUILD)/libridecont.so: $(LIB_OBJ)
 	$(CC) -shared -Wl,-soname,libridecont.so.$(SOVER) $(LDFLAGS) -o $@ $^ $(LIBS)
 
 $(BUILD)/cli/family_mpi.o: RC_CFLAGS += $(MPI_CFLAGS)
+# the small dense kernels (LU, solves, the condensation's loops): -O3 vectorizes their
+# element-wise loops, which -O2 leaves scalar; no reassociation, so the results are the same
+$(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
 
 $(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a
 	@mkdir -p $(BINDIR)

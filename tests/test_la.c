@@ -76,6 +76,47 @@ static void test_small_and_large_paths(void **state)
     }
 }
 
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+
+/* rc_la_lu's own elimination (orders up to 32) against LAPACK's dgetrf on the same matrices:
+ * the same pivots, the same factors to rounding, the same first zero pivot of a singular
+ * matrix, and above 32 the LAPACK path itself. Not diagonally dominant, so rows are swapped. */
+static void test_small_lu_against_dgetrf(void **state)
+{
+    (void)state;
+    unsigned seed = 11;
+    const int sizes[] = {1, 2, 3, 8, 13, 16, 31, 32, 33, 56};
+    for (size_t t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {
+        int n = sizes[t], lda = n + 3, info = 0;
+        double *A = malloc(sizeof(double) * lda * n), *R = malloc(sizeof(double) * lda * n);
+        int *piv = malloc(sizeof(int) * n), *rpiv = malloc(sizeof(int) * n);
+        for (int sing = 0; sing < 2; sing++) {
+            for (int i = 0; i < lda * n; i++)
+                A[i] = frand(&seed);
+            /* singular: column 1 (column 0 for n = 1) zero, so that its pivot is exactly 0 and
+             * the elimination must go on past it */
+            if (sing)
+                for (int i = 0; i < n; i++)
+                    A[i + lda * (n > 1)] = 0;
+            memcpy(R, A, sizeof(double) * lda * n);
+            int st = rc_la_lu(n, n, A, lda, piv);
+            dgetrf_(&n, &n, R, &lda, rpiv, &info);
+            assert_int_equal(st, info);
+            if (sing)
+                assert_true(st > 0);
+            for (int i = 0; i < n; i++)
+                assert_int_equal(piv[i], rpiv[i]);
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++)
+                    assert_true(fabs(A[i + lda * j] - R[i + lda * j]) <= 1e-12 * (1 + fabs(R[i + lda * j])));
+        }
+        free(A);
+        free(R);
+        free(piv);
+        free(rpiv);
+    }
+}
+
 /* eigenvalues of a product of p factors with a known spectrum: A_k = S D_k S^-1 with block
  * diagonal D_k (rotations and scalings), so the product has eigenvalues prod r_k e^{i sum a_k} */
 static void test_periodic_eigenvalues(void **state)
@@ -270,6 +311,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_small_and_large_paths),
+        cmocka_unit_test(test_small_lu_against_dgetrf),
         cmocka_unit_test(test_periodic_eigenvalues),
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),

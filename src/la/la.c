@@ -3,6 +3,7 @@
 #include "la.h"
 
 #include <cblas.h>
+#include <float.h>
 #include <fftw3.h>
 #include <pthread.h>
 #include <math.h>
@@ -149,11 +150,66 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
                 B, ldb);
 }
 
+/* Below this order a square LU is the plain right-looking elimination: OpenBLAS's dgetrf
+ * spends more on its per-column calls (idamax, dgemv, dswap, dscal) than on the arithmetic of
+ * the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8). */
+#define RC_LA_SMALL_LU 32
+
+/* dgetf2's algorithm on a square matrix: pivot the first entry of largest modulus, swap whole
+ * rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same contract as
+ * dgetrf (1-based ipiv; info = first zero pivot, the elimination goes on past it). */
+static int lu_small(int n, double *A, int lda, int *ipiv)
+{
+    int info = 0;
+    for (int k = 0; k < n; k++) {
+        double *ck = A + (size_t)lda * k;
+        int p = k;
+        double amax = fabs(ck[k]);
+        for (int i = k + 1; i < n; i++)
+            if (fabs(ck[i]) > amax) {
+                amax = fabs(ck[i]);
+                p = i;
+            }
+        ipiv[k] = p + 1;
+        if (ck[p] == 0) {
+            if (!info)
+                info = k + 1;
+            continue;
+        }
+        if (p != k)
+            for (int j = 0; j < n; j++) {
+                double *cj = A + (size_t)lda * j, t = cj[k];
+                cj[k] = cj[p];
+                cj[p] = t;
+            }
+        double piv = ck[k];
+        if (fabs(piv) >= DBL_MIN) {
+            double r = 1.0 / piv;
+            for (int i = k + 1; i < n; i++)
+                ck[i] *= r;
+        } else {
+            for (int i = k + 1; i < n; i++)
+                ck[i] /= piv;
+        }
+        for (int j = k + 1; j < n; j++) {
+            double *restrict cj = A + (size_t)lda * j;
+            const double *restrict l = ck;
+            double a = cj[k];
+            if (a != 0)
+                for (int i = k + 1; i < n; i++)
+                    cj[i] -= l[i] * a;
+        }
+    }
+    return info;
+}
+
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
 {
     int info = 0;
     if (m <= 0 || n <= 0)
         return 0;
+    if (m == n && n <= RC_LA_SMALL_LU)
+        return lu_small(n, A, lda, ipiv);
     dgetrf_(&m, &n, A, &lda, ipiv, &info);
     return info;
 }
