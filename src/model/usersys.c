@@ -30,6 +30,8 @@ static uint64_t fnv1a(uint64_t h, const void *data, size_t len)
     return h;
 }
 
+/* The contents of path (malloc'ed, NUL-terminated: the dependency lists are parsed as strings)
+ * and their length in *len (may be NULL); NULL when it cannot be read. */
 static char *slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
@@ -51,6 +53,8 @@ static char *slurp(const char *path, size_t *len)
         }
     }
     fclose(f);
+    if (buf)
+        buf[n] = '\0'; /* n < cap after the loop */
     if (len)
         *len = n;
     return buf;

@@ -163,6 +163,18 @@ n1=$(ls "$C"/duffing-*.so | wc -l)
 RIDECONT_CACHE="$C" expect_exit "header: unchanged rerun" 0 "" "$RC" run "$TMP/hdr/duffing.ini" --out "$TMP/h6" --quiet --set STOP=0.2,0.3
 [ "$(ls "$C"/duffing-*.so | wc -l)" = "$n1" ] && [ "$(l2 "$TMP/h6/b.duffing")" = "$d" ] &&
     ok "unchanged sources: the cached object is used" || notok "unchanged sources reuse" "$(ls "$C")"
+# the dependency list is read as a string: under valgrind the key's computation reads no byte
+# past the list (it did, uninitialised memory after the file's bytes, when the list was not
+# NUL-terminated)
+if command -v valgrind >/dev/null 2>&1; then
+    RIDECONT_CACHE="$C" OMP_NUM_THREADS=1 valgrind --error-exitcode=9 "$RC" run "$TMP/hdr/duffing.ini" \
+        --out "$TMP/hv" --quiet --set STOP=0.2,0.21 >"$TMP/vg.log" 2>&1
+    vg=$?
+    [ $vg -eq 0 ] && ! grep -q "hash_rule\|slurp" "$TMP/vg.log" && ok "the cache key reads only the list (valgrind)" ||
+        notok "the cache key reads only the list (valgrind)" "exit $vg; $(grep -m3 -A2 'uninitialised\|Invalid' "$TMP/vg.log")"
+else
+    echo "ok the cache key reads only the list # skip: no valgrind"
+fi
 mf=$(ls "$C"/duffing-*.deps | head -1)
 chmod g+w "$mf"
 RIDECONT_CACHE="$C" expect_exit "dependency list writable by others refused" 1 "dependency list .* is writable by other users" \
