@@ -166,7 +166,9 @@ RIDECONT_CACHE="$C" expect_exit "header: unchanged rerun" 0 "" "$RC" run "$TMP/h
 # the dependency list is read as a string: under valgrind the key's computation reads no byte
 # past the list (it did, uninitialised memory after the file's bytes, when the list was not
 # NUL-terminated)
-if command -v valgrind >/dev/null 2>&1; then
+if grep -qa __asan_init "$RC"; then
+    echo "ok the cache key reads only the list # skip: an AddressSanitizer build (no valgrind)"
+elif command -v valgrind >/dev/null 2>&1; then
     RIDECONT_CACHE="$C" OMP_NUM_THREADS=1 valgrind --error-exitcode=9 "$RC" run "$TMP/hdr/duffing.ini" \
         --out "$TMP/hv" --quiet --set STOP=0.2,0.21 >"$TMP/vg.log" 2>&1
     vg=$?
