@@ -129,9 +129,9 @@ static int output_at(rc_monitor *m, const rc_sol *s, double tau, int out, double
  * for a minimum) from the best sample, at x0 inside the bracket with value f0: Brent's method
  * (R. P. Brent, Algorithms for Minimization without Derivatives, Prentice-Hall, 1973, ch. 5),
  * parabolic steps through the three best points while they shrink the bracket fast enough,
- * golden sections otherwise. On a smooth output the parabola converges superlinearly (6-10
- * evaluations where golden sections alone took 34 for the same 1e-9 in tau); at a kink (a
- * stop's corner) it falls back to golden sections. *best becomes the best value seen when that
+ * golden sections otherwise. On a smooth output the parabola converges superlinearly (13
+ * evaluations on average on the quarter car's branch where golden sections alone took 34 for
+ * the same 1e-9 in tau); at a kink (a stop's corner) it falls back to golden sections. *best becomes the best value seen when that
  * beats it. Returns 0 or the output evaluation's status. */
 static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double x0,
                   double f0, double sign, double *best)
