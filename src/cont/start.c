@@ -534,9 +534,6 @@ out:
 static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
 {
     int st;
-    if (c->kind == RC_PROBLEM_AUTONOMOUS)
-        return RC_ERR(&c->err, RC_ERR_CONFIG,
-                      "branch switching at a BP is for forced orbits and equilibria");
     if (!t)
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "switching at a branch point needs the old branch's direction, which this "
@@ -556,7 +553,9 @@ static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
     rc_cont_normalize(c, t1);
     if (!(rc_cont_dot(c, t1, t1) > 0))
         return RC_ERR(&c->err, RC_ERR_CONFIG, "the stored branch direction is zero");
-    rc_cont_border_arclength(c, X, t1, 0.0);
+    /* autonomous orbits: the phase condition against the BP orbit removes the shift along
+     * the orbit from the null space, which leaves t1 and the new branch's direction */
+    start_borders(c, X, t1);
     if ((st = rc_coll_eval(c->coll, X, 1)) || (st = rc_coll_solve_random(c->coll, phi))) {
         rc_error_copy(&c->err, (const rc_error *)c->coll);
         rc_error_prefix(&c->err, "branch switching at a BP: ");
@@ -729,8 +728,7 @@ int rc_cont_first_point(rc_cont *c)
         c->cur.iters = 0;
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
     }
-    if (r && r->kind == c->kind && c->kind != RC_PROBLEM_AUTONOMOUS &&
-        c->restart_type == RC_PT_BP && (sw == 0 || sw == 4)) {
+    if (r && r->kind == c->kind && c->restart_type == RC_PT_BP && (sw == 0 || sw == 4)) {
         if ((st = bp_start(c, r, c->restart_tan)))
             return st;
         switch_tests(c);
@@ -741,7 +739,7 @@ int rc_cont_first_point(rc_cont *c)
     if (sw >= 2) {
         static const char *const what[] = {"", "", "hopf", "pd", "bp"};
         static const char *const from[] = {"", "", "an HB point of an equilibrium branch",
-                                           "a PD point", "a BP point (forced orbits, equilibria)"};
+                                           "a PD point", "a BP point"};
         return RC_ERR(&c->err, RC_ERR_CONFIG, "switch = %s needs a restart from %s", what[sw],
                       from[sw]);
     }
