@@ -296,6 +296,40 @@ static inline rc_system *sys_forced_pitchfork(double p0)
     return s;
 }
 
+/* ---- symmetric forced Duffing x'' + c x' + x + x^3 = F cos(w t), p = (w, F, c): invariant
+ * under (x, t) -> (-x, t + pi / w), its symmetric orbits lose the symmetry at pitchforks ---- */
+static int duffsym_rhs(double t, const double *u, const double *p, double *f, double *J,
+                       double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    f[0] = u[1];
+    f[1] = -p[2] * u[1] - u[0] - u[0] * u[0] * u[0] + p[1] * cos(p[0] * t);
+    if (J) {
+        J[0] = 0;
+        J[1] = -1 - 3 * u[0] * u[0];
+        J[2] = 1;
+        J[3] = -p[2];
+    }
+    return 0;
+}
+static int duffsym_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[0];
+    return 0;
+}
+static inline rc_system *sys_duffing_sym(double w, double F, double c)
+{
+    rc_system *s = rc_system_create(2, 3);
+    rc_system_set_rhs(s, duffsym_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "w", w);
+    rc_system_set_par(s, 1, "F", F);
+    rc_system_set_par(s, 2, "c", c);
+    rc_system_set_forcing_period(s, duffsym_period);
+    return s;
+}
+
 /* ---- AUTO-07p demos (equations and constants from the demos' .f90 and c. files of
  * E. J. Doedel et al., AUTO-07p: continuation and bifurcation software for ordinary
  * differential equations, Concordia University, 2007; reference values from its test log

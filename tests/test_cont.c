@@ -203,6 +203,76 @@ static void test_tor_folds_not_branch_points(void **state)
     rc_system_free(s);
 }
 
+/* The largest and smallest x of an orbit (interpolant at 1000 points). */
+static void orbit_range(const rc_sol *q, double *xmax, double *xmin)
+{
+    double u[8];
+    *xmax = -HUGE_VAL;
+    *xmin = HUGE_VAL;
+    for (int i = 0; i < 1000; i++) {
+        rc_sol_eval(q, i / 1000.0, u, NULL);
+        *xmax = fmax(*xmax, u[0]);
+        *xmin = fmin(*xmin, u[0]);
+    }
+}
+
+/* Switching at tor's branch point of orbits (AUTO's third run, ISW = -1): the branch that
+ * bifurcates there has its torus point at rn = -0.591650 and its period doubling at -0.614955
+ * (AUTO, test/hyper.all; to 1e-6), and its orbits have lost the symmetry u -> -u of the
+ * branch from the Hopf point: max x + min x is 0 on the old branch, not on the new one, with
+ * opposite signs in the two directions (mirror images). Before, a BP of autonomous orbits
+ * was refused with switch = bp and restarted the same branch with switch = auto. */
+static void test_tor_switch_at_bp_of_orbits(void **state)
+{
+    (void)state;
+    rc_system *s = sys_tor();
+    const char *const kv[] = {"parameter=rn", "NTST=25",   "ITMX=8",     "ITNW=5",
+                              "NWTN=3",       "EPSL=1e-7", "EPSU=1e-7",  "EPSS=1e-5",
+                              "DS=0.001",     "DSMIN=1e-5", "DSMAX=0.01", "NMX=125",
+                              "STOP=-0.9,-0.4", NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    const char *const kv2[] = {"problem=autonomous", "parameter=rn", "NTST=25",   "IAD=0",
+                               "ITMX=8",             "ITNW=5",       "NWTN=3",    "EPSL=1e-7",
+                               "EPSU=1e-7",          "EPSS=1e-5",    "DS=0.001",  "DSMIN=1e-5",
+                               "DSMAX=0.01",         "NMX=40",       NULL};
+    recorder o = {0};
+    o.keep_sols = 1;
+    assert_int_equal(run_from_restart(s, kv2, rec_find(&r, RC_PT_HB, 0)->sol, RC_PT_HB, NULL,
+                                      &o, NULL, 0),
+                     RC_DONE);
+    rec_point *bp = rec_find(&o, RC_PT_BP, 0);
+    assert_non_null(bp);
+    double hi, lo;
+    orbit_range(bp->sol, &hi, &lo);
+    assert_true(fabs(hi + lo) < 1e-6 * hi);
+    double side[2] = {0, 0};
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kv3[] = {"problem=autonomous", "parameter=rn", "ITMX=8",   "ITNW=5",
+                                   "NWTN=3",  "EPSL=1e-7", "EPSU=1e-7", "EPSS=1e-5",
+                                   dir ? "DS=-0.001" : "DS=0.001", "DSMIN=1e-5",
+                                   "DSMAX=0.01", "NMX=25", NULL};
+        recorder q = {0};
+        q.keep_sols = 1;
+        assert_int_equal(run_from_restart(s, kv3, bp->sol, RC_PT_BP, bp->tan, &q, NULL, 0),
+                         RC_DONE);
+        rec_point *tr = rec_find(&q, RC_PT_TR, 0), *pd = rec_find(&q, RC_PT_PD, 0);
+        assert_non_null(tr);
+        assert_non_null(pd);
+        assert_true(fabs(tr->par[0] - -0.591650) < 1e-6);
+        assert_true(fabs(pd->par[0] - -0.614955) < 1e-6);
+        orbit_range(pd->sol, &hi, &lo);
+        side[dir] = hi + lo;
+        assert_true(fabs(side[dir]) > 1e-2);
+        rec_free(&q);
+    }
+    assert_true(side[0] * side[1] < 0);
+    rec_free(&o);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* plp's orbits from its first HB (c.plp.ps, IAD = 0): a planar autonomous system, where an
  * orbit has one multiplier besides the trivial one, so no branch point of orbits; the fold
  * (AUTO 2.75969) and the STOP at rh = 4 (AUTO's L2 norm there 79.2438). */
@@ -458,6 +528,7 @@ int main(void)
         cmocka_unit_test(test_pp2_branch_point),
         cmocka_unit_test(test_pp3_stop_after_bp),
         cmocka_unit_test(test_tor_folds_not_branch_points),
+        cmocka_unit_test(test_tor_switch_at_bp_of_orbits),
         cmocka_unit_test(test_plp_planar_orbits),
         cmocka_unit_test(test_two_folds_in_one_step),
         cmocka_unit_test_setup_teardown(test_unlocated_branch_point, setup, teardown),

@@ -564,6 +564,91 @@ static void test_bp_switch_forced(void **state)
     rc_system_free(s);
 }
 
+/* One period of x'' + c x' + x + x^3 = F cos(w t) from u0 at t = 0 by the classical Runge-Kutta
+ * method (nstep steps), independent of the collocation: u(T) into u. */
+static void duffsym_rk4(const double *p, const double *u0, int nstep, double *u)
+{
+    double h = 2 * M_PI / p[0] / nstep, k[4][2], y[2];
+    u[0] = u0[0];
+    u[1] = u0[1];
+    for (int i = 0; i < nstep; i++) {
+        double t = i * h;
+        for (int s = 0; s < 4; s++) {
+            double a = s == 0 ? 0 : (s == 3 ? 1 : 0.5);
+            for (int m = 0; m < 2; m++)
+                y[m] = u[m] + (s ? a * h * k[s - 1][m] : 0);
+            duffsym_rhs(t + a * h, y, p, k[s], NULL, NULL, NULL);
+        }
+        for (int m = 0; m < 2; m++)
+            u[m] += h / 6 * (k[0][m] + 2 * k[1][m] + 2 * k[2][m] + k[3][m]);
+    }
+}
+
+/* The mean of x over the orbit (trapezoidal rule on 2000 points of the interpolant). */
+static double orbit_mean(const rc_sol *q)
+{
+    double acc = 0, u[2];
+    for (int i = 0; i < 2000; i++) {
+        rc_sol_eval(q, i / 2000.0, u, NULL);
+        acc += u[0] / 2000;
+    }
+    return acc;
+}
+
+/* Symmetry-breaking pitchfork of forced orbits: x'' + 0.1 x' + x + x^3 = 3 cos(w t). Below the
+ * primary resonance the symmetric orbits (x(t + T/2) = -x(t), mean 0) lose their symmetry at
+ * a BP near w = 0.473 (a multiplier through +1 whose mode has even harmonics). Switching there
+ * follows the asymmetric orbits: their mean is nonzero, of opposite signs in the two
+ * directions (DS > 0 and DS < 0 give mirror images), and each is a solution of the ODE: one
+ * period integrated by RK4 from its initial point returns to it to 1e-8. */
+static void test_bp_switch_forced_duffing(void **state)
+{
+    (void)state;
+    rc_system *s = sys_duffing_sym(0.2, 3.0, 0.1);
+    const char *const kv[] = {"parameter=w", "STOP=0.2,0.55", "DSMAX=0.05", "NTST=60", NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    rec_point *bp = rec_find(&r, RC_PT_BP, 0);
+    assert_non_null(bp);
+    assert_non_null(bp->tan);
+    /* the symmetric orbit: mean 0 up to the discretization (1.1e-9 measured) */
+    assert_true(fabs(orbit_mean(bp->sol)) < 1e-8);
+    double mean_sign[2] = {0, 0};
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kv2[] = {"parameter=w", "STOP=0.2,0.55", "DSMAX=0.01", "NTST=60",
+                                   "NMX=40", dir ? "DS=-0.01" : "DS=0.01", NULL};
+        recorder o = {0};
+        o.keep_sols = 2;
+        assert_int_equal(switch_at_bp(s, bp, kv2, &o), RC_DONE);
+        assert_true(o.n > 20);
+        int checked = 0;
+        for (int i = 5; i < o.n; i++) {
+            const rc_sol *q = o.p[i].sol;
+            double mean = orbit_mean(q), u0[2], uT[2];
+            /* away from the BP the orbit is asymmetric, on one side for the whole branch */
+            assert_true(fabs(mean) > 1e-3);
+            if (mean_sign[dir] == 0)
+                mean_sign[dir] = mean > 0 ? 1 : -1;
+            assert_true(mean * mean_sign[dir] > 0);
+            rc_sol_eval(q, 0.0, u0, NULL);
+            duffsym_rk4(o.p[i].par, u0, 20000, uT);
+            assert_true(fabs(uT[0] - u0[0]) < 1e-8 && fabs(uT[1] - u0[1]) < 1e-8);
+            checked++;
+        }
+        if (dir == 0)
+            print_message("BP at w = %.9f; switched branch: %d points, last w = %.6f, mean "
+                          "%.6f\n",
+                          bp->par[0], o.n, o.p[o.n - 1].par[0], orbit_mean(o.p[o.n - 1].sol));
+        assert_true(checked > 15);
+        rec_free(&o);
+    }
+    /* the two halves of the new branch are mirror images */
+    assert_true(mean_sign[0] * mean_sign[1] < 0);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* Restarting from a labelled point reproduces the branch (here: the second fold). */
 static void test_restart_reproduces(void **state)
 {
@@ -979,6 +1064,7 @@ int main(void)
         cmocka_unit_test(test_duffing_fold_curve),
         cmocka_unit_test(test_bp_switch_equilibrium),
         cmocka_unit_test(test_bp_switch_forced),
+        cmocka_unit_test(test_bp_switch_forced_duffing),
         cmocka_unit_test(test_restart_reproduces),
         cmocka_unit_test(test_two_continuations),
         cmocka_unit_test(test_adaptive_ntst),
