@@ -216,6 +216,37 @@ static void orbit_range(const rc_sol *q, double *xmax, double *xmin)
     }
 }
 
+/* Switching at the period doubling of tor's asymmetric orbits (rn = -0.614955): the new
+ * branch starts from the PD orbit traversed twice (period 2 T_PD) and leaves it: its orbits
+ * are no longer T/2-periodic, x(tau + 1/2) - x(tau) grows from 0 as the branch moves away.
+ * Before, a PD of autonomous orbits restarted the same branch (period T_PD). */
+static void check_tor_pd_switch(const rc_system *s, const rec_point *pd)
+{
+    const char *const kv[] = {"problem=autonomous", "parameter=rn", "ITMX=8",    "ITNW=5",
+                              "NWTN=3",             "EPSL=1e-7",    "EPSU=1e-7", "EPSS=1e-5",
+                              "DS=-0.001",          "DSMIN=1e-5",   "DSMAX=0.01", "NMX=15",
+                              NULL};
+    recorder q = {0};
+    q.keep_sols = 2;
+    assert_int_equal(run_from_restart(s, kv, pd->sol, RC_PT_PD, NULL, &q, NULL, 0), RC_DONE);
+    assert_true(q.n > 10);
+    assert_rel(q.p[0].period, 2 * pd->period, 1e-12);
+    double last = 0;
+    for (int i = 1; i < q.n; i++) {
+        double u1[8], u2[8], d = 0;
+        for (int k = 0; k < 500; k++) {
+            rc_sol_eval(q.p[i].sol, k / 1000.0, u1, NULL);
+            rc_sol_eval(q.p[i].sol, k / 1000.0 + 0.5, u2, NULL);
+            d = fmax(d, fabs(u1[0] - u2[0]));
+        }
+        assert_true(d > last); /* the doubled orbit separates from the old one */
+        last = d;
+        assert_rel(q.p[i].period, 2 * pd->period, 0.05);
+    }
+    assert_true(last > 1e-2);
+    rec_free(&q);
+}
+
 /* Switching at tor's branch point of orbits (AUTO's third run, ISW = -1): the branch that
  * bifurcates there has its torus point at rn = -0.591650 and its period doubling at -0.614955
  * (AUTO, test/hyper.all; to 1e-6), and its orbits have lost the symmetry u -> -u of the
@@ -265,6 +296,8 @@ static void test_tor_switch_at_bp_of_orbits(void **state)
         orbit_range(pd->sol, &hi, &lo);
         side[dir] = hi + lo;
         assert_true(fabs(side[dir]) > 1e-2);
+        if (dir == 0)
+            check_tor_pd_switch(s, pd);
         rec_free(&q);
     }
     assert_true(side[0] * side[1] < 0);

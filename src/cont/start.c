@@ -445,11 +445,15 @@ out:
     return st;
 }
 
-/* The doubled-period branch from a period-doubling point: the old orbit traversed twice, with
- * the antiperiodic Floquet mode (multiplier -1) as the direction. */
+/* The doubled-period branch from a period-doubling point of a forced or an autonomous orbit:
+ * the old orbit traversed twice (M doubled for forced orbits, the period doubled for
+ * autonomous ones), with the antiperiodic Floquet mode (multiplier -1) as the direction; the
+ * mode has no period or parameter component, and the phase condition of an autonomous orbit
+ * keeps the doubled orbit's phase. */
 static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
 {
-    int n = c->n, st, N = r->ntst, m = r->ncol;
+    int n = c->n, st, N = r->ntst, m = r->ncol, kind = r->kind;
+    int aut = kind == RC_PROBLEM_AUTONOMOUS, mult2 = aut ? 1 : 2 * r->mult;
     rc_sol *sx = NULL, *sm = NULL, *s2 = NULL, *d2 = NULL;
     if ((st = rc_cont_engine(c, N, m, r->mult)) || (st = restart_mesh(c, r)))
         return st;
@@ -462,8 +466,8 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
         return RC_ERR(&c->err, RC_ERR_ARG, "period-doubling switch supports up to 64 states");
     if ((st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), mr, mi)))
         return rc_error_copy(&c->err, (const rc_error *)c->flq);
-    sx = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, N, m);
-    sm = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, N, m);
+    sx = rc_sol_create(kind, n, c->npar, N, m);
+    sm = rc_sol_create(kind, n, c->npar, N, m);
     if (!sx || !sm) {
         st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
         goto out;
@@ -476,8 +480,8 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
         ntst2 = 2 * N;
         ncol2 = m;
     }
-    s2 = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, 2 * N, m);
-    d2 = rc_sol_create(RC_PROBLEM_FORCED, n, c->npar, 2 * N, m);
+    s2 = rc_sol_create(kind, n, c->npar, 2 * N, m);
+    d2 = rc_sol_create(kind, n, c->npar, 2 * N, m);
     if (!s2 || !d2) {
         st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
         goto out;
@@ -500,10 +504,10 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
         d2->u[(size_t)2 * rows * n + k] = sm->u[k];
     }
     memcpy(s2->par, sx->par, sizeof(double) * (size_t)c->npar);
-    s2->mult = 2 * r->mult;
+    s2->mult = mult2;
     s2->period = 2 * sx->period;
     /* the doubled orbit's mesh: the old one twice, resampled when NTST is given otherwise */
-    if ((st = rc_cont_engine(c, ntst2, ncol2, 2 * r->mult)) || (st = restart_mesh(c, s2)))
+    if ((st = rc_cont_engine(c, ntst2, ncol2, mult2)) || (st = restart_mesh(c, s2)))
         goto out;
     rc_coll_from_sol(c->coll, s2, c->cur.X);
     rc_coll_vec_from_sol(c->coll, d2, c->cur.Xdot);
@@ -515,7 +519,7 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
         c->cur.mi[i] = cimag(q);
     }
     rc_floquet_sort(n, c->cur.mr, c->cur.mi, 1);
-    c->cur.mu = rc_floquet_max_modulus(n, c->cur.mr, c->cur.mi, 0);
+    c->cur.mu = rc_floquet_max_modulus(n, c->cur.mr, c->cur.mi, aut);
     c->cur.stable = c->cur.mu < 1;
 out:
     rc_sol_free(sx);
@@ -715,7 +719,7 @@ int rc_cont_first_point(rc_cont *c)
         c->cur.iters = 0;
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a Hopf point");
     }
-    if (r && c->kind == RC_PROBLEM_FORCED && r->kind == RC_PROBLEM_FORCED &&
+    if (r && c->kind != RC_PROBLEM_EQUILIBRIUM && r->kind == c->kind &&
         ((c->restart_type == RC_PT_PD && sw == 0) || sw == 3)) {
         /* the doubled orbit needs twice the stored intervals; a given NTST is used (with
          * MESH_TOL as the lower bound) */
