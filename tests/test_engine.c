@@ -614,10 +614,18 @@ static void test_bp_switch_forced_duffing(void **state)
     assert_non_null(bp->tan);
     /* the symmetric orbit: mean 0 up to the discretization (1.1e-9 measured) */
     assert_true(fabs(orbit_mean(bp->sol)) < 1e-8);
+    /* the stored direction is the old branch's: symmetric, its mean a fraction of the step's
+     * error (1e-3 of its size measured). Before, the BP's tangent was the singular solve at
+     * the BP, which leant to the new branch (mean 0.1 of its size), and the switch followed
+     * the old branch back */
+    double dmax = 0;
+    for (int k = 0; k < rc_sol_rows(bp->tan); k++)
+        dmax = fmax(dmax, fabs(bp->tan->u[2 * k]));
+    assert_true(fabs(orbit_mean(bp->tan)) < 0.01 * dmax);
     double mean_sign[2] = {0, 0};
     for (int dir = 0; dir < 2; dir++) {
-        const char *const kv2[] = {"parameter=w", "STOP=0.2,0.55", "DSMAX=0.01", "NTST=60",
-                                   "NMX=40", dir ? "DS=-0.01" : "DS=0.01", NULL};
+        const char *const kv2[] = {"parameter=w", "STOP=0.2,0.55", "DSMAX=0.01", "NMX=40",
+                                   dir ? "DS=-0.01" : "DS=0.01", NULL};
         recorder o = {0};
         o.keep_sols = 2;
         assert_int_equal(switch_at_bp(s, bp, kv2, &o), RC_DONE);

@@ -36,8 +36,10 @@ int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
     int st = c->report_sol ? rc_sol_copy_into(c->sol, c->report_sol)
                            : rc_coll_to_sol(c->coll, S->X, c->sol);
     c->report_sol = NULL;
+    /* at a BP the tangent solve is singular and its result leans to the other branch: the
+     * step's direction is the old branch's, which a switch there needs (start.c, bp_start) */
     if (!st)
-        st = rc_coll_tangent_to_sol(c->coll, S->Xdot, c->tan);
+        st = rc_coll_tangent_to_sol(c->coll, type == RC_PT_BP ? c->dira : S->Xdot, c->tan);
     if (st)
         return rc_error_copy(&c->err, (const rc_error *)c->coll);
     st = rc_monitor_eval_sol(c->mon, c->sol, c->monv, &c->l2);
