@@ -330,6 +330,33 @@ static inline rc_system *sys_duffing_sym(double w, double F, double c)
     return s;
 }
 
+/* ---- pitchfork cascade u1' = u1 (p - u1^2), u2' = u2 (p - 1 - u2^2): the equilibria are
+ * u1 in {0, +-sqrt(p)} times u2 in {0, +-sqrt(p - 1)}; the origin has pitchforks at p = 0
+ * (u1) and p = 1 (u2), and u1 = +-sqrt(p), u2 = 0 a pitchfork at p = 1 (u2) ---- */
+static int cascade_rhs(double t, const double *u, const double *p, double *f, double *J,
+                       double *Jp, void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    f[0] = u[0] * (p[0] - u[0] * u[0]);
+    f[1] = u[1] * (p[0] - 1 - u[1] * u[1]);
+    if (J) {
+        J[0] = p[0] - 3 * u[0] * u[0];
+        J[1] = 0;
+        J[2] = 0;
+        J[3] = p[0] - 1 - 3 * u[1] * u[1];
+    }
+    return 0;
+}
+static inline rc_system *sys_cascade(double p0)
+{
+    rc_system *s = rc_system_create(2, 1);
+    rc_system_set_rhs(s, cascade_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "p", p0);
+    return s;
+}
+
 /* ---- AUTO-07p demos (equations and constants from the demos' .f90 and c. files of
  * E. J. Doedel et al., AUTO-07p: continuation and bifurcation software for ordinary
  * differential equations, Concordia University, 2007; reference values from its test log

@@ -15,7 +15,7 @@
 
 
 typedef struct special {
-    int lab, type, pt;
+    int lab, type, pt, br;
     double par, par2, l2, mu; /* par2: the free parameter of a fold curve */
     int stable;
 } special;
@@ -38,6 +38,9 @@ typedef struct run_ctx {
     int signal_at;   /* RIDECONT_TEST_SIGNAL: raise SIGTERM/SIGINT at this point (0: never) */
     int signal_test; /* which one */
     int stop_label;  /* the label the interrupted run ended with (0: none) */
+    int nbr;         /* branches run (branches = all: more than one) */
+    int nbr_failed;  /* of those, branches after the first that failed or ended at MX */
+    int sub_status;  /* the status of the last branch after the first that failed */
 } run_ctx;
 
 /* SIGINT or SIGTERM received (its number; 0: none). A signal handler gets no context, so this
@@ -200,6 +203,7 @@ static int on_point(const rc_point *pt, void *ctx)
         s->lab = rc_output_label(r->out, p->label);
         s->type = p->type;
         s->pt = p->pt;
+        s->br = p->br;
         s->par = pv;
         s->par2 = rc_cont_fold_parameter(r->c) >= 0 ? p->par[rc_cont_fold_parameter(r->c)] : NAN;
         s->l2 = p->l2;
@@ -372,19 +376,76 @@ static void summary(run_ctx *r)
     if (r->out)
         printf("  files: %s %s %s\n", rc_output_path(r->out, 'b'), rc_output_path(r->out, 's'),
                rc_output_path(r->out, 'd'));
-    printf("  %4s %-3s%6s %16s", "LAB", "TY", "PT", pn);
+    if (r->nbr > 1)
+        printf("  %d branches (branches = all)\n", r->nbr);
+    printf("  %s%4s %-3s%6s %16s", r->nbr > 1 ? "  BR" : "", "LAB", "TY", "PT", pn);
     if (ifold >= 0)
         printf(" %16s", fn);
     printf(" %14s %8s %12s\n", "L2", "STAB", "MU");
     for (int i = 0; i < r->nsp; i++) {
         const special *s = &r->sp[i];
-        printf("  %4d %-3s%6d %16.9g", s->lab, rc_point_type_str(s->type), s->pt, s->par);
+        if (r->nbr > 1)
+            printf("  %4d", s->br);
+        printf("%s%4d %-3s%6d %16.9g", r->nbr > 1 ? "" : "  ", s->lab,
+               rc_point_type_str(s->type), s->pt, s->par);
         if (ifold >= 0)
             printf(" %16.9g", s->par2);
         printf(" %14.6g %8s %12.6g\n", s->l2, s->stable ? "stable" : "unstable", s->mu);
     }
     if (r->mx)
         printf("  the branch ended at an MX point: %s\n", r->mxreason);
+}
+
+/* Runs one branch b into r's files (the tree's branches share them: their branch numbers
+ * and labels go on). Returns rc_cont_step's last status. */
+static int run_one_branch(run_ctx *r, rc_cont *b)
+{
+    r->c = b;
+    r->mx = 0;
+    int st = stop_signal ? RC_STOPPED : rc_cont_start(b);
+    while (st == RC_OK)
+        st = rc_cont_step(b); /* after a signal, on_point stops at the next point */
+    r->nbr++;
+    return st;
+}
+
+/* Runs c and then (branches = all) every branch the tree hands out. A later branch that
+ * cannot start or ends at MX is reported with where it comes from and counted; the others
+ * are still run. Returns the first branch's status, or RC_STOPPED when a signal or a write
+ * failure stopped any branch, or the tree's error. */
+static int run_branches(run_ctx *r, rc_cont *c, rc_tree *tree)
+{
+    int st = run_one_branch(r, c), mx = r->mx;
+    char mxreason[sizeof r->mxreason];
+    snprintf(mxreason, sizeof mxreason, "%s", r->mxreason);
+    rc_cont *b;
+    while (st != RC_STOPPED && !r->failed && (b = rc_tree_next(tree))) {
+        int br = 0, from_br = 0, type = 0;
+        double at = 0;
+        rc_tree_origin(tree, &br, &from_br, &type, &at);
+        int sb = run_one_branch(r, b);
+        if (sb == RC_STOPPED) {
+            st = sb;
+            break;
+        }
+        if (sb < 0 || r->mx) {
+            clear_progress(r);
+            rc_cli_error("branch %d (from the %s at %s = %.9g of branch %d)%s: %s", br,
+                         rc_point_type_str(type), rc_system_par_name(r->sys, rc_cont_parameter(c)),
+                         at, from_br, r->mx ? " ended at an MX point" : "",
+                         r->mx ? r->mxreason : rc_cont_errmsg(b));
+            r->nbr_failed++;
+            r->sub_status = r->mx ? RC_ENDED_MX : sb;
+        }
+    }
+    r->c = c;
+    r->mx = mx; /* the first branch's MX decides the exit status with it */
+    snprintf(r->mxreason, sizeof r->mxreason, "%s", mxreason);
+    if (rc_tree_status(tree) < 0) {
+        RC_ERR(&r->err, rc_tree_status(tree), "%s", rc_tree_errmsg(tree));
+        r->failed = 1;
+    }
+    return st;
 }
 
 static int run_command(int argc, char **argv, const char **sets);
@@ -483,6 +544,7 @@ static int run_command(int argc, char **argv, const char **sets)
     rc_cont *c = rc_cont_create(sys);
     run_ctx *r = rc_calloc(1, sizeof *r);
     rc_sol *rsol = NULL, *rtan = NULL;
+    rc_tree *tree = NULL;
     if (!c || !r) {
         rc_cli_error("out of memory");
         code = RC_EXIT_FAIL;
@@ -552,11 +614,14 @@ static int run_command(int argc, char **argv, const char **sets)
             len += (size_t)snprintf(r->note + len, sizeof r->note - len, " %s", argv[i]);
     }
     rc_cont_set_callback(c, on_point, r);
+    if (!(tree = rc_tree_create(c))) {
+        rc_cli_error("out of memory");
+        code = RC_EXIT_FAIL;
+        goto out;
+    }
     struct sigaction old_actions[2];
     catch_signals(old_actions);
-    int st = stop_signal ? RC_STOPPED : rc_cont_start(c);
-    while (st == RC_OK)
-        st = rc_cont_step(c); /* after a signal, on_point stops at the next point */
+    int st = run_branches(r, c, tree);
     restore_signals(old_actions);
     if (stop_signal && st == RC_STOPPED && !r->failed) {
         code = interrupted(r);
@@ -586,8 +651,14 @@ static int run_command(int argc, char **argv, const char **sets)
             rc_cli_error("what to try: %s", rc_cli_mx_hint(r->mxreason));
             code = RC_EXIT_MX;
         }
+        if (!code && r->nbr_failed) {
+            rc_cli_error("%d of the %d branches failed or ended at MX (above)", r->nbr_failed,
+                         r->nbr);
+            code = r->sub_status == RC_ENDED_MX ? RC_EXIT_MX : rc_cli_exit_for(r->sub_status);
+        }
     }
 out:
+    rc_tree_free(tree);
     rc_output_close(r ? r->out : NULL);
     if (r)
         free(r->sp);

@@ -14,7 +14,7 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    "corrector", "free",  "fold",     "ERR_TOL", NULL};
+    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
@@ -51,6 +51,7 @@ void rc_cont_opts_default(rc_cont_opts *o)
     o->ntst_max = 1000;
     o->err_tol = 1e-3;
     o->branch = 1;
+    o->branch_depth = 2;
 }
 
 static char *trim(char *s)
@@ -246,6 +247,15 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
         return need_int("NTST_MAX", v, 1, 100000, &o->ntst_max, err);
     if (IS("branch"))
         return need_int("branch", v, 0, BIG, &o->branch, err);
+    if (IS("branch_depth"))
+        return need_int("branch_depth", v, 1, 1000, &o->branch_depth, err);
+    if (IS("branches")) { /* tree.c follows them */
+        if (!rc_strcasecmp(v, "one") || !rc_strcasecmp(v, "all")) {
+            o->branches_all = !rc_strcasecmp(v, "all");
+            return RC_OK;
+        }
+        return RC_ERR(err, RC_ERR_CONFIG, "branches: '%s' is not one or all", v);
+    }
     if (IS("DS")) {
         double d;
         if (parse_double(v, &d))
