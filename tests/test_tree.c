@@ -1,4 +1,4 @@
-/* Automatic branch switching (rc_tree, run keys branches = all and branch_depth) on equilibrium
+/* Automatic branch switching (rc_cont_tree, run keys branches = all, branch_depth) on equilibrium
  * problems whose branches are known in closed form: a pitchfork cascade (nine branches through
  * three branch points, two generations) and a transcritical crossing (the new branch in both
  * directions); the depth limit; a tree without branches = all. */
@@ -36,15 +36,15 @@ static int tree_rec_cb(const rc_point *p, void *ctx)
 
 /* Runs the tree rooted at a continuation of s with the keys kv; returns the number of
  * branches, every one of which must end normally (RC_DONE). */
-static int run_tree(const rc_system *s, const char *const *kv, tree_rec *r)
+static int run_tree(const rc_system *s, const char *const *kv, tree_rec *r, int *npoints)
 {
     rc_cont *c = rc_cont_create(s);
     set_keys(c, kv);
     rc_cont_set_callback(c, tree_rec_cb, r);
-    rc_tree *t = rc_tree_create(c);
+    rc_cont_tree *t = rc_cont_tree_create(c);
     assert_non_null(t);
     int nbr = 0;
-    for (rc_cont *b = c; b; b = rc_tree_next(t)) {
+    for (rc_cont *b = c; b; b = rc_cont_tree_next(t)) {
         int st = rc_cont_start(b);
         while (st == RC_OK)
             st = rc_cont_step(b);
@@ -53,8 +53,10 @@ static int run_tree(const rc_system *s, const char *const *kv, tree_rec *r)
         assert_int_equal(st, RC_DONE);
         nbr++;
     }
-    assert_int_equal(rc_tree_status(t), RC_OK);
-    rc_tree_free(t);
+    assert_int_equal(rc_cont_tree_status(t), RC_OK);
+    if (npoints)
+        *npoints = rc_cont_tree_switching_points(t);
+    rc_cont_tree_free(t);
     rc_cont_free(c);
     return nbr;
 }
@@ -82,10 +84,10 @@ static void test_tree_pitchfork_cascade(void **state)
 {
     (void)state;
     rc_system *s = sys_cascade(-0.5);
-    const char *const kv[] = {"parameter=p", "STOP=-0.5,2", "DSMAX=0.05", "EPSS=1e-9",
+    const char *const kv[] = {"parameter=p",  "STOP=-0.5,2",    "DSMAX=0.05", "EPSS=1e-9",
                               "branches=all", "branch_depth=2", NULL};
     tree_rec r = {0};
-    assert_int_equal(run_tree(s, kv, &r), 9);
+    assert_int_equal(run_tree(s, kv, &r, NULL), 9);
     int seen[9] = {0}, nbp[10] = {0};
     double first[10], last[10];
     int cls[10];
@@ -130,10 +132,10 @@ static void test_tree_pitchfork_cascade(void **state)
     }
     free(r.pt);
     /* depth 1: the origin and the four branches of its BPs */
-    const char *const kv1[] = {"parameter=p", "STOP=-0.5,2", "DSMAX=0.05", "EPSS=1e-9",
+    const char *const kv1[] = {"parameter=p",  "STOP=-0.5,2",    "DSMAX=0.05", "EPSS=1e-9",
                                "branches=all", "branch_depth=1", NULL};
     tree_rec r1 = {0};
-    assert_int_equal(run_tree(s, kv1, &r1), 5);
+    assert_int_equal(run_tree(s, kv1, &r1, NULL), 5);
     free(r1.pt);
     rc_system_free(s);
 }
@@ -145,10 +147,10 @@ static void test_tree_both_directions(void **state)
 {
     (void)state;
     rc_system *s = sys_transcritical(-1.0);
-    const char *const kv[] = {"parameter=p", "STOP=-1,1", "DSMAX=0.1", "EPSS=1e-10",
-                              "branches=all", NULL};
+    const char *const kv[] = {"parameter=p", "STOP=-1,1",    "DSMAX=0.1",
+                              "EPSS=1e-10",  "branches=all", NULL};
     tree_rec r = {0};
-    assert_int_equal(run_tree(s, kv, &r), 3);
+    assert_int_equal(run_tree(s, kv, &r, NULL), 3);
     double last[4] = {0, 0, 0, 0};
     for (int i = 0; i < r.n; i++) {
         const tree_pt *q = &r.pt[i];
@@ -162,7 +164,7 @@ static void test_tree_both_directions(void **state)
     free(r.pt);
     const char *const kv0[] = {"parameter=p", "STOP=-1,1", "DSMAX=0.1", "EPSS=1e-10", NULL};
     tree_rec r0 = {0};
-    assert_int_equal(run_tree(s, kv0, &r0), 1);
+    assert_int_equal(run_tree(s, kv0, &r0, NULL), 1);
     free(r0.pt);
     rc_system_free(s);
 }
@@ -192,10 +194,12 @@ static void test_tree_point_met_twice(void **state)
     rc_system *s = rc_system_create(1, 1);
     rc_system_set_rhs(s, triangle_rhs, RC_DERIV_DFDU);
     rc_system_set_par(s, 0, "p", -1.0);
-    const char *const kv[] = {"parameter=p", "STOP=-1,3", "DSMAX=0.05", "EPSS=1e-10",
+    const char *const kv[] = {"parameter=p",  "STOP=-1,3",      "DSMAX=0.05", "EPSS=1e-10",
                               "branches=all", "branch_depth=2", NULL};
     tree_rec r = {0};
-    assert_int_equal(run_tree(s, kv, &r), 7);
+    int npoints = 0;
+    assert_int_equal(run_tree(s, kv, &r, &npoints), 7);
+    assert_int_equal(npoints, 3); /* (0, 0), (2, 0), (1, 1) */
     int bp11 = 0;
     for (int i = 0; i < r.n; i++) {
         const tree_pt *q = &r.pt[i];
@@ -225,7 +229,7 @@ static void test_tree_keys(void **state)
     assert_int_equal(rc_cont_set(c, "parameter", "p"), RC_OK);
     assert_int_equal(rc_cont_set(c, "STOP", "1"), RC_OK);
     assert_int_equal(rc_cont_start(c), RC_OK);
-    assert_null(rc_tree_create(c));
+    assert_null(rc_cont_tree_create(c));
     rc_cont_free(c);
     rc_system_free(s);
 }

@@ -413,16 +413,16 @@ static int run_one_branch(run_ctx *r, rc_cont *b)
  * cannot start or ends at MX is reported with where it comes from and counted; the others
  * are still run. Returns the first branch's status, or RC_STOPPED when a signal or a write
  * failure stopped any branch, or the tree's error. */
-static int run_branches(run_ctx *r, rc_cont *c, rc_tree *tree)
+static int run_branches(run_ctx *r, rc_cont *c, rc_cont_tree *tree)
 {
     int st = run_one_branch(r, c), mx = r->mx;
     char mxreason[sizeof r->mxreason];
     snprintf(mxreason, sizeof mxreason, "%s", r->mxreason);
     rc_cont *b;
-    while (st != RC_STOPPED && !r->failed && (b = rc_tree_next(tree))) {
+    while (st != RC_STOPPED && !r->failed && (b = rc_cont_tree_next(tree))) {
         int br = 0, from_br = 0, type = 0;
         double at = 0;
-        rc_tree_origin(tree, &br, &from_br, &type, &at);
+        rc_cont_tree_origin(tree, &br, &from_br, &type, &at);
         int sb = run_one_branch(r, b);
         if (sb == RC_STOPPED) {
             st = sb;
@@ -441,8 +441,8 @@ static int run_branches(run_ctx *r, rc_cont *c, rc_tree *tree)
     r->c = c;
     r->mx = mx; /* the first branch's MX decides the exit status with it */
     snprintf(r->mxreason, sizeof r->mxreason, "%s", mxreason);
-    if (rc_tree_status(tree) < 0) {
-        RC_ERR(&r->err, rc_tree_status(tree), "%s", rc_tree_errmsg(tree));
+    if (rc_cont_tree_status(tree) < 0) {
+        RC_ERR(&r->err, rc_cont_tree_status(tree), "%s", rc_cont_tree_errmsg(tree));
         r->failed = 1;
     }
     return st;
@@ -544,7 +544,7 @@ static int run_command(int argc, char **argv, const char **sets)
     rc_cont *c = rc_cont_create(sys);
     run_ctx *r = rc_calloc(1, sizeof *r);
     rc_sol *rsol = NULL, *rtan = NULL;
-    rc_tree *tree = NULL;
+    rc_cont_tree *tree = NULL;
     if (!c || !r) {
         rc_cli_error("out of memory");
         code = RC_EXIT_FAIL;
@@ -614,7 +614,7 @@ static int run_command(int argc, char **argv, const char **sets)
             len += (size_t)snprintf(r->note + len, sizeof r->note - len, " %s", argv[i]);
     }
     rc_cont_set_callback(c, on_point, r);
-    if (!(tree = rc_tree_create(c))) {
+    if (!(tree = rc_cont_tree_create(c))) {
         rc_cli_error("out of memory");
         code = RC_EXIT_FAIL;
         goto out;
@@ -658,7 +658,7 @@ static int run_command(int argc, char **argv, const char **sets)
         }
     }
 out:
-    rc_tree_free(tree);
+    rc_cont_tree_free(tree);
     rc_output_close(r ? r->out : NULL);
     if (r)
         free(r->sp);

@@ -36,8 +36,8 @@
  *   period     starting guess of the period of an autonomous orbit
  *   branch (1) branch number written to the BR column
  *   switch (auto) branch switching at the restart point: auto|none|hopf|pd|bp
- *   branches (one) all: rc_tree follows the branches of every BP and PD point, both ways
- *   branch_depth (2) generations of branches rc_tree follows (1: those of the first branch)
+ *   branches (one) all: rc_cont_tree follows the branches of every BP and PD point, both ways
+ *   branch_depth (2) generations of branches rc_cont_tree follows (1: those of the first branch)
  *   free           at an LP restart (forced orbits, equilibria) or an HB restart
  *                  (equilibria): continue that point's locus in `parameter` with this
  *                  parameter free (two-parameter continuation); `fold` is its older name
@@ -181,42 +181,43 @@ size_t rc_cont_memory_estimate(const rc_cont *c);
 /* ---- Automatic branch switching (run keys branches = all, branch_depth; AUTO's MXBF) ----
  * The branches through the BP and PD points of a run, followed one after another:
  *     rc_cont *c = rc_cont_create(sys);  ... keys, restart, callback ...
- *     rc_tree *t = rc_tree_create(c);               // after every key and the callback
- *     for (rc_cont *b = c; b; b = rc_tree_next(t)) {
+ *     rc_cont_tree *t = rc_cont_tree_create(c);    // after every key and the callback
+ *     for (rc_cont *b = c; b; b = rc_cont_tree_next(t)) {
  *         int st = rc_cont_start(b);
  *         while (st == RC_OK) st = rc_cont_step(b); // each branch as any continuation
  *     }
- *     rc_tree_free(t); rc_cont_free(c);
+ *     rc_cont_tree_free(t); rc_cont_free(c);
  * Every branch calls c's callback; with branches = all each located BP (equilibria, forced
  * and autonomous orbits) and PD (orbits) of a branch of generation g < branch_depth (the first
  * branch is generation 0) gives branches of generation g + 1: two at a BP (DS > 0 and DS < 0,
  * the halves of the new branch), one at a PD (its two directions are the same orbits shifted by
  * the old period). They are numbered after c's `branch`, in the order they are handed out
  * (breadth first), and their labels go on from the last label of the branches before, so
- * that one set of files (one rc_output) holds the whole tree. A point met again from another branch (the same parameters and period, each
- * state's range over the orbit to 1e-5) is followed once; unlocated BP?/PD? points are none.
- * Without branches = all, rc_tree_next returns NULL at once. */
-typedef struct rc_tree rc_tree;
+ * that one set of files (one rc_output) holds the whole tree. A point met again from another
+ * branch (the same parameters and period, each state's range over the orbit to 1e-5) is
+ * followed once; unlocated BP?/PD? points are none. Without branches = all,
+ * rc_cont_tree_next returns NULL at once. */
+typedef struct rc_cont_tree rc_cont_tree;
 /* A tree rooted at c (borrowed; not started yet; it must outlive the tree): c's run keys as
  * set now go to every branch, and c's callback gets a recorder in front of it (restored by
- * rc_tree_free). NULL when out of memory or c has started. */
-rc_tree *rc_tree_create(rc_cont *c);
+ * rc_cont_tree_free). NULL when out of memory or c has started. */
+rc_cont_tree *rc_cont_tree_create(rc_cont *c);
 /* The next branch, configured and not started, owned by the tree and valid until the next
- * rc_tree_next or rc_tree_free; NULL when no branch is left, or on an error (rc_tree_status
- * < 0, rc_tree_errmsg says why). A branch that fails to start is the caller's to report; the
- * others are still handed out. */
-rc_cont *rc_tree_next(rc_tree *t);
+ * rc_cont_tree_next or rc_cont_tree_free; NULL when no branch is left, or on an error
+ * (rc_cont_tree_status < 0, rc_cont_tree_errmsg says why). A branch that fails to start is
+ * the caller's to report; the others are still handed out. */
+rc_cont *rc_cont_tree_next(rc_cont_tree *t);
 /* The branch handed out last: its number, and where it starts: the number of the branch it
  * leaves, the point type (BP, PD) and the continued parameter there (NULL: not needed).
- * Returns its generation (>= 1), or -1 before the first rc_tree_next. */
-int rc_tree_origin(const rc_tree *t, int *br, int *parent_br, int *type, double *par);
+ * Returns its generation (>= 1), or -1 before the first rc_cont_tree_next. */
+int rc_cont_tree_origin(const rc_cont_tree *t, int *br, int *parent_br, int *type, double *par);
 /* The number of switching points kept so far (each followed once). */
-int rc_tree_switching_points(const rc_tree *t);
+int rc_cont_tree_switching_points(const rc_cont_tree *t);
 /* The last error: out of memory while keeping a point (the branch then stopped with
  * RC_STOPPED), or a branch that could not be configured. RC_OK otherwise. */
-int rc_tree_status(const rc_tree *t);
-const char *rc_tree_errmsg(const rc_tree *t);
-void rc_tree_free(rc_tree *t);
+int rc_cont_tree_status(const rc_cont_tree *t);
+const char *rc_cont_tree_errmsg(const rc_cont_tree *t);
+void rc_cont_tree_free(rc_cont_tree *t);
 
 #ifdef __cplusplus
 }

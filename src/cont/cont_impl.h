@@ -36,7 +36,7 @@ typedef struct rc_cont_opts {
     double period;
     int branch;
     int sw;          /* 0 auto, 1 none, 2 hopf, 3 pd, 4 bp */
-    int branches_all;  /* branches = all: rc_tree follows the branches of BP and PD points */
+    int branches_all;  /* branches = all: rc_cont_tree follows the branches of BP and PD points */
     int branch_depth;  /* ... through this many generations of switching */
     int ntst_set;
 } rc_cont_opts;

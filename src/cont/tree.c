@@ -14,37 +14,42 @@
 
 /* A switching point waiting for its branches. */
 typedef struct tree_node {
-    rc_sol *sol, *tan;  /* owned copies of the point and of its branch's direction */
-    int type;           /* RC_PT_BP or RC_PT_PD */
-    int depth;          /* generation of the branches that start here (1: from the root) */
-    int parent_br;      /* branch number of the branch it lies on */
-    double par;         /* the continued parameter there */
-    int icp;
-    int todo;           /* branches still to hand out from it: 2 (BP) or 1 (PD), then 0 */
-    double *range;      /* max and min of every state over the orbit (2 n values) */
+    rc_sol *sol, *tan; /* owned copies of the point and of its branch's direction */
+    int type;          /* RC_PT_BP or RC_PT_PD */
+    int depth;         /* generation of the branches that start here (1: from the root) */
+    int parent_br;     /* branch number of the branch it lies on */
+    double par;        /* the continued parameter there */
+    int todo;      /* branches still to hand out from it: 2 (BP) or 1 (PD), then 0 */
+    double *range; /* max and min of every state over the orbit (2 n values) */
 } tree_node;
 
-struct rc_tree {
+struct rc_cont_tree {
     rc_error err;
-    rc_cont *root;          /* borrowed */
-    const rc_system *sys;   /* the root's system as given (not a locus system) */
-    rc_cont_opts o;         /* the root's run keys as set */
-    rc_point_fn user_cb;    /* the caller's callback and context, called first */
+    rc_cont *root;        /* borrowed */
+    const rc_system *sys; /* the root's system as given (not a locus system) */
+    rc_cont_opts o;       /* the root's run keys as set */
+    rc_point_fn user_cb;  /* the caller's callback and context, called first */
     void *user_ctx;
-    rc_cont *cur;           /* the branch handed out last (owned; NULL: the root) */
-    int cur_depth;          /* its generation (0: the root) */
-    tree_node *nodes;       /* every switching point kept so far, in the order found */
-    int nnodes, cap, next;  /* next: the first node with branches still to hand out */
-    int last_br;            /* the largest branch number used */
-    int last_label;         /* the largest label given so far (the next branch's go on) */
-    int from;               /* node of the branch handed out last (-1: the root) */
+    rc_cont *cur;          /* the branch handed out last (owned; NULL: the root) */
+    int cur_depth;         /* its generation (0: the root) */
+    tree_node *nodes;      /* every switching point kept so far, in the order found */
+    int nnodes, cap, next; /* next: the first node with branches still to hand out */
+    int last_br;           /* the largest branch number used */
+    int last_label;        /* the largest label given so far (the next branch's go on) */
+    int from;              /* node of the branch handed out last (-1: the root) */
 };
 
-const char *rc_tree_errmsg(const rc_tree *t) { return t ? t->err.msg : "no tree"; }
-int rc_tree_status(const rc_tree *t) { return t ? t->err.status : RC_ERR_ARG; }
+const char *rc_cont_tree_errmsg(const rc_cont_tree *t)
+{
+    return t ? t->err.msg : "no tree";
+}
+int rc_cont_tree_status(const rc_cont_tree *t)
+{
+    return t ? t->err.status : RC_ERR_ARG;
+}
 
 /* Records "out of memory" on t; 1 (the callback's "stop"). */
-static int tree_nomem(rc_tree *t)
+static int tree_nomem(rc_cont_tree *t)
 {
     RC_ERR(&t->err, RC_ERR_NOMEM, "out of memory");
     return 1;
@@ -93,7 +98,7 @@ static int same_point(const tree_node *a, const rc_sol *s, const double *r)
 
 /* Keeps the point p (a located BP, or a PD of orbits) of a branch of generation `depth - 1`.
  * 0, or 1 out of memory. */
-static int keep_point(rc_tree *t, const rc_point *p, int depth)
+static int keep_point(rc_cont_tree *t, const rc_point *p, int depth)
 {
     double *r = malloc(sizeof(double) * 2 * (size_t)p->sol->n);
     if (!r)
@@ -128,7 +133,6 @@ static int keep_point(rc_tree *t, const rc_point *p, int depth)
     nd->type = p->type;
     nd->depth = depth;
     nd->parent_br = p->br;
-    nd->icp = p->icp;
     nd->par = p->icp >= 0 ? p->par[p->icp] : NAN;
     nd->todo = p->type == RC_PT_BP ? 2 : 1;
     t->nnodes++;
@@ -139,7 +143,7 @@ static int keep_point(rc_tree *t, const rc_point *p, int depth)
  * it when it is a switching point of a generation below the depth limit. */
 static int tree_cb(const rc_point *p, void *ctx)
 {
-    rc_tree *t = ctx;
+    rc_cont_tree *t = ctx;
     int st = t->user_cb ? t->user_cb(p, t->user_ctx) : 0;
     if (p->br > t->last_br)
         t->last_br = p->br;
@@ -153,11 +157,11 @@ static int tree_cb(const rc_point *p, void *ctx)
     return st;
 }
 
-rc_tree *rc_tree_create(rc_cont *root)
+rc_cont_tree *rc_cont_tree_create(rc_cont *root)
 {
     if (!root || root->started)
         return NULL;
-    rc_tree *t = rc_calloc(1, sizeof *t);
+    rc_cont_tree *t = rc_calloc(1, sizeof *t);
     if (!t)
         return NULL;
     t->root = root;
@@ -177,7 +181,7 @@ rc_tree *rc_tree_create(rc_cont *root)
 
 /* A continuation of t's system with the root's run keys that switches at node nd in the
  * direction `sign` (DS's sign), as branch number br. NULL with the reason in t->err. */
-static rc_cont *branch_at(rc_tree *t, const tree_node *nd, int sign, int br)
+static rc_cont *branch_at(rc_cont_tree *t, const tree_node *nd, int sign, int br)
 {
     rc_cont *c = rc_cont_create(t->sys);
     if (!c) {
@@ -188,8 +192,7 @@ static rc_cont *branch_at(rc_tree *t, const tree_node *nd, int sign, int br)
     c->o.ds = sign * fabs(t->o.ds);
     c->o.branch = br;
     c->o.sw = 0; /* switch = auto: BP or PD by the point's type */
-    if (rc_cont_set_restart(c, nd->sol, nd->type) ||
-        rc_cont_set_restart_direction(c, nd->tan)) {
+    if (rc_cont_set_restart(c, nd->sol, nd->type) || rc_cont_set_restart_direction(c, nd->tan)) {
         rc_error_copy(&t->err, &c->err);
         rc_cont_free(c);
         return NULL;
@@ -200,7 +203,7 @@ static rc_cont *branch_at(rc_tree *t, const tree_node *nd, int sign, int br)
     return c;
 }
 
-rc_cont *rc_tree_next(rc_tree *t)
+rc_cont *rc_cont_tree_next(rc_cont_tree *t)
 {
     if (!t)
         return NULL;
@@ -220,7 +223,7 @@ rc_cont *rc_tree_next(rc_tree *t)
     return t->cur;
 }
 
-int rc_tree_origin(const rc_tree *t, int *br, int *parent_br, int *type, double *par)
+int rc_cont_tree_origin(const rc_cont_tree *t, int *br, int *parent_br, int *type, double *par)
 {
     if (!t || t->from < 0)
         return -1;
@@ -236,9 +239,12 @@ int rc_tree_origin(const rc_tree *t, int *br, int *parent_br, int *type, double 
     return nd->depth;
 }
 
-int rc_tree_switching_points(const rc_tree *t) { return t ? t->nnodes : 0; }
+int rc_cont_tree_switching_points(const rc_cont_tree *t)
+{
+    return t ? t->nnodes : 0;
+}
 
-void rc_tree_free(rc_tree *t)
+void rc_cont_tree_free(rc_cont_tree *t)
 {
     if (!t)
         return;
