@@ -203,7 +203,7 @@ static int on_point(const rc_point *pt, void *ctx)
         s->lab = rc_output_label(r->out, p->label);
         s->type = p->type;
         s->pt = p->pt;
-        s->br = p->br;
+        s->br = rc_output_branch(r->out, p->br);
         s->par = pv;
         s->par2 = rc_cont_fold_parameter(r->c) >= 0 ? p->par[rc_cont_fold_parameter(r->c)] : NAN;
         s->l2 = p->l2;
@@ -430,6 +430,11 @@ static int run_branches(run_ctx *r, rc_cont *c, rc_cont_tree *tree)
         }
         if (sb < 0 || r->mx) {
             clear_progress(r);
+            /* the numbers as written (an appended run's go on after the file's) */
+            if (r->out) {
+                br = rc_output_branch(r->out, br);
+                from_br = rc_output_branch(r->out, from_br);
+            }
             rc_cli_error("branch %d (from the %s at %s = %.9g of branch %d)%s: %s", br,
                          rc_point_type_str(type), rc_system_par_name(r->sys, rc_cont_parameter(c)),
                          at, from_br, r->mx ? " ended at an MX point" : "",

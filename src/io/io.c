@@ -260,6 +260,8 @@ int rc_output_label(const rc_output *o, int label)
     return label > 0 ? label + o->label_offset : 0;
 }
 
+int rc_output_branch(const rc_output *o, int br) { return br + o->branch_offset; }
+
 const char *rc_output_path(const rc_output *o, char which)
 {
     return which == 'b' ? o->path_b : which == 's' ? o->path_s : o->path_d;

@@ -53,6 +53,9 @@ int rc_output_point(rc_output *o, const rc_point *p);
 void rc_output_close(rc_output *o);
 /* The label written for the point's label (labels continue across appended branches). */
 int rc_output_label(const rc_output *o, int label);
+/* The BR number written for the point's branch number (numbers continue across appended
+ * branches). */
+int rc_output_branch(const rc_output *o, int br);
 /* Path of file 'b', 's' or 'd'. */
 const char *rc_output_path(const rc_output *o, char which);
 /* What opening in append mode repaired (an incomplete block cut off the end of the s-file, a

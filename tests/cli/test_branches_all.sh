@@ -3,7 +3,8 @@
 # u2' = -u2 + cos t): one run follows the orbits u1 = 0 from p = -0.5 to 0.5 and, from their BP
 # at p = 0, the new branch in both directions, u1 = +sqrt(p) and u1 = -sqrt(p), into the same
 # files: branches 1, 2, 3 with labels 1 to 7, each switched branch from p = 0 to the STOP at
-# p = 0.5; a bad value of the keys is refused with its file and line.
+# p = 0.5; appended to existing files the numbers go on; a bad value of the keys is refused
+# with its file and line.
 . "$(dirname "$0")/lib.sh"
 INI=demos/branch-point/pitchfork.ini
 D="$TMP/out"
@@ -30,6 +31,14 @@ for b in 2 3; do
         ok "branch $b: $1 points on u1 = $([ "$b" = 2 ] && echo +)$([ "$b" = 3 ] && echo -)sqrt(p) (error $2), p = $3 to $4"
     else notok "branch $b" "points $1, error $2, from p = $3 to $4"; fi
 done
+# a tree appended to the files of a run (a restart from its label 1 without --from): its
+# branches and labels go on after the file's, in the b-file and in the summary
+expect_exit "first run" 0 "" "$RC" run "$INI" --out "$TMP/ap" --quiet
+out=$("$RC" run "$INI" --out "$TMP/ap" --restart 1 --set branches=all 2>&1)
+brs=$(grep -v '^#' "$TMP/ap/b.pitchfork" | grep . | awk '{ print $1 }' | uniq | tr '\n' ' ')
+[ "$brs" = "1 2 3 4 " ] && ok "appended tree: branches 1 2 3 4" || notok "appended tree" "$brs"
+echo "$out" | grep -q '^ *4 *10 EP ' && ok "summary: branch 4, label 10 as in the files" ||
+    notok "summary numbers" "$(echo "$out" | tail -3)"
 # branch_depth 1 is the same here (the switched branches have no BP)
 expect_exit "branch_depth = 1" 0 "3 branches" "$RC" run "$INI" --out "$D" --force \
     --set branches=all --set branch_depth=1
