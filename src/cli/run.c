@@ -624,6 +624,11 @@ static int run_command(int argc, char **argv, const char **sets)
         code = RC_EXIT_FAIL;
         goto out;
     }
+    if (rc_cont_tree_status(tree) < 0) {
+        rc_cli_error("%s", rc_cont_tree_errmsg(tree));
+        code = rc_cli_exit_for(rc_cont_tree_status(tree));
+        goto out;
+    }
     struct sigaction old_actions[2];
     catch_signals(old_actions);
     int st = run_branches(r, c, tree);

@@ -200,7 +200,8 @@ size_t rc_cont_memory_estimate(const rc_cont *c);
 typedef struct rc_cont_tree rc_cont_tree;
 /* A tree rooted at c (borrowed; not started yet; it must outlive the tree): c's run keys as
  * set now go to every branch, and c's callback gets a recorder in front of it (restored by
- * rc_cont_tree_free). NULL when out of memory or c has started. */
+ * rc_cont_tree_free). NULL when out of memory or c has started. With branches = all and a
+ * locus (free) its status is RC_ERR_CONFIG at once, and it hands out no branch. */
 rc_cont_tree *rc_cont_tree_create(rc_cont *c);
 /* The next branch, configured and not started, owned by the tree and valid until the next
  * rc_cont_tree_next or rc_cont_tree_free; NULL when no branch is left, or on an error

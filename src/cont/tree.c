@@ -173,9 +173,14 @@ rc_cont_tree *rc_cont_tree_create(rc_cont *root)
     t->from = -1;
     root->cb = tree_cb;
     root->cb_ctx = t;
-    /* a locus has no switching points of its own to follow */
-    if (root->o.foldname[0])
+    /* a locus has no branches to switch to: refused before anything runs */
+    if (root->o.foldname[0] && root->o.branches_all) {
+        RC_ERR(&t->err, RC_ERR_CONFIG,
+               "branches = all follows the BP and PD points of a branch; a locus (free = %s) "
+               "has none: leave one of the two keys out",
+               root->o.foldname);
         t->o.branches_all = 0;
+    }
     return t;
 }
 

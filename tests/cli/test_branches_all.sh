@@ -42,6 +42,10 @@ echo "$out" | grep -q '^ *4 *10 EP ' && ok "summary: branch 4, label 10 as in th
 # branch_depth 1 is the same here (the switched branches have no BP)
 expect_exit "branch_depth = 1" 0 "3 branches" "$RC" run "$INI" --out "$D" --force \
     --set branches=all --set branch_depth=1
+# a locus has no branches to follow: refused before anything runs
+expect_exit "branches = all on a locus" 2 "a locus (free = p) has none" "$RC" run "$INI" \
+    --out "$TMP/o4" --restart 2 --from "$D/s.pitchfork" --set free=p --set parameter=p \
+    --set branches=all
 printf '[system]\nsource = %s\n[run]\nparameter = p\nbranches = every\n' \
     "$PWD/demos/branch-point/pitchfork.c" > "$TMP/bad.ini"
 expect_exit "branches = every" 2 "bad.ini:5: .*branches: 'every' is not one or all" "$RC" run \
