@@ -631,6 +631,7 @@ static void test_bp_switch_forced_duffing(void **state)
         assert_int_equal(switch_at_bp(s, bp, kv2, &o), RC_DONE);
         assert_true(o.n > 20);
         int checked = 0;
+        double worst = 0;
         for (int i = 5; i < o.n; i++) {
             const rc_sol *q = o.p[i].sol;
             double mean = orbit_mean(q), u0[2], uT[2];
@@ -642,12 +643,14 @@ static void test_bp_switch_forced_duffing(void **state)
             rc_sol_eval(q, 0.0, u0, NULL);
             duffsym_rk4(o.p[i].par, u0, 20000, uT);
             assert_true(fabs(uT[0] - u0[0]) < 1e-8 && fabs(uT[1] - u0[1]) < 1e-8);
+            worst = fmax(worst, fmax(fabs(uT[0] - u0[0]), fabs(uT[1] - u0[1])));
             checked++;
         }
         if (dir == 0)
             print_message("BP at w = %.9f; switched branch: %d points, last w = %.6f, mean "
-                          "%.6f\n",
-                          bp->par[0], o.n, o.p[o.n - 1].par[0], orbit_mean(o.p[o.n - 1].sol));
+                          "%.6f; largest RK4 return error %.2g\n",
+                          bp->par[0], o.n, o.p[o.n - 1].par[0], orbit_mean(o.p[o.n - 1].sol),
+                          worst);
         assert_true(checked > 15);
         rec_free(&o);
     }
