@@ -15,7 +15,7 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    "corrector", "free",  "fold",     "ERR_TOL", NULL};
+    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
@@ -52,6 +52,7 @@ void rc_cont_opts_default(rc_cont_opts *o)
     o->ntst_max = 1000;
     o->err_tol = 1e-3;
     o->branch = 1;
+    o->branch_depth = 2;
 }
 
 static char *trim(char *s)
@@ -257,6 +258,7 @@ static const int_key int_keys[] = {
     {"NWTN", offsetof(rc_cont_opts, nwtn), 1, 1000},
     {"NTST_MAX", offsetof(rc_cont_opts, ntst_max), 1, 100000},
     {"branch", offsetof(rc_cont_opts, branch), 0, 1000000000},
+    {"branch_depth", offsetof(rc_cont_opts, branch_depth), 1, 1000},
 };
 
 #define NKEYS(t) (sizeof(t) / sizeof((t)[0]))
@@ -359,6 +361,13 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
             return RC_ERR(err, RC_ERR_CONFIG,
                           "problem: '%s' is not one of forced, autonomous, equilibrium", v);
         return RC_OK;
+    }
+    if (IS("branches")) { /* tree.c follows them */
+        if (!rc_strcasecmp(v, "one") || !rc_strcasecmp(v, "all")) {
+            o->branches_all = !rc_strcasecmp(v, "all");
+            return RC_OK;
+        }
+        return RC_ERR(err, RC_ERR_CONFIG, "branches: '%s' is not one or all", v);
     }
     int ik = int_index(key), dk = dbl_index(key), iv;
     double dv;
