@@ -158,7 +158,8 @@ static void test_gauss_tables(void **state)
 }
 
 /* The cyclic reduction with borders against a dense LU of the same system:
- *   A_j x_j + B_j x_{j+1} + P_j q = r_j (x_N = x_0), sum_j Cb_j x_j + Dq q = rho. */
+ *   A_j x_j + B_j x_{j+1} + P_j q = r_j (x_N = S x_0), sum_j Cb_j x_j + Dq q = rho,
+ * S periodic (NULL), mixed (+1, -1, +1, -1: a PD locus's closure) and antiperiodic. */
 static void test_cyclic_against_dense(void **state)
 {
     (void)state;
@@ -170,6 +171,9 @@ static void test_cyclic_against_dense(void **state)
         int M = N * n + nq;
         double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
         double *r = calloc((size_t)N * n, sizeof(double)), rho[4], x[256], q[4];
+        int sg[8];
+        for (int c = 0; c < n; c++)
+            sg[c] = t == 0 ? 1 : t == 1 ? (c % 2 ? -1 : 1) : -1;
         for (int j = 0; j < N; j++) {
             for (int c = 0; c < n; c++)
                 for (int i = 0; i < n; i++) {
@@ -177,7 +181,8 @@ static void test_cyclic_against_dense(void **state)
                     cy->A[(size_t)j * n * n + i + n * c] = a;
                     cy->B[(size_t)j * n * n + i + n * c] = bb;
                     J[(j * n + i) + (size_t)M * (j * n + c)] += a;
-                    J[(j * n + i) + (size_t)M * (((j + 1) % N) * n + c)] += bb;
+                    J[(j * n + i) + (size_t)M * (((j + 1) % N) * n + c)] +=
+                        j == N - 1 ? sg[c] * bb : bb;
                 }
             for (int k = 0; k < nq; k++)
                 for (int i = 0; i < n; i++) {
@@ -202,7 +207,7 @@ static void test_cyclic_against_dense(void **state)
             }
             b[N * n + ib] = rho[ib] = frand(&seed);
         }
-        assert_int_equal(rc_cyclic_factor(cy, 1), 0);
+        assert_int_equal(rc_cyclic_factor(cy, t == 0 ? NULL : sg), 0);
         assert_int_equal(rc_cyclic_solve(cy, r, rho, x, q), 0);
         int *piv = malloc(sizeof(int) * M);
         assert_int_equal(rc_la_lu(M, M, J, M, piv), 0);

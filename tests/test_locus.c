@@ -36,36 +36,6 @@ static rc_system *sys_cusp(double b)
     return s;
 }
 
-/* Continues from `from` (a labelled point with its direction) with the run keys kv. */
-static int run_restart(const rc_system *sys, const rec_point *from, const char *const *kv,
-                       recorder *r, char *errbuf, size_t errlen)
-{
-    rc_cont *c = rc_cont_create(sys);
-    set_keys(c, kv);
-    assert_int_equal(rc_cont_set_restart(c, from->sol, from->type), RC_OK);
-    if (from->tan)
-        assert_int_equal(rc_cont_set_restart_direction(c, from->tan), RC_OK);
-    rc_cont_set_callback(c, rec_cb, r);
-    int st = rc_cont_run(c);
-    if (st != RC_DONE)
-        print_message("%s\n", rc_errmsg(c));
-    if (errbuf)
-        snprintf(errbuf, errlen, "%s", rc_errmsg(c));
-    rc_cont_free(c);
-    return st;
-}
-
-/* Runs the one-parameter branch kv of sys into r (labelled points kept) and returns its first
- * point of `type`. */
-static rec_point *first_of(const rc_system *sys, const char *const *kv, int type, recorder *r)
-{
-    r->keep_sols = 1;
-    assert_int_equal(run_branch(sys, kv, r, NULL, 0), RC_DONE);
-    rec_point *p = rec_find(r, type, 0);
-    assert_non_null(p);
-    return p;
-}
-
 /* The LP locus of the cusp normal form, from the fold at b = 1.3 (a = -2 (b/3)^(3/2)) down to
  * the cusp at (0, 0), where b is extremal (an LP of the locus), and back up the other side to
  * b = 1.3 (a = +2 (b/3)^(3/2)). Every point on 4 b^3 = 27 a^2, and the null vector w on the

@@ -147,6 +147,36 @@ static inline int run_branch(const rc_system *sys, const char *const *kv, record
     return run_and_free(c, r, errbuf, errlen);
 }
 
+/* Continues from `from` (a labelled point with its direction) with the run keys kv. */
+static inline int run_restart(const rc_system *sys, const rec_point *from, const char *const *kv,
+                       recorder *r, char *errbuf, size_t errlen)
+{
+    rc_cont *c = rc_cont_create(sys);
+    set_keys(c, kv);
+    assert_int_equal(rc_cont_set_restart(c, from->sol, from->type), RC_OK);
+    if (from->tan)
+        assert_int_equal(rc_cont_set_restart_direction(c, from->tan), RC_OK);
+    rc_cont_set_callback(c, rec_cb, r);
+    int st = rc_cont_run(c);
+    if (st != RC_DONE)
+        print_message("%s\n", rc_errmsg(c));
+    if (errbuf)
+        snprintf(errbuf, errlen, "%s", rc_errmsg(c));
+    rc_cont_free(c);
+    return st;
+}
+
+/* Runs the one-parameter branch kv of sys into r (labelled points kept) and returns its first
+ * point of `type`. */
+static inline rec_point *first_of(const rc_system *sys, const char *const *kv, int type, recorder *r)
+{
+    r->keep_sols = 1;
+    assert_int_equal(run_branch(sys, kv, r, NULL, 0), RC_DONE);
+    rec_point *p = rec_find(r, type, 0);
+    assert_non_null(p);
+    return p;
+}
+
 /* Path of a reference data file of tests/data/reference (see its README.md for provenance),
  * found from the source tree the test was built from, so the test runs from any directory. */
 static inline const char *ref_path(const char *name, char *buf, size_t len)

@@ -12,6 +12,7 @@ enum { FMT_TEXT, FMT_CSV, FMT_JSON };
 typedef struct sbranch {
     const rc_table *t;
     int b, r0, r1, xc, fold_curve;
+    int cycle_locus; /* a PD or TR locus: its LPs are turning points in the parameter */
     char **names, **units;
     const char *model;
     int *ys, nys;
@@ -41,7 +42,8 @@ static int bcolumn(const sbranch *s, const char *name)
 static const char *meaning(const sbranch *s, int ty)
 {
     switch (ty) {
-    case RC_PT_LP: return s->fold_curve ? "cusp" : "fold (jump)";
+    case RC_PT_LP:
+        return s->fold_curve ? "cusp" : s->cycle_locus ? "turning point of the locus" : "fold (jump)";
     case RC_PT_PD: return "period doubling";
     case RC_PT_TR: return "torus bifurcation";
     case RC_PT_BP: return "branch point";
@@ -65,6 +67,7 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->units = t->branch_units ? t->branch_units[b] : t->units;
     s->model = t->branch_models && t->branch_models[b] ? t->branch_models[b] : t->model;
     s->fold_curve = strstr(s->model, ", fold curve") != NULL;
+    s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus");
     s->ys = ys;
     s->nys = 0;
     s->xc = xname ? bcolumn(s, xname) : 4;
@@ -114,7 +117,10 @@ static void text_branch(const char *path, const sbranch *s)
             if ((int)val(s, r, cty) != types[k])
                 continue;
             printf(first ? "  %s at %s =" : ",",
-                   types[k] == RC_PT_LP && s->fold_curve ? "cusps" : what[k], xn);
+                   types[k] == RC_PT_LP && s->fold_curve    ? "cusps"
+                   : types[k] == RC_PT_LP && s->cycle_locus ? "turning points"
+                                                            : what[k],
+                   xn);
             printf(" %.6g", val(s, r, s->xc));
             if (clab >= 0)
                 printf(" (label %d)", (int)val(s, r, clab));

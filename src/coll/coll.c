@@ -141,7 +141,9 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->dqpart = rc_calloc((size_t)N * nqa * nqa, sizeof(double));
         c->rhopart = rc_calloc((size_t)N * nqa, sizeof(double));
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
-        ok = c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r && c->rho && c->xs &&
+        c->closure = rc_calloc((size_t)n, sizeof(int));
+        c->anti = rc_calloc((size_t)n, sizeof(int));
+        ok = c->closure && c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r && c->rho && c->xs &&
              c->cy && c->sgn && c->dqpart && c->rhopart && c->errwork;
     } else if (ok) {
         c->Je = rc_calloc((size_t)n * n, sizeof(double));
@@ -158,6 +160,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->ifree[k] = ifree[k];
     for (int j = 0; j <= N; j++)
         c->mesh[j] = (double)j / N;
+    for (int i = 0; orbit && i < n; i++)
+        c->closure[i] = 1;
     rc_system_get_pars(sys, c->par);
     return c;
 }
@@ -202,6 +206,8 @@ void rc_coll_free(rc_coll *c)
     free(c->errwork);
     rc_cyclic_free(c->cy);
     rc_cyclic_free(c->cy_anti);
+    free(c->closure);
+    free(c->anti);
     free(c->sgn);
     free(c->dqpart);
     free(c->rhopart);
@@ -224,6 +230,25 @@ int rc_coll_set_mesh(rc_coll *c, const double *mesh)
     memcpy(c->mesh, mesh, sizeof(double) * (size_t)(N + 1));
     c->have_factor = 0;
     return RC_OK;
+}
+
+int rc_coll_set_closure(rc_coll *c, const int *sign)
+{
+    if (!is_orbit(c))
+        return RC_ERR(&c->err, RC_ERR_ARG, "a closure sign needs an orbit problem");
+    for (int i = 0; sign && i < c->n; i++)
+        if (sign[i] != 1 && sign[i] != -1)
+            return RC_ERR(&c->err, RC_ERR_ARG, "closure sign %d of component %d is not +1 or -1",
+                          sign[i], i + 1);
+    for (int i = 0; i < c->n; i++)
+        c->closure[i] = sign ? sign[i] : 1;
+    c->have_factor = 0;
+    return RC_OK;
+}
+
+int rc_coll_closure(const rc_coll *c, int i)
+{
+    return is_orbit(c) && i >= 0 && i < c->n ? c->closure[i] : 1;
 }
 
 int rc_coll_set_pars(rc_coll *c, const double *p)
@@ -536,14 +561,15 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
             }
         }
     }
-    /* continuity */
+    /* continuity; the last interval ends at S U_0 (the closure) */
     const double *Un = Uof(c, X, (j + 1) % c->ntst);
     double *Cj = c->C + (size_t)j * n;
+    int last = j == c->ntst - 1;
     for (int i = 0; i < n; i++) {
         double acc = 0;
         for (int k = 0; k < s; k++)
             acc += c->g.b[k] * K[(size_t)k * n + i];
-        Cj[i] = Un[i] - U[i] - h * acc;
+        Cj[i] = (last ? c->closure[i] : 1) * Un[i] - U[i] - h * acc;
     }
     if (!want_jac)
         return 0;
@@ -698,7 +724,7 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     }
     if (!want_jac)
         return 0;
-    st = rc_cyclic_factor(c->cy, 1);
+    st = rc_cyclic_factor(c->cy, c->closure);
     if (st < 0)
         return RC_ERR(&c->err, RC_ERR_LAPACK, "the reduced cyclic system could not be factored");
     if (st > 0) {
@@ -908,7 +934,10 @@ static void vec_to_rows(const rc_coll *c, const double *X, rc_sol *s)
             }
         }
     }
-    memcpy(s->u + (size_t)c->ntst * sc * n, Uof(c, X, 0), sizeof(double) * (size_t)n);
+    const double *U0 = Uof(c, X, 0);
+    double *last = s->u + (size_t)c->ntst * sc * n;
+    for (int i = 0; i < n; i++)
+        last[i] = c->closure[i] * U0[i];
 }
 
 static int check_shape(rc_coll *c, const rc_sol *s)
@@ -1046,7 +1075,8 @@ static void error_density(const rc_coll *c, const double *X, double *Dv, double 
                 umax = fabs(U[i]);
         }
     }
-    /* (s+1)-th derivative at mesh point j from the jump of the s-th between intervals j-1, j */
+    /* (s+1)-th derivative at mesh point j from the jump of the s-th between intervals j-1, j;
+     * across tau = 1 the closure's sign applies (an antiperiodic component changes sign) */
     double errmax = 0, sfact = fact * s * (s + 1); /* (s+1)! */
     for (int j = 0; j < N; j++) {
         int jm = (j + N - 1) % N, jp = (j + 1) % N;
@@ -1054,8 +1084,9 @@ static void error_density(const rc_coll *c, const double *X, double *Dv, double 
         double hp = c->mesh[jp + 1] - c->mesh[jp];
         double dl = 0, dr = 0;
         for (int i = 0; i < n; i++) {
-            double a = fabs(Dv[(size_t)j * n + i] - Dv[(size_t)jm * n + i]) / (0.5 * (hm + h));
-            double b = fabs(Dv[(size_t)jp * n + i] - Dv[(size_t)j * n + i]) / (0.5 * (h + hp));
+            double sm = j == 0 ? c->closure[i] : 1, sp = j == N - 1 ? c->closure[i] : 1;
+            double a = fabs(Dv[(size_t)j * n + i] - sm * Dv[(size_t)jm * n + i]) / (0.5 * (hm + h));
+            double b = fabs(sp * Dv[(size_t)jp * n + i] - Dv[(size_t)j * n + i]) / (0.5 * (h + hp));
             if (a > dl)
                 dl = a;
             if (b > dr)
@@ -1153,7 +1184,9 @@ int rc_coll_antiperiodic_mode(rc_coll *c, double *dX)
         for (int i = 0; i < n; i++)
             B[i + (size_t)n * i] = 1;
     }
-    int st = rc_cyclic_factor(c->cy_anti, -1);
+    for (int i = 0; i < n; i++)
+        c->anti[i] = -c->closure[i];
+    int st = rc_cyclic_reduce(c->cy_anti, c->anti);
     if (st)
         return RC_ERR(&c->err, RC_ERR_SINGULAR, "the antiperiodic reduction failed");
     if (rc_cyclic_nullvec(c->cy_anti, c->xs, NULL))

@@ -112,6 +112,15 @@ const double *rc_coll_mesh(const rc_coll *c);
 /* Replaces the mesh (ntst + 1 increasing points from 0 to 1). */
 int rc_coll_set_mesh(rc_coll *c, const double *mesh);
 
+/* The closure U(1) = S U(0), S = diag(sign) with sign[i] = +1 (periodic component) or -1
+ * (antiperiodic), n entries copied; NULL restores the periodic closure (the default). Orbits
+ * only; the residual, the factorization, the rows of rc_coll_to_sol (the last row is S U(0))
+ * and the error estimate all follow it. An extended system whose Floquet vector must satisfy
+ * w(T) = -w(0) (a period-doubling locus) is closed so. RC_ERR_ARG for other values. */
+int rc_coll_set_closure(rc_coll *c, const int *sign);
+/* The closure sign of component i (1 for equilibria and out-of-range i). */
+int rc_coll_closure(const rc_coll *c, int i);
+
 /* Values of all parameters; the free ones are overwritten from q on every evaluation. */
 int rc_coll_set_pars(rc_coll *c, const double *p);
 /* Full parameter vector for X (fixed values with the free ones from q). */
@@ -192,8 +201,8 @@ void rc_coll_error_estimate(rc_coll *c, const double *X, double *err);
  * of inverse iteration). Overwrites the stored residual (re-evaluate before other solves). */
 int rc_coll_solve_random(rc_coll *c, double *dX);
 
-/* Null vector of the linearized orbit problem with the antiperiodic closure dU_N = -dU_0
- * (the Floquet mode of a multiplier -1), as a direction vector dX with dq = 0, normalized to
+/* Null vector of the linearized orbit problem with the antiperiodic closure dU_N = -S dU_0
+ * (S the closure: the Floquet mode of a multiplier -1 of a periodic orbit), as a direction vector dX with dq = 0, normalized to
  * unit maximum. Needs a factorization at the point. */
 int rc_coll_antiperiodic_mode(rc_coll *c, double *dX);
 

@@ -22,7 +22,7 @@ int rc_gauss_init(rc_gauss *g, int s);
 void rc_gauss_basis(const rc_gauss *g, double sigma, double *l, double *L);
 
 /* Cyclic block system
- *     A_j x_j + B_j x_{j+1} + P_j q = r_j     j = 0..N-1,   x_N = sigma * x_0
+ *     A_j x_j + B_j x_{j+1} + P_j q = r_j     j = 0..N-1,   x_N = S x_0
  *     sum_j Cb_j x_j + Dq q = rho             (nb border rows)
  * solved by cyclic reduction with QR of each eliminated block column. */
 typedef struct rc_cyclic {
@@ -41,17 +41,21 @@ typedef struct rc_cyclic {
     int sign;          /* sign of the determinant (up to a sign fixed by N, n, nq) */
     double *work, *v, *rho, *fr, *rr, *tr, *x;
     int *list;
-    int closure;
+    int *closure; /* n signs: the diagonal of S in x_N = S x_0 */
 } rc_cyclic;
 
 rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb);
 void rc_cyclic_free(rc_cyclic *cy);
-/* Factors the system currently in A, B, P, Cb, Dq; closure is sigma (+1 periodic, -1
- * antiperiodic). Returns 0, 1 when the final system is singular, < 0 on LAPACK errors. */
-int rc_cyclic_factor(rc_cyclic *cy, int closure);
+/* Factors the system currently in A, B, P, Cb, Dq closed by x_N = S x_0, S = diag(sigma) (n
+ * entries +-1, copied; NULL: all +1, periodic). Returns 0, 1 when the final system is
+ * singular, < 0 on LAPACK errors. */
+int rc_cyclic_factor(rc_cyclic *cy, const int *sigma);
+/* The same reduction without the final LU, for rc_cyclic_nullvec (nq = nb = 0): 0, 1 when a
+ * merged block column is rank deficient, < 0 on errors. */
+int rc_cyclic_reduce(rc_cyclic *cy, const int *sigma);
 /* Solves for right-hand sides r (N blocks of n) and rho (nb); x receives N blocks, q nq. */
 int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho, double *x, double *q);
-/* For nq = nb = 0: the null vector of the factored (singular) system, x (N blocks), and the
+/* For nq = nb = 0, after rc_cyclic_reduce: the null vector of the (singular) system, x (N blocks), and the
  * smallest singular value of the final block relative to its largest (may be NULL). */
 int rc_cyclic_nullvec(rc_cyclic *cy, double *x, double *rel_sigma);
 
@@ -97,6 +101,8 @@ struct rc_coll {
     /* scratch */
     double *Jk, *Jpk, *ftk, *r, *rho, *xs, *qs;
     double *errwork; /* N x n: the NCOL-th derivatives of the error estimate */
+    int *closure;    /* n signs: U_N = S U_0, S = diag(closure) (all +1: periodic) */
+    int *anti;       /* n: -closure, the antiperiodic mode's closure */
 };
 
 #endif

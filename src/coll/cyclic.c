@@ -4,7 +4,10 @@
  * neighbouring relations is eliminated with a Householder QR of its 2n x n block column, which
  * is the structured QR factorization shown stable by Wright (1992) for two-point BVPs. The
  * border rows are eliminated alongside with the triangular factor, and the last relation,
- * closed by x_N = sigma x_0 and bordered, is solved densely with partial pivoting. */
+ * closed by x_N = S x_0 and bordered, is solved densely with partial pivoting. S is diagonal
+ * with entries +-1 (one per component): +1 periodic, -1 antiperiodic components; a mixed S
+ * closes the extended systems of period-doubling loci (orbit periodic, Floquet vector
+ * antiperiodic). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,7 +53,8 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->rr = rc_calloc((size_t)N * n, sizeof(double));
     cy->tr = rc_calloc(M * n, sizeof(double));
     cy->x = rc_calloc((size_t)(N + 1) * n, sizeof(double));
-    if (!cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->qr || !cy->tau ||
+    cy->closure = rc_calloc((size_t)n, sizeof(int));
+    if (!cy->closure || !cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->qr || !cy->tau ||
         !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
         !cy->work || !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr ||
         !cy->x) {
@@ -86,6 +90,7 @@ void rc_cyclic_free(rc_cyclic *cy)
     free(cy->rr);
     free(cy->tr);
     free(cy->x);
+    free(cy->closure);
     free(cy);
 }
 
@@ -161,11 +166,12 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
     return 0;
 }
 
-int rc_cyclic_factor(rc_cyclic *cy, int closure)
+int rc_cyclic_reduce(rc_cyclic *cy, const int *sigma)
 {
     int N = cy->N, n = cy->n, nq = cy->nq, nb = cy->nb;
     size_t nn = (size_t)n * n;
-    cy->closure = closure;
+    for (int i = 0; i < n; i++)
+        cy->closure[i] = sigma ? sigma[i] : 1;
     cy->sign = 1;
     if (nb > 0)
         memset(cy->Cb + (size_t)N * nb * n, 0, sizeof(double) * (size_t)nb * n);
@@ -196,16 +202,17 @@ int rc_cyclic_factor(rc_cyclic *cy, int closure)
         cy->sign = 0;
         return 1;
     }
-    /* final bordered system [A + sB, P; Cb_0 + s Cb_N, Dq] */
+    /* final bordered system [A + B S, P; Cb_0 + Cb_N S, Dq] */
     int nf = n + nb, ldf = nf;
     double *Ar = cy->A + (size_t)cy->root * nn, *Br = cy->B + (size_t)cy->root * nn;
     double *Pr = cy->P + (size_t)cy->root * n * nq;
     double *C0 = cy->Cb, *CN = cy->Cb + (size_t)N * nb * n;
     for (int j = 0; j < n; j++) {
+        int sj = cy->closure[j];
         for (int i = 0; i < n; i++)
-            cy->Fm[i + ldf * j] = Ar[i + n * j] + closure * Br[i + n * j];
+            cy->Fm[i + ldf * j] = Ar[i + n * j] + sj * Br[i + n * j];
         for (int i = 0; i < nb; i++)
-            cy->Fm[n + i + ldf * j] = C0[i + nb * j] + closure * CN[i + nb * j];
+            cy->Fm[n + i + ldf * j] = C0[i + nb * j] + sj * CN[i + nb * j];
     }
     for (int k = 0; k < nq; k++) {
         for (int i = 0; i < n; i++)
@@ -213,12 +220,14 @@ int rc_cyclic_factor(rc_cyclic *cy, int closure)
         for (int i = 0; i < nb; i++)
             cy->Fm[n + i + ldf * (n + k)] = cy->Dq[i + nb * k];
     }
-    if (nb != nq)
-        return -1;
-    if (nb == 0 && closure == -1) {
-        /* null-vector mode: keep Fm unfactored for the SVD */
-        return 0;
-    }
+    return nb != nq ? -1 : 0;
+}
+
+int rc_cyclic_factor(rc_cyclic *cy, const int *sigma)
+{
+    int st = rc_cyclic_reduce(cy, sigma), nf = cy->n + cy->nb, ldf = nf;
+    if (st)
+        return st;
     int info = rc_la_lu(nf, nf, cy->Fm, ldf, cy->fpiv);
     if (info < 0)
         return -1;
@@ -282,7 +291,7 @@ int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho_in, double
         return -1;
     for (int i = 0; i < n; i++) {
         cy->x[i] = fr[i];
-        cy->x[(size_t)N * n + i] = cy->closure * fr[i];
+        cy->x[(size_t)N * n + i] = cy->closure[i] * fr[i];
     }
     for (int k = 0; k < nq; k++)
         q[k] = fr[n + k];
@@ -310,7 +319,7 @@ int rc_cyclic_nullvec(rc_cyclic *cy, double *x, double *rel_sigma)
         /* right singular vector of the smallest singular value: last row of VT */
         for (int i = 0; i < n; i++) {
             cy->x[i] = VT[(n - 1) + (size_t)n * i];
-            cy->x[(size_t)N * n + i] = cy->closure * cy->x[i];
+            cy->x[(size_t)N * n + i] = cy->closure[i] * cy->x[i];
         }
         if (rel_sigma)
             *rel_sigma = s[0] > 0 ? s[n - 1] / s[0] : 0;

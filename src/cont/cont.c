@@ -70,6 +70,7 @@ rc_cont *rc_cont_create(const rc_system *sys)
     rc_system_get_pars(sys, c->par);
     c->icp = -1;
     c->ifold = -1;
+    c->wsign = 1;
     c->old_good = 1;
     return c;
 }
@@ -252,6 +253,9 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
                       "could not create the discretization (NTST %d, NCOL %d): out of memory",
                       ntst, ncol);
     rc_coll_set_pars(c->coll, c->par);
+    int cst = rc_locus_set_closure(c);
+    if (cst)
+        return cst;
     c->nX = rc_coll_size(c->coll);
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
     if (c->kind != RC_PROBLEM_EQUILIBRIUM && !(c->flq = rc_floquet_create(c->n, ntst)))
@@ -523,15 +527,15 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
     return st;
 }
 
-/* On a fold curve the extended system's multipliers are the orbit's, each twice, two of them
- * at +1 (the fold): the largest modulus of the others says whether the fold bounds a stable
- * branch (a sweep jumps there) or only unstable ones. */
-static double fold_mu(int n, const double *mr, const double *mi)
+/* On a fold curve (PD locus) the extended system's multipliers are the orbit's, each twice,
+ * two of them at crit = +1 (-1): the largest modulus of the others says whether the point
+ * bounds a stable branch (a sweep jumps or doubles its period there) or only unstable ones. */
+static double fold_mu(int n, const double *mr, const double *mi, double crit)
 {
     int a = -1, b = -1;
     double da = INFINITY, db = INFINITY, mx = 0;
     for (int i = 0; i < n; i++) {
-        double d = hypot(mr[i] - 1, mi[i]);
+        double d = hypot(mr[i] - crit, mi[i]);
         if (d < da) {
             b = a;
             db = da;
@@ -579,7 +583,7 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
         if (st)
             return rc_error_copy(&c->err, (const rc_error *)c->flq);
-        S->mu = c->ifold >= 0 ? fold_mu(n, S->mr, S->mi)
+        S->mu = c->ifold >= 0 ? fold_mu(n, S->mr, S->mi, c->wsign)
                               : rc_floquet_max_modulus(n, S->mr, S->mi, aut);
         S->stable = S->mu < 1;
     }

@@ -66,6 +66,7 @@ struct rc_cont {
     int kind, icp, n, npar, ntf;
     int ifold;                /* fold curve: index of the second free parameter, else -1 */
     int nl2;                  /* a locus: the states the L2 norm covers (0: the first half) */
+    int wsign;                /* a locus of orbits: w(T) = wsign w(0) (-1: PD locus), else 1 */
     rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
     rc_coll *coll;
     rc_floquet *flq;
@@ -106,8 +107,28 @@ void rc_cont_border_phase(rc_cont *c);
 /* Fold curve: the normalization <w, w_ref> = 1 with w_ref from X (the w-part scaled so that X
  * satisfies it). No-op otherwise. */
 void rc_cont_border_fold(rc_cont *c, const double *X);
-/* fold.c: the extended system (u, w) of the folds of base's forced orbits or equilibria */
-rc_system *rc_fold_system_create(const rc_system *base);
+/* fold.c: the extended system (u, w), w' = f_u w, of the folds of base's forced orbits or
+ * equilibria, and of the period doublings of forced orbits (closed antiperiodically in w);
+ * named base's name + ", " + what. */
+rc_system *rc_fold_system_create(const rc_system *base, const char *what);
+/* Makes fsys (owned from here; NULL: out of memory) the continued system of c: the restart
+ * becomes the locus's first point (no switching, its direction dropped), c->n its dimension,
+ * and only LP (extrema of the continued parameter) and the user values are detected: the
+ * multipliers of the extended system are the critical ones by construction. */
+int rc_locus_install(rc_cont *c, rc_system *fsys);
+/* The restart of a locus: r's rows (n states) followed on each row by those of the nv
+ * vectors v[k] (same mesh and sizes as r), so n (1 + nv) states, with r's mesh, period,
+ * multiple and parameters (npar entries: r's, then zeros when npar > r->npar). NULL when out
+ * of memory. */
+rc_sol *rc_locus_join(const rc_sol *r, int nv, const rc_sol *const *v, int npar);
+/* locus_pd.c: the start of a PD locus of forced orbits from a PD point (n states: w is the
+ * antiperiodic Floquet vector of the stored orbit) or from a point of a PD locus (2n states):
+ * the extended system replaces the user's and c->wsign = -1. */
+int rc_pd_locus_setup(rc_cont *c);
+/* Is r (2n states) a point of a PD locus, i.e. is its w-part antiperiodic (w(1) = -w(0))? */
+int rc_pd_locus_restart_is_pd(const rc_sol *r);
+/* The closure of the engine's extended system: w-part antiperiodic when c->wsign = -1. */
+int rc_locus_set_closure(rc_cont *c);
 /* What every locus system's context starts with: the base system (borrowed), the output
  * weightings' contexts and the error of the last base evaluation. */
 typedef struct rc_locus_out {

@@ -150,7 +150,41 @@ int rc_locus_inherit(rc_system *s, rc_locus_head *h, const char *what)
     return 0;
 }
 
-rc_system *rc_fold_system_create(const rc_system *base)
+int rc_locus_install(rc_cont *c, rc_system *fsys)
+{
+    if (!fsys)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    rc_sol_free(c->restart_tan);
+    c->restart_tan = NULL;
+    c->restart_type = RC_PT_EP; /* no branch switching: the start is the locus's first point */
+    c->fsys = fsys;
+    c->sys = fsys;
+    c->n = rc_system_dim(fsys);
+    c->o.detect &= 1u << RC_PT_LP;
+    return 0;
+}
+
+rc_sol *rc_locus_join(const rc_sol *r, int nv, const rc_sol *const *v, int npar)
+{
+    int n = r->n, N = n * (1 + nv);
+    rc_sol *a = rc_sol_create(r->kind, N, npar, r->ntst, r->ncol);
+    if (!a)
+        return NULL;
+    a->mult = r->mult;
+    a->period = r->period;
+    memcpy(a->mesh, r->mesh, sizeof(double) * (size_t)(r->ntst + 1));
+    memcpy(a->par, r->par, sizeof(double) * (size_t)(npar < r->npar ? npar : r->npar));
+    for (int row = 0; row < rc_sol_rows(r); row++) {
+        double *dst = a->u + (size_t)row * N;
+        memcpy(dst, r->u + (size_t)row * n, sizeof(double) * (size_t)n);
+        for (int k = 0; k < nv; k++)
+            memcpy(dst + (size_t)(k + 1) * n, v[k]->u + (size_t)row * n,
+                   sizeof(double) * (size_t)n);
+    }
+    return a;
+}
+
+rc_system *rc_fold_system_create(const rc_system *base, const char *what)
 {
     int n = rc_system_dim(base), npar = rc_system_npar(base);
     rc_system *s = rc_system_create(2 * n, npar);
@@ -176,7 +210,7 @@ rc_system *rc_fold_system_create(const rc_system *base)
         return NULL;
     }
     rc_system_set_context(s, c, fold_ctx_free); /* s owns c from here */
-    if (rc_locus_inherit(s, &c->head, "fold curve")) {
+    if (rc_locus_inherit(s, &c->head, what)) {
         rc_system_free(s);
         return NULL;
     }

@@ -607,6 +607,10 @@ static int fold_setup(rc_cont *c)
     if (c->kind == RC_PROBLEM_EQUILIBRIUM &&
         (r->n == 2 * n + 2 || (r->n == n && c->restart_type == RC_PT_HB)))
         return rc_hopf_locus_setup(c);
+    if (c->kind != RC_PROBLEM_EQUILIBRIUM &&
+        ((r->n == n && c->restart_type == RC_PT_PD) ||
+         (r->n == 2 * n && rc_pd_locus_restart_is_pd(r))))
+        return rc_pd_locus_setup(c);
     if (c->kind == RC_PROBLEM_AUTONOMOUS || (r->n == n && c->restart_type != RC_PT_LP))
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "free = %s: no locus of %s points of %s yet (two-parameter loci start "
@@ -622,37 +626,22 @@ static int fold_setup(rc_cont *c)
                           "a fold curve needs the direction stored with the LP point, which "
                           "this restart solution does not carry (an s-file of an older "
                           "version): recompute the branch");
-        rc_sol *a = rc_sol_create(r->kind, 2 * n, npar, r->ntst, r->ncol);
+        rc_sol *a = rc_locus_join(r, 1, &t, npar);
         if (!a)
             return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-        a->mult = r->mult;
-        a->period = r->period;
-        memcpy(a->mesh, r->mesh, sizeof(double) * (size_t)(r->ntst + 1));
-        memcpy(a->par, r->par, sizeof(double) * (size_t)npar);
-        for (int row = 0; row < rc_sol_rows(r); row++) {
-            memcpy(a->u + (size_t)row * 2 * n, r->u + (size_t)row * n, sizeof(double) * n);
-            memcpy(a->u + (size_t)row * 2 * n + n, t->u + (size_t)row * n, sizeof(double) * n);
-        }
         rc_sol_free(c->restart);
         c->restart = a;
     } else if (r->n != 2 * n) {
         return RC_ERR(&c->err, RC_ERR_CONFIG, "the restart solution has %d states, not %d",
                       r->n, n);
     }
-    rc_sol_free(c->restart_tan);
-    c->restart_tan = NULL;
-    c->restart_type = RC_PT_EP; /* no branch switching: the start is the curve's first point */
-    if (!(c->fsys = rc_fold_system_create(c->sys)))
-        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-    c->sys = c->fsys;
-    c->n = 2 * n;
-    if (c->kind == RC_PROBLEM_EQUILIBRIUM)
-        c->nl2 = n; /* L2 and eigenvalues of the equilibrium u (locus_eq.c) */
     /* along a fold curve every orbit has a multiplier +1 (twice: the extended system's
      * multipliers are the orbit's, each twice): only LP (extrema of the continued parameter,
      * e.g. a cusp) and the user values are looked for */
-    c->o.detect &= 1u << RC_PT_LP;
-    return 0;
+    int st = rc_locus_install(c, rc_fold_system_create(c->sys, "fold curve"));
+    if (!st && c->kind == RC_PROBLEM_EQUILIBRIUM)
+        c->nl2 = n; /* L2 and eigenvalues of the equilibrium u (locus_eq.c) */
+    return st;
 }
 
 /* Test-function values at a switching start: only those that follow from the multipliers. */

@@ -1,0 +1,190 @@
+/* Two-parameter loci of codimension-one points of periodic orbits against independent
+ * references: the period-doubling (PD) locus of the Mathieu equation against its first
+ * instability tongue, undamped (the Mathieu characteristic numbers b_1, a_1 of
+ * tests/data/reference/mathieu.json) and damped (a Floquet computation by shooting in this
+ * file, which shares no code with the collocation). */
+#include "test_util.h"
+
+#include "systems.h"
+
+/* ---- the reference: monodromy of x'' + 2 zeta x' + (delta + eps cos t) x = 0 over 2 pi by
+ * the classical 4th-order Runge-Kutta method, 4000 steps (local error h^5 ~ 1e-13) ---- */
+static void hill_rhs(double t, const double *y, double d, double e, double z, double *f)
+{
+    f[0] = y[1];
+    f[1] = -2 * z * y[1] - (d + e * cos(t)) * y[0];
+}
+
+static void hill_monodromy(double d, double e, double z, double M[4])
+{
+    const int ns = 4000;
+    const double h = 2 * M_PI / ns;
+    for (int col = 0; col < 2; col++) {
+        double y[2] = {col == 0, col == 1}, k1[2], k2[2], k3[2], k4[2], yt[2];
+        for (int i = 0; i < ns; i++) {
+            double t = i * h;
+            hill_rhs(t, y, d, e, z, k1);
+            for (int j = 0; j < 2; j++)
+                yt[j] = y[j] + 0.5 * h * k1[j];
+            hill_rhs(t + 0.5 * h, yt, d, e, z, k2);
+            for (int j = 0; j < 2; j++)
+                yt[j] = y[j] + 0.5 * h * k2[j];
+            hill_rhs(t + 0.5 * h, yt, d, e, z, k3);
+            for (int j = 0; j < 2; j++)
+                yt[j] = y[j] + h * k3[j];
+            hill_rhs(t + h, yt, d, e, z, k4);
+            for (int j = 0; j < 2; j++)
+                y[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+        }
+        M[2 * col] = y[0];
+        M[2 * col + 1] = y[1];
+    }
+}
+
+/* det(M + I): zero exactly where a multiplier is -1 */
+static double pd_test(double d, double e, double z)
+{
+    double M[4];
+    hill_monodromy(d, e, z, M);
+    return (M[0] + 1) * (M[3] + 1) - M[1] * M[2];
+}
+
+/* Distance of (d, e) from the curve det(M + I) = 0 to first order: |g| / |grad g| (central
+ * differences with step 1e-5). */
+static double pd_distance(double d, double e, double z)
+{
+    const double h = 1e-5;
+    double g = pd_test(d, e, z);
+    double gd = (pd_test(d + h, e, z) - pd_test(d - h, e, z)) / (2 * h);
+    double ge = (pd_test(d, e + h, z) - pd_test(d, e - h, z)) / (2 * h);
+    return fabs(g) / hypot(gd, ge);
+}
+
+static const char *const kOne[] = {"parameter=delta", "STOP=0.6", "detect=PD", "NTST=40",
+                                   "NCOL=4", "DSMAX=0.02", "EPSS=1e-9", NULL};
+
+/* The undamped tongue from eps = 0.5 to 0.1 and 1.0 along both of its boundaries: every point
+ * of the locus on det(M + I) = 0 (1e-8), the user values at eps = 0.1 and 1.0 at b_1(2 eps)/4
+ * and a_1(2 eps)/4 (mathieu.json, delta_lo_mathieu_b1 and delta_hi_mathieu_a1) to 1e-7. */
+static void test_mathieu_pd_locus(void **state)
+{
+    (void)state;
+    const double b1[2] = {0.19878096702096582, -0.34766912530633076};
+    const double a1[2] = {0.2987185148011154, 0.5947999701221716};
+    rc_system *s = sys_mathieu(-0.1, 0.5, 0.0);
+    recorder r = {0};
+    rec_point *pd[2];
+    pd[0] = first_of(s, kOne, RC_PT_PD, &r);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+    pd[1] = rec_find(&r, RC_PT_PD, 1);
+    double worst = 0;
+    for (int side = 0; side < 2; side++)
+        for (int dir = 0; dir < 2; dir++) {
+            const char *const kl[] = {"parameter=eps",
+                                      "free=delta",
+                                      dir ? "DS=0.02" : "DS=-0.02",
+                                      dir ? "STOP=1.05" : "STOP=0.05",
+                                      dir ? "UZR=1.0" : "UZR=0.1",
+                                      "DSMAX=0.05",
+                                      "NTST=40",
+                                      "EPSS=1e-9",
+                                      NULL};
+            recorder f = {0};
+            f.keep_sols = 2;
+            assert_int_equal(run_restart(s, pd[side], kl, &f, NULL, 0), RC_DONE);
+            assert_true(f.n > 5);
+            for (int i = 0; i < f.n; i++) {
+                double d = f.p[i].par[0], e = f.p[i].par[1];
+                worst = fmax(worst, pd_distance(d, e, 0.0));
+                /* the orbit is x = 0; w antiperiodic: the last row is -w(0) */
+                const rc_sol *so = f.p[i].sol;
+                int last = rc_sol_rows(so) - 1;
+                assert_int_equal(so->n, 4);
+                assert_true(fabs(so->u[0]) < 1e-10 && fabs(so->u[1]) < 1e-10);
+                assert_true(fabs(so->u[(size_t)last * 4 + 2] + so->u[2]) < 1e-12);
+                assert_true(fabs(so->u[2]) + fabs(so->u[3]) > 1e-3);
+            }
+            assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+            double ref = side == 0 ? b1[dir] : a1[dir];
+            rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+            print_message("PD locus %s, eps = %g: delta = %.12f (Mathieu %.12f)\n",
+                          side ? "a1" : "b1", uz->par[1], uz->par[0], ref);
+            assert_rel(uz->par[1], dir ? 1.0 : 0.1, 1e-12);
+            assert_true(fabs(uz->par[0] - ref) < 1e-7);
+            rec_free(&f);
+        }
+    print_message("undamped PD loci: largest distance from det(M + I) = 0: %.2g\n", worst);
+    assert_true(worst < 1e-8);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* With damping (zeta = 0.05) the tongue lifts off eps = 0: the locus from the lower PD of the
+ * delta-branch at eps = 0.5 runs down to the tip, an LP of the locus (minimal eps), and up
+ * the upper boundary. Every point on det(M + I) = 0 by shooting (1e-8), the tip's eps where
+ * d eps / d delta = 0 along the reference curve, and the return to eps = 0.5 at the upper PD
+ * of the one-parameter branch (1e-7). */
+static void test_mathieu_damped_pd_locus(void **state)
+{
+    (void)state;
+    const double z = 0.05;
+    rc_system *s = sys_mathieu(-0.08, 0.5, z);
+    recorder r = {0};
+    rec_point *lo = first_of(s, kOne, RC_PT_PD, &r);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+    rec_point *hi = rec_find(&r, RC_PT_PD, 1);
+    const char *const kl[] = {"parameter=eps", "free=delta", "DS=-0.02", "DSMAX=0.05",
+                              "NTST=40",       "EPSS=1e-9",  "UZR=0.5",  "STOP=0.8",
+                              NULL};
+    recorder f = {0};
+    f.keep_sols = 1;
+    assert_int_equal(run_restart(s, lo, kl, &f, NULL, 0), RC_DONE);
+    double worst = 0;
+    for (int i = 0; i < f.n; i++)
+        worst = fmax(worst, pd_distance(f.p[i].par[0], f.p[i].par[1], z));
+    print_message("damped PD locus: %d points, largest distance from det(M + I) = 0: %.2g\n",
+                  f.n, worst);
+    assert_true(worst < 1e-8);
+    /* the tip: one LP, with eps minimal along the reference curve there: g(delta, eps_tip)
+     * has a double root in delta, so g keeps its sign at delta +- 0.01 */
+    assert_int_equal(rec_count(&f, RC_PT_LP), 1);
+    rec_point *tip = rec_find(&f, RC_PT_LP, 0);
+    print_message("tongue tip: delta = %.9f, eps = %.9f\n", tip->par[0], tip->par[1]);
+    double g0 = pd_test(tip->par[0] - 0.01, tip->par[1], z);
+    double g1 = pd_test(tip->par[0] + 0.01, tip->par[1], z);
+    double gm = pd_test(tip->par[0] - 0.01, tip->par[1] - 1e-4, z);
+    assert_true(g0 * g1 > 0);
+    assert_true(pd_test(tip->par[0], tip->par[1] - 1e-4, z) * gm > 0);
+    for (int i = 0; i < f.n; i++)
+        assert_true(f.p[i].par[1] >= tip->par[1] - 1e-9);
+    /* eps = 0.5 again on the upper boundary: the other PD of the delta-branch */
+    assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+    rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+    print_message("return to eps = 0.5: delta = %.10f, one-parameter PD %.10f\n", uz->par[0],
+                  hi->par[0]);
+    assert_true(fabs(uz->par[0] - hi->par[0]) < 1e-7);
+    /* the PD bounds a stable orbit (x = 0 is stable outside the tongue): MU < 1 */
+    assert_true(uz->mu < 1 && uz->stable);
+    /* a restart from a point of the locus (4 states, w antiperiodic) continues the PD locus,
+     * not a fold curve */
+    const char *const kr[] = {"parameter=eps", "free=delta", "NMX=6", "DS=0.02", NULL};
+    recorder g = {0};
+    assert_int_equal(run_restart(s, uz, kr, &g, NULL, 0), RC_DONE);
+    assert_true(g.n >= 6);
+    for (int i = 0; i < g.n; i++)
+        assert_true(pd_distance(g.p[i].par[0], g.p[i].par[1], z) < 1e-8);
+    assert_true(g.p[g.n - 1].par[1] > 0.55);
+    rec_free(&g);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mathieu_pd_locus),
+        cmocka_unit_test(test_mathieu_damped_pd_locus),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
