@@ -2,7 +2,10 @@
  * references: the period-doubling (PD) locus of the Mathieu equation against its first
  * instability tongue, undamped (the Mathieu characteristic numbers b_1, a_1 of
  * tests/data/reference/mathieu.json) and damped (a Floquet computation by shooting in this
- * file, which shares no code with the collocation). */
+ * file, which shares no code with the collocation); the torus (TR) locus of its trivial
+ * solution in (delta, zeta), which is zeta = 0 with the multipliers exp(+-i theta) of the
+ * undamped equation, ending at the 1:1 and 1:2 resonances (the boundaries of the stability
+ * zone). */
 #include "test_util.h"
 
 #include "systems.h"
@@ -58,6 +61,30 @@ static double pd_distance(double d, double e, double z)
     double gd = (pd_test(d + h, e, z) - pd_test(d - h, e, z)) / (2 * h);
     double ge = (pd_test(d, e + h, z) - pd_test(d, e - h, z)) / (2 * h);
     return fabs(g) / hypot(gd, ge);
+}
+
+/* trace of the monodromy (undamped: 2 cos theta in the stability zones) */
+static double hill_trace(double d, double e, double z)
+{
+    double M[4];
+    hill_monodromy(d, e, z, M);
+    return M[0] + M[3];
+}
+
+/* delta in [lo, hi] where trace M = target (bisection; the trace is monotone there) */
+static double trace_root(double lo, double hi, double e, double target)
+{
+    double flo = hill_trace(lo, e, 0) - target;
+    for (int it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi), fm = hill_trace(mid, e, 0) - target;
+        if ((fm < 0) == (flo < 0)) {
+            lo = mid;
+            flo = fm;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
 }
 
 static const char *const kOne[] = {"parameter=delta", "STOP=0.6", "detect=PD", "NTST=40",
@@ -180,9 +207,64 @@ static void test_mathieu_damped_pd_locus(void **state)
     rc_system_free(s);
 }
 
+/* The trivial solution of x'' + 2 zeta x' + (delta + 0.1 cos t) x = 0 at delta = 0.1 has the
+ * multipliers exp(-2 pi zeta) exp(+-i theta): a torus point at zeta = 0 on the branch in
+ * zeta. Its locus in (delta, zeta) is zeta = 0 with 2 cos theta = trace M(delta) of the
+ * undamped equation; it ends where theta reaches pi at the first tongue's lower boundary
+ * b_1(0.2)/4 (mathieu.json) and where theta reaches 0 at the boundary of the tongue of
+ * delta < 0 (trace M = 2, by shooting), named there, not with MX. */
+static void test_mathieu_tr_locus(void **state)
+{
+    (void)state;
+    const double b1 = 0.19878096702096582, a0 = trace_root(-0.02, 0.0, 0.1, 2.0);
+    rc_system *s = sys_mathieu(0.1, 0.1, -0.05);
+    const char *const kz[] = {"parameter=zeta", "STOP=0.05", "NTST=40", "NCOL=4",
+                              "DSMAX=0.01",     "EPSS=1e-9", NULL};
+    recorder r = {0};
+    rec_point *tr = first_of(s, kz, RC_PT_TR, &r);
+    assert_true(fabs(tr->par[2]) < 1e-9);
+    const double ends[2] = {a0, b1};
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kl[] = {"parameter=delta", "free=zeta", dir ? "DS=0.01" : "DS=-0.01",
+                                  "DSMAX=0.02",      "NTST=40",   "EPSS=1e-9",
+                                  "NMX=400",         NULL};
+        recorder f = {0};
+        f.keep_sols = 2;
+        assert_int_equal(run_restart(s, tr, kl, &f, NULL, 0), RC_DONE);
+        double worst = 0, wz = 0;
+        for (int i = 0; i < f.n; i++) {
+            double d = f.p[i].par[0], th = f.p[i].par[4];
+            assert_int_equal(f.p[i].sol->n, 6);
+            assert_int_equal(f.p[i].sol->npar, 5);
+            assert_int_equal(f.p[i].nmult, 2);
+            /* away from the end (where the pair meets) the angle by shooting */
+            if (fabs(sin(th)) > 0.05)
+                worst = fmax(worst, fabs(2 * cos(th) - hill_trace(d, 0.1, 0)));
+            wz = fmax(wz, fabs(f.p[i].par[2]));
+            assert_true(th > -1e-9 && th < M_PI + 1e-9);
+        }
+        rec_point *end = &f.p[f.n - 1];
+        print_message("TR locus to %s: %d points, max |2 cos theta - trace M| = %.2g, max "
+                      "|zeta| = %.2g; ends at delta = %.10f (reference %.10f), theta = %.3g\n",
+                      dir ? "1:2" : "1:1", f.n, worst, wz, end->par[0], ends[dir], end->par[4]);
+        assert_true(worst < 1e-8);
+        assert_true(wz < 1e-7);
+        /* the end: a labelled EP (not MX, no LP at the end's turning point) at the resonance */
+        assert_int_equal(end->type, RC_PT_EP);
+        assert_true(end->label > 0);
+        assert_int_equal(rec_count(&f, RC_PT_MX) + rec_count(&f, RC_PT_LP), 0);
+        assert_true(fabs(end->par[4] - (dir ? M_PI : 0)) < 1e-9);
+        assert_true(fabs(end->par[0] - ends[dir]) < 1e-7);
+        rec_free(&f);
+    }
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mathieu_tr_locus),
         cmocka_unit_test(test_mathieu_pd_locus),
         cmocka_unit_test(test_mathieu_damped_pd_locus),
     };

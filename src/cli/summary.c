@@ -13,6 +13,7 @@ typedef struct sbranch {
     const rc_table *t;
     int b, r0, r1, xc, fold_curve;
     int cycle_locus; /* a PD or TR locus: its LPs are turning points in the parameter */
+    int ctheta;      /* a TR locus: the column of its angle theta, else -1 */
     char **names, **units;
     const char *model;
     int *ys, nys;
@@ -37,10 +38,17 @@ static int bcolumn(const sbranch *s, const char *name)
     return -1;
 }
 
-/* What a special point means on this branch: an LP on a fold curve is where two folds meet
- * (a cusp), not a jump. */
-static const char *meaning(const sbranch *s, int ty)
+/* What the special point of row r means on this branch: an LP on a fold curve is where two
+ * folds meet (a cusp), not a jump; a TR locus ends at theta = 0 or pi, a resonance. */
+static const char *meaning(const sbranch *s, int r, int ty)
 {
+    if (ty == RC_PT_EP && s->ctheta >= 0) {
+        double th = val(s, r, s->ctheta);
+        if (fabs(th) < 1e-6)
+            return "1:1 resonance (theta = 0): end of the TR locus";
+        if (fabs(th - M_PI) < 1e-6)
+            return "1:2 resonance (theta = pi): end of the TR locus";
+    }
     switch (ty) {
     case RC_PT_LP:
         return s->fold_curve ? "cusp" : s->cycle_locus ? "turning point of the locus" : "fold (jump)";
@@ -68,6 +76,9 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->model = t->branch_models && t->branch_models[b] ? t->branch_models[b] : t->model;
     s->fold_curve = strstr(s->model, ", fold curve") != NULL;
     s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus");
+    s->ctheta = -1;
+    if (strstr(s->model, ", TR locus"))
+        s->ctheta = bcolumn(s, bcolumn(s, "TR_theta") >= 0 ? "TR_theta" : "theta");
     s->ys = ys;
     s->nys = 0;
     s->xc = xname ? bcolumn(s, xname) : 4;
@@ -180,7 +191,7 @@ static void text_branch(const char *path, const sbranch *s)
                val(s, r, s->xc));
         for (int i = 0; i < s->nys; i++)
             printf(" %14.8g", val(s, r, s->ys[i]));
-        printf("  %s\n", meaning(s, ty));
+        printf("  %s\n", meaning(s, r, ty));
     }
 }
 
@@ -214,7 +225,7 @@ static void csv_branch(const char *path, const sbranch *s)
             csv_field(s->model);
             printf(",%d,%d,%s,%s,", clab >= 0 ? (int)val(s, r, clab) : 0,
                    cpt >= 0 ? (int)val(s, r, cpt) : r - s->r0 + 1, rc_point_type_str(ty),
-                   meaning(s, ty));
+                   meaning(s, r, ty));
             csv_field(s->names[s->xc]);
             printf(",%.10g,", val(s, r, s->xc));
             csv_field(s->units[s->xc]);
@@ -271,7 +282,7 @@ static void json_branch(const sbranch *s)
                "\"x\": %.10g, \"y\": {",
                first ? "" : ",", clab >= 0 ? (int)val(s, r, clab) : 0,
                cpt >= 0 ? (int)val(s, r, cpt) : r - s->r0 + 1, rc_point_type_str(ty),
-               meaning(s, ty), val(s, r, s->xc));
+               meaning(s, r, ty), val(s, r, s->xc));
         for (int i = 0; i < s->nys; i++) {
             printf(i ? ", " : "");
             json_str(s->names[s->ys[i]]);

@@ -1167,11 +1167,24 @@ int rc_coll_adapted_mesh(rc_coll *c, const double *X, int ntst_new, double *mesh
 /* ---------------------------------------------------------------------------------------------
  * Floquet mode of a multiplier -1
  * ------------------------------------------------------------------------------------------- */
+/* dX (dq = 0) of the solution of the linearization whose mesh values are in c->xs: the stage
+ * derivatives from the condensation, dK_j = -W_j dU_j (the linear homogeneous problem). */
+static void mode_from_mesh_values(rc_coll *c, double *dX)
+{
+    int N = c->ntst, n = c->n, sn = c->s * n, nq = c->nq;
+    memset(dX, 0, sizeof(double) * (size_t)rc_coll_size(c));
+    for (int j = 0; j < N; j++) {
+        memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
+        const double *W = c->W + (size_t)j * sn * (n + nq);
+        rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 0.0, Kof(c, dX, j));
+    }
+}
+
 int rc_coll_antiperiodic_mode(rc_coll *c, double *dX)
 {
     if (!is_orbit(c) || !c->have_factor)
         return RC_ERR(&c->err, RC_ERR_STATE, "no orbit factorization for the Floquet mode");
-    int N = c->ntst, n = c->n, sn = c->s * n, nq = c->nq;
+    int N = c->ntst, n = c->n;
     if (!c->cy_anti && !(c->cy_anti = rc_cyclic_create(N, n, 0, 0)))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     for (int j = 0; j < N; j++) {
@@ -1191,19 +1204,25 @@ int rc_coll_antiperiodic_mode(rc_coll *c, double *dX)
         return RC_ERR(&c->err, RC_ERR_SINGULAR, "the antiperiodic reduction failed");
     if (rc_cyclic_nullvec(c->cy_anti, c->xs, NULL))
         return RC_ERR(&c->err, RC_ERR_LAPACK, "SVD for the Floquet mode failed");
-    memset(dX, 0, sizeof(double) * (size_t)rc_coll_size(c));
+    mode_from_mesh_values(c, dX);
     double mx = 0;
-    for (int j = 0; j < N; j++) {
-        memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
-        const double *W = c->W + (size_t)j * sn * (n + nq);
-        double *dK = Kof(c, dX, j);
-        rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 0.0, dK);
-        for (int i = 0; i < n; i++)
-            if (fabs(c->xs[(size_t)j * n + i]) > mx)
-                mx = fabs(c->xs[(size_t)j * n + i]);
-    }
+    for (int k = 0; k < N * n; k++)
+        mx = fmax(mx, fabs(c->xs[k]));
     if (mx > 0)
         for (int k = 0; k < rc_coll_size(c); k++)
             dX[k] /= mx;
+    return RC_OK;
+}
+
+int rc_coll_linear_solution(rc_coll *c, const double *v, double *dX)
+{
+    if (!is_orbit(c) || !c->have_factor)
+        return RC_ERR(&c->err, RC_ERR_STATE, "no orbit factorization for the linearization");
+    int N = c->ntst, n = c->n;
+    memcpy(c->xs, v, sizeof(double) * (size_t)n);
+    for (int j = 1; j < N; j++)
+        rc_la_gemv('N', n, n, 1.0, c->Phi + (size_t)(j - 1) * n * n, n,
+                   c->xs + (size_t)(j - 1) * n, 0.0, c->xs + (size_t)j * n);
+    mode_from_mesh_values(c, dX);
     return RC_OK;
 }

@@ -206,6 +206,13 @@ int rc_coll_solve_random(rc_coll *c, double *dX);
  * unit maximum. Needs a factorization at the point. */
 int rc_coll_antiperiodic_mode(rc_coll *c, double *dX);
 
+/* The solution of the linearization about the orbit of the last factorization with the
+ * initial value v (n entries) over one response period, dq = 0: its mesh values are
+ * Phi_{j-1} ... Phi_0 v and its stage derivatives those of the collocation. No closure is
+ * imposed (the orbit's Floquet vector of a multiplier mu when v is mu's eigenvector of the
+ * monodromy; for a complex mu, call it for the real and the imaginary part). */
+int rc_coll_linear_solution(rc_coll *c, const double *v, double *dX);
+
 /* ---------------------------------------------------------------------------------------------
  * Monitors of the outputs over one response period
  * ------------------------------------------------------------------------------------------- */

@@ -71,6 +71,7 @@ rc_cont *rc_cont_create(const rc_system *sys)
     c->icp = -1;
     c->ifold = -1;
     c->wsign = 1;
+    c->itheta = -1;
     c->old_good = 1;
     return c;
 }
@@ -115,6 +116,8 @@ static void free_engine(rc_cont *c)
     c->sol = c->tan = NULL;
     free(c->eigwork);
     c->eigwork = NULL;
+    free(c->phil);
+    c->phil = NULL;
 }
 
 void rc_cont_free(rc_cont *c)
@@ -242,11 +245,13 @@ int rc_state_alloc(rc_cont *c, rc_state *S)
 int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
 {
     free_engine(c);
-    int ifree[2], nfree = 0;
+    int ifree[3], nfree = 0;
     if (c->icp >= 0)
         ifree[nfree++] = c->icp;
     if (c->ifold >= 0)
         ifree[nfree++] = c->ifold;
+    if (c->itheta >= 0)
+        ifree[nfree++] = c->itheta;
     c->coll = rc_coll_create(c->sys, c->kind, ntst, ncol, mult, nfree, ifree);
     if (!c->coll)
         return RC_ERR(&c->err, RC_ERR_NOMEM,
@@ -258,7 +263,12 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
         return cst;
     c->nX = rc_coll_size(c->coll);
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
-    if (c->kind != RC_PROBLEM_EQUILIBRIUM && !(c->flq = rc_floquet_create(c->n, ntst)))
+    /* a locus of orbits with nl2 > 0 reports the orbit's multipliers (leading blocks) */
+    int nfl = c->nl2 > 0 ? c->nl2 : c->n;
+    if (c->kind != RC_PROBLEM_EQUILIBRIUM && !(c->flq = rc_floquet_create(nfl, ntst)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    if (c->kind != RC_PROBLEM_EQUILIBRIUM && c->nl2 > 0 &&
+        !(c->phil = rc_calloc((size_t)ntst * nfl * nfl, sizeof(double))))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     c->Xa = rc_calloc((size_t)c->nX, sizeof(double));
     c->dira = rc_calloc((size_t)c->nX, sizeof(double));
@@ -364,6 +374,10 @@ void rc_cont_border_fold(rc_cont *c, const double *X)
 {
     if (c->ifold < 0)
         return;
+    if (c->itheta >= 0) {
+        rc_tr_locus_borders(c, X);
+        return;
+    }
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll), n2 = c->n, nb = n2 / 2;
     rc_coll_stage_values(c->coll, X, c->Yd);
     double acc = 0;
@@ -579,6 +593,11 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvalues of the Jacobian failed");
         S->mu = rc_floquet_max_real(n, S->mr);
         S->stable = S->mu < 0;
+    } else if (c->itheta >= 0) {
+        rc_coll_pars(c->coll, S->X, c->pbuf);
+        int st = rc_locus_orbit_multipliers(c, S, c->pbuf[c->itheta]);
+        if (st)
+            return st;
     } else {
         int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
         if (st)
@@ -612,5 +631,7 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         S->tf[k++] = p[c->o.uzr[i].ipar] - c->o.uzr[i].value;
     for (int i = 0; i < c->o.nstop; i++)
         S->tf[k++] = p[c->o.stop[i].ipar] - c->o.stop[i].value;
+    if (c->nlt > 0)
+        rc_locus_end_tests(c, p[c->itheta], S->tf + k);
     return 0;
 }

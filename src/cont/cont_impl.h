@@ -67,6 +67,11 @@ struct rc_cont {
     int ifold;                /* fold curve: index of the second free parameter, else -1 */
     int nl2;                  /* a locus: the states the L2 norm covers (0: the first half) */
     int wsign;                /* a locus of orbits: w(T) = wsign w(0) (-1: PD locus), else 1 */
+    int itheta;               /* TR locus: index of the rotation angle theta (a parameter of
+                                 the extended system, free), else -1 */
+    int nlt;                  /* test functions that end a locus (after the STOP values) */
+    double *phil;             /* TR locus: the leading nl2 x nl2 blocks of the transfer
+                                 matrices (the orbit's), NTST of them */
     rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
     rc_coll *coll;
     rc_floquet *flq;
@@ -111,6 +116,14 @@ void rc_cont_border_fold(rc_cont *c, const double *X);
  * equilibria, and of the period doublings of forced orbits (closed antiperiodically in w);
  * named base's name + ", " + what. */
 rc_system *rc_fold_system_create(const rc_system *base, const char *what);
+/* fold.c: the extended system (u, zr, zi) of the torus bifurcations of base's forced orbits
+ * of mult forcing periods, with the rotation angle theta as parameter npar(base), named
+ * theta_name (see fold.c). */
+rc_system *rc_torus_system_create(const rc_system *base, const char *theta_name, int mult);
+/* The collocation of the user's forced system (c->sys) on r's mesh with its factorization at
+ * r (no free parameters), and *X (owned by the caller, 2 rc_coll_size doubles: r's vector,
+ * then room for a direction). NULL with the reason on c. */
+rc_coll *rc_locus_base_engine(rc_cont *c, const rc_sol *r, double **X);
 /* Makes fsys (owned from here; NULL: out of memory) the continued system of c: the restart
  * becomes the locus's first point (no switching, its direction dropped), c->n its dimension,
  * and only LP (extrema of the continued parameter) and the user values are detected: the
@@ -127,6 +140,25 @@ rc_sol *rc_locus_join(const rc_sol *r, int nv, const rc_sol *const *v, int npar)
 int rc_pd_locus_setup(rc_cont *c);
 /* Is r (2n states) a point of a PD locus, i.e. is its w-part antiperiodic (w(1) = -w(0))? */
 int rc_pd_locus_restart_is_pd(const rc_sol *r);
+/* locus_tr.c: the start of a TR locus of forced orbits from a TR point (n states: theta and
+ * the complex Floquet vector in the rotating frame from the monodromy) or from a point of a
+ * TR locus (3n states, theta its last parameter): the extended system (u, zr, zi) replaces
+ * the user's, theta becomes a parameter of c (npar + 1) and free, c->nl2 = n, and theta = 0,
+ * pi end the locus (c->nlt = 2, added to c->ntf). */
+int rc_tr_locus_setup(rc_cont *c);
+/* The two normalization borders of a TR locus (rows nq - 2, nq - 1) with the reference z of
+ * X (scaled so that X satisfies them). */
+void rc_tr_locus_borders(rc_cont *c, const double *X);
+/* The orbit's multipliers on a TR locus (from c->phil) into S, and MU apart from the pair
+ * nearest exp(+-i theta). */
+int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta);
+/* The c->nlt end tests of a locus at the angle theta into tf; the name of end test i. */
+void rc_locus_end_tests(const rc_cont *c, double theta, double *tf);
+const char *rc_locus_end_name(const rc_cont *c, int i);
+/* Is S within 1e-4 of an end of the locus (an end test nearly zero)? There the locus turns
+ * back on itself (beyond the end it is traced again with the conjugate pair), so every
+ * parameter has a turning point: it is no LP of the locus. */
+int rc_locus_at_end(rc_cont *c, const rc_state *S);
 /* The closure of the engine's extended system: w-part antiperiodic when c->wsign = -1. */
 int rc_locus_set_closure(rc_cont *c);
 /* What every locus system's context starts with: the base system (borrowed), the output

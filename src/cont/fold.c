@@ -12,7 +12,13 @@
  *     [ (f_u w)_u    f_u ],   (f_u w)_u = d/du (f_u(u) w) ~ (f_u(u + e w) - f_u(u - e w)) / 2e
  * (the symmetric second derivative taken along w, central differences); the parameter
  * derivatives are left to the engine's differences. Outputs, their weights and units are the
- * base system's, evaluated on u. */
+ * base system's, evaluated on u.
+ *
+ * The same system closed by w(T) = -w(0) continues period doublings (locus_pd.c). For torus
+ * bifurcations (locus_tr.c) it carries two vectors, the real and imaginary parts of
+ * z(t) = exp(-i theta t / T) w(t), where w' = f_u w and w(T) = exp(i theta) w(0):
+ *     zr' = f_u zr + (theta / T) zi,   zi' = f_u zi - (theta / T) zr,   z periodic,
+ * with theta a parameter after the base's (the response period T = mult T_F(p)). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +30,9 @@ typedef struct fold_ctx {
     rc_locus_head head; /* first: the shared period and output callbacks see it */
     rc_syswork *w;
     int n;
+    int nvec;   /* Floquet vectors after u: 1 (fold, PD) or 2 (TR: the real and imaginary part) */
+    int itheta; /* TR: index of the rotation angle theta among the parameters, else -1 */
+    int mult;   /* TR: the response period is mult forcing periods */
     double *J, *Jp, *Jm, *up, *um, *f2;
 } fold_ctx;
 
@@ -43,35 +52,19 @@ static void fold_ctx_free(void *p)
     free(c);
 }
 
-static int fold_rhs(double t, const double *x, const double *p, double *f, double *dfdu,
-                    double *dfdp, void *ctx)
+/* Column block (0: u, 1 + k: the k-th vector) of the N x N Jacobian dfdu: the n x n block
+ * (row block r, column block q) at dfdu + offset. */
+static double *block(double *dfdu, int N, int n, int r, int q)
 {
-    (void)dfdp;
-    fold_ctx *c = ctx;
-    int n = c->n, n2 = 2 * n;
-    const double *u = x, *w = x + n;
-    int st = rc_system_eval(c->head.base, c->w, t, u, p, f, c->J, 0, NULL, NULL, NULL, &c->head.err);
-    if (st)
-        return st;
-    /* f_u w */
-    for (int i = 0; i < n; i++) {
-        double acc = 0;
-        for (int j = 0; j < n; j++)
-            acc += c->J[i + (size_t)n * j] * w[j];
-        f[n + i] = acc;
-    }
-    if (!dfdu)
-        return 0;
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < n2; i++)
-            dfdu[i + (size_t)n2 * j] = 0;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            double v = c->J[i + (size_t)n * j];
-            dfdu[i + (size_t)n2 * j] = v;
-            dfdu[n + i + (size_t)n2 * (n + j)] = v;
-        }
-    /* (f_u w)_u along w: step relative to the sizes of u and w */
+    return dfdu + (size_t)n * r + (size_t)N * n * q;
+}
+
+/* (f_u w)_u along w: (J(u + e w) - J(u - e w)) / 2e into the (1 + k, 0) block of dfdu, the
+ * step relative to the sizes of u and w. */
+static int second_derivative(fold_ctx *c, double t, const double *u, const double *w,
+                             const double *p, double *dfdu, int N, int k)
+{
+    int n = c->n, st;
     double nu = 0, nw = 0;
     for (int i = 0; i < n; i++) {
         nu = fmax(nu, fabs(u[i]));
@@ -89,10 +82,72 @@ static int fold_rhs(double t, const double *x, const double *p, double *f, doubl
         (st = rc_system_eval(c->head.base, c->w, t, c->um, p, c->f2, c->Jm, 0, NULL, NULL, NULL,
                              &c->head.err)))
         return st;
+    double *B = block(dfdu, N, n, 1 + k, 0);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
-            dfdu[n + i + (size_t)n2 * j] =
-                (c->Jp[i + (size_t)n * j] - c->Jm[i + (size_t)n * j]) / (2 * e);
+            B[i + (size_t)N * j] = (c->Jp[i + (size_t)n * j] - c->Jm[i + (size_t)n * j]) / (2 * e);
+    return 0;
+}
+
+/* The rotation rate nu = theta / T of a TR locus (0 otherwise). */
+static int rotation_rate(fold_ctx *c, const double *p, double *nu)
+{
+    *nu = 0;
+    if (c->itheta < 0)
+        return 0;
+    double TF;
+    int st = rc_system_eval_period(c->head.base, p, &TF, &c->head.err);
+    if (st)
+        return st;
+    *nu = p[c->itheta] / (c->mult * TF);
+    return 0;
+}
+
+static int fold_rhs(double t, const double *x, const double *p, double *f, double *dfdu,
+                    double *dfdp, void *ctx)
+{
+    (void)dfdp;
+    fold_ctx *c = ctx;
+    int n = c->n, N = n * (1 + c->nvec);
+    const double *u = x;
+    double nu;
+    int st = rc_system_eval(c->head.base, c->w, t, u, p, f, c->J, 0, NULL, NULL, NULL, &c->head.err);
+    if (st || (st = rotation_rate(c, p, &nu)))
+        return st;
+    /* f_u w for each vector; with two, the rotation (zr, zi)' += nu (zi, -zr) */
+    for (int k = 0; k < c->nvec; k++) {
+        const double *w = x + (size_t)n * (1 + k);
+        for (int i = 0; i < n; i++) {
+            double acc = 0;
+            for (int j = 0; j < n; j++)
+                acc += c->J[i + (size_t)n * j] * w[j];
+            f[n * (1 + k) + i] = acc;
+        }
+    }
+    if (c->nvec == 2)
+        for (int i = 0; i < n; i++) {
+            f[n + i] += nu * x[2 * n + i];
+            f[2 * n + i] -= nu * x[n + i];
+        }
+    if (!dfdu)
+        return 0;
+    memset(dfdu, 0, sizeof(double) * (size_t)N * N);
+    for (int q = 0; q <= c->nvec; q++) {
+        double *B = block(dfdu, N, n, q, q);
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                B[i + (size_t)N * j] = c->J[i + (size_t)n * j];
+    }
+    if (c->nvec == 2) {
+        double *B12 = block(dfdu, N, n, 1, 2), *B21 = block(dfdu, N, n, 2, 1);
+        for (int i = 0; i < n; i++) {
+            B12[i + (size_t)N * i] = nu;
+            B21[i + (size_t)N * i] = -nu;
+        }
+    }
+    for (int k = 0; k < c->nvec; k++)
+        if ((st = second_derivative(c, t, u, x + (size_t)n * (1 + k), p, dfdu, N, k)))
+            return st;
     return 0;
 }
 
@@ -150,6 +205,26 @@ int rc_locus_inherit(rc_system *s, rc_locus_head *h, const char *what)
     return 0;
 }
 
+rc_coll *rc_locus_base_engine(rc_cont *c, const rc_sol *r, double **X)
+{
+    *X = NULL;
+    rc_coll *e = rc_coll_create(c->sys, RC_PROBLEM_FORCED, r->ntst, r->ncol, r->mult, 0, NULL);
+    double *x = e ? malloc(sizeof(double) * (size_t)rc_coll_size(e) * 2) : NULL;
+    if (!e || !x) {
+        RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    } else if (rc_coll_set_mesh(e, r->mesh) || rc_coll_from_sol(e, r, x) ||
+               rc_coll_eval(e, x, 1) != 0) {
+        RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+               "the linearization at the restart point could not be factored: %s", rc_errmsg(e));
+    } else {
+        *X = x;
+        return e;
+    }
+    free(x);
+    rc_coll_free(e);
+    return NULL;
+}
+
 int rc_locus_install(rc_cont *c, rc_system *fsys)
 {
     if (!fsys)
@@ -184,10 +259,13 @@ rc_sol *rc_locus_join(const rc_sol *r, int nv, const rc_sol *const *v, int npar)
     return a;
 }
 
-rc_system *rc_fold_system_create(const rc_system *base, const char *what)
+/* The extended system with nvec vectors (1: fold or PD, 2: TR with the rotation angle as
+ * the parameter after the base's, named theta_name) for base (borrowed). */
+static rc_system *vector_system_create(const rc_system *base, const char *what, int nvec,
+                                       const char *theta_name, int mult)
 {
-    int n = rc_system_dim(base), npar = rc_system_npar(base);
-    rc_system *s = rc_system_create(2 * n, npar);
+    int n = rc_system_dim(base), npar = rc_system_npar(base), rot = nvec == 2;
+    rc_system *s = rc_system_create((1 + nvec) * n, npar + rot);
     fold_ctx *c = rc_calloc(1, sizeof *c);
     if (!s || !c) {
         rc_system_free(s);
@@ -196,6 +274,9 @@ rc_system *rc_fold_system_create(const rc_system *base, const char *what)
     }
     c->head.base = base;
     c->n = n;
+    c->nvec = nvec;
+    c->itheta = rot ? npar : -1;
+    c->mult = mult;
     c->w = rc_syswork_create(base);
     c->J = rc_calloc((size_t)n * n, sizeof(double));
     c->Jp = rc_calloc((size_t)n * n, sizeof(double));
@@ -210,16 +291,31 @@ rc_system *rc_fold_system_create(const rc_system *base, const char *what)
         return NULL;
     }
     rc_system_set_context(s, c, fold_ctx_free); /* s owns c from here */
-    if (rc_locus_inherit(s, &c->head, what)) {
+    if (rc_locus_inherit(s, &c->head, what) ||
+        (rot && rc_system_set_par(s, npar, theta_name, 0.0))) {
         rc_system_free(s);
         return NULL;
     }
     rc_system_set_rhs(s, fold_rhs, RC_DERIV_DFDU);
+    static const char *const pre[3][2] = {{"w(", ")"}, {"Re z(", ")"}, {"Im z(", ")"}};
     for (int i = 0; i < n; i++) {
-        char sn[160];
         rc_system_set_state_name(s, i, rc_system_state_name(base, i));
-        snprintf(sn, sizeof sn, "w(%s)", rc_system_state_name(base, i));
-        rc_system_set_state_name(s, n + i, sn);
+        for (int k = 0; k < nvec; k++) {
+            char sn[160];
+            snprintf(sn, sizeof sn, "%s%s%s", pre[rot + k][0], rc_system_state_name(base, i),
+                     pre[rot + k][1]);
+            rc_system_set_state_name(s, n * (1 + k) + i, sn);
+        }
     }
     return s;
+}
+
+rc_system *rc_fold_system_create(const rc_system *base, const char *what)
+{
+    return vector_system_create(base, what, 1, NULL, 1);
+}
+
+rc_system *rc_torus_system_create(const rc_system *base, const char *theta_name, int mult)
+{
+    return vector_system_create(base, "TR locus", 2, theta_name, mult);
 }

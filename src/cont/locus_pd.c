@@ -44,27 +44,20 @@ int rc_pd_locus_restart_is_pd(const rc_sol *r)
  * solution-shaped m on r's mesh (last row -w(0)), normalized to unit maximum. */
 static int floquet_vector(rc_cont *c, const rc_sol *r, rc_sol *m)
 {
+    double *X = NULL;
+    rc_coll *e = rc_locus_base_engine(c, r, &X);
+    if (!e)
+        return c->err.status;
     int st = 0;
-    rc_coll *e = rc_coll_create(c->sys, RC_PROBLEM_FORCED, r->ntst, r->ncol, r->mult, 0, NULL);
-    double *X = e ? malloc(sizeof(double) * (size_t)rc_coll_size(e) * 2) : NULL;
-    if (!e || !X) {
-        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-        goto out;
-    }
     double *dX = X + rc_coll_size(e);
-    if (rc_coll_set_mesh(e, r->mesh) || rc_coll_from_sol(e, r, X) ||
-        rc_coll_eval(e, X, 1) != 0 || rc_coll_antiperiodic_mode(e, dX) ||
-        rc_coll_vec_to_sol(e, dX, m)) {
-        st = rc_error_copy(&c->err, (const rc_error *)e);
-        if (st >= 0)
-            st = RC_ERR(&c->err, RC_ERR_CONVERGENCE, "%s", rc_errmsg(e));
-        rc_error_prefix(&c->err, "the Floquet vector of the PD point: ");
-        goto out;
+    if (rc_coll_antiperiodic_mode(e, dX) || rc_coll_vec_to_sol(e, dX, m)) {
+        st = RC_ERR(&c->err, RC_ERR_CONVERGENCE, "the Floquet vector of the PD point: %s",
+                    rc_errmsg(e));
+    } else {
+        int n = r->n, last = rc_sol_rows(m) - 1;
+        for (int i = 0; i < n; i++)
+            m->u[(size_t)last * n + i] = -m->u[i];
     }
-    int n = r->n, last = rc_sol_rows(m) - 1;
-    for (int i = 0; i < n; i++)
-        m->u[(size_t)last * n + i] = -m->u[i];
-out:
     free(X);
     rc_coll_free(e);
     return st;
@@ -74,11 +67,6 @@ int rc_pd_locus_setup(rc_cont *c)
 {
     int n = c->n, npar = c->npar, st;
     rc_sol *r = c->restart;
-    if (c->kind != RC_PROBLEM_FORCED)
-        return RC_ERR(&c->err, RC_ERR_CONFIG,
-                      "free = %s: PD loci are continued for forced orbits (not yet for "
-                      "autonomous ones)",
-                      c->o.foldname);
     if (r->n == n) {
         rc_sol *m = rc_sol_create(r->kind, n, npar, r->ntst, r->ncol);
         if (!m)

@@ -601,20 +601,24 @@ static int fold_setup(rc_cont *c)
     if (!r)
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "free = %s: a locus starts from a labelled point: restart from an LP "
-                      "label (forced orbits, equilibria), an HB label (equilibria) or a point "
-                      "of a locus",
+                      "label (forced orbits, equilibria), a PD or TR label (forced orbits), an "
+                      "HB label (equilibria) or a point of a locus",
                       c->o.foldname);
     if (c->kind == RC_PROBLEM_EQUILIBRIUM &&
         (r->n == 2 * n + 2 || (r->n == n && c->restart_type == RC_PT_HB)))
         return rc_hopf_locus_setup(c);
-    if (c->kind != RC_PROBLEM_EQUILIBRIUM &&
+    if (c->kind == RC_PROBLEM_FORCED &&
         ((r->n == n && c->restart_type == RC_PT_PD) ||
          (r->n == 2 * n && rc_pd_locus_restart_is_pd(r))))
         return rc_pd_locus_setup(c);
+    if (c->kind == RC_PROBLEM_FORCED &&
+        ((r->n == n && c->restart_type == RC_PT_TR) || r->n == 3 * n))
+        return rc_tr_locus_setup(c);
     if (c->kind == RC_PROBLEM_AUTONOMOUS || (r->n == n && c->restart_type != RC_PT_LP))
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "free = %s: no locus of %s points of %s yet (two-parameter loci start "
-                      "from LP points of forced orbits and from LP and HB points of equilibria)",
+                      "from LP, PD and TR points of forced orbits and from LP and HB points of "
+                      "equilibria)",
                       c->o.foldname, rc_point_type_str(c->restart_type),
                       c->kind == RC_PROBLEM_EQUILIBRIUM ? "equilibria"
                       : c->kind == RC_PROBLEM_FORCED    ? "forced orbits"
@@ -896,7 +900,8 @@ int rc_cont_start(rc_cont *c)
     }
     /* inner-product weights of q */
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS;
-    int nq = (c->icp >= 0) + aut + (c->ifold >= 0);
+    int kf = aut + (c->icp >= 0); /* q: [T,] parameter, free parameter[, theta] */
+    int nq = kf + (c->ifold >= 0) + (c->itheta >= 0);
     free(c->thq);
     c->thq = rc_calloc((size_t)(nq ? nq : 1), sizeof(double));
     if (!c->thq)
@@ -906,14 +911,16 @@ int rc_cont_start(rc_cont *c)
     if (c->icp >= 0)
         c->thq[aut] = 1;
     if (c->ifold >= 0)
-        c->thq[nq - 1] = 1;
+        c->thq[kf] = 1;
+    if (c->itheta >= 0)
+        c->thq[kf + 1] = 1;
     for (int i = 0; i < o->nthl; i++) {
         if (o->thl[i].ipar == -2 && aut)
             c->thq[0] = o->thl[i].value;
         else if (o->thl[i].ipar == -1 || (o->thl[i].ipar == c->icp && c->icp >= 0))
             c->thq[aut] = o->thl[i].value;
         else if (c->ifold >= 0 && o->thl[i].ipar == c->ifold)
-            c->thq[nq - 1] = o->thl[i].value;
+            c->thq[kf] = o->thl[i].value;
     }
     if (!(c->mon = rc_monitor_create(c->sys)))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");

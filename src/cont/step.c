@@ -354,7 +354,7 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
     bracket_width(c, &b);
     double tol = c->o.epss * fabs(c->ds), ftol = 0;
     const rc_parval *pv = NULL;
-    if (k >= TF_NFIXED) {
+    if (k >= TF_NFIXED && k < TF_NFIXED + c->o.nuzr + c->o.nstop) {
         int i = k - TF_NFIXED;
         pv = i < c->o.nuzr ? &c->o.uzr[i] : &c->o.stop[i - c->o.nuzr];
         ftol = 1e-12 * (1 + fabs(pv->value));
@@ -409,6 +409,10 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
 {
     int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int skip = aut ? rc_floquet_trivial_index(n, L->mr, L->mi) : -1;
+    if (k == TF_LP && c->nlt > 0 && rc_locus_at_end(c, L)) {
+        snprintf(note, len, "the turning point at the end of the locus is not an LP");
+        return 0;
+    }
     if (k == TF_LP) {
         double ref = fmax(fabs(c->cur.tf[k]), fabs(c->nxt.tf[k]));
         double d;
@@ -518,9 +522,12 @@ static int add_special(rc_cont *c, int k, const rc_state *A, double fa, const rc
         rc_state_free(&P->S);
         return 0;
     }
+    int kend = TF_NFIXED + c->o.nuzr + c->o.nstop; /* a locus's own ends follow the STOPs */
     if (st == LOC_FAILED) {
         snprintf(P->note, sizeof P->note, "%s %s", rc_point_type_str(P->type), rc_errmsg(c));
         P->type += RC_PT_UNLOCATED;
+    } else if (k >= kend) {
+        snprintf(P->note, sizeof P->note, "%s", rc_locus_end_name(c, k - kend));
     } else {
         P->note[0] = 0;
     }
