@@ -177,9 +177,12 @@ int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type)
 {
     if (!c)
         return RC_ERR_ARG;
-    /* n states, or a point of a locus: 2n (LP), 2n + 2 (HB of equilibria) */
-    if (!sol || (sol->n != c->n && sol->n != 2 * c->n && sol->n != 2 * c->n + 2) ||
-        sol->npar != c->npar)
+    /* n states, or a point of a locus: 2n (LP, PD), 2n + 2 (HB of equilibria), 3n with the
+     * angle theta as one more parameter (TR) */
+    int tr = sol && sol->n == 3 * c->n && sol->npar == c->npar + 1;
+    if (!sol ||
+        (!tr && ((sol->n != c->n && sol->n != 2 * c->n && sol->n != 2 * c->n + 2) ||
+                 sol->npar != c->npar)))
         return RC_ERR(&c->err, RC_ERR_ARG,
                       "the restart solution does not belong to this system (%d states, %d "
                       "parameters expected)",
@@ -196,7 +199,8 @@ int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent)
 {
     if (!c)
         return RC_ERR_ARG;
-    if (tangent && (!c->restart || tangent->n != c->restart->n || tangent->npar != c->npar ||
+    if (tangent && (!c->restart || tangent->n != c->restart->n ||
+                    tangent->npar != c->restart->npar ||
                     tangent->kind != c->restart->kind || tangent->ntst != c->restart->ntst ||
                     tangent->ncol != c->restart->ncol))
         return RC_ERR(&c->err, RC_ERR_ARG,

@@ -1,0 +1,112 @@
+#!/bin/sh
+# Two-parameter loci of period doublings (PD) and torus bifurcations (TR) of forced orbits from
+# the command line (`--set parameter=P2 --set free=P1` from a PD or TR label): the damped
+# Mathieu tongue, the torus locus of the Mathieu equation's trivial solution ending at the 1:2
+# and 1:1 resonances, and the TR and PD loci of the bus quarter car in (damper state eps,
+# frequency) against one-parameter frequency sweeps at fixed eps (each point to 1e-6 Hz).
+. "$(dirname "$0")/lib.sh"
+MAT=demos/mathieu/mathieu-damped.ini
+QC=constants/bus-quarter.ini
+rows() { grep -v '^#' "$1" | grep .; }
+# col NAME FILE: the b-file column of NAME (from the column header)
+col() { grep '^#   BR' "$2" | awk -v n="$1" '{for (i = 2; i <= NF; i++) if ($i == n) print i - 1}'; }
+# at TYPE LAB FILE COLUMN: the value of COLUMN at the LAB-th point of TYPE
+at() { rows "$3" | awk -v t="$1" -v k="$2" -v c="$(col "$4" "$3")" '$3 == t && ++n == k {print $c}'; }
+# near FILE TYPE X: the distance from X of the nearest point of TYPE (column 5)
+near() { rows "$1" | awk -v t="$2" -v x="$3" '$3 == t {d = $5 - x; d = d < 0 ? -d : d;
+    if (!n++ || d < m) m = d} END {printf "%.3g", (n ? m : 1)}'; }
+small() { awk -v d="$1" -v t="$2" 'BEGIN {exit !(d < t)}'; }
+
+# --- the damped Mathieu tongue (zeta = 0.05): from the lower PD of the delta-branch at
+#     eps = 0.5 down to the tip and up to eps = 0.5 on the upper boundary
+expect_exit "Mathieu branch in delta" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name d --quiet
+lo=$(rows "$TMP/m/b.d" | awk '$3 == "PD" {print $4; exit}')
+hi=$(at PD 2 "$TMP/m/b.d" delta)
+expect_exit "PD locus from the PD label" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name pd \
+    --quiet --from "$TMP/m/s.d" --restart "$lo" --set parameter=eps --set free=delta \
+    --set DS=-0.02 --set STOP=0.8 --set UZR=0.5
+d=$(awk -v a="$(at UZ 1 "$TMP/m/b.pd" delta)" -v b="$hi" 'BEGIN {d = a - b; printf "%.3g", d < 0 ? -d : d}')
+small "$d" 1e-7 && ok "back at eps = 0.5 on the upper PD of the delta-branch ($d)" ||
+    notok "back at eps = 0.5 on the upper PD" "$d"
+grep -q "^# model: Mathieu equation, PD locus" "$TMP/m/b.pd" && ok "named a PD locus" ||
+    notok "named a PD locus" "$(grep -m1 '^# model' "$TMP/m/b.pd")"
+"$RC" summary "$TMP/m/b.pd" | grep -q "LP .*turning point of the locus" &&
+    ok "the tongue's tip is a turning point in the summary" ||
+    notok "the tip in the summary" "$("$RC" summary "$TMP/m/b.pd" | grep LP)"
+grep -q "^#@ columns tau=1 states=2-5 " "$TMP/m/s.pd" && ok "x, v and w stored" ||
+    notok "x, v and w stored" "$(grep -m1 '^#@ columns' "$TMP/m/s.pd")"
+grep -qi 'nan' "$TMP/m/b.pd" && notok "no NaN" "found" || ok "no NaN"
+
+# --- the torus locus of x = 0 (delta = 0.1, eps = 0.1): zeta = 0, theta from 0 to pi
+expect_exit "Mathieu branch in zeta" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name z --quiet \
+    --set parameter=zeta --set zeta=-0.05 --set delta=0.1 --set eps=0.1 --set STOP=0.05 \
+    --set DSMAX=0.01
+tr=$(rows "$TMP/m/b.z" | awk '$3 == "TR" {print $4; exit}')
+expect_exit "TR locus to the 1:2 resonance" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name tr \
+    --quiet --from "$TMP/m/s.z" --restart "$tr" --set parameter=delta --set free=zeta \
+    --set DS=0.01 --set STOP=1
+grep -q "^#! point [0-9]* EP: 1:2 resonance (theta = pi" "$TMP/m/d.tr" &&
+    ok "ends at the 1:2 resonance, named in the d-file" ||
+    notok "ends at the 1:2 resonance" "$(grep '#!' "$TMP/m/d.tr" | tail -1)"
+"$RC" summary "$TMP/m/b.tr" | grep -q "EP .*1:2 resonance (theta = pi): end of the TR locus" &&
+    ok "and in the summary" || notok "1:2 in the summary" "$("$RC" summary "$TMP/m/b.tr" | tail -2)"
+# b_1(0.2)/4 = 0.19878096702096582 (tests/data/reference/mathieu.json) to 1e-7, theta = pi
+end=$(rows "$TMP/m/b.tr" | tail -1 | awk -v d="$(col delta "$TMP/m/b.tr")" \
+    -v t="$(col theta "$TMP/m/b.tr")" '{a = $d - 0.19878096702096582; b = $t - 3.14159265358979;
+    printf "%.3g %.3g", a < 0 ? -a : a, b < 0 ? -b : b}')
+echo "$end" | awk '{exit !($1 < 1e-7 && $2 < 1e-8)}' &&
+    ok "at delta = b_1(0.2)/4, theta = pi (off by $end)" ||
+    notok "at delta = b_1(0.2)/4, theta = pi" "$end"
+grep -q "^#@ columns tau=1 states=2-7 " "$TMP/m/s.tr" && ok "x, v, Re z and Im z stored" ||
+    notok "x, v, Re z and Im z stored" "$(grep -m1 '^#@ columns' "$TMP/m/s.tr")"
+expect_exit "TR locus to the 1:1 resonance" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name tr1 \
+    --quiet --from "$TMP/m/s.z" --restart "$tr" --set parameter=delta --set free=zeta \
+    --set DS=-0.01 --set STOP=-1 --set NMX=400
+grep -q "^#! point [0-9]* EP: 1:1 resonance (theta = 0" "$TMP/m/d.tr1" &&
+    ok "the other way it ends at the 1:1 resonance" ||
+    notok "ends at the 1:1 resonance" "$(grep '#!' "$TMP/m/d.tr1" | tail -1)"
+expect_exit "restart from a point of the TR locus" 0 "" "$RC" run "$MAT" --out "$TMP/m" \
+    --name tr2 --quiet --from "$TMP/m/s.tr" --restart 1 --set parameter=delta --set free=zeta \
+    --set DS=0.01 --set NMX=5
+z=$(rows "$TMP/m/b.tr2" | awk -v c="$(col zeta "$TMP/m/b.tr2")" '{v = $c < 0 ? -$c : $c;
+    if (v > m) m = v} END {printf "%.3g", m}')
+small "$z" 1e-9 && ok "it stays on zeta = 0 ($z)" || notok "it stays on zeta = 0" "$z"
+
+# --- the bus quarter car (constants/bus-quarter.ini), uniform mesh (IAD = 0) in every run so
+#     that the locus and the sweeps solve the same discrete equations
+C="--set IAD=0 --set EPSS=1e-8"
+expect_exit "quarter car, wheel hop at eps = 0.5" 0 "" "$RC" run "$QC" --out "$TMP/q" \
+    --name w --quiet --set eps=0.5 --set freq=6.5 --set STOP=10 $C
+tr=$(rows "$TMP/q/b.w" | awk '$3 == "TR" {l = $4} END {print l}')
+expect_exit "TR locus eps 0.5 -> 0.1" 0 "" "$RC" run "$QC" --out "$TMP/q" --name trl --quiet \
+    --from "$TMP/q/s.w" --restart "$tr" --set parameter=eps --set free=freq $C --set DS=-0.01 \
+    --set DSMAX=0.02 --set STOP=0.1 --set UZR=0.45,0.35,0.25,0.15
+n=0
+for e in 0.45 0.35 0.25 0.15; do
+    f=$(rows "$TMP/q/b.trl" | awk -v e="$e" -v c="$(col freq "$TMP/q/b.trl")" \
+        '$3 == "UZ" && $5 == e + 0 {print $c}')
+    "$RC" run "$QC" --out "$TMP/q" --name "f$e" --quiet --set eps="$e" --set freq=6.5 \
+        --set STOP=10 $C 2>/dev/null
+    d=$(near "$TMP/q/b.f$e" TR "$f")
+    small "$d" 1e-6 && ok "TR locus at eps = $e: f = $f Hz, the sweep's TR $d away" ||
+        notok "TR locus at eps = $e" "f = $f, nearest TR of the sweep $d away"
+    n=$((n + 1))
+done
+[ "$n" = 4 ] && ok "four TR comparisons" || notok "four TR comparisons" "$n"
+expect_exit "quarter car, body mode at eps = 0.3" 0 "" "$RC" run "$QC" --out "$TMP/q" \
+    --name b --quiet --set eps=0.3 --set freq=0.8 --set STOP=1.58 $C
+pd=$(rows "$TMP/q/b.b" | awk '$3 == "PD" {l = $4} END {print l}')
+expect_exit "PD locus eps 0.3 -> 0.1" 0 "" "$RC" run "$QC" --out "$TMP/q" --name pdl --quiet \
+    --from "$TMP/q/s.b" --restart "$pd" --set parameter=eps --set free=freq $C --set DS=-0.01 \
+    --set DSMAX=0.02 --set STOP=0.1 --set UZR=0.28,0.2
+for e in 0.28 0.2; do
+    f=$(rows "$TMP/q/b.pdl" | awk -v e="$e" -v c="$(col freq "$TMP/q/b.pdl")" \
+        '$3 == "UZ" && $5 == e + 0 {print $c}')
+    "$RC" run "$QC" --out "$TMP/q" --name "p$e" --quiet --set eps="$e" --set freq=0.8 \
+        --set STOP=1.56 $C 2>/dev/null
+    d=$(near "$TMP/q/b.p$e" PD "$f")
+    small "$d" 1e-6 && ok "PD locus at eps = $e: f = $f Hz, the sweep's PD $d away" ||
+        notok "PD locus at eps = $e" "f = $f, nearest PD of the sweep $d away"
+done
+grep -qi 'nan' "$TMP/q/b.trl" "$TMP/q/b.pdl" && notok "no NaN" "found" || ok "no NaN"
+finish
