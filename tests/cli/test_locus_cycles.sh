@@ -81,32 +81,30 @@ tr=$(rows "$TMP/q/b.w" | awk '$3 == "TR" {l = $4} END {print l}')
 expect_exit "TR locus eps 0.5 -> 0.1" 0 "" "$RC" run "$QC" --out "$TMP/q" --name trl --quiet \
     --from "$TMP/q/s.w" --restart "$tr" --set parameter=eps --set free=freq $C --set DS=-0.01 \
     --set DSMAX=0.02 --set STOP=0.1 --set UZR=0.45,0.35,0.25,0.15
+# compare TYPE LOCUS FROM STOP EPS...: at each EPS the locus's frequency (its UZ point) against
+# the TYPE points of a sweep from FROM to STOP Hz at that eps
+compare() {
+    ty=$1 lf=$2 from=$3 stop=$4
+    shift 4
+    for e in "$@"; do
+        f=$(rows "$lf" | awk -v e="$e" -v c="$(col freq "$lf")" '$3 == "UZ" && $5 == e + 0 {print $c}')
+        "$RC" run "$QC" --out "$TMP/q" --name "$ty$e" --quiet --set eps="$e" --set freq="$from" \
+            --set STOP="$stop" $C 2>/dev/null
+        d=$(near "$TMP/q/b.$ty$e" "$ty" "$f")
+        small "$d" 1e-6 && ok "$ty locus at eps = $e: f = $f Hz, the sweep's $ty $d away" ||
+            notok "$ty locus at eps = $e" "f = $f, nearest $ty of the sweep $d away"
+        n=$((n + 1))
+    done
+}
 n=0
-for e in 0.45 0.35 0.25 0.15; do
-    f=$(rows "$TMP/q/b.trl" | awk -v e="$e" -v c="$(col freq "$TMP/q/b.trl")" \
-        '$3 == "UZ" && $5 == e + 0 {print $c}')
-    "$RC" run "$QC" --out "$TMP/q" --name "f$e" --quiet --set eps="$e" --set freq=6.5 \
-        --set STOP=10 $C 2>/dev/null
-    d=$(near "$TMP/q/b.f$e" TR "$f")
-    small "$d" 1e-6 && ok "TR locus at eps = $e: f = $f Hz, the sweep's TR $d away" ||
-        notok "TR locus at eps = $e" "f = $f, nearest TR of the sweep $d away"
-    n=$((n + 1))
-done
-[ "$n" = 4 ] && ok "four TR comparisons" || notok "four TR comparisons" "$n"
+compare TR "$TMP/q/b.trl" 6.5 10 0.45 0.35 0.25 0.15
 expect_exit "quarter car, body mode at eps = 0.3" 0 "" "$RC" run "$QC" --out "$TMP/q" \
     --name b --quiet --set eps=0.3 --set freq=0.8 --set STOP=1.58 $C
 pd=$(rows "$TMP/q/b.b" | awk '$3 == "PD" {l = $4} END {print l}')
 expect_exit "PD locus eps 0.3 -> 0.1" 0 "" "$RC" run "$QC" --out "$TMP/q" --name pdl --quiet \
     --from "$TMP/q/s.b" --restart "$pd" --set parameter=eps --set free=freq $C --set DS=-0.01 \
     --set DSMAX=0.02 --set STOP=0.1 --set UZR=0.28,0.2
-for e in 0.28 0.2; do
-    f=$(rows "$TMP/q/b.pdl" | awk -v e="$e" -v c="$(col freq "$TMP/q/b.pdl")" \
-        '$3 == "UZ" && $5 == e + 0 {print $c}')
-    "$RC" run "$QC" --out "$TMP/q" --name "p$e" --quiet --set eps="$e" --set freq=0.8 \
-        --set STOP=1.56 $C 2>/dev/null
-    d=$(near "$TMP/q/b.p$e" PD "$f")
-    small "$d" 1e-6 && ok "PD locus at eps = $e: f = $f Hz, the sweep's PD $d away" ||
-        notok "PD locus at eps = $e" "f = $f, nearest PD of the sweep $d away"
-done
+compare PD "$TMP/q/b.pdl" 0.8 1.56 0.28 0.2
+[ "$n" = 6 ] && ok "six comparisons" || notok "six comparisons" "$n"
 grep -qi 'nan' "$TMP/q/b.trl" "$TMP/q/b.pdl" && notok "no NaN" "found" || ok "no NaN"
 finish
