@@ -261,12 +261,50 @@ static void test_mathieu_tr_locus(void **state)
     rc_system_free(s);
 }
 
+/* The PD locus of the damped Mathieu equation in (zeta, delta) at eps = 0.5: the other
+ * multiplier is -exp(-4 pi zeta) (Liouville), so it reaches -1 at zeta = 0, the 1:2
+ * resonance, where the locus meets the undamped tongue boundary b_1(1.0)/4 (mathieu.json) and
+ * the TR locus of the trivial solution. The locus ends there with a named EP. */
+static void test_mathieu_pd_locus_to_1_2(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(-0.08, 0.5, 0.05);
+    recorder r = {0};
+    rec_point *lo = first_of(s, kOne, RC_PT_PD, &r);
+    const char *const kl[] = {"parameter=zeta", "free=delta", "DS=-0.01", "DSMAX=0.02",
+                              "NTST=40",        "EPSS=1e-9",  "STOP=-0.05", NULL};
+    recorder f = {0};
+    assert_int_equal(run_restart(s, lo, kl, &f, NULL, 0), RC_DONE);
+    rec_point *end = &f.p[f.n - 1];
+    print_message("PD locus in zeta: ends at zeta = %.3g, delta = %.12f (b1/4 %.12f), "
+                  "multipliers %.9f, %.9f\n",
+                  end->par[2], end->par[0], -0.027562204248023803, end->mr[0], end->mr[1]);
+    assert_int_equal(end->type, RC_PT_EP);
+    assert_true(end->label > 0);
+    assert_int_equal(rec_count(&f, RC_PT_MX), 0);
+    assert_true(fabs(end->par[2]) < 1e-9);
+    assert_true(fabs(end->par[0] - -0.027562204248023803) < 1e-7);
+    /* the orbit's two multipliers, both at -1 there; -exp(-4 pi zeta) along the way */
+    assert_int_equal(end->nmult, 2);
+    assert_true(fabs(end->mr[0] + 1) < 1e-6 && fabs(end->mr[1] + 1) < 1e-6);
+    for (int i = 0; i < f.n; i++) {
+        double z = f.p[i].par[2], other = -exp(-4 * M_PI * z);
+        double a = fabs(f.p[i].mr[0] - other) < fabs(f.p[i].mr[1] - other) ? f.p[i].mr[0]
+                                                                              : f.p[i].mr[1];
+        assert_true(fabs(a - other) < 1e-6);
+    }
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mathieu_tr_locus),
         cmocka_unit_test(test_mathieu_pd_locus),
         cmocka_unit_test(test_mathieu_damped_pd_locus),
+        cmocka_unit_test(test_mathieu_pd_locus_to_1_2),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -545,15 +545,15 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
     return st;
 }
 
-/* On a fold curve (PD locus) the extended system's multipliers are the orbit's, each twice,
- * two of them at crit = +1 (-1): the largest modulus of the others says whether the point
- * bounds a stable branch (a sweep jumps or doubles its period there) or only unstable ones. */
-static double fold_mu(int n, const double *mr, const double *mi, double crit)
+/* On a fold curve the extended system's multipliers are the orbit's, each twice, two of them
+ * at +1 (the fold): the largest modulus of the others says whether the fold bounds a stable
+ * branch (a sweep jumps there) or only unstable ones. */
+static double fold_mu(int n, const double *mr, const double *mi)
 {
     int a = -1, b = -1;
     double da = INFINITY, db = INFINITY, mx = 0;
     for (int i = 0; i < n; i++) {
-        double d = hypot(mr[i] - crit, mi[i]);
+        double d = hypot(mr[i] - 1, mi[i]);
         if (d < da) {
             b = a;
             db = da;
@@ -597,16 +597,16 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvalues of the Jacobian failed");
         S->mu = rc_floquet_max_real(n, S->mr);
         S->stable = S->mu < 0;
-    } else if (c->itheta >= 0) {
+    } else if (c->nl2 > 0) {
         rc_coll_pars(c->coll, S->X, c->pbuf);
-        int st = rc_locus_orbit_multipliers(c, S, c->pbuf[c->itheta]);
+        int st = rc_locus_orbit_multipliers(c, S, c->itheta >= 0 ? c->pbuf[c->itheta] : 0);
         if (st)
             return st;
     } else {
         int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
         if (st)
             return rc_error_copy(&c->err, (const rc_error *)c->flq);
-        S->mu = c->ifold >= 0 ? fold_mu(n, S->mr, S->mi, c->wsign)
+        S->mu = c->ifold >= 0 ? fold_mu(n, S->mr, S->mi)
                               : rc_floquet_max_modulus(n, S->mr, S->mi, aut);
         S->stable = S->mu < 1;
     }
@@ -636,6 +636,6 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
     for (int i = 0; i < c->o.nstop; i++)
         S->tf[k++] = p[c->o.stop[i].ipar] - c->o.stop[i].value;
     if (c->nlt > 0)
-        rc_locus_end_tests(c, p[c->itheta], S->tf + k);
+        rc_locus_end_tests(c, S, c->itheta >= 0 ? p[c->itheta] : 0, S->tf + k);
     return 0;
 }

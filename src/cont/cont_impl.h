@@ -70,6 +70,7 @@ struct rc_cont {
     int itheta;               /* TR locus: index of the rotation angle theta (a parameter of
                                  the extended system, free), else -1 */
     int nlt;                  /* test functions that end a locus (after the STOP values) */
+    int lt_dead[2];           /* such a test zero at the first point: not used */
     double *phil;             /* TR locus: the leading nl2 x nl2 blocks of the transfer
                                  matrices (the orbit's), NTST of them */
     rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
@@ -136,7 +137,8 @@ int rc_locus_install(rc_cont *c, rc_system *fsys);
 rc_sol *rc_locus_join(const rc_sol *r, int nv, const rc_sol *const *v, int npar);
 /* locus_pd.c: the start of a PD locus of forced orbits from a PD point (n states: w is the
  * antiperiodic Floquet vector of the stored orbit) or from a point of a PD locus (2n states):
- * the extended system replaces the user's and c->wsign = -1. */
+ * the extended system replaces the user's, c->wsign = -1, c->nl2 = n, and the 1:2 resonance
+ * and the fold-flip end the locus (c->nlt = 2, added to c->ntf). */
 int rc_pd_locus_setup(rc_cont *c);
 /* Is r (2n states) a point of a PD locus, i.e. is its w-part antiperiodic (w(1) = -w(0))? */
 int rc_pd_locus_restart_is_pd(const rc_sol *r);
@@ -149,13 +151,16 @@ int rc_tr_locus_setup(rc_cont *c);
 /* The two normalization borders of a TR locus (rows nq - 2, nq - 1) with the reference z of
  * X (scaled so that X satisfies them). */
 void rc_tr_locus_borders(rc_cont *c, const double *X);
-/* The orbit's multipliers on a TR locus (from c->phil) into S, and MU apart from the pair
- * nearest exp(+-i theta). */
+/* locus_cycle.c: on a PD or TR locus (c->nl2 = n), the orbit's multipliers (from the leading
+ * blocks of the transfer matrices, via c->phil) into S, and MU and the stability apart from
+ * the critical ones (the multiplier nearest -1; the pair nearest exp(+-i theta)). */
 int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta);
-/* The c->nlt end tests of a locus at the angle theta into tf; the name of end test i. */
-void rc_locus_end_tests(const rc_cont *c, double theta, double *tf);
+/* The c->nlt = 2 end tests of a PD or TR locus at S (its multipliers set) and the angle theta
+ * (TR) into tf: NAN for a test that was zero at the first point (c->lt_dead, set while
+ * c->pt = 0). The name of end test i for the d-file. */
+void rc_locus_end_tests(rc_cont *c, const rc_state *S, double theta, double *tf);
 const char *rc_locus_end_name(const rc_cont *c, int i);
-/* Is S within 1e-4 of an end of the locus (an end test nearly zero)? There the locus turns
+/* Is S within 1e-4 of an end of a TR locus (an end test nearly zero)? There the locus turns
  * back on itself (beyond the end it is traced again with the conjugate pair), so every
  * parameter has a turning point: it is no LP of the locus. */
 int rc_locus_at_end(rc_cont *c, const rc_state *S);

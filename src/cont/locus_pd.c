@@ -18,8 +18,8 @@
  * second multiplier reaches -1 (1:2 resonance) or +1 (fold-flip).
  *
  * The extended monodromy is block lower triangular with the orbit's monodromy M twice on its
- * diagonal (the u-equations do not involve w), so its multipliers are M's, each twice, two of
- * them at -1. */
+ * diagonal (the u-equations do not involve w); the orbit's multipliers, the stability and the
+ * ends are in locus_cycle.c. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,10 +83,12 @@ int rc_pd_locus_setup(rc_cont *c)
         rc_sol_free(c->restart);
         c->restart = a;
     }
-    /* the multipliers are the orbit's twice, two at -1 */
     if ((st = rc_locus_install(c, rc_fold_system_create(c->sys, "PD locus"))))
         return st;
     c->wsign = -1;
+    c->nl2 = n;
+    c->nlt = 2; /* a second multiplier at -1 or one at +1 ends the locus */
+    c->ntf += c->nlt;
     return 0;
 }
 

@@ -27,8 +27,8 @@
  *
  * The extended monodromy is block lower triangular with the orbit's monodromy M as its
  * leading block; the orbit's multipliers are computed from the leading n x n blocks of the
- * transfer matrices, and MU is the largest modulus apart from the critical pair. */
-#include <complex.h>
+ * transfer matrices, and MU is the largest modulus apart from the critical pair
+ * (locus_cycle.c, with the end tests). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,8 +36,6 @@
 
 #include "../la/la.h"
 #include "cont_impl.h"
-
-static const double kPi = 3.14159265358979323846;
 
 /* The monodromy M (n x n) of the factorization of e: Phi_{N-1} ... Phi_0; tmp n x n. */
 static void monodromy(const rc_coll *e, int n, double *M, double *tmp)
@@ -210,65 +208,4 @@ void rc_tr_locus_borders(rc_cont *c, const double *X)
         c->bw[k] = i < n ? 0 : i < 2 * n ? -s * c->wst[k] * Y[k + n] : s * c->wst[k] * Y[k - n];
     }
     rc_coll_set_border(c->coll, nq - 1, c->bw, c->bw + nst, 0.0);
-}
-
-int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta)
-{
-    int N = c->n, n = c->nl2, nt = rc_coll_ntst(c->coll);
-    const double *Phi = rc_coll_transfer(c->coll);
-    for (int j = 0; j < nt; j++)
-        for (int q = 0; q < n; q++)
-            memcpy(c->phil + ((size_t)j * n + q) * n, Phi + ((size_t)j * N + q) * N,
-                   sizeof(double) * (size_t)n);
-    if (rc_floquet_multipliers(c->flq, c->phil, S->mr, S->mi))
-        return rc_error_copy(&c->err, (const rc_error *)c->flq);
-    for (int i = n; i < N; i++)
-        S->mr[i] = S->mi[i] = 0; /* not reported (rc_point.nmult = n) */
-    /* the critical pair: nearest exp(+-i theta) */
-    int a = -1, b = -1;
-    double da = INFINITY, db = INFINITY, mx = 0;
-    for (int i = 0; i < n; i++) {
-        double dp = hypot(S->mr[i] - cos(theta), S->mi[i] - sin(theta));
-        if (dp < da) {
-            a = i;
-            da = dp;
-        }
-    }
-    for (int i = 0; i < n; i++) {
-        double dm = hypot(S->mr[i] - cos(theta), S->mi[i] + sin(theta));
-        if (i != a && dm < db) {
-            b = i;
-            db = dm;
-        }
-    }
-    for (int i = 0; i < n; i++)
-        if (i != a && i != b)
-            mx = fmax(mx, hypot(S->mr[i], S->mi[i]));
-    S->mu = mx;
-    S->stable = S->mu < 1;
-    return 0;
-}
-
-void rc_locus_end_tests(const rc_cont *c, double theta, double *tf)
-{
-    if (c->nlt == 2) {
-        tf[0] = theta;
-        tf[1] = theta - kPi;
-    }
-}
-
-int rc_locus_at_end(rc_cont *c, const rc_state *S)
-{
-    int k = TF_NFIXED + c->o.nuzr + c->o.nstop;
-    for (int i = 0; i < c->nlt; i++)
-        if (fabs(S->tf[k + i]) < 1e-4)
-            return 1;
-    return 0;
-}
-
-const char *rc_locus_end_name(const rc_cont *c, int i)
-{
-    (void)c;
-    return i == 0 ? "1:1 resonance (theta = 0, a double multiplier +1): the TR locus ends"
-                  : "1:2 resonance (theta = pi, a double multiplier -1): the TR locus ends";
 }

@@ -36,6 +36,15 @@ grep -q "^# model: Mathieu equation, PD locus" "$TMP/m/b.pd" && ok "named a PD l
 grep -q "^#@ columns tau=1 states=2-5 " "$TMP/m/s.pd" && ok "x, v and w stored" ||
     notok "x, v and w stored" "$(grep -m1 '^#@ columns' "$TMP/m/s.pd")"
 grep -qi 'nan' "$TMP/m/b.pd" && notok "no NaN" "found" || ok "no NaN"
+# the same PD point continued in zeta: the other multiplier -exp(-4 pi zeta) reaches -1 at 0
+expect_exit "PD locus in zeta" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name pdz --quiet \
+    --from "$TMP/m/s.d" --restart "$lo" --set parameter=zeta --set free=delta --set DS=-0.01 \
+    --set STOP=-0.05
+grep -q "^#! point [0-9]* EP: 1:2 resonance (a second multiplier at -1): the PD locus ends" \
+    "$TMP/m/d.pdz" && ok "it ends at the 1:2 resonance, named in the d-file" ||
+    notok "ends at the 1:2 resonance" "$(grep '#!' "$TMP/m/d.pdz" | tail -1)"
+z=$(rows "$TMP/m/b.pdz" | tail -1 | awk -v c="$(col zeta "$TMP/m/b.pdz")" '{printf "%.3g", $c}')
+small "${z#-}" 1e-9 && ok "at zeta = 0 ($z)" || notok "at zeta = 0" "$z"
 
 # --- the torus locus of x = 0 (delta = 0.1, eps = 0.1): zeta = 0, theta from 0 to pi
 expect_exit "Mathieu branch in zeta" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name z --quiet \
