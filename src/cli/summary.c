@@ -14,6 +14,9 @@ typedef struct sbranch {
     int b, r0, r1, xc, fold_curve;
     int cycle_locus; /* a PD or TR locus: its LPs are turning points in the parameter */
     int ctheta;      /* a TR locus: the column of its angle theta, else -1 */
+    int nend;        /* a PD locus: its ends named in the d-file (point, note) */
+    int end_pt[4];
+    char end_note[4][160];
     char **names, **units;
     const char *model;
     int *ys, nys;
@@ -38,10 +41,44 @@ static int bcolumn(const sbranch *s, const char *name)
     return -1;
 }
 
+/* The notes "the PD locus ends" of branch s->b in the d-file beside the b-file path (d.NAME
+ * for b.NAME; none when there is no such file). */
+static void locus_end_notes(sbranch *s, const char *path)
+{
+    char dpath[4200];
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    if (strncmp(base, "b.", 2) || strlen(path) >= sizeof dpath)
+        return;
+    snprintf(dpath, sizeof dpath, "%s", path);
+    dpath[base - path] = 'd';
+    FILE *f = fopen(dpath, "r");
+    if (!f)
+        return;
+    char line[1024];
+    int b = -1, pt;
+    while (fgets(line, sizeof line, f) && s->nend < 4) {
+        if (!strncmp(line, "# ridecont ", 11))
+            b++; /* each branch's header */
+        char note[160];
+        if (b == s->b && sscanf(line, "#! point %d EP: %159[^\n]", &pt, note) == 2 &&
+            strstr(note, "the PD locus ends")) {
+            s->end_pt[s->nend] = pt;
+            snprintf(s->end_note[s->nend++], sizeof s->end_note[0], "%s", note);
+        }
+    }
+    fclose(f);
+}
+
 /* What the special point of row r means on this branch: an LP on a fold curve is where two
- * folds meet (a cusp), not a jump; a TR locus ends at theta = 0 or pi, a resonance. */
+ * folds meet (a cusp), not a jump; a TR locus ends at theta = 0 or pi, a resonance; the end of
+ * a PD locus is named in the d-file. */
 static const char *meaning(const sbranch *s, int r, int ty)
 {
+    int cpt = bcolumn(s, "PT");
+    for (int i = 0; ty == RC_PT_EP && cpt >= 0 && i < s->nend; i++)
+        if ((int)val(s, r, cpt) == s->end_pt[i])
+            return s->end_note[i];
     if (ty == RC_PT_EP && s->ctheta >= 0) {
         double th = val(s, r, s->ctheta);
         if (fabs(th) < 1e-6)
@@ -77,6 +114,9 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->fold_curve = strstr(s->model, ", fold curve") != NULL;
     s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus");
     s->ctheta = -1;
+    s->nend = 0;
+    if (strstr(s->model, ", PD locus"))
+        locus_end_notes(s, path);
     if (strstr(s->model, ", TR locus"))
         s->ctheta = bcolumn(s, bcolumn(s, "TR_theta") >= 0 ? "TR_theta" : "theta");
     s->ys = ys;

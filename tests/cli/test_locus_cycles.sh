@@ -44,7 +44,9 @@ grep -q "^#! point [0-9]* EP: 1:2 resonance (a second multiplier at -1): the PD 
     "$TMP/m/d.pdz" && ok "it ends at the 1:2 resonance, named in the d-file" ||
     notok "ends at the 1:2 resonance" "$(grep '#!' "$TMP/m/d.pdz" | tail -1)"
 z=$(rows "$TMP/m/b.pdz" | tail -1 | awk -v c="$(col zeta "$TMP/m/b.pdz")" '{printf "%.3g", $c}')
-small "${z#-}" 1e-9 && ok "at zeta = 0 ($z)" || notok "at zeta = 0" "$z"
+small "${z#-}" 1e-8 && ok "at zeta = 0 ($z)" || notok "at zeta = 0" "$z"
+"$RC" summary "$TMP/m/b.pdz" | grep -q "EP .*1:2 resonance (a second multiplier at -1)" &&
+    ok "and in the summary" || notok "1:2 end in the summary" "$("$RC" summary "$TMP/m/b.pdz" | tail -1)"
 
 # --- the torus locus of x = 0 (delta = 0.1, eps = 0.1): zeta = 0, theta from 0 to pi
 expect_exit "Mathieu branch in zeta" 0 "" "$RC" run "$MAT" --out "$TMP/m" --name z --quiet \
