@@ -87,8 +87,8 @@ static double trace_root(double lo, double hi, double e, double target)
     return 0.5 * (lo + hi);
 }
 
-static const char *const kOne[] = {"parameter=delta", "STOP=0.6", "detect=PD", "NTST=40",
-                                   "NCOL=4", "DSMAX=0.02", "EPSS=1e-9", NULL};
+static const char *const kOne[] = {"parameter=delta", "STOP=0.6",   "detect=PD", "NTST=40",
+                                   "NCOL=4",          "DSMAX=0.02", "EPSS=1e-9", NULL};
 
 /* The undamped tongue from eps = 0.5 to 0.1 and 1.0 along both of its boundaries: every point
  * of the locus on det(M + I) = 0 (1e-8), the user values at eps = 0.1 and 1.0 at b_1(2 eps)/4
@@ -160,17 +160,16 @@ static void test_mathieu_damped_pd_locus(void **state)
     rec_point *lo = first_of(s, kOne, RC_PT_PD, &r);
     assert_int_equal(rec_count(&r, RC_PT_PD), 2);
     rec_point *hi = rec_find(&r, RC_PT_PD, 1);
-    const char *const kl[] = {"parameter=eps", "free=delta", "DS=-0.02", "DSMAX=0.05",
-                              "NTST=40",       "EPSS=1e-9",  "UZR=0.5",  "STOP=0.8",
-                              NULL};
+    const char *const kl[] = {"parameter=eps", "free=delta", "DS=-0.02", "DSMAX=0.05", "NTST=40",
+                              "EPSS=1e-9",     "UZR=0.5",    "STOP=0.8", NULL};
     recorder f = {0};
     f.keep_sols = 1;
     assert_int_equal(run_restart(s, lo, kl, &f, NULL, 0), RC_DONE);
     double worst = 0;
     for (int i = 0; i < f.n; i++)
         worst = fmax(worst, pd_distance(f.p[i].par[0], f.p[i].par[1], z));
-    print_message("damped PD locus: %d points, largest distance from det(M + I) = 0: %.2g\n",
-                  f.n, worst);
+    print_message("damped PD locus: %d points, largest distance from det(M + I) = 0: %.2g\n", f.n,
+                  worst);
     assert_true(worst < 1e-8);
     /* the tip: one LP, with eps minimal along the reference curve there: g(delta, eps_tip)
      * has a double root in delta, so g keeps its sign at delta +- 0.01 */
@@ -271,7 +270,7 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
     rc_system *s = sys_mathieu(-0.08, 0.5, 0.05);
     recorder r = {0};
     rec_point *lo = first_of(s, kOne, RC_PT_PD, &r);
-    const char *const kl[] = {"parameter=zeta", "free=delta", "DS=-0.01", "DSMAX=0.02",
+    const char *const kl[] = {"parameter=zeta", "free=delta", "DS=-0.01",   "DSMAX=0.02",
                               "NTST=40",        "EPSS=1e-9",  "STOP=-0.05", NULL};
     recorder f = {0};
     assert_int_equal(run_restart(s, lo, kl, &f, NULL, 0), RC_DONE);
@@ -289,8 +288,8 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
     assert_true(fabs(end->mr[0] + 1) < 1e-6 && fabs(end->mr[1] + 1) < 1e-6);
     for (int i = 0; i < f.n; i++) {
         double z = f.p[i].par[2], other = -exp(-4 * M_PI * z);
-        double a = fabs(f.p[i].mr[0] - other) < fabs(f.p[i].mr[1] - other) ? f.p[i].mr[0]
-                                                                              : f.p[i].mr[1];
+        double a =
+            fabs(f.p[i].mr[0] - other) < fabs(f.p[i].mr[1] - other) ? f.p[i].mr[0] : f.p[i].mr[1];
         assert_true(fabs(a - other) < 1e-6);
     }
     rec_free(&f);

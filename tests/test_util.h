@@ -148,8 +148,8 @@ static inline int run_branch(const rc_system *sys, const char *const *kv, record
 }
 
 /* Continues from `from` (a labelled point with its direction) with the run keys kv. */
-static inline int run_restart(const rc_system *sys, const rec_point *from, const char *const *kv,
-                       recorder *r, char *errbuf, size_t errlen)
+static inline int run_restart(const rc_system *sys, const rec_point *from,
+                              const char *const *kv, recorder *r, char *errbuf, size_t errlen)
 {
     rc_cont *c = rc_cont_create(sys);
     set_keys(c, kv);
@@ -168,7 +168,8 @@ static inline int run_restart(const rc_system *sys, const rec_point *from, const
 
 /* Runs the one-parameter branch kv of sys into r (labelled points kept) and returns its first
  * point of `type`. */
-static inline rec_point *first_of(const rc_system *sys, const char *const *kv, int type, recorder *r)
+static inline rec_point *first_of(const rc_system *sys, const char *const *kv, int type,
+                                  recorder *r)
 {
     r->keep_sols = 1;
     assert_int_equal(run_branch(sys, kv, r, NULL, 0), RC_DONE);

@@ -54,10 +54,9 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->tr = rc_calloc(M * n, sizeof(double));
     cy->x = rc_calloc((size_t)(N + 1) * n, sizeof(double));
     cy->closure = rc_calloc((size_t)n, sizeof(int));
-    if (!cy->closure || !cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->qr || !cy->tau ||
-        !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
-        !cy->work || !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr ||
-        !cy->x) {
+    if (!cy->closure || !cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->qr ||
+        !cy->tau || !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
+        !cy->work || !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr || !cy->x) {
         rc_cyclic_free(cy);
         return NULL;
     }

@@ -61,8 +61,8 @@ static int critical_pair(rc_cont *c, int n, double *M, double *theta, double *vr
     if (rc_la_eig(n, M, n, er, ei, VR, n, work, lw))
         st = RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvectors of the monodromy matrix failed");
     for (int i = 0; !st && i + 1 < n; i++)
-        if (ei[i] > 0 && (best < 0 || fabs(hypot(er[i], ei[i]) - 1) <
-                                          fabs(hypot(er[best], ei[best]) - 1)))
+        if (ei[i] > 0 &&
+            (best < 0 || fabs(hypot(er[i], ei[i]) - 1) < fabs(hypot(er[best], ei[best]) - 1)))
             best = i;
     if (!st && best < 0)
         st = RC_ERR(&c->err, RC_ERR_CONFIG,
