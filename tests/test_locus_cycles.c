@@ -10,6 +10,8 @@
 
 #include "systems.h"
 
+#include "coll/coll.h"
+
 /* ---- the reference: monodromy of x'' + 2 zeta x' + (delta + eps cos t) x = 0 over 2 pi by
  * the classical 4th-order Runge-Kutta method, 4000 steps (local error h^5 ~ 1e-13) ---- */
 static void hill_rhs(double t, const double *y, double d, double e, double z, double *f)
@@ -297,6 +299,44 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
     rc_system_free(s);
 }
 
+/* The refusals: a TR restart from an orbit without a complex pair, a PD locus of an autonomous
+ * branch, and closure signs other than +-1 (and on an equilibrium). */
+static void test_cycle_locus_errors(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(-0.08, 0.5, 0.05);
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kOne, &r, NULL, 0), RC_DONE);
+    rec_point *pd = rec_find(&r, RC_PT_PD, 0);
+    assert_non_null(pd);
+    /* the PD orbit (multipliers -1 and -0.53, real) restarted as if it were a TR point */
+    rec_point fake = *pd;
+    fake.type = RC_PT_TR;
+    char err[RC_ERRMSG_MAX];
+    const char *const kl[] = {"parameter=eps", "free=delta", NULL};
+    recorder f = {0};
+    assert_true(run_restart(s, &fake, kl, &f, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "no complex pair of multipliers: not a torus bifurcation"));
+    rec_free(&f);
+    /* closure signs */
+    int ifree = 0, bad[2] = {1, 2}, ok[2] = {1, -1};
+    rc_coll *c = rc_coll_create(s, RC_PROBLEM_FORCED, 4, 3, 1, 1, &ifree);
+    assert_non_null(c);
+    assert_int_equal(rc_coll_set_closure(c, bad), RC_ERR_ARG);
+    assert_non_null(strstr(rc_coll_errmsg(c), "closure sign 2 of component 2 is not +1 or -1"));
+    assert_int_equal(rc_coll_set_closure(c, ok), RC_OK);
+    assert_int_equal(rc_coll_closure(c, 1), -1);
+    assert_int_equal(rc_coll_set_closure(c, NULL), RC_OK);
+    assert_int_equal(rc_coll_closure(c, 1), 1);
+    rc_coll_free(c);
+    rc_coll *e = rc_coll_create(s, RC_PROBLEM_EQUILIBRIUM, 0, 0, 1, 1, &ifree);
+    assert_int_equal(rc_coll_set_closure(e, ok), RC_ERR_ARG);
+    rc_coll_free(e);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -304,6 +344,7 @@ int main(void)
         cmocka_unit_test(test_mathieu_pd_locus),
         cmocka_unit_test(test_mathieu_damped_pd_locus),
         cmocka_unit_test(test_mathieu_pd_locus_to_1_2),
+        cmocka_unit_test(test_cycle_locus_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
