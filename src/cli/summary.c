@@ -12,6 +12,11 @@ enum { FMT_TEXT, FMT_CSV, FMT_JSON };
 typedef struct sbranch {
     const rc_table *t;
     int b, r0, r1, xc, fold_curve;
+    int cycle_locus; /* a PD or TR locus: its LPs are turning points in the parameter */
+    int ctheta;      /* a TR locus: the column of its angle theta, else -1 */
+    int nend;        /* a PD locus: its ends named in the d-file (point, note) */
+    int end_pt[4];
+    char end_note[4][160];
     char **names, **units;
     const char *model;
     int *ys, nys;
@@ -36,12 +41,54 @@ static int bcolumn(const sbranch *s, const char *name)
     return -1;
 }
 
-/* What a special point means on this branch: an LP on a fold curve is where two folds meet
- * (a cusp), not a jump. */
-static const char *meaning(const sbranch *s, int ty)
+/* The notes "the PD locus ends" of branch s->b in the d-file beside the b-file path (d.NAME
+ * for b.NAME; none when there is no such file). */
+static void locus_end_notes(sbranch *s, const char *path)
 {
+    char dpath[4200];
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    if (strncmp(base, "b.", 2) || strlen(path) >= sizeof dpath)
+        return;
+    snprintf(dpath, sizeof dpath, "%s", path);
+    dpath[base - path] = 'd';
+    FILE *f = fopen(dpath, "r");
+    if (!f)
+        return;
+    char line[1024];
+    int b = -1, pt;
+    while (fgets(line, sizeof line, f) && s->nend < 4) {
+        if (!strncmp(line, "# ridecont ", 11))
+            b++; /* each branch's header */
+        char note[160];
+        if (b == s->b && sscanf(line, "#! point %d EP: %159[^\n]", &pt, note) == 2 &&
+            strstr(note, "the PD locus ends")) {
+            s->end_pt[s->nend] = pt;
+            snprintf(s->end_note[s->nend++], sizeof s->end_note[0], "%s", note);
+        }
+    }
+    fclose(f);
+}
+
+/* What the special point of row r means on this branch: an LP on a fold curve is where two
+ * folds meet (a cusp), not a jump; a TR locus ends at theta = 0 or pi, a resonance; the end of
+ * a PD locus is named in the d-file. */
+static const char *meaning(const sbranch *s, int r, int ty)
+{
+    int cpt = bcolumn(s, "PT");
+    for (int i = 0; ty == RC_PT_EP && cpt >= 0 && i < s->nend; i++)
+        if ((int)val(s, r, cpt) == s->end_pt[i])
+            return s->end_note[i];
+    if (ty == RC_PT_EP && s->ctheta >= 0) {
+        double th = val(s, r, s->ctheta);
+        if (fabs(th) < 1e-6)
+            return "1:1 resonance (theta = 0): end of the TR locus";
+        if (fabs(th - M_PI) < 1e-6)
+            return "1:2 resonance (theta = pi): end of the TR locus";
+    }
     switch (ty) {
-    case RC_PT_LP: return s->fold_curve ? "cusp" : "fold (jump)";
+    case RC_PT_LP:
+        return s->fold_curve ? "cusp" : s->cycle_locus ? "turning point of the locus" : "fold (jump)";
     case RC_PT_PD: return "period doubling";
     case RC_PT_TR: return "torus bifurcation";
     case RC_PT_BP: return "branch point";
@@ -65,6 +112,13 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->units = t->branch_units ? t->branch_units[b] : t->units;
     s->model = t->branch_models && t->branch_models[b] ? t->branch_models[b] : t->model;
     s->fold_curve = strstr(s->model, ", fold curve") != NULL;
+    s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus");
+    s->ctheta = -1;
+    s->nend = 0;
+    if (strstr(s->model, ", PD locus"))
+        locus_end_notes(s, path);
+    if (strstr(s->model, ", TR locus"))
+        s->ctheta = bcolumn(s, bcolumn(s, "TR_theta") >= 0 ? "TR_theta" : "theta");
     s->ys = ys;
     s->nys = 0;
     int nc = rc_table_branch_ncol(t, b); /* the branches may differ: equilibria, then orbits */
@@ -115,7 +169,10 @@ static void text_branch(const char *path, const sbranch *s)
             if ((int)val(s, r, cty) != types[k])
                 continue;
             printf(first ? "  %s at %s =" : ",",
-                   types[k] == RC_PT_LP && s->fold_curve ? "cusps" : what[k], xn);
+                   types[k] == RC_PT_LP && s->fold_curve    ? "cusps"
+                   : types[k] == RC_PT_LP && s->cycle_locus ? "turning points"
+                                                            : what[k],
+                   xn);
             printf(" %.6g", val(s, r, s->xc));
             if (clab >= 0)
                 printf(" (label %d)", (int)val(s, r, clab));
@@ -175,7 +232,7 @@ static void text_branch(const char *path, const sbranch *s)
                val(s, r, s->xc));
         for (int i = 0; i < s->nys; i++)
             printf(" %14.8g", val(s, r, s->ys[i]));
-        printf("  %s\n", meaning(s, ty));
+        printf("  %s\n", meaning(s, r, ty));
     }
 }
 
@@ -209,7 +266,7 @@ static void csv_branch(const char *path, const sbranch *s)
             csv_field(s->model);
             printf(",%d,%d,%s,%s,", clab >= 0 ? (int)val(s, r, clab) : 0,
                    cpt >= 0 ? (int)val(s, r, cpt) : r - s->r0 + 1, rc_point_type_str(ty),
-                   meaning(s, ty));
+                   meaning(s, r, ty));
             csv_field(s->names[s->xc]);
             printf(",%.10g,", val(s, r, s->xc));
             csv_field(s->units[s->xc]);
@@ -266,7 +323,7 @@ static void json_branch(const sbranch *s)
                "\"x\": %.10g, \"y\": {",
                first ? "" : ",", clab >= 0 ? (int)val(s, r, clab) : 0,
                cpt >= 0 ? (int)val(s, r, cpt) : r - s->r0 + 1, rc_point_type_str(ty),
-               meaning(s, ty), val(s, r, s->xc));
+               meaning(s, r, ty), val(s, r, s->xc));
         for (int i = 0; i < s->nys; i++) {
             printf(i ? ", " : "");
             json_str(s->names[s->ys[i]]);

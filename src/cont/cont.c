@@ -54,6 +54,8 @@ static void init_fields(rc_cont *c, const rc_system *sys)
     c->n = rc_system_dim(sys);
     c->icp = -1;
     c->ifold = -1;
+    c->wsign = 1;
+    c->itheta = -1;
     c->old_good = 1;
 }
 
@@ -121,6 +123,8 @@ static void free_engine(rc_cont *c)
     c->sol = c->tan = c->colsol = NULL;
     free(c->eigwork);
     c->eigwork = NULL;
+    free(c->phil);
+    c->phil = NULL;
 }
 
 /* everything but the parameter arrays and c */
@@ -265,9 +269,12 @@ int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type)
 {
     if (!c)
         return RC_ERR_ARG;
-    /* n states, or a point of a locus: 2n (LP), 2n + 2 (HB of equilibria) */
-    if (!sol || (sol->n != c->n && sol->n != 2 * c->n && sol->n != 2 * c->n + 2) ||
-        sol->npar != c->npar)
+    /* n states, or a point of a locus: 2n (LP, PD), 2n + 2 (HB of equilibria), 3n with the
+     * angle theta as one more parameter (TR) */
+    int tr = sol && sol->n == 3 * c->n && sol->npar == c->npar + 1;
+    if (!sol ||
+        (!tr && ((sol->n != c->n && sol->n != 2 * c->n && sol->n != 2 * c->n + 2) ||
+                 sol->npar != c->npar)))
         return RC_ERR(&c->err, RC_ERR_ARG,
                       "the restart solution does not belong to this system (%d states, %d "
                       "parameters expected)",
@@ -284,7 +291,8 @@ int rc_cont_set_restart_direction(rc_cont *c, const rc_sol *tangent)
 {
     if (!c)
         return RC_ERR_ARG;
-    if (tangent && (!c->restart || tangent->n != c->restart->n || tangent->npar != c->npar ||
+    if (tangent && (!c->restart || tangent->n != c->restart->n ||
+                    tangent->npar != c->restart->npar ||
                     tangent->kind != c->restart->kind || tangent->ntst != c->restart->ntst ||
                     tangent->ncol != c->restart->ncol))
         return RC_ERR(&c->err, RC_ERR_ARG,
@@ -337,20 +345,30 @@ int rc_state_alloc(rc_cont *c, rc_state *S)
 int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
 {
     free_engine(c);
-    int ifree[2], nfree = 0;
+    int ifree[3], nfree = 0;
     if (c->icp >= 0)
         ifree[nfree++] = c->icp;
     if (c->ifold >= 0)
         ifree[nfree++] = c->ifold;
+    if (c->itheta >= 0)
+        ifree[nfree++] = c->itheta;
     c->coll = rc_coll_create(c->sys, c->kind, ntst, ncol, mult, nfree, ifree);
     if (!c->coll)
         return RC_ERR(&c->err, RC_ERR_NOMEM,
                       "could not create the discretization (NTST %d, NCOL %d): out of memory",
                       ntst, ncol);
     rc_coll_set_pars(c->coll, c->par);
+    int cst = rc_locus_set_closure(c);
+    if (cst)
+        return cst;
     c->nX = rc_coll_size(c->coll);
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
-    if (c->kind != RC_PROBLEM_EQUILIBRIUM && !(c->flq = rc_floquet_create(c->n, ntst)))
+    /* a locus of orbits with nl2 > 0 reports the orbit's multipliers (leading blocks) */
+    int nfl = c->nl2 > 0 ? c->nl2 : c->n;
+    if (c->kind != RC_PROBLEM_EQUILIBRIUM && !(c->flq = rc_floquet_create(nfl, ntst)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    if (c->kind != RC_PROBLEM_EQUILIBRIUM && c->nl2 > 0 &&
+        !(c->phil = rc_calloc((size_t)ntst * nfl * nfl, sizeof(double))))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     c->Xa = rc_calloc((size_t)c->nX, sizeof(double));
     c->dira = rc_calloc((size_t)c->nX, sizeof(double));
@@ -457,6 +475,10 @@ void rc_cont_border_fold(rc_cont *c, const double *X)
 {
     if (c->ifold < 0)
         return;
+    if (c->itheta >= 0) {
+        rc_tr_locus_borders(c, X);
+        return;
+    }
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll), n2 = c->n, nb = n2 / 2;
     rc_coll_stage_values(c->coll, X, c->Yd);
     double acc = 0;
@@ -699,6 +721,11 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "eigenvalues of the Jacobian failed");
         S->mu = rc_floquet_max_real(n, S->mr);
         S->stable = S->mu < 0;
+    } else if (c->nl2 > 0) {
+        rc_coll_pars(c->coll, S->X, c->pbuf);
+        int st = rc_locus_orbit_multipliers(c, S, c->itheta >= 0 ? c->pbuf[c->itheta] : 0);
+        if (st)
+            return st;
     } else {
         int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
         if (st)
@@ -725,5 +752,14 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         if (det & (1u << RC_PT_TR))
             S->tf[TF_TR] = rc_floquet_test_tr(n, S->mr, S->mi, skip);
     }
-    return rc_columns_eval(c, S);
+    int st = rc_columns_eval(c, S);
+    if (st)
+        return st;
+    if (c->nlt > 0) { /* a PD or TR locus's own ends follow the UZR and STOP values */
+        double *p = c->pbuf;
+        rc_coll_pars(c->coll, S->X, p);
+        rc_locus_end_tests(c, S, c->itheta >= 0 ? p[c->itheta] : 0,
+                           S->tf + TF_NFIXED + c->o.nuzr + c->o.nstop);
+    }
+    return 0;
 }

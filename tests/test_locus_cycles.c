@@ -1,0 +1,350 @@
+/* Two-parameter loci of codimension-one points of periodic orbits against independent
+ * references: the period-doubling (PD) locus of the Mathieu equation against its first
+ * instability tongue, undamped (the Mathieu characteristic numbers b_1, a_1 of
+ * tests/data/reference/mathieu.json) and damped (a Floquet computation by shooting in this
+ * file, which shares no code with the collocation); the torus (TR) locus of its trivial
+ * solution in (delta, zeta), which is zeta = 0 with the multipliers exp(+-i theta) of the
+ * undamped equation, ending at the 1:1 and 1:2 resonances (the boundaries of the stability
+ * zone). */
+#include "test_util.h"
+
+#include "systems.h"
+
+#include "coll/coll.h"
+
+/* ---- the reference: monodromy of x'' + 2 zeta x' + (delta + eps cos t) x = 0 over 2 pi by
+ * the classical 4th-order Runge-Kutta method, 4000 steps (local error h^5 ~ 1e-13) ---- */
+static void hill_rhs(double t, const double *y, double d, double e, double z, double *f)
+{
+    f[0] = y[1];
+    f[1] = -2 * z * y[1] - (d + e * cos(t)) * y[0];
+}
+
+static void hill_monodromy(double d, double e, double z, double M[4])
+{
+    const int ns = 4000;
+    const double h = 2 * M_PI / ns;
+    for (int col = 0; col < 2; col++) {
+        double y[2] = {col == 0, col == 1}, k1[2], k2[2], k3[2], k4[2], yt[2];
+        for (int i = 0; i < ns; i++) {
+            double t = i * h;
+            hill_rhs(t, y, d, e, z, k1);
+            for (int j = 0; j < 2; j++)
+                yt[j] = y[j] + 0.5 * h * k1[j];
+            hill_rhs(t + 0.5 * h, yt, d, e, z, k2);
+            for (int j = 0; j < 2; j++)
+                yt[j] = y[j] + 0.5 * h * k2[j];
+            hill_rhs(t + 0.5 * h, yt, d, e, z, k3);
+            for (int j = 0; j < 2; j++)
+                yt[j] = y[j] + h * k3[j];
+            hill_rhs(t + h, yt, d, e, z, k4);
+            for (int j = 0; j < 2; j++)
+                y[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+        }
+        M[2 * col] = y[0];
+        M[2 * col + 1] = y[1];
+    }
+}
+
+/* det(M + I): zero exactly where a multiplier is -1 */
+static double pd_test(double d, double e, double z)
+{
+    double M[4];
+    hill_monodromy(d, e, z, M);
+    return (M[0] + 1) * (M[3] + 1) - M[1] * M[2];
+}
+
+/* Distance of (d, e) from the curve det(M + I) = 0 to first order: |g| / |grad g| (central
+ * differences with step 1e-5). */
+static double pd_distance(double d, double e, double z)
+{
+    const double h = 1e-5;
+    double g = pd_test(d, e, z);
+    double gd = (pd_test(d + h, e, z) - pd_test(d - h, e, z)) / (2 * h);
+    double ge = (pd_test(d, e + h, z) - pd_test(d, e - h, z)) / (2 * h);
+    return fabs(g) / hypot(gd, ge);
+}
+
+/* trace of the monodromy (undamped: 2 cos theta in the stability zones) */
+static double hill_trace(double d, double e, double z)
+{
+    double M[4];
+    hill_monodromy(d, e, z, M);
+    return M[0] + M[3];
+}
+
+/* delta in [lo, hi] where trace M = target (bisection; the trace is monotone there) */
+static double trace_root(double lo, double hi, double e, double target)
+{
+    double flo = hill_trace(lo, e, 0) - target;
+    for (int it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi), fm = hill_trace(mid, e, 0) - target;
+        if ((fm < 0) == (flo < 0)) {
+            lo = mid;
+            flo = fm;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+static const char *const kOne[] = {"parameter=delta", "STOP=0.6",   "detect=PD", "NTST=40",
+                                   "NCOL=4",          "DSMAX=0.02", "EPSS=1e-9", NULL};
+
+/* The undamped tongue from eps = 0.5 to 0.1 and 1.0 along both of its boundaries: every point
+ * of the locus on det(M + I) = 0 (1e-8), the user values at eps = 0.1 and 1.0 at b_1(2 eps)/4
+ * and a_1(2 eps)/4 (mathieu.json, delta_lo_mathieu_b1 and delta_hi_mathieu_a1) to 1e-7. */
+static void test_mathieu_pd_locus(void **state)
+{
+    (void)state;
+    const double b1[2] = {0.19878096702096582, -0.34766912530633076};
+    const double a1[2] = {0.2987185148011154, 0.5947999701221716};
+    rc_system *s = sys_mathieu(-0.1, 0.5, 0.0);
+    recorder r = {0};
+    rec_point *pd[2];
+    pd[0] = first_of(s, kOne, RC_PT_PD, &r);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+    pd[1] = rec_find(&r, RC_PT_PD, 1);
+    double worst = 0;
+    for (int side = 0; side < 2; side++)
+        for (int dir = 0; dir < 2; dir++) {
+            const char *const kl[] = {"parameter=eps",
+                                      "free=delta",
+                                      dir ? "DS=0.02" : "DS=-0.02",
+                                      dir ? "STOP=1.05" : "STOP=0.05",
+                                      dir ? "UZR=1.0" : "UZR=0.1",
+                                      "DSMAX=0.05",
+                                      "NTST=40",
+                                      "EPSS=1e-9",
+                                      NULL};
+            recorder f = {0};
+            f.keep_sols = 2;
+            assert_int_equal(run_restart(s, pd[side], kl, &f, NULL, 0), RC_DONE);
+            assert_true(f.n > 5);
+            for (int i = 0; i < f.n; i++) {
+                double d = f.p[i].par[0], e = f.p[i].par[1];
+                worst = fmax(worst, pd_distance(d, e, 0.0));
+                /* the orbit is x = 0; w antiperiodic: the last row is -w(0) */
+                const rc_sol *so = f.p[i].sol;
+                int last = rc_sol_rows(so) - 1;
+                assert_int_equal(so->n, 4);
+                assert_true(fabs(so->u[0]) < 1e-10 && fabs(so->u[1]) < 1e-10);
+                assert_true(fabs(so->u[(size_t)last * 4 + 2] + so->u[2]) < 1e-12);
+                assert_true(fabs(so->u[2]) + fabs(so->u[3]) > 1e-3);
+            }
+            assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+            double ref = side == 0 ? b1[dir] : a1[dir];
+            rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+            print_message("PD locus %s, eps = %g: delta = %.12f (Mathieu %.12f)\n",
+                          side ? "a1" : "b1", uz->par[1], uz->par[0], ref);
+            assert_rel(uz->par[1], dir ? 1.0 : 0.1, 1e-12);
+            assert_true(fabs(uz->par[0] - ref) < 1e-7);
+            rec_free(&f);
+        }
+    print_message("undamped PD loci: largest distance from det(M + I) = 0: %.2g\n", worst);
+    assert_true(worst < 1e-8);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* With damping (zeta = 0.05) the tongue lifts off eps = 0: the locus from the lower PD of the
+ * delta-branch at eps = 0.5 runs down to the tip, an LP of the locus (minimal eps), and up
+ * the upper boundary. Every point on det(M + I) = 0 by shooting (1e-8), the tip's eps where
+ * d eps / d delta = 0 along the reference curve, and the return to eps = 0.5 at the upper PD
+ * of the one-parameter branch (1e-7). */
+static void test_mathieu_damped_pd_locus(void **state)
+{
+    (void)state;
+    const double z = 0.05;
+    rc_system *s = sys_mathieu(-0.08, 0.5, z);
+    recorder r = {0};
+    rec_point *lo = first_of(s, kOne, RC_PT_PD, &r);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+    rec_point *hi = rec_find(&r, RC_PT_PD, 1);
+    const char *const kl[] = {"parameter=eps", "free=delta", "DS=-0.02", "DSMAX=0.05", "NTST=40",
+                              "EPSS=1e-9",     "UZR=0.5",    "STOP=0.8", NULL};
+    recorder f = {0};
+    f.keep_sols = 1;
+    assert_int_equal(run_restart(s, lo, kl, &f, NULL, 0), RC_DONE);
+    double worst = 0;
+    for (int i = 0; i < f.n; i++)
+        worst = fmax(worst, pd_distance(f.p[i].par[0], f.p[i].par[1], z));
+    print_message("damped PD locus: %d points, largest distance from det(M + I) = 0: %.2g\n", f.n,
+                  worst);
+    assert_true(worst < 1e-8);
+    /* the tip: one LP, with eps minimal along the reference curve there: g(delta, eps_tip)
+     * has a double root in delta, so g keeps its sign at delta +- 0.01 */
+    assert_int_equal(rec_count(&f, RC_PT_LP), 1);
+    rec_point *tip = rec_find(&f, RC_PT_LP, 0);
+    print_message("tongue tip: delta = %.9f, eps = %.9f\n", tip->par[0], tip->par[1]);
+    double g0 = pd_test(tip->par[0] - 0.01, tip->par[1], z);
+    double g1 = pd_test(tip->par[0] + 0.01, tip->par[1], z);
+    double gm = pd_test(tip->par[0] - 0.01, tip->par[1] - 1e-4, z);
+    assert_true(g0 * g1 > 0);
+    assert_true(pd_test(tip->par[0], tip->par[1] - 1e-4, z) * gm > 0);
+    for (int i = 0; i < f.n; i++)
+        assert_true(f.p[i].par[1] >= tip->par[1] - 1e-9);
+    /* eps = 0.5 again on the upper boundary: the other PD of the delta-branch */
+    assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+    rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+    print_message("return to eps = 0.5: delta = %.10f, one-parameter PD %.10f\n", uz->par[0],
+                  hi->par[0]);
+    assert_true(fabs(uz->par[0] - hi->par[0]) < 1e-7);
+    /* the PD bounds a stable orbit (x = 0 is stable outside the tongue): MU < 1 */
+    assert_true(uz->mu < 1 && uz->stable);
+    /* a restart from a point of the locus (4 states, w antiperiodic) continues the PD locus,
+     * not a fold curve */
+    const char *const kr[] = {"parameter=eps", "free=delta", "NMX=6", "DS=0.02", NULL};
+    recorder g = {0};
+    assert_int_equal(run_restart(s, uz, kr, &g, NULL, 0), RC_DONE);
+    assert_true(g.n >= 6);
+    for (int i = 0; i < g.n; i++)
+        assert_true(pd_distance(g.p[i].par[0], g.p[i].par[1], z) < 1e-8);
+    assert_true(g.p[g.n - 1].par[1] > 0.55);
+    rec_free(&g);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The trivial solution of x'' + 2 zeta x' + (delta + 0.1 cos t) x = 0 at delta = 0.1 has the
+ * multipliers exp(-2 pi zeta) exp(+-i theta): a torus point at zeta = 0 on the branch in
+ * zeta. Its locus in (delta, zeta) is zeta = 0 with 2 cos theta = trace M(delta) of the
+ * undamped equation; it ends where theta reaches pi at the first tongue's lower boundary
+ * b_1(0.2)/4 (mathieu.json) and where theta reaches 0 at the boundary of the tongue of
+ * delta < 0 (trace M = 2, by shooting), named there, not with MX. */
+static void test_mathieu_tr_locus(void **state)
+{
+    (void)state;
+    const double b1 = 0.19878096702096582, a0 = trace_root(-0.02, 0.0, 0.1, 2.0);
+    rc_system *s = sys_mathieu(0.1, 0.1, -0.05);
+    const char *const kz[] = {"parameter=zeta", "STOP=0.05", "NTST=40", "NCOL=4",
+                              "DSMAX=0.01",     "EPSS=1e-9", NULL};
+    recorder r = {0};
+    rec_point *tr = first_of(s, kz, RC_PT_TR, &r);
+    assert_true(fabs(tr->par[2]) < 1e-9);
+    const double ends[2] = {a0, b1};
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kl[] = {"parameter=delta", "free=zeta", dir ? "DS=0.01" : "DS=-0.01",
+                                  "DSMAX=0.02",      "NTST=40",   "EPSS=1e-9",
+                                  "NMX=400",         NULL};
+        recorder f = {0};
+        f.keep_sols = 2;
+        assert_int_equal(run_restart(s, tr, kl, &f, NULL, 0), RC_DONE);
+        double worst = 0, wz = 0;
+        for (int i = 0; i < f.n; i++) {
+            double d = f.p[i].par[0], th = f.p[i].par[4];
+            assert_int_equal(f.p[i].sol->n, 6);
+            assert_int_equal(f.p[i].sol->npar, 5);
+            assert_int_equal(f.p[i].nmult, 2);
+            /* away from the end (where the pair meets) the angle by shooting */
+            if (fabs(sin(th)) > 0.05)
+                worst = fmax(worst, fabs(2 * cos(th) - hill_trace(d, 0.1, 0)));
+            wz = fmax(wz, fabs(f.p[i].par[2]));
+            assert_true(th > -1e-9 && th < M_PI + 1e-9);
+        }
+        rec_point *end = &f.p[f.n - 1];
+        print_message("TR locus to %s: %d points, max |2 cos theta - trace M| = %.2g, max "
+                      "|zeta| = %.2g; ends at delta = %.10f (reference %.10f), theta = %.3g\n",
+                      dir ? "1:2" : "1:1", f.n, worst, wz, end->par[0], ends[dir], end->par[4]);
+        assert_true(worst < 1e-8);
+        assert_true(wz < 1e-7);
+        /* the end: a labelled EP (not MX, no LP at the end's turning point) at the resonance */
+        assert_int_equal(end->type, RC_PT_EP);
+        assert_true(end->label > 0);
+        assert_int_equal(rec_count(&f, RC_PT_MX) + rec_count(&f, RC_PT_LP), 0);
+        assert_true(fabs(end->par[4] - (dir ? M_PI : 0)) < 1e-9);
+        assert_true(fabs(end->par[0] - ends[dir]) < 1e-7);
+        rec_free(&f);
+    }
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The PD locus of the damped Mathieu equation in (zeta, delta) at eps = 0.5: the other
+ * multiplier is -exp(-4 pi zeta) (Liouville), so it reaches -1 at zeta = 0, the 1:2
+ * resonance, where the locus meets the undamped tongue boundary b_1(1.0)/4 (mathieu.json) and
+ * the TR locus of the trivial solution. The locus ends there with a named EP. */
+static void test_mathieu_pd_locus_to_1_2(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(-0.08, 0.5, 0.05);
+    recorder r = {0};
+    rec_point *lo = first_of(s, kOne, RC_PT_PD, &r);
+    const char *const kl[] = {"parameter=zeta", "free=delta", "DS=-0.01",   "DSMAX=0.02",
+                              "NTST=40",        "EPSS=1e-9",  "STOP=-0.05", NULL};
+    recorder f = {0};
+    assert_int_equal(run_restart(s, lo, kl, &f, NULL, 0), RC_DONE);
+    rec_point *end = &f.p[f.n - 1];
+    print_message("PD locus in zeta: ends at zeta = %.3g, delta = %.12f (b1/4 %.12f), "
+                  "multipliers %.9f, %.9f\n",
+                  end->par[2], end->par[0], -0.027562204248023803, end->mr[0], end->mr[1]);
+    assert_int_equal(end->type, RC_PT_EP);
+    assert_true(end->label > 0);
+    assert_int_equal(rec_count(&f, RC_PT_MX), 0);
+    assert_true(fabs(end->par[2]) < 1e-9);
+    assert_true(fabs(end->par[0] - -0.027562204248023803) < 1e-7);
+    /* the orbit's two multipliers, both at -1 there; -exp(-4 pi zeta) along the way */
+    assert_int_equal(end->nmult, 2);
+    assert_true(fabs(end->mr[0] + 1) < 1e-6 && fabs(end->mr[1] + 1) < 1e-6);
+    for (int i = 0; i < f.n; i++) {
+        double z = f.p[i].par[2], other = -exp(-4 * M_PI * z);
+        double a =
+            fabs(f.p[i].mr[0] - other) < fabs(f.p[i].mr[1] - other) ? f.p[i].mr[0] : f.p[i].mr[1];
+        assert_true(fabs(a - other) < 1e-6);
+    }
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The refusals: a TR restart from an orbit without a complex pair, a PD locus of an autonomous
+ * branch, and closure signs other than +-1 (and on an equilibrium). */
+static void test_cycle_locus_errors(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(-0.08, 0.5, 0.05);
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kOne, &r, NULL, 0), RC_DONE);
+    rec_point *pd = rec_find(&r, RC_PT_PD, 0);
+    assert_non_null(pd);
+    /* the PD orbit (multipliers -1 and -0.53, real) restarted as if it were a TR point */
+    rec_point fake = *pd;
+    fake.type = RC_PT_TR;
+    char err[RC_ERRMSG_MAX];
+    const char *const kl[] = {"parameter=eps", "free=delta", NULL};
+    recorder f = {0};
+    assert_true(run_restart(s, &fake, kl, &f, err, sizeof err) < 0);
+    assert_non_null(strstr(err, "no complex pair of multipliers: not a torus bifurcation"));
+    rec_free(&f);
+    /* closure signs */
+    int ifree = 0, bad[2] = {1, 2}, ok[2] = {1, -1};
+    rc_coll *c = rc_coll_create(s, RC_PROBLEM_FORCED, 4, 3, 1, 1, &ifree);
+    assert_non_null(c);
+    assert_int_equal(rc_coll_set_closure(c, bad), RC_ERR_ARG);
+    assert_non_null(strstr(rc_coll_errmsg(c), "closure sign 2 of component 2 is not +1 or -1"));
+    assert_int_equal(rc_coll_set_closure(c, ok), RC_OK);
+    assert_int_equal(rc_coll_closure(c, 1), -1);
+    assert_int_equal(rc_coll_set_closure(c, NULL), RC_OK);
+    assert_int_equal(rc_coll_closure(c, 1), 1);
+    rc_coll_free(c);
+    rc_coll *e = rc_coll_create(s, RC_PROBLEM_EQUILIBRIUM, 0, 0, 1, 1, &ifree);
+    assert_int_equal(rc_coll_set_closure(e, ok), RC_ERR_ARG);
+    rc_coll_free(e);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mathieu_tr_locus),
+        cmocka_unit_test(test_mathieu_pd_locus),
+        cmocka_unit_test(test_mathieu_damped_pd_locus),
+        cmocka_unit_test(test_mathieu_pd_locus_to_1_2),
+        cmocka_unit_test(test_cycle_locus_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
