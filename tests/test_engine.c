@@ -623,8 +623,11 @@ static void test_bp_switch_forced_duffing(void **state)
     rec_point *bp = rec_find(&r, RC_PT_BP, 0);
     assert_non_null(bp);
     assert_non_null(bp->tan);
-    /* the symmetric orbit: mean 0 up to the discretization (1.1e-9 measured) */
-    assert_true(fabs(orbit_mean(bp->sol)) < 1e-8);
+    /* the symmetric orbit: mean 0 to the corrector's tolerance (2.9e-8 measured with the BP
+     * located by regula falsi on the determinant's value, 1.1e-9 by bisection of its sign: at
+     * the singular point the null direction, the asymmetric mode, is fixed only to that
+     * tolerance; the orbit's amplitude is about 1.5) */
+    assert_true(fabs(orbit_mean(bp->sol)) < 1e-6);
     /* the stored direction is the old branch's: symmetric, its mean a fraction of the step's
      * error (1e-3 of its size measured). Before, the BP's tangent was the singular solve at
      * the BP, which leant to the new branch (mean 0.1 of its size), and the switch followed
