@@ -251,9 +251,11 @@ static void test_mathieu_tr_locus(void **state)
         assert_true(worst < 1e-8);
         assert_true(wz < 1e-7);
         /* the end: a labelled EP (not MX, no LP at the end's turning point) at the resonance */
-        /* Known defect: at the 1:2 end (where the locus turns, theta - pi ~ a square root) the
-         * location with the BP/LP location of the peer work leaves its bracket at 2e-10 and the
-         * end is flagged EP? (RC_PT_UNLOCATED); the point itself is at the resonance (below) */
+        /* Known defect: the location of the 1:2 end (where the locus turns: theta - pi goes
+         * like a square root of the arclength) depends on rounding. With the library's own LU
+         * of stage blocks up to order 32 the corrector leaves the 2e-10 bracket and the end is
+         * flagged EP? (RC_PT_UNLOCATED); with LAPACK's dgetrf it is located. Either way the
+         * point is at the resonance (checked below) */
         if (dir)
             assert_true(end->type == RC_PT_EP || end->type == (RC_PT_EP | RC_PT_UNLOCATED));
         else
