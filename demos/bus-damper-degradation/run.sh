@@ -34,6 +34,8 @@ run() { # NAME [--set ...]: bus-full.ini at the demo's amplitude into OUT/{b,s,d
     shift
     "$RC" run "$INI" --out "$OUT" --name "$run_name" --force --quiet --set amp=$AMP "$@"
 }
+# the degradation map's functions (boundaries, first_appearance, map_plot) and col
+. "$DEMO/map.sh"
 lps() { # NAME: the values of the continued parameter at the LP points of OUT/b.NAME
     awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$OUT/b.$1"
 }
@@ -64,14 +66,11 @@ if [ "$QUICK" != 1 ]; then
 #    first LP in eps above eps_lo is the cusp. From both folds the same cusp is found when the
 #    curve is well resolved; when one of them does not get there (the curve below a cusp can
 #    wind through small spurious turns at NTST 60), the other gives it.
-col() { # FILE NAME: the column number of NAME in the header of a b-file
-    grep '^# *BR' "$1" | head -1 | tr -s ' ' '\n' | grep -v '^#$' | grep -n "^$2\$" | cut -d: -f1
-}
 fold_curve() { # NAME EPS LABEL TOP: the fold curve from LP LABEL of the sweep at EPS, in eps
     #            from EPS - 0.05 to TOP; prints "eps f" of its first LP above EPS, or nothing
     "$RC" run "$INI" --out "$OUT/cusp" --name "$1" --force --quiet --set amp=$AMP \
         --from "$OUT/s.eps$2" --restart "$3" --set parameter=eps --set fold=freq --set DS=0.002 \
-        --set DSMAX=0.05 --set NMX=400 \
+        --set DSMAX=0.01 --set NMX=1000 \
         --set STOP="$(awk -v e="$2" 'BEGIN { print e - 0.05 }'),$4" >/dev/null 2>&1 || true
     [ -f "$OUT/cusp/b.$1" ] || return 0
     fc=$(col "$OUT/cusp/b.$1" freq)
@@ -158,7 +157,42 @@ cd "$OUT"
         --title "fold curves from the folds of the sweep ($cname): hysteresis below the cusp (LP)"
 done < cusps.txt
 
-# 6. The numbers: summary.txt, "key value" per line (compared with expected.txt by
+# 6. The degradation maps (map.sh): for each model, frequency responses at a grid of the second
+#    parameter (the boundary source: boundaries), the first appearance of each kind of region
+#    located by bisection between two grid levels, and the PNG. QUICK: the quarter car at
+#    eps = 0.8, 0.85, 0.9 only (where its first torus region appears).
+QINI=$ROOT/constants/bus-quarter.ini
+if [ "$QUICK" = 1 ]; then QGRID=0.8:0.05:0.9; else QGRID=0.1:0.05:1; fi
+echo "run.sh: degradation map of the quarter car, eps = $QGRID"
+boundaries quarter "$QINI" eps $QGRID NTST=120 DSMAX=0.05
+first_appearance quarter "$QINI" eps down 0.002 NTST=120 DSMAX=0.05
+map_plot quarter "damper state eps (1 = nominal)" \
+    "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
+if [ "$QUICK" != 1 ]; then
+    echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
+    boundaries full "$INI" eps 0.1:0.05:1 amp=$AMP DSMAX=0.05
+    first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05
+    # shellcheck disable=SC2046
+    map_plot full "damper state eps (1 = nominal)" \
+        "bus-full (constants/bus-full.ini), road 15 mm under the front-left wheel: periodic response against damper state" \
+        $(ls cusp/b.* 2>/dev/null)
+    echo "run.sh: bus-full at eps = 1 against the amplitude, 10-30 mm"
+    boundaries amp "$INI" amp 0.01:0.002:0.03 eps=1 DSMAX=0.05
+    first_appearance amp "$INI" amp up 0.0001 eps=1 DSMAX=0.05
+    map_plot amp "road amplitude under the front-left wheel [m]" \
+        "bus-full (constants/bus-full.ini), nominal dampers (eps = 1): periodic response against the road amplitude"
+fi
+# the table of first appearances, every map
+{
+    echo "# map kind band y_present y_absent y* f*[Hz]  (kind: jump = several periodic responses, torus = unstable"
+    echo "# to quasi-periodic motion, pd = period doubling; band: body (f < 4 Hz) or hop (f > 4 Hz); y: eps, amp for"
+    echo "# the amp map; y*: the middle of the bisection bracket, f*: where the sweep there saw it)"
+    for mp in quarter full amp; do
+        [ -f "map-$mp/tips.txt" ] && awk -v m=$mp '{ print m, $0 }' "map-$mp/tips.txt"
+    done
+} > firsts.txt
+
+# 7. The numbers: summary.txt, "key value" per line (compared with expected.txt by
 #    tests/cli/test_demo_bus_damper.sh).
 {
     echo "# demos/bus-damper-degradation summary ($( [ "$QUICK" = 1 ] && echo quick || echo full ) run)"
@@ -171,5 +205,8 @@ done < cusps.txt
         awk '!/^#/ && $3 > m { m = $3; f = $2; fs = $4 }
              END { print "threshold.eps " m; print "threshold.f " f; print "threshold.f_sweep " fs }' cusps.txt
     fi
+    awk '!/^#/ { k = "first." $1 "." $2 "." $3; print k ".y " $6; print k ".f " $7 }' firsts.txt
+    # the TR points of the quarter car at eps 0.85 (the test compares them with a direct run)
+    awk '$1 == "P" && $2 == 0.85 && $3 == "TR" { printf "map.quarter.eps0.85.TR%d.f %s\n", ++n, $4 }' map-quarter/map.txt
 } > summary.txt
-echo "run.sh: files in $OUT (summary.txt, folds.txt, cusps.txt, *.png)"
+echo "run.sh: files in $OUT (summary.txt, folds.txt, cusps.txt, firsts.txt, *.png, map-*/)"

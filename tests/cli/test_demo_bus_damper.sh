@@ -5,7 +5,9 @@
 # hysteresis threshold stored there (the cusp of the fold curve) is confirmed by two
 # continuations in eps at fixed frequency: just inside the fold region (on the side of the cusp
 # frequency where the sweep's fold is) the response folds twice, the upper fold just below the
-# threshold; just outside it not at all.
+# threshold; just outside it not at all. The quick run's degradation map of the quarter car: its
+# TR points are those of a direct continuation, and the stored first appearance of its torus
+# region is confirmed by two continuations either side of it.
 . "$(dirname "$0")/lib.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 DEMO=demos/bus-damper-degradation
@@ -14,7 +16,7 @@ EXP=$DEMO/expected.txt
 OUT="$TMP/out"
 if QUICK=1 RIDECONT_BIN="$RC" sh "$DEMO/run.sh" "$OUT" > "$TMP/run.log" 2>&1; then ok "run.sh (quick)"
 else notok "run.sh (quick)" "$(tail -3 "$TMP/run.log" | tr '\n' ';')"; fi
-for p in fr-driver fr-driver-body fr-driver-hop fr-travel; do
+for p in fr-driver fr-driver-body fr-driver-hop fr-travel map-quarter; do
     f="$OUT/$p.png"
     sig=$(od -An -tx1 -N8 "$f" 2>/dev/null | tr -d ' \n')
     size=$(wc -c < "$f" 2>/dev/null || echo 0)
@@ -75,4 +77,33 @@ if [ "$(echo "$la" | grep -c '^[0-9.e+-]*$')" -eq 2 ] &&
     ok "two folds in eps at $inside Hz, the upper at $top (threshold $es)"
 else notok "two folds in eps at $inside Hz" "LP at: $(echo $la) (threshold $es)"; fi
 [ -z "$lb" ] && ok "no fold in eps at $outside Hz" || notok "no fold in eps at $outside Hz" "LP at: $(echo $lb)"
+# the degradation map of the quarter car (quick: eps = 0.8, 0.85, 0.9). Its boundary points are
+# those of one-parameter continuations: the TR points at eps 0.85 in the map against a direct
+# continuation in the frequency at eps 0.85 (to 1e-6 Hz)
+QINI=constants/bus-quarter.ini
+"$RC" run "$QINI" --out "$TMP/q" --name q0.85 --force --quiet --set eps=0.85 --set NTST=120 --set DSMAX=0.05 > "$TMP/q.log" 2>&1
+direct=$(awk '/^#/ || !NF { next } $3 == "TR" { print $5 }' "$TMP/q/b.q0.85")
+inmap=$(awk '$1 ~ /^map\.quarter\.eps0\.85\.TR/ { print $2 }' "$OUT/summary.txt")
+echo "$direct" > "$TMP/direct"
+echo "$inmap" > "$TMP/inmap"
+if [ -n "$direct" ] && [ "$(wc -l < "$TMP/direct")" -eq "$(wc -l < "$TMP/inmap")" ] &&
+    paste "$TMP/direct" "$TMP/inmap" | awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > 1e-6) bad = 1 } END { exit bad }'; then
+    ok "map: the TR points at eps 0.85 are those of a direct continuation ($(echo $direct))"
+else notok "map: TR points at eps 0.85" "map: $(echo $inmap); direct: $(echo $direct)"; fi
+# the first appearance of the torus region (wheel hop) in the map's table is the stored one
+# (expected.txt's first.quarter.torus.hop.* keys, compared above) and is confirmed by two
+# continuations in the frequency over 0.5-30 Hz: TR points above 4 Hz 0.003 below it, none 0.003 above
+ys=$(awk '$1 == "first.quarter.torus.hop.y" { print $2 }' "$OUT/summary.txt")
+ntr() { # EPS: the number of TR points above 4 Hz of the quarter car at EPS
+    "$RC" run "$QINI" --out "$TMP/q" --name "t$1" --force --quiet --set eps="$1" --set NTST=120 --set DSMAX=0.05 > "$TMP/q.log" 2>&1
+    awk '/^#/ || !NF { next } $3 == "TR" && $5 > 4 { n++ } END { print n + 0 }' "$TMP/q/b.t$1"
+}
+if [ -n "$ys" ]; then
+    lo=$(awk -v y="$ys" 'BEGIN { printf "%.4f", y - 0.003 }')
+    hi=$(awk -v y="$ys" 'BEGIN { printf "%.4f", y + 0.003 }')
+    nlo=$(ntr "$lo")
+    nhi=$(ntr "$hi")
+    [ "$nlo" -ge 2 ] && [ "$nhi" -eq 0 ] && ok "map: torus region from eps $ys ($nlo TR at $lo, none at $hi)" ||
+        notok "map: torus first appearance $ys" "$nlo TR points at eps $lo, $nhi at $hi"
+else notok "map: first appearance" "no first.quarter.torus.hop.y in summary.txt"; fi
 finish
