@@ -168,8 +168,8 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         echo "jump = '#3b7dd8'; torus = '#d7301f'; pd = '#1a9850'"
         k=0
         for pr in $panels; do
-            echo "set origin $(awk -v k=$k -v n=$np 'BEGIN { printf "%g", 0.01 + 0.98 * k / n }'),0.17"
-            echo "set size $(awk -v n=$np 'BEGIN { printf "%g", 0.98 / n }'),0.76"
+            echo "set origin $(awk -v k=$k -v n="$np" 'BEGIN { printf "%g", 0.01 + 0.98 * k / n }'),0.17"
+            echo "set size $(awk -v n="$np" 'BEGIN { printf "%g", 0.98 / n }'),0.76"
             echo "set xrange [$pr]; set yrange [$yr]"
             echo "set xlabel 'excitation frequency [Hz]'; set ylabel '$mp_ylabel'; set grid; unset key"
             line="plot"

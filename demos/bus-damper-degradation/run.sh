@@ -65,7 +65,9 @@ if [ "$QUICK" != 1 ]; then
 #    continuation of the LP, freq solved for) from each fold of the pair, upwards in eps; its
 #    first LP in eps above eps_lo is the cusp. From both folds the same cusp is found when the
 #    curve is well resolved; when one of them does not get there (the curve below a cusp can
-#    wind through small spurious turns at NTST 60), the other gives it.
+#    wind through small spurious turns at NTST 60), the other gives it. DSMAX 0.01 on the curve:
+#    with 0.05 the curve from the wheel-hop down fold stepped over the cusp and located an LP
+#    0.0035 above it (README).
 fold_curve() { # NAME EPS LABEL TOP: the fold curve from LP LABEL of the sweep at EPS, in eps
     #            from EPS - 0.05 to TOP; prints "eps f" of its first LP above EPS, or nothing
     "$RC" run "$INI" --out "$OUT/cusp" --name "$1" --force --quiet --set amp=$AMP \
