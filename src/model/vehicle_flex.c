@@ -73,19 +73,18 @@ static int read_files(rc_conf *c, rc_conf_sec *s, flex_opts *o, rc_error *err)
     return 0;
 }
 
-/* KEY = N1 N2 ...: positive integers (interface, required; output_nodes, optional: then
- * *nodes = NULL and *count = 0 when absent) */
-static int read_nodes(rc_conf *c, rc_conf_sec *s, const char *key, int **nodes, int *count,
-                      rc_error *err)
+/* KEY = N1 N2 ...: positive integers. An absent key is an error when required, else
+ * *nodes = NULL and *count = 0. */
+static int read_nodes(rc_conf *c, rc_conf_sec *s, const char *key, int required, int **nodes,
+                      int *count, rc_error *err)
 {
     rc_conf_kv *kv = rc_conf_get(s, key);
-    int required = !strcmp(key, "interface");
     if (!kv && !required) {
         *nodes = NULL;
         *count = 0;
         return 0;
     }
-    if (!kv)
+    if (!kv) /* only interface is required */
         return copied(c, err,
                       rc_conf_error(c, s, NULL, RC_ERR_CONFIG,
                                     "missing key 'interface' (the FE nodes elements attach to)"));
@@ -427,9 +426,9 @@ int rc_veh_flex_read(const rc_vehicle *v, rc_conf *c, rc_conf_sec *s, vbody *b, 
     uint64_t key = 0;
     int st = read_files(c, s, &o, err);
     if (!st)
-        st = read_nodes(c, s, "interface", &o.nodes, &o.nn, err);
+        st = read_nodes(c, s, "interface", 1, &o.nodes, &o.nn, err);
     if (!st)
-        st = read_nodes(c, s, "output_nodes", &o.onodes, &o.non, err);
+        st = read_nodes(c, s, "output_nodes", 0, &o.onodes, &o.non, err);
     for (int i = 0; !st && i < o.non; i++)
         for (int j = 0; !st && j < o.nn; j++)
             if (o.onodes[i] == o.nodes[j])
