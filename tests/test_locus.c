@@ -1,7 +1,10 @@
 /* Two-parameter loci of codimension-one points of equilibria against closed forms: the fold
  * (LP) locus of the cusp normal form x' = a + b x - x^3 (4 b^3 = 27 a^2) and the Hopf (HB)
  * locus of the Brusselator (b = 1 + a^2, omega^2 = a^2); the restart syntax (`free`, its
- * older name `fold`) and its refusals. */
+ * older name `fold`) and its refusals. The codimension-two points on them against the normal
+ * forms (Kuznetsov, Elements of Applied Bifurcation Theory, 3rd ed., Springer 2004, ch. 8):
+ * cusp (CP), Bogdanov-Takens (BT), generalized Hopf (GH, with l1 in closed form), zero-Hopf
+ * (ZH) and double Hopf (HH). */
 #include "test_util.h"
 
 #include "systems.h"
@@ -72,11 +75,17 @@ static void test_cusp_lp_locus(void **state)
     }
     print_message("cusp LP locus: %d points, max |4 b^3 - 27 a^2| = %.2g\n", f.n, worst);
     assert_true(worst < 1e-9);
-    /* the cusp: one LP of the locus, at (0, 0) to the location tolerance */
-    assert_int_equal(rec_count(&f, RC_PT_LP), 1);
-    rec_point *cp = rec_find(&f, RC_PT_LP, 0);
-    print_message("cusp located at a = %.3g, b = %.3g\n", cp->par[0], cp->par[1]);
+    /* the cusp: a CP at (0, 0) to the location tolerance, where b turns (the LP test of the
+     * locus changes sign there too: no LP is reported besides the CP); the locus goes on */
+    assert_int_equal(rec_count(&f, RC_PT_LP), 0);
+    assert_int_equal(rec_count(&f, RC_PT_CP), 1);
+    assert_int_equal(rec_count(&f, RC_PT_BT) + rec_count(&f, RC_PT_ZH), 0);
+    rec_point *cp = rec_find(&f, RC_PT_CP, 0);
+    print_message("cusp located at a = %.3g, b = %.3g, x = %.3g\n", cp->par[0], cp->par[1],
+                  cp->sol->u[0]);
     assert_true(fabs(cp->par[1]) < 1e-6 && fabs(cp->par[0]) < 1e-8);
+    assert_true(fabs(cp->sol->u[0]) < 1e-4);
+    assert_non_null(strstr(cp->reason, "cusp"));
     /* UZ at b = 0.7 on both sides: a = -+2 (0.7/3)^(3/2) */
     assert_int_equal(rec_count(&f, RC_PT_UZ), 2);
     double a7 = 2 * pow(0.7 / 3, 1.5);
@@ -167,21 +176,45 @@ static void test_brusselator_hb_locus(void **state)
     rc_system_free(s);
 }
 
-/* ---- Bogdanov-Takens normal form x' = y, y' = m1 + m2 x + x^2 + x y ---- */
+/* The LP locus of the cusp continued in a (b free) from the fold at b = 1.3: a is monotone
+ * along it (a = -2 x^3, b = 3 x^2), so the cusp is no turning point of the continued
+ * parameter, and the CP test alone finds it. */
+static void test_cusp_in_a(void **state)
+{
+    (void)state;
+    rc_system *s = sys_cusp(1.3);
+    const char *const kv[] = {"parameter=a", "STOP=-2,2", "DSMAX=0.05", NULL};
+    recorder r = {0}, f = {0};
+    rec_point *lp = first_of(s, kv, RC_PT_LP, &r);
+    f.keep_sols = 1;
+    const char *const kl[] = {"parameter=a", "free=b", lp->par[0] < 0 ? "DS=0.01" : "DS=-0.01",
+                              "DSMAX=0.05", "STOP=-0.6,0.6", NULL};
+    assert_int_equal(run_restart(s, lp, kl, &f, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&f, RC_PT_CP), 1);
+    assert_int_equal(rec_count(&f, RC_PT_LP), 0);
+    rec_point *cp = rec_find(&f, RC_PT_CP, 0);
+    print_message("cusp (continued in a) at a = %.3g, b = %.3g\n", cp->par[0], cp->par[1]);
+    assert_true(fabs(cp->par[0]) < 1e-9 && fabs(cp->par[1]) < 1e-5);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* ---- Bogdanov-Takens normal form x' = y, y' = m1 + m2 x + x^2 + s x y ---- */
 static int bt_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
                   void *ctx)
 {
     (void)t;
     (void)Jp;
     (void)ctx;
-    double x = u[0], y = u[1];
+    double x = u[0], y = u[1], sg = p[2];
     f[0] = y;
-    f[1] = p[0] + p[1] * x + x * x + x * y;
+    f[1] = p[0] + p[1] * x + x * x + sg * x * y;
     if (J) {
         J[0] = 0;
-        J[1] = p[1] + 2 * x + y;
+        J[1] = p[1] + 2 * x + sg * y;
         J[2] = 1;
-        J[3] = x;
+        J[3] = sg * x;
     }
     return 0;
 }
@@ -189,44 +222,268 @@ static int bt_start(double t, const double *p, double *u, void *ctx)
 {
     (void)t;
     (void)ctx;
-    u[0] = (-p[1] - sqrt(p[1] * p[1] - 4 * p[0])) / 2; /* the equilibrium with trace x < 0 */
+    /* the equilibrium x = (-m2 - sqrt(m2^2 - 4 m1)) / 2 */
+    u[0] = (-p[1] - sqrt(p[1] * p[1] - 4 * p[0])) / 2;
     u[1] = 0;
     return 0;
 }
+static rc_system *sys_bt(double m1, double m2, double sg)
+{
+    rc_system *s = rc_system_create(2, 3);
+    rc_system_set_rhs(s, bt_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "m1", m1);
+    rc_system_set_par(s, 1, "m2", m2);
+    rc_system_set_par(s, 2, "s", sg);
+    rc_system_set_start(s, bt_start);
+    return s;
+}
 
-/* The HB locus of the Bogdanov-Takens normal form is m1 = 0, m2 < 0 with omega^2 = -m2 (at
- * x = y = 0: trace x = 0, det = -m2); continued in m2 through the BT point (0, 0) it goes on
- * as the neutral-saddle curve m1 = 0, m2 > 0 with kappa = -m2 < 0 (eigenvalues +-sqrt(m2)):
- * the documented behaviour (the BT point is passed, not located), and kappa's sign tells. */
-static void test_hb_locus_through_bt(void **state)
+/* The Bogdanov-Takens normal form, s = +1 and -1. Equilibria (x, 0) with m1 + m2 x + x^2 = 0,
+ * f_u = [0 1; m2 + 2 x, s x]: the LP locus is m1 = m2^2 / 4 (x = -m2 / 2, eigenvalues 0 and
+ * -s m2 / 2), the HB locus m1 = 0 with m2 < 0 (x = 0, trace 0, omega^2 = -m2). Both meet at the
+ * BT point (0, 0). The HB locus from m2 = -0.47 ends there with a BT; the LP locus from the fold
+ * at m2 = -0.47 passes it (a BT and no other codimension-two point) to m2 = 0.31. */
+static void test_bt_normal_form(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2; k++) {
+        double sg = k ? -1 : 1;
+        /* the HB locus (x = 0 is the equilibrium with m1 = 0 for m2 < 0) */
+        rc_system *s = sys_bt(-0.1, -0.47, sg);
+        const char *const kv[] = {"parameter=m1", "STOP=0.05", "DSMAX=0.02", "EPSS=1e-10",
+                                  NULL};
+        recorder r = {0}, f = {0};
+        rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
+        assert_true(fabs(hb->par[0]) < 1e-9);
+        const char *const kl[] = {"parameter=m2", "free=m1", "DS=0.01", "DSMAX=0.02",
+                                  "STOP=0.31", NULL};
+        f.keep_sols = 2;
+        assert_int_equal(run_restart(s, hb, kl, &f, NULL, 0), RC_DONE);
+        for (int i = 0; i < f.n; i++) {
+            const rc_sol *x = f.p[i].sol;
+            double m2 = f.p[i].par[1];
+            assert_true(fabs(f.p[i].par[0]) < 1e-9);
+            assert_true(fabs(x->u[0]) < 1e-9 && fabs(x->u[1]) < 1e-9);
+            assert_true(fabs(x->u[2] + m2) < 1e-8);
+            assert_true(x->u[2] > 0); /* it ends before the neutral saddles */
+        }
+        rec_point *bt = &f.p[f.n - 1];
+        print_message("s = %+g: HB locus ends with %s at m1 = %.3g, m2 = %.3g (%s)\n", sg,
+                      rc_point_type_str(bt->type), bt->par[0], bt->par[1], bt->reason);
+        assert_int_equal(bt->type, RC_PT_BT);
+        assert_int_equal(rec_count(&f, RC_PT_BT), 1);
+        assert_int_equal(rec_count(&f, RC_PT_GH) + rec_count(&f, RC_PT_ZH), 0);
+        assert_true(fabs(bt->par[1]) < 1e-7 && fabs(bt->par[0]) < 1e-9);
+        assert_non_null(strstr(bt->reason, "Bogdanov-Takens"));
+        assert_non_null(strstr(bt->reason, "HB locus ends"));
+        rec_free(&f);
+        rec_free(&r);
+        /* the LP locus, through the BT point */
+        const char *const kp[] = {"parameter=m1", "STOP=0.1", "DSMAX=0.02", NULL};
+        rec_point *lp = first_of(s, kp, RC_PT_LP, &r);
+        assert_rel(lp->par[0], 0.47 * 0.47 / 4, 1e-9);
+        const char *const kq[] = {"parameter=m2", "free=m1", "DS=0.01", "DSMAX=0.02",
+                                  "STOP=0.31", NULL};
+        f.keep_sols = 1;
+        assert_int_equal(run_restart(s, lp, kq, &f, NULL, 0), RC_DONE);
+        double worst = 0;
+        for (int i = 0; i < f.n; i++)
+            worst = fmax(worst, fabs(f.p[i].par[0] - f.p[i].par[1] * f.p[i].par[1] / 4));
+        assert_true(worst < 1e-10);
+        assert_int_equal(rec_count(&f, RC_PT_BT), 1);
+        assert_int_equal(rec_count(&f, RC_PT_CP) + rec_count(&f, RC_PT_ZH), 0);
+        bt = rec_find(&f, RC_PT_BT, 0);
+        print_message("s = %+g: LP locus passes %s at m1 = %.3g, m2 = %.3g (%s)\n", sg,
+                      rc_point_type_str(bt->type), bt->par[0], bt->par[1], bt->reason);
+        assert_true(fabs(bt->par[1]) < 1e-7 && fabs(bt->par[0]) < 1e-9);
+        assert_true(fabs(bt->sol->u[0]) < 1e-7);
+        assert_rel(f.p[f.n - 1].par[1], 0.31, 1e-12);
+        /* a = <p, B(q, q)> / 2 with q = (1, 0) and p = -+(0, 1): |a| = 1 */
+        assert_non_null(strstr(bt->reason, "a = -1") ? bt->reason : strstr(bt->reason, "a = 1"));
+        rec_free(&f);
+        rec_free(&r);
+        rc_system_free(s);
+    }
+}
+
+/* ---- Bautin normal form z' = (b1 + i) z + b2 z |z|^2 - z |z|^4, in x + i y ---- */
+static int bautin_rhs(double t, const double *u, const double *p, double *f, double *J,
+                      double *Jp, void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    double x = u[0], y = u[1], r2 = x * x + y * y, g = p[1] * r2 - r2 * r2;
+    f[0] = p[0] * x - y + g * x;
+    f[1] = x + p[0] * y + g * y;
+    if (J) {
+        double gx = (2 * p[1] - 4 * r2) * x, gy = (2 * p[1] - 4 * r2) * y;
+        J[0] = p[0] + g + gx * x;
+        J[1] = 1 + gx * y;
+        J[2] = -1 + gy * x;
+        J[3] = p[0] + g + gy * y;
+    }
+    return 0;
+}
+
+/* The HB locus of the Bautin normal form is b1 = 0 (omega = 1). Its first Lyapunov
+ * coefficient is b2 in the normal form's coordinate z (Kuznetsov, sec. 8.3); l1 is computed
+ * with the eigenvector normalized as |q| = 1, in whose coordinate |x|^2 = 2 |z_q|^2, so that
+ * l1 = 2 b2 (the scaling changes l1's size, not its sign). Continued in b2 from -0.6 to 0.7 the
+ * locus passes a GH point at b2 = 0, and the b-file column l1 equals 2 b2 along it. */
+static void test_bautin_gh(void **state)
 {
     (void)state;
     rc_system *s = rc_system_create(2, 2);
-    rc_system_set_rhs(s, bt_rhs, RC_DERIV_DFDU);
-    rc_system_set_par(s, 0, "m1", -0.1);
-    rc_system_set_par(s, 1, "m2", -0.47);
-    rc_system_set_start(s, bt_start);
-    const char *const kv[] = {"parameter=m1", "STOP=0.05", "DSMAX=0.02", "EPSS=1e-10", NULL};
-    recorder r = {0};
+    rc_system_set_rhs(s, bautin_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "b1", -0.2);
+    rc_system_set_par(s, 1, "b2", -0.6);
+    const char *const kv[] = {"parameter=b1", "STOP=0.2", "DSMAX=0.05", NULL};
+    recorder r = {0}, f = {0};
     rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
     assert_true(fabs(hb->par[0]) < 1e-9);
-    const char *const kl[] = {"parameter=m2", "free=m1", "DS=0.01", "DSMAX=0.02", "STOP=0.31",
+    /* l1 = b2 at the one-parameter Hopf point too: it is a column of HB loci only */
+    const char *const kl[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.7",
                               NULL};
-    recorder f = {0};
-    f.keep_sols = 2;
+    f.keep_sols = 1;
     assert_int_equal(run_restart(s, hb, kl, &f, NULL, 0), RC_DONE);
-    int changes = 0;
+    double worst = 0;
     for (int i = 0; i < f.n; i++) {
-        const rc_sol *x = f.p[i].sol;
-        double m2 = f.p[i].par[1];
-        assert_true(fabs(f.p[i].par[0]) < 1e-9);
-        assert_true(fabs(x->u[0]) < 1e-9 && fabs(x->u[1]) < 1e-9);
-        assert_true(fabs(x->u[2] + m2) < 1e-8);
-        if (i > 0)
-            changes += (x->u[2] > 0) != (f.p[i - 1].sol->u[2] > 0);
+        assert_true(fabs(f.p[i].par[0]) < 1e-10);
+        worst = fmax(worst, fabs(f.p[i].mon[f.p[i].nmon - 1] - 2 * f.p[i].par[1]));
     }
-    assert_int_equal(changes, 1);
-    assert_rel(f.p[f.n - 1].par[1], 0.31, 1e-12);
+    print_message("Bautin HB locus: %d points, max |l1 - 2 b2| = %.2g\n", f.n, worst);
+    assert_true(worst < 1e-8);
+    assert_int_equal(rec_count(&f, RC_PT_GH), 1);
+    assert_int_equal(rec_count(&f, RC_PT_BT) + rec_count(&f, RC_PT_ZH) + rec_count(&f, RC_PT_HH),
+                     0);
+    rec_point *gh = rec_find(&f, RC_PT_GH, 0);
+    print_message("GH at b1 = %.3g, b2 = %.3g (%s)\n", gh->par[0], gh->par[1], gh->reason);
+    assert_true(fabs(gh->par[1]) < 1e-6);
+    assert_non_null(strstr(gh->reason, "generalized Hopf"));
+    assert_rel(f.p[f.n - 1].par[1], 0.7, 1e-12);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* ---- zero-Hopf: x' = b1 - x^2 beside a Bautin-like plane (y, z) rotating at 1 whose growth
+ * rate is b2 + x:  y' = (b2 + x) y - z - y (y^2 + z^2),  z' = y + (b2 + x) z - z (y^2 + z^2).
+ * Equilibria (+-sqrt(b1), 0, 0) with eigenvalues -2 x and b2 + x +- i: the LP locus is b1 = 0
+ * (x = 0), where the pair crosses the axis at b2 = 0; the HB locus is b2 = -x, b1 = x^2, where
+ * the real eigenvalue -2 x crosses 0 at the origin. Both pass the ZH point (0, 0). ---- */
+static int zh_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                  void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    (void)J;
+    double x = u[0], y = u[1], z = u[2], r2 = y * y + z * z, g = p[1] + x - r2;
+    f[0] = p[0] - x * x;
+    f[1] = g * y - z;
+    f[2] = y + g * z;
+    return 0;
+}
+static int zh_start(double t, const double *p, double *u, void *ctx)
+{
+    (void)t;
+    (void)ctx;
+    u[0] = sqrt(p[0]);
+    u[1] = u[2] = 0;
+    return 0;
+}
+
+static void test_zero_hopf(void **state)
+{
+    (void)state;
+    rc_system *s = rc_system_create(3, 2);
+    rc_system_set_rhs(s, zh_rhs, 0);
+    rc_system_set_par(s, 0, "b1", 0.25);
+    rc_system_set_par(s, 1, "b2", -0.8);
+    rc_system_set_start(s, zh_start);
+    /* the Hopf point at b2 = -0.5 (x = 0.5), its HB locus in b2 through the origin */
+    const char *const kv[] = {"parameter=b2", "STOP=0", "DSMAX=0.05", NULL};
+    recorder r = {0}, f = {0};
+    rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
+    assert_rel(hb->par[1], -0.5, 1e-9);
+    const char *const kl[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.4",
+                              NULL};
+    f.keep_sols = 1;
+    assert_int_equal(run_restart(s, hb, kl, &f, NULL, 0), RC_DONE);
+    double worst = 0;
+    for (int i = 0; i < f.n; i++)
+        worst = fmax(worst, fabs(f.p[i].par[0] - f.p[i].par[1] * f.p[i].par[1]));
+    assert_true(worst < 1e-9);
+    assert_int_equal(rec_count(&f, RC_PT_ZH), 1);
+    assert_int_equal(rec_count(&f, RC_PT_BT) + rec_count(&f, RC_PT_HH), 0);
+    rec_point *zh = rec_find(&f, RC_PT_ZH, 0);
+    print_message("HB locus: ZH at b1 = %.3g, b2 = %.3g (%s)\n", zh->par[0], zh->par[1],
+                  zh->reason);
+    assert_true(fabs(zh->par[1]) < 1e-6 && fabs(zh->par[0]) < 1e-9);
+    assert_rel(f.p[f.n - 1].par[1], 0.4, 1e-12);
+    rec_free(&f);
+    rec_free(&r);
+    /* the fold at b1 = 0 (b2 = -0.8), its LP locus b1 = 0 in b2 through b2 = 0 */
+    const char *const kp[] = {"parameter=b1", "DS=-0.01", "STOP=-0.1", "DSMAX=0.05", NULL};
+    rec_point *lp = first_of(s, kp, RC_PT_LP, &r);
+    assert_true(fabs(lp->par[0]) < 1e-9);
+    const char *const kq[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.4",
+                              NULL};
+    assert_int_equal(run_restart(s, lp, kq, &f, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&f, RC_PT_ZH), 1);
+    assert_int_equal(rec_count(&f, RC_PT_BT) + rec_count(&f, RC_PT_CP), 0);
+    zh = rec_find(&f, RC_PT_ZH, 0);
+    print_message("LP locus: ZH at b1 = %.3g, b2 = %.3g (%s)\n", zh->par[0], zh->par[1],
+                  zh->reason);
+    assert_true(fabs(zh->par[1]) < 1e-6 && fabs(zh->par[0]) < 1e-9);
+    assert_non_null(strstr(zh->reason, "zero-Hopf: a pair +-i 1 "));
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* ---- double Hopf: two Bautin-like planes rotating at 1 and 2 with growth rates b1 and b2:
+ * (x1, y1) and (x2, y2), z_k' = (b_k + i k) z_k - z_k |z_k|^2 (l1 = -1 on the first). The
+ * HB locus of the first pair is b1 = 0, where the second pair crosses the axis at b2 = 0. ---- */
+static int hh_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                  void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    (void)J;
+    for (int k = 0; k < 2; k++) {
+        double x = u[2 * k], y = u[2 * k + 1], g = p[k] - x * x - y * y, w = k + 1;
+        f[2 * k] = g * x - w * y;
+        f[2 * k + 1] = w * x + g * y;
+    }
+    return 0;
+}
+
+static void test_double_hopf(void **state)
+{
+    (void)state;
+    rc_system *s = rc_system_create(4, 2);
+    rc_system_set_rhs(s, hh_rhs, 0);
+    rc_system_set_par(s, 0, "b1", -0.3);
+    rc_system_set_par(s, 1, "b2", -0.45);
+    const char *const kv[] = {"parameter=b1", "STOP=0.2", "DSMAX=0.05", NULL};
+    recorder r = {0}, f = {0};
+    rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
+    assert_true(fabs(hb->par[0]) < 1e-9);
+    const char *const kl[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.3",
+                              NULL};
+    f.keep_sols = 1;
+    assert_int_equal(run_restart(s, hb, kl, &f, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&f, RC_PT_HH), 1);
+    assert_int_equal(rec_count(&f, RC_PT_BT) + rec_count(&f, RC_PT_ZH) + rec_count(&f, RC_PT_GH),
+                     0);
+    rec_point *hh = rec_find(&f, RC_PT_HH, 0);
+    print_message("HH at b1 = %.3g, b2 = %.3g (%s)\n", hh->par[0], hh->par[1], hh->reason);
+    assert_true(fabs(hh->par[1]) < 1e-6 && fabs(hh->par[0]) < 1e-10);
+    assert_non_null(strstr(hh->reason, "a second pair +-i 2 "));
+    assert_non_null(strstr(hh->reason, "l1 = -2"));
     rec_free(&f);
     rec_free(&r);
     rc_system_free(s);
@@ -310,7 +567,11 @@ int main(void)
         cmocka_unit_test(test_cusp_lp_locus),
         cmocka_unit_test(test_reset_after_locus),
         cmocka_unit_test(test_brusselator_hb_locus),
-        cmocka_unit_test(test_hb_locus_through_bt),
+        cmocka_unit_test(test_cusp_in_a),
+        cmocka_unit_test(test_bt_normal_form),
+        cmocka_unit_test(test_bautin_gh),
+        cmocka_unit_test(test_zero_hopf),
+        cmocka_unit_test(test_double_hopf),
         cmocka_unit_test(test_locus_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -43,6 +43,7 @@ typedef struct rec_point {
     double mon[32];
     int nmon;
     rc_sol *sol, *tan; /* kept with keep_sols: the solution and the branch direction */
+    char reason[200];  /* the point's note (truncated) */
 } rec_point;
 
 typedef struct recorder {
@@ -78,6 +79,7 @@ static inline int rec_cb(const rc_point *p, void *ctx)
     q->nmon = p->nmon < 32 ? p->nmon : 32;
     for (int i = 0; i < q->nmon; i++)
         q->mon[i] = p->mon[i];
+    snprintf(q->reason, sizeof q->reason, "%s", p->reason ? p->reason : "");
     if (r->keep_sols == 2 || (r->keep_sols && p->label > 0)) {
         q->sol = rc_sol_copy(p->sol);
         q->tan = rc_sol_copy(p->tangent);

@@ -19,7 +19,8 @@ enum { NFIXED_COLS = 3 };
 /* b-file columns that are no values along a branch */
 static const char *const not_values[] = {"BR", "PT", "TY", "LAB", "STAB", NULL};
 /* the point types a STOP may count */
-static const int countable[] = {RC_PT_LP, RC_PT_BP, RC_PT_HB, RC_PT_PD, RC_PT_TR, RC_PT_UZ, -1};
+static const int countable[] = {RC_PT_LP, RC_PT_BP, RC_PT_HB, RC_PT_PD, RC_PT_TR, RC_PT_UZ,
+                                RC_PT_CP, RC_PT_BT, RC_PT_GH, RC_PT_ZH, RC_PT_HH, -1};
 
 int rc_cont_column_name(const rc_system *sys, int k, char *buf, size_t len)
 {
@@ -99,7 +100,7 @@ int rc_columns_parse_typestop(const char *key, const char *tok, rc_typestop *ts,
     if (type < 0 || !end || *end || n < 1 || n > 1000000)
         return RC_ERR(err, RC_ERR_CONFIG,
                       "%s: '%s' is neither a number, NAME=VALUE, nor a point type with a count "
-                      "(LP2: the second LP; types LP, BP, HB, PD, TR, UZ)",
+                      "(LP2: the second LP; types LP, BP, HB, PD, TR, UZ, CP, BT, GH, ZH, HH)",
                       key, tok);
     ts->type = type;
     ts->n = (int)n;

@@ -135,6 +135,7 @@ static void free_run(rc_cont *c)
     rc_sol_free(c->restart);
     rc_sol_free(c->restart_tan);
     rc_system_free(c->fsys);
+    rc_eqlocus_free(c->eql);
     free(c->thq);
     free(c->monv);
     free(c->colmon);
@@ -755,7 +756,10 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
     int st = rc_columns_eval(c, S);
     if (st)
         return st;
-    if (c->nlt > 0) { /* a PD or TR locus's own ends follow the UZR and STOP values */
+    if (c->eql) { /* the codimension-two tests of a locus of equilibria, after them too */
+        if ((st = rc_eqlocus_tests(c, S, S->tf + TF_NFIXED + c->o.nuzr + c->o.nstop)))
+            return st;
+    } else if (c->nlt > 0) { /* a PD or TR locus's own ends follow the UZR and STOP values */
         double *p = c->pbuf;
         rc_coll_pars(c->coll, S->X, p);
         rc_locus_end_tests(c, S, c->itheta >= 0 ? p[c->itheta] : 0,

@@ -65,7 +65,12 @@ extern "C" {
     X(RC_PT_TR, "TR")                                                                          \
     X(RC_PT_HB, "HB")                                                                          \
     X(RC_PT_UZ, "UZ")                                                                          \
-    X(RC_PT_MX, "MX")
+    X(RC_PT_MX, "MX")                                                                          \
+    X(RC_PT_CP, "CP")                                                                          \
+    X(RC_PT_BT, "BT")                                                                          \
+    X(RC_PT_GH, "GH")                                                                          \
+    X(RC_PT_ZH, "ZH")                                                                          \
+    X(RC_PT_HH, "HH")
 
 typedef enum {
 #define RC_PT_ENUM_(name, text) name,

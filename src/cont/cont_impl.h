@@ -60,6 +60,9 @@ typedef struct rc_cont_opts {
     int ntst_set;
 } rc_cont_opts;
 
+/* locus_eq.c: the codimension-two tests of a locus of equilibria */
+typedef struct rc_eqlocus rc_eqlocus;
+
 /* Test functions, in location priority. */
 enum { TF_LP, TF_BP, TF_PD, TF_TR, TF_HB, TF_NFIXED };
 
@@ -97,6 +100,7 @@ struct rc_cont {
     int lt_dead[2];           /* such a test zero at the first point: not used */
     double *phil;             /* TR locus: the leading nl2 x nl2 blocks of the transfer
                                  matrices (the orbit's), NTST of them */
+    rc_eqlocus *eql;          /* a locus of equilibria: its codimension-two tests (owned) */
     rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
     rc_coll *coll;
     rc_floquet *flq;
@@ -218,6 +222,36 @@ int rc_hopf_locus_setup(rc_cont *c);
  * the leading nl2 x nl2 block of the extended Jacobian Jext) into S->mr, S->mi, and MU and
  * the stability apart from the critical eigenvalues. Uses c->eigwork. */
 int rc_locus_equilibrium_eigen(rc_cont *c, const double *Jext, rc_state *S);
+/* locus_eq.c: the codimension-two tests of an LP (hopf = 0: cusp CP, Bogdanov-Takens BT,
+ * zero-Hopf ZH) or HB locus (hopf = 1: BT, generalized Hopf GH, ZH, double Hopf HH) of
+ * equilibria, after the locus's system is installed (c->base the user's): c->eql (freed with
+ * the run), c->nlt tests added to c->ntf, those off in the run key detect not evaluated. */
+int rc_eqlocus_setup(rc_cont *c, int hopf);
+/* The workspace alone, for base (borrowed), every test on; NULL when out of memory. Freed by
+ * rc_eqlocus_free (NULL: no-op). */
+rc_eqlocus *rc_eqlocus_create(const rc_system *base, int hopf);
+void rc_eqlocus_free(rc_eqlocus *e);
+/* The first Lyapunov coefficient l1 at the point x = (u, kappa, v) of an HB locus at the
+ * parameters p (NAN when kappa <= 0 or f_u is singular). 0, or a failed evaluation of the base
+ * system with the reason in err. */
+int rc_eqlocus_lyapunov(rc_eqlocus *e, const double *x, const double *p, double *l1,
+                        rc_error *err);
+/* The tests at S (its eigenvalues set, S->X of c's engine) into tf[c->nlt]: NAN for a test
+ * that is off, undefined (l1 beyond BT) or was zero at the first point. 0, > 0 recoverable
+ * (an evaluation of the base system failed), < 0 fatal; the reason on c. */
+int rc_eqlocus_tests(rc_cont *c, const rc_state *S, double *tf);
+/* Test i's point type, and whether the locus ends there (BT on an HB locus). */
+int rc_eqlocus_type(const rc_cont *c, int i);
+int rc_eqlocus_ends(const rc_cont *c, int i);
+/* Is the point L located for test i what the test says (ZH and HH: a complex pair on the
+ * axis, not a neutral saddle; GH: l1 through zero, not through a pole)? 0 with the reason in
+ * note otherwise. */
+int rc_eqlocus_confirm(rc_cont *c, int i, const rc_state *L, char *note, size_t len);
+/* The d-file note of the point located for test i (name, what continues, coefficients). */
+void rc_eqlocus_note(const rc_cont *c, int i, const rc_state *L, char *note, size_t len);
+/* Is the LP located at L on an LP locus of equilibria the cusp of the current step (the CP
+ * test changes sign within the step and is near zero at L)? At a cusp both parameters turn. */
+int rc_eqlocus_is_cusp(const rc_cont *c, const rc_state *L);
 int rc_cont_correct(rc_cont *c, double *X, int *iters);
 /* The arrays of a state, sized for c's discretization (0, or -1 out of memory; free with
  * rc_state_free even then), and their release (zeroes S). */

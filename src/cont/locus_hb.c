@@ -34,6 +34,7 @@ typedef struct hopf_ctx {
     rc_syswork *w;
     int n;
     double *J, *Jv, *l; /* l: the phase vector (copied at creation) */
+    rc_eqlocus *lw;     /* the l1 column's workspace */
 } hopf_ctx;
 
 static void hopf_ctx_free(void *p)
@@ -42,6 +43,7 @@ static void hopf_ctx_free(void *p)
     if (!c)
         return;
     rc_syswork_free(c->w);
+    rc_eqlocus_free(c->lw);
     free(c->head.outs);
     free(c->J);
     free(c->Jv);
@@ -84,6 +86,13 @@ static int hopf_rhs(double t, const double *x, const double *p, double *f, doubl
     return 0;
 }
 
+/* The b-file column l1: the first Lyapunov coefficient of the Hopf point (locus_eq.c). */
+static int l1_column(const rc_sol *sol, double *value, void *ctx)
+{
+    hopf_ctx *c = ctx;
+    return rc_eqlocus_lyapunov(c->lw, sol->u, sol->par, value, &c->head.err);
+}
+
 /* The system for base (borrowed) with the phase vector l[n] (copied). */
 static rc_system *hopf_system_create(const rc_system *base, const double *l)
 {
@@ -101,7 +110,8 @@ static rc_system *hopf_system_create(const rc_system *base, const double *l)
     c->J = rc_calloc((size_t)n * n, sizeof(double));
     c->Jv = rc_calloc((size_t)n, sizeof(double));
     c->l = rc_calloc((size_t)n, sizeof(double));
-    if (!c->w || !c->J || !c->Jv || !c->l) {
+    c->lw = rc_eqlocus_create(base, 1);
+    if (!c->w || !c->J || !c->Jv || !c->l || !c->lw) {
         hopf_ctx_free(c);
         rc_system_free(s);
         return NULL;
@@ -113,6 +123,11 @@ static rc_system *hopf_system_create(const rc_system *base, const double *l)
         return NULL;
     }
     rc_system_set_rhs(s, hopf_rhs, 0);
+    /* l1 as a column, unless the model has a parameter of that name */
+    if (rc_system_find_par(base, "l1") < 0 && rc_system_add_column(s, "l1", "", l1_column)) {
+        rc_system_free(s);
+        return NULL;
+    }
     char sn[160];
     for (int i = 0; i < n; i++) {
         rc_system_set_state_name(s, i, rc_system_state_name(base, i));
@@ -220,6 +235,7 @@ int rc_hopf_locus_setup(rc_cont *c)
     /* the eigenvalues of the extended system are not the equilibrium's: only extrema of the
      * continued parameter (LP) and the user values are looked for */
     c->o.detect &= 1u << RC_PT_LP;
+    st = rc_eqlocus_setup(c, 1);
 out:
     free(J);
     rc_syswork_free(w);

@@ -209,9 +209,12 @@ static int parse_detect(const char *value, unsigned *mask, rc_error *err)
     char *save = NULL;
     for (char *tok = strtok_r(v, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
         int t = rc_point_type_from_str(tok);
-        if (t != RC_PT_LP && t != RC_PT_BP && t != RC_PT_PD && t != RC_PT_TR && t != RC_PT_HB)
+        if (t != RC_PT_LP && t != RC_PT_BP && t != RC_PT_PD && t != RC_PT_TR && t != RC_PT_HB &&
+            (t < RC_PT_CP || t > RC_PT_HH))
             return RC_ERR(err, RC_ERR_CONFIG,
-                          "detect: '%s' is not one of LP, BP, PD, TR, HB (or all, none)", tok);
+                          "detect: '%s' is not one of LP, BP, PD, TR, HB, CP, BT, GH, ZH, HH (or "
+                          "all, none)",
+                          tok);
         m |= 1u << t;
     }
     *mask = m;

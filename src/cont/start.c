@@ -650,8 +650,10 @@ static int fold_setup(rc_cont *c)
      * multipliers are the orbit's, each twice): only LP (extrema of the continued parameter,
      * e.g. a cusp) and the user values are looked for */
     int st = rc_locus_install(c, rc_fold_system_create(c->sys, "fold curve"));
-    if (!st && c->kind == RC_PROBLEM_EQUILIBRIUM)
+    if (!st && c->kind == RC_PROBLEM_EQUILIBRIUM) {
         c->nl2 = n; /* L2 and eigenvalues of the equilibrium u (locus_eq.c) */
+        st = rc_eqlocus_setup(c, 0);
+    }
     return st;
 }
 

@@ -189,6 +189,8 @@ static int tf_type(const rc_cont *c, int k)
     case TF_HB:
         return RC_PT_HB;
     default:
+        if (c->eql && k >= TF_NFIXED + c->o.nuzr + c->o.nstop)
+            return rc_eqlocus_type(c, k - TF_NFIXED - c->o.nuzr - c->o.nstop);
         return k < TF_NFIXED + c->o.nuzr ? RC_PT_UZ : RC_PT_EP;
     }
 }
@@ -446,6 +448,13 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
         snprintf(note, len, "the turning point at the end of the locus is not an LP");
         return 0;
     }
+    if (k == TF_LP && c->eql && rc_eqlocus_is_cusp(c, L)) {
+        snprintf(note, len, "the turning point of the LP locus is its cusp (CP), not an LP");
+        return 0;
+    }
+    int kend = TF_NFIXED + c->o.nuzr + c->o.nstop;
+    if (c->eql && k >= kend)
+        return rc_eqlocus_confirm(c, k - kend, L, note, len);
     if (k == TF_LP) {
         double ref = fmax(fabs(c->cur.tf[k]), fabs(c->nxt.tf[k]));
         double d;
@@ -513,6 +522,7 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
 
 typedef struct located {
     int k, type;
+    int ends; /* the branch ends here (besides STOP values): BT on an HB locus */
     rc_state S;
     char note[400];
 } located;
@@ -553,6 +563,8 @@ static int add_special(rc_cont *c, int k, const rc_state *A, double fa, const rc
     }
     P->k = k;
     P->type = tf_type(c, k);
+    int kend = TF_NFIXED + c->o.nuzr + c->o.nstop; /* a locus's own ends follow the STOPs */
+    P->ends = c->eql && k >= kend && rc_eqlocus_ends(c, k - kend);
     if (!confirm(c, k, &P->S, P->note, sizeof P->note) &&
         (st != LOC_FAILED || k == TF_BP)) {
         /* the rejection is noted at the step's end */
@@ -561,10 +573,11 @@ static int add_special(rc_cont *c, int k, const rc_state *A, double fa, const rc
         rc_state_free(&P->S);
         return 0;
     }
-    int kend = TF_NFIXED + c->o.nuzr + c->o.nstop; /* a locus's own ends follow the STOPs */
     if (st == LOC_FAILED) {
         snprintf(P->note, sizeof P->note, "%s %s", rc_point_type_str(P->type), rc_errmsg(c));
         P->type += RC_PT_UNLOCATED;
+    } else if (k >= kend && c->eql) {
+        rc_eqlocus_note(c, k - kend, &P->S, P->note, sizeof P->note);
     } else if (k >= kend) {
         snprintf(P->note, sizeof P->note, "%s", rc_locus_end_name(c, k - kend));
     } else {
@@ -574,7 +587,10 @@ static int add_special(rc_cont *c, int k, const rc_state *A, double fa, const rc
     return 0;
 }
 
-static int is_end(const located *P) { return P->type % RC_PT_UNLOCATED == RC_PT_EP; }
+static int is_end(const located *P)
+{
+    return P->ends || P->type % RC_PT_UNLOCATED == RC_PT_EP;
+}
 
 /* Is P before Q along the step? */
 static int before(const located *P, const located *Q)

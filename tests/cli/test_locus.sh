@@ -1,8 +1,9 @@
 #!/bin/sh
 # Two-parameter loci of equilibria from the command line (`--set free=P1`), on two of the AUTO
 # peer models: the LP locus of the cusp normal form against its closed form 4 lambda^3 =
-# 27 mu^2, and an HB locus of the A -> B -> C reactor against one-parameter runs at the
-# second parameter's value taken from the locus. Plus the refusal of a type without a locus.
+# 27 mu^2 with its cusp (CP), and an HB locus of the A -> B -> C reactor (with its column l1)
+# against one-parameter runs at the second parameter's value taken from the locus. Plus the
+# refusal of a type without a locus.
 . "$(dirname "$0")/lib.sh"
 CUSP=tests/peers/auto07p/cusp/cusp.ini
 ABC=tests/peers/auto07p/abc/abc1.ini
@@ -21,9 +22,14 @@ worst=$(rows "$B" | awk -v l="$L" -v m="$M" '{d = 4 * $l^3 - 27 * $m^2; d = d < 
     if (d > w) w = d} END {printf "%.3g", (NR > 20 ? w : 1)}')
 awk -v w="$worst" 'BEGIN {exit !(w < 1e-9)}' && ok "every point on 4 lambda^3 = 27 mu^2 ($worst)" ||
     notok "every point on 4 lambda^3 = 27 mu^2" "$worst"
-cusp=$(rows "$B" | awk -v l="$L" -v m="$M" '$3 == "LP" {print $l, $m}')
+cusp=$(rows "$B" | awk -v l="$L" -v m="$M" '$3 == "CP" {print $l, $m}')
 echo "$cusp" | awk '{exit !(NF == 2 && $1 < 1e-6 && $1 > -1e-6 && $2 < 1e-8 && $2 > -1e-8)}' &&
-    ok "the cusp is the locus's one LP ($cusp)" || notok "the cusp is the locus's one LP" "$cusp"
+    ok "the cusp is the locus's one CP ($cusp)" || notok "the cusp is the locus's one CP" "$cusp"
+n=$(rows "$B" | awk '$3 != "--" && $3 != "EP"' | wc -l)
+[ "$n" -eq 1 ] && ok "no other special point (no LP at the cusp)" ||
+    notok "no other special point" "$(rows "$B" | awk '$3 != "--" && $3 != "EP" {print $3}')"
+grep -q "^#! point [0-9]* CP: cusp: the fold's normal-form coefficient" "$TMP/c/d.lp" &&
+    ok "the CP's note in the d-file" || notok "the CP's note in the d-file" "$(grep CP "$TMP/c/d.lp")"
 end=$(rows "$B" | tail -1 | awk -v l="$L" -v m="$M" '{print $3, $l, $m}')
 case "$end" in "EP 1.0000000000000e+00 -3.84900179459"*) ok "ends at the other fold";;
     *) notok "ends at the other fold" "$end";; esac
@@ -38,6 +44,10 @@ expect_exit "abc HB locus" 0 "" "$RC" run "$ABC" --out "$TMP/a" --name hb --quie
     --set STOP=0.1,0.4 --set UZR=0.21
 grep -q "^#@ columns tau=1 states=2-9 " "$TMP/a/s.hb" && ok "u, omega^2, v, pad stored" ||
     notok "u, omega^2, v, pad stored" "$(grep -m1 '^#@ columns' "$TMP/a/s.hb")"
+# the first Lyapunov coefficient is a column of HB loci: negative (supercritical) along this one
+l1=$(rows "$TMP/a/b.hb" | awk -v c="$(col l1 "$TMP/a/b.hb")" '{if (c == "" || $c >= 0) bad++}
+    END {print NR, bad + 0}')
+case "$l1" in *" 0") ok "column l1 < 0 on every row ($l1)";; *) notok "column l1 < 0" "$l1";; esac
 # the locus's B at D = 0.21, and a one-parameter run in D at that B: a Hopf point at D = 0.21
 b21=$(rows "$TMP/a/b.hb" | awk -v b="$(col B "$TMP/a/b.hb")" '$3 == "UZ" {print $b; exit}')
 expect_exit "abc at the locus's B" 0 "" "$RC" run "$ABC" --out "$TMP/a" --name fix --quiet \
