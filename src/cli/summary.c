@@ -12,7 +12,8 @@ enum { FMT_TEXT, FMT_CSV, FMT_JSON };
 typedef struct sbranch {
     const rc_table *t;
     int b, r0, r1, xc, fold_curve;
-    int cycle_locus; /* a PD or TR locus: its LPs are turning points in the parameter */
+    int cycle_locus; /* a PD, TR or Hopf locus or a fold curve of equilibria (its cusps are CP
+                        points): its LPs are turning points in the parameter */
     int ctheta;      /* a TR locus: the column of its angle theta, else -1 */
     int nend;        /* a PD locus: its ends named in the d-file (point, note) */
     int end_pt[4];
@@ -88,7 +89,7 @@ static const char *meaning(const sbranch *s, int r, int ty)
     }
     switch (ty) {
     case RC_PT_LP:
-        return s->fold_curve ? "cusp" : s->cycle_locus ? "turning point of the locus" : "fold (jump)";
+        return s->cycle_locus ? "turning point of the locus" : s->fold_curve ? "cusp" : "fold (jump)";
     case RC_PT_PD: return "period doubling";
     case RC_PT_TR: return "torus bifurcation";
     case RC_PT_BP: return "branch point";
@@ -96,6 +97,11 @@ static const char *meaning(const sbranch *s, int r, int ty)
     case RC_PT_MX: return "failure";
     case RC_PT_EP: return "end point";
     case RC_PT_UZ: return "user point";
+    case RC_PT_CP: return "cusp (the LP locus goes on)";
+    case RC_PT_BT: return "Bogdanov-Takens point";
+    case RC_PT_GH: return "generalized Hopf point (l1 = 0)";
+    case RC_PT_ZH: return "zero-Hopf point";
+    case RC_PT_HH: return "double Hopf point";
     default: return rc_point_type_unlocated(ty) ? "not located (the row is near, not at, the point)" : "";
     }
 }
@@ -112,7 +118,9 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->units = t->branch_units ? t->branch_units[b] : t->units;
     s->model = t->branch_models && t->branch_models[b] ? t->branch_models[b] : t->model;
     s->fold_curve = strstr(s->model, ", fold curve") != NULL;
-    s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus");
+    s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus") ||
+                     strstr(s->model, ", Hopf locus") ||
+                     (s->fold_curve && bcolumn(s, "PERIOD") < 0);
     s->ctheta = -1;
     s->nend = 0;
     if (strstr(s->model, ", PD locus"))
@@ -169,9 +177,9 @@ static void text_branch(const char *path, const sbranch *s)
             if ((int)val(s, r, cty) != types[k])
                 continue;
             printf(first ? "  %s at %s =" : ",",
-                   types[k] == RC_PT_LP && s->fold_curve    ? "cusps"
-                   : types[k] == RC_PT_LP && s->cycle_locus ? "turning points"
-                                                            : what[k],
+                   types[k] == RC_PT_LP && s->cycle_locus  ? "turning points"
+                   : types[k] == RC_PT_LP && s->fold_curve ? "cusps"
+                                                           : what[k],
                    xn);
             printf(" %.6g", val(s, r, s->xc));
             if (clab >= 0)

@@ -53,14 +53,30 @@ static int auto_type(int type, int periodic)
         return 7;
     case RC_PT_TR:
         return 8;
+    case RC_PT_BT:
+        return -1;
+    case RC_PT_CP:
+        return -2;
+    case RC_PT_ZH:
+        return -3;
+    case RC_PT_GH:
+        return -32;
     default:
-        return 0;
+        return 0; /* HH has no AUTO-07p code */
     }
 }
 
 static int rc_type(int ty)
 {
+    if (ty == -32)
+        return RC_PT_GH;
     switch (ty < 0 ? -((-ty) % 10) : ty % 10) {
+    case -1:
+        return RC_PT_BT;
+    case -2:
+        return RC_PT_CP;
+    case -3:
+        return RC_PT_ZH;
     case 9:
         return RC_PT_EP;
     case -9:

@@ -36,6 +36,10 @@ case "$end" in "EP 1.0000000000000e+00 -3.84900179459"*) ok "ends at the other f
 grep -q "^#@ columns tau=1 states=2-3 " "$TMP/c/s.lp" && ok "x and w stored" ||
     notok "x and w stored" "$(grep -m1 '^#@ columns' "$TMP/c/s.lp")"
 grep -qi 'nan' "$B" && notok "no NaN" "found" || ok "no NaN"
+# exported to AUTO-07p's format the cusp carries AUTO's code for CP (-2)
+expect_exit "export the locus" 0 "AUTO-07p format" "$RC" export --auto "$B"
+ty=$(awk '$1 != 0 && NF > 4 && $4 != 0 {printf "%s ", $3}' "$TMP/c/auto/b.lp")
+[ "$ty" = "9 -2 9 " ] && ok "AUTO types EP CP EP ($ty)" || notok "AUTO types EP CP EP" "$ty"
 
 expect_exit "abc equilibria" 0 "" "$RC" run "$ABC" --out "$TMP/a" --name eq --quiet
 hb=$(rows "$TMP/a/b.eq" | awk '$3 == "HB" {print $4; exit}')

@@ -8,7 +8,8 @@
 P=tests/peers/auto07p
 mkdir -p "$TMP/suite/cusp"
 cp "$P/run.sh" "$P/peer.h" "$TMP/suite/"
-cp "$P/cusp/cusp.c" "$P/cusp/cusp.ini" "$P/cusp/runs" "$TMP/suite/cusp/"
+cp "$P/cusp/cusp.c" "$P/cusp/cusp.ini" "$TMP/suite/cusp/"
+grep -E '^(up|down) ' "$P/cusp/runs" > "$TMP/suite/cusp/runs" # the one-parameter runs
 cat > "$TMP/suite/cusp/expected" <<'END'
 up   LP1 mu   3.84900E-01 1e-6  0.3849001795 1e-8
 up   LP1 mu   3.84990E-01 1e-6  - -
