@@ -367,6 +367,93 @@ static void test_bautin_gh(void **state)
     rc_system_free(s);
 }
 
+/* The run key detect and STOP on the new types: without GH in detect the Bautin locus shows
+ * no GH; with detect = none an HB locus still ends at its BT (the defining system would go on
+ * into neutral saddles); STOP = GH1 ends the locus at the GH. */
+static void test_codim2_detect_and_stop(void **state)
+{
+    (void)state;
+    rc_system *s = rc_system_create(2, 2);
+    rc_system_set_rhs(s, bautin_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "b1", -0.2);
+    rc_system_set_par(s, 1, "b2", -0.6);
+    const char *const kv[] = {"parameter=b1", "STOP=0.2", "DSMAX=0.05", NULL};
+    recorder r = {0}, f = {0};
+    rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
+    const char *const k1[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.7",
+                              "detect=LP HB", NULL};
+    assert_int_equal(run_restart(s, hb, k1, &f, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&f, RC_PT_GH), 0);
+    assert_rel(f.p[f.n - 1].par[1], 0.7, 1e-12);
+    rec_free(&f);
+    const char *const k2[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=GH1",
+                              NULL};
+    assert_int_equal(run_restart(s, hb, k2, &f, NULL, 0), RC_DONE);
+    assert_int_equal(f.p[f.n - 1].type, RC_PT_GH);
+    assert_true(fabs(f.p[f.n - 1].par[1]) < 1e-6);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+    /* the BT normal form's HB locus with detect = none */
+    s = sys_bt(-0.1, -0.47, 1);
+    const char *const kb[] = {"parameter=m1", "STOP=0.05", "DSMAX=0.02", "EPSS=1e-10", NULL};
+    hb = first_of(s, kb, RC_PT_HB, &r);
+    const char *const k3[] = {"parameter=m2", "free=m1", "DS=0.01", "DSMAX=0.02", "STOP=0.31",
+                              "detect=none", NULL};
+    assert_int_equal(run_restart(s, hb, k3, &f, NULL, 0), RC_DONE);
+    assert_int_equal(f.p[f.n - 1].type, RC_PT_BT);
+    assert_true(fabs(f.p[f.n - 1].par[1]) < 1e-7);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* ---- l1 = 0 identically: x' = b1 x - (1 + b2^2) y, y' = (1 + b2^2) x + b1 y (linear), each
+ * evaluated as (... + c) - c, which leaves rounding of c's size in f ---- */
+static int lin_rot_rhs(double t, const double *u, const double *p, double *f, double *J,
+                       double *Jp, void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    (void)J;
+    double w = 1 + p[1] * p[1], c = p[2];
+    f[0] = (p[0] * u[0] - w * u[1] + c) - c;
+    f[1] = (w * u[0] + p[0] * u[1] + c) - c;
+    return 0;
+}
+
+/* A linear rotation has l1 = 0 on its whole HB locus b1 = 0; with c = 1000 the differences
+ * leave l1 at the rounding level 1e-4. No GH is reported: the GH test is below its rounding
+ * estimate at the first point and not used (here the rounding keeps one sign, so the
+ * confirmation alone would also hold). */
+static void test_l1_identically_zero(void **state)
+{
+    (void)state;
+    rc_system *s = rc_system_create(2, 3);
+    rc_system_set_rhs(s, lin_rot_rhs, 0);
+    rc_system_set_par(s, 0, "b1", -0.2);
+    rc_system_set_par(s, 1, "b2", -0.9);
+    rc_system_set_par(s, 2, "c", 1000);
+    const char *const kv[] = {"parameter=b1", "STOP=0.2", "DSMAX=0.05", NULL};
+    recorder r = {0}, f = {0};
+    rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
+    const char *const kl[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.9",
+                              NULL};
+    assert_int_equal(run_restart(s, hb, kl, &f, NULL, 0), RC_DONE);
+    double worst = 0;
+    for (int i = 0; i < f.n; i++)
+        worst = fmax(worst, fabs(f.p[i].mon[f.p[i].nmon - 1]));
+    print_message("linear rotation: %d points, max |l1| = %.2g, %d GH\n", f.n, worst,
+                  rec_count(&f, RC_PT_GH));
+    assert_true(worst < 1e-2);
+    assert_int_equal(rec_count(&f, RC_PT_GH), 0);
+    assert_rel(f.p[f.n - 1].par[1], 0.9, 1e-12);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* ---- zero-Hopf: x' = b1 - x^2 beside a Bautin-like plane (y, z) rotating at 1 whose growth
  * rate is b2 + x:  y' = (b2 + x) y - z - y (y^2 + z^2),  z' = y + (b2 + x) z - z (y^2 + z^2).
  * Equilibria (+-sqrt(b1), 0, 0) with eigenvalues -2 x and b2 + x +- i: the LP locus is b1 = 0
@@ -570,6 +657,8 @@ int main(void)
         cmocka_unit_test(test_cusp_in_a),
         cmocka_unit_test(test_bt_normal_form),
         cmocka_unit_test(test_bautin_gh),
+        cmocka_unit_test(test_codim2_detect_and_stop),
+        cmocka_unit_test(test_l1_identically_zero),
         cmocka_unit_test(test_zero_hopf),
         cmocka_unit_test(test_double_hopf),
         cmocka_unit_test(test_locus_errors),
