@@ -342,7 +342,9 @@ static void test_bautin_gh(void **state)
     recorder r = {0}, f = {0};
     rec_point *hb = first_of(s, kv, RC_PT_HB, &r);
     assert_true(fabs(hb->par[0]) < 1e-9);
-    /* l1 = b2 at the one-parameter Hopf point too: it is a column of HB loci only */
+    /* the one-parameter Hopf point's note: l1 = 2 b2 = -1.2 */
+    print_message("HB at b2 = -0.6: %s\n", hb->reason);
+    assert_non_null(strstr(hb->reason, "l1 = -1.2 (supercritical"));
     const char *const kl[] = {"parameter=b2", "free=b1", "DS=0.02", "DSMAX=0.05", "STOP=0.7",
                               NULL};
     f.keep_sols = 1;

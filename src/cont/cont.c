@@ -136,6 +136,7 @@ static void free_run(rc_cont *c)
     rc_sol_free(c->restart_tan);
     rc_system_free(c->fsys);
     rc_eqlocus_free(c->eql);
+    rc_eqlocus_free(c->hbl);
     free(c->thq);
     free(c->monv);
     free(c->colmon);

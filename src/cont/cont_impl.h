@@ -101,6 +101,7 @@ struct rc_cont {
     double *phil;             /* TR locus: the leading nl2 x nl2 blocks of the transfer
                                  matrices (the orbit's), NTST of them */
     rc_eqlocus *eql;          /* a locus of equilibria: its codimension-two tests (owned) */
+    rc_eqlocus *hbl;          /* a branch of equilibria detecting HB: l1 at its Hopf points */
     rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
     rc_coll *coll;
     rc_floquet *flq;
@@ -249,6 +250,9 @@ int rc_eqlocus_ends(const rc_cont *c, int i);
 int rc_eqlocus_confirm(rc_cont *c, int i, const rc_state *L, char *note, size_t len);
 /* The d-file note of the point located for test i (name, what continues, coefficients). */
 void rc_eqlocus_note(const rc_cont *c, int i, const rc_state *L, char *note, size_t len);
+/* The d-file note of the Hopf point S of a branch of equilibria (c->hbl set): its first
+ * Lyapunov coefficient, super- or subcritical, and omega; or why l1 was not computed. */
+void rc_hopf_point_note(rc_cont *c, const rc_state *S, char *note, size_t len);
 /* Is the LP located at L on an LP locus of equilibria the cusp of the current step (the CP
  * test changes sign within the step and is near zero at L)? At a cusp both parameters turn. */
 int rc_eqlocus_is_cusp(const rc_cont *c, const rc_state *L);

@@ -103,7 +103,8 @@ struct rc_eqlocus {
     double fmax;        /* the largest |f_i| of the differences since it was reset */
     double l1_noise;    /* the rounding level of the last l1 (its third differences') */
     double *A, *M, *sv, *VT, *work, *y, *up, *fa, *fb, *v1, *v2, *v3, *v4;
-    int lwork, *ipiv;
+    double *E, *VR, *wr, *wi, *ework; /* HB workspaces: eigenvectors at a Hopf point */
+    int lwork, elwork, *ipiv;
     double complex *q, *p, *Z, *r, *b1, *b2, *t;
 };
 
@@ -113,6 +114,7 @@ void rc_eqlocus_free(rc_eqlocus *e)
         return;
     rc_syswork_free(e->w);
     free(e->A);
+    free(e->E);
     free(e->ipiv);
     free(e->q);
     free(e);
@@ -139,7 +141,10 @@ rc_eqlocus *rc_eqlocus_create(const rc_system *base, int hopf)
     e->ipiv = rc_calloc((size_t)m, sizeof(int));
     e->q = rc_calloc((size_t)m * m + 6 * (size_t)m, sizeof(double complex));
     e->w = rc_syswork_create(base);
-    if (!e->A || !e->ipiv || !e->q || !e->w) {
+    e->elwork = rc_la_eig_lwork(n);
+    if (hopf)
+        e->E = rc_calloc((size_t)n * n * 2 + 2 * (size_t)n + (size_t)e->elwork, sizeof(double));
+    if (!e->A || !e->ipiv || !e->q || !e->w || (hopf && !e->E)) {
         rc_eqlocus_free(e);
         return NULL;
     }
@@ -156,6 +161,12 @@ rc_eqlocus *rc_eqlocus_create(const rc_system *base, int hopf)
     e->b1 = e->r + m;
     e->b2 = e->b1 + m;
     e->t = e->b2 + m;
+    if (hopf) {
+        e->VR = e->E + (size_t)n * n;
+        e->wr = e->VR + (size_t)n * n;
+        e->wi = e->wr + n;
+        e->ework = e->wi + n;
+    }
     for (int i = 0; i < e->nt; i++)
         e->on[i] = 1;
     return e;
@@ -580,4 +591,44 @@ int rc_eqlocus_lyapunov(rc_eqlocus *e, const double *x, const double *p, double 
 {
     e->err = err;
     return lyapunov(e, x, x[e->n], x + e->n + 1, p, l1);
+}
+
+/* At the Hopf point (u, p) of a one-parameter branch: the pair nearest the imaginary axis, v
+ * the real part of its eigenvector, kappa = |lambda|^2, and l1 from them into the note. */
+static int hopf_point_note(rc_eqlocus *e, const double *u, const double *p, char *note,
+                           size_t len)
+{
+    int n = e->n, best = -1, st;
+    if ((st = feval(e, u, p, e->fb, e->A)))
+        return st;
+    memcpy(e->E, e->A, sizeof(double) * (size_t)n * n);
+    if (rc_la_eig(n, e->E, n, e->wr, e->wi, e->VR, n, e->ework, e->elwork))
+        return RC_ERR(e->err, RC_ERR_LAPACK, "eigenvectors at the Hopf point failed");
+    for (int i = 0; i < n; i++)
+        if (e->wi[i] > 0 && (best < 0 || fabs(e->wr[i]) < fabs(e->wr[best])))
+            best = i;
+    if (best < 0)
+        return RC_ERR(e->err, RC_ERR_CONFIG, "no complex pair at the Hopf point");
+    double *v = e->VR + (size_t)n * best, nv = norm2(n, v), l1 = NAN;
+    for (int i = 0; i < n; i++)
+        v[i] /= nv;
+    double kappa = e->wr[best] * e->wr[best] + e->wi[best] * e->wi[best];
+    if ((st = lyapunov(e, u, kappa, v, p, &l1)))
+        return st;
+    if (!isfinite(l1))
+        return RC_ERR(e->err, RC_ERR_NAN, "f_u is singular at the Hopf point");
+    snprintf(note, len, "first Lyapunov coefficient l1 = %.6g (%s), omega = %.6g", l1,
+             l1 < 0 ? "supercritical: the cycles born here are stable" : "subcritical",
+             sqrt(kappa));
+    return 0;
+}
+
+void rc_hopf_point_note(rc_cont *c, const rc_state *S, char *note, size_t len)
+{
+    rc_eqlocus *e = c->hbl;
+    rc_error err = {0};
+    e->err = &err;
+    rc_coll_pars(c->coll, S->X, c->pbuf);
+    if (hopf_point_note(e, S->X, c->pbuf, note, len))
+        snprintf(note, len, "l1 not computed: %s", err.msg);
 }

@@ -900,6 +900,10 @@ int rc_cont_start(rc_cont *c)
                       "with the run key free",
                       c->restart->n);
     }
+    /* l1 at the Hopf points of a branch of equilibria (their d-file notes) */
+    if (c->kind == RC_PROBLEM_EQUILIBRIUM && !c->eql && (o->detect & (1u << RC_PT_HB)) &&
+        !(c->hbl = rc_eqlocus_create(c->sys, 1)))
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     /* inner-product weights of q */
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int kf = aut + (c->icp >= 0); /* q: [T,] parameter, free parameter[, theta] */

@@ -582,6 +582,8 @@ static int add_special(rc_cont *c, int k, const rc_state *A, double fa, const rc
         snprintf(P->note, sizeof P->note, "%s", rc_locus_end_name(c, k - kend));
     } else {
         P->note[0] = 0;
+        if (P->type == RC_PT_HB && c->hbl)
+            rc_hopf_point_note(c, &P->S, P->note, sizeof P->note);
     }
     (*nl)++;
     return 0;

@@ -52,6 +52,12 @@ grep -q "^#@ columns tau=1 states=2-9 " "$TMP/a/s.hb" && ok "u, omega^2, v, pad 
 l1=$(rows "$TMP/a/b.hb" | awk -v c="$(col l1 "$TMP/a/b.hb")" '{if (c == "" || $c >= 0) bad++}
     END {print NR, bad + 0}')
 case "$l1" in *" 0") ok "column l1 < 0 on every row ($l1)";; *) notok "column l1 < 0" "$l1";; esac
+# at the Hopf point it restarts from, the locus's l1 (from its vector v) equals the one in the
+# note of the one-parameter run's HB (from the eigenvector there)
+a=$(rows "$TMP/a/b.hb" | head -1 | awk -v c="$(col l1 "$TMP/a/b.hb")" '{print $c}')
+b=$(grep -m1 '^#! point [0-9]* HB: first Lyapunov coefficient' "$TMP/a/d.eq" | sed 's/.*l1 = \([^ ]*\) .*/\1/')
+awk -v a="$a" -v b="$b" 'BEGIN {d = a - b; exit !(b != "" && d < 1e-6 && d > -1e-6)}' &&
+    ok "l1 in the HB note ($b) = the locus's first l1 ($a)" || notok "l1 of the HB note" "'$b' vs '$a'"
 # the locus's B at D = 0.21, and a one-parameter run in D at that B: a Hopf point at D = 0.21
 b21=$(rows "$TMP/a/b.hb" | awk -v b="$(col B "$TMP/a/b.hb")" '$3 == "UZ" {print $b; exit}')
 expect_exit "abc at the locus's B" 0 "" "$RC" run "$ABC" --out "$TMP/a" --name fix --quiet \
