@@ -437,6 +437,44 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
     return located ? LOC_OK : LOC_FAILED;
 }
 
+/* The distance to -1 of the nearest nontrivial multiplier of S. */
+static double pd_dist(const rc_cont *c, const rc_state *S)
+{
+    int n = c->n;
+    int skip = c->kind == RC_PROBLEM_AUTONOMOUS ? rc_floquet_trivial_index(n, S->mr, S->mi) : -1;
+    return rc_floquet_dist_to(n, S->mr, S->mi, -1.0, skip);
+}
+
+/* The parity of the number of multipliers of S (the trivial one, for autonomous orbits the
+ * one nearest +1, left out) with real part below -1, which is the PD test's sign (a complex
+ * pair counts twice), when no multiplier lies within 2e-2 of -1 to make it rounding;
+ * otherwise -1. (Real multipliers may come with imaginary parts of 1e-13 from the Floquet
+ * solver, which this count ignores.) */
+static int pd_parity(const rc_cont *c, const rc_state *S)
+{
+    int n = c->n;
+    int skip = c->kind == RC_PROBLEM_AUTONOMOUS ? rc_floquet_trivial_index(n, S->mr, S->mi) : -1;
+    if (!(pd_dist(c, S) >= 2e-2))
+        return -1;
+    int below = 0;
+    for (int i = 0; i < n; i++)
+        below += i != skip && S->mr[i] < -1;
+    return below % 2;
+}
+
+/* Does a real multiplier cross -1 within the final bracket of a PD location (c->bra, c->brb):
+ * the PD test's sign differs at its ends and is not rounding at either? Where the multiplier
+ * changes fast along the branch (tor's orbits next to a homoclinic one: from -1e4 to +1e4
+ * within 1e-10 of the parameter, next to a fold) a bracket EPSS * |DS| wide still spans much
+ * of that, and the located point's nearest multiplier may lie 0.1 or 1 from -1; multipliers
+ * are continuous along the branch and a real one cannot change sign other than through zero
+ * (the monodromy matrix is regular) or a collision with another, so the crossing is real. */
+static int pd_crosses(const rc_cont *c)
+{
+    int a = pd_parity(c, &c->bra), b = pd_parity(c, &c->brb);
+    return a >= 0 && b >= 0 && a != b;
+}
+
 /* Is the located point what its test function says? Writes a note when not. */
 static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
 {
@@ -483,8 +521,10 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
         return 0;
     }
     if (k == TF_PD) {
-        double d = rc_floquet_dist_to(n, L->mr, L->mi, -1.0, skip);
-        if (d < 2e-2)
+        /* the located point is one of the final bracket's ends or between them: where the
+         * multiplier moves fast, the other end may hold it nearer -1 */
+        double d = fmin(pd_dist(c, L), fmin(pd_dist(c, &c->bra), pd_dist(c, &c->brb)));
+        if (d < 2e-2 || pd_crosses(c))
             return 1;
         snprintf(note, len, "period-doubling candidate rejected: nearest multiplier to -1 at "
                             "distance %.2g",
