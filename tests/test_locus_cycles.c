@@ -225,9 +225,16 @@ static void test_mathieu_tr_locus(void **state)
     rec_point *tr = first_of(s, kz, RC_PT_TR, &r);
     assert_true(fabs(tr->par[2]) < 1e-9);
     const double ends[2] = {a0, b1};
-    for (int dir = 0; dir < 2; dir++) {
-        const char *const kl[] = {"parameter=delta", "free=zeta", dir ? "DS=0.01" : "DS=-0.01",
-                                  "DSMAX=0.02",      "NTST=40",   "EPSS=1e-9",
+    /* the 1:2 end also on the meshes where its location depended on rounding (the end test's
+     * zero is where the locus's system is singular): NTST 20 and 30 gave EP? */
+    const struct {
+        int dir;
+        const char *ntst;
+    } cases[] = {{0, "NTST=40"}, {1, "NTST=40"}, {1, "NTST=20"}, {1, "NTST=30"}};
+    for (int ic = 0; ic < 4; ic++) {
+        int dir = cases[ic].dir;
+        const char *const kl[] = {"parameter=delta", "free=zeta",    dir ? "DS=0.01" : "DS=-0.01",
+                                  "DSMAX=0.02",      cases[ic].ntst, "EPSS=1e-9",
                                   "NMX=400",         NULL};
         recorder f = {0};
         f.keep_sols = 2;
@@ -245,21 +252,15 @@ static void test_mathieu_tr_locus(void **state)
             assert_true(th > -1e-9 && th < M_PI + 1e-9);
         }
         rec_point *end = &f.p[f.n - 1];
-        print_message("TR locus to %s: %d points, max |2 cos theta - trace M| = %.2g, max "
-                      "|zeta| = %.2g; ends at delta = %.10f (reference %.10f), theta = %.3g\n",
-                      dir ? "1:2" : "1:1", f.n, worst, wz, end->par[0], ends[dir], end->par[4]);
+        print_message("TR locus to %s (%s): %d points, max |2 cos theta - trace M| = %.2g, "
+                      "max |zeta| = %.2g; ends at delta = %.10f (reference %.10f), theta = "
+                      "%.3g\n",
+                      dir ? "1:2" : "1:1", cases[ic].ntst, f.n, worst, wz, end->par[0],
+                      ends[dir], end->par[4]);
         assert_true(worst < 1e-8);
         assert_true(wz < 1e-7);
         /* the end: a labelled EP (not MX, no LP at the end's turning point) at the resonance */
-        /* Known defect: the location of the 1:2 end (where the locus turns: theta - pi goes
-         * like a square root of the arclength) depends on rounding. With the library's own LU
-         * of stage blocks up to order 32 the corrector leaves the 2e-10 bracket and the end is
-         * flagged EP? (RC_PT_UNLOCATED); with LAPACK's dgetrf it is located. Either way the
-         * point is at the resonance (checked below) */
-        if (dir)
-            assert_true(end->type == RC_PT_EP || end->type == (RC_PT_EP | RC_PT_UNLOCATED));
-        else
-            assert_int_equal(end->type, RC_PT_EP);
+        assert_int_equal(end->type, RC_PT_EP);
         assert_true(end->label > 0);
         assert_int_equal(rec_count(&f, RC_PT_MX) + rec_count(&f, RC_PT_LP), 0);
         assert_true(fabs(end->par[4] - (dir ? M_PI : 0)) < 1e-9);

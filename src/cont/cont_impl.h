@@ -190,6 +190,9 @@ int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta);
  * c->pt = 0). The name of end test i for the d-file. */
 void rc_locus_end_tests(rc_cont *c, const rc_state *S, double theta, double *tf);
 const char *rc_locus_end_name(const rc_cont *c, int i);
+/* The value of end test i below which an end of its location's final bracket is the end
+ * when the bracket cannot be closed to EPSS (0: such an end stays unlocated). */
+double rc_locus_end_ftol(const rc_cont *c, int i);
 /* Is S within 1e-4 of an end of a TR locus (an end test nearly zero)? There the locus turns
  * back on itself (beyond the end it is traced again with the conjugate pair), so every
  * parameter has a turning point: it is no LP of the locus. */

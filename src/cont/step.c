@@ -416,6 +416,16 @@ static int locate_in(rc_cont *c, int k, const rc_state *A, double fa, const rc_s
             f_last = f;
         }
     }
+    /* a locus's end that the bracket cannot close on (its system is singular there): a
+     * bracket end close enough to it by its test function's value */
+    if (!located && c->nlt > 0 && k >= TF_NFIXED + c->o.nuzr + c->o.nstop) {
+        double fend = rc_locus_end_ftol(c, k - TF_NFIXED - c->o.nuzr - c->o.nstop);
+        const rc_state *E = fabs(b.A->tf[k]) <= fabs(b.B->tf[k]) ? b.A : b.B;
+        if (fabs(E->tf[k]) < fend) {
+            state_copy(c, L, E);
+            located = 1;
+        }
+    }
     if (!located) {
         char why[300];
         snprintf(why, sizeof why, "%s", rc_errmsg(c));
