@@ -116,7 +116,8 @@ static void test_read_errors(void **state)
     assert_int_equal(count_lines(SAB), 411);
     assert_int_equal(rc_auto_read_solution(SAB, 7, sys, &sol, NULL, NULL, &err), RC_ERR_NOTFOUND);
     assert_non_null(strstr(err.msg, "no label 7"));
-    char path[] = "/tmp/ridecont-auto-XXXXXX";
+    char path[256];
+    test_tmp_template(path, sizeof path, "ridecont-auto");
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);

@@ -579,7 +579,8 @@ static void write_file(const char *path, const char *text)
 static void test_write(void **state)
 {
     (void)state;
-    char dir[] = "/tmp/ridecont-fit-XXXXXX";
+    char dir[200];
+    test_tmp_template(dir, sizeof dir, "ridecont-fit");
     assert_non_null(mkdtemp(dir));
     char in[256], out[256], model[256], fitf[256];
     snprintf(in, sizeof in, "%s/cross.ini", dir);

@@ -126,7 +126,7 @@ static void test_names_cannot_inject(void **state)
     t.names = names;
     rc_plot *pl = rc_plot_create();
     assert_int_equal(rc_plot_add_table(pl, &t, "b.x\nsystem 'touch pwned'\n#\\"), RC_OK);
-    assert_int_equal(rc_plot_set_output(pl, "/tmp/x.png"), RC_OK);
+    assert_int_equal(rc_plot_set_output(pl, "plots/x.png"), RC_OK);
     char *s = rc_plot_script(pl);
     assert_non_null(s);
     assert_null(strstr(s, "\nsystem"));
@@ -143,7 +143,7 @@ static void test_split_and_labels(void **state)
     rc_plot *pl = rc_plot_create();
     assert_non_null(pl);
     assert_int_equal(rc_plot_add_table(pl, &t, "b.bus"), RC_OK);
-    assert_int_equal(rc_plot_set_output(pl, "/tmp/x.png"), RC_OK);
+    assert_int_equal(rc_plot_set_output(pl, "plots/x.png"), RC_OK);
     char *s = rc_plot_script(pl);
     assert_non_null(s);
     /* defaults: x = column 5 (freq), y = the first monitor max(a); units in brackets */
@@ -151,7 +151,7 @@ static void test_split_and_labels(void **state)
     assert_non_null(strstr(s, "\nset ylabel 'max(a) [m/s^2]'\n"));
     assert_non_null(strstr(s, "\nset title 'bus quarter car'\n"));
     assert_non_null(strstr(s, "set terminal pngcairo size 900,600"));
-    assert_non_null(strstr(s, "set output '/tmp/x.png'"));
+    assert_non_null(strstr(s, "set output 'plots/x.png'"));
     /* stable parts: rows 0..3 (extended to the first unstable row) and 7..9; unstable part:
      * rows 3..7 (extended to the first stable row again): each boundary row appears in both,
      * so the drawn curve has no gap */
@@ -224,7 +224,7 @@ static void test_split_and_labels(void **state)
     rc_plot_free(pl);
     pl = rc_plot_create();
     assert_int_equal(rc_plot_add_table(pl, &t, "b.bus"), RC_OK);
-    assert_int_equal(rc_plot_set_output(pl, "/tmp/x.svg"), RC_OK);
+    assert_int_equal(rc_plot_set_output(pl, "plots/x.svg"), RC_OK);
     assert_int_equal(rc_plot_set_x(pl, "5"), RC_OK);
     assert_int_equal(rc_plot_add_y(pl, "MAX(A)"), RC_OK);
     assert_int_equal(rc_plot_add_y(pl, "10"), RC_OK);
@@ -419,7 +419,7 @@ static int setup_run(void **state)
         snprintf(dir, sizeof dir, "%s", keep);
         mkdir(dir, 0755);
     } else {
-        snprintf(dir, sizeof dir, "/tmp/ridecont-test-plot-XXXXXX");
+        test_tmp_template(dir, sizeof dir, "ridecont-test-plot");
         if (!mkdtemp(dir))
             return -1;
     }

@@ -388,7 +388,8 @@ static void test_errors(void **state)
     checks ck = {0, ""};
     rc_sim *s = NULL;
     /* everything CVODE would print goes to our handler: stderr must stay empty */
-    char path[] = "/tmp/ridecont-test-sim-XXXXXX";
+    char path[256];
+    test_tmp_template(path, sizeof path, "ridecont-test-sim");
     int fd = mkstemp(path);
     CHECK(fd >= 0);
     fflush(stderr);

@@ -137,7 +137,8 @@ static char *slurp(const char *path)
 static void test_results_index_slurm(void **state)
 {
     (void)state;
-    char out[] = "/tmp/rc-test-study.XXXXXX";
+    char out[256];
+    test_tmp_template(out, sizeof out, "rc-test-study");
     assert_non_null(mkdtemp(out));
     rc_error err;
     rc_error_clear(&err);

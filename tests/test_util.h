@@ -259,12 +259,22 @@ static inline int run_into_files(const char *dir, const rc_system *sys, const ch
     return st;
 }
 
-/* A fresh directory /tmp/ridecont-test-TAG-PID in dir, and its removal. */
+/* A template NAME-XXXXXX for mkdtemp or mkstemp in $TMPDIR (/tmp when unset or empty), into
+ * buf of len bytes. */
+static inline void test_tmp_template(char *buf, size_t len, const char *name)
+{
+    const char *t = getenv("TMPDIR");
+    snprintf(buf, len, "%s/%s-XXXXXX", t && *t ? t : "/tmp", name);
+}
+
+/* A fresh directory $TMPDIR/ridecont-test-TAG-XXXXXX in dir, and its removal. Returns 0, or -1
+ * when it cannot be made. */
 static inline int test_dir_make(char *dir, size_t len, const char *tag)
 {
-    snprintf(dir, len, "/tmp/ridecont-test-%s-%d", tag, (int)getpid());
-    mkdir(dir, 0755);
-    return 0;
+    char name[64];
+    snprintf(name, sizeof name, "ridecont-test-%s", tag);
+    test_tmp_template(dir, len, name);
+    return mkdtemp(dir) ? 0 : -1;
 }
 static inline int test_dir_remove(const char *dir)
 {
