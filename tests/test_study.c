@@ -211,6 +211,71 @@ static void test_results_index_slurm(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* A member with more LPs than the index's "LP at" list holds: the list ends with the cut marker
+ * ";...(N more)", the values shown are the first ones in order, and shown + N is the LP count. */
+static void test_lp_list_cut(void **state)
+{
+    (void)state;
+    enum { NLP = 700 };
+    char out[256], dir[300], path[400];
+    test_tmp_template(out, sizeof out, "rc-test-study-cut");
+    assert_non_null(mkdtemp(out));
+    rc_error err;
+    rc_error_clear(&err);
+    rc_study *s = read_family("[family]\nmodel = m.ini\neps = 0.3\n", &err);
+    assert_non_null(s);
+    rc_study_member_dir(s, out, 0, dir, sizeof dir);
+    assert_int_equal(rc_mkdirs(dir), 0);
+    snprintf(path, sizeof path, "%s/b.run", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("# ridecont 0.1 branch file\n# model: test\n# units: - - - - Hz - m/s^2 - -\n"
+          "#   BR PT TY LAB freq L2 wrms(driver) STAB MU\n1 1 EP 1 0.5 1 0.2 1 0.1\n",
+          f);
+    for (int i = 0; i < NLP; i++)
+        fprintf(f, "1 %d LP %d %.9f 1 0.5 1 1.0\n", i + 2, i + 2, 1.2345671 + 1e-3 * i);
+    fclose(f);
+    assert_int_equal(rc_study_record(s, out, 0, 0, NULL, 1, &err), RC_OK);
+    snprintf(path, sizeof path, "%s/result.csv", dir);
+    const char *r = slurp(path);
+    /* the header names the column; the row's field after the count NLP is the list */
+    assert_non_null(strstr(r, ",LP,LP at,"));
+    const char *row = strchr(r, '\n');
+    assert_non_null(row);
+    char key[32];
+    snprintf(key, sizeof key, ",%d,", NLP);
+    const char *at = strstr(row, key);
+    assert_non_null(at);
+    at += strlen(key);
+    const char *end = strchr(at, ',');
+    assert_non_null(end);
+    const char *cut = strstr(at, ";...(");
+    assert_true(cut != NULL && cut < end);
+    int more = 0;
+    assert_int_equal(sscanf(cut, ";...(%d more)", &more), 1);
+    assert_true(strncmp(end - 6, " more)", 6) == 0);
+    /* the values before the marker: the first LPs, in order */
+    int shown = 0;
+    for (const char *q = at; q < cut; shown++) {
+        char want[32];
+        snprintf(want, sizeof want, "%.6g", 1.2345671 + 1e-3 * shown);
+        assert_int_equal(strncmp(q, want, strlen(want)), 0);
+        q += strlen(want);
+        assert_true(q == cut || *q == ';');
+        if (q < cut)
+            q++;
+    }
+    print_message("LP at: %d values shown (%d characters), %d more\n", shown, (int)(cut - at),
+                  more);
+    assert_true(shown > 100 && more > 0);
+    assert_int_equal(shown + more, NLP);
+    assert_true(end - at < 4096);
+    rc_study_free(s);
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -218,6 +283,7 @@ int main(void)
         cmocka_unit_test(test_list_and_restart),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_results_index_slurm),
+        cmocka_unit_test(test_lp_list_cut),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
