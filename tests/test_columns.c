@@ -226,6 +226,99 @@ static void test_user_columns_in_bfile(void **state)
     test_dir_remove(dir);
 }
 
+/* ---- a locus carries the system's user columns: the LP locus of u' = a + b u - u^3 ---- */
+static int cusp2_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)t, (void)Jp, (void)ctx;
+    f[0] = p[0] + p[1] * u[0] - u[0] * u[0] * u[0];
+    if (J)
+        J[0] = p[1] - 3 * u[0] * u[0];
+    return 0;
+}
+/* the equilibrium at a = -2 (b = 1.3): the real root of u^3 - 1.3 u + 2 = 0, by Newton */
+static int cusp2_start(double t, const double *p, double *u, void *ctx)
+{
+    (void)t, (void)ctx;
+    double x = -1.5;
+    for (int i = 0; i < 60; i++)
+        x -= (p[0] + p[1] * x - x * x * x) / (p[1] - 3 * x * x);
+    u[0] = x;
+    return 0;
+}
+/* the user column usq = u^2 of the equilibrium (ctx: the system's context, checked) */
+static const char usq_ctx[] = "the cusp's context";
+static int usq_column(const rc_sol *sol, double *value, void *ctx)
+{
+    if (ctx != (const void *)usq_ctx)
+        return -1;
+    *value = sol->u[0] * sol->u[0];
+    return 0;
+}
+
+/* On the fold locus b = 3 u^2, a = -2 u^3: the user column usq = u^2 = b/3 at every point,
+ * from the base's function on the equilibrium part of the extended solution (u, w); UZR on it
+ * (usq = 0.3: b = 0.9) and the b-file name it. */
+static void test_user_columns_on_locus(void **state)
+{
+    (void)state;
+    char dir[256], path[300], line[4096];
+    rc_system *s = rc_system_create(1, 2);
+    rc_system_set_rhs(s, cusp2_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "a", -2.0);
+    rc_system_set_par(s, 1, "b", 1.3);
+    rc_system_set_start(s, cusp2_start);
+    rc_system_set_context(s, (void *)usq_ctx, NULL);
+    assert_int_equal(rc_system_add_column(s, "usq", "", usq_column), RC_OK);
+    const char *const kv[] = {"parameter=a", "problem=equilibrium", "STOP=2", "DSMAX=0.05", NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    char err[RC_ERRMSG_MAX];
+    int st = run_branch(s, kv, &r, err, sizeof err);
+    if (st != RC_DONE)
+        print_error("%s\n", err);
+    assert_int_equal(st, RC_DONE);
+    rec_point *lp = rec_find(&r, RC_PT_LP, 0);
+    assert_non_null(lp);
+    const char *const kl[] = {"parameter=b", "free=a", "DS=-0.01", "DSMAX=0.05", "STOP=0.5",
+                              "UZR=usq=0.3", NULL};
+    recorder f = {0};
+    assert_int_equal(run_restart(s, lp, kl, &f, err, sizeof err), RC_DONE);
+    assert_true(f.n > 10);
+    for (int i = 0; i < f.n; i++) {
+        assert_int_equal(f.p[i].nmon, 4); /* max, min, rms of u, then usq */
+        assert_true(fabs(f.p[i].mon[3] - f.p[i].par[1] / 3) < 1e-9);
+    }
+    assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+    rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+    assert_true(fabs(uz->par[1] - 0.9) < 1e-9);
+    assert_true(fabs(uz->mon[3] - 0.3) < 1e-10);
+    /* the locus's b-file names the column */
+    assert_int_equal(test_dir_make(dir, sizeof dir, "columns-locus"), 0);
+    rc_cont *c = rc_cont_create(s);
+    set_keys(c, kl);
+    assert_int_equal(rc_cont_set_restart(c, lp->sol, lp->type), RC_OK);
+    assert_int_equal(rc_cont_set_restart_direction(c, lp->tan), RC_OK);
+    file_writer w = {NULL, c, s, dir, RC_OUTPUT_CREATE, 0, {0}};
+    rc_cont_set_callback(c, file_writer_cb, &w);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    rc_output_close(w.out);
+    rc_cont_free(c);
+    snprintf(path, sizeof path, "%s/b.t", dir);
+    FILE *fb = fopen(path, "r");
+    assert_non_null(fb);
+    int named = 0;
+    while (fgets(line, sizeof line, fb))
+        if (!strncmp(line, "#   BR", 6))
+            named = strstr(line, " usq") != NULL;
+    fclose(fb);
+    assert_true(named);
+    test_dir_remove(dir);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* exact for the collocation polynomials: u(tau) = tau^4 - tau on a graded mesh, NCOL 4 */
 static void test_sol_integral(void **state)
 {
@@ -334,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_equilibrium_l2_and_second_fold),
         cmocka_unit_test(test_orbits_period_stop_and_user_columns),
         cmocka_unit_test(test_user_columns_in_bfile),
+        cmocka_unit_test(test_user_columns_on_locus),
         cmocka_unit_test(test_sol_integral),
         cmocka_unit_test(test_column_errors),
     };

@@ -245,6 +245,10 @@ int rc_system_set_output_weight(rc_system *sys, int index, rc_weight_fn weight, 
  * ("" = none; copied), computed by fn after the output monitors on every point. Its name must
  * differ from the parameters' and the other columns' (checked when a continuation starts). */
 int rc_system_add_column(rc_system *sys, const char *name, const char *unit, rc_column_fn fn);
+/* As rc_system_add_column, with ctx (borrowed; NULL: the system's context) passed to fn
+ * instead of the system's context: a locus system carries its base's columns this way. */
+int rc_system_add_column_ctx(rc_system *sys, const char *name, const char *unit, rc_column_fn fn,
+                             void *ctx);
 /* Adds a measure column (rc_measure_kind) called `name` (copied; unit copied, "" none) of
  * outputs out[0..nout-1] (nout = 1 except for RC_MEASURE_RSS, which takes 1..3) with the
  * weightings w[i] (NULL: none) and their borrowed contexts wctx[i] (wctx may be NULL). The

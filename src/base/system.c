@@ -29,6 +29,7 @@ struct rc_system {
     int ncol;
     char **col_names, **col_units;
     rc_column_fn *col_fn;
+    void **col_ctx; /* borrowed; NULL: the system's context */
     rc_measure_def *measures; /* names and units owned */
     int nmeasures;
     int excitation;
@@ -122,6 +123,7 @@ void rc_system_free(rc_system *s)
     free_names(s->col_names, s->ncol);
     free_names(s->col_units, s->ncol);
     free(s->col_fn);
+    free(s->col_ctx);
     free_measures(s);
     free(s);
 }
@@ -293,6 +295,12 @@ static int grow(void **list, int count, size_t size)
 
 int rc_system_add_column(rc_system *s, const char *name, const char *unit, rc_column_fn fn)
 {
+    return rc_system_add_column_ctx(s, name, unit, fn, NULL);
+}
+
+int rc_system_add_column_ctx(rc_system *s, const char *name, const char *unit, rc_column_fn fn,
+                             void *ctx)
+{
     if (!s)
         return RC_ERR_ARG;
     if (!fn)
@@ -308,7 +316,8 @@ int rc_system_add_column(rc_system *s, const char *name, const char *unit, rc_co
     int n = s->ncol;
     if (grow((void **)&s->col_names, n, sizeof(char *)) ||
         grow((void **)&s->col_units, n, sizeof(char *)) ||
-        grow((void **)&s->col_fn, n, sizeof(rc_column_fn)))
+        grow((void **)&s->col_fn, n, sizeof(rc_column_fn)) ||
+        grow((void **)&s->col_ctx, n, sizeof(void *)))
         return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
     if (!(s->col_names[n] = rc_strdup(name)))
         return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
@@ -318,6 +327,7 @@ int rc_system_add_column(rc_system *s, const char *name, const char *unit, rc_co
         return s->err.status;
     }
     s->col_fn[n] = fn;
+    s->col_ctx[n] = ctx;
     s->ncol = n + 1;
     return RC_OK;
 }
@@ -339,7 +349,7 @@ int rc_system_eval_column(const rc_system *s, int i, const rc_sol *sol, double *
 {
     if (i < 0 || i >= s->ncol)
         return RC_ERR(err, RC_ERR_ARG, "column index %d outside 0..%d", i, s->ncol - 1);
-    int st = s->col_fn[i](sol, value, s->ctx);
+    int st = s->col_fn[i](sol, value, s->col_ctx[i] ? s->col_ctx[i] : s->ctx);
     if (st < 0)
         return RC_ERR(err, RC_ERR_USER, "column %s: the function asked to stop (status %d)",
                       s->col_names[i], st);

@@ -125,8 +125,7 @@ static int resolve_list(rc_cont *c, const char *key, rc_colval *v, int count)
                           key);
         if (v[i].col == RC_COL_MON && (v[i].index = find_monitor(c, v[i].name)) < 0)
             return RC_ERR(&c->err, RC_ERR_CONFIG,
-                          "%s: column '%s' is not computed on this branch (a locus has the "
-                          "output monitors of its system, not its user columns)",
+                          "%s: column '%s' is not computed on this branch", 
                           key, v[i].name);
     }
     return RC_OK;
@@ -227,4 +226,58 @@ int rc_columns_type_stop(rc_cont *c, int type, char *why, size_t len)
             return 1;
         }
     return 0;
+}
+
+/* A base's user column on a locus: the base's part of the locus's solution sol (rows of the
+ * first n states, the base's parameters) into the head's view, then the base's function. The
+ * view is made again only when the mesh's size changes. */
+static int locus_column(const rc_sol *sol, double *value, void *ctx)
+{
+    rc_locus_col *lc = ctx;
+    rc_locus_head *h = lc->head;
+    int n = rc_system_dim(h->base), npar = rc_system_npar(h->base);
+    rc_sol *v = h->view;
+    if (!v || v->kind != sol->kind || v->ntst != sol->ntst || v->ncol != sol->ncol) {
+        rc_sol_free(v);
+        v = h->view = rc_sol_create(sol->kind, n, npar, sol->ntst, sol->ncol);
+        if (!v) {
+            RC_ERR(&h->err, RC_ERR_NOMEM, "out of memory");
+            return -1;
+        }
+    }
+    v->mult = sol->mult;
+    v->period = sol->period;
+    memcpy(v->mesh, sol->mesh, sizeof(double) * (size_t)(sol->ntst + 1));
+    memcpy(v->par, sol->par, sizeof(double) * (size_t)npar);
+    for (int r = 0; r < rc_sol_rows(sol); r++)
+        memcpy(v->u + (size_t)r * n, sol->u + (size_t)r * sol->n, sizeof(double) * (size_t)n);
+    return rc_system_eval_column(h->base, lc->index, v, value, &h->err);
+}
+
+int rc_locus_inherit_columns(rc_system *s, rc_locus_head *h)
+{
+    int nc = rc_system_ncolumns(h->base);
+    if (nc == 0)
+        return 0;
+    if (!(h->cols = calloc((size_t)nc, sizeof *h->cols)))
+        return -1;
+    for (int i = 0; i < nc; i++) {
+        h->cols[i].head = h;
+        h->cols[i].index = i;
+        if (rc_system_add_column_ctx(s, rc_system_column_name(h->base, i),
+                                     rc_system_column_unit(h->base, i), locus_column,
+                                     &h->cols[i]))
+            return -1;
+    }
+    return 0;
+}
+
+void rc_locus_head_release(rc_locus_head *h)
+{
+    free(h->outs);
+    free(h->cols);
+    rc_sol_free(h->view);
+    h->outs = NULL;
+    h->cols = NULL;
+    h->view = NULL;
 }

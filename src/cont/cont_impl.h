@@ -205,15 +205,28 @@ typedef struct rc_locus_out {
     const rc_system *base;
     int index;
 } rc_locus_out;
+struct rc_locus_head;
+typedef struct rc_locus_col {
+    struct rc_locus_head *head;
+    int index; /* the base's column */
+} rc_locus_col;
 typedef struct rc_locus_head {
     const rc_system *base;
     rc_locus_out *outs; /* owned; freed by the context's destructor */
+    rc_locus_col *cols; /* owned: one per user column of the base */
+    rc_sol *view;       /* owned: the base's part of a solution, for its user columns */
     rc_error err;
 } rc_locus_head;
 /* Gives s (a locus system whose context begins with h) the base's name + ", what", its
- * forcing period, time unit, parameters and outputs evaluated on the first n states. 0, or -1
- * out of memory. */
+ * forcing period, time unit, parameters, outputs and user columns evaluated on the first n
+ * states. 0, or -1 out of memory. */
 int rc_locus_inherit(rc_system *s, rc_locus_head *h, const char *what);
+/* columns.c: gives s the base's user columns, each evaluated by the base's function on the
+ * base's part of the locus's solution (its first n states, the base's parameters). 0, or -1
+ * out of memory. */
+int rc_locus_inherit_columns(rc_system *s, rc_locus_head *h);
+/* Frees what h owns (for the contexts' destructors; h itself is not freed). */
+void rc_locus_head_release(rc_locus_head *h);
 /* locus_hb.c: the start of an HB locus of equilibria from an HB point or from a point of such
  * a locus (2n + 2 states): the extended system (u, kappa, v, b) replaces the user's. */
 int rc_hopf_locus_setup(rc_cont *c);

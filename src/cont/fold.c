@@ -42,7 +42,7 @@ static void fold_ctx_free(void *p)
     if (!c)
         return;
     rc_syswork_free(c->w);
-    free(c->head.outs);
+    rc_locus_head_release(&c->head);
     free(c->J);
     free(c->Jp);
     free(c->Jm);
@@ -202,7 +202,7 @@ int rc_locus_inherit(rc_system *s, rc_locus_head *h, const char *what)
             rc_system_set_output_weight(s, k, locus_weight, &h->outs[k]);
         }
     }
-    return rc_system_copy_measures(s, base) ? -1 : 0;
+    return rc_system_copy_measures(s, base) || rc_locus_inherit_columns(s, h) ? -1 : 0;
 }
 
 rc_coll *rc_locus_base_engine(rc_cont *c, const rc_sol *r, double **X)

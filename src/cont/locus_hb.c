@@ -42,7 +42,7 @@ static void hopf_ctx_free(void *p)
     if (!c)
         return;
     rc_syswork_free(c->w);
-    free(c->head.outs);
+    rc_locus_head_release(&c->head);
     free(c->J);
     free(c->Jv);
     free(c->l);
