@@ -319,6 +319,46 @@ static void test_user_columns_on_locus(void **state)
     rc_system_free(s);
 }
 
+/* a column of the Mathieu system that needs its own sizes (2 states, 4 parameters: a TR
+ * locus's extended solution has 6 states and theta as a fifth parameter): delta + zeta + the
+ * mean of x over the period */
+static int dz_column(const rc_sol *sol, double *value, void *ctx)
+{
+    (void)ctx;
+    if (sol->n != 2 || sol->npar != 4)
+        return -1;
+    *value = sol->par[0] + sol->par[2] + rc_sol_integral(sol, 0);
+    return 0;
+}
+
+/* The TR locus of the Mathieu trivial solution (tests/test_locus_cycles.c) carries the column:
+ * the system's sizes reach the function, and its value is delta + zeta (x = 0) at every point. */
+static void test_user_columns_on_orbit_locus(void **state)
+{
+    (void)state;
+    rc_system *s = sys_mathieu(0.1, 0.1, -0.05);
+    assert_int_equal(rc_system_add_column(s, "dz", "", dz_column), RC_OK);
+    const char *const kz[] = {"parameter=zeta", "STOP=0.05", "NTST=20", "DSMAX=0.01", NULL};
+    recorder r = {0};
+    rec_point *tr = first_of(s, kz, RC_PT_TR, &r);
+    const char *const kl[] = {"parameter=delta", "free=zeta", "DS=0.01", "NTST=20", "NMX=15",
+                              NULL};
+    recorder f = {0};
+    char err[RC_ERRMSG_MAX];
+    int st = run_restart(s, tr, kl, &f, err, sizeof err);
+    if (st != RC_DONE)
+        print_error("%s\n", err);
+    assert_int_equal(st, RC_DONE);
+    assert_true(f.n >= 15);
+    int k = f.p[0].nmon - 1; /* the last column */
+    for (int i = 0; i < f.n; i++)
+        assert_true(fabs(f.p[i].mon[k] - (f.p[i].par[0] + f.p[i].par[2])) < 1e-12);
+    assert_true(f.p[f.n - 1].par[0] > 0.12);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* exact for the collocation polynomials: u(tau) = tau^4 - tau on a graded mesh, NCOL 4 */
 static void test_sol_integral(void **state)
 {
@@ -428,6 +468,7 @@ int main(void)
         cmocka_unit_test(test_orbits_period_stop_and_user_columns),
         cmocka_unit_test(test_user_columns_in_bfile),
         cmocka_unit_test(test_user_columns_on_locus),
+        cmocka_unit_test(test_user_columns_on_orbit_locus),
         cmocka_unit_test(test_sol_integral),
         cmocka_unit_test(test_column_errors),
     };
