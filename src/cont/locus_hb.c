@@ -44,7 +44,7 @@ static void hopf_ctx_free(void *p)
         return;
     rc_syswork_free(c->w);
     rc_eqlocus_free(c->lw);
-    free(c->head.outs);
+    rc_locus_head_release(&c->head);
     free(c->J);
     free(c->Jv);
     free(c->l);
