@@ -5,7 +5,20 @@
  * file, which shares no code with the collocation); the torus (TR) locus of its trivial
  * solution in (delta, zeta), which is zeta = 0 with the multipliers exp(+-i theta) of the
  * undamped equation, ending at the 1:1 and 1:2 resonances (the boundaries of the stability
- * zone). */
+ * zone).
+ *
+ * Loci of autonomous cycles against closed forms: the Bautin normal form
+ *     r' = r (b1 + b2 r^2 - r^4),   phi' = 1
+ * in Cartesian coordinates has the cycles r^2 = rho = (b2 +- sqrt(b2^2 + 4 b1)) / 2 of period
+ * 2 pi, with the nontrivial multiplier exp(4 pi rho (b2 - 2 rho)), and its fold of cycles on
+ * b1 = -b2^2 / 4 (rho = b2 / 2). Two linear blocks ride on it, decoupled from (x, y) and zero
+ * on the cycle: a Moebius block (a plane turned by half a revolution per revolution of the
+ * cycle, with the rates a1 = c1 + r^2 and a2 = -1/2 along its axes), whose multipliers are
+ * -exp(2 pi a1) and -exp(2 pi a2), so PD on c1 = -rho; and a rotating block with the rate
+ * c2 + r^2 and angular velocity 3/10, multipliers exp(2 pi (c2 + rho)) exp(+-0.6 pi i), so TR
+ * on c2 = -rho with theta = 0.6 pi. On the LP locus the Moebius multiplier reaches -1 at
+ * b2 = -2 c1 (fold-flip) and the rotating pair the unit circle at b2 = -2 c2
+ * (fold-Neimark-Sacker). */
 #include "test_util.h"
 
 #include "systems.h"
@@ -307,6 +320,337 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
     rc_system_free(s);
 }
 
+/* ---- the Bautin normal form with a Moebius and a rotating block (see the top) ---- */
+static int bautin_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                      void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    const int n = 6;
+    const double om = 0.3, a2 = -0.5;
+    double x = u[0], y = u[1], p1 = u[2], p2 = u[3], q1 = u[4], q2 = u[5];
+    double b1 = p[0], b2 = p[1], c1 = p[2], c2 = p[3];
+    double r2 = x * x + y * y, r = sqrt(r2), g = b1 + b2 * r2 - r2 * r2;
+    double cx = x / r, sy = y / r, a1 = c1 + r2, m = (a1 + a2) / 2, d = (a1 - a2) / 2;
+    double s = c2 + r2;
+    f[0] = x * g - y;
+    f[1] = y * g + x;
+    f[2] = -p2 / 2 + m * p1 + d * (cx * p1 + sy * p2);
+    f[3] = p1 / 2 + m * p2 + d * (sy * p1 - cx * p2);
+    f[4] = s * q1 - om * q2;
+    f[5] = om * q1 + s * q2;
+    if (!J)
+        return 0;
+    memset(J, 0, sizeof(double) * n * n);
+#define JE(i, j) J[(i) + n * (j)]
+    double gx = 2 * x * (b2 - 2 * r2), gy = 2 * y * (b2 - 2 * r2), r3 = r2 * r;
+    double e = cx * p1 + sy * p2, h = sy * p1 - cx * p2;
+    JE(0, 0) = g + x * gx;
+    JE(0, 1) = x * gy - 1;
+    JE(1, 0) = y * gx + 1;
+    JE(1, 1) = g + y * gy;
+    JE(2, 0) = x * p1 + x * e + d * (y * y * p1 - x * y * p2) / r3;
+    JE(2, 1) = y * p1 + y * e + d * (-x * y * p1 + x * x * p2) / r3;
+    JE(3, 0) = x * p2 + x * h + d * (-x * y * p1 - y * y * p2) / r3;
+    JE(3, 1) = y * p2 + y * h + d * (x * x * p1 + x * y * p2) / r3;
+    JE(2, 2) = m + d * cx;
+    JE(2, 3) = -0.5 + d * sy;
+    JE(3, 2) = 0.5 + d * sy;
+    JE(3, 3) = m - d * cx;
+    JE(4, 0) = 2 * x * q1;
+    JE(4, 1) = 2 * y * q1;
+    JE(5, 0) = 2 * x * q2;
+    JE(5, 1) = 2 * y * q2;
+    JE(4, 4) = s;
+    JE(4, 5) = -om;
+    JE(5, 4) = om;
+    JE(5, 5) = s;
+#undef JE
+    return 0;
+}
+
+/* the outer cycle r^2 = rho+ at phase 0 */
+static double bautin_rho(double b1, double b2, int outer)
+{
+    return (b2 + (outer ? 1 : -1) * sqrt(b2 * b2 + 4 * b1)) / 2;
+}
+static int bautin_start(double t, const double *p, double *u, void *ctx)
+{
+    (void)ctx;
+    double a = sqrt(bautin_rho(p[0], p[1], 1));
+    memset(u, 0, sizeof(double) * 6);
+    u[0] = a * cos(t);
+    u[1] = a * sin(t);
+    return 0;
+}
+static rc_system *sys_bautin(double b1, double b2, double c1, double c2)
+{
+    rc_system *s = rc_system_create(6, 4);
+    rc_system_set_rhs(s, bautin_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "b1", b1);
+    rc_system_set_par(s, 1, "b2", b2);
+    rc_system_set_par(s, 2, "c1", c1);
+    rc_system_set_par(s, 3, "c2", c2);
+    rc_system_set_start(s, bautin_start);
+    return s;
+}
+
+/* A recorder that also keeps the reason of the last point (a locus's end name). */
+typedef struct {
+    recorder r;
+    char last[400];
+} named_recorder;
+static int named_cb(const rc_point *p, void *ctx)
+{
+    named_recorder *nr = ctx;
+    snprintf(nr->last, sizeof nr->last, "%s", p->reason ? p->reason : "");
+    return rec_cb(p, &nr->r);
+}
+static int run_named(const rc_system *sys, const rec_point *from, const char *const *kv,
+                     named_recorder *nr)
+{
+    rc_cont *c = rc_cont_create(sys);
+    set_keys(c, kv);
+    assert_int_equal(rc_cont_set_restart(c, from->sol, from->type), RC_OK);
+    if (from->tan)
+        assert_int_equal(rc_cont_set_restart_direction(c, from->tan), RC_OK);
+    rc_cont_set_callback(c, named_cb, nr);
+    int st = rc_cont_run(c);
+    if (st != RC_DONE)
+        print_message("%s\n", rc_errmsg(c));
+    rc_cont_free(c);
+    return st;
+}
+
+static const char *const kBautinCycles[] = {"problem=autonomous",
+                                            "period=6.283185307179586",
+                                            "parameter=b1",
+                                            "DS=-0.01",
+                                            "DSMAX=0.02",
+                                            "NTST=30",
+                                            "NCOL=4",
+                                            "EPSS=1e-9",
+                                            "STOP=-0.6",
+                                            "NMX=200",
+                                            NULL};
+
+/* The LP locus of autonomous cycles in (b2, b1) from the fold of the b1-branch at b2 = 1:
+ * every point on b1 = -b2^2/4 with r^2 = b2/2 and the period 2 pi (1e-8), the user values at
+ * b2 = 0.7 and 1.3 equal to the LPs of one-parameter continuations in b1 at those b2 (1e-6)
+ * and a restart from a point of the locus (12 states, beta). */
+static void test_bautin_lp_locus(void **state)
+{
+    (void)state;
+    rc_system *s = sys_bautin(0.1, 1.0, -2.0, -2.0);
+    recorder r = {0};
+    rec_point *lp = first_of(s, kBautinCycles, RC_PT_LP, &r);
+    assert_true(fabs(lp->par[0] + 0.25) < 1e-7);
+    double worst = 0, wT = 0, wr = 0;
+    rec_point uz[2];
+    int nuz = 0;
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kl[] = {"parameter=b2",
+                                  "free=b1",
+                                  dir ? "DS=0.02" : "DS=-0.02",
+                                  "DSMAX=0.05",
+                                  "NTST=30",
+                                  "EPSS=1e-9",
+                                  dir ? "UZR=1.3" : "UZR=0.7",
+                                  dir ? "STOP=1.6" : "STOP=0.5",
+                                  NULL};
+        named_recorder f = {0};
+        f.r.keep_sols = 1;
+        assert_int_equal(run_named(s, lp, kl, &f), RC_DONE);
+        assert_true(f.r.n > 5);
+        for (int i = 0; i < f.r.n; i++) {
+            rec_point *q = &f.r.p[i];
+            worst = fmax(worst, fabs(q->par[0] + q->par[1] * q->par[1] / 4));
+            wT = fmax(wT, fabs(q->period - 2 * M_PI));
+            if (q->sol) {
+                assert_int_equal(q->sol->n, 12);
+                assert_int_equal(q->sol->npar, 5);
+                const double *u = q->sol->u;
+                wr = fmax(wr, fabs(u[0] * u[0] + u[1] * u[1] - q->par[1] / 2));
+            }
+            assert_int_equal(q->nmult, 6);
+        }
+        assert_int_equal(rec_count(&f.r, RC_PT_UZ), 1);
+        assert_int_equal(rec_count(&f.r, RC_PT_MX), 0);
+        uz[nuz] = *rec_find(&f.r, RC_PT_UZ, 0);
+        uz[nuz].sol = rc_sol_copy(uz[nuz].sol);
+        uz[nuz].tan = NULL;
+        nuz++;
+        rec_free(&f.r);
+    }
+    print_message("Bautin LP locus: max |b1 + b2^2/4| = %.2g, max |T - 2 pi| = %.2g, max "
+                  "|r^2 - b2/2| = %.2g\n",
+                  worst, wT, wr);
+    assert_true(worst < 1e-8 && wT < 1e-8 && wr < 1e-8);
+    /* one-parameter continuations in b1 at the locus's b2 values */
+    for (int k = 0; k < 2; k++) {
+        rc_system *s2 = sys_bautin(0.1, uz[k].par[1], -2.0, -2.0);
+        recorder g = {0};
+        rec_point *l1 = first_of(s2, kBautinCycles, RC_PT_LP, &g);
+        print_message("b2 = %.3f: locus b1 = %.12f, one-parameter LP %.12f, -b2^2/4 = %.12f\n",
+                      uz[k].par[1], uz[k].par[0], l1->par[0], -uz[k].par[1] * uz[k].par[1] / 4);
+        assert_true(fabs(uz[k].par[0] - l1->par[0]) < 1e-6);
+        assert_true(fabs(uz[k].period - l1->period) < 1e-6);
+        rec_free(&g);
+        rc_system_free(s2);
+    }
+    /* a point of the locus (12 states, beta its fifth parameter) continues the locus */
+    const char *const kr[] = {"parameter=b2", "free=b1", "NMX=5", "DS=0.02", NULL};
+    recorder h = {0};
+    assert_int_equal(run_restart(s, &uz[1], kr, &h, NULL, 0), RC_DONE);
+    assert_true(h.n >= 5);
+    for (int i = 0; i < h.n; i++)
+        assert_true(fabs(h.p[i].par[0] + h.p[i].par[1] * h.p[i].par[1] / 4) < 1e-8);
+    rec_free(&h);
+    rc_sol_free(uz[0].sol);
+    rc_sol_free(uz[1].sol);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The LP locus ends, named, at the fold-flip b2 = -2 c1 (c1 = -0.45: b2 = 0.9) and at the
+ * fold-Neimark-Sacker point b2 = -2 c2 (c2 = -0.7: b2 = 1.4), not with MX; there the Moebius
+ * multiplier is -1, the rotating pair on the unit circle at exp(+-0.6 pi i). */
+static void test_bautin_lp_locus_ends(void **state)
+{
+    (void)state;
+    rc_system *s = sys_bautin(0.1, 1.0, -0.45, -0.7);
+    recorder r = {0};
+    rec_point *lp = first_of(s, kBautinCycles, RC_PT_LP, &r);
+    const double ends[2] = {0.9, 1.4};
+    const char *names[2] = {"fold-flip", "fold-Neimark-Sacker"};
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kl[] = {"parameter=b2", "free=b1", dir ? "DS=0.02" : "DS=-0.02",
+                                  "DSMAX=0.05",   "NTST=30", "EPSS=1e-9",
+                                  "NMX=200",      NULL};
+        named_recorder f = {0};
+        assert_int_equal(run_named(s, lp, kl, &f), RC_DONE);
+        rec_point *end = &f.r.p[f.r.n - 1];
+        print_message("LP locus end: b2 = %.10f (exact %.1f), b1 = %.10f: %s\n", end->par[1],
+                      ends[dir], end->par[0], f.last);
+        assert_int_equal(end->type, RC_PT_EP);
+        assert_true(end->label > 0);
+        assert_int_equal(rec_count(&f.r, RC_PT_MX), 0);
+        assert_non_null(strstr(f.last, names[dir]));
+        assert_true(fabs(end->par[1] - ends[dir]) < 1e-6);
+        assert_true(fabs(end->par[0] + ends[dir] * ends[dir] / 4) < 1e-6);
+        rec_free(&f.r);
+    }
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The PD locus of autonomous cycles in (b1, c1) from the PD of the c1-branch at b1 = 0.1,
+ * b2 = 1: c1 = -rho+(b1) at every point (1e-8), against one-parameter continuations in c1 at
+ * b1 = 0.3 and -0.1 (1e-6); the PD locus ends at the fold of cycles b1 = -1/4, the fold-flip
+ * point (a multiplier at +1 besides the trivial one). */
+static void test_bautin_pd_locus(void **state)
+{
+    (void)state;
+    /* the c1-branches start 0.1 above the PD and stop 0.2 below it */
+    rc_system *s = sys_bautin(0.1, 1.0, 0.1 - bautin_rho(0.1, 1.0, 1), -2.0);
+    const char *const k1[] = {"problem=autonomous",
+                              "period=6.283185307179586",
+                              "parameter=c1",
+                              "DS=-0.01",
+                              "DSMAX=0.02",
+                              "NTST=30",
+                              "NCOL=4",
+                              "EPSS=1e-9",
+                              "NMX=30",
+                              NULL};
+    recorder r = {0};
+    rec_point *pd = first_of(s, k1, RC_PT_PD, &r);
+    assert_true(fabs(pd->par[2] + bautin_rho(0.1, 1.0, 1)) < 1e-7);
+    double worst = 0;
+    for (int dir = 0; dir < 2; dir++) {
+        const char *const kl[] = {"parameter=b1",
+                                  "free=c1",
+                                  dir ? "DS=0.02" : "DS=-0.02",
+                                  "DSMAX=0.05",
+                                  "NTST=30",
+                                  "EPSS=1e-9",
+                                  dir ? "UZR=0.3" : "UZR=-0.1",
+                                  dir ? "STOP=0.4" : "STOP=-0.3",
+                                  "NMX=300",
+                                  NULL};
+        named_recorder f = {0};
+        assert_int_equal(run_named(s, pd, kl, &f), RC_DONE);
+        for (int i = 0; i < f.r.n; i++) {
+            rec_point *q = &f.r.p[i];
+            if (q->par[0] > -0.2499)
+                worst = fmax(worst, fabs(q->par[2] + bautin_rho(q->par[0], 1.0, 1)));
+        }
+        rec_point *uz = rec_find(&f.r, RC_PT_UZ, 0);
+        assert_non_null(uz);
+        rc_system *s2 = sys_bautin(uz->par[0], 1.0, 0.1 - bautin_rho(uz->par[0], 1.0, 1), -2.0);
+        recorder g = {0};
+        rec_point *p1 = first_of(s2, k1, RC_PT_PD, &g);
+        print_message("b1 = %.3f: PD locus c1 = %.12f, one-parameter PD %.12f, -rho = %.12f\n",
+                      uz->par[0], uz->par[2], p1->par[2], -bautin_rho(uz->par[0], 1.0, 1));
+        assert_true(fabs(uz->par[2] - p1->par[2]) < 1e-6);
+        rec_free(&g);
+        rc_system_free(s2);
+        if (!dir) {
+            rec_point *end = &f.r.p[f.r.n - 1];
+            print_message("PD locus end: b1 = %.10f, c1 = %.10f: %s\n", end->par[0], end->par[2],
+                          f.last);
+            assert_int_equal(end->type, RC_PT_EP);
+            assert_int_equal(rec_count(&f.r, RC_PT_MX), 0);
+            assert_non_null(strstr(f.last, "fold-flip"));
+            assert_true(fabs(end->par[0] + 0.25) < 1e-6 && fabs(end->par[2] + 0.5) < 1e-3);
+        }
+        rec_free(&f.r);
+    }
+    print_message("Bautin PD locus: max |c1 + rho+| = %.2g\n", worst);
+    assert_true(worst < 1e-8);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The TR locus of autonomous cycles in (b1, c2): c2 = -rho+(b1) with theta = 0.6 pi and the
+ * rate nu = theta / T = 0.3 at every point (1e-8). */
+static void test_bautin_tr_locus(void **state)
+{
+    (void)state;
+    rc_system *s = sys_bautin(0.1, 1.0, -2.0, -1.0);
+    const char *const k1[] = {"problem=autonomous",
+                              "period=6.283185307179586",
+                              "parameter=c2",
+                              "DS=-0.01",
+                              "DSMAX=0.02",
+                              "NTST=30",
+                              "NCOL=4",
+                              "EPSS=1e-9",
+                              "STOP=-1.3",
+                              NULL};
+    recorder r = {0};
+    rec_point *tr = first_of(s, k1, RC_PT_TR, &r);
+    assert_true(fabs(tr->par[3] + bautin_rho(0.1, 1.0, 1)) < 1e-7);
+    const char *const kl[] = {"parameter=b1", "free=c2", "DS=0.02",  "DSMAX=0.05", "NTST=30",
+                              "EPSS=1e-9",    "UZR=0.3", "STOP=0.4", NULL};
+    recorder f = {0};
+    assert_int_equal(run_restart(s, tr, kl, &f, NULL, 0), RC_DONE);
+    assert_true(f.n > 5);
+    double worst = 0, wn = 0;
+    for (int i = 0; i < f.n; i++) {
+        worst = fmax(worst, fabs(f.p[i].par[3] + bautin_rho(f.p[i].par[0], 1.0, 1)));
+        wn = fmax(wn, fabs(f.p[i].par[4] - 0.3));
+    }
+    print_message("Bautin TR locus: %d points, max |c2 + rho+| = %.2g, max |nu - 0.3| = %.2g\n",
+                  f.n, worst, wn);
+    assert_true(worst < 1e-8 && wn < 1e-8);
+    assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* The refusals: a TR restart from an orbit without a complex pair, a PD locus of an autonomous
  * branch, and closure signs other than +-1 (and on an equilibrium). */
 static void test_cycle_locus_errors(void **state)
@@ -352,6 +696,10 @@ int main(void)
         cmocka_unit_test(test_mathieu_pd_locus),
         cmocka_unit_test(test_mathieu_damped_pd_locus),
         cmocka_unit_test(test_mathieu_pd_locus_to_1_2),
+        cmocka_unit_test(test_bautin_lp_locus),
+        cmocka_unit_test(test_bautin_lp_locus_ends),
+        cmocka_unit_test(test_bautin_pd_locus),
+        cmocka_unit_test(test_bautin_tr_locus),
         cmocka_unit_test(test_cycle_locus_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

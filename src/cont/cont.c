@@ -56,6 +56,7 @@ static void init_fields(rc_cont *c, const rc_system *sys)
     c->ifold = -1;
     c->wsign = 1;
     c->itheta = -1;
+    c->ibeta = -1;
     c->old_good = 1;
 }
 
@@ -270,11 +271,14 @@ int rc_cont_set_restart(rc_cont *c, const rc_sol *sol, int type)
     if (!c)
         return RC_ERR_ARG;
     /* n states, or a point of a locus: 2n (LP, PD), 2n + 2 (HB of equilibria), 3n with the
-     * angle theta as one more parameter (TR) */
-    int tr = sol && sol->n == 3 * c->n && sol->npar == c->npar + 1;
+     * angle theta as one more parameter (TR), 2n with beta as one more parameter (LP of
+     * autonomous orbits) */
+    int extra = sol && (sol->n == 3 * c->n ||
+                        (sol->n == 2 * c->n && sol->kind == RC_PROBLEM_AUTONOMOUS)) &&
+                sol->npar == c->npar + 1;
     if (!sol ||
-        (!tr && ((sol->n != c->n && sol->n != 2 * c->n && sol->n != 2 * c->n + 2) ||
-                 sol->npar != c->npar)))
+        (!extra && ((sol->n != c->n && sol->n != 2 * c->n && sol->n != 2 * c->n + 2) ||
+                    sol->npar != c->npar)))
         return RC_ERR(&c->err, RC_ERR_ARG,
                       "the restart solution does not belong to this system (%d states, %d "
                       "parameters expected)",
@@ -345,13 +349,15 @@ int rc_state_alloc(rc_cont *c, rc_state *S)
 int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
 {
     free_engine(c);
-    int ifree[3], nfree = 0;
+    int ifree[4], nfree = 0;
     if (c->icp >= 0)
         ifree[nfree++] = c->icp;
     if (c->ifold >= 0)
         ifree[nfree++] = c->ifold;
     if (c->itheta >= 0)
         ifree[nfree++] = c->itheta;
+    if (c->ibeta >= 0)
+        ifree[nfree++] = c->ibeta;
     c->coll = rc_coll_create(c->sys, c->kind, ntst, ncol, mult, nfree, ifree);
     if (!c->coll)
         return RC_ERR(&c->err, RC_ERR_NOMEM,
@@ -479,6 +485,8 @@ void rc_cont_border_fold(rc_cont *c, const double *X)
         rc_tr_locus_borders(c, X);
         return;
     }
+    if (c->ibeta >= 0)
+        rc_lp_locus_phase_border(c, X);
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll), n2 = c->n, nb = n2 / 2;
     rc_coll_stage_values(c->coll, X, c->Yd);
     double acc = 0;
@@ -642,31 +650,6 @@ int rc_cont_correct(rc_cont *c, double *X, int *iters)
     return st;
 }
 
-/* On a fold curve the extended system's multipliers are the orbit's, each twice, two of them
- * at +1 (the fold): the largest modulus of the others says whether the fold bounds a stable
- * branch (a sweep jumps there) or only unstable ones. */
-static double fold_mu(int n, const double *mr, const double *mi)
-{
-    int a = -1, b = -1;
-    double da = INFINITY, db = INFINITY, mx = 0;
-    for (int i = 0; i < n; i++) {
-        double d = hypot(mr[i] - 1, mi[i]);
-        if (d < da) {
-            b = a;
-            db = da;
-            a = i;
-            da = d;
-        } else if (d < db) {
-            b = i;
-            db = d;
-        }
-    }
-    for (int i = 0; i < n; i++)
-        if (i != a && i != b)
-            mx = fmax(mx, hypot(mr[i], mi[i]));
-    return mx;
-}
-
 /* The bordered Jacobian of an autonomous orbit has the phase condition's row psi, and its
  * determinant the factor psi . u' (the phase condition applied to the phase shift u', the
  * direction it removes), whose sign follows the reference orbit's: the first step from a Hopf
@@ -723,15 +706,14 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
         S->stable = S->mu < 0;
     } else if (c->nl2 > 0) {
         rc_coll_pars(c->coll, S->X, c->pbuf);
-        int st = rc_locus_orbit_multipliers(c, S, c->itheta >= 0 ? c->pbuf[c->itheta] : 0);
+        int st = rc_locus_orbit_multipliers(c, S, rc_locus_theta(c, S->X, c->pbuf));
         if (st)
             return st;
     } else {
         int st = rc_floquet_multipliers(c->flq, rc_coll_transfer(c->coll), S->mr, S->mi);
         if (st)
             return rc_error_copy(&c->err, (const rc_error *)c->flq);
-        S->mu = c->ifold >= 0 ? fold_mu(n, S->mr, S->mi)
-                              : rc_floquet_max_modulus(n, S->mr, S->mi, aut);
+        S->mu = rc_floquet_max_modulus(n, S->mr, S->mi, aut);
         S->stable = S->mu < 1;
     }
     /* test functions */
@@ -755,10 +737,10 @@ int rc_cont_finalize(rc_cont *c, rc_state *S)
     int st = rc_columns_eval(c, S);
     if (st)
         return st;
-    if (c->nlt > 0) { /* a PD or TR locus's own ends follow the UZR and STOP values */
+    if (c->nlt > 0) { /* a locus's own ends follow the UZR and STOP values */
         double *p = c->pbuf;
         rc_coll_pars(c->coll, S->X, p);
-        rc_locus_end_tests(c, S, c->itheta >= 0 ? p[c->itheta] : 0,
+        rc_locus_end_tests(c, S, rc_locus_theta(c, S->X, p),
                            S->tf + TF_NFIXED + c->o.nuzr + c->o.nstop);
     }
     return 0;

@@ -60,6 +60,10 @@ typedef struct rc_cont_opts {
     int ntst_set;
 } rc_cont_opts;
 
+/* The loci of orbits whose ends are codimension-two points found from the multipliers. */
+enum { RC_LOCUS_NONE, RC_LOCUS_LP, RC_LOCUS_PD, RC_LOCUS_TR };
+#define RC_LOCUS_NEND 3 /* end tests of a locus of orbits, at most */
+
 /* Test functions, in location priority. */
 enum { TF_LP, TF_BP, TF_PD, TF_TR, TF_HB, TF_NFIXED };
 
@@ -91,10 +95,15 @@ struct rc_cont {
     int ifold;                /* fold curve: index of the second free parameter, else -1 */
     int nl2;                  /* a locus: the states the L2 norm covers (0: the first half) */
     int wsign;                /* a locus of orbits: w(T) = wsign w(0) (-1: PD locus), else 1 */
-    int itheta;               /* TR locus: index of the rotation angle theta (a parameter of
-                                 the extended system, free), else -1 */
+    int itheta;               /* TR locus: index of the rotation angle theta (forced orbits)
+                                 or of the rotation rate theta / T (autonomous orbits), a
+                                 parameter of the extended system, free; else -1 */
+    int ibeta;                /* LP locus of autonomous orbits: index of the period component
+                                 beta of the null vector (a parameter of the extended system,
+                                 free), else -1 */
+    int locus;                /* a locus of orbits: RC_LOCUS_*, else RC_LOCUS_NONE */
     int nlt;                  /* test functions that end a locus (after the STOP values) */
-    int lt_dead[2];           /* such a test zero at the first point: not used */
+    int lt_dead[RC_LOCUS_NEND]; /* such a test zero at the first point: not used */
     double *phil;             /* TR locus: the leading nl2 x nl2 blocks of the transfer
                                  matrices (the orbit's), NTST of them */
     rc_system *fsys;          /* fold curve: the extended system (owned; c->sys points to it) */
@@ -151,8 +160,23 @@ rc_system *rc_fold_system_create(const rc_system *base, const char *what);
  * of mult forcing periods, with the rotation angle theta as parameter npar(base), named
  * theta_name (see fold.c). */
 rc_system *rc_torus_system_create(const rc_system *base, const char *theta_name, int mult);
-/* The collocation of the user's forced system (c->sys) on r's mesh with its factorization at
- * r (no free parameters), and *X (owned by the caller, 2 rc_coll_size doubles: r's vector,
+/* fold.c: the extended system (u, w) of the folds of base's autonomous orbits,
+ * w' = f_u w + beta f, with beta a parameter after the base's, named beta_name (see fold.c). */
+rc_system *rc_cycle_fold_system_create(const rc_system *base, const char *beta_name);
+/* fold.c: the start of an LP locus of equilibria or orbits (forced or autonomous) from an LP
+ * point (n states: w and, for autonomous orbits, beta from the stored direction) or from a
+ * point of such a locus (2n states; autonomous: beta its last parameter); on orbits the
+ * codimension-two ends (c->locus = RC_LOCUS_LP, c->nlt). */
+int rc_lp_locus_setup(rc_cont *c);
+/* fold.c: the phase condition int <w, u_ref'> dtau = 0 of the null vector of an LP locus of
+ * autonomous orbits (row nq - 2), u_ref the u-part of X. */
+void rc_lp_locus_phase_border(rc_cont *c, const double *X);
+/* locus_tr.c: the parameter arrays of c grown by one entry of value v (a free scalar of a
+ * locus's extended system: theta, beta). 0 or RC_ERR_NOMEM. */
+int rc_locus_grow_pars(rc_cont *c, double v);
+/* The collocation of the user's system (c->sys, r's kind: forced, or autonomous with the
+ * phase condition against r) on r's mesh with its factorization at r (no free parameters),
+ * and *X (owned by the caller, 2 rc_coll_size doubles: r's vector,
  * then room for a direction). NULL with the reason on c. */
 rc_coll *rc_locus_base_engine(rc_cont *c, const rc_sol *r, double **X);
 /* Makes fsys (owned from here; NULL: out of memory) the continued system of c: the restart
@@ -181,15 +205,23 @@ int rc_tr_locus_setup(rc_cont *c);
 /* The two normalization borders of a TR locus (rows nq - 2, nq - 1) with the reference z of
  * X (scaled so that X satisfies them). */
 void rc_tr_locus_borders(rc_cont *c, const double *X);
-/* locus_cycle.c: on a PD or TR locus (c->nl2 = n), the orbit's multipliers (from the leading
- * blocks of the transfer matrices, via c->phil) into S, and MU and the stability apart from
- * the critical ones (the multiplier nearest -1; the pair nearest exp(+-i theta)). */
+/* locus_cycle.c: on an LP, PD or TR locus of orbits (c->locus, c->nl2 = n), the orbit's
+ * multipliers (from the leading blocks of the transfer matrices, via c->phil) into S, and MU
+ * and the stability apart from the critical ones (the multiplier nearest +1, two for an
+ * autonomous orbit; the one nearest -1; the pair nearest exp(+-i theta); and an autonomous
+ * orbit's trivial one). */
 int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta);
-/* The c->nlt = 2 end tests of a PD or TR locus at S (its multipliers set) and the angle theta
+/* The c->nlt end tests of a locus of orbits at S (its multipliers set) and the angle theta
  * (TR) into tf: NAN for a test that was zero at the first point (c->lt_dead, set while
  * c->pt = 0). The name of end test i for the d-file. */
 void rc_locus_end_tests(rc_cont *c, const rc_state *S, double theta, double *tf);
 const char *rc_locus_end_name(const rc_cont *c, int i);
+/* Is the zero of end test i at S (located) the point the test stands for? 1, or 0 with the
+ * reason in note (a pair test's zero at a neutral saddle). */
+int rc_locus_end_confirm(const rc_cont *c, int i, const rc_state *S, char *note, size_t len);
+/* The rotation angle theta of a TR locus at X with parameters p (the rate p[itheta] times the
+ * period for autonomous orbits); 0 on other branches. */
+double rc_locus_theta(rc_cont *c, const double *X, const double *p);
 /* Is S within 1e-4 of an end of a TR locus (an end test nearly zero)? There the locus turns
  * back on itself (beyond the end it is traced again with the conjugate pair), so every
  * parameter has a turning point: it is no LP of the locus. */

@@ -1,40 +1,58 @@
-/* cont — stability and ends along loci of period doublings and torus bifurcations of orbits.
+/* cont — stability and ends along loci of folds (LP), period doublings (PD) and torus
+ * bifurcations (TR) of orbits, forced or autonomous.
  *
- * The extended systems of both loci (fold.c) have block lower triangular monodromy matrices
+ * The extended systems of these loci (fold.c) have block lower triangular monodromy matrices
  * with the orbit's monodromy M as the leading n x n block (the u-equations do not involve the
  * Floquet vectors), so the orbit's multipliers are those of the leading blocks of the transfer
- * matrices. The critical ones are the multiplier nearest -1 on a PD locus and the pair nearest
- * exp(+-i theta) on a TR locus; MU is the largest modulus of the others.
+ * matrices. The critical ones are the multiplier nearest +1 on an LP locus (the two nearest
+ * +1 for an autonomous orbit: the fold's and the trivial one, a Jordan pair), the one nearest
+ * -1 on a PD locus and the pair nearest exp(+-i theta) on a TR locus, and for an autonomous
+ * orbit on PD and TR loci the trivial multiplier (nearest +1 among the others); MU is the
+ * largest modulus of the others.
  *
  * A locus ends where it meets a codimension-two point that its defining system cannot pass
  * as the same kind of point (Kuznetsov, Elements of Applied Bifurcation Theory, 3rd ed.,
- * Springer 2004, sec. 9.5 and 10.3):
+ * Springer 2004, sec. 9.5-9.7 and 10.3; the names are his):
+ *   LP: fold-flip (a multiplier at -1), fold-Neimark-Sacker (a complex pair on the unit
+ *       circle) and the 1:1 resonance (a second multiplier at +1), the test functions
+ *       Re prod (mu_k + 1), Re prod_{k<l} (mu_k mu_l - 1) and Re prod (mu_k - 1) over the
+ *       non-critical multipliers;
+ *   PD: another real multiplier at -1 (1:2 resonance) or at +1 (fold-flip), and a complex
+ *       pair on the unit circle (flip-Neimark-Sacker), the test functions Re prod (mu_k + 1),
+ *       Re prod (mu_k - 1) and Re prod_{k<l} (mu_k mu_l - 1) over the non-critical
+ *       multipliers (a complex pair contributes |mu -+ 1|^2 > 0 to the first two: only real
+ *       multipliers change their sign);
  *   TR: theta = 0 (1:1 resonance, a double multiplier +1) and theta = pi (1:2 resonance,
- *       double -1), the test functions theta and theta - pi;
- *   PD: another real multiplier at -1 (1:2 resonance) or at +1 (fold-flip), the test
- *       functions Re prod (mu_k + 1) and Re prod (mu_k - 1) over the non-critical multipliers
- *       (a complex pair contributes |mu -+ 1|^2 > 0: only real multipliers change their
- *       sign).
+ *       double -1), the test functions theta and theta - pi.
+ * The pair test also vanishes at a neutral saddle (two real multipliers with mu_k mu_l = 1,
+ * no bifurcation): its zero is accepted only with a complex pair within 2e-2 of the unit
+ * circle (as the TR test of one-parameter branches). The cusp of cycles on an LP locus is an
+ * extremum of the continued parameter there, found as an LP of the locus.
  * A test that is zero at the locus's first point (to 1e-5) is not used: such a locus lies on
  * the codimension-two set (an undamped Hill equation has det M = 1, so its PD points all
  * carry a double -1, a Jordan block whose computed eigenvalues split by ~1e-8 into a real or
  * a complex pair at random: the product's sign is noise). */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "cont_impl.h"
 
 static const double kPi = 3.14159265358979323846;
 
-/* The index in [0, n) other than skip nearest (re, im), or -1. */
-static int nearest(int n, const double *mr, const double *mi, double re, double im, int skip)
+/* The index in [0, n) nearest (re, im) outside the ncrit indices crit, or -1. */
+static int nearest(int n, const double *mr, const double *mi, double re, double im, const int *crit,
+                   int ncrit)
 {
     int best = -1;
     double db = INFINITY;
     for (int i = 0; i < n; i++) {
+        int taken = 0;
+        for (int k = 0; k < ncrit; k++)
+            taken |= crit[k] == i;
         double d = hypot(mr[i] - re, mi[i] - im);
-        if (i != skip && d < db) {
+        if (!taken && d < db) {
             best = i;
             db = d;
         }
@@ -42,17 +60,36 @@ static int nearest(int n, const double *mr, const double *mi, double re, double 
     return best;
 }
 
-/* The critical multipliers of S (the orbit's, nl2 of them): a, and b (-1 on a PD locus). */
-static void critical(const rc_cont *c, const rc_state *S, double theta, int *a, int *b)
+/* The critical multipliers of S (the orbit's, nl2 of them) into crit (room for 3); their
+ * number. theta: the angle of a TR locus. */
+static int critical(const rc_cont *c, const rc_state *S, double theta, int *crit)
 {
-    int n = c->nl2;
-    if (c->itheta < 0) {
-        *a = nearest(n, S->mr, S->mi, -1, 0, -1);
-        *b = -1;
-        return;
+    int n = c->nl2, k = 0, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
+    if (c->locus == RC_LOCUS_LP) {
+        crit[k] = nearest(n, S->mr, S->mi, 1, 0, crit, k);
+        k++;
+    } else if (c->locus == RC_LOCUS_PD) {
+        crit[k] = nearest(n, S->mr, S->mi, -1, 0, crit, k);
+        k++;
+    } else {
+        crit[k] = nearest(n, S->mr, S->mi, cos(theta), sin(theta), crit, k);
+        k++;
+        crit[k] = nearest(n, S->mr, S->mi, cos(theta), -sin(theta), crit, k);
+        k++;
     }
-    *a = nearest(n, S->mr, S->mi, cos(theta), sin(theta), -1);
-    *b = nearest(n, S->mr, S->mi, cos(theta), -sin(theta), *a);
+    if (aut) {
+        crit[k] = nearest(n, S->mr, S->mi, 1, 0, crit, k);
+        k++;
+    }
+    return k;
+}
+
+static int is_critical(int i, const int *crit, int ncrit)
+{
+    for (int k = 0; k < ncrit; k++)
+        if (crit[k] == i)
+            return 1;
+    return 0;
 }
 
 int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta)
@@ -67,41 +104,67 @@ int rc_locus_orbit_multipliers(rc_cont *c, rc_state *S, double theta)
         return rc_error_copy(&c->err, (const rc_error *)c->flq);
     for (int i = n; i < N; i++)
         S->mr[i] = S->mi[i] = 0; /* not reported (rc_point.nmult = n) */
-    int a, b;
-    critical(c, S, theta, &a, &b);
+    int crit[3], nc = critical(c, S, theta, crit);
     double mx = 0;
     for (int i = 0; i < n; i++)
-        if (i != a && i != b)
+        if (!is_critical(i, crit, nc))
             mx = fmax(mx, hypot(S->mr[i], S->mi[i]));
     S->mu = mx;
     S->stable = S->mu < 1;
     return 0;
 }
 
+/* Re prod (mu_k - target) over the non-critical multipliers, each factor scaled by
+ * 1 / max(1, |mu_k|) (a strongly unstable orbit's product stays representable). */
+static double product_test(int n, const double *mr, const double *mi, const int *crit, int nc,
+                           double target)
+{
+    double complex acc = 1;
+    for (int i = 0; i < n; i++)
+        if (!is_critical(i, crit, nc)) {
+            double complex mu = mr[i] + I * mi[i];
+            acc *= (mu - target) / fmax(1.0, cabs(mu));
+        }
+    return creal(acc);
+}
+
+/* Re prod_{k<l} (mu_k mu_l - 1) over the non-critical multipliers, scaled as above. */
+static double pair_test(int n, const double *mr, const double *mi, const int *crit, int nc)
+{
+    double complex acc = 1;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++)
+            if (!is_critical(i, crit, nc) && !is_critical(j, crit, nc)) {
+                double complex p = (mr[i] + I * mi[i]) * (mr[j] + I * mi[j]);
+                acc *= (p - 1) / fmax(1.0, cabs(p));
+            }
+    return creal(acc);
+}
+
+/* What end test i of c's locus looks for: a non-critical multiplier at -1 or +1 (the real
+ * target), or 0 for a complex pair on the unit circle; TR loci: unused. */
+static double end_target(const rc_cont *c, int i)
+{
+    static const double lp[RC_LOCUS_NEND] = {-1, 0, 1}, pd[RC_LOCUS_NEND] = {-1, 1, 0};
+    return c->locus == RC_LOCUS_LP ? lp[i] : pd[i];
+}
+
 void rc_locus_end_tests(rc_cont *c, const rc_state *S, double theta, double *tf)
 {
-    if (c->nlt != 2)
+    if (c->nlt < 1)
         return;
-    if (c->itheta >= 0) {
+    if (c->locus == RC_LOCUS_TR) {
         tf[0] = theta;
         tf[1] = theta - kPi;
     } else {
-        int a, b;
-        critical(c, S, theta, &a, &b);
-        /* complex products: a pair contributes |mu -+ 1|^2; the real part also when a pair
-         * is split by the critical one (a double -1 computed as -1 +- i delta) */
-        double complex pp = 1, pm = 1;
-        for (int i = 0; i < c->nl2; i++) {
-            if (i == a)
-                continue;
-            double complex mu = S->mr[i] + I * S->mi[i];
-            pp *= mu + 1;
-            pm *= mu - 1;
+        int crit[3], nc = critical(c, S, theta, crit), n = c->nl2;
+        for (int i = 0; i < c->nlt; i++) {
+            double t = end_target(c, i);
+            tf[i] = t != 0 ? product_test(n, S->mr, S->mi, crit, nc, t)
+                           : pair_test(n, S->mr, S->mi, crit, nc);
         }
-        tf[0] = creal(pp);
-        tf[1] = creal(pm);
     }
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < c->nlt; i++) {
         if (c->pt == 0)
             c->lt_dead[i] = !(fabs(tf[i]) > 1e-5);
         if (c->lt_dead[i])
@@ -109,10 +172,33 @@ void rc_locus_end_tests(rc_cont *c, const rc_state *S, double theta, double *tf)
     }
 }
 
+int rc_locus_end_confirm(const rc_cont *c, int i, const rc_state *S, char *note, size_t len)
+{
+    if (c->locus == RC_LOCUS_TR || end_target(c, i) != 0)
+        return 1;
+    int crit[3], nc = critical(c, S, 0, crit), n = c->nl2;
+    double best = INFINITY, ang = 0;
+    for (int k = 0; k < n; k++)
+        if (!is_critical(k, crit, nc) && S->mi[k] > 0) {
+            double d = fabs(hypot(S->mr[k], S->mi[k]) - 1);
+            if (d < best) {
+                best = d;
+                ang = atan2(S->mi[k], S->mr[k]);
+            }
+        }
+    if (best < 2e-2 && ang > 1e-2 && ang < kPi - 1e-2)
+        return 1;
+    snprintf(note, len,
+             "%s candidate rejected (neutral saddle: no complex pair on the unit "
+             "circle)",
+             c->locus == RC_LOCUS_LP ? "fold-Neimark-Sacker" : "flip-Neimark-Sacker");
+    return 0;
+}
+
 int rc_locus_at_end(rc_cont *c, const rc_state *S)
 {
     int k = TF_NFIXED + c->o.nuzr + c->o.nstop;
-    for (int i = 0; c->itheta >= 0 && i < c->nlt; i++)
+    for (int i = 0; c->locus == RC_LOCUS_TR && i < c->nlt; i++)
         if (fabs(S->tf[k + i]) < 1e-4)
             return 1;
     return 0;
@@ -120,9 +206,28 @@ int rc_locus_at_end(rc_cont *c, const rc_state *S)
 
 const char *rc_locus_end_name(const rc_cont *c, int i)
 {
+    static const char *const lp[RC_LOCUS_NEND] = {
+        "fold-flip (a multiplier at -1): the LP locus ends",
+        "fold-Neimark-Sacker (fold-torus: a complex pair on the unit circle): the LP locus ends",
+        "1:1 resonance (a second multiplier at +1): the LP locus ends"};
+    static const char *const pd[RC_LOCUS_NEND] = {
+        "1:2 resonance (a second multiplier at -1): the PD locus ends",
+        "fold-flip (a multiplier at +1): the PD locus ends",
+        "flip-Neimark-Sacker (a complex pair on the unit circle): the PD locus ends"};
+    static const char *const tr[2] = {
+        "1:1 resonance (theta = 0, a double multiplier +1): the TR locus ends",
+        "1:2 resonance (theta = pi, a double multiplier -1): the TR locus ends"};
+    if (c->locus == RC_LOCUS_TR)
+        return tr[i];
+    return c->locus == RC_LOCUS_LP ? lp[i] : pd[i];
+}
+
+double rc_locus_theta(rc_cont *c, const double *X, const double *p)
+{
     if (c->itheta < 0)
-        return i == 0 ? "1:2 resonance (a second multiplier at -1): the PD locus ends"
-                      : "fold-flip (a multiplier at +1): the PD locus ends";
-    return i == 0 ? "1:1 resonance (theta = 0, a double multiplier +1): the TR locus ends"
-                  : "1:2 resonance (theta = pi, a double multiplier -1): the TR locus ends";
+        return 0;
+    double T = 1;
+    if (c->kind == RC_PROBLEM_AUTONOMOUS)
+        rc_coll_period(c->coll, X, &T);
+    return p[c->itheta] * T;
 }

@@ -17,6 +17,11 @@
  * and crosses the unit circle transversally as the parameters move; it degenerates where a
  * second multiplier reaches -1 (1:2 resonance) or +1 (fold-flip).
  *
+ * An autonomous orbit (u' = T f(u, p), T unknown, with its phase condition) has the same
+ * extended system with the period free (the collocation scales it by T): w' = T f_u w,
+ * w(1) = -w(0). Its trivial multiplier +1 is no solution of the antiperiodic problem, so the
+ * system stays regular without a further condition on w.
+ *
  * The extended monodromy is block lower triangular with the orbit's monodromy M twice on its
  * diagonal (the u-equations do not involve w); the orbit's multipliers, the stability and the
  * ends are in locus_cycle.c. */
@@ -87,7 +92,9 @@ int rc_pd_locus_setup(rc_cont *c)
         return st;
     c->wsign = -1;
     c->nl2 = n;
-    c->nlt = 2; /* a second multiplier at -1 or one at +1 ends the locus */
+    c->locus = RC_LOCUS_PD;
+    c->nlt = RC_LOCUS_NEND; /* a second multiplier at -1, one at +1 or a pair on the unit
+                               circle ends the locus */
     c->ntf += c->nlt;
     return 0;
 }

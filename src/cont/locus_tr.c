@@ -25,6 +25,11 @@
  * pair), so the continuation stops there with a labelled point: theta and theta - pi are
  * test functions of the locus.
  *
+ * An autonomous orbit (u' = T f(u, p), T unknown, with its phase condition) has the same
+ * locus with the period free and the rate nu = theta / T as the parameter (fold.c): the
+ * rotating frame is z' = T (f_u z - i nu z), and theta = nu T is what the ends test. The
+ * trivial multiplier +1 is no solution of z(1) = z(0) while 0 < theta < pi.
+ *
  * The extended monodromy is block lower triangular with the orbit's monodromy M as its
  * leading block; the orbit's multipliers are computed from the leading n x n blocks of the
  * transfer matrices, and MU is the largest modulus apart from the critical pair
@@ -128,8 +133,7 @@ out:
     return st;
 }
 
-/* The parameter arrays of c grown by one entry (theta, value th). */
-static int grow_pars(rc_cont *c, double th)
+int rc_locus_grow_pars(rc_cont *c, double th)
 {
     int np = c->npar + 1;
     double *par = realloc(c->par, sizeof(double) * (size_t)np);
@@ -167,7 +171,8 @@ int rc_tr_locus_setup(rc_cont *c)
             return st;
         if (!a)
             return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-        a->par[npar] = theta;
+        /* an autonomous orbit's locus carries the rate theta / T */
+        a->par[npar] = c->kind == RC_PROBLEM_AUTONOMOUS ? theta / r->period : theta;
         rc_sol_free(c->restart);
         c->restart = r = a;
     } else if (r->npar != npar + 1) {
@@ -177,11 +182,14 @@ int rc_tr_locus_setup(rc_cont *c)
                       npar + 1, r->npar);
     }
     theta = r->par[npar];
-    const char *name = rc_system_find_par(c->sys, "theta") < 0 ? "theta" : "TR_theta";
-    if ((st = grow_pars(c, theta)) ||
+    const char *name = c->kind == RC_PROBLEM_AUTONOMOUS
+                           ? (rc_system_find_par(c->sys, "nu") < 0 ? "nu" : "TR_nu")
+                           : (rc_system_find_par(c->sys, "theta") < 0 ? "theta" : "TR_theta");
+    if ((st = rc_locus_grow_pars(c, theta)) ||
         (st = rc_locus_install(c, rc_torus_system_create(c->sys, name, r->mult))))
         return st;
     c->itheta = npar;
+    c->locus = RC_LOCUS_TR;
     c->nl2 = n;
     c->nlt = 2; /* theta = 0 and theta = pi end the locus */
     c->ntf += c->nlt;

@@ -588,13 +588,14 @@ static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
     return 0;
 }
 
-/* Fold curve: the extended system replaces the user's, and the restart becomes its solution
- * (u, w): from an LP point, w is the u-part of its tangent (at a fold the tangent's parameter
- * component vanishes and its u-part spans the null space of the linearization); a point of a
- * fold curve (2n states) is used as it is. */
+/* A locus: the extended system replaces the user's, and the restart becomes its solution.
+ * From an LP point, w is the u-part of its tangent (at a fold the tangent's parameter
+ * component vanishes and its u-part spans the null space of the linearization); from a PD or
+ * TR point the Floquet vectors of the stored orbit; a point of a locus (2n or 3n states) is
+ * used as it is. */
 static int fold_setup(rc_cont *c)
 {
-    int n = c->n, npar = c->npar;
+    int n = c->n;
     rc_sol *r = c->restart;
     c->ifold = rc_system_find_par(c->sys, c->o.foldname);
     if (c->ifold < 0)
@@ -608,51 +609,27 @@ static int fold_setup(rc_cont *c)
     if (!r)
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "free = %s: a locus starts from a labelled point: restart from an LP "
-                      "label (forced orbits, equilibria), a PD or TR label (forced orbits), an "
-                      "HB label (equilibria) or a point of a locus",
+                      "label (orbits, equilibria), a PD or TR label (orbits, forced or "
+                      "autonomous), an HB label (equilibria) or a point of a locus",
                       c->o.foldname);
-    if (c->kind == RC_PROBLEM_EQUILIBRIUM &&
-        (r->n == 2 * n + 2 || (r->n == n && c->restart_type == RC_PT_HB)))
+    int orbit = c->kind != RC_PROBLEM_EQUILIBRIUM, ty = c->restart_type;
+    if (!orbit && (r->n == 2 * n + 2 || (r->n == n && ty == RC_PT_HB)))
         return rc_hopf_locus_setup(c);
-    if (c->kind == RC_PROBLEM_FORCED &&
-        ((r->n == n && c->restart_type == RC_PT_PD) ||
-         (r->n == 2 * n && rc_pd_locus_restart_is_pd(r))))
+    int pd = r->n == 2 * n && rc_pd_locus_restart_is_pd(r);
+    if (orbit && ((r->n == n && ty == RC_PT_PD) || pd))
         return rc_pd_locus_setup(c);
-    if (c->kind == RC_PROBLEM_FORCED &&
-        ((r->n == n && c->restart_type == RC_PT_TR) || r->n == 3 * n))
+    if (orbit && ((r->n == n && ty == RC_PT_TR) || r->n == 3 * n))
         return rc_tr_locus_setup(c);
-    if (c->kind == RC_PROBLEM_AUTONOMOUS || (r->n == n && c->restart_type != RC_PT_LP))
+    if (r->n == n && ty != RC_PT_LP)
         return RC_ERR(&c->err, RC_ERR_CONFIG,
                       "free = %s: no locus of %s points of %s yet (two-parameter loci start "
-                      "from LP, PD and TR points of forced orbits and from LP and HB points of "
+                      "from LP, PD and TR points of orbits and from LP and HB points of "
                       "equilibria)",
-                      c->o.foldname, rc_point_type_str(c->restart_type),
+                      c->o.foldname, rc_point_type_str(ty),
                       c->kind == RC_PROBLEM_EQUILIBRIUM ? "equilibria"
                       : c->kind == RC_PROBLEM_FORCED    ? "forced orbits"
                                                         : "autonomous orbits");
-    if (r->n == n) {
-        const rc_sol *t = c->restart_tan;
-        if (!t)
-            return RC_ERR(&c->err, RC_ERR_CONFIG,
-                          "a fold curve needs the direction stored with the LP point, which "
-                          "this restart solution does not carry (an s-file of an older "
-                          "version): recompute the branch");
-        rc_sol *a = rc_locus_join(r, 1, &t, npar);
-        if (!a)
-            return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-        rc_sol_free(c->restart);
-        c->restart = a;
-    } else if (r->n != 2 * n) {
-        return RC_ERR(&c->err, RC_ERR_CONFIG, "the restart solution has %d states, not %d",
-                      r->n, n);
-    }
-    /* along a fold curve every orbit has a multiplier +1 (twice: the extended system's
-     * multipliers are the orbit's, each twice): only LP (extrema of the continued parameter,
-     * e.g. a cusp) and the user values are looked for */
-    int st = rc_locus_install(c, rc_fold_system_create(c->sys, "fold curve"));
-    if (!st && c->kind == RC_PROBLEM_EQUILIBRIUM)
-        c->nl2 = n; /* L2 and eigenvalues of the equilibrium u (locus_eq.c) */
-    return st;
+    return rc_lp_locus_setup(c);
 }
 
 /* Test-function values at a switching start: only those that follow from the multipliers, and
@@ -901,7 +878,7 @@ int rc_cont_start(rc_cont *c)
     /* inner-product weights of q */
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int kf = aut + (c->icp >= 0); /* q: [T,] parameter, free parameter[, theta] */
-    int nq = kf + (c->ifold >= 0) + (c->itheta >= 0);
+    int nq = kf + (c->ifold >= 0) + (c->itheta >= 0) + (c->ibeta >= 0);
     free(c->thq);
     c->thq = rc_calloc((size_t)(nq ? nq : 1), sizeof(double));
     if (!c->thq)
@@ -914,6 +891,8 @@ int rc_cont_start(rc_cont *c)
         c->thq[kf] = 1;
     if (c->itheta >= 0)
         c->thq[kf + 1] = 1;
+    if (c->ibeta >= 0)
+        c->thq[kf + 1 + (c->itheta >= 0)] = 1;
     for (int i = 0; i < o->nthl; i++) {
         if (o->thl[i].ipar == -2 && aut)
             c->thq[0] = o->thl[i].value;

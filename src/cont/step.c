@@ -442,6 +442,8 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
 {
     int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int skip = aut ? rc_floquet_trivial_index(n, L->mr, L->mi) : -1;
+    if (c->nlt > 0 && k >= TF_NFIXED + c->o.nuzr + c->o.nstop)
+        return rc_locus_end_confirm(c, k - (TF_NFIXED + c->o.nuzr + c->o.nstop), L, note, len);
     if (k == TF_LP && c->nlt > 0 && rc_locus_at_end(c, L)) {
         snprintf(note, len, "the turning point at the end of the locus is not an LP");
         return 0;
