@@ -321,79 +321,27 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
 }
 
 /* ---- the Bautin normal form with a Moebius and a rotating block (see the top) ---- */
-static int bautin_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
-                      void *ctx)
-{
-    (void)t;
-    (void)Jp;
-    (void)ctx;
-    const int n = 6;
-    const double om = 0.3, a2 = -0.5;
-    double x = u[0], y = u[1], p1 = u[2], p2 = u[3], q1 = u[4], q2 = u[5];
-    double b1 = p[0], b2 = p[1], c1 = p[2], c2 = p[3];
-    double r2 = x * x + y * y, r = sqrt(r2), g = b1 + b2 * r2 - r2 * r2;
-    double cx = x / r, sy = y / r, a1 = c1 + r2, m = (a1 + a2) / 2, d = (a1 - a2) / 2;
-    double s = c2 + r2;
-    f[0] = x * g - y;
-    f[1] = y * g + x;
-    f[2] = -p2 / 2 + m * p1 + d * (cx * p1 + sy * p2);
-    f[3] = p1 / 2 + m * p2 + d * (sy * p1 - cx * p2);
-    f[4] = s * q1 - om * q2;
-    f[5] = om * q1 + s * q2;
-    if (!J)
-        return 0;
-    memset(J, 0, sizeof(double) * n * n);
-#define JE(i, j) J[(i) + n * (j)]
-    double gx = 2 * x * (b2 - 2 * r2), gy = 2 * y * (b2 - 2 * r2), r3 = r2 * r;
-    double e = cx * p1 + sy * p2, h = sy * p1 - cx * p2;
-    JE(0, 0) = g + x * gx;
-    JE(0, 1) = x * gy - 1;
-    JE(1, 0) = y * gx + 1;
-    JE(1, 1) = g + y * gy;
-    JE(2, 0) = x * p1 + x * e + d * (y * y * p1 - x * y * p2) / r3;
-    JE(2, 1) = y * p1 + y * e + d * (-x * y * p1 + x * x * p2) / r3;
-    JE(3, 0) = x * p2 + x * h + d * (-x * y * p1 - y * y * p2) / r3;
-    JE(3, 1) = y * p2 + y * h + d * (x * x * p1 + x * y * p2) / r3;
-    JE(2, 2) = m + d * cx;
-    JE(2, 3) = -0.5 + d * sy;
-    JE(3, 2) = 0.5 + d * sy;
-    JE(3, 3) = m - d * cx;
-    JE(4, 0) = 2 * x * q1;
-    JE(4, 1) = 2 * y * q1;
-    JE(5, 0) = 2 * x * q2;
-    JE(5, 1) = 2 * y * q2;
-    JE(4, 4) = s;
-    JE(4, 5) = -om;
-    JE(5, 4) = om;
-    JE(5, 5) = s;
-#undef JE
-    return 0;
-}
+#include "data/bautin/bautin.c"
 
-/* the outer cycle r^2 = rho+ at phase 0 */
-static double bautin_rho(double b1, double b2, int outer)
+/* k = 0: autonomous; k > 0: forced with the period 2 pi, the phase locked to t (the orbits
+ * are the same circles, with the multiplier exp(-2 pi k) for the phase instead of 1) */
+static rc_system *sys_bautin_k(double b1, double b2, double c1, double c2, double k)
 {
-    return (b2 + (outer ? 1 : -1) * sqrt(b2 * b2 + 4 * b1)) / 2;
-}
-static int bautin_start(double t, const double *p, double *u, void *ctx)
-{
-    (void)ctx;
-    double a = sqrt(bautin_rho(p[0], p[1], 1));
-    memset(u, 0, sizeof(double) * 6);
-    u[0] = a * cos(t);
-    u[1] = a * sin(t);
-    return 0;
-}
-static rc_system *sys_bautin(double b1, double b2, double c1, double c2)
-{
-    rc_system *s = rc_system_create(6, 4);
+    rc_system *s = rc_system_create(6, 5);
     rc_system_set_rhs(s, bautin_rhs, RC_DERIV_DFDU);
     rc_system_set_par(s, 0, "b1", b1);
     rc_system_set_par(s, 1, "b2", b2);
     rc_system_set_par(s, 2, "c1", c1);
     rc_system_set_par(s, 3, "c2", c2);
+    rc_system_set_par(s, 4, "k", k);
     rc_system_set_start(s, bautin_start);
+    if (k > 0)
+        rc_system_set_forcing_period(s, bautin_period);
     return s;
+}
+static rc_system *sys_bautin(double b1, double b2, double c1, double c2)
+{
+    return sys_bautin_k(b1, b2, c1, c2, 0.0);
 }
 
 /* A recorder that also keeps the reason of the last point (a locus's end name). */
@@ -435,6 +383,10 @@ static const char *const kBautinCycles[] = {"problem=autonomous",
                                             "NMX=200",
                                             NULL};
 
+static const char *const kBautinForced[] = {"parameter=b1", "DS=-0.01", "DSMAX=0.02",
+                                            "NTST=30",      "NCOL=4",   "EPSS=1e-9",
+                                            "STOP=-0.6",    "NMX=200",  NULL};
+
 /* The LP locus of autonomous cycles in (b2, b1) from the fold of the b1-branch at b2 = 1:
  * every point on b1 = -b2^2/4 with r^2 = b2/2 and the period 2 pi (1e-8), the user values at
  * b2 = 0.7 and 1.3 equal to the LPs of one-parameter continuations in b1 at those b2 (1e-6)
@@ -469,7 +421,7 @@ static void test_bautin_lp_locus(void **state)
             wT = fmax(wT, fabs(q->period - 2 * M_PI));
             if (q->sol) {
                 assert_int_equal(q->sol->n, 12);
-                assert_int_equal(q->sol->npar, 5);
+                assert_int_equal(q->sol->npar, 6);
                 const double *u = q->sol->u;
                 wr = fmax(wr, fabs(u[0] * u[0] + u[1] * u[1] - q->par[1] / 2));
             }
@@ -499,7 +451,7 @@ static void test_bautin_lp_locus(void **state)
         rec_free(&g);
         rc_system_free(s2);
     }
-    /* a point of the locus (12 states, beta its fifth parameter) continues the locus */
+    /* a point of the locus (12 states, beta its sixth parameter) continues the locus */
     const char *const kr[] = {"parameter=b2", "free=b1", "NMX=5", "DS=0.02", NULL};
     recorder h = {0};
     assert_int_equal(run_restart(s, &uz[1], kr, &h, NULL, 0), RC_DONE);
@@ -516,12 +468,12 @@ static void test_bautin_lp_locus(void **state)
 /* The LP locus ends, named, at the fold-flip b2 = -2 c1 (c1 = -0.45: b2 = 0.9) and at the
  * fold-Neimark-Sacker point b2 = -2 c2 (c2 = -0.7: b2 = 1.4), not with MX; there the Moebius
  * multiplier is -1, the rotating pair on the unit circle at exp(+-0.6 pi i). */
-static void test_bautin_lp_locus_ends(void **state)
+static void lp_locus_ends(int forced)
 {
-    (void)state;
-    rc_system *s = sys_bautin(0.1, 1.0, -0.45, -0.7);
+    rc_system *s = sys_bautin_k(0.1, 1.0, -0.45, -0.7, forced ? 0.3 : 0.0);
     recorder r = {0};
-    rec_point *lp = first_of(s, kBautinCycles, RC_PT_LP, &r);
+    rec_point *lp = first_of(s, forced ? kBautinForced : kBautinCycles, RC_PT_LP, &r);
+    assert_int_equal(lp->sol->kind, forced ? RC_PROBLEM_FORCED : RC_PROBLEM_AUTONOMOUS);
     const double ends[2] = {0.9, 1.4};
     const char *names[2] = {"fold-flip", "fold-Neimark-Sacker"};
     for (int dir = 0; dir < 2; dir++) {
@@ -531,8 +483,9 @@ static void test_bautin_lp_locus_ends(void **state)
         named_recorder f = {0};
         assert_int_equal(run_named(s, lp, kl, &f), RC_DONE);
         rec_point *end = &f.r.p[f.r.n - 1];
-        print_message("LP locus end: b2 = %.10f (exact %.1f), b1 = %.10f: %s\n", end->par[1],
-                      ends[dir], end->par[0], f.last);
+        print_message("%s LP locus end: b2 = %.10f (exact %.1f), b1 = %.10f: %s\n",
+                      forced ? "forced" : "autonomous", end->par[1], ends[dir], end->par[0],
+                      f.last);
         assert_int_equal(end->type, RC_PT_EP);
         assert_true(end->label > 0);
         assert_int_equal(rec_count(&f.r, RC_PT_MX), 0);
@@ -543,6 +496,19 @@ static void test_bautin_lp_locus_ends(void **state)
     }
     rec_free(&r);
     rc_system_free(s);
+}
+
+static void test_bautin_lp_locus_ends(void **state)
+{
+    (void)state;
+    lp_locus_ends(0);
+}
+
+/* The same ends on the LP locus of the forced variant (the phase locked to t, k = 0.3). */
+static void test_bautin_forced_lp_locus_ends(void **state)
+{
+    (void)state;
+    lp_locus_ends(1);
 }
 
 /* The PD locus of autonomous cycles in (b1, c1) from the PD of the c1-branch at b1 = 0.1,
@@ -640,7 +606,7 @@ static void test_bautin_tr_locus(void **state)
     double worst = 0, wn = 0;
     for (int i = 0; i < f.n; i++) {
         worst = fmax(worst, fabs(f.p[i].par[3] + bautin_rho(f.p[i].par[0], 1.0, 1)));
-        wn = fmax(wn, fabs(f.p[i].par[4] - 0.3));
+        wn = fmax(wn, fabs(f.p[i].par[5] - 0.3));
     }
     print_message("Bautin TR locus: %d points, max |c2 + rho+| = %.2g, max |nu - 0.3| = %.2g\n",
                   f.n, worst, wn);
@@ -698,6 +664,7 @@ int main(void)
         cmocka_unit_test(test_mathieu_pd_locus_to_1_2),
         cmocka_unit_test(test_bautin_lp_locus),
         cmocka_unit_test(test_bautin_lp_locus_ends),
+        cmocka_unit_test(test_bautin_forced_lp_locus_ends),
         cmocka_unit_test(test_bautin_pd_locus),
         cmocka_unit_test(test_bautin_tr_locus),
         cmocka_unit_test(test_cycle_locus_errors),

@@ -41,8 +41,8 @@ static int bcolumn(const sbranch *s, const char *name)
     return -1;
 }
 
-/* The notes "the PD locus ends" of branch s->b in the d-file beside the b-file path (d.NAME
- * for b.NAME; none when there is no such file). */
+/* The notes "the PD locus ends" (LP, TR loci of orbits as well) of branch s->b in the d-file
+ * beside the b-file path (d.NAME for b.NAME; none when there is no such file). */
 static void locus_end_notes(sbranch *s, const char *path)
 {
     char dpath[4200];
@@ -62,7 +62,8 @@ static void locus_end_notes(sbranch *s, const char *path)
             b++; /* each branch's header */
         char note[160];
         if (b == s->b && sscanf(line, "#! point %d EP: %159[^\n]", &pt, note) == 2 &&
-            strstr(note, "the PD locus ends")) {
+            (strstr(note, "the PD locus ends") || strstr(note, "the LP locus ends") ||
+             strstr(note, "the TR locus ends"))) {
             s->end_pt[s->nend] = pt;
             snprintf(s->end_note[s->nend++], sizeof s->end_note[0], "%s", note);
         }
@@ -71,8 +72,8 @@ static void locus_end_notes(sbranch *s, const char *path)
 }
 
 /* What the special point of row r means on this branch: an LP on a fold curve is where two
- * folds meet (a cusp), not a jump; a TR locus ends at theta = 0 or pi, a resonance; the end of
- * a PD locus is named in the d-file. */
+ * folds meet (a cusp), not a jump; a TR locus ends at theta = 0 or pi, a resonance; the ends
+ * of loci of orbits are named in the d-file. */
 static const char *meaning(const sbranch *s, int r, int ty)
 {
     int cpt = bcolumn(s, "PT");
@@ -115,10 +116,12 @@ static int branch_setup(sbranch *s, const char *path, const rc_table *t, int b, 
     s->cycle_locus = strstr(s->model, ", PD locus") || strstr(s->model, ", TR locus");
     s->ctheta = -1;
     s->nend = 0;
-    if (strstr(s->model, ", PD locus"))
-        locus_end_notes(s, path);
     if (strstr(s->model, ", TR locus"))
         s->ctheta = bcolumn(s, bcolumn(s, "TR_theta") >= 0 ? "TR_theta" : "theta");
+    /* the d-file names the ends; a TR locus of forced orbits is read from its theta */
+    if (strstr(s->model, ", PD locus") || s->fold_curve ||
+        (strstr(s->model, ", TR locus") && s->ctheta < 0))
+        locus_end_notes(s, path);
     s->ys = ys;
     s->nys = 0;
     int nc = rc_table_branch_ncol(t, b); /* the branches may differ: equilibria, then orbits */

@@ -813,10 +813,15 @@ static int block_pars(const rc_sblock *b, const double *vals, double *par,
 {
     for (int k = 0; k < b->npar; k++) {
         int ip = sys ? rc_system_find_par(sys, b->par_names[k]) : k;
-        /* a point of a TR locus: its angle follows the model's parameters */
-        if (ip < 0 && sys && b->npar == rc_system_npar(sys) + 1 &&
-            (!strcmp(b->par_names[k], "theta") || !strcmp(b->par_names[k], "TR_theta")))
-            ip = b->npar - 1;
+        /* a point of a TR locus (its angle theta, or for autonomous orbits the rate nu) or of
+         * an LP locus of autonomous orbits (beta): that scalar follows the model's parameters */
+        static const char *const extra[] = {"theta", "TR_theta", "nu", "TR_nu", "beta",
+                                            "LP_beta"};
+        for (size_t e = 0; ip < 0 && sys && b->npar == rc_system_npar(sys) + 1 &&
+                           e < sizeof extra / sizeof extra[0];
+             e++)
+            if (!strcmp(b->par_names[k], extra[e]))
+                ip = b->npar - 1;
         if (ip < 0)
             return RC_ERR(err, RC_ERR_CONFIG, "%s:%d: '%s' is not a parameter of the model",
                           path, b->lineno + 1, b->par_names[k]);
@@ -836,10 +841,12 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, rc_sol **tang
     if (st)
         return st;
     /* 2n states: a point of a fold curve or a PD locus (the orbit and its Floquet vector);
-     * 3n states and one more parameter (theta): a point of a TR locus */
+     * 3n states and one more parameter (theta or nu): a point of a TR locus; 2n states and
+     * one more parameter (beta): a point of an LP locus of autonomous orbits */
     int dim = sys ? rc_system_dim(sys) : 0, np = sys ? rc_system_npar(sys) : 0;
-    int tr = b->n == 3 * dim && b->npar == np + 1;
-    if (sys && !tr && ((b->n != dim && b->n != 2 * dim) || b->npar != np)) {
+    int extra = (b->n == 3 * dim || (b->n == 2 * dim && b->kind == RC_PROBLEM_AUTONOMOUS)) &&
+                b->npar == np + 1;
+    if (sys && !extra && ((b->n != dim && b->n != 2 * dim) || b->npar != np)) {
         st = RC_ERR(err, RC_ERR_CONFIG,
                     "%s:%d: label %d has %d states and %d parameters; the model has %d and %d",
                     path, b->lineno, label, b->n, b->npar, rc_system_dim(sys),

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Two-parameter loci of period doublings (PD) and torus bifurcations (TR) of forced orbits from
-# the command line (`--set parameter=P2 --set free=P1` from a PD or TR label): the damped
+# the command line (`--set parameter=P2 --set free=P1` from a PD or TR label), and restarts
+# from points of loci of autonomous cycles (LP and TR, AUTO-07p's plp and tor): the damped
 # Mathieu tongue, the torus locus of the Mathieu equation's trivial solution ending at the 1:2
 # and 1:1 resonances, and the TR and PD loci of the bus quarter car in (damper state eps,
 # frequency) against one-parameter frequency sweeps at fixed eps (each point to 1e-6 Hz).
@@ -118,4 +119,61 @@ expect_exit "PD locus eps 0.3 -> 0.1" 0 "" "$RC" run "$QC" --out "$TMP/q" --name
 compare PD "$TMP/q/b.pdl" 0.8 1.56 0.28 0.2
 [ "$n" = 6 ] && ok "six comparisons" || notok "six comparisons" "$n"
 grep -qi 'nan' "$TMP/q/b.trl" "$TMP/q/b.pdl" && notok "no NaN" "found" || ok "no NaN"
+# --- loci of autonomous cycles (AUTO-07p's plp and tor, tests/peers/auto07p): a restart from a
+#     point of an LP locus (2n states, beta) and of a TR locus (3n states, the rate nu) read
+#     back from the s-file continues the same locus
+export RIDECONT_CACHE="$TMP/cache" # the peer systems include peer.h, which the cache key misses
+# after NAME INI FROM TYPE ARGS...: runs INI as NAME into $TMP/a from the first TYPE label of
+# the run FROM
+after() {
+    name=$1 ini=$2 from=$3 type=$4
+    shift 4
+    lab=$(rows "$TMP/a/b.$from" | awk -v t="$type" '$3 == t {print $4; exit}')
+    "$RC" run "$ini" --out "$TMP/a" --name "$name" --quiet --from "$TMP/a/s.$from" \
+        --restart "$lab" "$@" 2>/dev/null
+}
+PLP=tests/peers/auto07p/plp
+"$RC" run "$PLP/plp-ss.ini" --out "$TMP/a" --name ss --quiet 2>/dev/null
+after ps "$PLP/plp-ps.ini" ss HB --set IAD=0
+lp=$(rows "$TMP/a/b.ps" | awk '$3 == "LP" {print $4; exit}')
+expect_exit "plp: LP locus of autonomous cycles" 0 "" "$RC" run "$PLP/plp-lp.ini" --out "$TMP/a" \
+    --name lp --quiet --from "$TMP/a/s.ps" --restart "$lp" --set STOP=112
+uz=$(rows "$TMP/a/b.lp" | awk '$3 == "UZ" {print $4; exit}')
+r0=$(at UZ 1 "$TMP/a/b.lp" rho)
+expect_exit "plp: restart from a point of the LP locus" 0 "" "$RC" run "$PLP/plp-lp.ini" \
+    --out "$TMP/a" --name lp2 --quiet --from "$TMP/a/s.lp" --restart "$uz" --set NMX=4
+r1=$(rows "$TMP/a/b.lp2" | awk -v c="$(col rho "$TMP/a/b.lp2")" 'NR == 1 {print $c}')
+d=$(awk -v a="$r0" -v b="$r1" 'BEGIN {d = a - b; printf "%.3g", d < 0 ? -d : d}')
+small "$d" 1e-9 && ok "it starts on the locus point (rho $r1)" || notok "starts on the point" "$r0 $r1"
+[ "$(col beta "$TMP/a/b.lp2")" != "" ] && ok "beta is a column" || notok "beta column" "missing"
+TOR=tests/peers/auto07p/tor
+"$RC" run "$TOR/tor1.ini" --out "$TMP/a" --name o --quiet 2>/dev/null
+after po "$TOR/tor2.ini" o HB
+after bp "$TOR/tor3.ini" po BP --set NMX=12
+tr=$(rows "$TMP/a/b.bp" | awk '$3 == "TR" {print $4; exit}')
+expect_exit "tor: TR locus of autonomous cycles" 0 "" "$RC" run "$TOR/tor4.ini" --out "$TMP/a" \
+    --name tr --quiet --from "$TMP/a/s.bp" --restart "$tr" --set NMX=8
+nu0=$(rows "$TMP/a/b.tr" | awk -v c="$(col nu "$TMP/a/b.tr")" 'NR == 1 {print $c}')
+expect_exit "tor: restart from a point of the TR locus" 0 "" "$RC" run "$TOR/tor4.ini" \
+    --out "$TMP/a" --name tr2 --quiet --from "$TMP/a/s.tr" --restart 1 --set NMX=3
+nu=$(rows "$TMP/a/b.tr2" | awk -v c="$(col nu "$TMP/a/b.tr2")" 'NR == 1 {print $c}')
+# at TR1 theta = 0.6096 rad over the period 8.794: nu = 0.0693
+awk -v v="$nu" -v w="$nu0" 'BEGIN {d = v - w; exit !(v > 0.06 && v < 0.08 && d * d < 1e-20)}' &&
+    ok "nu = theta/T is a column, the restart's first point the stored one's ($nu)" ||
+    notok "nu column" "'$nu', stored '$nu0'"
+# the LP locus of the Bautin cycles (tests/data/bautin) ends at the fold-flip b2 = 0.9, named
+# in the d-file and by `ridecont summary`
+BAU=tests/data/bautin/bautin.ini
+"$RC" run "$BAU" --out "$TMP/a" --name bc --quiet 2>/dev/null
+lp=$(rows "$TMP/a/b.bc" | awk '$3 == "LP" {print $4; exit}')
+expect_exit "Bautin: LP locus to the fold-flip" 0 "" "$RC" run "$BAU" --out "$TMP/a" --name bl \
+    --quiet --from "$TMP/a/s.bc" --restart "$lp" --set parameter=b2 --set free=b1 \
+    --set DS=-0.02 --set DSMAX=0.05 --set NMX=200
+grep -q "^#! point [0-9]* EP: fold-flip (a multiplier at -1): the LP locus ends" "$TMP/a/d.bl" &&
+    ok "the end is named in the d-file" || notok "d-file name" "$(grep '#!' "$TMP/a/d.bl" | tail -1)"
+"$RC" summary "$TMP/a/b.bl" 2>&1 | grep -q "EP .*fold-flip" && ok "and by ridecont summary" ||
+    notok "summary name" "$("$RC" summary "$TMP/a/b.bl" 2>&1 | tail -2)"
+e=$(rows "$TMP/a/b.bl" | tail -1 | awk -v c="$(col b2 "$TMP/a/b.bl")" '{d = $c - 0.9;
+    printf "%.3g", d < 0 ? -d : d}')
+small "$e" 1e-6 && ok "at b2 = 0.9 ($e)" || notok "fold-flip at b2 = 0.9" "$e"
 finish
