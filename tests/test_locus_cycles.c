@@ -7,18 +7,14 @@
  * undamped equation, ending at the 1:1 and 1:2 resonances (the boundaries of the stability
  * zone).
  *
- * Loci of autonomous cycles against closed forms: the Bautin normal form
- *     r' = r (b1 + b2 r^2 - r^4),   phi' = 1
- * in Cartesian coordinates has the cycles r^2 = rho = (b2 +- sqrt(b2^2 + 4 b1)) / 2 of period
- * 2 pi, with the nontrivial multiplier exp(4 pi rho (b2 - 2 rho)), and its fold of cycles on
- * b1 = -b2^2 / 4 (rho = b2 / 2). Two linear blocks ride on it, decoupled from (x, y) and zero
- * on the cycle: a Moebius block (a plane turned by half a revolution per revolution of the
- * cycle, with the rates a1 = c1 + r^2 and a2 = -1/2 along its axes), whose multipliers are
- * -exp(2 pi a1) and -exp(2 pi a2), so PD on c1 = -rho; and a rotating block with the rate
- * c2 + r^2 and angular velocity 3/10, multipliers exp(2 pi (c2 + rho)) exp(+-0.6 pi i), so TR
- * on c2 = -rho with theta = 0.6 pi. On the LP locus the Moebius multiplier reaches -1 at
+ * Loci of autonomous (and forced) cycles against closed forms, with the system of
+ * tests/data/bautin/bautin.c: the Bautin normal form r' = r (b1 + b2 r^2 - r^4), phi' = 1 in
+ * Cartesian coordinates, cycles r^2 = rho = (b2 +- sqrt(b2^2 + 4 b1)) / 2 of period 2 pi, fold
+ * of cycles on b1 = -b2^2 / 4, carrying a Moebius block (PD on c1 = -rho) and a rotating block
+ * (TR on c2 = -rho with theta = 2 pi om). On the LP locus the Moebius multiplier reaches -1 at
  * b2 = -2 c1 (fold-flip) and the rotating pair the unit circle at b2 = -2 c2
- * (fold-Neimark-Sacker). */
+ * (fold-Neimark-Sacker); on the PD locus the pair reaches it at rho = -c2
+ * (flip-Neimark-Sacker); the TR locus in om ends at om = 0 (1:1) and om = 1/2 (1:2). */
 #include "test_util.h"
 
 #include "systems.h"
@@ -324,20 +320,12 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
 #include "data/bautin/bautin.c"
 
 /* k = 0: autonomous; k > 0: forced with the period 2 pi, the phase locked to t (the orbits
- * are the same circles, with the multiplier exp(-2 pi k) for the phase instead of 1) */
+ * are the same circles, with the multiplier exp(-2 pi k) for the phase instead of 1); the
+ * rotating block's angular velocity 0.3 */
 static rc_system *sys_bautin_k(double b1, double b2, double c1, double c2, double k)
 {
-    rc_system *s = rc_system_create(6, 5);
-    rc_system_set_rhs(s, bautin_rhs, RC_DERIV_DFDU);
-    rc_system_set_par(s, 0, "b1", b1);
-    rc_system_set_par(s, 1, "b2", b2);
-    rc_system_set_par(s, 2, "c1", c1);
-    rc_system_set_par(s, 3, "c2", c2);
-    rc_system_set_par(s, 4, "k", k);
-    rc_system_set_start(s, bautin_start);
-    if (k > 0)
-        rc_system_set_forcing_period(s, bautin_period);
-    return s;
+    const double p[6] = {b1, b2, c1, c2, k, 0.3};
+    return bautin_create(p);
 }
 static rc_system *sys_bautin(double b1, double b2, double c1, double c2)
 {
@@ -369,6 +357,31 @@ static int run_named(const rc_system *sys, const rec_point *from, const char *co
         print_message("%s\n", rc_errmsg(c));
     rc_cont_free(c);
     return st;
+}
+
+/* Runs the locus of `from` in p2 with p1 free (DS = +-0.02 by dir) into h and returns its
+ * last point, checked to be a labelled end (EP; located or not when any_ep), not MX, whose
+ * name contains `name`. */
+static rec_point *locus_end(const rc_system *s, const rec_point *from, const char *p2,
+                            const char *p1, int dir, const char *name, int any_ep,
+                            named_recorder *h)
+{
+    char kp[64], kf[64];
+    snprintf(kp, sizeof kp, "parameter=%s", p2);
+    snprintf(kf, sizeof kf, "free=%s", p1);
+    const char *const kl[] = {kp,           kf,        dir ? "DS=0.02" : "DS=-0.02",
+                              "DSMAX=0.05", "NTST=30", "EPSS=1e-9",
+                              "NMX=200",    NULL};
+    assert_int_equal(run_named(s, from, kl, h), RC_DONE);
+    rec_point *end = &h->r.p[h->r.n - 1];
+    if (any_ep)
+        assert_true(end->type % RC_PT_UNLOCATED == RC_PT_EP);
+    else
+        assert_int_equal(end->type, RC_PT_EP);
+    assert_true(end->label > 0);
+    assert_int_equal(rec_count(&h->r, RC_PT_MX), 0);
+    assert_non_null(strstr(h->last, name));
+    return end;
 }
 
 static const char *const kBautinCycles[] = {"problem=autonomous",
@@ -421,7 +434,7 @@ static void test_bautin_lp_locus(void **state)
             wT = fmax(wT, fabs(q->period - 2 * M_PI));
             if (q->sol) {
                 assert_int_equal(q->sol->n, 12);
-                assert_int_equal(q->sol->npar, 6);
+                assert_int_equal(q->sol->npar, 7);
                 const double *u = q->sol->u;
                 wr = fmax(wr, fabs(u[0] * u[0] + u[1] * u[1] - q->par[1] / 2));
             }
@@ -451,7 +464,7 @@ static void test_bautin_lp_locus(void **state)
         rec_free(&g);
         rc_system_free(s2);
     }
-    /* a point of the locus (12 states, beta its sixth parameter) continues the locus */
+    /* a point of the locus (12 states, beta its seventh parameter) continues the locus */
     const char *const kr[] = {"parameter=b2", "free=b1", "NMX=5", "DS=0.02", NULL};
     recorder h = {0};
     assert_int_equal(run_restart(s, &uz[1], kr, &h, NULL, 0), RC_DONE);
@@ -477,19 +490,11 @@ static void lp_locus_ends(int forced)
     const double ends[2] = {0.9, 1.4};
     const char *names[2] = {"fold-flip", "fold-Neimark-Sacker"};
     for (int dir = 0; dir < 2; dir++) {
-        const char *const kl[] = {"parameter=b2", "free=b1", dir ? "DS=0.02" : "DS=-0.02",
-                                  "DSMAX=0.05",   "NTST=30", "EPSS=1e-9",
-                                  "NMX=200",      NULL};
         named_recorder f = {0};
-        assert_int_equal(run_named(s, lp, kl, &f), RC_DONE);
-        rec_point *end = &f.r.p[f.r.n - 1];
+        rec_point *end = locus_end(s, lp, "b2", "b1", dir, names[dir], 0, &f);
         print_message("%s LP locus end: b2 = %.10f (exact %.1f), b1 = %.10f: %s\n",
                       forced ? "forced" : "autonomous", end->par[1], ends[dir], end->par[0],
                       f.last);
-        assert_int_equal(end->type, RC_PT_EP);
-        assert_true(end->label > 0);
-        assert_int_equal(rec_count(&f.r, RC_PT_MX), 0);
-        assert_non_null(strstr(f.last, names[dir]));
         assert_true(fabs(end->par[1] - ends[dir]) < 1e-6);
         assert_true(fabs(end->par[0] + ends[dir] * ends[dir] / 4) < 1e-6);
         rec_free(&f.r);
@@ -511,6 +516,25 @@ static void test_bautin_forced_lp_locus_ends(void **state)
     lp_locus_ends(1);
 }
 
+/* The first point of `type` of the one-parameter continuation of the outer cycle in par (c1
+ * or c2, started 0.1 above the PD or TR at -rho+: 30 steps of at most 0.02 pass it) into r. */
+static rec_point *first_in(const rc_system *s, const char *par, int type, recorder *r)
+{
+    char kp[64];
+    snprintf(kp, sizeof kp, "parameter=%s", par);
+    const char *const kv[] = {"problem=autonomous",
+                              "period=6.283185307179586",
+                              kp,
+                              "DS=-0.01",
+                              "DSMAX=0.02",
+                              "NTST=30",
+                              "NCOL=4",
+                              "EPSS=1e-9",
+                              "NMX=30",
+                              NULL};
+    return first_of(s, kv, type, r);
+}
+
 /* The PD locus of autonomous cycles in (b1, c1) from the PD of the c1-branch at b1 = 0.1,
  * b2 = 1: c1 = -rho+(b1) at every point (1e-8), against one-parameter continuations in c1 at
  * b1 = 0.3 and -0.1 (1e-6); the PD locus ends at the fold of cycles b1 = -1/4, the fold-flip
@@ -520,18 +544,8 @@ static void test_bautin_pd_locus(void **state)
     (void)state;
     /* the c1-branches start 0.1 above the PD and stop 0.2 below it */
     rc_system *s = sys_bautin(0.1, 1.0, 0.1 - bautin_rho(0.1, 1.0, 1), -2.0);
-    const char *const k1[] = {"problem=autonomous",
-                              "period=6.283185307179586",
-                              "parameter=c1",
-                              "DS=-0.01",
-                              "DSMAX=0.02",
-                              "NTST=30",
-                              "NCOL=4",
-                              "EPSS=1e-9",
-                              "NMX=30",
-                              NULL};
     recorder r = {0};
-    rec_point *pd = first_of(s, k1, RC_PT_PD, &r);
+    rec_point *pd = first_in(s, "c1", RC_PT_PD, &r);
     assert_true(fabs(pd->par[2] + bautin_rho(0.1, 1.0, 1)) < 1e-7);
     double worst = 0;
     for (int dir = 0; dir < 2; dir++) {
@@ -556,7 +570,7 @@ static void test_bautin_pd_locus(void **state)
         assert_non_null(uz);
         rc_system *s2 = sys_bautin(uz->par[0], 1.0, 0.1 - bautin_rho(uz->par[0], 1.0, 1), -2.0);
         recorder g = {0};
-        rec_point *p1 = first_of(s2, k1, RC_PT_PD, &g);
+        rec_point *p1 = first_in(s2, "c1", RC_PT_PD, &g);
         print_message("b1 = %.3f: PD locus c1 = %.12f, one-parameter PD %.12f, -rho = %.12f\n",
                       uz->par[0], uz->par[2], p1->par[2], -bautin_rho(uz->par[0], 1.0, 1));
         assert_true(fabs(uz->par[2] - p1->par[2]) < 1e-6);
@@ -585,18 +599,8 @@ static void test_bautin_tr_locus(void **state)
 {
     (void)state;
     rc_system *s = sys_bautin(0.1, 1.0, -2.0, -1.0);
-    const char *const k1[] = {"problem=autonomous",
-                              "period=6.283185307179586",
-                              "parameter=c2",
-                              "DS=-0.01",
-                              "DSMAX=0.02",
-                              "NTST=30",
-                              "NCOL=4",
-                              "EPSS=1e-9",
-                              "STOP=-1.3",
-                              NULL};
     recorder r = {0};
-    rec_point *tr = first_of(s, k1, RC_PT_TR, &r);
+    rec_point *tr = first_in(s, "c2", RC_PT_TR, &r);
     assert_true(fabs(tr->par[3] + bautin_rho(0.1, 1.0, 1)) < 1e-7);
     const char *const kl[] = {"parameter=b1", "free=c2", "DS=0.02",  "DSMAX=0.05", "NTST=30",
                               "EPSS=1e-9",    "UZR=0.3", "STOP=0.4", NULL};
@@ -606,13 +610,57 @@ static void test_bautin_tr_locus(void **state)
     double worst = 0, wn = 0;
     for (int i = 0; i < f.n; i++) {
         worst = fmax(worst, fabs(f.p[i].par[3] + bautin_rho(f.p[i].par[0], 1.0, 1)));
-        wn = fmax(wn, fabs(f.p[i].par[5] - 0.3));
+        wn = fmax(wn, fabs(f.p[i].par[6] - 0.3));
     }
     print_message("Bautin TR locus: %d points, max |c2 + rho+| = %.2g, max |nu - 0.3| = %.2g\n",
                   f.n, worst, wn);
     assert_true(worst < 1e-8 && wn < 1e-8);
     assert_int_equal(rec_count(&f, RC_PT_UZ), 1);
+    /* against the TR of a continuation in c2 at the user value's b1 */
+    rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+    rc_system *s2 = sys_bautin(uz->par[0], 1.0, -2.0, 0.1 - bautin_rho(uz->par[0], 1.0, 1));
+    recorder g = {0};
+    rec_point *t1 = first_in(s2, "c2", RC_PT_TR, &g);
+    print_message("b1 = %.3f: TR locus c2 = %.12f, one-parameter TR %.12f\n", uz->par[0],
+                  uz->par[3], t1->par[3]);
+    assert_true(fabs(uz->par[3] - t1->par[3]) < 1e-6);
+    rec_free(&g);
+    rc_system_free(s2);
+    /* in the rotating block's angular velocity om (theta = 2 pi om, the rate nu = om) the
+     * locus ends at the 1:1 resonance om = 0 and the 1:2 resonance om = 1/2, named */
+    const char *names[2] = {"1:1 resonance", "1:2 resonance"};
+    for (int dir = 0; dir < 2; dir++) {
+        named_recorder h = {0};
+        rec_point *end = locus_end(s, tr, "om", "c2", dir, names[dir], 1, &h);
+        print_message("TR locus in om: ends at om = %.10f, nu = %.10f: %s\n", end->par[5],
+                      end->par[6], h.last);
+        assert_true(fabs(end->par[5] - 0.5 * dir) < 1e-6);
+        rec_free(&h.r);
+    }
     rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* The PD locus in (b1, c1) at c2 = -1.2 ends where the rotating pair reaches the unit circle,
+ * rho+ = 1.2 (b1 = 0.24): the flip-Neimark-Sacker point. */
+static void test_bautin_pd_locus_flip_ns(void **state)
+{
+    (void)state;
+    rc_system *s = sys_bautin(0.1, 1.0, 0.1 - bautin_rho(0.1, 1.0, 1), -1.2);
+    recorder r = {0};
+    rec_point *pd = first_in(s, "c1", RC_PT_PD, &r);
+    const char *const kl[] = {"parameter=b1", "free=c1",   "DS=0.02",  "DSMAX=0.05",
+                              "NTST=30",      "EPSS=1e-9", "STOP=0.4", NULL};
+    named_recorder f = {0};
+    assert_int_equal(run_named(s, pd, kl, &f), RC_DONE);
+    rec_point *end = &f.r.p[f.r.n - 1];
+    print_message("PD locus end: b1 = %.10f (exact 0.24), c1 = %.10f: %s\n", end->par[0],
+                  end->par[2], f.last);
+    assert_int_equal(end->type, RC_PT_EP);
+    assert_non_null(strstr(f.last, "flip-Neimark-Sacker"));
+    assert_true(fabs(end->par[0] - 0.24) < 1e-6 && fabs(end->par[2] + 1.2) < 1e-6);
+    rec_free(&f.r);
     rec_free(&r);
     rc_system_free(s);
 }
@@ -667,6 +715,7 @@ int main(void)
         cmocka_unit_test(test_bautin_forced_lp_locus_ends),
         cmocka_unit_test(test_bautin_pd_locus),
         cmocka_unit_test(test_bautin_tr_locus),
+        cmocka_unit_test(test_bautin_pd_locus_flip_ns),
         cmocka_unit_test(test_cycle_locus_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

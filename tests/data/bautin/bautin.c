@@ -6,8 +6,9 @@
  *   a Moebius block (p1, p2): a plane turned by half a revolution per revolution of the
  *     cycle, with the rates a1 = c1 + r^2 and a2 = -1/2 along its axes: the multipliers
  *     -exp(2 pi a1) and -exp(2 pi a2), so a period doubling on c1 = -rho;
- *   a rotating block (q1, q2) with the rate c2 + r^2 and the angular velocity 3/10: the
- *     multipliers exp(2 pi (c2 + rho)) exp(+-0.6 pi i), a torus bifurcation on c2 = -rho.
+ *   a rotating block (q1, q2) with the rate c2 + r^2 and the angular velocity om: the
+ *     multipliers exp(2 pi (c2 + rho)) exp(+-2 pi om i), a torus bifurcation on c2 = -rho
+ *     with theta = 2 pi om (om = 3/10 by default).
  * On the fold of cycles the Moebius multiplier is -1 at b2 = -2 c1 (fold-flip) and the
  * rotating pair on the unit circle at b2 = -2 c2 (fold-Neimark-Sacker). With k > 0 (and a
  * forcing period 2 pi) the phase is locked to t by -k sin(phi - t): the same circles as forced
@@ -25,12 +26,12 @@ static int bautin_rhs(double t, const double *u, const double *p, double *f, dou
     (void)Jp;
     (void)ctx;
     const int n = 6;
-    const double om = 0.3, a2 = -0.5;
+    const double a2 = -0.5;
     double x = u[0], y = u[1], p1 = u[2], p2 = u[3], q1 = u[4], q2 = u[5];
     double b1 = p[0], b2 = p[1], c1 = p[2], c2 = p[3];
     double r2 = x * x + y * y, r = sqrt(r2), g = b1 + b2 * r2 - r2 * r2;
     double cx = x / r, sy = y / r, a1 = c1 + r2, m = (a1 + a2) / 2, d = (a1 - a2) / 2;
-    double s = c2 + r2, k = p[4];
+    double s = c2 + r2, k = p[4], om = p[5];
     /* forced variant: the phase phi locked to t by -k sin(phi - t) */
     double ct = cos(t), st = sin(t), ls = (y * ct - x * st) / r;
     f[0] = x * g - y + k * ls * y;
@@ -91,22 +92,29 @@ static int bautin_period(const double *p, double *T, void *ctx)
     *T = 2 * M_PI;
     return 0;
 }
-rc_system *ridecont_system(void)
+/* The system with the parameters b1, b2, c1, c2, k, om = p[0..5] (forced when k > 0); NULL
+ * when out of memory. */
+static rc_system *bautin_create(const double *p)
 {
     static const char *const state[] = {"x", "y", "p1", "p2", "q1", "q2"};
-    static const char *const par[] = {"b1", "b2", "c1", "c2", "k"};
-    static const double p0[] = {0.1, 1.0, -0.45, -0.7, 0.0};
-    rc_system *s = rc_system_create(6, 5);
+    static const char *const par[] = {"b1", "b2", "c1", "c2", "k", "om"};
+    rc_system *s = rc_system_create(6, 6);
     if (!s)
         return NULL;
     rc_system_set_name(s, "Bautin normal form with a Moebius and a rotating block");
     rc_system_set_rhs(s, bautin_rhs, RC_DERIV_DFDU);
-    for (int i = 0; i < 5; i++)
-        rc_system_set_par(s, i, par[i], p0[i]);
+    for (int i = 0; i < 6; i++)
+        rc_system_set_par(s, i, par[i], p[i]);
     for (int i = 0; i < 6; i++)
         rc_system_set_state_name(s, i, state[i]);
     rc_system_set_start(s, bautin_start);
-    if (p0[4] > 0) /* a forced variant (the unit test builds its own with k > 0) */
+    if (p[4] > 0)
         rc_system_set_forcing_period(s, bautin_period);
     return s;
+}
+
+rc_system *ridecont_system(void)
+{
+    static const double p0[] = {0.1, 1.0, -0.45, -0.7, 0.0, 0.3};
+    return bautin_create(p0);
 }
