@@ -492,8 +492,11 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
 {
     int n = c->n, aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int skip = aut ? rc_floquet_trivial_index(n, L->mr, L->mi) : -1;
-    if (c->nlt > 0 && k >= TF_NFIXED + c->o.nuzr + c->o.nstop)
-        return rc_locus_end_confirm(c, k - (TF_NFIXED + c->o.nuzr + c->o.nstop), L, note, len);
+    int kend = TF_NFIXED + c->o.nuzr + c->o.nstop; /* a locus's own ends follow the STOPs */
+    if (c->eql && k >= kend)
+        return rc_eqlocus_confirm(c, k - kend, L, note, len);
+    if (c->nlt > 0 && k >= kend)
+        return rc_locus_end_confirm(c, k - kend, L, note, len);
     if (k == TF_LP && c->nlt > 0 && rc_locus_at_end(c, L)) {
         snprintf(note, len, "the turning point at the end of the locus is not an LP");
         return 0;
@@ -502,9 +505,6 @@ static int confirm(rc_cont *c, int k, const rc_state *L, char *note, size_t len)
         snprintf(note, len, "the turning point of the LP locus is its cusp (CP), not an LP");
         return 0;
     }
-    int kend = TF_NFIXED + c->o.nuzr + c->o.nstop;
-    if (c->eql && k >= kend)
-        return rc_eqlocus_confirm(c, k - kend, L, note, len);
     if (k == TF_LP) {
         double ref = fmax(fabs(c->cur.tf[k]), fabs(c->nxt.tf[k]));
         double d;
