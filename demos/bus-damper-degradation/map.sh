@@ -43,11 +43,167 @@ grid_boundaries() { # NAME INI Y FIRST:STEP:LAST NAME=VALUE...: a family of freq
     awk '{ printf "%s%s", (NR > 1 ? " " : ""), $2 } END { print "" }' "$gb_dir/members" > "$gb_dir/levels"
 }
 
-boundaries() { # NAME INI Y FIRST:STEP:LAST NAME=VALUE...: OUT/map-NAME/map.txt and levels.
-    # The boundary source of every map. Today: one-parameter continuations in the frequency at
-    # a grid of Y (grid_boundaries). A two-parameter locus of the LP, PD and TR points would
-    # replace it by writing the same records (P y TY f; I y KIND lo hi) at the same levels.
-    grid_boundaries "$@"
+locus_covered() { # DIR TY Y F: true when a locus of type TY in DIR/loci.txt has a point (its UZ at
+    #             the grid level, or its start) at Y within 1e-3 Hz of F
+    [ -s "$1/loci.txt" ] || return 1
+    for lc_b in $(awk -v t="$2" '$2 == t { print $1 }' "$1/loci.txt"); do
+        for lc_f in "$1/loci/b.$lc_b-up" "$1/loci/b.$lc_b-down"; do
+            [ -f "$lc_f" ] || continue
+            awk -v y="$3" -v f="$4" -v fc="$(col "$lc_f" freq)" '/^#/ || !NF { next }
+                ($3 == "UZ" || $3 == "EP") && $5 - y < 1e-9 && y - $5 < 1e-9 && $fc - f < 1e-3 && f - $fc < 1e-3 { hit = 1; exit }
+                END { exit !hit }' "$lc_f" && return 0
+        done
+    done
+    return 1
+}
+
+locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the seed grid (every other
+    #                level of FIRST:STEP:LAST, grid_boundaries) and from its special points the
+    #                two-parameter loci (freq free) of the LP, TR and PD points into
+    #                OUT/map-NAME/loci/, listed in loci.txt ("ID TY y f member label status-up
+    #                status-down"). The levels are visited in the order of degradation (down: Y
+    #                falling); a point that lies on a locus already followed (its UZ point at that
+    #                level within 1e-3 Hz) seeds none, every other one a locus in both directions
+    #                from Y = FIRST to LAST (STOP), with UZ points at every grid level (the cross-
+    #                check against the sweeps). At most MAP_LOCI (default 20) loci per map; the points
+    #                left are listed as not-followed.
+    lb_name=$1 lb_ini=$2 lb_y=$3 lb_grid=$4 lb_dir=$5
+    shift 5
+    lb_first=${lb_grid%%:*} lb_last=${lb_grid##*:} lb_step=${lb_grid#*:}
+    lb_step=${lb_step%:*}
+    lb_seed=$(awk -v a="$lb_first" -v s="$lb_step" -v b="$lb_last" 'BEGIN { printf "%s:%.10g:%s", a, 2 * s, b }')
+    grid_boundaries "$lb_name" "$lb_ini" "$lb_y" "$lb_seed" "$@" || return 1
+    lb_out=$OUT/map-$lb_name
+    rm -rf "$lb_out/loci"
+    mkdir -p "$lb_out/loci"
+    : > "$lb_out/loci.txt"
+    # UZ points at every level of the full grid (those of the seed grid: the cross-check)
+    lb_uzr=$(awk -v a="$lb_first" -v s="$lb_step" -v b="$lb_last" 'BEGIN {
+        for (i = 0; a + i * s <= b + s / 1e6; i++) printf "%s%.10g", (i ? "," : ""), a + i * s }')
+    # the start step and the largest step (arclength: mostly the frequency and the orbit's
+    # change, also in the amp map, where steps of 1/90 and 1/45 of its range took 513 points
+    # from 30 to 26 mm and ended at MX)
+    lb_ds=0.005 lb_dsmax=0.02
+    [ "$lb_dir" = down ] && lb_order="sort -k2,2gr" || lb_order="sort -k2,2g"
+    n=0
+    $lb_order "$lb_out/members" > "$lb_out/members.order"
+    while read -r m yv; do
+        # (of a cluster of points of one type within 2e-3 Hz, turns of the branch not resolved
+        # by its mesh, the first only)
+        awk '/^#/ || !NF { next } $3 == "LP" || $3 == "TR" || $3 == "PD" {
+                for (i = 1; i <= n; i++) if (t[i] == $3 && $5 - f[i] < 2e-3 && f[i] - $5 < 2e-3) next
+                n++; t[n] = $3; f[n] = $5; print $3, $4, $5 }' "$lb_out/family/$m/b.run" > "$lb_out/seeds"
+        while read -r ty lab f; do
+            locus_covered "$lb_out" "$ty" "$yv" "$f" && continue
+            if [ "$n" -ge "${MAP_LOCI:-20}" ]; then
+                echo "- $ty $yv $f $m $lab not-followed -" >> "$lb_out/loci.txt"
+                continue
+            fi
+            n=$((n + 1))
+            # the two directions at once (two processes)
+            for d in up down; do
+                [ $d = up ] && ds=$lb_ds || ds=-$lb_ds
+                rm -f "$lb_out/loci/b.L$n-$d"
+                # a seed at an end of the range is followed into it only
+                awk -v y="$yv" -v e="$([ $d = up ] && echo "$lb_last" || echo "$lb_first")" \
+                    'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
+                # shellcheck disable=SC2046
+                "$RC" run "$lb_ini" --out "$lb_out/loci" --name "L$n-$d" --force --quiet $(map_sets "$@") \
+                    --from "$lb_out/family/$m/s.run" --restart "$lab" --set parameter="$lb_y" \
+                    --set free=freq --set DS="$ds" --set DSMAX="$lb_dsmax" --set NMX=400 \
+                    --set STOP="$lb_first,$lb_last" --set UZR="$lb_uzr" \
+                    > "$lb_out/loci/L$n-$d.log" 2>&1 &
+            done
+            wait
+            st=""
+            for d in up down; do
+                if [ -f "$lb_out/loci/b.L$n-$d" ]; then
+                    st="$st $(awk '/^#/ || !NF { next } { t = $3 } END { print (t == "" ? "none" : t) }' "$lb_out/loci/b.L$n-$d")"
+                elif [ -f "$lb_out/loci/L$n-$d.log" ]; then st="$st failed"; else st="$st -"; fi
+            done
+            echo "L$n $ty $yv $f $m $lab$st" >> "$lb_out/loci.txt"
+        done < "$lb_out/seeds"
+    done < "$lb_out/members.order"
+    locus_regions "$lb_name"
+    locus_checks "$lb_name"
+}
+
+locus_regions() { # NAME: from OUT/map-NAME/loci.txt the map's lines and regions, per kind (LP:
+    #             jump, TR: torus, PD: pd): line-KIND.dat the loci in (freq, Y), one block per
+    #             direction; poly-KIND.dat each locus as one closed polygon (its down part
+    #             reversed, then its up part: closed by the straight line between its two ends)
+    lr=$OUT/map-$1
+    : > "$lr/locus-mx.dat"
+    for kind in jump torus pd; do
+        case $kind in jump) ty=LP ;; torus) ty=TR ;; pd) ty=PD ;; esac
+        : > "$lr/line-$kind.dat"
+        : > "$lr/poly-$kind.dat"
+        for id in $(awk -v t=$ty '$2 == t && $1 != "-" { print $1 }' "$lr/loci.txt"); do
+            for d in down up; do
+                b=$lr/loci/b.$id-$d
+                [ -f "$b" ] || continue
+                awk -v fc="$(col "$b" freq)" '/^#/ || !NF { next } { print $fc, $5 }' "$b" > "$lr/loci/$id-$d.fy"
+                awk -v fc="$(col "$b" freq)" '/^#/ || !NF { next } $3 == "MX" { print $fc, $5 }' "$b" >> "$lr/locus-mx.dat"
+                cat "$lr/loci/$id-$d.fy" >> "$lr/line-$kind.dat"
+                echo >> "$lr/line-$kind.dat"
+            done
+            { [ -f "$lr/loci/$id-down.fy" ] && tac "$lr/loci/$id-down.fy"
+              [ -f "$lr/loci/$id-up.fy" ] && cat "$lr/loci/$id-up.fy"; echo; } >> "$lr/poly-$kind.dat"
+        done
+    done
+}
+
+locus_rows() { # NAME TYPES: the rows of the loci of OUT/map-NAME/loci.txt whose TY is one of TYPES
+    #        (blank-separated), as "LOCUS-TY Y f TY ID-DIRECTION"
+    lw=$OUT/map-$1
+    for id in $(awk '$1 != "-" { print $1 }' "$lw/loci.txt"); do
+        ty=$(awk -v i="$id" '$1 == i { print $2 }' "$lw/loci.txt")
+        for d in up down; do
+            b=$lw/loci/b.$id-$d
+            [ -f "$b" ] || continue
+            awk -v fc="$(col "$b" freq)" -v t="$ty" -v i="$id-$d" -v types=" $2 " '/^#/ || !NF { next }
+                index(types, " " $3 " ") { print t, $5, $fc, $3, i }' "$b"
+        done
+    done
+}
+
+locus_checks() { # NAME: OUT/map-NAME/checks.txt, the loci against the sweeps of the seed grid: per
+    #            special point of a sweep (LP, TR, PD) the distance in frequency to the nearest
+    #            point of a locus of its type at that level ("-" when no locus passes there),
+    #            per UZ point of a locus the distance to the nearest sweep point of its type
+    lc=$OUT/map-$1
+    locus_rows "$1" "UZ EP" | awk '{ print $1, $2, $3, $5 }' > "$lc/loci.pts"
+    awk '$1 == "P" { print $3, $2, $4 }' "$lc/map.txt" > "$lc/sweep.pts"
+    awk 'function near(t, y, f, A, n,    i, d, m) { m = -1
+             for (i = 1; i <= n; i++) if (A[i, 1] == t && A[i, 2] - y < 1e-9 && y - A[i, 2] < 1e-9) {
+                 d = A[i, 3] - f; if (d < 0) d = -d; if (m < 0 || d < m) m = d }
+             return m }
+         FNR == 1 { file++ }
+         file == 1 { nl++; L[nl, 1] = $1; L[nl, 2] = $2; L[nl, 3] = $3; Li[nl] = $4; next }
+         { ns++; S[ns, 1] = $1; S[ns, 2] = $2; S[ns, 3] = $3 }
+         END { print "# sweep|locus TY y f[Hz] distance[Hz] (to the nearest point of the other of its type at y; - none)"
+               for (i = 1; i <= ns; i++) { d = near(S[i, 1], S[i, 2], S[i, 3], L, nl)
+                   printf "sweep %s %s %.10g %s\n", S[i, 1], S[i, 2], S[i, 3], (d < 0 ? "-" : sprintf("%.3g", d)) }
+               for (i = 1; i <= nl; i++) { d = near(L[i, 1], L[i, 2], L[i, 3], S, ns)
+                   printf "locus %s %s %.10g %s %s\n", L[i, 1], L[i, 2], L[i, 3], (d < 0 ? "-" : sprintf("%.3g", d)), Li[i] } }' \
+        "$lc/loci.pts" "$lc/sweep.pts" > "$lc/checks.txt"
+}
+
+boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: OUT/map-NAME/map.txt, levels
+    # and source. The boundary source of every map, MAP_SOURCE: loci (the default) follows the
+    # LP, TR and PD points of a coarse seed grid as two-parameter loci (locus_boundaries);
+    # grid (the cross-check) takes one-parameter continuations in the frequency at every
+    # level of FIRST:STEP:LAST and joins their boundary points by straight lines
+    # (grid_boundaries). down|up: the direction of degradation (Y falling or rising).
+    bd_n=$1
+    case ${MAP_SOURCE:-loci} in
+    loci) locus_boundaries "$@" ;;
+    grid) bd_1=$1 bd_2=$2 bd_3=$3 bd_4=$4
+        shift 5
+        grid_boundaries "$bd_1" "$bd_2" "$bd_3" "$bd_4" "$@" ;;
+    *) echo "run.sh: MAP_SOURCE must be loci or grid, not '$MAP_SOURCE'" >&2; exit 2 ;;
+    esac || return 1
+    echo "${MAP_SOURCE:-loci}" > "$OUT/map-$bd_n/source"
 }
 
 presence() { # NAME INI Y YVALUE KIND FLO FHI NAME=VALUE...: a frequency sweep over [FLO, FHI]
@@ -70,7 +226,27 @@ presence() { # NAME INI Y YVALUE KIND FLO FHI NAME=VALUE...: a frequency sweep o
         "$pr_dir/b.$pr_kind-$pr_v"
 }
 
+locus_firsts() { # NAME down|up: OUT/map-NAME/tips.txt from the loci: for each kind (LP: jump, TR:
+    #          torus, PD: pd) and band (f* below or above 4 Hz) the turning point of a locus in Y
+    #          (its LP row, located by the continuation) with the largest Y (down) or the
+    #          smallest (up), with the grid levels either side of it. A locus that reaches the
+    #          grid's first level (STOP) is there already: it gives no line.
+    lf=$OUT/map-$1
+    locus_rows "$1" "LP EP" | awk -v dir="$2" -v levels="$(cat "$lf/levels")" '
+        BEGIN { n = split(levels, L, " "); top = (dir == "down" ? L[n] : L[1]) }
+        { k = ($1 == "LP" ? "jump" : $1 == "TR" ? "torus" : "pd") " " ($3 < 4 ? "body" : "hop") }
+        $4 == "EP" { if ($2 - top < 1e-9 && top - $2 < 1e-9) there[k] = 1; next }
+        !(k in y) || (dir == "down" ? $2 > y[k] : $2 < y[k]) { y[k] = $2; f[k] = $3 }
+        END { for (k in y) { if (k in there) continue
+                  lo = L[1]; hi = L[n]
+                  for (i = 1; i <= n; i++) { if (L[i] <= y[k] && L[i] > lo) lo = L[i]; if (L[i] >= y[k] && L[i] < hi) hi = L[i] }
+                  split(k, kb, " ")
+                  printf "%s %s %s %s %.6g %.6g\n", kb[1], kb[2], (dir == "down" ? lo : hi), (dir == "down" ? hi : lo), y[k], f[k] } }' |
+        sort > "$lf/tips.txt"
+}
+
 first_appearance() { # NAME INI Y down|up TOL NAME=VALUE...: OUT/map-NAME/tips.txt
+    # From the loci (source loci: locus_firsts) or, for the grid source, by bisection:
     # For each kind (jump, torus, pd) and band (f below or above 4 Hz: body modes, wheel hop):
     # the grid level nearest to where the kind first appears as Y falls (down: the damper
     # degrading) or rises (up: the amplitude growing), and the grid level just before it
@@ -83,6 +259,7 @@ first_appearance() { # NAME INI Y down|up TOL NAME=VALUE...: OUT/map-NAME/tips.t
     fa_name=$1 fa_ini=$2 fa_y=$3 fa_dir=$4 fa_tol=$5
     shift 5
     fa_out=$OUT/map-$fa_name
+    if [ "$(cat "$fa_out/source")" = loci ]; then locus_firsts "$fa_name" "$fa_dir"; return; fi
     : > "$fa_out/tips.txt"
     levels=$(cat "$fa_out/levels")
     [ "$fa_dir" = down ] && order=$(echo "$levels" | tr ' ' '\n' | sort -gr) ||
@@ -130,12 +307,22 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
     shift 3
     mp=$OUT/map-$mp_name
     levels=$(cat "$mp/levels")
-    for kind in jump torus pd; do
+    src=$(cat "$mp/source")
+    [ "$src" = grid ] && rm -f "$mp/locus-mx.dat"
+    # the grid source: the regions from the grid's intervals (the loci's are written by locus_regions)
+    [ "$src" = grid ] && for kind in jump torus pd; do
         for what in poly line; do
             awk -v kind=$kind -v what=$what -v levels="$levels" -v tips="$mp/tips.txt" \
                 -f "$DEMO/map-regions.awk" "$mp/map.txt" > "$mp/$what-$kind.dat"
         done
     done
+    if [ "$src" = grid ]; then
+        lt_jump="between the fold curves" lt_torus="inside the TR boundary" lt_pd="inside the PD boundary"
+        lt_mark="of a grid sweep" lt_tip="first appearance (bisection)"
+    else
+        lt_jump="inside the LP locus" lt_torus="inside the TR locus" lt_pd="inside the PD locus"
+        lt_mark="of a seed sweep" lt_tip="first appearance (turning point of the locus)"
+    fi
     for ty in LP TR PD; do awk -v t=$ty '$1 == "P" && $3 == t { print $4, $2 }' "$mp/map.txt" > "$mp/points-$ty.dat"; done
     awk '{ print $6, $5, $1, $2 }' "$mp/tips.txt" > "$mp/tips.dat"
     # the levels whose sweep ended at an MX point: a grey box above its end, half a grid step high
@@ -152,7 +339,8 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         echo >> "$mp/loci.dat"
     done
     # the panels: frequency groups of the points and intervals
-    panels=$(awk '$1 == "P" { print $4 } $1 == "I" { print $4; print $5 }' "$mp/map.txt" | sort -g |
+    panels=$( { awk '$1 == "P" { print $4 } $1 == "I" { print $4; print $5 }' "$mp/map.txt"
+        [ "$src" = loci ] && cat "$mp"/line-*.dat | awk 'NF { print $1 }'; } | sort -g |
         awk 'NR == 1 { lo = hi = $1; next } $1 - hi > 2 { out(); lo = $1 } { hi = $1 }
              function out(  p) { p = 0.06 * (hi - lo); if (p < 0.05) p = 0.05; printf "%.3f:%.3f ", lo - p, hi + p }
              END { if (NR) out() }')
@@ -185,6 +373,7 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
             f=$(nonempty points-LP.dat) && line="$line$sep'$f' with points pt 6 ps 0.8 lc rgb '#1f3f7f'" && sep=", "
             f=$(nonempty points-TR.dat) && line="$line$sep'$f' with points pt 8 ps 0.9 lc rgb torus" && sep=", "
             f=$(nonempty points-PD.dat) && line="$line$sep'$f' with points pt 4 ps 0.8 lc rgb pd" && sep=", "
+            f=$(nonempty locus-mx.dat) && line="$line$sep'$f' with points pt 2 ps 1.2 lw 1.5 lc rgb 'black'" && sep=", "
             f=$(nonempty tips.dat) && line="$line$sep'$f' using 1:2 with points pt 3 ps 2.5 lw 2 lc rgb 'black'" &&
                 line="$line, '$f' using 1:2:(sprintf('%s %.3g', strcol(3), \$2)) with labels offset 0,1.3 font ',10'"
             [ "$line" = plot ] && line="plot 1e9 notitle"
@@ -195,11 +384,11 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         echo "set origin 0,0; set size 1,0.15; unset border; unset tics; unset xlabel; unset ylabel; unset grid"
         echo "set lmargin 0; set rmargin 0; set tmargin 0; set bmargin 0"
         echo "set xrange [0:1]; set yrange [0:1]; set key center center horizontal maxrows 3 width 2 samplen 3 reverse Left"
-        echo "plot 2 notitle, keyentry with filledcurves fs transparent solid 0.30 lc rgb jump title 'several periodic responses (between the fold curves): a sweep jumps at the edges',\\"
-        echo "  keyentry with filledcurves fs transparent pattern 4 lc rgb torus title 'unstable to quasi-periodic motion (inside the TR boundary)',\\"
-        echo "  keyentry with filledcurves fs transparent pattern 5 lc rgb pd title 'unstable to period doubling (inside the PD boundary)',\\"
-        echo "  keyentry with points pt 6 lc rgb '#1f3f7f' title 'LP of a grid sweep', keyentry with points pt 8 lc rgb torus title 'TR of a grid sweep',\\"
-        echo "  keyentry with points pt 4 lc rgb pd title 'PD of a grid sweep', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title 'first appearance (bisection)'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")"
+        echo "plot 2 notitle, keyentry with filledcurves fs transparent solid 0.30 lc rgb jump title 'several periodic responses ($lt_jump): a sweep jumps at the edges',\\"
+        echo "  keyentry with filledcurves fs transparent pattern 4 lc rgb torus title 'unstable to quasi-periodic motion ($lt_torus)',\\"
+        echo "  keyentry with filledcurves fs transparent pattern 5 lc rgb pd title 'unstable to period doubling ($lt_pd)',\\"
+        echo "  keyentry with points pt 6 lc rgb '#1f3f7f' title 'LP $lt_mark', keyentry with points pt 8 lc rgb torus title 'TR $lt_mark',\\"
+        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")"
         echo "unset multiplot"
     } > "$mp/map.gp"
     (cd "$mp" && "${RIDECONT_GNUPLOT:-gnuplot}" map.gp) || { echo "run.sh: gnuplot failed on $mp/map.gp" >&2; return 1; }

@@ -166,21 +166,21 @@ done < cusps.txt
 QINI=$ROOT/constants/bus-quarter.ini
 if [ "$QUICK" = 1 ]; then QGRID=0.8:0.05:0.9; else QGRID=0.1:0.05:1; fi
 echo "run.sh: degradation map of the quarter car, eps = $QGRID"
-boundaries quarter "$QINI" eps $QGRID NTST=120 DSMAX=0.05
-first_appearance quarter "$QINI" eps down 0.002 NTST=120 DSMAX=0.05
+boundaries quarter "$QINI" eps $QGRID down NTST=120 IAD=0 DSMAX=0.05
+first_appearance quarter "$QINI" eps down 0.002 NTST=120 IAD=0 DSMAX=0.05
 map_plot quarter "damper state eps (1 = nominal)" \
     "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
 if [ "$QUICK" != 1 ]; then
     echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
-    boundaries full "$INI" eps 0.1:0.05:1 amp=$AMP DSMAX=0.05
-    first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05
+    boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP IAD=0 DSMAX=0.05
+    first_appearance full "$INI" eps down 0.002 amp=$AMP IAD=0 DSMAX=0.05
     # shellcheck disable=SC2046
     map_plot full "damper state eps (1 = nominal)" \
         "bus-full (constants/bus-full.ini), road 15 mm under the front-left wheel: periodic response against damper state" \
         $(ls cusp/b.* 2>/dev/null)
     echo "run.sh: bus-full at eps = 1 against the amplitude, 10-30 mm"
-    boundaries amp "$INI" amp 0.01:0.002:0.03 eps=1 DSMAX=0.05
-    first_appearance amp "$INI" amp up 0.0001 eps=1 DSMAX=0.05
+    boundaries amp "$INI" amp 0.01:0.002:0.03 up eps=1 IAD=0 DSMAX=0.05
+    first_appearance amp "$INI" amp up 0.0001 eps=1 IAD=0 DSMAX=0.05
     map_plot amp "road amplitude under the front-left wheel [m]" \
         "bus-full (constants/bus-full.ini), nominal dampers (eps = 1): periodic response against the road amplitude"
 fi
@@ -208,7 +208,17 @@ fi
              END { print "threshold.eps " m; print "threshold.f " f; print "threshold.f_sweep " fs }' cusps.txt
     fi
     awk '!/^#/ { k = "first." $1 "." $2 "." $3; print k ".y " $6; print k ".f " $7 }' firsts.txt
-    # the TR points of the quarter car at eps 0.85 (the test compares them with a direct run)
-    awk '$1 == "P" && $2 == 0.85 && $3 == "TR" { printf "map.quarter.eps0.85.TR%d.f %s\n", ++n, $4 }' map-quarter/map.txt
+    # the TR points of the quarter car at eps 0.85 (the test compares them with a direct run):
+    # the UZ points of its TR loci there (the grid source: the grid sweep's TR points)
+    if [ "$(cat map-quarter/source)" = loci ]; then
+        awk '$1 == "TR" && $2 == 0.85 { print $3 }' map-quarter/loci.pts
+    else awk '$1 == "P" && $2 == 0.85 && $3 == "TR" { print $4 }' map-quarter/map.txt; fi |
+        sort -g | awk '{ printf "map.quarter.eps0.85.TR%d.f %s\n", NR, $1 }'
+    # the largest distance between a point of a sweep of the seed grid and the nearest point
+    # of a locus of its type at that level, per map (checks.txt)
+    for mp in quarter full amp; do
+        [ -f "map-$mp/checks.txt" ] && awk -v m=$mp '$1 == "sweep" && $5 != "-" && $5 > d { d = $5 }
+            $1 == "sweep" && $5 == "-" { u++ } END { print "map." m ".sweep_to_locus " d + 0; print "map." m ".sweep_unfollowed " u + 0 }' "map-$mp/checks.txt"
+    done
 } > summary.txt
 echo "run.sh: files in $OUT (summary.txt, folds.txt, cusps.txt, firsts.txt, *.png, map-*/)"

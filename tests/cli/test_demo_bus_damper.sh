@@ -6,8 +6,9 @@
 # continuations in eps at fixed frequency: just inside the fold region (on the side of the cusp
 # frequency where the sweep's fold is) the response folds twice, the upper fold just below the
 # threshold; just outside it not at all. The quick run's degradation map of the quarter car: its
-# TR points are those of a direct continuation, and the stored first appearance of its torus
-# region is confirmed by two continuations either side of it.
+# TR locus passes through the TR points of a direct continuation at eps 0.85 and of the seed
+# sweeps (1e-6 Hz), and the stored first appearance of its torus region (the locus's turning
+# point) is confirmed by two continuations either side of it.
 . "$(dirname "$0")/lib.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 DEMO=demos/bus-damper-degradation
@@ -77,30 +78,37 @@ if [ "$(echo "$la" | grep -c '^[0-9.e+-]*$')" -eq 2 ] &&
     ok "two folds in eps at $inside Hz, the upper at $top (threshold $es)"
 else notok "two folds in eps at $inside Hz" "LP at: $(echo $la) (threshold $es)"; fi
 [ -z "$lb" ] && ok "no fold in eps at $outside Hz" || notok "no fold in eps at $outside Hz" "LP at: $(echo $lb)"
-# the degradation map of the quarter car (quick: eps = 0.8, 0.85, 0.9). Its boundary points are
-# those of one-parameter continuations: the TR points at eps 0.85 in the map against a direct
-# continuation in the frequency at eps 0.85 (to 1e-6 Hz)
+# the degradation map of the quarter car (quick: eps from 0.8 to 0.9, the seed sweeps at 0.8 and
+# 0.9). Its boundaries are loci: the TR locus's points at eps 0.85 (UZ) against the TR points of a
+# direct continuation in the frequency at eps 0.85 (the same discrete equations: uniform mesh, IAD 0;
+# to 1e-6 Hz)
 QINI=constants/bus-quarter.ini
-"$RC" run "$QINI" --out "$TMP/q" --name q0.85 --force --quiet --set eps=0.85 --set NTST=120 --set DSMAX=0.05 > "$TMP/q.log" 2>&1
+QS="--set NTST=120 --set IAD=0 --set DSMAX=0.05"
+"$RC" run "$QINI" --out "$TMP/q" --name q0.85 --force --quiet --set eps=0.85 $QS > "$TMP/q.log" 2>&1
 direct=$(awk '/^#/ || !NF { next } $3 == "TR" { print $5 }' "$TMP/q/b.q0.85")
 inmap=$(awk '$1 ~ /^map\.quarter\.eps0\.85\.TR/ { print $2 }' "$OUT/summary.txt")
 echo "$direct" > "$TMP/direct"
 echo "$inmap" > "$TMP/inmap"
-if [ -n "$direct" ] && [ "$(wc -l < "$TMP/direct")" -eq "$(wc -l < "$TMP/inmap")" ] &&
+if [ "$(wc -w < "$TMP/direct")" -eq 2 ] && [ "$(wc -l < "$TMP/direct")" -eq "$(wc -l < "$TMP/inmap")" ] &&
     paste "$TMP/direct" "$TMP/inmap" | awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > 1e-6) bad = 1 } END { exit bad }'; then
-    ok "map: the TR points at eps 0.85 are those of a direct continuation ($(echo $direct))"
-else notok "map: TR points at eps 0.85" "map: $(echo $inmap); direct: $(echo $direct)"; fi
-# the first appearance of the torus region (wheel hop) in the map's table is the stored one
-# (expected.txt's first.quarter.torus.hop.* keys, compared above) and is confirmed by two
-# continuations in the frequency over 0.5-30 Hz: TR points above 4 Hz 0.003 below it, none 0.003 above
+    ok "map: the TR locus at eps 0.85 is at the TR points of a direct continuation ($(echo $direct))"
+else notok "map: TR locus at eps 0.85" "map: $(echo $inmap); direct: $(echo $direct)"; fi
+# the seed sweeps' TR points lie on the locus (its ends at eps 0.8) to 1e-6 Hz
+d=$(awk '$1 == "map.quarter.sweep_to_locus" { print $2 }' "$OUT/summary.txt")
+u=$(awk '$1 == "map.quarter.sweep_unfollowed" { print $2 }' "$OUT/summary.txt")
+awk -v d="${d:-1}" -v u="${u:-1}" 'BEGIN { exit !(d < 1e-6 && u == 0) }' &&
+    ok "map: every TR of the seed sweeps on the locus ($d Hz)" || notok "map: seed points on the locus" "$d Hz, $u not followed"
+# the first appearance of the torus region (wheel hop): the turning point of the TR locus in
+# eps (expected.txt's first.quarter.torus.hop.* keys, compared above), confirmed by two
+# continuations in the frequency over 0.5-30 Hz: TR points above 4 Hz 0.001 below it, none 0.001 above
 ys=$(awk '$1 == "first.quarter.torus.hop.y" { print $2 }' "$OUT/summary.txt")
 ntr() { # EPS: the number of TR points above 4 Hz of the quarter car at EPS
-    "$RC" run "$QINI" --out "$TMP/q" --name "t$1" --force --quiet --set eps="$1" --set NTST=120 --set DSMAX=0.05 > "$TMP/q.log" 2>&1
+    "$RC" run "$QINI" --out "$TMP/q" --name "t$1" --force --quiet --set eps="$1" $QS > "$TMP/q.log" 2>&1
     awk '/^#/ || !NF { next } $3 == "TR" && $5 > 4 { n++ } END { print n + 0 }' "$TMP/q/b.t$1"
 }
 if [ -n "$ys" ]; then
-    lo=$(awk -v y="$ys" 'BEGIN { printf "%.4f", y - 0.003 }')
-    hi=$(awk -v y="$ys" 'BEGIN { printf "%.4f", y + 0.003 }')
+    lo=$(awk -v y="$ys" 'BEGIN { printf "%.4f", y - 0.001 }')
+    hi=$(awk -v y="$ys" 'BEGIN { printf "%.4f", y + 0.001 }')
     nlo=$(ntr "$lo")
     nhi=$(ntr "$hi")
     [ "$nlo" -ge 2 ] && [ "$nhi" -eq 0 ] && ok "map: torus region from eps $ys ($nlo TR at $lo, none at $hi)" ||
