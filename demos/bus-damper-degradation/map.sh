@@ -43,18 +43,12 @@ grid_boundaries() { # NAME INI Y FIRST:STEP:LAST NAME=VALUE...: a family of freq
     awk '{ printf "%s%s", (NR > 1 ? " " : ""), $2 } END { print "" }' "$gb_dir/members" > "$gb_dir/levels"
 }
 
-locus_covered() { # DIR TY Y F: true when a locus of type TY in DIR/loci.txt has a point (its UZ at
-    #             the grid level, or its start) at Y within 1e-3 Hz of F
-    [ -s "$1/loci.txt" ] || return 1
-    for lc_b in $(awk -v t="$2" '$2 == t { print $1 }' "$1/loci.txt"); do
-        for lc_f in "$1/loci/b.$lc_b-up" "$1/loci/b.$lc_b-down"; do
-            [ -f "$lc_f" ] || continue
-            awk -v y="$3" -v f="$4" -v fc="$(col "$lc_f" freq)" '/^#/ || !NF { next }
-                ($3 == "UZ" || $3 == "EP") && $5 - y < 1e-9 && y - $5 < 1e-9 && $fc - f < 1e-3 && f - $fc < 1e-3 { hit = 1; exit }
-                END { exit !hit }' "$lc_f" && return 0
-        done
-    done
-    return 1
+locus_covered() { # DIR TY Y F: true when a locus of type TY has a point (its UZ point at the grid
+    #             level, or an end) at Y within 1e-3 Hz of F (DIR/covered.pts: "TY y f" of every
+    #             locus followed so far)
+    [ -s "$1/covered.pts" ] || return 1
+    awk -v t="$2" -v y="$3" -v f="$4" '$1 == t && $2 - y < 1e-9 && y - $2 < 1e-9 && $3 - f < 1e-3 &&
+        f - $3 < 1e-3 { hit = 1; exit } END { exit !hit }' "$1/covered.pts"
 }
 
 locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the seed grid (every other
@@ -65,8 +59,8 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     #                falling); a point that lies on a locus already followed (its UZ point at that
     #                level within 1e-3 Hz) seeds none, every other one a locus in both directions
     #                from Y = FIRST to LAST (STOP), with UZ points at every grid level (the cross-
-    #                check against the sweeps). At most MAP_LOCI (default 20) loci per map; the points
-    #                left are listed as not-followed.
+    #                check against the sweeps). At most MAP_LOCI (default 10) loci of each type per
+    #                map; the points left are listed as not-followed.
     lb_name=$1 lb_ini=$2 lb_y=$3 lb_grid=$4 lb_dir=$5
     shift 5
     lb_first=${lb_grid%%:*} lb_last=${lb_grid##*:} lb_step=${lb_grid#*:}
@@ -77,15 +71,17 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     rm -rf "$lb_out/loci"
     mkdir -p "$lb_out/loci"
     : > "$lb_out/loci.txt"
+    : > "$lb_out/covered.pts"
     # UZ points at every level of the full grid (those of the seed grid: the cross-check)
     lb_uzr=$(awk -v a="$lb_first" -v s="$lb_step" -v b="$lb_last" 'BEGIN {
         for (i = 0; a + i * s <= b + s / 1e6; i++) printf "%s%.10g", (i ? "," : ""), a + i * s }')
     # the start step and the largest step (arclength: mostly the frequency and the orbit's
     # change, also in the amp map, where steps of 1/90 and 1/45 of its range took 513 points
-    # from 30 to 26 mm and ended at MX)
-    lb_ds=0.005 lb_dsmax=0.02
+    # from 30 to 26 mm and ended at MX). DSMAX 0.01 as for the fold curves of run.sh: with
+    # larger steps a fold curve can step over its cusp.
+    lb_ds=0.005 lb_dsmax=0.01
     [ "$lb_dir" = down ] && lb_order="sort -k2,2gr" || lb_order="sort -k2,2g"
-    n=0
+    lb_n=0
     $lb_order "$lb_out/members" > "$lb_out/members.order"
     while read -r m yv; do
         # (of a cluster of points of one type within 2e-3 Hz, turns of the branch not resolved
@@ -95,33 +91,39 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
                 n++; t[n] = $3; f[n] = $5; print $3, $4, $5 }' "$lb_out/family/$m/b.run" > "$lb_out/seeds"
         while read -r ty lab f; do
             locus_covered "$lb_out" "$ty" "$yv" "$f" && continue
-            if [ "$n" -ge "${MAP_LOCI:-20}" ]; then
+            if [ "$(awk -v t="$ty" '$1 != "-" && $2 == t { c++ } END { print c + 0 }' "$lb_out/loci.txt")" \
+                -ge "${MAP_LOCI:-10}" ]; then
                 echo "- $ty $yv $f $m $lab not-followed -" >> "$lb_out/loci.txt"
                 continue
             fi
-            n=$((n + 1))
+            lb_n=$((lb_n + 1))
             # the two directions at once (two processes)
             for d in up down; do
                 [ $d = up ] && ds=$lb_ds || ds=-$lb_ds
-                rm -f "$lb_out/loci/b.L$n-$d"
+                rm -f "$lb_out/loci/b.L$lb_n-$d"
                 # a seed at an end of the range is followed into it only
                 awk -v y="$yv" -v e="$([ $d = up ] && echo "$lb_last" || echo "$lb_first")" \
                     'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
                 # shellcheck disable=SC2046
-                "$RC" run "$lb_ini" --out "$lb_out/loci" --name "L$n-$d" --force --quiet $(map_sets "$@") \
+                "$RC" run "$lb_ini" --out "$lb_out/loci" --name "L$lb_n-$d" --force --quiet $(map_sets "$@") \
                     --from "$lb_out/family/$m/s.run" --restart "$lab" --set parameter="$lb_y" \
-                    --set free=freq --set DS="$ds" --set DSMAX="$lb_dsmax" --set NMX=400 \
+                    --set free=freq --set DS="$ds" --set DSMAX="$lb_dsmax" --set NMX=800 \
                     --set STOP="$lb_first,$lb_last" --set UZR="$lb_uzr" \
-                    > "$lb_out/loci/L$n-$d.log" 2>&1 &
+                    > "$lb_out/loci/L$lb_n-$d.log" 2>&1 &
             done
             wait
             st=""
             for d in up down; do
-                if [ -f "$lb_out/loci/b.L$n-$d" ]; then
-                    st="$st $(awk '/^#/ || !NF { next } { t = $3 } END { print (t == "" ? "none" : t) }' "$lb_out/loci/b.L$n-$d")"
-                elif [ -f "$lb_out/loci/L$n-$d.log" ]; then st="$st failed"; else st="$st -"; fi
+                if [ -f "$lb_out/loci/b.L$lb_n-$d" ]; then
+                    st="$st $(awk '/^#/ || !NF { next } { t = $3 } END { print (t == "" ? "none" : t) }' "$lb_out/loci/b.L$lb_n-$d")"
+                elif [ -f "$lb_out/loci/L$lb_n-$d.log" ]; then st="$st failed"; else st="$st -"; fi
             done
-            echo "L$n $ty $yv $f $m $lab$st" >> "$lb_out/loci.txt"
+            echo "L$lb_n $ty $yv $f $m $lab$st" >> "$lb_out/loci.txt"
+            for d in up down; do
+                b=$lb_out/loci/b.L$lb_n-$d
+                [ -f "$b" ] && awk -v fc="$(col "$b" freq)" -v t="$ty" '/^#/ || !NF { next }
+                    $3 == "UZ" || $3 == "EP" { print t, $5, $fc }' "$b" >> "$lb_out/covered.pts"
+            done
         done < "$lb_out/seeds"
     done < "$lb_out/members.order"
     locus_regions "$lb_name"
@@ -227,26 +229,64 @@ presence() { # NAME INI Y YVALUE KIND FLO FHI NAME=VALUE...: a frequency sweep o
 }
 
 locus_firsts() { # NAME down|up: OUT/map-NAME/tips.txt from the loci: for each kind (LP: jump, TR:
-    #          torus, PD: pd) and band (f* below or above 4 Hz) the turning point of a locus in Y
-    #          (its LP row, located by the continuation) with the largest Y (down) or the
-    #          smallest (up), with the grid levels either side of it. A locus that reaches the
-    #          grid's first level (STOP) is there already: it gives no line.
+    #          torus, PD: pd) and band (f* below or above 4 Hz) the turning points of its loci in
+    #          Y (their LP rows, located by the continuation), the largest Y first (down) or the
+    #          smallest (up), each with the grid levels either side of it; of turns within 1e-3
+    #          in Y (a zigzag of the locus) only the first. A kind whose locus reaches the grid's
+    #          first level (STOP) is there already: it gives no line. confirm_firsts keeps one
+    #          line per kind and band.
     lf=$OUT/map-$1
     locus_rows "$1" "LP EP" | awk -v dir="$2" -v levels="$(cat "$lf/levels")" '
         BEGIN { n = split(levels, L, " "); top = (dir == "down" ? L[n] : L[1]) }
         { k = ($1 == "LP" ? "jump" : $1 == "TR" ? "torus" : "pd") " " ($3 < 4 ? "body" : "hop") }
         $4 == "EP" { if ($2 - top < 1e-9 && top - $2 < 1e-9) there[k] = 1; next }
-        !(k in y) || (dir == "down" ? $2 > y[k] : $2 < y[k]) { y[k] = $2; f[k] = $3 }
-        END { for (k in y) { if (k in there) continue
+        { m++; K[m] = k; Y[m] = $2; F[m] = $3 }
+        END { for (i = 1; i <= m; i++) { if (K[i] in there) continue
                   lo = L[1]; hi = L[n]
-                  for (i = 1; i <= n; i++) { if (L[i] <= y[k] && L[i] > lo) lo = L[i]; if (L[i] >= y[k] && L[i] < hi) hi = L[i] }
-                  split(k, kb, " ")
-                  printf "%s %s %s %s %.6g %.6g\n", kb[1], kb[2], (dir == "down" ? lo : hi), (dir == "down" ? hi : lo), y[k], f[k] } }' |
-        sort > "$lf/tips.txt"
+                  for (j = 1; j <= n; j++) { if (L[j] <= Y[i] && L[j] > lo) lo = L[j]; if (L[j] >= Y[i] && L[j] < hi) hi = L[j] }
+                  printf "%s %s %s %.6g %.6g\n", K[i], (dir == "down" ? lo : hi), (dir == "down" ? hi : lo), Y[i], F[i] } }' |
+        sort -k1,2 -k5,5g$([ "$2" = down ] && echo r) |
+        awk '$1 " " $2 == k && (y - $5 < 1e-3 && $5 - y < 1e-3) { next } { k = $1 " " $2; y = $5; print }' > "$lf/tips.txt"
+}
+
+confirm_firsts() { # NAME INI Y down|up DELTA NAME=VALUE...: of the candidates of OUT/map-NAME/tips.txt
+    #            (locus_firsts), per kind and band the first confirmed by two frequency sweeps
+    #            over f* +- 3 % (DSMAX 0.005, presence): at DELTA past it (the degraded side:
+    #            below in eps, above in amp) the kind is seen, at DELTA before it not; at most
+    #            MAP_TRIES (default 3) candidates each. tips.txt keeps that one, or the first
+    #            candidate when none is, with three more columns: f_past f_before confirmed
+    #            (f_*: where that sweep saw the kind, "-" where not; confirmed 1 or 0)
+    cf_name=$1 cf_ini=$2 cf_y=$3 cf_dir=$4 cf_d=$5
+    shift 5
+    cf=$OUT/map-$cf_name
+    : > "$cf/tips-check.txt"
+    [ "$cf_dir" = down ] && sg=-1 || sg=1
+    for kb in $(awk '{ print $1 "/" $2 }' "$cf/tips.txt" | uniq); do
+        kind=${kb%/*} band=${kb#*/}
+        first="" tries=0
+        while read -r ya yb ys fs; do
+            [ "$tries" -lt "${MAP_TRIES:-3}" ] || break
+            tries=$((tries + 1))
+            past=$(awk -v y="$ys" -v d="$cf_d" -v s=$sg 'BEGIN { printf "%.6g", y + s * d }')
+            before=$(awk -v y="$ys" -v d="$cf_d" -v s=$sg 'BEGIN { printf "%.6g", y - s * d }')
+            flo=$(awk -v f="$fs" 'BEGIN { printf "%.4f", 0.97 * f }')
+            fhi=$(awk -v f="$fs" 'BEGIN { printf "%.4f", 1.03 * f }')
+            fp=$(presence "$cf_name" "$cf_ini" "$cf_y" "$past" "$kind" "$flo" "$fhi" "$@")
+            fb=$(presence "$cf_name" "$cf_ini" "$cf_y" "$before" "$kind" "$flo" "$fhi" "$@")
+            line="$kind $band $ya $yb $ys $fs ${fp:--} ${fb:--}"
+            [ -n "$first" ] || first="$line 0"
+            if [ -n "$fp" ] && [ -z "$fb" ]; then first="$line 1"; break; fi
+        done <<EOF2
+$(awk -v k="$kind" -v b="$band" '$1 == k && $2 == b { print $3, $4, $5, $6 }' "$cf/tips.txt")
+EOF2
+        echo "$first" >> "$cf/tips-check.txt"
+    done
+    mv "$cf/tips-check.txt" "$cf/tips.txt"
 }
 
 first_appearance() { # NAME INI Y down|up TOL NAME=VALUE...: OUT/map-NAME/tips.txt
-    # From the loci (source loci: locus_firsts) or, for the grid source, by bisection:
+    # From the loci (source loci: locus_firsts, each checked by confirm_firsts at 1.5 TOL either
+    # side) or, for the grid source, by bisection:
     # For each kind (jump, torus, pd) and band (f below or above 4 Hz: body modes, wheel hop):
     # the grid level nearest to where the kind first appears as Y falls (down: the damper
     # degrading) or rises (up: the amplitude growing), and the grid level just before it
@@ -259,7 +299,12 @@ first_appearance() { # NAME INI Y down|up TOL NAME=VALUE...: OUT/map-NAME/tips.t
     fa_name=$1 fa_ini=$2 fa_y=$3 fa_dir=$4 fa_tol=$5
     shift 5
     fa_out=$OUT/map-$fa_name
-    if [ "$(cat "$fa_out/source")" = loci ]; then locus_firsts "$fa_name" "$fa_dir"; return; fi
+    if [ "$(cat "$fa_out/source")" = loci ]; then
+        locus_firsts "$fa_name" "$fa_dir"
+        confirm_firsts "$fa_name" "$fa_ini" "$fa_y" "$fa_dir" \
+            "$(awk -v t="$fa_tol" 'BEGIN { printf "%.3g", 1.5 * t }')" "$@"
+        return
+    fi
     : > "$fa_out/tips.txt"
     levels=$(cat "$fa_out/levels")
     [ "$fa_dir" = down ] && order=$(echo "$levels" | tr ' ' '\n' | sort -gr) ||
@@ -324,7 +369,8 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         lt_mark="of a seed sweep" lt_tip="first appearance (turning point of the locus)"
     fi
     for ty in LP TR PD; do awk -v t=$ty '$1 == "P" && $3 == t { print $4, $2 }' "$mp/map.txt" > "$mp/points-$ty.dat"; done
-    awk '{ print $6, $5, $1, $2 }' "$mp/tips.txt" > "$mp/tips.dat"
+    # (a first appearance its check sweeps did not confirm is labelled with a question mark)
+    awk '{ print $6, $5, $1 (NF >= 9 && $9 == 0 ? "?" : ""), $2 }' "$mp/tips.txt" > "$mp/tips.dat"
     # the levels whose sweep ended at an MX point: a grey box above its end, half a grid step high
     awk -v levels="$levels" 'BEGIN { n = split(levels, L, " ") }
         $1 == "E" { for (i = 1; i <= n; i++) if (L[i] == $2) break
@@ -388,7 +434,7 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         echo "  keyentry with filledcurves fs transparent pattern 4 lc rgb torus title 'unstable to quasi-periodic motion ($lt_torus)',\\"
         echo "  keyentry with filledcurves fs transparent pattern 5 lc rgb pd title 'unstable to period doubling ($lt_pd)',\\"
         echo "  keyentry with points pt 6 lc rgb '#1f3f7f' title 'LP $lt_mark', keyentry with points pt 8 lc rgb torus title 'TR $lt_mark',\\"
-        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")"
+        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip$([ "$src" = loci ] && echo "; ?: not confirmed by the check sweeps")'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")"
         echo "unset multiplot"
     } > "$mp/map.gp"
     (cd "$mp" && "${RIDECONT_GNUPLOT:-gnuplot}" map.gp) || { echo "run.sh: gnuplot failed on $mp/map.gp" >&2; return 1; }

@@ -159,10 +159,12 @@ cd "$OUT"
         --title "fold curves from the folds of the sweep ($cname): hysteresis below the cusp (LP)"
 done < cusps.txt
 
-# 6. The degradation maps (map.sh): for each model, frequency responses at a grid of the second
-#    parameter (the boundary source: boundaries), the first appearance of each kind of region
-#    located by bisection between two grid levels, and the PNG. QUICK: the quarter car at
-#    eps = 0.8, 0.85, 0.9 only (where its first torus region appears).
+# 6. The degradation maps (map.sh): for each model, the boundaries in (frequency, second
+#    parameter) from the source that `boundaries` chooses (MAP_SOURCE: loci, the default, the
+#    LP, TR and PD points of a coarse grid of frequency responses followed as two-parameter
+#    loci; grid, frequency responses at every grid level), the first appearance of each kind of
+#    region (the loci's turning points, checked by two sweeps; grid: bisection), and the PNG.
+#    QUICK: the quarter car from eps 0.8 to 0.9 only (where its first torus region appears).
 QINI=$ROOT/constants/bus-quarter.ini
 if [ "$QUICK" = 1 ]; then QGRID=0.8:0.05:0.9; else QGRID=0.1:0.05:1; fi
 echo "run.sh: degradation map of the quarter car, eps = $QGRID"
@@ -172,23 +174,26 @@ map_plot quarter "damper state eps (1 = nominal)" \
     "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
 if [ "$QUICK" != 1 ]; then
     echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
-    boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP IAD=0 DSMAX=0.05
-    first_appearance full "$INI" eps down 0.002 amp=$AMP IAD=0 DSMAX=0.05
+    boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05
+    first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05
     # shellcheck disable=SC2046
     map_plot full "damper state eps (1 = nominal)" \
         "bus-full (constants/bus-full.ini), road 15 mm under the front-left wheel: periodic response against damper state" \
         $(ls cusp/b.* 2>/dev/null)
     echo "run.sh: bus-full at eps = 1 against the amplitude, 10-30 mm"
-    boundaries amp "$INI" amp 0.01:0.002:0.03 up eps=1 IAD=0 DSMAX=0.05
-    first_appearance amp "$INI" amp up 0.0001 eps=1 IAD=0 DSMAX=0.05
+    boundaries amp "$INI" amp 0.01:0.002:0.03 up eps=1 DSMAX=0.05
+    first_appearance amp "$INI" amp up 0.0001 eps=1 DSMAX=0.05
     map_plot amp "road amplitude under the front-left wheel [m]" \
         "bus-full (constants/bus-full.ini), nominal dampers (eps = 1): periodic response against the road amplitude"
 fi
 # the table of first appearances, every map
 {
-    echo "# map kind band y_present y_absent y* f*[Hz]  (kind: jump = several periodic responses, torus = unstable"
-    echo "# to quasi-periodic motion, pd = period doubling; band: body (f < 4 Hz) or hop (f > 4 Hz); y: eps, amp for"
-    echo "# the amp map; y*: the middle of the bisection bracket, f*: where the sweep there saw it)"
+    echo "# map kind band y_present y_absent y* f*[Hz] [f_past f_before confirmed]  (kind: jump = several periodic"
+    echo "# responses, torus = unstable to quasi-periodic motion, pd = period doubling; band: body (f < 4 Hz) or hop"
+    echo "# (f > 4 Hz); y: eps, amp for the amp map; y_present, y_absent: the grid levels either side; loci: y*, f*"
+    echo "# the locus's turning point, f_past and f_before where the check sweeps past it and before it saw the"
+    echo "# kind ('-': not), confirmed 1 when seen past and not before; grid: y* the middle of the bisection"
+    echo "# bracket, f* where the sweep there saw it)"
     for mp in quarter full amp; do
         [ -f "map-$mp/tips.txt" ] && awk -v m=$mp '{ print m, $0 }' "map-$mp/tips.txt"
     done
@@ -207,7 +212,8 @@ fi
         awk '!/^#/ && $3 > m { m = $3; f = $2; fs = $4 }
              END { print "threshold.eps " m; print "threshold.f " f; print "threshold.f_sweep " fs }' cusps.txt
     fi
-    awk '!/^#/ { k = "first." $1 "." $2 "." $3; print k ".y " $6; print k ".f " $7 }' firsts.txt
+    awk '!/^#/ { k = "first." $1 "." $2 "." $3; print k ".y " $6; print k ".f " $7
+                 if (NF >= 10) print k ".confirmed " $10 }' firsts.txt
     # the TR points of the quarter car at eps 0.85 (the test compares them with a direct run):
     # the UZ points of its TR loci there (the grid source: the grid sweep's TR points)
     if [ "$(cat map-quarter/source)" = loci ]; then
