@@ -19,6 +19,16 @@ double rc_sigmoid(double y)
     return e / (1.0 + e);
 }
 
+/* rc_softplus(y) into *sp and rc_sigmoid(y) into *sg from one exponential, e^-|y|: the same
+ * operations on the same operands as the two functions, so the same values bit for bit. A
+ * stop's force and stiffness need both at every evaluation. */
+static inline void softplus_sigmoid(double y, double *sp, double *sg)
+{
+    double e = exp(-fabs(y));
+    *sp = fmax(y, 0.0) + log1p(e);
+    *sg = y >= 0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
+}
+
 /* max(x, 0) with its corner replaced by a parabola over [-w/2, w/2] (C1; exact outside), and
  * its derivative. */
 static inline double ramp(double x, double w, double *d)
@@ -94,9 +104,10 @@ static void stop_bump_eval(double s, double v, const double *c, double *F, doubl
         *Fs = x > 0 ? k : 0.0;
         return;
     }
-    double y = (-s - d) / w;
-    *F = -k * w * rc_softplus(y);
-    *Fs = k * rc_sigmoid(y);
+    double sp, sg;
+    softplus_sigmoid((-s - d) / w, &sp, &sg);
+    *F = -k * w * sp;
+    *Fs = k * sg;
 }
 
 static void stop_rebound_eval(double s, double v, const double *c, double *F, double *Fs,
@@ -111,9 +122,10 @@ static void stop_rebound_eval(double s, double v, const double *c, double *F, do
         *Fs = x > 0 ? k : 0.0;
         return;
     }
-    double y = (s - d) / w;
-    *F = k * w * rc_softplus(y);
-    *Fs = k * rc_sigmoid(y);
+    double sp, sg;
+    softplus_sigmoid((s - d) / w, &sp, &sg);
+    *F = k * w * sp;
+    *Fs = k * sg;
 }
 
 static void damper_eval(double s, double v, const double *c, double *F, double *Fs, double *Fv)
