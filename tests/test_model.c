@@ -1087,6 +1087,18 @@ static double y2_filtered(double f, double t, int mag)
            0.8 * hypot(r3, i3) * sin(6 * M_PI * f * t + p3);
 }
 
+/* The monitors m of a forced "orbit" of period T on NTST 20, NCOL 4 whose outputs depend on t
+ * alone into v; returns the solution (the caller frees it). */
+static rc_sol *signal_monitors(rc_monitor *m, double T, double *v)
+{
+    rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 1, 1, 20, 4);
+    assert_non_null(sol);
+    sol->period = T;
+    double l2;
+    assert_int_equal(rc_monitor_eval_sol(m, sol, v, &l2), 0);
+    return sol;
+}
+
 static void test_comfort_measures(void **state)
 {
     (void)state;
@@ -1139,10 +1151,8 @@ static void test_comfort_measures(void **state)
     assert_string_equal(rc_monitor_name(m, 10), "crest(a)");
     assert_string_equal(rc_monitor_unit(m, 11), "m/s^1.75");
     assert_string_equal(rc_monitor_unit(m, 0), "");
-    rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 1, 1, 20, 4);
-    sol->period = T;
     double v[19], l2;
-    assert_int_equal(rc_monitor_eval_sol(m, sol, v, &l2), 0);
+    rc_sol *sol = signal_monitors(m, T, v);
     double gk = rc_iso2631_gain(RC_ISO_WK, f), gb = rc_iso2631_gain(RC_ISO_WB, f);
     double gd = rc_iso2631_gain(RC_ISO_WD, f), gb3 = rc_iso2631_gain(RC_ISO_WB, 3 * f);
     /* a sine: crest factor sqrt 2 after any weighting (the peak is refined to 1e-10 in tau:
@@ -1202,6 +1212,64 @@ static void test_comfort_measures(void **state)
     rc_system_free(sys);
 }
 
+/* y0 = |sin(2 pi f t - 0.3)|: kinks at f t = 0.0477 and 0.5477, inside mesh intervals;
+ * y1 = 1.7 sin(2 pi f t), smooth */
+static int kink_outputs(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)u;
+    (void)p;
+    double w = 2 * M_PI * ((const sig_ctx *)ctx)->f;
+    y[0] = fabs(sin(w * t - 0.3));
+    y[1] = 1.7 * sin(w * t);
+    return 0;
+}
+
+/* The weighted rms from the DFT of the outputs at ns uniform times: the monitors interpolate
+ * these samples from the outputs at the quadrature nodes where that is accurate and evaluate
+ * them where it is not (a kink inside an interval). Both outputs against the DFT of ns samples
+ * of the exact signal, summed here directly. */
+static void test_wrms_interpolated_samples(void **state)
+{
+    (void)state;
+    sig_ctx sc = {1.9};
+    const double T = 1 / sc.f;
+    const int ns = 256; /* the monitors' sample count for NTST 20, NCOL 4 */
+    rc_system *sys = rc_system_create(1, 1);
+    const char *const names[] = {"k", "s"};
+    assert_int_equal(rc_system_set_rhs(sys, sig_rhs, 0), RC_OK);
+    assert_int_equal(rc_system_set_outputs(sys, 2, names, kink_outputs), RC_OK);
+    rc_system_set_context(sys, &sc, NULL);
+    rc_system_set_output_weight(sys, 0, rc_iso2631_wk, NULL);
+    rc_system_set_output_weight(sys, 1, rc_iso2631_wk, NULL);
+    rc_monitor *m = rc_monitor_create(sys);
+    assert_non_null(m);
+    assert_int_equal(rc_monitor_count(m), 8);
+    assert_string_equal(rc_monitor_name(m, 3), "wrms(k)");
+    assert_string_equal(rc_monitor_name(m, 7), "wrms(s)");
+    double v[8];
+    rc_sol *sol = signal_monitors(m, T, v);
+    for (int o = 0; o < 2; o++) {
+        double y[256], acc = 0, yy[2];
+        for (int r = 0; r < ns; r++) {
+            kink_outputs(T * r / ns, NULL, NULL, yy, &sc);
+            y[r] = yy[o];
+        }
+        for (int q = 0; q <= ns / 2; q++) {
+            double re = 0, im = 0;
+            for (int r = 0; r < ns; r++) {
+                re += y[r] * cos(2 * M_PI * q * r / ns);
+                im -= y[r] * sin(2 * M_PI * q * r / ns);
+            }
+            double w = rc_system_output_weight(sys, o, q / T);
+            acc += (q == 0 || q == ns / 2 ? 1.0 : 2.0) * (re * re + im * im) * w * w;
+        }
+        assert_rel(v[4 * o + 3], sqrt(acc) / ns, 1e-9);
+    }
+    rc_sol_free(sol);
+    rc_monitor_free(m);
+    rc_system_free(sys);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1223,6 +1291,7 @@ int main(void)
         cmocka_unit_test(test_iso2631),
         cmocka_unit_test(test_iso2631_bands_file),
         cmocka_unit_test(test_comfort_measures),
+        cmocka_unit_test(test_wrms_interpolated_samples),
         cmocka_unit_test(test_vehicle_comfort_columns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -22,8 +22,15 @@ struct rc_monitor {
     rc_gauss quad;   /* quadrature rule (set per evaluation from NCOL) */
     int quad_s;
     rc_la_fft *fft;
-    double *ys;      /* samples: ns x nout */
+    double *ys;      /* samples at the mesh points and quadrature nodes: ns x nout */
     double *taus;    /* sample times of the extremum seeds */
+    double *yu;      /* samples at the nsu uniform times of the DFT: nsu x nout */
+    double *yend;    /* the outputs at tau = 1 (nout) */
+    int nsu;
+    /* the interpolation nodes on [0, 1] (0, the quadrature nodes, 1) and their barycentric
+     * weights, for the quad_s of quad */
+    double bx[RC_GAUSS_MAX + 2], bw[RC_GAUSS_MAX + 2], bw5[RC_GAUSS_MAX + 2];
+    double *rng;     /* per output: its range over the mesh points and nodes (nout) */
     double *sq;      /* integrals of the squared outputs */
     int ns;
     rc_la_fft *fft2; /* length 2 ns: the weighted signals of the measures */
@@ -64,7 +71,10 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
     m->y = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
     m->pbuf = rc_calloc((size_t)(m->npar ? m->npar : 1), sizeof(double));
     m->sq = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
-    if (!m->names || !m->kind || !m->out || !m->meas || !m->u || !m->y || !m->pbuf || !m->sq) {
+    m->yend = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
+    m->rng = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
+    if (!m->names || !m->kind || !m->out || !m->meas || !m->u || !m->y || !m->pbuf || !m->sq ||
+        !m->yend || !m->rng) {
         rc_monitor_free(m);
         return NULL;
     }
@@ -125,6 +135,9 @@ void rc_monitor_free(rc_monitor *m)
     free(m->aw);
     free(m->ys);
     free(m->taus);
+    free(m->yu);
+    free(m->yend);
+    free(m->rng);
     free(m->sq);
     free(m->u);
     free(m->y);
@@ -312,6 +325,127 @@ static int ensure_samples(rc_monitor *m, int ns)
     return m->ns ? 0 : RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
 }
 
+/* uniform sample buffers for ns samples per output */
+static int ensure_uniform(rc_monitor *m, int ns)
+{
+    if (m->nsu >= ns)
+        return 0;
+    free(m->yu);
+    m->yu = malloc(sizeof(double) * (size_t)ns * (m->nout ? m->nout : 1));
+    m->nsu = m->yu ? ns : 0;
+    return m->nsu ? 0 : RC_ERR(&m->err, RC_ERR_NOMEM, "out of memory");
+}
+
+/* m->bx, m->bw: the nodes 0, c_1 .. c_qs, 1 of one mesh interval (on [0, 1]; m->quad with
+ * quad_s = qs set) and their barycentric weights 1 / prod_{l != i} (x_i - x_l); m->bw5 the
+ * weights of the first qs + 1 nodes alone (all but the interval's end). From the rule's own
+ * 1 / prod_{m != l} (c_l - c_m) (quad.lead), times the factors of the two ends. */
+static void interp_nodes(rc_monitor *m, int qs)
+{
+    double p0 = 1, p1 = 1; /* prod_k (0 - c_k), prod_k (1 - c_k) */
+    m->bx[0] = 0;
+    for (int k = 0; k < qs; k++) {
+        double c = m->quad.c[k];
+        m->bx[k + 1] = c;
+        m->bw5[k + 1] = m->quad.lead[k] / c;
+        m->bw[k + 1] = m->bw5[k + 1] / (c - 1);
+        p0 *= -c;
+        p1 *= 1 - c;
+    }
+    m->bx[qs + 1] = 1;
+    m->bw5[0] = 1 / p0;
+    m->bw[0] = -m->bw5[0];
+    m->bw[qs + 1] = 1 / p1;
+}
+
+/* The barycentric factors at x of the interpolants through the np nodes (l, sums into *den)
+ * and through the first np - 1 (l5, *den5). Returns the index of the node x equals, if any
+ * (the factors are then not set), else -1. */
+static int interp_factors(const rc_monitor *m, int np, double x, double *l, double *l5,
+                          double *den, double *den5)
+{
+    double d0 = 0, d5 = 0;
+    for (int i = 0; i < np; i++) {
+        if (x == m->bx[i])
+            return i;
+        double d = x - m->bx[i];
+        l[i] = m->bw[i] / d;
+        d0 += l[i];
+        if (i < np - 1) {
+            l5[i] = m->bw5[i] / d;
+            d5 += l5[i];
+        }
+    }
+    *den = d0;
+    *den5 = d5;
+    return -1;
+}
+
+/* The outputs at the ns uniform times r / ns into m->yu. On each mesh interval the samples are
+ * first interpolated from the outputs already known there, at the mesh points and the
+ * quadrature nodes (m->ys with `per` = qs + 1 samples per interval, the mesh point first;
+ * m->yend at tau = 1): the polynomial through these qs + 2 values (degree NCOL + 2;
+ * barycentric formula, J.-P. Berrut and L. N. Trefethen, Barycentric Lagrange interpolation,
+ * SIAM Review 46(3), 2004). Where it differs from the interpolant of one degree less (without
+ * the interval's end) by more than INTERP_TOL of an output's range over the nodes, as where a
+ * stop or a lift-off turns the outputs sharply inside the interval, the interval's samples
+ * are evaluated from the solution instead. Smooth outputs, and outputs linear in the state
+ * (polynomials of degree NCOL in tau), are interpolated, which costs about 4 (NCOL + 3)
+ * operations per sample and output against an evaluation of the solution and of the outputs.
+ * Returns 0 or an output evaluation's status. */
+#define INTERP_TOL 1e-8
+static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
+{
+    int per = qs + 1, np = qs + 2, nout = m->nout, r0 = 0, st;
+    double *rng = m->rng;
+    for (int o = 0; o < nout; o++) {
+        const double *y = m->ys + (size_t)o * m->ns;
+        double lo = m->yend[o], hi = lo;
+        for (int r = 0; r < s->ntst * per; r++) {
+            lo = y[r] < lo ? y[r] : lo;
+            hi = y[r] > hi ? y[r] : hi;
+        }
+        rng[o] = hi - lo;
+    }
+    for (int j = 0; j < s->ntst && r0 < ns; j++) {
+        double a = s->mesh[j], h = s->mesh[j + 1] - a;
+        int r1 = r0; /* the samples r0 .. r1 - 1 lie in [mesh j, mesh j+1) (the last: to 1) */
+        while (r1 < ns && (j == s->ntst - 1 || (double)r1 / ns < s->mesh[j + 1]))
+            r1++;
+        int exact = 0;
+        for (int r = r0; r < r1 && !exact; r++) {
+            double l[RC_GAUSS_MAX + 2], l5[RC_GAUSS_MAX + 2], den = 1, den5 = 1;
+            int at = interp_factors(m, np, ((double)r / ns - a) / h, l, l5, &den, &den5);
+            for (int o = 0; o < nout && !exact; o++) {
+                const double *y = m->ys + (size_t)o * m->ns + (size_t)j * per;
+                double yl = j + 1 < s->ntst ? y[per] : m->yend[o], v = 0, v5 = 0;
+                if (at >= 0) {
+                    v = at < np - 1 ? y[at] : yl;
+                } else {
+                    for (int i = 0; i < np - 1; i++) {
+                        v += l[i] * y[i];
+                        v5 += l5[i] * y[i];
+                    }
+                    v = (v + l[np - 1] * yl) / den;
+                    exact = fabs(v - v5 / den5) > INTERP_TOL * rng[o];
+                }
+                m->yu[(size_t)o * m->nsu + r] = v;
+            }
+        }
+        for (int r = r0; r < r1 && exact; r++) {
+            double tau = (double)r / ns;
+            rc_sol_eval(s, tau, m->u, NULL);
+            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
+                                             &m->err)))
+                return st;
+            for (int o = 0; o < nout; o++)
+                m->yu[(size_t)o * m->nsu + r] = m->y[o];
+        }
+        r0 = r1;
+    }
+    return 0;
+}
+
 /* W(f) of weighting i of measure d (1 when it has none). */
 static void response(const rc_measure_def *d, int i, double f, double *re, double *im)
 {
@@ -368,7 +502,7 @@ static void spectrum(rc_monitor *m, const rc_measure_def *d, int i, int weighted
                      int ns)
 {
     double *in = rc_la_fft_in(m->fft);
-    memcpy(in, m->ys + (size_t)d->out[i] * m->ns, sizeof(double) * (size_t)ns);
+    memcpy(in, m->yu + (size_t)d->out[i] * m->nsu, sizeof(double) * (size_t)ns);
     const double *X = rc_la_fft_exec(m->fft);
     for (int q = 0; q <= ns / 2; q++) {
         double re = 1, im = 0, xr = X[2 * q], xi = X[2 * q + 1];
@@ -533,6 +667,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         if (rc_gauss_init(&m->quad, qs))
             return RC_ERR(&m->err, RC_ERR_LAPACK, "quadrature rule failed");
         m->quad_s = qs;
+        interp_nodes(m, qs);
     }
     /* One pass over the mesh points and the quadrature nodes of every interval: the squares
      * integrate by the Gauss rule, and the samples seed the search for the extrema. */
@@ -544,7 +679,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
     int ns = 256;
     while (any_w && ns < 2 * s->ntst * s->ncol && ns < (1 << 16))
         ns *= 2;
-    if ((st = ensure_samples(m, nseed > ns ? nseed : ns)))
+    if ((st = ensure_samples(m, nseed)) || (any_w && (st = ensure_uniform(m, ns))))
         return st;
     double *sq = m->sq, *taus = m->taus, l2acc = 0;
     memset(sq, 0, sizeof(double) * (size_t)(nout ? nout : 1));
@@ -593,15 +728,11 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         values[k] = v;
     }
     if (any_w) {
-        for (int r = 0; r < ns; r++) {
-            double tau = (double)r / ns;
-            rc_sol_eval(s, tau, m->u, NULL);
-            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
-                                             &m->err)))
-                return st;
-            for (int i = 0; i < nout; i++)
-                m->ys[(size_t)i * m->ns + r] = m->y[i];
-        }
+        rc_sol_eval(s, 1.0, m->u, NULL);
+        if ((st = rc_system_eval_outputs(m->sys, s->period, m->u, s->par, m->yend, &m->err)))
+            return st;
+        if ((st = uniform_samples(m, s, qs, ns)))
+            return st;
         rc_la_fft *fft = m->fft;
         if (rc_la_fft_len(fft) != ns) {
             rc_la_fft_free(m->fft);
@@ -619,7 +750,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
                 continue;
             int o = m->out[k];
             double *in = rc_la_fft_in(fft);
-            memcpy(in, m->ys + (size_t)o * m->ns, sizeof(double) * (size_t)ns);
+            memcpy(in, m->yu + (size_t)o * m->nsu, sizeof(double) * (size_t)ns);
             const double *X = rc_la_fft_exec(fft);
             double acc = 0, T = s->period;
             for (int q = 0; q <= ns / 2; q++) {
