@@ -37,6 +37,13 @@ pd=$(awk '/^#/ || !NF { next } $3 == "PD" { l = $4 } END { print l }' "$OUT/b.no
     --restart "$pd" --force --quiet --set amp=0.03 --set DSMAX=0.2 --set DS=-0.01 \
     --set NTST=120 --set STOP=13.2,16.5 --set UZR=14.5
 B="$OUT/b.nonlinear-10mm $OUT/b.linear-10mm $OUT/b.nonlinear-30mm $OUT/b.linear-30mm $OUT/b.period2-30mm"
+# The five images come from one gnuplot process: each `plot` writes its gnuplot script (the
+# data inline), and gnuplot runs the five, `reset` between them, instead of starting five
+# times (0.35 of the plots' 0.55 s of CPU time were gnuplot's start-ups). The same gnuplot
+# as `ridecont plot` would run: $RIDECONT_GNUPLOT, else the one on PATH.
+GP=${RIDECONT_GNUPLOT:-gnuplot}
+GPDIR=$(mktemp -d "${TMPDIR:-/tmp}/ridecont-demo.XXXXXX")
+trap 'rm -rf "$GPDIR"' EXIT
 # each branch file with its legend name (plot's --legend after the file it names)
 plot_all() {
     "$RC" plot "$OUT/b.nonlinear-10mm" --legend "nonlinear, 10 mm" \
@@ -48,15 +55,19 @@ plot_all() {
 for p in driver roof; do
     for q in wrms rms; do
         case $q in wrms) what="ISO 2631-1 Wk-weighted rms";; rms) what="rms";; esac
-        plot_all --y "$q($p)" -o "$OUT/$p-$q.png" \
+        plot_all --y "$q($p)" -o "$OUT/$p-$q.png" --script "$GPDIR/$p-$q.gp" \
             --title "12 m city bus, road input at the front-left wheel: $p acceleration, $what"
     done
 done
 # the front-left tyre: its spring force k s at its largest; above the static load (dotted) the
 # wheel is off the road (nonlinear) or the linear tyre pulls on the road (linear)
-plot_all --y 'max(tyre_fl)' -o "$OUT/tyre-fl.png" \
+plot_all --y 'max(tyre_fl)' -o "$OUT/tyre-fl.png" --script "$GPDIR/tyre-fl.gp" \
     --ref "$TSTATIC=static load $TSTATIC N: above it the wheel is off the road" \
     --title "12 m city bus, road input at the front-left wheel: front-left tyre, largest force k s"
+for f in driver-wrms driver-rms roof-wrms roof-rms tyre-fl; do
+    cat "$GPDIR/$f.gp"
+    echo reset
+done | "$GP"
 end=$(date +%s)
 echo "== city bus, vertical harmonic excitation at the front-left wheel, 0.5-30 Hz =="
 # shellcheck disable=SC2086
