@@ -64,6 +64,8 @@ done
 plot_all --y 'max(tyre_fl)' -o "$OUT/tyre-fl.png" --script "$GPDIR/tyre-fl.gp" \
     --ref "$TSTATIC=static load $TSTATIC N: above it the wheel is off the road" \
     --title "12 m city bus, road input at the front-left wheel: front-left tyre, largest force k s"
+command -v "$GP" >/dev/null 2>&1 ||
+    { echo "run.sh: $GP: not found; plotting needs gnuplot (Debian: apt-get install gnuplot-nox)" >&2; exit 1; }
 for f in driver-wrms driver-rms roof-wrms roof-rms tyre-fl; do
     cat "$GPDIR/$f.gp"
     echo reset
