@@ -728,7 +728,8 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         values[k] = v;
     }
     if (any_w) {
-        rc_sol_eval(s, 1.0, m->u, NULL);
+        /* the last interval's own end, its last row (rc_sol_eval(1) would take tau = 0) */
+        memcpy(m->u, s->u + (size_t)s->ntst * s->ncol * m->n, sizeof(double) * (size_t)m->n);
         if ((st = rc_system_eval_outputs(m->sys, s->period, m->u, s->par, m->yend, &m->err)))
             return st;
         if ((st = uniform_samples(m, s, qs, ns)))
