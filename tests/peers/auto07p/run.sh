@@ -18,12 +18,29 @@
 #             RUN types TY...: the special points of RUN (EP excluded), in order.
 #   xfail     RUN POINT COLUMN REASON...  checks known to fail, reported as XFAIL with the reason
 # PEERS_OUT=DIR keeps the output files in DIR/DEMO (default: a temporary directory).
+# RIDECONT_BIN=PATH runs that binary; without it, the tree's bin/ridecont, which must be
+# newer than every file under src/ (else exit 2: results of another version).
 # Each check prints `ok` or `not ok` (XFAIL/XPASS marked); then the XFAIL and XPASS counts and
 # last "N passed, N failed". Exit 1 if any check failed (an XFAIL is not a failure, nor counted
 # as passed; an XPASS is counted as passed and reported, so the list can be pruned).
 set -u
 HERE=$(cd "$(dirname "$0")" && pwd)
 RC=${RIDECONT_BIN:-$HERE/../../../bin/ridecont}
+# the tree's own binary (no RIDECONT_BIN) must be built from the tree's sources: one older
+# than a source or header file gives another version's results (`make` first, or `make
+# check-peers`); a binary named by RIDECONT_BIN is taken as it is (comparing builds)
+TOP=$(cd "$HERE/../../.." && pwd)
+if [ -z "${RIDECONT_BIN:-}" ] && [ -d "$TOP/src" ]; then
+    if [ ! -x "$TOP/bin/ridecont" ]; then
+        echo "run.sh: no $TOP/bin/ridecont: run make first" >&2
+        exit 2
+    fi
+    newer=$(find "$TOP/src" -name '*.[ch]' -newer "$TOP/bin/ridecont" | head -1)
+    if [ -n "$newer" ]; then
+        echo "run.sh: $TOP/bin/ridecont is older than ${newer#"$TOP/"}: run make first" >&2
+        exit 2
+    fi
+fi
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/ridecont-peers.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
