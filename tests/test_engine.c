@@ -326,6 +326,71 @@ static void test_mathieu_pd(void **state)
     }
 }
 
+/* x' = (J / 2 + R(t/2) diag(b1, b2) R(t/2)^T) x, forcing period 2 pi, J the rotation generator
+ * and R(a) the rotation by a: x = R(t/2) y with y' = diag(b1, b2) y, so the monodromy matrix
+ * is R(pi) exp(2 pi diag(b1, b2)) and the trivial orbit's multipliers are -exp(2 pi b1) and
+ * -exp(2 pi b2). With b1 = tanh(k (p - p0)) / (2 pi) and b2 = -0.5 / (2 pi) the first one moves
+ * from -1/e to -e within about 1/k of p0, where it crosses -1 (k = p[2], p0 = p[1]). */
+static int steep_pd_rhs(double t, const double *u, const double *p, double *f, double *J,
+                        double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double b1 = tanh(p[2] * (p[0] - p[1])) / (2 * M_PI), b2 = -0.5 / (2 * M_PI);
+    double c = cos(0.5 * t), s = sin(0.5 * t);
+    double a00 = b1 * c * c + b2 * s * s, a11 = b1 * s * s + b2 * c * c;
+    double a01 = (b1 - b2) * c * s - 0.5, a10 = (b1 - b2) * c * s + 0.5;
+    f[0] = a00 * u[0] + a01 * u[1];
+    f[1] = a10 * u[0] + a11 * u[1];
+    if (J) {
+        J[0] = a00;
+        J[1] = a10;
+        J[2] = a01;
+        J[3] = a11;
+    }
+    return 0;
+}
+
+static int steep_pd_period(const double *p, double *T, void *ctx)
+{
+    (void)p;
+    (void)ctx;
+    *T = 2 * M_PI;
+    return 0;
+}
+
+/* A multiplier that crosses -1 within 1e-10 of the parameter, far less than the location's
+ * tolerance EPSS * |DS| (as next to tor's folds): the final bracket still spans most of the
+ * jump, so the located point's multipliers are 0.3 or more from -1, yet the PD test's sign
+ * differs at the bracket's ends with neither near -1, and the PD is real and reported (a
+ * confirmation by the located point's multipliers alone rejected it). */
+static void test_steep_pd(void **state)
+{
+    (void)state;
+    const double p0 = 0.0123456789, k = 1e10;
+    rc_system *s = rc_system_create(2, 3);
+    rc_system_set_rhs(s, steep_pd_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "p", -0.05);
+    rc_system_set_par(s, 1, "p0", p0);
+    rc_system_set_par(s, 2, "k", k);
+    rc_system_set_forcing_period(s, steep_pd_period);
+    const char *const kv[] = {"parameter=p", "STOP=0.05", "detect=PD", "NTST=20", "NCOL=4",
+                              "DS=0.01",     "DSMAX=0.02", NULL};
+    recorder r = {0};
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    assert_int_equal(rec_count(&r, RC_PT_PD), 1);
+    rec_point *pd = rec_find(&r, RC_PT_PD, 0);
+    assert_true(fabs(pd->par[0] - p0) < 1e-6);
+    double d = INFINITY;
+    for (int i = 0; i < 2; i++)
+        d = fmin(d, hypot(pd->mr[i] + 1, pd->mi[i]));
+    assert_true(d > 0.1); /* what makes the located point's own multipliers insufficient */
+    print_message("steep PD: at p - p0 = %.2g, nearest multiplier to -1 at distance %.2g\n",
+                  pd->par[0] - p0, d);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* With damping the period-doubling test is det(M + I) = 0 (not trace = -2): at the located
  * PD, 1 + trace + det vanishes and a real multiplier sits at -1 while trace != -2. */
 static void test_mathieu_damped(void **state)
@@ -1083,6 +1148,7 @@ int main(void)
         cmocka_unit_test(test_linear_multipliers),
         cmocka_unit_test(test_stiff_multipliers),
         cmocka_unit_test(test_mathieu_pd),
+        cmocka_unit_test(test_steep_pd),
         cmocka_unit_test(test_mathieu_damped),
         cmocka_unit_test(test_order_of_accuracy),
         cmocka_unit_test(test_hopf_and_switch),
