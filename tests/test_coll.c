@@ -178,8 +178,10 @@ static void test_restart_exact(void **state)
     /* autonomous: an ab cycle halfway to p1 = 0.25 */
     rc_system *s = sys_ab(14.0);
     const char *const eq[] = {"parameter=p1", "STOP=0.25", "DSMAX=0.05", NULL};
+    /* NPR 5: a labelled orbit beyond p1 = 0.2 (the curve control's 41 steps label 0.1759 and
+     * 0.2489 with NPR 5; with NPR 10 the labels stopped at 0.1759) */
     const char *const po[] = {"problem=autonomous", "parameter=p1", "NTST=40", "DS=0.01",
-                              "DSMAX=0.5",          "STOP=0.25",    "NPR=10",  NULL};
+                              "DSMAX=0.5",          "STOP=0.25",    "NPR=5",   NULL};
     recorder o = {0};
     o.keep_sols = 1;
     double p_hb;

@@ -181,7 +181,9 @@ static void test_orbits_period_stop_and_user_columns(void **state)
                      RC_DONE);
     assert_int_equal(rec_count(&r, RC_PT_UZ), 2);
     rec_point *a = rec_find(&r, RC_PT_UZ, 0), *b = rec_find(&r, RC_PT_UZ, 1);
-    assert_true(fabs(a->mon[6] - 0.25) < 1e-10);
+    /* located by regula falsi to EPSS |DS| (1e-7 x 0.05): 1.6e-9 off with the curve control's
+     * steps */
+    assert_true(fabs(a->mon[6] - 0.25) < 1e-8);
     assert_true(fabs(a->par[0] - 0.25) < 1e-8);
     assert_true(fabs(b->l2 - 0.6) < 1e-10);
     assert_true(fabs(b->par[0] - 0.36) < 1e-8);

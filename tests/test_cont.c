@@ -45,8 +45,11 @@ static void test_pp2_branch_point(void **state)
     (void)state;
     double fish = 1;
     rc_system *s = sys_pp2(0, &fish);
+    /* AUTO's step rule and predictor, as AUTO's run (the curve control steps differently
+     * near the BP at 0.6, where the corrector may land on either branch) */
     const char *const kv[] = {"parameter=quota", "DS=0.02", "DSMIN=0.01", "DSMAX=0.06",
-                              "NMX=100",         "STOP=0,1", NULL};
+                              "NMX=100",         "STOP=0,1", "CURVE_TOL=0",
+                              "predictor=tangent", NULL};
     recorder r = {0};
     assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
     rec_point *lp = rec_find(&r, RC_PT_LP, 0), *bp = rec_find(&r, RC_PT_BP, 0);
@@ -266,14 +269,16 @@ static void test_tor_switch_at_bp_of_orbits(void **state)
     const char *const kv[] = {"parameter=rn", "NTST=25",   "ITMX=8",     "ITNW=5",
                               "NWTN=3",       "EPSL=1e-7", "EPSU=1e-7",  "EPSS=1e-5",
                               "DS=0.001",     "DSMIN=1e-5", "DSMAX=0.01", "NMX=125",
-                              "STOP=-0.9,-0.4", NULL};
+                              "STOP=-0.9,-0.4", "CURVE_TOL=0", "predictor=tangent", NULL};
     recorder r = {0};
     r.keep_sols = 1;
     assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    /* AUTO's step rule and predictor (AUTO's runs): NMX = 40 of its steps reach the BP */
     const char *const kv2[] = {"problem=autonomous", "parameter=rn", "NTST=25",   "IAD=0",
                                "ITMX=8",             "ITNW=5",       "NWTN=3",    "EPSL=1e-7",
                                "EPSU=1e-7",          "EPSS=1e-5",    "DS=0.001",  "DSMIN=1e-5",
-                               "DSMAX=0.01",         "NMX=40",       NULL};
+                               "DSMAX=0.01",         "NMX=40",       "CURVE_TOL=0",
+                               "predictor=tangent",  NULL};
     recorder o = {0};
     o.keep_sols = 1;
     assert_int_equal(run_from_restart(s, kv2, rec_find(&r, RC_PT_HB, 0)->sol, RC_PT_HB, NULL,
@@ -289,7 +294,8 @@ static void test_tor_switch_at_bp_of_orbits(void **state)
         const char *const kv3[] = {"problem=autonomous", "parameter=rn", "ITMX=8",   "ITNW=5",
                                    "NWTN=3",  "EPSL=1e-7", "EPSU=1e-7", "EPSS=1e-5",
                                    dir ? "DS=-0.001" : "DS=0.001", "DSMIN=1e-5",
-                                   "DSMAX=0.01", "NMX=25", NULL};
+                                   "DSMAX=0.01", "NMX=25", "CURVE_TOL=0",
+                                   "predictor=tangent", NULL};
         recorder q = {0};
         q.keep_sols = 1;
         assert_int_equal(run_from_restart(s, kv3, bp->sol, RC_PT_BP, bp->tan, &q, NULL, 0),
@@ -381,26 +387,41 @@ static int note_cb(const rc_point *p, void *ctx)
     return rec_cb(p, &n->r);
 }
 
-/* With a = 0.003 the two folds are 0.063 apart in u and 1.3e-4 in p: steps of up to 0.5 take
- * them in one step, which is noted; steps of up to 0.002 locate both. */
-static void test_two_folds_in_one_step(void **state)
+/* The S-curve of the two-fold tests: a = 0.003, from p = -0.97 (the caller frees it). */
+static rc_system *scurve_system(void)
 {
-    (void)state;
     rc_system *s = rc_system_create(1, 2);
     rc_system_set_rhs(s, scurve_rhs, RC_DERIV_DFDU);
     rc_system_set_par(s, 0, "p", -0.97);
     rc_system_set_par(s, 1, "a", 0.003);
     rc_system_set_start(s, scurve_start);
+    return s;
+}
+
+/* Runs kv on s into n (its points and the notes of two folds in one step). */
+static void run_noted(rc_system *s, const char *const *kv, note_rec *n)
+{
+    rc_cont *c = rc_cont_create(s);
+    set_keys(c, kv);
+    rc_cont_set_callback(c, note_cb, n);
+    assert_int_equal(rc_cont_run(c), RC_DONE);
+    rc_cont_free(c);
+}
+
+/* With a = 0.003 the two folds are 0.063 apart in u and 1.3e-4 in p: with the iteration count
+ * alone (CURVE_TOL = 0) steps of up to 0.5 take them in one step, which is noted; steps of up
+ * to 0.002 locate both. The curve control locates both with DSMAX = 0.5 too (the turn of the
+ * parameter's column across the folds shortens the steps; test_curve_tol_two_folds). */
+static void test_two_folds_in_one_step(void **state)
+{
+    (void)state;
+    rc_system *s = scurve_system();
     double pf = 0.002 * sqrt(0.001);
     for (int k = 0; k < 2; k++) {
         const char *const kv[] = {"parameter=p", "STOP=1", "DS=0.1",
-                                  k ? "DSMAX=0.002" : "DSMAX=0.5", NULL};
+                                  k ? "DSMAX=0.002" : "DSMAX=0.5", "CURVE_TOL=0", NULL};
         note_rec n = {0};
-        rc_cont *c = rc_cont_create(s);
-        set_keys(c, kv);
-        rc_cont_set_callback(c, note_cb, &n);
-        assert_int_equal(rc_cont_run(c), RC_DONE);
-        rc_cont_free(c);
+        run_noted(s, kv, &n);
         if (k) {
             assert_int_equal(rec_count(&n.r, RC_PT_LP), 2);
             assert_true(fabs(rec_find(&n.r, RC_PT_LP, 0)->par[0] - pf) < 1e-9);
@@ -413,6 +434,27 @@ static void test_two_folds_in_one_step(void **state)
         }
         rec_free(&n.r);
     }
+    rc_system_free(s);
+}
+
+/* The two folds of test_two_folds_in_one_step with DSMAX = 0.5 and the curve control (the
+ * default CURVE_TOL): the parameter's column turns across them, so the steps shrink and both
+ * are located to the same 1e-9 as with DSMAX = 0.002, and nothing is noted; AUTO's rule alone
+ * took them in one step and located neither. */
+static void test_curve_tol_two_folds(void **state)
+{
+    (void)state;
+    rc_system *s = scurve_system();
+    double pf = 0.002 * sqrt(0.001);
+    const char *const kv[] = {"parameter=p", "STOP=1", "DS=0.1", "DSMAX=0.5", NULL};
+    note_rec n = {0};
+    run_noted(s, kv, &n);
+    print_message("%d points\n", n.r.n);
+    assert_int_equal(rec_count(&n.r, RC_PT_LP), 2);
+    assert_true(fabs(rec_find(&n.r, RC_PT_LP, 0)->par[0] - pf) < 1e-9);
+    assert_true(fabs(rec_find(&n.r, RC_PT_LP, 1)->par[0] + pf) < 1e-9);
+    assert_int_equal(n.nnotes, 0);
+    rec_free(&n.r);
     rc_system_free(s);
 }
 
@@ -646,6 +688,109 @@ static void test_branch_numbers_mixed_kinds(void **state)
     rc_system_free(s);
 }
 
+/* Two forced linear oscillators, x1'' + 2 z1 x1' + x1 = cos(W t) and x2'' + 2 z2 w2 x2' +
+ * w2^2 x2 = e cos(W t), the output x2: a resonance at w2 of a coordinate too small (e = 1e-3)
+ * to weigh in the arclength, as a wheel-hop peak of an acceleration output is for a vehicle's
+ * displacements. p = (W, z1, z2, w2, e). */
+static int two_osc_rhs(double t, const double *u, const double *p, double *f, double *J,
+                       double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double c = cos(p[0] * t);
+    f[0] = u[1];
+    f[1] = -2 * p[1] * u[1] - u[0] + c;
+    f[2] = u[3];
+    f[3] = -2 * p[2] * p[3] * u[3] - p[3] * p[3] * u[2] + p[4] * c;
+    if (J) {
+        memset(J, 0, 16 * sizeof(double));
+        J[1] = -1;
+        J[4] = 1;
+        J[5] = -2 * p[1];
+        J[3 + 4 * 2] = -p[3] * p[3];
+        J[2 + 4 * 3] = 1;
+        J[3 + 4 * 3] = -2 * p[2] * p[3];
+    }
+    return 0;
+}
+static int two_osc_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[0];
+    return 0;
+}
+static int two_osc_out(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)t;
+    (void)p;
+    (void)ctx;
+    y[0] = u[2];
+    return 0;
+}
+/* max x2 of the orbit at W: e / sqrt((w2^2 - W^2)^2 + (2 z2 w2 W)^2) */
+static double two_osc_max_x2(const double *p, double W)
+{
+    return p[4] / sqrt(pow(p[3] * p[3] - W * W, 2) + pow(2 * p[2] * p[3] * W, 2));
+}
+
+/* The largest distance, in units of the exact curve's range over [w0, w1], between the
+ * polyline through the recorded (W, max(x2)) points and the exact curve, sampled finely. */
+static double two_osc_polyline_error(const recorder *r, const double *p, double w0, double w1)
+{
+    double lo = HUGE_VAL, hi = -HUGE_VAL, worst = 0;
+    for (int k = 0; k <= 20000; k++) {
+        double y = two_osc_max_x2(p, w0 + (w1 - w0) * k / 20000.0);
+        lo = fmin(lo, y);
+        hi = fmax(hi, y);
+    }
+    for (int i = 0; i + 1 < r->n; i++) {
+        double a = r->p[i].par[0], b = r->p[i + 1].par[0];
+        for (int k = 0; k <= 200; k++) {
+            double w = a + (b - a) * k / 200.0;
+            double y = r->p[i].mon[0] + (r->p[i + 1].mon[0] - r->p[i].mon[0]) * k / 200.0;
+            worst = fmax(worst, fabs(y - two_osc_max_x2(p, w)));
+        }
+    }
+    return worst / (hi - lo);
+}
+
+/* The drawn curve at a resonance of a small output (the bus example's flat-topped peak): with
+ * DSMAX = 0.5 the iteration count alone (CURVE_TOL = 0) takes steps of DSMAX across the
+ * resonance of x2 at w2 = 3 (z2 = 0.01: 0.06 wide at half height), whose coordinates hardly
+ * change the arclength, and the polyline cuts the peak; the curve control (CURVE_TOL = 0.01)
+ * keeps the polyline within 1.4 % of the range of max(x2) everywhere (measured: 0.79 with 43
+ * points, 0.0139 with 64; the three-point estimate of the curvature lags behind the peak's
+ * top). The branch is exact (a linear system): any deviation is the steps'. */
+static void test_curve_tol_resolves_the_peak(void **state)
+{
+    (void)state;
+    const double p[5] = {0.5, 0.1, 0.01, 3, 1e-3};
+    const char *const names[] = {"W", "z1", "z2", "w2", "e"}, *const out[] = {"x2"};
+    rc_system *s = rc_system_create(4, 5);
+    rc_system_set_rhs(s, two_osc_rhs, RC_DERIV_DFDU);
+    for (int i = 0; i < 5; i++)
+        rc_system_set_par(s, i, names[i], p[i]);
+    rc_system_set_forcing_period(s, two_osc_period);
+    assert_int_equal(rc_system_set_outputs(s, 1, out, two_osc_out), RC_OK);
+    double err[2];
+    int npt[2];
+    for (int k = 0; k < 2; k++) {
+        const char *const kv[] = {"parameter=W", "NTST=20", "DS=0.05", "DSMAX=0.5", "STOP=5",
+                                  k ? "CURVE_TOL=0.01" : "CURVE_TOL=0", NULL};
+        recorder r = {0};
+        assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+        assert_rel(r.p[r.n - 1].par[0], 5.0, 1e-12);
+        err[k] = two_osc_polyline_error(&r, p, 0.5, 5);
+        npt[k] = r.n;
+        rec_free(&r);
+    }
+    print_message("polyline error: %.4f of the range with %d points (CURVE_TOL 0), %.4f with "
+                  "%d (CURVE_TOL 0.01)\n", err[0], npt[0], err[1], npt[1]);
+    assert_true(err[0] > 0.1);
+    assert_true(err[1] < 0.015);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -656,9 +801,11 @@ int main(void)
         cmocka_unit_test(test_tor_switch_at_bp_of_orbits),
         cmocka_unit_test(test_plp_planar_orbits),
         cmocka_unit_test(test_two_folds_in_one_step),
+        cmocka_unit_test(test_curve_tol_two_folds),
         cmocka_unit_test(test_typed_setters_and_reset),
         cmocka_unit_test_setup_teardown(test_unlocated_branch_point, setup, teardown),
         cmocka_unit_test_setup_teardown(test_branch_numbers_mixed_kinds, setup, teardown),
+        cmocka_unit_test(test_curve_tol_resolves_the_peak),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -29,10 +29,15 @@ AMP=0.015       # m: road amplitude under the front-left wheel (README: why this
 TSTATIC=25792   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x 9.80665 m/s^2
 if [ "$QUICK" = 1 ]; then EPSS="0.6 0.4"; else EPSS="1.0 0.8 0.6 0.4 0.2"; fi
 
+# CURVE_TOL = 0: the iteration count alone sets the steps (AUTO-07p's rule), as when
+# expected.txt was made. With the curve control at DSMAX 0.05 the steps fall differently at
+# eps 0.4 next to the fold at 7.5948 Hz, where two torus points lie 0.002 Hz apart: they fell
+# into one step and were not detected (a sign change twice within a step).
 run() { # NAME [--set ...]: bus-full.ini at the demo's amplitude into OUT/{b,s,d}.NAME
     run_name=$1
     shift
-    "$RC" run "$INI" --out "$OUT" --name "$run_name" --force --quiet --set amp=$AMP "$@"
+    "$RC" run "$INI" --out "$OUT" --name "$run_name" --force --quiet --set amp=$AMP \
+        --set CURVE_TOL=0 "$@"
 }
 # the degradation map's functions (boundaries, first_appearance, map_plot) and col
 . "$DEMO/map.sh"

@@ -18,11 +18,18 @@ TSTATIC=25791   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT"
 start=$(date +%s)
+# The nonlinear 30 mm branch and its period-2 branch keep the iteration count alone as the step
+# rule (CURVE_TOL = 0), as their reference numbers were made: with the curve control the period
+# doubling of the 30 mm branch moves by 1.5e-3 Hz (its mesh, adapted every IAD steps, follows
+# the steps; the error estimate there is 1e-2), and the period-2 branch from it ends in EP? at
+# 13.21 Hz instead of its fold at 13.19988 Hz.
 for a in 10 30; do
     amp=$(awk "BEGIN { print $a / 1000 }")
     for m in nonlinear linear; do
+        rule=
+        [ "$m-$a" = nonlinear-30 ] && rule="--set CURVE_TOL=0"
         "$RC" run "$MODEL" --out "$OUT" --name "$m-${a}mm" --force --quiet \
-            --set amp="$amp" --set DSMAX=0.2 --set model="$m"
+            --set amp="$amp" --set DSMAX=0.2 --set model="$m" $rule
     done
 done
 # The period-2 branch: from the upper period doubling of the 30 mm branch (its last PD label)
@@ -35,7 +42,7 @@ pd=$(awk '/^#/ || !NF { next } $3 == "PD" { l = $4 } END { print l }' "$OUT/b.no
 [ -n "$pd" ] || { echo "run.sh: no period doubling on the 30 mm branch" >&2; exit 1; }
 "$RC" run "$MODEL" --out "$OUT" --name period2-30mm --from "$OUT/s.nonlinear-30mm" \
     --restart "$pd" --force --quiet --set amp=0.03 --set DSMAX=0.2 --set DS=-0.01 \
-    --set NTST=120 --set STOP=13.2,16.5 --set UZR=14.5
+    --set NTST=120 --set STOP=13.2,16.5 --set UZR=14.5 --set CURVE_TOL=0
 B="$OUT/b.nonlinear-10mm $OUT/b.linear-10mm $OUT/b.nonlinear-30mm $OUT/b.linear-30mm $OUT/b.period2-30mm"
 # each branch file with its legend name (plot's --legend after the file it names)
 plot_all() {

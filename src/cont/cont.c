@@ -138,6 +138,7 @@ static void free_run(rc_cont *c)
     free(c->thq);
     free(c->monv);
     free(c->colmon);
+    rc_cont_curve_free(c);
 }
 
 void rc_cont_free(rc_cont *c)

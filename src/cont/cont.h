@@ -33,7 +33,11 @@
  *   STOP       end points, the same syntax ("3", "0.2, 3", "PERIOD=36"), and the n-th point of
  *              a type: "LP2" ends the branch at its second LP (LP, BP, HB, PD, TR, UZ)
  *   detect (all)  special points to detect: all|none or a list of LP BP PD TR HB
- *   predictor (tangent)  tangent|secant
+ *   predictor (tangent)  tangent|secant|quadratic (the parabola through the previous point,
+ *              tangent to the branch at the current one)
+ *   CURVE_TOL (0.01) step control from the drawn curve: the polyline through the points stays
+ *              within CURVE_TOL of each watched column's range (parameters, L2, the outputs'
+ *              max/min/rms/wrms), besides the corrector's iterations; 0 = AUTO's rule alone
  *   MESH_TOL (0) adaptive NTST against this error estimate (0 = off); NTST_MAX (1000)
  *   ERR_TOL (1e-3) points whose error estimate exceeds it while the mesh cannot be refined
  *              (MESH_TOL 0, IAD 0 or NTST_MAX reached) are flagged: rc_point.inaccurate

@@ -48,7 +48,8 @@ typedef struct rc_cont_opts {
     int ntstop;
     rc_typestop tstop[RC_MAX_LIST];
     unsigned detect; /* bit per rc_point_type */
-    int secant;
+    int predictor;    /* RC_PRED_*: the guess of the next point (step.c) */
+    double curve_tol; /* step control from the drawn curve (step.c); 0: the iterations alone */
     double mesh_tol;
     double err_tol;  /* warn for points above it that the mesh cannot follow (0 = never) */
     int ntst_max;
@@ -59,6 +60,10 @@ typedef struct rc_cont_opts {
     int branch_depth;  /* ... through this many generations of switching */
     int ntst_set;
 } rc_cont_opts;
+
+/* Predictors: along the tangent; along the secant through the last two points; on the
+ * parabola through the previous point that is tangent to the branch at the current one. */
+enum { RC_PRED_TANGENT, RC_PRED_SECANT, RC_PRED_QUADRATIC };
 
 /* Test functions, in location priority. */
 enum { TF_LP, TF_BP, TF_PD, TF_TR, TF_HB, TF_NFIXED };
@@ -125,6 +130,16 @@ struct rc_cont {
     int locating;             /* a special point is being located (rc_cont_correct) */
     int pt, label, steps, since_adapt, started, done, first_step_ref;
     int ended_mx; /* the branch ended with an MX row: rc_cont_step returns RC_ENDED_MX */
+    /* step.c, the curve control: the b-file columns it watches (the parameters, L2, the
+     * monitors, the period), ncv of them, for the point before cur, cur and the candidate
+     * nxt (rows of cvy), their smallest, largest and largest absolute values so far */
+    int ncv, cvhave;          /* cvhave: points of the history known (0, 1: cur, 2) */
+    int cvcand;               /* row 2 holds the candidate nxt's columns */
+    int *cvmon, ncvmon;       /* the monitors watched (curve_watches), ncvmon of them */
+    double *cvy, *cvmin, *cvmax, *cvabs;
+    double cvh0;              /* the arclength of the step into cur */
+    const double *mon_ready;  /* the X whose solution and monitors c->sol, c->monv and c->l2
+                                 hold (the report of that point reuses them), else NULL */
     char reason[512];
 };
 
@@ -225,6 +240,10 @@ int rc_state_alloc(rc_cont *c, rc_state *S);
 void rc_state_free(rc_state *S);
 int rc_cont_finalize(rc_cont *c, rc_state *S);
 /* step.c */
+/* The curve control's history, sized for c's monitors and parameters (after c->mon exists):
+ * 0, or -1 out of memory. Freed by rc_cont_curve_free. */
+int rc_cont_curve_alloc(rc_cont *c);
+void rc_cont_curve_free(rc_cont *c);
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason);
 /* start.c */
 int rc_cont_first_point(rc_cont *c);

@@ -15,7 +15,7 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", NULL};
+    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", "CURVE_TOL", NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
@@ -51,6 +51,7 @@ void rc_cont_opts_default(rc_cont_opts *o)
     o->detect = ~0u;
     o->ntst_max = 1000;
     o->err_tol = 1e-3;
+    o->curve_tol = 0.01;
     o->branch = 1;
     o->branch_depth = 2;
 }
@@ -235,6 +236,7 @@ static const dbl_key dbl_keys[] = {
         {"EPSS", offsetof(rc_cont_opts, epss), 0},
         {"THU", offsetof(rc_cont_opts, thu), 1},
         {"MESH_TOL", offsetof(rc_cont_opts, mesh_tol), 1},
+        {"CURVE_TOL", offsetof(rc_cont_opts, curve_tol), 1},
         {"ERR_TOL", offsetof(rc_cont_opts, err_tol), 1},
         {"period", offsetof(rc_cont_opts, period), 0},
 };
@@ -398,11 +400,14 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
         return parse_detect(v, &o->detect, err);
     if (IS("predictor")) {
         if (!rc_strcasecmp(v, "tangent"))
-            o->secant = 0;
+            o->predictor = RC_PRED_TANGENT;
         else if (!rc_strcasecmp(v, "secant"))
-            o->secant = 1;
+            o->predictor = RC_PRED_SECANT;
+        else if (!rc_strcasecmp(v, "quadratic"))
+            o->predictor = RC_PRED_QUADRATIC;
         else
-            return RC_ERR(err, RC_ERR_CONFIG, "predictor: '%s' is not tangent or secant", v);
+            return RC_ERR(err, RC_ERR_CONFIG,
+                          "predictor: '%s' is not tangent, secant or quadratic", v);
         return RC_OK;
     }
     if (IS("corrector")) {

@@ -33,8 +33,11 @@ static const char *why_not_refined(const rc_cont *c)
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
 {
     /* a report_sol has the engine's sizes (checked where it is set) */
+    /* the curve control evaluated this point's solution and monitors already */
+    int ready = !c->report_sol && c->mon_ready == S->X;
+    c->mon_ready = NULL;
     int st = c->report_sol ? rc_sol_copy_into(c->sol, c->report_sol)
-                           : rc_coll_to_sol(c->coll, S->X, c->sol);
+                           : ready ? 0 : rc_coll_to_sol(c->coll, S->X, c->sol);
     c->report_sol = NULL;
     /* at a BP the tangent solve is singular and its result leans to the other branch: the
      * step's direction is the old branch's, which a switch there needs (start.c, bp_start) */
@@ -42,7 +45,7 @@ int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
         st = rc_coll_tangent_to_sol(c->coll, type == RC_PT_BP ? c->dira : S->Xdot, c->tan);
     if (st)
         return rc_error_copy(&c->err, (const rc_error *)c->coll);
-    st = rc_monitor_eval_sol(c->mon, c->sol, c->monv, &c->l2);
+    st = ready ? 0 : rc_monitor_eval_sol(c->mon, c->sol, c->monv, &c->l2);
     if (st) {
         rc_error_copy(&c->err, (const rc_error *)c->mon);
         rc_error_prefix(&c->err, "monitors: ");
@@ -154,6 +157,31 @@ static int point_at(rc_cont *c, double s, rc_state *S)
 {
     for (int i = 0; i < c->nX; i++)
         S->X[i] = c->Xa[i] + s * c->dira[i];
+    return point_from_guess(c, s, S);
+}
+
+/* The distance h0 of the previous point from the step's base along dira, <Xa - Xprev, dira>
+ * (the scale of the quadratic predictor; c->brd is overwritten), or 0 when there is no
+ * previous point or it does not lie behind the base. */
+static double prev_behind(rc_cont *c)
+{
+    if (c->o.predictor != RC_PRED_QUADRATIC || !c->have_prev)
+        return 0;
+    for (int i = 0; i < c->nX; i++)
+        c->brd[i] = c->Xa[i] - c->Xprev[i];
+    double h0 = rc_cont_dot(c, c->brd, c->dira);
+    return h0 > 0 && isfinite(h0) ? h0 : 0;
+}
+
+/* The point at arclength s predicted on the parabola X(t) = Xa + t dira + (t / h0)^2 (Xprev -
+ * Xa + h0 dira), which is tangent to dira at the base and passes through the previous point at
+ * t = -h0 (h0 = prev_behind > 0): its second-order term is orthogonal to dira, so the guess
+ * lies on the step's hyperplane as the tangent's does, and it follows the branch's bend. */
+static int point_quadratic(rc_cont *c, double s, double h0, rc_state *S)
+{
+    double w = (s / h0) * (s / h0);
+    for (int i = 0; i < c->nX; i++)
+        S->X[i] = c->Xa[i] + s * c->dira[i] + w * (c->Xprev[i] - c->Xa[i] + h0 * c->dira[i]);
     return point_from_guess(c, s, S);
 }
 
@@ -735,22 +763,194 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     return ret;
 }
 
+/* Is monitor k a column of an output's own scale (its max, min, rms or wrms)? The system's
+ * measures (crest factors, ratios, counts) and user columns have no scale the control could
+ * derive a tolerance from: a crest factor of an output that is zero is rounding noise of
+ * order one. */
+static int curve_watches(const rc_monitor *m, int k)
+{
+    static const char *const kinds[] = {"max(", "min(", "rms(", "wrms("};
+    const char *name = rc_monitor_name(m, k);
+    for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
+        if (!strncmp(name, kinds[i], strlen(kinds[i])))
+            return 1;
+    return 0;
+}
+
+int rc_cont_curve_alloc(rc_cont *c)
+{
+    rc_cont_curve_free(c);
+    int nmon = rc_monitor_count(c->mon), nw = 0;
+    c->cvmon = rc_calloc((size_t)nmon + 1, sizeof(int));
+    if (!c->cvmon)
+        return -1;
+    for (int k = 0; k < nmon; k++)
+        if (curve_watches(c->mon, k))
+            c->cvmon[nw++] = k;
+    c->ncvmon = nw;
+    c->ncv = c->npar + 2 + nw;
+    size_t n = (size_t)c->ncv;
+    c->cvy = rc_calloc(3 * n, sizeof(double));
+    c->cvmin = rc_calloc(n, sizeof(double));
+    c->cvmax = rc_calloc(n, sizeof(double));
+    c->cvabs = rc_calloc(n, sizeof(double));
+    if (!c->cvy || !c->cvmin || !c->cvmax || !c->cvabs)
+        return -1;
+    for (size_t j = 0; j < n; j++) {
+        c->cvmin[j] = HUGE_VAL;
+        c->cvmax[j] = -HUGE_VAL;
+    }
+    c->cvhave = 0;
+    return 0;
+}
+
+void rc_cont_curve_free(rc_cont *c)
+{
+    free(c->cvy);
+    free(c->cvmin);
+    free(c->cvmax);
+    free(c->cvabs);
+    free(c->cvmon);
+    c->cvy = c->cvmin = c->cvmax = c->cvabs = NULL;
+    c->cvmon = NULL;
+    c->ncv = c->ncvmon = c->cvhave = 0;
+}
+
+/* The watched columns of the point X into row r of the history (0: the point before cur, 1:
+ * cur, 2: the candidate): every parameter, L2, the outputs' monitors (curve_watches) and, for autonomous orbits, the
+ * period (a forced orbit's is a function of the parameter, no property of the branch). The
+ * solution and monitors stay in c->sol, c->monv and c->l2 for the point's report
+ * (c->mon_ready). 0, or 1 when a monitor could not be evaluated (the report meets the same
+ * failure and says why). */
+static int curve_columns(rc_cont *c, const double *X, int r)
+{
+    c->mon_ready = NULL;
+    c->cvcand = 0;
+    if (rc_coll_to_sol(c->coll, X, c->sol) ||
+        rc_monitor_eval_sol(c->mon, c->sol, c->monv, &c->l2))
+        return 1;
+    c->mon_ready = X;
+    c->cvcand = r == 2;
+    double *y = c->cvy + (size_t)r * (size_t)c->ncv;
+    memcpy(y, c->sol->par, sizeof(double) * (size_t)c->npar);
+    y[c->npar] = c->l2;
+    for (int k = 0; k < c->ncvmon; k++)
+        y[c->npar + 1 + k] = c->monv[c->cvmon[k]];
+    y[c->npar + 1 + c->ncvmon] = c->kind == RC_PROBLEM_AUTONOMOUS ? c->sol->period : 0;
+    return 0;
+}
+
+/* Row r of the history into the extents of the columns so far. */
+static void curve_extend(rc_cont *c, int r)
+{
+    const double *y = c->cvy + (size_t)r * (size_t)c->ncv;
+    for (int j = 0; j < c->ncv; j++) {
+        c->cvmin[j] = fmin(c->cvmin[j], y[j]);
+        c->cvmax[j] = fmax(c->cvmax[j], y[j]);
+        c->cvabs[j] = fmax(c->cvabs[j], fabs(y[j]));
+    }
+}
+
+/* The drawn curve's deviation on the step of arclength h1 into the candidate (row 2), in units
+ * of its tolerance, the largest over the watched columns: the chord between two points of a
+ * curve y(s) deviates from it by h1^2 |y''| / 8, y'' the second divided difference through
+ * the last three points. The tolerance of a column is CURVE_TOL times its scale, the larger of
+ * its range so far (the final range is larger: the test is conservative) and its largest
+ * magnitude so far (the range of the first points is no scale), plus the corrector's
+ * resolution of it, 10 EPSU (1 + |y|), under which a difference is rounding. 0 while the
+ * history has fewer than two points. */
+static double curve_ratio(const rc_cont *c, double h1)
+{
+    double h0 = c->cvh0;
+    if (c->cvhave < 2 || !(h1 > 0) || !(h0 > 0))
+        return 0;
+    const double *y0 = c->cvy, *y1 = y0 + c->ncv, *y2 = y1 + c->ncv;
+    double worst = 0;
+    for (int j = 0; j < c->ncv; j++) {
+        double d2 = 2 * ((y2[j] - y1[j]) / h1 - (y1[j] - y0[j]) / h0) / (h0 + h1);
+        double ab = fmax(c->cvabs[j], fabs(y2[j]));
+        double range = fmax(c->cvmax[j], y2[j]) - fmin(c->cvmin[j], y2[j]);
+        double tol = c->o.curve_tol * fmax(range, ab) + 10 * c->o.epsu * (1 + ab);
+        double dev = h1 * h1 * fabs(d2) / 8;
+        if (isfinite(dev))
+            worst = fmax(worst, dev / tol);
+    }
+    return worst;
+}
+
+/* The largest turn of the tangent per step the curve control allows: a chord of an arc of
+ * radius R that turns by theta deviates from it by R theta^2 / 8, CURVE_TOL when R is the
+ * branch's unit of length. */
+static double curve_max_turn(const rc_cont *c) { return sqrt(8 * c->o.curve_tol); }
+
+/* A step is retried when its deviation exceeds this many tolerances (the three-point estimate
+ * of y'' lags behind a peak: a sharp resonance, tests/test_cont.c, is cut by 3.3 % of its range
+ * with 4, 1.4 % with 2, at the same number of points), at most CURVE_REJECT_MAX times. */
+#define CURVE_REJECT_RATIO 2.0
+enum { CURVE_REJECT_MAX = 4 };
+
+/* After the corrector converged the candidate c->nxt at the step c->ds: the candidate's
+ * columns (row 2, reused by its report) and the step's verdict. Returns 1 with *a the
+ * arclength of the retry when the drawn curve deviates on this step by more than
+ * CURVE_REJECT_RATIO times its tolerance, else 0. A candidate whose
+ * columns cannot be evaluated is accepted (its report ends the branch with the reason). */
+static int curve_reject(rc_cont *c, int tries, double *a)
+{
+    if (!(c->o.curve_tol > 0) || c->cvhave < 1)
+        return 0;
+    if (curve_columns(c, c->nxt.X, 2))
+        return 0;
+    double h1 = fabs(c->ds), r = curve_ratio(c, h1);
+    if (!(r > CURVE_REJECT_RATIO) || tries >= CURVE_REJECT_MAX || !(h1 / 2 >= c->o.dsmin))
+        return 0;
+    *a = fmax(fmin(0.9 * h1 / sqrt(r), h1 / 2), fmax(h1 / 8, c->o.dsmin));
+    return 1;
+}
+
 /* The next step from the iterations the last point took (a chord iteration more than
- * Newton's is the norm). A point that needed the corrector's Newton fallback counts its first
- * pass's ITNW iterations too, so the step shrinks. */
-static void adapt_step(rc_cont *c)
+ * Newton's is the norm), AUTO's rule (IADS): twice the step after at most two iterations,
+ * 1.3 times after three, half near ITNW. A point that needed the corrector's Newton fallback
+ * counts its first pass's ITNW iterations too, so the step shrinks. With CURVE_TOL the step
+ * is also at most the one at which the drawn curve meets its tolerance (ratio: curve_ratio
+ * of the step just taken; the deviation grows as the square of the step) and at which the tangent
+ * turns by at most curve_max_turn (cosang: the cosine of its turn on the last step). DSMAX
+ * and DSMIN bound the result. */
+static void adapt_step(rc_cont *c, double cosang, double ratio)
 {
     int it = c->cur.iters - (c->o.chord ? 1 : 0);
-    double fac = 1;
+    double fac = 1, h = fabs(c->ds);
     if (it <= 2)
         fac = 2;
     else if (it <= 3)
         fac = 1.3;
     else if (it >= c->o.itnw - 1)
         fac = 0.5;
-    double a = fmin(fabs(c->ds) * fac, c->o.dsmax);
+    double a = fmin(h * fac, c->o.dsmax);
+    if (c->o.curve_tol > 0) {
+        if (ratio > 0)
+            a = fmin(a, 0.9 * h / sqrt(ratio));
+        double turn = acos(fmax(-1.0, fmin(1.0, cosang)));
+        if (turn > 0)
+            a = fmin(a, h * curve_max_turn(c) / turn);
+    }
     a = fmax(a, c->o.dsmin);
     c->ds = c->ds < 0 ? -a : a;
+}
+
+/* The accepted step's candidate (row 2) becomes cur (row 1), cur the point before it. */
+static void curve_advance(rc_cont *c)
+{
+    if (!(c->o.curve_tol > 0))
+        return;
+    if (c->cvhave < 1 || !c->cvcand) {
+        c->cvhave = 0; /* the candidate's columns are unknown: start the history again */
+        return;
+    }
+    size_t n = (size_t)c->ncv;
+    memmove(c->cvy, c->cvy + n, 2 * n * sizeof(double));
+    curve_extend(c, 1);
+    c->cvh0 = fabs(c->ds);
+    c->cvhave = 2;
 }
 
 /* NTST for the next mesh: with MESH_TOL, enough intervals for the error estimate err to meet
@@ -846,17 +1046,25 @@ int rc_cont_step(rc_cont *c)
     }
     int nX = c->nX;
     memcpy(c->Xa, c->cur.X, sizeof(double) * (size_t)nX);
-    if (c->o.secant && c->have_prev) {
+    if (c->o.predictor == RC_PRED_SECANT && c->have_prev) {
         for (int i = 0; i < nX; i++)
             c->dira[i] = c->cur.X[i] - c->Xprev[i];
         rc_cont_normalize(c, c->dira);
     } else {
         memcpy(c->dira, c->cur.Xdot, sizeof(double) * (size_t)nX);
     }
+    /* the curve control's history starts at cur */
+    if (c->o.curve_tol > 0 && c->cvhave == 0 && !curve_columns(c, c->cur.X, 1)) {
+        curve_extend(c, 1);
+        c->cvhave = 1;
+    }
     char why[512];
-    for (;;) {
+    double cosang = 1, h0 = prev_behind(c);
+    for (int tries = 0;; tries++) {
+        c->mon_ready = NULL;
+        c->cvcand = 0;
         set_phase_ref(c);
-        int st = point_at(c, c->ds, &c->nxt);
+        int st = h0 > 0 ? point_quadratic(c, c->ds, h0, &c->nxt) : point_at(c, c->ds, &c->nxt);
         if (st < 0)
             return end_mx(c, rc_errmsg(c));
         if (st == 0) {
@@ -864,7 +1072,7 @@ int rc_cont_step(rc_cont *c)
              * ill-conditioned system at DSMIN, where the turn check below is off) must not
              * reverse the branch at a regular point */
             orient_tangent(c, &c->nxt);
-            double cosang = rc_cont_dot(c, c->cur.Xdot, c->nxt.Xdot);
+            cosang = rc_cont_dot(c, c->cur.Xdot, c->nxt.Xdot);
             if (cosang < 0.5 && fabs(c->ds) > 4 * c->o.dsmin) {
                 RC_ERR(&c->err, RC_ERR_CONVERGENCE,
                        "step rejected: the tangent turned by %.0f degrees",
@@ -872,10 +1080,15 @@ int rc_cont_step(rc_cont *c)
                 st = 1;
             }
         }
+        double a;
+        if (st == 0 && curve_reject(c, tries, &a)) {
+            c->ds = c->ds < 0 ? -a : a;
+            continue;
+        }
         if (st == 0)
             break;
         snprintf(why, sizeof why, "%s", rc_errmsg(c));
-        double a = fabs(c->ds) / 2;
+        a = fabs(c->ds) / 2;
         if (a < c->o.dsmin) {
             char msg[700];
             snprintf(msg, sizeof msg, "no convergence with the step at DSMIN = %g: %s",
@@ -902,6 +1115,7 @@ int rc_cont_step(rc_cont *c)
     c->arclength += fabs(c->ds);
     c->steps++;
     int type = c->steps >= c->o.nmx ? RC_PT_EP : RC_PT_NONE;
+    double ratio = c->cvcand ? curve_ratio(c, fabs(c->ds)) : 0;
     st = rc_cont_report(c, &c->cur, type, note);
     if (st == RC_STOPPED)
         return st;
@@ -911,7 +1125,8 @@ int rc_cont_step(rc_cont *c)
         c->done = 1;
         return RC_DONE;
     }
-    adapt_step(c);
+    curve_advance(c);
+    adapt_step(c, cosang, ratio);
     /* the accuracy guard: a point above MESH_TOL is adapted at once, not IAD steps later */
     double err = 0;
     rc_coll_error_estimate(c->coll, c->cur.X, &err);

@@ -18,7 +18,9 @@ export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 TMPB=$(mktemp -d "${TMPDIR:-/tmp}/ridecont-bench.XXXXXX")
 trap 'rm -rf "$TMPB"' EXIT
 
-for b in "$BUILD"/bench/*; do
+# BENCH_PART=accuracy: only the equal-accuracy comparison (tests/bench/accuracy.sh)
+PART=${BENCH_PART:-all}
+[ "$PART" = all ] && for b in "$BUILD"/bench/*; do
     [ -x "$b" ] || continue
     echo "## $(basename "$b")"
     "$b"
@@ -84,6 +86,11 @@ auto_c() { # NAME OUT KEY VALUE ...
     done
 }
 
+if [ "$PART" = accuracy ]; then
+    . tests/bench/accuracy.sh
+    exit 0
+fi
+
 echo
 echo "## ridecont against AUTO-07p, the same branch (CPU s, median of $RUNS, interleaved)"
 printf '  %-58s %7s %7s %8s %8s %7s\n' case "AUTO pts" "rc pts" "AUTO s" "rc s" "rc/AUTO"
@@ -113,6 +120,7 @@ side "quarter car 0.5-30 Hz, NTST 60, NCOL 4, DSMAX 0.25" qcar c.q025 constants/
 side "the same, DSMAX 0.05" qcar c.q005 constants/bus-quarter.ini --set DSMAX=0.05
 side "the same, NTST 200" qcar c.q200 constants/bus-quarter.ini --set DSMAX=0.25 --set NTST=200
 echo "  target: rc/AUTO <= 0.2 at the same NTST, NCOL, DSMAX"
+. tests/bench/accuracy.sh
 
 echo
 echo "## ridecont against its own time-domain sweep (ridecont sweep --tol 1e-5), quarter car"
