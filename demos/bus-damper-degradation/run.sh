@@ -29,10 +29,15 @@ AMP=0.015       # m: road amplitude under the front-left wheel (README: why this
 TSTATIC=25792   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x 9.80665 m/s^2
 if [ "$QUICK" = 1 ]; then EPSS="0.6 0.4"; else EPSS="1.0 0.8 0.6 0.4 0.2"; fi
 
+# CURVE_TOL = 0: the iteration count alone sets the steps (AUTO-07p's rule), as when
+# expected.txt was made. With the curve control at DSMAX 0.05 the steps fall differently at
+# eps 0.4 next to the fold at 7.5948 Hz, where two torus points lie 0.002 Hz apart: they fell
+# into one step and were not detected (a sign change twice within a step).
 run() { # NAME [--set ...]: bus-full.ini at the demo's amplitude into OUT/{b,s,d}.NAME
     run_name=$1
     shift
-    "$RC" run "$INI" --out "$OUT" --name "$run_name" --force --quiet --set amp=$AMP "$@"
+    "$RC" run "$INI" --out "$OUT" --name "$run_name" --force --quiet --set amp=$AMP \
+        --set CURVE_TOL=0 "$@"
 }
 # the degradation map's functions (boundaries, first_appearance, map_plot) and col
 . "$DEMO/map.sh"
@@ -165,24 +170,26 @@ done < cusps.txt
 #    loci; grid, frequency responses at every grid level), the first appearance of each kind of
 #    region (the loci's turning points, checked by two sweeps; grid: bisection), and the PNG.
 #    QUICK: the quarter car from eps 0.8 to 0.9 only (where its first torus region appears).
+#    CURVE_TOL=0 for the same reason as in run() above: the maps' values were computed with
+#    AUTO-07p's step rule.
 QINI=$ROOT/constants/bus-quarter.ini
 if [ "$QUICK" = 1 ]; then QGRID=0.8:0.05:0.9; else QGRID=0.1:0.05:1; fi
 echo "run.sh: degradation map of the quarter car, eps = $QGRID"
-boundaries quarter "$QINI" eps $QGRID down NTST=120 IAD=0 DSMAX=0.05
-first_appearance quarter "$QINI" eps down 0.002 NTST=120 IAD=0 DSMAX=0.05
+boundaries quarter "$QINI" eps $QGRID down NTST=120 IAD=0 DSMAX=0.05 CURVE_TOL=0
+first_appearance quarter "$QINI" eps down 0.002 NTST=120 IAD=0 DSMAX=0.05 CURVE_TOL=0
 map_plot quarter "damper state eps (1 = nominal)" \
     "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
 if [ "$QUICK" != 1 ]; then
     echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
-    boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05
-    first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05
+    boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05 CURVE_TOL=0
+    first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05 CURVE_TOL=0
     # shellcheck disable=SC2046
     map_plot full "damper state eps (1 = nominal)" \
         "bus-full (constants/bus-full.ini), road 15 mm under the front-left wheel: periodic response against damper state" \
         $(ls cusp/b.* 2>/dev/null)
     echo "run.sh: bus-full at eps = 1 against the amplitude, 10-30 mm"
-    boundaries amp "$INI" amp 0.01:0.002:0.03 up eps=1 DSMAX=0.05
-    first_appearance amp "$INI" amp up 0.0001 eps=1 DSMAX=0.05
+    boundaries amp "$INI" amp 0.01:0.002:0.03 up eps=1 DSMAX=0.05 CURVE_TOL=0
+    first_appearance amp "$INI" amp up 0.0001 eps=1 DSMAX=0.05 CURVE_TOL=0
     map_plot amp "road amplitude under the front-left wheel [m]" \
         "bus-full (constants/bus-full.ini), nominal dampers (eps = 1): periodic response against the road amplitude"
 fi
