@@ -6,6 +6,7 @@
 
 #include "systems.h"
 #include "../demos/duffing/duffing.c"
+#include "../src/coll/coll_impl.h"
 
 /* The Hopf point of the equilibrium branch of s (keys eq), then the cycles from it (keys po);
  * returns the status of the cycle run, its points in o, and the HB parameter value. */
@@ -317,6 +318,129 @@ static void test_error_guard(void **state)
     rc_system_free(s);
 }
 
+/* ---- kinematic rows: the stage unknowns of u_i' = u_m eliminated before the LU ----
+ * A forced system with seven states whose Jacobian has the row shapes the elimination sorts
+ * out: u0' = u1 (its target is itself kinematic: kept in the LU), u1' = u2 and u5' = u4
+ * (eliminated), u6' = u6 (a unit row on the diagonal: kept), the others dense. Parameter eps
+ * adds eps times another state to the four unit rows: with eps = 1e-30 no row is an exact unit
+ * row and the whole stage block is factored; the two Jacobians differ by 1e-30. */
+static int kin_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                   void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double e = p[1];
+    f[0] = u[1] + e * u[2];
+    f[1] = u[2] + e * u[3];
+    f[2] = -0.7 * u[2] - 1.3 * u[1] - u[0] - 0.4 * u[0] * u[0] * u[0] - 0.3 * u[3] +
+           0.05 * u[4] + cos(p[0] * t);
+    f[3] = -u[3] + 0.5 * u[2];
+    f[4] = -0.5 * u[4] - 2 * u[5] + 0.2 * u[2];
+    f[5] = u[4] + e * u[6];
+    f[6] = u[6] + e * u[0];
+    if (J) {
+        memset(J, 0, sizeof(double) * 49);
+        double *c[7];
+        for (int k = 0; k < 7; k++)
+            c[k] = J + 7 * k; /* c[k][i] = df_i/du_k */
+        c[1][0] = 1;
+        c[2][0] = e;
+        c[2][1] = 1;
+        c[3][1] = e;
+        c[0][2] = -1 - 1.2 * u[0] * u[0];
+        c[1][2] = -1.3;
+        c[2][2] = -0.7;
+        c[3][2] = -0.3;
+        c[4][2] = 0.05;
+        c[3][3] = -1;
+        c[2][3] = 0.5;
+        c[4][4] = -0.5;
+        c[5][4] = -2;
+        c[2][4] = 0.2;
+        c[4][5] = 1;
+        c[6][5] = e;
+        c[6][6] = 1;
+        c[0][6] = e;
+    }
+    return 0;
+}
+static int kin_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[0];
+    return 0;
+}
+
+/* Condenses and solves one system (eps as given) at a fixed non-trivial X; returns nr. */
+static int kin_solve(int kind, int ncol, double eps, double *dX, double *phi, double *logdet,
+                     int *sign)
+{
+    rc_system *sys = rc_system_create(7, 2);
+    rc_system_set_rhs(sys, kin_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(sys, 0, "w", 1.7);
+    rc_system_set_par(sys, 1, "eps", eps);
+    rc_system_set_forcing_period(sys, kin_period);
+    int ifree = 0, ntst = 7;
+    rc_coll *c = rc_coll_create(sys, kind, ntst, ncol, 1, 1, &ifree);
+    assert_non_null(c);
+    int N = rc_coll_size(c), nst = rc_coll_nstage(c), nq = rc_coll_nq(c);
+    double *X = calloc((size_t)N, sizeof(double)), *wY = calloc((size_t)nst, sizeof(double));
+    for (int i = 0; i < N; i++)
+        X[i] = 0.9 * sin(0.37 * i + 0.2) + 0.1 * cos(1.9 * i);
+    X[N - nq] = kind == RC_PROBLEM_AUTONOMOUS ? 3.1 : 1.7; /* the period, or w */
+    if (nq == 2)
+        X[N - 1] = 1.7;
+    double wq[2][2] = {{0.3, -0.2}, {0.4, 1.1}};
+    for (int b = 0; b < nq; b++) {
+        for (int i = 0; i < nst; i++)
+            wY[i] = cos((0.11 + 0.05 * b) * i + b);
+        assert_int_equal(rc_coll_set_border(c, b, wY, wq[b], 0.5 + b), RC_OK);
+    }
+    double mesh[8] = {0, 0.1, 0.25, 0.3, 0.5, 0.62, 0.8, 1};
+    assert_int_equal(rc_coll_set_mesh(c, mesh), RC_OK);
+    assert_int_equal(rc_coll_eval(c, X, 1), 0);
+    int nr = c->nr;
+    assert_int_equal(rc_coll_solve_random(c, dX), 0);
+    memcpy(phi, rc_coll_transfer(c), sizeof(double) * 49 * (size_t)ntst);
+    *logdet = rc_coll_det_log(c);
+    *sign = rc_coll_det_sign(c);
+    free(X);
+    free(wY);
+    rc_coll_free(c);
+    rc_system_free(sys);
+    return nr;
+}
+
+static void test_kinematic_elimination(void **state)
+{
+    (void)state;
+    const int kinds[2] = {RC_PROBLEM_FORCED, RC_PROBLEM_AUTONOMOUS};
+    for (int ik = 0; ik < 2; ik++)
+        for (int ncol = 2; ncol <= 5; ncol += 3) {
+            int size = 7 * 7 * (1 + ncol) + 2;
+            double *d0 = calloc((size_t)size, sizeof(double));
+            double *d1 = calloc((size_t)size, sizeof(double));
+            double p0[343], p1[343], l0, l1;
+            int s0, s1;
+            /* u1 and u5 are eliminated; with eps no row is */
+            assert_int_equal(kin_solve(kinds[ik], ncol, 0.0, d0, p0, &l0, &s0), 5);
+            assert_int_equal(kin_solve(kinds[ik], ncol, 1e-30, d1, p1, &l1, &s1), 7);
+            double scale = 0;
+            for (int i = 0; i < size; i++)
+                scale = fmax(scale, fabs(d1[i]));
+            assert_true(scale > 1e-3);
+            for (int i = 0; i < size; i++)
+                assert_true(fabs(d0[i] - d1[i]) <= 1e-11 * scale);
+            for (int i = 0; i < 343; i++)
+                assert_true(fabs(p0[i] - p1[i]) <= 1e-11 * (1 + fabs(p1[i])));
+            assert_int_equal(s0, s1);
+            assert_true(s0 != 0);
+            assert_true(fabs(l0 - l1) <= 1e-11 * (1 + fabs(l1)));
+            free(d0);
+            free(d1);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -326,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_error_guard),
         cmocka_unit_test(test_restart_exact),
         cmocka_unit_test(test_restart_fold_other_parameter),
+        cmocka_unit_test(test_kinematic_elimination),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -4,8 +4,31 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "../la/la.h"
 #include "coll_impl.h"
+
+/* The threads a parallel region of the condensation may use (OMP_NUM_THREADS at creation)
+ * and the calling thread's number in it: each thread has its own scratch block. */
+static int max_threads(void)
+{
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+static int thread_num(void)
+{
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
 
 RC_ERROR_ACCESSORS(coll)
 
@@ -96,6 +119,13 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     }
     for (int r = 0; orbit && r < ncol; r++)
         rc_gauss_basis(&c->g, (double)r / ncol, NULL, c->Lrow + r * ncol);
+    for (int k = 0; orbit && k < ncol; k++)
+        for (int l = 0; l < ncol; l++) {
+            double acc = 0;
+            for (int m = 0; m < ncol; m++)
+                acc += c->g.a[k * ncol + m] * c->g.a[m * ncol + l];
+            c->a2[k * ncol + l] = acc;
+        }
     int n = c->n, N = c->ntst, s = c->s, nq = c->nq, sn = s * n;
     int nst = rc_coll_nstage(c);
     size_t nqa = (size_t)(nq ? nq : 1);
@@ -112,7 +142,6 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->G = rc_calloc((size_t)nst, sizeof(double));
     c->C = rc_calloc((size_t)N * n, sizeof(double));
     c->bres = rc_calloc(nqa, sizeof(double));
-    c->Jk = rc_calloc((size_t)n * n, sizeof(double));
     c->Jpk = rc_calloc((size_t)n * (nfree ? nfree : 1), sizeof(double));
     c->ftk = rc_calloc((size_t)n, sizeof(double));
     c->qs = rc_calloc(nqa, sizeof(double));
@@ -126,8 +155,16 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->pwork = rc_calloc((size_t)(npar ? npar : 1), sizeof(double));
     c->Jpall = rc_calloc((size_t)nst * nfa, sizeof(double));
     int ok = c->Jpall && c->Tpl && c->Tmi && c->ppl && c->pmi && c->fa && c->fb && c->pwork && c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
-             c->Y && c->Fv && c->G && c->C && c->bres && c->Jk && c->Jpk && c->ftk && c->qs;
+             c->Y && c->Fv && c->G && c->C && c->bres && c->Jpk && c->ftk && c->qs;
     if (ok && orbit) {
+        c->Jst = rc_calloc((size_t)N * sn * n, sizeof(double));
+        c->kin = rc_calloc((size_t)n, sizeof(int));
+        c->kin_of = rc_calloc((size_t)n, sizeof(int));
+        c->rest = rc_calloc((size_t)n, sizeof(int));
+        c->rpos = rc_calloc((size_t)n, sizeof(int));
+        c->nthr = max_threads();
+        c->tscr_len = (size_t)sn * (n + nq) + n;
+        c->tscr = rc_calloc((size_t)c->nthr * c->tscr_len, sizeof(double));
         c->D = rc_calloc((size_t)N * sn * sn, sizeof(double));
         c->piv = rc_calloc((size_t)N * sn, sizeof(int));
         c->W = rc_calloc((size_t)N * sn * (n + nq), sizeof(double));
@@ -145,7 +182,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
         c->closure = rc_calloc((size_t)n, sizeof(int));
         c->anti = rc_calloc((size_t)n, sizeof(int));
-        ok = c->closure && c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
+        ok = c->Jst && c->kin && c->kin_of && c->rest && c->rpos && c->tscr && c->closure &&
+             c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
              c->errwork;
     } else if (ok) {
@@ -186,7 +224,6 @@ void rc_coll_free(rc_coll *c)
     free(c->G);
     free(c->C);
     free(c->bres);
-    free(c->Jk);
     free(c->Jpk);
     free(c->ftk);
     free(c->qs);
@@ -198,6 +235,12 @@ void rc_coll_free(rc_coll *c)
     free(c->fb);
     free(c->pwork);
     free(c->Jpall);
+    free(c->Jst);
+    free(c->kin);
+    free(c->kin_of);
+    free(c->rest);
+    free(c->rpos);
+    free(c->tscr);
     free(c->D);
     free(c->piv);
     free(c->W);
@@ -516,14 +559,15 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
     double h = c->mesh[j + 1] - c->mesh[j], T = c->T;
     const double *U = Uof(c, X, j), *K = Kof(c, X, j);
     double *Yj = c->Y + (size_t)j * sn, *Fj = c->Fv + (size_t)j * sn, *Gj = c->G + (size_t)j * sn;
-    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
+    double *W = c->W + (size_t)j * sn * (n + nq);
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS, off = qpar_offset(c);
     double tr = 0;
     for (int k = 0; k < s; k++) {
         double tau = c->mesh[j] + c->g.c[k] * h;
         double *y = Yj + (size_t)k * n, *f = Fj + (size_t)k * n;
+        double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
         int comb = want_jac && c->combined;
-        int st = rc_system_eval(c->sys, c->sw, T * tau, y, c->par, f, want_jac ? c->Jk : NULL,
+        int st = rc_system_eval(c->sys, c->sw, T * tau, y, c->par, f, want_jac ? Jk : NULL,
                                 comb ? 0 : nfree, c->ifree, want_jac && !comb ? c->Jpk : NULL,
                                 want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
         if (st)
@@ -532,21 +576,8 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
             Gj[(size_t)k * n + i] = K[(size_t)k * n + i] - T * f[i];
         if (!want_jac)
             continue;
-        const double *Jk = c->Jk;
         for (int i = 0; i < n; i++)
             tr += c->g.b[k] * h * Jk[i + (size_t)n * i];
-        /* D block row k: delta_kl I - T h a_kl J_k */
-        for (int l = 0; l < s; l++) {
-            double fac = -T * h * c->g.a[k * s + l];
-            for (int m = 0; m < n; m++) {
-                double *col = D + (size_t)sn * (l * n + m) + (size_t)k * n;
-                const double *Jc = Jk + (size_t)n * m;
-                for (int i = 0; i < n; i++)
-                    col[i] = fac * Jc[i];
-                if (l == k)
-                    col[m] += 1.0;
-            }
-        }
         /* E (columns 0..n-1 of W): -T J_k */
         for (int m = 0; m < n; m++)
             for (int i = 0; i < n; i++)
@@ -586,22 +617,166 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
     return 0;
 }
 
+/* Whether row i of the stage Jacobian at flat stage index st is exactly the unit row e_m. */
+static int is_unit_row(const rc_coll *c, size_t st, int i, int m)
+{
+    int n = c->n;
+    const double *J = c->Jst + st * n * n;
+    for (int col = 0; col < n; col++)
+        if (J[i + (size_t)n * col] != (col == m ? 1.0 : 0.0))
+            return 0;
+    return 1;
+}
+
+/* Finds the kinematic rows of the stage Jacobians in c->Jst: row i equal to e_m (m != i) at
+ * every stage, as in u_i' = u_m for a mechanical model's positions and velocities. Only rows
+ * whose target is not itself kinematic, and no two rows with the same target, are kept: then
+ * the kinematic block of the stage matrix is the identity. Sets kin, kin_of, rest, rpos, nr. */
+static void find_kinematic(rc_coll *c)
+{
+    int n = c->n;
+    size_t nst = (size_t)c->ntst * c->s;
+    const double *J0 = c->Jst;
+    for (int i = 0; i < n; i++) {
+        int m = -1;
+        for (int col = 0; col < n && m > -2; col++)
+            if (J0[i + (size_t)n * col] != 0)
+                m = m == -1 && J0[i + (size_t)n * col] == 1 ? col : -2;
+        if (m == i || m < 0)
+            m = -1;
+        for (size_t st = 1; m >= 0 && st < nst; st++)
+            if (!is_unit_row(c, st, i, m))
+                m = -1;
+        c->kin[i] = m;
+    }
+    for (int m = 0; m < n; m++)
+        c->kin_of[m] = -1;
+    for (int i = 0; i < n; i++) {
+        int m = c->kin[i];
+        if (m >= 0 && (c->kin[m] >= 0 || c->kin_of[m] >= 0))
+            c->kin[i] = -1;
+        else if (m >= 0)
+            c->kin_of[m] = i;
+    }
+    c->nr = 0;
+    for (int i = 0; i < n; i++) {
+        c->rpos[i] = c->kin[i] >= 0 ? -1 : c->nr;
+        if (c->kin[i] < 0)
+            c->rest[c->nr++] = i;
+    }
+}
+
+/* The stage block of interval j into D (leading dimension s nr): block (k, l) is
+ *     delta_kl I - T h a_kl J_k                            (no kinematic rows, nr = n),
+ * and with the kinematic unknowns dK_{k,i} = b_{k,i} + T h sum_l a_kl dK_{l,m(i)} substituted
+ * into the other rows (the Schur complement of the identity block), on the rest states R
+ *     delta_kl I - T h a_kl J_k[R, R] - (T h)^2 (A^2)_kl J_k[R, kin_of(R)].
+ * Its determinant equals the full block's. */
+static void stage_block(const rc_coll *c, int j, double *D)
+{
+    int n = c->n, s = c->s, nr = c->nr, ld = s * nr;
+    double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    for (int k = 0; k < s; k++) {
+        const double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
+        for (int l = 0; l < s; l++) {
+            double f1 = -th * c->g.a[k * s + l], f2 = -th * th * c->a2[k * s + l];
+            for (int mm = 0; mm < nr; mm++) {
+                int m = c->rest[mm], ik = c->kin_of[m];
+                double *col = D + (size_t)ld * (l * nr + mm) + (size_t)k * nr;
+                const double *Jc = Jk + (size_t)n * m;
+                if (nr == n) {
+                    for (int i = 0; i < n; i++)
+                        col[i] = f1 * Jc[i];
+                } else if (ik < 0) {
+                    for (int rr = 0; rr < nr; rr++)
+                        col[rr] = f1 * Jc[c->rest[rr]];
+                } else {
+                    const double *Jq = Jk + (size_t)n * ik;
+                    for (int rr = 0; rr < nr; rr++)
+                        col[rr] = f1 * Jc[c->rest[rr]] + f2 * Jq[c->rest[rr]];
+                }
+                if (l == k)
+                    col[mm] += 1.0;
+            }
+        }
+    }
+}
+
+/* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
+ * j's factorization from stage_block and rc_la_lu. work: s nr nrhs + n doubles (used only when
+ * kinematic rows were eliminated). */
+static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
+{
+    int n = c->n, s = c->s, sn = s * n, nr = c->nr, ld = s * nr;
+    const double *LU = c->D + (size_t)j * sn * sn;
+    const int *piv = c->piv + (size_t)j * sn;
+    if (nr == n) {
+        rc_la_lu_solve('N', sn, nrhs, LU, sn, piv, B, sn);
+        return;
+    }
+    double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    double *v = work + (size_t)ld * nrhs;
+    /* the rest rows' right-hand side, b_R - D_RK b_K with D_RK = -T h a_kl J_k[R, K] */
+    for (int q = 0; q < nrhs; q++) {
+        const double *b = B + (size_t)sn * q;
+        double *w = work + (size_t)ld * q;
+        for (int k = 0; k < s; k++) {
+            const double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int l = 0; c->kin[i] >= 0 && l < s; l++)
+                    acc += c->g.a[k * s + l] * b[(size_t)l * n + i];
+                v[i] = th * acc;
+            }
+            for (int rr = 0; rr < nr; rr++)
+                w[(size_t)k * nr + rr] = b[(size_t)k * n + c->rest[rr]];
+            for (int i = 0; i < n; i++) {
+                if (c->kin[i] < 0 || v[i] == 0)
+                    continue;
+                const double *Jc = Jk + (size_t)n * i;
+                for (int rr = 0; rr < nr; rr++)
+                    w[(size_t)k * nr + rr] += Jc[c->rest[rr]] * v[i];
+            }
+        }
+    }
+    rc_la_lu_solve('N', ld, nrhs, LU, ld, piv, work, ld);
+    /* back: the rest unknowns, then the kinematic ones from them */
+    for (int q = 0; q < nrhs; q++) {
+        double *b = B + (size_t)sn * q;
+        const double *w = work + (size_t)ld * q;
+        for (int k = 0; k < s; k++) {
+            for (int i = 0; i < n; i++) {
+                if (c->kin[i] < 0)
+                    continue;
+                int mm = c->rpos[c->kin[i]];
+                double acc = 0;
+                for (int l = 0; l < s; l++)
+                    acc += c->g.a[k * s + l] * w[(size_t)l * nr + mm];
+                b[(size_t)k * n + i] += th * acc;
+            }
+            for (int rr = 0; rr < nr; rr++)
+                b[(size_t)k * n + c->rest[rr]] = w[(size_t)k * nr + rr];
+        }
+    }
+}
+
 /* The dense part of interval j's condensation: independent of the other intervals (it writes
- * only interval j's blocks), so intervals run in parallel. Returns 0, 1 when the stage block is
- * singular, -1 on a LAPACK argument error. */
+ * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
+ * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
 static int factor_interval(rc_coll *c, int j)
 {
-    int n = c->n, s = c->s, nq = c->nq, sn = s * n;
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
     double h = c->mesh[j + 1] - c->mesh[j];
     double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
     int *piv = c->piv + (size_t)j * sn;
-    int info = rc_la_lu(sn, sn, D, sn, piv);
+    stage_block(c, j, D);
+    int info = rc_la_lu(ns, ns, D, ns, piv);
     if (info < 0)
         return -1;
     if (info > 0)
         return 1;
-    c->sgn[j] = rc_la_lu_det_sign(sn, D, sn, piv, &c->lgd[j]);
-    rc_la_lu_solve('N', sn, n + nq, D, sn, piv, W, sn);
+    c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
+    stage_solve(c, j, n + nq, W, c->tscr + (size_t)thread_num() * c->tscr_len);
     /* transfer matrix and parameter columns of the relation */
     double *Phi = c->Phi + (size_t)j * n * n;
     double *A = c->cy->A + (size_t)j * n * n, *B = c->cy->B + (size_t)j * n * n;
@@ -695,9 +870,11 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
         if ((st = eval_interval(c, X, j, want_jac, want_ft)))
             return st;
     if (want_jac) {
-        int N = c->ntst, sn = c->s * c->n, bad = 0, badj = 0;
+        c->Tfac = c->T;
+        find_kinematic(c);
+        int N = c->ntst, sn = c->s * c->nr, bad = 0, badj = 0;
         /* threads pay off once an interval's LU is substantial (n >= 8 at NCOL 4) */
-#pragma omp parallel for schedule(static) if ((long)sn * sn * sn * N > 4000000L)
+#pragma omp parallel for schedule(static) num_threads(c->nthr) if ((long)sn * sn * sn * N > 4000000L)
         for (int j = 0; j < N; j++) {
             int r = factor_interval(c, j);
             if (r) {
@@ -779,16 +956,15 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
             return RC_ERR(&c->err, RC_ERR_LAPACK, "equilibrium solve failed");
         return 0;
     }
-    int s = c->s, sn = s * n, N = c->ntst;
-    int par = (long)sn * sn * N > 200000L; /* threads for the larger models only */
-#pragma omp parallel for schedule(static) if (par)
+    int s = c->s, sn = s * n, N = c->ntst, ns = s * c->nr;
+    int par = (long)ns * ns * N > 200000L; /* threads for the larger models only */
+#pragma omp parallel for schedule(static) num_threads(c->nthr) if (par)
     for (int j = 0; j < N; j++) {
         double h = c->mesh[j + 1] - c->mesh[j];
         double *WG = c->WG + (size_t)j * sn;
         if (G) {
             memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
-            rc_la_lu_solve('N', sn, 1, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn,
-                           WG, sn);
+            stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
         } else {
             memset(WG, 0, sizeof(double) * (size_t)sn);
         }

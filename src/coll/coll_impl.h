@@ -88,8 +88,21 @@ struct rc_coll {
     double resnorm;
     /* factorization */
     int have_factor;
-    double *D;
+    double *Jst; /* per interval s blocks n x n: df/du at the stages (the last Jacobian) */
+    double Tfac; /* the period T of the factorization (the stage blocks are I - T h A (x) J) */
+    /* kinematic rows (u_i' = u_m with row i of df/du exactly e_m at every stage): their stage
+     * unknowns are explicit in u_m's and are eliminated before the LU (coll.c, stage_block) */
+    int *kin;    /* n: the target m of a kinematic row i, -1 for the other rows */
+    int *kin_of; /* n: the kinematic row whose target is state m, -1 if none */
+    int *rest;   /* nr states that are not kinematic, ascending */
+    int *rpos;   /* n: position of a state in rest, -1 for a kinematic state */
+    int nr;      /* n - (number of kinematic rows); n: nothing is eliminated */
+    double a2[RC_NCOL_MAX * RC_NCOL_MAX]; /* (A^2)_kl of the collocation matrix */
+    double *D;   /* per interval: LU of the (reduced) stage block, order s nr, sn^2 allotted */
     int *piv;
+    int nthr;       /* threads of the condensation: scratch blocks below */
+    double *tscr;   /* nthr blocks of tscr_len doubles (the reduced solves' gather/scatter) */
+    size_t tscr_len;
     double *W;    /* per interval sn x (n + nq) */
     double *WG;   /* per interval sn (solve scratch) */
     double *Z;    /* per interval sn x nq: column i = h (A^T (x) I) wY_i */
@@ -106,7 +119,7 @@ struct rc_coll {
     double *Je, *Jfull;
     int *jpiv;
     /* scratch */
-    double *Jk, *Jpk, *ftk, *r, *rho, *xs, *qs;
+    double *Jpk, *ftk, *r, *rho, *xs, *qs;
     double *errwork; /* N x n: the NCOL-th derivatives of the error estimate */
     int *closure;    /* n signs: U_N = S U_0, S = diag(closure) (all +1: periodic) */
     int *anti;       /* n: -closure, the antiperiodic mode's closure */
