@@ -617,6 +617,18 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
     return 0;
 }
 
+/* Threads pay off when the condensation's arithmetic is well above the cost of waking them
+ * (tens of microseconds): factor_work estimates its multiply-adds, N (ns^3/3 + ns^2 (n + nq))
+ * for the LU of order ns = NCOL nr and its solves. The threshold keeps the choice made before
+ * the kinematic rows were eliminated: threads from n = 14 on (bus-full at NTST 60: 1.1e6),
+ * none for the half car (2.2e5) and smaller models. */
+#define RC_PAR_FACTOR 1000000L
+static long factor_work(const rc_coll *c)
+{
+    long ns = (long)c->s * c->nr;
+    return (long)c->ntst * (ns * ns * ns / 3 + ns * ns * (c->n + c->nq));
+}
+
 /* Whether row i of the stage Jacobian at flat stage index st is exactly the unit row e_m. */
 static int is_unit_row(const rc_coll *c, size_t st, int i, int m)
 {
@@ -872,9 +884,8 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     if (want_jac) {
         c->Tfac = c->T;
         find_kinematic(c);
-        int N = c->ntst, sn = c->s * c->nr, bad = 0, badj = 0;
-        /* threads pay off once an interval's LU is substantial (n >= 8 at NCOL 4) */
-#pragma omp parallel for schedule(static) num_threads(c->nthr) if ((long)sn * sn * sn * N > 4000000L)
+        int N = c->ntst, bad = 0, badj = 0;
+#pragma omp parallel for schedule(static) num_threads(c->nthr) if (factor_work(c) > RC_PAR_FACTOR)
         for (int j = 0; j < N; j++) {
             int r = factor_interval(c, j);
             if (r) {
