@@ -161,6 +161,7 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->kin = rc_calloc((size_t)n, sizeof(int));
         c->kin_of = rc_calloc((size_t)n, sizeof(int));
         c->rest = rc_calloc((size_t)n, sizeof(int));
+        c->kl = rc_calloc((size_t)n, sizeof(int));
         c->rpos = rc_calloc((size_t)n, sizeof(int));
         c->nthr = max_threads();
         c->tscr_len = (size_t)sn * (n + nq) + n;
@@ -182,7 +183,7 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
         c->closure = rc_calloc((size_t)n, sizeof(int));
         c->anti = rc_calloc((size_t)n, sizeof(int));
-        ok = c->Jst && c->kin && c->kin_of && c->rest && c->rpos && c->tscr && c->closure &&
+        ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tscr && c->closure &&
              c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
              c->errwork;
@@ -239,6 +240,7 @@ void rc_coll_free(rc_coll *c)
     free(c->kin);
     free(c->kin_of);
     free(c->rest);
+    free(c->kl);
     free(c->rpos);
     free(c->tscr);
     free(c->D);
@@ -670,11 +672,14 @@ static void find_kinematic(rc_coll *c)
         else if (m >= 0)
             c->kin_of[m] = i;
     }
+    int nk = 0;
     c->nr = 0;
     for (int i = 0; i < n; i++) {
         c->rpos[i] = c->kin[i] >= 0 ? -1 : c->nr;
         if (c->kin[i] < 0)
             c->rest[c->nr++] = i;
+        else
+            c->kl[nk++] = i;
     }
 }
 
@@ -727,6 +732,8 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         return;
     }
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    int nk = n - nr;
+    const int *rest = c->rest, *kl = c->kl;
     double *v = work + (size_t)ld * nrhs;
     /* the rest rows' right-hand side, b_R - D_RK b_K with D_RK = -T h a_kl J_k[R, K] */
     for (int q = 0; q < nrhs; q++) {
@@ -734,20 +741,22 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         double *w = work + (size_t)ld * q;
         for (int k = 0; k < s; k++) {
             const double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
-            for (int i = 0; i < n; i++) {
+            const double *ak = c->g.a + k * s;
+            double *wk = w + (size_t)k * nr;
+            for (int a = 0; a < nk; a++) {
                 double acc = 0;
-                for (int l = 0; c->kin[i] >= 0 && l < s; l++)
-                    acc += c->g.a[k * s + l] * b[(size_t)l * n + i];
-                v[i] = th * acc;
+                for (int l = 0; l < s; l++)
+                    acc += ak[l] * b[(size_t)l * n + kl[a]];
+                v[a] = th * acc;
             }
             for (int rr = 0; rr < nr; rr++)
-                w[(size_t)k * nr + rr] = b[(size_t)k * n + c->rest[rr]];
-            for (int i = 0; i < n; i++) {
-                if (c->kin[i] < 0 || v[i] == 0)
-                    continue;
-                const double *Jc = Jk + (size_t)n * i;
-                for (int rr = 0; rr < nr; rr++)
-                    w[(size_t)k * nr + rr] += Jc[c->rest[rr]] * v[i];
+                wk[rr] = b[(size_t)k * n + rest[rr]];
+            for (int a = 0; a < nk; a++) {
+                const double *Jc = Jk + (size_t)n * kl[a];
+                double va = v[a];
+                if (va != 0)
+                    for (int rr = 0; rr < nr; rr++)
+                        wk[rr] += Jc[rest[rr]] * va;
             }
         }
     }
@@ -757,14 +766,13 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         double *b = B + (size_t)sn * q;
         const double *w = work + (size_t)ld * q;
         for (int k = 0; k < s; k++) {
-            for (int i = 0; i < n; i++) {
-                if (c->kin[i] < 0)
-                    continue;
-                int mm = c->rpos[c->kin[i]];
+            const double *ak = c->g.a + k * s;
+            for (int a = 0; a < nk; a++) {
+                const double *wm = w + c->rpos[c->kin[kl[a]]];
                 double acc = 0;
                 for (int l = 0; l < s; l++)
-                    acc += c->g.a[k * s + l] * w[(size_t)l * nr + mm];
-                b[(size_t)k * n + i] += th * acc;
+                    acc += ak[l] * wm[(size_t)l * nr];
+                b[(size_t)k * n + kl[a]] += th * acc;
             }
             for (int rr = 0; rr < nr; rr++)
                 b[(size_t)k * n + c->rest[rr]] = w[(size_t)k * nr + rr];

@@ -95,6 +95,7 @@ struct rc_coll {
     int *kin;    /* n: the target m of a kinematic row i, -1 for the other rows */
     int *kin_of; /* n: the kinematic row whose target is state m, -1 if none */
     int *rest;   /* nr states that are not kinematic, ascending */
+    int *kl;     /* the n - nr kinematic states, ascending */
     int *rpos;   /* n: position of a state in rest, -1 for a kinematic state */
     int nr;      /* n - (number of kinematic rows); n: nothing is eliminated */
     double a2[RC_NCOL_MAX * RC_NCOL_MAX]; /* (A^2)_kl of the collocation matrix */
