@@ -24,6 +24,13 @@
  *     if (st < 0 || st == RC_ENDED_MX) fprintf(stderr, "%s\n", rc_cont_errmsg(c));
  *     rc_cont_free(c);
  *     rc_system_free(sys);
+ *
+ * Threads: the library keeps no mutable global state (the one static object is the lock around
+ * FFTW's planner), so separate handles, each with its own rc_system, may be used from separate
+ * threads at once; one handle is used by one thread at a time. Inside a handle the collocation
+ * condenses its intervals with OpenMP threads for the larger models (OMP_NUM_THREADS, read when
+ * the discretization is created; doc/manual.md, "Threads"); the results do not depend on the
+ * number of threads. Set OPENBLAS_NUM_THREADS=1 before the first call.
  */
 #ifndef RIDECONT_H
 #define RIDECONT_H

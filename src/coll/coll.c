@@ -642,13 +642,19 @@ static int is_unit_row(const rc_coll *c, size_t st, int i, int m)
     return 1;
 }
 
+/* Below this order of the stage block the gathers and scatters around the reduced LU cost
+ * more than they save (Duffing, NCOL 4, order 8: 2 % more instructions; the quarter car,
+ * order 16, gains). */
+#define RC_KIN_MIN_ORDER 12
+
 /* Finds the kinematic rows of the stage Jacobians in c->Jst: row i equal to e_m (m != i) at
  * every stage, as in u_i' = u_m for a mechanical model's positions and velocities. Only rows
  * whose target is not itself kinematic, and no two rows with the same target, are kept: then
- * the kinematic block of the stage matrix is the identity. Sets kin, kin_of, rest, rpos, nr. */
+ * the kinematic block of the stage matrix is the identity. None are kept for stage blocks of
+ * order below RC_KIN_MIN_ORDER. Sets kin, kin_of, rest, kl, rpos, nr. */
 static void find_kinematic(rc_coll *c)
 {
-    int n = c->n;
+    int n = c->n, small = c->s * n < RC_KIN_MIN_ORDER;
     size_t nst = (size_t)c->ntst * c->s;
     const double *J0 = c->Jst;
     for (int i = 0; i < n; i++) {
@@ -656,7 +662,7 @@ static void find_kinematic(rc_coll *c)
         for (int col = 0; col < n && m > -2; col++)
             if (J0[i + (size_t)n * col] != 0)
                 m = m == -1 && J0[i + (size_t)n * col] == 1 ? col : -2;
-        if (m == i || m < 0)
+        if (m == i || m < 0 || small)
             m = -1;
         for (size_t st = 1; m >= 0 && st < nst; st++)
             if (!is_unit_row(c, st, i, m))

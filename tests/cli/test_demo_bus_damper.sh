@@ -41,11 +41,13 @@ set -- $(echo "$res" | grep '^checked')
 if [ "${3:-1}" -eq 0 ] && [ "${2:-0}" -ge 8 ]; then ok "expected.txt: $2 values"; else notok "expected.txt" "$2 within tolerance, $3 not"; fi
 
 # the threshold from the fold curve: continued from the quick run's up fold at eps 0.6 (two-
-# parameter continuation), its first LP in eps is the stored cusp (5e-4 in eps, 0.001 Hz)
+# parameter continuation), its first LP in eps is the stored cusp (5e-4 in eps, 0.001 Hz). The
+# mesh adapts (MESH_TOL): on the fixed NTST 60 the fold curve's error estimate reaches 2.7 and
+# its cusp moves by 1.5e-3 in eps with rounding-level changes of the quick run's start.
 lup=$(awk '$1 == 0.6 && $2 == "LP" && $4 == "up" { print $3; exit }' "$OUT/folds.txt")
 "$RC" run constants/bus-full.ini --out "$TMP/fc" --name fc --force --quiet --set amp=0.015 \
     --from "$OUT/s.eps0.6" --restart "$lup" --set parameter=eps --set fold=freq --set DS=0.002 \
-    --set DSMAX=0.05 --set NMX=100 --set STOP=0.55,0.7 > "$TMP/fc.log" 2>&1
+    --set DSMAX=0.05 --set NMX=100 --set STOP=0.55,0.7 --set MESH_TOL=1e-3 > "$TMP/fc.log" 2>&1
 fcc=$(grep '^# *BR' "$TMP/fc/b.fc" | head -1 | tr -s ' ' '\n' | grep -v '^#$' | grep -n '^freq$' | cut -d: -f1)
 cz=$(awk -v c="$fcc" '/^#/ || !NF { next } $3 == "LP" && $5 > 0.601 { print $5, $c; exit }' "$TMP/fc/b.fc")
 ee=$(awk '$1 == "threshold.eps" { print $2 }' "$EXP")
