@@ -450,7 +450,8 @@ out:
  * the old orbit traversed twice (M doubled for forced orbits, the period doubled for
  * autonomous ones), with the antiperiodic Floquet mode (multiplier -1) as the direction; the
  * mode has no period or parameter component, and the phase condition of an autonomous orbit
- * keeps the doubled orbit's phase. */
+ * keeps the doubled orbit's phase. The doubled orbit is discretized with ntst2 intervals of
+ * NCOL = ncol (the caller's choice: 2 NTST of r unless NTST is given). */
 static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
 {
     int n = c->n, st, N = r->ntst, m = r->ncol, kind = r->kind;
@@ -475,12 +476,6 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
     }
     rc_coll_to_sol(c->coll, c->cur.X, sx);
     rc_coll_vec_to_sol(c->coll, c->dX, sm);
-    int ncol2 = ncol;
-    if (ntst2 % 2 || ncol2 != m) {
-        /* keep the interval structure: the doubled orbit uses 2 N intervals of the same order */
-        ntst2 = 2 * N;
-        ncol2 = m;
-    }
     s2 = rc_sol_create(kind, n, c->npar, 2 * N, m);
     d2 = rc_sol_create(kind, n, c->npar, 2 * N, m);
     if (!s2 || !d2) {
@@ -507,8 +502,9 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
     memcpy(s2->par, sx->par, sizeof(double) * (size_t)c->npar);
     s2->mult = mult2;
     s2->period = 2 * sx->period;
-    /* the doubled orbit's mesh: the old one twice, resampled when NTST is given otherwise */
-    if ((st = rc_cont_engine(c, ntst2, ncol2, mult2)) || (st = restart_mesh(c, s2)))
+    /* the doubled orbit's mesh: the old one twice, resampled to the run's NTST (any, odd too)
+     * and the orbit and mode interpolated to it and to the run's NCOL */
+    if ((st = rc_cont_engine(c, ntst2, ncol, mult2)) || (st = restart_mesh(c, s2)))
         goto out;
     rc_coll_from_sol(c->coll, s2, c->cur.X);
     rc_coll_vec_from_sol(c->coll, d2, c->cur.Xdot);
@@ -535,8 +531,10 @@ out:
  * more. Bordered by t1, the matrix is singular, and one solve with a fixed pseudo-random
  * right-hand side (a step of inverse iteration) gives its null vector: the direction in that
  * null space orthogonal to t1 in the continuation's inner product. The new branch starts from
- * the BP along it (the sign: its largest entry positive; DS < 0 goes the other way). */
-static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
+ * the BP along it (the sign: its largest entry positive; DS < 0 goes the other way). The
+ * discretization is the run's (ntst, ncol, mult): on another mesh than the stored one, the BP
+ * and its direction are interpolated to it, as at a plain restart. */
+static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t, int ntst, int ncol, int mult)
 {
     int st;
     if (!t)
@@ -550,7 +548,7 @@ static int bp_start(rc_cont *c, const rc_sol *r, const rc_sol *t)
                           "switching at a branch point continues in the parameter of the old "
                           "branch (%s)",
                           rc_system_par_name(c->sys, k));
-    if ((st = rc_cont_engine(c, r->ntst, r->ncol, r->mult)) || (st = restart_mesh(c, r)))
+    if ((st = rc_cont_engine(c, ntst, ncol, mult)) || (st = restart_mesh(c, r)))
         return st;
     double *X = c->cur.X, *t1 = c->dira, *phi = c->dX;
     if (rc_coll_from_sol(c->coll, r, X) || rc_coll_tangent_from_sol(c->coll, t, t1))
@@ -705,7 +703,7 @@ int rc_cont_first_point(rc_cont *c)
         return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
     }
     if (r && r->kind == c->kind && c->restart_type == RC_PT_BP && (sw == 0 || sw == 4)) {
-        if ((st = bp_start(c, r, c->restart_tan)))
+        if ((st = bp_start(c, r, c->restart_tan, ntst, ncol, mult)))
             return st;
         if ((st = switch_tests(c)))
             return st < 0 ? st : RC_ERR_CONVERGENCE;
