@@ -548,6 +548,57 @@ static void test_road_delays(void **state)
     rc_conf_free(conf);
 }
 
+/* Elements whose road inputs share the phase (an axle's two wheels, one wheel's elements)
+ * reuse the last element's profile value: consecutive elements here alternate between a hit
+ * (fr after fl), a new input of another profile at the same phase (s_fl), a new phase (rl) and the first phase
+ * again (fl2); each deflection must be its own input's profile at its own delay. */
+static const char *const kRoadShareIni =
+    "[parameter V]\nvalue = 36\nunit = km/h\n"
+    "[body b]\nmass = 1000\ndofs = z, roll, pitch\nIxx = 400\nIyy = 900\n"
+    "[element fl]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, 0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[element fr]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, -0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[element s_fl]\nlaw = spring\nfrom = b\nto = road s\npoint = 1.3, 0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[element rl]\nlaw = spring\nfrom = b\nto = road r\npoint = -1.7, 0.8, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[element fl2]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, 0.5, 0\n"
+    "direction = z\nk = 1e5\n"
+    "[input r]\ntype = road\nprofile = sine\namplitude = 0.02\nphase_deg = 30\n"
+    "speed = V\nwavelength = 2.5\n"
+    "[input s]\ntype = road\nprofile = harmonics\namplitudes = 0.01, 0.004\nphases = 0, 0\n"
+    "phase_deg = 30\nspeed = V\nwavelength = 2.5\n"
+    "[output dfl]\nquantity = deflection\nelement = fl\n"
+    "[output dfr]\nquantity = deflection\nelement = fr\n"
+    "[output dsfl]\nquantity = deflection\nelement = s_fl\n"
+    "[output drl]\nquantity = deflection\nelement = rl\n"
+    "[output dfl2]\nquantity = deflection\nelement = fl2\n";
+
+static void test_road_shared_phases(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_text(kRoadShareIni, "road-share.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    double p[2], u[6] = {0}, y[5];
+    rc_system_get_pars(sys, p);
+    rc_error err;
+    const double amp[5] = {0.02, 0.02, 0, 0.02, 0.02}, delay[5] = {0, 0, 0, 0.3, 0};
+    for (int i = 0; i < 7; i++) {
+        double t = 0.0313 * i, w = 2 * M_PI * 4, ph = 30 * M_PI / 180;
+        assert_int_equal(rc_system_eval_outputs(sys, t, u, p, y, &err), 0);
+        for (int k = 0; k < 5; k++) {
+            double th = w * (t - delay[k]) + ph;
+            /* s: the series 0.01 sin(th) + 0.004 sin(2 th) at the same phase as r's sine */
+            double r = k == 2 ? 0.01 * sin(th) + 0.004 * sin(2 * th) : amp[k] * sin(th);
+            assert_rel_floor(y[k], -r, 1e-13, 0.02);
+        }
+    }
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 static void test_road_profiles(void **state)
 {
     (void)state;
@@ -1281,6 +1332,7 @@ int main(void)
         cmocka_unit_test(test_quarter_car_linear),
         cmocka_unit_test(test_maxwell_limits),
         cmocka_unit_test(test_road_delays),
+        cmocka_unit_test(test_road_shared_phases),
         cmocka_unit_test(test_road_profiles),
         cmocka_unit_test(test_frequency_vs_speed),
         cmocka_unit_test(test_bus_half_delay),

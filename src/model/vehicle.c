@@ -643,6 +643,8 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
             for (int j = 0; j < in->gv.nz; j++)
                 fv[in->gv.i[j]] += F * in->gv.h[j];
         }
+    const vinput *last_in = NULL;
+    double last_ph = 0, R = 0, dR = 0;
     for (int gi = 0; gi < w->ngroup; gi++) {
         const velem *e = &w->el[w->gmem[w->gstart[gi]]];
         const gvec *g = &e->gv;
@@ -653,7 +655,13 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
         }
         if (e->to_kind == END_ROAD && inputs) {
             const vinput *in = &w->in[e->to];
-            double dR, R = profile(in, in->omega * t + e->road_ph, &dR);
+            /* the wheels of an axle (and the elements at one wheel) share the input and the
+             * phase: the profile of the last group is reused, bit for bit */
+            if (in != last_in || e->road_ph != last_ph) {
+                R = profile(in, in->omega * t + e->road_ph, &dR);
+                last_in = in;
+                last_ph = e->road_ph;
+            }
             s -= e->road_c * in->A * R;
             sd -= e->road_c * in->A * in->omega * dR;
         }
