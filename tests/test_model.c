@@ -1279,6 +1279,41 @@ static int kink_outputs(double t, const double *u, const double *p, double *y, v
  * these samples from the outputs at the quadrature nodes where that is accurate and evaluate
  * them where it is not (a kink inside an interval). Both outputs against the DFT of ns samples
  * of the exact signal, summed here directly. */
+/* A crest factor and a VDV of one output and weighting share the weighted signal within one
+ * evaluation; a second orbit (another frequency) through the same monitor must give what a
+ * fresh monitor gives, bit for bit (a signal kept from the first orbit would not). */
+static void test_measures_shared_signal(void **state)
+{
+    (void)state;
+    sig_ctx sc = {2.3};
+    rc_system *sys = rc_system_create(1, 1);
+    const char *const names[] = {"a", "b", "c"};
+    assert_int_equal(rc_system_set_rhs(sys, sig_rhs, 0), RC_OK);
+    assert_int_equal(rc_system_set_outputs(sys, 3, names, sig_outputs), RC_OK);
+    rc_system_set_context(sys, &sc, NULL);
+    rc_response_fn wk = rc_iso2631_wk_response;
+    int o2 = 2;
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_VDV, "vdv(c)", "", 28800, 1, &o2,
+                                           &wk, NULL), RC_OK);
+    assert_int_equal(rc_system_add_measure(sys, RC_MEASURE_CREST, "crest(c)", "", 0, 1, &o2,
+                                           &wk, NULL), RC_OK);
+    rc_monitor *m = rc_monitor_create(sys);
+    assert_non_null(m);
+    int nm = rc_monitor_count(m);
+    assert_int_equal(nm, 11);
+    double v1[11], v2[11];
+    rc_sol_free(signal_monitors(m, 1 / sc.f, v1));
+    sc.f = 3.1;
+    rc_sol_free(signal_monitors(m, 1 / sc.f, v1));
+    rc_monitor *fresh = rc_monitor_create(sys);
+    rc_sol_free(signal_monitors(fresh, 1 / sc.f, v2));
+    for (int k = 0; k < nm; k++)
+        assert_true(v1[k] == v2[k]);
+    rc_monitor_free(fresh);
+    rc_monitor_free(m);
+    rc_system_free(sys);
+}
+
 static void test_wrms_interpolated_samples(void **state)
 {
     (void)state;
@@ -1343,6 +1378,7 @@ int main(void)
         cmocka_unit_test(test_iso2631),
         cmocka_unit_test(test_iso2631_bands_file),
         cmocka_unit_test(test_comfort_measures),
+        cmocka_unit_test(test_measures_shared_signal),
         cmocka_unit_test(test_wrms_interpolated_samples),
         cmocka_unit_test(test_vehicle_comfort_columns),
     };

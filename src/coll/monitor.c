@@ -37,6 +37,12 @@ struct rc_monitor {
     double *spec;    /* a weighted spectrum, ns/2 + 1 complex values */
     double *aw;      /* a weighted signal at 2 ns uniform times */
     int nsm;         /* ns the measure buffers are sized for */
+    /* what m->aw holds: the output and weighting whose signal was synthesised last in this
+     * evaluation (aw_out < 0: nothing; spectrum() clears it), so that a crest factor and a
+     * VDV of one weighted output share one pair of transforms */
+    int aw_out;
+    rc_response_fn aw_w;
+    void *aw_ctx;
     double *u, *y, *pbuf;
 };
 
@@ -501,6 +507,7 @@ static int ensure_measure_ws(rc_monitor *m, int ns)
 static void spectrum(rc_monitor *m, const rc_measure_def *d, int i, int weighted, double T,
                      int ns)
 {
+    m->aw_out = -1;
     double *in = rc_la_fft_in(m->fft);
     memcpy(in, m->yu + (size_t)d->out[i] * m->nsu, sizeof(double) * (size_t)ns);
     const double *X = rc_la_fft_exec(m->fft);
@@ -612,8 +619,15 @@ static double measure_orbit(rc_monitor *m, const rc_measure_def *d, double T, in
         }
         return 0.896 * pow(acc, 0.1);
     }
-    spectrum(m, d, 0, 1, T, ns);
-    synthesise(m, ns);
+    /* crest factor and VDV: the weighted signal a_w at 2 ns times, reused when the last
+     * one synthesised in this evaluation is of the same output and weighting */
+    if (m->aw_out != d->out[0] || m->aw_w != d->w[0] || m->aw_ctx != d->wctx[0]) {
+        spectrum(m, d, 0, 1, T, ns);
+        synthesise(m, ns);
+        m->aw_out = d->out[0];
+        m->aw_w = d->w[0];
+        m->aw_ctx = d->wctx[0];
+    }
     double s2 = 0, s4 = 0;
     for (int r = 0; r < 2 * ns; r++) {
         double a2 = m->aw[r] * m->aw[r];
@@ -743,6 +757,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         }
         if (rc_system_measure_count(m->sys) && (st = ensure_measure_ws(m, ns)))
             return st;
+        m->aw_out = -1; /* the samples are this orbit's: nothing synthesised from them yet */
         for (int k = 0; k < m->count; k++) {
             if (m->kind[k] == MON_MEASURE)
                 values[k] = measure_orbit(m, rc_system_measure(m->sys, m->meas[k]), s->period,
