@@ -458,6 +458,131 @@ static void test_curve_tol_two_folds(void **state)
     rc_system_free(s);
 }
 
+/* ---- a pair of torus points and a pair of period doublings within one step ---- */
+
+/* A forced linear system whose Floquet multipliers are known in closed form, p = (p, W, ptr,
+ * ppd, delta), forcing period 2 pi / W:
+ *   u0' = a(p) u0 - w u1 + cos(W t),  u1' = w u0 + a(p) u1   (w = 0.37), multipliers
+ *   exp((a -+ i w) 2 pi / W): a torus pair on the unit circle where a = 0. a(p) =
+ *   sqrt((p - ptr)^2 + e^2) - sqrt(delta^2 + e^2), e = 3e-3: V-shaped, zero at ptr -+ delta.
+ *   (u2, u3)' = (W/2 J + R D R^T) (u2, u3) + (cos(W t), 0), R the rotation by W t / 2,
+ *   D = diag(d(p), -0.3): with (u2, u3) = R z, z' = D z, so the monodromy matrix is
+ *   R(pi) exp(2 pi D / W) = -exp(2 pi D / W), multipliers -exp(2 pi d / W) and
+ *   -exp(-0.6 pi / W): a period doubling where d = 0. d(p) = ((p - ppd)^2 - delta^2) /
+ *   (1 + 10 (p - ppd)^2): smooth, zero at ppd -+ delta. */
+static int hid_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                   void *ctx)
+{
+    (void)Jp, (void)ctx;
+    const double w = 0.37, e = 3e-3, W = p[1];
+    double a = sqrt(pow(p[0] - p[2], 2) + e * e) - sqrt(p[4] * p[4] + e * e);
+    double x = p[0] - p[3], d = (x * x - p[4] * p[4]) / (1 + 10 * x * x), d2 = -0.3;
+    double c = cos(0.5 * W * t), s = sin(0.5 * W * t), fc = cos(W * t);
+    double A[4] = {d * c * c + d2 * s * s, (d - d2) * c * s + 0.5 * W, /* column 0 */
+                   (d - d2) * c * s - 0.5 * W, d * s * s + d2 * c * c}; /* column 1 */
+    f[0] = a * u[0] - w * u[1] + fc;
+    f[1] = w * u[0] + a * u[1];
+    f[2] = A[0] * u[2] + A[2] * u[3] + fc;
+    f[3] = A[1] * u[2] + A[3] * u[3];
+    if (J) {
+        memset(J, 0, 16 * sizeof(double));
+        J[0] = a, J[1] = w, J[4] = -w, J[5] = a;
+        J[2 + 4 * 2] = A[0], J[3 + 4 * 2] = A[1], J[2 + 4 * 3] = A[2], J[3 + 4 * 3] = A[3];
+    }
+    return 0;
+}
+static int hid_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[1];
+    return 0;
+}
+
+/* With DSMAX = 0.5 the steps grow to 0.5 long before the torus points at p = 0.3173 -+ 5e-4
+ * and the period doublings at 0.7129 -+ 5e-4: each pair falls into one step, whose ends have
+ * the same sign of the test, and none was found. The multiplier nearest the unit circle
+ * (the torus pair's modulus V-shaped, the real one's smooth) predicts the hidden zeros, the
+ * step is sampled there and all four are located (EPSS 1e-7: to 1e-8), with the curve control
+ * and with the iteration count alone. */
+static void test_pairs_within_one_step(void **state)
+{
+    (void)state;
+    const char *const names[] = {"p", "W", "ptr", "ppd", "delta"};
+    const double p[5] = {0, 1, 0.3173, 0.7129, 5e-4};
+    rc_system *s = rc_system_create(4, 5);
+    rc_system_set_rhs(s, hid_rhs, RC_DERIV_DFDU);
+    for (int i = 0; i < 5; i++)
+        rc_system_set_par(s, i, names[i], p[i]);
+    rc_system_set_forcing_period(s, hid_period);
+    for (int k = 0; k < 2; k++) {
+        const char *const kv[] = {"parameter=p", "NTST=20", "DS=0.05", "DSMAX=0.5", "STOP=1.1",
+                                  "EPSS=1e-7", k ? "CURVE_TOL=0" : "CURVE_TOL=0.01", NULL};
+        recorder r = {0};
+        assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+        print_message("%d points, %d TR, %d PD\n", r.n, rec_count(&r, RC_PT_TR),
+                      rec_count(&r, RC_PT_PD));
+        assert_int_equal(rec_count(&r, RC_PT_TR), 2);
+        assert_int_equal(rec_count(&r, RC_PT_PD), 2);
+        assert_true(fabs(rec_find(&r, RC_PT_TR, 0)->par[0] - (p[2] - p[4])) < 1e-8);
+        assert_true(fabs(rec_find(&r, RC_PT_TR, 1)->par[0] - (p[2] + p[4])) < 1e-8);
+        assert_true(fabs(rec_find(&r, RC_PT_PD, 0)->par[0] - (p[3] - p[4])) < 1e-8);
+        assert_true(fabs(rec_find(&r, RC_PT_PD, 1)->par[0] - (p[3] + p[4])) < 1e-8);
+        rec_free(&r);
+    }
+    rc_system_free(s);
+}
+
+/* Two torus pairs that leave the unit circle 1e-3 apart, p = (p, W, q1, q2): u0' = a1 u0 -
+ * 0.37 u1 + cos(W t), u1' = 0.37 u0 + a1 u1, and the same for (u2, u3) with 0.21 and a2,
+ * a1 = 0.5 (p - q1), a2 = 0.8 (p - q2): torus points at p = q1 and q2, where the count of
+ * multipliers outside the circle goes from 0 to 2 and then 4. */
+static int two_tr_rhs(double t, const double *u, const double *p, double *f, double *J,
+                      double *Jp, void *ctx)
+{
+    (void)Jp, (void)ctx;
+    const double w[2] = {0.37, 0.21}, a[2] = {0.5 * (p[0] - p[2]), 0.8 * (p[0] - p[3])};
+    double fc = cos(p[1] * t);
+    if (J)
+        memset(J, 0, 16 * sizeof(double));
+    for (int b = 0; b < 2; b++) {
+        const double *v = u + 2 * b;
+        f[2 * b] = a[b] * v[0] - w[b] * v[1] + fc;
+        f[2 * b + 1] = w[b] * v[0] + a[b] * v[1];
+        if (J) {
+            int i = 2 * b;
+            J[i + 4 * i] = a[b], J[i + 1 + 4 * i] = w[b];
+            J[i + 4 * (i + 1)] = -w[b], J[i + 1 + 4 * (i + 1)] = a[b];
+        }
+    }
+    return 0;
+}
+
+/* The torus points of two_tr_rhs at q1 = 0.4113 and q2 = 0.4123 with DSMAX = 0.5: one step
+ * takes both pairs out of the circle, the TR test's sign is the same at its ends and neither
+ * was found; the count of the multipliers outside tells, the step is split between the
+ * crossings and both are located (EPSS 1e-7: to 1e-8). */
+static void test_two_torus_pairs_in_one_step(void **state)
+{
+    (void)state;
+    const char *const names[] = {"p", "W", "q1", "q2"};
+    const double p[4] = {0, 1, 0.4113, 0.4123};
+    rc_system *s = rc_system_create(4, 4);
+    rc_system_set_rhs(s, two_tr_rhs, RC_DERIV_DFDU);
+    for (int i = 0; i < 4; i++)
+        rc_system_set_par(s, i, names[i], p[i]);
+    rc_system_set_forcing_period(s, hid_period);
+    const char *const kv[] = {"parameter=p", "NTST=20", "DS=0.05", "DSMAX=0.5", "STOP=1",
+                              "EPSS=1e-7", "CURVE_TOL=0", NULL};
+    recorder r = {0};
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    print_message("%d points, %d TR\n", r.n, rec_count(&r, RC_PT_TR));
+    assert_int_equal(rec_count(&r, RC_PT_TR), 2);
+    assert_true(fabs(rec_find(&r, RC_PT_TR, 0)->par[0] - p[2]) < 1e-8);
+    assert_true(fabs(rec_find(&r, RC_PT_TR, 1)->par[0] - p[3]) < 1e-8);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* ---- unlocated points ---- */
 
 /* u' = p u - u^2 whose right-hand side fails (recoverably) for |p| < 2e-3: the BP at p = 0
@@ -802,6 +927,8 @@ int main(void)
         cmocka_unit_test(test_plp_planar_orbits),
         cmocka_unit_test(test_two_folds_in_one_step),
         cmocka_unit_test(test_curve_tol_two_folds),
+        cmocka_unit_test(test_pairs_within_one_step),
+        cmocka_unit_test(test_two_torus_pairs_in_one_step),
         cmocka_unit_test(test_typed_setters_and_reset),
         cmocka_unit_test_setup_teardown(test_unlocated_branch_point, setup, teardown),
         cmocka_unit_test_setup_teardown(test_branch_numbers_mixed_kinds, setup, teardown),

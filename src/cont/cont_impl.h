@@ -150,6 +150,12 @@ struct rc_cont {
     int *cvmon, ncvmon;       /* the monitors watched (curve_watches), ncvmon of them */
     double *cvy, *cvmin, *cvmax, *cvabs;
     double cvh0;              /* the arclength of the step into cur */
+    /* step.c, hidden pairs of sign changes: the signed distance from the unit circle (log of
+     * the modulus) of the torus pair and of the real negative multiplier nearest it at the
+     * point before cur (NAN: none), the step's length from it to cur, and c->steps + 1 when
+     * they were stored (they are cur's predecessor's only while that equals c->steps) */
+    double hid_g[2], hid_h;
+    int hid_step;
     const double *mon_ready;  /* the X whose solution and monitors c->sol, c->monv and c->l2
                                  hold (the report of that point reuses them), else NULL */
     char reason[512];

@@ -765,6 +765,263 @@ static void merge_fold_into_bp(rc_cont *c, located *L, int *nl)
     }
 }
 
+/* ---- a pair of sign changes within one step ----
+ * A torus pair that leaves the unit circle and comes back within one step, or a real
+ * multiplier that passes -1 and returns, leaves the TR or PD test with the same sign at the
+ * step's ends: the two points are lost (two torus points 0.002 Hz apart fell into one step of
+ * the bus's damper demo). The multiplier nearest the circle shows it: its distance from the
+ * circle falls towards zero and grows again. When the points before, at the start and at the
+ * end of the step predict a zero of that distance inside the step that the end does not show,
+ * the step is sampled where the distance is smallest until the test's sign differs there, and
+ * both zeros are located in the two pieces. */
+
+/* log |mu_i| of S when test function k (TF_TR, TF_PD) watches its i-th multiplier, else NAN:
+ * for TR a complex one at an angle that confirm accepts, for PD a real negative one (the
+ * trivial multiplier of autonomous orbits, index skip, left out). */
+static double hid_logmod(int k, const rc_state *S, int i, int skip)
+{
+    double m = hypot(S->mr[i], S->mi[i]), ang = atan2(fabs(S->mi[i]), S->mr[i]);
+    int watched = k == TF_TR ? ang > 1e-2 && ang < kPi - 1e-2
+                             : k == TF_PD && S->mr[i] < 0 && fabs(S->mi[i]) <= 1e-8 * m;
+    return i != skip && watched && m > 0 ? log(m) : NAN;
+}
+
+static int hid_skip(const rc_cont *c, const rc_state *S)
+{
+    return c->kind == RC_PROBLEM_AUTONOMOUS ? rc_floquet_trivial_index(c->n, S->mr, S->mi) : -1;
+}
+
+/* The signed distance from the unit circle, log |mu| (> 0 outside), of the multiplier of S
+ * that test function k watches (hid_logmod) and that lies nearest the circle; NAN when S has
+ * none or k is another test. */
+static double hid_signal(const rc_cont *c, int k, const rc_state *S)
+{
+    int skip = hid_skip(c, S);
+    double best = NAN;
+    for (int i = 0; i < c->n; i++) {
+        double g = hid_logmod(k, S, i, skip);
+        if (isfinite(g) && !(fabs(g) >= fabs(best)))
+            best = g;
+    }
+    return best;
+}
+
+/* The number of the multipliers of S that test function k watches outside the unit circle
+ * (*out), and the r-th largest log-modulus among the watched ones (r = 0 the largest; NAN
+ * when fewer are watched). A quadratic count, for n of a few dozen at most. */
+static double hid_ranked(const rc_cont *c, int k, const rc_state *S, int r, int *out)
+{
+    int skip = hid_skip(c, S);
+    double v = NAN;
+    *out = 0;
+    for (int i = 0; i < c->n; i++) {
+        double g = hid_logmod(k, S, i, skip);
+        if (!isfinite(g))
+            continue;
+        *out += g > 0;
+        int above = 0;
+        for (int j = 0; j < c->n; j++) {
+            double h = hid_logmod(k, S, j, skip);
+            above += isfinite(h) && (h > g || (h == g && j < i));
+        }
+        if (above == r)
+            v = g;
+    }
+    return v;
+}
+
+/* The parabola through (t[i], g[i]), i = 0, 1, 2 (distinct t): its vertex *tv, its value
+ * there *qv and its second derivative's sign times sigma > 0 (a minimum of sigma g). Returns
+ * 0 when it has no such minimum. */
+static int hid_vertex(const double *t, const double *g, double sigma, double *tv, double *qv)
+{
+    double d01 = (g[1] - g[0]) / (t[1] - t[0]), d12 = (g[2] - g[1]) / (t[2] - t[1]);
+    double a = (d12 - d01) / (t[2] - t[0]);
+    if (!(sigma * a > 0) || !isfinite(a))
+        return 0;
+    *tv = 0.5 * (t[0] + t[1]) - d01 / (2 * a);
+    *qv = g[0] + d01 * (*tv - t[0]) + a * (*tv - t[0]) * (*tv - t[1]);
+    return isfinite(*tv) && isfinite(*qv);
+}
+
+/* Where, as a fraction t of the step, a hidden pair of zeros of the signal (g0 at t = -r, the
+ * point before cur; g1 at cur, t = 0; g2 at nxt, t = 1; g1 and g2 of one sign sigma) should
+ * be sought: the vertex of the parabola through the three when it lies inside the step and
+ * below zero (times sigma); or, when the signal approached zero from g0 to g1 fast enough to
+ * reach it within the step on that line but g2 is not past it, where that line meets its
+ * mirror through g2 (a V-shaped turn). Returns 0 when neither predicts a zero. */
+static int hid_suspect(double g0, double r, double g1, double g2, double *t)
+{
+    double sigma = g1 > 0 ? 1 : -1, tv, qv;
+    const double tt[3] = {-r, 0, 1}, gg[3] = {g0, g1, g2};
+    if (!(g1 * g2 > 0) || !isfinite(g0) || !(r > 0))
+        return 0;
+    if (hid_vertex(tt, gg, sigma, &tv, &qv) && tv > 0 && tv < 1 && sigma * qv < 0) {
+        *t = tv;
+        return 1;
+    }
+    double m = (g1 - g0) / r;
+    if (!(sigma * m < 0 && sigma * (g1 + m) < 0))
+        return 0;
+    *t = fmin(0.95, fmax(0.05, (g2 - g1 + m) / (2 * m)));
+    return 1;
+}
+
+/* The point at the fraction t of the step into M: probe's, on the hyperplane through the
+ * interpolation between cur and nxt at t normal to the interpolation of their tangents (t is
+ * the coordinate of the search: t = 0 and 1 give cur and nxt, and the points move smoothly
+ * with it). Returns probe's status. */
+static int hid_sample(rc_cont *c, int k, double t, rc_state *M)
+{
+    bracket b = {0, c->cur.tf[k], c->ds, c->nxt.tf[k], &c->bra, &c->brb, 0, 0, 0, 0};
+    state_copy(c, b.A, &c->cur);
+    state_copy(c, b.B, &c->nxt);
+    bracket_width(c, &b);
+    return probe(c, k, t * c->ds, &b, M, 0);
+}
+
+/* Seeks, from the fraction t0 of the step on, a point M inside the step where test function k
+ * has the sign opposite to its sign at both ends, by sampling the signal (hid_signal) towards
+ * its smallest value times the ends' sign sigma, up to HID_SAMPLES times. With the smallest
+ * sample j and its neighbours: the vertex of their parabola when it predicts a zero; when it
+ * predicts none but the neighbours are farther than HID_LOCAL, points HID_LOCAL / 2 (or half
+ * the distance) on either side of j first, so that the parabola that decides is local (the
+ * three-point parabola through distant points misjudges a narrow dip); the midpoint of the
+ * wider side when the three have no minimum (a V-shaped dip). Gives up when the smallest
+ * value is at an end of the step or a local parabola predicts no zero. Returns 1 with M, 0
+ * when none was found, < 0 on fatal errors. */
+enum { HID_SAMPLES = 8 };
+static const double HID_LOCAL = 0.05;
+static int hid_search(rc_cont *c, int k, double t0, rc_state *M)
+{
+    double t[HID_SAMPLES + 2] = {0, 1}, g[HID_SAMPLES + 2];
+    g[0] = hid_signal(c, k, &c->cur);
+    g[1] = hid_signal(c, k, &c->nxt);
+    double sigma = g[0] > 0 ? 1 : -1, tn = t0;
+    for (int ns = 2; ns < HID_SAMPLES + 2; ns++) {
+        int st = hid_sample(c, k, tn, M);
+        if (st)
+            return st < 0 ? st : 0;
+        if (M->tf[k] * c->cur.tf[k] < 0)
+            return 1;
+        double gm = hid_signal(c, k, M);
+        if (!isfinite(gm))
+            return 0;
+        int i = ns;
+        for (; i > 0 && t[i - 1] > tn; i--) {
+            t[i] = t[i - 1];
+            g[i] = g[i - 1];
+        }
+        t[i] = tn;
+        g[i] = gm;
+        int j = 0; /* the smallest sample, which must lie inside */
+        for (int m = 1; m <= ns; m++)
+            if (sigma * g[m] < sigma * g[j])
+                j = m;
+        if (j == 0 || j == ns)
+            return 0;
+        double tv, qv, left = t[j] - t[j - 1], right = t[j + 1] - t[j];
+        double h = 0.5 * fmin(HID_LOCAL, fmin(left, right));
+        if (!hid_vertex(t + j - 1, g + j - 1, sigma, &tv, &qv) || !(tv > t[j - 1] && tv < t[j + 1]))
+            tn = right > left ? 0.5 * (t[j] + t[j + 1]) : 0.5 * (t[j - 1] + t[j]);
+        else if (sigma * qv < 0)
+            tn = tv;
+        else if (right > HID_LOCAL)
+            tn = t[j] + h;
+        else if (left > HID_LOCAL)
+            tn = t[j] - h;
+        else
+            return 0;
+        if (fabs(tn - t[j]) <= 1e-12)
+            return 0;
+    }
+    return 0;
+}
+
+/* Two or more multipliers that test function k watches cross the unit circle within the step
+ * in the same direction (two torus pairs leave it), so that the count outside changes from n1
+ * at cur to n2 at nxt by an even number and the test's sign does not: seeks a point M between
+ * the crossings, first midway between the crossings that the ranked log-moduli interpolated
+ * linearly between the ends predict, then by bisection of the part whose ends' counts are n1
+ * and n2. Returns 1 with M, 0 when none was found within HID_SAMPLES points, < 0 on fatal
+ * errors. */
+static int hid_split(rc_cont *c, int k, int n1, int n2, rc_state *M)
+{
+    double t1 = 1, t2 = 0, lo = 0, hi = 1;
+    int o;
+    for (int r = n1 < n2 ? n1 : n2; r < (n1 < n2 ? n2 : n1); r++) {
+        double ga = hid_ranked(c, k, &c->cur, r, &o), gb = hid_ranked(c, k, &c->nxt, r, &o);
+        double t = ga / (ga - gb);
+        if (ga * gb < 0 && t > 0 && t < 1) {
+            t1 = fmin(t1, t);
+            t2 = fmax(t2, t);
+        }
+    }
+    double tn = t1 <= t2 ? 0.5 * (t1 + t2) : 0.5;
+    for (int it = 0; it < HID_SAMPLES; it++) {
+        int st = hid_sample(c, k, tn, M);
+        if (st)
+            return st < 0 ? st : 0;
+        if (M->tf[k] * c->cur.tf[k] < 0)
+            return 1;
+        hid_ranked(c, k, M, 0, &o);
+        if (o == n1)
+            lo = tn;
+        else if (o == n2)
+            hi = tn;
+        else
+            return 0;
+        tn = 0.5 * (lo + hi);
+    }
+    return 0;
+}
+
+/* Both zeros of test function k within the step, with c->loc a point of the other sign
+ * between them: located in the two pieces and appended as add_special does. */
+static int hid_add_pair(rc_cont *c, int k, located **L, int *cap, int *nl, char *note,
+                        size_t notelen)
+{
+    double a = c->cur.tf[k], fm = c->loc.tf[k], b = c->nxt.tf[k];
+    int st = add_special(c, k, &c->cur, a, &c->loc, fm, L, cap, nl, note, notelen);
+    return st ? st : add_special(c, k, &c->loc, fm, &c->nxt, b, L, cap, nl, note, notelen);
+}
+
+/* A hidden pair of zeros of test function k (TF_TR, TF_PD) within the step: when the signals
+ * of the point before cur, cur and nxt predict one (hid_suspect) and a point of the other
+ * sign is found inside the step, both zeros are located and appended to the list as
+ * add_special does. Returns 0 or a fatal error. */
+static int hidden_pair(rc_cont *c, int k, located **L, int *cap, int *nl, char *note,
+                       size_t notelen)
+{
+    double a = c->cur.tf[k], b = c->nxt.tf[k], t0;
+    if ((k != TF_TR && k != TF_PD) || c->kind == RC_PROBLEM_EQUILIBRIUM || c->nl2 > 0 ||
+        !(a * b > 0))
+        return 0;
+    int n1, n2;
+    hid_ranked(c, k, &c->cur, 0, &n1);
+    hid_ranked(c, k, &c->nxt, 0, &n2);
+    if (abs(n2 - n1) >= (k == TF_TR ? 4 : 2)) { /* two pairs, or two real multipliers */
+        int st = hid_split(c, k, n1, n2, &c->loc);
+        return st <= 0 ? st : hid_add_pair(c, k, L, cap, nl, note, notelen);
+    }
+    if (c->steps == 0 || c->hid_step != c->steps)
+        return 0;
+    double g0 = c->hid_g[k == TF_PD], g1 = hid_signal(c, k, &c->cur);
+    if (!hid_suspect(g0, c->hid_h / fabs(c->ds), g1, hid_signal(c, k, &c->nxt), &t0))
+        return 0;
+    int st = hid_search(c, k, t0, &c->loc);
+    return st <= 0 ? st : hid_add_pair(c, k, L, cap, nl, note, notelen);
+}
+
+/* Keeps cur's signals for the next step's hidden_pair (cur is then the point before). */
+static void hid_remember(rc_cont *c)
+{
+    c->hid_g[0] = hid_signal(c, TF_TR, &c->cur);
+    c->hid_g[1] = hid_signal(c, TF_PD, &c->cur);
+    c->hid_h = fabs(c->ds);
+    c->hid_step = c->steps + 1;
+}
+
 static int specials(rc_cont *c, char *note, size_t notelen)
 {
     int cap = 0, nl = 0, ret = 0;
@@ -774,6 +1031,8 @@ static int specials(rc_cont *c, char *note, size_t notelen)
         double a = c->cur.tf[k], b = c->nxt.tf[k];
         if (isfinite(a) && isfinite(b) && a * b < 0 && !tf_noise(c, k, a, b))
             ret = add_special(c, k, &c->cur, a, &c->nxt, b, &L, &cap, &nl, note, notelen);
+        else
+            ret = hidden_pair(c, k, &L, &cap, &nl, note, notelen);
     }
     /* A user value or end point close to a fold can be crossed twice within the step over
      * the fold: no sign change at the ends, but one at the located fold. */
@@ -827,6 +1086,8 @@ static int specials(rc_cont *c, char *note, size_t notelen)
             }
         }
     }
+    if (!ret)
+        hid_remember(c);
     for (int i = 0; i < cap; i++)
         rc_state_free(&L[i].S);
     free(L);
