@@ -766,14 +766,20 @@ static void merge_fold_into_bp(rc_cont *c, located *L, int *nl)
 }
 
 /* ---- a pair of sign changes within one step ----
- * A torus pair that leaves the unit circle and comes back within one step, or a real
- * multiplier that passes -1 and returns, leaves the TR or PD test with the same sign at the
- * step's ends: the two points are lost (two torus points 0.002 Hz apart fell into one step of
- * the bus's damper demo). The multiplier nearest the circle shows it: its distance from the
- * circle falls towards zero and grows again. When the points before, at the start and at the
- * end of the step predict a zero of that distance inside the step that the end does not show,
- * the step is sampled where the distance is smallest until the test's sign differs there, and
- * both zeros are located in the two pieces. */
+ * Two torus pairs that leave the unit circle within one step, a torus pair that leaves it and
+ * comes back, or a real multiplier that passes -1 and returns, leave the TR or PD test with
+ * the same sign at the step's ends: the two points are lost (two torus points 0.002 Hz apart
+ * fell into one step of the bus's damper demo). The multipliers show it: the count outside
+ * the circle changes by two pairs (two real ones for PD), or the one nearest the circle
+ * approaches it and recedes, its distance from the circle predicted to pass zero inside the
+ * step by the point before, the step's start and its end. The step is then sampled between
+ * the crossings, or where the distance is smallest, until the test's sign differs there, and
+ * both zeros are located in the two pieces. The steps themselves are not changed. */
+
+/* the points tried per step, and the neighbourhood (a fraction of the step) in which the
+ * parabola that decides hid_search's end is made */
+enum { HID_SAMPLES = 8 };
+static const double HID_LOCAL = 0.05;
 
 /* log |mu_i| of S when test function k (TF_TR, TF_PD) watches its i-th multiplier, else NAN:
  * for TR a complex one at an angle that confirm accepts, for PD a real negative one (the
@@ -890,8 +896,6 @@ static int hid_sample(rc_cont *c, int k, double t, rc_state *M)
  * wider side when the three have no minimum (a V-shaped dip). Gives up when the smallest
  * value is at an end of the step or a local parabola predicts no zero. Returns 1 with M, 0
  * when none was found, < 0 on fatal errors. */
-enum { HID_SAMPLES = 8 };
-static const double HID_LOCAL = 0.05;
 static int hid_search(rc_cont *c, int k, double t0, rc_state *M)
 {
     double t[HID_SAMPLES + 2] = {0, 1}, g[HID_SAMPLES + 2];
