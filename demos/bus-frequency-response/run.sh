@@ -18,31 +18,36 @@ TSTATIC=25791   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x
 export OPENBLAS_NUM_THREADS=1
 mkdir -p "$OUT"
 start=$(date +%s)
-# The nonlinear 30 mm branch and its period-2 branch keep the iteration count alone as the step
-# rule (CURVE_TOL = 0), as their reference numbers were made: with the curve control the period
-# doubling of the 30 mm branch moves by 1.5e-3 Hz (its mesh, adapted every IAD steps, follows
-# the steps; the error estimate there is 1e-2), and the period-2 branch from it ends in EP? at
-# 13.21 Hz instead of its fold at 13.19988 Hz.
+# The steps: bus-full.ini's own, DSMAX 2 with the curve control (CURVE_TOL 0.01: the polyline
+# through the points within 1 % of each output's range; doc/methods.md section 5), short at the
+# peaks and the bifurcations, long where the response is straight. On the 30 mm branch the mesh,
+# adapted every IAD steps, follows the steps, and the TR and PD points move with them: with
+# DSMAX 0.2 and CURVE_TOL 0 the upper PD was 7.7e-4 Hz lower. Neither is exact: on a fixed
+# NTST-480 mesh (NTST 240 and 360 agree to 5.4e-4 Hz) it is 16.14445 Hz, 3.4e-4 above this
+# sequence's and 1.1e-3 above the other's; the other points are within 2.5e-3 Hz with both
+# (expected.txt).
 for a in 10 30; do
     amp=$(awk "BEGIN { print $a / 1000 }")
     for m in nonlinear linear; do
-        rule=
-        [ "$m-$a" = nonlinear-30 ] && rule="--set CURVE_TOL=0"
         "$RC" run "$MODEL" --out "$OUT" --name "$m-${a}mm" --force --quiet \
-            --set amp="$amp" --set DSMAX=0.2 --set model="$m" $rule
+            --set amp="$amp" --set model="$m"
     done
 done
 # The period-2 branch: from the upper period doubling of the 30 mm branch (its last PD label)
-# down in frequency (the engine switches to the doubled orbit, M = 2) until it meets the
-# period-1 branch again at the lower one, near 13.2 Hz. NTST 120: the doubled orbit is
-# discretized on 2 x 120 intervals (with NTST 60 its first steps from a period doubling
-# zig-zag through spurious folds). UZ at 14.5 Hz: the orbit the test compares with a time
-# integration.
+# down in frequency (the engine switches to the doubled orbit, M = 2) to 13.21 Hz, 8 mHz above
+# the lower one. Below, the branch folds within 1 mHz of that period doubling and comes back
+# up as the same orbits shifted by one forcing period; STOP = LP1 would end it there on some
+# meshes but, on the meshes that resolve it, at the fold within 1 mHz of the upper period
+# doubling where it starts. NTST 90: the doubled orbit on 2 x 90 intervals; its orbit at
+# 14.5 Hz is within 1e-6 of the stored NTST-120 one and 3e-5 of the time integration (with
+# NTST 60 its first steps zig-zag through spurious folds and that orbit is 1.3e-4 off; with
+# NTST 80 its first steps from this start leave the period doubling unstable for 4 mHz). UZ at
+# 14.5 Hz: the orbit the test compares with a time integration.
 pd=$(awk '/^#/ || !NF { next } $3 == "PD" { l = $4 } END { print l }' "$OUT/b.nonlinear-30mm")
 [ -n "$pd" ] || { echo "run.sh: no period doubling on the 30 mm branch" >&2; exit 1; }
 "$RC" run "$MODEL" --out "$OUT" --name period2-30mm --from "$OUT/s.nonlinear-30mm" \
-    --restart "$pd" --force --quiet --set amp=0.03 --set DSMAX=0.2 --set DS=-0.01 \
-    --set NTST=120 --set STOP=13.2,16.5 --set UZR=14.5 --set CURVE_TOL=0
+    --restart "$pd" --force --quiet --set amp=0.03 --set DS=-0.01 \
+    --set NTST=90 --set STOP=13.21,16.5 --set UZR=14.5
 B="$OUT/b.nonlinear-10mm $OUT/b.linear-10mm $OUT/b.nonlinear-30mm $OUT/b.linear-30mm $OUT/b.period2-30mm"
 # The five images come from one gnuplot process: each `plot` writes its gnuplot script (the
 # data inline), and gnuplot runs the five, `reset` between them, instead of starting five

@@ -29,7 +29,21 @@ grep -qi 'nan\|inf' "$TMP"/demo/b.* && notok "no NaN" "found" || ok "no NaN"
 col() { grep '^#   BR' "$1" | tr -s ' ' '\n' | grep -n "^$2\$" | cut -d: -f1 | awk '{print $1 - 1}'; }
 rows() { grep -v '^#' "$1" | grep .; }
 peak() { c=$(col "$1" "$2"); rows "$1" | awk -v c="$c" 'BEGIN{m=-1e300} $c > m {m = $c} END {printf "%.10g", m}'; }
-peakf() { c=$(col "$1" "$2"); rows "$1" | awk -v c="$c" 'BEGIN{m=-1e300} $c > m {m = $c; f = $5} END {printf "%.10g", f}'; }
+# the frequency of the peak: the vertex of the parabola through the largest row and its two
+# neighbours (the largest row alone lies anywhere in the part of a broad peak that is within
+# CURVE_TOL of its top: 8.31 or 8.87 Hz on the linear 10 mm branch for a peak at 8.685 Hz)
+peakf() {
+    c=$(col "$1" "$2")
+    rows "$1" | awk -v c="$c" '{ n++; f[n] = $5; y[n] = $c }
+        END {
+            m = 1
+            for (i = 2; i <= n; i++) if (y[i] > y[m]) m = i
+            if (m == 1 || m == n) { printf "%.10g", f[m]; exit }
+            d01 = (y[m] - y[m - 1]) / (f[m] - f[m - 1]); d12 = (y[m + 1] - y[m]) / (f[m + 1] - f[m])
+            a = (d12 - d01) / (f[m + 1] - f[m - 1])
+            printf "%.10g", 0.5 * (f[m - 1] + f[m]) - d01 / (2 * a)
+        }'
+}
 special() { rows "$1" | awk -v t="$2" '$3 == t {print $5}' | sed -n "${3}p"; }
 count() { rows "$1" | awk -v t="$2" '$3 == t {n++} END {print n + 0}'; }
 # crossing K (1, 2, ...) of max(tyre_fl) through the static wheel load, interpolated
@@ -40,7 +54,9 @@ crossing() {
         { y0 = $c; f0 = $5; n++ }'
 }
 # the largest relative deviation of COLUMN between a nonlinear branch and the linear one at the
-# same frequency (the linear branch, monotone in frequency, interpolated)
+# same frequency (the linear branch, monotone in frequency, interpolated by the parabola through
+# the two rows around the frequency and the nearer third: the straight line between two rows
+# of the curve control's long steps is 0.6 % off the curve at 11.7 Hz)
 deviation() {
     awk -v y="$3" '
         FNR == 1 { fi++ }
@@ -53,7 +69,14 @@ deviation() {
             for (i = 1; i <= nf; i++) {
                 while (k < nl - 1 && g[k + 1] < f[i]) k++
                 if (f[i] < g[k] || f[i] > g[k + 1]) continue
-                lin = w[k] + (f[i] - g[k]) / (g[k + 1] - g[k]) * (w[k + 1] - w[k])
+                j = (k > 1 && (k + 2 > nl || f[i] - g[k] < g[k + 1] - f[i])) ? k - 1 : k + 2
+                x = f[i]; a = g[k]; b = g[k + 1]; e = g[j]
+                if (j > nl)
+                    lin = w[k] + (x - a) / (b - a) * (w[k + 1] - w[k])
+                else
+                    lin = w[k] * (x - b) * (x - e) / ((a - b) * (a - e)) + \
+                        w[k + 1] * (x - a) * (x - e) / ((b - a) * (b - e)) + \
+                        w[j] * (x - a) * (x - b) / ((e - a) * (e - b))
                 d = (v[i] - lin) / lin; if (d < 0) d = -d
                 if (d > m) m = d
             }
