@@ -931,6 +931,98 @@ static void test_several_specials_in_one_step(void **state)
     rc_system_free(sys);
 }
 
+/* The squared distance of orbit b, shifted by delta in tau, from orbit a in AUTO-07p's
+ * formulation of a forced orbit with the appended oscillator (sin 2 pi tau, cos 2 pi tau):
+ * the states' and the oscillator's L2 distance (an M-point rectangle rule, spectrally accurate
+ * for periodic integrands) plus the parameter's. */
+static double appended_dist2(const rc_sol *a, double wa, const rc_sol *b, double wb,
+                             double delta)
+{
+    const int M = 128;
+    double acc = 0, ua[4], ub[4];
+    for (int i = 0; i < M; i++) {
+        double tau = (double)i / M, tb = fmod(tau + delta + 2.0, 1.0);
+        rc_sol_eval(a, tau, ua, NULL);
+        rc_sol_eval(b, tb, ub, NULL);
+        acc += (ub[0] - ua[0]) * (ub[0] - ua[0]) + (ub[1] - ua[1]) * (ub[1] - ua[1]);
+    }
+    return acc / M + 2 - 2 * cos(2 * M_PI * delta) + (wb - wa) * (wb - wa);
+}
+
+/* The distance of b from a at the phase shift that minimizes it (AUTO's integral phase
+ * condition is that minimum's first-order condition), by golden sections over |delta| <= 0.1
+ * of a period. */
+static double appended_distance(const rc_sol *a, double wa, const rc_sol *b, double wb)
+{
+    const double g = (sqrt(5.0) - 1) / 2;
+    double lo = -0.1, hi = 0.1;
+    for (int it = 0; it < 60; it++) {
+        double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+        if (appended_dist2(a, wa, b, wb, x1) < appended_dist2(a, wa, b, wb, x2))
+            hi = x2;
+        else
+            lo = x1;
+    }
+    return sqrt(appended_dist2(a, wa, b, wb, (lo + hi) / 2));
+}
+
+/* arclength = oscillator: the steps of AUTO-07p's formulation with the appended oscillator.
+ * AUTO-07p 0.9.2 takes 549 points on this branch (tests/bench/auto/c.duf and duf.c: NTST 40,
+ * NCOL 4, DS 0.01, DSMAX 0.02; its steps are at DSMAX on 518 of 548); with the plain product,
+ * in which the response's phase shift against the forcing counts in full, ridecont takes 754.
+ * Independently of the library's product, every step's arclength must be the distance of its
+ * ends in AUTO's formulation, computed here from the two orbits: within 3 % (measured 1.8 %
+ * at most, near the folds: a chord against its arc, and the shift's first-order reference in
+ * the library); with the plain product the distance is down to 0.24 of the step. */
+static void test_oscillator_arclength(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    const char *const kv[] = {"parameter=omega", "STOP=0.2,3",  "UZR=1.5",
+                              "NTST=40",         "NCOL=4",      "DSMAX=0.02",
+                              "arclength=oscillator", NULL};
+    recorder r = {0};
+    r.keep_sols = 2;
+    assert_int_equal(run_branch(sys, kv, &r, NULL, 0), RC_DONE);
+    print_message("arclength = oscillator: %d points (AUTO-07p 549)\n", r.n);
+    assert_true(abs(r.n - 549) <= 8); /* 1.5 % */
+    assert_int_equal(rec_count(&r, RC_PT_LP), 2);
+    assert_rel(rec_find(&r, RC_PT_LP, 0)->par[OMEGA], 2.211935317018751, 1e-6);
+    assert_rel(rec_find(&r, RC_PT_LP, 1)->par[OMEGA], 1.4386701455142763, 1e-6);
+    double worst = 0;
+    int checked = 0;
+    for (int k = 2; k < r.n; k += 5) {
+        const rec_point *a = &r.p[k - 1], *b = &r.p[k];
+        if (a->type != RC_PT_NONE || b->type != RC_PT_NONE)
+            continue;
+        double ds = b->arclength - a->arclength;
+        double d = appended_distance(a->sol, a->par[OMEGA], b->sol, b->par[OMEGA]);
+        worst = fmax(worst, fabs(d / ds - 1));
+        assert_rel(d, ds, 0.03);
+        checked++;
+    }
+    print_message("  %d steps: distance in AUTO's formulation / step within %.2g\n", checked,
+                  worst);
+    assert_true(checked > 90);
+    rec_free(&r);
+    /* a forced orbit's branch only: equilibria and autonomous orbits have no forcing */
+    double fish = 1;
+    rc_system *eq = sys_pp2(0, &fish);
+    const char *const kq[] = {"parameter=quota", "NMX=5", "arclength=oscillator", NULL};
+    char msg[256];
+    assert_int_equal(run_branch(eq, kq, &r, msg, sizeof msg), RC_ERR_CONFIG);
+    assert_string_equal(msg, "arclength = oscillator applies to a branch of forced orbits, not "
+                             "to this problem");
+    rec_free(&r);
+    rc_cont *c = rc_cont_create(sys);
+    assert_int_equal(rc_cont_set(c, "arclength", "phase"), RC_ERR_CONFIG);
+    assert_string_equal(rc_errmsg(c), "arclength: 'phase' is not plain or oscillator");
+    assert_int_equal(rc_cont_set(c, "arclength", "plain"), RC_OK);
+    rc_cont_free(c);
+    rc_system_free(eq);
+    rc_system_free(sys);
+}
+
 /* ---- error paths ---- */
 static void test_bad_keys(void **state)
 {
@@ -1161,6 +1253,7 @@ int main(void)
         cmocka_unit_test(test_adaptive_ntst),
         cmocka_unit_test(test_pd_switch),
         cmocka_unit_test(test_several_specials_in_one_step),
+        cmocka_unit_test(test_oscillator_arclength),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
         cmocka_unit_test(test_period_failure_recoverable),

@@ -38,6 +38,7 @@ static inline void assert_rel_(double a, double b, double tol, double floor_, co
 typedef struct rec_point {
     int type, label, stable, pt, ntst;
     double par[16], period, l2, mu;
+    double arclength; /* along the branch from its first point */
     double mr[16], mi[16];
     int nmult;
     double mon[32];
@@ -69,6 +70,7 @@ static inline int rec_cb(const rc_point *p, void *ctx)
     for (int i = 0; i < p->npar && i < 16; i++)
         q->par[i] = p->par[i];
     q->period = p->period;
+    q->arclength = p->arclength;
     q->l2 = p->l2;
     q->mu = p->mu;
     q->nmult = p->nmult < 16 ? p->nmult : 16;

@@ -12,6 +12,8 @@
 
 RC_ERROR_ACCESSORS(cont)
 
+static const double kPi = 3.14159265358979323846;
+
 const char *rc_point_type_str(int type)
 {
     switch (type) {
@@ -109,6 +111,7 @@ static void free_engine(rc_cont *c)
     free(c->Yd);
     free(c->wst);
     free(c->Kref);
+    free(c->Kosc);
     free(c->bw);
     free(c->dX);
     free(c->Xprev);
@@ -117,7 +120,7 @@ static void free_engine(rc_cont *c)
     c->X0 = c->brd = NULL;
     rc_state_free(&c->bra);
     rc_state_free(&c->brb);
-    c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->bw = c->dX = c->Xprev = NULL;
+    c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->Kosc = c->bw = c->dX = c->Xprev = NULL;
     rc_sol_free(c->sol);
     rc_sol_free(c->tan);
     rc_sol_free(c->colsol);
@@ -389,13 +392,15 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->Yd = rc_calloc((size_t)nst, sizeof(double));
     c->wst = rc_calloc((size_t)nst, sizeof(double));
     c->Kref = rc_calloc((size_t)nst, sizeof(double));
+    c->Kosc = rc_calloc((size_t)nst, sizeof(double));
+    c->kosc_ok = 0;
     c->bw = rc_calloc((size_t)nst + (size_t)nq + 1, sizeof(double));
     c->sol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->tan = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->colsol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
     if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->X0 || !c->brd ||
-        !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->bw || !c->sol || !c->tan || !c->colsol ||
+        !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->Kosc || !c->bw || !c->sol || !c->tan || !c->colsol ||
         rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||
         rc_state_alloc(c, &c->loc) || rc_state_alloc(c, &c->probe) ||
         rc_state_alloc(c, &c->bra) || rc_state_alloc(c, &c->brb))
@@ -412,6 +417,7 @@ int rc_cont_set_mesh(rc_cont *c, const double *mesh)
     if (rc_coll_set_mesh(c->coll, mesh))
         return rc_error_copy(&c->err, (const rc_error *)c->coll);
     rc_coll_stage_weights(c->coll, c->wst);
+    c->kosc_ok = 0;
     return RC_OK;
 }
 
@@ -423,20 +429,69 @@ static double *qpart(const rc_cont *c, const double *X)
 /* index of the continued parameter within q */
 static int qcp(const rc_cont *c) { return c->kind == RC_PROBLEM_AUTONOMOUS ? 1 : 0; }
 
-/* The AUTO inner product: THU * integral of u.v + sum THL_k q_k r_k. */
-double rc_cont_dot(rc_cont *c, const double *X1, const double *X2)
+/* arclength = oscillator: the stage derivatives k = u' of the step's base point c->cur.X and
+ * 1 / (integral of k.k + (2 pi M)^2), the squared speed of the orbit and of the appended
+ * oscillator (sin, cos) at the forcing frequency, M forcing periods per orbit. Computed at the
+ * first use after rc_cont_arclength_ref, a new engine or a new mesh. */
+static void osc_ref(rc_cont *c)
+{
+    if (c->kosc_ok)
+        return;
+    int nst = rc_coll_nstage(c->coll);
+    rc_coll_stage_derivs(c->coll, c->cur.X, c->Kosc);
+    double kk = 0, m = rc_coll_mult(c->coll);
+    for (int k = 0; k < nst; k++)
+        kk += c->wst[k] * c->Kosc[k] * c->Kosc[k];
+    c->kosc_inv = 1 / (kk + 4 * kPi * kPi * m * m);
+    c->kosc_ok = 1;
+}
+
+void rc_cont_arclength_ref(rc_cont *c) { c->kosc_ok = 0; }
+
+/* integral of Y.Kosc (the oscillator product's projection) */
+static double osc_proj(const rc_cont *c, const double *Y)
+{
+    int nst = rc_coll_nstage(c->coll);
+    double a = 0;
+    for (int k = 0; k < nst; k++)
+        a += c->wst[k] * Y[k] * c->Kosc[k];
+    return a;
+}
+
+/* The inner product of two vectors from their stage values Y1, Y2 and their q parts. */
+static double dot_parts(rc_cont *c, const double *Y1, const double *Y2, const double *q1,
+                        const double *q2)
 {
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
-    rc_coll_stage_values(c->coll, X1, c->Yb);
-    rc_coll_stage_values(c->coll, X2, c->Yd);
     double acc = 0;
     for (int k = 0; k < nst; k++)
-        acc += c->wst[k] * c->Yb[k] * c->Yd[k];
+        acc += c->wst[k] * Y1[k] * Y2[k];
+    if (c->osc) {
+        osc_ref(c);
+        double a1 = osc_proj(c, Y1), a2 = Y2 == Y1 ? a1 : osc_proj(c, Y2);
+        acc -= a1 * a2 * c->kosc_inv;
+    }
     acc *= c->o.thu;
-    const double *q1 = qpart(c, X1), *q2 = qpart(c, X2);
     for (int k = 0; k < nq; k++)
         acc += c->thq[k] * q1[k] * q2[k];
     return acc;
+}
+
+/* The AUTO inner product: THU * integral of u.v + sum THL_k q_k r_k. With arclength =
+ * oscillator (forced orbits), the product of AUTO's formulation with the appended oscillator,
+ * in which an orbit may shift in phase against the forcing at the cost of the oscillator's
+ * shift: the u-part is THU (integral u.v - (integral u.k)(integral v.k) / (integral k.k +
+ * (2 pi M)^2)), k = u' of the step's base orbit, the minimum over phase shifts that AUTO's
+ * integral phase condition selects (doc/methods.md section 5). */
+double rc_cont_dot(rc_cont *c, const double *X1, const double *X2)
+{
+    rc_coll_stage_values(c->coll, X1, c->Yb);
+    const double *Y2 = c->Yb;
+    if (X2 != X1) {
+        rc_coll_stage_values(c->coll, X2, c->Yd);
+        Y2 = c->Yd;
+    }
+    return dot_parts(c, c->Yb, Y2, qpart(c, X1), qpart(c, X2));
 }
 
 void rc_cont_normalize(rc_cont *c, double *V)
@@ -454,13 +509,19 @@ void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir,
 {
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
     rc_coll_stage_values(c->coll, dir, c->Yd);
+    double ad = 0;
+    if (c->osc) {
+        osc_ref(c);
+        ad = osc_proj(c, c->Yd) * c->kosc_inv;
+    }
     for (int k = 0; k < nst; k++)
-        c->bw[k] = c->o.thu * c->wst[k] * c->Yd[k];
+        c->bw[k] = c->o.thu * c->wst[k] * (c->osc ? c->Yd[k] - ad * c->Kosc[k] : c->Yd[k]);
     const double *qd = qpart(c, dir);
     double *wq = c->bw + nst;
     for (int k = 0; k < nq; k++)
         wq[k] = c->thq[k] * qd[k];
-    double rhs = rc_cont_dot(c, base, dir) + s;
+    rc_coll_stage_values(c->coll, base, c->Yb);
+    double rhs = dot_parts(c, c->Yb, c->Yd, qpart(c, base), qd) + s;
     rc_coll_set_border(c->coll, arclength_row(c), c->bw, wq, rhs);
     if (c->border_fixed) {
         c->border_changed = 1;

@@ -26,6 +26,9 @@
  *              for the first NWTN (3) iterations, chord after; either falls back to full
  *              Newton from the same prediction when it does not converge
  *   THL (1)    parameter weight(s) "1" or "omega:1,T:0"   THU (1) state weight
+ *   arclength (plain)  plain|oscillator: oscillator (forced orbits) measures the steps as
+ *              AUTO's formulation with an appended oscillator does, the orbit's phase shift
+ *              against the forcing weighed by the oscillator's (rc_cont_dot in cont.c)
  *   UZR        user values of any b-file column, labelled UZ: "1.5, 2.0" (continued
  *              parameter) or "NAME=v1, v2, NAME2=v3" (a bare value belongs to the column named
  *              last); columns: parameters, PERIOD, L2, MU, the monitors ("max(x)") and the

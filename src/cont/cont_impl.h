@@ -49,6 +49,7 @@ typedef struct rc_cont_opts {
     rc_typestop tstop[RC_MAX_LIST];
     unsigned detect; /* bit per rc_point_type */
     int predictor;    /* RC_PRED_*: the guess of the next point (step.c) */
+    int arclength;    /* RC_ARC_*: the inner product of the arclength (cont.c) */
     double curve_tol; /* step control from the drawn curve (step.c); 0: the iterations alone */
     double mesh_tol;
     double err_tol;  /* warn for points above it that the mesh cannot follow (0 = never) */
@@ -69,6 +70,9 @@ enum { RC_LOCUS_NONE, RC_LOCUS_LP, RC_LOCUS_PD, RC_LOCUS_TR };
 /* Predictors: along the tangent; along the secant through the last two points; on the
  * parabola through the previous point that is tangent to the branch at the current one. */
 enum { RC_PRED_TANGENT, RC_PRED_SECANT, RC_PRED_QUADRATIC };
+/* The arclength's inner product: AUTO's on the problem as posed; on forced orbits, that of
+ * AUTO's formulation with an appended oscillator (rc_cont_dot). */
+enum { RC_ARC_PLAIN, RC_ARC_OSCILLATOR };
 
 /* Test functions, in location priority. */
 enum { TF_LP, TF_BP, TF_PD, TF_TR, TF_HB, TF_NFIXED };
@@ -127,6 +131,9 @@ struct rc_cont {
     rc_state bra, brb;        /* location: the bracket's ends */
     double *brd;              /* location: a trial's border row; differences of points */
     double *thq;              /* weight per q entry of the inner product */
+    int osc;                  /* arclength = oscillator on this run (a forced orbit's branch) */
+    double *Kosc, kosc_inv;   /* ... its reference u' and weight (cont.c, osc_ref) */
+    int kosc_ok;              /* ... Kosc is that of cur.X on the current mesh */
     double *par, *pbuf, *monv, l2;
     rc_sol *colsol;           /* columns.c: the point whose columns a UZR or STOP needs */
     double *colmon;           /* columns.c: its monitor values */
@@ -163,6 +170,9 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult);
 /* A new mesh (ntst + 1 points) for the discretization, with the inner product's weights. */
 int rc_cont_set_mesh(rc_cont *c, const double *mesh);
 double rc_cont_dot(rc_cont *c, const double *X1, const double *X2);
+/* A new step's base point in c->cur: the reference orbit of arclength = oscillator follows it
+ * (recomputed from cur.X at the next product). */
+void rc_cont_arclength_ref(rc_cont *c);
 void rc_cont_normalize(rc_cont *c, double *V);
 void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir, double s);
 void rc_cont_border_fix(rc_cont *c, double value);

@@ -15,7 +15,7 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", "CURVE_TOL", NULL};
+    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", "CURVE_TOL", "arclength", NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
@@ -411,6 +411,15 @@ int rc_cont_opts_set(rc_cont_opts *o, const rc_system *sys, const char *key, con
         else
             return RC_ERR(err, RC_ERR_CONFIG,
                           "predictor: '%s' is not tangent, secant or quadratic", v);
+        return RC_OK;
+    }
+    if (IS("arclength")) {
+        if (!rc_strcasecmp(v, "plain"))
+            o->arclength = RC_ARC_PLAIN;
+        else if (!rc_strcasecmp(v, "oscillator"))
+            o->arclength = RC_ARC_OSCILLATOR;
+        else
+            return RC_ERR(err, RC_ERR_CONFIG, "arclength: '%s' is not plain or oscillator", v);
         return RC_OK;
     }
     if (IS("corrector")) {

@@ -877,6 +877,14 @@ int rc_cont_start(rc_cont *c)
     if (c->kind == RC_PROBLEM_EQUILIBRIUM && !c->eql && (o->detect & (1u << RC_PT_HB)) &&
         !(c->hbl = rc_eqlocus_create(c->sys, 1)))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    /* the arclength of AUTO's appended oscillator: a forced orbit's own branch only (a
+     * locus's vector holds more than the orbit) */
+    if (o->arclength == RC_ARC_OSCILLATOR &&
+        (c->kind != RC_PROBLEM_FORCED || c->ifold >= 0 || c->itheta >= 0 || c->nl2 > 0))
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "arclength = oscillator applies to a branch of forced orbits, not to %s",
+                      c->kind != RC_PROBLEM_FORCED ? "this problem" : "a locus");
+    c->osc = o->arclength == RC_ARC_OSCILLATOR;
     /* inner-product weights of q */
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS;
     int kf = aut + (c->icp >= 0); /* q: [T,] parameter, free parameter[, theta] */

@@ -1116,12 +1116,15 @@ int rc_cont_step(rc_cont *c)
     }
     int nX = c->nX;
     memcpy(c->Xa, c->cur.X, sizeof(double) * (size_t)nX);
+    rc_cont_arclength_ref(c);
     if (c->o.predictor == RC_PRED_SECANT && c->have_prev) {
         for (int i = 0; i < nX; i++)
             c->dira[i] = c->cur.X[i] - c->Xprev[i];
         rc_cont_normalize(c, c->dira);
     } else {
         memcpy(c->dira, c->cur.Xdot, sizeof(double) * (size_t)nX);
+        if (c->osc) /* normalized against the reference of the step before */
+            rc_cont_normalize(c, c->dira);
     }
     /* the curve control's history starts at cur */
     if (c->o.curve_tol > 0 && c->cvhave == 0 && !curve_columns(c, c->cur.X, 1)) {

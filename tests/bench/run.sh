@@ -115,10 +115,14 @@ if [ -n "$AUTOV" ]; then
     auto_c qcar c.q005 DSMAX 0.05
     auto_c qcar c.q200 NTST 200
 fi
-side "Duffing omega 0.2-3, NTST 40, NCOL 4, DSMAX 0.02" duf c.duf demos/duffing/duffing.ini
-side "quarter car 0.5-30 Hz, NTST 60, NCOL 4, DSMAX 0.25" qcar c.q025 constants/bus-quarter.ini --set DSMAX=0.25
-side "the same, DSMAX 0.05" qcar c.q005 constants/bus-quarter.ini --set DSMAX=0.05
-side "the same, NTST 200" qcar c.q200 constants/bus-quarter.ini --set DSMAX=0.25 --set NTST=200
+# AUTO's two systems append an oscillator for the forcing: ridecont measures its steps in that
+# formulation's arclength (arclength = oscillator, doc/methods.md section 5), so that the same
+# DSMAX means the same steps
+OSC="--set arclength=oscillator"
+side "Duffing omega 0.2-3, NTST 40, NCOL 4, DSMAX 0.02" duf c.duf demos/duffing/duffing.ini $OSC
+side "quarter car 0.5-30 Hz, NTST 60, NCOL 4, DSMAX 0.25" qcar c.q025 constants/bus-quarter.ini --set DSMAX=0.25 $OSC
+side "the same, DSMAX 0.05" qcar c.q005 constants/bus-quarter.ini --set DSMAX=0.05 $OSC
+side "the same, NTST 200" qcar c.q200 constants/bus-quarter.ini --set DSMAX=0.25 --set NTST=200 $OSC
 echo "  target: rc/AUTO <= 0.2 at the same NTST, NCOL, DSMAX"
 . tests/bench/accuracy.sh
 
