@@ -400,7 +400,8 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->colsol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
     if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->X0 || !c->brd ||
-        !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->Kosc || !c->bw || !c->sol || !c->tan || !c->colsol ||
+        !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->Kosc || !c->bw || !c->sol || !c->tan ||
+        !c->colsol ||
         rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||
         rc_state_alloc(c, &c->loc) || rc_state_alloc(c, &c->probe) ||
         rc_state_alloc(c, &c->bra) || rc_state_alloc(c, &c->brb))

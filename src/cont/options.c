@@ -15,7 +15,8 @@ static const char *const run_keys[] = {
     "NPR",       "DS",      "DSMIN",    "DSMAX",    "EPSL",   "EPSU",   "EPSS",
     "ITMX",      "ITNW",    "NWTN",     "THL",      "THU",    "UZR",    "STOP",
     "detect",    "predictor", "MESH_TOL", "NTST_MAX", "period", "branch", "switch",
-    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", "CURVE_TOL", "arclength", NULL};
+    "corrector", "free",  "fold",     "ERR_TOL", "branches", "branch_depth", "CURVE_TOL",
+    "arclength", NULL};
 
 const char *const *rc_cont_keys(void) { return run_keys; }
 
