@@ -211,10 +211,10 @@ static void test_stop_converges(void **state)
 /* ---------------------------------------------------------------------------------------------
  * assembly: analytic Jacobian against finite differences on whole models
  * ------------------------------------------------------------------------------------------- */
-static void check_model_jacobian(const char *path, int linear)
+/* The vehicle's analytic df/du at five states (reaching stops and digressive branches) against
+ * central differences of its f; name labels the failures. */
+static void check_jacobian_fd(const char *path, rc_model *m)
 {
-    rc_conf *conf;
-    rc_model *m = load_file(path, linear, &conf);
     rc_system *sys = rc_model_system(m);
     rc_vehicle *v = rc_model_vehicle(m);
     assert_non_null(v);
@@ -254,6 +254,13 @@ static void check_model_jacobian(const char *path, int linear)
     free(J);
     free(fp);
     free(fm);
+}
+
+static void check_model_jacobian(const char *path, int linear)
+{
+    rc_conf *conf;
+    rc_model *m = load_file(path, linear, &conf);
+    check_jacobian_fd(path, m);
     rc_model_free(m);
     rc_conf_free(conf);
 }
@@ -268,6 +275,112 @@ static void test_model_jacobians(void **state)
         check_model_jacobian(files[i], 0);
         check_model_jacobian(files[i], 1);
     }
+}
+
+/* Every law in one model, for the assembly's direct law calls (eval_core's switch over the
+ * laws, its group and member tables, its f-only pass): ten laws in parallel between body a and
+ * the ground (one group), a sharp stop between a and b, a spring on b, a Maxwell element
+ * between a and b and a spring to a sine road on b; every element's force is an output. */
+static const char *const kEveryLawIni =
+    "[parameter freq]\nvalue = 1.37\n[parameter eps]\nvalue = 0.93\n"
+    "[body a]\nmass = 1.7\ndofs = z\n[body b]\nmass = 0.9\ndofs = z\n"
+    "[element spring]\nlaw = spring\nfrom = a\nto = ground\ndirection = z\nk = 2.1e4\n"
+    "preload = 35\nscale = eps\n"
+    "[element poly]\nlaw = poly\nfrom = a\nto = ground\ndirection = z\nk1 = 1.3e4\n"
+    "k2 = -3.1e4\nk3 = 2.2e6\n"
+    "[element table]\nlaw = table\nfrom = a\nto = ground\ndirection = z\n"
+    "displacements = -0.1, -0.02, 0.03, 0.11\nforces = -2.1e3, -170, 260, 4.4e3\n"
+    "smooth = 0.013\n"
+    "[element bump]\nlaw = stop\nside = bump\nfrom = a\nto = ground\ndirection = z\n"
+    "clearance = 0.031\nk = 1.53e5\nsmooth = 0.0021\n"
+    "[element rebound]\nlaw = stop\nside = rebound\nfrom = a\nto = ground\ndirection = z\n"
+    "clearance = 0.027\nk = 2.1e5\nsmooth = 0.0017\n"
+    "[element lin]\nlaw = damper\nfrom = a\nto = ground\ndirection = z\nc = 123.45\n"
+    "[element asym]\nlaw = damper\nfrom = a\nto = ground\ndirection = z\n"
+    "c_rebound = 183\nc_jounce = 71\nsmooth = 0.0113\n"
+    "[element digr]\nlaw = damper\nfrom = a\nto = ground\ndirection = z\nc = 121\n"
+    "c_high = 33\nv_knee = 0.027\nsmooth = 0.0041\n"
+    "[element asdg]\nlaw = damper\nfrom = a\nto = ground\ndirection = z\n"
+    "c_rebound = 183\nc_jounce = 71\nc_rebound_high = 63\nc_jounce_high = 24\n"
+    "v_knee = 0.029\nsmooth = 0.0047\nscale = eps\n"
+    "[element dtab]\nlaw = damper\nfrom = a\nto = ground\ndirection = z\n"
+    "velocities = -1.5, -0.031, 0.002, 0.029, 1.6\nforces = -465, -165, 0.3, 39, 111\n"
+    "smooth = 0.0047\n"
+    "[element sharp]\nlaw = stop\nside = rebound\nfrom = a\nto = b\ndirection = z\n"
+    "clearance = 0.011\nk = 3.3e5\n"
+    "[element sb]\nlaw = spring\nfrom = b\nto = ground\ndirection = z\nk = 4.4e4\n"
+    "[element mx]\nlaw = maxwell\nfrom = a\nto = b\ndirection = z\nk_series = 2.3e4\n"
+    "c_rebound = 150\nc_jounce = 90\nsmooth = 0.02\n"
+    "[element tyre]\nlaw = spring\nfrom = b\nto = road r\ndirection = z\nk = 9.5e4\n"
+    "[input r]\ntype = road\nprofile = sine\namplitude = 0.013\nfrequency = freq\n"
+    "[output F1]\nquantity = force\nelement = spring\n"
+    "[output F2]\nquantity = force\nelement = poly\n"
+    "[output F3]\nquantity = force\nelement = table\n"
+    "[output F4]\nquantity = force\nelement = bump\n"
+    "[output F5]\nquantity = force\nelement = rebound\n"
+    "[output F6]\nquantity = force\nelement = lin\n"
+    "[output F7]\nquantity = force\nelement = asym\n"
+    "[output F8]\nquantity = force\nelement = digr\n"
+    "[output F9]\nquantity = force\nelement = asdg\n"
+    "[output F10]\nquantity = force\nelement = dtab\n"
+    "[output F11]\nquantity = force\nelement = sharp\n"
+    "[output F12]\nquantity = force\nelement = sb\n";
+
+/* The element loop's direct law calls against the law descriptors, bit for bit: each
+ * element's force (an output) equals rc_vehicle_element_force at its deflection and rate, the
+ * f of the f-only pass equals the f of the pass with the Jacobian, and the Jacobian agrees with
+ * central differences (the same model linearized too). Fails when the switch calls the wrong
+ * law, a member table entry points at another element's coefficients or scale, or the f-only
+ * pass drops more than the derivatives. */
+static void test_every_law_direct(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_text(kEveryLawIni, "every-law.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    rc_vehicle *v = rc_model_vehicle(m);
+    assert_int_equal(rc_vehicle_nq(v), 2);
+    assert_int_equal(rc_vehicle_nmaxwell(v), 1);
+    int n = rc_system_dim(sys), no = rc_system_nout(sys);
+    assert_int_equal(no, 12);
+    double p[2], u[5], f[5], f0[5], J[25], y[12];
+    rc_system_get_pars(sys, p);
+    rc_vehicle_work *w = rc_vehicle_work_create(v);
+    rc_error err;
+    for (int trial = 0; trial < 9; trial++) {
+        /* deflections over the stops and tables' corners, rates over the dampers' knees */
+        u[0] = 0.045 * sin(1.3 * trial + 0.2);
+        u[1] = 0.021 * cos(0.7 * trial + 0.5);
+        u[2] = 0.06 * sin(2.1 * trial + 0.9);
+        u[3] = 0.04 * cos(1.9 * trial);
+        u[4] = 0.003 * sin(trial + 0.3);
+        double t = 0.071 * trial;
+        assert_int_equal(rc_vehicle_eval(v, w, t, u, p, f, J), 0);
+        assert_int_equal(rc_vehicle_eval(v, w, t, u, p, f0, NULL), 0);
+        for (int i = 0; i < n; i++)
+            if (f[i] != f0[i])
+                fail_msg("trial %d: f[%d] = %.17g with the Jacobian, %.17g without", trial, i,
+                         f[i], f0[i]);
+        assert_int_equal(rc_system_eval_outputs(sys, t, u, p, y, &err), 0);
+        for (int k = 0; k < no; k++) {
+            /* elements 0..9 act between a and the ground, 10 between a and b, 11 on b */
+            double s = k < 10 ? u[0] : k == 10 ? u[0] - u[1] : u[1];
+            double sd = k < 10 ? u[2] : k == 10 ? u[2] - u[3] : u[3];
+            double F;
+            assert_int_equal(rc_vehicle_element_force(v, w, k, p, s, sd, &F), 0);
+            if (y[k] != F)
+                fail_msg("trial %d: element %s: force %.17g in the model, %.17g by its law",
+                         trial, rc_vehicle_element_name(v, k), y[k], F);
+        }
+    }
+    rc_vehicle_work_free(w);
+    check_jacobian_fd("every-law.ini", m);
+    rc_model_free(m);
+    rc_conf_free(conf);
+    m = load_text(kEveryLawIni, "every-law.ini", 1, &conf);
+    check_jacobian_fd("every-law.ini (linear)", m);
+    rc_model_free(m);
+    rc_conf_free(conf);
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -1363,6 +1476,7 @@ int main(void)
         cmocka_unit_test(test_law_formulas),
         cmocka_unit_test(test_stop_converges),
         cmocka_unit_test(test_model_jacobians),
+        cmocka_unit_test(test_every_law_direct),
         cmocka_unit_test(test_duffing_model),
         cmocka_unit_test(test_quarter_car_linear),
         cmocka_unit_test(test_maxwell_limits),

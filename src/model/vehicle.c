@@ -14,6 +14,7 @@
 #include "../la/la.h"
 #include "iso2631.h"
 #include "vehicle_impl.h"
+#include "vehicle_laws_impl.h"
 
 RC_ERROR_ACCESSORS(vehicle)
 
@@ -85,6 +86,8 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->gstart);
     free(w->gmem);
     free(w->glead);
+    free(w->grp);
+    free(w->mem);
     free(w);
 }
 
@@ -116,7 +119,9 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->gstart = rc_calloc((size_t)v->ne + 2, sizeof(int));
     w->gmem = rc_calloc((size_t)v->ne + 1, sizeof(int));
     w->glead = rc_calloc((size_t)v->ne + 1, sizeof(int));
-    int ok = w->gstart && w->gmem && w->glead && w->pc && w->pe && w->u && w->f && w->J && w->du &&
+    w->grp = rc_calloc((size_t)v->ne + 1, sizeof *w->grp);
+    w->mem = rc_calloc((size_t)v->ne + 1, sizeof *w->mem);
+    int ok = w->gstart && w->gmem && w->glead && w->grp && w->mem && w->pc && w->pe && w->u && w->f && w->J && w->du &&
              w->Jt && w->ipiv && w->q0 && w->ftmp && w->se && w->Fe && w->Minv && w->el && w->in &&
              w->out;
     if (ok) {
@@ -351,6 +356,44 @@ static int same_kinematics(const velem *a, const velem *b)
     return 1;
 }
 
+/* The group and member tables of eval_core from the groups (gstart, gmem): what depends on
+ * the geometry. The parameter-dependent fields are set by refresh_tables. */
+static void build_tables(rc_vehicle_work *w)
+{
+    for (int gi = 0; gi < w->ngroup; gi++) {
+        int lead = w->gmem[w->gstart[gi]];
+        const velem *e = &w->el[lead];
+        w->grp[gi] = (vgrp){.nz = e->gv.nz,
+                            .i = e->gv.i,
+                            .g = e->gv.g,
+                            .h = e->gv.h,
+                            .m0 = w->gstart[gi],
+                            .m1 = w->gstart[gi + 1],
+                            .input = e->to_kind == END_ROAD ? e->to : -1,
+                            .maxwell = e->maxwell,
+                            .lead = lead,
+                            .road_c = e->road_c};
+        for (int mi = w->gstart[gi]; mi < w->gstart[gi + 1]; mi++) {
+            const velem *el = &w->el[w->gmem[mi]];
+            w->mem[mi] = (vmem){.law = rc_veh_law_id(el->law),
+                                .k = w->gmem[mi],
+                                .lt = el->law,
+                                .c = el->c};
+        }
+    }
+}
+
+/* The tables' fields that depend on the parameters: the road phases and the scales. */
+static void refresh_tables(rc_vehicle_work *w)
+{
+    for (int gi = 0; gi < w->ngroup; gi++) {
+        vgrp *gr = &w->grp[gi];
+        gr->road_ph = w->el[gr->lead].road_ph;
+        for (int mi = gr->m0; mi < gr->m1; mi++)
+            w->mem[mi].sc = w->el[w->mem[mi].k].sc;
+    }
+}
+
 /* groups of elements in parallel (identical kinematic vectors): each group listed from its
  * first element, members in element order */
 static void group_elements(const rc_vehicle *v, rc_vehicle_work *w)
@@ -374,6 +417,7 @@ static void group_elements(const rc_vehicle *v, rc_vehicle_work *w)
     }
     w->gstart[g] = pos;
     w->ngroup = g;
+    build_tables(w);
 }
 
 /* masses, kinematic vectors and positions: what depends on the geometry parameters only */
@@ -431,10 +475,17 @@ static int prepare_geometry(const rc_vehicle *v, rc_vehicle_work *w, const doubl
     return 0;
 }
 
+/* 1 when w is prepared at parameters with the same bits as p: inline, because the right-hand
+ * side asks at every evaluation. */
+static inline int prepared_at(const rc_vehicle *v, const rc_vehicle_work *w, const double *p)
+{
+    return w->prepared && !memcmp(p, w->pc, sizeof(double) * (size_t)v->npar);
+}
+
 int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
 {
     size_t np = (size_t)v->npar;
-    if (w->prepared && !memcmp(p, w->pc, sizeof(double) * np))
+    if (prepared_at(v, w, p))
         return 0;
     int geo = !w->geo_done;
     for (size_t i = 0; !geo && i < np; i++)
@@ -502,6 +553,7 @@ int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
                 e->road_ph += vref_eval(&in->phase_right, p) * in->phase_right_scale;
         }
     }
+    refresh_tables(w);
     w->prepared = 1;
     w->have_eq = 0;
     return v->linear ? ensure_equilibrium(v, w) : 0;
@@ -616,12 +668,139 @@ static double profile(const vinput *in, double th, double *dR)
     return R;
 }
 
+/* Force of one member's law at (s, sd), with the derivatives (all three non-NULL): the law
+ * functions called directly, so that they inline here (an unknown descriptor through its
+ * pointer). */
+RC_LAW_INLINE void member_law(const vmem *m, double s, double sd, double *F, double *Fs,
+                              double *Fv)
+{
+    switch (m->law) {
+    case LAW_SPRING:
+        spring_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_POLY:
+        poly_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_TABLE:
+        table_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_STOP_BUMP:
+        stop_bump_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_STOP_REBOUND:
+        stop_rebound_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_DAMPER:
+        damper_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_ASYMMETRIC:
+        asym_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_DIGRESSIVE:
+        digressive_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_ASYM_DIGRESSIVE:
+        asym_digressive_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    case LAW_DAMPER_TABLE:
+        damper_table_eval(s, sd, m->c, F, Fs, Fv);
+        break;
+    default:
+        m->lt->eval(s, sd, m->c, F, Fs, Fv);
+    }
+}
+
+/* The summed scaled force of the members of group gr at deflection s and rate sd by their
+ * laws, each member's deflection and force into w->se, w->Fe; with deriv = 1 also the summed
+ * scaled dF/ds, dF/ds' into *Fst, *Fvt (which must then be non-NULL). deriv is a constant at
+ * each call, so the f-only call drops the derivatives' arithmetic; the sums are those of the
+ * same operations in member order either way. */
+RC_LAW_INLINE double law_members(rc_vehicle_work *w, const vgrp *gr, double s, double sd,
+                                 double *Fst, double *Fvt, int deriv)
+{
+    double Ft = 0, St = 0, Vt = 0;
+    for (int mi = gr->m0; mi < gr->m1; mi++) {
+        const vmem *m = &w->mem[mi];
+        double F, Fs, Fv;
+        member_law(m, s, sd, &F, &Fs, &Fv);
+        double Fsc = F * m->sc;
+        w->se[m->k] = s;
+        w->Fe[m->k] = Fsc;
+        Ft += Fsc;
+        if (deriv) {
+            St += Fs * m->sc;
+            Vt += Fv * m->sc;
+        }
+    }
+    if (deriv) {
+        *Fst = St;
+        *Fvt = Vt;
+    }
+    return Ft;
+}
+
+/* The same for the linear model: each law's Taylor expansion about the static equilibrium;
+ * the derivatives always (they are the coefficients). */
+static double linear_members(rc_vehicle_work *w, const vgrp *gr, double s, double sd,
+                             double *Fst, double *Fvt)
+{
+    double Ft = 0, St = 0, Vt = 0;
+    for (int mi = gr->m0; mi < gr->m1; mi++) {
+        const vmem *m = &w->mem[mi];
+        const velem *el = &w->el[m->k];
+        double F = el->F0 + el->Ks * (s - el->s0) + el->Kv * sd;
+        w->se[m->k] = s;
+        w->Fe[m->k] = F * el->sc;
+        Ft += F * el->sc;
+        St += el->Ks * el->sc;
+        Vt += el->Kv * el->sc;
+    }
+    *Fst = St;
+    *Fvt = Vt;
+    return Ft;
+}
+
+/* A Maxwell element (group gr of one member) at bushing-end deflection s and rate sd: its
+ * force on the bodies, the rate of its internal state e into f and, when J is non-NULL, its
+ * Jacobian entries. */
+static void maxwell_group(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *gr, double s,
+                          double sd, const double *ee, double *f, double *J, int lin)
+{
+    const int nq = v->nq, n = v->n;
+    double *fv = f + nq, *fe = f + 2 * nq;
+    const velem *e = &w->el[gr->lead];
+    const gvec *g = &e->gv;
+    int k = gr->lead;
+    w->se[k] = s;
+    int m = e->state;
+    double Fi = e->ks * ee[m], vd, dphi;
+    if (lin) {
+        dphi = 1 / e->dphi0;
+        vd = (Fi - e->phi0) * dphi;
+    } else {
+        vd = invert_damper(e->law, e->c, Fi, &dphi);
+    }
+    fe[m] = sd - vd;
+    double F = e->sc * Fi;
+    w->Fe[k] = F;
+    for (int a = 0; a < g->nz; a++)
+        fv[g->i[a]] -= F * g->h[a];
+    if (J) {
+        size_t col = (size_t)n * (size_t)(2 * nq + m), row = (size_t)(2 * nq + m);
+        for (int a = 0; a < g->nz; a++) {
+            J[nq + g->i[a] + col] -= e->sc * e->ks * g->h[a];
+            J[row + (size_t)n * (size_t)(nq + g->i[a])] += g->g[a];
+        }
+        J[row + col] = -dphi * e->ks;
+    }
+}
+
 static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
                      double *J, int mode)
 {
     const int nq = v->nq, n = v->n;
     const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
-    double *fv = f + nq, *fe = f + 2 * nq;
+    double *fv = f + nq;
     int lin = mode & MODE_LINEAR, inputs = mode & MODE_INPUTS;
     memcpy(f, qd, sizeof(double) * (size_t)nq);
     memset(fv, 0, sizeof(double) * (size_t)(nq + v->nm));
@@ -634,7 +813,7 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
         for (int b = 0; b < v->nb; b++)
             if (v->b[b].coord[RC_DOF_Z] >= 0)
                 fv[v->b[b].coord[RC_DOF_Z]] -= w->g;
-    if (inputs)
+    if (inputs && v->nforce)
         for (int i = 0; i < v->ni; i++) {
             const vinput *in = &w->in[i];
             if (in->type != INPUT_FORCE)
@@ -646,85 +825,54 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
     const vinput *last_in = NULL;
     double last_ph = 0, R = 0, dR = 0;
     for (int gi = 0; gi < w->ngroup; gi++) {
-        const velem *e = &w->el[w->gmem[w->gstart[gi]]];
-        const gvec *g = &e->gv;
+        const vgrp *gr = &w->grp[gi];
+        const int nz = gr->nz, *gix = gr->i;
+        const double *gg = gr->g, *gh = gr->h;
         double s = 0, sd = 0;
-        for (int j = 0; j < g->nz; j++) {
-            s += g->g[j] * q[g->i[j]];
-            sd += g->g[j] * qd[g->i[j]];
+        for (int j = 0; j < nz; j++) {
+            s += gg[j] * q[gix[j]];
+            sd += gg[j] * qd[gix[j]];
         }
-        if (e->to_kind == END_ROAD && inputs) {
-            const vinput *in = &w->in[e->to];
+        if (gr->input >= 0 && inputs) {
+            const vinput *in = &w->in[gr->input];
             /* the wheels of an axle (and the elements at one wheel) share the input and the
              * phase: the profile of the last group is reused, bit for bit */
-            if (in != last_in || e->road_ph != last_ph) {
-                R = profile(in, in->omega * t + e->road_ph, &dR);
+            if (in != last_in || gr->road_ph != last_ph) {
+                R = profile(in, in->omega * t + gr->road_ph, &dR);
                 last_in = in;
-                last_ph = e->road_ph;
+                last_ph = gr->road_ph;
             }
-            s -= e->road_c * in->A * R;
-            sd -= e->road_c * in->A * in->omega * dR;
+            s -= gr->road_c * in->A * R;
+            sd -= gr->road_c * in->A * in->omega * dR;
         }
-        if (e->maxwell) {
-            int k = w->gmem[w->gstart[gi]];
-            w->se[k] = s;
-            int m = e->state;
-            double Fi = e->ks * ee[m], vd, dphi;
-            if (lin) {
-                dphi = 1 / e->dphi0;
-                vd = (Fi - e->phi0) * dphi;
-            } else {
-                vd = invert_damper(e->law, e->c, Fi, &dphi);
-            }
-            fe[m] = sd - vd;
-            double F = e->sc * Fi;
-            w->Fe[k] = F;
-            for (int a = 0; a < g->nz; a++)
-                fv[g->i[a]] -= F * g->h[a];
-            if (J) {
-                size_t col = (size_t)n * (size_t)(2 * nq + m), row = (size_t)(2 * nq + m);
-                for (int a = 0; a < g->nz; a++) {
-                    J[nq + g->i[a] + col] -= e->sc * e->ks * g->h[a];
-                    J[row + (size_t)n * (size_t)(nq + g->i[a])] += g->g[a];
-                }
-                J[row + col] = -dphi * e->ks;
-            }
+        if (gr->maxwell) {
+            maxwell_group(v, w, gr, s, sd, ee, f, J, lin);
             continue;
         }
         /* the elements of the group act in parallel: their forces and rates add */
-        double Ft = 0, Fst = 0, Fvt = 0;
-        for (int mi = w->gstart[gi]; mi < w->gstart[gi + 1]; mi++) {
-            int k = w->gmem[mi];
-            const velem *el = &w->el[k];
-            double F, Fs, Fv;
-            if (lin) {
-                F = el->F0 + el->Ks * (s - el->s0) + el->Kv * sd;
-                Fs = el->Ks;
-                Fv = el->Kv;
-            } else {
-                el->law->eval(s, sd, el->c, &F, &Fs, &Fv);
-            }
-            w->se[k] = s;
-            w->Fe[k] = F * el->sc;
-            Ft += F * el->sc;
-            Fst += Fs * el->sc;
-            Fvt += Fv * el->sc;
-        }
-        for (int a = 0; a < g->nz; a++)
-            fv[g->i[a]] -= Ft * g->h[a];
+        double Ft, Fst = 0, Fvt = 0;
+        if (lin)
+            Ft = linear_members(w, gr, s, sd, &Fst, &Fvt);
+        else if (J)
+            Ft = law_members(w, gr, s, sd, &Fst, &Fvt, 1);
+        else
+            Ft = law_members(w, gr, s, sd, NULL, NULL, 0);
+        for (int a = 0; a < nz; a++)
+            fv[gix[a]] -= Ft * gh[a];
         if (J) {
-            for (int b = 0; b < g->nz; b++) {
-                double *cq = J + nq + (size_t)n * (size_t)g->i[b];
-                double *cv = J + nq + (size_t)n * (size_t)(nq + g->i[b]);
-                double gs = Fst * g->g[b], gd = Fvt * g->g[b];
-                for (int a = 0; a < g->nz; a++) {
-                    cq[g->i[a]] -= gs * g->h[a];
-                    cv[g->i[a]] -= gd * g->h[a];
+            for (int b = 0; b < nz; b++) {
+                double *cq = J + nq + (size_t)n * (size_t)gix[b];
+                double *cv = J + nq + (size_t)n * (size_t)(nq + gix[b]);
+                double gs = Fst * gg[b], gd = Fvt * gg[b];
+                for (int a = 0; a < nz; a++) {
+                    cq[gix[a]] -= gs * gh[a];
+                    cv[gix[a]] -= gd * gh[a];
                 }
             }
         }
     }
-    rc_veh_flex_forces(v, q, qd, fv, J);
+    if (v->nflex)
+        rc_veh_flex_forces(v, q, qd, fv, J);
     return 0;
 }
 
@@ -873,7 +1021,7 @@ static int sys_rhs(double t, const double *u, const double *p, double *f, double
 {
     (void)dfdp;
     const rc_vehicle *v = ctx;
-    if (rc_veh_prepare(v, v->w, p))
+    if (!prepared_at(v, v->w, p) && rc_veh_prepare(v, v->w, p))
         return 1;
     eval_core(v, v->w, t, u, f, dfdu, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
     return 0;
@@ -900,7 +1048,7 @@ static int sys_outputs(double t, const double *u, const double *p, double *y, vo
 {
     const rc_vehicle *v = ctx;
     rc_vehicle_work *w = v->w;
-    if (rc_veh_prepare(v, w, p))
+    if (!prepared_at(v, w, p) && rc_veh_prepare(v, w, p))
         return 1;
     eval_core(v, w, t, u, w->ftmp, NULL, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
     int nq = v->nq;
@@ -1082,6 +1230,10 @@ rc_vehicle *rc_vehicle_load_progress(rc_conf *conf, int linear, rc_vehicle_progr
         rc_vehicle_free(v);
         return NULL;
     }
+    for (int b = 0; b < v->nb; b++)
+        v->nflex += v->b[b].flex != NULL;
+    for (int i = 0; i < v->ni; i++)
+        v->nforce += v->in[i].type == INPUT_FORCE;
     v->geo_par = rc_calloc((size_t)v->npar + 1, 1);
     v->w = v->geo_par ? rc_vehicle_work_create(v) : NULL;
     if (!v->w) {

@@ -135,6 +135,29 @@ typedef struct voutput {
     gvec gv; /* prepared kinematic vector of the point (no M^-1 part used) */
 } voutput;
 
+/* The evaluation's view of a group of elements in parallel (see rc_vehicle_work): built with
+ * the groups at each change of the geometry, its parameter-dependent fields (road phase,
+ * members' scales) refreshed at each change of the parameters, so that the element loop reads
+ * two small contiguous tables instead of the element records. */
+typedef struct vgrp {
+    int nz;
+    const int *i;           /* the first member's kinematic vector (its gvec's arrays) */
+    const double *g, *h;
+    int m0, m1;             /* members m0 .. m1-1 of the member table */
+    int input;              /* the road input of a road end; -1 without one */
+    int maxwell;            /* a Maxwell element (always a group of one) */
+    int lead;               /* element index of the first member */
+    double road_c, road_ph; /* the first member's */
+} vgrp;
+
+typedef struct vmem {
+    int law;                /* LAW_* (vehicle_laws_impl.h), -1: call lt->eval */
+    int k;                  /* element index */
+    const rc_law_type *lt;
+    const double *c;        /* resolved coefficients (the element's array) */
+    double sc;              /* scale */
+} vmem;
+
 struct rc_vehicle_work {
     rc_error err;
     const rc_vehicle *v;
@@ -158,6 +181,8 @@ struct rc_vehicle_work {
      * deflection and one Jacobian update: gstart[g] .. gstart[g+1]-1 index gmem */
     int ngroup;
     int *gstart, *gmem, *glead;
+    vgrp *grp; /* ngroup groups in evaluation order */
+    vmem *mem; /* their members, gmem's order */
 };
 
 /* A sign condition on a value the file gives by a parameter (mass = m, smooth = w_stop): the
@@ -193,6 +218,8 @@ struct rc_vehicle {
     vcomfort *cf;
     int ncf;
     int nq, nm, n;
+    int nflex;  /* flexbodies among the bodies */
+    int nforce; /* force inputs among the inputs */
     int *coord_body, *coord_dof;
     int forced;
     unsigned char *geo_par; /* parameters the geometry (masses, points, directions) uses */
