@@ -359,8 +359,8 @@ static void test_every_law_direct(void **state)
         assert_int_equal(rc_vehicle_eval(v, w, t, u, p, f0, NULL), 0);
         for (int i = 0; i < n; i++)
             if (f[i] != f0[i])
-                fail_msg("trial %d: f[%d] = %.17g with the Jacobian, %.17g without", trial, i,
-                         f[i], f0[i]);
+                fail_msg("trial %d: f[%d] = %.17g with the Jacobian, %.17g without", trial, i, f[i],
+                         f0[i]);
         assert_int_equal(rc_system_eval_outputs(sys, t, u, p, y, &err), 0);
         for (int k = 0; k < no; k++) {
             /* elements 0..9 act between a and the ground, 10 between a and b, 11 on b */
@@ -369,8 +369,8 @@ static void test_every_law_direct(void **state)
             double F;
             assert_int_equal(rc_vehicle_element_force(v, w, k, p, s, sd, &F), 0);
             if (y[k] != F)
-                fail_msg("trial %d: element %s: force %.17g in the model, %.17g by its law",
-                         trial, rc_vehicle_element_name(v, k), y[k], F);
+                fail_msg("trial %d: element %s: force %.17g in the model, %.17g by its law", trial,
+                         rc_vehicle_element_name(v, k), y[k], F);
         }
     }
     rc_vehicle_work_free(w);
@@ -761,6 +761,106 @@ static void test_road_profiles(void **state)
     assert_rel_floor(-y[1], 0.02 + (-0.02 - 0.02) * 0.2 / 8, 1e-12, 0.01);
     rc_model_free(m);
     rc_conf_free(conf);
+}
+
+/* The total parameter derivative of the input parameters (rc_system_eval_dpar: frequency,
+ * speed, amplitude, excitation) against central differences of f along (t + dtdp h, p + h),
+ * on models with road inputs of every kind of frequency (Hz, rad/s, a speed with a
+ * wavelength), delays, a right-wheel phase, harmonic profiles, a force input and the linear
+ * model; and only those parameters have it. Fails when a rate of rc_veh_prepare's formulas
+ * (omega, A, V, the delays' phases) or of the profile is wrong, or a parameter used elsewhere
+ * is taken for an input's. */
+static void check_dpar(const char *name, rc_model *m, int expect)
+{
+    rc_system *sys = rc_model_system(m);
+    int n = rc_system_dim(sys), np = rc_system_npar(sys), nq = rc_vehicle_nq(rc_model_vehicle(m));
+    double *p = calloc((size_t)np, sizeof *p), *u = calloc((size_t)n, sizeof *u);
+    double *col = calloc((size_t)n, sizeof *col), *fp = calloc((size_t)n, sizeof *fp);
+    double *fm = calloc((size_t)n, sizeof *fm);
+    rc_syswork *sw = rc_syswork_create(sys);
+    rc_error err;
+    rc_system_get_pars(sys, p);
+    int found = 0;
+    for (int ip = 0; ip < np; ip++) {
+        if (!rc_system_has_dpar(sys, ip))
+            continue;
+        found++;
+        for (int trial = 0; trial < 4; trial++) {
+            for (int i = 0; i < n; i++)
+                u[i] = 0.03 * sin(1.3 * i + 2.1 * trial + 0.3) * (i < nq ? 1 : 4);
+            double t = 0.093 + 0.217 * trial, dtdp = trial == 0 ? 0 : -0.41 * trial;
+            assert_int_equal(rc_system_eval_dpar(sys, t, dtdp, u, p, ip, col, &err), 0);
+            double p0 = p[ip], h = 1e-6 * fmax(fabs(p0), 1.0);
+            p[ip] = p0 + h;
+            assert_int_equal(
+                rc_system_eval(sys, sw, t + dtdp * h, u, p, fp, NULL, 0, NULL, NULL, NULL, &err),
+                0);
+            p[ip] = p0 - h;
+            assert_int_equal(
+                rc_system_eval(sys, sw, t - dtdp * h, u, p, fm, NULL, 0, NULL, NULL, NULL, &err),
+                0);
+            p[ip] = p0;
+            double scale = 0;
+            for (int i = 0; i < n; i++)
+                scale = fmax(scale, fabs(col[i]));
+            for (int i = 0; i < n; i++) {
+                double fd = (fp[i] - fm[i]) / (2 * h);
+                /* central differences with h = 1e-6 relative: truncation and rounding below
+                 * 1e-6 of the column's largest entry */
+                if (!(fabs(fd - col[i]) <= 1e-6 * (scale + 1e-3)))
+                    fail_msg("%s: d/d%s row %d (t %g, dtdp %g): %.10g, differences %.10g", name,
+                             rc_system_par_name(sys, ip), i, t, dtdp, col[i], fd);
+            }
+        }
+    }
+    assert_int_equal(found, expect);
+    rc_syswork_free(sw);
+    free(p);
+    free(u);
+    free(col);
+    free(fp);
+    free(fm);
+}
+
+static void test_input_par_derivative(void **state)
+{
+    (void)state;
+    const struct {
+        const char *name, *text;
+        int expect;
+    } texts[] = {{"road.ini", kRoadIni, 2},              /* V (a speed), excitation */
+                 {"road-share.ini", kRoadShareIni, 2},   /* V, excitation; harmonics */
+                 {"every-law.ini", kEveryLawIni, 2},     /* freq (Hz), excitation; not eps */
+                 {"duffing-model.ini", kDuffingIni, 3}}; /* omega (rad/s), F (force), exc. */
+    for (size_t k = 0; k < sizeof texts / sizeof texts[0]; k++)
+        for (int linear = 0; linear < 2; linear++) {
+            rc_conf *conf;
+            rc_model *m = load_text(texts[k].text, texts[k].name, linear, &conf);
+            check_dpar(texts[k].name, m, texts[k].expect);
+            rc_model_free(m);
+            rc_conf_free(conf);
+        }
+    /* bus-quarter: freq and A (not eps, k_air, liftoff, w_stop); bus-half and rail-full have
+     * delays; bus-full four wheels on one input */
+    const struct {
+        const char *path;
+        int expect;
+    } files[] = {{"constants/bus-quarter.ini", 3},
+                 {"constants/bus-half.ini", -1},
+                 {"constants/bus-full.ini", -1},
+                 {"constants/rail-full.ini", -1}};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        rc_conf *conf;
+        rc_model *m = load_file(files[k].path, 0, &conf);
+        rc_system *sys = rc_model_system(m);
+        int cnt = 0;
+        for (int ip = 0; ip < rc_system_npar(sys); ip++)
+            cnt += rc_system_has_dpar(sys, ip);
+        assert_true(cnt >= 2);
+        check_dpar(files[k].path, m, files[k].expect < 0 ? cnt : files[k].expect);
+        rc_model_free(m);
+        rc_conf_free(conf);
+    }
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -1477,6 +1577,7 @@ int main(void)
         cmocka_unit_test(test_stop_converges),
         cmocka_unit_test(test_model_jacobians),
         cmocka_unit_test(test_every_law_direct),
+        cmocka_unit_test(test_input_par_derivative),
         cmocka_unit_test(test_duffing_model),
         cmocka_unit_test(test_quarter_car_linear),
         cmocka_unit_test(test_maxwell_limits),

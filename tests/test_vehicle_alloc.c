@@ -1,7 +1,7 @@
-/* The vehicle model's right-hand side, Jacobian and outputs allocate nothing (the workspace is
- * sized once), at the same parameters and when the parameters change (the prepared data are
- * refreshed in place). Allocations are counted by interposing malloc/calloc/realloc in this
- * executable (glibc's __libc_* entry points do the work). */
+/* The vehicle model's right-hand side, Jacobian, outputs and parameter derivatives allocate
+ * nothing (the workspace is sized once), at the same parameters and when the parameters change (the
+ * prepared data are refreshed in place). Allocations are counted by interposing
+ * malloc/calloc/realloc in this executable (glibc's __libc_* entry points do the work). */
 #include "test_util.h"
 
 static volatile long n_alloc; /* volatile: the compiler assumes malloc touches no globals */
@@ -57,6 +57,10 @@ static void check_file(const char *path, int linear)
             p[0] *= 1.001;
         rc_system_eval(sys, w, 0.01 * k, u, p, f, J, 0, NULL, NULL, NULL, &err);
         rc_system_eval_outputs(sys, 0.01 * k, u, p, y, &err);
+        /* the total derivative of every input parameter (into f: the values do not matter) */
+        for (int ip = 0; ip < np; ip++)
+            if (rc_system_has_dpar(sys, ip))
+                rc_system_eval_dpar(sys, 0.01 * k, 0.3, u, p, ip, f, &err);
     }
     counting = 0;
     if (n_alloc)

@@ -142,6 +142,13 @@ typedef int (*rc_rhs_fn)(double t, const double *u, const double *p, double *f, 
 /* Forcing period T_F(p) > 0 of a forced (non-autonomous) system. Returns 0; > 0 when p has
  * no valid period (a non-positive frequency: recoverable, the step is halved); < 0 to stop. */
 typedef int (*rc_period_fn)(const double *p, double *period, void *ctx);
+/* Total derivative of f along parameter `ip` when the time moves with it at rate dtdp:
+ * col[n] = df/dp_ip (t, u, p) + dtdp df/dt (t, u, p). A forced orbit's Jacobian needs it at
+ * t = T(p) tau with dtdp = T'(p) tau (the engine differences f along both otherwise). Called
+ * only for the parameters given to rc_system_set_dpar. Returns 0; > 0 recoverable; < 0 to
+ * abort. */
+typedef int (*rc_dpar_fn)(double t, double dtdp, const double *u, const double *p, int ip,
+                          double *col, void *ctx);
 
 /* Starting guess: u(t) for t in [0, T) at the starting parameters (T = response period for
  * forced systems, the guessed period for autonomous ones; for equilibria t = 0). */
@@ -224,6 +231,12 @@ void rc_system_free(rc_system *sys);
  * which balances truncation O(h^2) against rounding O(eps/h): about 1e-10 relative accuracy
  * for smooth f. */
 int rc_system_set_rhs(rc_system *sys, rc_rhs_fn f, unsigned derivs);
+/* The total parameter derivative (rc_dpar_fn) for the parameters with which[i] != 0 (npar
+ * flags, copied; which = NULL: none, which also removes fn). The other parameters' columns stay
+ * central differences. */
+int rc_system_set_dpar(rc_system *sys, rc_dpar_fn fn, const unsigned char *which);
+/* 1 when parameter `index` has the total derivative of rc_system_set_dpar. */
+int rc_system_has_dpar(const rc_system *sys, int index);
 /* Name and value of parameter `index` (0-based). The name is copied. */
 int rc_system_set_par(rc_system *sys, int index, const char *name, double value);
 /* Name of state `index` (0-based; default u1..un). The name is copied. */
@@ -324,6 +337,11 @@ void rc_syswork_free(rc_syswork *w);
 int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *u,
                    const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
                    double *ft, rc_error *err);
+/* The total parameter derivative col[n] of rc_dpar_fn for parameter ip (which must have one,
+ * rc_system_has_dpar): 0; 1 for a recoverable failure or a non-finite value; < 0 when the
+ * callback asked to abort. The reason is recorded in err. */
+int rc_system_eval_dpar(const rc_system *sys, double t, double dtdp, const double *u,
+                        const double *p, int ip, double *col, rc_error *err);
 /* Outputs y[nout] (the states when the system has no output function). */
 int rc_system_eval_outputs(const rc_system *sys, double t, const double *u, const double *p,
                            double *y, rc_error *err);

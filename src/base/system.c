@@ -17,6 +17,8 @@ struct rc_system {
     char **state_names;
     rc_rhs_fn rhs;
     unsigned derivs;
+    rc_dpar_fn dpar;
+    unsigned char *dpar_which; /* npar flags: the parameters dpar serves */
     rc_period_fn period;
     rc_start_fn start;
     int nout;
@@ -114,6 +116,7 @@ void rc_system_free(rc_system *s)
     free_names(s->par_names, s->npar);
     free_names(s->par_units, s->npar);
     free(s->par_values);
+    free(s->dpar_which);
     free_names(s->state_names, s->n);
     free_names(s->out_names, s->nout);
     free_names(s->out_units, s->nout);
@@ -509,6 +512,28 @@ int rc_system_npar(const rc_system *s) { return s ? s->npar : 0; }
 int rc_system_nout(const rc_system *s) { return s ? (s->nout ? s->nout : s->n) : 0; }
 const char *rc_system_name(const rc_system *s) { return s ? s->name : ""; }
 int rc_system_is_forced(const rc_system *s) { return s && s->period; }
+int rc_system_set_dpar(rc_system *s, rc_dpar_fn fn, const unsigned char *which)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    free(s->dpar_which);
+    s->dpar_which = NULL;
+    s->dpar = NULL;
+    if (!fn || !which || s->npar == 0)
+        return RC_OK;
+    s->dpar_which = rc_calloc((size_t)s->npar, 1);
+    if (!s->dpar_which)
+        return RC_ERR(&s->err, RC_ERR_NOMEM, "out of memory");
+    memcpy(s->dpar_which, which, (size_t)s->npar);
+    s->dpar = fn;
+    return RC_OK;
+}
+
+int rc_system_has_dpar(const rc_system *s, int i)
+{
+    return s && s->dpar && i >= 0 && i < s->npar && s->dpar_which[i];
+}
+
 unsigned rc_system_derivs(const rc_system *s) { return s ? s->derivs : 0; }
 int rc_system_excitation_par(const rc_system *s) { return s ? s->excitation : -1; }
 int rc_system_has_start(const rc_system *s) { return s && s->start; }
@@ -691,6 +716,27 @@ int rc_system_eval(const rc_system *s, rc_syswork *w, double t, const double *u,
         double tt = t;
         if ((st = fd_column(s, w, &tt, &tt, u, p, ft, err)))
             return st;
+    }
+    return 0;
+}
+
+int rc_system_eval_dpar(const rc_system *s, double t, double dtdp, const double *u, const double *p,
+                        int ip, double *col, rc_error *err)
+{
+    if (!rc_system_has_dpar(s, ip))
+        return RC_ERR(err, RC_ERR_STATE, "parameter %d has no total derivative", ip + 1);
+    int st = s->dpar(t, dtdp, u, p, ip, col, s->ctx);
+    if (st < 0)
+        return RC_ERR(err, RC_ERR_USER,
+                      "the parameter derivative asked to stop (status %d) at t = %g", st, t);
+    if (st > 0) {
+        RC_ERR(err, RC_ERR_USER,
+               "the parameter derivative reported a failure (status %d) at t = %g", st, t);
+        return 1;
+    }
+    if (!rc_all_finite(col, (size_t)s->n)) {
+        RC_ERR(err, RC_ERR_NAN, "the parameter derivative is not finite at t = %g", t);
+        return 1;
     }
     return 0;
 }

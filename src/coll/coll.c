@@ -517,9 +517,29 @@ static int eval_equilibrium(rc_coll *c, const double *X, int want_jac)
  * Periodic orbits
  * ------------------------------------------------------------------------------------------- */
 
+/* The column of free parameter p from the system's total parameter derivative (t = T tau
+ * moving at T'(p) tau) at every stage (c->Y) into col: no evaluations of f. */
+static int analytic_dp(rc_coll *c, int p, double *col)
+{
+    int n = c->n, s = c->s;
+    for (int j = 0; j < c->ntst; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        for (int k = 0; k < s; k++) {
+            double tau = c->mesh[j] + c->g.c[k] * h;
+            size_t at = ((size_t)j * s + k) * n;
+            int st = rc_system_eval_dpar(c->sys, c->T * tau, c->Tp[p] * tau, c->Y + at, c->par,
+                                         c->ifree[p], col + at, &c->err);
+            if (st)
+                return st;
+        }
+    }
+    return 0;
+}
+
 /* Without analytic df/dp: the columns of the free parameters by central differences, the
  * ones that change the forcing period as the total derivative d/dp f(T(p) tau, u, p), at every
- * stage (c->Y) into c->Jpall. The stages are swept once per perturbed parameter set: a model
+ * stage (c->Y) into c->Jpall (a parameter with the system's total derivative takes that
+ * instead). The stages are swept once per perturbed parameter set: a model
  * that caches what it derives from the parameters (the vehicle) then derives it 2 nfree times
  * per Jacobian, not 2 nfree times per stage. */
 static int combined_dp(rc_coll *c)
@@ -530,6 +550,12 @@ static int combined_dp(rc_coll *c)
         int ip = c->ifree[p];
         double Ta = c->Tp[p] != 0 ? c->Tpl[p] : c->T, Tb = c->Tp[p] != 0 ? c->Tmi[p] : c->T;
         double *col = c->Jpall + (size_t)nst * p, inv = 1.0 / (c->ppl[p] - c->pmi[p]);
+        if (rc_system_has_dpar(c->sys, ip)) {
+            int st = analytic_dp(c, p, col);
+            if (st)
+                return st;
+            continue;
+        }
         for (int side = 0; side < 2; side++) {
             c->pwork[ip] = side ? c->pmi[p] : c->ppl[p];
             for (int j = 0; j < c->ntst; j++) {

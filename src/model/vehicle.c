@@ -82,6 +82,9 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->ftmp);
     free(w->se);
     free(w->Fe);
+    free(w->dom);
+    free(w->dA);
+    free(w->dV);
     free(w->Minv);
     free(w->gstart);
     free(w->gmem);
@@ -112,6 +115,9 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->ftmp = rc_calloc(n, sizeof(double));
     w->se = rc_calloc((size_t)v->ne + 1, sizeof(double));
     w->Fe = rc_calloc((size_t)v->ne + 1, sizeof(double));
+    w->dom = rc_calloc((size_t)v->ni + 1, sizeof(double));
+    w->dA = rc_calloc((size_t)v->ni + 1, sizeof(double));
+    w->dV = rc_calloc((size_t)v->ni + 1, sizeof(double));
     w->Minv = rc_calloc((size_t)v->nb * 36, sizeof(double));
     w->el = rc_calloc((size_t)v->ne + 1, sizeof *w->el);
     w->in = rc_calloc((size_t)v->ni + 1, sizeof *w->in);
@@ -121,9 +127,9 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->glead = rc_calloc((size_t)v->ne + 1, sizeof(int));
     w->grp = rc_calloc((size_t)v->ne + 1, sizeof *w->grp);
     w->mem = rc_calloc((size_t)v->ne + 1, sizeof *w->mem);
-    int ok = w->gstart && w->gmem && w->glead && w->grp && w->mem && w->pc && w->pe && w->u && w->f && w->J && w->du &&
-             w->Jt && w->ipiv && w->q0 && w->ftmp && w->se && w->Fe && w->Minv && w->el && w->in &&
-             w->out;
+    int ok = w->gstart && w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV &&
+             w->pc && w->pe && w->u && w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 &&
+             w->ftmp && w->se && w->Fe && w->Minv && w->el && w->in && w->out;
     if (ok) {
         memcpy(w->el, v->e, sizeof *w->el * (size_t)v->ne);
         memcpy(w->in, v->in, sizeof *w->in * (size_t)v->ni);
@@ -375,10 +381,8 @@ static void build_tables(rc_vehicle_work *w)
                             .road_c = e->road_c};
         for (int mi = w->gstart[gi]; mi < w->gstart[gi + 1]; mi++) {
             const velem *el = &w->el[w->gmem[mi]];
-            w->mem[mi] = (vmem){.law = rc_veh_law_id(el->law),
-                                .k = w->gmem[mi],
-                                .lt = el->law,
-                                .c = el->c};
+            w->mem[mi] =
+                (vmem){.law = rc_veh_law_id(el->law), .k = w->gmem[mi], .lt = el->law, .c = el->c};
         }
     }
 }
@@ -537,7 +541,7 @@ int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
         e->ks = e->maxwell ? vref_eval(&e->kser, p) : 0;
         if (e->maxwell && !(e->ks > 0))
             return prep_fail(w, "element '%s': k_series must be positive", e->name);
-        e->road_ph = 0;
+        e->road_ph = e->road_tau = 0;
         if (e->to_kind == END_ROAD) {
             const vinput *in = &w->in[e->to];
             double xref = -INFINITY;
@@ -548,6 +552,7 @@ int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
                     if (w->el[j].to_kind == END_ROAD && w->el[j].to == e->to)
                         xref = fmax(xref, w->el[j].road_x);
             double tau = in->V > 0 ? (xref - e->road_x) / in->V : 0;
+            e->road_tau = tau;
             e->road_ph = in->ph - in->omega * tau;
             if (e->road_y < 0 && in->has_phase_right)
                 e->road_ph += vref_eval(&in->phase_right, p) * in->phase_right_scale;
@@ -671,8 +676,7 @@ static double profile(const vinput *in, double th, double *dR)
 /* Force of one member's law at (s, sd), with the derivatives (all three non-NULL): the law
  * functions called directly, so that they inline here (an unknown descriptor through its
  * pointer). */
-RC_LAW_INLINE void member_law(const vmem *m, double s, double sd, double *F, double *Fs,
-                              double *Fv)
+RC_LAW_INLINE void member_law(const vmem *m, double s, double sd, double *F, double *Fs, double *Fv)
 {
     switch (m->law) {
     case LAW_SPRING:
@@ -741,8 +745,8 @@ RC_LAW_INLINE double law_members(rc_vehicle_work *w, const vgrp *gr, double s, d
 
 /* The same for the linear model: each law's Taylor expansion about the static equilibrium;
  * the derivatives always (they are the coefficients). */
-static double linear_members(rc_vehicle_work *w, const vgrp *gr, double s, double sd,
-                             double *Fst, double *Fvt)
+static double linear_members(rc_vehicle_work *w, const vgrp *gr, double s, double sd, double *Fst,
+                             double *Fvt)
 {
     double Ft = 0, St = 0, Vt = 0;
     for (int mi = gr->m0; mi < gr->m1; mi++) {
@@ -1014,6 +1018,161 @@ int rc_vehicle_matrices(const rc_vehicle *v, rc_vehicle_work *w, const double *p
 }
 
 /* ---------------------------------------------------------------------------------------------
+ * total derivative along an input parameter (rc_dpar_fn)
+ * ------------------------------------------------------------------------------------------- */
+
+/* Uses of parameter ip among refs r[0..count-1]. */
+static int par_uses(const vref *r, int count, int ip)
+{
+    int k = 0;
+    for (int i = 0; i < count; i++)
+        k += r[i].par == ip;
+    return k;
+}
+
+/* 1 when parameter ip enters the model only through the frequencies and amplitudes of inputs
+ * with a sine or harmonic profile (and the excitation scale of every input's amplitude): then
+ * the total derivative of sys_dpar is exact. Every vref of the model is counted here (the
+ * fields of vehicle_impl.h); a use anywhere else leaves the parameter to differences. */
+static int input_only_par(const rc_vehicle *v, int ip)
+{
+    int all = par_uses(&v->gref, 1, ip), inputs = 0;
+    for (int b = 0; b < v->nb; b++)
+        all += par_uses(&v->b[b].mass, 1, ip) + par_uses(v->b[b].cg, 3, ip) +
+               par_uses(v->b[b].I, 6, ip);
+    for (int k = 0; k < v->ne; k++) {
+        const velem *e = &v->e[k];
+        all += par_uses(e->coef, e->ncoef, ip) + par_uses(&e->kser, 1, ip) +
+               par_uses(&e->scale, 1, ip) + par_uses(e->pa, 3, ip) + par_uses(e->pb, 3, ip) +
+               par_uses(e->dir.c, 3, ip);
+    }
+    for (int i = 0; i < v->ni; i++) {
+        const vinput *in = &v->in[i];
+        int fa = par_uses(&in->freq, 1, ip) + par_uses(&in->amp, 1, ip);
+        if (fa && in->prof == PROF_TABLE)
+            return 0;
+        inputs += fa;
+        all += fa + par_uses(&in->wavelength, 1, ip) + par_uses(&in->speed, 1, ip) +
+               par_uses(&in->phase, 1, ip) + par_uses(&in->phase_right, 1, ip) +
+               par_uses(&in->xref, 1, ip) + par_uses(in->ha, in->nh, ip) +
+               par_uses(in->hp, in->nh, ip) + par_uses(&in->smooth, 1, ip) +
+               par_uses(in->dir.c, 3, ip) + par_uses(in->pt, 3, ip);
+        if (ip == v->exc_par && in->prof == PROF_TABLE)
+            return 0;
+    }
+    for (int k = 0; k < v->no; k++)
+        all += par_uses(v->out[k].pt, 3, ip) + par_uses(v->out[k].dir.c, 3, ip);
+    return ip == v->exc_par ? all == 0 : inputs > 0 && all == inputs;
+}
+
+/* d omega/dp, dA/dp and dV/dp (the speed that sets the delays) of every input into w->dom,
+ * w->dA, w->dV at the prepared parameters p: the derivatives of rc_veh_prepare's formulas. */
+static void input_rates(const rc_vehicle *v, rc_vehicle_work *w, const double *p, int ip)
+{
+    double exc = p[v->exc_par];
+    for (int i = 0; i < v->ni; i++) {
+        const vinput *in = &w->in[i];
+        double dx = in->freq.par == ip ? (in->freq.neg ? -1.0 : 1.0) : 0.0, dfr;
+        if (in->fkind == FREQ_HZ)
+            dfr = dx;
+        else if (in->fkind == FREQ_RAD)
+            dfr = dx / (2 * kPi);
+        else
+            dfr = dx * in->speed_factor / in->lam;
+        w->dom[i] = 2 * kPi * dfr;
+        w->dV[i] = in->fkind == FREQ_SPEED ? dx * in->speed_factor
+                   : in->has_speed         ? 0
+                   : in->lam > 0           ? dfr * in->lam
+                                           : 0;
+        double da = in->amp.par == ip ? (in->amp.neg ? -1.0 : 1.0) : 0.0;
+        w->dA[i] = da * exc + (ip == v->exc_par ? vref_eval(&in->amp, p) : 0);
+    }
+}
+
+/* sine or harmonic profile R(theta) with its first and second derivatives */
+static double profile2(const vinput *in, double th, double *dR, double *d2R)
+{
+    if (in->prof == PROF_SINE) {
+        double sn = sin(th), cs = cos(th);
+        *dR = cs;
+        *d2R = -sn;
+        return sn;
+    }
+    double R = 0, D = 0, D2 = 0;
+    for (int k = 0; k < in->nh; k++) {
+        double a = (k + 1) * th + in->hvp[k], sn = sin(a), cs = cos(a);
+        R += in->hva[k] * sn;
+        D += (k + 1) * in->hva[k] * cs;
+        D2 -= (k + 1) * (k + 1) * in->hva[k] * sn;
+    }
+    *dR = D;
+    *d2R = D2;
+    return R;
+}
+
+/* col = d/dp_ip f(t(p), u, p) with dt/dp = dtdp, for a parameter of input_only_par: only the
+ * inputs move, so only the road groups and the force inputs contribute, through the rates of
+ * their deflections and forces times the laws' stiffness and damping at (t, u). */
+static int sys_dpar(double t, double dtdp, const double *u, const double *p, int ip, double *col,
+                    void *ctx)
+{
+    const rc_vehicle *v = ctx;
+    rc_vehicle_work *w = v->w;
+    if (!prepared_at(v, w, p) && rc_veh_prepare(v, w, p))
+        return 1;
+    const int nq = v->nq;
+    const double *q = u, *qd = u + nq;
+    double *cv = col + nq, *ce = col + 2 * nq;
+    const double *dV = w->dV;
+    memset(col, 0, sizeof(double) * (size_t)v->n);
+    input_rates(v, w, p, ip);
+    for (int i = 0; i < v->ni; i++) {
+        const vinput *in = &w->in[i];
+        if (in->type != INPUT_FORCE)
+            continue;
+        double th = in->omega * t + in->ph, dth = w->dom[i] * t + in->omega * dtdp;
+        double dF = w->dA[i] * cos(th) - in->A * sin(th) * dth;
+        for (int j = 0; j < in->gv.nz; j++)
+            cv[in->gv.i[j]] += dF * in->gv.h[j];
+    }
+    for (int gi = 0; gi < w->ngroup; gi++) {
+        const vgrp *gr = &w->grp[gi];
+        if (gr->input < 0)
+            continue;
+        const int i = gr->input, nz = gr->nz, *gix = gr->i;
+        const vinput *in = &w->in[i];
+        const velem *e = &w->el[gr->lead];
+        double s = 0, sd = 0;
+        for (int j = 0; j < nz; j++) {
+            s += gr->g[j] * q[gix[j]];
+            sd += gr->g[j] * qd[gix[j]];
+        }
+        double dR, d2R, R = profile2(in, in->omega * t + gr->road_ph, &dR, &d2R);
+        s -= gr->road_c * in->A * R;
+        sd -= gr->road_c * in->A * in->omega * dR;
+        /* road_ph = ph - omega tau with tau = dx / V */
+        double dtau = in->V > 0 ? -e->road_tau * dV[i] / in->V : 0;
+        double dph = -w->dom[i] * e->road_tau - in->omega * dtau;
+        double dth = w->dom[i] * t + in->omega * dtdp + dph, dA = w->dA[i];
+        double ds = -gr->road_c * (dA * R + in->A * dR * dth);
+        double dsd = -gr->road_c *
+                     (dA * in->omega * dR + in->A * w->dom[i] * dR + in->A * in->omega * d2R * dth);
+        if (gr->maxwell) {
+            ce[e->state] += dsd;
+            continue;
+        }
+        double Fst = 0, Fvt = 0;
+        if (v->linear)
+            linear_members(w, gr, s, sd, &Fst, &Fvt);
+        else
+            law_members(w, gr, s, sd, &Fst, &Fvt, 1);
+        for (int a = 0; a < nz; a++)
+            cv[gix[a]] -= (Fst * ds + Fvt * dsd) * gr->h[a];
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------
  * the system
  * ------------------------------------------------------------------------------------------- */
 static int sys_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
@@ -1123,6 +1282,18 @@ static int build_system(rc_vehicle *v, rc_error *err)
     rc_system_set_time_unit(s, "s");
     rc_system_set_rhs(s, sys_rhs, RC_DERIV_DFDU);
     rc_system_set_context(s, v, NULL);
+    if (v->forced) {
+        int np = rc_system_npar(s);
+        unsigned char *which = rc_calloc((size_t)np + 1, 1);
+        if (!which)
+            return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        for (int ip = 0; ip < np; ip++)
+            which[ip] = (unsigned char)input_only_par(v, ip);
+        int st = rc_system_set_dpar(s, sys_dpar, which);
+        free(which);
+        if (st)
+            return rc_error_copy(err, (const rc_error *)s);
+    }
     char buf[600];
     int nq = v->nq;
     for (int i = 0; i < nq; i++) {

@@ -85,6 +85,7 @@ typedef struct velem {
     double road_c;          /* n . d_input (road ends) */
     double road_x, road_y;  /* position of the road end */
     double road_ph;         /* phase offset of the road signal at this element */
+    double road_tau;        /* its delay behind the input's reference point, s */
     double sc, ks;          /* scale and series stiffness */
     double s0, F0, Ks, Kv;  /* static deflection and the law's Taylor coefficients there */
     double e0, phi0, dphi0; /* Maxwell: static bushing deflection, damper inverse there */
@@ -140,9 +141,9 @@ typedef struct voutput {
  * members' scales) refreshed at each change of the parameters, so that the element loop reads
  * two small contiguous tables instead of the element records. */
 typedef struct vgrp {
-    int nz;
-    const int *i;           /* the first member's kinematic vector (its gvec's arrays) */
-    const double *g, *h;
+    int nz;                 /* entries of the kinematic vector */
+    const int *i;           /* the first member's kinematic vector (its gvec's arrays): */
+    const double *g, *h;    /* coordinates, ds/dq and M^-1 g */
     int m0, m1;             /* members m0 .. m1-1 of the member table */
     int input;              /* the road input of a road end; -1 without one */
     int maxwell;            /* a Maxwell element (always a group of one) */
@@ -151,11 +152,11 @@ typedef struct vgrp {
 } vgrp;
 
 typedef struct vmem {
-    int law;                /* LAW_* (vehicle_laws_impl.h), -1: call lt->eval */
-    int k;                  /* element index */
-    const rc_law_type *lt;
-    const double *c;        /* resolved coefficients (the element's array) */
-    double sc;              /* scale */
+    int law;               /* LAW_* (vehicle_laws_impl.h), -1: call lt->eval */
+    int k;                 /* element index */
+    const rc_law_type *lt; /* the law's descriptor */
+    const double *c;       /* resolved coefficients (the element's array) */
+    double sc;             /* scale */
 } vmem;
 
 struct rc_vehicle_work {
@@ -172,6 +173,8 @@ struct rc_vehicle_work {
     double *rho, *rhod; /* road signal per element (value, rate) */
     double *Fe;         /* element forces (outputs) */
     double *se;         /* element deflections */
+    /* the total parameter derivative (sys_dpar): d omega/dp, dA/dp, dV/dp per input */
+    double *dom, *dA, *dV;
     /* element data prepared at pc; separate copies per workspace */
     velem *el;
     vinput *in;

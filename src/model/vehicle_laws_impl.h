@@ -70,7 +70,8 @@ RC_LAW_INLINE double ramp(double x, double w, double *d)
     return (x + h) * (x + h) / (2 * w);
 }
 
-RC_LAW_INLINE void spring_eval(double s, double v, const double *c, double *F, double *Fs, double *Fv)
+RC_LAW_INLINE void spring_eval(double s, double v, const double *c, double *F, double *Fs,
+                               double *Fv)
 {
     (void)v;
     *F = c[1] + c[0] * s;
@@ -106,14 +107,16 @@ RC_LAW_INLINE double table_value(double x, const double *c, double *d)
     return y;
 }
 
-RC_LAW_INLINE void table_eval(double s, double v, const double *c, double *F, double *Fs, double *Fv)
+RC_LAW_INLINE void table_eval(double s, double v, const double *c, double *F, double *Fs,
+                              double *Fv)
 {
     (void)v;
     *F = table_value(s, c, Fs);
     *Fv = 0;
 }
 
-RC_LAW_INLINE void stop_bump_eval(double s, double v, const double *c, double *F, double *Fs, double *Fv)
+RC_LAW_INLINE void stop_bump_eval(double s, double v, const double *c, double *F, double *Fs,
+                                  double *Fv)
 {
     (void)v;
     double d = c[0], k = c[1], w = c[2];
@@ -131,7 +134,7 @@ RC_LAW_INLINE void stop_bump_eval(double s, double v, const double *c, double *F
 }
 
 RC_LAW_INLINE void stop_rebound_eval(double s, double v, const double *c, double *F, double *Fs,
-                              double *Fv)
+                                     double *Fv)
 {
     (void)v;
     double d = c[0], k = c[1], w = c[2];
@@ -148,7 +151,8 @@ RC_LAW_INLINE void stop_rebound_eval(double s, double v, const double *c, double
     *Fs = k * sg;
 }
 
-RC_LAW_INLINE void damper_eval(double s, double v, const double *c, double *F, double *Fs, double *Fv)
+RC_LAW_INLINE void damper_eval(double s, double v, const double *c, double *F, double *Fs,
+                               double *Fv)
 {
     (void)s;
     *F = c[0] * v;
@@ -172,7 +176,8 @@ RC_LAW_INLINE void asym_eval(double s, double v, const double *c, double *F, dou
     *Fv = cm + cd * th + cd * (v / v0) * (1 - th * th);
 }
 
-RC_LAW_INLINE void digressive_eval(double s, double v, const double *c, double *F, double *Fs, double *Fv)
+RC_LAW_INLINE void digressive_eval(double s, double v, const double *c, double *F, double *Fs,
+                                   double *Fv)
 {
     (void)s;
     double c1 = c[0], c2 = c[1], vk = c[2], w = c[3];
@@ -188,7 +193,7 @@ RC_LAW_INLINE void digressive_eval(double s, double v, const double *c, double *
  * for w = 0); the knees are rounded over the same w. With crh = cr and cjh = cj this is exactly
  * the asymmetric law. */
 RC_LAW_INLINE void asym_digressive_eval(double s, double v, const double *c, double *F, double *Fs,
-                                 double *Fv)
+                                        double *Fv)
 {
     (void)s;
     double cr = c[0], cj = c[1], crh = c[2], cjh = c[3], vk = c[4], w = c[5];
@@ -210,7 +215,7 @@ RC_LAW_INLINE void asym_digressive_eval(double s, double v, const double *c, dou
 }
 
 RC_LAW_INLINE void damper_table_eval(double s, double v, const double *c, double *F, double *Fs,
-                              double *Fv)
+                                     double *Fv)
 {
     (void)s;
     *F = table_value(v, c, Fv);
