@@ -143,13 +143,16 @@ bad=$(rows $N30 | awk -v c="$st" -v t1="$(special $N30 TR 1)" -v t2="$(special $
 bad=$(rows $N10 | awk -v c="$(col $N10 STAB)" '$c != 1 { n++ } END { print n + 0 }')
 [ "$bad" = 0 ] && ok "10 mm: stable everywhere" || notok "10 mm stability" "$bad unstable rows"
 # the period-2 branch: response period two forcing periods at every point (1e-9), between the two
-# period doublings, stable apart from its rows within 2 mHz of the PD points (at the upper one it
-# starts unstable and folds within 1 mHz: a subcritical start whose width depends on the mesh)
+# period doublings, stable apart from its rows within 2 mHz of the PD points and its subcritical
+# start: at the upper PD it starts unstable and folds within a few mHz (the rows before a first
+# LP within 10 mHz of that PD; the start's width depends on the meshes: the period-1 branch's
+# PD on its adapted 60 intervals lies 1-2 mHz from the period-2 branch's own on 90)
 p2=$(rows $P2 | awk -v c="$(col $P2 PERIOD)" -v s="$(col $P2 STAB)" -v p1="$(special $N30 PD 1)" -v p2="$(special $N30 PD 2)" '
     { d = $c * $5 / 2 - 1; if (d < 0) d = -d; if (d > 1e-9) bad++
       if ($5 < p1 - 0.01 || $5 > p2 + 0.01) out++
       near = ($5 - p1 < 0.002 && p1 - $5 < 0.002) || ($5 - p2 < 0.002 && p2 - $5 < 0.002)
-      if ($3 == "--" && $s != 1 && !near) un++; n++ }
+      if (!lp && $3 == "LP" && p2 - $5 < 0.01 && $5 - p2 < 0.01) { lp = 1; un -= start }
+      if ($3 == "--" && $s != 1 && !near) { un++; if (!lp) start++ } n++ }
     END { print n + 0, bad + 0, out + 0, un + 0 }')
 set -- $p2
 [ "${1:-0}" -ge 10 ] && [ "$2" = 0 ] && [ "$3" = 0 ] && [ "$4" = 0 ] &&
