@@ -60,7 +60,8 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     #                level within 1e-3 Hz) seeds none, every other one a locus in both directions
     #                from Y = FIRST to LAST (STOP), with UZ points at every grid level (the cross-
     #                check against the sweeps). At most MAP_LOCI (default 10) loci of each type per
-    #                map; the points left are listed as not-followed.
+    #                band (body: f < 4 Hz, wheel hop) and map; the points left are listed as
+    #                not-followed.
     lb_name=$1 lb_ini=$2 lb_y=$3 lb_grid=$4 lb_dir=$5
     shift 5
     lb_first=${lb_grid%%:*} lb_last=${lb_grid##*:} lb_step=${lb_grid#*:}
@@ -78,8 +79,11 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     # the start step and the largest step (arclength: mostly the frequency and the orbit's
     # change, also in the amp map, where steps of 1/90 and 1/45 of its range took 513 points
     # from 30 to 26 mm and ended at MX). DSMAX 0.01 as for the fold curves of run.sh: with
-    # larger steps a fold curve can step over its cusp.
-    lb_ds=0.005 lb_dsmax=0.01
+    # larger steps a fold curve can step over its cusp. LOCUS_DSMAX and LOCUS_CURVE_TOL (set by
+    # run.sh per map) replace DSMAX 0.01 and the map's CURVE_TOL on the loci: bus-full's loci
+    # run with DSMAX 0.05 and the curve control (CURVE_TOL 0.01), a third of the CPU time (README)
+    lb_ds=0.005 lb_dsmax=${LOCUS_DSMAX:-0.01}
+    lb_ctol=${LOCUS_CURVE_TOL:+--set CURVE_TOL=$LOCUS_CURVE_TOL}
     [ "$lb_dir" = down ] && lb_order="sort -k2,2gr" || lb_order="sort -k2,2g"
     lb_n=0
     $lb_order "$lb_out/members" > "$lb_out/members.order"
@@ -91,8 +95,8 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
                 n++; t[n] = $3; f[n] = $5; print $3, $4, $5 }' "$lb_out/family/$m/b.run" > "$lb_out/seeds"
         while read -r ty lab f; do
             locus_covered "$lb_out" "$ty" "$yv" "$f" && continue
-            if [ "$(awk -v t="$ty" '$1 != "-" && $2 == t { c++ } END { print c + 0 }' "$lb_out/loci.txt")" \
-                -ge "${MAP_LOCI:-10}" ]; then
+            if [ "$(awk -v t="$ty" -v f="$f" '$1 != "-" && $2 == t && ($4 < 4) == (f < 4) { c++ }
+                    END { print c + 0 }' "$lb_out/loci.txt")" -ge "${MAP_LOCI:-10}" ]; then
                 echo "- $ty $yv $f $m $lab not-followed -" >> "$lb_out/loci.txt"
                 continue
             fi
@@ -104,10 +108,10 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
                 # a seed at an end of the range is followed into it only
                 awk -v y="$yv" -v e="$([ $d = up ] && echo "$lb_last" || echo "$lb_first")" \
                     'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
-                # shellcheck disable=SC2046
+                # shellcheck disable=SC2046,SC2086
                 "$RC" run "$lb_ini" --out "$lb_out/loci" --name "L$lb_n-$d" --force --quiet $(map_sets "$@") \
                     --from "$lb_out/family/$m/s.run" --restart "$lab" --set parameter="$lb_y" \
-                    --set free=freq --set DS="$ds" --set DSMAX="$lb_dsmax" --set NMX=800 \
+                    --set free=freq --set DS="$ds" --set DSMAX="$lb_dsmax" $lb_ctol --set NMX=800 \
                     --set STOP="$lb_first,$lb_last" --set UZR="$lb_uzr" \
                     > "$lb_out/loci/L$lb_n-$d.log" 2>&1 &
             done

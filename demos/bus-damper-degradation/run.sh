@@ -181,7 +181,11 @@ map_plot quarter "damper state eps (1 = nominal)" \
     "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
 if [ "$QUICK" != 1 ]; then
     echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
+    # its loci with DSMAX 0.05 and the curve control: a third of the CPU time of DSMAX 0.01
+    # (README, "The degradation maps")
+    export LOCUS_DSMAX=0.05 LOCUS_CURVE_TOL=0.01
     boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05 CURVE_TOL=0
+    unset LOCUS_DSMAX LOCUS_CURVE_TOL
     first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05 CURVE_TOL=0
     # shellcheck disable=SC2046
     map_plot full "damper state eps (1 = nominal)" \
