@@ -111,17 +111,25 @@ static int keep_first(const rc_point *p, void *ctx)
     return 1; /* stop after the first point */
 }
 
+/* A continuation of Duffing in omega stopped at its first point, which is copied into *p
+ * (its arrays belong to the handle). */
+static rc_cont *first_point(rc_system *sys, rc_point *p)
+{
+    rc_cont *c = rc_cont_create(sys);
+    const char *const kv[] = {"parameter=omega", "NMX=1", NULL};
+    set_keys(c, kv);
+    memset(p, 0, sizeof *p);
+    rc_cont_set_callback(c, keep_first, p);
+    rc_cont_start(c);
+    return c;
+}
+
 static void test_refuses_non_finite(void **state)
 {
     (void)state;
     rc_system *sys = ridecont_system();
-    rc_cont *c = rc_cont_create(sys);
-    const char *const kv[] = {"parameter=omega", "NMX=1", NULL};
-    set_keys(c, kv);
     rc_point p;
-    memset(&p, 0, sizeof p);
-    rc_cont_set_callback(c, keep_first, &p);
-    rc_cont_start(c);
+    rc_cont *c = first_point(sys, &p);
     rc_error e;
     rc_output *o = rc_output_open(dir, "nan", sys, c, RC_OUTPUT_REPLACE, &e);
     assert_non_null(o);
@@ -143,6 +151,163 @@ static void test_refuses_non_finite(void **state)
     if (f)
         fclose(f);
     assert_int_equal(data, 0);
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
+/* The next data line (not a comment, not empty) of f into line; 0 at the end. */
+static int next_data_line(FILE *f, char *line, size_t len)
+{
+    while (fgets(line, (int)len, f))
+        if (line[0] != '#' && line[0] != '\n')
+            return 1;
+    return 0;
+}
+
+/* The b row printf's formats give for p (doc/files.md), into want. */
+static void expect_b_row(const rc_cont *c, const rc_point *p, char *want, size_t len)
+{
+    int icp = rc_cont_parameter(c);
+    size_t n = (size_t)snprintf(want, len, "  %4d %6d  %-3s%5d", p->br, p->pt,
+                                rc_point_type_str(p->type), p->label);
+    n += (size_t)snprintf(want + n, len - n, " %21.13e", p->par[icp]);
+    for (int k = 0; k < p->npar; k++)
+        if (k != icp)
+            n += (size_t)snprintf(want + n, len - n, " %21.13e", p->par[k]);
+    n += (size_t)snprintf(want + n, len - n, " %21.13e %21.13e", p->period, p->l2);
+    for (int k = 0; k < p->nmon; k++)
+        n += (size_t)snprintf(want + n, len - n, " %21.13e", p->mon[k]);
+    snprintf(want + n, len - n, " %4d %21.13e\n", p->stable, p->mu);
+}
+
+/* The d row printf's formats give for p, into want. */
+static void expect_d_row(const rc_point *p, char *want, size_t len)
+{
+    size_t n = (size_t)snprintf(want, len, "  %4d %6d  %-3s%5d %5d %21.13e %21.13e %5d %9.2e",
+                                p->br, p->pt, rc_point_type_str(p->type), p->label, p->iters,
+                                p->ds, p->arclength, p->ntst, p->err);
+    for (int k = 0; k < p->nmult; k++)
+        n += (size_t)snprintf(want + n, len - n, " %21.13e %21.13e", p->mult_re[k],
+                              p->mult_im[k]);
+    snprintf(want + n, len - n, "\n");
+}
+
+/* The b and d rows and the s block are formatted without printf (io.c's text_*): every column
+ * must be what printf's formats of doc/files.md give, for values at the edges of the formats
+ * (rounding carries, subnormals, -0, the largest double, integers wider than their columns). */
+static void test_rows_as_printf(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_point p;
+    rc_cont *c = first_point(sys, &p);
+    assert_true(p.npar > 0 && p.npar <= 8 && p.nmon <= 8 && p.nmult <= 4 && p.sol);
+    static const double v[] = {-0.0, 4.9406564584124654e-324, 2.2250738585072014e-308,
+                               1.7976931348623157e308, -1.2345678901234567e-100,
+                               0.99999999999995, 9.99999999999995e22, -0.049999999999999996,
+                               123456789.0, 1.0 / 3.0, -7.0, 1e21};
+    const size_t nv = sizeof v / sizeof v[0];
+    size_t iv = 0;
+#define NEXT_V() (v[iv++ % nv])
+    double par[8], mon[8], mr[4], mi[4];
+    for (int k = 0; k < p.npar; k++)
+        par[k] = NEXT_V();
+    for (int k = 0; k < p.nmon; k++)
+        mon[k] = NEXT_V();
+    for (int k = 0; k < p.nmult; k++) {
+        mr[k] = NEXT_V();
+        mi[k] = NEXT_V();
+    }
+    p.par = par;
+    p.mon = mon;
+    p.mult_re = mr;
+    p.mult_im = mi;
+    p.period = NEXT_V();
+    p.l2 = NEXT_V();
+    p.mu = NEXT_V();
+    p.ds = NEXT_V();
+    p.arclength = NEXT_V();
+    p.err = 0.0995;
+    p.br = 12345;   /* wider than %4d */
+    p.pt = 1234567; /* wider than %6d */
+    p.label = 3;
+    p.iters = 123456;
+    p.ntst = 40;
+    p.stable = 1;
+    p.reason = "a note";
+    rc_sol *sol = rc_sol_copy(p.sol);
+    size_t nu = (size_t)rc_sol_rows(sol) * (size_t)sol->n;
+    for (size_t k = 0; k < nu; k++)
+        sol->u[k] = k % 3 ? NEXT_V() * (k % 2 ? 1 : -1e-3) : sol->u[k];
+    p.sol = sol;
+    p.tangent = NULL;
+    rc_error e;
+    rc_output *o = rc_output_open(dir, "fmt", sys, c, RC_OUTPUT_REPLACE, &e);
+    assert_non_null(o);
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+
+    /* a second point with narrow integers (the first's are wider than their columns) */
+    rc_point q = p;
+    q.br = 1;
+    q.pt = 7;
+    q.label = 0;
+    q.iters = 2;
+    q.stable = 0;
+    q.reason = "";
+    assert_int_equal(rc_output_point(o, &q), RC_OK);
+    rc_output_close(o);
+
+    char want[4096], line[8192], path[300];
+    snprintf(path, sizeof path, "%s/b.fmt", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    const rc_point *pts[2] = {&p, &q};
+    for (int i = 0; i < 2; i++) {
+        expect_b_row(c, pts[i], want, sizeof want);
+        assert_true(next_data_line(f, line, sizeof line));
+        assert_string_equal(line, want);
+    }
+    fclose(f);
+    snprintf(path, sizeof path, "%s/d.fmt", dir);
+    f = fopen(path, "r");
+    assert_non_null(f);
+    for (int i = 0; i < 2; i++) {
+        expect_d_row(pts[i], want, sizeof want);
+        assert_true(next_data_line(f, line, sizeof line));
+        assert_string_equal(line, want);
+        if (i == 0) {
+            assert_true(fgets(line, sizeof line, f) != NULL);
+            snprintf(want, sizeof want, "#! point %d %s: a note\n", p.pt,
+                     rc_point_type_str(p.type));
+            assert_string_equal(line, want);
+        }
+    }
+    fclose(f);
+
+    /* the s block's rows: "  %24.17e" for tau, " %24.17e" for each state and output */
+    snprintf(path, sizeof path, "%s/s.fmt", dir);
+    f = fopen(path, "r");
+    assert_non_null(f);
+    int rows = 0, nout = rc_system_nout(sys);
+    double y[16];
+    assert_true(nout <= 16);
+    while (next_data_line(f, line, sizeof line)) {
+        const double *u = sol->u + (size_t)rows * (size_t)sol->n;
+        double tau = rc_sol_tau(sol, rows);
+        size_t n = (size_t)snprintf(want, sizeof want, "  %24.17e", tau);
+        for (int i = 0; i < sol->n; i++)
+            n += (size_t)snprintf(want + n, sizeof want - n, " %24.17e", u[i]);
+        assert_int_equal(rc_system_eval_outputs(sys, sol->period * tau, u, sol->par, y, &e), 0);
+        for (int i = 0; i < nout; i++)
+            n += (size_t)snprintf(want + n, sizeof want - n, " %24.17e", y[i]);
+        snprintf(want + n, sizeof want - n, "\n");
+        assert_string_equal(line, want);
+        rows++;
+    }
+    fclose(f);
+    assert_int_equal(rows, rc_sol_rows(sol));
+#undef NEXT_V
+    rc_sol_free(sol);
     rc_cont_free(c);
     rc_system_free(sys);
 }
@@ -452,6 +617,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_branch_and_solutions),
         cmocka_unit_test(test_refuses_non_finite),
+        cmocka_unit_test(test_rows_as_printf),
         cmocka_unit_test(test_bad_solution_files),
         cmocka_unit_test(test_sfile_rules),
         cmocka_unit_test(test_sfile_incomplete_tail),

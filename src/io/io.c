@@ -1,10 +1,12 @@
 /* io — b/s/d files: writing point by point, reading solutions and branch tables. */
+#define __STDC_WANT_IEC_60559_BFP_EXT__ 1 /* strfromd (ISO/IEC TS 18661-1, C23) */
 #include "io.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
@@ -12,6 +14,19 @@
 #include <unistd.h>
 
 #define RC_IO_VERSION "ridecont 0.1"
+
+/* strfromd: glibc from 2.25 (ISO/IEC TS 18661-1); elsewhere the numbers go through snprintf */
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 25))
+#define RC_IO_STRFROMD 1
+#endif
+
+/* A text formatted in memory and written whole by emit(); its buffer is kept and reused from
+ * point to point (it grows to the largest block and then allocates no more). */
+typedef struct rc_text {
+    char *buf;
+    size_t len, cap;
+    int failed; /* an allocation failed: the text is incomplete */
+} rc_text;
 
 struct rc_output {
     rc_error err;
@@ -24,6 +39,7 @@ struct rc_output {
     char **monnames, **monunits;
 
     double *ybuf;
+    rc_text text[3]; /* the b row, the d row, the s block of a point */
     char note[1024];
     char notice[RC_ERRMSG_MAX]; /* what opening repaired, "" when nothing */
 };
@@ -95,6 +111,104 @@ static int emit(rc_output *o, int fd, const char *path, const char *buf, size_t 
         done += (size_t)n;
     }
     return RC_OK;
+}
+
+/* Room for `more` characters and the terminating NUL at the end of t; 0, or -1 (t->failed
+ * set) when the buffer cannot grow. */
+static int text_reserve(rc_text *t, size_t more)
+{
+    if (t->failed)
+        return -1;
+    if (t->len + more + 1 <= t->cap)
+        return 0;
+    size_t cap = t->cap ? t->cap : 256;
+    while (cap < t->len + more + 1)
+        cap *= 2;
+    char *b = realloc(t->buf, cap);
+    if (!b) {
+        t->failed = 1;
+        return -1;
+    }
+    t->buf = b;
+    t->cap = cap;
+    return 0;
+}
+
+/* Appends the NUL-terminated s, padded with spaces to `width` characters (on the left when
+ * width > 0, on the right when width < 0, as printf's %*s and %-*s). */
+static void text_pad(rc_text *t, int width, const char *s)
+{
+    size_t n = strlen(s), w = (size_t)(width < 0 ? -width : width);
+    size_t pad = w > n ? w - n : 0;
+    if (text_reserve(t, n + pad))
+        return;
+    if (width > 0) {
+        memset(t->buf + t->len, ' ', pad);
+        t->len += pad;
+    }
+    memcpy(t->buf + t->len, s, n);
+    t->len += n;
+    if (width < 0) {
+        memset(t->buf + t->len, ' ', pad);
+        t->len += pad;
+    }
+    t->buf[t->len] = '\0';
+}
+
+/* Appends what printf(fmt, ...) prints (headers and other rare lines). */
+static void text_printf(rc_text *t, const char *fmt, ...)
+{
+    va_list ap, aq;
+    va_start(ap, fmt);
+    va_copy(aq, ap);
+    char small[256];
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n >= 0 && (size_t)n < sizeof small) {
+        text_pad(t, 0, small);
+    } else if (n >= 0 && !text_reserve(t, (size_t)n)) {
+        vsnprintf(t->buf + t->len, (size_t)n + 1, fmt, aq);
+        t->len += (size_t)n;
+    } else if (n < 0) {
+        t->failed = 1;
+    }
+    va_end(aq);
+}
+
+/* Appends v as printf's "%*d" with this width. */
+static void text_int(rc_text *t, int width, int v)
+{
+    char d[16];
+    int k = (int)sizeof d - 1;
+    d[k] = '\0';
+    unsigned u = v < 0 ? 0u - (unsigned)v : (unsigned)v;
+    do {
+        d[--k] = (char)('0' + u % 10);
+        u /= 10;
+    } while (u);
+    if (v < 0)
+        d[--k] = '-';
+    text_pad(t, width, d + k);
+}
+
+/* Appends a finite x as printf's " %*.*e" with this width and precision (2, 13 or 17, the
+ * files' formats; another precision goes through snprintf): a space, then the number
+ * right-aligned in `width`. The digits come from strfromd, which converts exactly as printf
+ * does but without printf's parsing of the format: glibc takes its slow path for every printf
+ * call once any custom conversion is registered, as libquadmath does for __float128 (it is
+ * loaded with gfortran's runtime, which LAPACK and SLICOT need). */
+static void text_e(rc_text *t, int width, int prec, double x)
+{
+    char d[48];
+#ifdef RC_IO_STRFROMD
+    const char *f = prec == 17 ? "%.17e" : prec == 13 ? "%.13e" : prec == 2 ? "%.2e" : NULL;
+    if (f)
+        strfromd(d, sizeof d, f, x);
+    else
+#endif
+        snprintf(d, sizeof d, "%.*e", prec, x);
+    text_pad(t, 0, " ");
+    text_pad(t, width, d);
 }
 
 /* Control characters (a newline in a name would start a new row) written as \n, \t, \r or
@@ -258,6 +372,8 @@ void rc_output_close(rc_output *o)
     free(o->monnames);
     free(o->monunits);
     free(o->ybuf);
+    for (int i = 0; i < 3; i++)
+        free(o->text[i].buf);
     free(o);
 }
 
@@ -285,59 +401,59 @@ static int par_at(const rc_output *o, int npar, int k)
 }
 
 /* The header lines of the b-file (into fb) and the d-file (into fd). */
-static void write_headers(rc_output *o, const rc_point *p, FILE *fb, FILE *fd)
+static void write_headers(rc_output *o, const rc_point *p, rc_text *fb, rc_text *fd)
 {
     const rc_system *sys = o->sys;
     int npar = p->npar, orbit = p->kind != RC_PROBLEM_EQUILIBRIUM;
     int appended = o->branch_offset > 0;
     if (appended) {
-        fprintf(fb, "\n\n");
-        fprintf(fd, "\n\n");
+        text_printf(fb, "\n\n");
+        text_printf(fd, "\n\n");
     }
-    FILE *f[2] = {fb, fd};
+    rc_text *f[2] = {fb, fd};
     for (int i = 0; i < 2; i++) {
-        fprintf(f[i], "# %s %s file\n", RC_IO_VERSION, i == 0 ? "branch" : "diagnostics");
+        text_printf(f[i], "# %s %s file\n", RC_IO_VERSION, i == 0 ? "branch" : "diagnostics");
         char model[512];
         escape_text(model, sizeof model, rc_system_name(sys));
-        fprintf(f[i], "# model: %s\n", model);
-        fprintf(f[i], "# problem: %s; continued parameter: %s; NTST %d; NCOL %d\n",
+        text_printf(f[i], "# model: %s\n", model);
+        text_printf(f[i], "# problem: %s; continued parameter: %s; NTST %d; NCOL %d\n",
                 rc_problem_name(p->kind),
                 p->icp >= 0 ? rc_system_par_name(sys, p->icp) : "(none)", p->ntst, p->ncol);
         if (o->note[0])
-            fprintf(f[i], "# %s\n", o->note);
+            text_printf(f[i], "# %s\n", o->note);
     }
     /* units, one per column ("-" for none), then the column names */
-    fprintf(fb, "# units: %s %s %s %s", "-", "-", "-", "-");
+    text_printf(fb, "# units: %s %s %s %s", "-", "-", "-", "-");
     for (int k = 0; k < npar; k++) {
         const char *u = rc_system_par_unit(sys, par_at(o, npar, k));
-        fprintf(fb, " %s", *u ? u : "-");
+        text_printf(fb, " %s", *u ? u : "-");
     }
     if (orbit)
-        fprintf(fb, " %s", *rc_system_time_unit(sys) ? rc_system_time_unit(sys) : "-");
-    fprintf(fb, " -");
+        text_printf(fb, " %s", *rc_system_time_unit(sys) ? rc_system_time_unit(sys) : "-");
+    text_printf(fb, " -");
     for (int k = 0; k < o->nmon; k++) {
         const char *u = o->monunits[k];
-        fprintf(fb, " %s", *u ? u : "-");
+        text_printf(fb, " %s", *u ? u : "-");
     }
-    fprintf(fb, " - -\n");
-    fprintf(fb, "# %4s %6s %3s %5s", "BR", "PT", "TY", "LAB");
+    text_printf(fb, " - -\n");
+    text_printf(fb, "# %4s %6s %3s %5s", "BR", "PT", "TY", "LAB");
     for (int k = 0; k < npar; k++)
-        fprintf(fb, " %21s", rc_system_par_name(sys, par_at(o, npar, k)));
+        text_printf(fb, " %21s", rc_system_par_name(sys, par_at(o, npar, k)));
     if (orbit)
-        fprintf(fb, " %21s", "PERIOD");
-    fprintf(fb, " %21s", "L2");
+        text_printf(fb, " %21s", "PERIOD");
+    text_printf(fb, " %21s", "L2");
     for (int k = 0; k < o->nmon; k++)
-        fprintf(fb, " %21s", o->monnames[k]);
-    fprintf(fb, " %4s %21s\n", "STAB", "MU");
-    fprintf(fd, "# %4s %6s %3s %5s %5s %21s %21s %5s %9s", "BR", "PT", "TY", "LAB", "ITERS",
+        text_printf(fb, " %21s", o->monnames[k]);
+    text_printf(fb, " %4s %21s\n", "STAB", "MU");
+    text_printf(fd, "# %4s %6s %3s %5s %5s %21s %21s %5s %9s", "BR", "PT", "TY", "LAB", "ITERS",
             "DS", "ARCLENGTH", "NTST", "ERR");
     for (int k = 0; k < p->nmult; k++) {
         char re[32], im[32];
         snprintf(re, sizeof re, orbit ? "re(mu%d)" : "re(lambda%d)", k + 1);
         snprintf(im, sizeof im, orbit ? "im(mu%d)" : "im(lambda%d)", k + 1);
-        fprintf(fd, " %21s %21s", re, im);
+        text_printf(fd, " %21s %21s", re, im);
     }
-    fprintf(fd, "\n");
+    text_printf(fd, "\n");
     o->header_done = 1;
 }
 
@@ -357,28 +473,28 @@ static int finite_point(const rc_point *p)
 }
 
 /* The s-file block of a labelled point, into f. */
-static void write_solution(rc_output *o, const rc_point *p, int label, int branch, FILE *f)
+static void write_solution(rc_output *o, const rc_point *p, int label, int branch, rc_text *f)
 {
     const rc_sol *s = p->sol;
     const rc_system *sys = o->sys;
-    fprintf(f, "#@ label=%d type=%s branch=%d point=%d problem=%s n=%d npar=%d ntst=%d ncol=%d "
+    text_printf(f, "#@ label=%d type=%s branch=%d point=%d problem=%s n=%d npar=%d ntst=%d ncol=%d "
                "mult=%d period=%.17g\n",
             label, rc_point_type_str(p->type), branch, p->pt, rc_problem_name(s->kind), s->n,
             s->npar, s->ntst, s->ncol, s->mult, s->period);
-    fprintf(f, "#@ par");
+    text_printf(f, "#@ par");
     for (int k = 0; k < s->npar; k++)
-        fprintf(f, " %s=%.17g", rc_system_par_name(sys, k), s->par[k]);
-    fprintf(f, "\n#@ mesh");
+        text_printf(f, " %s=%.17g", rc_system_par_name(sys, k), s->par[k]);
+    text_printf(f, "\n#@ mesh");
     for (int j = 0; j <= s->ntst; j++)
-        fprintf(f, " %.17g", s->mesh[j]);
+        text_printf(f, " %.17g", s->mesh[j]);
     /* the branch direction (a BP restart switches branches with it) */
     const rc_sol *tg = p->tangent;
     if (tg && (tg->ntst != s->ntst || tg->ncol != s->ncol || tg->n != s->n))
         tg = NULL;
     if (tg) {
-        fprintf(f, "\n#@ tangent period=%.17g", tg->period);
+        text_printf(f, "\n#@ tangent period=%.17g", tg->period);
         for (int k = 0; k < tg->npar; k++)
-            fprintf(f, " %s=%.17g", rc_system_par_name(sys, k), tg->par[k]);
+            text_printf(f, " %s=%.17g", rc_system_par_name(sys, k), tg->par[k]);
     }
     /* the outputs at each row, when they can all be evaluated, follow the states */
     int nout = rc_system_nout(sys), with_out = 1;
@@ -388,107 +504,113 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
         if (rc_system_eval_outputs(sys, s->period * rc_sol_tau(s, r), s->u + (size_t)r * s->n,
                                    s->par, y, &e))
             with_out = 0;
-    fprintf(f, "\n#@ columns tau=1 states=2-%d", s->n + 1);
+    text_printf(f, "\n#@ columns tau=1 states=2-%d", s->n + 1);
     int tcol = s->n + 2 + (with_out ? nout : 0);
     if (with_out)
-        fprintf(f, " outputs=%d-%d", s->n + 2, s->n + 1 + nout);
+        text_printf(f, " outputs=%d-%d", s->n + 2, s->n + 1 + nout);
     if (tg)
-        fprintf(f, " tangent=%d-%d", tcol, tcol + s->n - 1);
-    fprintf(f, " time=tau*period\n# %22s", "tau");
+        text_printf(f, " tangent=%d-%d", tcol, tcol + s->n - 1);
+    text_printf(f, " time=tau*period\n# %22s", "tau");
     for (int i = 0; i < s->n; i++)
-        fprintf(f, " %24s", rc_system_state_name(sys, i));
+        text_printf(f, " %24s", rc_system_state_name(sys, i));
     for (int i = 0; with_out && i < nout; i++)
-        fprintf(f, " %24s", rc_system_output_name(sys, i));
+        text_printf(f, " %24s", rc_system_output_name(sys, i));
     for (int i = 0; tg && i < s->n; i++) {
         char h[80];
         snprintf(h, sizeof h, "d(%s)", rc_system_state_name(sys, i));
-        fprintf(f, " %24s", h);
+        text_printf(f, " %24s", h);
     }
-    fprintf(f, "\n");
+    text_printf(f, "\n");
     for (int r = 0; r < rc_sol_rows(s); r++) {
         const double *u = s->u + (size_t)r * s->n;
         double tau = rc_sol_tau(s, r);
-        fprintf(f, "  %24.17e", tau);
+        text_pad(f, 0, " ");
+        text_e(f, 24, 17, tau);
         for (int i = 0; i < s->n; i++)
-            fprintf(f, " %24.17e", u[i]);
+            text_e(f, 24, 17, u[i]);
         if (with_out && !rc_system_eval_outputs(sys, s->period * tau, u, s->par, y, &e))
             for (int i = 0; i < nout; i++)
-                fprintf(f, " %24.17e", y[i]);
+                text_e(f, 24, 17, y[i]);
         for (int i = 0; tg && i < s->n; i++)
-            fprintf(f, " %24.17e", tg->u[(size_t)r * s->n + i]);
-        fprintf(f, "\n");
+            text_e(f, 24, 17, tg->u[(size_t)r * s->n + i]);
+        text_pad(f, 0, "\n");
     }
-    fprintf(f, "\n\n");
+    text_printf(f, "\n\n");
 }
 
-/* One text per file for a point, formatted in memory and then written whole by emit(). */
-typedef struct point_text {
-    FILE *f;
-    char *buf;
-    size_t len;
-} point_text;
-
-static int point_text_open(point_text *t)
+/* The columns every b and d row starts with, printf's "  %4d %6d  %-3s%5d". */
+static void text_row_start(rc_text *t, int branch, int pt, const char *ty, int label)
 {
-    t->buf = NULL;
-    t->len = 0;
-    t->f = open_memstream(&t->buf, &t->len);
-    return t->f ? 0 : -1;
+    text_pad(t, 0, "  ");
+    text_int(t, 4, branch);
+    text_pad(t, 0, " ");
+    text_int(t, 6, pt);
+    text_pad(t, 0, "  ");
+    text_pad(t, -3, ty);
+    text_int(t, 5, label);
 }
 
 /* The b and d rows go out before the s block: when the disk fills up, every completed row
- * is kept (an s block is the largest write). */
+ * is kept (an s block is the largest write). Each is formatted into its text of the handle. */
 int rc_output_point(rc_output *o, const rc_point *p)
 {
     if (!finite_point(p))
         return RC_ERR(&o->err, RC_ERR_NAN,
                       "point %d has a non-finite value; it was not written", p->pt);
-    point_text t[3]; /* b, d, s */
-    int opened = 0;
-    while (opened < 3 && point_text_open(&t[opened]) == 0)
-        opened++;
-    int st = RC_OK;
-    if (opened < 3) {
-        st = RC_ERR(&o->err, RC_ERR_NOMEM, "out of memory");
-    } else {
-        FILE *fb = t[0].f, *fd = t[1].f;
-        if (!o->header_done)
-            write_headers(o, p, fb, fd);
-        int label = rc_output_label(o, p->label), branch = p->br + o->branch_offset;
-        int orbit = p->kind != RC_PROBLEM_EQUILIBRIUM;
-        fprintf(fb, "  %4d %6d  %-3s%5d", branch, p->pt, rc_point_type_str(p->type), label);
-        for (int k = 0; k < p->npar; k++)
-            fprintf(fb, " %21.13e", p->par[par_at(o, p->npar, k)]);
-        if (orbit)
-            fprintf(fb, " %21.13e", p->period);
-        fprintf(fb, " %21.13e", p->l2);
-        for (int k = 0; k < p->nmon; k++)
-            fprintf(fb, " %21.13e", p->mon[k]);
-        fprintf(fb, " %4d %21.13e\n", p->stable, p->mu);
-        fprintf(fd, "  %4d %6d  %-3s%5d %5d %21.13e %21.13e %5d %9.2e", branch, p->pt,
-                rc_point_type_str(p->type), label, p->iters, p->ds, p->arclength, p->ntst,
-                p->err);
-        for (int k = 0; k < p->nmult; k++)
-            fprintf(fd, " %21.13e %21.13e", p->mult_re[k], p->mult_im[k]);
-        fprintf(fd, "\n");
-        if (p->reason && p->reason[0]) {
-            char reason[1024];
-            escape_text(reason, sizeof reason, p->reason);
-            fprintf(fd, "#! point %d %s: %s\n", p->pt, rc_point_type_str(p->type), reason);
-        }
-        if (label > 0 && p->sol)
-            write_solution(o, p, label, branch, t[2].f);
+    rc_text *fb = &o->text[0], *fd = &o->text[1], *fs = &o->text[2];
+    for (int i = 0; i < 3; i++)
+        o->text[i].len = 0;
+    if (!o->header_done)
+        write_headers(o, p, fb, fd);
+    int label = rc_output_label(o, p->label), branch = p->br + o->branch_offset;
+    int orbit = p->kind != RC_PROBLEM_EQUILIBRIUM;
+    const char *ty = rc_point_type_str(p->type);
+    /* then " %21.13e" per value and " %4d %21.13e" */
+    text_row_start(fb, branch, p->pt, ty, label);
+    for (int k = 0; k < p->npar; k++)
+        text_e(fb, 21, 13, p->par[par_at(o, p->npar, k)]);
+    if (orbit)
+        text_e(fb, 21, 13, p->period);
+    text_e(fb, 21, 13, p->l2);
+    for (int k = 0; k < p->nmon; k++)
+        text_e(fb, 21, 13, p->mon[k]);
+    text_pad(fb, 0, " ");
+    text_int(fb, 4, p->stable);
+    text_e(fb, 21, 13, p->mu);
+    text_pad(fb, 0, "\n");
+    /* then " %5d %21.13e %21.13e %5d %9.2e" and the multipliers */
+    text_row_start(fd, branch, p->pt, ty, label);
+    text_pad(fd, 0, " ");
+    text_int(fd, 5, p->iters);
+    text_e(fd, 21, 13, p->ds);
+    text_e(fd, 21, 13, p->arclength);
+    text_pad(fd, 0, " ");
+    text_int(fd, 5, p->ntst);
+    text_e(fd, 9, 2, p->err);
+    for (int k = 0; k < p->nmult; k++) {
+        text_e(fd, 21, 13, p->mult_re[k]);
+        text_e(fd, 21, 13, p->mult_im[k]);
     }
-    for (int i = 0; i < opened; i++)
-        if (fclose(t[i].f) && st == RC_OK)
-            st = RC_ERR(&o->err, RC_ERR_NOMEM, "out of memory");
+    text_pad(fd, 0, "\n");
+    if (p->reason && p->reason[0]) {
+        char reason[1024];
+        escape_text(reason, sizeof reason, p->reason);
+        text_printf(fd, "#! point %d %s: %s\n", p->pt, ty, reason);
+    }
+    if (label > 0 && p->sol)
+        write_solution(o, p, label, branch, fs);
+    int st = RC_OK;
+    for (int i = 0; i < 3; i++)
+        if (o->text[i].failed) {
+            o->text[i].failed = 0;
+            if (st == RC_OK)
+                st = RC_ERR(&o->err, RC_ERR_NOMEM, "out of memory");
+        }
     if (st == RC_OK)
-        st = emit(o, o->fd_b, o->path_b, t[0].buf, t[0].len);
+        st = emit(o, o->fd_b, o->path_b, fb->buf, fb->len);
     if (st == RC_OK)
-        st = emit(o, o->fd_d, o->path_d, t[1].buf, t[1].len);
-    if (st == RC_OK && t[2].len)
-        st = emit(o, o->fd_s, o->path_s, t[2].buf, t[2].len);
-    for (int i = 0; i < opened; i++)
-        free(t[i].buf);
+        st = emit(o, o->fd_d, o->path_d, fd->buf, fd->len);
+    if (st == RC_OK && fs->len)
+        st = emit(o, o->fd_s, o->path_s, fs->buf, fs->len);
     return st;
 }
