@@ -6,6 +6,8 @@
 
 #include "systems.h"
 #include "../demos/duffing/duffing.c"
+#include "../src/coll/coll_impl.h"
+#include "../src/cont/cont_impl.h"
 
 static const char *const duffing_keys[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.5",
                                            "NTST=40",         "NCOL=4",     "DSMAX=0.02",
@@ -932,6 +934,44 @@ static void test_several_specials_in_one_step(void **state)
 }
 
 /* ---- error paths ---- */
+/* The inner product of a vector with itself interpolates it to the stages once, and the
+ * arclength border reuses its direction's stage values (doc/validation.md, issue 12): both
+ * must give what the product of two separate vectors gives, bit for bit (the same arithmetic
+ * on the same stage values). */
+static void test_dot_shortcuts(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_cont *c = rc_cont_create(sys);
+    set_keys(c, duffing_keys);
+    assert_int_equal(rc_cont_start(c), RC_OK);
+    size_t nX = (size_t)c->nX;
+    double *A = malloc(sizeof(double) * nX), *B = malloc(sizeof(double) * nX);
+    assert_non_null(A);
+    assert_non_null(B);
+    memcpy(A, c->cur.X, sizeof(double) * nX);
+    memcpy(B, c->cur.X, sizeof(double) * nX);
+    double same = rc_cont_dot(c, A, A), two = rc_cont_dot(c, A, B);
+    assert_true(same > 0);
+    assert_memory_equal(&same, &two, sizeof same);
+    /* a norm after another product: no stage values left from it may be used */
+    memcpy(B, c->cur.Xdot, sizeof(double) * nX);
+    rc_cont_dot(c, B, A);
+    double nb = rc_cont_dot(c, B, B);
+    memcpy(A, c->cur.Xdot, sizeof(double) * nX);
+    double nb2 = rc_cont_dot(c, A, B);
+    assert_memory_equal(&nb, &nb2, sizeof nb);
+    /* the border's right-hand side <base, dir> + s (a forced orbit: border row 0) */
+    memcpy(A, c->cur.X, sizeof(double) * nX);
+    rc_cont_border_arclength(c, A, B, 0.0123);
+    double rhs = c->coll->brhs[0], want = rc_cont_dot(c, A, B) + 0.0123;
+    assert_memory_equal(&rhs, &want, sizeof rhs);
+    free(A);
+    free(B);
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
 static void test_bad_keys(void **state)
 {
     (void)state;
@@ -1161,6 +1201,7 @@ int main(void)
         cmocka_unit_test(test_adaptive_ntst),
         cmocka_unit_test(test_pd_switch),
         cmocka_unit_test(test_several_specials_in_one_step),
+        cmocka_unit_test(test_dot_shortcuts),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
         cmocka_unit_test(test_period_failure_recoverable),

@@ -423,20 +423,31 @@ static double *qpart(const rc_cont *c, const double *X)
 /* index of the continued parameter within q */
 static int qcp(const rc_cont *c) { return c->kind == RC_PROBLEM_AUTONOMOUS ? 1 : 0; }
 
-/* The AUTO inner product: THU * integral of u.v + sum THL_k q_k r_k. */
-double rc_cont_dot(rc_cont *c, const double *X1, const double *X2)
+/* The AUTO inner product of X1 and X2 from their stage values Y1 and Y2 (rc_coll_stage_values;
+ * the same array when X1 == X2). */
+static double dot_staged(const rc_cont *c, const double *Y1, const double *X1, const double *Y2,
+                         const double *X2)
 {
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
-    rc_coll_stage_values(c->coll, X1, c->Yb);
-    rc_coll_stage_values(c->coll, X2, c->Yd);
     double acc = 0;
     for (int k = 0; k < nst; k++)
-        acc += c->wst[k] * c->Yb[k] * c->Yd[k];
+        acc += c->wst[k] * Y1[k] * Y2[k];
     acc *= c->o.thu;
     const double *q1 = qpart(c, X1), *q2 = qpart(c, X2);
     for (int k = 0; k < nq; k++)
         acc += c->thq[k] * q1[k] * q2[k];
     return acc;
+}
+
+/* The AUTO inner product: THU * integral of u.v + sum THL_k q_k r_k. A vector with itself (a
+ * norm) is interpolated to the stages once. Uses c->Yb and c->Yd. */
+double rc_cont_dot(rc_cont *c, const double *X1, const double *X2)
+{
+    rc_coll_stage_values(c->coll, X1, c->Yb);
+    if (X2 == X1)
+        return dot_staged(c, c->Yb, X1, c->Yb, X1);
+    rc_coll_stage_values(c->coll, X2, c->Yd);
+    return dot_staged(c, c->Yb, X1, c->Yd, X2);
 }
 
 void rc_cont_normalize(rc_cont *c, double *V)
@@ -460,7 +471,8 @@ void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir,
     double *wq = c->bw + nst;
     for (int k = 0; k < nq; k++)
         wq[k] = c->thq[k] * qd[k];
-    double rhs = rc_cont_dot(c, base, dir) + s;
+    rc_coll_stage_values(c->coll, base, c->Yb);
+    double rhs = dot_staged(c, c->Yb, base, c->Yd, dir) + s; /* rc_cont_dot(c, base, dir) */
     rc_coll_set_border(c->coll, arclength_row(c), c->bw, wq, rhs);
     if (c->border_fixed) {
         c->border_changed = 1;
