@@ -4,6 +4,8 @@
  * paths. Tolerances are stated (and justified) next to each assertion. */
 #include "test_util.h"
 
+#include <float.h>
+
 #include "systems.h"
 #include "../demos/duffing/duffing.c"
 #include "../src/coll/coll_impl.h"
@@ -972,6 +974,30 @@ static void test_dot_shortcuts(void **state)
     rc_system_free(sys);
 }
 
+/* rc_all_finite (inline in base.h, its external definition in base.c): every finite value,
+ * the largest and the subnormal ones included, passes; an infinity or a NaN anywhere fails. */
+static void test_all_finite(void **state)
+{
+    (void)state;
+    int (*ext)(const double *, size_t) = rc_all_finite; /* the external definition */
+    const double fin[] = {0.0, -0.0, DBL_MAX, -DBL_MAX, DBL_MIN, 4.9406564584124654e-324,
+                          -1.5, 3e300};
+    const double bad[] = {INFINITY, -INFINITY, NAN, -NAN};
+    size_t n = sizeof fin / sizeof fin[0];
+    double x[sizeof fin / sizeof fin[0]];
+    assert_int_equal(rc_all_finite(fin, 0), 1);
+    assert_int_equal(rc_all_finite(fin, n), 1);
+    assert_int_equal(ext(fin, n), 1);
+    for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++)
+        for (size_t i = 0; i < n; i++) {
+            memcpy(x, fin, sizeof x);
+            x[i] = bad[b];
+            assert_int_equal(rc_all_finite(x, n), 0);
+            assert_int_equal(ext(x, n), 0);
+            assert_int_equal(rc_all_finite(x, i), 1); /* the values before it */
+        }
+}
+
 static void test_bad_keys(void **state)
 {
     (void)state;
@@ -1202,6 +1228,7 @@ int main(void)
         cmocka_unit_test(test_pd_switch),
         cmocka_unit_test(test_several_specials_in_one_step),
         cmocka_unit_test(test_dot_shortcuts),
+        cmocka_unit_test(test_all_finite),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
         cmocka_unit_test(test_period_failure_recoverable),

@@ -155,10 +155,5 @@ int rc_strcasecmp(const char *a, const char *b)
     }
 }
 
-int rc_all_finite(const double *x, size_t count)
-{
-    for (size_t i = 0; i < count; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
-}
+/* the external definition of the inline function in base.h */
+extern inline int rc_all_finite(const double *x, size_t count);
