@@ -845,6 +845,11 @@ static void test_adaptive_ntst(void **state)
     for (int i = 0; i < b.n; i++)
         nmax = b.p[i].ntst > nmax ? b.p[i].ntst : nmax;
     assert_true(nmax > 8);
+    /* the accuracy guard: a point above MESH_TOL is followed by a finer mesh at once (the
+     * step takes the point's estimate from its report) */
+    for (int i = 0; i + 1 < b.n; i++)
+        if (b.p[i].type == RC_PT_NONE && b.p[i].err > 1e-9)
+            assert_true(b.p[i + 1].ntst > b.p[i].ntst);
     rec_free(&a);
     rec_free(&b);
     rc_system_free(sys);

@@ -37,7 +37,7 @@ static inline void assert_rel_(double a, double b, double tol, double floor_, co
 /* Every point of a run. */
 typedef struct rec_point {
     int type, label, stable, pt, ntst;
-    double par[16], period, l2, mu;
+    double par[16], period, l2, mu, err;
     double mr[16], mi[16];
     int nmult;
     double mon[32];
@@ -66,6 +66,7 @@ static inline int rec_cb(const rc_point *p, void *ctx)
     q->stable = p->stable;
     q->pt = p->pt;
     q->ntst = p->ntst;
+    q->err = p->err;
     for (int i = 0; i < p->npar && i < 16; i++)
         q->par[i] = p->par[i];
     q->period = p->period;

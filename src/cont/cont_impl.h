@@ -152,6 +152,8 @@ struct rc_cont {
     double cvh0;              /* the arclength of the step into cur */
     const double *mon_ready;  /* the X whose solution and monitors c->sol, c->monv and c->l2
                                  hold (the report of that point reuses them), else NULL */
+    double report_err;        /* the error estimate of the point last reported (the step's
+                                 accuracy guard and mesh adaptation reuse it for cur) */
     char reason[512];
 };
 

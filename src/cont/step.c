@@ -74,6 +74,7 @@ int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
     p.ntst = rc_coll_ntst(c->coll);
     p.ncol = rc_coll_ncol(c->coll);
     rc_coll_error_estimate(c->coll, S->X, &p.err);
+    c->report_err = p.err;
     p.reason = reason ? reason : "";
     char note[640];
     if (c->o.err_tol > 0 && p.err > c->o.err_tol && !can_refine(c)) {
@@ -1041,20 +1042,18 @@ static int next_ntst(const rc_cont *c, int ntst, int ncol, double err)
     return ntst_new;
 }
 
-/* Mesh adaptation: the current point moves to the mesh that equidistributes its error density
- * (with MESH_TOL, over a new NTST). Everything the next step derives from the point moves with
+/* Mesh adaptation: the current point, whose error estimate is err, moves to the mesh that
+ * equidistributes its error density (with MESH_TOL, over a new NTST). Everything the next step derives from the point moves with
  * it: the orbit and the tangent are interpolated as functions of tau, the inner product's
  * quadrature weights are the new mesh's (set_phase_ref rebuilds the phase reference and the
  * borders from them), the tangent is renormalized in that inner product, and the secant's
  * previous point, which lives on the old mesh, is dropped. */
-static int adapt_mesh(rc_cont *c)
+static int adapt_mesh(rc_cont *c, double err)
 {
     if (c->kind == RC_PROBLEM_EQUILIBRIUM)
         return 0;
     rc_coll *co = c->coll;
     int ntst = rc_coll_ntst(co), ncol = rc_coll_ncol(co), nq = rc_coll_nq(co);
-    double err = 0;
-    rc_coll_error_estimate(co, c->cur.X, &err);
     int ntst_new = next_ntst(c, ntst, ncol, err);
     double *mesh = malloc(sizeof(double) * (size_t)(ntst_new + 1));
     rc_sol *sx = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
@@ -1198,11 +1197,10 @@ int rc_cont_step(rc_cont *c)
     curve_advance(c);
     adapt_step(c, cosang, ratio);
     /* the accuracy guard: a point above MESH_TOL is adapted at once, not IAD steps later */
-    double err = 0;
-    rc_coll_error_estimate(c->coll, c->cur.X, &err);
+    double err = c->report_err; /* cur's, from its report just above */
     int refine = err > c->o.mesh_tol && can_refine(c);
     if (c->o.iad > 0 && (++c->since_adapt >= c->o.iad || refine)) {
-        if ((st = adapt_mesh(c)))
+        if ((st = adapt_mesh(c, err)))
             return end_mx(c, rc_errmsg(c));
     }
     return RC_OK;
