@@ -443,9 +443,60 @@ static void test_kinematic_elimination(void **state)
         }
 }
 
+/* A stored solution's interval polynomials reproduce polynomials of their degree NCOL, with
+ * their derivatives, at any tau: between the nodes, on each node (the value is the row; the
+ * derivative takes the node's other factors), on the mesh points and at tau = 1 (doc/validation.md,
+ * issue 12: the distances to the nodes are computed once per evaluation). Two states, one the
+ * polynomial, one its negative plus a constant, on a non-uniform mesh; NCOL 1 to 7. */
+static void test_sol_eval_polynomials(void **state)
+{
+    (void)state;
+    for (int m = 1; m <= RC_NCOL_MAX; m++) {
+        int N = 3;
+        rc_sol *s = rc_sol_create(RC_PROBLEM_FORCED, 2, 1, N, m);
+        assert_non_null(s);
+        s->mesh[1] = 0.2;
+        s->mesh[2] = 0.65;
+        /* p(t) = sum_k c_k (t - 0.3)^k, degree m */
+        double cf[RC_NCOL_MAX + 1];
+        for (int k = 0; k <= m; k++)
+            cf[k] = (k % 2 ? -1.0 : 1.0) * (1.0 + 0.37 * k);
+        for (int r = 0; r < rc_sol_rows(s); r++) {
+            double t = rc_sol_tau(s, r) - 0.3, p = 0;
+            for (int k = m; k >= 0; k--)
+                p = p * t + cf[k];
+            s->u[2 * r] = p;
+            s->u[2 * r + 1] = 2.5 - p;
+        }
+        for (int q = 0; q <= 200; q++) {
+            /* generic points, and every node of every interval exactly */
+            double tau = q < 100 ? q / 100.0 + 0.0031 : rc_sol_tau(s, (q - 100) % rc_sol_rows(s));
+            if (tau >= 1)
+                tau -= 1;
+            double t = tau - 0.3, p = 0, dp = 0;
+            for (int k = m; k >= 0; k--) {
+                dp = dp * t + p;
+                p = p * t + cf[k];
+            }
+            double u[2], du[2], v[2];
+            rc_sol_eval(s, tau, u, du);
+            rc_sol_eval(s, tau, v, NULL);
+            assert_rel_floor(u[0], p, 1e-12, 1e-12);
+            assert_rel_floor(u[1], 2.5 - p, 1e-12, 1e-12);
+            assert_rel_floor(du[0], dp, 1e-10, 1e-10);
+            assert_rel_floor(du[1], -dp, 1e-10, 1e-10);
+            assert_rel_floor(v[0], p, 1e-12, 1e-12);
+            rc_sol_eval(s, tau, NULL, du); /* the derivative alone */
+            assert_rel_floor(du[0], dp, 1e-10, 1e-10);
+        }
+        rc_sol_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sol_eval_polynomials),
         cmocka_unit_test(test_ab_cycles_adapted),
         cmocka_unit_test(test_plp_cycles_adapted),
         cmocka_unit_test(test_tor_long_period_fold),

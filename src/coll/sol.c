@@ -68,15 +68,18 @@ double rc_sol_tau(const rc_sol *s, int r)
     return s->mesh[j] + (double)i / s->ncol * (s->mesh[j + 1] - s->mesh[j]);
 }
 
-/* Barycentric weights of the equally spaced nodes i/m: (-1)^i binom(m, i). */
-static void bary_weights(int m, double *w)
-{
-    double b = 1;
-    for (int i = 0; i <= m; i++) {
-        w[i] = (i % 2 ? -b : b);
-        b = b * (m - i) / (i + 1);
-    }
-}
+/* Barycentric weights of the equally spaced nodes i/m, (-1)^i binom(m, i), row m (exact in
+ * double: rc_sol_eval reads them at every evaluation). */
+static const double kBary[RC_NCOL_MAX + 1][RC_NCOL_MAX + 1] = {
+    {1},
+    {1, -1},
+    {1, -2, 1},
+    {1, -3, 3, -1},
+    {1, -4, 6, -4, 1},
+    {1, -5, 10, -10, 5, -1},
+    {1, -6, 15, -20, 15, -6, 1},
+    {1, -7, 21, -35, 35, -21, 7, -1},
+};
 
 void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
 {
@@ -102,8 +105,8 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
     int j = lo, m = s->ncol;
     double h = s->mesh[j + 1] - s->mesh[j], x = (tau - s->mesh[j]) / h;
     const double *rows = s->u + (size_t)j * m * n;
-    double bw[RC_NCOL_MAX + 1], w[RC_NCOL_MAX + 1];
-    bary_weights(m, bw);
+    const double *bw = kBary[m];
+    double w[RC_NCOL_MAX + 1];
     if (!du) {
         /* second barycentric formula; exact at the nodes */
         int node = -1;
@@ -129,31 +132,37 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
         }
         return;
     }
-    /* value and derivative from the Lagrange basis and its derivative */
-    double dw[RC_NCOL_MAX + 1];
+    /* value and derivative from the Lagrange basis and its derivative; the distances to the
+     * nodes and their reciprocals once, not once per basis function */
+    double dw[RC_NCOL_MAX + 1], xs[RC_NCOL_MAX + 1], dk[RC_NCOL_MAX + 1], ik[RC_NCOL_MAX + 1];
+    int on = -1; /* the node x sits on, if any */
+    for (int k = 0; k <= m; k++) {
+        xs[k] = (double)k / m;
+        dk[k] = x - xs[k];
+        if (dk[k] == 0)
+            on = k;
+        else
+            ik[k] = 1 / dk[k];
+    }
     for (int i = 0; i <= m; i++) {
-        double xi = (double)i / m, num = 1, den = 1, dsum = 0;
-        int zero = -1;
+        double num = 1, den = 1, dsum = 0;
         for (int k = 0; k <= m; k++) {
             if (k == i)
                 continue;
-            double xk = (double)k / m, d = x - xk;
-            den *= xi - xk;
-            if (d == 0)
-                zero = k;
-            else
-                dsum += 1 / d;
-            num *= d;
+            den *= xs[i] - xs[k];
+            if (k != on)
+                dsum += ik[k];
+            num *= dk[k];
         }
         w[i] = num / den;
-        if (zero < 0) {
+        if (on < 0 || on == i) {
             dw[i] = w[i] * dsum;
         } else {
-            /* x sits on node `zero`: the derivative is the product of the other factors */
+            /* x sits on another node: the derivative is the product of the other factors */
             double p = 1;
             for (int k = 0; k <= m; k++)
-                if (k != i && k != zero)
-                    p *= x - (double)k / m;
+                if (k != i && k != on)
+                    p *= dk[k];
             dw[i] = p / den;
         }
     }
@@ -176,8 +185,7 @@ static int newton_cotes(int m, double *W)
     rc_gauss g;
     if (rc_gauss_init(&g, m / 2 + 1))
         return -1;
-    double bw[RC_NCOL_MAX + 1];
-    bary_weights(m, bw);
+    const double *bw = kBary[m];
     for (int l = 0; l <= m; l++)
         W[l] = 0;
     for (int q = 0; q < g.s; q++) {
