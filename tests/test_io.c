@@ -3,6 +3,10 @@
  * of existing files. */
 #include "test_util.h"
 
+#include <stdint.h>
+
+#include <float.h>
+
 #include "../demos/duffing/duffing.c"
 
 static char dir[256];
@@ -312,6 +316,86 @@ static void test_rows_as_printf(void **state)
     rc_system_free(sys);
 }
 
+/* rc_io_format_e gives printf's "%.Pe" character for character: random bit patterns of every
+ * exponent, powers of ten and their neighbours (where the decimal exponent's estimate is off
+ * by one), values next to half-way points of the last digit (where the double-double rounding
+ * must defer to the exact conversion), and the edges of the range it decides itself. */
+static int format_differs(double x, int prec)
+{
+    char want[64], got[64];
+    snprintf(want, sizeof want, "%.*e", prec, x);
+    rc_io_format_e(got, sizeof got, x, prec);
+    if (strcmp(want, got)) {
+        print_message("x = %a, prec %d: printf %s, rc_io_format_e %s\n", x, prec, want, got);
+        return 1;
+    }
+    return 0;
+}
+
+static void test_format_e_as_printf(void **state)
+{
+    (void)state;
+    static const int precs[] = {2, 13, 17, 1, 5, 9, 16};
+    int bad = 0;
+    uint64_t z = 0x9e3779b97f4a7c15u;
+    for (int i = 0; i < 100000; i++) {
+        z ^= z << 13;
+        z ^= z >> 7;
+        z ^= z << 17;
+        double x;
+        memcpy(&x, &z, sizeof x);
+        if (!isfinite(x))
+            continue;
+        bad += format_differs(x, precs[i % 3]);
+        if (i % 10 == 0)
+            bad += format_differs(x, precs[3 + i / 10 % 4]);
+    }
+    for (int k = -300; k <= 300; k++) {
+        double p = pow(10, k);
+        const double v[] = {p, nextafter(p, 0), nextafter(p, INFINITY), -p, 0.5 * p, 9.5 * p,
+                            9.99999999999995 * p, 9.999999999999999e-1 * p};
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++)
+            for (size_t q = 0; q < 3; q++)
+                bad += format_differs(v[j], precs[q]);
+    }
+    /* decimal half-way points of the last digit and their neighbouring doubles */
+    for (int i = 0; i < 2000; i++) {
+        z ^= z << 13;
+        z ^= z >> 7;
+        z ^= z << 17;
+        for (size_t q = 0; q < 3; q++) {
+            int prec = precs[q];
+            char txt[64];
+            snprintf(txt, sizeof txt, "%d.%017llu5e%d", (int)(1 + z % 9),
+                     (unsigned long long)(z / 9 % 100000000000000000ull), (int)(z % 600) - 300);
+            /* keep prec digits after the point, then the 5 */
+            char *dot = strchr(txt, '.'), *e = strchr(txt, 'e');
+            memmove(dot + 1 + prec, e - 1, strlen(e - 1) + 1);
+            double x = strtod(txt, NULL);
+            bad += format_differs(x, prec) + format_differs(nextafter(x, 0), prec) +
+                   format_differs(nextafter(x, INFINITY), prec);
+        }
+    }
+    const double edge[] = {0.0, -0.0, 1e-290, nextafter(1e-290, 0), 1e300,
+                           nextafter(1e300, INFINITY), DBL_MAX, -DBL_MIN,
+                           4.9406564584124654e-324, 1.5, 2.5, 0.125, 1e23, 9007199254740993.0};
+    for (size_t j = 0; j < sizeof edge / sizeof edge[0]; j++)
+        for (int prec = 0; prec <= 17; prec++)
+            bad += format_differs(edge[j], prec);
+    /* exact ties of the last digit, which printf rounds to even (here: up) */
+    const struct {
+        double x;
+        int prec;
+    } tie[] = {{1.375, 2}, {123456789012335.0, 13}, {1.000011444091796875, 17}};
+    for (size_t j = 0; j < sizeof tie / sizeof tie[0]; j++)
+        bad += format_differs(tie[j].x, tie[j].prec) + format_differs(-tie[j].x, tie[j].prec);
+    assert_int_equal(bad, 0);
+    /* truncated as snprintf truncates */
+    char small[6];
+    rc_io_format_e(small, sizeof small, -1.25, 13);
+    assert_string_equal(small, "-1.25");
+}
+
 static void test_bad_solution_files(void **state)
 {
     (void)state;
@@ -618,6 +702,7 @@ int main(void)
         cmocka_unit_test(test_branch_and_solutions),
         cmocka_unit_test(test_refuses_non_finite),
         cmocka_unit_test(test_rows_as_printf),
+        cmocka_unit_test(test_format_e_as_printf),
         cmocka_unit_test(test_bad_solution_files),
         cmocka_unit_test(test_sfile_rules),
         cmocka_unit_test(test_sfile_incomplete_tail),

@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
@@ -191,22 +192,145 @@ static void text_int(rc_text *t, int width, int v)
     text_pad(t, width, d + k);
 }
 
-/* Appends a finite x as printf's " %*.*e" with this width and precision (2, 13 or 17, the
- * files' formats; another precision goes through snprintf): a space, then the number
- * right-aligned in `width`. The digits come from strfromd, which converts exactly as printf
- * does but without printf's parsing of the format: glibc takes its slow path for every printf
- * call once any custom conversion is registered, as libquadmath does for __float128 (it is
- * loaded with gfortran's runtime, which LAPACK and SLICOT need). */
+/* ---- decimal digits of a double, printf's %.Pe without printf -------------------------------
+ * x is scaled by a power of ten into [10^P, 10^(P+1)) in double-double arithmetic (a pair hi
+ * + lo, about 106 bits; T. J. Dekker, A floating-point technique for extending the available
+ * precision, Numer. Math. 18, 1971), whose relative error after the at most 20 operations is
+ * below 2^-96; the integer nearest to the scaled value is the digits. When the scaled value
+ * lies within that error of a half-way point (or |x| is outside 1e-290 .. 1e300, not 0) the
+ * rounding is not decided and the caller converts with strfromd, which is exact: the result
+ * is always printf's. */
+typedef struct dd {
+    double hi, lo;
+} dd;
+
+static dd dd_mul(dd a, dd b)
+{
+    double p = a.hi * b.hi, e = fma(a.hi, b.hi, -p) + (a.hi * b.lo + a.lo * b.hi);
+    dd r = {p + e, 0};
+    r.lo = e - (r.hi - p);
+    return r;
+}
+
+static dd dd_div(dd a, dd b)
+{
+    double q1 = a.hi / b.hi;
+    dd t = dd_mul((dd){q1, 0}, b);
+    double r = ((a.hi - t.hi) - t.lo + a.lo) / b.hi; /* a.hi - t.hi is exact */
+    dd q = {q1 + r, 0};
+    q.lo = r - (q.hi - q1);
+    return q;
+}
+
+/* 10^k, 0 <= k <= 340, by binary powering (10^1 .. 10^16 exact, then within 2^-100). */
+static dd dd_pow10(int k)
+{
+    dd r = {1, 0}, b = {10, 0};
+    while (k) {
+        if (k & 1)
+            r = dd_mul(r, b);
+        b = dd_mul(b, b);
+        k >>= 1;
+    }
+    return r;
+}
+
+/* The digits of a finite x as printf's "%.{prec}e" (prec 2 .. 17) into d: 0, or -1 when the
+ * rounding is not decided here (then nothing is written). */
+static int digits_e(double x, int prec, char *d)
+{
+    double a = fabs(x);
+    if (!(a == 0 || (a >= 1e-290 && a <= 1e300)) || prec < 1 || prec > 17)
+        return -1;
+    static const double kTen[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
+                                  1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18};
+    int E = a > 0 ? (int)floor(log10(a)) : 0;
+    uint64_t D = 0;
+    for (int tries = 0; tries < 3 && a > 0; tries++) {
+        int k = prec - E;
+        dd y = k >= 0 ? dd_mul((dd){a, 0}, dd_pow10(k)) : dd_div((dd){a, 0}, dd_pow10(-k));
+        /* y against the powers of ten as the pair's value (hi may round up to one) */
+        double lo10 = kTen[prec], hi10 = kTen[prec + 1];
+        if (y.hi < lo10 || (y.hi == lo10 && y.lo < 0)) {
+            E--;
+            continue;
+        }
+        if (y.hi > hi10 || (y.hi == hi10 && y.lo >= 0)) {
+            E++;
+            continue;
+        }
+        double fh = floor(y.hi), fl = floor(y.lo);
+        double r = (y.hi - fh) + (y.lo - fl); /* both parts exact, in [0, 2) */
+        D = (uint64_t)fh + (uint64_t)(int64_t)fl; /* fl may be negative: modular sum */
+        if (r >= 1) {
+            D++;
+            r -= 1;
+        }
+        double tol = y.hi * 0x1p-96 + 0x1p-50;
+        if (fabs(r - 0.5) <= tol)
+            return -1; /* too close to a half-way point to decide here */
+        D += r > 0.5;
+        if (D >= (uint64_t)kTen[prec + 1]) { /* rounded up to the next power of ten */
+            D /= 10;
+            E++;
+        }
+        break;
+    }
+    if (a > 0 && (D < (uint64_t)kTen[prec] || D >= (uint64_t)kTen[prec + 1]))
+        return -1; /* the decimal exponent was not found: left to the exact conversion */
+    char m[24];
+    for (int i = prec; i >= 0; i--) {
+        m[i] = (char)('0' + D % 10);
+        D /= 10;
+    }
+    int n = 0;
+    if (signbit(x))
+        d[n++] = '-';
+    d[n++] = m[0];
+    d[n++] = '.';
+    memcpy(d + n, m + 1, (size_t)prec);
+    n += prec;
+    d[n++] = 'e';
+    d[n++] = E < 0 ? '-' : '+';
+    int ae = E < 0 ? -E : E;
+    if (ae >= 100)
+        d[n++] = (char)('0' + ae / 100);
+    d[n++] = (char)('0' + ae / 10 % 10);
+    d[n++] = (char)('0' + ae % 10);
+    d[n] = '\0';
+    return 0;
+}
+
+void rc_io_format_e(char *buf, size_t len, double x, int prec)
+{
+    char d[48];
+    if (len == 0)
+        return;
+    if (digits_e(x, prec, d) != 0) {
+#ifdef RC_IO_STRFROMD
+        const char *f = prec == 17 ? "%.17e" : prec == 13 ? "%.13e" : prec == 2 ? "%.2e" : NULL;
+        if (f)
+            strfromd(d, sizeof d, f, x);
+        else
+#endif
+            snprintf(d, sizeof d, "%.*e", prec, x);
+    }
+    size_t n = strlen(d);
+    if (n >= len)
+        n = len - 1;
+    memcpy(buf, d, n);
+    buf[n] = '\0';
+}
+
+/* Appends a finite x as printf's " %*.*e" with this width and precision: a space, then the
+ * number right-aligned in `width`. The digits are rc_io_format_e's: glibc takes its slow path
+ * for every printf call once any custom conversion is registered, as libquadmath does for
+ * __float128 (it is loaded with gfortran's runtime, which LAPACK and SLICOT need), and its
+ * exact conversion is general-purpose multi-precision arithmetic. */
 static void text_e(rc_text *t, int width, int prec, double x)
 {
     char d[48];
-#ifdef RC_IO_STRFROMD
-    const char *f = prec == 17 ? "%.17e" : prec == 13 ? "%.13e" : prec == 2 ? "%.2e" : NULL;
-    if (f)
-        strfromd(d, sizeof d, f, x);
-    else
-#endif
-        snprintf(d, sizeof d, "%.*e", prec, x);
+    rc_io_format_e(d, sizeof d, x, prec);
     text_pad(t, 0, " ");
     text_pad(t, width, d);
 }
