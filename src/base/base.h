@@ -120,14 +120,14 @@ int rc_strcasecmp(const char *a, const char *b);
 /* 1 when needle occurs in hay, ignoring ASCII case (an empty needle always does). */
 int rc_contains_ci(const char *hay, const char *needle);
 /* 1 when every value is finite. Inline (base.c holds the external definition): it guards
- * every right-hand side and output evaluation, mostly of a few values, where a call costs more
- * than the test; the loop has no exit, so that the compiler may vectorize it. */
+ * every right-hand side and output evaluation, mostly of a few values, where the call cost
+ * more than the test. */
 inline int rc_all_finite(const double *x, size_t count)
 {
-    int ok = 1;
     for (size_t i = 0; i < count; i++)
-        ok &= x[i] - x[i] == 0; /* NaN for an infinity or a NaN, else 0 */
-    return ok;
+        if (!(x[i] - x[i] == 0)) /* NaN for an infinity or a NaN, else 0 */
+            return 0;
+    return 1;
 }
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);
