@@ -19,6 +19,7 @@
 #ifndef RC_BASE_H
 #define RC_BASE_H
 
+#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 
@@ -125,7 +126,7 @@ int rc_contains_ci(const char *hay, const char *needle);
 inline int rc_all_finite(const double *x, size_t count)
 {
     for (size_t i = 0; i < count; i++)
-        if (!(x[i] - x[i] == 0)) /* NaN for an infinity or a NaN, else 0 */
+        if (!isfinite(x[i]))
             return 0;
     return 1;
 }

@@ -90,10 +90,10 @@ void rc_linereader_close(rc_linereader *lr);
 
 /* A positive label number (decimal, the whole text, no overflow): 0, or -1. */
 int rc_io_parse_label(const char *s, int *label);
-/* A finite x as printf's "%.{prec}e" (prec 0 .. 17) into buf (len bytes, truncated as
- * snprintf does): the same characters, without printf where the rounding of the digits is
- * decided in double-double arithmetic (almost always; else by strfromd or snprintf). The
- * files' numbers are written with it. */
+/* A finite x as printf's "%.{prec}e" (prec 0 .. 17) in the C locale into buf (len bytes,
+ * truncated as snprintf does): the same characters, without printf where the rounding of the
+ * digits is decided in double-double arithmetic (almost always; else by strfromd or snprintf,
+ * in the caller's locale). The files' numbers are written with it. */
 void rc_io_format_e(char *buf, size_t len, double x, int prec);
 
 /* One s-file block as written, checked against its own header (counts, column ranges, names,
