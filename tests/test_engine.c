@@ -4,8 +4,12 @@
  * paths. Tolerances are stated (and justified) next to each assertion. */
 #include "test_util.h"
 
+#include <float.h>
+
 #include "systems.h"
 #include "../demos/duffing/duffing.c"
+#include "../src/coll/coll_impl.h"
+#include "../src/cont/cont_impl.h"
 
 static const char *const duffing_keys[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.5",
                                            "NTST=40",         "NCOL=4",     "DSMAX=0.02",
@@ -841,6 +845,11 @@ static void test_adaptive_ntst(void **state)
     for (int i = 0; i < b.n; i++)
         nmax = b.p[i].ntst > nmax ? b.p[i].ntst : nmax;
     assert_true(nmax > 8);
+    /* the accuracy guard: a point above MESH_TOL is followed by a finer mesh at once (the
+     * step takes the point's estimate from its report) */
+    for (int i = 0; i + 1 < b.n; i++)
+        if (b.p[i].type == RC_PT_NONE && b.p[i].err > 1e-9)
+            assert_true(b.p[i + 1].ntst > b.p[i].ntst);
     rec_free(&a);
     rec_free(&b);
     rc_system_free(sys);
@@ -1024,6 +1033,68 @@ static void test_oscillator_arclength(void **state)
 }
 
 /* ---- error paths ---- */
+/* The inner product of a vector with itself interpolates it to the stages once, and the
+ * arclength border reuses its direction's stage values (doc/validation.md, issue 12): both
+ * must give what the product of two separate vectors gives, bit for bit (the same arithmetic
+ * on the same stage values). */
+static void test_dot_shortcuts(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_cont *c = rc_cont_create(sys);
+    set_keys(c, duffing_keys);
+    assert_int_equal(rc_cont_start(c), RC_OK);
+    size_t nX = (size_t)c->nX;
+    double *A = malloc(sizeof(double) * nX), *B = malloc(sizeof(double) * nX);
+    assert_non_null(A);
+    assert_non_null(B);
+    memcpy(A, c->cur.X, sizeof(double) * nX);
+    memcpy(B, c->cur.X, sizeof(double) * nX);
+    double same = rc_cont_dot(c, A, A), two = rc_cont_dot(c, A, B);
+    assert_true(same > 0);
+    assert_memory_equal(&same, &two, sizeof same);
+    /* a norm after another product: no stage values left from it may be used */
+    memcpy(B, c->cur.Xdot, sizeof(double) * nX);
+    rc_cont_dot(c, B, A);
+    double nb = rc_cont_dot(c, B, B);
+    memcpy(A, c->cur.Xdot, sizeof(double) * nX);
+    double nb2 = rc_cont_dot(c, A, B);
+    assert_memory_equal(&nb, &nb2, sizeof nb);
+    /* the border's right-hand side <base, dir> + s (a forced orbit: border row 0) */
+    memcpy(A, c->cur.X, sizeof(double) * nX);
+    rc_cont_border_arclength(c, A, B, 0.0123);
+    double rhs = c->coll->brhs[0], want = rc_cont_dot(c, A, B) + 0.0123;
+    assert_memory_equal(&rhs, &want, sizeof rhs);
+    free(A);
+    free(B);
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
+/* rc_all_finite (inline in base.h, its external definition in base.c): every finite value,
+ * the largest and the subnormal ones included, passes; an infinity or a NaN anywhere fails. */
+static void test_all_finite(void **state)
+{
+    (void)state;
+    int (*ext)(const double *, size_t) = rc_all_finite; /* the external definition */
+    const double fin[] = {0.0, -0.0, DBL_MAX, -DBL_MAX, DBL_MIN, 4.9406564584124654e-324,
+                          -1.5, 3e300};
+    const double bad[] = {INFINITY, -INFINITY, NAN, -NAN};
+    size_t n = sizeof fin / sizeof fin[0];
+    double x[sizeof fin / sizeof fin[0]];
+    assert_int_equal(rc_all_finite(fin, 0), 1);
+    assert_int_equal(rc_all_finite(fin, n), 1);
+    assert_int_equal(ext(fin, n), 1);
+    for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++)
+        for (size_t i = 0; i < n; i++) {
+            memcpy(x, fin, sizeof x);
+            x[i] = bad[b];
+            assert_int_equal(rc_all_finite(x, n), 0);
+            assert_int_equal(ext(x, n), 0);
+            assert_int_equal(rc_all_finite(x, i), 1); /* the values before it */
+        }
+}
+
 static void test_bad_keys(void **state)
 {
     (void)state;
@@ -1253,6 +1324,8 @@ int main(void)
         cmocka_unit_test(test_adaptive_ntst),
         cmocka_unit_test(test_pd_switch),
         cmocka_unit_test(test_several_specials_in_one_step),
+        cmocka_unit_test(test_dot_shortcuts),
+        cmocka_unit_test(test_all_finite),
         cmocka_unit_test(test_oscillator_arclength),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),

@@ -19,6 +19,7 @@
 #ifndef RC_BASE_H
 #define RC_BASE_H
 
+#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 
@@ -119,8 +120,16 @@ char *rc_strdup(const char *s);
 int rc_strcasecmp(const char *a, const char *b);
 /* 1 when needle occurs in hay, ignoring ASCII case (an empty needle always does). */
 int rc_contains_ci(const char *hay, const char *needle);
-/* 1 when every value is finite. */
-int rc_all_finite(const double *x, size_t count);
+/* 1 when every value is finite. Inline (base.c holds the external definition): it guards
+ * every right-hand side and output evaluation, mostly of a few values, where the call cost
+ * more than the test. */
+inline int rc_all_finite(const double *x, size_t count)
+{
+    for (size_t i = 0; i < count; i++)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);
 
