@@ -443,6 +443,117 @@ static void test_kinematic_elimination(void **state)
         }
 }
 
+/* A chain of m masses (n = 2m states, m = p[2]): x_i' = v_i (kinematic rows),
+ * v_i' = -k (2 x_i - x_{i-1} - x_{i+1}) - c_i v_i - 0.3 x_i^3 + eps x_i, the first mass forced
+ * by a cos(w t) (a = 0 for the autonomous problem); the dampers c_i range from 0.05 to 30, so the interval transfer matrices have
+ * decaying and slow modes several orders of magnitude apart. */
+static int chain_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    int m = (int)p[2], n = 2 * m;
+    const double *x = u, *v = u + m;
+    if (J)
+        memset(J, 0, sizeof(double) * (size_t)n * n);
+    for (int i = 0; i < m; i++) {
+        double k = 1.0 + 0.1 * i, ci = 0.05 * pow(600.0, (double)i / (m > 1 ? m - 1 : 1));
+        double xl = i > 0 ? x[i - 1] : 0, xr = i < m - 1 ? x[i + 1] : 0;
+        f[i] = v[i];
+        f[m + i] = -k * (2 * x[i] - xl - xr) - ci * v[i] - 0.3 * x[i] * x[i] * x[i] +
+                   (i == 0 ? p[3] * cos(p[0] * t) : 0) + p[1] * x[i];
+        if (J) {
+            J[i + (size_t)n * (m + i)] = 1;
+            J[(m + i) + (size_t)n * i] = -2 * k - 0.9 * x[i] * x[i] + p[1];
+            if (i > 0)
+                J[(m + i) + (size_t)n * (i - 1)] = k;
+            if (i < m - 1)
+                J[(m + i) + (size_t)n * (i + 1)] = k;
+            J[(m + i) + (size_t)n * (m + i)] = -ci;
+        }
+    }
+    return 0;
+}
+
+/* The residual (G, C, bres) of the last rc_coll_eval into F. */
+static void coll_residual(const rc_coll *c, double *F)
+{
+    size_t nst = (size_t)rc_coll_nstage(c), nc = (size_t)c->ntst * c->n;
+    memcpy(F, c->G, sizeof(double) * nst);
+    memcpy(F + nst, c->C, sizeof(double) * nc);
+    memcpy(F + nst + nc, c->bres, sizeof(double) * (size_t)c->nq);
+}
+
+/* The Newton step of the condensation and the cyclic reduction, checked against the residual
+ * function itself: (F(X + e dX) - F(X - e dX)) / 2e = J dX must equal -F(X) (to O(e^2) and
+ * rounding, 1e-6 of max|F| asserted) for the chain with n = 2, 14 and 34 states, NCOL 2 to 5,
+ * forced and autonomous (period and parameter free). A wrong reduction gives errors of
+ * order 1. */
+static void test_newton_step_sizes(void **state)
+{
+    (void)state;
+    const int ns[3] = {2, 14, 34};
+    for (int in = 0; in < 3; in++)
+        for (int ncol = 2; ncol <= 5; ncol++) {
+            int n = ns[in], kind = ncol % 2 ? RC_PROBLEM_AUTONOMOUS : RC_PROBLEM_FORCED;
+            rc_system *sys = rc_system_create(n, 4);
+            rc_system_set_rhs(sys, chain_rhs, RC_DERIV_DFDU);
+            rc_system_set_par(sys, 0, "w", 1.3);
+            rc_system_set_par(sys, 1, "eps", 0.02);
+            rc_system_set_par(sys, 2, "m", n / 2);
+            rc_system_set_par(sys, 3, "a", kind == RC_PROBLEM_FORCED ? 1.0 : 0.0);
+            rc_system_set_forcing_period(sys, kin_period);
+            int ifree = 1, ntst = 9;
+            rc_coll *c = rc_coll_create(sys, kind, ntst, ncol, 1, 1, &ifree);
+            assert_non_null(c);
+            int N = rc_coll_size(c), nst = rc_coll_nstage(c), nq = rc_coll_nq(c);
+            int nF = nst + ntst * n + nq;
+            double *X = calloc((size_t)N, sizeof(double)), *dX = calloc((size_t)N, 8);
+            double *Xe = calloc((size_t)N, sizeof(double)), *wY = calloc((size_t)nst, 8);
+            double *F0 = calloc((size_t)nF, 8), *Fp = calloc((size_t)nF, 8);
+            double *Fm = calloc((size_t)nF, 8);
+            for (int i = 0; i < N; i++)
+                X[i] = 0.4 * sin(0.37 * i + 0.2) + 0.1 * cos(1.9 * i);
+            if (kind == RC_PROBLEM_AUTONOMOUS)
+                X[N - nq] = 4.1; /* the period */
+            X[N - 1] = 0.02;     /* eps */
+            double wq[2][2] = {{0.3, -0.2}, {0.4, 1.1}};
+            for (int b = 0; b < nq; b++) {
+                for (int i = 0; i < nst; i++)
+                    wY[i] = cos((0.11 + 0.05 * b) * i + b) / nst;
+                assert_int_equal(rc_coll_set_border(c, b, wY, wq[b], 0.5 + b), RC_OK);
+            }
+            assert_int_equal(rc_coll_eval(c, X, 1), 0);
+            coll_residual(c, F0);
+            assert_int_equal(rc_coll_solve(c, dX), 0);
+            double e = 1e-5, fs = 0, err = 0;
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                for (int i = 0; i < N; i++)
+                    Xe[i] = X[i] + sgn * e * dX[i];
+                assert_int_equal(rc_coll_eval(c, Xe, 0), 0);
+                coll_residual(c, sgn > 0 ? Fp : Fm);
+            }
+            for (int i = 0; i < nF; i++) {
+                fs = fmax(fs, fabs(F0[i]));
+                err = fmax(err, fabs((Fp[i] - Fm[i]) / (2 * e) + F0[i]));
+            }
+            assert_true(fs > 1e-2);
+            if (!(err <= 1e-6 * fs))
+                print_message("n %d NCOL %d: |J dX + F| = %.3g of max|F| %.3g\n", n, ncol, err,
+                              fs);
+            assert_true(err <= 1e-6 * fs);
+            free(X);
+            free(dX);
+            free(Xe);
+            free(wY);
+            free(F0);
+            free(Fp);
+            free(Fm);
+            rc_coll_free(c);
+            rc_system_free(sys);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -453,6 +564,7 @@ int main(void)
         cmocka_unit_test(test_restart_exact),
         cmocka_unit_test(test_restart_fold_other_parameter),
         cmocka_unit_test(test_kinematic_elimination),
+        cmocka_unit_test(test_newton_step_sizes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

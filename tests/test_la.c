@@ -13,7 +13,7 @@ static double frand(unsigned *s)
     return ((*s >> 8) & 0xffff) / 65535.0 - 0.5;
 }
 
-/* rc_la_gemm/gemv/trsm/lu_solve/qr_apply_qt take plain loops below a size threshold and the
+/* rc_la_gemm/gemv/trsm/lu_solve/lu_apply_linv take plain loops below a size threshold and the
  * optimized library above it: both must agree to rounding (1e-12 relative). */
 static void test_small_and_large_paths(void **state)
 {
@@ -46,15 +46,18 @@ static void test_small_and_large_paths(void **state)
         assert_int_equal(rc_la_lu_solve('N', n, 3, LU, n, piv, X, n), 0);
         for (int i = 0; i < n * 3; i++)
             assert_rel_floor(X[i], B[i], 1e-11, 1.0);
-        /* QR of [A; A] (2n x n): applying Q^T to the matrix itself gives [R; 0] */
+        /* the panel LU of [A; A2] (2n x n): L^{-1} P applied to the panel itself gives
+         * [U; 0]; and L U = P [A; A2] */
         double *S = malloc(sizeof(double) * 2 * n * n), *S2 = malloc(sizeof(double) * 2 * n * n);
-        double *tau = malloc(sizeof(double) * n), *work = malloc(sizeof(double) * n);
+        int *ppiv = malloc(sizeof(int) * n);
         for (int j = 0; j < n; j++)
-            for (int i = 0; i < n; i++)
-                S[i + 2 * n * j] = S[n + i + 2 * n * j] = A[i + n * j];
+            for (int i = 0; i < n; i++) {
+                S[i + 2 * n * j] = A[i + n * j];
+                S[n + i + 2 * n * j] = 3 * frand(&seed); /* larger: rows are swapped */
+            }
         memcpy(S2, S, sizeof(double) * 2 * n * n);
-        assert_int_equal(rc_la_qr(2 * n, n, S, 2 * n, tau, work), 0);
-        assert_int_equal(rc_la_qr_apply_qt(2 * n, n, n, S, 2 * n, tau, S2, 2 * n, work), 0);
+        assert_int_equal(rc_la_lu_panel(2 * n, n, S, 2 * n, ppiv), 0);
+        rc_la_lu_apply_linv(2 * n, n, n, S, 2 * n, ppiv, S2, 2 * n);
         double scale = 0;
         for (int i = 0; i < n; i++)
             scale = fmax(scale, fabs(S[i + 2 * n * i]));
@@ -63,6 +66,18 @@ static void test_small_and_large_paths(void **state)
                 double want = i <= j ? S[i + 2 * n * j] : 0;
                 assert_true(fabs(S2[i + 2 * n * j] - want) <= 1e-12 * scale);
             }
+        /* 16 right-hand sides at once (dgetrs above n * nrhs = 64) against one at a time */
+        double *B16 = malloc(sizeof(double) * n * 16), *B1 = malloc(sizeof(double) * n * 16);
+        for (int i = 0; i < n * 16; i++)
+            B16[i] = B1[i] = frand(&seed);
+        assert_int_equal(rc_la_lu_solve('N', n, 16, LU, n, piv, B16, n), 0);
+        for (int j = 0; j < 16; j++)
+            assert_int_equal(rc_la_lu_solve('N', n, 1, LU, n, piv, B1 + n * j, n), 0);
+        for (int i = 0; i < n * 16; i++)
+            assert_rel_floor(B16[i], B1[i], 1e-12, 1.0);
+        free(B16);
+        free(B1);
+        free(ppiv);
         free(A);
         free(B);
         free(C);
@@ -71,8 +86,6 @@ static void test_small_and_large_paths(void **state)
         free(LU);
         free(S);
         free(S2);
-        free(tau);
-        free(work);
     }
 }
 
@@ -198,73 +211,154 @@ static void test_gauss_tables(void **state)
     assert_rel(g.c[0], 0.5 - sqrt(3) / 6, 1e-15);
 }
 
-/* The cyclic reduction with borders against a dense LU of the same system:
- *   A_j x_j + B_j x_{j+1} + P_j q = r_j (x_N = S x_0), sum_j Cb_j x_j + Dq q = rho,
- * S periodic (NULL), mixed (+1, -1, +1, -1: a PD locus's closure) and antiperiodic. */
+/* Fills cy's blocks with a random system
+ *   A_j x_j + B_j x_{j+1} + P_j q = r_j (x_N = S x_0), sum_j Cb_j x_j + Dq q = rho
+ * (nb = nq border rows) and J (M x M, M = N n + nq, zeroed by the caller) and b with the same
+ * system densely. dich: A_j = -Phi_j with Phi_j's diagonal alternating 20 and 0.05 and B_j = I,
+ * the transfer matrices of an orbit with strongly growing and decaying modes (pivots then
+ * come from either block of a merged pair). sg: the closure S (n signs). */
+static void fill_cyclic(rc_cyclic *cy, const int *sg, int dich, unsigned *seed, double *J,
+                        double *b, double *r, double *rho)
+{
+    int N = cy->N, n = cy->n, nq = cy->nq, nb = cy->nb, M = N * n + nq;
+    for (int j = 0; j < N; j++) {
+        for (int c = 0; c < n; c++)
+            for (int i = 0; i < n; i++) {
+                double a, bb;
+                if (dich) {
+                    a = -(0.05 * frand(seed) + (i == c ? (i % 2 ? 0.05 : 20.0) : 0));
+                    bb = i == c;
+                } else {
+                    a = frand(seed) - (i == c ? 1.1 : 0);
+                    bb = (i == c) + 0.1 * frand(seed);
+                }
+                cy->A[(size_t)j * n * n + i + n * c] = a;
+                cy->B[(size_t)j * n * n + i + n * c] = bb;
+                J[(j * n + i) + (size_t)M * (j * n + c)] += a;
+                J[(j * n + i) + (size_t)M * (((j + 1) % N) * n + c)] +=
+                    j == N - 1 ? sg[c] * bb : bb;
+            }
+        for (int k = 0; k < nq; k++)
+            for (int i = 0; i < n; i++) {
+                double pv = frand(seed);
+                cy->P[(size_t)j * n * nq + i + n * k] = pv;
+                J[(j * n + i) + (size_t)M * (N * n + k)] = pv;
+            }
+        for (int i = 0; i < n; i++)
+            b[j * n + i] = r[j * n + i] = frand(seed);
+        for (int ib = 0; ib < nb; ib++)
+            for (int c = 0; c < n; c++) {
+                double cv = frand(seed);
+                cy->Cb[(size_t)j * nb * n + ib + nb * c] = cv;
+                J[(N * n + ib) + (size_t)M * (j * n + c)] = cv;
+            }
+    }
+    for (int ib = 0; ib < nb; ib++) {
+        for (int k = 0; k < nq; k++) {
+            double dv = frand(seed) + (ib == k);
+            cy->Dq[ib + nb * k] = dv;
+            J[(N * n + ib) + (size_t)M * (N * n + k)] = dv;
+        }
+        b[N * n + ib] = rho[ib] = frand(seed);
+    }
+}
+
+/* One system: the reduction's solution against the dense LU's (1e-10), its log|det| against
+ * the dense one, and the product of the two determinant signs (returned: fixed by the sizes
+ * alone, whatever the values). t is added to entry (0, 0) of A_0 (and of J). */
+static int cyclic_vs_dense(int N, int n, int nq, const int *sg, int dich, unsigned seed,
+                           double t, double *logdet, int *sdense)
+{
+    rc_cyclic *cy = rc_cyclic_create(N, n, nq, nq);
+    assert_non_null(cy);
+    int M = N * n + nq;
+    double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
+    double *r = calloc((size_t)N * n, sizeof(double)), *x = calloc((size_t)N * n, sizeof(double));
+    double rho[4], q[4];
+    int *piv = malloc(sizeof(int) * M);
+    fill_cyclic(cy, sg, dich, &seed, J, b, r, rho);
+    cy->A[0] += t;
+    J[0] += t;
+    assert_int_equal(rc_cyclic_factor(cy, sg), 0);
+    assert_int_equal(rc_cyclic_solve(cy, r, rho, x, q), 0);
+    assert_int_equal(rc_la_lu(M, M, J, M, piv), 0);
+    double ld = 0;
+    int sd = rc_la_lu_det_sign(M, J, M, piv, &ld);
+    assert_true(cy->sign != 0 && sd != 0);
+    /* the merges' and the final LU's factors have determinant +-1 apart from U: |det| agrees */
+    assert_true(fabs(cy->logabs - ld) <= 1e-9 * (1 + fabs(ld)));
+    rc_la_lu_solve('N', M, 1, J, M, piv, b, M);
+    double xs = 0;
+    for (int i = 0; i < N * n; i++)
+        xs = fmax(xs, fabs(b[i]));
+    for (int i = 0; i < N * n; i++)
+        assert_true(fabs(x[i] - b[i]) <= 1e-10 * fmax(xs, 1.0));
+    for (int k = 0; k < nq; k++)
+        assert_rel_floor(q[k], b[N * n + k], 1e-10, fmax(xs, 1.0));
+    *logdet = ld;
+    *sdense = sd;
+    int prod = cy->sign * sd;
+    free(piv);
+    free(J);
+    free(b);
+    free(r);
+    free(x);
+    rc_cyclic_free(cy);
+    return prod;
+}
+
+/* The cyclic reduction with borders against a dense LU of the same system, S periodic,
+ * mixed (+1, -1, +1, -1: a PD locus's closure) and antiperiodic. */
 static void test_cyclic_against_dense(void **state)
 {
     (void)state;
-    unsigned seed = 11;
     const int cases[3][3] = {{7, 3, 1}, {16, 4, 2}, {5, 2, 0}}; /* N, n, nq */
     for (int t = 0; t < 3; t++) {
-        int N = cases[t][0], n = cases[t][1], nq = cases[t][2], nb = nq;
-        rc_cyclic *cy = rc_cyclic_create(N, n, nq, nb);
-        int M = N * n + nq;
-        double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
-        double *r = calloc((size_t)N * n, sizeof(double)), rho[4], x[256], q[4];
         int sg[8];
-        for (int c = 0; c < n; c++)
+        for (int c = 0; c < cases[t][1]; c++)
             sg[c] = t == 0 ? 1 : t == 1 ? (c % 2 ? -1 : 1) : -1;
-        for (int j = 0; j < N; j++) {
-            for (int c = 0; c < n; c++)
-                for (int i = 0; i < n; i++) {
-                    double a = frand(&seed) - (i == c ? 1.1 : 0), bb = (i == c) + 0.1 * frand(&seed);
-                    cy->A[(size_t)j * n * n + i + n * c] = a;
-                    cy->B[(size_t)j * n * n + i + n * c] = bb;
-                    J[(j * n + i) + (size_t)M * (j * n + c)] += a;
-                    J[(j * n + i) + (size_t)M * (((j + 1) % N) * n + c)] +=
-                        j == N - 1 ? sg[c] * bb : bb;
-                }
-            for (int k = 0; k < nq; k++)
-                for (int i = 0; i < n; i++) {
-                    double pv = frand(&seed);
-                    cy->P[(size_t)j * n * nq + i + n * k] = pv;
-                    J[(j * n + i) + (size_t)M * (N * n + k)] = pv;
-                }
-            for (int i = 0; i < n; i++)
-                b[j * n + i] = r[j * n + i] = frand(&seed);
-            for (int ib = 0; ib < nb; ib++)
-                for (int c = 0; c < n; c++) {
-                    double cv = frand(&seed);
-                    cy->Cb[(size_t)j * nb * n + ib + nb * c] = cv;
-                    J[(N * n + ib) + (size_t)M * (j * n + c)] = cv;
-                }
-        }
-        for (int ib = 0; ib < nb; ib++) {
-            for (int k = 0; k < nq; k++) {
-                double dv = frand(&seed) + (ib == k);
-                cy->Dq[ib + nb * k] = dv;
-                J[(N * n + ib) + (size_t)M * (N * n + k)] = dv;
+        double ld;
+        int sd;
+        cyclic_vs_dense(cases[t][0], cases[t][1], cases[t][2], sg, 0, 11 + t, 0.0, &ld, &sd);
+    }
+}
+
+/* The reduction at the sizes of the vehicle models (n = 2, 14, 34), with general and with
+ * strongly dichotomic (growing and decaying) blocks: solutions and log|det| against a dense
+ * LU; the determinant's sign, tracked through the merges' row interchanges and U factors, is
+ * the dense sign times a factor fixed by the sizes, for every system of those sizes, and
+ * flips with it across a zero of the determinant (a fold of the branch). */
+static void test_cyclic_sizes_and_sign(void **state)
+{
+    (void)state;
+    const int cases[3][3] = {{9, 2, 1}, {16, 14, 2}, {6, 34, 1}}; /* N, n, nq */
+    int sg[34];
+    for (int c = 0; c < 34; c++)
+        sg[c] = 1;
+    for (int t = 0; t < 3; t++) {
+        int N = cases[t][0], n = cases[t][1], nq = cases[t][2], fixed = 0, nfold = 0;
+        for (int dich = 0; dich < 2; dich++)
+            for (unsigned seed = 3; seed < 6; seed++) {
+                double l0, l1, lm, lp;
+                int s0, s1, sm, spl;
+                int p = cyclic_vs_dense(N, n, nq, sg, dich, seed, 0.0, &l0, &s0);
+                if (!fixed)
+                    fixed = p;
+                assert_int_equal(p, fixed);
+                /* det is affine in the entry: d(t) = d0 (1 + t (ratio - 1)), ratio = d(1)/d0 */
+                assert_int_equal(cyclic_vs_dense(N, n, nq, sg, dich, seed, 1.0, &l1, &s1), fixed);
+                double ratio = s0 * s1 * exp(l1 - l0);
+                if (fabs(ratio - 1) < 1e-3)
+                    continue; /* the entry hardly moves det: no zero within reach */
+                double tz = -1 / (ratio - 1), dt = 0.05 * fmax(1.0, fabs(tz));
+                int pm = cyclic_vs_dense(N, n, nq, sg, dich, seed, tz - dt, &lm, &sm);
+                int pp = cyclic_vs_dense(N, n, nq, sg, dich, seed, tz + dt, &lp, &spl);
+                assert_int_equal(sm, -spl); /* the dense determinant changes sign */
+                nfold++;
+                assert_int_equal(pm, fixed);
+                assert_int_equal(pp, fixed);
             }
-            b[N * n + ib] = rho[ib] = frand(&seed);
-        }
-        assert_int_equal(rc_cyclic_factor(cy, t == 0 ? NULL : sg), 0);
-        assert_int_equal(rc_cyclic_solve(cy, r, rho, x, q), 0);
-        int *piv = malloc(sizeof(int) * M);
-        assert_int_equal(rc_la_lu(M, M, J, M, piv), 0);
-        /* the determinant's sign: the reduction tracks it up to a sign fixed by the sizes; the
-         * dense LU gives it exactly; both must be non-zero */
-        assert_true(cy->sign != 0 && rc_la_lu_det_sign(M, J, M, piv, NULL) != 0);
-        rc_la_lu_solve('N', M, 1, J, M, piv, b, M);
-        for (int i = 0; i < N * n; i++)
-            assert_rel_floor(x[i], b[i], 1e-10, 1.0);
-        for (int k = 0; k < nq; k++)
-            assert_rel_floor(q[k], b[N * n + k], 1e-10, 1.0);
-        free(piv);
-        free(J);
-        free(b);
-        free(r);
-        rc_cyclic_free(cy);
+        assert_true(nfold >= 3);
     }
 }
 
@@ -320,6 +414,7 @@ int main(void)
         cmocka_unit_test(test_periodic_eigenvalues),
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),
+        cmocka_unit_test(test_cyclic_sizes_and_sign),
         cmocka_unit_test(test_fft_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

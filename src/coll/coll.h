@@ -21,7 +21,7 @@
  * NCOL*n x NCOL*n stage block), which leaves the cyclic block system
  *     -Phi_j dU_j + dU_{j+1} + P_j dq = r_j   (j = 0..N-1, dU_N = dU_0)
  * whose Phi_j are exactly the interval transfer matrices (the monodromy is their product). It is
- * solved by cyclic reduction with Householder QR of each eliminated block column (stable
+ * solved by cyclic reduction with partial pivoting of each eliminated block column (AUTO-07p's
  * structured elimination; the border rows are eliminated alongside) and one final dense
  * (n + nq) system. No N x N matrix is ever formed. Workspace: O(NTST * NCOL^2 * n^2) doubles.
  */

@@ -1,8 +1,10 @@
 /* coll — cyclic reduction of the condensed block system.
  *
  * Relations are merged pairwise, level by level (log2 N levels): the shared unknown of two
- * neighbouring relations is eliminated with a Householder QR of its 2n x n block column, which
- * is the structured QR factorization shown stable by Wright (1992) for two-point BVPs. The
+ * neighbouring relations is eliminated by Gaussian elimination with partial pivoting of its
+ * 2n x n block column (the stacked pair), as AUTO-07p reduces it. A Householder QR of the
+ * same column (Wright 1992) costs twice the arithmetic and cannot grow, where partial pivoting
+ * has ordinary partial pivoting's growth bound (doc/methods.md §3 says why it is kept). The
  * border rows are eliminated alongside with the triangular factor, and the last relation,
  * closed by x_N = S x_0 and bordered, is solved densely with partial pivoting. S is diagonal
  * with entries +-1 (one per component): +1 periodic, -1 antiperiodic components; a mixed S
@@ -37,15 +39,14 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->Cb = rc_calloc((size_t)(N + 1) * (nb ? nb : 1) * n, sizeof(double));
     cy->Dq = rc_calloc((size_t)(nb ? nb : 1) * (nq ? nq : 1), sizeof(double));
     cy->mg = rc_calloc(M * MG_LEN, sizeof(int));
-    cy->qr = rc_calloc(M * 2 * nn, sizeof(double));
-    cy->tau = rc_calloc(M * n, sizeof(double));
+    cy->lu = rc_calloc(M * 2 * nn, sizeof(double));
+    cy->ipiv = rc_calloc(M * n, sizeof(int));
     cy->T = rc_calloc(M * 2 * n * ncolT, sizeof(double));
     cy->w = rc_calloc(M * n * (nb ? nb : 1), sizeof(double));
     cy->Fm = rc_calloc((size_t)(n + nb) * (n + nq), sizeof(double));
     cy->fpiv = rc_calloc((size_t)(n + nb), sizeof(int));
     cy->slot_left = rc_calloc((size_t)N, sizeof(int));
     cy->slot_right = rc_calloc((size_t)N, sizeof(int));
-    cy->work = rc_calloc((size_t)ncolT + 8, sizeof(double));
     cy->v = rc_calloc((size_t)2 * n, sizeof(double));
     cy->rho = rc_calloc((size_t)(nb ? nb : 1), sizeof(double));
     cy->fr = rc_calloc((size_t)(n + nb), sizeof(double));
@@ -54,9 +55,9 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->tr = rc_calloc(M * n, sizeof(double));
     cy->x = rc_calloc((size_t)(N + 1) * n, sizeof(double));
     cy->closure = rc_calloc((size_t)n, sizeof(int));
-    if (!cy->closure || !cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->qr ||
-        !cy->tau || !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
-        !cy->work || !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr || !cy->x) {
+    if (!cy->closure || !cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->lu ||
+        !cy->ipiv || !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
+        !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr || !cy->x) {
         rc_cyclic_free(cy);
         return NULL;
     }
@@ -73,15 +74,14 @@ void rc_cyclic_free(rc_cyclic *cy)
     free(cy->Cb);
     free(cy->Dq);
     free(cy->mg);
-    free(cy->qr);
-    free(cy->tau);
+    free(cy->lu);
+    free(cy->ipiv);
     free(cy->T);
     free(cy->w);
     free(cy->Fm);
     free(cy->fpiv);
     free(cy->slot_left);
     free(cy->slot_right);
-    free(cy->work);
     free(cy->v);
     free(cy->rho);
     free(cy->fr);
@@ -105,14 +105,15 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
     mg[MG_L] = L;
     mg[MG_MID] = mid;
     mg[MG_R] = R;
-    double *qr = cy->qr + (size_t)g * 2 * nn, *tau = cy->tau + (size_t)g * n;
+    double *lu = cy->lu + (size_t)g * 2 * nn;
+    int *ipiv = cy->ipiv + (size_t)g * n;
     double *T = cy->T + (size_t)g * ld * ncolT;
     double *Aa = cy->A + a * nn, *Ba = cy->B + a * nn, *Pa = cy->P + (size_t)a * n * nq;
     double *Ab = cy->A + b * nn, *Bb = cy->B + b * nn, *Pb = cy->P + (size_t)b * n * nq;
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
-            qr[i + ld * j] = Ba[i + n * j];
-            qr[n + i + ld * j] = Ab[i + n * j];
+            lu[i + ld * j] = Ba[i + n * j];
+            lu[n + i + ld * j] = Ab[i + n * j];
             T[i + ld * j] = Aa[i + n * j];
             T[n + i + ld * j] = 0;
             T[i + ld * (n + j)] = 0;
@@ -123,20 +124,13 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
             T[i + ld * (2 * n + k)] = Pa[i + n * k];
             T[n + i + ld * (2 * n + k)] = Pb[i + n * k];
         }
-    if (rc_la_qr(ld, n, qr, ld, tau, cy->work))
-        return -1;
-    if (rc_la_qr_apply_qt(ld, ncolT, n, qr, ld, tau, T, ld, cy->work))
-        return -1;
-    int sg = rc_la_qr_det_sign(n, tau);
-    for (int i = 0; i < n; i++) {
-        double r = qr[i + ld * i];
-        if (r == 0)
-            return 1; /* rank-deficient block column: the system is singular */
-        if (r < 0)
-            sg = -sg;
-        cy->logabs += log(fabs(r));
-    }
-    cy->sign *= sg;
+    if (rc_la_lu_panel(ld, n, lu, ld, ipiv))
+        return 1; /* rank-deficient block column: the system is singular */
+    rc_la_lu_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
+    /* det(P L) = +-1: the merge multiplies the determinant by det(U) and the swaps' sign */
+    double lg = 0;
+    cy->sign *= rc_la_lu_det_sign(n, lu, ld, ipiv, &lg);
+    cy->logabs += lg;
     /* the new relation (bottom rows) goes to slot a */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
@@ -154,7 +148,7 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
         for (int i = 0; i < nb; i++)
             for (int j = 0; j < n; j++)
                 w[j + n * i] = Cm[i + nb * j];
-        rc_la_trsm_upper('T', n, nb, qr, ld, w, n);
+        rc_la_trsm_upper('T', n, nb, lu, ld, w, n);
         double *CL = cy->Cb + (size_t)L * nb * n, *CR = cy->Cb + (size_t)R * nb * n;
         rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
         rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
@@ -250,8 +244,8 @@ static void forward(rc_cyclic *cy, double *rho)
         double *ra = cy->rr + (size_t)mg[MG_A] * n, *rb = cy->rr + (size_t)mg[MG_B] * n;
         memcpy(v, ra, sizeof(double) * n);
         memcpy(v + n, rb, sizeof(double) * n);
-        rc_la_qr_apply_qt(ld, 1, n, cy->qr + (size_t)g * 2 * nn, ld, cy->tau + (size_t)g * n, v,
-                          ld, cy->work);
+        rc_la_lu_apply_linv(ld, 1, n, cy->lu + (size_t)g * 2 * nn, ld, cy->ipiv + (size_t)g * n,
+                            v, ld);
         double *tr = cy->tr + (size_t)g * n;
         memcpy(tr, v, sizeof(double) * n);
         memcpy(ra, v + n, sizeof(double) * n);
@@ -275,7 +269,7 @@ static void backward(rc_cyclic *cy, const double *q)
         rc_la_gemv('N', n, n, -1.0, T + (size_t)ld * n, ld, xr, 1.0, xm);
         if (nq > 0)
             rc_la_gemv('N', n, nq, -1.0, T + (size_t)ld * 2 * n, ld, q, 1.0, xm);
-        rc_la_trsm_upper('N', n, 1, cy->qr + (size_t)g * 2 * nn, ld, xm, n);
+        rc_la_trsm_upper('N', n, 1, cy->lu + (size_t)g * 2 * nn, ld, xm, n);
     }
 }
 

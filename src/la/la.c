@@ -17,11 +17,6 @@ extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *
 extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a,
                     const int *lda, const int *ipiv, double *b, const int *ldb, int *info,
                     size_t);
-extern void dgeqr2_(const int *m, const int *n, double *a, const int *lda, double *tau,
-                    double *work, int *info);
-extern void dorm2r_(const char *side, const char *trans, const int *m, const int *n,
-                    const int *k, const double *a, const int *lda, const double *tau, double *c,
-                    const int *ldc, double *work, int *info, size_t, size_t);
 extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
                    double *wr, double *wi, double *vl, const int *ldvl, double *vr,
                    const int *ldvr, double *work, const int *lwork, int *info, size_t, size_t);
@@ -154,18 +149,21 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
  * spends more on its per-column calls (idamax, dgemv, dswap, dscal) than on the arithmetic of
  * the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8). */
 #define RC_LA_SMALL_LU 32
+/* the loops' limit of n * nrhs for LU solves with several right-hand sides */
+#define RC_LA_SMALL_RHS 64
 
-/* dgetf2's algorithm on a square matrix: pivot the first entry of largest modulus, swap whole
- * rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same contract as
- * dgetrf (1-based ipiv; info = first zero pivot, the elimination goes on past it). */
-static int lu_small(int n, double *A, int lda, int *ipiv)
+/* dgetf2's algorithm on an m x n matrix, m >= n: pivot the first entry of largest modulus,
+ * swap whole rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same
+ * contract as dgetrf (1-based ipiv[n]; info = first zero pivot, the elimination goes on past
+ * it). */
+static inline int lu_small(int m, int n, double *A, int lda, int *ipiv)
 {
     int info = 0;
     for (int k = 0; k < n; k++) {
         double *ck = A + (size_t)lda * k;
         int p = k;
         double amax = fabs(ck[k]);
-        for (int i = k + 1; i < n; i++)
+        for (int i = k + 1; i < m; i++)
             if (fabs(ck[i]) > amax) {
                 amax = fabs(ck[i]);
                 p = i;
@@ -185,10 +183,10 @@ static int lu_small(int n, double *A, int lda, int *ipiv)
         double piv = ck[k];
         if (fabs(piv) >= DBL_MIN) {
             double r = 1.0 / piv;
-            for (int i = k + 1; i < n; i++)
+            for (int i = k + 1; i < m; i++)
                 ck[i] *= r;
         } else {
-            for (int i = k + 1; i < n; i++)
+            for (int i = k + 1; i < m; i++)
                 ck[i] /= piv;
         }
         for (int j = k + 1; j < n; j++) {
@@ -196,11 +194,78 @@ static int lu_small(int n, double *A, int lda, int *ipiv)
             const double *restrict l = ck;
             double a = cj[k];
             if (a != 0)
-                for (int i = k + 1; i < n; i++)
+                for (int i = k + 1; i < m; i++)
                     cj[i] -= l[i] * a;
         }
     }
     return info;
+}
+
+int rc_la_lu_panel(int m, int n, double *A, int lda, int *ipiv)
+{
+    if (m <= 0 || n <= 0)
+        return 0;
+    if (m < n)
+        return -1;
+    return lu_small(m, n, A, lda, ipiv);
+}
+
+/* C_bot -= L21 C_top for column-major L21 ((m - k) x k, leading dimension lda) and C (ncol
+ * columns, leading dimension ldc; C_top its first k rows, C_bot the next m - k): four columns
+ * of L21 per pass over C_bot, so each entry of C_bot is loaded and stored k/4 times instead
+ * of k times. */
+static void lower_update(int mb, int ncol, int k, const double *L21, int lda, double *C, int ldc)
+{
+    for (int c = 0; c < ncol; c++) {
+        const double *t = C + (size_t)ldc * c;
+        double *restrict b = C + (size_t)ldc * c + k;
+        int j = 0;
+        for (; j + 4 <= k; j += 4) {
+            const double *restrict l0 = L21 + (size_t)lda * j, *restrict l1 = l0 + lda;
+            const double *restrict l2 = l1 + lda, *restrict l3 = l2 + lda;
+            double t0 = t[j], t1 = t[j + 1], t2 = t[j + 2], t3 = t[j + 3];
+            for (int i = 0; i < mb; i++)
+                b[i] -= (l0[i] * t0 + l1[i] * t1) + (l2[i] * t2 + l3[i] * t3);
+        }
+        for (; j < k; j++) {
+            const double *restrict l0 = L21 + (size_t)lda * j;
+            double t0 = t[j];
+            for (int i = 0; i < mb; i++)
+                b[i] -= l0[i] * t0;
+        }
+    }
+}
+
+void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, const int *ipiv,
+                         double *C, int ldc)
+{
+    for (int c = 0; c < ncol; c++) {
+        double *restrict b = C + (size_t)ldc * c;
+        for (int i = 0; i < k; i++) {
+            int p = ipiv[i] - 1;
+            if (p != i) {
+                double t = b[i];
+                b[i] = b[p];
+                b[p] = t;
+            }
+        }
+        /* the top rows: L11 (unit lower) solved in place */
+        for (int j = 0; j < k; j++) {
+            double bj = b[j];
+            if (bj != 0) {
+                const double *restrict l = LU + (size_t)lda * j;
+                for (int i = j + 1; i < k; i++)
+                    b[i] -= l[i] * bj;
+            }
+        }
+    }
+    int mb = m - k;
+    if (mb <= 0)
+        return;
+    if ((long)mb * ncol * k > RC_LA_SMALL3)
+        rc_la_gemm('N', 'N', mb, ncol, k, -1.0, LU + k, lda, C, ldc, 1.0, C + k, ldc);
+    else
+        lower_update(mb, ncol, k, LU + k, lda, C, ldc);
 }
 
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
@@ -209,7 +274,7 @@ int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
     if (m <= 0 || n <= 0)
         return 0;
     if (m == n && n <= RC_LA_SMALL_LU)
-        return lu_small(n, A, lda, ipiv);
+        return lu_small(n, n, A, lda, ipiv);
     dgetrf_(&m, &n, A, &lda, ipiv, &info);
     return info;
 }
@@ -220,26 +285,15 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
     int info = 0;
     if (n <= 0 || nrhs <= 0)
         return 0;
-    if (!is_t(trans) && (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
+    /* one right-hand side (or a few short ones): the loops; several: dgetrs, whose dtrsm
+     * works on all columns at once (2x faster at order 28 with 16 columns, the condensation's
+     * solves of bus-full; the loops stay faster for a single column up to order 76) */
+    if (!is_t(trans) && (nrhs == 1 || (long)n * nrhs <= RC_LA_SMALL_RHS) &&
+        (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
         /* dgetrs' algorithm: row interchanges, unit-lower then upper substitution */
+        rc_la_lu_apply_linv(n, nrhs, n, LU, lda, ipiv, B, ldb);
         for (int c = 0; c < nrhs; c++) {
             double *b = B + (size_t)ldb * c;
-            for (int i = 0; i < n; i++) {
-                int p = ipiv[i] - 1;
-                if (p != i) {
-                    double t = b[i];
-                    b[i] = b[p];
-                    b[p] = t;
-                }
-            }
-            for (int k = 0; k < n; k++) {
-                double bk = b[k];
-                if (bk != 0) {
-                    const double *l = LU + (size_t)lda * k;
-                    for (int i = k + 1; i < n; i++)
-                        b[i] -= l[i] * bk;
-                }
-            }
             for (int k = n - 1; k >= 0; k--) {
                 const double *u = LU + (size_t)lda * k;
                 b[k] /= u[k];
@@ -274,55 +328,6 @@ int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double 
     }
     if (logabs)
         *logabs = la;
-    return sign;
-}
-
-int rc_la_qr(int m, int n, double *A, int lda, double *tau, double *work)
-{
-    int info = 0;
-    if (m <= 0 || n <= 0)
-        return 0;
-    dgeqr2_(&m, &n, A, &lda, tau, work, &info);
-    return info;
-}
-
-int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const double *tau,
-                      double *C, int ldc, double *work)
-{
-    int info = 0;
-    if (m <= 0 || ncol <= 0 || k <= 0)
-        return 0;
-    if ((long)m * ncol * k <= RC_LA_SMALL3) {
-        /* dorm2r('L', 'T'): apply H_1 .. H_k in turn, H_i = I - tau_i v_i v_i^T with
-         * v_i = (0..0, 1, QR(i+1:m, i)) */
-        for (int i = 0; i < k; i++) {
-            double t = tau[i];
-            if (t == 0)
-                continue;
-            const double *v = QR + (size_t)lda * i;
-            for (int c = 0; c < ncol; c++) {
-                double *x = C + (size_t)ldc * c;
-                double d = x[i];
-                for (int r = i + 1; r < m; r++)
-                    d += v[r] * x[r];
-                d *= t;
-                x[i] -= d;
-                for (int r = i + 1; r < m; r++)
-                    x[r] -= d * v[r];
-            }
-        }
-        return 0;
-    }
-    dorm2r_("L", "T", &m, &ncol, &k, QR, &lda, tau, C, &ldc, work, &info, 1, 1);
-    return info;
-}
-
-int rc_la_qr_det_sign(int k, const double *tau)
-{
-    int sign = 1;
-    for (int i = 0; i < k; i++)
-        if (tau[i] != 0)
-            sign = -sign;
     return sign;
 }
 
