@@ -239,6 +239,7 @@ static void lower_update(int mb, int ncol, int k, const double *L21, int lda, do
 void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, const int *ipiv,
                          double *C, int ldc)
 {
+    int mb = m - k, big = (long)(mb > 0 ? mb : 1) * ncol * k > RC_LA_SMALL3;
     for (int c = 0; c < ncol; c++) {
         double *restrict b = C + (size_t)ldc * c;
         for (int i = 0; i < k; i++) {
@@ -250,7 +251,7 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
             }
         }
         /* the top rows: L11 (unit lower) solved in place */
-        for (int j = 0; j < k; j++) {
+        for (int j = 0; !big && j < k; j++) {
             double bj = b[j];
             if (bj != 0) {
                 const double *restrict l = LU + (size_t)lda * j;
@@ -259,10 +260,12 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
             }
         }
     }
-    int mb = m - k;
+    if (big) /* the top rows by dtrsm on all columns at once (BLAS 3) */
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, k, ncol, 1.0,
+                    LU, lda, C, ldc);
     if (mb <= 0)
         return;
-    if ((long)mb * ncol * k > RC_LA_SMALL3)
+    if (big)
         rc_la_gemm('N', 'N', mb, ncol, k, -1.0, LU + k, lda, C, ldc, 1.0, C + k, ldc);
     else
         lower_update(mb, ncol, k, LU + k, lda, C, ldc);

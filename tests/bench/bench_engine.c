@@ -12,6 +12,10 @@
 #include <string.h>
 #include <time.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "ridecont.h"
 
 #include "../demos/duffing/duffing.c"
@@ -219,6 +223,33 @@ int main(void)
         printf("  %4d %9.2f ms %12.2f %12.2f %8.2f\n", ns[k], 1e3 * f, gf, gd, gf / gd);
         rc_system_free(s);
     }
+
+    /* the condensation's intervals in parallel: the same factorization with one and two
+     * threads (the thread count is read when the discretization is created); wall time, so
+     * the machine's load is printed with it */
+    printf("\nThreads: one factorization (eval with Jacobian), chain, NTST 100, NCOL 4, best of 30\n");
+#ifdef _OPENMP
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) < 1)
+        load[0] = -1;
+    printf("  (load average %.1f at the start, %d processors)\n", load[0], omp_get_num_procs());
+    printf("  %4s %14s %14s %8s\n", "n", "1 thread", "2 threads", "speedup");
+    const int nt[2] = {14, 34};
+    for (int k = 0; k < 2; k++) {
+        chain ch = {nt[k] / 2};
+        rc_system *s = chain_system(&ch);
+        double f1, f2, sv;
+        omp_set_num_threads(1);
+        factor_time(s, 100, &f1, &sv);
+        omp_set_num_threads(2);
+        factor_time(s, 100, &f2, &sv);
+        printf("  %4d %11.1f us %11.1f us %8.2f\n", nt[k], 1e6 * f1, 1e6 * f2, f1 / f2);
+        rc_system_free(s);
+    }
+    omp_set_num_threads(1);
+#else
+    printf("  (built without OpenMP)\n");
+#endif
 
     printf("\nWorkspace of the discretization (bytes, NCOL 4):\n");
     printf("  %6s %14s %14s\n", "NTST", "n = 2", "n = 14");
