@@ -66,15 +66,19 @@ static void test_small_and_large_paths(void **state)
                 double want = i <= j ? S[i + 2 * n * j] : 0;
                 assert_true(fabs(S2[i + 2 * n * j] - want) <= 1e-12 * scale);
             }
-        /* 16 right-hand sides at once (dgetrs above n * nrhs = 64) against one at a time */
+        /* 16 right-hand sides (four at a time in the loops, dgetrs for n = 70) against one at a
+         * time */
         double *B16 = malloc(sizeof(double) * n * 16), *B1 = malloc(sizeof(double) * n * 16);
         for (int i = 0; i < n * 16; i++)
             B16[i] = B1[i] = frand(&seed);
         assert_int_equal(rc_la_lu_solve('N', n, 16, LU, n, piv, B16, n), 0);
         for (int j = 0; j < 16; j++)
             assert_int_equal(rc_la_lu_solve('N', n, 1, LU, n, piv, B1 + n * j, n), 0);
-        for (int i = 0; i < n * 16; i++)
+        for (int i = 0; i < n * 16; i++) {
             assert_rel_floor(B16[i], B1[i], 1e-12, 1.0);
+            if (n * n * 16 <= 32768) /* the loops: each column exactly as alone */
+                assert_true(B16[i] == B1[i]);
+        }
         free(B16);
         free(B1);
         free(ppiv);

@@ -149,8 +149,6 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
  * spends more on its per-column calls (idamax, dgemv, dswap, dscal) than on the arithmetic of
  * the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8). */
 #define RC_LA_SMALL_LU 32
-/* the loops' limit of n * nrhs for LU solves with several right-hand sides */
-#define RC_LA_SMALL_RHS 64
 
 /* dgetf2's algorithm on an m x n matrix, m >= n: pivot the first entry of largest modulus,
  * swap whole rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same
@@ -282,30 +280,56 @@ int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
     return info;
 }
 
+/* dgetrs' algorithm on columns c0..c0+nc-1 of B (nc <= 4): row interchanges, unit-lower then
+ * upper substitution, the columns interleaved so that each entry of L and U is loaded once for
+ * all of them; each column gets exactly the operations, in the order, of a solve of its own. */
+static void lu_solve_cols(int n, int nc, const double *LU, int lda, const int *ipiv, double *B,
+                          int ldb)
+{
+    double *b[4];
+    for (int c = 0; c < nc; c++) {
+        b[c] = B + (size_t)ldb * c;
+        for (int i = 0; i < n; i++) {
+            int p = ipiv[i] - 1;
+            if (p != i) {
+                double t = b[c][i];
+                b[c][i] = b[c][p];
+                b[c][p] = t;
+            }
+        }
+    }
+    for (int k = 0; k < n; k++) {
+        const double *l = LU + (size_t)lda * k;
+        for (int c = 0; c < nc; c++) {
+            double *restrict bc = b[c], bk = bc[k];
+            if (bk != 0)
+                for (int i = k + 1; i < n; i++)
+                    bc[i] -= l[i] * bk;
+        }
+    }
+    for (int k = n - 1; k >= 0; k--) {
+        const double *u = LU + (size_t)lda * k;
+        for (int c = 0; c < nc; c++) {
+            double *restrict bc = b[c];
+            bc[k] /= u[k];
+            double bk = bc[k];
+            if (bk != 0)
+                for (int i = 0; i < k; i++)
+                    bc[i] -= u[i] * bk;
+        }
+    }
+}
+
 int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
                    double *B, int ldb)
 {
     int info = 0;
     if (n <= 0 || nrhs <= 0)
         return 0;
-    /* one right-hand side (or a few short ones): the loops; several: dgetrs, whose dtrsm
-     * works on all columns at once (2x faster at order 28 with 16 columns, the condensation's
-     * solves of bus-full; the loops stay faster for a single column up to order 76) */
-    if (!is_t(trans) && (nrhs == 1 || (long)n * nrhs <= RC_LA_SMALL_RHS) &&
-        (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
-        /* dgetrs' algorithm: row interchanges, unit-lower then upper substitution */
-        rc_la_lu_apply_linv(n, nrhs, n, LU, lda, ipiv, B, ldb);
-        for (int c = 0; c < nrhs; c++) {
-            double *b = B + (size_t)ldb * c;
-            for (int k = n - 1; k >= 0; k--) {
-                const double *u = LU + (size_t)lda * k;
-                b[k] /= u[k];
-                double bk = b[k];
-                if (bk != 0)
-                    for (int i = 0; i < k; i++)
-                        b[i] -= u[i] * bk;
-            }
-        }
+    if (!is_t(trans) && (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
+        for (int c = 0; c < nrhs; c += 4)
+            lu_solve_cols(n, nrhs - c < 4 ? nrhs - c : 4, LU, lda, ipiv, B + (size_t)ldb * c,
+                          ldb);
         return 0;
     }
     dgetrs_(&trans, &n, &nrhs, LU, &lda, ipiv, B, &ldb, &info, 1);

@@ -33,8 +33,8 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
 
 /* LU with partial pivoting of an m x n matrix (dgetrf); ipiv has min(m,n) entries. */
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv);
-/* Solves op(A) X = B with the LU from rc_la_lu (dgetrs; one right-hand side, or n * nrhs up
- * to 64, by the library's loops). */
+/* Solves op(A) X = B with the LU from rc_la_lu (dgetrs; one right-hand side, or any number
+ * below order 24, by the library's loops). */
 int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
                    double *B, int ldb);
 /* LU with partial pivoting of a tall m x n panel (m >= n) by the plain right-looking
