@@ -33,8 +33,8 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
 
 /* LU with partial pivoting of an m x n matrix (dgetrf); ipiv has min(m,n) entries. */
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv);
-/* Solves op(A) X = B with the LU from rc_la_lu (dgetrs; one right-hand side, or any number
- * below order 24, by the library's loops). */
+/* Solves op(A) X = B with the LU from rc_la_lu (dgetrs; up to n * n * nrhs = 32768 for
+ * 'N' by the library's loops, four columns at a time, each exactly as alone). */
 int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
                    double *B, int ldb);
 /* LU with partial pivoting of a tall m x n panel (m >= n) by the plain right-looking
@@ -53,6 +53,14 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
 /* Sign of det(A) and log|det(A)| from an LU of a square matrix (or of P L U's n x n U and
  * n interchanges of a panel). Sign 0 when singular. */
 int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs);
+
+/* Householder QR of an m x n matrix, m >= n (dgeqr2); tau[n], work[n]. */
+int rc_la_qr(int m, int n, double *A, int lda, double *tau, double *work);
+/* C := Q^T C for the Q of rc_la_qr; C is m x ncol; work[ncol] (dorm2r). */
+int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const double *tau,
+                      double *C, int ldc, double *work);
+/* Sign of det(Q) for the Q of rc_la_qr (each reflector with tau != 0 contributes -1). */
+int rc_la_qr_det_sign(int k, const double *tau);
 
 /* Eigenvalues (and optionally right eigenvectors, VR n x n) of a general n x n matrix
  * (dgeev). A is overwritten. work needs rc_la_eig_lwork(n) doubles. */
