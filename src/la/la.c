@@ -155,17 +155,18 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
  * the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8). */
 #define RC_LA_SMALL_LU 32
 
-/* dgetf2's algorithm on a square matrix: pivot the first entry of largest modulus, swap whole
- * rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same contract as
- * dgetrf (1-based ipiv; info = first zero pivot, the elimination goes on past it). */
-static int lu_small(int n, double *A, int lda, int *ipiv)
+/* dgetf2's algorithm on an m x n matrix, m >= n: pivot the first entry of largest modulus,
+ * swap whole rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same
+ * contract as dgetrf (1-based ipiv[n]; info = first zero pivot, the elimination goes on past
+ * it). */
+static inline int lu_small(int m, int n, double *A, int lda, int *ipiv)
 {
     int info = 0;
     for (int k = 0; k < n; k++) {
         double *ck = A + (size_t)lda * k;
         int p = k;
         double amax = fabs(ck[k]);
-        for (int i = k + 1; i < n; i++)
+        for (int i = k + 1; i < m; i++)
             if (fabs(ck[i]) > amax) {
                 amax = fabs(ck[i]);
                 p = i;
@@ -185,10 +186,10 @@ static int lu_small(int n, double *A, int lda, int *ipiv)
         double piv = ck[k];
         if (fabs(piv) >= DBL_MIN) {
             double r = 1.0 / piv;
-            for (int i = k + 1; i < n; i++)
+            for (int i = k + 1; i < m; i++)
                 ck[i] *= r;
         } else {
-            for (int i = k + 1; i < n; i++)
+            for (int i = k + 1; i < m; i++)
                 ck[i] /= piv;
         }
         for (int j = k + 1; j < n; j++) {
@@ -196,11 +197,81 @@ static int lu_small(int n, double *A, int lda, int *ipiv)
             const double *restrict l = ck;
             double a = cj[k];
             if (a != 0)
-                for (int i = k + 1; i < n; i++)
+                for (int i = k + 1; i < m; i++)
                     cj[i] -= l[i] * a;
         }
     }
     return info;
+}
+
+int rc_la_lu_panel(int m, int n, double *A, int lda, int *ipiv)
+{
+    if (m <= 0 || n <= 0)
+        return 0;
+    if (m < n)
+        return -1;
+    return lu_small(m, n, A, lda, ipiv);
+}
+
+/* C_bot -= L21 C_top for column-major L21 ((m - k) x k, leading dimension lda) and C (ncol
+ * columns, leading dimension ldc; C_top its first k rows, C_bot the next m - k): four columns
+ * of L21 per pass over C_bot, so each entry of C_bot is loaded and stored k/4 times instead
+ * of k times. */
+static void lower_update(int mb, int ncol, int k, const double *L21, int lda, double *C, int ldc)
+{
+    for (int c = 0; c < ncol; c++) {
+        const double *t = C + (size_t)ldc * c;
+        double *restrict b = C + (size_t)ldc * c + k;
+        int j = 0;
+        for (; j + 4 <= k; j += 4) {
+            const double *restrict l0 = L21 + (size_t)lda * j, *restrict l1 = l0 + lda;
+            const double *restrict l2 = l1 + lda, *restrict l3 = l2 + lda;
+            double t0 = t[j], t1 = t[j + 1], t2 = t[j + 2], t3 = t[j + 3];
+            for (int i = 0; i < mb; i++)
+                b[i] -= (l0[i] * t0 + l1[i] * t1) + (l2[i] * t2 + l3[i] * t3);
+        }
+        for (; j < k; j++) {
+            const double *restrict l0 = L21 + (size_t)lda * j;
+            double t0 = t[j];
+            for (int i = 0; i < mb; i++)
+                b[i] -= l0[i] * t0;
+        }
+    }
+}
+
+void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, const int *ipiv,
+                         double *C, int ldc)
+{
+    int mb = m - k, big = (long)(mb > 0 ? mb : 1) * ncol * k > RC_LA_SMALL3;
+    for (int c = 0; c < ncol; c++) {
+        double *restrict b = C + (size_t)ldc * c;
+        for (int i = 0; i < k; i++) {
+            int p = ipiv[i] - 1;
+            if (p != i) {
+                double t = b[i];
+                b[i] = b[p];
+                b[p] = t;
+            }
+        }
+        /* the top rows: L11 (unit lower) solved in place */
+        for (int j = 0; !big && j < k; j++) {
+            double bj = b[j];
+            if (bj != 0) {
+                const double *restrict l = LU + (size_t)lda * j;
+                for (int i = j + 1; i < k; i++)
+                    b[i] -= l[i] * bj;
+            }
+        }
+    }
+    if (big) /* the top rows by dtrsm on all columns at once (BLAS 3) */
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, k, ncol, 1.0,
+                    LU, lda, C, ldc);
+    if (mb <= 0)
+        return;
+    if (big)
+        rc_la_gemm('N', 'N', mb, ncol, k, -1.0, LU + k, lda, C, ldc, 1.0, C + k, ldc);
+    else
+        lower_update(mb, ncol, k, LU + k, lda, C, ldc);
 }
 
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
@@ -209,9 +280,49 @@ int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
     if (m <= 0 || n <= 0)
         return 0;
     if (m == n && n <= RC_LA_SMALL_LU)
-        return lu_small(n, A, lda, ipiv);
+        return lu_small(n, n, A, lda, ipiv);
     dgetrf_(&m, &n, A, &lda, ipiv, &info);
     return info;
+}
+
+/* dgetrs' algorithm on columns c0..c0+nc-1 of B (nc <= 4): row interchanges, unit-lower then
+ * upper substitution, the columns interleaved so that each entry of L and U is loaded once for
+ * all of them; each column gets exactly the operations, in the order, of a solve of its own. */
+static void lu_solve_cols(int n, int nc, const double *LU, int lda, const int *ipiv, double *B,
+                          int ldb)
+{
+    double *b[4];
+    for (int c = 0; c < nc; c++) {
+        b[c] = B + (size_t)ldb * c;
+        for (int i = 0; i < n; i++) {
+            int p = ipiv[i] - 1;
+            if (p != i) {
+                double t = b[c][i];
+                b[c][i] = b[c][p];
+                b[c][p] = t;
+            }
+        }
+    }
+    for (int k = 0; k < n; k++) {
+        const double *l = LU + (size_t)lda * k;
+        for (int c = 0; c < nc; c++) {
+            double *restrict bc = b[c], bk = bc[k];
+            if (bk != 0)
+                for (int i = k + 1; i < n; i++)
+                    bc[i] -= l[i] * bk;
+        }
+    }
+    for (int k = n - 1; k >= 0; k--) {
+        const double *u = LU + (size_t)lda * k;
+        for (int c = 0; c < nc; c++) {
+            double *restrict bc = b[c];
+            bc[k] /= u[k];
+            double bk = bc[k];
+            if (bk != 0)
+                for (int i = 0; i < k; i++)
+                    bc[i] -= u[i] * bk;
+        }
+    }
 }
 
 int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
@@ -221,34 +332,9 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
     if (n <= 0 || nrhs <= 0)
         return 0;
     if (!is_t(trans) && (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
-        /* dgetrs' algorithm: row interchanges, unit-lower then upper substitution */
-        for (int c = 0; c < nrhs; c++) {
-            double *b = B + (size_t)ldb * c;
-            for (int i = 0; i < n; i++) {
-                int p = ipiv[i] - 1;
-                if (p != i) {
-                    double t = b[i];
-                    b[i] = b[p];
-                    b[p] = t;
-                }
-            }
-            for (int k = 0; k < n; k++) {
-                double bk = b[k];
-                if (bk != 0) {
-                    const double *l = LU + (size_t)lda * k;
-                    for (int i = k + 1; i < n; i++)
-                        b[i] -= l[i] * bk;
-                }
-            }
-            for (int k = n - 1; k >= 0; k--) {
-                const double *u = LU + (size_t)lda * k;
-                b[k] /= u[k];
-                double bk = b[k];
-                if (bk != 0)
-                    for (int i = 0; i < k; i++)
-                        b[i] -= u[i] * bk;
-            }
-        }
+        for (int c = 0; c < nrhs; c += 4)
+            lu_solve_cols(n, nrhs - c < 4 ? nrhs - c : 4, LU, lda, ipiv, B + (size_t)ldb * c,
+                          ldb);
         return 0;
     }
     dgetrs_(&trans, &n, &nrhs, LU, &lda, ipiv, B, &ldb, &info, 1);
