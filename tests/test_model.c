@@ -343,7 +343,8 @@ static void test_every_law_direct(void **state)
     assert_int_equal(rc_vehicle_nmaxwell(v), 1);
     int n = rc_system_dim(sys), no = rc_system_nout(sys);
     assert_int_equal(no, 12);
-    double p[2], u[5], f[5], f0[5], J[25], y[12];
+    double p[8], u[5], f[5], f0[5], J[25], y[12];
+    assert_true(rc_system_npar(sys) <= 8);
     rc_system_get_pars(sys, p);
     rc_vehicle_work *w = rc_vehicle_work_create(v);
     rc_error err;
