@@ -170,16 +170,74 @@ static void test_law_formulas(void **state)
     assert_rel(F, -170 + (-170 + 2.1e3) / 0.08 * (-0.0051), 1e-13);
     rc_law_table.eval(0.2, 0, ct, &F, &Fs, &Fv);
     assert_rel(F, 4.4e3 + (4.4e3 - 260) / 0.08 * 0.09, 1e-13);
-    /* at a corner the parabola lies w/8 times the slope change below/above the point */
+    /* at a corner the rounding lies 3 w/32 times the slope change below/above the point, with
+     * half of the slope change (R(0) = 3 w/32, R'(0) = 1/2) */
     rc_law_table.eval(0.03, 0, ct, &F, &Fs, &Fv);
     double m1 = (260 + 170) / 0.05, m2 = (4.4e3 - 260) / 0.08;
-    assert_rel(F, 260 + (m2 - m1) * 0.01 / 8, 1e-13);
+    assert_rel(F, 260 + (m2 - m1) * 3 * 0.01 / 32, 1e-13);
+    assert_rel(Fs, 0.5 * (m1 + m2), 1e-13);
     /* digressive: slope c below the knee, c_high above */
     const double cd[4] = {1.2e4, 3e3, 0.3, 0.02};
     rc_law_digressive.eval(0, 0.5, cd, &F, &Fs, &Fv);
     assert_rel(F, 1.2e4 * 0.3 + 3e3 * 0.2, 1e-14);
     rc_law_digressive.eval(0, -0.1, cd, &F, &Fs, &Fv);
     assert_rel(F, -1.2e3, 1e-14);
+}
+
+/* The rounded corner (tables, digressive knees) is C2 and exact outside [x_i - w/2, x_i + w/2]:
+ * at both ends the force and its slope equal the segments' (exactly: the same formula), and the
+ * second derivative, taken by one-sided differences of the analytic slope over d = 1e-4 w/2
+ * just inside, is at most 1e-3 of the scale (m_right - m_left) / w (C2: of order d/(w/2) =
+ * 1e-4 of it; the former parabola's second derivative jumped by that whole scale). Inside, the
+ * analytic second derivative 3 (1 - t^2)/(2 w) (t = 2 (x - x_i)/w) against a central difference
+ * of the slope (1e-7 relative: truncation O(d^2) and rounding O(eps Fs/d)). The digressive law,
+ * two knees at -+v_knee, stays odd. */
+static void test_rounded_corner_c2(void **state)
+{
+    (void)state;
+    const double w = 0.013, h = 0.5 * w, x1 = 0.03;
+    const double ct[8] = {3, w, -0.1, x1, 0.11, -2.1e3, 260, 4.4e3};
+    const double m1 = (260 + 2.1e3) / 0.13, m2 = (4.4e3 - 260) / 0.08, scale = (m2 - m1) / w;
+    double F, Fs, Fv, Fa, Fb, d2;
+    for (int side = -1; side <= 1; side += 2) {
+        double xe = x1 + side * h, m = side < 0 ? m1 : m2;
+        rc_law_table.eval(xe, 0, ct, &F, &Fs, &Fv);
+        assert_rel(F, 260 + m * (xe - x1), 1e-13);
+        assert_rel(Fs, m, 1e-13);
+        double d = 1e-4 * h, xi = xe - side * d; /* just inside */
+        rc_law_table.eval(xi, 0, ct, &Fa, &Fb, &Fv);
+        double inside = (Fs - Fb) / (xe - xi);
+        if (!(fabs(inside) <= 1e-3 * scale))
+            fail_msg("table corner: F'' just inside x_i %+g w/2 is %.6g, scale %.6g (not C2)",
+                     (double)side, inside, scale);
+        rc_law_table.eval(xe + side * d, 0, ct, &Fa, &Fb, &Fv);
+        assert_true(Fb == m); /* outside: the segment, exactly */
+    }
+    for (int i = -9; i <= 9; i++) {
+        double t = i / 10.0, x = x1 + t * h, d = 1e-6 * h, Fp, Fm;
+        rc_law_table.eval(x + d, 0, ct, &F, &Fp, &Fv);
+        rc_law_table.eval(x - d, 0, ct, &F, &Fm, &Fv);
+        d2 = (Fp - Fm) / (2 * d);
+        assert_rel(d2, (m2 - m1) * 3 * (1 - t * t) / (2 * w), 1e-7);
+    }
+    /* the digressive damper's knees: C2 at v_knee -+ w/2 as well, and F(-v) = -F(v) */
+    const double cd[4] = {1.21e4, 3.3e3, 0.27, 0.041};
+    const double dscale = (3.3e3 - 1.21e4) / 0.041;
+    for (int side = -1; side <= 1; side += 2) {
+        double ve = 0.27 + side * 0.0205, dv = 1e-4 * 0.0205, Fve, Fvi;
+        rc_law_digressive.eval(0, ve, cd, &F, &Fs, &Fve);
+        rc_law_digressive.eval(0, ve - side * dv, cd, &F, &Fs, &Fvi);
+        double inside = (Fve - Fvi) / (side * dv);
+        if (!(fabs(inside) <= 1e-3 * fabs(dscale)))
+            fail_msg("digressive knee: F'' just inside %+g w/2 is %.6g (not C2)", (double)side,
+                     inside);
+    }
+    for (int i = 0; i <= 40; i++) {
+        double v = 0.255 + 0.03 * i / 40.0, Fp, Fm;
+        rc_law_digressive.eval(0, v, cd, &Fp, &Fs, &Fv);
+        rc_law_digressive.eval(0, -v, cd, &Fm, &Fs, &Fv);
+        assert_rel(Fm, -Fp, 1e-14);
+    }
 }
 
 /* A stop with smoothing w -> 0 converges to the sharp law: 0 <= F_w - F_0 <= k w log 2 for the
@@ -1575,6 +1633,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_law_derivatives),
         cmocka_unit_test(test_law_formulas),
+        cmocka_unit_test(test_rounded_corner_c2),
         cmocka_unit_test(test_stop_converges),
         cmocka_unit_test(test_model_jacobians),
         cmocka_unit_test(test_every_law_direct),

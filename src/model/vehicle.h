@@ -48,8 +48,8 @@ extern "C" {
  *   poly           k1, k2, k3                       F = k1 s + k2 s^2 + k3 s^3
  *   table          n, w, s_1..s_n, F_1..F_n         piecewise linear through (s_i, F_i),
  *                                                   linear extrapolation of the end segments,
- *                                                   each interior corner replaced by a parabola
- *                                                   over [s_i - w/2, s_i + w/2] (w = 0: sharp)
+ *                                                   each interior corner rounded (C2) over
+ *                                                   [s_i - w/2, s_i + w/2] (w = 0: sharp)
  *   stop bump      d, k, w                          F = -k w softplus((-s - d)/w)
  *   stop rebound   d, k, w                          F =  k w softplus(( s - d)/w)
  *                                                   (w = 0: the sharp piecewise-linear law)
@@ -66,8 +66,10 @@ extern "C" {
  *                                                   (crh = cr, cjh = cj: the asymmetric law)
  *   damper table   n, w, v_1..v_n, F_1..F_n         the table law in the rate v
  * softplus(y) = log(1 + e^y) is evaluated as max(y, 0) + log1p(e^-|y|), without overflow.
- * A rounded corner is the parabola tangent to both segments at s_i -+ w/2: it passes
- * (m_right - m_left) w / 8 above or below the point (so a damper table rounded at v = 0 has a
+ * A rounded corner adds (m_right - m_left) (R(s - s_i) - max(s - s_i, 0)) to the piecewise-linear
+ * law, R the quartic ramp of vehicle_laws_impl.h (its slope the smoothstep): it meets both
+ * segments at s_i -+ w/2 with the same value, slope and curvature (C2) and passes
+ * (m_right - m_left) 3 w / 32 above or below the point (so a damper table rounded at v = 0 has a
  * small force at rest; the asymmetric laws do not).
  * ------------------------------------------------------------------------------------------- */
 enum {

@@ -49,8 +49,14 @@ RC_LAW_INLINE void softplus_sigmoid(double y, double *sp, double *sg)
     *sg = y >= 0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
 }
 
-/* max(x, 0) with its corner replaced by a parabola over [-w/2, w/2] (C1; exact outside), and
- * its derivative. */
+/* max(x, 0) with its corner rounded over [-w/2, w/2], and its derivative into *d; w <= 0: the
+ * sharp ramp. With h = w/2 and t = x/h inside the interval the rounding is the quartic
+ *   R(x) = h (1 + t)^3 (3 - t) / 16,   R'(x) = (1 + t)^2 (2 - t) / 4   (the smoothstep),
+ * R''(x) = 3 (1 - t^2) / (4 h): R, R' and R'' meet 0 and x, 0 and 1, 0 and 0 at t = -1 and 1, so
+ * the rounded ramp is C2 and exact outside the interval (doc/models.md, "Force laws"). C2 and not
+ * just C1 because the loci's extended systems contain the Jacobian, whose derivative is then
+ * continuous (doc/methods.md). R'(x) + R'(-x) = 1, so R(x) - R(-x) = x: a knee pair at +-v_knee
+ * keeps a law odd. */
 RC_LAW_INLINE double ramp(double x, double w, double *d)
 {
     if (w <= 0) {
@@ -66,8 +72,9 @@ RC_LAW_INLINE double ramp(double x, double w, double *d)
         *d = 1;
         return x;
     }
-    *d = (x + h) / w;
-    return (x + h) * (x + h) / (2 * w);
+    double t = x / h, a = 1 + t;
+    *d = 0.25 * a * a * (2 - t);
+    return h * a * a * a * (3 - t) / 16;
 }
 
 RC_LAW_INLINE void spring_eval(double s, double v, const double *c, double *F, double *Fs,
