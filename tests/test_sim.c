@@ -614,8 +614,8 @@ static void test_bus_full_period2(void **state)
     assert_le(bus_return(U, K, N, 2), 1e-6);
     assert_true(bus_return(U, K, N, 1) > 1e-2);
     /* its extremes over two periods against the continuation's period-2 orbit at 14.5 Hz
-     * (UZ of demos/bus-frequency-response, NTST 120 x 2): measured within 3e-5 with 400
-     * samples a period; 3e-4 */
+     * (UZ of demos/bus-frequency-response, NTST 90 x 2: its expected.txt's p2_14.5_* values):
+     * measured within 2.5e-5 with 400 samples a period; 3e-4 */
     int it = output_index(sys, "travel_fl"), iy = output_index(sys, "tyre_fl");
     double tmax = -1e300, tmin = 1e300, ymax = -1e300, ymin = 1e300;
     for (int i = 0; i < 2 * N; i++) {
@@ -624,10 +624,10 @@ static void test_bus_full_period2(void **state)
         ymax = fmax(ymax, Y[nout * i + iy]);
         ymin = fmin(ymin, Y[nout * i + iy]);
     }
-    assert_relv(tmax, 0.015275350922, 3e-4);
-    assert_relv(tmin, -0.040579376162, 3e-4);
-    assert_relv(ymax, 59667.059953, 3e-4);
-    assert_relv(ymin, -46158.897120, 3e-4);
+    assert_relv(tmax, 0.015282731273, 3e-4);
+    assert_relv(tmin, -0.040593644929, 3e-4);
+    assert_relv(ymax, 59676.661914, 3e-4);
+    assert_relv(ymin, -46166.703085, 3e-4);
     /* the tyre spring's force exceeds the static load: the wheel leaves the road in both
      * periods (it would pull on it by 34 kN with a linear tyre) */
     assert_true(ymax > 25791.5);

@@ -22,9 +22,9 @@ start=$(date +%s)
 # through the points within 1 % of each output's range; doc/methods.md section 5), short at the
 # peaks and the bifurcations, long where the response is straight. On the 30 mm branch the mesh,
 # adapted every IAD steps, follows the steps, and the TR and PD points move with them: with
-# DSMAX 0.2 and CURVE_TOL 0 the upper PD was 7.7e-4 Hz lower. Neither is exact: on a fixed
-# NTST-480 mesh (NTST 240 and 360 agree to 5.4e-4 Hz) it is 16.14445 Hz, 3.4e-4 above this
-# sequence's and 1.1e-3 above the other's; the other points are within 2.5e-3 Hz with both
+# DSMAX 0.2 and CURVE_TOL 0 the lower PD is 3.1e-3 Hz higher. Neither is exact: on a fixed
+# NTST-480 mesh (NTST 240 and 360 agree to 1.3e-4 Hz) it is 13.20145 Hz, 2.6e-3 above this
+# sequence's and 4.8e-4 below the other's; the other points are within 1e-3 Hz with both
 # (expected.txt).
 for a in 10 30; do
     amp=$(awk "BEGIN { print $a / 1000 }")

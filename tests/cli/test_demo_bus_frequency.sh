@@ -19,7 +19,7 @@ for p in driver-wrms driver-rms roof-wrms roof-rms tyre-fl; do
 done
 # TR1 within its stored tolerance (expected.txt: 2e-3 of 7.7209, the path moves it by 1e-3)
 echo "$out" | grep -Eq "torus bifurcations at freq = 7\.7[123]" && ok "summary names the torus points" || notok "summary names the torus points" "$out"
-echo "$out" | grep -q "period doublings at freq = 13.20" && ok "summary names the period doublings" || notok "summary names the period doublings" "$out"
+echo "$out" | grep -Eq "period doublings at freq = 13\.(19|20)" && ok "summary names the period doublings" || notok "summary names the period doublings" "$out"
 # no folds on the period-1 branches (the period-2 branch's start at the upper PD may fold within
 # 1 mHz of it: see below)
 p1sum=$("$RC" summary "$TMP"/demo/b.nonlinear-10mm "$TMP"/demo/b.linear-10mm "$TMP"/demo/b.nonlinear-30mm "$TMP"/demo/b.linear-30mm 2>&1)
