@@ -1,14 +1,18 @@
 #!/bin/sh
 # ridecont sim on the 30 mm bus-full response (demos/bus-frequency-response): the continued
-# branch has torus bifurcations at 7.721 and 8.630 Hz and period doublings at 13.201 and
-# 16.144 Hz. Integrated from the collocation orbits (perturbed by 1e-3 of each state's range),
+# branch has torus bifurcations at 7.722 and 8.630 Hz and period doublings at 13.201 and
+# 16.145 Hz. Integrated from the collocation orbits (perturbed by 1e-3 of each state's range),
 # the motion must stay on the orbit below and above the torus interval (7.6, 8.7 Hz), become
 # quasi-periodic inside it (7.8, 8.55 Hz), settle on a period-2 orbit inside the period-doubling
 # interval (14.5 Hz) and stay on the stable orbit at 5 Hz; plus the history file, the figure
-# and the input errors. About 25 s.
+# and the input errors. About 25 s. NTST 120: sim calls the motion "the starting orbit" within
+# 1 % of each state's range of it, so the collocation orbit must be closer than that: at 7.6 Hz
+# the adapted NTST-60 mesh's orbit is 1.07 % off the integrated one (0.2 % before the corner
+# rounding of the force laws was C2), NTST 80 0.14 %, NTST 120 0.064 %, a uniform NTST 240
+# 6e-6 (either rounding).
 . "$(dirname "$0")/lib.sh"
 M=constants/bus-full.ini
-"$RC" run $M --out "$TMP" --name bus --quiet --set amp=0.03 --set DSMAX=0.2 --set STOP=16.5 \
+"$RC" run $M --out "$TMP" --name bus --quiet --set amp=0.03 --set DSMAX=0.2 --set STOP=16.5 --set NTST=120 \
     --set UZR=5,7.6,7.8,8.55,8.7,14.5 >/dev/null 2>&1 && ok "bus branch" || { notok "bus branch" "run failed"; finish; }
 # label of the UZ point at frequency F
 lab() { grep '^#@ label=' -A1 "$TMP/s.bus" | awk -v f="$1" '/^#@ label=/ { split($2, a, "="); l = a[2] }
