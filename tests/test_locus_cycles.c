@@ -666,6 +666,103 @@ static void test_bautin_pd_locus_flip_ns(void **state)
     rc_system_free(s);
 }
 
+/* ---- a neutral saddle on the PD locus, with a complex pair near the unit circle ---- */
+/* The Bautin cycles with the Moebius block, the rotating block at the constant rate c2 (its
+ * pair exp(2 pi (c2 +- i om)) off the unit circle for c2 != 0) and a saddle block (z1, z2)
+ * with the rates 0.1 + 0.3 r^2 and -0.4: on the cycle r^2 = rho its multipliers
+ * exp(2 pi (0.1 + 0.3 rho)) and exp(-0.8 pi), whose product is 1 at rho = 1 (b1 = 0 for
+ * b2 = 1). */
+static int saddle_rhs(double t, const double *u, const double *p, double *f, double *J,
+                      double *Jp, void *ctx)
+{
+    enum { n = 8 };
+    double J6[36];
+    int st = bautin_rhs(t, u, p, f, J ? J6 : NULL, Jp, ctx);
+    if (st)
+        return st;
+    double r2 = u[0] * u[0] + u[1] * u[1], c2 = p[3], om = p[5];
+    f[4] = c2 * u[4] - om * u[5];
+    f[5] = om * u[4] + c2 * u[5];
+    f[6] = (0.1 + 0.3 * r2) * u[6];
+    f[7] = -0.4 * u[7];
+    if (!J)
+        return 0;
+    memset(J, 0, sizeof(double) * n * n);
+    for (int j = 0; j < 4; j++)
+        for (int i = 0; i < 4; i++)
+            J[i + n * j] = J6[i + 6 * j];
+    J[4 + n * 4] = J[5 + n * 5] = c2;
+    J[4 + n * 5] = -om;
+    J[5 + n * 4] = om;
+    J[6 + n * 0] = 0.6 * u[0] * u[6];
+    J[6 + n * 1] = 0.6 * u[1] * u[6];
+    J[6 + n * 6] = 0.1 + 0.3 * r2;
+    J[7 + n * 7] = -0.4;
+    return 0;
+}
+static int saddle_start(double t, const double *p, double *u, void *ctx)
+{
+    u[6] = u[7] = 0;
+    return bautin_start(t, p, u, ctx);
+}
+static rc_system *sys_saddle(double b1, double c1, double c2)
+{
+    static const char *const state[] = {"x", "y", "p1", "p2", "q1", "q2", "z1", "z2"};
+    static const char *const par[] = {"b1", "b2", "c1", "c2", "k", "om"};
+    const double p[6] = {b1, 1.0, c1, c2, 0.0, 0.3};
+    rc_system *s = rc_system_create(8, 6);
+    assert_non_null(s);
+    rc_system_set_rhs(s, saddle_rhs, RC_DERIV_DFDU);
+    for (int i = 0; i < 6; i++)
+        rc_system_set_par(s, i, par[i], p[i]);
+    for (int i = 0; i < 8; i++)
+        rc_system_set_state_name(s, i, state[i]);
+    rc_system_set_start(s, saddle_start);
+    return s;
+}
+
+/* The PD locus in (b1, c1) from b1 = 0.1 downwards meets the neutral saddle at b1 = 0 while
+ * the rotating pair lies at |mu| = exp(2 pi 0.0008) = 1.005, within the pair test's 2e-2 of the
+ * unit circle but never on it: the pair test's zero there is the saddle's (its two real
+ * multipliers' product 1), so the candidate is rejected with that reason and the locus runs on,
+ * past a second neutral saddle (z1's multiplier times the cycle's, exp(2 pi (0.1 + 0.3 rho) +
+ * 4 pi rho (1 - 2 rho)) = 1 at b1 = -0.23663), to the fold of cycles b1 = -1/4 (fold-flip), not
+ * ending as a flip-Neimark-Sacker point. */
+static void test_pd_locus_neutral_saddle(void **state)
+{
+    (void)state;
+    rc_system *s = sys_saddle(0.1, 0.1 - bautin_rho(0.1, 1.0, 1), 0.0008);
+    recorder r = {0};
+    rec_point *pd = first_in(s, "c1", RC_PT_PD, &r);
+    assert_true(fabs(pd->par[2] + bautin_rho(0.1, 1.0, 1)) < 1e-7);
+    const char *const kl[] = {"parameter=b1", "free=c1",   "DS=-0.02", "DSMAX=0.05",
+                              "NTST=30",      "EPSS=1e-9", "STOP=-0.3", "NMX=300", NULL};
+    named_recorder f = {0};
+    assert_int_equal(run_named(s, pd, kl, &f), RC_DONE);
+    rec_point *end = &f.r.p[f.r.n - 1];
+    print_message("PD locus past the neutral saddle: ends at b1 = %.10f, c1 = %.10f: %s\n",
+                  end->par[0], end->par[2], f.last);
+    /* the rejections are noted on the point that ends the step (DSMAX 0.05) past each */
+    const double saddle[2] = {0.0, -0.2366343}; /* rho = 1; rho = (2.3 + sqrt(6.89)) / 8 */
+    int rejected = 0;
+    for (int i = 0; i < f.r.n; i++)
+        if (strstr(f.r.p[i].reason, "two real multipliers with product 1")) {
+            print_message("at b1 = %.3g: %s\n", f.r.p[i].par[0], f.r.p[i].reason);
+            assert_true(rejected < 2);
+            double b1 = f.r.p[i].par[0];
+            assert_true(b1 <= saddle[rejected] && b1 > saddle[rejected] - 0.05);
+            rejected++;
+        }
+    assert_int_equal(rejected, 2);
+    assert_int_equal(end->type, RC_PT_EP);
+    assert_int_equal(rec_count(&f.r, RC_PT_MX), 0);
+    assert_non_null(strstr(f.last, "fold-flip"));
+    assert_true(fabs(end->par[0] + 0.25) < 1e-6 && fabs(end->par[2] + 0.5) < 1e-3);
+    rec_free(&f.r);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* The refusals: a TR restart from an orbit without a complex pair, a PD locus of an autonomous
  * branch, and closure signs other than +-1 (and on an equilibrium). */
 static void test_cycle_locus_errors(void **state)
@@ -717,6 +814,7 @@ int main(void)
         cmocka_unit_test(test_bautin_pd_locus),
         cmocka_unit_test(test_bautin_tr_locus),
         cmocka_unit_test(test_bautin_pd_locus_flip_ns),
+        cmocka_unit_test(test_pd_locus_neutral_saddle),
         cmocka_unit_test(test_cycle_locus_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -25,8 +25,10 @@
  *   TR: theta = 0 (1:1 resonance, a double multiplier +1) and theta = pi (1:2 resonance,
  *       double -1), the test functions theta and theta - pi.
  * The pair test also vanishes at a neutral saddle (two real multipliers with mu_k mu_l = 1,
- * no bifurcation): its zero is accepted only with a complex pair within 2e-2 of the unit
- * circle (as the TR test of one-parameter branches). The cusp of cycles on an LP locus is an
+ * no bifurcation): its zero is accepted only when the factor nearest zero there is a complex
+ * pair's, |mu|^2 - 1, and that pair lies within 2e-2 of the unit circle (as the TR test of
+ * one-parameter branches); a pair of real multipliers with a product nearer 1 is the zero's
+ * cause, whatever complex pair lies near the circle. The cusp of cycles on an LP locus is an
  * extremum of the continued parameter there, found as an LP of the locus.
  * A test that is zero at the locus's first point (to 1e-5) is not used: such a locus lies on
  * the codimension-two set (an undamped Hill equation has det M = 1, so its PD points all
@@ -186,26 +188,47 @@ double rc_locus_end_ftol(const rc_cont *c, int i)
     return c->itheta >= 0 ? c->o.epss : 0;
 }
 
+/* The factors of the pair test nearest zero at S: over the non-critical complex pairs
+ * (0 < angle < pi, 1e-2 away from both) ||mu|^2 - 1| into *dc, over the pairs of non-critical
+ * real multipliers |mu_k mu_l - 1| into *dr (INFINITY: none). */
+static void pair_factors(const rc_cont *c, const rc_state *S, double *dc, double *dr)
+{
+    int crit[3], nc = critical(c, S, 0, crit), n = c->nl2;
+    *dc = *dr = INFINITY;
+    for (int k = 0; k < n; k++) {
+        if (is_critical(k, crit, nc))
+            continue;
+        double ang = atan2(S->mi[k], S->mr[k]), m = hypot(S->mr[k], S->mi[k]);
+        if (S->mi[k] > 0 && ang > 1e-2 && ang < kPi - 1e-2)
+            *dc = fmin(*dc, fabs(m * m - 1));
+        if (S->mi[k] != 0)
+            continue;
+        for (int l = k + 1; l < n; l++)
+            if (!is_critical(l, crit, nc) && S->mi[l] == 0)
+                *dr = fmin(*dr, fabs(S->mr[k] * S->mr[l] - 1));
+    }
+}
+
 int rc_locus_end_confirm(const rc_cont *c, int i, const rc_state *S, char *note, size_t len)
 {
     if (c->locus == RC_LOCUS_TR || end_target(c, i) != 0)
         return 1;
-    int crit[3], nc = critical(c, S, 0, crit), n = c->nl2;
-    double best = INFINITY, ang = 0;
-    for (int k = 0; k < n; k++)
-        if (!is_critical(k, crit, nc) && S->mi[k] > 0) {
-            double d = fabs(hypot(S->mr[k], S->mi[k]) - 1);
-            if (d < best) {
-                best = d;
-                ang = atan2(S->mi[k], S->mr[k]);
-            }
-        }
-    if (best < 2e-2 && ang > 1e-2 && ang < kPi - 1e-2)
+    double dc, dr;
+    pair_factors(c, S, &dc, &dr);
+    /* the located zero is that of the factor nearest zero: a complex pair on the unit circle
+       (within 2e-2 in |mu|^2), or two real multipliers with mu_k mu_l = 1 */
+    if (dc < 4e-2 && dc <= dr)
         return 1;
-    snprintf(note, len,
-             "%s candidate rejected (neutral saddle: no complex pair on the unit "
-             "circle)",
-             c->locus == RC_LOCUS_LP ? "fold-Neimark-Sacker" : "flip-Neimark-Sacker");
+    const char *what = c->locus == RC_LOCUS_LP ? "fold-Neimark-Sacker" : "flip-Neimark-Sacker";
+    if (dr < dc)
+        snprintf(note, len,
+                 "%s candidate rejected (neutral saddle: two real multipliers with product "
+                 "1 to %.1e; the complex pair nearest the unit circle at |mu|^2 - 1 = %.1e)",
+                 what, dr, dc);
+    else
+        snprintf(note, len,
+                 "%s candidate rejected (neutral saddle: no complex pair on the unit circle)",
+                 what);
     return 0;
 }
 
