@@ -320,6 +320,11 @@ static void test_mathieu_pd_locus_to_1_2(void **state)
 /* ---- the Bautin normal form with a Moebius and a rotating block (see the top) ---- */
 #include "data/bautin/bautin.c"
 
+/* ---- rotations: AUTO-07p's pen (tests/peers/auto07p/pen/pen.c, its starting data) ---- */
+#define ridecont_system pen_system
+#include "peers/auto07p/pen/pen.c"
+#undef ridecont_system
+
 /* k = 0: autonomous; k > 0: forced with the period 2 pi, the phase locked to t (the orbits
  * are the same circles, with the multiplier exp(-2 pi k) for the phase instead of 1); the
  * rotating block's angular velocity 0.3 */
@@ -763,6 +768,120 @@ static void test_pd_locus_neutral_saddle(void **state)
     rc_system_free(s);
 }
 
+/* ---- rotations ---- */
+/* theta' = a - sin theta (a > 1): one rotation per period T = 2 pi / sqrt(a^2 - 1). */
+static int adler_rhs(double t, const double *u, const double *p, double *f, double *J,
+                     double *Jp, void *ctx)
+{
+    (void)t;
+    (void)Jp;
+    (void)ctx;
+    f[0] = p[0] - sin(u[0]);
+    if (J)
+        J[0] = -cos(u[0]);
+    return 0;
+}
+/* the guess: the uniform rotation theta = 2 pi t / T */
+static int adler_start(double t, const double *p, double *u, void *ctx)
+{
+    (void)ctx;
+    u[0] = t * sqrt(p[0] * p[0] - 1);
+    return 0;
+}
+
+/* The rotations of theta' = a - sin theta continued in a from 2 to 3 (autonomous, the period
+ * free): the period 2 pi / sqrt(a^2 - 1) at every point (1e-9) and the last row of each
+ * solution its first plus 2 pi (the closure u(1) = u(0) + 2 pi; with the periodic closure
+ * Newton does not converge from the start). */
+static void test_rotation_branch(void **state)
+{
+    (void)state;
+    rc_system *s = rc_system_create(1, 1);
+    assert_non_null(s);
+    rc_system_set_rhs(s, adler_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(s, 0, "a", 2.0);
+    rc_system_set_state_name(s, 0, "theta");
+    rc_system_set_start(s, adler_start);
+    const char *const kv[] = {"problem=autonomous", "period=3.627598728468436", "parameter=a",
+                              "DS=0.05",            "DSMAX=0.1",              "NTST=20",
+                              "STOP=3",             NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    assert_true(r.n > 5);
+    double worst = 0, wshift = 0;
+    for (int i = 0; i < r.n; i++) {
+        double a = r.p[i].par[0];
+        worst = fmax(worst, fabs(r.p[i].period - 2 * M_PI / sqrt(a * a - 1)));
+        const rc_sol *so = r.p[i].sol;
+        if (so)
+            wshift = fmax(wshift, fabs(so->u[rc_sol_rows(so) - 1] - so->u[0] - 2 * M_PI));
+    }
+    print_message("rotations of theta' = a - sin theta: %d points, max |T - 2 pi / sqrt(a^2 - 1)| "
+                  "= %.2g, max |theta(1) - theta(0) - 2 pi| = %.2g\n",
+                  r.n, worst, wshift);
+    assert_true(worst < 1e-9 && wshift < 1e-12);
+    assert_true(fabs(r.p[r.n - 1].par[0] - 3) < 1e-12);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
+/* AUTO-07p's pen (coupled pendula, in-phase rotations from its starting data): the branch in I
+ * from 0.4 has its period doubling at I = 0.179163 (AUTO-07p: 1.79163E-01, period 3.70528);
+ * the PD locus from it in (eps, I) agrees at eps = 0.2 with the PD of a continuation in I at
+ * eps = 0.2 (reached from the data by a continuation in eps) to 1e-8, and its solutions are
+ * rotations with antiperiodic Floquet vectors (u(1) = u(0) + 2 pi on the angles, w(1) =
+ * -w(0)). */
+static void test_pen_pd_locus(void **state)
+{
+    (void)state;
+    rc_system *s = pen_system();
+    assert_non_null(s);
+    const char *const kri[] = {"problem=autonomous", "period=1.5738797205", "parameter=RI",
+                               "detect=PD",          "NTST=15",             "DS=-0.1",
+                               "DSMAX=0.1",          "STOP=0.15",           NULL};
+    recorder r = {0};
+    rec_point *pd = first_of(s, kri, RC_PT_PD, &r);
+    print_message("pen: PD at I = %.9f, period %.9f (AUTO-07p 0.179163, 3.70528)\n", pd->par[2],
+                  pd->period);
+    assert_true(fabs(pd->par[2] - 0.179163) < 2e-6 && fabs(pd->period - 3.70528) < 1e-5);
+    const char *const kl[] = {"parameter=eps", "free=RI", "NTST=15",  "DS=0.05",
+                              "DSMAX=0.1",     "UZR=0.2", "STOP=0.3", NULL};
+    recorder f = {0};
+    f.keep_sols = 1;
+    assert_int_equal(run_restart(s, pd, kl, &f, NULL, 0), RC_DONE);
+    rec_point *uz = rec_find(&f, RC_PT_UZ, 0);
+    assert_non_null(uz);
+    const rc_sol *so = uz->sol;
+    int last = rc_sol_rows(so) - 1;
+    assert_int_equal(so->n, 8);
+    for (int i = 0; i < 8; i++) {
+        double d = so->u[(size_t)last * 8 + i] - (i < 2 ? 2 * M_PI : 0) -
+                   (i < 4 ? 1 : -1) * so->u[i];
+        assert_true(fabs(d) < 1e-12);
+    }
+    /* the one-parameter PD at eps = 0.2 */
+    const char *const keps[] = {"problem=autonomous", "period=1.5738797205", "parameter=eps",
+                                "NTST=15",            "DS=0.02",             "DSMAX=0.1",
+                                "UZR=0.2",            "STOP=0.25",           NULL};
+    recorder g = {0}, h = {0};
+    rec_point *at = first_of(s, keps, RC_PT_UZ, &g);
+    const char *const kri2[] = {"parameter=RI", "NTST=15",   "DS=-0.05",
+                                "DSMAX=0.1",    "STOP=0.3",  NULL};
+    h.keep_sols = 1;
+    assert_int_equal(run_restart(s, at, kri2, &h, NULL, 0), RC_DONE);
+    rec_point *p1 = rec_find(&h, RC_PT_PD, 0);
+    assert_non_null(p1);
+    print_message("eps = 0.2: PD locus I = %.12f, one-parameter PD I = %.12f\n", uz->par[2],
+                  p1->par[2]);
+    assert_true(fabs(uz->par[2] - p1->par[2]) < 1e-8 && fabs(uz->period - p1->period) < 1e-7);
+    rec_free(&h);
+    rec_free(&g);
+    rec_free(&f);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* The refusals: a TR restart from an orbit without a complex pair, a PD locus of an autonomous
  * branch, and closure signs other than +-1 (and on an equilibrium). */
 static void test_cycle_locus_errors(void **state)
@@ -815,6 +934,8 @@ int main(void)
         cmocka_unit_test(test_bautin_tr_locus),
         cmocka_unit_test(test_bautin_pd_locus_flip_ns),
         cmocka_unit_test(test_pd_locus_neutral_saddle),
+        cmocka_unit_test(test_rotation_branch),
+        cmocka_unit_test(test_pen_pd_locus),
         cmocka_unit_test(test_cycle_locus_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

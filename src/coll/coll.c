@@ -182,8 +182,10 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->rhopart = rc_calloc((size_t)N * nqa, sizeof(double));
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
         c->closure = rc_calloc((size_t)n, sizeof(int));
+        c->shift = rc_calloc((size_t)n, sizeof(double));
         c->anti = rc_calloc((size_t)n, sizeof(int));
         ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tscr && c->closure &&
+             c->shift &&
              c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
              c->errwork;
@@ -256,6 +258,7 @@ void rc_coll_free(rc_coll *c)
     rc_cyclic_free(c->cy);
     rc_cyclic_free(c->cy_anti);
     free(c->closure);
+    free(c->shift);
     free(c->anti);
     free(c->sgn);
     free(c->lgd);
@@ -290,8 +293,11 @@ int rc_coll_set_closure(rc_coll *c, const int *sign)
         if (sign[i] != 1 && sign[i] != -1)
             return RC_ERR(&c->err, RC_ERR_ARG, "closure sign %d of component %d is not +1 or -1",
                           sign[i], i + 1);
-    for (int i = 0; i < c->n; i++)
+    for (int i = 0; i < c->n; i++) {
         c->closure[i] = sign ? sign[i] : 1;
+        if (c->closure[i] < 0)
+            c->shift[i] = 0; /* an antiperiodic component is no angle */
+    }
     c->have_factor = 0;
     return RC_OK;
 }
@@ -299,6 +305,37 @@ int rc_coll_set_closure(rc_coll *c, const int *sign)
 int rc_coll_closure(const rc_coll *c, int i)
 {
     return is_orbit(c) && i >= 0 && i < c->n ? c->closure[i] : 1;
+}
+
+double rc_coll_shift(const rc_coll *c, int i)
+{
+    return is_orbit(c) && i >= 0 && i < c->n ? c->shift[i] : 0;
+}
+
+int rc_coll_rotating(const rc_coll *c)
+{
+    for (int i = 0; is_orbit(c) && i < c->n; i++)
+        if (c->shift[i] != 0)
+            return 1;
+    return 0;
+}
+
+/* The rotation of s: for each periodic component i whose end value exceeds its start by
+ * 2 pi k (k != 0, to RC_ROTATION_TOL), shift[i] = 2 pi k, else 0 (AUTO-07p's test of the
+ * starting data, NRTN, with a tolerance: a component that is not closed is no rotation). */
+#define RC_ROTATION_TOL 0.1
+static void rotation_of(rc_coll *c, const rc_sol *s)
+{
+    const double twopi = 6.283185307179586;
+    int n = c->n, last = rc_sol_rows(s) - 1;
+    for (int i = 0; i < n; i++) {
+        c->shift[i] = 0;
+        if (s->ntst < 1 || last < 1 || c->closure[i] != 1)
+            continue;
+        double d = s->u[(size_t)last * n + i] - s->u[i], k = nearbyint(d / twopi);
+        if (k != 0 && fabs(d - twopi * k) < RC_ROTATION_TOL)
+            c->shift[i] = twopi * k;
+    }
 }
 
 int rc_coll_set_pars(rc_coll *c, const double *p)
@@ -637,7 +674,7 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
         double acc = 0;
         for (int k = 0; k < s; k++)
             acc += c->g.b[k] * K[(size_t)k * n + i];
-        Cj[i] = (last ? c->closure[i] : 1) * Un[i] - U[i] - h * acc;
+        Cj[i] = (last ? c->closure[i] * Un[i] + c->shift[i] : Un[i]) - U[i] - h * acc;
     }
     if (!want_jac)
         return 0;
@@ -1211,6 +1248,11 @@ int rc_coll_to_sol(rc_coll *c, const double *X, rc_sol *s)
         return st;
     if ((st = rc_coll_vec_to_sol(c, X, s)))
         return st;
+    if (is_orbit(c)) {
+        double *end = s->u + (size_t)c->ntst * c->s * c->n;
+        for (int i = 0; i < c->n; i++)
+            end[i] += c->shift[i];
+    }
     rc_coll_pars(c, X, s->par);
     s->kind = c->kind;
     s->mult = c->mult;
@@ -1292,6 +1334,8 @@ int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X)
     if (st)
         return st;
     memcpy(c->par, s->par, sizeof(double) * (size_t)c->npar);
+    if (is_orbit(c))
+        rotation_of(c, s);
     return RC_OK;
 }
 

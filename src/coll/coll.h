@@ -125,6 +125,16 @@ int rc_coll_set_mesh(rc_coll *c, const double *mesh);
 int rc_coll_set_closure(rc_coll *c, const int *sign);
 /* The closure sign of component i (1 for equilibria and out-of-range i). */
 int rc_coll_closure(const rc_coll *c, int i);
+/* Rotations: the closure is U(1) = S U(0) + d, with d_i = 2 pi k_i on a periodic component
+ * that rotates (an angle growing by k_i turns per period, k_i != 0) and 0 elsewhere.
+ * rc_coll_from_sol sets d from the solution it loads (component i rotates when its last row
+ * exceeds its first by 2 pi k to 0.1), so a restart, a new mesh and a new engine keep it; the
+ * residual and rc_coll_to_sol's last row include it, directions (rc_coll_vec_to_sol, the
+ * tangents) and the linearization do not. An antiperiodic component (rc_coll_set_closure)
+ * never rotates. rc_coll_shift: d_i (0 for equilibria and out-of-range i); rc_coll_rotating:
+ * 1 when some d_i != 0. */
+double rc_coll_shift(const rc_coll *c, int i);
+int rc_coll_rotating(const rc_coll *c);
 
 /* Values of all parameters; the free ones are overwritten from q on every evaluation. */
 int rc_coll_set_pars(rc_coll *c, const double *p);
@@ -174,9 +184,11 @@ const double *rc_coll_equilibrium_jacobian(const rc_coll *c);
  * (log of det of the monodromy by Liouville's formula, evaluated by the Gauss quadrature). */
 double rc_coll_trace_integral(const rc_coll *c);
 
-/* The solution X (and its parameters) as an rc_sol; s must have this engine's sizes. */
+/* The solution X (and its parameters) as an rc_sol, its last row S U(0) + d; s must have this
+ * engine's sizes. */
 int rc_coll_to_sol(rc_coll *c, const double *X, rc_sol *s);
-/* X from a solution on any mesh (interpolated), with q from its parameters and period. */
+/* X from a solution on any mesh (interpolated), with q from its parameters and period; the
+ * rotation d of the closure from s (see rc_coll_shift). */
 int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X);
 /* The u-part of a direction vector dX as a function (for interpolating tangents): like
  * rc_coll_to_sol/rc_coll_from_sol but without parameters. */

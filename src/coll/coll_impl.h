@@ -126,7 +126,8 @@ struct rc_coll {
     /* scratch */
     double *Jpk, *ftk, *r, *rho, *xs, *qs;
     double *errwork; /* N x n: the NCOL-th derivatives of the error estimate */
-    int *closure;    /* n signs: U_N = S U_0, S = diag(closure) (all +1: periodic) */
+    int *closure;    /* n signs: U_N = S U_0 + shift, S = diag(closure) (all +1: periodic) */
+    double *shift;   /* n: 2 pi k_i on the angles of a rotation (rc_coll_from_sol), else 0 */
     int *anti;       /* n: -closure, the antiperiodic mode's closure */
 };
 

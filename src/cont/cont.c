@@ -567,8 +567,11 @@ void rc_cont_border_fold(rc_cont *c, const double *X)
     rc_coll_set_border(c->coll, nq - 1, c->bw, c->bw + nst, 1.0);
 }
 
-/* Border: integral phase condition against the stage derivatives in c->Kref. */
-void rc_cont_border_phase(rc_cont *c)
+/* Border: integral phase condition against the stage derivatives in c->Kref, those of ref
+ * (NULL: of a direction). int <u, u_ref'> = 0, which a periodic u_ref satisfies; a rotation's
+ * u_ref does not (int <u_ref, u_ref'> = (|u_ref(1)|^2 - |u_ref(0)|^2) / 2), so for rotations
+ * it is int <u - u_ref, u_ref'> = 0 (AUTO-07p's form). Uses c->Yb. */
+void rc_cont_border_phase(rc_cont *c, const double *ref)
 {
     if (c->kind != RC_PROBLEM_AUTONOMOUS)
         return;
@@ -576,7 +579,13 @@ void rc_cont_border_phase(rc_cont *c)
     for (int k = 0; k < nst; k++)
         c->bw[k] = c->wst[k] * c->Kref[k];
     memset(c->bw + nst, 0, sizeof(double) * (size_t)nq);
-    rc_coll_set_border(c->coll, 0, c->bw, c->bw + nst, 0.0);
+    double value = 0;
+    if (ref && rc_coll_rotating(c->coll)) {
+        rc_coll_stage_values(c->coll, ref, c->Yb);
+        for (int k = 0; k < nst; k++)
+            value += c->bw[k] * c->Yb[k];
+    }
+    rc_coll_set_border(c->coll, 0, c->bw, c->bw + nst, value);
 }
 
 /* ---------------------------------------------------------------------------------------------

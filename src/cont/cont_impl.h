@@ -184,7 +184,7 @@ void rc_cont_arclength_ref(rc_cont *c);
 void rc_cont_normalize(rc_cont *c, double *V);
 void rc_cont_border_arclength(rc_cont *c, const double *base, const double *dir, double s);
 void rc_cont_border_fix(rc_cont *c, double value);
-void rc_cont_border_phase(rc_cont *c);
+void rc_cont_border_phase(rc_cont *c, const double *ref);
 /* Fold curve: the normalization <w, w_ref> = 1 with w_ref from X (the w-part scaled so that X
  * satisfies it). No-op otherwise. */
 void rc_cont_border_fold(rc_cont *c, const double *X);

@@ -78,7 +78,7 @@ static void start_borders(rc_cont *c, const double *X, const double *dir)
 {
     if (c->kind == RC_PROBLEM_AUTONOMOUS) {
         rc_coll_stage_derivs(c->coll, X, c->Kref);
-        rc_cont_border_phase(c);
+        rc_cont_border_phase(c, X);
     }
     if (dir)
         rc_cont_border_arclength(c, X, dir, 0.0);

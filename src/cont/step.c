@@ -137,7 +137,7 @@ static void set_phase_ref(rc_cont *c)
     if (c->kind != RC_PROBLEM_AUTONOMOUS)
         return;
     rc_coll_stage_derivs(c->coll, c->first_step_ref ? c->cur.Xdot : c->cur.X, c->Kref);
-    rc_cont_border_phase(c);
+    rc_cont_border_phase(c, c->first_step_ref ? NULL : c->cur.X);
 }
 
 /* The point at arclength s from the base Xa along dira, corrected from the guess in S->X
