@@ -487,16 +487,18 @@ static int pd_start(rc_cont *c, const rc_sol *r, int ntst2, int ncol)
         s2->mesh[N + j] = 0.5 + 0.5 * sx->mesh[j];
     }
     int rows = N * m;
+    /* a rotation's second period starts where its first ends (d: 2 pi k on its angles) */
     for (int rr = 0; rr < 2 * rows; rr++) {
         int src = rr % rows;
         double sg = rr < rows ? 1.0 : -1.0;
         for (int k = 0; k < n; k++) {
-            s2->u[(size_t)rr * n + k] = sx->u[(size_t)src * n + k];
+            double d = rr < rows ? 0 : rc_coll_shift(c->coll, k);
+            s2->u[(size_t)rr * n + k] = sx->u[(size_t)src * n + k] + d;
             d2->u[(size_t)rr * n + k] = sg * sm->u[(size_t)src * n + k];
         }
     }
     for (int k = 0; k < n; k++) {
-        s2->u[(size_t)2 * rows * n + k] = sx->u[k];
+        s2->u[(size_t)2 * rows * n + k] = sx->u[k] + 2 * rc_coll_shift(c->coll, k);
         d2->u[(size_t)2 * rows * n + k] = sm->u[k];
     }
     memcpy(s2->par, sx->par, sizeof(double) * (size_t)c->npar);
