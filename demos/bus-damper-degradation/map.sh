@@ -59,7 +59,7 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     #                falling); a point that lies on a locus already followed (its UZ point at that
     #                level within 1e-3 Hz) seeds none, every other one a locus in both directions
     #                from Y = FIRST to LAST (STOP), with UZ points at every grid level (the cross-
-    #                check against the sweeps). At most MAP_LOCI (default 10) loci of each type per
+    #                check against the sweeps). At most MAP_LOCI (default 30) loci of each type per
     #                band (body: f < 4 Hz, wheel hop) and map; the points left are listed as
     #                not-followed.
     lb_name=$1 lb_ini=$2 lb_y=$3 lb_grid=$4 lb_dir=$5
@@ -79,11 +79,10 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     # the start step and the largest step (arclength: mostly the frequency and the orbit's
     # change, also in the amp map, where steps of 1/90 and 1/45 of its range took 513 points
     # from 30 to 26 mm and ended at MX). DSMAX 0.01 as for the fold curves of run.sh: with
-    # larger steps a fold curve can step over its cusp. LOCUS_DSMAX and LOCUS_CURVE_TOL (set by
-    # run.sh per map) replace DSMAX 0.01 and the map's CURVE_TOL on the loci: bus-full's loci
-    # run with DSMAX 0.05 and the curve control (CURVE_TOL 0.01), a third of the CPU time (README)
-    lb_ds=0.005 lb_dsmax=${LOCUS_DSMAX:-0.01}
-    lb_ctol=${LOCUS_CURVE_TOL:+--set CURVE_TOL=$LOCUS_CURVE_TOL}
+    # larger steps a fold curve can step over its cusp. LOCUS_SETS (NAME=VALUE words, set by
+    # run.sh per map) are set on the loci after the map's own settings: bus-full's loci run
+    # with DSMAX 0.05 and the curve control (CURVE_TOL 0.01), a third of the CPU time (README)
+    lb_ds=0.005
     [ "$lb_dir" = down ] && lb_order="sort -k2,2gr" || lb_order="sort -k2,2g"
     lb_n=0
     $lb_order "$lb_out/members" > "$lb_out/members.order"
@@ -96,7 +95,7 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
         while read -r ty lab f; do
             locus_covered "$lb_out" "$ty" "$yv" "$f" && continue
             if [ "$(awk -v t="$ty" -v f="$f" '$1 != "-" && $2 == t && ($4 < 4) == (f < 4) { c++ }
-                    END { print c + 0 }' "$lb_out/loci.txt")" -ge "${MAP_LOCI:-10}" ]; then
+                    END { print c + 0 }' "$lb_out/loci.txt")" -ge "${MAP_LOCI:-30}" ]; then
                 echo "- $ty $yv $f $m $lab not-followed -" >> "$lb_out/loci.txt"
                 continue
             fi
@@ -111,7 +110,7 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
                 # shellcheck disable=SC2046,SC2086
                 "$RC" run "$lb_ini" --out "$lb_out/loci" --name "L$lb_n-$d" --force --quiet $(map_sets "$@") \
                     --from "$lb_out/family/$m/s.run" --restart "$lab" --set parameter="$lb_y" \
-                    --set free=freq --set DS="$ds" --set DSMAX="$lb_dsmax" $lb_ctol --set NMX=800 \
+                    --set free=freq --set DS="$ds" --set DSMAX=0.01 $(map_sets ${LOCUS_SETS:-}) --set NMX=800 \
                     --set STOP="$lb_first,$lb_last" --set UZR="$lb_uzr" \
                     > "$lb_out/loci/L$lb_n-$d.log" 2>&1 &
             done
@@ -223,68 +222,191 @@ presence() { # NAME INI Y YVALUE KIND FLO FHI NAME=VALUE...: a frequency sweep o
     "$RC" run "$pr_ini" --out "$pr_dir" --name "$pr_kind-$pr_v" --force --quiet $(map_sets "$@") \
         --set "$pr_y=$pr_v" --set freq="$pr_lo" --set STOP="$pr_hi" --set DSMAX=0.005 \
         > "$pr_dir/$pr_kind-$pr_v.log" 2>&1 || true
-    [ -f "$pr_dir/b.$pr_kind-$pr_v" ] || return 0
-    # (the branch may leave the band backwards: only points inside it count)
-    awk -v k="$pr_kind" -v lo="$pr_lo" -v hi="$pr_hi" '/^#/ || !NF || $5 < lo || $5 > hi { next }
-        k == "torus" && $3 == "TR" { print $5; exit }
-        k == "pd" && $3 == "PD" { print $5; exit }
-        k == "jump" && $3 == "LP" { if (++n == 1) a = $5; else { print (a + $5) / 2; exit } }' \
-        "$pr_dir/b.$pr_kind-$pr_v"
+    kind_seen "$pr_kind" "$pr_lo" "$pr_hi" "$pr_dir/b.$pr_kind-$pr_v"
 }
 
 locus_firsts() { # NAME down|up: OUT/map-NAME/tips.txt from the loci: for each kind (LP: jump, TR:
     #          torus, PD: pd) and band (f* below or above 4 Hz) the turning points of its loci in
     #          Y (their LP rows, located by the continuation), the largest Y first (down) or the
-    #          smallest (up), each with the grid levels either side of it; of turns within 1e-3
-    #          in Y (a zigzag of the locus) only the first. A kind whose locus reaches the grid's
-    #          first level (STOP) is there already: it gives no line. confirm_firsts keeps one
-    #          line per kind and band.
+    #          smallest (up), each with the grid levels either side of it and the locus it lies
+    #          on (ID-DIRECTION); of turns within 1e-3 in Y (a zigzag of the locus) only the
+    #          first. A kind whose locus reaches the grid's first level (STOP) is there already:
+    #          it gives no line. confirm_firsts keeps one line per kind and band.
     lf=$OUT/map-$1
     locus_rows "$1" "LP EP" | awk -v dir="$2" -v levels="$(cat "$lf/levels")" '
         BEGIN { n = split(levels, L, " "); top = (dir == "down" ? L[n] : L[1]) }
         { k = ($1 == "LP" ? "jump" : $1 == "TR" ? "torus" : "pd") " " ($3 < 4 ? "body" : "hop") }
         $4 == "EP" { if ($2 - top < 1e-9 && top - $2 < 1e-9) there[k] = 1; next }
-        { m++; K[m] = k; Y[m] = $2; F[m] = $3 }
+        { m++; K[m] = k; Y[m] = $2; F[m] = $3; I[m] = $5 }
         END { for (i = 1; i <= m; i++) { if (K[i] in there) continue
                   lo = L[1]; hi = L[n]
                   for (j = 1; j <= n; j++) { if (L[j] <= Y[i] && L[j] > lo) lo = L[j]; if (L[j] >= Y[i] && L[j] < hi) hi = L[j] }
-                  printf "%s %s %s %.6g %.6g\n", K[i], (dir == "down" ? lo : hi), (dir == "down" ? hi : lo), Y[i], F[i] } }' |
+                  printf "%s %s %s %.6g %.6g %s\n", K[i], (dir == "down" ? lo : hi), (dir == "down" ? hi : lo), Y[i], F[i], I[i] } }' |
         sort -k1,2 -k5,5g$([ "$2" = down ] && echo r) |
         awk '$1 " " $2 == k && (y - $5 < 1e-3 && $5 - y < 1e-3) { next } { k = $1 " " $2; y = $5; print }' > "$lf/tips.txt"
 }
 
-confirm_firsts() { # NAME INI Y down|up DELTA NAME=VALUE...: of the candidates of OUT/map-NAME/tips.txt
-    #            (locus_firsts), per kind and band the first confirmed by two frequency sweeps
-    #            over f* +- 3 % (DSMAX 0.005, presence): at DELTA past it (the degraded side:
-    #            below in eps, above in amp) the kind is seen, at DELTA before it not; at most
-    #            MAP_TRIES (default 3) candidates each. tips.txt keeps that one, or the first
-    #            candidate when none is, with three more columns: f_past f_before confirmed
-    #            (f_*: where that sweep saw the kind, "-" where not; confirmed 1 or 0)
+kind_seen() { # KIND LO HI B-FILE...: the frequency at which the branches of the b-files (one
+    #         frequency sweep, its two directions) show KIND inside [LO, HI] (torus: a TR point;
+    #         pd: a PD point; jump: the mean of two LP points), or nothing
+    ks_kind=$1 ks_lo=$2 ks_hi=$3
+    shift 3
+    for b in "$@"; do [ -f "$b" ] && awk '/^#/ || !NF { next } { print $3, $5 }' "$b"; done |
+        awk -v k="$ks_kind" -v lo="$ks_lo" -v hi="$ks_hi" '$2 < lo || $2 > hi { next }
+            k == "torus" && $1 == "TR" { print $2; exit }
+            k == "pd" && $1 == "PD" { print $2; exit }
+            k == "jump" && $1 == "LP" { if (++n == 1) a = $2; else { print (a + $2) / 2; exit } }'
+}
+
+sheet_sweeps() { # NAME INI KIND FLO FHI SFILE LABEL TAG NAME=VALUE...: from the labelled point
+    #           LABEL of SFILE, frequency sweeps over [FLO, FHI] in both directions (DSMAX
+    #           0.005, each to its second point of the kind's type at most, 600 steps: an isola
+    #           is a closed branch) into OUT/map-NAME/confirm/TAG-{up,down}; prints where they
+    #           show KIND (kind_seen), or nothing
+    ss_name=$1 ss_ini=$2 ss_kind=$3 ss_lo=$4 ss_hi=$5 ss_s=$6 ss_lab=$7 ss_tag=$8
+    shift 8
+    ss_dir=$OUT/map-$ss_name/confirm
+    for d in up down; do
+        # shellcheck disable=SC2046
+        "$RC" run "$ss_ini" --out "$ss_dir" --name "$ss_tag-$d" --force --quiet $(map_sets "$@") \
+            --from "$ss_s" --restart "$ss_lab" --set parameter=freq \
+            --set DS="$([ $d = up ] && echo 0.001 || echo -0.001)" --set DSMAX=0.005 --set NMX=600 \
+            --set STOP="$ss_lo,$ss_hi,$(kind_type "$ss_kind")2" > "$ss_dir/$ss_tag-$d.log" 2>&1 || true
+    done
+    kind_seen "$ss_kind" "$ss_lo" "$ss_hi" "$ss_dir/b.$ss_tag-up" "$ss_dir/b.$ss_tag-down"
+}
+
+kind_type() { # KIND: the point type of a kind of region (torus: TR, pd: PD, jump: LP)
+    case $1 in torus) echo TR ;; pd) echo PD ;; *) echo LP ;; esac
+}
+
+confirm_turn() { # NAME INI Y KIND Y* F* PAST BEFORE LOCUS NAME=VALUE...: checks one turn of a
+    #          locus (ID-DIRECTION LOCUS, seeded by the point LABEL of member M's sweep at
+    #          Y = Y_s, loci.txt) by one-parameter continuations on the locus's own sheet of
+    #          responses (a sweep started afresh near F* can lie on another one), in
+    #          OUT/map-NAME/confirm/: (A) from the seed along its sweep in the frequency to F*,
+    #          the first two UZ points in each direction; (B) from each, in Y at fixed F*, UZ
+    #          points at PAST and BEFORE (Y* -+ DELTA), until one shows the kind's point type
+    #          (TR, PD, LP) within 2 DELTA of Y*: there the line F = F* crosses the locus, on its
+    #          sheet (none: the first B that reaches PAST and BEFORE); (C) from that branch's
+    #          first UZ at PAST and at BEFORE frequency sweeps over
+    #          F* +- 3 % (sheet_sweeps). Prints "Y_line f_past f_before": Y_line the value of Y
+    #          at which that B shows the type ("-": no B did), f_* where the sweeps from PAST and
+    #          BEFORE show the kind ("-": not; "x": not run, no such B or it did not reach there;
+    #          f_before "end": B turned back in Y within 2 DELTA of Y* before BEFORE, the sheet
+    #          that carries the kind ends there: the kind is absent before Y* on it)
+    ct_name=$1 ct_ini=$2 ct_y=$3 ct_kind=$4 ct_ys=$5 ct_fs=$6 ct_past=$7 ct_before=$8 ct_id=$9
+    shift 9
+    ct=$OUT/map-$ct_name
+    mkdir -p "$ct/confirm"
+    ct_tag=$ct_kind-$ct_ys
+    read -r ct_y0 ct_f0 ct_m ct_lab <<EOF3
+$(awk -v i="${ct_id%-*}" '$1 == i { print $3, $4, $5, $6 }' "$ct/loci.txt")
+EOF3
+    ct_ty=$(kind_type "$ct_kind")
+    ct_lo=$(awk -v f="$ct_fs" -v g="$ct_f0" 'BEGIN { if (g < f) f = g; printf "%.6g", 0.97 * f }')
+    ct_hi=$(awk -v f="$ct_fs" -v g="$ct_f0" 'BEGIN { if (g > f) f = g; printf "%.6g", 1.03 * f }')
+    # the range of B: from Y_s to beyond BEFORE; its first step a twelfth of 2 DELTA
+    read -r ct_ylo ct_yhi ct_ds <<EOF3
+$(awk -v a="$ct_y0" -v b="$ct_ys" -v p="$ct_past" -v q="$ct_before" 'BEGIN {
+    lo = a; hi = a; if (b < lo) lo = b; if (b > hi) hi = b
+    d = 2 * (q - p); if (d < 0) d = -d
+    printf "%.6g %.6g %.3g", lo - d, hi + d, (b > a ? 1 : -1) * d / 12 }')
+EOF3
+    ct_b="" ct_line="" ct_fb=""
+    for d in down up; do
+        # (A) the seed's sweep to F*
+        # shellcheck disable=SC2046
+        "$RC" run "$ct_ini" --out "$ct/confirm" --name "$ct_tag-A$d" --force --quiet $(map_sets "$@") \
+            --from "$ct/family/$ct_m/s.run" --restart "$ct_lab" --set parameter=freq \
+            --set DS="$([ $d = up ] && echo 0.001 || echo -0.001)" --set DSMAX=0.005 --set NMX=800 \
+            --set UZR="$ct_fs" --set STOP="$ct_lo,$ct_hi,UZ2" > "$ct/confirm/$ct_tag-A$d.log" 2>&1 || true
+        for a in $(awk '/^#/ || !NF { next } $3 == "UZ" { print $4 }' "$ct/confirm/b.$ct_tag-A$d" 2>/dev/null); do
+            # (B) in Y at fixed F*
+            # shellcheck disable=SC2046
+            "$RC" run "$ct_ini" --out "$ct/confirm" --name "$ct_tag-B$d$a" --force --quiet $(map_sets "$@") \
+                --from "$ct/confirm/s.$ct_tag-A$d" --restart "$a" --set parameter="$ct_y" \
+                --set DS="$ct_ds" --set DSMAX=0.02 --set NMX=800 --set UZR="$ct_past,$ct_before" \
+                --set STOP="$ct_ylo,$ct_yhi" > "$ct/confirm/$ct_tag-B$d$a.log" 2>&1 || true
+            ct_line=$(awk -v t="$ct_ty" -v y="$ct_ys" -v p="$ct_past" -v q="$ct_before" '
+                /^#/ || !NF || $2 == 1 { next }
+                $3 == t { d = $5 - y; e = 2 * (q - p); if (d < 0) d = -d; if (e < 0) e = -e
+                          if (d <= e) { print $5; exit } }' "$ct/confirm/b.$ct_tag-B$d$a" 2>/dev/null)
+            [ -n "$ct_line" ] && ct_b=$ct_tag-B$d$a && break 2
+            # (a line through a cusp touches the fold curve only there: the first B that
+            # reaches PAST and BEFORE is taken when none crosses the locus)
+            [ -n "$ct_fb" ] || [ "$(awk -v p="$ct_past" -v q="$ct_before" '/^#/ || !NF { next }
+                function near(a, b) { return (a - b) * (a - b) <= (1e-9 * b) * (1e-9 * b) + 1e-24 }
+                $3 == "UZ" && near($5, p) { s1 = 1 } $3 == "UZ" && near($5, q) { s2 = 1 }
+                END { print s1 + s2 }' \
+                "$ct/confirm/b.$ct_tag-B$d$a" 2>/dev/null)" != 2 ] || ct_fb=$ct_tag-B$d$a
+        done
+    done
+    [ -n "$ct_b" ] || ct_b=$ct_fb
+    [ -n "$ct_b" ] || { echo "- x x"; return 0; }
+    ct_out=${ct_line:--}
+    # (C) the sweeps from the first UZ at PAST and the first at BEFORE on that branch
+    for v in "$ct_past" "$ct_before"; do
+        lab=$(awk -v v="$v" '/^#/ || !NF { next } $3 == "UZ" { d = $5 - v; if (d < 0) d = -d
+            if (d <= 1e-9 * (v < 0 ? -v : v) + 1e-12) { print $4; exit } }' "$ct/confirm/b.$ct_b")
+        if [ -z "$lab" ]; then
+            # B turned back in Y (an LP of B) near Y* without reaching V: its sheet ends there
+            [ "$v" = "$ct_before" ] && awk -v y="$ct_ys" -v p="$ct_past" -v q="$ct_before" '
+                /^#/ || !NF { next } $3 == "LP" { d = $5 - y; e = 2 * (q - p); if (d < 0) d = -d
+                if (e < 0) e = -e; if (d <= e) f = 1 } END { exit !f }' "$ct/confirm/b.$ct_b" &&
+                ct_out="$ct_out end" && continue
+            ct_out="$ct_out x"
+            continue
+        fi
+        fsn=$(sheet_sweeps "$ct_name" "$ct_ini" "$ct_kind" "$ct_lo" "$ct_hi" "$ct/confirm/s.$ct_b" "$lab" "$ct_tag-C$v" "$@")
+        ct_out="$ct_out ${fsn:--}"
+    done
+    echo "$ct_out"
+}
+
+confirm_kind() { # NAME INI Y KIND BAND SIGN DELTA NAME=VALUE...: of the candidates of KIND and BAND
+    #          in OUT/map-NAME/tips.txt the first confirmed by confirm_turn with PAST and BEFORE at
+    #          DELTA either side of it (SIGN -1: past is below), at most MAP_TRIES (default 3);
+    #          prints its line with the columns f_past f_before confirmed Y_line LOCUS (confirmed
+    #          1: the kind seen from PAST, not from BEFORE), or the first candidate's with 0
+    ck_name=$1 ck_ini=$2 ck_y=$3 ck_kind=$4 ck_band=$5 ck_sg=$6 ck_d=$7
+    shift 7
+    ck_first="" ck_tries=0
+    while read -r ya yb ys fs id; do
+        [ "$ck_tries" -lt "${MAP_TRIES:-3}" ] || break
+        ck_tries=$((ck_tries + 1))
+        past=$(awk -v y="$ys" -v d="$ck_d" -v s="$ck_sg" 'BEGIN { printf "%.6g", y + s * d }')
+        before=$(awk -v y="$ys" -v d="$ck_d" -v s="$ck_sg" 'BEGIN { printf "%.6g", y - s * d }')
+        read -r yl fp fb <<EOF4
+$(confirm_turn "$ck_name" "$ck_ini" "$ck_y" "$ck_kind" "$ys" "$fs" "$past" "$before" "$id" "$@")
+EOF4
+        line="$ck_kind $ck_band $ya $yb $ys $fs $fp $fb"
+        ok=$(awk -v p="$fp" -v b="$fb" 'BEGIN { print (p != "-" && p != "x" && (b == "-" || b == "end")) ? 1 : 0 }')
+        [ -n "$ck_first" ] || ck_first="$line $ok $yl $id"
+        if [ "$ok" = 1 ]; then ck_first="$line 1 $yl $id"; break; fi
+    done <<EOF2
+$(awk -v k="$ck_kind" -v b="$ck_band" '$1 == k && $2 == b { print $3, $4, $5, $6, $7 }' "$OUT/map-$ck_name/tips.txt")
+EOF2
+    echo "$ck_first"
+}
+
+confirm_firsts() { # NAME INI Y down|up DELTA NAME=VALUE...: OUT/map-NAME/tips.txt, one line per kind
+    #            and band of the candidates (locus_firsts): confirm_kind's, "KIND BAND y_present
+    #            y_absent y* f* f_past f_before confirmed Y_line LOCUS" (past: the degraded side,
+    #            below in eps, above in amp). The kinds and bands run as parallel processes.
     cf_name=$1 cf_ini=$2 cf_y=$3 cf_dir=$4 cf_d=$5
     shift 5
     cf=$OUT/map-$cf_name
-    : > "$cf/tips-check.txt"
+    rm -rf "$cf/confirm" "$cf"/tips-*.part
+    mkdir -p "$cf/confirm"
     [ "$cf_dir" = down ] && sg=-1 || sg=1
     for kb in $(awk '{ print $1 "/" $2 }' "$cf/tips.txt" | uniq); do
-        kind=${kb%/*} band=${kb#*/}
-        first="" tries=0
-        while read -r ya yb ys fs; do
-            [ "$tries" -lt "${MAP_TRIES:-3}" ] || break
-            tries=$((tries + 1))
-            past=$(awk -v y="$ys" -v d="$cf_d" -v s=$sg 'BEGIN { printf "%.6g", y + s * d }')
-            before=$(awk -v y="$ys" -v d="$cf_d" -v s=$sg 'BEGIN { printf "%.6g", y - s * d }')
-            flo=$(awk -v f="$fs" 'BEGIN { printf "%.4f", 0.97 * f }')
-            fhi=$(awk -v f="$fs" 'BEGIN { printf "%.4f", 1.03 * f }')
-            fp=$(presence "$cf_name" "$cf_ini" "$cf_y" "$past" "$kind" "$flo" "$fhi" "$@")
-            fb=$(presence "$cf_name" "$cf_ini" "$cf_y" "$before" "$kind" "$flo" "$fhi" "$@")
-            line="$kind $band $ya $yb $ys $fs ${fp:--} ${fb:--}"
-            [ -n "$first" ] || first="$line 0"
-            if [ -n "$fp" ] && [ -z "$fb" ]; then first="$line 1"; break; fi
-        done <<EOF2
-$(awk -v k="$kind" -v b="$band" '$1 == k && $2 == b { print $3, $4, $5, $6 }' "$cf/tips.txt")
-EOF2
-        echo "$first" >> "$cf/tips-check.txt"
+        confirm_kind "$cf_name" "$cf_ini" "$cf_y" "${kb%/*}" "${kb#*/}" "$sg" "$cf_d" "$@" \
+            > "$cf/tips-${kb%/*}-${kb#*/}.part" &
     done
+    wait
+    for kb in $(awk '{ print $1 "/" $2 }' "$cf/tips.txt" | uniq); do cat "$cf/tips-${kb%/*}-${kb#*/}.part"; done > "$cf/tips-check.txt"
+    rm -f "$cf"/tips-*.part
     mv "$cf/tips-check.txt" "$cf/tips.txt"
 }
 

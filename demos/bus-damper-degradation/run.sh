@@ -24,6 +24,19 @@ export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 [ -x "$RC" ] || { echo "run.sh: no ridecont at $RC (make, or set RIDECONT_BIN)" >&2; exit 2; }
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
+# PARTS: the parts to run, blank-separated (default all of them, in this order): sweeps (the
+# frequency responses, folds, fold curves, cusp checks and their plots), quarter, full, amp (the
+# degradation maps) and summary (firsts.txt, summary.txt from what the others wrote). The parts
+# write separate files, so they can also run as separate processes into one OUTDIR, the
+# summary last.
+PARTS=${PARTS:-sweeps quarter full amp summary}
+has() { case " $PARTS " in *" $1 "*) return 0 ;; esac; return 1; }
+for p in $PARTS; do
+    case $p in sweeps | quarter | full | amp | summary) ;;
+    *) echo "run.sh: PARTS: unknown part '$p' (sweeps, quarter, full, amp, summary)" >&2; exit 2 ;;
+    esac
+done
+cd "$OUT"
 
 AMP=0.015       # m: road amplitude under the front-left wheel (README: why this one)
 TSTATIC=25792   # N: static load of a front wheel, (12000 x 0.38 / 2 + 350) kg x 9.80665 m/s^2
@@ -45,6 +58,7 @@ lps() { # NAME: the values of the continued parameter at the LP points of OUT/b.
     awk '/^#/ || !NF { next } $3 == "LP" { print $5 }' "$OUT/b.$1"
 }
 
+if has sweeps; then
 # 1. Frequency sweeps 0.5-30 Hz, one per damper state (DSMAX 0.05: halving it moves no fold
 #    by more than 1e-4 Hz).
 for e in $EPSS; do
@@ -139,7 +153,6 @@ fi
 #    the body-mode range enlarged, the front-left suspension travel, the eps-continuations.
 ebr=""
 for e in $EPSS; do ebr="$ebr b.eps$e"; done
-cd "$OUT"
 # shellcheck disable=SC2086
 "$RC" plot $ebr --y 'rms(driver)' -o fr-driver.png --quiet \
     --title "bus-full, front-left road $AMP m: RMS driver-seat acceleration, eps = $(echo $EPSS | tr ' ' '/')"
@@ -163,6 +176,7 @@ cd "$OUT"
     "$RC" plot $fl --x freq --y eps -o "cusp-$cname.png" --quiet \
         --title "fold curves from the folds of the sweep ($cname): hysteresis below the cusp (LP)"
 done < cusps.txt
+fi
 
 # 6. The degradation maps (map.sh): for each model, the boundaries in (frequency, second
 #    parameter) from the source that `boundaries` chooses (MAP_SOURCE: loci, the default, the
@@ -174,29 +188,35 @@ done < cusps.txt
 #    AUTO-07p's step rule.
 QINI=$ROOT/constants/bus-quarter.ini
 if [ "$QUICK" = 1 ]; then QGRID=0.8:0.05:0.9; else QGRID=0.1:0.05:1; fi
-echo "run.sh: degradation map of the quarter car, eps = $QGRID"
-boundaries quarter "$QINI" eps $QGRID down NTST=120 IAD=0 DSMAX=0.05 CURVE_TOL=0
-first_appearance quarter "$QINI" eps down 0.002 NTST=120 IAD=0 DSMAX=0.05 CURVE_TOL=0
-map_plot quarter "damper state eps (1 = nominal)" \
-    "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
-if [ "$QUICK" != 1 ]; then
+if has quarter; then
+    echo "run.sh: degradation map of the quarter car, eps = $QGRID"
+    boundaries quarter "$QINI" eps $QGRID down NTST=120 IAD=0 DSMAX=0.05 CURVE_TOL=0
+    first_appearance quarter "$QINI" eps down 0.002 NTST=120 IAD=0 DSMAX=0.05 CURVE_TOL=0
+    map_plot quarter "damper state eps (1 = nominal)" \
+        "bus quarter car (constants/bus-quarter.ini), sinusoidal road 15 mm: periodic response against damper state"
+fi
+if [ "$QUICK" != 1 ] && has full; then
     echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
-    # its loci with DSMAX 0.05 and the curve control: a third of the CPU time of DSMAX 0.01
-    # (README, "The degradation maps")
-    export LOCUS_DSMAX=0.05 LOCUS_CURVE_TOL=0.01
+    # its loci with DSMAX 0.05 and the curve control: a third of the CPU time of DSMAX 0.01; the
+    # adaptive mesh (IAD 3) kept: on the seed's mesh (IAD 0) the loci are step-independent but
+    # not more accurate (README, "The loci's steps")
+    LOCUS_SETS="DSMAX=0.05 CURVE_TOL=0.01"
     boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05 CURVE_TOL=0
-    unset LOCUS_DSMAX LOCUS_CURVE_TOL
+    LOCUS_SETS=
     first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05 CURVE_TOL=0
     # shellcheck disable=SC2046
     map_plot full "damper state eps (1 = nominal)" \
         "bus-full (constants/bus-full.ini), road 15 mm under the front-left wheel: periodic response against damper state" \
         $(ls cusp/b.* 2>/dev/null)
+fi
+if [ "$QUICK" != 1 ] && has amp; then
     echo "run.sh: bus-full at eps = 1 against the amplitude, 10-30 mm"
     boundaries amp "$INI" amp 0.01:0.002:0.03 up eps=1 DSMAX=0.05 CURVE_TOL=0
     first_appearance amp "$INI" amp up 0.0001 eps=1 DSMAX=0.05 CURVE_TOL=0
     map_plot amp "road amplitude under the front-left wheel [m]" \
         "bus-full (constants/bus-full.ini), nominal dampers (eps = 1): periodic response against the road amplitude"
 fi
+has summary || exit 0
 # the table of first appearances, every map
 {
     echo "# map kind band y_present y_absent y* f*[Hz] [f_past f_before confirmed]  (kind: jump = several periodic"
