@@ -43,25 +43,87 @@ grid_boundaries() { # NAME INI Y FIRST:STEP:LAST NAME=VALUE...: a family of freq
     awk '{ printf "%s%s", (NR > 1 ? " " : ""), $2 } END { print "" }' "$gb_dir/members" > "$gb_dir/levels"
 }
 
-locus_covered() { # DIR TY Y F: true when a locus of type TY has a point (its UZ point at the grid
-    #             level, or an end) at Y within 1e-3 Hz of F (DIR/covered.pts: "TY y f" of every
-    #             locus followed so far)
-    [ -s "$1/covered.pts" ] || return 1
+locus_covered() { # FILE TY Y F: true when a locus of type TY has a point (its UZ point at the grid
+    #             level, or an end) at Y within 1e-3 Hz of F (FILE: "TY y f" of every locus of
+    #             its stream followed so far)
+    [ -s "$1" ] || return 1
     awk -v t="$2" -v y="$3" -v f="$4" '$1 == t && $2 - y < 1e-9 && y - $2 < 1e-9 && $3 - f < 1e-3 &&
-        f - $3 < 1e-3 { hit = 1; exit } END { exit !hit }' "$1/covered.pts"
+        f - $3 < 1e-3 { hit = 1; exit } END { exit !hit }' "$1"
+}
+
+locus_stream() { # NAME INI Y FIRST LAST UZR TY BAND NAME=VALUE...: the loci of the seeds of type TY
+    #            in BAND (body: f < 4 Hz, hop) of OUT/map-NAME's seed grid (members.order, the
+    #            levels in the order of degradation), into OUT/map-NAME/loci/ with the IDs
+    #            TY{b,h}N, listed in loci-TY-BAND.txt; covered-TY-BAND.pts their UZ points and
+    #            ends. A seed that lies on a locus of the stream already followed seeds none; at
+    #            most MAP_LOCI (default 30) loci, the points left listed as not-followed.
+    ls_name=$1 ls_ini=$2 ls_y=$3 ls_first=$4 ls_last=$5 ls_uzr=$6 ls_ty=$7 ls_band=$8
+    shift 8
+    ls_out=$OUT/map-$ls_name
+    ls_txt=$ls_out/loci-$ls_ty-$ls_band.txt ls_cov=$ls_out/covered-$ls_ty-$ls_band.pts
+    ls_pre=$ls_ty$([ "$ls_band" = body ] && echo b || echo h)
+    : > "$ls_txt"
+    : > "$ls_cov"
+    ls_n=0
+    while read -r m yv; do
+        # (of a cluster of points of one type within 2e-3 Hz, turns of the branch not resolved
+        # by its mesh, the first only)
+        awk -v ty="$ls_ty" -v band="$ls_band" '/^#/ || !NF { next } $3 == "LP" || $3 == "TR" || $3 == "PD" {
+                for (i = 1; i <= n; i++) if (t[i] == $3 && $5 - f[i] < 2e-3 && f[i] - $5 < 2e-3) next
+                n++; t[n] = $3; f[n] = $5
+                if ($3 == ty && ($5 < 4) == (band == "body")) print $3, $4, $5 }' \
+            "$ls_out/family/$m/b.run" > "$ls_out/seeds-$ls_ty-$ls_band"
+        while read -r ty lab f; do
+            locus_covered "$ls_cov" "$ty" "$yv" "$f" && continue
+            if [ "$ls_n" -ge "${MAP_LOCI:-30}" ]; then
+                echo "- $ty $yv $f $m $lab not-followed -" >> "$ls_txt"
+                continue
+            fi
+            ls_n=$((ls_n + 1))
+            id=$ls_pre$ls_n
+            # the two directions at once (two processes)
+            for d in up down; do
+                [ $d = up ] && ds=0.005 || ds=-0.005
+                rm -f "$ls_out/loci/b.$id-$d"
+                # a seed at an end of the range is followed into it only
+                awk -v y="$yv" -v e="$([ $d = up ] && echo "$ls_last" || echo "$ls_first")" \
+                    'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
+                # shellcheck disable=SC2046,SC2086
+                "$RC" run "$ls_ini" --out "$ls_out/loci" --name "$id-$d" --force --quiet $(map_sets "$@") \
+                    --from "$ls_out/family/$m/s.run" --restart "$lab" --set parameter="$ls_y" \
+                    --set free=freq --set DS="$ds" --set DSMAX=0.01 $(map_sets ${LOCUS_SETS:-}) --set NMX=800 \
+                    --set STOP="$ls_first,$ls_last" --set UZR="$ls_uzr" \
+                    > "$ls_out/loci/$id-$d.log" 2>&1 &
+            done
+            wait
+            st=""
+            for d in up down; do
+                if [ -f "$ls_out/loci/b.$id-$d" ]; then
+                    st="$st $(awk '/^#/ || !NF { next } { t = $3 } END { print (t == "" ? "none" : t) }' "$ls_out/loci/b.$id-$d")"
+                elif [ -f "$ls_out/loci/$id-$d.log" ]; then st="$st failed"; else st="$st -"; fi
+            done
+            echo "$id $ty $yv $f $m $lab$st" >> "$ls_txt"
+            for d in up down; do
+                b=$ls_out/loci/b.$id-$d
+                [ -f "$b" ] && awk -v fc="$(col "$b" freq)" -v t="$ty" '/^#/ || !NF { next }
+                    $3 == "UZ" || $3 == "EP" { print t, $5, $fc }' "$b" >> "$ls_cov"
+            done
+        done < "$ls_out/seeds-$ls_ty-$ls_band"
+    done < "$ls_out/members.order"
+    rm -f "$ls_out/seeds-$ls_ty-$ls_band"
 }
 
 locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the seed grid (every other
     #                level of FIRST:STEP:LAST, grid_boundaries) and from its special points the
     #                two-parameter loci (freq free) of the LP, TR and PD points into
     #                OUT/map-NAME/loci/, listed in loci.txt ("ID TY y f member label status-up
-    #                status-down"). The levels are visited in the order of degradation (down: Y
-    #                falling); a point that lies on a locus already followed (its UZ point at that
-    #                level within 1e-3 Hz) seeds none, every other one a locus in both directions
-    #                from Y = FIRST to LAST (STOP), with UZ points at every grid level (the cross-
-    #                check against the sweeps). At most MAP_LOCI (default 30) loci of each type per
-    #                band (body: f < 4 Hz, wheel hop) and map; the points left are listed as
-    #                not-followed.
+    #                status-down"). One stream (locus_stream) per type and band (body: f < 4 Hz,
+    #                wheel hop), the six as parallel processes: a locus of one type cannot pass
+    #                through a seed of another. In each the levels are visited in the order of
+    #                degradation (down: Y falling); a point that lies on a locus of the stream
+    #                already followed (its UZ point at that level within 1e-3 Hz) seeds none,
+    #                every other one a locus in both directions from Y = FIRST to LAST (STOP),
+    #                with UZ points at every grid level (the cross-check against the sweeps).
     lb_name=$1 lb_ini=$2 lb_y=$3 lb_grid=$4 lb_dir=$5
     shift 5
     lb_first=${lb_grid%%:*} lb_last=${lb_grid##*:} lb_step=${lb_grid#*:}
@@ -69,66 +131,28 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
     lb_seed=$(awk -v a="$lb_first" -v s="$lb_step" -v b="$lb_last" 'BEGIN { printf "%s:%.10g:%s", a, 2 * s, b }')
     grid_boundaries "$lb_name" "$lb_ini" "$lb_y" "$lb_seed" "$@" || return 1
     lb_out=$OUT/map-$lb_name
-    rm -rf "$lb_out/loci"
+    rm -rf "$lb_out/loci" "$lb_out"/loci-*.txt "$lb_out"/covered-*.pts
     mkdir -p "$lb_out/loci"
-    : > "$lb_out/loci.txt"
-    : > "$lb_out/covered.pts"
     # UZ points at every level of the full grid (those of the seed grid: the cross-check)
     lb_uzr=$(awk -v a="$lb_first" -v s="$lb_step" -v b="$lb_last" 'BEGIN {
         for (i = 0; a + i * s <= b + s / 1e6; i++) printf "%s%.10g", (i ? "," : ""), a + i * s }')
-    # the start step and the largest step (arclength: mostly the frequency and the orbit's
+    # the start step 0.005 and the largest step (arclength: mostly the frequency and the orbit's
     # change, also in the amp map, where steps of 1/90 and 1/45 of its range took 513 points
     # from 30 to 26 mm and ended at MX). DSMAX 0.01 as for the fold curves of run.sh: with
     # larger steps a fold curve can step over its cusp. LOCUS_SETS (NAME=VALUE words, set by
     # run.sh per map) are set on the loci after the map's own settings: bus-full's loci run
     # with DSMAX 0.05 and the curve control (CURVE_TOL 0.01), a third of the CPU time (README)
-    lb_ds=0.005
-    [ "$lb_dir" = down ] && lb_order="sort -k2,2gr" || lb_order="sort -k2,2g"
-    lb_n=0
-    $lb_order "$lb_out/members" > "$lb_out/members.order"
-    while read -r m yv; do
-        # (of a cluster of points of one type within 2e-3 Hz, turns of the branch not resolved
-        # by its mesh, the first only)
-        awk '/^#/ || !NF { next } $3 == "LP" || $3 == "TR" || $3 == "PD" {
-                for (i = 1; i <= n; i++) if (t[i] == $3 && $5 - f[i] < 2e-3 && f[i] - $5 < 2e-3) next
-                n++; t[n] = $3; f[n] = $5; print $3, $4, $5 }' "$lb_out/family/$m/b.run" > "$lb_out/seeds"
-        while read -r ty lab f; do
-            locus_covered "$lb_out" "$ty" "$yv" "$f" && continue
-            if [ "$(awk -v t="$ty" -v f="$f" '$1 != "-" && $2 == t && ($4 < 4) == (f < 4) { c++ }
-                    END { print c + 0 }' "$lb_out/loci.txt")" -ge "${MAP_LOCI:-30}" ]; then
-                echo "- $ty $yv $f $m $lab not-followed -" >> "$lb_out/loci.txt"
-                continue
-            fi
-            lb_n=$((lb_n + 1))
-            # the two directions at once (two processes)
-            for d in up down; do
-                [ $d = up ] && ds=$lb_ds || ds=-$lb_ds
-                rm -f "$lb_out/loci/b.L$lb_n-$d"
-                # a seed at an end of the range is followed into it only
-                awk -v y="$yv" -v e="$([ $d = up ] && echo "$lb_last" || echo "$lb_first")" \
-                    'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
-                # shellcheck disable=SC2046,SC2086
-                "$RC" run "$lb_ini" --out "$lb_out/loci" --name "L$lb_n-$d" --force --quiet $(map_sets "$@") \
-                    --from "$lb_out/family/$m/s.run" --restart "$lab" --set parameter="$lb_y" \
-                    --set free=freq --set DS="$ds" --set DSMAX=0.01 $(map_sets ${LOCUS_SETS:-}) --set NMX=800 \
-                    --set STOP="$lb_first,$lb_last" --set UZR="$lb_uzr" \
-                    > "$lb_out/loci/L$lb_n-$d.log" 2>&1 &
-            done
-            wait
-            st=""
-            for d in up down; do
-                if [ -f "$lb_out/loci/b.L$lb_n-$d" ]; then
-                    st="$st $(awk '/^#/ || !NF { next } { t = $3 } END { print (t == "" ? "none" : t) }' "$lb_out/loci/b.L$lb_n-$d")"
-                elif [ -f "$lb_out/loci/L$lb_n-$d.log" ]; then st="$st failed"; else st="$st -"; fi
-            done
-            echo "L$lb_n $ty $yv $f $m $lab$st" >> "$lb_out/loci.txt"
-            for d in up down; do
-                b=$lb_out/loci/b.L$lb_n-$d
-                [ -f "$b" ] && awk -v fc="$(col "$b" freq)" -v t="$ty" '/^#/ || !NF { next }
-                    $3 == "UZ" || $3 == "EP" { print t, $5, $fc }' "$b" >> "$lb_out/covered.pts"
-            done
-        done < "$lb_out/seeds"
-    done < "$lb_out/members.order"
+    [ "$lb_dir" = down ] && sort -k2,2gr "$lb_out/members" > "$lb_out/members.order" ||
+        sort -k2,2g "$lb_out/members" > "$lb_out/members.order"
+    for ty in LP TR PD; do
+        for band in body hop; do
+            locus_stream "$lb_name" "$lb_ini" "$lb_y" "$lb_first" "$lb_last" "$lb_uzr" "$ty" "$band" "$@" &
+        done
+    done
+    wait
+    for ty in LP TR PD; do for band in body hop; do cat "$lb_out/loci-$ty-$band.txt"; done; done > "$lb_out/loci.txt"
+    for ty in LP TR PD; do for band in body hop; do cat "$lb_out/covered-$ty-$band.pts"; done; done > "$lb_out/covered.pts"
+    rm -f "$lb_out"/loci-*.txt "$lb_out"/covered-*.pts
     locus_regions "$lb_name"
     locus_checks "$lb_name"
 }
