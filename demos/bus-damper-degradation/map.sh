@@ -311,13 +311,14 @@ confirm_turn() { # NAME INI Y KIND Y* F* PAST BEFORE LOCUS NAME=VALUE...: checks
     #          OUT/map-NAME/confirm/: (A) from the seed along its sweep in the frequency to F*,
     #          the first two UZ points in each direction; (B) from each, in Y at fixed F*, UZ
     #          points at PAST and BEFORE (Y* -+ DELTA), until one shows the kind's point type
-    #          (TR, PD, LP) within 2 DELTA of Y*: there the line F = F* crosses the locus, on its
-    #          sheet (none: the first B that reaches PAST and BEFORE); (C) from that branch's
+    #          (TR, PD, LP) within 4 DELTA of Y*: there the line F = F* crosses the locus, on its
+    #          sheet (none: the first B that reaches PAST and BEFORE, or PAST and turns back
+    #          in Y within 4 DELTA of Y*); (C) from that branch's
     #          first UZ at PAST and at BEFORE frequency sweeps over
     #          F* +- 3 % (sheet_sweeps). Prints "Y_line f_past f_before": Y_line the value of Y
     #          at which that B shows the type ("-": no B did), f_* where the sweeps from PAST and
     #          BEFORE show the kind ("-": not; "x": not run, no such B or it did not reach there;
-    #          f_before "end": B turned back in Y within 2 DELTA of Y* before BEFORE, the sheet
+    #          f_before "end": B turned back in Y within 4 DELTA of Y* before BEFORE, the sheet
     #          that carries the kind ends there: the kind is absent before Y* on it)
     ct_name=$1 ct_ini=$2 ct_y=$3 ct_kind=$4 ct_ys=$5 ct_fs=$6 ct_past=$7 ct_before=$8 ct_id=$9
     shift 9
@@ -330,7 +331,7 @@ EOF3
     ct_ty=$(kind_type "$ct_kind")
     ct_lo=$(awk -v f="$ct_fs" -v g="$ct_f0" 'BEGIN { if (g < f) f = g; printf "%.6g", 0.97 * f }')
     ct_hi=$(awk -v f="$ct_fs" -v g="$ct_f0" 'BEGIN { if (g > f) f = g; printf "%.6g", 1.03 * f }')
-    # the range of B: from Y_s to beyond BEFORE; its first step a twelfth of 2 DELTA
+    # the range of B: from Y_s to beyond BEFORE; its first step a twelfth of 4 DELTA
     read -r ct_ylo ct_yhi ct_ds <<EOF3
 $(awk -v a="$ct_y0" -v b="$ct_ys" -v p="$ct_past" -v q="$ct_before" 'BEGIN {
     lo = a; hi = a; if (b < lo) lo = b; if (b > hi) hi = b
@@ -358,11 +359,14 @@ EOF3
                           if (d <= e) { print $5; exit } }' "$ct/confirm/b.$ct_tag-B$d$a" 2>/dev/null)
             [ -n "$ct_line" ] && ct_b=$ct_tag-B$d$a && break 2
             # (a line through a cusp touches the fold curve only there: the first B that
-            # reaches PAST and BEFORE is taken when none crosses the locus)
-            [ -n "$ct_fb" ] || [ "$(awk -v p="$ct_past" -v q="$ct_before" '/^#/ || !NF { next }
+            # reaches PAST and BEFORE is taken when none crosses the locus; or one that reaches
+            # PAST and turns back in Y within 4 DELTA of Y*, where the locus ends on the sheet's
+            # fold)
+            [ -n "$ct_fb" ] || [ "$(awk -v p="$ct_past" -v q="$ct_before" -v y="$ct_ys" '/^#/ || !NF { next }
                 function near(a, b) { return (a - b) * (a - b) <= (1e-9 * b) * (1e-9 * b) + 1e-24 }
                 $3 == "UZ" && near($5, p) { s1 = 1 } $3 == "UZ" && near($5, q) { s2 = 1 }
-                END { print s1 + s2 }' \
+                $3 == "LP" && (($5 - y) * ($5 - y) <= 4 * (q - p) * (q - p)) { t = 1 }
+                END { print (s1 && (s2 || t)) ? 2 : 0 }' \
                 "$ct/confirm/b.$ct_tag-B$d$a" 2>/dev/null)" != 2 ] || ct_fb=$ct_tag-B$d$a
         done
     done
@@ -391,8 +395,10 @@ EOF3
 confirm_kind() { # NAME INI Y KIND BAND SIGN DELTA NAME=VALUE...: of the candidates of KIND and BAND
     #          in OUT/map-NAME/tips.txt the first confirmed by confirm_turn with PAST and BEFORE at
     #          DELTA either side of it (SIGN -1: past is below), at most MAP_TRIES (default 3);
-    #          prints its line with the columns f_past f_before confirmed Y_line LOCUS (confirmed
-    #          1: the kind seen from PAST, not from BEFORE), or the first candidate's with 0
+    #          where that fails, by two sweeps started afresh (presence) at PAST and BEFORE;
+    #          prints its line with the columns f_past f_before confirmed Y_line LOCUS HOW
+    #          (confirmed 1: the kind seen from PAST, not from BEFORE; HOW: sheet or fresh), or
+    #          the first candidate's with 0 and HOW "-"
     ck_name=$1 ck_ini=$2 ck_y=$3 ck_kind=$4 ck_band=$5 ck_sg=$6 ck_d=$7
     shift 7
     ck_first="" ck_tries=0
@@ -404,10 +410,21 @@ confirm_kind() { # NAME INI Y KIND BAND SIGN DELTA NAME=VALUE...: of the candida
         read -r yl fp fb <<EOF4
 $(confirm_turn "$ck_name" "$ck_ini" "$ck_y" "$ck_kind" "$ys" "$fs" "$past" "$before" "$id" "$@")
 EOF4
-        line="$ck_kind $ck_band $ya $yb $ys $fs $fp $fb"
         ok=$(awk -v p="$fp" -v b="$fb" 'BEGIN { print (p != "-" && p != "x" && (b == "-" || b == "end")) ? 1 : 0 }')
-        [ -n "$ck_first" ] || ck_first="$line $ok $yl $id"
-        if [ "$ok" = 1 ]; then ck_first="$line 1 $yl $id"; break; fi
+        how=sheet
+        if [ "$ok" = 0 ]; then
+            # not confirmed on the locus's sheet (or that sheet not found): two sweeps started
+            # afresh at 0.97 f*, the previous version's check (a kind not seen before the turn
+            # there may still lie on another sheet: weaker)
+            flo=$(awk -v f="$fs" 'BEGIN { printf "%.4f", 0.97 * f }')
+            fhi=$(awk -v f="$fs" 'BEGIN { printf "%.4f", 1.03 * f }')
+            fp2=$(presence "$ck_name" "$ck_ini" "$ck_y" "$past" "$ck_kind" "$flo" "$fhi" "$@")
+            fb2=$(presence "$ck_name" "$ck_ini" "$ck_y" "$before" "$ck_kind" "$flo" "$fhi" "$@")
+            [ -n "$fp2" ] && [ -z "$fb2" ] && ok=1 how=fresh fp=$fp2 fb=-
+        fi
+        line="$ck_kind $ck_band $ya $yb $ys $fs $fp $fb"
+        [ -n "$ck_first" ] || ck_first="$line $ok $yl $id -"
+        if [ "$ok" = 1 ]; then ck_first="$line 1 $yl $id $how"; break; fi
     done <<EOF2
 $(awk -v k="$ck_kind" -v b="$ck_band" '$1 == k && $2 == b { print $3, $4, $5, $6, $7 }' "$OUT/map-$ck_name/tips.txt")
 EOF2
@@ -416,7 +433,7 @@ EOF2
 
 confirm_firsts() { # NAME INI Y down|up DELTA NAME=VALUE...: OUT/map-NAME/tips.txt, one line per kind
     #            and band of the candidates (locus_firsts): confirm_kind's, "KIND BAND y_present
-    #            y_absent y* f* f_past f_before confirmed Y_line LOCUS" (past: the degraded side,
+    #            y_absent y* f* f_past f_before confirmed Y_line LOCUS HOW" (past: the degraded side,
     #            below in eps, above in amp). The kinds and bands run as parallel processes.
     cf_name=$1 cf_ini=$2 cf_y=$3 cf_dir=$4 cf_d=$5
     shift 5
