@@ -42,10 +42,11 @@ set -- $(echo "$res" | grep '^checked')
 if [ "${3:-1}" -eq 0 ] && [ "${2:-0}" -ge 8 ]; then ok "expected.txt: $2 values"; else notok "expected.txt" "$2 within tolerance, $3 not"; fi
 
 # the threshold from the fold curve: continued from the quick run's up fold at eps 0.6 (two-
-# parameter continuation), its first LP in eps is the stored cusp (1e-3 in eps: the full run's
-# curves on the fixed NTST 60 zigzag below the cusp by that much, expected.txt; 0.001 Hz). The
-# mesh adapts (MESH_TOL): on the fixed NTST 60 the fold curve's error estimate reaches 2.7 and
-# its cusp moves by 1.5e-3 in eps with rounding-level changes of the quick run's start.
+# parameter continuation), its first LP in eps is the stored cusp (5e-4 in eps: with the C2
+# rounding of the force laws the full run's curves from the two folds on the fixed NTST 60 meet
+# it 4.6e-5 apart and this one on the adaptive mesh 4.2e-5 from the stored value, expected.txt;
+# 0.001 Hz). The mesh adapts (MESH_TOL): on the fixed NTST 60 the fold curve's error estimate
+# reaches 2.7.
 lup=$(awk '$1 == 0.6 && $2 == "LP" && $4 == "up" { print $3; exit }' "$OUT/folds.txt")
 "$RC" run constants/bus-full.ini --out "$TMP/fc" --name fc --force --quiet --set amp=0.015 \
     --from "$OUT/s.eps0.6" --restart "$lup" --set parameter=eps --set fold=freq --set DS=0.002 \
@@ -55,7 +56,7 @@ cz=$(awk -v c="$fcc" '/^#/ || !NF { next } $3 == "LP" && $5 > 0.601 { print $5, 
 ee=$(awk '$1 == "threshold.eps" { print $2 }' "$EXP")
 fe=$(awk '$1 == "threshold.f" { print $2 }' "$EXP")
 if [ -n "$cz" ] && echo "$cz" | awk -v e="$ee" -v f="$fe" '{ de = $1 - e; df = $2 - f
-        exit !(de < 1e-3 && de > -1e-3 && df < 0.001 && df > -0.001) }'; then
+        exit !(de < 5e-4 && de > -5e-4 && df < 0.001 && df > -0.001) }'; then
     ok "fold curve: cusp at eps, f = $cz"
 else notok "fold curve: cusp" "got '$cz', expected $ee $fe ($(tail -1 "$TMP/fc.log"))"; fi
 
