@@ -38,16 +38,19 @@ done
 # the lower one. Below, the branch folds within 1 mHz of that period doubling and comes back
 # up as the same orbits shifted by one forcing period; STOP = LP1 would end it there on some
 # meshes but, on the meshes that resolve it, at the fold within 1 mHz of the upper period
-# doubling where it starts. NTST 90: the doubled orbit on 2 x 90 intervals; its orbit at
-# 14.5 Hz is within 1e-6 of the stored NTST-120 one and 3e-5 of the time integration (with
-# NTST 60 its first steps zig-zag through spurious folds and that orbit is 1.3e-4 off; with
-# NTST 80 its first steps from this start leave the period doubling unstable for 4 mHz). UZ at
-# 14.5 Hz: the orbit the test compares with a time integration.
+# doubling where it starts. NTST 120: the doubled orbit on twice the 30 mm branch's 60
+# intervals, its stored mesh traversed twice, on which the stored PD is the period-2 branch's
+# own start (on any other mesh the branch starts a few mHz from its own PD). Its orbit at
+# 14.5 Hz is within 3e-5 of the time integration. On coarser meshes the first mHz of the branch
+# are not resolved: with NTST 90 (45 intervals a period) and NTST 60 they hold one to six
+# folds within 5 mHz of the PD, which move with the rounding and the steps; on meshes of 480
+# and 960 intervals they are one fold, 0.5 and 0.02 mHz above the PD. UZ at 14.5 Hz: the orbit the test compares
+# with a time integration.
 pd=$(awk '/^#/ || !NF { next } $3 == "PD" { l = $4 } END { print l }' "$OUT/b.nonlinear-30mm")
 [ -n "$pd" ] || { echo "run.sh: no period doubling on the 30 mm branch" >&2; exit 1; }
 "$RC" run "$MODEL" --out "$OUT" --name period2-30mm --from "$OUT/s.nonlinear-30mm" \
     --restart "$pd" --force --quiet --set amp=0.03 --set DS=-0.01 \
-    --set NTST=90 --set STOP=13.21,16.5 --set UZR=14.5
+    --set NTST=120 --set STOP=13.21,16.5 --set UZR=14.5
 B="$OUT/b.nonlinear-10mm $OUT/b.linear-10mm $OUT/b.nonlinear-30mm $OUT/b.linear-30mm $OUT/b.period2-30mm"
 # The five images come from one gnuplot process: each `plot` writes its gnuplot script (the
 # data inline), and gnuplot runs the five, `reset` between them, instead of starting five

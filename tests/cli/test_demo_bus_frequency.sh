@@ -145,8 +145,9 @@ bad=$(rows $N10 | awk -v c="$(col $N10 STAB)" '$c != 1 { n++ } END { print n + 0
 # the period-2 branch: response period two forcing periods at every point (1e-9), between the two
 # period doublings, stable apart from its rows within 2 mHz of the PD points and its subcritical
 # start: at the upper PD it starts unstable and folds within a few mHz (the rows before a first
-# LP within 10 mHz of that PD; the start's width depends on the meshes: the period-1 branch's
-# PD on its adapted 60 intervals lies 1-2 mHz from the period-2 branch's own on 90)
+# LP within 10 mHz of that PD; the start's width depends on the mesh: 0.5 mHz on 480 intervals,
+# 0.02 mHz on 960, not resolved on the demo's 120; with NTST 90 the branch started 1-2 mHz from
+# its own PD and zig-zagged through folds that moved with the rounding)
 p2=$(rows $P2 | awk -v c="$(col $P2 PERIOD)" -v s="$(col $P2 STAB)" -v p1="$(special $N30 PD 1)" -v p2="$(special $N30 PD 2)" '
     { d = $c * $5 / 2 - 1; if (d < 0) d = -d; if (d > 1e-9) bad++
       if ($5 < p1 - 0.01 || $5 > p2 + 0.01) out++
