@@ -327,7 +327,8 @@ static void test_cyclic_against_dense(void **state)
     }
 }
 
-/* The reduction at the sizes of the vehicle models (n = 2, 14, 34), with general and with
+/* The reduction at every size class it serves, from one state to the vehicle models (n = 1;
+ * Duffing 2; the quarter car 4; bus-half 8; bus-full 14; rail-full 34), with general and with
  * strongly dichotomic (growing and decaying) blocks: solutions and log|det| against a dense
  * LU; the determinant's sign, tracked through the merges' row interchanges and U factors, is
  * the dense sign times a factor fixed by the sizes, for every system of those sizes, and
@@ -335,11 +336,12 @@ static void test_cyclic_against_dense(void **state)
 static void test_cyclic_sizes_and_sign(void **state)
 {
     (void)state;
-    const int cases[3][3] = {{9, 2, 1}, {16, 14, 2}, {6, 34, 1}}; /* N, n, nq */
+    const int cases[6][3] = {{12, 1, 1}, {9, 2, 1},   {10, 4, 2},
+                             {7, 8, 1},  {16, 14, 2}, {6, 34, 1}}; /* N, n, nq */
     int sg[34];
     for (int c = 0; c < 34; c++)
         sg[c] = 1;
-    for (int t = 0; t < 3; t++) {
+    for (int t = 0; t < 6; t++) {
         int N = cases[t][0], n = cases[t][1], nq = cases[t][2], fixed = 0, nfold = 0;
         for (int dich = 0; dich < 2; dich++)
             for (unsigned seed = 3; seed < 6; seed++) {

@@ -21,9 +21,8 @@
  * NCOL*n x NCOL*n stage block), which leaves the cyclic block system
  *     -Phi_j dU_j + dU_{j+1} + P_j dq = r_j   (j = 0..N-1, dU_N = dU_0)
  * whose Phi_j are exactly the interval transfer matrices (the monodromy is their product). It is
- * solved by cyclic reduction with partial pivoting (AUTO-07p's structured elimination; a
- * Householder QR below 16 states) of each eliminated block column (the border rows are
- * eliminated alongside) and one final dense
+ * solved by cyclic reduction with partial pivoting (AUTO-07p's structured elimination) of
+ * each eliminated block column (the border rows are eliminated alongside) and one final dense
  * (n + nq) system. No N x N matrix is ever formed. Workspace: O(NTST * NCOL^2 * n^2) doubles.
  */
 #ifndef RC_COLL_H

@@ -24,8 +24,7 @@ void rc_gauss_basis(const rc_gauss *g, double sigma, double *l, double *L);
 /* Cyclic block system
  *     A_j x_j + B_j x_{j+1} + P_j q = r_j     j = 0..N-1,   x_N = S x_0
  *     sum_j Cb_j x_j + Dq q = rho             (nb border rows)
- * solved by cyclic reduction with partial pivoting (or a QR, n < 16) of each eliminated block
- * column. */
+ * solved by cyclic reduction with partial pivoting of each eliminated block column. */
 typedef struct rc_cyclic {
     int N, n, nq, nb;
     double *A, *B, *P; /* N blocks: n x n, n x n, n x nq (inputs; overwritten by factor) */
@@ -33,18 +32,16 @@ typedef struct rc_cyclic {
     double *Dq;        /* nb x nq */
     int nmerge;
     int *mg;           /* per merge: slot a, slot b, left, mid, right */
-    double *lu, *T, *w; /* per merge: the LU (or QR) of the 2n x n column, L^{-1} P (or Q^T) of
-                         * the rest, border */
-    int *ipiv;          /* per merge: n row interchanges (1-based; the LU merges) */
-    double *tau;        /* per merge: n reflector factors (the QR merges) */
+    double *lu, *T, *w; /* per merge: the LU of the 2n x n column, L^{-1} P of the rest, border */
+    int *ipiv;          /* per merge: n row interchanges (1-based) */
     int ldT;           /* 2n: T blocks are 2n x (2n + nq) per merge */
     double *Fm;        /* final (n + nb) x (n + nq) */
     int *fpiv;
     int *slot_left, *slot_right;
     int root;          /* slot holding the final relation */
     int sign;          /* sign of the determinant (up to a sign fixed by N, n, nq) */
-    double logabs;     /* log|det| of the reduced system (R diagonals and the final LU) */
-    double *work, *v, *rho, *fr, *rr, *tr, *x;
+    double logabs;     /* log|det| of the reduced system (U diagonals and the final LU) */
+    double *v, *rho, *fr, *rr, *tr, *x;
     int *list;
     int *closure; /* n signs: the diagonal of S in x_N = S x_0 */
 } rc_cyclic;

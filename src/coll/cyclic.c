@@ -1,10 +1,10 @@
 /* coll — cyclic reduction of the condensed block system.
  *
  * Relations are merged pairwise, level by level (log2 N levels): the shared unknown of two
- * neighbouring relations is eliminated from its 2n x n block column (the stacked pair): from
- * n = RC_CYCLIC_LU_MIN on by Gaussian elimination with partial pivoting, as AUTO-07p reduces
- * it, half the arithmetic of a Householder QR; below, by the Householder QR, the structured
- * orthogonal factorization of Wright (1992) (doc/methods.md §3 says why both). The border rows are eliminated alongside with the triangular factor, and the last relation,
+ * neighbouring relations is eliminated from its 2n x n block column (the stacked pair) by
+ * Gaussian elimination with partial pivoting, as AUTO-07p reduces it, half the arithmetic of
+ * the Householder QR of Wright (1992) (doc/methods.md §3 on the choice and its accuracy). The
+ * border rows are eliminated alongside with the triangular factor, and the last relation,
  * closed by x_N = S x_0 and bordered, is solved densely with partial pivoting. S is diagonal
  * with entries +-1 (one per component): +1 periodic, -1 antiperiodic components; a mixed S
  * closes the extended systems of period-doubling loci (orbit periodic, Floquet vector
@@ -17,10 +17,6 @@
 #include "coll_impl.h"
 
 enum { MG_A, MG_B, MG_L, MG_MID, MG_R, MG_LEN };
-
-/* From this block order on the merges use partial pivoting (rail-full, n = 34); below, the QR
- * (bus-full, n = 14, whose demo references were made with it: doc/validation.md) */
-#define RC_CYCLIC_LU_MIN 16
 
 rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
 {
@@ -44,8 +40,6 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->mg = rc_calloc(M * MG_LEN, sizeof(int));
     cy->lu = rc_calloc(M * 2 * nn, sizeof(double));
     cy->ipiv = rc_calloc(M * n, sizeof(int));
-    cy->tau = rc_calloc(M * n, sizeof(double));
-    cy->work = rc_calloc((size_t)ncolT + 8, sizeof(double));
     cy->T = rc_calloc(M * 2 * n * ncolT, sizeof(double));
     cy->w = rc_calloc(M * n * (nb ? nb : 1), sizeof(double));
     cy->Fm = rc_calloc((size_t)(n + nb) * (n + nq), sizeof(double));
@@ -61,7 +55,7 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->x = rc_calloc((size_t)(N + 1) * n, sizeof(double));
     cy->closure = rc_calloc((size_t)n, sizeof(int));
     if (!cy->closure || !cy->A || !cy->B || !cy->P || !cy->Cb || !cy->Dq || !cy->mg || !cy->lu ||
-        !cy->ipiv || !cy->tau || !cy->work || !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
+        !cy->ipiv || !cy->T || !cy->w || !cy->Fm || !cy->fpiv || !cy->slot_left || !cy->slot_right ||
         !cy->v || !cy->rho || !cy->fr || !cy->list || !cy->rr || !cy->tr || !cy->x) {
         rc_cyclic_free(cy);
         return NULL;
@@ -81,8 +75,6 @@ void rc_cyclic_free(rc_cyclic *cy)
     free(cy->mg);
     free(cy->lu);
     free(cy->ipiv);
-    free(cy->tau);
-    free(cy->work);
     free(cy->T);
     free(cy->w);
     free(cy->Fm);
@@ -131,31 +123,13 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
             T[i + ld * (2 * n + k)] = Pa[i + n * k];
             T[n + i + ld * (2 * n + k)] = Pb[i + n * k];
         }
-    if (n >= RC_CYCLIC_LU_MIN) {
-        if (rc_la_lu_panel(ld, n, lu, ld, ipiv))
-            return 1; /* rank-deficient block column: the system is singular */
-        rc_la_lu_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
-        /* det(P L) = +-1: the merge multiplies the determinant by det(U) and the swaps' sign */
-        double lg = 0;
-        cy->sign *= rc_la_lu_det_sign(n, lu, ld, ipiv, &lg);
-        cy->logabs += lg;
-    } else {
-        double *tau = cy->tau + (size_t)g * n;
-        if (rc_la_qr(ld, n, lu, ld, tau, cy->work))
-            return -1;
-        if (rc_la_qr_apply_qt(ld, ncolT, n, lu, ld, tau, T, ld, cy->work))
-            return -1;
-        int sg = rc_la_qr_det_sign(n, tau);
-        for (int i = 0; i < n; i++) {
-            double r = lu[i + ld * i];
-            if (r == 0)
-                return 1; /* rank-deficient block column: the system is singular */
-            if (r < 0)
-                sg = -sg;
-            cy->logabs += log(fabs(r));
-        }
-        cy->sign *= sg;
-    }
+    if (rc_la_lu_panel(ld, n, lu, ld, ipiv))
+        return 1; /* rank-deficient block column: the system is singular */
+    rc_la_lu_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
+    /* det(P L) = +-1: the merge multiplies the determinant by det(U) and the swaps' sign */
+    double lg = 0;
+    cy->sign *= rc_la_lu_det_sign(n, lu, ld, ipiv, &lg);
+    cy->logabs += lg;
     /* the new relation (bottom rows) goes to slot a */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
@@ -269,12 +243,8 @@ static void forward(rc_cyclic *cy, double *rho)
         double *ra = cy->rr + (size_t)mg[MG_A] * n, *rb = cy->rr + (size_t)mg[MG_B] * n;
         memcpy(v, ra, sizeof(double) * n);
         memcpy(v + n, rb, sizeof(double) * n);
-        if (n >= RC_CYCLIC_LU_MIN)
-            rc_la_lu_apply_linv(ld, 1, n, cy->lu + (size_t)g * 2 * nn, ld,
-                                cy->ipiv + (size_t)g * n, v, ld);
-        else
-            rc_la_qr_apply_qt(ld, 1, n, cy->lu + (size_t)g * 2 * nn, ld, cy->tau + (size_t)g * n,
-                              v, ld, cy->work);
+        rc_la_lu_apply_linv(ld, 1, n, cy->lu + (size_t)g * 2 * nn, ld, cy->ipiv + (size_t)g * n,
+                            v, ld);
         double *tr = cy->tr + (size_t)g * n;
         memcpy(tr, v, sizeof(double) * n);
         memcpy(ra, v + n, sizeof(double) * n);
