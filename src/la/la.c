@@ -17,11 +17,6 @@ extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *
 extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a,
                     const int *lda, const int *ipiv, double *b, const int *ldb, int *info,
                     size_t);
-extern void dgeqr2_(const int *m, const int *n, double *a, const int *lda, double *tau,
-                    double *work, int *info);
-extern void dorm2r_(const char *side, const char *trans, const int *m, const int *n,
-                    const int *k, const double *a, const int *lda, const double *tau, double *c,
-                    const int *ldc, double *work, int *info, size_t, size_t);
 extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
                    double *wr, double *wi, double *vl, const int *ldvl, double *vr,
                    const int *ldvr, double *work, const int *lwork, int *info, size_t, size_t);
@@ -360,55 +355,6 @@ int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double 
     }
     if (logabs)
         *logabs = la;
-    return sign;
-}
-
-int rc_la_qr(int m, int n, double *A, int lda, double *tau, double *work)
-{
-    int info = 0;
-    if (m <= 0 || n <= 0)
-        return 0;
-    dgeqr2_(&m, &n, A, &lda, tau, work, &info);
-    return info;
-}
-
-int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const double *tau,
-                      double *C, int ldc, double *work)
-{
-    int info = 0;
-    if (m <= 0 || ncol <= 0 || k <= 0)
-        return 0;
-    if ((long)m * ncol * k <= RC_LA_SMALL3) {
-        /* dorm2r('L', 'T'): apply H_1 .. H_k in turn, H_i = I - tau_i v_i v_i^T with
-         * v_i = (0..0, 1, QR(i+1:m, i)) */
-        for (int i = 0; i < k; i++) {
-            double t = tau[i];
-            if (t == 0)
-                continue;
-            const double *v = QR + (size_t)lda * i;
-            for (int c = 0; c < ncol; c++) {
-                double *x = C + (size_t)ldc * c;
-                double d = x[i];
-                for (int r = i + 1; r < m; r++)
-                    d += v[r] * x[r];
-                d *= t;
-                x[i] -= d;
-                for (int r = i + 1; r < m; r++)
-                    x[r] -= d * v[r];
-            }
-        }
-        return 0;
-    }
-    dorm2r_("L", "T", &m, &ncol, &k, QR, &lda, tau, C, &ldc, work, &info, 1, 1);
-    return info;
-}
-
-int rc_la_qr_det_sign(int k, const double *tau)
-{
-    int sign = 1;
-    for (int i = 0; i < k; i++)
-        if (tau[i] != 0)
-            sign = -sign;
     return sign;
 }
 

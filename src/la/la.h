@@ -54,14 +54,6 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
  * n interchanges of a panel). Sign 0 when singular. */
 int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs);
 
-/* Householder QR of an m x n matrix, m >= n (dgeqr2); tau[n], work[n]. */
-int rc_la_qr(int m, int n, double *A, int lda, double *tau, double *work);
-/* C := Q^T C for the Q of rc_la_qr; C is m x ncol; work[ncol] (dorm2r). */
-int rc_la_qr_apply_qt(int m, int ncol, int k, const double *QR, int lda, const double *tau,
-                      double *C, int ldc, double *work);
-/* Sign of det(Q) for the Q of rc_la_qr (each reflector with tau != 0 contributes -1). */
-int rc_la_qr_det_sign(int k, const double *tau);
-
 /* Eigenvalues (and optionally right eigenvectors, VR n x n) of a general n x n matrix
  * (dgeev). A is overwritten. work needs rc_la_eig_lwork(n) doubles. */
 int rc_la_eig_lwork(int n);
