@@ -526,6 +526,22 @@ out:
     return st;
 }
 
+/* The d-file note of a period-doubling switch into why[len]. Only on the stored orbit's mesh
+ * traversed twice (2 N intervals of its NCOL) is the stored PD this discretization's own
+ * branch point; on any other the doubled orbit is interpolated and the new branch starts off
+ * its bifurcation (by mHz on the bus's under-resolved period-2 branch), which the note says. */
+static void pd_start_note(char *why, size_t len, const rc_sol *r, int ntst2, int ncol)
+{
+    if (ntst2 == 2 * r->ntst && ncol == r->ncol)
+        snprintf(why, len, "branch switched at a period doubling");
+    else
+        snprintf(why, len,
+                 "branch switched at a period doubling; the doubled orbit on NTST %d, NCOL %d, "
+                 "not the stored mesh twice (NTST %d, NCOL %d): the branch starts off this "
+                 "mesh's own period doubling",
+                 ntst2, ncol, 2 * r->ntst, r->ncol);
+}
+
 /* The other branch through a branch point (AUTO's ISW = -1). At a BP the Jacobian F_X of the
  * discretized problem has a two-dimensional null space: the old branch's direction t1 and one
  * more. Bordered by t1, the matrix is singular, and one solve with a fixed pseudo-random
@@ -700,7 +716,9 @@ int rc_cont_first_point(rc_cont *c)
         if ((st = switch_tests(c)))
             return st < 0 ? st : RC_ERR_CONVERGENCE;
         c->cur.iters = 0;
-        return rc_cont_report(c, &c->cur, RC_PT_EP, "branch switched at a period doubling");
+        char why[256];
+        pd_start_note(why, sizeof why, r, n2, ncol);
+        return rc_cont_report(c, &c->cur, RC_PT_EP, why);
     }
     if (r && r->kind == c->kind && c->restart_type == RC_PT_BP && (sw == 0 || sw == 4)) {
         if ((st = bp_start(c, r, c->restart_tan, ntst, ncol, mult)))

@@ -55,4 +55,13 @@ header_is tr30 30 3
 expect_exit "PD switch, the file's NTST" 0 "" "$RC" run $T/tor3.ini --out "$D" --name pd20 --quiet \
     --from "$D/s.bp50" --restart "$pd" --set NMX=3
 header_is pd20 20 4
+# the note of the switch says when the doubled orbit is not on the stored mesh twice (there
+# the stored PD is not that discretization's own: the branch starts off it); NTST = 100,
+# twice the stored 50, is that mesh
+grep -q "^#! point 1 EP: branch switched at a period doubling; the doubled orbit on NTST 41, NCOL 4, not the stored mesh twice (NTST 100, NCOL 4)" "$D/d.pd41" &&
+    ok "PD switch onto another mesh: noted" || notok "PD switch onto another mesh: noted" "$(grep '^#!' "$D/d.pd41" | head -3)"
+expect_exit "PD switch, NTST = 100" 0 "" "$RC" run $T/tor3.ini --out "$D" --name pd100 --quiet \
+    --from "$D/s.bp50" --restart "$pd" --set NTST=100 --set NMX=3
+grep -q "^#! point 1 EP: branch switched at a period doubling$" "$D/d.pd100" &&
+    ok "PD switch on the stored mesh twice: no mesh note" || notok "PD switch on the stored mesh twice" "$(grep '^#!' "$D/d.pd100" | head -3)"
 finish
