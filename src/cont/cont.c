@@ -145,6 +145,7 @@ static void free_run(rc_cont *c)
     free(c->monv);
     free(c->colmon);
     rc_cont_curve_free(c);
+    rc_cont_retrace_free(c);
 }
 
 void rc_cont_free(rc_cont *c)

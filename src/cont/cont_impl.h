@@ -138,6 +138,8 @@ struct rc_cont {
     rc_sol *colsol;           /* columns.c: the point whose columns a UZR or STOP needs */
     double *colmon;           /* columns.c: its monitor values */
     int ntype[RC_PT_COUNT];   /* points of each type reported on the branch (STOP = LP2) */
+    double *rtsig;            /* retrace.c: the b-file columns of the last located points */
+    int *rtid, nrt;           /* ... their type, point and label; how many were recorded */
     int *par_set;             /* parameters set by rc_cont_set (they override a restart) */
     int have_prev;
     int border_fixed, border_changed; /* border row kind, for the chord corrector */
@@ -346,6 +348,12 @@ int rc_cont_finalize(rc_cont *c, rc_state *S);
  * 0, or -1 out of memory. Freed by rc_cont_curve_free. */
 int rc_cont_curve_alloc(rc_cont *c);
 void rc_cont_curve_free(rc_cont *c);
+/* retrace.c: the record of located points (after the monitors are created; 0, or -1 out of
+ * memory; freed by rc_cont_retrace_free), and the check that a located point repeats one
+ * (1, with the note, when it does). */
+int rc_cont_retrace_alloc(rc_cont *c);
+void rc_cont_retrace_free(rc_cont *c);
+int rc_cont_retrace_seen(rc_cont *c, const rc_state *S, int type, char *note, size_t len);
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason);
 /* start.c */
 int rc_cont_first_point(rc_cont *c);

@@ -919,7 +919,7 @@ int rc_cont_start(rc_cont *c)
         rc_monitor_set_l2_states(c->mon, c->nl2 > 0 ? c->nl2 : c->n / 2);
     c->monv = rc_calloc((size_t)(rc_monitor_count(c->mon) + 1), sizeof(double));
     c->colmon = rc_calloc((size_t)(rc_monitor_count(c->mon) + 1), sizeof(double));
-    if (!c->monv || !c->colmon || rc_cont_curve_alloc(c))
+    if (!c->monv || !c->colmon || rc_cont_curve_alloc(c) || rc_cont_retrace_alloc(c))
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     int rs = rc_columns_resolve(c);
     if (rs)

@@ -1070,6 +1070,9 @@ static int specials(rc_cont *c, char *note, size_t notelen)
             /* the branch ends at a STOP: the step's notes go with it */
             char tstop[128];
             int nth = rc_columns_type_stop(c, L[i].type, tstop, sizeof tstop);
+            /* a point located before: the branch would go round or back again */
+            if (!nth && !is_end(&L[i]))
+                nth = rc_cont_retrace_seen(c, &L[i].S, L[i].type, tstop, sizeof tstop);
             const char *why = (is_end(&L[i]) || nth) && !L[i].note[0] ? note : L[i].note;
             char both[1024];
             if (nth) {
