@@ -1570,6 +1570,184 @@ static void test_wrms_interpolated_samples(void **state)
     rc_system_free(sys);
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * The monitors' evaluations per point: the states at the quadrature nodes from the tabulated
+ * basis, the extrema's refinement, the uniform samples only of the outputs that take them
+ * ------------------------------------------------------------------------------------------- */
+typedef struct count_ctx {
+    double f;
+    int calls; /* output evaluations */
+} count_ctx;
+
+/* A system of one (constant) state whose nout outputs fn depend on t alone (ctx: fn's) */
+static rc_system *signal_system(int nout, const char *const *names, rc_output_fn fn, void *ctx)
+{
+    rc_system *sys = rc_system_create(1, 1);
+    assert_non_null(sys);
+    assert_int_equal(rc_system_set_rhs(sys, sig_rhs, 0), RC_OK);
+    assert_int_equal(rc_system_set_outputs(sys, nout, names, fn), RC_OK);
+    rc_system_set_context(sys, ctx, NULL);
+    return sys;
+}
+
+/* y0 = 1.7 sin(w t) + 0.5 sin(3 w t + 0.4) (smooth; its extrema lie between the samples),
+ * counted */
+static int smooth_output(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)u;
+    (void)p;
+    count_ctx *c = ctx;
+    double w = 2 * M_PI * c->f;
+    y[0] = 1.7 * sin(w * t) + 0.5 * sin(3 * w * t + 0.4);
+    c->calls++;
+    return 0;
+}
+
+/* The extremum of y0 nearest t0 (Newton on the derivative, to rounding) */
+static double smooth_extremum(double f, double t0)
+{
+    double w = 2 * M_PI * f, t = t0;
+    for (int it = 0; it < 50; it++) {
+        double d1 = 1.7 * w * cos(w * t) + 1.5 * w * cos(3 * w * t + 0.4);
+        double d2 = -1.7 * w * w * sin(w * t) - 4.5 * w * w * sin(3 * w * t + 0.4);
+        t -= d1 / d2;
+    }
+    return 1.7 * sin(w * t) + 0.5 * sin(3 * w * t + 0.4);
+}
+
+/* max and min of a smooth output between the samples: to 1e-13 of its range, with at most 6
+ * output evaluations per extremum beyond the 120 samples (NTST 20, NCOL 4: the mesh point and
+ * 5 Gauss nodes per interval). Brent's method from one point to 1e-9 in tau took 13 on
+ * average on the quarter car's branch and 11 here. */
+static void test_extrema_refinement(void **state)
+{
+    (void)state;
+    count_ctx cc = {1.3, 0};
+    const double T = 1 / cc.f;
+    const char *const names[] = {"y"};
+    rc_system *sys = signal_system(1, names, smooth_output, &cc);
+    rc_monitor *m = rc_monitor_create(sys);
+    assert_non_null(m);
+    double v[3], hi = -INFINITY, lo = INFINITY, thi = 0, tlo = 0;
+    rc_sol *sol = signal_monitors(m, T, v);
+    int refine_calls = cc.calls - 20 * 6;
+    for (int i = 0; i < 20000; i++) {
+        double t = T * i / 20000, y = 1.7 * sin(2 * M_PI * cc.f * t) +
+                                       0.5 * sin(6 * M_PI * cc.f * t + 0.4);
+        if (y > hi)
+            hi = y, thi = t;
+        if (y < lo)
+            lo = y, tlo = t;
+    }
+    double emax = smooth_extremum(cc.f, thi), emin = smooth_extremum(cc.f, tlo);
+    print_message("extrema: %d evaluations for 2, errors %.2g and %.2g of the range\n",
+                  refine_calls, fabs(v[0] - emax) / (emax - emin),
+                  fabs(v[1] - emin) / (emax - emin));
+    assert_true(fabs(v[0] - emax) <= 1e-13 * (emax - emin));
+    assert_true(fabs(v[1] - emin) <= 1e-13 * (emax - emin));
+    assert_true(refine_calls > 0 && refine_calls <= 2 * 6);
+    rc_sol_free(sol);
+    rc_monitor_free(m);
+    rc_system_free(sys);
+}
+
+/* The states at the Gauss nodes from the tabulated basis: two states without an output
+ * function (the states are the outputs), polynomials of degree 3 and NCOL in tau on a
+ * non-uniform mesh, NCOL 3 ... 7: rms and L2 are the Gauss rule of the squares, exact for
+ * these polynomials, against their integrals in closed form (1e-14); max and min of the cubic
+ * against its critical points (1e-13). A wrong basis weight or node gives neither. */
+static void test_monitor_states_at_nodes(void **state)
+{
+    (void)state;
+    rc_system *sys = rc_system_create(2, 1);
+    assert_int_equal(rc_system_set_rhs(sys, sig_rhs, 0), RC_OK);
+    rc_monitor *m = rc_monitor_create(sys);
+    assert_non_null(m);
+    assert_int_equal(rc_monitor_count(m), 6);
+    for (int ncol = 3; ncol <= 7; ncol++) {
+        int N = 11;
+        rc_sol *s = rc_sol_create(RC_PROBLEM_FORCED, 2, 1, N, ncol);
+        assert_non_null(s);
+        s->period = 1.3;
+        for (int j = 1; j < N; j++)
+            s->mesh[j] = (j + 0.35 * sin(2.0 * j)) / N;
+        for (int r = 0; r < rc_sol_rows(s); r++) {
+            double t = rc_sol_tau(s, r);
+            s->u[2 * r] = t * (1 - t) * (t - 0.35) + 0.2;
+            s->u[2 * r + 1] = pow(t, ncol) - 0.6 * t;
+        }
+        double v[6], l2;
+        assert_int_equal(rc_monitor_eval_sol(m, s, v, &l2), 0);
+        /* int_0^1 u0^2 for u0 = -t^3 + 1.35 t^2 - 0.35 t + 0.2, and of u1 = t^k - 0.6 t */
+        const double c[4] = {0.2, -0.35, 1.35, -1};
+        double i0 = 0, k = ncol;
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++)
+                i0 += c[a] * c[b] / (a + b + 1);
+        double i1 = 1 / (2 * k + 1) - 1.2 / (k + 2) + 0.36 / 3;
+        assert_rel(v[2], sqrt(i0), 1e-14);
+        assert_rel(v[5], sqrt(i1), 1e-14);
+        assert_rel(l2, sqrt(i0 + i1), 1e-14);
+        /* critical points of the cubic: t = (2.7 -+ sqrt(3.09)) / 6 */
+        double tmax = (2.7 + sqrt(3.09)) / 6, tmin = (2.7 - sqrt(3.09)) / 6;
+        assert_rel(v[0], tmax * (1 - tmax) * (tmax - 0.35) + 0.2, 1e-13);
+        assert_rel(v[1], tmin * (1 - tmin) * (tmin - 0.35) + 0.2, 1e-13);
+        rc_sol_free(s);
+    }
+    rc_monitor_free(m);
+    rc_system_free(sys);
+}
+
+/* y0 = |sin(2 pi f t - 0.3)| (kinks inside intervals), not weighted and in no measure;
+ * y1 = 1.7 sin(2 pi f t), weighted; counted */
+static int kink_smooth_outputs(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)u;
+    (void)p;
+    count_ctx *c = ctx;
+    double w = 2 * M_PI * c->f;
+    y[0] = fabs(sin(w * t - 0.3));
+    y[1] = 1.7 * sin(w * t);
+    c->calls++;
+    return 0;
+}
+
+/* Only the outputs a column samples uniformly decide where the samples are evaluated: with
+ * the kinky output unweighted, the smooth weighted one's 512 samples (NTST 64) are all
+ * interpolated, so the evaluations are the samples at the nodes, the refinements and the
+ * interval end; before, the kinks sent their intervals' samples to evaluation (21 more).
+ * wrms(y1) against its closed form 1.7 |W(f)| / sqrt 2 (1e-9). */
+static void test_uniform_samples_of_weighted_outputs(void **state)
+{
+    (void)state;
+    count_ctx cc = {1.9, 0};
+    const double T = 1 / cc.f;
+    const char *const names[] = {"k", "s"};
+    rc_system *sys = signal_system(2, names, kink_smooth_outputs, &cc);
+    rc_system_set_output_weight(sys, 1, rc_iso2631_wk, NULL);
+    rc_monitor *m = rc_monitor_create(sys);
+    assert_non_null(m);
+    assert_int_equal(rc_monitor_count(m), 7);
+    assert_string_equal(rc_monitor_name(m, 6), "wrms(s)");
+    rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 1, 1, 64, 4);
+    assert_non_null(sol);
+    sol->period = T;
+    double v[7], l2;
+    assert_int_equal(rc_monitor_eval_sol(m, sol, v, &l2), 0);
+    int total = cc.calls; /* the samples at the nodes are 64 x 6, the interval end 1 */
+    print_message("uniform samples: %d output evaluations for NTST 64 (%d beyond the samples "
+                  "at the nodes and the end)\n",
+                  total, total - 64 * 6 - 1);
+    assert_rel(v[6], 1.7 * rc_iso2631_gain(RC_ISO_WK, cc.f) / sqrt(2.0), 1e-9);
+    /* the refinements alone: 4 extrema, the kink's minimum (0) by golden sections (measured
+     * 26 in all; 96 when the kinky output's intervals were evaluated) */
+    assert_true(total - 64 * 6 - 1 <= 40);
+    assert_true(fabs(v[1]) <= 2e-8);
+    rc_sol_free(sol);
+    rc_monitor_free(m);
+    rc_system_free(sys);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1578,6 +1756,9 @@ int main(void)
         cmocka_unit_test(test_stop_converges),
         cmocka_unit_test(test_model_jacobians),
         cmocka_unit_test(test_every_law_direct),
+        cmocka_unit_test(test_extrema_refinement),
+        cmocka_unit_test(test_monitor_states_at_nodes),
+        cmocka_unit_test(test_uniform_samples_of_weighted_outputs),
         cmocka_unit_test(test_input_par_derivative),
         cmocka_unit_test(test_duffing_model),
         cmocka_unit_test(test_quarter_car_linear),

@@ -30,6 +30,11 @@ struct rc_monitor {
     /* the interpolation nodes on [0, 1] (0, the quadrature nodes, 1) and their barycentric
      * weights, for the quad_s of quad */
     double bx[RC_GAUSS_MAX + 2], bw[RC_GAUSS_MAX + 2], bw5[RC_GAUSS_MAX + 2];
+    /* lag[k * (ncol + 1) + i]: the Lagrange basis of the solution's ncol + 1 equidistant rows
+     * of an interval at its quadrature node c_k (the same for every interval) */
+    double lag[RC_GAUSS_MAX * (RC_NCOL_MAX + 1)];
+    int nuo;         /* the outputs the uniform samples are for (weighted, or in a measure) */
+    int *uo;         /* their indices (nuo) */
     double *rng;     /* per output: its range over the mesh points and nodes (nout) */
     double *sq;      /* integrals of the squared outputs */
     int ns;
@@ -49,6 +54,23 @@ struct rc_monitor {
 RC_ERROR_ACCESSORS(monitor)
 
 enum { MON_MAX, MON_MIN, MON_RMS, MON_WRMS, MON_MEASURE, MON_USER };
+
+/* m->uo, m->nuo: the outputs whose uniform samples a column takes (a wrms column, or an
+ * output of a measure), in increasing order; the others are never sampled uniformly. */
+static void uniform_outputs(rc_monitor *m)
+{
+    m->nuo = 0;
+    for (int o = 0; o < m->nout; o++) {
+        int need = rc_system_output_weighted(m->sys, o);
+        for (int j = 0; j < rc_system_measure_count(m->sys) && !need; j++) {
+            const rc_measure_def *d = rc_system_measure(m->sys, j);
+            for (int i = 0; i < d->nout; i++)
+                need |= d->out[i] == o;
+        }
+        if (need)
+            m->uo[m->nuo++] = o;
+    }
+}
 
 rc_monitor *rc_monitor_create(const rc_system *sys)
 {
@@ -79,8 +101,9 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
     m->sq = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
     m->yend = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
     m->rng = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(double));
+    m->uo = rc_calloc((size_t)(m->nout ? m->nout : 1), sizeof(int));
     if (!m->names || !m->kind || !m->out || !m->meas || !m->u || !m->y || !m->pbuf || !m->sq ||
-        !m->yend || !m->rng) {
+        !m->yend || !m->rng || !m->uo) {
         rc_monitor_free(m);
         return NULL;
     }
@@ -121,6 +144,7 @@ rc_monitor *rc_monitor_create(const rc_system *sys)
         m->out[k] = i;
         m->meas[k] = -1;
     }
+    uniform_outputs(m);
     return m;
 }
 
@@ -144,6 +168,7 @@ void rc_monitor_free(rc_monitor *m)
     free(m->yu);
     free(m->yend);
     free(m->rng);
+    free(m->uo);
     free(m->sq);
     free(m->u);
     free(m->y);
@@ -236,22 +261,29 @@ static int golden_max(golden_fn g, void *ctx, double a, double b, double tol, do
     return 0;
 }
 
-/* Refinement of an extremum of output `out` bracketed by [a, b] (sign = +1 for a maximum, -1
- * for a minimum) from the best sample, at x0 inside the bracket with value f0: Brent's method
- * (R. P. Brent, Algorithms for Minimization without Derivatives, Prentice-Hall, 1973, ch. 5),
- * parabolic steps through the three best points while they shrink the bracket fast enough,
- * golden sections otherwise. On a smooth output the parabola converges superlinearly (13
- * evaluations on average on the quarter car's branch where golden sections alone took 34 for
- * the same 1e-9 in tau); at a kink (a stop's corner) it falls back to golden sections. *best becomes the best value seen when that
- * beats it. Returns 0 or the output evaluation's status. */
-static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, double x0,
-                  double f0, double sign, double *best)
+/* Refinement of an extremum of output `out` (sign = +1 for a maximum, -1 for a minimum) from
+ * the best sample at t[1], value f[1], and its neighbours t[0] < t[1] < t[2] (values f[0],
+ * f[2]), which bracket it: Brent's method (R. P. Brent, Algorithms for Minimization without
+ * Derivatives, Prentice-Hall, 1973, ch. 5), parabolic steps through the three best points
+ * while they shrink the bracket fast enough, golden sections otherwise. The neighbours are the
+ * first parabola's other two points, so the first step is already the vertex through the
+ * three samples (Brent's own start, from one point, takes two golden sections first). It ends
+ * when a parabolic step gains at most vtol on the best value: on a smooth output the parabola
+ * converges superlinearly, so the gain still to come is below the last one; at a kink (a
+ * stop's corner) the parabola is rejected, golden sections shrink the bracket, and the search
+ * ends as Brent's does, at a bracket within 1e-9 in tau. *best becomes the best value seen
+ * when that beats it. Returns 0 or the output evaluation's status. */
+#define REFINE_TOL 1e-13 /* of the output's range over the samples */
+static int refine(rc_monitor *m, const rc_sol *s, int out, const double t[3], const double f[3],
+                  double sign, double vtol, double *best)
 {
     const double cgold = 0.3819660112501051; /* (3 - sqrt 5) / 2 */
     const double tol = 2.5e-10;              /* in tau: the final bracket is within 1e-9 */
     /* minimize g = -sign f: x the best point, w the second best, v the previous w */
-    double x = x0, w = x0, v = x0, gx = -sign * f0, gw = gx, gv = gx;
-    double d = 0, e = 0;
+    int lw = -sign * f[0] <= -sign * f[2] ? 0 : 2;
+    double a = t[0], b = t[2], x = t[1], w = t[lw], v = t[2 - lw];
+    double gx = -sign * f[1], gw = -sign * f[lw], gv = -sign * f[2 - lw];
+    double d = 0, e = b - a;
     for (int it = 0; it < 100; it++) {
         double mid = 0.5 * (a + b);
         if (fabs(x - mid) <= 2 * tol - 0.5 * (b - a))
@@ -286,6 +318,7 @@ static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, d
             return st;
         double gu = -sign * fu;
         if (gu <= gx) {
+            int done = parabolic && gx - gu <= vtol;
             if (u >= x)
                 a = x;
             else
@@ -296,6 +329,8 @@ static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, d
             gw = gx;
             x = u;
             gx = gu;
+            if (done)
+                break;
         } else {
             if (u < x)
                 a = u;
@@ -312,9 +347,9 @@ static int refine(rc_monitor *m, const rc_sol *s, int out, double a, double b, d
             }
         }
     }
-    double f = -sign * gx;
-    if (sign * f > sign * *best)
-        *best = f;
+    double fx = -sign * gx;
+    if (sign * fx > sign * *best)
+        *best = fx;
     return 0;
 }
 
@@ -364,6 +399,35 @@ static void interp_nodes(rc_monitor *m, int qs)
     m->bw[qs + 1] = 1 / p1;
 }
 
+/* m->lag: the Lagrange basis of the ncol + 1 equidistant rows i / ncol of an interval at its
+ * qs quadrature nodes (m->quad set), l_i(c) = prod_{l != i} (ncol c - l) / (i - l). */
+static void node_basis(rc_monitor *m, int ncol, int qs)
+{
+    for (int k = 0; k < qs; k++) {
+        double x = ncol * m->quad.c[k];
+        for (int i = 0; i <= ncol; i++) {
+            double v = 1;
+            for (int l = 0; l <= ncol; l++)
+                if (l != i)
+                    v *= (x - l) / (i - l);
+            m->lag[k * (ncol + 1) + i] = v;
+        }
+    }
+}
+
+/* The state at quadrature node k of interval j of s (m->lag set for s->ncol) into u. */
+static void state_at_node(const rc_monitor *m, const rc_sol *s, int j, int k, double *u)
+{
+    int n = s->n, nc = s->ncol;
+    const double *rows = s->u + (size_t)j * nc * n, *l = m->lag + k * (nc + 1);
+    for (int c = 0; c < n; c++) {
+        double v = 0;
+        for (int i = 0; i <= nc; i++)
+            v += l[i] * rows[(size_t)i * n + c];
+        u[c] = v;
+    }
+}
+
 /* The barycentric factors at x of the interpolants through the np nodes (l, sums into *den)
  * and through the first np - 1 (l5, *den5). Returns the index of the node x equals, if any
  * (the factors are then not set), else -1. */
@@ -387,24 +451,28 @@ static int interp_factors(const rc_monitor *m, int np, double x, double *l, doub
     return -1;
 }
 
-/* The outputs at the ns uniform times r / ns into m->yu. On each mesh interval the samples are
- * first interpolated from the outputs already known there, at the mesh points and the
- * quadrature nodes (m->ys with `per` = qs + 1 samples per interval, the mesh point first;
- * m->yend at tau = 1): the polynomial through these qs + 2 values (degree NCOL + 2;
- * barycentric formula, J.-P. Berrut and L. N. Trefethen, Barycentric Lagrange interpolation,
- * SIAM Review 46(3), 2004). Where it differs from the interpolant of one degree less (without
- * the interval's end) by more than INTERP_TOL of an output's range over the nodes, as where a
- * stop or a lift-off turns the outputs sharply inside the interval, the interval's samples
- * are evaluated from the solution instead. Smooth outputs, and outputs linear in the state
- * (polynomials of degree NCOL in tau), are interpolated, which costs about 4 (NCOL + 3)
- * operations per sample and output against an evaluation of the solution and of the outputs.
- * Returns 0 or an output evaluation's status. */
+/* The outputs m->uo at the ns uniform times r / ns into m->yu (the other outputs' rows are not
+ * touched). On each mesh interval the samples are first interpolated from the outputs already
+ * known there, at the mesh points and the quadrature nodes (m->ys with `per` = qs + 1 samples
+ * per interval, the mesh point first; m->yend at tau = 1): the polynomial through these qs + 2
+ * values (degree NCOL + 2; barycentric formula, J.-P. Berrut and L. N. Trefethen, Barycentric
+ * Lagrange interpolation, SIAM Review 46(3), 2004). Where it differs from the interpolant of
+ * one degree less (without the interval's end) by more than INTERP_TOL of an output's range
+ * over the nodes, as where a stop or a lift-off turns the outputs sharply inside the interval,
+ * the interval's samples are evaluated from the solution instead. Smooth outputs, and outputs
+ * linear in the state (polynomials of degree NCOL in tau), are interpolated, which costs about
+ * 4 (NCOL + 3) operations per sample and output against an evaluation of the solution and of
+ * the outputs. Only the outputs of m->uo decide, so that an output no column samples (a
+ * deflection beside a weighted acceleration) neither costs its interpolation nor sends an
+ * interval to evaluation. Returns 0 or an output evaluation's status. */
 #define INTERP_TOL 1e-8
 static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
 {
-    int per = qs + 1, np = qs + 2, nout = m->nout, r0 = 0, st;
+    int per = qs + 1, np = qs + 2, nuo = m->nuo, r0 = 0, st;
+    const int *uo = m->uo;
     double *rng = m->rng;
-    for (int o = 0; o < nout; o++) {
+    for (int a = 0; a < nuo; a++) {
+        int o = uo[a];
         const double *y = m->ys + (size_t)o * m->ns;
         double lo = m->yend[o], hi = lo;
         for (int r = 0; r < s->ntst * per; r++) {
@@ -422,7 +490,8 @@ static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
         for (int r = r0; r < r1 && !exact; r++) {
             double l[RC_GAUSS_MAX + 2], l5[RC_GAUSS_MAX + 2], den = 1, den5 = 1;
             int at = interp_factors(m, np, ((double)r / ns - a) / h, l, l5, &den, &den5);
-            for (int o = 0; o < nout && !exact; o++) {
+            for (int b = 0; b < nuo && !exact; b++) {
+                int o = uo[b];
                 const double *y = m->ys + (size_t)o * m->ns + (size_t)j * per;
                 double yl = j + 1 < s->ntst ? y[per] : m->yend[o], v = 0, v5 = 0;
                 if (at >= 0) {
@@ -444,8 +513,8 @@ static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
             if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
                                              &m->err)))
                 return st;
-            for (int o = 0; o < nout; o++)
-                m->yu[(size_t)o * m->nsu + r] = m->y[o];
+            for (int b = 0; b < nuo; b++)
+                m->yu[(size_t)uo[b] * m->nsu + r] = m->y[uo[b]];
         }
         r0 = r1;
     }
@@ -682,6 +751,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             return RC_ERR(&m->err, RC_ERR_LAPACK, "quadrature rule failed");
         m->quad_s = qs;
         interp_nodes(m, qs);
+        node_basis(m, s->ncol, qs);
     }
     /* One pass over the mesh points and the quadrature nodes of every interval: the squares
      * integrate by the Gauss rule, and the samples seed the search for the extrema. */
@@ -704,12 +774,17 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
             double w = k ? m->quad.b[k - 1] * h : 0;
             int r = j * per + k;
             taus[r] = tau;
-            rc_sol_eval(s, tau, m->u, NULL);
-            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
-                                             &m->err)))
+            /* the mesh point is the interval's first row; the nodes from the tabulated basis
+             * (the same in every interval: no search, no divisions) */
+            const double *u = s->u + (size_t)j * s->ncol * m->n;
+            if (k) {
+                state_at_node(m, s, j, k - 1, m->u);
+                u = m->u;
+            }
+            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, u, s->par, m->y, &m->err)))
                 return st;
             for (int i = 0; i < m->nl2; i++)
-                l2acc += w * m->u[i] * m->u[i];
+                l2acc += w * u[i] * u[i];
             for (int i = 0; i < nout; i++) {
                 sq[i] += w * m->y[i] * m->y[i];
                 m->ys[(size_t)i * m->ns + r] = m->y[i];
@@ -729,15 +804,21 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         }
         if (m->kind[k] == MON_WRMS || m->kind[k] == MON_MEASURE)
             continue;
-        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0;
+        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0, lo = ys[0], hi = ys[0];
         int best = 0;
-        for (int r = 1; r < nseed; r++)
+        for (int r = 1; r < nseed; r++) {
             if (sign * ys[r] > sign * ys[best])
                 best = r;
+            lo = ys[r] < lo ? ys[r] : lo;
+            hi = ys[r] > hi ? ys[r] : hi;
+        }
         double v = ys[best];
-        double a = best > 0 ? taus[best - 1] : taus[nseed - 1] - 1;
-        double b = best + 1 < nseed ? taus[best + 1] : 1 + taus[0];
-        if ((st = refine(m, s, o, a, b, taus[best], v, sign, &v)))
+        /* the neighbours across the period's end are the samples of the other end */
+        int ra = best > 0 ? best - 1 : nseed - 1, rb = best + 1 < nseed ? best + 1 : 0;
+        double t[3] = {best > 0 ? taus[ra] : taus[ra] - 1, taus[best],
+                       best + 1 < nseed ? taus[rb] : 1 + taus[rb]};
+        double f[3] = {ys[ra], v, ys[rb]};
+        if ((st = refine(m, s, o, t, f, sign, REFINE_TOL * (hi - lo), &v)))
             return st;
         values[k] = v;
     }
