@@ -10,6 +10,8 @@
 #include "../demos/duffing/duffing.c"
 #include "../src/coll/coll_impl.h"
 #include "../src/cont/cont_impl.h"
+#include "../src/floquet/floquet.h"
+#include "../src/la/la.h"
 
 static const char *const duffing_keys[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.5",
                                            "NTST=40",         "NCOL=4",     "DSMAX=0.02",
@@ -300,6 +302,68 @@ static void test_stiff_multipliers(void **state)
     print_message("\n");
     rec_free(&r);
     rc_system_free(s);
+}
+
+/* The grouping of the transfer matrices (src/floquet): Phi_j = S D_j S^-1 with D_j the
+ * per-interval factors of known multipliers, S a fixed non-orthogonal basis. Stiff (a pair
+ * 0.93 e^(+-1.1 i) and 2.3, 1e-5, 1e-21, 1e-46 over 20 intervals, as rail-full's): every
+ * multiplier to 1e-10 relative (measured 1.7e-14; the former fixed groups of 4 intervals gave
+ * 2.4e-7, the explicit product loses the small ones entirely). Benign (the pair and 0.6 ...
+ * 1.4 over 40 intervals): one group, to the same 1e-10 (measured 4.8e-15). */
+static void grouped_case(int N, const double *mu_re, const double *mu_im, int ngroups_max,
+                         int ngroups_min)
+{
+    enum { n = 6, NMAX = 40 };
+    double S[n * n], Si[n * n], lu[n * n], Phi[NMAX * n * n], D[n * n], T[n * n];
+    int ipiv[n];
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            S[i + n * j] = (i == j) + 0.3 * sin(1.3 * i + 2.1 * j + 0.7);
+    memcpy(lu, S, sizeof S);
+    assert_int_equal(rc_la_lu(n, n, lu, n, ipiv), 0);
+    memset(Si, 0, sizeof Si);
+    for (int i = 0; i < n; i++)
+        Si[i + n * i] = 1;
+    assert_int_equal(rc_la_lu_solve('N', n, n, lu, n, ipiv, Si, n), 0);
+    /* D: the pair as a rotation-scaling block, then the reals; the N-th root per interval */
+    double r = pow(hypot(mu_re[0], mu_im[0]), 1.0 / N), a = atan2(mu_im[0], mu_re[0]) / N;
+    memset(D, 0, sizeof D);
+    D[0] = D[1 + n] = r * cos(a);
+    D[1] = r * sin(a);
+    D[n] = -r * sin(a);
+    for (int i = 2; i < n; i++)
+        D[i + n * i] = pow(mu_re[i], 1.0 / N);
+    for (int j = 0; j < N; j++) {
+        rc_la_gemm('N', 'N', n, n, n, 1.0, S, n, D, n, 0.0, T, n);
+        rc_la_gemm('N', 'N', n, n, n, 1.0, T, n, Si, n, 0.0, Phi + (size_t)j * n * n, n);
+    }
+    rc_floquet *f = rc_floquet_create(n, N);
+    assert_non_null(f);
+    double mr[n], mi[n], worst = 0;
+    assert_int_equal(rc_floquet_multipliers(f, Phi, mr, mi), 0);
+    assert_int_equal(rc_floquet_used_fallback(f), 0);
+    for (int k = 0; k < n; k++) {
+        double best = INFINITY;
+        for (int i = 0; i < n; i++)
+            best = fmin(best, hypot(mr[k] - mu_re[i], mi[k] - mu_im[i]) /
+                                  hypot(mu_re[i], mu_im[i]));
+        worst = fmax(worst, best);
+    }
+    print_message("grouped multipliers: %d groups of %d intervals, largest relative error %.2g\n",
+                  rc_floquet_groups(f), N, worst);
+    assert_true(worst <= 1e-10);
+    assert_true(rc_floquet_groups(f) >= ngroups_min && rc_floquet_groups(f) <= ngroups_max);
+    rc_floquet_free(f);
+}
+
+static void test_grouped_multipliers(void **state)
+{
+    (void)state;
+    const double pr = 0.93 * cos(1.1), pi = 0.93 * sin(1.1);
+    const double stiff_re[6] = {pr, pr, 2.3, 1e-5, 1e-21, 1e-46}, stiff_im[6] = {pi, -pi};
+    grouped_case(20, stiff_re, stiff_im, 20, 2);
+    const double calm_re[6] = {pr, pr, 1.4, 0.6, 0.8, 1.1};
+    grouped_case(40, calm_re, stiff_im, 1, 1);
 }
 
 /* Mathieu: the trivial solution loses stability through a multiplier -1 on the boundaries of
@@ -1310,6 +1374,7 @@ int main(void)
         cmocka_unit_test(test_finite_differences),
         cmocka_unit_test(test_linear_multipliers),
         cmocka_unit_test(test_stiff_multipliers),
+        cmocka_unit_test(test_grouped_multipliers),
         cmocka_unit_test(test_mathieu_pd),
         cmocka_unit_test(test_steep_pd),
         cmocka_unit_test(test_mathieu_damped),

@@ -184,6 +184,54 @@ static void test_periodic_eigenvalues(void **state)
     rc_la_periodic_free(w);
 }
 
+/* Hager's estimate of |A^-1|_1 from an LU against the exact norm of the inverse, n = 1 ... 9:
+ * a lower bound (to rounding) and here within a factor 2 (smallest ratio measured 0.77; the
+ * transposed solve without its permutation undone gave 0.35: the gradient then points to a
+ * worse vertex). The periodic-QZ count: set within 1..p only. */
+static void test_inv_norm1(void **state)
+{
+    (void)state;
+    enum { NMAX = 9 };
+    double worst = 1;
+    for (int n = 1; n <= NMAX; n++)
+        for (int c = 0; c < 4; c++) {
+            double A[NMAX * NMAX], LU[NMAX * NMAX], X[NMAX * NMAX], work[2 * NMAX];
+            int piv[NMAX];
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++)
+                    A[i + n * j] = sin(0.7 * (i + 1) * (j + 1) + 0.3 * c) +
+                                   (i == j ? 0.2 * c : 0) + (c == 3 && i == 0 ? 1e3 : 0);
+            memcpy(LU, A, sizeof(double) * (size_t)(n * n));
+            assert_int_equal(rc_la_lu(n, n, LU, n, piv), 0);
+            memset(X, 0, sizeof(double) * (size_t)(n * n));
+            for (int i = 0; i < n; i++)
+                X[i + n * i] = 1;
+            assert_int_equal(rc_la_lu_solve('N', n, n, LU, n, piv, X, n), 0);
+            double exact = 0;
+            for (int j = 0; j < n; j++) {
+                double s = 0;
+                for (int i = 0; i < n; i++)
+                    s += fabs(X[i + n * j]);
+                exact = fmax(exact, s);
+            }
+            double est = rc_la_lu_inv_norm1(n, LU, n, piv, work);
+            assert_true(est <= exact * (1 + 1e-12));
+            assert_true(est >= exact / 2);
+            worst = fmin(worst, est / exact);
+        }
+    print_message("inverse 1-norm estimates: the smallest ratio to the exact norm %.3g\n", worst);
+    /* a zero pivot: infinite */
+    double Z[4] = {1, 2, 2, 4}, work[4];
+    int zp[2];
+    rc_la_lu(2, 2, Z, 2, zp);
+    assert_true(isinf(rc_la_lu_inv_norm1(2, Z, 2, zp, work)));
+    rc_la_periodic *w = rc_la_periodic_create(3, 5);
+    assert_int_equal(rc_la_periodic_set_count(w, 0), -1);
+    assert_int_equal(rc_la_periodic_set_count(w, 6), -1);
+    assert_int_equal(rc_la_periodic_set_count(w, 5), 0);
+    rc_la_periodic_free(w);
+}
+
 /* Gauss-Legendre tables: nodes symmetric, weights sum to 1, the rule integrates x^k exactly
  * for k <= 2s - 1, and a_kl integrates the Lagrange basis (row sums = c_k). */
 static void test_gauss_tables(void **state)
@@ -416,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_small_and_large_paths),
         cmocka_unit_test(test_small_lu_against_dgetrf),
         cmocka_unit_test(test_periodic_eigenvalues),
+        cmocka_unit_test(test_inv_norm1),
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),

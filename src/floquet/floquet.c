@@ -9,17 +9,23 @@
 
 #include "../la/la.h"
 
-/* Consecutive transfer matrices are multiplied in groups of RC_FLOQUET_GROUP before the
- * periodic QZ method: a product over a few mesh intervals (a small fraction of the period)
- * is well conditioned, so nothing is lost, and the periodic QZ's cost drops by the group size.
- * The monodromy matrix itself is never formed. */
-#define RC_FLOQUET_GROUP 4
+/* Consecutive transfer matrices are multiplied into groups before the periodic QZ method,
+ * whose cost is proportional to the number of factors, as long as the group's product stays
+ * well conditioned: its 1-norm condition number (|A^-1|_1 estimated from an LU) at most
+ * RC_FLOQUET_KAPPA. The periodic QZ is backward stable in each factor, and forming a product
+ * of condition kappa perturbs it by about eps kappa relative to its smallest singular value,
+ * so a multiplier keeps the relative accuracy of about eps RC_FLOQUET_KAPPA times the number
+ * of groups whatever the spread of the multipliers (rail-full's reach 1e-46). Where the
+ * transfer matrices are near the identity (short periods, weak damping) the whole period is
+ * one group; a matrix above the bound stays alone. */
+#define RC_FLOQUET_KAPPA 1e4
 
 struct rc_floquet {
     rc_error err;
-    int n, ntst, p;
+    int n, ntst, p; /* p: the groups of the last computation */
     rc_la_periodic *per;
-    double *prod, *tmp, *work;
+    double *prod, *tmp, *work, *lu, *cwork;
+    int *ipiv;
     int fallback;
 };
 
@@ -34,12 +40,14 @@ rc_floquet *rc_floquet_create(int n, int ntst)
         return NULL;
     f->n = n;
     f->ntst = ntst;
-    f->p = (ntst + RC_FLOQUET_GROUP - 1) / RC_FLOQUET_GROUP;
-    f->per = rc_la_periodic_create(n, f->p);
+    f->per = rc_la_periodic_create(n, ntst); /* room for a group per interval */
     f->prod = rc_calloc((size_t)n * n, sizeof(double));
     f->tmp = rc_calloc((size_t)n * n, sizeof(double));
     f->work = rc_calloc((size_t)rc_la_eig_lwork(n), sizeof(double));
-    if (!f->per || !f->prod || !f->tmp || !f->work) {
+    f->lu = rc_calloc((size_t)n * n, sizeof(double));
+    f->cwork = rc_calloc((size_t)2 * n, sizeof(double));
+    f->ipiv = rc_calloc((size_t)n, sizeof(int));
+    if (!f->per || !f->prod || !f->tmp || !f->work || !f->lu || !f->cwork || !f->ipiv) {
         rc_floquet_free(f);
         return NULL;
     }
@@ -54,10 +62,63 @@ void rc_floquet_free(rc_floquet *f)
     free(f->prod);
     free(f->tmp);
     free(f->work);
+    free(f->lu);
+    free(f->cwork);
+    free(f->ipiv);
     free(f);
 }
 
 int rc_floquet_used_fallback(const rc_floquet *f) { return f ? f->fallback : 0; }
+
+int rc_floquet_groups(const rc_floquet *f) { return f ? f->p : 0; }
+
+/* 1 when the n x n matrix A is well conditioned enough to be a group: its estimated 1-norm
+ * condition number at most RC_FLOQUET_KAPPA (a singular A is not). */
+static int well_conditioned(rc_floquet *f, const double *A)
+{
+    int n = f->n;
+    double anorm = 0;
+    for (int j = 0; j < n; j++) {
+        double c = 0;
+        for (int i = 0; i < n; i++)
+            c += fabs(A[i + (size_t)n * j]);
+        anorm = c > anorm ? c : anorm;
+    }
+    memcpy(f->lu, A, sizeof(double) * (size_t)n * n);
+    if (rc_la_lu(n, n, f->lu, n, f->ipiv))
+        return 0;
+    return anorm * rc_la_lu_inv_norm1(n, f->lu, n, f->ipiv, f->cwork) <= RC_FLOQUET_KAPPA;
+}
+
+/* The groups of the ntst transfer matrices Phi in time order into the periodic solver's
+ * blocks, the last group first as SLICOT wants (A_1 A_2 ... A_p with A_1 leftmost); group g
+ * is Phi_{j1-1} ... Phi_{j0} of consecutive intervals, extended while the product is well
+ * conditioned. Returns the number of groups. */
+static int group(rc_floquet *f, const double *Phi)
+{
+    int n = f->n, N = f->ntst, p = 0;
+    size_t nn = (size_t)n * n;
+    double *mats = rc_la_periodic_mats(f->per);
+    for (int j = 0; j < N; p++) {
+        double *A = mats + (size_t)p * nn;
+        memcpy(A, Phi + (size_t)j * nn, sizeof(double) * nn);
+        for (j++; j < N; j++) {
+            rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
+            if (!well_conditioned(f, f->tmp))
+                break;
+            memcpy(A, f->tmp, sizeof(double) * nn);
+        }
+    }
+    for (int g = 0; g < p / 2; g++) { /* into SLICOT's order */
+        double *a = mats + (size_t)g * nn, *b = mats + (size_t)(p - 1 - g) * nn;
+        for (size_t k = 0; k < nn; k++) {
+            double t = a[k];
+            a[k] = b[k];
+            b[k] = t;
+        }
+    }
+    return p;
+}
 
 /* Explicit product with the scale factored out per step; eigenvalues by dgeev, then scaled
  * back. Only used if the periodic QZ fails. */
@@ -92,24 +153,11 @@ static int fallback(rc_floquet *f, const double *Phi, double *mr, double *mi)
 
 int rc_floquet_multipliers(rc_floquet *f, const double *Phi, double *mr, double *mi)
 {
-    int n = f->n, N = f->ntst;
-    size_t nn = (size_t)n * n;
+    int n = f->n;
     rc_error_clear(&f->err);
     f->fallback = 0;
-    /* SLICOT wants A_1 A_2 ... A_p with A_1 the leftmost factor: the group of the last
-     * intervals comes first. Group g holds Phi_{4g+3} Phi_{4g+2} Phi_{4g+1} Phi_{4g}. */
-    double *mats = rc_la_periodic_mats(f->per);
-    for (int g = 0; g < f->p; g++) {
-        int j0 = g * RC_FLOQUET_GROUP, j1 = j0 + RC_FLOQUET_GROUP;
-        if (j1 > N)
-            j1 = N;
-        double *A = mats + (size_t)(f->p - 1 - g) * nn;
-        memcpy(A, Phi + (size_t)j0 * nn, sizeof(double) * nn);
-        for (int j = j0 + 1; j < j1; j++) {
-            rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
-            memcpy(A, f->tmp, sizeof(double) * nn);
-        }
-    }
+    f->p = group(f, Phi);
+    rc_la_periodic_set_count(f->per, f->p);
     int info = rc_la_periodic_eig(f->per, mr, mi);
     if (info < 0)
         return RC_ERR(&f->err, RC_ERR_LAPACK, "periodic QZ: bad argument %d", -info);

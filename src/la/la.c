@@ -480,7 +480,7 @@ int rc_la_zgesv(int n, int nrhs, double *A, int lda, int *ipiv, double *B, int l
  * Periodic eigenvalues
  * ------------------------------------------------------------------------------------------- */
 struct rc_la_periodic {
-    int n, p, ldwork, liwork;
+    int n, p, pmax, ldwork, liwork; /* p factors used of the pmax allotted */
     double *mats, *tau, *dwork, *beta;
     int *sig, *qind, *scal, *iwork;
 };
@@ -493,7 +493,7 @@ rc_la_periodic *rc_la_periodic_create(int n, int p)
     if (!w)
         return NULL;
     w->n = n;
-    w->p = p;
+    w->p = w->pmax = p;
     /* MB03BD: LDWORK >= K + max(2N, 8K), LIWORK >= 2K + N; MB03VD: N */
     w->ldwork = p + (2 * n > 8 * p ? 2 * n : 8 * p);
     w->liwork = 2 * p + n;
@@ -531,6 +531,88 @@ void rc_la_periodic_free(rc_la_periodic *w)
 }
 
 double *rc_la_periodic_mats(rc_la_periodic *w) { return w ? w->mats : NULL; }
+
+int rc_la_periodic_set_count(rc_la_periodic *w, int p)
+{
+    if (!w || p < 1 || p > w->pmax)
+        return -1;
+    w->p = p;
+    return 0;
+}
+
+/* x := A^-1 x (trans 0) or A^-T x (trans 1) from P A = L U (unit L below U in LU). */
+static void lu_solve_vec(int n, const double *LU, int lda, const int *ipiv, int trans, double *x)
+{
+    if (!trans) {
+        for (int i = 0; i < n; i++) {
+            int p = ipiv[i] - 1;
+            double t = x[i];
+            x[i] = x[p];
+            x[p] = t;
+        }
+        for (int k = 0; k < n; k++)
+            for (int i = k + 1; i < n; i++)
+                x[i] -= LU[i + (size_t)lda * k] * x[k];
+        for (int k = n - 1; k >= 0; k--) {
+            x[k] /= LU[k + (size_t)lda * k];
+            for (int i = 0; i < k; i++)
+                x[i] -= LU[i + (size_t)lda * k] * x[k];
+        }
+        return;
+    }
+    /* A^T = (P^T L U)^T = U^T L^T P: U^T w = x, L^T v = w, then x = P^T v */
+    for (int k = 0; k < n; k++) {
+        double v = x[k];
+        for (int i = 0; i < k; i++)
+            v -= LU[i + (size_t)lda * k] * x[i];
+        x[k] = v / LU[k + (size_t)lda * k];
+    }
+    for (int k = n - 1; k >= 0; k--) {
+        double v = x[k];
+        for (int i = k + 1; i < n; i++)
+            v -= LU[i + (size_t)lda * k] * x[i];
+        x[k] = v;
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        int p = ipiv[i] - 1;
+        double t = x[i];
+        x[i] = x[p];
+        x[p] = t;
+    }
+}
+
+double rc_la_lu_inv_norm1(int n, const double *LU, int lda, const int *ipiv, double *work)
+{
+    double *x = work, *z = work + n, est = 0;
+    for (int i = 0; i < n; i++)
+        if (LU[i + (size_t)lda * i] == 0)
+            return INFINITY;
+    for (int i = 0; i < n; i++)
+        x[i] = 1.0 / n;
+    /* maximize |A^-1 x|_1 over |x|_1 = 1: x the uniform vector, then vertices e_j */
+    for (int it = 0, jprev = -1; it < 5; it++) {
+        lu_solve_vec(n, LU, lda, ipiv, 0, x); /* y = A^-1 x, into x */
+        est = 0;
+        for (int i = 0; i < n; i++) {
+            est += fabs(x[i]);
+            z[i] = x[i] >= 0 ? 1.0 : -1.0;
+        }
+        lu_solve_vec(n, LU, lda, ipiv, 1, z); /* the gradient z = A^-T sign(y) */
+        int j = 0;
+        double ztx = 0; /* z^T x of this iteration's x: the uniform vector or e_jprev */
+        for (int i = 0; i < n; i++) {
+            j = fabs(z[i]) > fabs(z[j]) ? i : j;
+            ztx += z[i];
+        }
+        ztx = jprev < 0 ? ztx / n : z[jprev];
+        if (fabs(z[j]) <= ztx || j == jprev)
+            break; /* no vertex is better: a local maximum */
+        memset(x, 0, sizeof(double) * (size_t)n);
+        x[j] = 1;
+        jprev = j;
+    }
+    return est;
+}
 
 int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi)
 {

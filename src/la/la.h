@@ -97,9 +97,18 @@ void rc_la_periodic_free(rc_la_periodic *w);
 /* The array where the caller stores A_k (k = 1..p) as n x n column-major blocks:
  * A_k starts at mats + (k-1)*n*n. It is overwritten by rc_la_periodic_eig. */
 double *rc_la_periodic_mats(rc_la_periodic *w);
+/* The number of factors the next rc_la_periodic_eig takes, the first p blocks of
+ * rc_la_periodic_mats (1 <= p <= the p of rc_la_periodic_create, which is also the default);
+ * -1 when outside, the count then unchanged. */
+int rc_la_periodic_set_count(rc_la_periodic *w, int p);
 /* Computes the eigenvalues (wr, wi of length n) of the product. Returns 0, > 0 when the QZ
  * iteration did not converge or the eigenvalues may be wrong, < 0 on a bad argument. */
 int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi);
+/* An estimate of |A^-1|_1 of an n x n matrix from its LU (rc_la_lu, ipiv 1-based), by Hager's
+ * method (W. W. Hager, Condition estimates, SIAM J. Sci. Stat. Comput. 5(2), 1984): a lower
+ * bound that is almost always within a factor 3, from at most 5 pairs of solves with A and
+ * A^T, so O(n^2) against the LU's O(n^3). work[2n]. INFINITY when U has a zero pivot. */
+double rc_la_lu_inv_norm1(int n, const double *LU, int lda, const int *ipiv, double *work);
 
 /* ---------------------------------------------------------------------------------------------
  * Real FFT of a fixed length (FFTW). Creating and freeing take a process-wide lock around
