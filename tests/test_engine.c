@@ -305,11 +305,12 @@ static void test_stiff_multipliers(void **state)
 }
 
 /* The grouping of the transfer matrices (src/floquet): Phi_j = S D_j S^-1 with D_j the
- * per-interval factors of known multipliers, S a fixed non-orthogonal basis. Stiff (a pair
- * 0.93 e^(+-1.1 i) and 2.3, 1e-5, 1e-21, 1e-46 over 20 intervals, as rail-full's): every
- * multiplier to 1e-10 relative (measured 1.7e-14; the former fixed groups of 4 intervals gave
- * 2.4e-7, the explicit product loses the small ones entirely). Benign (the pair and 0.6 ...
- * 1.4 over 40 intervals): one group, to the same 1e-10 (measured 4.8e-15). */
+ * per-interval factors of known multipliers, S a fixed non-orthogonal basis, 40 intervals.
+ * Stiff (a pair 0.93 e^(+-1.1 i) and 2.3, 1e-5, 1e-21, 1e-46): the groups stop at the
+ * condition bound, every multiplier to 1e-10 relative (measured 1.2e-11 with 10 groups; one
+ * group, the explicit product, loses the small ones entirely, and groups of 8 give 1.5e-7).
+ * Benign (the pair and 0.6 ... 1.4): one group (the fixed groups of 4 before gave 10), to
+ * the same 1e-10 (measured 4.8e-15). */
 static void grouped_case(int N, const double *mu_re, const double *mu_im, int ngroups_max,
                          int ngroups_min)
 {
@@ -361,7 +362,7 @@ static void test_grouped_multipliers(void **state)
     (void)state;
     const double pr = 0.93 * cos(1.1), pi = 0.93 * sin(1.1);
     const double stiff_re[6] = {pr, pr, 2.3, 1e-5, 1e-21, 1e-46}, stiff_im[6] = {pi, -pi};
-    grouped_case(20, stiff_re, stiff_im, 20, 2);
+    grouped_case(40, stiff_re, stiff_im, 10, 2);
     const double calm_re[6] = {pr, pr, 1.4, 0.6, 0.8, 1.1};
     grouped_case(40, calm_re, stiff_im, 1, 1);
 }

@@ -10,14 +10,16 @@
 #include "../la/la.h"
 
 /* Consecutive transfer matrices are multiplied into groups before the periodic QZ method,
- * whose cost is proportional to the number of factors, as long as the group's product stays
- * well conditioned: its 1-norm condition number (|A^-1|_1 estimated from an LU) at most
- * RC_FLOQUET_KAPPA. The periodic QZ is backward stable in each factor, and forming a product
- * of condition kappa perturbs it by about eps kappa relative to its smallest singular value,
- * so a multiplier keeps the relative accuracy of about eps RC_FLOQUET_KAPPA times the number
- * of groups whatever the spread of the multipliers (rail-full's reach 1e-46). Where the
- * transfer matrices are near the identity (short periods, weak damping) the whole period is
- * one group; a matrix above the bound stays alone. */
+ * whose cost is proportional to the number of factors: RC_FLOQUET_MIN intervals always (a
+ * product over a small fraction of the period, as before the condition test), and further
+ * intervals as long as the group's product stays well conditioned, its 1-norm condition
+ * number (|A^-1|_1 estimated from an LU) at most RC_FLOQUET_KAPPA. The periodic QZ is
+ * backward stable in each factor, and forming a product of condition kappa perturbs it by
+ * about eps kappa relative to its smallest singular value, so the groups beyond the first
+ * RC_FLOQUET_MIN intervals cost the small multipliers (rail-full's reach 1e-46) no accuracy
+ * beyond eps RC_FLOQUET_KAPPA each. Where the transfer matrices are near the identity (short
+ * periods, light damping) the whole period is one group. */
+#define RC_FLOQUET_MIN 4
 #define RC_FLOQUET_KAPPA 1e4
 
 struct rc_floquet {
@@ -40,7 +42,8 @@ rc_floquet *rc_floquet_create(int n, int ntst)
         return NULL;
     f->n = n;
     f->ntst = ntst;
-    f->per = rc_la_periodic_create(n, ntst); /* room for a group per interval */
+    /* room for the most groups, each of RC_FLOQUET_MIN intervals but the last */
+    f->per = rc_la_periodic_create(n, (ntst + RC_FLOQUET_MIN - 1) / RC_FLOQUET_MIN);
     f->prod = rc_calloc((size_t)n * n, sizeof(double));
     f->tmp = rc_calloc((size_t)n * n, sizeof(double));
     f->work = rc_calloc((size_t)rc_la_eig_lwork(n), sizeof(double));
@@ -92,8 +95,8 @@ static int well_conditioned(rc_floquet *f, const double *A)
 
 /* The groups of the ntst transfer matrices Phi in time order into the periodic solver's
  * blocks, the last group first as SLICOT wants (A_1 A_2 ... A_p with A_1 leftmost); group g
- * is Phi_{j1-1} ... Phi_{j0} of consecutive intervals, extended while the product is well
- * conditioned. Returns the number of groups. */
+ * is Phi_{j1-1} ... Phi_{j0} of consecutive intervals, RC_FLOQUET_MIN of them and more while
+ * the product is well conditioned. Returns the number of groups. */
 static int group(rc_floquet *f, const double *Phi)
 {
     int n = f->n, N = f->ntst, p = 0;
@@ -102,9 +105,9 @@ static int group(rc_floquet *f, const double *Phi)
     for (int j = 0; j < N; p++) {
         double *A = mats + (size_t)p * nn;
         memcpy(A, Phi + (size_t)j * nn, sizeof(double) * nn);
-        for (j++; j < N; j++) {
+        for (int len = 1; ++j < N; len++) {
             rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
-            if (!well_conditioned(f, f->tmp))
+            if (len >= RC_FLOQUET_MIN && !well_conditioned(f, f->tmp))
                 break;
             memcpy(A, f->tmp, sizeof(double) * nn);
         }

@@ -7,8 +7,8 @@
  * collocation system (coll). The monodromy matrix is not formed where that would lose
  * accuracy: la's periodic QZ solver (SLICOT MB03VD/MB03BD) works on the factors, so
  * multipliers spread over many decades (stiff wheel-hop modes at low forcing frequency) keep
- * their relative accuracy; consecutive factors are multiplied into one while their product's
- * condition number stays at most 1e4 (the whole period when it does). Should the periodic QZ
+ * their relative accuracy; consecutive factors are multiplied into one, four of them and more
+ * while their product's condition number stays at most 1e4 (the whole period when it does). Should the periodic QZ
  * fail to converge, the product is formed with scaling and LAPACK's dgeev used instead, and
  * the fallback is reported through rc_floquet_used_fallback().
  *
@@ -36,8 +36,9 @@ void rc_floquet_free(rc_floquet *f);
 int rc_floquet_multipliers(rc_floquet *f, const double *Phi, double *mr, double *mi);
 /* 1 when the last computation used the explicit-product fallback. */
 int rc_floquet_used_fallback(const rc_floquet *f);
-/* The number of factors (groups of consecutive transfer matrices, each of condition number at
- * most 1e4) the last computation gave the periodic QZ method; 0 before the first. */
+/* The number of factors (groups of at least four consecutive transfer matrices, longer while
+ * the product's condition number is at most 1e4) the last computation gave the periodic QZ
+ * method; 0 before the first. */
 int rc_floquet_groups(const rc_floquet *f);
 
 /* Eigenvalues (re, im) of an n x n matrix A (not modified), sorted by decreasing real part.
