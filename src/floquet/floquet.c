@@ -96,18 +96,25 @@ static int well_conditioned(rc_floquet *f, const double *A)
 /* The groups of the ntst transfer matrices Phi in time order into the periodic solver's
  * blocks, the last group first as SLICOT wants (A_1 A_2 ... A_p with A_1 leftmost); group g
  * is Phi_{j1-1} ... Phi_{j0} of consecutive intervals, RC_FLOQUET_MIN of them and more while
- * the product is well conditioned. Returns the number of groups. */
+ * the product is well conditioned. After the first extension that fails, the later groups
+ * keep RC_FLOQUET_MIN intervals untried: where one fails the period is stiff throughout as a
+ * rule (rail-full at every frequency, the vehicles at low ones), and each try costs a product
+ * and an LU (on rail-full, 34 states, trying every group cost 0.8 % of all instructions).
+ * Returns the number of groups. */
 static int group(rc_floquet *f, const double *Phi)
 {
     int n = f->n, N = f->ntst, p = 0;
     size_t nn = (size_t)n * n;
     double *mats = rc_la_periodic_mats(f->per);
+    int extend = 1; /* 0 once an extension failed: the others are not tried in this call */
     for (int j = 0; j < N; p++) {
         double *A = mats + (size_t)p * nn;
         memcpy(A, Phi + (size_t)j * nn, sizeof(double) * nn);
         for (int len = 1; ++j < N; len++) {
+            if (len >= RC_FLOQUET_MIN && !extend)
+                break;
             rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
-            if (len >= RC_FLOQUET_MIN && !well_conditioned(f, f->tmp))
+            if (len >= RC_FLOQUET_MIN && !(extend = well_conditioned(f, f->tmp)))
                 break;
             memcpy(A, f->tmp, sizeof(double) * nn);
         }
