@@ -264,8 +264,8 @@ typedef struct guard_rec {
 static int guard_cb(const rc_point *p, void *ctx)
 {
     guard_rec *g = ctx;
-    g->flagged += p->inaccurate;
-    g->noted += p->inaccurate && strstr(p->reason, "ERR_TOL") != NULL;
+    g->flagged += (p->inaccurate & RC_INACCURATE_ERR) != 0;
+    g->noted += (p->inaccurate & RC_INACCURATE_ERR) && strstr(p->reason, "ERR_TOL") != NULL;
     if (p->ntst > g->ntst_max)
         g->ntst_max = p->ntst;
     if (!g->first_refined && p->ntst > 12)

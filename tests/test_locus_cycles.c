@@ -882,6 +882,90 @@ static void test_pen_pd_locus(void **state)
     rc_system_free(s);
 }
 
+/* Points of r from index i0 on whose note contains text. */
+static int rec_notes(const recorder *r, int i0, const char *text)
+{
+    int k = 0;
+    for (int i = i0; i < r->n; i++)
+        k += strstr(r->p[i].reason, text) != NULL;
+    return k;
+}
+
+/* The multiplier guard (AUTO-07p's "Multiplier inaccurate") on pen's branch in I with AUTO's
+ * settings (NTST 15, down to the period 30): near the homoclinic end the discretization's
+ * trivial multiplier leaves +1 (O(1) at the end) and, unguarded, three spurious PDs are
+ * labelled at I = 0.127009. The guard starts once, with a note, flags every point from there,
+ * and the only PD is the real one at I = 0.179163. Back up the branch from its end the guard
+ * is on from the first point and ends once, with a note, where the trivial multiplier is
+ * within 1e-2 of +1 again; no PD, TR or BP is labelled while it is on. */
+static void test_pen_multiplier_guard(void **state)
+{
+    (void)state;
+    rc_system *s = pen_system();
+    assert_non_null(s);
+    const char *const kv[] = {"problem=autonomous",
+                              "period=1.5738797205",
+                              "parameter=RI",
+                              "CURVE_TOL=0",
+                              "detect=BP PD TR",
+                              "NTST=15",
+                              "NCOL=4",
+                              "IAD=3",
+                              "NMX=200",
+                              "ITMX=8",
+                              "ITNW=7",
+                              "NWTN=3",
+                              "corrector=newton",
+                              "EPSL=1e-7",
+                              "EPSU=1e-7",
+                              "EPSS=1e-4",
+                              "DS=-0.1",
+                              "DSMIN=0.01",
+                              "DSMAX=0.1",
+                              "STOP=PERIOD=30",
+                              NULL};
+    recorder r = {0};
+    r.keep_sols = 1;
+    assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
+    int npd = rec_count(&r, RC_PT_PD), first = -1;
+    for (int i = 0; i < r.n && first < 0; i++)
+        if (r.p[i].inaccurate & RC_INACCURATE_MULT)
+            first = i;
+    print_message("pen guard: %d PD, the guard from point %d (I = %.6f, of %d)\n", npd, first,
+                  first >= 0 ? r.p[first].par[2] : NAN, r.n);
+    assert_int_equal(npd, 1);
+    assert_true(fabs(rec_find(&r, RC_PT_PD, 0)->par[2] - 0.179163) < 2e-6);
+    assert_true(first > 0);
+    for (int i = first; i < r.n; i++)
+        assert_true(r.p[i].inaccurate & RC_INACCURATE_MULT);
+    assert_int_equal(rec_notes(&r, 0, "multipliers inaccurate from here"), 1);
+    assert_non_null(strstr(r.p[first].reason, "multipliers inaccurate from here"));
+    assert_int_equal(rec_notes(&r, 0, "multipliers accurate again"), 0);
+    rec_point *end = &r.p[r.n - 1];
+    assert_true(end->type == RC_PT_EP && end->label > 0 && fabs(end->period - 30) < 1e-6);
+    /* back from the end, the period falling */
+    const char *const kb[] = {"parameter=RI", "CURVE_TOL=0",   "detect=BP PD TR",
+                              "NTST=15",      "DS=-0.01",      "DSMIN=1e-5",
+                              "DSMAX=0.1",    "STOP=PERIOD=5", NULL};
+    recorder b = {0};
+    assert_int_equal(run_restart(s, end, kb, &b, NULL, 0), RC_DONE);
+    int last = -1;
+    for (int i = 0; i < b.n; i++)
+        if (b.p[i].inaccurate & RC_INACCURATE_MULT)
+            last = i;
+    print_message("back: the guard to point %d (I = %.6f, of %d), %d PD\n", last,
+                  last >= 0 ? b.p[last].par[2] : NAN, b.n, rec_count(&b, RC_PT_PD));
+    assert_true(b.p[0].inaccurate & RC_INACCURATE_MULT);
+    assert_true(last >= 0 && last + 1 < b.n);
+    assert_int_equal(rec_notes(&b, 0, "multipliers accurate again"), 1);
+    assert_non_null(strstr(b.p[last + 1].reason, "multipliers accurate again"));
+    for (int i = 0; i <= last; i++)
+        assert_true(b.p[i].type != RC_PT_PD && b.p[i].type != RC_PT_TR && b.p[i].type != RC_PT_BP);
+    rec_free(&b);
+    rec_free(&r);
+    rc_system_free(s);
+}
+
 /* The refusals: a TR restart from an orbit without a complex pair, a PD locus of an autonomous
  * branch, and closure signs other than +-1 (and on an equilibrium). */
 static void test_cycle_locus_errors(void **state)
@@ -935,6 +1019,7 @@ int main(void)
         cmocka_unit_test(test_bautin_pd_locus_flip_ns),
         cmocka_unit_test(test_pd_locus_neutral_saddle),
         cmocka_unit_test(test_rotation_branch),
+        cmocka_unit_test(test_pen_multiplier_guard),
         cmocka_unit_test(test_pen_pd_locus),
         cmocka_unit_test(test_cycle_locus_errors),
     };

@@ -45,6 +45,7 @@ typedef struct rec_point {
     int nmon;
     rc_sol *sol, *tan; /* kept with keep_sols: the solution and the branch direction */
     char reason[200];  /* the point's note (truncated) */
+    int inaccurate;    /* rc_point.inaccurate */
 } rec_point;
 
 typedef struct recorder {
@@ -68,6 +69,7 @@ static inline int rec_cb(const rc_point *p, void *ctx)
     q->pt = p->pt;
     q->ntst = p->ntst;
     q->err = p->err;
+    q->inaccurate = p->inaccurate;
     for (int i = 0; i < p->npar && i < 16; i++)
         q->par[i] = p->par[i];
     q->period = p->period;

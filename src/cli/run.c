@@ -31,6 +31,7 @@ typedef struct run_ctx {
     int nsp, capsp, npts, mx, failed;
     char mxreason[1024], note[1024];
     int ninacc, worst_pt; /* points above MESH_TOL that the mesh could not follow */
+    int nmult;            /* points whose multipliers are not trusted (RC_INACCURATE_MULT) */
     double worst_err;
     rc_error err;
     int progress_shown;
@@ -215,7 +216,8 @@ static int on_point(const rc_point *pt, void *ctx)
                     rc_system_par_name(r->sys, p->icp), pv, s->lab);
         }
     }
-    if (p->inaccurate) {
+    r->nmult += (p->inaccurate & RC_INACCURATE_MULT) != 0;
+    if (p->inaccurate & RC_INACCURATE_ERR) {
         if (!r->ninacc++ || p->err > r->worst_err) {
             r->worst_err = p->err;
             r->worst_pt = p->pt;
@@ -655,6 +657,12 @@ static int run_command(int argc, char **argv, const char **sets)
                     "ERR_TOL (largest %.2g at point %d): raise NTST, or set MESH_TOL; notes in "
                     "%s\n",
                     r->ninacc, r->worst_err, r->worst_pt, rc_output_path(r->out, 'd'));
+        if (r->nmult)
+            fprintf(stderr,
+                    "ridecont: warning: %d points have inaccurate multipliers (the trivial "
+                    "multiplier left +1): no PD, TR or BP detected there; raise NTST; notes in "
+                    "%s\n",
+                    r->nmult, rc_output_path(r->out, 'd'));
         if (r->mx) {
             rc_cli_error("the branch ended at an MX point: %s", r->mxreason);
             model_failure(model);

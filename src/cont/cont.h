@@ -99,6 +99,9 @@ int rc_point_type_from_str(const char *s);
 /* 1 for a type carrying RC_PT_UNLOCATED. */
 int rc_point_type_unlocated(int type);
 
+/* The bits of rc_point.inaccurate. */
+enum { RC_INACCURATE_ERR = 1, RC_INACCURATE_MULT = 2 };
+
 /* One computed point, handed to the callback. Pointers are valid during the callback only. */
 typedef struct rc_point {
     int br, pt, label, type;   /* label 0 = unlabelled; type may carry RC_PT_UNLOCATED */
@@ -120,8 +123,13 @@ typedef struct rc_point {
     int ntst, ncol;
     double err;                /* estimated discretization error (rc_coll_error_estimate;
                                   0 for equilibria) */
-    int inaccurate;            /* 1: err is above ERR_TOL and the mesh cannot be refined
-                                  (MESH_TOL 0, IAD 0, or NTST_MAX reached); reason says so */
+    int inaccurate;            /* 0, or RC_INACCURATE_* bits: RC_INACCURATE_ERR, err is above
+                                  ERR_TOL and the mesh cannot be refined (MESH_TOL 0, IAD 0, or
+                                  NTST_MAX reached; reason says so); RC_INACCURATE_MULT, the
+                                  multipliers of an autonomous cycle are not trusted (its
+                                  trivial multiplier left +1: stable and mu are doubtful, no
+                                  PD, TR or BP is detected; the reasons of the first and the
+                                  next trusted point say so) */
     const char *reason;        /* MX: why the branch ended; other points: a note or "" */
     const rc_sol *sol;         /* the solution */
     const rc_sol *tangent;     /* the branch direction there, shaped as a solution (rows: du,

@@ -167,6 +167,8 @@ struct rc_cont {
                                  hold (the report of that point reuses them), else NULL */
     double report_err;        /* the error estimate of the point last reported (the step's
                                  accuracy guard and mesh adaptation reuse it for cur) */
+    int mguard;               /* step.c: the multipliers of the point last reported are not
+                                 trusted (its trivial multiplier left +1: mult_untrusted) */
     char reason[512];
 };
 

@@ -924,6 +924,7 @@ int rc_cont_start(rc_cont *c)
     int rs = rc_columns_resolve(c);
     if (rs)
         return rs;
+    c->mguard = 0;
     c->started = 1;
     int st = rc_cont_first_point(c);
     if (st == RC_STOPPED)

@@ -30,6 +30,66 @@ static const char *why_not_refined(const rc_cont *c)
     return c->o.iad > 0 ? "NTST_MAX reached" : "IAD = 0: no mesh adaptation";
 }
 
+/* The multiplier guard's thresholds on |mu_0 - 1|, mu_0 the trivial multiplier of an
+ * autonomous cycle (exactly +1 for the exact orbit): the guard starts above kMultOff and ends
+ * below kMultBack. A discretization whose trivial multiplier is 5 % off +1 has an error of
+ * that order in the multipliers near the unit circle too, so their test functions' signs say
+ * nothing; the gap between the two values keeps the guard from flickering at the threshold.
+ * AUTO-07p's values (E. Doedel et al., AUTO-07p manual, Concordia University, 2007: "Multiplier
+ * inaccurate", detection resumed when the multiplier is within 1e-2 of +1 again). */
+static const double kMultOff = 5e-2, kMultBack = 1e-2;
+
+/* |mu_0 - 1| of S's trivial multiplier (the one nearest +1) for a cycle of an autonomous
+ * system (not a locus: its multipliers have their own checks), else 0. */
+static double trivial_off(const rc_cont *c, const rc_state *S)
+{
+    if (c->kind != RC_PROBLEM_AUTONOMOUS || c->nl2 > 0)
+        return 0;
+    int i = rc_floquet_trivial_index(c->n, S->mr, S->mi);
+    return i < 0 ? 0 : hypot(S->mr[i] - 1, S->mi[i]);
+}
+
+/* Are S's multipliers untrusted, S the point after the one last reported (c->mguard its
+ * state)? Above kMultOff from a trusted point, not yet below kMultBack from an untrusted one. */
+static int mult_untrusted(const rc_cont *c, const rc_state *S)
+{
+    double d = trivial_off(c, S);
+    return c->mguard ? !(d < kMultBack) : d > kMultOff;
+}
+
+/* Appends "; text" (or text, when buf is empty) to the note buf of size len. */
+static void note_add(char *buf, size_t len, const char *text)
+{
+    size_t u = strlen(buf);
+    if (u + 1 < len)
+        snprintf(buf + u, len - u, "%s%s", u ? "; " : "", text);
+}
+
+/* The multiplier guard at the report of S: flags p and, where the guard starts or ends,
+ * says so in note (size len) and updates c->mguard. */
+static void mult_guard(rc_cont *c, const rc_state *S, rc_point *p, char *note, size_t len)
+{
+    int u = mult_untrusted(c, S);
+    if (u)
+        p->inaccurate |= RC_INACCURATE_MULT;
+    if (u == c->mguard)
+        return;
+    char t[320];
+    double d = trivial_off(c, S);
+    if (u)
+        snprintf(t, sizeof t,
+                 "multipliers inaccurate from here: the trivial multiplier is %.3g from +1 "
+                 "(above %g); no PD, TR or BP is detected and STAB is not trusted until it is "
+                 "within %g again (raise NTST)",
+                 d, kMultOff, kMultBack);
+    else
+        snprintf(t, sizeof t,
+                 "multipliers accurate again: the trivial multiplier is %.3g from +1 (below %g)", d,
+                 kMultBack);
+    note_add(note, len, t);
+    c->mguard = u;
+}
+
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
 {
     /* a report_sol has the engine's sizes (checked where it is set) */
@@ -75,16 +135,18 @@ int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason)
     p.ncol = rc_coll_ncol(c->coll);
     rc_coll_error_estimate(c->coll, S->X, &p.err);
     c->report_err = p.err;
-    p.reason = reason ? reason : "";
-    char note[640];
+    char note[1400];
+    snprintf(note, sizeof note, "%s", reason ? reason : "");
     if (c->o.err_tol > 0 && p.err > c->o.err_tol && !can_refine(c)) {
-        p.inaccurate = 1;
-        snprintf(note, sizeof note,
-                 "%s%sdiscretization error estimate %.2g above ERR_TOL = %g with NTST %d (%s)",
-                 p.reason, p.reason[0] ? "; " : "", p.err, c->o.err_tol, p.ntst,
-                 why_not_refined(c));
-        p.reason = note;
+        p.inaccurate = RC_INACCURATE_ERR;
+        char t[200];
+        snprintf(t, sizeof t,
+                 "discretization error estimate %.2g above ERR_TOL = %g with NTST %d (%s)", p.err,
+                 c->o.err_tol, p.ntst, why_not_refined(c));
+        note_add(note, sizeof note, t);
     }
+    mult_guard(c, S, &p, note, sizeof note);
+    p.reason = note;
     p.sol = c->sol;
     p.tangent = c->tan;
     if (!values_finite(c, &p)) {
@@ -1032,8 +1094,12 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     int cap = 0, nl = 0, ret = 0;
     located *L = NULL;
     note_fold_pair(c, note, notelen);
+    /* a step with an end whose multipliers are not trusted labels no PD, TR or BP */
+    int guard = c->mguard || mult_untrusted(c, &c->nxt);
     for (int k = 0; k < c->ntf && !ret; k++) {
         double a = c->cur.tf[k], b = c->nxt.tf[k];
+        if (guard && (k == TF_BP || k == TF_PD || k == TF_TR))
+            continue;
         if (isfinite(a) && isfinite(b) && a * b < 0 && !tf_noise(c, k, a, b))
             ret = add_special(c, k, &c->cur, a, &c->nxt, b, &L, &cap, &nl, note, notelen);
         else
