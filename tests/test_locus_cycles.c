@@ -897,7 +897,7 @@ static int rec_notes(const recorder *r, int i0, const char *text)
  * labelled at I = 0.127009. The guard starts once, with a note, flags every point from there,
  * and the only PD is the real one at I = 0.179163. Back up the branch from its end the guard
  * is on from the first point and ends once, with a note, where the trivial multiplier is
- * within 1e-2 of +1 again; no PD, TR or BP is labelled while it is on. */
+ * within 1e-2 of +1 again; no PD or TR is labelled while it is on. */
 static void test_pen_multiplier_guard(void **state)
 {
     (void)state;
@@ -960,7 +960,7 @@ static void test_pen_multiplier_guard(void **state)
     assert_int_equal(rec_notes(&b, 0, "multipliers accurate again"), 1);
     assert_non_null(strstr(b.p[last + 1].reason, "multipliers accurate again"));
     for (int i = 0; i <= last; i++)
-        assert_true(b.p[i].type != RC_PT_PD && b.p[i].type != RC_PT_TR && b.p[i].type != RC_PT_BP);
+        assert_true(b.p[i].type != RC_PT_PD && b.p[i].type != RC_PT_TR);
     rec_free(&b);
     rec_free(&r);
     rc_system_free(s);

@@ -660,7 +660,7 @@ static int run_command(int argc, char **argv, const char **sets)
         if (r->nmult)
             fprintf(stderr,
                     "ridecont: warning: %d points have inaccurate multipliers (the trivial "
-                    "multiplier left +1): no PD, TR or BP detected there; raise NTST; notes in "
+                    "multiplier left +1): no PD or TR detected there; raise NTST; notes in "
                     "%s\n",
                     r->nmult, rc_output_path(r->out, 'd'));
         if (r->mx) {

@@ -128,7 +128,7 @@ typedef struct rc_point {
                                   NTST_MAX reached; reason says so); RC_INACCURATE_MULT, the
                                   multipliers of an autonomous cycle are not trusted (its
                                   trivial multiplier left +1: stable and mu are doubtful, no
-                                  PD, TR or BP is detected; the reasons of the first and the
+                                  PD or TR is detected; the reasons of the first and the
                                   next trusted point say so) */
     const char *reason;        /* MX: why the branch ended; other points: a note or "" */
     const rc_sol *sol;         /* the solution */

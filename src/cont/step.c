@@ -79,7 +79,7 @@ static void mult_guard(rc_cont *c, const rc_state *S, rc_point *p, char *note, s
     if (u)
         snprintf(t, sizeof t,
                  "multipliers inaccurate from here: the trivial multiplier is %.3g from +1 "
-                 "(above %g); no PD, TR or BP is detected and STAB is not trusted until it is "
+                 "(above %g); no PD or TR is detected and STAB is not trusted until it is "
                  "within %g again (raise NTST)",
                  d, kMultOff, kMultBack);
     else
@@ -1094,11 +1094,13 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     int cap = 0, nl = 0, ret = 0;
     located *L = NULL;
     note_fold_pair(c, note, notelen);
-    /* a step with an end whose multipliers are not trusted labels no PD, TR or BP */
+    /* a step with an end whose multipliers are not trusted labels no PD or TR (BPs are the
+     * determinant's: at a BP next to a fold the trivial multiplier and the critical one form a
+     * near-Jordan pair, both off +1) */
     int guard = c->mguard || mult_untrusted(c, &c->nxt);
     for (int k = 0; k < c->ntf && !ret; k++) {
         double a = c->cur.tf[k], b = c->nxt.tf[k];
-        if (guard && (k == TF_BP || k == TF_PD || k == TF_TR))
+        if (guard && (k == TF_PD || k == TF_TR))
             continue;
         if (isfinite(a) && isfinite(b) && a * b < 0 && !tf_noise(c, k, a, b))
             ret = add_special(c, k, &c->cur, a, &c->nxt, b, &L, &cap, &nl, note, notelen);
