@@ -3,6 +3,7 @@
  * cyclic block reduction against a dense LU of the same system. */
 #include "test_util.h"
 
+#include <float.h>
 #include <pthread.h>
 
 #include "../src/coll/coll_impl.h"
@@ -129,6 +130,167 @@ static void test_small_lu_against_dgetrf(void **state)
         }
         free(A);
         free(R);
+        free(piv);
+        free(rpiv);
+    }
+}
+
+/* The textbook elimination rc_la_lu's and rc_la_lu_panel's own path must reproduce: dgetf2's
+ * order (pivot, whole-row interchange, reciprocal scaling, rank-1 update skipped for a zero
+ * multiplier) on an m x n matrix, m >= n. */
+static int plain_lu(int m, int n, double *A, int lda, int *ipiv)
+{
+    int info = 0;
+    for (int k = 0; k < n; k++) {
+        int p = k;
+        for (int i = k + 1; i < m; i++)
+            if (fabs(A[i + lda * k]) > fabs(A[p + lda * k]))
+                p = i;
+        ipiv[k] = p + 1;
+        if (A[p + lda * k] == 0) {
+            if (!info)
+                info = k + 1;
+            continue;
+        }
+        for (int j = 0; j < n; j++) {
+            double t = A[k + lda * j];
+            A[k + lda * j] = A[p + lda * j];
+            A[p + lda * j] = t;
+        }
+        double piv = A[k + lda * k], r = 1.0 / piv;
+        for (int i = k + 1; i < m; i++)
+            A[i + lda * k] = fabs(piv) >= DBL_MIN ? A[i + lda * k] * r : A[i + lda * k] / piv;
+        for (int j = k + 1; j < n; j++) {
+            double a = A[k + lda * j];
+            if (a != 0)
+                for (int i = k + 1; i < m; i++)
+                    A[i + lda * j] -= A[i + lda * k] * a;
+        }
+    }
+    return info;
+}
+
+/* The column-by-column substitution rc_la_lu_solve's own path must reproduce. */
+static void plain_solve(int n, const double *LU, int lda, const int *ipiv, double *b)
+{
+    for (int i = 0; i < n; i++) {
+        double t = b[i];
+        b[i] = b[ipiv[i] - 1];
+        b[ipiv[i] - 1] = t;
+    }
+    for (int k = 0; k < n; k++)
+        if (b[k] != 0)
+            for (int i = k + 1; i < n; i++)
+                b[i] -= LU[i + lda * k] * b[k];
+    for (int k = n - 1; k >= 0; k--) {
+        b[k] /= LU[k + lda * k];
+        if (b[k] != 0)
+            for (int i = 0; i < k; i++)
+                b[i] -= LU[i + lda * k] * b[k];
+    }
+}
+
+/* rc_la_lu's panel elimination and rc_la_lu_solve's blocked substitution (four columns of the
+ * factors per pass, four right-hand sides interleaved) against the plain loops above: for the
+ * orders of the condensation's stage blocks (2 .. 136: 14 and 34 states, NCOL 4, with and
+ * without the kinematic rows) on general, singular (a zero column: the same first zero
+ * pivot, the elimination going on past it) and near-singular matrices (two columns equal to
+ * 1e-13), the same pivots and factors and the same solutions bit for bit (up to the sign of
+ * zeros) where the library's loops run (LU to order 32 and the tall panels of the cyclic
+ * reduction, solves to n^2 nrhs = 32768), to
+ * 1e-12 where LAPACK runs; the solutions of the regular systems satisfy A x = b to 1e-10. */
+static void test_blocked_lu_and_solves(void **state)
+{
+    (void)state;
+    unsigned seed = 23;
+    const int sizes[] = {2, 4, 5, 7, 14, 28, 32, 34, 56, 76, 136};
+    const int nrhs_list[] = {1, 3, 16};
+    for (size_t t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {
+        int n = sizes[t], lda = n + 3;
+        double *A = malloc(sizeof(double) * lda * n), *F = malloc(sizeof(double) * lda * n);
+        double *R = malloc(sizeof(double) * lda * n);
+        int *piv = malloc(sizeof(int) * n), *rpiv = malloc(sizeof(int) * n);
+        double *B = malloc(sizeof(double) * lda * 16), *X = malloc(sizeof(double) * lda * 16);
+        double *Y = malloc(sizeof(double) * lda * 16);
+        for (int kind = 0; kind < 3; kind++) {
+            for (int i = 0; i < lda * n; i++)
+                A[i] = frand(&seed);
+            if (kind == 1) /* singular: column 1 (0 for n = 1) exactly zero */
+                for (int i = 0; i < n; i++)
+                    A[i + lda * (n > 1)] = 0;
+            if (kind == 2) /* near-singular: column n-1 = column 0 + 1e-13 */
+                for (int i = 0; i < n; i++)
+                    A[i + lda * (n - 1)] = A[i] + 1e-13 * frand(&seed);
+            memcpy(F, A, sizeof(double) * lda * n);
+            memcpy(R, A, sizeof(double) * lda * n);
+            int st = rc_la_lu(n, n, F, lda, piv), rst = plain_lu(n, n, R, lda, rpiv);
+            assert_int_equal(st, rst);
+            assert_true(kind == 1 ? st > 0 : st == 0);
+            for (int i = 0; i < n; i++)
+                assert_int_equal(piv[i], rpiv[i]);
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++) {
+                    double f = F[i + lda * j], r = R[i + lda * j];
+                    if (n <= 32)
+                        assert_true(f == r);
+                    else
+                        assert_true(fabs(f - r) <= 1e-12 * (1 + fabs(r)));
+                }
+            if (kind == 1)
+                continue;
+            for (size_t q = 0; q < sizeof nrhs_list / sizeof nrhs_list[0]; q++) {
+                int nrhs = nrhs_list[q];
+                for (int i = 0; i < lda * nrhs; i++)
+                    B[i] = X[i] = Y[i] = frand(&seed);
+                assert_int_equal(rc_la_lu_solve('N', n, nrhs, F, lda, piv, X, lda), 0);
+                for (int c = 0; c < nrhs; c++)
+                    plain_solve(n, F, lda, piv, Y + lda * c);
+                double xmax = 0;
+                for (int c = 0; c < nrhs; c++)
+                    for (int i = 0; i < n; i++) {
+                        double x = X[i + lda * c], y = Y[i + lda * c];
+                        xmax = fmax(xmax, fabs(y));
+                        if ((long)n * n * nrhs <= 32768)
+                            assert_true(x == y);
+                        else
+                            assert_true(fabs(x - y) <= 1e-12 * (1 + fabs(y)) * (kind ? 1e13 : 1));
+                    }
+                if (kind == 2)
+                    continue;
+                for (int c = 0; c < nrhs; c++)
+                    for (int i = 0; i < n; i++) {
+                        double acc = 0;
+                        for (int k = 0; k < n; k++)
+                            acc += A[i + lda * k] * X[k + lda * c];
+                        assert_true(fabs(acc - B[i + lda * c]) <= 1e-10 * (1 + xmax));
+                    }
+            }
+        }
+        free(A);
+        free(F);
+        free(R);
+        free(piv);
+        free(rpiv);
+        free(B);
+        free(X);
+        free(Y);
+    }
+    /* the cyclic reduction's 2n x n panels (n = 2, 14, 34) by rc_la_lu_panel: bit for bit */
+    const int pn[] = {2, 14, 34};
+    for (int t = 0; t < 3; t++) {
+        int n = pn[t], m = 2 * n, lda = m + 1;
+        double *P = malloc(sizeof(double) * lda * n), *Q = malloc(sizeof(double) * lda * n);
+        int *piv = malloc(sizeof(int) * n), *rpiv = malloc(sizeof(int) * n);
+        for (int i = 0; i < lda * n; i++)
+            P[i] = Q[i] = frand(&seed);
+        assert_int_equal(rc_la_lu_panel(m, n, P, lda, piv), plain_lu(m, n, Q, lda, rpiv));
+        for (int i = 0; i < n; i++)
+            assert_int_equal(piv[i], rpiv[i]);
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < m; i++)
+                assert_true(P[i + lda * j] == Q[i + lda * j]);
+        free(P);
+        free(Q);
         free(piv);
         free(rpiv);
     }
@@ -415,6 +577,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_small_and_large_paths),
         cmocka_unit_test(test_small_lu_against_dgetrf),
+        cmocka_unit_test(test_blocked_lu_and_solves),
         cmocka_unit_test(test_periodic_eigenvalues),
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),

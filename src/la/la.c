@@ -155,64 +155,6 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
  * the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8). */
 #define RC_LA_SMALL_LU 32
 
-/* dgetf2's algorithm on an m x n matrix, m >= n: pivot the first entry of largest modulus,
- * swap whole rows, scale by the pivot's reciprocal, rank-1 update of the trailing block. Same
- * contract as dgetrf (1-based ipiv[n]; info = first zero pivot, the elimination goes on past
- * it). */
-static inline int lu_small(int m, int n, double *A, int lda, int *ipiv)
-{
-    int info = 0;
-    for (int k = 0; k < n; k++) {
-        double *ck = A + (size_t)lda * k;
-        int p = k;
-        double amax = fabs(ck[k]);
-        for (int i = k + 1; i < m; i++)
-            if (fabs(ck[i]) > amax) {
-                amax = fabs(ck[i]);
-                p = i;
-            }
-        ipiv[k] = p + 1;
-        if (ck[p] == 0) {
-            if (!info)
-                info = k + 1;
-            continue;
-        }
-        if (p != k)
-            for (int j = 0; j < n; j++) {
-                double *cj = A + (size_t)lda * j, t = cj[k];
-                cj[k] = cj[p];
-                cj[p] = t;
-            }
-        double piv = ck[k];
-        if (fabs(piv) >= DBL_MIN) {
-            double r = 1.0 / piv;
-            for (int i = k + 1; i < m; i++)
-                ck[i] *= r;
-        } else {
-            for (int i = k + 1; i < m; i++)
-                ck[i] /= piv;
-        }
-        for (int j = k + 1; j < n; j++) {
-            double *restrict cj = A + (size_t)lda * j;
-            const double *restrict l = ck;
-            double a = cj[k];
-            if (a != 0)
-                for (int i = k + 1; i < m; i++)
-                    cj[i] -= l[i] * a;
-        }
-    }
-    return info;
-}
-
-int rc_la_lu_panel(int m, int n, double *A, int lda, int *ipiv)
-{
-    if (m <= 0 || n <= 0)
-        return 0;
-    if (m < n)
-        return -1;
-    return lu_small(m, n, A, lda, ipiv);
-}
-
 /* C_bot -= L21 C_top for column-major L21 ((m - k) x k, leading dimension lda) and C (ncol
  * columns, leading dimension ldc; C_top its first k rows, C_bot the next m - k): four columns
  * of L21 per pass over C_bot, so each entry of C_bot is loaded and stored k/4 times instead
@@ -274,56 +216,196 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
         lower_update(mb, ncol, k, LU + k, lda, C, ldc);
 }
 
+/* x[i] := (((x[i] - l0[i] t0) - l1[i] t1) - l2[i] t2) - l3[i] t3 for i in [i0, i1): four
+ * columns of a triangular factor applied to x in the order given, so that every x[i] gets the
+ * operations of four single-column updates in their order (the same rounding), with x[i]
+ * loaded and stored once instead of four times. */
+static inline void sub4_seq(int i0, int i1, const double *restrict l0, const double *restrict l1,
+                            const double *restrict l2, const double *restrict l3, double t0,
+                            double t1, double t2, double t3, double *restrict x)
+{
+    for (int i = i0; i < i1; i++) {
+        double v = x[i];
+        v -= l0[i] * t0;
+        v -= l1[i] * t1;
+        v -= l2[i] * t2;
+        v -= l3[i] * t3;
+        x[i] = v;
+    }
+}
+
+/* x[i] -= l[i] t for i in [i0, i1) (nothing when t == 0, as dgetf2 and dgetrs skip). */
+static inline void sub1(int i0, int i1, const double *restrict l, double t, double *restrict x)
+{
+    if (t != 0)
+        for (int i = i0; i < i1; i++)
+            x[i] -= l[i] * t;
+}
+
+/* Columns kb..ke-1 of the unit lower trapezoidal L of an LU with n rows (leading dimension
+ * lda) applied to the nc columns of X (leading dimension ldx, n rows each): x[i] -= L(i, k)
+ * x[k] for i > k, k = kb..ke-1 in turn. Four columns of L per pass over x, each x[i] updated
+ * by them in turn, as by the column-by-column substitution (the same results up to the sign
+ * of zeros); the columns of X interleaved in each pass, so that their dependency chains
+ * overlap. kb = 0, ke = n is the forward substitution of a solve. */
+static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int nc, double *X,
+                        size_t ldx)
+{
+    int k = kb;
+    for (; k + 4 <= ke; k += 4) {
+        const double *l0 = LU + lda * k, *l1 = l0 + lda, *l2 = l1 + lda, *l3 = l2 + lda;
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            double t0 = x[k];
+            x[k + 1] -= l0[k + 1] * t0;
+            x[k + 2] -= l0[k + 2] * t0;
+            x[k + 3] -= l0[k + 3] * t0;
+            double t1 = x[k + 1];
+            x[k + 2] -= l1[k + 2] * t1;
+            x[k + 3] -= l1[k + 3] * t1;
+            double t2 = x[k + 2];
+            x[k + 3] -= l2[k + 3] * t2;
+            double t3 = x[k + 3];
+            if (t0 != 0 || t1 != 0 || t2 != 0 || t3 != 0)
+                sub4_seq(k + 4, n, l0, l1, l2, l3, t0, t1, t2, t3, x);
+        }
+    }
+    for (; k < ke; k++)
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            sub1(k + 1, n, LU + lda * k, x[k], x);
+        }
+}
+
+/* X := U^{-1} X for the upper triangular U of an n x n LU and the nc columns of X: four
+ * columns of U per pass, from the last, each x[i] updated by columns n-1, n-2, .. in turn, as
+ * by the column-by-column back substitution (the same results up to the sign of zeros), the
+ * columns of X interleaved. */
+static void upper_solve(int n, const double *LU, size_t lda, int nc, double *X, size_t ldx)
+{
+    int k = n - 1;
+    for (; k >= 3; k -= 4) {
+        const double *u3 = LU + lda * k, *u2 = u3 - lda, *u1 = u2 - lda, *u0 = u1 - lda;
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            x[k] /= u3[k];
+            double t3 = x[k];
+            x[k - 1] -= u3[k - 1] * t3;
+            x[k - 2] -= u3[k - 2] * t3;
+            x[k - 3] -= u3[k - 3] * t3;
+            x[k - 1] /= u2[k - 1];
+            double t2 = x[k - 1];
+            x[k - 2] -= u2[k - 2] * t2;
+            x[k - 3] -= u2[k - 3] * t2;
+            x[k - 2] /= u1[k - 2];
+            double t1 = x[k - 2];
+            x[k - 3] -= u1[k - 3] * t1;
+            x[k - 3] /= u0[k - 3];
+            double t0 = x[k - 3];
+            if (t0 != 0 || t1 != 0 || t2 != 0 || t3 != 0)
+                sub4_seq(0, k - 3, u3, u2, u1, u0, t3, t2, t1, t0, x);
+        }
+    }
+    for (; k >= 0; k--) {
+        const double *u = LU + lda * k;
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            x[k] /= u[k];
+            sub1(0, k, u, x[k], x);
+        }
+    }
+}
+
+/* LU with partial pivoting of an m x n matrix, m >= n, by dgetf2's elimination (pivot the
+ * first entry of largest modulus, interchange whole rows, scale by the pivot's reciprocal,
+ * rank-1 update, skipped for a zero multiplier) with the trailing update delayed over panels
+ * of four columns: each panel is eliminated column by column (its interchanges applied to the
+ * columns up to its last), then every column to its right takes the panel's four interchanges
+ * and its four columns of L in one pass (lower_apply). Each entry gets dgetf2's operations in
+ * dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
+ * trailing entries are loaded and stored once per panel instead of once per column, and the
+ * trailing columns are independent of each other. Contract of rc_la_lu_panel. */
+static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
+{
+    int info = 0;
+    size_t ld = (size_t)lda;
+    for (int k0 = 0; k0 < n; k0 += 4) {
+        int ke = n - k0 < 4 ? n : k0 + 4;
+        for (int k = k0; k < ke; k++) {
+            double *ck = A + ld * k;
+            int p = k;
+            double amax = fabs(ck[k]);
+            for (int i = k + 1; i < m; i++) { /* selects, no branch to mispredict */
+                double v = fabs(ck[i]);
+                p = v > amax ? i : p;
+                amax = v > amax ? v : amax;
+            }
+            ipiv[k] = p + 1;
+            if (ck[p] == 0) {
+                if (!info)
+                    info = k + 1;
+                continue;
+            }
+            if (p != k)
+                for (int j = 0; j < ke; j++) {
+                    double *cj = A + ld * j, t = cj[k];
+                    cj[k] = cj[p];
+                    cj[p] = t;
+                }
+            double piv = ck[k];
+            if (fabs(piv) >= DBL_MIN) {
+                double r = 1.0 / piv;
+                for (int i = k + 1; i < m; i++)
+                    ck[i] *= r;
+            } else {
+                for (int i = k + 1; i < m; i++)
+                    ck[i] /= piv;
+            }
+            for (int j = k + 1; j < ke; j++) {
+                double *cj = A + ld * j;
+                sub1(k + 1, m, ck, cj[k], cj);
+            }
+        }
+        for (int j = ke; j < n; j++) {
+            double *cj = A + ld * j;
+            for (int k = k0; k < ke; k++) {
+                int p = ipiv[k] - 1;
+                if (p != k) {
+                    double t = cj[k];
+                    cj[k] = cj[p];
+                    cj[p] = t;
+                }
+            }
+        }
+        if (ke < n)
+            lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
+    }
+    return info;
+}
+
+int rc_la_lu_panel(int m, int n, double *A, int lda, int *ipiv)
+{
+    if (m <= 0 || n <= 0)
+        return 0;
+    if (m < n)
+        return -1;
+    return lu_panels(m, n, A, lda, ipiv);
+}
+
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv)
 {
     int info = 0;
     if (m <= 0 || n <= 0)
         return 0;
     if (m == n && n <= RC_LA_SMALL_LU)
-        return lu_small(n, n, A, lda, ipiv);
+        return lu_panels(n, n, A, lda, ipiv);
     dgetrf_(&m, &n, A, &lda, ipiv, &info);
     return info;
 }
 
-/* dgetrs' algorithm on columns c0..c0+nc-1 of B (nc <= 4): row interchanges, unit-lower then
- * upper substitution, the columns interleaved so that each entry of L and U is loaded once for
- * all of them; each column gets exactly the operations, in the order, of a solve of its own. */
-static void lu_solve_cols(int n, int nc, const double *LU, int lda, const int *ipiv, double *B,
-                          int ldb)
-{
-    double *b[4];
-    for (int c = 0; c < nc; c++) {
-        b[c] = B + (size_t)ldb * c;
-        for (int i = 0; i < n; i++) {
-            int p = ipiv[i] - 1;
-            if (p != i) {
-                double t = b[c][i];
-                b[c][i] = b[c][p];
-                b[c][p] = t;
-            }
-        }
-    }
-    for (int k = 0; k < n; k++) {
-        const double *l = LU + (size_t)lda * k;
-        for (int c = 0; c < nc; c++) {
-            double *restrict bc = b[c], bk = bc[k];
-            if (bk != 0)
-                for (int i = k + 1; i < n; i++)
-                    bc[i] -= l[i] * bk;
-        }
-    }
-    for (int k = n - 1; k >= 0; k--) {
-        const double *u = LU + (size_t)lda * k;
-        for (int c = 0; c < nc; c++) {
-            double *restrict bc = b[c];
-            bc[k] /= u[k];
-            double bk = bc[k];
-            if (bk != 0)
-                for (int i = 0; i < k; i++)
-                    bc[i] -= u[i] * bk;
-        }
-    }
-}
+/* Below this n * n * nrhs a solve is the library's substitution (lower_apply, upper_solve) on
+ * four columns at a time; above, dgetrs. */
+#define RC_LA_SMALL_SOLVE (4 * RC_LA_SMALL3)
 
 int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
                    double *B, int ldb)
@@ -331,10 +413,24 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
     int info = 0;
     if (n <= 0 || nrhs <= 0)
         return 0;
-    if (!is_t(trans) && (long)n * n * nrhs <= 4 * RC_LA_SMALL3) {
-        for (int c = 0; c < nrhs; c += 4)
-            lu_solve_cols(n, nrhs - c < 4 ? nrhs - c : 4, LU, lda, ipiv, B + (size_t)ldb * c,
-                          ldb);
+    if (!is_t(trans) && (long)n * n * nrhs <= RC_LA_SMALL_SOLVE) {
+        for (int c = 0; c < nrhs; c++) {
+            double *b = B + (size_t)ldb * c;
+            for (int i = 0; i < n; i++) {
+                int p = ipiv[i] - 1;
+                if (p != i) {
+                    double t = b[i];
+                    b[i] = b[p];
+                    b[p] = t;
+                }
+            }
+        }
+        for (int c = 0; c < nrhs; c += 4) {
+            int nc = nrhs - c < 4 ? nrhs - c : 4;
+            double *X = B + (size_t)ldb * c;
+            lower_apply(0, n, n, LU, (size_t)lda, nc, X, (size_t)ldb);
+            upper_solve(n, LU, (size_t)lda, nc, X, (size_t)ldb);
+        }
         return 0;
     }
     dgetrs_(&trans, &n, &nrhs, LU, &lda, ipiv, B, &ldb, &info, 1);
