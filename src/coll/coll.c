@@ -163,8 +163,9 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->rest = rc_calloc((size_t)n, sizeof(int));
         c->kl = rc_calloc((size_t)n, sizeof(int));
         c->rpos = rc_calloc((size_t)n, sizeof(int));
+        c->tpos = rc_calloc((size_t)n, sizeof(int));
         c->nthr = max_threads();
-        c->tscr_len = (size_t)sn * (n + nq) + n;
+        c->tscr_len = 3 * (size_t)sn * (n + nq) + 2 * (size_t)n * n;
         c->tscr = rc_calloc((size_t)c->nthr * c->tscr_len, sizeof(double));
         c->D = rc_calloc((size_t)N * sn * sn, sizeof(double));
         c->piv = rc_calloc((size_t)N * sn, sizeof(int));
@@ -183,7 +184,7 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
         c->closure = rc_calloc((size_t)n, sizeof(int));
         c->anti = rc_calloc((size_t)n, sizeof(int));
-        ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tscr && c->closure &&
+        ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tpos && c->tscr && c->closure &&
              c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
              c->errwork;
@@ -242,6 +243,7 @@ void rc_coll_free(rc_coll *c)
     free(c->rest);
     free(c->kl);
     free(c->rpos);
+    free(c->tpos);
     free(c->tscr);
     free(c->D);
     free(c->piv);
@@ -404,13 +406,19 @@ void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
         double h = c->mesh[j + 1] - c->mesh[j];
         const double *U = Uof(c, X, j), *K = Kof(c, X, j);
         for (int k = 0; k < s; k++) {
-            double *y = Y + ((size_t)j * s + k) * n;
-            for (int i = 0; i < n; i++) {
-                double acc = 0;
-                for (int l = 0; l < s; l++)
-                    acc += c->g.a[k * s + l] * K[l * n + i];
-                y[i] = U[i] + h * acc;
+            /* y accumulates sum_l a_kl K_l in ascending l (vectorized over the states), then
+             * becomes U + h times it */
+            double *restrict y = Y + ((size_t)j * s + k) * n;
+            for (int i = 0; i < n; i++)
+                y[i] = 0;
+            for (int l = 0; l < s; l++) {
+                const double *restrict Kl = K + (size_t)l * n;
+                double akl = c->g.a[k * s + l];
+                for (int i = 0; i < n; i++)
+                    y[i] += akl * Kl[i];
             }
+            for (int i = 0; i < n; i++)
+                y[i] = U[i] + h * y[i];
         }
     }
 }
@@ -713,6 +721,8 @@ static void find_kinematic(rc_coll *c)
         else
             c->kl[nk++] = i;
     }
+    for (int a = 0; a < nk; a++)
+        c->tpos[a] = c->rpos[c->kin[c->kl[a]]];
 }
 
 /* The stage block of interval j into D (leading dimension s nr): block (k, l) is
@@ -720,40 +730,80 @@ static void find_kinematic(rc_coll *c)
  * and with the kinematic unknowns dK_{k,i} = b_{k,i} + T h sum_l a_kl dK_{l,m(i)} substituted
  * into the other rows (the Schur complement of the identity block), on the rest states R
  *     delta_kl I - T h a_kl J_k[R, R] - (T h)^2 (A^2)_kl J_k[R, kin_of(R)].
- * Its determinant equals the full block's. */
-static void stage_block(const rc_coll *c, int j, double *D)
+ * Its determinant equals the full block's. With kinematic rows, also the s blocks J_k[R, K]
+ * (nr x (n - nr), column-major) of the reduced solves (stage_solve) after D's s nr x s nr
+ * entries. work: 2 nr^2 doubles (J_k's rows R gathered once per stage instead of once per
+ * block). */
+static void stage_block(const rc_coll *c, int j, double *D, double *work)
 {
-    int n = c->n, s = c->s, nr = c->nr, ld = s * nr;
+    int n = c->n, s = c->s, nr = c->nr, nk = n - nr, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    double *JRR = work, *JRQ = work + (size_t)nr * nr;
+    double *JRK = D + (size_t)ld * ld;
+    const int *rest = c->rest;
     for (int k = 0; k < s; k++) {
         const double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
+        if (nr < n) {
+            for (int mm = 0; mm < nr; mm++) {
+                const double *Jc = Jk + (size_t)n * rest[mm];
+                int ik = c->kin_of[rest[mm]];
+                for (int rr = 0; rr < nr; rr++)
+                    JRR[rr + (size_t)nr * mm] = Jc[rest[rr]];
+                for (int rr = 0; ik >= 0 && rr < nr; rr++)
+                    JRQ[rr + (size_t)nr * mm] = Jk[rest[rr] + (size_t)n * ik];
+            }
+            for (int a = 0; a < nk; a++)
+                for (int rr = 0; rr < nr; rr++)
+                    JRK[((size_t)k * nk + a) * nr + rr] = Jk[rest[rr] + (size_t)n * c->kl[a]];
+        }
         for (int l = 0; l < s; l++) {
             double f1 = -th * c->g.a[k * s + l], f2 = -th * th * c->a2[k * s + l];
             for (int mm = 0; mm < nr; mm++) {
-                int m = c->rest[mm], ik = c->kin_of[m];
-                double *col = D + (size_t)ld * (l * nr + mm) + (size_t)k * nr;
-                const double *Jc = Jk + (size_t)n * m;
+                double *restrict col = D + (size_t)ld * (l * nr + mm) + (size_t)k * nr;
+                const double *restrict jr = JRR + (size_t)nr * mm, *restrict jq = JRQ + (size_t)nr * mm;
                 if (nr == n) {
+                    const double *restrict Jc = Jk + (size_t)n * mm;
                     for (int i = 0; i < n; i++)
                         col[i] = f1 * Jc[i];
-                } else if (ik < 0) {
+                } else if (c->kin_of[rest[mm]] < 0) {
                     for (int rr = 0; rr < nr; rr++)
-                        col[rr] = f1 * Jc[c->rest[rr]];
+                        col[rr] = f1 * jr[rr];
                 } else {
-                    const double *Jq = Jk + (size_t)n * ik;
                     for (int rr = 0; rr < nr; rr++)
-                        col[rr] = f1 * Jc[c->rest[rr]] + f2 * Jq[c->rest[rr]];
+                        col[rr] = f1 * jr[rr] + f2 * jq[rr];
                 }
-                if (l == k)
-                    col[mm] += 1.0;
+                col[mm] += l == k ? 1.0 : 0.0;
             }
         }
     }
 }
 
+/* out[k nk + a] = th sum_l a_kl in[l nk + a] (k, l < s, a < nk): the collocation matrix
+ * applied to the stage values of nk states, the sum in ascending l. */
+static void stage_combine(const rc_coll *c, int nk, double th, const double *restrict in,
+                          double *restrict out)
+{
+    int s = c->s;
+    for (int k = 0; k < s; k++) {
+        const double *ak = c->g.a + k * s;
+        double *restrict o = out + (size_t)k * nk;
+        for (int a = 0; a < nk; a++)
+            o[a] = 0;
+        for (int l = 0; l < s; l++) {
+            const double *restrict v = in + (size_t)l * nk;
+            for (int a = 0; a < nk; a++)
+                o[a] += ak[l] * v[a];
+        }
+        for (int a = 0; a < nk; a++)
+            o[a] *= th;
+    }
+}
+
 /* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
- * j's factorization from stage_block and rc_la_lu. work: s nr nrhs + n doubles (used only when
- * kinematic rows were eliminated). */
+ * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
+ * (used only when kinematic rows were eliminated). The kinematic stage values of all columns
+ * are gathered into one array, so that the collocation sums over them (stage_combine) run
+ * over nrhs (n - nr) values at a time. */
 static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
 {
     int n = c->n, s = c->s, sn = s * n, nr = c->nr, ld = s * nr;
@@ -764,50 +814,50 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         return;
     }
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
-    int nk = n - nr;
+    int nk = n - nr, mk = nk * nrhs;
     const int *rest = c->rest, *kl = c->kl;
-    double *v = work + (size_t)ld * nrhs;
+    const double *JRK = LU + (size_t)ld * ld;
+    double *g = work + (size_t)ld * nrhs, *v = g + (size_t)s * mk;
     /* the rest rows' right-hand side, b_R - D_RK b_K with D_RK = -T h a_kl J_k[R, K] */
+    for (int q = 0; q < nrhs; q++)
+        for (int l = 0; l < s; l++)
+            for (int a = 0; a < nk; a++)
+                g[(size_t)l * mk + (size_t)q * nk + a] = B[(size_t)sn * q + (size_t)l * n + kl[a]];
+    stage_combine(c, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         const double *b = B + (size_t)sn * q;
         double *w = work + (size_t)ld * q;
         for (int k = 0; k < s; k++) {
-            const double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
-            const double *ak = c->g.a + k * s;
-            double *wk = w + (size_t)k * nr;
-            for (int a = 0; a < nk; a++) {
-                double acc = 0;
-                for (int l = 0; l < s; l++)
-                    acc += ak[l] * b[(size_t)l * n + kl[a]];
-                v[a] = th * acc;
-            }
+            double *restrict wk = w + (size_t)k * nr;
+            const double *vk = v + (size_t)k * mk + (size_t)q * nk;
             for (int rr = 0; rr < nr; rr++)
                 wk[rr] = b[(size_t)k * n + rest[rr]];
             for (int a = 0; a < nk; a++) {
-                const double *Jc = Jk + (size_t)n * kl[a];
-                double va = v[a];
+                const double *restrict Jc = JRK + ((size_t)k * nk + a) * nr;
+                double va = vk[a];
                 if (va != 0)
                     for (int rr = 0; rr < nr; rr++)
-                        wk[rr] += Jc[rest[rr]] * va;
+                        wk[rr] += Jc[rr] * va;
             }
         }
     }
     rc_la_lu_solve('N', ld, nrhs, LU, ld, piv, work, ld);
     /* back: the rest unknowns, then the kinematic ones from them */
+    for (int q = 0; q < nrhs; q++)
+        for (int l = 0; l < s; l++)
+            for (int a = 0; a < nk; a++)
+                g[(size_t)l * mk + (size_t)q * nk + a] =
+                    work[(size_t)ld * q + (size_t)l * nr + c->tpos[a]];
+    stage_combine(c, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         double *b = B + (size_t)sn * q;
         const double *w = work + (size_t)ld * q;
         for (int k = 0; k < s; k++) {
-            const double *ak = c->g.a + k * s;
-            for (int a = 0; a < nk; a++) {
-                const double *wm = w + c->rpos[c->kin[kl[a]]];
-                double acc = 0;
-                for (int l = 0; l < s; l++)
-                    acc += ak[l] * wm[(size_t)l * nr];
-                b[(size_t)k * n + kl[a]] += th * acc;
-            }
+            const double *vk = v + (size_t)k * mk + (size_t)q * nk;
+            for (int a = 0; a < nk; a++)
+                b[(size_t)k * n + kl[a]] += vk[a];
             for (int rr = 0; rr < nr; rr++)
-                b[(size_t)k * n + c->rest[rr]] = w[(size_t)k * nr + rr];
+                b[(size_t)k * n + rest[rr]] = w[(size_t)k * nr + rr];
         }
     }
 }
@@ -821,24 +871,30 @@ static int factor_interval(rc_coll *c, int j)
     double h = c->mesh[j + 1] - c->mesh[j];
     double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
     int *piv = c->piv + (size_t)j * sn;
-    stage_block(c, j, D);
+    double *work = c->tscr + (size_t)thread_num() * c->tscr_len;
+    stage_block(c, j, D, work);
     int info = rc_la_lu(ns, ns, D, ns, piv);
     if (info < 0)
         return -1;
     if (info > 0)
         return 1;
     c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
-    stage_solve(c, j, n + nq, W, c->tscr + (size_t)thread_num() * c->tscr_len);
+    stage_solve(c, j, n + nq, W, work);
     /* transfer matrix and parameter columns of the relation */
     double *Phi = c->Phi + (size_t)j * n * n;
     double *A = c->cy->A + (size_t)j * n * n, *B = c->cy->B + (size_t)j * n * n;
     double *P = c->cy->P + (size_t)j * n * nq;
+    double *sum = work; /* the quadrature sum_k b_k W_k of column m, summed in ascending k */
     for (int m = 0; m < n + nq; m++) {
+        for (int i = 0; i < n; i++)
+            sum[i] = 0;
+        for (int k = 0; k < s; k++) {
+            const double *restrict Wk = W + (size_t)sn * m + (size_t)k * n;
+            for (int i = 0; i < n; i++)
+                sum[i] += c->g.b[k] * Wk[i];
+        }
         for (int i = 0; i < n; i++) {
-            double acc = 0;
-            for (int k = 0; k < s; k++)
-                acc += c->g.b[k] * W[(size_t)sn * m + (size_t)k * n + i];
-            acc *= h;
+            double acc = sum[i] * h;
             if (m < n) {
                 Phi[i + (size_t)n * m] = (i == m ? 1.0 : 0.0) - acc;
                 A[i + (size_t)n * m] = -Phi[i + (size_t)n * m];

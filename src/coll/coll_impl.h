@@ -101,9 +101,11 @@ struct rc_coll {
     int *rest;   /* nr states that are not kinematic, ascending */
     int *kl;     /* the n - nr kinematic states, ascending */
     int *rpos;   /* n: position of a state in rest, -1 for a kinematic state */
+    int *tpos;   /* n - nr: position in rest of the target of kinematic state kl[a] */
     int nr;      /* n - (number of kinematic rows); n: nothing is eliminated */
     double a2[RC_NCOL_MAX * RC_NCOL_MAX]; /* (A^2)_kl of the collocation matrix */
-    double *D;   /* per interval: LU of the (reduced) stage block, order s nr, sn^2 allotted */
+    double *D;   /* per interval: LU of the (reduced) stage block, order s nr, then (nr < n)
+                  * the s blocks J_k[R, K] of the reduced solves; sn^2 allotted */
     int *piv;
     int nthr;       /* threads of the condensation: scratch blocks below */
     double *tscr;   /* nthr blocks of tscr_len doubles (the reduced solves' gather/scatter) */

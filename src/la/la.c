@@ -109,7 +109,24 @@ void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda, c
             else if (beta != 1)
                 for (int i = 0; i < m; i++)
                     y[i] *= beta;
-            for (int j = 0; j < n; j++) {
+            /* four columns per pass over y, each y[i] taking them in ascending order as
+             * column by column (the same rounding) */
+            int j = 0;
+            for (; j + 4 <= n; j += 4) {
+                const double *restrict a0 = A + (size_t)lda * j, *restrict a1 = a0 + lda;
+                const double *restrict a2 = a1 + lda, *restrict a3 = a2 + lda;
+                double x0 = alpha * x[j], x1 = alpha * x[j + 1], x2 = alpha * x[j + 2];
+                double x3 = alpha * x[j + 3];
+                for (int i = 0; i < m; i++) {
+                    double v = y[i];
+                    v += a0[i] * x0;
+                    v += a1[i] * x1;
+                    v += a2[i] * x2;
+                    v += a3[i] * x3;
+                    y[i] = v;
+                }
+            }
+            for (; j < n; j++) {
                 double xj = alpha * x[j];
                 const double *a = A + (size_t)lda * j;
                 for (int i = 0; i < m; i++)
