@@ -406,19 +406,13 @@ void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
         double h = c->mesh[j + 1] - c->mesh[j];
         const double *U = Uof(c, X, j), *K = Kof(c, X, j);
         for (int k = 0; k < s; k++) {
-            /* y accumulates sum_l a_kl K_l in ascending l (vectorized over the states), then
-             * becomes U + h times it */
-            double *restrict y = Y + ((size_t)j * s + k) * n;
-            for (int i = 0; i < n; i++)
-                y[i] = 0;
-            for (int l = 0; l < s; l++) {
-                const double *restrict Kl = K + (size_t)l * n;
-                double akl = c->g.a[k * s + l];
-                for (int i = 0; i < n; i++)
-                    y[i] += akl * Kl[i];
+            double *y = Y + ((size_t)j * s + k) * n;
+            for (int i = 0; i < n; i++) {
+                double acc = 0;
+                for (int l = 0; l < s; l++)
+                    acc += c->g.a[k * s + l] * K[l * n + i];
+                y[i] = U[i] + h * acc;
             }
-            for (int i = 0; i < n; i++)
-                y[i] = U[i] + h * y[i];
         }
     }
 }
@@ -738,41 +732,41 @@ static void stage_block(const rc_coll *c, int j, double *D, double *work)
 {
     int n = c->n, s = c->s, nr = c->nr, nk = n - nr, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
-    double *JRR = work, *JRQ = work + (size_t)nr * nr;
     double *JRK = D + (size_t)ld * ld;
     const int *rest = c->rest;
     for (int k = 0; k < s; k++) {
         const double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
+        /* JRR = J_k[R, R] and JRQ = J_k[R, kin_of(R)] (nr x nr; J_k itself when nr = n) */
+        const double *JRR = Jk, *JRQ = work + (size_t)nr * nr;
         if (nr < n) {
+            double *G = work;
             for (int mm = 0; mm < nr; mm++) {
                 const double *Jc = Jk + (size_t)n * rest[mm];
                 int ik = c->kin_of[rest[mm]];
                 for (int rr = 0; rr < nr; rr++)
-                    JRR[rr + (size_t)nr * mm] = Jc[rest[rr]];
+                    G[rr + (size_t)nr * mm] = Jc[rest[rr]];
                 for (int rr = 0; ik >= 0 && rr < nr; rr++)
-                    JRQ[rr + (size_t)nr * mm] = Jk[rest[rr] + (size_t)n * ik];
+                    work[(size_t)nr * nr + rr + (size_t)nr * mm] = Jk[rest[rr] + (size_t)n * ik];
             }
             for (int a = 0; a < nk; a++)
                 for (int rr = 0; rr < nr; rr++)
                     JRK[((size_t)k * nk + a) * nr + rr] = Jk[rest[rr] + (size_t)n * c->kl[a]];
+            JRR = G;
         }
         for (int l = 0; l < s; l++) {
             double f1 = -th * c->g.a[k * s + l], f2 = -th * th * c->a2[k * s + l];
             for (int mm = 0; mm < nr; mm++) {
                 double *restrict col = D + (size_t)ld * (l * nr + mm) + (size_t)k * nr;
                 const double *restrict jr = JRR + (size_t)nr * mm, *restrict jq = JRQ + (size_t)nr * mm;
-                if (nr == n) {
-                    const double *restrict Jc = Jk + (size_t)n * mm;
-                    for (int i = 0; i < n; i++)
-                        col[i] = f1 * Jc[i];
-                } else if (c->kin_of[rest[mm]] < 0) {
+                if (c->kin_of[rest[mm]] < 0) {
                     for (int rr = 0; rr < nr; rr++)
                         col[rr] = f1 * jr[rr];
                 } else {
                     for (int rr = 0; rr < nr; rr++)
                         col[rr] = f1 * jr[rr] + f2 * jq[rr];
                 }
-                col[mm] += l == k ? 1.0 : 0.0;
+                if (l == k)
+                    col[mm] += 1.0;
             }
         }
     }
@@ -884,17 +878,12 @@ static int factor_interval(rc_coll *c, int j)
     double *Phi = c->Phi + (size_t)j * n * n;
     double *A = c->cy->A + (size_t)j * n * n, *B = c->cy->B + (size_t)j * n * n;
     double *P = c->cy->P + (size_t)j * n * nq;
-    double *sum = work; /* the quadrature sum_k b_k W_k of column m, summed in ascending k */
     for (int m = 0; m < n + nq; m++) {
-        for (int i = 0; i < n; i++)
-            sum[i] = 0;
-        for (int k = 0; k < s; k++) {
-            const double *restrict Wk = W + (size_t)sn * m + (size_t)k * n;
-            for (int i = 0; i < n; i++)
-                sum[i] += c->g.b[k] * Wk[i];
-        }
         for (int i = 0; i < n; i++) {
-            double acc = sum[i] * h;
+            double acc = 0;
+            for (int k = 0; k < s; k++)
+                acc += c->g.b[k] * W[(size_t)sn * m + (size_t)k * n + i];
+            acc *= h;
             if (m < n) {
                 Phi[i + (size_t)n * m] = (i == m ? 1.0 : 0.0) - acc;
                 A[i + (size_t)n * m] = -Phi[i + (size_t)n * m];
