@@ -37,9 +37,10 @@ int rc_la_lu(int m, int n, double *A, int lda, int *ipiv);
  * 'N' by the library's loops, four columns at a time, each exactly as alone). */
 int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const int *ipiv,
                    double *B, int ldb);
-/* LU with partial pivoting of a tall m x n panel (m >= n) by the plain right-looking
- * elimination, dgetf2's pivot choice (no BLAS calls: for the 2n x n panels of the cyclic
- * reduction OpenBLAS's per-column calls cost more than the arithmetic). Contract of
+/* LU with partial pivoting of a tall m x n panel (m >= n) by the library's own elimination,
+ * dgetf2's pivot choice and order of operations with the trailing update delayed over four
+ * columns (no BLAS calls: for the 2n x n panels of the cyclic reduction OpenBLAS's
+ * per-column calls cost more than the arithmetic; rc_la_lu uses it up to order 32). Contract of
  * rc_la_lu: P A = L U with L unit lower trapezoidal m x n below the diagonal, U upper n x n,
  * 1-based ipiv[n]; returns 0, the first zero pivot (1-based) when U is singular, -1 when
  * m < n. */
