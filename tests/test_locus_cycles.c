@@ -258,7 +258,7 @@ static void test_mathieu_tr_locus(void **state)
             if (fabs(sin(th)) > 0.05)
                 worst = fmax(worst, fabs(2 * cos(th) - hill_trace(d, 0.1, 0)));
             wz = fmax(wz, fabs(f.p[i].par[2]));
-            assert_true(th > -1e-9 && th < M_PI + 1e-9);
+            assert_true(th > -1e-8 && th < M_PI + 1e-8); /* the end: see below */
         }
         rec_point *end = &f.p[f.n - 1];
         print_message("TR locus to %s (%s): %d points, max |2 cos theta - trace M| = %.2g, "
@@ -272,7 +272,10 @@ static void test_mathieu_tr_locus(void **state)
         assert_int_equal(end->type, RC_PT_EP);
         assert_true(end->label > 0);
         assert_int_equal(rec_count(&f, RC_PT_MX) + rec_count(&f, RC_PT_LP), 0);
-        assert_true(fabs(end->par[4] - (dir ? M_PI : 0)) < 1e-9);
+        /* theta within 1e-8 of its end value: a bracket end accepted as the end where the
+         * bracket cannot close has |theta - pi| < sqrt(EPSS) (the parameters are within about
+         * EPSS); on NTST 20 it closes to 1.3e-9 */
+        assert_true(fabs(end->par[4] - (dir ? M_PI : 0)) < 1e-8);
         assert_true(fabs(end->par[0] - ends[dir]) < 1e-7);
         rec_free(&f);
     }

@@ -176,16 +176,17 @@ void rc_locus_end_tests(rc_cont *c, const rc_state *S, double theta, double *tf)
 
 /* TR ends: the locus turns back on itself at theta = 0 and pi (rc_locus_at_end: beyond, the
  * same orbits with the conjugate pair), so the orbit and the parameters are even functions of
- * theta - pi (of theta) there. A point with |theta - pi| < EPSS is within about EPSS^2 of the
- * end in them, better than the bracket's EPSS * |DS|. It is accepted as the end where the
- * bracket cannot close, since the end itself is a singular point of the locus's system: with
- * EPSS = 1e-9 the trial points of a bracket 2e-11 wide (the test function 1e-10) leave the
- * bracket or do not converge, depending on the rounding of the stage blocks' LU. PD ends
- * (another real multiplier at -1 or +1) cross the test's zero transversally: 0. */
+ * theta - pi (of theta) there. A point with |theta - pi| < sqrt(EPSS) is within about EPSS of
+ * the end in them (the distance is quadratic in theta - pi). It is accepted as the end where
+ * the bracket cannot close, since the end itself is a singular point of the locus's system:
+ * with EPSS = 1e-9 the trial points of a bracket 2e-11 wide (the test function 1e-9) leave the
+ * bracket or do not converge, depending on the rounding of the stage blocks' LU and of the
+ * multipliers. PD ends (another real multiplier at -1 or +1) cross the test's zero
+ * transversally: 0. */
 double rc_locus_end_ftol(const rc_cont *c, int i)
 {
     (void)i;
-    return c->itheta >= 0 ? c->o.epss : 0;
+    return c->itheta >= 0 ? sqrt(c->o.epss) : 0;
 }
 
 /* The factors of the pair test nearest zero at S: over the non-critical complex pairs

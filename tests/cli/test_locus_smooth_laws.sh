@@ -31,9 +31,10 @@ for d in up down; do
             ok "fold curve $d: NMX reached ($last)" || notok "fold curve $d: NMX reached" "last point $last"
     else
         # the branch ends at its first return: a last LP row with the columns (after the
-        # point number and label, to the last digit but for STAB and MU) of an earlier one, the
-        # only repeat, and the d-file says so
-        rep=$(rows "$TMP/b.lp-$d" | awk '$3 == "LP" { k = ""; for (i = 5; i <= NF - 2; i++) k = k " " $i
+        # point number and label, to 11 digits but for STAB and MU; the outputs' extrema are
+        # refined to 1e-13 of their range) of an earlier one, the only repeat, and the d-file
+        # says so
+        rep=$(rows "$TMP/b.lp-$d" | awk '$3 == "LP" { k = ""; for (i = 5; i <= NF - 2; i++) k = k " " sprintf("%.10e", $i)
             n[k]++; if (n[k] == 2) { r++; p = $2 } } END { print r + 0, p + 0 }')
         echo "$last $rep" | awk '{ exit !($2 == "LP" && $3 == 1 && $4 == $1 && $1 < 160) }' &&
             ok "fold curve $d: ends where it returns to an earlier LP ($last)" ||
