@@ -46,8 +46,10 @@ static inline double ramp(double x, double w, double *d)
         *d = 1;
         return x;
     }
-    *d = (x + h) / w;
-    return (x + h) * (x + h) / (2 * w);
+    /* the C2 rounding: (x + h)^3 (3h - x) / (16 h^3), written independently of the library's */
+    double xp = x + h, h3 = h * h * h;
+    *d = xp * xp * (2 * h - x) / (4 * h3);
+    return xp * xp * xp * (3 * h - x) / (16 * h3);
 }
 
 static inline double sp(double y)
