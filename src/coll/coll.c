@@ -185,8 +185,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->closure = rc_calloc((size_t)n, sizeof(int));
         c->shift = rc_calloc((size_t)n, sizeof(double));
         c->anti = rc_calloc((size_t)n, sizeof(int));
-        ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tpos && c->tscr && c->closure &&
-             c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
+        ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tpos && c->tscr &&
+             c->closure && c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
              c->errwork && c->shift;
     } else if (ok) {

@@ -708,11 +708,9 @@ static int add_special(rc_cont *c, int k, const rc_state *A, double fa, const rc
     P->type = tf_type(c, k);
     int kend = TF_NFIXED + c->o.nuzr + c->o.nstop; /* a locus's own ends follow the STOPs */
     P->ends = c->eql && k >= kend && rc_eqlocus_ends(c, k - kend);
-    if (!confirm(c, k, &P->S, P->note, sizeof P->note) &&
-        (st != LOC_FAILED || k == TF_BP)) {
+    if (!confirm(c, k, &P->S, P->note, sizeof P->note) && (st != LOC_FAILED || k == TF_BP)) {
         /* the rejection is noted at the step's end */
-        size_t len = strlen(note);
-        snprintf(note + len, notelen - len, "%s%s", len ? "; " : "", P->note);
+        note_add(note, notelen, P->note);
         rc_state_free(&P->S);
         return 0;
     }
