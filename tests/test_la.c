@@ -296,6 +296,88 @@ static void test_blocked_lu_and_solves(void **state)
     }
 }
 
+/* The small paths of rc_la_gemm with A not transposed (the Floquet groups' products: n = 14,
+ * 34 above the threshold) and of rc_la_lu_apply_linv (the cyclic reduction's merges: 2n rows,
+ * 2n + 1 columns) against the textbook loops: the products bit for bit as the dot product of
+ * each entry in ascending order (alpha acc + beta c), B plain and transposed, beta 0 and not,
+ * more rows than one pass of the accumulation (64) and k not a multiple of four; the top rows
+ * of L^{-1} P C bit for bit as column-by-column interchanges and substitution, the bottom rows
+ * to 1e-13 of the column's largest entry (their four-column sums round otherwise). */
+static void test_small_products_bit_for_bit(void **state)
+{
+    (void)state;
+    unsigned seed = 41;
+    const int dims[][3] = {{1, 1, 1}, {3, 2, 5}, {14, 14, 14}, {70, 3, 7}, {130, 2, 9}, {5, 7, 1}};
+    for (size_t t = 0; t < sizeof dims / sizeof dims[0]; t++) {
+        int m = dims[t][0], n = dims[t][1], k = dims[t][2], lda = m + 2, ldb = k + n + 1;
+        int ldc = m + 1;
+        double *A = malloc(sizeof(double) * lda * k), *B = malloc(sizeof(double) * ldb * ldb);
+        double *C = malloc(sizeof(double) * ldc * n), *D = malloc(sizeof(double) * ldc * n);
+        for (int i = 0; i < lda * k; i++)
+            A[i] = frand(&seed) * (i % 3 ? 1 : 1e-9);
+        for (int i = 0; i < ldb * ldb; i++)
+            B[i] = frand(&seed);
+        for (int bt = 0; bt < 2; bt++)
+            for (int bz = 0; bz < 2; bz++) {
+                double alpha = -1.3, beta = bz ? 0 : 0.7;
+                for (int i = 0; i < ldc * n; i++)
+                    C[i] = D[i] = frand(&seed);
+                rc_la_gemm('N', bt ? 'T' : 'N', m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
+                for (int j = 0; j < n; j++)
+                    for (int i = 0; i < m; i++) {
+                        double acc = 0;
+                        for (int l = 0; l < k; l++)
+                            acc += A[i + lda * l] * (bt ? B[j + ldb * l] : B[l + ldb * j]);
+                        double *d = &D[i + ldc * j];
+                        *d = alpha * acc + (beta == 0 ? 0 : beta * *d);
+                    }
+                for (int i = 0; i < ldc * n; i++)
+                    assert_true(C[i] == D[i]);
+            }
+        free(A);
+        free(B);
+        free(C);
+        free(D);
+    }
+    const int pn[] = {2, 5, 14};
+    for (int t = 0; t < 3; t++) {
+        int n = pn[t], m = 2 * n, ld = m + 1, ncol = 2 * n + 1;
+        double *P = malloc(sizeof(double) * ld * n), *C = malloc(sizeof(double) * ld * ncol);
+        double *D = malloc(sizeof(double) * ld * ncol);
+        int *piv = malloc(sizeof(int) * n);
+        for (int i = 0; i < ld * n; i++)
+            P[i] = frand(&seed);
+        for (int i = 0; i < ld * ncol; i++)
+            C[i] = D[i] = (i / ld) % 3 == 1 ? 0 : frand(&seed); /* zero columns too */
+        assert_int_equal(rc_la_lu_panel(m, n, P, ld, piv), 0);
+        rc_la_lu_apply_linv(m, ncol, n, P, ld, piv, C, ld);
+        for (int c = 0; c < ncol; c++) {
+            double *d = D + ld * c, dmax = 0;
+            for (int i = 0; i < n; i++) {
+                double x = d[i];
+                d[i] = d[piv[i] - 1];
+                d[piv[i] - 1] = x;
+            }
+            for (int j = 0; j < n; j++)
+                if (d[j] != 0)
+                    for (int i = j + 1; i < m; i++)
+                        d[i] -= P[i + ld * j] * d[j];
+            for (int i = 0; i < m; i++)
+                dmax = fmax(dmax, fabs(d[i]));
+            for (int i = 0; i < m; i++) {
+                if (i < n)
+                    assert_true(C[i + ld * c] == d[i]);
+                else
+                    assert_true(fabs(C[i + ld * c] - d[i]) <= 1e-13 * dmax);
+            }
+        }
+        free(P);
+        free(C);
+        free(D);
+        free(piv);
+    }
+}
+
 /* eigenvalues of a product of p factors with a known spectrum: A_k = S D_k S^-1 with block
  * diagonal D_k (rotations and scalings), so the product has eigenvalues prod r_k e^{i sum a_k} */
 static void test_periodic_eigenvalues(void **state)
@@ -628,6 +710,7 @@ int main(void)
         cmocka_unit_test(test_small_and_large_paths),
         cmocka_unit_test(test_small_lu_against_dgetrf),
         cmocka_unit_test(test_blocked_lu_and_solves),
+        cmocka_unit_test(test_small_products_bit_for_bit),
         cmocka_unit_test(test_periodic_eigenvalues),
         cmocka_unit_test(test_inv_norm1),
         cmocka_unit_test(test_gauss_tables),

@@ -44,11 +44,75 @@ extern void mb03bd_(const char *job, const char *defl, const char *compq, const 
 static CBLAS_TRANSPOSE tr(char t) { return (t == 'T' || t == 't') ? CblasTrans : CblasNoTrans; }
 static int is_t(char t) { return t == 'T' || t == 't'; }
 
+/* The small kernels below are compiled twice where the compiler can dispatch at run time (GCC
+ * and Clang on x86-64, glibc's ifunc): for AVX2 and for the baseline x86-64 (SSE2), the
+ * processor choosing at the first call. The loops are vectorized over independent entries
+ * only (no reassociation; -std=c11 contracts no multiply-add into an FMA), so both versions
+ * give the same values bit for bit; AVX2's four-wide vectors halve the instructions of the
+ * stage blocks' and the cyclic reduction's loops (orders 14 to 32). */
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__) && !defined(RC_LA_NO_CLONES)
+#define RC_LA_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define RC_LA_KERNEL
+#endif
+
 /* Below these sizes the wrappers use plain loops: the call overhead of the optimized BLAS
  * (argument checks, buffer allocation under a lock) exceeds the arithmetic for the 2..16-state
  * blocks that dominate small models. The loops are the textbook kernels, nothing more. */
 #define RC_LA_SMALL2 1024 /* m*n for level-2 */
 #define RC_LA_SMALL3 8192 /* m*n*k for level-3 */
+
+/* The rows of C that gemm_small_n accumulates at a time (a buffer on the stack). */
+#define RC_LA_GEMM_ROWS 64
+
+/* The small product C = alpha A op(B) + beta C for A not transposed (bt: B transposed), each
+ * entry by the operations of the dot product column i of A^T times column j of op(B): acc = 0,
+ * acc += A(i, l) B(l, j) for l = 0..k-1 in turn, then alpha acc + beta C(i, j) (0 when beta is
+ * 0), so the same values bit for bit. The sum runs over up to RC_LA_GEMM_ROWS entries of a
+ * column of C at once, four columns of A per pass, so that the compiler vectorizes it over i
+ * (the dot product's order forbids that within one entry). */
+RC_LA_KERNEL static void gemm_small_n(int bt, int m, int n, int k, double alpha, const double *A, int lda,
+                         const double *B, int ldb, double beta, double *C, int ldc)
+{
+    double acc[RC_LA_GEMM_ROWS];
+    for (int j = 0; j < n; j++)
+        for (int i0 = 0; i0 < m; i0 += RC_LA_GEMM_ROWS) {
+            int mb = m - i0 < RC_LA_GEMM_ROWS ? m - i0 : RC_LA_GEMM_ROWS;
+            const double *Ai = A + i0;
+            for (int i = 0; i < mb; i++)
+                acc[i] = 0;
+            int l = 0;
+            for (; l + 4 <= k; l += 4) {
+                const double *restrict a0 = Ai + (size_t)lda * l, *restrict a1 = a0 + lda;
+                const double *restrict a2 = a1 + lda, *restrict a3 = a2 + lda;
+                double b0 = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
+                double b1 = bt ? B[j + (size_t)ldb * (l + 1)] : B[l + 1 + (size_t)ldb * j];
+                double b2 = bt ? B[j + (size_t)ldb * (l + 2)] : B[l + 2 + (size_t)ldb * j];
+                double b3 = bt ? B[j + (size_t)ldb * (l + 3)] : B[l + 3 + (size_t)ldb * j];
+                for (int i = 0; i < mb; i++) {
+                    double v = acc[i];
+                    v += a0[i] * b0;
+                    v += a1[i] * b1;
+                    v += a2[i] * b2;
+                    v += a3[i] * b3;
+                    acc[i] = v;
+                }
+            }
+            for (; l < k; l++) {
+                const double *restrict a0 = Ai + (size_t)lda * l;
+                double b0 = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
+                for (int i = 0; i < mb; i++)
+                    acc[i] += a0[i] * b0;
+            }
+            double *c = C + i0 + (size_t)ldc * j;
+            if (beta == 0)
+                for (int i = 0; i < mb; i++)
+                    c[i] = alpha * acc[i] + 0;
+            else
+                for (int i = 0; i < mb; i++)
+                    c[i] = alpha * acc[i] + beta * c[i];
+        }
+}
 
 void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
                 const double *B, int ldb, double beta, double *C, int ldc)
@@ -63,6 +127,10 @@ void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const doubl
     }
     if ((long)m * n * k <= RC_LA_SMALL3) {
         int at = is_t(ta), bt = is_t(tb);
+        if (!at) {
+            gemm_small_n(bt, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
+            return;
+        }
         for (int j = 0; j < n; j++)
             for (int i = 0; i < m; i++) {
                 double acc = 0;
@@ -79,8 +147,8 @@ void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const doubl
     cblas_dgemm(CblasColMajor, tr(ta), tr(tb), m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
 }
 
-void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda, const double *x,
-                double beta, double *y)
+RC_LA_KERNEL void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda,
+                             const double *x, double beta, double *y)
 {
     if (m <= 0 || n <= 0) {
         int len = (ta == 'T' || ta == 't') ? n : m;
@@ -171,7 +239,7 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
  * columns, leading dimension ldc; C_top its first k rows, C_bot the next m - k): four columns
  * of L21 per pass over C_bot, so each entry of C_bot is loaded and stored k/4 times instead
  * of k times. */
-static void lower_update(int mb, int ncol, int k, const double *L21, int lda, double *C, int ldc)
+RC_LA_KERNEL static void lower_update(int mb, int ncol, int k, const double *L21, int lda, double *C, int ldc)
 {
     for (int c = 0; c < ncol; c++) {
         const double *t = C + (size_t)ldc * c;
@@ -193,38 +261,35 @@ static void lower_update(int mb, int ncol, int k, const double *L21, int lda, do
     }
 }
 
+RC_LA_KERNEL static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int nc,
+                                     double *X, size_t ldx);
+
 void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, const int *ipiv,
                          double *C, int ldc)
 {
     int mb = m - k, big = (long)(mb > 0 ? mb : 1) * ncol * k > RC_LA_SMALL3;
-    for (int c = 0; c < ncol; c++) {
-        double *restrict b = C + (size_t)ldc * c;
-        for (int i = 0; i < k; i++) {
-            int p = ipiv[i] - 1;
-            if (p != i) {
-                double t = b[i];
+    /* the interchanges row by row across the columns (each column takes them in the same
+     * order as alone; one test of ipiv per row instead of per row and column) */
+    for (int i = 0; i < k; i++) {
+        int p = ipiv[i] - 1;
+        if (p != i)
+            for (int c = 0; c < ncol; c++) {
+                double *b = C + (size_t)ldc * c, t = b[i];
                 b[i] = b[p];
                 b[p] = t;
             }
-        }
-        /* the top rows: L11 (unit lower) solved in place */
-        for (int j = 0; !big && j < k; j++) {
-            double bj = b[j];
-            if (bj != 0) {
-                const double *restrict l = LU + (size_t)lda * j;
-                for (int i = j + 1; i < k; i++)
-                    b[i] -= l[i] * bj;
-            }
-        }
     }
-    if (big) /* the top rows by dtrsm on all columns at once (BLAS 3) */
+    if (big) { /* the top rows by dtrsm on all columns at once (BLAS 3) */
         cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, k, ncol, 1.0,
                     LU, lda, C, ldc);
-    if (mb <= 0)
+        if (mb > 0)
+            rc_la_gemm('N', 'N', mb, ncol, k, -1.0, LU + k, lda, C, ldc, 1.0, C + k, ldc);
         return;
-    if (big)
-        rc_la_gemm('N', 'N', mb, ncol, k, -1.0, LU + k, lda, C, ldc, 1.0, C + k, ldc);
-    else
+    }
+    /* the top rows: L11 (unit lower) solved in place, four columns of L per pass over all
+     * columns of C (each entry takes the column-by-column substitution's operations) */
+    lower_apply(0, k, k, LU, (size_t)lda, ncol, C, (size_t)ldc);
+    if (mb > 0)
         lower_update(mb, ncol, k, LU + k, lda, C, ldc);
 }
 
@@ -260,8 +325,8 @@ static inline void sub1(int i0, int i1, const double *restrict l, double t, doub
  * by them in turn, as by the column-by-column substitution (the same results up to the sign
  * of zeros); the columns of X interleaved in each pass, so that their dependency chains
  * overlap. kb = 0, ke = n is the forward substitution of a solve. */
-static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int nc, double *X,
-                        size_t ldx)
+RC_LA_KERNEL static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int nc,
+                                     double *X, size_t ldx)
 {
     int k = kb;
     for (; k + 4 <= ke; k += 4) {
@@ -293,7 +358,7 @@ static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int
  * columns of U per pass, from the last, each x[i] updated by columns n-1, n-2, .. in turn, as
  * by the column-by-column back substitution (the same results up to the sign of zeros), the
  * columns of X interleaved. */
-static void upper_solve(int n, const double *LU, size_t lda, int nc, double *X, size_t ldx)
+RC_LA_KERNEL static void upper_solve(int n, const double *LU, size_t lda, int nc, double *X, size_t ldx)
 {
     int k = n - 1;
     for (; k >= 3; k -= 4) {
@@ -337,7 +402,7 @@ static void upper_solve(int n, const double *LU, size_t lda, int nc, double *X, 
  * dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
  * trailing entries are loaded and stored once per panel instead of once per column, and the
  * trailing columns are independent of each other. Contract of rc_la_lu_panel. */
-static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
+RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
 {
     int info = 0;
     size_t ld = (size_t)lda;
