@@ -96,14 +96,14 @@ static void test_small_and_large_paths(void **state)
 
 extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
 
-/* rc_la_lu's own elimination (orders up to 32) against LAPACK's dgetrf on the same matrices:
+/* rc_la_lu's own elimination (orders up to 100) against LAPACK's dgetrf on the same matrices:
  * the same pivots, the same factors to rounding, the same first zero pivot of a singular
- * matrix, and above 32 the LAPACK path itself. Not diagonally dominant, so rows are swapped. */
+ * matrix, and above 100 the LAPACK path itself. Not diagonally dominant, so rows are swapped. */
 static void test_small_lu_against_dgetrf(void **state)
 {
     (void)state;
     unsigned seed = 11;
-    const int sizes[] = {1, 2, 3, 8, 13, 16, 31, 32, 33, 56};
+    const int sizes[] = {1, 2, 3, 8, 13, 16, 31, 32, 33, 56, 76, 100, 101};
     for (size_t t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {
         int n = sizes[t], lda = n + 3, info = 0;
         double *A = malloc(sizeof(double) * lda * n), *R = malloc(sizeof(double) * lda * n);
@@ -196,7 +196,7 @@ static void plain_solve(int n, const double *LU, int lda, const int *ipiv, doubl
  * without the kinematic rows) on general, singular (a zero column: the same first zero
  * pivot, the elimination going on past it) and near-singular matrices (two columns equal to
  * 1e-13), the same pivots and factors and the same solutions bit for bit (up to the sign of
- * zeros) where the library's loops run (LU to order 32 and the tall panels of the cyclic
+ * zeros) where the library's loops run (LU to order 100 and the tall panels of the cyclic
  * reduction, solves to n^2 nrhs = 32768), to
  * 1e-12 where LAPACK runs; the solutions of the regular systems satisfy A x = b to 1e-10. */
 static void test_blocked_lu_and_solves(void **state)
@@ -231,7 +231,7 @@ static void test_blocked_lu_and_solves(void **state)
             for (int j = 0; j < n; j++)
                 for (int i = 0; i < n; i++) {
                     double f = F[i + lda * j], r = R[i + lda * j];
-                    if (n <= 32)
+                    if (n <= 100) /* the library's elimination, rail-full's 76 too */
                         assert_true(f == r);
                     else
                         assert_true(fabs(f - r) <= 1e-12 * (1 + fabs(r)));

@@ -49,7 +49,7 @@ static int is_t(char t) { return t == 'T' || t == 't'; }
  * processor choosing at the first call. The loops are vectorized over independent entries
  * only (no reassociation; -std=c11 contracts no multiply-add into an FMA), so both versions
  * give the same values bit for bit; AVX2's four-wide vectors halve the instructions of the
- * stage blocks' and the cyclic reduction's loops (orders 14 to 32). */
+ * stage blocks' and the cyclic reduction's loops (orders 14 to 100). */
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__) && !defined(RC_LA_NO_CLONES)
 #define RC_LA_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
@@ -230,10 +230,13 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
                 B, ldb);
 }
 
-/* Below this order a square LU is the plain right-looking elimination: OpenBLAS's dgetrf
- * spends more on its per-column calls (idamax, dgemv, dswap, dscal) than on the arithmetic of
- * the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8). */
-#define RC_LA_SMALL_LU 32
+/* Up to this order a square LU is the library's panel elimination (lu_panels): OpenBLAS's
+ * dgetrf spends more on its per-column calls (idamax, dgemv, dswap, dscal) than on the
+ * arithmetic of the 8..32-row stage blocks of small models (quarter car: 16, Duffing: 8), and
+ * with the AVX2 version of the loops it is also slower up to order 100 (rail-full's reduced
+ * stage blocks, order 76: 23.3 against 17.6 us; order 100: 42.7 against 34.9 us; order 136:
+ * 84 against 100 us, best of 5 series, one thread; doc/validation.md). */
+#define RC_LA_SMALL_LU 100
 
 /* C_bot -= L21 C_top for column-major L21 ((m - k) x k, leading dimension lda) and C (ncol
  * columns, leading dimension ldc; C_top its first k rows, C_bot the next m - k): four columns

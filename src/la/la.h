@@ -31,7 +31,8 @@ void rc_la_gemv(char ta, int m, int n, double alpha, const double *A, int lda, c
 /* Solves op(R) X = B in place, R upper triangular n x n, B n x nrhs (BLAS dtrsm). */
 void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double *B, int ldb);
 
-/* LU with partial pivoting of an m x n matrix (dgetrf); ipiv has min(m,n) entries. */
+/* LU with partial pivoting of an m x n matrix (dgetrf; a square one up to order 100 by the
+ * library's elimination, rc_la_lu_panel); ipiv has min(m,n) entries. */
 int rc_la_lu(int m, int n, double *A, int lda, int *ipiv);
 /* Solves op(A) X = B with the LU from rc_la_lu (dgetrs; up to n * n * nrhs = 32768 for
  * 'N' by the library's loops, four columns at a time, each exactly as alone). */
@@ -40,7 +41,7 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
 /* LU with partial pivoting of a tall m x n panel (m >= n) by the library's own elimination,
  * dgetf2's pivot choice and order of operations with the trailing update delayed over four
  * columns (no BLAS calls: for the 2n x n panels of the cyclic reduction OpenBLAS's
- * per-column calls cost more than the arithmetic; rc_la_lu uses it up to order 32). Contract of
+ * per-column calls cost more than the arithmetic; rc_la_lu uses it up to order 100). Contract of
  * rc_la_lu: P A = L U with L unit lower trapezoidal m x n below the diagonal, U upper n x n,
  * 1-based ipiv[n]; returns 0, the first zero pivot (1-based) when U is singular, -1 when
  * m < n. */
