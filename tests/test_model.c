@@ -160,6 +160,17 @@ static void test_law_formulas(void **state)
     assert_true(rc_softplus(800.0) == 800.0);
     assert_true(rc_softplus(-800.0) >= 0 && rc_softplus(-800.0) < 1e-300);
     assert_true(rc_sigmoid(-800.0) >= 0 && rc_sigmoid(800.0) == 1.0);
+    /* the stops skip log1p where e^-|y| < 2^-54 (|y| > 37.43): their force is k w
+     * softplus(y) bit for bit on both sides of that bound, and their stiffness k sigmoid(y) */
+    const double ys[] = {-800, -60, -37.5, -37.43, -37.42, -37.3, -20, -1e-3, 0, 2.5, 37.3, 37.5, 60};
+    for (size_t i = 0; i < sizeof ys / sizeof ys[0]; i++) {
+        const double cs[3] = {0.05, 1.7e6, 0.0023};
+        double s = 0.0023 * ys[i] + 0.05; /* rebound: y = (s - d)/w */
+        rc_law_stop_rebound.eval(s, 0, cs, &F, &Fs, &Fv);
+        double y = (s - 0.05) / 0.0023;
+        assert_true(F == 1.7e6 * 0.0023 * rc_softplus(y));
+        assert_true(Fs == 1.7e6 * rc_sigmoid(y));
+    }
     /* asymmetric damper: c(v) = (cr + cj)/2 + (cr - cj)/2 tanh(v / v0) */
     const double ca[3] = {1.8e4, 7.0e3, 0.01};
     rc_law_asymmetric.eval(0, 0.0137, ca, &F, &Fs, &Fv);

@@ -44,8 +44,10 @@ RC_LAW_INLINE void softplus_sigmoid(double y, double *sp, double *sg)
 {
     double e = exp(-fabs(y));
     /* max(y, 0) as fmax gives it (fmax is a library call; the sign of a zero y cannot show:
-     * log1p(1) is added) */
-    *sp = (y > 0 ? y : 0.0) + log1p(e);
+     * log1p(1) is added). log1p(e) = e - e^2/2 + ... is e itself, correctly rounded, for
+     * e < 2^-54 (glibc returns its argument there): far from a stop's contact, |y| > 37.4,
+     * where most of its evaluations are, the call is skipped with the same value. */
+    *sp = (y > 0 ? y : 0.0) + (e < 0x1p-54 ? e : log1p(e));
     *sg = y >= 0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
 }
 
