@@ -7,6 +7,7 @@
 #include "systems.h"
 #include "../demos/duffing/duffing.c"
 #include "../src/coll/coll_impl.h"
+#include "../src/la/la.h"
 
 /* The Hopf point of the equilibrium branch of s (keys eq), then the cycles from it (keys po);
  * returns the status of the cycle run, its points in o, and the HB parameter value. */
@@ -604,6 +605,136 @@ static void test_newton_step_sizes(void **state)
         }
 }
 
+/* ---- the small kernels of the condensation against the library's (issue 12) ----
+ * rc_coll_small_lu_solve must give rc_la_lu_solve's solutions exactly (== compares -0 and +0
+ * equal: the documented "up to the sign of zeros") with rc_la_lu's factors at every order up to
+ * 17, on the orders unrolled (8, 12, 16) and the others, with 1, 3 and 5 right-hand sides, for
+ * general matrices, pivots tied in modulus and a pivot below DBL_MIN;
+ * rc_coll_stage_back rc_la_gemv's results up to its m n = 1024 edge; rc_coll_stage_combine and
+ * rc_coll_stage_values the textbook sums in ascending order, bit for bit, for NCOL 2 to 7. */
+static double kern_rand(unsigned long long *x)
+{
+    *x = *x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*x >> 11) / 9007199254740992.0 - 0.5;
+}
+
+static void check_small_lu(int m, int shape, unsigned long long *seed)
+{
+    int lda = m + 3, nb = 5;
+    double *A = calloc((size_t)lda * m, 8), *B1 = calloc((size_t)lda * nb, 8);
+    double *B2 = calloc((size_t)lda * nb, 8);
+    int p1[20];
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < m; i++)
+            A[i + (size_t)lda * j] = kern_rand(seed) + (i == j ? 0.3 : 0);
+    if (shape == 1 && m > 1) { /* ties: the first pivot column holds +-max twice */
+        A[0] = 0.75;
+        A[m - 1] = -0.75;
+    }
+    if (shape == 3) /* a pivot below DBL_MIN */
+        for (int i = 0; i < m; i++)
+            A[i] *= 1e-310;
+    assert_int_equal(rc_la_lu(m, m, A, lda, p1), 0);
+    for (int nrhs = 1; nrhs <= nb; nrhs += 2) {
+        for (size_t k = 0; k < (size_t)lda * nrhs; k++)
+            B1[k] = B2[k] = kern_rand(seed);
+        rc_coll_small_lu_solve(m, nrhs, A, lda, p1, B1, lda);
+        assert_int_equal(rc_la_lu_solve('N', m, nrhs, A, lda, p1, B2, lda), 0);
+        for (int c = 0; c < nrhs; c++)
+            for (int i = 0; i < m; i++)
+                if (B1[i + (size_t)lda * c] != B2[i + (size_t)lda * c])
+                    fail_msg("order %d shape %d nrhs %d: x[%d] %.17g against %.17g", m, shape, nrhs,
+                             i, B1[i + (size_t)lda * c], B2[i + (size_t)lda * c]);
+    }
+    free(A);
+    free(B1);
+    free(B2);
+}
+
+static void test_small_kernels(void **state)
+{
+    (void)state;
+    unsigned long long seed = 12345;
+    for (int m = 1; m <= 17; m++)
+        for (int shape = 0; shape < 4; shape += shape == 1 ? 2 : 1)
+            check_small_lu(m, shape, &seed);
+    /* the back substitution against two rc_la_gemv calls, to sn max(n, nq) = 1024 */
+    const int sz[6][3] = {{4, 2, 0}, {8, 2, 1}, {16, 4, 2}, {35, 7, 1}, {56, 14, 2}, {64, 16, 1}};
+    for (int t = 0; t < 6; t++) {
+        int sn = sz[t][0], n = sz[t][1], nq = sz[t][2];
+        double W[64 * 18], x[16], q[2], WG[64], d1[64], d2[64];
+        for (int k = 0; k < sn * (n + nq); k++)
+            W[k] = kern_rand(&seed);
+        for (int k = 0; k < n; k++)
+            x[k] = kern_rand(&seed);
+        for (int k = 0; k < nq; k++)
+            q[k] = kern_rand(&seed);
+        for (int r = 0; r < sn; r++) {
+            WG[r] = kern_rand(&seed);
+            d2[r] = -WG[r];
+        }
+        rc_coll_stage_back(sn, n, nq, W, x, q, WG, d1);
+        rc_la_gemv('N', sn, n, -1.0, W, sn, x, 1.0, d2);
+        if (nq > 0)
+            rc_la_gemv('N', sn, nq, -1.0, W + (size_t)sn * n, sn, q, 1.0, d2);
+        for (int r = 0; r < sn; r++)
+            assert_true(d1[r] == d2[r]);
+    }
+    /* the collocation sums of the reduced solves */
+    for (int s = RC_NCOL_MIN; s <= RC_NCOL_MAX; s++) {
+        rc_gauss g;
+        assert_int_equal(rc_gauss_init(&g, s), 0);
+        for (int nk = 1; nk <= 10; nk += 3) {
+            double in[RC_NCOL_MAX * 10], out[RC_NCOL_MAX * 10], th = 0.37 + kern_rand(&seed);
+            for (int k = 0; k < s * nk; k++)
+                in[k] = kern_rand(&seed);
+            rc_coll_stage_combine(s, g.a, nk, th, in, out);
+            for (int k = 0; k < s; k++)
+                for (int a = 0; a < nk; a++) {
+                    double o = 0;
+                    for (int l = 0; l < s; l++)
+                        o += g.a[k * s + l] * in[l * nk + a];
+                    o *= th;
+                    assert_true(memcmp(&o, &out[k * nk + a], sizeof o) == 0);
+                }
+        }
+    }
+    /* the stage values, on a non-uniform mesh, for n = 2 and 6 */
+    for (int m = 1; m <= 3; m += 2)
+        for (int s = RC_NCOL_MIN; s <= RC_NCOL_MAX; s++) {
+            int n = 2 * m, ntst = 5;
+            rc_system *sys = rc_system_create(n, 4);
+            rc_system_set_rhs(sys, chain_rhs, RC_DERIV_DFDU);
+            rc_system_set_par(sys, 2, "m", m);
+            rc_system_set_forcing_period(sys, kin_period);
+            int ifree = 1;
+            rc_coll *c = rc_coll_create(sys, RC_PROBLEM_FORCED, ntst, s, 1, 1, &ifree);
+            assert_non_null(c);
+            double mesh[6] = {0, 0.13, 0.4, 0.41, 0.77, 1};
+            assert_int_equal(rc_coll_set_mesh(c, mesh), RC_OK);
+            int N = rc_coll_size(c), nst = rc_coll_nstage(c);
+            double *X = calloc((size_t)N, 8), *Y = calloc((size_t)nst, 8);
+            for (int i = 0; i < N; i++)
+                X[i] = kern_rand(&seed);
+            rc_coll_stage_values(c, X, Y);
+            for (int j = 0; j < ntst; j++)
+                for (int k = 0; k < s; k++)
+                    for (int i = 0; i < n; i++) {
+                        const double *U = X + (size_t)j * n,
+                                     *K = X + (size_t)ntst * n + (size_t)j * s * n;
+                        double acc = 0;
+                        for (int l = 0; l < s; l++)
+                            acc += c->g.a[k * s + l] * K[l * n + i];
+                        double y = U[i] + (mesh[j + 1] - mesh[j]) * acc;
+                        assert_true(memcmp(&y, &Y[((size_t)j * s + k) * n + i], sizeof y) == 0);
+                    }
+            free(X);
+            free(Y);
+            rc_coll_free(c);
+            rc_system_free(sys);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -616,6 +747,7 @@ int main(void)
         cmocka_unit_test(test_restart_fold_other_parameter),
         cmocka_unit_test(test_kinematic_elimination),
         cmocka_unit_test(test_newton_step_sizes),
+        cmocka_unit_test(test_small_kernels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

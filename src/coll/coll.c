@@ -431,26 +431,65 @@ int rc_coll_set_border(rc_coll *c, int i, const double *wY, const double *wq, do
     return RC_OK;
 }
 
-void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
+/* Calls F(s, ...) with s as a literal for the usual NCOL (2 to 5), so that the inlined F has its
+ * loops over the collocation points unrolled; other s take the same code with s unknown. */
+#define NCOL_DISPATCH(s, F, ...)                                                                   \
+    do {                                                                                           \
+        switch (s) {                                                                               \
+        case 2:                                                                                    \
+            F(2, __VA_ARGS__);                                                                     \
+            break;                                                                                 \
+        case 3:                                                                                    \
+            F(3, __VA_ARGS__);                                                                     \
+            break;                                                                                 \
+        case 4:                                                                                    \
+            F(4, __VA_ARGS__);                                                                     \
+            break;                                                                                 \
+        case 5:                                                                                    \
+            F(5, __VA_ARGS__);                                                                     \
+            break;                                                                                 \
+        default:                                                                                   \
+            F(s, __VA_ARGS__);                                                                     \
+            break;                                                                                 \
+        }                                                                                          \
+    } while (0)
+
+/* The stage values of one interval, y[k n + i] = U[i] + h sum_l a[k s + l] K[l n + i], each sum
+ * in ascending l from 0. The callers pass s as a constant (ncol_dispatch), so that the sum over
+ * l is unrolled and the loop over the states is the only loop left: the same operations in the
+ * same order for every s. */
+static inline void stage_values_interval(int s, int n, const double *restrict a, double h,
+                                         const double *restrict U, const double *restrict K,
+                                         double *restrict y)
 {
-    int n = c->n, s = c->s;
-    if (!is_orbit(c)) {
-        memcpy(Y, X, sizeof(double) * (size_t)n);
-        return;
-    }
-    for (int j = 0; j < c->ntst; j++) {
-        double h = c->mesh[j + 1] - c->mesh[j];
-        const double *U = Uof(c, X, j), *K = Kof(c, X, j);
-        for (int k = 0; k < s; k++) {
-            double *y = Y + ((size_t)j * s + k) * n;
-            for (int i = 0; i < n; i++) {
-                double acc = 0;
-                for (int l = 0; l < s; l++)
-                    acc += c->g.a[k * s + l] * K[l * n + i];
-                y[i] = U[i] + h * acc;
-            }
+    for (int k = 0; k < s; k++) {
+        const double *ak = a + k * s;
+        double *yk = y + (size_t)k * n;
+        for (int i = 0; i < n; i++) {
+            double acc = 0;
+            for (int l = 0; l < s; l++)
+                acc += ak[l] * K[(size_t)l * n + i];
+            yk[i] = U[i] + h * acc;
         }
     }
+}
+
+/* rc_coll_stage_values for s collocation points (a constant in each case of the switch). */
+static inline void stage_values_all(int s, const rc_coll *c, const double *X, double *Y)
+{
+    int n = c->n;
+    for (int j = 0; j < c->ntst; j++)
+        stage_values_interval(s, n, c->g.a, c->mesh[j + 1] - c->mesh[j], Uof(c, X, j), Kof(c, X, j),
+                              Y + (size_t)j * s * n);
+}
+
+void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
+{
+    if (!is_orbit(c)) {
+        memcpy(Y, X, sizeof(double) * (size_t)c->n);
+        return;
+    }
+    NCOL_DISPATCH(c->s, stage_values_all, c, X, Y);
 }
 
 void rc_coll_stage_weights(const rc_coll *c, double *w)
@@ -695,6 +734,79 @@ static long factor_work(const rc_coll *c)
     return (long)c->ntst * (ns * ns * ns / 3 + ns * ns * (c->n + c->nq));
 }
 
+/* The stage blocks up to this order are solved by rc_coll_small_lu_solve, with up to
+ * RC_COLL_SMALL_SOLVE = order^2 nrhs: sizes at which rc_la_lu_solve runs its own loops (to
+ * 32 768), whose results it gives (the same operations in the same order). */
+#define RC_COLL_SMALL_LU    16
+#define RC_COLL_SMALL_SOLVE 32768L
+
+/* Solves A X = B for the nrhs columns of B (leading dimension ldb) with rc_la_lu's factors of
+ * the order-m A: the interchanges, then the column-by-column forward and back substitutions (a
+ * zero component skipped), the operations of rc_la_lu_solve's loops in their order (the same
+ * results up to the sign of zeros). */
+static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, int lda,
+                                    const int *restrict ipiv, double *restrict B, int ldb)
+{
+    size_t ld = (size_t)lda;
+    for (int c = 0; c < nrhs; c++) {
+        double *restrict b = B + (size_t)ldb * c;
+        for (int i = 0; i < m; i++) {
+            int p = ipiv[i] - 1;
+            if (p != i) {
+                double tmp = b[i];
+                b[i] = b[p];
+                b[p] = tmp;
+            }
+        }
+        for (int k = 0; k < m; k++) {
+            const double *restrict l = LU + ld * k;
+            double tk = b[k];
+            if (tk != 0)
+                for (int i = k + 1; i < m; i++)
+                    b[i] -= l[i] * tk;
+        }
+        for (int k = m - 1; k >= 0; k--) {
+            const double *restrict u = LU + ld * k;
+            b[k] /= u[k];
+            double tk = b[k];
+            if (tk != 0)
+                for (int i = 0; i < k; i++)
+                    b[i] -= u[i] * tk;
+        }
+    }
+}
+
+/* The orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states) as literals,
+ * so that small_lu_solve_m has its loops unrolled. */
+void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
+                            const int *restrict ipiv, double *restrict B, int ldb)
+{
+    switch (m) {
+    case 8:
+        small_lu_solve_m(8, nrhs, LU, lda, ipiv, B, ldb);
+        break;
+    case 12:
+        small_lu_solve_m(12, nrhs, LU, lda, ipiv, B, ldb);
+        break;
+    case 16:
+        small_lu_solve_m(16, nrhs, LU, lda, ipiv, B, ldb);
+        break;
+    default:
+        small_lu_solve_m(m, nrhs, LU, lda, ipiv, B, ldb);
+        break;
+    }
+}
+
+/* rc_la_lu_solve('N', ...) through rc_coll_small_lu_solve where it gives the same results. */
+static void stage_lu_solve(int m, int nrhs, const double *LU, int lda, const int *ipiv, double *B,
+                           int ldb)
+{
+    if (m <= RC_COLL_SMALL_LU && (long)m * m * nrhs <= RC_COLL_SMALL_SOLVE)
+        rc_coll_small_lu_solve(m, nrhs, LU, lda, ipiv, B, ldb);
+    else
+        rc_la_lu_solve('N', m, nrhs, LU, lda, ipiv, B, ldb);
+}
+
 /* Whether row i of the stage Jacobian at flat stage index st is exactly the unit row e_m. */
 static int is_unit_row(const rc_coll *c, size_t st, int i, int m)
 {
@@ -808,31 +920,33 @@ static void stage_block(const rc_coll *c, int j, double *D, double *work)
     }
 }
 
-/* out[k nk + a] = th sum_l a_kl in[l nk + a] (k, l < s, a < nk): the collocation matrix
- * applied to the stage values of nk states, the sum in ascending l. */
-static void stage_combine(const rc_coll *c, int nk, double th, const double *restrict in,
-                          double *restrict out)
+/* out[k nk + a] = th sum_l a_kl in[l nk + a] (k, l < s, a < nk): the collocation matrix a
+ * (stride s) applied to the stage values of nk states, each sum in ascending l from 0, then
+ * scaled by th. s is a literal at the call (NCOL_DISPATCH). */
+static inline void stage_combine_s(int s, const double *restrict a, int nk, double th,
+                                   const double *restrict in, double *restrict out)
 {
-    int s = c->s;
     for (int k = 0; k < s; k++) {
-        const double *ak = c->g.a + k * s;
+        const double *ak = a + k * s;
         double *restrict o = out + (size_t)k * nk;
-        for (int a = 0; a < nk; a++)
-            o[a] = 0;
-        for (int l = 0; l < s; l++) {
-            const double *restrict v = in + (size_t)l * nk;
-            for (int a = 0; a < nk; a++)
-                o[a] += ak[l] * v[a];
+        for (int m = 0; m < nk; m++) {
+            double acc = 0;
+            for (int l = 0; l < s; l++)
+                acc += ak[l] * in[(size_t)l * nk + m];
+            o[m] = acc * th;
         }
-        for (int a = 0; a < nk; a++)
-            o[a] *= th;
     }
+}
+
+void rc_coll_stage_combine(int s, const double *a, int nk, double th, const double *in, double *out)
+{
+    NCOL_DISPATCH(s, stage_combine_s, a, nk, th, in, out);
 }
 
 /* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
  * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
  * (used only when kinematic rows were eliminated). The kinematic stage values of all columns
- * are gathered into one array, so that the collocation sums over them (stage_combine) run
+ * are gathered into one array, so that the collocation sums over them (rc_coll_stage_combine) run
  * over nrhs (n - nr) values at a time. */
 static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
 {
@@ -840,7 +954,7 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
     const double *LU = c->D + (size_t)j * sn * sn;
     const int *piv = c->piv + (size_t)j * sn;
     if (nr == n) {
-        rc_la_lu_solve('N', sn, nrhs, LU, sn, piv, B, sn);
+        stage_lu_solve(sn, nrhs, LU, sn, piv, B, sn);
         return;
     }
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
@@ -853,7 +967,7 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         for (int l = 0; l < s; l++)
             for (int a = 0; a < nk; a++)
                 g[(size_t)l * mk + (size_t)q * nk + a] = B[(size_t)sn * q + (size_t)l * n + kl[a]];
-    stage_combine(c, mk, th, g, v);
+    rc_coll_stage_combine(s, c->g.a, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         const double *b = B + (size_t)sn * q;
         double *w = work + (size_t)ld * q;
@@ -871,14 +985,14 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
             }
         }
     }
-    rc_la_lu_solve('N', ld, nrhs, LU, ld, piv, work, ld);
+    stage_lu_solve(ld, nrhs, LU, ld, piv, work, ld);
     /* back: the rest unknowns, then the kinematic ones from them */
     for (int q = 0; q < nrhs; q++)
         for (int l = 0; l < s; l++)
             for (int a = 0; a < nk; a++)
                 g[(size_t)l * mk + (size_t)q * nk + a] =
                     work[(size_t)ld * q + (size_t)l * nr + c->tpos[a]];
-    stage_combine(c, mk, th, g, v);
+    rc_coll_stage_combine(s, c->g.a, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         double *b = B + (size_t)sn * q;
         const double *w = work + (size_t)ld * q;
@@ -1071,6 +1185,26 @@ double rc_coll_det_log(const rc_coll *c)
     return is_orbit(c) ? c->logdet_D + c->cy->logabs : c->logdet_D;
 }
 
+/* Up to this sn * max(n, nq) the stage unknowns' back substitution is rc_coll_stage_back, in one
+ * pass over W's n + nq columns; above it, rc_la_gemv (OpenBLAS from its m n > 1024 on). */
+#define RC_COLL_SMALL_BACK 1024
+
+/* dK = -WG - W [x; q] for one interval (W sn x (n + nq), x n, q nq): each entry takes the
+ * columns in ascending order as dK += W_m (-x_m), the operations of rc_la_gemv's own loops
+ * with alpha = -1, beta = 1 (the same rounding), without two calls per interval. */
+void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const double *restrict x,
+                        const double *restrict q, const double *restrict WG, double *restrict dK)
+{
+    for (int r = 0; r < sn; r++)
+        dK[r] = -WG[r];
+    for (int m = 0; m < n + nq; m++) {
+        double xm = -(m < n ? x[m] : q[m - n]);
+        const double *restrict w = W + (size_t)sn * m;
+        for (int r = 0; r < sn; r++)
+            dK[r] += w[r] * xm;
+    }
+}
+
 /* J dX = -(G, C, bres) with the stored factorization and the given residual pieces. */
 static int solve_with(rc_coll *c, const double *G, const double *C, const double *bres,
                       double *dX)
@@ -1131,6 +1265,10 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
         memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
         const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;
         double *dK = Kof(c, dX, j);
+        if ((long)sn * (n > nq ? n : nq) <= RC_COLL_SMALL_BACK) {
+            rc_coll_stage_back(sn, n, nq, W, c->xs + (size_t)j * n, c->qs, WG, dK);
+            continue;
+        }
         for (int r = 0; r < sn; r++)
             dK[r] = -WG[r];
         rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 1.0, dK);

@@ -61,6 +61,21 @@ int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho, double *x
  * smallest singular value of the final block relative to its largest (may be NULL). */
 int rc_cyclic_nullvec(rc_cyclic *cy, double *x, double *rel_sigma);
 
+/* Small dense kernels of the condensation (coll.c; internal, exported for the tests). */
+/* out[k nk + m] = th sum_l a[k s + l] in[l nk + m], k < s, m < nk, each sum in ascending l
+ * from 0 and then scaled by th: the collocation matrix a (s x s, row stride s) applied to nk
+ * stage values. */
+void rc_coll_stage_combine(int s, const double *a, int nk, double th, const double *in,
+                           double *out);
+/* dK = -WG - W [x; q] (W sn x (n + nq), column-major): the operations of rc_la_gemv's own
+ * loops (alpha -1, beta 1; OpenBLAS above sn max(n, nq) = 1024) in their order. */
+void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const double *restrict x,
+                        const double *restrict q, const double *restrict WG, double *restrict dK);
+/* A X = B for nrhs columns with rc_la_lu's factors of the order-m A: rc_la_lu_solve('N') up to
+ * the sign of zeros where that runs its own loops (m^2 nrhs <= 32 768; used to order 16). */
+void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
+                            const int *restrict ipiv, double *restrict B, int ldb);
+
 struct rc_coll {
     rc_error err;
     const rc_system *sys;

@@ -466,12 +466,29 @@ static double dot_parts(rc_cont *c, const double *Y1, const double *Y2, const do
 {
     int nst = rc_coll_nstage(c->coll), nq = rc_coll_nq(c->coll);
     double acc = 0;
-    for (int k = 0; k < nst; k++)
-        acc += c->wst[k] * Y1[k] * Y2[k];
     if (c->osc) {
+        /* the three sums of the plain product and osc_proj (for Y1 and Y2) in one pass, each
+         * in its own order */
         osc_ref(c);
-        double a1 = osc_proj(c, Y1), a2 = Y2 == Y1 ? a1 : osc_proj(c, Y2);
-        acc -= a1 * a2 * c->kosc_inv;
+        double a1 = 0, a2 = 0;
+        const double *w = c->wst, *kos = c->Kosc;
+        if (Y2 == Y1)
+            for (int k = 0; k < nst; k++) {
+                double w1 = w[k] * Y1[k];
+                acc += w1 * Y2[k];
+                a1 += w1 * kos[k];
+            }
+        else
+            for (int k = 0; k < nst; k++) {
+                double w1 = w[k] * Y1[k];
+                acc += w1 * Y2[k];
+                a1 += w1 * kos[k];
+                a2 += w[k] * Y2[k] * kos[k];
+            }
+        acc -= a1 * (Y2 == Y1 ? a1 : a2) * c->kosc_inv;
+    } else {
+        for (int k = 0; k < nst; k++)
+            acc += c->wst[k] * Y1[k] * Y2[k];
     }
     acc *= c->o.thu;
     for (int k = 0; k < nq; k++)
