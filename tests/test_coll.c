@@ -735,6 +735,90 @@ static void test_small_kernels(void **state)
         }
 }
 
+/* The stage blocks without kinematic rows (stage_block's own loop for 2 to 4 states and the
+ * general one): the factors kept after rc_coll_eval must equal, bit for bit, rc_la_lu of the
+ * block delta_kl I - T h a_kl J_k built here from the stored stage Jacobians, for the chain
+ * with n = 2 (NCOL 2 to 5) and 4 (NCOL 2) and the seven-state system with eps = 1e-30 (no unit
+ * rows; NCOL 2 and 5). */
+static void check_stage_blocks(rc_system *sys, int ncol, int kind)
+{
+    int ifree = 0, ntst = 6, n = rc_system_dim(sys);
+    rc_coll *c = rc_coll_create(sys, kind, ntst, ncol, 1, 1, &ifree);
+    assert_non_null(c);
+    double mesh[7] = {0, 0.1, 0.3, 0.35, 0.6, 0.8, 1};
+    assert_int_equal(rc_coll_set_mesh(c, mesh), RC_OK);
+    int N = rc_coll_size(c), sn = ncol * n;
+    double *X = calloc((size_t)N, 8), *D = calloc((size_t)sn * sn, 8);
+    int piv[64];
+    for (int i = 0; i < N; i++)
+        X[i] = 0.4 * sin(0.37 * i + 0.2) + 0.1 * cos(1.9 * i);
+    int nst = rc_coll_nstage(c), nq = rc_coll_nq(c);
+    if (kind == RC_PROBLEM_AUTONOMOUS)
+        X[N - nq] = 3.3; /* the period */
+    X[N - 1] = 1.3;      /* w */
+    double *wY = calloc((size_t)nst, 8), wq[2][2] = {{0.3, -0.2}, {0.4, 1.1}};
+    for (int b = 0; b < nq; b++) {
+        for (int i = 0; i < nst; i++)
+            wY[i] = cos((0.11 + 0.05 * b) * i + b) / nst;
+        assert_int_equal(rc_coll_set_border(c, b, wY, wq[b], 0.5 + b), RC_OK);
+    }
+    free(wY);
+    int est = rc_coll_eval(c, X, 1);
+    if (est)
+        print_message("n %d NCOL %d kind %d: %s\n", n, ncol, kind, rc_coll_errmsg(c));
+    assert_int_equal(est, 0);
+    assert_int_equal(c->nr, n);
+    for (int j = 0; j < ntst; j++) {
+        double th = c->Tfac * (mesh[j + 1] - mesh[j]);
+        for (int k = 0; k < ncol; k++)
+            for (int l = 0; l < ncol; l++) {
+                double f1 = -th * c->g.a[k * ncol + l];
+                const double *Jk = c->Jst + ((size_t)j * ncol + k) * n * n;
+                for (int m = 0; m < n; m++)
+                    for (int r = 0; r < n; r++)
+                        D[(size_t)sn * (l * n + m) + k * n + r] =
+                            f1 * Jk[r + n * m] + (l == k && r == m ? 1.0 : 0.0);
+            }
+        assert_int_equal(rc_la_lu(sn, sn, D, sn, piv), 0);
+        const double *Dj = c->D + (size_t)j * sn * sn;
+        for (int i = 0; i < sn * sn; i++)
+            if (D[i] != Dj[i])
+                fail_msg("n %d NCOL %d interval %d: factor entry %d %.17g against %.17g", n, ncol,
+                         j, i, Dj[i], D[i]);
+        for (int i = 0; i < sn; i++)
+            assert_int_equal(piv[i], c->piv[(size_t)j * sn + i]);
+    }
+    free(X);
+    free(D);
+    rc_coll_free(c);
+}
+
+static void test_stage_blocks(void **state)
+{
+    (void)state;
+    for (int m = 1; m <= 2; m++)
+        for (int ncol = 2; ncol <= (m == 1 ? 5 : 2); ncol++) {
+            rc_system *sys = rc_system_create(2 * m, 4);
+            rc_system_set_rhs(sys, chain_rhs, RC_DERIV_DFDU);
+            rc_system_set_par(sys, 0, "w", 1.3);
+            rc_system_set_par(sys, 1, "eps", 0.02);
+            rc_system_set_par(sys, 2, "m", m);
+            rc_system_set_par(sys, 3, "a", 1.0);
+            rc_system_set_forcing_period(sys, kin_period);
+            check_stage_blocks(sys, ncol, ncol % 2 ? RC_PROBLEM_AUTONOMOUS : RC_PROBLEM_FORCED);
+            rc_system_free(sys);
+        }
+    for (int ncol = 2; ncol <= 5; ncol += 3) {
+        rc_system *sys = rc_system_create(7, 2);
+        rc_system_set_rhs(sys, kin_rhs, RC_DERIV_DFDU);
+        rc_system_set_par(sys, 0, "w", 1.7);
+        rc_system_set_par(sys, 1, "eps", 1e-30);
+        rc_system_set_forcing_period(sys, kin_period);
+        check_stage_blocks(sys, ncol, RC_PROBLEM_FORCED);
+        rc_system_free(sys);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -748,6 +832,7 @@ int main(void)
         cmocka_unit_test(test_kinematic_elimination),
         cmocka_unit_test(test_newton_step_sizes),
         cmocka_unit_test(test_small_kernels),
+        cmocka_unit_test(test_stage_blocks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -867,6 +867,29 @@ static void find_kinematic(rc_coll *c)
         c->tpos[a] = c->rpos[c->kin[c->kl[a]]];
 }
 
+/* stage_block without kinematic rows: block (k, l) of D (order s n) is delta_kl I - th a_kl J_k
+ * for the s stage Jacobians J (n x n each), the same operations as the general loop (f1 =
+ * -th a_kl times each entry, then 1 added on the diagonal). n is a literal at the calls for
+ * 2 to 4 states, so that the loops over the block's entries are unrolled. */
+static inline void stage_block_full(int n, int s, double th, const double *restrict a,
+                                    const double *restrict J, double *restrict D)
+{
+    size_t ld = (size_t)s * n;
+    for (int k = 0; k < s; k++) {
+        const double *Jk = J + (size_t)k * n * n;
+        for (int l = 0; l < s; l++) {
+            double f1 = -th * a[k * s + l];
+            for (int m = 0; m < n; m++) {
+                double *col = D + ld * ((size_t)l * n + m) + (size_t)k * n;
+                for (int r = 0; r < n; r++)
+                    col[r] = f1 * Jk[r + (size_t)n * m];
+                if (l == k)
+                    col[m] += 1.0;
+            }
+        }
+    }
+}
+
 /* The stage block of interval j into D (leading dimension s nr): block (k, l) is
  *     delta_kl I - T h a_kl J_k                            (no kinematic rows, nr = n),
  * and with the kinematic unknowns dK_{k,i} = b_{k,i} + T h sum_l a_kl dK_{l,m(i)} substituted
@@ -880,6 +903,23 @@ static void stage_block(const rc_coll *c, int j, double *D, double *work)
 {
     int n = c->n, s = c->s, nr = c->nr, nk = n - nr, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    if (nr == n) {
+        const double *J = c->Jst + (size_t)j * s * n * n;
+        switch (n) {
+        case 2:
+            stage_block_full(2, s, th, c->g.a, J, D);
+            return;
+        case 3:
+            stage_block_full(3, s, th, c->g.a, J, D);
+            return;
+        case 4:
+            stage_block_full(4, s, th, c->g.a, J, D);
+            return;
+        default:
+            stage_block_full(n, s, th, c->g.a, J, D);
+            return;
+        }
+    }
     double *JRK = D + (size_t)ld * ld;
     const int *rest = c->rest;
     for (int k = 0; k < s; k++) {
