@@ -537,14 +537,15 @@ static void coll_residual(const rc_coll *c, double *F)
 
 /* The Newton step of the condensation and the cyclic reduction, checked against the residual
  * function itself: (F(X + e dX) - F(X - e dX)) / 2e = J dX must equal -F(X) (to O(e^2) and
- * rounding, 1e-6 of max|F| asserted) for the chain with n = 2, 14 and 34 states, NCOL 2 to 5,
- * forced and autonomous (period and parameter free). A wrong reduction gives errors of
- * order 1. */
+ * rounding, 1e-6 of max|F| asserted) for the chain with n = 2, 4, 8, 14 and 34 states, NCOL 2
+ * to 5, forced and autonomous (period and parameter free): the stage blocks and solves with
+ * the state counts as literals (2 to 4 states, 2 + 2 and 4 + 4 rest and kinematic states) and
+ * the general ones. A wrong reduction gives errors of order 1. */
 static void test_newton_step_sizes(void **state)
 {
     (void)state;
-    const int ns[3] = {2, 14, 34};
-    for (int in = 0; in < 3; in++)
+    const int ns[5] = {2, 4, 8, 14, 34};
+    for (int in = 0; in < 5; in++)
         for (int ncol = 2; ncol <= 5; ncol++) {
             int n = ns[in], kind = ncol % 2 ? RC_PROBLEM_AUTONOMOUS : RC_PROBLEM_FORCED;
             rc_system *sys = rc_system_create(n, 4);

@@ -474,13 +474,28 @@ static inline void stage_values_interval(int s, int n, const double *restrict a,
     }
 }
 
-/* rc_coll_stage_values for s collocation points (a constant in each case of the switch). */
+/* rc_coll_stage_values for s collocation points (a literal in each case of NCOL_DISPATCH) and
+ * the states as a literal too for 2 to 4 of them. */
 static inline void stage_values_all(int s, const rc_coll *c, const double *X, double *Y)
 {
-    int n = c->n;
-    for (int j = 0; j < c->ntst; j++)
-        stage_values_interval(s, n, c->g.a, c->mesh[j + 1] - c->mesh[j], Uof(c, X, j), Kof(c, X, j),
-                              Y + (size_t)j * s * n);
+    for (int j = 0; j < c->ntst; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j], *y = Y + (size_t)j * s * c->n;
+        const double *U = Uof(c, X, j), *K = Kof(c, X, j);
+        switch (c->n) {
+        case 2:
+            stage_values_interval(s, 2, c->g.a, h, U, K, y);
+            break;
+        case 3:
+            stage_values_interval(s, 3, c->g.a, h, U, K, y);
+            break;
+        case 4:
+            stage_values_interval(s, 4, c->g.a, h, U, K, y);
+            break;
+        default:
+            stage_values_interval(s, c->n, c->g.a, h, U, K, y);
+            break;
+        }
+    }
 }
 
 void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
@@ -657,10 +672,12 @@ static int combined_dp(rc_coll *c)
     return 0;
 }
 
-/* Residual and (optionally) condensed Jacobian of interval j. */
-static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int want_ft)
+/* Residual and (optionally) condensed Jacobian of interval j for n = c->n states (a literal at
+ * the calls for 2 to 4 states, so that the loops over the states are unrolled). */
+static inline int eval_interval_n(int n, rc_coll *c, const double *X, int j, int want_jac,
+                                  int want_ft)
 {
-    int n = c->n, s = c->s, nq = c->nq, sn = s * n, nfree = c->nfree;
+    int s = c->s, nq = c->nq, sn = s * n, nfree = c->nfree;
     double h = c->mesh[j + 1] - c->mesh[j], T = c->T;
     const double *U = Uof(c, X, j), *K = Kof(c, X, j);
     double *Yj = c->Y + (size_t)j * sn, *Fj = c->Fv + (size_t)j * sn, *Gj = c->G + (size_t)j * sn;
@@ -720,6 +737,21 @@ static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int w
         return 0;
     c->trace_int += T * tr;
     return 0;
+}
+
+/* Residual and (optionally) condensed Jacobian of interval j (eval_interval_n). */
+static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int want_ft)
+{
+    switch (c->n) {
+    case 2:
+        return eval_interval_n(2, c, X, j, want_jac, want_ft);
+    case 3:
+        return eval_interval_n(3, c, X, j, want_jac, want_ft);
+    case 4:
+        return eval_interval_n(4, c, X, j, want_jac, want_ft);
+    default:
+        return eval_interval_n(c->n, c, X, j, want_jac, want_ft);
+    }
 }
 
 /* Threads pay off when the condensation's arithmetic is well above the cost of waking them
@@ -899,27 +931,11 @@ static inline void stage_block_full(int n, int s, double th, const double *restr
  * (nr x (n - nr), column-major) of the reduced solves (stage_solve) after D's s nr x s nr
  * entries. work: 2 nr^2 doubles (J_k's rows R gathered once per stage instead of once per
  * block). */
-static void stage_block(const rc_coll *c, int j, double *D, double *work)
+static inline void stage_block_reduced(int nr, int nk, const rc_coll *c, int j, double *D,
+                                       double *work)
 {
-    int n = c->n, s = c->s, nr = c->nr, nk = n - nr, ld = s * nr;
+    int n = nr + nk, s = c->s, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
-    if (nr == n) {
-        const double *J = c->Jst + (size_t)j * s * n * n;
-        switch (n) {
-        case 2:
-            stage_block_full(2, s, th, c->g.a, J, D);
-            return;
-        case 3:
-            stage_block_full(3, s, th, c->g.a, J, D);
-            return;
-        case 4:
-            stage_block_full(4, s, th, c->g.a, J, D);
-            return;
-        default:
-            stage_block_full(n, s, th, c->g.a, J, D);
-            return;
-        }
-    }
     double *JRK = D + (size_t)ld * ld;
     const int *rest = c->rest;
     for (int k = 0; k < s; k++) {
@@ -960,6 +976,29 @@ static void stage_block(const rc_coll *c, int j, double *D, double *work)
     }
 }
 
+/* stage_block_reduced, or stage_block_full without kinematic rows, with the state counts as
+ * literals for the usual sizes (2 to 4 states; 2 + 2 and 4 + 4 rest and kinematic states). */
+static void stage_block(const rc_coll *c, int j, double *D, double *work)
+{
+    int n = c->n, s = c->s, nr = c->nr, nk = n - nr;
+    double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    const double *J = c->Jst + (size_t)j * s * n * n;
+    if (nr == n && n == 2)
+        stage_block_full(2, s, th, c->g.a, J, D);
+    else if (nr == n && n == 3)
+        stage_block_full(3, s, th, c->g.a, J, D);
+    else if (nr == n && n == 4)
+        stage_block_full(4, s, th, c->g.a, J, D);
+    else if (nr == n)
+        stage_block_full(n, s, th, c->g.a, J, D);
+    else if (nr == 2 && nk == 2)
+        stage_block_reduced(2, 2, c, j, D, work);
+    else if (nr == 4 && nk == 4)
+        stage_block_reduced(4, 4, c, j, D, work);
+    else
+        stage_block_reduced(nr, nk, c, j, D, work);
+}
+
 /* out[k nk + a] = th sum_l a_kl in[l nk + a] (k, l < s, a < nk): the collocation matrix a
  * (stride s) applied to the stage values of nk states, each sum in ascending l from 0, then
  * scaled by th. s is a literal at the call (NCOL_DISPATCH). */
@@ -988,17 +1027,14 @@ void rc_coll_stage_combine(int s, const double *a, int nk, double th, const doub
  * (used only when kinematic rows were eliminated). The kinematic stage values of all columns
  * are gathered into one array, so that the collocation sums over them (rc_coll_stage_combine) run
  * over nrhs (n - nr) values at a time. */
-static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
+static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, int nrhs, double *B,
+                                       double *work)
 {
-    int n = c->n, s = c->s, sn = s * n, nr = c->nr, ld = s * nr;
+    int n = nr + nk, s = c->s, sn = s * n, ld = s * nr;
     const double *LU = c->D + (size_t)j * sn * sn;
     const int *piv = c->piv + (size_t)j * sn;
-    if (nr == n) {
-        stage_lu_solve(sn, nrhs, LU, sn, piv, B, sn);
-        return;
-    }
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
-    int nk = n - nr, mk = nk * nrhs;
+    int mk = nk * nrhs;
     const int *rest = c->rest, *kl = c->kl;
     const double *JRK = LU + (size_t)ld * ld;
     double *g = work + (size_t)ld * nrhs, *v = g + (size_t)s * mk;
@@ -1044,6 +1080,22 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
                 b[(size_t)k * n + rest[rr]] = w[(size_t)k * nr + rr];
         }
     }
+}
+
+/* stage_solve_reduced with the rest and kinematic state counts as literals for the usual
+ * mechanical models (2 + 2: the quarter car; 4 + 4: the half car), so that its gathers and
+ * scatters are unrolled; without kinematic rows the LU solve alone. */
+static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
+{
+    int n = c->n, sn = c->s * n, nr = c->nr, nk = n - nr;
+    if (nr == n)
+        stage_lu_solve(sn, nrhs, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn, B, sn);
+    else if (nr == 2 && nk == 2)
+        stage_solve_reduced(2, 2, c, j, nrhs, B, work);
+    else if (nr == 4 && nk == 4)
+        stage_solve_reduced(4, 4, c, j, nrhs, B, work);
+    else
+        stage_solve_reduced(nr, nk, c, j, nrhs, B, work);
 }
 
 /* The dense part of interval j's condensation: independent of the other intervals (it writes
