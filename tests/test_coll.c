@@ -611,8 +611,9 @@ static void test_newton_step_sizes(void **state)
  * equal: the documented "up to the sign of zeros") with rc_la_lu's factors at every order up to
  * 17, on the orders unrolled (8, 12, 16) and the others, with 1, 3 and 5 right-hand sides, for
  * general matrices, pivots tied in modulus and a pivot below DBL_MIN;
- * rc_coll_stage_back rc_la_gemv's results up to its m n = 1024 edge; rc_coll_stage_combine and
- * rc_coll_stage_values the textbook sums in ascending order, bit for bit, for NCOL 2 to 7. */
+ * rc_coll_stage_back rc_la_gemv's results up to its m n = 1024 edge (sn 8, 12, 16 unrolled);
+ * rc_coll_stage_combine and rc_coll_stage_values the textbook sums in ascending order, bit for bit,
+ * for NCOL 2 to 7. */
 static double kern_rand(unsigned long long *x)
 {
     *x = *x * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -660,8 +661,9 @@ static void test_small_kernels(void **state)
         for (int shape = 0; shape < 4; shape += shape == 1 ? 2 : 1)
             check_small_lu(m, shape, &seed);
     /* the back substitution against two rc_la_gemv calls, to sn max(n, nq) = 1024 */
-    const int sz[6][3] = {{4, 2, 0}, {8, 2, 1}, {16, 4, 2}, {35, 7, 1}, {56, 14, 2}, {64, 16, 1}};
-    for (int t = 0; t < 6; t++) {
+    const int sz[7][3] = {{4, 2, 0},  {8, 2, 1},   {12, 3, 1}, {16, 4, 2},
+                          {35, 7, 1}, {56, 14, 2}, {64, 16, 1}};
+    for (int t = 0; t < 7; t++) {
         int sn = sz[t][0], n = sz[t][1], nq = sz[t][2];
         double W[64 * 18], x[16], q[2], WG[64], d1[64], d2[64];
         for (int k = 0; k < sn * (n + nq); k++)

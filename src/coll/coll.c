@@ -790,18 +790,22 @@ static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, 
                 b[p] = tmp;
             }
         }
+#pragma GCC unroll 16
         for (int k = 0; k < m; k++) {
             const double *restrict l = LU + ld * k;
             double tk = b[k];
             if (tk != 0)
+#pragma GCC unroll 16
                 for (int i = k + 1; i < m; i++)
                     b[i] -= l[i] * tk;
         }
+#pragma GCC unroll 16
         for (int k = m - 1; k >= 0; k--) {
             const double *restrict u = LU + ld * k;
             b[k] /= u[k];
             double tk = b[k];
             if (tk != 0)
+#pragma GCC unroll 16
                 for (int i = 0; i < k; i++)
                     b[i] -= u[i] * tk;
         }
@@ -1284,8 +1288,9 @@ double rc_coll_det_log(const rc_coll *c)
 /* dK = -WG - W [x; q] for one interval (W sn x (n + nq), x n, q nq): each entry takes the
  * columns in ascending order as dK += W_m (-x_m), the operations of rc_la_gemv's own loops
  * with alpha = -1, beta = 1 (the same rounding), without two calls per interval. */
-void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const double *restrict x,
-                        const double *restrict q, const double *restrict WG, double *restrict dK)
+static inline void stage_back_sn(int sn, int n, int nq, const double *restrict W,
+                                 const double *restrict x, const double *restrict q,
+                                 const double *restrict WG, double *restrict dK)
 {
     for (int r = 0; r < sn; r++)
         dK[r] = -WG[r];
@@ -1294,6 +1299,26 @@ void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const d
         const double *restrict w = W + (size_t)sn * m;
         for (int r = 0; r < sn; r++)
             dK[r] += w[r] * xm;
+    }
+}
+
+/* stage_back_sn with the stage count sn a literal for NCOL 4 and 2 to 4 states. */
+void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const double *restrict x,
+                        const double *restrict q, const double *restrict WG, double *restrict dK)
+{
+    switch (sn) {
+    case 8:
+        stage_back_sn(8, n, nq, W, x, q, WG, dK);
+        break;
+    case 12:
+        stage_back_sn(12, n, nq, W, x, q, WG, dK);
+        break;
+    case 16:
+        stage_back_sn(16, n, nq, W, x, q, WG, dK);
+        break;
+    default:
+        stage_back_sn(sn, n, nq, W, x, q, WG, dK);
+        break;
     }
 }
 
