@@ -612,8 +612,8 @@ static void test_newton_step_sizes(void **state)
  * 17, on the orders unrolled (8, 12, 16) and the others, with 1, 3 and 5 right-hand sides, for
  * general matrices, pivots tied in modulus and a pivot below DBL_MIN;
  * rc_coll_stage_back rc_la_gemv's results up to its m n = 1024 edge (sn 8, 12, 16 unrolled);
- * rc_coll_stage_combine and rc_coll_stage_values the textbook sums in ascending order, bit for bit,
- * for NCOL 2 to 7. */
+ * rc_coll_stage_combine, rc_coll_stage_values and a solution's rows (rc_coll_vec_to_sol) the
+ * textbook sums in ascending order, bit for bit, for NCOL 2 to 7. */
 static double kern_rand(unsigned long long *x)
 {
     *x = *x * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -720,6 +720,9 @@ static void test_small_kernels(void **state)
             for (int i = 0; i < N; i++)
                 X[i] = kern_rand(&seed);
             rc_coll_stage_values(c, X, Y);
+            rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, n, 4, ntst, s);
+            assert_non_null(sol);
+            assert_int_equal(rc_coll_vec_to_sol(c, X, sol), RC_OK);
             for (int j = 0; j < ntst; j++)
                 for (int k = 0; k < s; k++)
                     for (int i = 0; i < n; i++) {
@@ -730,9 +733,17 @@ static void test_small_kernels(void **state)
                             acc += c->g.a[k * s + l] * K[l * n + i];
                         double y = U[i] + (mesh[j + 1] - mesh[j]) * acc;
                         assert_true(memcmp(&y, &Y[((size_t)j * s + k) * n + i], sizeof y) == 0);
+                        /* the solution's row k of the interval, from Lrow */
+                        acc = 0;
+                        for (int l = 0; l < s; l++)
+                            acc += c->Lrow[k * s + l] * K[l * n + i];
+                        y = U[i] + (mesh[j + 1] - mesh[j]) * acc;
+                        assert_true(memcmp(&y, &sol->u[((size_t)j * s + k) * n + i], sizeof y) ==
+                                    0);
                     }
             free(X);
             free(Y);
+            rc_sol_free(sol);
             rc_coll_free(c);
             rc_system_free(sys);
         }

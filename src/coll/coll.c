@@ -474,25 +474,28 @@ static inline void stage_values_interval(int s, int n, const double *restrict a,
     }
 }
 
-/* rc_coll_stage_values for s collocation points (a literal in each case of NCOL_DISPATCH) and
- * the states as a literal too for 2 to 4 of them. */
-static inline void stage_values_all(int s, const rc_coll *c, const double *X, double *Y)
+/* The values at s points of every interval from the table a (a[k s + l], k, l < s: the
+ * collocation matrix for the stage values, Lrow for a solution's rows) into Y (s n per
+ * interval): s a literal in each case of NCOL_DISPATCH, the states a literal too for 2 to 4 of
+ * them. */
+static inline void interval_values_all(int s, const rc_coll *c, const double *a, const double *X,
+                                       double *Y)
 {
     for (int j = 0; j < c->ntst; j++) {
         double h = c->mesh[j + 1] - c->mesh[j], *y = Y + (size_t)j * s * c->n;
         const double *U = Uof(c, X, j), *K = Kof(c, X, j);
         switch (c->n) {
         case 2:
-            stage_values_interval(s, 2, c->g.a, h, U, K, y);
+            stage_values_interval(s, 2, a, h, U, K, y);
             break;
         case 3:
-            stage_values_interval(s, 3, c->g.a, h, U, K, y);
+            stage_values_interval(s, 3, a, h, U, K, y);
             break;
         case 4:
-            stage_values_interval(s, 4, c->g.a, h, U, K, y);
+            stage_values_interval(s, 4, a, h, U, K, y);
             break;
         default:
-            stage_values_interval(s, c->n, c->g.a, h, U, K, y);
+            stage_values_interval(s, c->n, a, h, U, K, y);
             break;
         }
     }
@@ -504,7 +507,7 @@ void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
         memcpy(Y, X, sizeof(double) * (size_t)c->n);
         return;
     }
-    NCOL_DISPATCH(c->s, stage_values_all, c, X, Y);
+    NCOL_DISPATCH(c->s, interval_values_all, c, c->g.a, X, Y);
 }
 
 void rc_coll_stage_weights(const rc_coll *c, double *w)
@@ -1503,20 +1506,8 @@ static void vec_to_rows(const rc_coll *c, const double *X, rc_sol *s)
         return;
     }
     memcpy(s->mesh, c->mesh, sizeof(double) * (size_t)(c->ntst + 1));
-    for (int j = 0; j < c->ntst; j++) {
-        double h = c->mesh[j + 1] - c->mesh[j];
-        const double *U = Uof(c, X, j), *K = Kof(c, X, j);
-        for (int r = 0; r < sc; r++) {
-            const double *L = c->Lrow + r * sc;
-            double *row = s->u + ((size_t)j * sc + r) * n;
-            for (int i = 0; i < n; i++) {
-                double acc = 0;
-                for (int l = 0; l < sc; l++)
-                    acc += L[l] * K[(size_t)l * n + i];
-                row[i] = U[i] + h * acc;
-            }
-        }
-    }
+    /* row r of interval j: U_j + h sum_l Lrow[r s + l] K_jl */
+    NCOL_DISPATCH(sc, interval_values_all, c, c->Lrow, X, s->u);
     const double *U0 = Uof(c, X, 0);
     double *last = s->u + (size_t)c->ntst * sc * n;
     for (int i = 0; i < n; i++)
