@@ -160,14 +160,18 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
 locus_regions() { # NAME: from OUT/map-NAME/loci.txt the map's lines and regions, per kind (LP:
     #             jump, TR: torus, PD: pd): line-KIND.dat the loci in (freq, Y), one block per
     #             direction; poly-KIND.dat each locus as one closed polygon (its down part
-    #             reversed, then its up part: closed by the straight line between its two ends)
+    #             reversed, then its up part: closed by the straight line between its two ends);
+    #             chord-KIND.dat that closing side, one block of two points per locus, where it
+    #             is not a computed boundary (locus_chord)
     lr=$OUT/map-$1
     : > "$lr/locus-mx.dat"
     for kind in jump torus pd; do
         case $kind in jump) ty=LP ;; torus) ty=TR ;; pd) ty=PD ;; esac
         : > "$lr/line-$kind.dat"
         : > "$lr/poly-$kind.dat"
+        : > "$lr/chord-$kind.dat"
         for id in $(awk -v t=$ty '$2 == t && $1 != "-" { print $1 }' "$lr/loci.txt"); do
+            rm -f "$lr/loci/$id-down.fy" "$lr/loci/$id-up.fy"
             for d in down up; do
                 b=$lr/loci/b.$id-$d
                 [ -f "$b" ] || continue
@@ -176,10 +180,29 @@ locus_regions() { # NAME: from OUT/map-NAME/loci.txt the map's lines and regions
                 cat "$lr/loci/$id-$d.fy" >> "$lr/line-$kind.dat"
                 echo >> "$lr/line-$kind.dat"
             done
-            { [ -f "$lr/loci/$id-down.fy" ] && tac "$lr/loci/$id-down.fy"
-              [ -f "$lr/loci/$id-up.fy" ] && cat "$lr/loci/$id-up.fy"; echo; } >> "$lr/poly-$kind.dat"
+            : > "$lr/loci/$id.poly"
+            if [ -f "$lr/loci/$id-down.fy" ]; then tac "$lr/loci/$id-down.fy" >> "$lr/loci/$id.poly"; fi
+            if [ -f "$lr/loci/$id-up.fy" ]; then cat "$lr/loci/$id-up.fy" >> "$lr/loci/$id.poly"; fi
+            cat "$lr/loci/$id.poly" >> "$lr/poly-$kind.dat"
+            echo >> "$lr/poly-$kind.dat"
+            locus_chord "$lr/loci/$id.poly" "$(cat "$lr/levels")" >> "$lr/chord-$kind.dat"
         done
     done
+}
+
+locus_chord() { # POLY LEVELS: the closing side of a locus's polygon (POLY: "f y" lines, the ends
+    #           of the locus its first and last) as "f0 y0", "f1 y1" and a blank line, or
+    #           nothing when that side is computed: both ends on the same edge of the map's range
+    #           (the lowest or the highest of LEVELS, where the loci stop), so the side is the
+    #           map's edge. Every other closing side (from an end at MX, at an end not located,
+    #           EP?, at a codimension-two point or at NMX, to the other end) is a straight line
+    #           that no computation gave.
+    awk -v levels="$2" 'BEGIN { n = split(levels, L, " "); lo = hi = L[1]
+                                for (i = 2; i <= n; i++) { if (L[i] < lo) lo = L[i]; if (L[i] > hi) hi = L[i] } }
+        function at(y, e) { return (y - e) * (y - e) <= 1e-18 * (1 + e * e) }
+        NF { if (!m++) { f0 = $1; y0 = $2 } f1 = $1; y1 = $2 }
+        END { if (m < 2 || ((at(y0, lo) && at(y1, lo)) || (at(y0, hi) && at(y1, hi)))) exit
+              printf "%s %s\n%s %s\n\n", f0, y0, f1, y1 }' "$1"
 }
 
 locus_rows() { # NAME TYPES: the rows of the loci of OUT/map-NAME/loci.txt whose TY is one of TYPES
@@ -520,7 +543,7 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
     mp=$OUT/map-$mp_name
     levels=$(cat "$mp/levels")
     src=$(cat "$mp/source")
-    [ "$src" = grid ] && rm -f "$mp/locus-mx.dat"
+    [ "$src" = grid ] && rm -f "$mp/locus-mx.dat" "$mp"/chord-*.dat
     # the grid source: the regions from the grid's intervals (the loci's are written by locus_regions)
     [ "$src" = grid ] && for kind in jump torus pd; do
         for what in poly line; do
@@ -583,6 +606,10 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
             f=$(nonempty line-torus.dat) && line="$line$sep'$f' with lines lw 2 lc rgb torus" && sep=", "
             f=$(nonempty line-pd.dat) && line="$line$sep'$f' with lines lw 1.5 lc rgb pd" && sep=", "
             f=$(nonempty loci.dat) && line="$line$sep'$f' with lines lw 1.5 lc rgb 'black'" && sep=", "
+            # the polygons' closing sides that no computation gave: thin, dotted, in the legend
+            for kind in jump torus pd; do
+                f=$(nonempty chord-$kind.dat) && line="$line$sep'$f' with lines dt 3 lw 1.5 lc rgb 'black'" && sep=", "
+            done
             f=$(nonempty points-LP.dat) && line="$line$sep'$f' with points pt 6 ps 0.8 lc rgb '#1f3f7f'" && sep=", "
             f=$(nonempty points-TR.dat) && line="$line$sep'$f' with points pt 8 ps 0.9 lc rgb torus" && sep=", "
             f=$(nonempty points-PD.dat) && line="$line$sep'$f' with points pt 4 ps 0.8 lc rgb pd" && sep=", "
@@ -601,7 +628,7 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         echo "  keyentry with filledcurves fs transparent pattern 4 lc rgb torus title 'unstable to quasi-periodic motion ($lt_torus)',\\"
         echo "  keyentry with filledcurves fs transparent pattern 5 lc rgb pd title 'unstable to period doubling ($lt_pd)',\\"
         echo "  keyentry with points pt 6 lc rgb '#1f3f7f' title 'LP $lt_mark', keyentry with points pt 8 lc rgb torus title 'TR $lt_mark',\\"
-        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")"
+        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")$(cat "$mp"/chord-*.dat 2>/dev/null | grep -q . && echo ", keyentry with lines dt 3 lw 1.5 lc rgb 'black' title 'not computed: straight side closing a region (between the ends of a locus)'")"
         echo "unset multiplot"
     } > "$mp/map.gp"
     (cd "$mp" && "${RIDECONT_GNUPLOT:-gnuplot}" map.gp) || { echo "run.sh: gnuplot failed on $mp/map.gp" >&2; return 1; }
