@@ -51,12 +51,79 @@ locus_covered() { # FILE TY Y F: true when a locus of type TY has a point (its U
         f - $3 < 1e-3 { hit = 1; exit } END { exit !hit }' "$1"
 }
 
+locus_sets() { # TY BAND: the NAME=VALUE words of the loci of type TY in BAND: LOCUS_SETS, then
+    #         LOCUS_SETS_TY_BAND (e.g. LOCUS_SETS_PD_body: a finer mesh for one stream only)
+    eval "printf '%s %s' \"\${LOCUS_SETS:-}\" \"\${LOCUS_SETS_$1_$2:-}\""
+}
+
+locus_follow() { # INI Y FIRST LAST UZR TY BAND DIR ID SFILE LABEL DS NAME=VALUE...: one direction
+    #          of a locus, restarted from LABEL of SFILE with DS, into DIR/{b,s,d}.ID (log DIR/ID.log).
+    #          A PD locus that ends at a codimension-two point inside (FIRST, LAST) (a flip-
+    #          Neimark-Sacker, 1:2 resonance or fold-flip point: the period-doubling curve goes on
+    #          through them) is restarted from that end, the same way on, at most LOCUS_PAST times
+    #          (default 0: it ends there): the K-th such run into DIR/{b,s,d}.ID.cK, its rows and
+    #          notes appended to DIR/b.ID and d.ID (so the locus is one curve there).
+    lf_ini=$1 lf_y=$2 lf_first=$3 lf_last=$4 lf_uzr=$5 lf_ty=$6 lf_band=$7 lf_dir=$8 lf_id=$9
+    shift 9
+    lf_s=$1 lf_lab=$2 lf_ds=$3
+    shift 3
+    lf_k=0 lf_name=$lf_id lf_back=
+    : > "$lf_dir/$lf_id.log"
+    while :; do
+        # shellcheck disable=SC2046,SC2086
+        "$RC" run "$lf_ini" --out "$lf_dir" --name "$lf_name" --force --quiet $(map_sets "$@") \
+            --from "$lf_s" --restart "$lf_lab" --set parameter="$lf_y" \
+            --set free=freq --set DS="$lf_ds" --set DSMAX=0.01 $(map_sets $(locus_sets "$lf_ty" "$lf_band")) \
+            --set NMX=800 --set STOP="$lf_first,$lf_last" --set UZR="$lf_uzr" >> "$lf_dir/$lf_id.log" 2>&1
+        [ -f "$lf_dir/b.$lf_name" ] || return 0
+        # a restart next to a turn in Y (where both ways raise or both lower Y) may go back
+        # along the curve: its first step then points against the last one (in (Y, freq)), and
+        # it runs again the other way
+        if [ "$lf_k" -gt 0 ] && [ -z "$lf_back" ] && locus_back "$lf_dir/b.$lf_id" "$lf_dir/b.$lf_name"; then
+            lf_back=1 lf_ds=$(awk -v d="$lf_ds" 'BEGIN { print -d }')
+            continue
+        fi
+        lf_back=
+        if [ "$lf_k" -gt 0 ]; then
+            grep -v '^#' "$lf_dir/b.$lf_name" >> "$lf_dir/b.$lf_id"
+            grep -v '^# ' "$lf_dir/d.$lf_name" >> "$lf_dir/d.$lf_id"
+        fi
+        lf_k=$((lf_k + 1))
+        [ "$lf_ty" = PD ] && [ "$lf_k" -le "${LOCUS_PAST:-0}" ] || return 0
+        # the last point: an EP inside the range whose note names a point the PD curve passes
+        # through; the restart goes on in the direction of the locus's last five rows in Y
+        read -r lf_lab lf_ds <<EOF5
+$(awk -v a="$lf_first" -v b="$lf_last" '/^#/ || !NF { next } { n++; Y[n % 5] = $5; t = $3; l = $4; y = $5 }
+    END { p = Y[n >= 5 ? (n + 1) % 5 : 1 % 5]
+          if (t == "EP" && (y - a) * (y - a) > 1e-18 && (y - b) * (y - b) > 1e-18)
+              print l, (y >= p ? 0.005 : -0.005) }' "$lf_dir/b.$lf_id")
+EOF5
+        [ -n "$lf_lab" ] && grep '^#! point' "$lf_dir/d.$lf_name" | tail -1 |
+            grep -q 'EP: \(flip-Neimark-Sacker\|1:2 resonance\|fold-flip\).*the PD locus ends' || return 0
+        lf_s=$lf_dir/s.$lf_name lf_name=$lf_id.c$lf_k
+    done
+}
+
+locus_back() { # B-FILE NEW-B-FILE: true when the first step of NEW-B-FILE (a restart from the
+    #         last point of B-FILE) points back along B-FILE: its scalar product in (Y, freq)
+    #         (column 5 and the freq column) with B-FILE's way over its last five rows is negative
+    #         (five, not the last step: a located end can lie behind the last step, and the
+    #         restart's first step can be as short)
+    awk -v fa="$(col "$1" freq)" -v fb="$(col "$2" freq)" 'FNR == 1 { file++ } /^#/ || !NF { next }
+        file == 1 { n1++; Y[n1 % 5] = $5; F[n1 % 5] = $fa; next }
+        { if (++n == 1) { y0 = $5; f0 = $fb } else if (n == 2) { y1 = $5; f1 = $fb; exit } }
+        END { if (n1 < 2 || n < 2) exit 1
+              k = (n1 >= 5 ? (n1 + 1) % 5 : 1 % 5)
+              exit !((y1 - y0) * (Y[n1 % 5] - Y[k]) + (f1 - f0) * (F[n1 % 5] - F[k]) < 0) }' "$1" "$2"
+}
+
 locus_stream() { # NAME INI Y FIRST LAST UZR TY BAND NAME=VALUE...: the loci of the seeds of type TY
     #            in BAND (body: f < 4 Hz, hop) of OUT/map-NAME's seed grid (members.order, the
     #            levels in the order of degradation), into OUT/map-NAME/loci/ with the IDs
     #            TY{b,h}N, listed in loci-TY-BAND.txt; covered-TY-BAND.pts their UZ points and
     #            ends. A seed that lies on a locus of the stream already followed seeds none; at
-    #            most MAP_LOCI (default 30) loci, the points left listed as not-followed.
+    #            most MAP_LOCI (default 30) loci, the points left listed as not-followed. Each
+    #            direction is followed by locus_follow (its settings: locus_sets).
     ls_name=$1 ls_ini=$2 ls_y=$3 ls_first=$4 ls_last=$5 ls_uzr=$6 ls_ty=$7 ls_band=$8
     shift 8
     ls_out=$OUT/map-$ls_name
@@ -88,12 +155,8 @@ locus_stream() { # NAME INI Y FIRST LAST UZR TY BAND NAME=VALUE...: the loci of 
                 # a seed at an end of the range is followed into it only
                 awk -v y="$yv" -v e="$([ $d = up ] && echo "$ls_last" || echo "$ls_first")" \
                     'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
-                # shellcheck disable=SC2046,SC2086
-                "$RC" run "$ls_ini" --out "$ls_out/loci" --name "$id-$d" --force --quiet $(map_sets "$@") \
-                    --from "$ls_out/family/$m/s.run" --restart "$lab" --set parameter="$ls_y" \
-                    --set free=freq --set DS="$ds" --set DSMAX=0.01 $(map_sets ${LOCUS_SETS:-}) --set NMX=800 \
-                    --set STOP="$ls_first,$ls_last" --set UZR="$ls_uzr" \
-                    > "$ls_out/loci/$id-$d.log" 2>&1 &
+                locus_follow "$ls_ini" "$ls_y" "$ls_first" "$ls_last" "$ls_uzr" "$ls_ty" "$ls_band" \
+                    "$ls_out/loci" "$id-$d" "$ls_out/family/$m/s.run" "$lab" "$ds" "$@" &
             done
             wait
             st=""
@@ -419,11 +482,16 @@ confirm_kind() { # NAME INI Y KIND BAND SIGN DELTA NAME=VALUE...: of the candida
     #          in OUT/map-NAME/tips.txt the first confirmed by confirm_turn with PAST and BEFORE at
     #          DELTA either side of it (SIGN -1: past is below), at most MAP_TRIES (default 3);
     #          where that fails, by two sweeps started afresh (presence) at PAST and BEFORE;
+    #          the runs get NAME=VALUE... and then CONFIRM_SETS_BAND;
     #          prints its line with the columns f_past f_before confirmed Y_line LOCUS HOW
     #          (confirmed 1: the kind seen from PAST, not from BEFORE; HOW: sheet or fresh), or
     #          the first candidate's with 0 and HOW "-"
     ck_name=$1 ck_ini=$2 ck_y=$3 ck_kind=$4 ck_band=$5 ck_sg=$6 ck_d=$7
     shift 7
+    # the band's own settings last (CONFIRM_SETS_body, CONFIRM_SETS_hop: NAME=VALUE words, e.g.
+    # the finer mesh its loci ran on)
+    # shellcheck disable=SC2046
+    set -- "$@" $(eval "printf '%s' \"\${CONFIRM_SETS_$ck_band:-}\"")
     ck_first="" ck_tries=0
     while read -r ya yb ys fs id; do
         [ "$ck_tries" -lt "${MAP_TRIES:-3}" ] || break

@@ -199,11 +199,27 @@ if [ "$QUICK" != 1 ] && has full; then
     echo "run.sh: degradation map of bus-full, eps = 0.1:0.05:1"
     # its loci with DSMAX 0.05 and the curve control: a third of the CPU time of DSMAX 0.01; the
     # adaptive mesh (IAD 3) kept: on the seed's mesh (IAD 0) the loci are step-independent but
-    # not more accurate (README, "The loci's steps")
-    LOCUS_SETS="DSMAX=0.05 CURVE_TOL=0.01"
+    # not more accurate (README, "The loci's steps"). The body band's loci and their checks on
+    # NTST 120: there the suspension hits both stops and the excited tyre leaves the road every
+    # period, and at NTST 60 its TR loci ended at MX and its PD loci at false flip-Neimark-Sacker
+    # points next to eps 0.1 (README, "bus-full's body band: the mesh"); its PD loci are
+    # continued through their codimension-two points (LOCUS_PAST)
+    # (map.sh reads these variables: locus_sets, locus_follow, confirm_kind)
+    # shellcheck disable=SC2034
+    {
+        LOCUS_SETS="DSMAX=0.05 CURVE_TOL=0.01"
+        LOCUS_SETS_LP_body="NTST=120" LOCUS_SETS_TR_body="NTST=120" LOCUS_SETS_PD_body="NTST=120"
+        LOCUS_PAST=8
+    }
     boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05 CURVE_TOL=0
-    LOCUS_SETS=
+    # shellcheck disable=SC2034
+    {
+        LOCUS_SETS='' LOCUS_SETS_LP_body='' LOCUS_SETS_TR_body='' LOCUS_SETS_PD_body='' LOCUS_PAST=''
+        CONFIRM_SETS_body="NTST=120"
+    }
     first_appearance full "$INI" eps down 0.002 amp=$AMP DSMAX=0.05 CURVE_TOL=0
+    # shellcheck disable=SC2034
+    CONFIRM_SETS_body=
     # shellcheck disable=SC2046
     map_plot full "damper state eps (1 = nominal)" \
         "bus-full (constants/bus-full.ini), road 15 mm under the front-left wheel: periodic response against damper state" \
