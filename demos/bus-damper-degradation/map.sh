@@ -77,9 +77,10 @@ locus_follow() { # INI Y FIRST LAST UZR TY BAND DIR ID SFILE LABEL DS NAME=VALUE
             --set NMX=800 --set STOP="$lf_first,$lf_last" --set UZR="$lf_uzr" >> "$lf_dir/$lf_id.log" 2>&1
         [ -f "$lf_dir/b.$lf_name" ] || return 0
         # a restart next to a turn in Y (where both ways raise or both lower Y) may go back
-        # along the curve: its first step then points against the last one (in (Y, freq)), and
-        # it runs again the other way
-        if [ "$lf_k" -gt 0 ] && [ -z "$lf_back" ] && locus_back "$lf_dir/b.$lf_id" "$lf_dir/b.$lf_name"; then
+        # along the curve (locus_back): it runs again the other way
+        if [ "$lf_k" -gt 0 ] && locus_back "$lf_dir/b.$lf_id" "$lf_dir/b.$lf_name"; then
+            # (both ways back: the locus ends there)
+            [ -z "$lf_back" ] || return 0
             lf_back=1 lf_ds=$(awk -v d="$lf_ds" 'BEGIN { print -d }')
             continue
         fi
@@ -104,17 +105,26 @@ EOF5
     done
 }
 
-locus_back() { # B-FILE NEW-B-FILE: true when the first step of NEW-B-FILE (a restart from the
-    #         last point of B-FILE) points back along B-FILE: its scalar product in (Y, freq)
-    #         (column 5 and the freq column) with B-FILE's way over its last five rows is negative
-    #         (five, not the last step: a located end can lie behind the last step, and the
-    #         restart's first step can be as short)
-    awk -v fa="$(col "$1" freq)" -v fb="$(col "$2" freq)" 'FNR == 1 { file++ } /^#/ || !NF { next }
-        file == 1 { n1++; Y[n1 % 5] = $5; F[n1 % 5] = $fa; next }
-        { if (++n == 1) { y0 = $5; f0 = $fb } else if (n == 2) { y1 = $5; f1 = $fb; exit } }
+locus_back() { # B-FILE NEW-B-FILE: true when NEW-B-FILE (a restart from the last point of
+    #         B-FILE) goes back along B-FILE: its first step points against B-FILE's way over its
+    #         last five rows (five, not the last step: a located end can lie behind the last
+    #         step), or its rows 2 to 6 lie within 3e-5 of B-FILE's polyline in (Y, freq) (a
+    #         restart just past a turn in Y first steps the right way in Y and then retraces;
+    #         bus-full's PD loci: 1.4e-5 and 1.6e-6 on a retrace, 6e-5 to 8e-4 going on)
+    awk -v fa="$(col "$1" freq)" -v fb="$(col "$2" freq)" '
+        function seg(px, py, ax, ay, bx, by,   dx, dy, t, l) { dx = bx - ax; dy = by - ay
+            l = dx * dx + dy * dy; t = (l > 0 ? ((px - ax) * dx + (py - ay) * dy) / l : 0)
+            if (t < 0) t = 0; if (t > 1) t = 1
+            return sqrt((px - ax - t * dx) ^ 2 + (py - ay - t * dy) ^ 2) }
+        FNR == 1 { file++ } /^#/ || !NF { next }
+        file == 1 { n1++; X[n1] = $5; G[n1] = $fa; next }
+        { n++; if (n == 1) { y0 = $5; f0 = $fb; next } if (n == 2) { y1 = $5; f1 = $fb }
+          if (n > 6) exit
+          d = 1e9; for (i = 1; i < n1; i++) { e = seg($5, $fb, X[i], G[i], X[i + 1], G[i + 1]); if (e < d) d = e }
+          if (d > w) w = d }
         END { if (n1 < 2 || n < 2) exit 1
-              k = (n1 >= 5 ? (n1 + 1) % 5 : 1 % 5)
-              exit !((y1 - y0) * (Y[n1 % 5] - Y[k]) + (f1 - f0) * (F[n1 % 5] - F[k]) < 0) }' "$1" "$2"
+              k = (n1 >= 5 ? n1 - 4 : 1)
+              exit !((y1 - y0) * (X[n1] - X[k]) + (f1 - f0) * (G[n1] - G[k]) < 0 || w < 3e-5) }' "$1" "$2"
 }
 
 locus_stream() { # NAME INI Y FIRST LAST UZR TY BAND NAME=VALUE...: the loci of the seeds of type TY
