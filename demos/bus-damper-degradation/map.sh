@@ -51,12 +51,89 @@ locus_covered() { # FILE TY Y F: true when a locus of type TY has a point (its U
         f - $3 < 1e-3 { hit = 1; exit } END { exit !hit }' "$1"
 }
 
+locus_sets() { # TY BAND: the NAME=VALUE words of the loci of type TY in BAND: LOCUS_SETS, then
+    #         LOCUS_SETS_TY_BAND (e.g. LOCUS_SETS_PD_body: a finer mesh for one stream only)
+    eval "printf '%s %s' \"\${LOCUS_SETS:-}\" \"\${LOCUS_SETS_$1_$2:-}\""
+}
+
+locus_follow() { # INI Y FIRST LAST UZR TY BAND DIR ID SFILE LABEL DS NAME=VALUE...: one direction
+    #          of a locus, restarted from LABEL of SFILE with DS, into DIR/{b,s,d}.ID (log DIR/ID.log).
+    #          A PD locus that ends at a codimension-two point inside (FIRST, LAST) (a flip-
+    #          Neimark-Sacker, 1:2 resonance or fold-flip point: the period-doubling curve goes on
+    #          through them) is restarted from that end, the same way on, at most LOCUS_PAST times
+    #          (default 0: it ends there): the K-th such run into DIR/{b,s,d}.ID.cK, its rows and
+    #          notes appended to DIR/b.ID and d.ID (so the locus is one curve there).
+    lf_ini=$1 lf_y=$2 lf_first=$3 lf_last=$4 lf_uzr=$5 lf_ty=$6 lf_band=$7 lf_dir=$8 lf_id=$9
+    shift 9
+    lf_s=$1 lf_lab=$2 lf_ds=$3
+    shift 3
+    lf_k=0 lf_name=$lf_id lf_back=
+    : > "$lf_dir/$lf_id.log"
+    while :; do
+        # shellcheck disable=SC2046,SC2086
+        "$RC" run "$lf_ini" --out "$lf_dir" --name "$lf_name" --force --quiet $(map_sets "$@") \
+            --from "$lf_s" --restart "$lf_lab" --set parameter="$lf_y" \
+            --set free=freq --set DS="$lf_ds" --set DSMAX=0.01 $(map_sets $(locus_sets "$lf_ty" "$lf_band")) \
+            --set NMX=800 --set STOP="$lf_first,$lf_last" --set UZR="$lf_uzr" >> "$lf_dir/$lf_id.log" 2>&1
+        [ -f "$lf_dir/b.$lf_name" ] || return 0
+        # a restart next to a turn in Y (where both ways raise or both lower Y) may go back
+        # along the curve (locus_back): it runs again the other way
+        if [ "$lf_k" -gt 0 ] && locus_back "$lf_dir/b.$lf_id" "$lf_dir/b.$lf_name"; then
+            # (both ways back: the locus ends there)
+            [ -z "$lf_back" ] || return 0
+            lf_back=1 lf_ds=$(awk -v d="$lf_ds" 'BEGIN { print -d }')
+            continue
+        fi
+        lf_back=
+        if [ "$lf_k" -gt 0 ]; then
+            grep -v '^#' "$lf_dir/b.$lf_name" >> "$lf_dir/b.$lf_id"
+            grep -v '^# ' "$lf_dir/d.$lf_name" >> "$lf_dir/d.$lf_id"
+        fi
+        lf_k=$((lf_k + 1))
+        [ "$lf_ty" = PD ] && [ "$lf_k" -le "${LOCUS_PAST:-0}" ] || return 0
+        # the last point: an EP inside the range whose note names a point the PD curve passes
+        # through; the restart goes on in the direction of the locus's last five rows in Y
+        read -r lf_lab lf_ds <<EOF5
+$(awk -v a="$lf_first" -v b="$lf_last" '/^#/ || !NF { next } { n++; Y[n % 5] = $5; t = $3; l = $4; y = $5 }
+    END { p = Y[n >= 5 ? (n + 1) % 5 : 1 % 5]
+          if (t == "EP" && (y - a) * (y - a) > 1e-18 && (y - b) * (y - b) > 1e-18)
+              print l, (y >= p ? 0.005 : -0.005) }' "$lf_dir/b.$lf_id")
+EOF5
+        [ -n "$lf_lab" ] && grep '^#! point' "$lf_dir/d.$lf_name" | tail -1 |
+            grep -q 'EP: \(flip-Neimark-Sacker\|1:2 resonance\|fold-flip\).*the PD locus ends' || return 0
+        lf_s=$lf_dir/s.$lf_name lf_name=$lf_id.c$lf_k
+    done
+}
+
+locus_back() { # B-FILE NEW-B-FILE: true when NEW-B-FILE (a restart from the last point of
+    #         B-FILE) goes back along B-FILE: its first step points against B-FILE's way over its
+    #         last five rows (five, not the last step: a located end can lie behind the last
+    #         step), or its rows 2 to 6 lie within 3e-5 of B-FILE's polyline in (Y, freq) (a
+    #         restart just past a turn in Y first steps the right way in Y and then retraces;
+    #         bus-full's PD loci: 1.4e-5 and 1.6e-6 on a retrace, 6e-5 to 8e-4 going on)
+    awk -v fa="$(col "$1" freq)" -v fb="$(col "$2" freq)" '
+        function seg(px, py, ax, ay, bx, by,   dx, dy, t, l) { dx = bx - ax; dy = by - ay
+            l = dx * dx + dy * dy; t = (l > 0 ? ((px - ax) * dx + (py - ay) * dy) / l : 0)
+            if (t < 0) t = 0; if (t > 1) t = 1
+            return sqrt((px - ax - t * dx) ^ 2 + (py - ay - t * dy) ^ 2) }
+        FNR == 1 { file++ } /^#/ || !NF { next }
+        file == 1 { n1++; X[n1] = $5; G[n1] = $fa; next }
+        { n++; if (n == 1) { y0 = $5; f0 = $fb; next } if (n == 2) { y1 = $5; f1 = $fb }
+          if (n > 6) exit
+          d = 1e9; for (i = 1; i < n1; i++) { e = seg($5, $fb, X[i], G[i], X[i + 1], G[i + 1]); if (e < d) d = e }
+          if (d > w) w = d }
+        END { if (n1 < 2 || n < 2) exit 1
+              k = (n1 >= 5 ? n1 - 4 : 1)
+              exit !((y1 - y0) * (X[n1] - X[k]) + (f1 - f0) * (G[n1] - G[k]) < 0 || w < 3e-5) }' "$1" "$2"
+}
+
 locus_stream() { # NAME INI Y FIRST LAST UZR TY BAND NAME=VALUE...: the loci of the seeds of type TY
     #            in BAND (body: f < 4 Hz, hop) of OUT/map-NAME's seed grid (members.order, the
     #            levels in the order of degradation), into OUT/map-NAME/loci/ with the IDs
     #            TY{b,h}N, listed in loci-TY-BAND.txt; covered-TY-BAND.pts their UZ points and
     #            ends. A seed that lies on a locus of the stream already followed seeds none; at
-    #            most MAP_LOCI (default 30) loci, the points left listed as not-followed.
+    #            most MAP_LOCI (default 30) loci, the points left listed as not-followed. Each
+    #            direction is followed by locus_follow (its settings: locus_sets).
     ls_name=$1 ls_ini=$2 ls_y=$3 ls_first=$4 ls_last=$5 ls_uzr=$6 ls_ty=$7 ls_band=$8
     shift 8
     ls_out=$OUT/map-$ls_name
@@ -88,12 +165,8 @@ locus_stream() { # NAME INI Y FIRST LAST UZR TY BAND NAME=VALUE...: the loci of 
                 # a seed at an end of the range is followed into it only
                 awk -v y="$yv" -v e="$([ $d = up ] && echo "$ls_last" || echo "$ls_first")" \
                     'BEGIN { exit !(y - e < 1e-9 && e - y < 1e-9) }' && continue
-                # shellcheck disable=SC2046,SC2086
-                "$RC" run "$ls_ini" --out "$ls_out/loci" --name "$id-$d" --force --quiet $(map_sets "$@") \
-                    --from "$ls_out/family/$m/s.run" --restart "$lab" --set parameter="$ls_y" \
-                    --set free=freq --set DS="$ds" --set DSMAX=0.01 $(map_sets ${LOCUS_SETS:-}) --set NMX=800 \
-                    --set STOP="$ls_first,$ls_last" --set UZR="$ls_uzr" \
-                    > "$ls_out/loci/$id-$d.log" 2>&1 &
+                locus_follow "$ls_ini" "$ls_y" "$ls_first" "$ls_last" "$ls_uzr" "$ls_ty" "$ls_band" \
+                    "$ls_out/loci" "$id-$d" "$ls_out/family/$m/s.run" "$lab" "$ds" "$@" &
             done
             wait
             st=""
@@ -160,14 +233,18 @@ locus_boundaries() { # NAME INI Y FIRST:STEP:LAST down|up NAME=VALUE...: the see
 locus_regions() { # NAME: from OUT/map-NAME/loci.txt the map's lines and regions, per kind (LP:
     #             jump, TR: torus, PD: pd): line-KIND.dat the loci in (freq, Y), one block per
     #             direction; poly-KIND.dat each locus as one closed polygon (its down part
-    #             reversed, then its up part: closed by the straight line between its two ends)
+    #             reversed, then its up part: closed by the straight line between its two ends);
+    #             chord-KIND.dat that closing side, one block of two points per locus, where it
+    #             is not a computed boundary (locus_chord)
     lr=$OUT/map-$1
     : > "$lr/locus-mx.dat"
     for kind in jump torus pd; do
         case $kind in jump) ty=LP ;; torus) ty=TR ;; pd) ty=PD ;; esac
         : > "$lr/line-$kind.dat"
         : > "$lr/poly-$kind.dat"
+        : > "$lr/chord-$kind.dat"
         for id in $(awk -v t=$ty '$2 == t && $1 != "-" { print $1 }' "$lr/loci.txt"); do
+            rm -f "$lr/loci/$id-down.fy" "$lr/loci/$id-up.fy"
             for d in down up; do
                 b=$lr/loci/b.$id-$d
                 [ -f "$b" ] || continue
@@ -176,10 +253,29 @@ locus_regions() { # NAME: from OUT/map-NAME/loci.txt the map's lines and regions
                 cat "$lr/loci/$id-$d.fy" >> "$lr/line-$kind.dat"
                 echo >> "$lr/line-$kind.dat"
             done
-            { [ -f "$lr/loci/$id-down.fy" ] && tac "$lr/loci/$id-down.fy"
-              [ -f "$lr/loci/$id-up.fy" ] && cat "$lr/loci/$id-up.fy"; echo; } >> "$lr/poly-$kind.dat"
+            : > "$lr/loci/$id.poly"
+            if [ -f "$lr/loci/$id-down.fy" ]; then tac "$lr/loci/$id-down.fy" >> "$lr/loci/$id.poly"; fi
+            if [ -f "$lr/loci/$id-up.fy" ]; then cat "$lr/loci/$id-up.fy" >> "$lr/loci/$id.poly"; fi
+            cat "$lr/loci/$id.poly" >> "$lr/poly-$kind.dat"
+            echo >> "$lr/poly-$kind.dat"
+            locus_chord "$lr/loci/$id.poly" "$(cat "$lr/levels")" >> "$lr/chord-$kind.dat"
         done
     done
+}
+
+locus_chord() { # POLY LEVELS: the closing side of a locus's polygon (POLY: "f y" lines, the ends
+    #           of the locus its first and last) as "f0 y0", "f1 y1" and a blank line, or
+    #           nothing when that side is computed: both ends on the same edge of the map's range
+    #           (the lowest or the highest of LEVELS, where the loci stop), so the side is the
+    #           map's edge. Every other closing side (from an end at MX, at an end not located,
+    #           EP?, at a codimension-two point or at NMX, to the other end) is a straight line
+    #           that no computation gave.
+    awk -v levels="$2" 'BEGIN { n = split(levels, L, " "); lo = hi = L[1]
+                                for (i = 2; i <= n; i++) { if (L[i] < lo) lo = L[i]; if (L[i] > hi) hi = L[i] } }
+        function at(y, e) { return (y - e) * (y - e) <= 1e-18 * (1 + e * e) }
+        NF { if (!m++) { f0 = $1; y0 = $2 } f1 = $1; y1 = $2 }
+        END { if (m < 2 || ((at(y0, lo) && at(y1, lo)) || (at(y0, hi) && at(y1, hi)))) exit
+              printf "%s %s\n%s %s\n\n", f0, y0, f1, y1 }' "$1"
 }
 
 locus_rows() { # NAME TYPES: the rows of the loci of OUT/map-NAME/loci.txt whose TY is one of TYPES
@@ -396,11 +492,16 @@ confirm_kind() { # NAME INI Y KIND BAND SIGN DELTA NAME=VALUE...: of the candida
     #          in OUT/map-NAME/tips.txt the first confirmed by confirm_turn with PAST and BEFORE at
     #          DELTA either side of it (SIGN -1: past is below), at most MAP_TRIES (default 3);
     #          where that fails, by two sweeps started afresh (presence) at PAST and BEFORE;
+    #          the runs get NAME=VALUE... and then CONFIRM_SETS_BAND;
     #          prints its line with the columns f_past f_before confirmed Y_line LOCUS HOW
     #          (confirmed 1: the kind seen from PAST, not from BEFORE; HOW: sheet or fresh), or
     #          the first candidate's with 0 and HOW "-"
     ck_name=$1 ck_ini=$2 ck_y=$3 ck_kind=$4 ck_band=$5 ck_sg=$6 ck_d=$7
     shift 7
+    # the band's own settings last (CONFIRM_SETS_body, CONFIRM_SETS_hop: NAME=VALUE words, e.g.
+    # the finer mesh its loci ran on)
+    # shellcheck disable=SC2046
+    set -- "$@" $(eval "printf '%s' \"\${CONFIRM_SETS_$ck_band:-}\"")
     ck_first="" ck_tries=0
     while read -r ya yb ys fs id; do
         [ "$ck_tries" -lt "${MAP_TRIES:-3}" ] || break
@@ -520,7 +621,7 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
     mp=$OUT/map-$mp_name
     levels=$(cat "$mp/levels")
     src=$(cat "$mp/source")
-    [ "$src" = grid ] && rm -f "$mp/locus-mx.dat"
+    [ "$src" = grid ] && rm -f "$mp/locus-mx.dat" "$mp"/chord-*.dat
     # the grid source: the regions from the grid's intervals (the loci's are written by locus_regions)
     [ "$src" = grid ] && for kind in jump torus pd; do
         for what in poly line; do
@@ -583,6 +684,10 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
             f=$(nonempty line-torus.dat) && line="$line$sep'$f' with lines lw 2 lc rgb torus" && sep=", "
             f=$(nonempty line-pd.dat) && line="$line$sep'$f' with lines lw 1.5 lc rgb pd" && sep=", "
             f=$(nonempty loci.dat) && line="$line$sep'$f' with lines lw 1.5 lc rgb 'black'" && sep=", "
+            # the polygons' closing sides that no computation gave: thin, dotted, in the legend
+            for kind in jump torus pd; do
+                f=$(nonempty chord-$kind.dat) && line="$line$sep'$f' with lines dt 3 lw 1.5 lc rgb 'black'" && sep=", "
+            done
             f=$(nonempty points-LP.dat) && line="$line$sep'$f' with points pt 6 ps 0.8 lc rgb '#1f3f7f'" && sep=", "
             f=$(nonempty points-TR.dat) && line="$line$sep'$f' with points pt 8 ps 0.9 lc rgb torus" && sep=", "
             f=$(nonempty points-PD.dat) && line="$line$sep'$f' with points pt 4 ps 0.8 lc rgb pd" && sep=", "
@@ -601,7 +706,7 @@ map_plot() { # NAME Y-LABEL TITLE [LOCUS-B-FILE...]: OUT/map-NAME.png from OUT/m
         echo "  keyentry with filledcurves fs transparent pattern 4 lc rgb torus title 'unstable to quasi-periodic motion ($lt_torus)',\\"
         echo "  keyentry with filledcurves fs transparent pattern 5 lc rgb pd title 'unstable to period doubling ($lt_pd)',\\"
         echo "  keyentry with points pt 6 lc rgb '#1f3f7f' title 'LP $lt_mark', keyentry with points pt 8 lc rgb torus title 'TR $lt_mark',\\"
-        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")"
+        echo "  keyentry with points pt 4 lc rgb pd title 'PD $lt_mark', keyentry with points pt 3 ps 2 lw 2 lc rgb 'black' title '$lt_tip'$( [ -s "$mp/ended.dat" ] && echo ", keyentry with boxes fs solid 0.35 lc rgb '#999999' title 'not computed: the sweep ended (MX)'")$( [ -s "$mp/loci.dat" ] && echo ", keyentry with lines lw 1.5 lc rgb 'black' title 'fold curve (LP locus)'")$( [ -s "$mp/locus-mx.dat" ] && echo ", keyentry with points pt 2 ps 1.2 lw 1.5 lc rgb 'black' title 'a locus ends: no convergence (MX)'")$(cat "$mp"/chord-*.dat 2>/dev/null | grep -q . && echo ", keyentry with lines dt 3 lw 1.5 lc rgb 'black' title 'not computed: straight side closing a region (between the ends of a locus)'")"
         echo "unset multiplot"
     } > "$mp/map.gp"
     (cd "$mp" && "${RIDECONT_GNUPLOT:-gnuplot}" map.gp) || { echo "run.sh: gnuplot failed on $mp/map.gp" >&2; return 1; }
