@@ -260,6 +260,32 @@ static void orient_tangent(rc_cont *c, rc_state *S)
     S->tf[TF_LP] = -S->tf[TF_LP];
 }
 
+/* Does a test function change sign between cur and S (a special point within the step)? */
+static int any_test_crosses(const rc_cont *c, const rc_state *S)
+{
+    for (int k = 0; k < c->ntf; k++)
+        if (isfinite(c->cur.tf[k]) && isfinite(S->tf[k]) && c->cur.tf[k] * S->tf[k] < 0)
+            return 1;
+    return 0;
+}
+
+/* Did the step from cur to S reverse the branch's orientation, the sign of the determinant of
+ * the Jacobian bordered by the step's direction (which S's tangent is oriented by)? Along one
+ * branch that sign is constant between branch points (E. L. Allgower and K. Georg,
+ * Introduction to Numerical Continuation Methods, SIAM, 2003, ch. 2), so where BPs are not
+ * detected (loci, or `detect` without BP) a change means that the corrector converged onto
+ * another arm of the solution set, across the gap of a thin fold, and the branch would go on
+ * along that arm back towards the fold it skipped; unless a test function changes sign too
+ * (a codimension-two point of a locus, a Bogdanov-Takens point of an HB locus, where the
+ * extended system is singular): that point is located as before. Only a step from a point
+ * reached by a step on the same mesh (have_prev): the start's determinant has another
+ * border, a new mesh another discretization. */
+static int orientation_reversed(const rc_cont *c, const rc_state *S)
+{
+    return c->have_prev && !(c->o.detect & (1u << RC_PT_BP)) && c->cur.det_sign != 0 &&
+           S->det_sign != 0 && S->det_sign != c->cur.det_sign && !any_test_crosses(c, S);
+}
+
 /* The continued parameter's index in X. */
 static int par_index(const rc_cont *c)
 {
@@ -1483,6 +1509,11 @@ int rc_cont_step(rc_cont *c)
                 RC_ERR(&c->err, RC_ERR_CONVERGENCE,
                        "step rejected: the tangent turned by %.0f degrees",
                        acos(fmax(-1.0, fmin(1.0, cosang))) * 180 / kPi);
+                st = 1;
+            } else if (orientation_reversed(c, &c->nxt) && fabs(c->ds) > 4 * c->o.dsmin) {
+                RC_ERR(&c->err, RC_ERR_CONVERGENCE,
+                       "step rejected: the orientation of the branch reversed (the corrector "
+                       "reached another arm of a fold)");
                 st = 1;
             }
         }

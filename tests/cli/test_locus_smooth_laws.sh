@@ -7,10 +7,13 @@
 # (parabolic) rounding the locus's extended system had a Jacobian that jumps there and the
 # locus ended at MX after 25 steps upwards and 139 downwards; with the C2 rounding
 # (doc/models.md, "Rounded corners"; doc/methods.md §9) the downward direction runs its 160
-# steps. The upward one turns in eps at 0.6015, 0.5923 and 0.6061 and then comes back to its
-# turning point at 0.5923 (point 29): from there it went on along the path it had followed,
-# its LP rows repeating to 14 digits for 5500+ points. It ends there now, with the note that
-# it returns to a point located before (doc/manual.md, "A branch that returns to itself").
+# steps. The upward one zigzags in eps: a staircase of turning points (LP rows), cusps of the
+# fold curve, whose arms lie 1e-3 apart in L2. With DSMAX 0.01 its corrector once converged
+# onto the arm beyond a turn (point 36, 13 iterations, 4.7 steps from its prediction): the
+# determinant of the bordered Jacobian changed sign, the branch ran back along that arm and
+# returned to its turn at 0.5923 (point 29) at point 70, where the retrace guard ended it.
+# Such a step is now rejected (the orientation test, doc/methods.md §5) and the branch follows
+# the path that DSMAX 0.001 gives: its first 24 turns, stored below, to 1e-6 (1e-12 measured).
 . "$(dirname "$0")/lib.sh"
 QC=constants/bus-quarter.ini
 rows() { grep -v '^#' "$1" | grep .; }
@@ -18,30 +21,31 @@ expect_exit "frequency response at eps = 0.6" 0 "" "$RC" run "$QC" --out "$TMP" 
     --quiet --set eps=0.6 --set NTST=120 --set IAD=0 --set DSMAX=0.05 --set CURVE_TOL=0
 lab=$(rows "$TMP/b.q" | awk '$3 == "LP" && $5 > 1.46 && $5 < 1.48 { print $4; exit }')
 [ -n "$lab" ] && ok "the fold near 1.4701 Hz (label $lab)" || notok "the fold near 1.4701 Hz" none
+# the turns of the upward fold curve with DS = DSMAX = 0.001 (5000 steps, this version), the
+# first 24 (to point 284 of the run below; 290 steps give 27)
+TURNS="0.601517 0.592341 0.606127 0.598043 0.611417 0.603753 0.616805 0.612491 0.612604 0.608012
+0.613757 0.613711 0.619012 0.618995 0.625184 0.620841 0.627486 0.627422 0.633350 0.625971 0.638019
+0.634344 0.635034 0.631041"
 for d in up down; do
     [ $d = up ] && ds=0.005 || ds=-0.005
     expect_exit "fold curve $d: no MX" 0 "" "$RC" run "$QC" --out "$TMP" --name "lp-$d" \
         --quiet --from "$TMP/s.q" --restart "${lab:-3}" --set NTST=120 --set IAD=0 \
         --set parameter=eps --set free=freq --set DS=$ds --set DSMAX=0.01 --set CURVE_TOL=0 \
-        --set STOP=0.1,0.75 --set NMX=$([ $d = up ] && echo 600 || echo 160)
+        --set STOP=0.1,0.75 --set NMX=$([ $d = up ] && echo 290 || echo 160)
     # (the point numbers count the located LP rows too)
     last=$(rows "$TMP/b.lp-$d" | tail -1 | awk '{ print $2, $3 }')
     if [ $d = down ]; then
         echo "$last" | awk '{ exit !($1 > 160 && $2 == "EP") }' &&
             ok "fold curve $d: NMX reached ($last)" || notok "fold curve $d: NMX reached" "last point $last"
     else
-        # the branch ends at its first return: a last LP row with the columns (after the
-        # point number and label, to 11 digits but for STAB and MU; the outputs' extrema are
-        # refined to 1e-13 of their range) of an earlier one, the only repeat, and the d-file
-        # says so
-        rep=$(rows "$TMP/b.lp-$d" | awk '$3 == "LP" { k = ""; for (i = 5; i <= NF - 2; i++) k = k " " sprintf("%.10e", $i)
-            n[k]++; if (n[k] == 2) { r++; p = $2 } } END { print r + 0, p + 0 }')
-        echo "$last $rep" | awk '{ exit !($2 == "LP" && $3 == 1 && $4 == $1 && $1 < 160) }' &&
-            ok "fold curve $d: ends where it returns to an earlier LP ($last)" ||
-            notok "fold curve $d: ends at its first return" "last point $last, repeats/at: $rep"
-        grep -q "point $(echo "$last" | cut -d' ' -f1) LP: the branch returns to point 29 (label 3)" \
-            "$TMP/d.lp-$d" && ok "fold curve $d: the d-file notes the return" ||
-            notok "fold curve $d: the d-file notes the return" "$(grep returns "$TMP/d.lp-$d")"
+        echo "$last" | awk '{ exit !($1 > 290 && $2 == "EP") }' &&
+            ok "fold curve $d: NMX reached, no return to a point located before ($last)" ||
+            notok "fold curve $d: NMX reached" "last point $last; $(grep returns "$TMP/d.lp-$d")"
+        got=$(rows "$TMP/b.lp-$d" | awk '$3 == "LP" { printf "%s%.6f", n++ ? " " : "", $5 }')
+        echo "$got" | awk -v want="$TURNS" '{ n = split(want, w, /[ \n]+/); if (NF < n) exit 1
+            for (i = 1; i <= n; i++) { d = $i - w[i]; if (d > 1e-6 || d < -1e-6) exit 1 } }' &&
+            ok "fold curve $d: its 24 turns those of DSMAX 0.001" ||
+            notok "fold curve $d: its turns those of DSMAX 0.001" "got $got"
     fi
     rows "$TMP/b.lp-$d" | awk '$3 == "MX" { bad = 1 } END { exit bad }' &&
         ok "fold curve $d: no MX row" || notok "fold curve $d: no MX row" "found"
