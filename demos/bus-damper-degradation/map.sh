@@ -378,6 +378,35 @@ kind_seen() { # KIND LO HI B-FILE...: the frequency at which the branches of the
             k == "jump" && $1 == "LP" { if (++n == 1) a = $2; else { print (a + $2) / 2; exit } }'
 }
 
+locus_orbit() { # DIR ID Y* F* S-FILE: of locus ID (an LP or PD locus: 2n states, the orbit and
+    #         its null or Floquet vector) in DIR/{b,s}.ID and its continuations DIR/{b,s}.ID.cK
+    #         (locus_follow), the labelled point nearest (Y*, F*): its orbit alone (the first n
+    #         states, outputs, the orbit's part of the tangent) written to S-FILE as a block of
+    #         an ordinary s-file (type UZ: ridecont restarts a one-parameter branch only from
+    #         such a block, not from a point of a locus); prints its label; false when none
+    lo_best=$(for b in "$1/b.$2" "$1/b.$2".c*; do
+        [ -f "$b" ] && [ -f "$1/s.${b#"$1"/b.}" ] || continue
+        awk -v f="$b" -v y="$3" -v g="$4" -v fc="$(col "$b" freq)" '/^#/ || !NF { next } $2 == 1 && r++ { exit } $4 != 0 {
+            printf "%.12g %s %s\n", ($5 - y) ^ 2 + ($fc - g) ^ 2, f, $4 }' "$b"
+    done | sort -g | head -1)
+    [ -n "$lo_best" ] || return 1
+    set -- "$1" "$2" "$3" "$4" "$5" $lo_best
+    lo_s=$1/s.${7#"$1"/b.}
+    awk -v lab="$8" '
+        /^#@ label=/ { on = ($0 ~ "^#@ label=" lab " ") } !on { next }
+        /^#@ label=/ { for (i = 1; i <= NF; i++) if ($i ~ /^n=/) { n = substr($i, 3); h = n / 2; $i = "n=" h }
+                      sub(/type=[A-Z]+/, "type=UZ"); print; next }
+        /^#@ columns/ { for (i = 1; i <= NF; i++) if ($i ~ /^outputs=/) { split(substr($i, 9), r, "-"); k = r[2] - r[1] + 1 }
+                        printf "#@ columns tau=1 states=2-%d outputs=%d-%d tangent=%d-%d time=tau*period\n",
+                            1 + h, 2 + h, 1 + h + k, 2 + h + k, 1 + 2 * h + k; next }
+        /^#@/ { print; next }
+        { s = (/^#/ ? 1 : 0); o = $1; if (s) o = o " " $2
+          for (i = 2; i <= 1 + h; i++) o = o " " $(i + s)
+          for (i = 2 + n; i <= 1 + n + k + h; i++) o = o " " $(i + s)
+          print o }' "$lo_s" > "$5"
+    [ -s "$5" ] && echo "$8"
+}
+
 sheet_sweeps() { # NAME INI KIND FLO FHI SFILE LABEL TAG NAME=VALUE...: from the labelled point
     #           LABEL of SFILE, frequency sweeps over [FLO, FHI] in both directions (DSMAX
     #           0.005, each to its second point of the kind's type at most, 600 steps: an isola
@@ -409,7 +438,9 @@ confirm_turn() { # NAME INI Y KIND Y* F* PAST BEFORE LOCUS NAME=VALUE...: checks
     #          points at PAST and BEFORE (Y* -+ DELTA), until one shows the kind's point type
     #          (TR, PD, LP) within 4 DELTA of Y*: there the line F = F* crosses the locus, on its
     #          sheet (none: the first B that reaches PAST and BEFORE, or PAST and turns back
-    #          in Y within 4 DELTA of Y*); (C) from that branch's
+    #          in Y within 4 DELTA of Y*); (A') when no B ran (A found no UZ), B both ways from
+    #          the locus's own orbit at its labelled point nearest the turn (locus_orbit; LP
+    #          and PD loci); (C) from that branch's
     #          first UZ at PAST and at BEFORE frequency sweeps over
     #          F* +- 3 % (sheet_sweeps). Prints "Y_line f_past f_before": Y_line the value of Y
     #          at which that B shows the type ("-": no B did), f_* where the sweeps from PAST and
@@ -467,17 +498,45 @@ EOF3
         done
     done
     [ -n "$ct_b" ] || ct_b=$ct_fb
+    # (A') no B from the seed's sweep (it can end, at MX, before F*: bus-full's PD locus
+    # through a 1:2 resonance, whose tip lies on the large response): B from the locus's own orbit at its labelled point nearest
+    # the turn (an LP or PD locus: locus_orbit), on the locus's sheet by construction, both
+    # ways in Y (BLu, BLd); its first point is the line's crossing (Y_line: the point's Y)
+    ct_bs=$ct_b
+    if [ -z "$ct_b" ] && [ "$ct_ty" != TR ] &&
+        ct_lab=$(locus_orbit "$ct/loci" "$ct_id" "$ct_ys" "$ct_fs" "$ct/confirm/s.$ct_tag-L"); then
+        ct_bs=
+        # the way towards PAST first: (C) takes PAST's first UZ from it, before any turn in Y
+        # shellcheck disable=SC2013
+        for w in $(awk -v p="$ct_past" -v y="$ct_ys" 'BEGIN { print (p < y ? "d u" : "u d") }'); do
+            # shellcheck disable=SC2046
+            "$RC" run "$ct_ini" --out "$ct/confirm" --name "$ct_tag-BL$w" --force --quiet $(map_sets "$@") \
+                --from "$ct/confirm/s.$ct_tag-L" --restart "$ct_lab" --set parameter="$ct_y" \
+                --set DS="$(awk -v d="$ct_ds" -v w="$w" 'BEGIN { if (d < 0) d = -d; print (w == "u" ? d : -d) }')" \
+                --set DSMAX=0.02 --set NMX=800 --set UZR="$ct_past,$ct_before" --set STOP="$ct_ylo,$ct_yhi" \
+                > "$ct/confirm/$ct_tag-BL$w.log" 2>&1 || true
+            [ -f "$ct/confirm/b.$ct_tag-BL$w" ] && ct_bs="$ct_bs $ct_tag-BL$w"
+        done
+        [ -n "$ct_bs" ] && ct_b=${ct_bs# } && ct_b=${ct_b%% *} &&
+            ct_line=$(awk '/^#/ || !NF { next } { print $5; exit }' "$ct/confirm/b.$ct_b")
+    fi
     [ -n "$ct_b" ] || { echo "- x x"; return 0; }
     ct_out=${ct_line:--}
-    # (C) the sweeps from the first UZ at PAST and the first at BEFORE on that branch
+    # (C) the sweeps from the first UZ at PAST and the first at BEFORE on that branch (on one
+    # of the two of A')
     for v in "$ct_past" "$ct_before"; do
-        lab=$(awk -v v="$v" '/^#/ || !NF { next } $3 == "UZ" { d = $5 - v; if (d < 0) d = -d
-            if (d <= 1e-9 * (v < 0 ? -v : v) + 1e-12) { print $4; exit } }' "$ct/confirm/b.$ct_b")
+        lab="" ct_b=
+        for b in $ct_bs; do
+            lab=$(awk -v v="$v" '/^#/ || !NF { next } $3 == "UZ" { d = $5 - v; if (d < 0) d = -d
+                if (d <= 1e-9 * (v < 0 ? -v : v) + 1e-12) { print $4; exit } }' "$ct/confirm/b.$b")
+            [ -n "$lab" ] && ct_b=$b && break
+        done
         if [ -z "$lab" ]; then
             # B turned back in Y (an LP of B) near Y* without reaching V: its sheet ends there
-            [ "$v" = "$ct_before" ] && awk -v y="$ct_ys" -v p="$ct_past" -v q="$ct_before" '
+            [ "$v" = "$ct_before" ] && for b in $ct_bs; do cat "$ct/confirm/b.$b"; done |
+                awk -v y="$ct_ys" -v p="$ct_past" -v q="$ct_before" '
                 /^#/ || !NF { next } $3 == "LP" { d = $5 - y; e = 2 * (q - p); if (d < 0) d = -d
-                if (e < 0) e = -e; if (d <= e) f = 1 } END { exit !f }' "$ct/confirm/b.$ct_b" &&
+                if (e < 0) e = -e; if (d <= e) f = 1 } END { exit !f }' &&
                 ct_out="$ct_out end" && continue
             ct_out="$ct_out x"
             continue
