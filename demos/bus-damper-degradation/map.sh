@@ -56,6 +56,11 @@ locus_sets() { # TY BAND: the NAME=VALUE words of the loci of type TY in BAND: L
     eval "printf '%s %s' \"\${LOCUS_SETS:-}\" \"\${LOCUS_SETS_$1_$2:-}\""
 }
 
+locus_retry() { # TY BAND: the NAME=VALUE words of LOCUS_RETRY_TY_BAND (empty: no second run of a
+    #          locus that ends at MX)
+    eval "printf '%s' \"\${LOCUS_RETRY_$1_$2:-}\""
+}
+
 locus_follow() { # INI Y FIRST LAST UZR TY BAND DIR ID SFILE LABEL DS NAME=VALUE...: one direction
     #          of a locus, restarted from LABEL of SFILE with DS, into DIR/{b,s,d}.ID (log DIR/ID.log).
     #          A PD locus that ends at a codimension-two point inside (FIRST, LAST) (a flip-
@@ -63,19 +68,28 @@ locus_follow() { # INI Y FIRST LAST UZR TY BAND DIR ID SFILE LABEL DS NAME=VALUE
     #          through them) is restarted from that end, the same way on, at most LOCUS_PAST times
     #          (default 0: it ends there): the K-th such run into DIR/{b,s,d}.ID.cK, its rows and
     #          notes appended to DIR/b.ID and d.ID (so the locus is one curve there).
+    #          A first run that ends at MX is run once more from LABEL with LOCUS_RETRY_TY_BAND
+    #          (NAME=VALUE words, e.g. a finer mesh) after the stream's settings, replacing it.
     lf_ini=$1 lf_y=$2 lf_first=$3 lf_last=$4 lf_uzr=$5 lf_ty=$6 lf_band=$7 lf_dir=$8 lf_id=$9
     shift 9
     lf_s=$1 lf_lab=$2 lf_ds=$3
     shift 3
-    lf_k=0 lf_name=$lf_id lf_back=
+    lf_k=0 lf_name=$lf_id lf_back= lf_retry=
     : > "$lf_dir/$lf_id.log"
     while :; do
         # shellcheck disable=SC2046,SC2086
         "$RC" run "$lf_ini" --out "$lf_dir" --name "$lf_name" --force --quiet $(map_sets "$@") \
             --from "$lf_s" --restart "$lf_lab" --set parameter="$lf_y" \
             --set free=freq --set DS="$lf_ds" --set DSMAX=0.01 $(map_sets $(locus_sets "$lf_ty" "$lf_band")) \
+            $(map_sets $lf_retry) \
             --set NMX=800 --set STOP="$lf_first,$lf_last" --set UZR="$lf_uzr" >> "$lf_dir/$lf_id.log" 2>&1
         [ -f "$lf_dir/b.$lf_name" ] || return 0
+        if [ "$lf_k" -eq 0 ] && [ -z "$lf_retry" ] && [ -n "$(locus_retry "$lf_ty" "$lf_band")" ] &&
+            [ "$(awk '/^#/ || !NF { next } { t = $3 } END { print t }' "$lf_dir/b.$lf_name")" = MX ]; then
+            lf_retry=$(locus_retry "$lf_ty" "$lf_band")
+            echo "map.sh: $lf_id ended at MX: followed again with $lf_retry" >> "$lf_dir/$lf_id.log"
+            continue
+        fi
         # a restart next to a turn in Y (where both ways raise or both lower Y) may go back
         # along the curve (locus_back): it runs again the other way
         if [ "$lf_k" -gt 0 ] && locus_back "$lf_dir/b.$lf_id" "$lf_dir/b.$lf_name"; then

@@ -203,13 +203,15 @@ if [ "$QUICK" != 1 ] && has full; then
     # NTST 120: there the suspension hits both stops and the excited tyre leaves the road every
     # period, and at NTST 60 its TR loci ended at MX and its PD loci at false flip-Neimark-Sacker
     # points next to eps 0.1 (README, "bus-full's body band: the mesh"); its PD loci are
-    # continued through their codimension-two points (LOCUS_PAST)
+    # continued through their codimension-two points (LOCUS_PAST); a body-band TR locus that
+    # ends at MX on NTST 120 is followed again on NTST 240 (LOCUS_RETRY_TR_body: six of them
+    # ended at MX, all six come back to eps 0.1 on NTST 240)
     # (map.sh reads these variables: locus_sets, locus_follow, confirm_kind)
     # shellcheck disable=SC2034
     {
         LOCUS_SETS="DSMAX=0.05 CURVE_TOL=0.01"
         LOCUS_SETS_LP_body="NTST=120" LOCUS_SETS_TR_body="NTST=120" LOCUS_SETS_PD_body="NTST=120"
-        LOCUS_PAST=8
+        LOCUS_PAST=8 LOCUS_RETRY_TR_body="NTST=240"
     }
     boundaries full "$INI" eps 0.1:0.05:1 down amp=$AMP DSMAX=0.05 CURVE_TOL=0
     # shellcheck disable=SC2034
