@@ -45,12 +45,14 @@ static CBLAS_TRANSPOSE tr(char t) { return (t == 'T' || t == 't') ? CblasTrans :
 static int is_t(char t) { return t == 'T' || t == 't'; }
 
 /* The small kernels below are compiled twice where the compiler can dispatch at run time (GCC
- * and Clang on x86-64, glibc's ifunc): for AVX2 and for the baseline x86-64 (SSE2), the
+ * on x86-64, glibc's ifunc; not Clang 14, whose clones of an external function leave its
+ * plain symbol undefined in a static library): for AVX2 and for the baseline x86-64 (SSE2), the
  * processor choosing at the first call. The loops are vectorized over independent entries
  * only (no reassociation; -std=c11 contracts no multiply-add into an FMA), so both versions
  * give the same values bit for bit; AVX2's four-wide vectors halve the instructions of the
  * stage blocks' and the cyclic reduction's loops (orders 14 to 100). */
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__) && !defined(RC_LA_NO_CLONES)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
+    !defined(RC_LA_NO_CLONES)
 #define RC_LA_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define RC_LA_KERNEL
