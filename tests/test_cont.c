@@ -763,6 +763,27 @@ static void test_unlocated_branch_point(void **state)
     rc_system_free(s);
 }
 
+/* A restart block of 2n + 2 states of a forced orbit (the HB locus's layout, which has no
+ * orbit loci): without `free` it is no point of any locus of the model, a clear error, not
+ * an ordinary start from its first n states. */
+static void test_locus_layout_refused(void **state)
+{
+    (void)state;
+    rc_system *s = sys_linear(0.1, 1.0, 1.2);
+    rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 2 * 2 + 2, 3, 10, 4);
+    assert_non_null(sol);
+    sol->period = 2 * M_PI / 1.2;
+    rc_cont *c = rc_cont_create(s);
+    const char *const kv[] = {"parameter=Omega", "NMX=2", NULL};
+    set_keys(c, kv);
+    assert_int_equal(rc_cont_set_restart(c, sol, RC_PT_UZ), RC_OK);
+    assert_int_equal(rc_cont_start(c), RC_ERR_CONFIG);
+    assert_non_null(strstr(rc_errmsg(c), "6 states and 3 parameters: no point of a locus"));
+    rc_cont_free(c);
+    rc_sol_free(sol);
+    rc_system_free(s);
+}
+
 /* The largest BR of the data rows of a b-file, read line by line (a file with equilibrium and
  * periodic branches has several column headers). */
 static int last_branch(const char *path)
@@ -933,6 +954,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_unlocated_branch_point, setup, teardown),
         cmocka_unit_test_setup_teardown(test_branch_numbers_mixed_kinds, setup, teardown),
         cmocka_unit_test(test_curve_tol_resolves_the_peak),
+        cmocka_unit_test(test_locus_layout_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

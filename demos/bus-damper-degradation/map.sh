@@ -378,33 +378,18 @@ kind_seen() { # KIND LO HI B-FILE...: the frequency at which the branches of the
             k == "jump" && $1 == "LP" { if (++n == 1) a = $2; else { print (a + $2) / 2; exit } }'
 }
 
-locus_orbit() { # DIR ID Y* F* S-FILE: of locus ID (an LP or PD locus: 2n states, the orbit and
-    #         its null or Floquet vector) in DIR/{b,s}.ID and its continuations DIR/{b,s}.ID.cK
-    #         (locus_follow), the labelled point nearest (Y*, F*): its orbit alone (the first n
-    #         states, outputs, the orbit's part of the tangent) written to S-FILE as a block of
-    #         an ordinary s-file (type UZ: ridecont restarts a one-parameter branch only from
-    #         such a block, not from a point of a locus); prints its label; false when none
+locus_point() { # DIR ID Y* F*: of locus ID (an LP or PD locus) in DIR/{b,s}.ID and its
+    #         continuations DIR/{b,s}.ID.cK (locus_follow), the labelled point nearest (Y*, F*):
+    #         prints its s-file and label (a restart from it without `free` continues an
+    #         ordinary branch from the point's orbit); false when none
     lo_best=$(for b in "$1/b.$2" "$1/b.$2".c*; do
         [ -f "$b" ] && [ -f "$1/s.${b#"$1"/b.}" ] || continue
         awk -v f="$b" -v y="$3" -v g="$4" -v fc="$(col "$b" freq)" '/^#/ || !NF { next } $2 == 1 && r++ { exit } $4 != 0 {
             printf "%.12g %s %s\n", ($5 - y) ^ 2 + ($fc - g) ^ 2, f, $4 }' "$b"
     done | sort -g | head -1)
     [ -n "$lo_best" ] || return 1
-    set -- "$1" "$2" "$3" "$4" "$5" $lo_best
-    lo_s=$1/s.${7#"$1"/b.}
-    awk -v lab="$8" '
-        /^#@ label=/ { on = ($0 ~ "^#@ label=" lab " ") } !on { next }
-        /^#@ label=/ { for (i = 1; i <= NF; i++) if ($i ~ /^n=/) { n = substr($i, 3); h = n / 2; $i = "n=" h }
-                      sub(/type=[A-Z]+/, "type=UZ"); print; next }
-        /^#@ columns/ { for (i = 1; i <= NF; i++) if ($i ~ /^outputs=/) { split(substr($i, 9), r, "-"); k = r[2] - r[1] + 1 }
-                        printf "#@ columns tau=1 states=2-%d outputs=%d-%d tangent=%d-%d time=tau*period\n",
-                            1 + h, 2 + h, 1 + h + k, 2 + h + k, 1 + 2 * h + k; next }
-        /^#@/ { print; next }
-        { s = (/^#/ ? 1 : 0); o = $1; if (s) o = o " " $2
-          for (i = 2; i <= 1 + h; i++) o = o " " $(i + s)
-          for (i = 2 + n; i <= 1 + n + k + h; i++) o = o " " $(i + s)
-          print o }' "$lo_s" > "$5"
-    [ -s "$5" ] && echo "$8"
+    set -- "$1" $lo_best
+    echo "$1/s.${3#"$1"/b.} $4"
 }
 
 sheet_sweeps() { # NAME INI KIND FLO FHI SFILE LABEL TAG NAME=VALUE...: from the labelled point
@@ -439,7 +424,7 @@ confirm_turn() { # NAME INI Y KIND Y* F* PAST BEFORE LOCUS NAME=VALUE...: checks
     #          (TR, PD, LP) within 4 DELTA of Y*: there the line F = F* crosses the locus, on its
     #          sheet (none: the first B that reaches PAST and BEFORE, or PAST and turns back
     #          in Y within 4 DELTA of Y*); (A') when no B ran (A found no UZ), B both ways from
-    #          the locus's own orbit at its labelled point nearest the turn (locus_orbit; LP
+    #          the locus's own orbit at its labelled point nearest the turn (locus_point; LP
     #          and PD loci); (C) from that branch's
     #          first UZ at PAST and at BEFORE frequency sweeps over
     #          F* +- 3 % (sheet_sweeps). Prints "Y_line f_past f_before": Y_line the value of Y
@@ -500,18 +485,20 @@ EOF3
     [ -n "$ct_b" ] || ct_b=$ct_fb
     # (A') no B from the seed's sweep (it can end, at MX, before F*: bus-full's PD locus
     # through a 1:2 resonance, whose tip lies on the large response): B from the locus's own orbit at its labelled point nearest
-    # the turn (an LP or PD locus: locus_orbit), on the locus's sheet by construction, both
-    # ways in Y (BLu, BLd); its first point is the line's crossing (Y_line: the point's Y)
+    # the turn (an LP or PD locus: locus_point; the restart from the locus's block takes its
+    # orbit), on the locus's sheet by construction, both ways in Y (BLu, BLd); its first point
+    # is the line's crossing (Y_line: the point's Y)
     ct_bs=$ct_b
     if [ -z "$ct_b" ] && [ "$ct_ty" != TR ] &&
-        ct_lab=$(locus_orbit "$ct/loci" "$ct_id" "$ct_ys" "$ct_fs" "$ct/confirm/s.$ct_tag-L"); then
+        ct_pt=$(locus_point "$ct/loci" "$ct_id" "$ct_ys" "$ct_fs"); then
+        ct_ls=${ct_pt% *} ct_lab=${ct_pt##* }
         ct_bs=
         # the way towards PAST first: (C) takes PAST's first UZ from it, before any turn in Y
         # shellcheck disable=SC2013
         for w in $(awk -v p="$ct_past" -v y="$ct_ys" 'BEGIN { print (p < y ? "d u" : "u d") }'); do
             # shellcheck disable=SC2046
             "$RC" run "$ct_ini" --out "$ct/confirm" --name "$ct_tag-BL$w" --force --quiet $(map_sets "$@") \
-                --from "$ct/confirm/s.$ct_tag-L" --restart "$ct_lab" --set parameter="$ct_y" \
+                --from "$ct_ls" --restart "$ct_lab" --set parameter="$ct_y" \
                 --set DS="$(awk -v d="$ct_ds" -v w="$w" 'BEGIN { if (d < 0) d = -d; print (w == "u" ? d : -d) }')" \
                 --set DSMAX=0.02 --set NMX=800 --set UZR="$ct_past,$ct_before" --set STOP="$ct_ylo,$ct_yhi" \
                 > "$ct/confirm/$ct_tag-BL$w.log" 2>&1 || true

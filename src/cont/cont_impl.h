@@ -99,6 +99,7 @@ struct rc_cont {
     rc_point_fn cb;
     void *cb_ctx;
     rc_sol *restart, *restart_tan; /* restart point and its branch direction (may be NULL) */
+    char restart_note[96];         /* d-file note of a locus point's restart ("" otherwise) */
     int restart_type;
     /* resolved at start */
     int kind, icp, n, npar, ntf;

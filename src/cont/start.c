@@ -648,6 +648,64 @@ static int fold_setup(rc_cont *c)
     return rc_lp_locus_setup(c);
 }
 
+/* The kind of locus a restart block r of n' != n states belongs to ("LP", "PD", "TR", "HB"),
+ * from its layout (doc/files.md, s-files): equilibria 2n (LP) or 2n + 2 (HB); orbits 3n with
+ * one parameter more (TR), 2n with one parameter more (LP of autonomous orbits), 2n with an
+ * antiperiodic second half (PD) or a periodic one (LP). NULL for any other layout. */
+static const char *locus_kind(const rc_cont *c, const rc_sol *r)
+{
+    int n = c->n, more = r->npar == c->npar + 1;
+    if (r->kind == RC_PROBLEM_EQUILIBRIUM)
+        return r->npar != c->npar ? NULL : r->n == 2 * n ? "LP" : r->n == 2 * n + 2 ? "HB" : NULL;
+    if (r->n == 3 * n)
+        return more ? "TR" : NULL;
+    if (r->n != 2 * n)
+        return NULL;
+    if (more)
+        return r->kind == RC_PROBLEM_AUTONOMOUS ? "LP" : NULL;
+    return r->npar != c->npar ? NULL : rc_pd_locus_restart_is_pd(r) ? "PD" : "LP";
+}
+
+/* An ordinary branch from a point of a locus (no locus key): the restart becomes the point's
+ * orbit or equilibrium (the first n states of each row) and the model's parameters (a TR or
+ * an autonomous LP locus's extra parameter dropped), on the stored mesh and period. The
+ * stored direction is the locus's and is dropped: the start computes its own, as for a point
+ * without one (at a fold of the new branch, restart_at_fold's null vector). The restart
+ * type becomes EP (the point is an ordinary start, no switching point), and restart_note
+ * names the locus for the first point's d-file note. RC_ERR_CONFIG for a layout that is no
+ * locus of this model. */
+static int locus_point_orbit(rc_cont *c)
+{
+    const rc_sol *r = c->restart;
+    const char *kind = locus_kind(c, r);
+    if (!kind)
+        return RC_ERR(&c->err, RC_ERR_CONFIG,
+                      "the restart solution has %d states and %d parameters: no point of a "
+                      "locus of this model (%d states, %d parameters)",
+                      r->n, r->npar, c->n, c->npar);
+    rc_sol *o = rc_sol_create(r->kind, c->n, c->npar, r->ntst, r->ncol);
+    if (!o)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    o->mult = r->mult;
+    o->period = r->period;
+    if (r->ntst > 0)
+        memcpy(o->mesh, r->mesh, sizeof(double) * (size_t)(r->ntst + 1));
+    memcpy(o->par, r->par, sizeof(double) * (size_t)c->npar);
+    for (int i = 0, rows = rc_sol_rows(r); i < rows; i++)
+        memcpy(o->u + (size_t)i * c->n, r->u + (size_t)i * r->n, sizeof(double) * (size_t)c->n);
+    int eq = r->kind == RC_PROBLEM_EQUILIBRIUM;
+    snprintf(c->restart_note, sizeof c->restart_note,
+             "restart from a point of %s %s locus of %s: its %s",
+             kind[0] == 'P' || kind[0] == 'T' ? "a" : "an", kind, eq ? "equilibria" : "orbits",
+             eq ? "equilibrium" : "orbit");
+    rc_sol_free(c->restart); /* r and kind are not used below */
+    rc_sol_free(c->restart_tan);
+    c->restart = o;
+    c->restart_tan = NULL;
+    c->restart_type = RC_PT_EP;
+    return 0;
+}
+
 /* Test-function values at a switching start: only those that follow from the multipliers, and
  * the columns of UZR and STOP. */
 static int switch_tests(rc_cont *c)
@@ -839,7 +897,8 @@ int rc_cont_first_point(rc_cont *c)
     if ((st = rc_cont_finalize(c, &c->cur)))
         return st < 0 ? st : RC_ERR_CONVERGENCE;
     c->cur.s = 0;
-    return rc_cont_report(c, &c->cur, RC_PT_EP, r ? "restart" : "");
+    return rc_cont_report(c, &c->cur, RC_PT_EP,
+                          r ? (c->restart_note[0] ? c->restart_note : "restart") : "");
 }
 
 int rc_cont_start(rc_cont *c)
@@ -888,10 +947,9 @@ int rc_cont_start(rc_cont *c)
         if (st)
             return st;
     } else if (c->restart && c->restart->n != c->n) {
-        return RC_ERR(&c->err, RC_ERR_CONFIG,
-                      "the restart solution is a point of a locus (%d states): continue it "
-                      "with the run key free",
-                      c->restart->n);
+        int st = locus_point_orbit(c);
+        if (st)
+            return st;
     }
     /* l1 at the Hopf points of a branch of equilibria (their d-file notes) */
     if (c->kind == RC_PROBLEM_EQUILIBRIUM && !c->eql && (o->detect & (1u << RC_PT_HB)) &&

@@ -842,11 +842,13 @@ int rc_io_read_solution(const char *path, int label, rc_sol **out, rc_sol **tang
         return st;
     /* 2n states: a point of a fold curve or a PD locus (the orbit and its Floquet vector);
      * 3n states and one more parameter (theta or nu): a point of a TR locus; 2n states and
-     * one more parameter (beta): a point of an LP locus of autonomous orbits */
+     * one more parameter (beta): a point of an LP locus of autonomous orbits; 2n + 2 states
+     * (equilibria): a point of an HB locus */
     int dim = sys ? rc_system_dim(sys) : 0, np = sys ? rc_system_npar(sys) : 0;
     int extra = (b->n == 3 * dim || (b->n == 2 * dim && b->kind == RC_PROBLEM_AUTONOMOUS)) &&
                 b->npar == np + 1;
-    if (sys && !extra && ((b->n != dim && b->n != 2 * dim) || b->npar != np)) {
+    int hb = b->kind == RC_PROBLEM_EQUILIBRIUM && b->n == 2 * dim + 2;
+    if (sys && !extra && ((b->n != dim && b->n != 2 * dim && !hb) || b->npar != np)) {
         st = RC_ERR(err, RC_ERR_CONFIG,
                     "%s:%d: label %d has %d states and %d parameters; the model has %d and %d",
                     path, b->lineno, label, b->n, b->npar, rc_system_dim(sys),

@@ -1,11 +1,11 @@
 #!/bin/sh
-# demos/bus-damper-degradation/map.sh, locus_orbit: the orbit of a point of a fold locus as an
-# ordinary s-file block. ridecont restarts a one-parameter branch only from such a block (a
-# locus's block holds 2n states, the orbit and its null vector: exit 2); confirm_turn's
-# fallback (A') starts its continuation in Y at the turn's frequency from it. The bus quarter car
-# (constants/bus-quarter.ini) at eps 0.5: the fold locus from the sweep's first LP, a few steps
-# up in eps; the block of its labelled point nearest a target restarts a branch in eps at fixed
-# frequency whose first point is that point of the locus (the same eps, frequency and orbit).
+# demos/bus-damper-degradation/map.sh, locus_point: the labelled point of a fold locus nearest a
+# target, from which confirm_turn's fallback (A') starts its continuation in Y at the turn's
+# frequency; ridecont's restart from the locus's own block (2n states, the orbit and its null
+# vector) takes the orbit. The bus quarter car (constants/bus-quarter.ini) at eps 0.5: the fold
+# locus from the sweep's first LP, a few steps up in eps; its labelled point nearest a target
+# restarts a branch in eps at fixed frequency whose first point is that point of the locus (the
+# same eps, frequency and orbit).
 . "$(dirname "$0")/lib.sh"
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 DEMO=$(pwd)/demos/bus-damper-degradation
@@ -24,16 +24,16 @@ uz=$(awk '/^#/ || !NF { next } $3 == "UZ" { print $4, $5, $6; exit }' "$TMP/loci
     notok "fold locus" "no UZ at eps 0.55: $(tail -1 "$TMP/locus.log")"
 # shellcheck disable=SC2086
 set -- $uz
-expect_exit "a plain restart from the locus's own block is refused" 2 "point of a locus" \
-    "$RC" run "$QINI" --out "$TMP" --name plain0 --force --quiet --from "$TMP/loci/s.LPb1-up" \
-    --restart "$1" --set parameter=eps --set NMX=2
 # shellcheck disable=SC1090,SC1091,SC2034
-got=$(OUT=$TMP && . "$DEMO/map.sh" && locus_orbit "$TMP/loci" LPb1-up 0.551 "$3" "$TMP/s.orbit")
-[ "$got" = "$1" ] && ok "locus_orbit takes the labelled point nearest (0.551, $3 Hz): label $got" ||
-    notok "locus_orbit" "label '$got', expected '$1'"
-"$RC" run "$QINI" --out "$TMP" --name plain --force --quiet --from "$TMP/s.orbit" --restart "$1" \
+got=$(OUT=$TMP && . "$DEMO/map.sh" && locus_point "$TMP/loci" LPb1-up 0.551 "$3")
+[ "$got" = "$TMP/loci/s.LPb1-up $1" ] &&
+    ok "locus_point takes the labelled point nearest (0.551, $3 Hz): label $1" ||
+    notok "locus_point" "'$got', expected '$TMP/loci/s.LPb1-up $1'"
+"$RC" run "$QINI" --out "$TMP" --name plain --force --quiet --from "${got% *}" --restart "${got##* }" \
     --set parameter=eps --set DS=0.005 --set NMX=3 > "$TMP/plain.log" 2>&1 ||
-    notok "plain restart from the orbit's block" "$(tail -1 "$TMP/plain.log")"
+    notok "plain restart from the locus's block" "$(tail -1 "$TMP/plain.log")"
+grep -q "^#! point 1 EP: restart from a point of an LP locus of orbits: its orbit" "$TMP/d.plain" &&
+    ok "the d-file names the locus's point" || notok "d-file note" "$(grep -m1 '^#!' "$TMP/d.plain")"
 first=$(awk '/^#/ || !NF { next } { print $5, $6; exit }' "$TMP/b.plain" 2>/dev/null)
 if [ -n "$first" ] && awk -v a="$first" -v e="$2" -v f="$3" 'BEGIN { split(a, p, " ")
         d = p[1] - e; g = p[2] - f; exit !(d * d < 1e-20 && g * g < 1e-20) }'; then

@@ -47,8 +47,8 @@ expect_exit "fold without restart" 2 "restart from an LP label" "$RC" run "$DEMO
     --set parameter=F --set fold=omega
 expect_exit "fold in the same parameter" 2 "must be another parameter" "$RC" run "$DEMO" \
     --out "$TMP/f2" --from "$TMP/a/s.duffing" --restart "$lp1" --set fold=omega
-expect_exit "fold point without fold" 2 "continue it with the run key free" "$RC" run "$DEMO" \
-    --out "$TMP/f2" --from "$TMP/f/s.duffing" --restart 1
+expect_exit "fold point without fold: an ordinary branch from its orbit" 0 "" "$RC" run "$DEMO" \
+    --out "$TMP/f2" --from "$TMP/f/s.duffing" --restart 1 --set NMX=3
 
 # bad input: clear one-line messages, exit 2, nothing written
 expect_exit "unknown --set" 2 "neither a run key nor a parameter" "$RC" run "$DEMO" --out "$TMP/b" --set BOGUS=1
