@@ -70,6 +70,22 @@ near "eps of the locus point" "$(val EP 1 "$TMP/m/b.e" eps)" 0.3 1e-12
 near "delta of the locus point" "$(val EP 1 "$TMP/m/b.e" delta)" "$de" 1e-12
 near "the branch has its PD at the locus point" "$(val PD 1 "$TMP/m/b.e" eps)" 0.3 1e-6
 
+# --- damped Mathieu: the TR locus of x = 0 in (delta, zeta) (zeta = 0 on it), a point at
+#     delta = 0.15: a branch in zeta at that delta has its TR at zeta = 0
+expect_exit "Mathieu branch in zeta" 0 "" "$RC" run "$MAT" --out "$TMP/t" --name z --quiet \
+    --set parameter=zeta --set zeta=-0.05 --set delta=0.1 --set eps=0.1 --set STOP=0.05 \
+    --set DSMAX=0.01
+expect_exit "TR locus" 0 "" "$RC" run "$MAT" --out "$TMP/t" --name tr --quiet \
+    --from "$TMP/t/s.z" --restart "$(lab TR "$TMP/t/b.z")" --set parameter=delta \
+    --set free=zeta --set DS=0.01 --set STOP=1 --set UZR=0.15
+uz=$(lab UZ "$TMP/t/b.tr")
+expect_exit "a branch in zeta from the TR locus's point" 0 "" "$RC" run "$MAT" --out "$TMP/t" \
+    --name e --quiet --from "$TMP/t/s.tr" --restart "$uz" --set parameter=zeta --set DS=0.01 \
+    --set NMX=20
+started TR "$TMP/t/s.tr" "$uz" "$TMP/t/s.e" "$TMP/t/d.e" "a TR locus of orbits: its orbit" 2
+near "delta of the locus point" "$(val EP 1 "$TMP/t/b.e" delta)" 0.15 1e-12
+near "the branch has its TR at the locus point" "$(val TR 1 "$TMP/t/b.e" zeta)" 0 1e-6
+
 # --- abc: the HB locus from the first HB of the branch in D, a point at D = 0.21
 expect_exit "abc equilibria" 0 "" "$RC" run "$ABC" --out "$TMP/q" --name eq --quiet
 expect_exit "HB locus" 0 "" "$RC" run "$ABC" --out "$TMP/q" --name hb --quiet \
@@ -84,5 +100,5 @@ started HB "$TMP/q/s.hb" "$uz" "$TMP/q/s.e" "$TMP/q/d.e" \
     "an HB locus of equilibria: its equilibrium" 3
 near "B of the locus point" "$(val EP 1 "$TMP/q/b.e" B)" "$bb" 1e-12
 near "the branch has its HB at the locus point" "$(val HB 1 "$TMP/q/b.e" D)" 0.21 1e-6
-grep -qi 'nan' "$TMP/m/b.e" "$TMP/d/b.f" "$TMP/q/b.e" && notok "no NaN" "found" || ok "no NaN"
+grep -qi 'nan' "$TMP/m/b.e" "$TMP/d/b.f" "$TMP/t/b.e" "$TMP/q/b.e" && notok "no NaN" "found" || ok "no NaN"
 finish
