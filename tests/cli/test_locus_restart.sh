@@ -3,8 +3,10 @@
 # from the point's orbit and parameters. The Duffing oscillator's fold curve in (F, omega): a
 # branch in F at the fixed omega of its point at F = 0.3 starts on that orbit and has its LP
 # there; the damped Mathieu equation's PD locus in (eps, delta): a branch in eps at the fixed
-# delta of its point at eps = 0.3 has its PD there; the HB locus of AUTO-07p's abc reactor in
-# (D, B): a branch of equilibria in D at the fixed B of its point at D = 0.21 has its HB there.
+# delta of its point at eps = 0.3 has its PD there, and from its TR locus of x = 0 in (delta,
+# zeta) a branch in zeta at delta = 0.15 its TR at zeta = 0; the HB locus of AUTO-07p's abc
+# reactor in (D, B): a branch of equilibria in D at the fixed B of its point at D = 0.21 has its
+# HB there.
 . "$(dirname "$0")/lib.sh"
 DUF=demos/duffing/duffing.ini
 MAT=demos/mathieu/mathieu-damped.ini
