@@ -6,7 +6,8 @@
 # delta of its point at eps = 0.3 has its PD there, and from its TR locus of x = 0 in (delta,
 # zeta) a branch in zeta at delta = 0.15 its TR at zeta = 0; the HB locus of AUTO-07p's abc
 # reactor in (D, B): a branch of equilibria in D at the fixed B of its point at D = 0.21 has its
-# HB there.
+# HB there. The LP locus of autonomous cycles of AUTO-07p's plp in (s0, rho): a branch in rho at
+# s0 = 111 has its LP there.
 . "$(dirname "$0")/lib.sh"
 DUF=demos/duffing/duffing.ini
 MAT=demos/mathieu/mathieu-damped.ini
@@ -88,6 +89,25 @@ started TR "$TMP/t/s.tr" "$uz" "$TMP/t/s.e" "$TMP/t/d.e" "a TR locus of orbits: 
 near "delta of the locus point" "$(val EP 1 "$TMP/t/b.e" delta)" 0.15 1e-12
 near "the branch has its TR at the locus point" "$(val TR 1 "$TMP/t/b.e" zeta)" 0 1e-6
 
+# --- AUTO-07p's plp: the LP locus of autonomous cycles in (s0, rho), a point at s0 = 111: a
+#     branch of cycles in rho at that s0 has its LP there
+export RIDECONT_CACHE="$TMP/cache" # the peer systems include peer.h, which the cache key misses
+PLP=tests/peers/auto07p/plp
+"$RC" run "$PLP/plp-ss.ini" --out "$TMP/p" --name ss --quiet 2>/dev/null
+"$RC" run "$PLP/plp-ps.ini" --out "$TMP/p" --name ps --quiet --from "$TMP/p/s.ss" \
+    --restart "$(lab HB "$TMP/p/b.ss")" --set IAD=0 2>/dev/null
+expect_exit "plp: LP locus of autonomous cycles" 0 "" "$RC" run "$PLP/plp-lp.ini" --out "$TMP/p" \
+    --name lp --quiet --from "$TMP/p/s.ps" --restart "$(lab LP "$TMP/p/b.ps")" --set STOP=112
+uz=$(lab UZ "$TMP/p/b.lp")
+rho=$(val UZ 1 "$TMP/p/b.lp" rho)
+expect_exit "a branch in rho from the LP locus's point" 0 "" "$RC" run "$PLP/plp-ps.ini" \
+    --out "$TMP/p" --name e --quiet --from "$TMP/p/s.lp" --restart "$uz" --set DS=-0.01 \
+    --set NMX=30
+started "autonomous LP" "$TMP/p/s.lp" "$uz" "$TMP/p/s.e" "$TMP/p/d.e" \
+    "an LP locus of orbits: its orbit" 2
+near "s0 of the locus point" "$(val EP 1 "$TMP/p/b.e" s0)" 111 1e-12
+near "the branch has its LP at the locus point" "$(val LP 1 "$TMP/p/b.e" rho)" "$rho" 1e-6
+
 # --- abc: the HB locus from the first HB of the branch in D, a point at D = 0.21
 expect_exit "abc equilibria" 0 "" "$RC" run "$ABC" --out "$TMP/q" --name eq --quiet
 expect_exit "HB locus" 0 "" "$RC" run "$ABC" --out "$TMP/q" --name hb --quiet \
@@ -102,5 +122,5 @@ started HB "$TMP/q/s.hb" "$uz" "$TMP/q/s.e" "$TMP/q/d.e" \
     "an HB locus of equilibria: its equilibrium" 3
 near "B of the locus point" "$(val EP 1 "$TMP/q/b.e" B)" "$bb" 1e-12
 near "the branch has its HB at the locus point" "$(val HB 1 "$TMP/q/b.e" D)" 0.21 1e-6
-grep -qi 'nan' "$TMP/m/b.e" "$TMP/d/b.f" "$TMP/t/b.e" "$TMP/q/b.e" && notok "no NaN" "found" || ok "no NaN"
+grep -qi 'nan' "$TMP/m/b.e" "$TMP/d/b.f" "$TMP/t/b.e" "$TMP/p/b.e" "$TMP/q/b.e" && notok "no NaN" "found" || ok "no NaN"
 finish
