@@ -785,14 +785,7 @@ static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, 
     size_t ld = (size_t)lda;
     for (int c = 0; c < nrhs; c++) {
         double *restrict b = B + (size_t)ldb * c;
-        for (int i = 0; i < m; i++) {
-            int p = ipiv[i] - 1;
-            if (p != i) {
-                double tmp = b[i];
-                b[i] = b[p];
-                b[p] = tmp;
-            }
-        }
+        rc_la_pivot_rows(m, ipiv, b);
 #pragma GCC unroll 16
         for (int k = 0; k < m; k++) {
             const double *restrict l = LU + ld * k;

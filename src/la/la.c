@@ -496,17 +496,8 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
     if (n <= 0 || nrhs <= 0)
         return 0;
     if (!is_t(trans) && (long)n * n * nrhs <= RC_LA_SMALL_SOLVE) {
-        for (int c = 0; c < nrhs; c++) {
-            double *b = B + (size_t)ldb * c;
-            for (int i = 0; i < n; i++) {
-                int p = ipiv[i] - 1;
-                if (p != i) {
-                    double t = b[i];
-                    b[i] = b[p];
-                    b[p] = t;
-                }
-            }
-        }
+        for (int c = 0; c < nrhs; c++)
+            rc_la_pivot_rows(n, ipiv, B + (size_t)ldb * c);
         for (int c = 0; c < nrhs; c += 4) {
             int nc = nrhs - c < 4 ? nrhs - c : 4;
             double *X = B + (size_t)ldb * c;
@@ -673,12 +664,7 @@ int rc_la_periodic_set_count(rc_la_periodic *w, int p)
 static void lu_solve_vec(int n, const double *LU, int lda, const int *ipiv, int trans, double *x)
 {
     if (!trans) {
-        for (int i = 0; i < n; i++) {
-            int p = ipiv[i] - 1;
-            double t = x[i];
-            x[i] = x[p];
-            x[p] = t;
-        }
+        rc_la_pivot_rows(n, ipiv, x);
         for (int k = 0; k < n; k++)
             for (int i = k + 1; i < n; i++)
                 x[i] -= LU[i + (size_t)lda * k] * x[k];

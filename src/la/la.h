@@ -22,6 +22,20 @@ static inline double *rc_la_at(double *a, int ld, int i, int j)
     return a + (size_t)i + (size_t)ld * (size_t)j;
 }
 
+/* b := P b for the row interchanges ipiv of an LU factorization (LAPACK's 1-based pivots: row
+ * i exchanged with row ipiv[i] - 1, for i = 0 .. n-1 in turn). */
+static inline void rc_la_pivot_rows(int n, const int *ipiv, double *b)
+{
+    for (int i = 0; i < n; i++) {
+        int p = ipiv[i] - 1;
+        if (p != i) {
+            double t = b[i];
+            b[i] = b[p];
+            b[p] = t;
+        }
+    }
+}
+
 /* C = alpha * op(A) * op(B) + beta * C, op = 'N' or 'T' (BLAS dgemm). */
 void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
                 const double *B, int ldb, double beta, double *C, int ldc);
