@@ -23,14 +23,17 @@ RC_CFLAGS := -std=c11 -Wall -Wextra -pedantic $(WERROR) -fPIC -fopenmp -D_POSIX_
 LIBS := -fopenmp -lslicot -llapack -lopenblas -lsundials_cvode -lsundials_nvecserial -lnlopt -linih \
         -lfftw3 -lcholmod -larpack -lgfortran -ldl -lm
 
-# MPI for `ridecont family` under mpirun (src/cli/family_mpi.c alone includes mpi.h); without
-# mpicc the command is built without it
-MPI_CFLAGS := $(shell mpicc --showme:compile 2>/dev/null || echo -DRC_NO_MPI)
+# MPI for `ridecont family` under mpirun: src/cli/family_mpi.c alone includes mpi.h and is built
+# as a module, $(MPI_MOD), that the command loads only under mpirun (the command itself is not
+# linked with libmpi); without mpicc there is no module and the command says so under mpirun
+HAVE_MPI   := $(shell mpicc --showme:compile >/dev/null 2>&1 && echo yes)
+MPI_CFLAGS := $(shell mpicc --showme:compile 2>/dev/null)
 MPI_LIBS   := $(shell mpicc --showme:link 2>/dev/null) -lpthread
+MPI_MOD    := $(if $(HAVE_MPI),$(BUILD)/lib/ridecont/family_mpi.so)
 
 LIB_SRC := $(foreach m,$(MODULES),$(wildcard src/$(m)/*.c))
 LIB_OBJ := $(patsubst src/%.c,$(BUILD)/%.o,$(LIB_SRC))
-CLI_SRC := $(wildcard src/cli/*.c)
+CLI_SRC := $(filter-out src/cli/family_mpi.c,$(wildcard src/cli/*.c))
 CLI_OBJ := $(patsubst src/%.c,$(BUILD)/%.o,$(CLI_SRC))
 HDRS    := $(wildcard src/*.h src/*/*.h)
 TEST_SRC := $(wildcard tests/test_*.c)
@@ -55,7 +58,7 @@ DEPS_OK = ./tools/deps.sh --check >/dev/null 2>&1 || $(MAKE) --no-print-director
 .PHONY: all deps deps-bench check check-only check-peers sanitize demo bench stress install uninstall clean \
         help tests fuzz fuzz-build fuzz-merge
 
-all: $(BINDIR)/ridecont $(BUILD)/libridecont.a $(BUILD)/libridecont.so
+all: $(BINDIR)/ridecont $(BUILD)/libridecont.a $(BUILD)/libridecont.so $(MPI_MOD)
 
 help:
 	@echo "make              build bin/ridecont, libridecont.a and libridecont.so"
@@ -91,6 +94,14 @@ $(BUILD)/libridecont.so: $(LIB_OBJ)
 	$(CC) -shared -Wl,-soname,libridecont.so.$(SOVER) $(LDFLAGS) -o $@ $^ $(LIBS)
 
 $(BUILD)/cli/family_mpi.o: RC_CFLAGS += $(MPI_CFLAGS)
+# where the command looks for the module (src/cli/family_module.c)
+$(BUILD)/cli/family_module.o: RC_CFLAGS += $(if $(HAVE_MPI),,-DRC_NO_MPI) \
+    -DRIDECONT_MODULE_BUILDDIR='"$(CURDIR)/$(BUILD)/lib/ridecont"' \
+    -DRIDECONT_MODULE_LIBDIR='"$(PREFIX)/lib/ridecont"'
+# its undefined symbols are the command's (linked -rdynamic)
+$(BUILD)/lib/ridecont/family_mpi.so: $(BUILD)/cli/family_mpi.o
+	@mkdir -p $(dir $@)
+	$(CC) -shared $(LDFLAGS) -o $@ $< $(MPI_LIBS)
 # the small dense kernels (LU, solves, the condensation's loops): -O3 vectorizes their
 # element-wise loops, which -O2 leaves scalar; no reassociation, so the results are the same
 $(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
@@ -98,7 +109,7 @@ $(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
 $(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a
 	@mkdir -p $(BINDIR)
 	$(CC) -rdynamic $(LDFLAGS) -o $@ $(CLI_OBJ) -Wl,--whole-archive $(BUILD)/libridecont.a \
-	    -Wl,--no-whole-archive $(LIBS) $(MPI_LIBS)
+	    -Wl,--no-whole-archive $(LIBS)
 
 $(BUILD)/tests/%: tests/%.c tests/*.h $(BUILD)/libridecont.a $(HDRS)
 	@mkdir -p $(dir $@)
@@ -208,6 +219,7 @@ install: all
 	install -m 755 $(BINDIR)/ridecont $(DESTDIR)$(PREFIX)/bin/ridecont
 	install -m 644 $(BUILD)/libridecont.a $(LIB_DEST)/libridecont.a
 	install -m 755 $(BUILD)/libridecont.so $(LIB_DEST)/libridecont.so.$(VERSION)
+	$(if $(MPI_MOD),install -d $(LIB_DEST)/ridecont && install -m 755 $(MPI_MOD) $(LIB_DEST)/ridecont/family_mpi.so)
 	ln -sf libridecont.so.$(VERSION) $(LIB_DEST)/libridecont.so.$(SOVER)
 	ln -sf libridecont.so.$(VERSION) $(LIB_DEST)/libridecont.so
 	install -m 644 src/ridecont.h $(INC_DEST)/ridecont.h
@@ -222,7 +234,7 @@ uninstall:
 	    $(LIB_DEST)/libridecont.so $(LIB_DEST)/libridecont.so.$(SOVER) \
 	    $(LIB_DEST)/libridecont.so.$(VERSION) $(LIB_DEST)/pkgconfig/ridecont.pc \
 	    $(DESTDIR)$(PREFIX)/share/man/man1/ridecont.1
-	rm -rf $(INC_DEST) $(DESTDIR)$(PREFIX)/share/doc/ridecont
+	rm -rf $(INC_DEST) $(DESTDIR)$(PREFIX)/share/doc/ridecont $(LIB_DEST)/ridecont
 
 clean:
 	rm -rf $(BUILD) build-san $(FUZZ_BUILD) $(BINDIR) demo-out tests/out

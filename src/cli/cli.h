@@ -21,6 +21,9 @@ int rc_cli_exit_for(int status);
 /* `how` (e.g. " (use --force to replace it)") when msg says a file exists and replacing it was
  * not asked for (RC_EXISTS_NOT_REPLACED), else "": the command-line hint the library omits. */
 const char *rc_cli_replace_hint(const char *msg, const char *how);
+/* The directory of the running executable (/proc/self/exe without its last component) into buf
+ * (len bytes); -1 when it cannot be read or does not fit. */
+int rc_cli_exe_dir(char *buf, size_t len);
 /* The directory holding ridecont.h for compiling user systems. */
 void rc_cli_include_dir(char *buf, size_t len);
 /* Applies "NAME=VALUE" to a continuation. */

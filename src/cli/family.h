@@ -1,5 +1,6 @@
 /* cli — what `ridecont family` shares between its local engine (family.c) and its MPI engine
- * (family_mpi.c, the only file compiled against mpi.h). */
+ * (family_mpi.c, the only file compiled against mpi.h, built as the module family_mpi.so that
+ * family_module.c loads under mpirun). */
 #ifndef RC_CLI_FAMILY_H
 #define RC_CLI_FAMILY_H
 
@@ -36,10 +37,15 @@ int rc_family_local(family *fm, const char *file);
 int rc_family_jobs(const char *cmd, const char *arg, int *jobs);
 /* Whether this process was started by mpirun (OpenMPI's or a PMIx launcher's environment). */
 int rc_family_under_mpi(void);
-/* The MPI engine: rank 0 hands the pending members out one at a time as ranks ask for work
- * (and runs members itself between requests, through a second thread), then writes the index.
- * Exit status for the process. */
+/* The MPI engine: loads the module family_mpi.so (from $RIDECONT_MODULE_DIR when set, else
+ * from BIN/../lib/ridecont, the build tree, PREFIX/lib/ridecont) and runs rc_family_mpi_run in
+ * it. Exit status for the process; RC_EXIT_FAIL with the places tried printed when the module is
+ * missing, does not load or is of another version. */
 int rc_family_mpi(family *fm);
+/* In the module: rank 0 hands the pending members out one at a time as ranks ask for work (and
+ * runs members itself between requests, through a second thread), then writes the index. Exit
+ * status for the process. */
+int rc_family_mpi_run(family *fm);
 /* The index and the plots of the family; exit status 0 when every member is done. */
 int rc_family_finish(family *fm);
 

@@ -1,36 +1,27 @@
-/* cli — the MPI engine of `ridecont family` (OpenMPI). Rank 0 owns the queue of pending members:
- * a second thread answers the other ranks' requests (each asks for a member when it starts and
- * whenever it finishes one), while rank 0's main thread takes members from the same queue and
- * runs them too; so N ranks run N members at a time. Results travel through the members'
- * files (a shared file system, as on a cluster), so the index is the local engine's.
+/* cli — the MPI engine of `ridecont family` (OpenMPI), built as a module of its own
+ * (family_mpi.so) that the command loads only when mpirun started it (family_module.c), so that
+ * no other run of the command loads libmpi and its seven libraries. Rank 0 owns the queue of
+ * pending members: a second thread answers the other ranks' requests (each asks for a member
+ * when it starts and whenever it finishes one), while rank 0's main thread takes members from
+ * the same queue and runs them too; so N ranks run N members at a time. Results travel through
+ * the members' files (a shared file system, as on a cluster), so the index is the local
+ * engine's.
  *
- * Only this file includes mpi.h; the binary is linked with libmpi but calls MPI only when
- * mpirun started it (rc_family_under_mpi), so `ridecont` without mpirun is unchanged. Built
- * without MPI (no mpicc: RC_NO_MPI), running under mpirun is an error. */
+ * Only this file includes mpi.h. Its undefined symbols (rc_family_run_member, rc_cli_error, the
+ * study functions) are the command's own, exported by its -rdynamic link. */
+#include <mpi.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli.h"
 #include "family.h"
 
-int rc_family_under_mpi(void)
-{
-    return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK");
-}
-
-#ifdef RC_NO_MPI
-int rc_family_mpi(family *fm)
-{
-    (void)fm;
-    rc_cli_error("family: started by mpirun, but this ridecont was built without MPI "
-                 "(make deps installs OpenMPI; then rebuild)");
-    return RC_EXIT_FAIL;
-}
-#else
-#include <mpi.h>
-#include <pthread.h>
-#include <time.h>
+/* the version the module was built for: the command refuses a module of another version, whose
+ * idea of the family struct may differ */
+const char rc_family_mpi_version[] = RIDECONT_VERSION;
 
 enum { TAG_ASK = 1, TAG_MEMBER = 2 };
 
@@ -129,7 +120,7 @@ static int coordinator(family *fm, int size, int threaded)
     return rc_family_finish(fm);
 }
 
-int rc_family_mpi(family *fm)
+int rc_family_mpi_run(family *fm)
 {
     int provided = MPI_THREAD_SINGLE, rank = 0, size = 1;
     if (MPI_Init_thread(NULL, NULL, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
@@ -142,4 +133,3 @@ int rc_family_mpi(family *fm)
     MPI_Finalize();
     return code;
 }
-#endif

@@ -42,6 +42,19 @@ static int file_exists(const char *p)
     return stat(p, &st) == 0;
 }
 
+int rc_cli_exe_dir(char *buf, size_t len)
+{
+    ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+    if (n <= 0 || (size_t)n >= len - 1)
+        return -1;
+    buf[n] = '\0';
+    char *slash = strrchr(buf, '/');
+    if (!slash)
+        return -1;
+    *slash = '\0';
+    return 0;
+}
+
 void rc_cli_include_dir(char *buf, size_t len)
 {
     const char *env = getenv("RIDECONT_INCLUDE");
@@ -50,12 +63,7 @@ void rc_cli_include_dir(char *buf, size_t len)
         return;
     }
     char exe[4096];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = '\0';
-        char *slash = strrchr(exe, '/');
-        if (slash)
-            *slash = '\0';
+    if (!rc_cli_exe_dir(exe, sizeof exe)) {
         char cand[4200 + 64];
         snprintf(cand, sizeof cand, "%s/../src/ridecont.h", exe);
         if (file_exists(cand)) {

@@ -58,7 +58,26 @@ out=$("$RC" family "$TMP/fam.ini" --out "$TMP/local" 2>&1)
 echo "$out" | grep -q "6 members, 1 to run" && [ "$(rows "$I")" = 6 ] && [ -f "$TMP/local/m0002/result.csv" ] &&
     ok "restart: the missing member alone" || notok "restart: the missing member alone" "$out"
 
-# 3. MPI, two ranks: the same index; the progress lines on the terminal, not in the logs
+# 3. the MPI engine is a module the command loads under mpirun only: the command is not linked
+# with libmpi, and a missing, broken or foreign module is an error naming it
+readelf -d "$RC" | grep -q 'NEEDED.*libmpi' && notok "mpi: command not linked with libmpi" \
+    "$(readelf -d "$RC" | grep NEEDED | grep -i mpi)" || ok "mpi: command not linked with libmpi"
+expect_exit "mpi: missing module" 1 "module family_mpi.so is in none of $TMP/none " \
+    env OMPI_COMM_WORLD_SIZE=1 RIDECONT_MODULE_DIR="$TMP/none" "$RC" family "$TMP/fam.ini" --out "$TMP/nomod"
+mkdir -p "$TMP/junk" "$TMP/foreign"
+echo "not a shared object" > "$TMP/junk/family_mpi.so"
+expect_exit "mpi: a module that does not load" 1 "cannot load the MPI module: $TMP/junk/family_mpi.so" \
+    env OMPI_COMM_WORLD_SIZE=1 RIDECONT_MODULE_DIR="$TMP/junk" "$RC" family "$TMP/fam.ini" --out "$TMP/nomod"
+echo 'const char rc_family_mpi_version[] = "0.0.1"; int rc_family_mpi_run(void *f) { return f != 0; }' > "$TMP/foreign.c"
+if ${CC:-cc} -shared -fPIC -o "$TMP/foreign/family_mpi.so" "$TMP/foreign.c" 2>"$TMP/foreign.log"; then
+    expect_exit "mpi: a module of another version" 1 "not the MPI module of ridecont .* (its version 0.0.1)" \
+        env OMPI_COMM_WORLD_SIZE=1 RIDECONT_MODULE_DIR="$TMP/foreign" "$RC" family "$TMP/fam.ini" --out "$TMP/nomod"
+else
+    notok "mpi: a module of another version" "$(cat "$TMP/foreign.log")"
+fi
+[ ! -e "$TMP/nomod/index.csv" ] && ok "mpi: no module, no index" || notok "mpi: no module, no index" "written"
+
+# 4. MPI, two ranks: the same index; the progress lines on the terminal, not in the logs
 # (under make sanitize: OpenMPI's dlopened components keep memory until exit, in stacks that
 # LeakSanitizer cannot name, so leak detection is off for the MPI runs only)
 MPIRUN="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 mpirun --oversubscribe"
@@ -76,7 +95,7 @@ else
     grep -l "^family:" "$TMP"/mpi/m*/log >/dev/null 2>&1 && notok "mpi: logs" "progress lines in a member's log" ||
         ok "mpi: no progress line in a member's log"
 
-    # 4. a rank killed mid-family, then a restart that completes only the missing members
+    # 5. a rank killed mid-family, then a restart that completes only the missing members
     sed 's/^zeta = .*/zeta = 0.04:0.01:0.1/' "$TMP/fam.ini" > "$TMP/big.ini" # 14 members
     $MPIRUN -np 2 "$RC" family "$TMP/big.ini" --out "$TMP/kill" --quiet >"$TMP/kill.out" 2>&1 &
     mp=$!
@@ -109,7 +128,7 @@ else
         notok "kill: index" "$(diff "$TMP/kill/index.csv" "$TMP/kill-local/index.csv")"
 fi
 
-# 5. Slurm: the job-array script over the pending members; tasks run here by hand; --collect
+# 6. Slurm: the job-array script over the pending members; tasks run here by hand; --collect
 out=$("$RC" family "$TMP/fam.ini" --out "$TMP/slurm" --slurm 2>&1)
 S=$TMP/slurm/family.sbatch
 [ $? -eq 0 ] && [ -f "$S" ] && ok "slurm: script written" || notok "slurm: script written" "$out"
@@ -128,7 +147,7 @@ for k in 1 3 4 6; do "$RC" family "$TMP/fam.ini" --out "$TMP/slurm" --member $k;
     [ "$(strip "$TMP/slurm/index.csv")" = "$(strip "$I")" ] && ok "collect: index identical to the local one" ||
     notok "collect: index identical" "$(diff "$TMP/slurm/index.csv" "$I")"
 
-# 6. a failed member is recorded with its reason and does not stop the others
+# 7. a failed member is recorded with its reason and does not stop the others
 cat > "$TMP/bad.ini" <<EOF
 [family]
 model = $MODEL
@@ -142,7 +161,7 @@ grep -q '^m0001,0.1,40,ok,' "$TMP/bad/index.csv" && grep -q '^m0002,0.3,0,failed
     ok "failed member: status and reason" || notok "failed member: status and reason" "$(cat "$TMP/bad/index.csv")"
 echo "$out" | grep -q "m0002 FAILED: .* 1 failed" && ok "failed member: progress" || notok "failed member: progress" "$out"
 
-# 7. restarts: each member continues from its UZ label in F as well (a second branch)
+# 8. restarts: each member continues from its UZ label in F as well (a second branch)
 cat > "$TMP/rs.ini" <<EOF
 [family]
 model = $MODEL
@@ -156,7 +175,7 @@ np=$(grep -v '^#' "$TMP/rs/m0002/b.run" | grep -c .)
 [ "$nb" = "1 2 " ] && grep -q "^m0002,0.3,ok,$np," "$TMP/rs/index.csv" && ok "restart: a second branch per member" ||
     notok "restart: a second branch per member" "branches $nb; $(cat "$TMP/rs/index.csv")"
 
-# 8. bad input: file:line, exit 2, nothing run
+# 9. bad input: file:line, exit 2, nothing run
 bad() { # NAME PATTERN [family] LINES...
     name=$1 pat=$2
     shift 2

@@ -46,6 +46,24 @@ n=$(echo "$out" | grep -c "fold at omega")
 echo "$out" | grep -q "2.2119353" && ok "upper fold value" || notok "upper fold value" "$out"
 # the installed command compiles user systems against the installed header
 out=$("$R/bin/ridecont" run demos/duffing/duffing.ini --out "$TMP/run" --quiet 2>&1) && ok "installed ridecont runs a C system" || notok "installed ridecont runs a C system" "$out"
+# the MPI module beside the library, found by the installed command under mpirun
+if command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1; then
+    M="$R/lib/ridecont/family_mpi.so"
+    [ -f "$M" ] && ok "installed lib/ridecont/family_mpi.so" || notok "installed lib/ridecont/family_mpi.so" "missing"
+    printf '[family]\nmodel = %s\nF = 0.1, 0.3\n' "$(pwd)/demos/duffing/duffing.ini" > "$TMP/fam.ini"
+    MPIRUN="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 mpirun --oversubscribe"
+    [ "$(id -u)" -eq 0 ] && MPIRUN="$MPIRUN --allow-run-as-root"
+    out=$(OMP_NUM_THREADS=1 $MPIRUN -np 2 "$R/bin/ridecont" family "$TMP/fam.ini" --out "$TMP/fam" 2>&1) &&
+        echo "$out" | grep -q "2 MPI ranks" && [ "$(grep -c ',ok,' "$TMP/fam/index.csv")" = 2 ] &&
+        ok "installed ridecont runs a family under mpirun" ||
+        notok "installed ridecont runs a family under mpirun" "$out"
+    # it is the installed module that loads (the build tree's comes after it)
+    cp "$M" "$TMP/module.keep" && echo "not a shared object" > "$M"
+    out=$(OMPI_COMM_WORLD_SIZE=1 "$R/bin/ridecont" family "$TMP/fam.ini" --out "$TMP/fam2" 2>&1)
+    echo "$out" | grep -q "cannot load the MPI module: $R/bin/../lib/ridecont/family_mpi.so" &&
+        ok "the installed module is the one loaded" || notok "the installed module is the one loaded" "$out"
+    cp "$TMP/module.keep" "$M"
+fi
 # uninstall removes everything it installed
 make --no-print-directory -s uninstall DESTDIR="$STAGE" PREFIX="$PREFIX" >/dev/null 2>&1
 left=$(find "$R" -type f 2>/dev/null | wc -l)
