@@ -10,6 +10,8 @@
 
 #include "cli.h"
 
+extern char **environ; /* POSIX: declared by the program */
+
 void rc_cli_error(const char *fmt, ...)
 {
     va_list ap;
@@ -309,22 +311,36 @@ rc_conf *rc_cli_read_conf(const char *path)
     return conf;
 }
 
+/* The command's own getenv: the C library's answer, except for two variables that libraries
+ * read in their constructors, before main, where the command wants its own default when the
+ * environment does not set them:
+ * - OMP_WAIT_POLICY: PASSIVE. OpenMP workers that spin between the parallel condensations take
+ *   the core the serial work needs (bus-full on the loaded 2-core machine: 1.44 s of CPU with
+ *   libgomp's default policy, 0.48 s passive).
+ * - OPENBLAS_NUM_THREADS: 1. The matrices are small, and OpenBLAS's thread pool, started in its
+ *   constructor, spins for a while on an idle core in every process.
+ * The executable comes first in the dynamic linker's lookup order, so libgomp's and OpenBLAS's
+ * calls reach this definition (the C library's internal calls do not); it is what lets the
+ * command set both without starting itself a second time, and it leaves the environment its
+ * children inherit as it was. It reads environ as the C library's does, and is as safe to call
+ * from threads. */
+char *getenv(const char *name)
+{
+    size_t len = strlen(name);
+    for (char **e = environ; e && *e; e++)
+        if (!strncmp(*e, name, len) && (*e)[len] == '=')
+            return *e + len + 1;
+    if (!strcmp(name, "OMP_WAIT_POLICY"))
+        return (char *)"PASSIVE";
+    if (!strcmp(name, "OPENBLAS_NUM_THREADS"))
+        return (char *)"1";
+    return NULL;
+}
+
 int main(int argc, char **argv)
 {
-    /* OpenMP threads that spin between the parallel condensations take the core the serial
-     * work needs (measured: 1.4-3 s instead of 0.6 s for bus-full on a loaded 2-core machine).
-     * libgomp reads its wait policy before main, so set it and start again, once. With
-     * OMP_NUM_THREADS=1 there are no workers to spin, and the second start (the dynamic linking
-     * of every library again, 10-20 ms) is skipped. */
-    const char *omp_threads = getenv("OMP_NUM_THREADS");
-    int one_thread = omp_threads && !strcmp(omp_threads, "1");
-    if (!one_thread && !getenv("OMP_WAIT_POLICY") && !getenv("RIDECONT_NO_REEXEC")) {
-        setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-        setenv("RIDECONT_NO_REEXEC", "1", 1);
-        execv("/proc/self/exe", argv);
-        /* if that fails, go on with the default policy */
-    }
-    /* the matrices are small: BLAS threads only add overhead */
+    /* the matrices are small: BLAS threads only add overhead (also when OPENBLAS_NUM_THREADS
+     * asked for more) */
     openblas_set_num_threads(1);
     if (argc < 2) {
         usage(stderr);
