@@ -20,7 +20,12 @@ RC_CFLAGS := -std=c11 -Wall -Wextra -pedantic $(WERROR) -fPIC -fopenmp -D_POSIX_
              -D_DEFAULT_SOURCE $(OPT) -Isrc -I/usr/include/x86_64-linux-gnu/openblas-pthread \
              -DRIDECONT_INCLUDEDIR='"$(PREFIX)/include/ridecont"' \
              -DRIDECONT_SRCDIR='"$(CURDIR)/src"'
-LIBS := -fopenmp -lslicot -llapack -lopenblas -lsundials_cvode -lsundials_nvecserial -lnlopt -linih \
+# OpenBLAS first: the dynamic linker looks a symbol up in the libraries in this order, and
+# OpenBLAS's own 14 000 references to its exported symbols, resolved at every start, then find
+# them at once (10 % of the start-up's instructions); the LAPACK routines the program calls bind
+# to OpenBLAS's copies, which are the same compiled code as liblapack.so.3's (doc/validation.md,
+# "The fixed cost of a process")
+LIBS := -fopenmp -lopenblas -lslicot -llapack -lsundials_cvode -lsundials_nvecserial -lnlopt -linih \
         -lfftw3 -lcholmod -larpack -lgfortran -ldl -lm
 
 # MPI for `ridecont family` under mpirun: src/cli/family_mpi.c alone includes mpi.h and is built
