@@ -2,8 +2,7 @@
 # make bench: speed measurements, printed; nothing here is asserted (a timing is never a test).
 # Every time below is the CPU time (user + system, from getrusage of the finished child as
 # /usr/bin/time reports it) of one whole process, one thread (OMP_NUM_THREADS=1,
-# OPENBLAS_NUM_THREADS=1; with OMP_NUM_THREADS=1 the command does not start itself a second time
-# for the OpenMP wait policy): the machine is shared, so wall times would measure the load. Runs
+# OPENBLAS_NUM_THREADS=1): the machine is shared, so wall times would measure the load. Runs
 # of the programs compared are interleaved (A B A B ...) and each figure is the median of
 # BENCH_RUNS runs (default 5). AUTO-07p (Debian's auto-07p; gfortran from `make deps-bench`) runs the same
 # equations (tests/bench/auto: Duffing in C, the quarter car of constants/bus-quarter.ini in
