@@ -21,27 +21,26 @@ int rc_family_under_mpi(void)
 }
 
 #ifndef RC_NO_MPI
-/* The k-th place (from 0) to look for the module, as a directory into buf (len bytes):
+enum { DIR_LEN = 4200, MAX_DIRS = 3 };
+
+/* The directories to look for the module in, in order, into dirs; returns their number:
  * $RIDECONT_MODULE_DIR alone when it is set; otherwise the installed layout beside the
- * executable (BIN/../lib/ridecont), the build tree the executable was built in, and
- * PREFIX/lib/ridecont. Returns 0 past the last place. */
-static int module_dir(int k, char *buf, size_t len)
+ * executable (BIN/../lib/ridecont; left out when /proc/self/exe cannot be read), the build tree
+ * the executable was built in, and PREFIX/lib/ridecont. */
+static int module_dirs(char dirs[MAX_DIRS][DIR_LEN])
 {
     const char *env = getenv("RIDECONT_MODULE_DIR");
     if (env && *env) {
-        snprintf(buf, len, "%s", env);
-        return k == 0;
+        snprintf(dirs[0], DIR_LEN, "%s", env);
+        return 1;
     }
-    if (k == 0) {
-        char exe[4096];
-        if (rc_cli_exe_dir(exe, sizeof exe))
-            exe[0] = '\0'; /* unreadable: an impossible path, tried and listed as such */
-        snprintf(buf, len, "%s/../lib/ridecont", exe);
-    } else if (k == 1)
-        snprintf(buf, len, "%s", RIDECONT_MODULE_BUILDDIR);
-    else if (k == 2)
-        snprintf(buf, len, "%s", RIDECONT_MODULE_LIBDIR);
-    return k <= 2;
+    int n = 0;
+    char exe[4096];
+    if (!rc_cli_exe_dir(exe, sizeof exe))
+        snprintf(dirs[n++], DIR_LEN, "%s/../lib/ridecont", exe);
+    snprintf(dirs[n++], DIR_LEN, "%s", RIDECONT_MODULE_BUILDDIR);
+    snprintf(dirs[n++], DIR_LEN, "%s", RIDECONT_MODULE_LIBDIR);
+    return n;
 }
 
 /* Loads the module at path and runs the family through it; the exit status, or RC_EXIT_FAIL
@@ -49,7 +48,8 @@ static int module_dir(int k, char *buf, size_t len)
  * stays loaded: OpenMPI's components and threads may outlive MPI_Finalize until exit. */
 static int run_module(const char *path, family *fm)
 {
-    void *h = dlopen(path, RTLD_NOW | RTLD_GLOBAL); /* global: OpenMPI's own plugins need libmpi's symbols */
+    /* global: OpenMPI's own plugins resolve libmpi's symbols through the global scope */
+    void *h = dlopen(path, RTLD_NOW | RTLD_GLOBAL);
     if (!h) {
         rc_cli_error("family: cannot load the MPI module: %s", dlerror());
         return RC_EXIT_FAIL;
@@ -62,6 +62,7 @@ static int run_module(const char *path, family *fm)
                      "reinstall it",
                      path, RIDECONT_VERSION, version ? "its version " : "no version",
                      version ? version : "");
+        dlclose(h);
         return RC_EXIT_FAIL;
     }
     return run(fm);
@@ -76,13 +77,15 @@ int rc_family_mpi(family *fm)
                  "(make deps installs OpenMPI; then rebuild)");
     return RC_EXIT_FAIL;
 #else
-    char dir[4200], path[4300], tried[3 * 4300] = "";
-    for (int k = 0; module_dir(k, dir, sizeof dir); k++) {
-        snprintf(path, sizeof path, "%s/" MODULE, dir);
+    char dirs[MAX_DIRS][DIR_LEN], path[DIR_LEN + 32], tried[MAX_DIRS * (DIR_LEN + 2)] = "";
+    int n = module_dirs(dirs);
+    for (int k = 0; k < n; k++) {
+        snprintf(path, sizeof path, "%.*s/" MODULE, DIR_LEN - 1, dirs[k]);
         if (!access(path, F_OK))
             return run_module(path, fm);
         size_t used = strlen(tried);
-        snprintf(tried + used, sizeof tried - used, "%s%s", used ? ", " : "", dir);
+        snprintf(tried + used, sizeof tried - used, "%s%.*s", used ? ", " : "", DIR_LEN - 1,
+                 dirs[k]);
     }
     rc_cli_error("family: started by mpirun, but the MPI module " MODULE " is in none of %s "
                  "(make builds it, make install installs it; RIDECONT_MODULE_DIR names its "
