@@ -66,7 +66,7 @@ DEPS_OK = ./tools/deps.sh --check >/dev/null 2>&1 || $(MAKE) --no-print-director
 all: $(BINDIR)/ridecont $(BUILD)/libridecont.a $(BUILD)/libridecont.so $(MPI_MOD)
 
 help:
-	@echo "make              build bin/ridecont, libridecont.a and libridecont.so"
+	@echo "make              build bin/ridecont, libridecont.a, libridecont.so and the MPI module"
 	@echo "make deps         install the Debian packages ridecont needs (apt-get; sudo if not root)"
 	@echo "make check        run the test suite"
 	@echo "make check-peers  every AUTO-07p peer demo against AUTO's reference output (doc/validation.md)"
