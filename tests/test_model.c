@@ -1222,6 +1222,173 @@ static void test_outputs_and_weights(void **state)
     rc_conf_free(conf);
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * outputs evaluated alone (rc_system_eval_outputs_select; vehicle.c outputs_eval)
+ * ------------------------------------------------------------------------------------------- */
+static const char *const kSelectIni =
+    "[model]\nname = outputs of every kind\n"
+    "[parameter freq]\nvalue = 1.7\nunit = Hz\n"
+    "[body sprung]\nmass = 250\ndofs = z\n[body wheel]\nmass = 35\ndofs = z\n"
+    "[body seat]\nmass = 80\ndofs = z\n"
+    "[element spring]\nlaw = spring\nfrom = sprung\nto = wheel\ndirection = z\nk = 16e3\n"
+    "[element damper]\nlaw = damper\nfrom = sprung\nto = wheel\ndirection = z\nc = 1.1e3\n"
+    "[element bump]\nlaw = stop\nside = bump\nfrom = sprung\nto = wheel\ndirection = z\n"
+    "clearance = 0.02\nk = 4e5\nsmooth = 0.003\nscale = 0.8\n"
+    "[element bush]\nlaw = maxwell\nfrom = seat\nto = sprung\ndirection = z\nc = 900\n"
+    "k_series = 3.17e4\nscale = 1.37\n"
+    "[element seat_spring]\nlaw = spring\nfrom = seat\nto = sprung\ndirection = z\nk = 7e3\n"
+    "[element tyre]\nlaw = spring\nfrom = wheel\nto = road r\ndirection = z\nk = 160e3\n"
+    "[element tyre_damper]\nlaw = damper\nfrom = wheel\nto = road r\ndirection = z\nc = 150\n"
+    "[input r]\ntype = road\namplitude = 0.0123\nfrequency = freq\n"
+    "[output zs]\nquantity = displacement\nbody = sprung\ndirection = z\n"
+    "[output vw]\nquantity = velocity\nbody = wheel\ndirection = z\n"
+    "[output as]\nquantity = acceleration\nbody = sprung\ndirection = z\n"
+    "[output aseat]\nquantity = acceleration\nbody = seat\ndirection = z\n"
+    "[output aw]\nquantity = acceleration\nbody = wheel\ndirection = z\n"
+    "[output travel]\nquantity = deflection\nelement = spring\n"
+    "[output bump_force]\nquantity = force\nelement = bump\n"
+    "[output bush_force]\nquantity = force\nelement = bush\n"
+    "[output bush_defl]\nquantity = deflection\nelement = bush\n"
+    "[output tyre_force]\nquantity = force\nelement = tyre\n"
+    "[output tyre_damping]\nquantity = force\nelement = tyre_damper\n";
+
+enum { SEL_NOUT = 11 };
+
+/* Every output alone, and in subsets, is bit for bit the whole evaluation's value, and the
+ * entries not selected are left alone; the whole evaluation's accelerations are the right-hand
+ * side's velocity rows bit for bit and its forces the laws' (the nonlinear model), so that a
+ * group left out of an acceleration, a force from the wrong member or scale, or a deflection
+ * of the wrong group fails. Nonlinear and linear model, states with the bump stop open and
+ * closed. */
+static void test_output_selection(void **state)
+{
+    (void)state;
+    for (int linear = 0; linear <= 1; linear++) {
+        rc_conf *conf;
+        rc_model *m = load_text(kSelectIni, "select.ini", linear, &conf);
+        rc_system *sys = rc_model_system(m);
+        rc_vehicle *v = rc_model_vehicle(m);
+        assert_int_equal(rc_system_nout(sys), SEL_NOUT);
+        int n = rc_system_dim(sys), nq = rc_vehicle_nq(v);
+        assert_int_equal(n, 7);
+        int is = rc_vehicle_coord_index(v, 0, RC_DOF_Z),
+            iw = rc_vehicle_coord_index(v, 1, RC_DOF_Z),
+            ie = rc_vehicle_coord_index(v, 2, RC_DOF_Z);
+        double p[2];
+        rc_system_get_pars(sys, p);
+        rc_error err;
+        rc_syswork *sw = rc_syswork_create(sys);
+        rc_vehicle_work *vw = rc_vehicle_work_create(v);
+        const int subsets[3][4] = {{3, 10, -1}, {5, 6, 9, -1}, {0, 2, 7, 8}};
+        for (int trial = 0; trial < 6; trial++) {
+            double u[7], y[SEL_NOUT], f[7], t = 0.037 + 0.211 * trial;
+            for (int i = 0; i < n; i++)
+                u[i] = 0.013 * sin(1.3 * trial + 2.1 * i + 0.4) * (i < nq ? 1 : 40);
+            u[is] += trial % 2 ? -0.05 : 0.0; /* the bump stop closed on odd trials */
+            assert_int_equal(rc_system_eval_outputs(sys, t, u, p, y, &err), 0);
+            assert_int_equal(rc_system_eval(sys, sw, t, u, p, f, NULL, 0, NULL, NULL, NULL, &err),
+                             0);
+            assert_true(y[2] == f[nq + is] && y[3] == f[nq + ie] && y[4] == f[nq + iw]);
+            assert_true(y[0] == u[is] && y[1] == u[nq + iw]);
+            double s = u[is] - u[iw], sd = u[nq + is] - u[nq + iw];
+            assert_rel_floor(y[5], s, 1e-15, 1e-18);
+            double r = 0.0123 * sin(2 * M_PI * 1.7 * t),
+                   rd = 0.0123 * 2 * M_PI * 1.7 * cos(2 * M_PI * 1.7 * t);
+            assert_rel_floor(y[9], 160e3 * (u[iw] - r), 1e-13, 1e-9);
+            assert_rel_floor(y[10], 150 * (u[nq + iw] - rd), 1e-13, 1e-9);
+            assert_rel_floor(y[8], u[ie] - u[is], 1e-15, 1e-18);
+            assert_rel(y[7], 1.37 * 3.17e4 * u[2 * nq], 1e-15);
+            if (!linear) {
+                double F;
+                assert_int_equal(rc_vehicle_element_force(v, vw, 2, p, s, sd, &F), 0);
+                assert_rel_floor(y[6], F, 1e-15, 1e-12);
+                if (trial % 2)
+                    assert_true(fabs(y[6]) > 1e3);
+            }
+            for (int k = 0; k < SEL_NOUT; k++) {
+                double y1[SEL_NOUT];
+                for (int j = 0; j < SEL_NOUT; j++)
+                    y1[j] = NAN;
+                assert_int_equal(rc_system_eval_outputs_select(sys, t, u, p, &k, 1, y1, &err), 0);
+                for (int j = 0; j < SEL_NOUT; j++)
+                    assert_true(j == k ? !memcmp(&y1[j], &y[j], sizeof y[j]) : isnan(y1[j]));
+            }
+            for (int b = 0; b < 3; b++) {
+                double y1[SEL_NOUT];
+                int ns = 0;
+                while (ns < 4 && subsets[b][ns] >= 0)
+                    ns++;
+                for (int j = 0; j < SEL_NOUT; j++)
+                    y1[j] = NAN;
+                assert_int_equal(
+                    rc_system_eval_outputs_select(sys, t, u, p, subsets[b], ns, y1, &err), 0);
+                for (int a = 0; a < ns; a++)
+                    assert_true(!memcmp(&y1[subsets[b][a]], &y[subsets[b][a]], sizeof y[0]));
+            }
+        }
+        rc_vehicle_work_free(vw);
+        rc_syswork_free(sw);
+        rc_model_free(m);
+        rc_conf_free(conf);
+    }
+}
+
+/* A selection function's failures: its status and a non-finite selected value are errors; a
+ * system without one serves a selection by its whole output function; a selection needs
+ * outputs. */
+static int sel_outputs_all(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)t;
+    (void)p;
+    (void)ctx;
+    y[0] = u[0];
+    y[1] = 2 * u[1];
+    return 0;
+}
+
+static int sel_outputs_some(double t, const double *u, const double *p, const int *sel, int nsel,
+                            double *y, void *ctx)
+{
+    (void)p;
+    (void)ctx;
+    if (t < 0)
+        return 3;
+    for (int i = 0; i < nsel; i++)
+        y[sel[i]] = sel[i] == 1 && t > 1 ? NAN : (sel[i] + 1) * u[sel[i]];
+    return 0;
+}
+
+static void test_output_selection_errors(void **state)
+{
+    (void)state;
+    rc_system *sys = rc_system_create(2, 1);
+    assert_non_null(sys);
+    assert_int_equal(rc_system_set_output_select(sys, sel_outputs_some), RC_ERR_ARG);
+    static const char *const names[] = {"a", "b"};
+    assert_int_equal(rc_system_set_outputs(sys, 2, names, sel_outputs_all), RC_OK);
+    double u[2] = {0.25, -1.5}, p[1] = {0}, y[2] = {NAN, NAN};
+    rc_error err;
+    int one = 1;
+    assert_int_equal(rc_system_eval_outputs_select(sys, 0.5, u, p, &one, 1, y, &err), 0);
+    assert_true(y[0] == 0.25 && y[1] == -3.0); /* the whole function: both */
+    assert_int_equal(rc_system_set_output_select(sys, sel_outputs_some), RC_OK);
+    y[0] = y[1] = NAN;
+    assert_int_equal(rc_system_eval_outputs_select(sys, 0.5, u, p, &one, 1, y, &err), 0);
+    assert_true(isnan(y[0]) && y[1] == -3.0);
+    rc_error_clear(&err);
+    assert_int_equal(rc_system_eval_outputs_select(sys, 1.5, u, p, &one, 1, y, &err), RC_ERR_NAN);
+    assert_non_null(strstr(err.msg, "not finite"));
+    rc_error_clear(&err);
+    assert_int_equal(rc_system_eval_outputs_select(sys, -1, u, p, &one, 1, y, &err), RC_ERR_USER);
+    assert_non_null(strstr(err.msg, "status 3"));
+    /* new outputs drop the selection function */
+    assert_int_equal(rc_system_set_outputs(sys, 2, names, sel_outputs_all), RC_OK);
+    y[0] = NAN;
+    assert_int_equal(rc_system_eval_outputs_select(sys, 1.5, u, p, &one, 1, y, &err), 0);
+    assert_true(y[0] == 0.25);
+    rc_system_free(sys);
+}
+
 /* Two problems in two threads of one process: each loads the quarter car and continues it in
  * frequency (its Wk-weighted rms needs an FFT plan per run, made while the other thread plans
  * or runs), twice; every run must give the branch of a serial run. (The race on FFTW's planner
@@ -1720,6 +1887,93 @@ static void test_extrema_refinement(void **state)
     rc_system_free(sys);
 }
 
+/* Two signals of t, y0 as smooth_output's, y1 = 0.9 cos(2 w t + 0.3) - 0.2 sin(5 w t) */
+typedef struct sel_ctx {
+    double f;
+    int whole, single, several; /* calls of the whole output function and of selections */
+} sel_ctx;
+
+static void two_signals(double t, double f, double *y)
+{
+    double w = 2 * M_PI * f;
+    y[0] = 1.7 * sin(w * t) + 0.5 * sin(3 * w * t + 0.4);
+    y[1] = 0.9 * cos(2 * w * t + 0.3) - 0.2 * sin(5 * w * t);
+}
+
+static int two_whole(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)u;
+    (void)p;
+    sel_ctx *c = ctx;
+    c->whole++;
+    two_signals(t, c->f, y);
+    return 0;
+}
+
+/* only the selected entries are written: a monitor that reads another one reads a stale value */
+static int two_select(double t, const double *u, const double *p, const int *sel, int nsel,
+                      double *y, void *ctx)
+{
+    (void)u;
+    (void)p;
+    sel_ctx *c = ctx;
+    double all[2];
+    two_signals(t, c->f, all);
+    for (int i = 0; i < nsel; i++)
+        y[sel[i]] = all[sel[i]];
+    if (nsel == 1)
+        c->single++;
+    else
+        c->several++;
+    return 0;
+}
+
+static double two_weight(double f, void *ctx)
+{
+    (void)ctx;
+    return 1 / (1 + 0.3 * f);
+}
+
+/* The monitors with a selection function: the extrema's refinement evaluates the output it
+ * refines alone and the uniform samples (here all 256 and the end: the fifth harmonic is not
+ * interpolated to 1e-8 on 20 intervals) the weighted one alone, the samples at the nodes take
+ * the whole function, and every column is bit for bit the one of the same system without the
+ * selection function (which evaluates every output everywhere). Fails when the refinement or
+ * the uniform samples select another output than the one they read. */
+static void test_monitor_selected_outputs(void **state)
+{
+    (void)state;
+    const char *const names[] = {"y0", "y1"};
+    sel_ctx ca = {1.3, 0, 0, 0}, cb = {1.3, 0, 0, 0};
+    rc_system *sa = signal_system(2, names, two_whole, &ca);
+    rc_system *sb = signal_system(2, names, two_whole, &cb);
+    assert_int_equal(rc_system_set_output_select(sb, two_select), RC_OK);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(rc_system_set_output_weight(k ? sb : sa, 1, two_weight, NULL), RC_OK);
+    }
+    rc_monitor *ma = rc_monitor_create(sa), *mb = rc_monitor_create(sb);
+    assert_non_null(ma);
+    assert_non_null(mb);
+    assert_int_equal(rc_monitor_count(ma), 7);
+    double va[7], vb[7];
+    rc_sol *sol_a = signal_monitors(ma, 1 / ca.f, va);
+    rc_sol *sol_b = signal_monitors(mb, 1 / cb.f, vb);
+    print_message("selection: %d whole evaluations, %d of one output, %d of several; without "
+                  "it %d whole\n",
+                  cb.whole, cb.single, cb.several, ca.whole);
+    for (int k = 0; k < 7; k++)
+        assert_true(!memcmp(&va[k], &vb[k], sizeof va[k]));
+    assert_int_equal(cb.whole, 20 * 6);
+    assert_true(cb.single > 4); /* the refinements, the uniform samples, the end */
+    assert_int_equal(ca.whole, cb.whole + cb.single + cb.several);
+    rc_sol_free(sol_a);
+    rc_sol_free(sol_b);
+    rc_monitor_free(ma);
+    rc_monitor_free(mb);
+    rc_system_free(sa);
+    rc_system_free(sb);
+}
+
 /* The states at the Gauss nodes from the tabulated basis: two states without an output
  * function (the states are the outputs), polynomials of degree 3 and NCOL in tau on a
  * non-uniform mesh, NCOL 3 ... 7: rms and L2 are the Gauss rule of the squares, exact for
@@ -1848,6 +2102,9 @@ int main(void)
         cmocka_unit_test(test_measures_shared_signal),
         cmocka_unit_test(test_wrms_interpolated_samples),
         cmocka_unit_test(test_vehicle_comfort_columns),
+        cmocka_unit_test(test_output_selection),
+        cmocka_unit_test(test_output_selection_errors),
+        cmocka_unit_test(test_monitor_selected_outputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -166,6 +166,11 @@ typedef int (*rc_start_fn)(double t, const double *p, double *u, void *ctx);
 /* Outputs y[nout] = g(t, u, p): the quantities whose max, min, rms (and weighted rms) per
  * response period become monitor columns of the branch file. */
 typedef int (*rc_output_fn)(double t, const double *u, const double *p, double *y, void *ctx);
+/* Some of the outputs: y[sel[i]] = g_sel[i](t, u, p) for i < nsel (sel increasing, without
+ * repeats); the other entries of y are left alone. Each value must equal the one rc_output_fn
+ * gives (bit for bit): the monitors mix both. Optional, for outputs that cost less alone. */
+typedef int (*rc_output_select_fn)(double t, const double *u, const double *p, const int *sel,
+                                   int nsel, double *y, void *ctx);
 
 /* A solution of the continuation (defined by the coll module, coll.h: its states on the mesh,
  * period and parameters; rc_sol_eval, rc_sol_integral read it). */
@@ -260,6 +265,10 @@ int rc_system_set_start(rc_system *sys, rc_start_fn start);
 /* Outputs: nout functions of (t, u, p), computed together by `fn`. Names are copied. Without
  * outputs the states themselves are the outputs. */
 int rc_system_set_outputs(rc_system *sys, int nout, const char *const *names, rc_output_fn fn);
+/* The evaluation of a selection of the outputs (rc_output_select_fn; NULL: none, the whole
+ * output function serves every selection). rc_system_set_outputs removes it. RC_ERR_ARG
+ * without outputs. */
+int rc_system_set_output_select(rc_system *sys, rc_output_select_fn fn);
 /* A frequency weighting for output `index`; its weighted RMS becomes a wrms(NAME) column.
  * `wctx` is borrowed. */
 int rc_system_set_output_weight(rc_system *sys, int index, rc_weight_fn weight, void *wctx);
@@ -354,6 +363,11 @@ int rc_system_eval_dpar(const rc_system *sys, double t, double dtdp, const doubl
 /* Outputs y[nout] (the states when the system has no output function). */
 int rc_system_eval_outputs(const rc_system *sys, double t, const double *u, const double *p,
                            double *y, rc_error *err);
+/* Outputs sel[0..nsel-1] (increasing, without repeats) into y[sel[i]] (y holds nout values;
+ * without a selection function every output is evaluated), with the status and finiteness
+ * checks of rc_system_eval_outputs on the selected ones. */
+int rc_system_eval_outputs_select(const rc_system *sys, double t, const double *u, const double *p,
+                                  const int *sel, int nsel, double *y, rc_error *err);
 /* User column `index` of sol: 0; 1 when the callback reported a recoverable failure; < 0 when it
  * asked to stop or gave a non-finite value. The reason is recorded in err. */
 int rc_system_eval_column(const rc_system *sys, int index, const rc_sol *sol, double *value,

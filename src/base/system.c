@@ -26,6 +26,7 @@ struct rc_system {
     char **out_units;
     char *time_unit;
     rc_output_fn out_fn;
+    rc_output_select_fn out_sel; /* NULL: out_fn for every selection */
     rc_weight_fn *weights;
     void **wctx;
     int ncol;
@@ -267,8 +268,19 @@ int rc_system_set_outputs(rc_system *s, int nout, const char *const *names, rc_o
     s->out_names = v;
     s->out_units = un;
     s->out_fn = nout ? fn : NULL;
+    s->out_sel = NULL;
     s->weights = w;
     s->wctx = wc;
+    return RC_OK;
+}
+
+int rc_system_set_output_select(rc_system *s, rc_output_select_fn fn)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    if (!s->nout)
+        return RC_ERR(&s->err, RC_ERR_ARG, "a selection of outputs needs outputs");
+    s->out_sel = fn;
     return RC_OK;
 }
 
@@ -754,6 +766,21 @@ int rc_system_eval_outputs(const rc_system *s, double t, const double *u, const 
                       t);
     if (!rc_all_finite(y, (size_t)s->nout))
         return RC_ERR(err, RC_ERR_NAN, "an output is not finite at t = %g", t);
+    return 0;
+}
+
+int rc_system_eval_outputs_select(const rc_system *s, double t, const double *u, const double *p,
+                                  const int *sel, int nsel, double *y, rc_error *err)
+{
+    if (!s->out_sel)
+        return rc_system_eval_outputs(s, t, u, p, y, err);
+    int st = s->out_sel(t, u, p, sel, nsel, y, s->ctx);
+    if (st)
+        return RC_ERR(err, RC_ERR_USER, "the output function failed (status %d) at t = %g", st,
+                      t);
+    for (int i = 0; i < nsel; i++)
+        if (!isfinite(y[sel[i]]))
+            return RC_ERR(err, RC_ERR_NAN, "an output is not finite at t = %g", t);
     return 0;
 }
 

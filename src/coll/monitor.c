@@ -25,7 +25,7 @@ struct rc_monitor {
     double *ys;      /* samples at the mesh points and quadrature nodes: ns x nout */
     double *taus;    /* sample times of the extremum seeds */
     double *yu;      /* samples at the nsu uniform times of the DFT: nsu x nout */
-    double *yend;    /* the outputs at tau = 1 (nout) */
+    double *yend;    /* the outputs m->uo at tau = 1 (room for nout) */
     int nsu;
     /* the interpolation nodes on [0, 1] (0, the quadrature nodes, 1) and their barycentric
      * weights, for the quad_s of quad */
@@ -218,11 +218,12 @@ const char *rc_monitor_unit(const rc_monitor *m, int k)
     return rc_system_output_unit(m->sys, m->out[k]);
 }
 
-/* Output `out` of solution s at tau. */
+/* Output `out` of solution s at tau (evaluated alone: a deflection needs no right-hand side). */
 static int output_at(rc_monitor *m, const rc_sol *s, double tau, int out, double *val)
 {
     rc_sol_eval(s, tau, m->u, NULL);
-    int st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y, &m->err);
+    int st = rc_system_eval_outputs_select(m->sys, s->period * tau, m->u, s->par, &out, 1, m->y,
+                                           &m->err);
     if (st)
         return st;
     *val = m->y[out];
@@ -510,8 +511,8 @@ static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
         for (int r = r0; r < r1 && exact; r++) {
             double tau = (double)r / ns;
             rc_sol_eval(s, tau, m->u, NULL);
-            if ((st = rc_system_eval_outputs(m->sys, s->period * tau, m->u, s->par, m->y,
-                                             &m->err)))
+            if ((st = rc_system_eval_outputs_select(m->sys, s->period * tau, m->u, s->par, uo, nuo,
+                                                    m->y, &m->err)))
                 return st;
             for (int b = 0; b < nuo; b++)
                 m->yu[(size_t)uo[b] * m->nsu + r] = m->y[uo[b]];
@@ -793,6 +794,7 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
     }
     if (l2)
         *l2 = sqrt(l2acc);
+    int seen = -1, imax = 0, imin = 0;
     for (int k = 0; k < m->count; k++) {
         if (m->kind[k] == MON_USER)
             continue;
@@ -804,14 +806,18 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
         }
         if (m->kind[k] == MON_WRMS || m->kind[k] == MON_MEASURE)
             continue;
-        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0, lo = ys[0], hi = ys[0];
-        int best = 0;
-        for (int r = 1; r < nseed; r++) {
-            if (sign * ys[r] > sign * ys[best])
-                best = r;
-            lo = ys[r] < lo ? ys[r] : lo;
-            hi = ys[r] > hi ? ys[r] : hi;
+        /* the samples' largest and smallest (their first places), once for an output's max
+         * and min columns */
+        if (o != seen) {
+            seen = o;
+            imax = imin = 0;
+            for (int r = 1; r < nseed; r++) {
+                imax = ys[r] > ys[imax] ? r : imax;
+                imin = ys[r] < ys[imin] ? r : imin;
+            }
         }
+        double sign = m->kind[k] == MON_MAX ? 1.0 : -1.0, lo = ys[imin], hi = ys[imax];
+        int best = m->kind[k] == MON_MAX ? imax : imin;
         double v = ys[best];
         /* the neighbours across the period's end are the samples of the other end */
         int ra = best > 0 ? best - 1 : nseed - 1, rb = best + 1 < nseed ? best + 1 : 0;
@@ -825,7 +831,8 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
     if (any_w) {
         /* the last interval's own end, its last row (rc_sol_eval(1) would take tau = 0) */
         memcpy(m->u, s->u + (size_t)s->ntst * s->ncol * m->n, sizeof(double) * (size_t)m->n);
-        if ((st = rc_system_eval_outputs(m->sys, s->period, m->u, s->par, m->yend, &m->err)))
+        if ((st = rc_system_eval_outputs_select(m->sys, s->period, m->u, s->par, m->uo, m->nuo,
+                                                m->yend, &m->err)))
             return st;
         if ((st = uniform_samples(m, s, qs, ns)))
             return st;

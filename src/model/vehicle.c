@@ -23,6 +23,8 @@ RC_ERROR_ACCESSORS(vehicle_work)
 static const double kPi = 3.14159265358979323846;
 
 enum { MODE_LINEAR = 1, MODE_INPUTS = 2 };
+/* w->gmark: the group's deflection and rate are needed; its forces on the bodies too */
+enum { GRP_KIN = 1, GRP_FULL = 2 };
 
 const char *rc_dof_name(int dof)
 {
@@ -91,6 +93,12 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->glead);
     free(w->grp);
     free(w->mem);
+    free(w->egrp);
+    free(w->emem);
+    free(w->oacc);
+    free(w->gmark);
+    free(w->gs);
+    free(w->gsd);
     free(w);
 }
 
@@ -127,9 +135,16 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->glead = rc_calloc((size_t)v->ne + 1, sizeof(int));
     w->grp = rc_calloc((size_t)v->ne + 1, sizeof *w->grp);
     w->mem = rc_calloc((size_t)v->ne + 1, sizeof *w->mem);
-    int ok = w->gstart && w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV &&
-             w->pc && w->pe && w->u && w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 &&
-             w->ftmp && w->se && w->Fe && w->Minv && w->el && w->in && w->out;
+    w->egrp = rc_calloc((size_t)v->ne + 1, sizeof(int));
+    w->emem = rc_calloc((size_t)v->ne + 1, sizeof(int));
+    w->oacc = rc_calloc(((size_t)v->no + 1) * ((size_t)v->ne + 1), 1);
+    w->gmark = rc_calloc((size_t)v->ne + 1, 1);
+    w->gs = rc_calloc((size_t)v->ne + 1, sizeof(double));
+    w->gsd = rc_calloc((size_t)v->ne + 1, sizeof(double));
+    int ok = w->egrp && w->emem && w->oacc && w->gmark && w->gs && w->gsd && w->gstart && w->gmem &&
+             w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->pc && w->pe && w->u &&
+             w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 && w->ftmp && w->se && w->Fe &&
+             w->Minv && w->el && w->in && w->out;
     if (ok) {
         memcpy(w->el, v->e, sizeof *w->el * (size_t)v->ne);
         memcpy(w->in, v->in, sizeof *w->in * (size_t)v->ni);
@@ -362,6 +377,28 @@ static int same_kinematics(const velem *a, const velem *b)
     return 1;
 }
 
+/* w->oacc: for each acceleration output, the groups whose kinematic vector shares a coordinate
+ * with the output's (those are the groups whose forces reach the coordinates the output reads:
+ * a group writes its forces at its own vector's coordinates only); every group when the model
+ * has a flexible body, whose reduced mass matrix couples its coordinates after the forces are
+ * gathered (vehicle_flex.c). The other outputs need no row. */
+static void output_groups(const rc_vehicle *v, rc_vehicle_work *w)
+{
+    size_t stride = (size_t)v->ne + 1;
+    for (int o = 0; o < v->no; o++) {
+        const gvec *go = &w->out[o].gv;
+        unsigned char *row = w->oacc + (size_t)o * stride;
+        for (int gi = 0; gi < w->ngroup; gi++) {
+            const vgrp *gr = &w->grp[gi];
+            int hit = v->nflex > 0;
+            for (int a = 0; a < gr->nz && !hit; a++)
+                for (int b = 0; b < go->nz && !hit; b++)
+                    hit = gr->i[a] == go->i[b];
+            row[gi] = w->out[o].quantity == OUT_ACC && hit;
+        }
+    }
+}
+
 /* The group and member tables of eval_core from the groups (gstart, gmem): what depends on
  * the geometry. The parameter-dependent fields are set by refresh_tables. */
 static void build_tables(rc_vehicle_work *w)
@@ -383,8 +420,11 @@ static void build_tables(rc_vehicle_work *w)
             const velem *el = &w->el[w->gmem[mi]];
             w->mem[mi] =
                 (vmem){.law = rc_veh_law_id(el->law), .k = w->gmem[mi], .lt = el->law, .c = el->c};
+            w->egrp[w->gmem[mi]] = gi;
+            w->emem[w->gmem[mi]] = mi;
         }
     }
+    output_groups(w->v, w);
 }
 
 /* The tables' fields that depend on the parameters: the road phases and the scales. */
@@ -638,7 +678,7 @@ static inline double table_slope(const vinput *in, int j)
 }
 
 /* road profile R(theta) and dR/dtheta */
-static double profile(const vinput *in, double th, double *dR)
+RC_LAW_INLINE double profile(const vinput *in, double th, double *dR)
 {
     if (in->prof == PROF_SINE) {
         *dR = cos(th);
@@ -799,20 +839,81 @@ static void maxwell_group(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *g
     }
 }
 
-static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
-                     double *J, int mode)
+/* The road profile of the last group evaluated (the wheels of an axle, and the elements at one
+ * wheel, share the input and the phase: its profile is reused, bit for bit). */
+typedef struct road_memo {
+    const vinput *in;
+    double ph, R, dR;
+} road_memo;
+
+/* The deflection *s and rate *sd of group gr at q, qd (with its road input at t when
+ * `inputs`). */
+RC_LAW_INLINE void group_kinematics(const rc_vehicle_work *w, const vgrp *gr, const double *q,
+                                    const double *qd, double t, int inputs, road_memo *rm,
+                                    double *s_out, double *sd_out)
 {
-    const int nq = v->nq, n = v->n;
-    const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
-    double *fv = f + nq;
-    int lin = mode & MODE_LINEAR, inputs = mode & MODE_INPUTS;
-    memcpy(f, qd, sizeof(double) * (size_t)nq);
-    memset(fv, 0, sizeof(double) * (size_t)(nq + v->nm));
-    if (J) {
-        memset(J, 0, sizeof(double) * (size_t)n * (size_t)n);
-        for (int i = 0; i < nq; i++)
-            J[i + (size_t)n * (size_t)(nq + i)] = 1;
+    const int nz = gr->nz, *gix = gr->i;
+    const double *gg = gr->g;
+    double s = 0, sd = 0;
+    for (int j = 0; j < nz; j++) {
+        s += gg[j] * q[gix[j]];
+        sd += gg[j] * qd[gix[j]];
     }
+    if (gr->input >= 0 && inputs) {
+        const vinput *in = &w->in[gr->input];
+        if (in != rm->in || gr->road_ph != rm->ph) {
+            rm->R = profile(in, in->omega * t + gr->road_ph, &rm->dR);
+            rm->in = in;
+            rm->ph = gr->road_ph;
+        }
+        s -= gr->road_c * in->A * rm->R;
+        sd -= gr->road_c * in->A * in->omega * rm->dR;
+    }
+    *s_out = s;
+    *sd_out = sd;
+}
+
+/* Group gr's forces at deflection s and rate sd on the bodies (into f's velocity part), its
+ * members' deflections and forces into w->se, w->Fe, and with J its Jacobian entries. */
+RC_LAW_INLINE void group_forces(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *gr, double s,
+                                double sd, const double *ee, double *f, double *J, int lin)
+{
+    const int nq = v->nq, n = v->n, nz = gr->nz, *gix = gr->i;
+    const double *gg = gr->g, *gh = gr->h;
+    double *fv = f + nq;
+    if (gr->maxwell) {
+        maxwell_group(v, w, gr, s, sd, ee, f, J, lin);
+        return;
+    }
+    /* the elements of the group act in parallel: their forces and rates add */
+    double Ft, Fst = 0, Fvt = 0;
+    if (lin)
+        Ft = linear_members(w, gr, s, sd, &Fst, &Fvt);
+    else if (J)
+        Ft = law_members(w, gr, s, sd, &Fst, &Fvt, 1);
+    else
+        Ft = law_members(w, gr, s, sd, NULL, NULL, 0);
+    for (int a = 0; a < nz; a++)
+        fv[gix[a]] -= Ft * gh[a];
+    if (J) {
+        for (int b = 0; b < nz; b++) {
+            double *cq = J + nq + (size_t)n * (size_t)gix[b];
+            double *cv = J + nq + (size_t)n * (size_t)(nq + gix[b]);
+            double gs = Fst * gg[b], gd = Fvt * gg[b];
+            for (int a = 0; a < nz; a++) {
+                cq[gix[a]] -= gs * gh[a];
+                cv[gix[a]] -= gd * gh[a];
+            }
+        }
+    }
+}
+
+/* The velocity part of f (zero) and the loads that are no element's: gravity and, with
+ * `inputs`, the force inputs at t. */
+RC_LAW_INLINE void body_loads(const rc_vehicle *v, const rc_vehicle_work *w, double t, int inputs,
+                              double *fv)
+{
+    memset(fv, 0, sizeof(double) * (size_t)(v->nq + v->nm));
     if (v->gravity)
         for (int b = 0; b < v->nb; b++)
             if (v->b[b].coord[RC_DOF_Z] >= 0)
@@ -826,58 +927,58 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
             for (int j = 0; j < in->gv.nz; j++)
                 fv[in->gv.i[j]] += F * in->gv.h[j];
         }
-    const vinput *last_in = NULL;
-    double last_ph = 0, R = 0, dR = 0;
+}
+
+static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
+                     double *J, int mode)
+{
+    const int nq = v->nq, n = v->n;
+    const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
+    int lin = mode & MODE_LINEAR, inputs = mode & MODE_INPUTS;
+    memcpy(f, qd, sizeof(double) * (size_t)nq);
+    if (J) {
+        memset(J, 0, sizeof(double) * (size_t)n * (size_t)n);
+        for (int i = 0; i < nq; i++)
+            J[i + (size_t)n * (size_t)(nq + i)] = 1;
+    }
+    body_loads(v, w, t, inputs, f + nq);
+    road_memo rm = {NULL, 0, 0, 0};
     for (int gi = 0; gi < w->ngroup; gi++) {
         const vgrp *gr = &w->grp[gi];
-        const int nz = gr->nz, *gix = gr->i;
-        const double *gg = gr->g, *gh = gr->h;
-        double s = 0, sd = 0;
-        for (int j = 0; j < nz; j++) {
-            s += gg[j] * q[gix[j]];
-            sd += gg[j] * qd[gix[j]];
-        }
-        if (gr->input >= 0 && inputs) {
-            const vinput *in = &w->in[gr->input];
-            /* the wheels of an axle (and the elements at one wheel) share the input and the
-             * phase: the profile of the last group is reused, bit for bit */
-            if (in != last_in || gr->road_ph != last_ph) {
-                R = profile(in, in->omega * t + gr->road_ph, &dR);
-                last_in = in;
-                last_ph = gr->road_ph;
-            }
-            s -= gr->road_c * in->A * R;
-            sd -= gr->road_c * in->A * in->omega * dR;
-        }
-        if (gr->maxwell) {
-            maxwell_group(v, w, gr, s, sd, ee, f, J, lin);
-            continue;
-        }
-        /* the elements of the group act in parallel: their forces and rates add */
-        double Ft, Fst = 0, Fvt = 0;
-        if (lin)
-            Ft = linear_members(w, gr, s, sd, &Fst, &Fvt);
-        else if (J)
-            Ft = law_members(w, gr, s, sd, &Fst, &Fvt, 1);
-        else
-            Ft = law_members(w, gr, s, sd, NULL, NULL, 0);
-        for (int a = 0; a < nz; a++)
-            fv[gix[a]] -= Ft * gh[a];
-        if (J) {
-            for (int b = 0; b < nz; b++) {
-                double *cq = J + nq + (size_t)n * (size_t)gix[b];
-                double *cv = J + nq + (size_t)n * (size_t)(nq + gix[b]);
-                double gs = Fst * gg[b], gd = Fvt * gg[b];
-                for (int a = 0; a < nz; a++) {
-                    cq[gix[a]] -= gs * gh[a];
-                    cv[gix[a]] -= gd * gh[a];
-                }
-            }
-        }
+        double s, sd;
+        group_kinematics(w, gr, q, qd, t, inputs, &rm, &s, &sd);
+        group_forces(v, w, gr, s, sd, ee, f, J, lin);
     }
     if (v->nflex)
-        rc_veh_flex_forces(v, q, qd, fv, J);
+        rc_veh_flex_forces(v, q, qd, f + nq, J);
     return 0;
+}
+
+/* eval_core for the outputs of a selection (the right-hand side without J, at the inputs):
+ * only the groups w->gmark marks, each one's deflection and rate into w->gs, w->gsd and its
+ * forces only when marked GRP_FULL; with `accel` (an acceleration is asked for) the
+ * velocity part of f, the other loads and the flexible bodies' forces. */
+static void outputs_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u,
+                         double *f, int accel)
+{
+    const int nq = v->nq;
+    const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
+    if (accel)
+        body_loads(v, w, t, 1, f + nq);
+    road_memo rm = {NULL, 0, 0, 0};
+    for (int gi = 0; gi < w->ngroup; gi++) {
+        if (!w->gmark[gi])
+            continue;
+        const vgrp *gr = &w->grp[gi];
+        double s, sd;
+        group_kinematics(w, gr, q, qd, t, 1, &rm, &s, &sd);
+        w->gs[gi] = s;
+        w->gsd[gi] = sd;
+        if (w->gmark[gi] & GRP_FULL)
+            group_forces(v, w, gr, s, sd, ee, f, NULL, v->linear);
+    }
+    if (v->nflex && accel)
+        rc_veh_flex_forces(v, q, qd, f + nq, NULL);
 }
 
 int rc_vehicle_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u,
@@ -1203,29 +1304,88 @@ static int sys_period(const double *p, double *T, void *ctx)
     return 0;
 }
 
+/* The force of element k at its group's deflection and rate w->gs, w->gsd (eval_core in
+ * MODE_SELECT with the group marked): the value eval_core's full evaluation puts into w->Fe,
+ * by the same operations (its law alone; the other members of the group are not evaluated). */
+static double element_force(const rc_vehicle *v, const rc_vehicle_work *w, int k, const double *u)
+{
+    const velem *e = &w->el[k];
+    int g = w->egrp[k];
+    double s = w->gs[g], sd = w->gsd[g];
+    if (e->maxwell)
+        return e->sc * (e->ks * u[2 * v->nq + e->state]);
+    if (v->linear) {
+        double F = e->F0 + e->Ks * (s - e->s0) + e->Kv * sd;
+        return F * e->sc;
+    }
+    const vmem *m = &w->mem[w->emem[k]];
+    double F, Fs, Fv;
+    member_law(m, s, sd, &F, &Fs, &Fv);
+    return F * m->sc;
+}
+
+/* Outputs sel[0..nsel-1] (sel NULL: all v->no of them) of state u at time t into y[sel[i]], w
+ * prepared: displacements and velocities from u alone; a deflection from its group's
+ * kinematics; a force from its element's law alone; an acceleration from the velocity part of
+ * the right-hand side restricted to the groups acting on the output's coordinates (w->oacc).
+ * Each value is bit for bit the one of the whole right-hand side: every entry an output reads
+ * gets the same operations in the same order, and a group left out writes none of them. */
+static void outputs_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u,
+                         const int *sel, int nsel, double *y)
+{
+    int ng = w->ngroup, nq = v->nq, acc = 0, kin = 0;
+    size_t stride = (size_t)v->ne + 1;
+    memset(w->gmark, 0, (size_t)ng);
+    for (int a = 0; a < nsel; a++) {
+        int k = sel ? sel[a] : a;
+        const voutput *o = &w->out[k];
+        if (o->quantity == OUT_ACC) {
+            const unsigned char *row = w->oacc + (size_t)k * stride;
+            for (int g = 0; g < ng; g++)
+                w->gmark[g] |= row[g] ? GRP_FULL : 0;
+            acc = 1;
+        } else if (o->quantity == OUT_DEFL || o->quantity == OUT_FORCE) {
+            w->gmark[w->egrp[o->elem]] |= GRP_KIN;
+            kin = 1;
+        }
+    }
+    if (acc || kin)
+        outputs_core(v, w, t, u, w->ftmp, acc);
+    const double *src[3] = {u, u + nq, w->ftmp + nq};
+    for (int a = 0; a < nsel; a++) {
+        int k = sel ? sel[a] : a;
+        const voutput *o = &w->out[k];
+        if (o->quantity == OUT_DEFL) {
+            y[k] = w->gs[w->egrp[o->elem]];
+        } else if (o->quantity == OUT_FORCE) {
+            y[k] = w->gmark[w->egrp[o->elem]] & GRP_FULL ? w->Fe[o->elem]
+                                                         : element_force(v, w, o->elem, u);
+        } else {
+            const double *x = src[o->quantity];
+            double acc_k = 0;
+            for (int j = 0; j < o->gv.nz; j++)
+                acc_k += o->gv.g[j] * x[o->gv.i[j]];
+            y[k] = acc_k;
+        }
+    }
+}
+
 static int sys_outputs(double t, const double *u, const double *p, double *y, void *ctx)
 {
     const rc_vehicle *v = ctx;
-    rc_vehicle_work *w = v->w;
-    if (!prepared_at(v, w, p) && rc_veh_prepare(v, w, p))
+    if (!prepared_at(v, v->w, p) && rc_veh_prepare(v, v->w, p))
         return 1;
-    eval_core(v, w, t, u, w->ftmp, NULL, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
-    int nq = v->nq;
-    const double *src[3] = {u, u + nq, w->ftmp + nq};
-    for (int k = 0; k < v->no; k++) {
-        const voutput *o = &w->out[k];
-        if (o->quantity == OUT_DEFL) {
-            y[k] = w->se[o->elem];
-        } else if (o->quantity == OUT_FORCE) {
-            y[k] = w->Fe[o->elem];
-        } else {
-            const double *x = src[o->quantity];
-            double acc = 0;
-            for (int j = 0; j < o->gv.nz; j++)
-                acc += o->gv.g[j] * x[o->gv.i[j]];
-            y[k] = acc;
-        }
-    }
+    outputs_eval(v, v->w, t, u, NULL, v->no, y);
+    return 0;
+}
+
+static int sys_outputs_select(double t, const double *u, const double *p, const int *sel, int nsel,
+                              double *y, void *ctx)
+{
+    const rc_vehicle *v = ctx;
+    if (!prepared_at(v, v->w, p) && rc_veh_prepare(v, v->w, p))
+        return 1;
+    outputs_eval(v, v->w, t, u, sel, nsel, y);
     return 0;
 }
 
@@ -1325,6 +1485,7 @@ static int build_system(rc_vehicle *v, rc_error *err)
             v->out_names[k] = v->out[k].name;
         if (rc_system_set_outputs(s, v->no, (const char *const *)v->out_names, sys_outputs))
             return RC_ERR(err, RC_ERR_NOMEM, "out of memory");
+        rc_system_set_output_select(s, sys_outputs_select);
         for (int k = 0; k < v->no; k++) {
             const voutput *o = &v->out[k];
             int rot = o->body >= 0 ? o->dir.kind == DIR_ROT : v->e[o->elem].dir.kind == DIR_ROT;

@@ -186,6 +186,14 @@ struct rc_vehicle_work {
     int *gstart, *gmem, *glead;
     vgrp *grp; /* ngroup groups in evaluation order */
     vmem *mem; /* their members, gmem's order */
+    /* the outputs' evaluation of a selection (sys_outputs_select), built with the groups:
+     * egrp[k], emem[k] the group and member-table index of element k; oacc[o * (ne + 1) + g]
+     * 1 when group g acts on a coordinate of acceleration output o (every group when the model
+     * has a flexible body); per evaluation gmark[g] (GRP_* of vehicle.c) and the group's
+     * deflection and rate gs[g], gsd[g] */
+    int *egrp, *emem;
+    unsigned char *oacc, *gmark;
+    double *gs, *gsd;
 };
 
 /* A sign condition on a value the file gives by a parameter (mass = m, smooth = w_stop): the
