@@ -97,6 +97,7 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->emem);
     free(w->oacc);
     free(w->gmark);
+    free(w->gall);
     free(w->gs);
     free(w->gsd);
     free(w);
@@ -139,12 +140,13 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->emem = rc_calloc((size_t)v->ne + 1, sizeof(int));
     w->oacc = rc_calloc(((size_t)v->no + 1) * ((size_t)v->ne + 1), 1);
     w->gmark = rc_calloc((size_t)v->ne + 1, 1);
+    w->gall = rc_calloc((size_t)v->ne + 1, 1);
     w->gs = rc_calloc((size_t)v->ne + 1, sizeof(double));
     w->gsd = rc_calloc((size_t)v->ne + 1, sizeof(double));
-    int ok = w->egrp && w->emem && w->oacc && w->gmark && w->gs && w->gsd && w->gstart && w->gmem &&
-             w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->pc && w->pe && w->u &&
-             w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 && w->ftmp && w->se && w->Fe &&
-             w->Minv && w->el && w->in && w->out;
+    int ok = w->egrp && w->emem && w->oacc && w->gmark && w->gall && w->gs && w->gsd && w->gstart &&
+             w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->pc &&
+             w->pe && w->u && w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 && w->ftmp &&
+             w->se && w->Fe && w->Minv && w->el && w->in && w->out;
     if (ok) {
         memcpy(w->el, v->e, sizeof *w->el * (size_t)v->ne);
         memcpy(w->in, v->in, sizeof *w->in * (size_t)v->ni);
@@ -377,6 +379,30 @@ static int same_kinematics(const velem *a, const velem *b)
     return 1;
 }
 
+/* mark[g] (GRP_*) for the outputs sel[0..nsel-1] (sel NULL: all), and whether they include an
+ * acceleration (*acc) and a deflection or force (*kin); w->oacc and the groups built. */
+static void mark_groups(const rc_vehicle *v, const rc_vehicle_work *w, const int *sel, int nsel,
+                        unsigned char *mark, int *acc, int *kin)
+{
+    int ng = w->ngroup;
+    size_t stride = (size_t)v->ne + 1;
+    memset(mark, 0, (size_t)ng);
+    *acc = *kin = 0;
+    for (int a = 0; a < nsel; a++) {
+        int k = sel ? sel[a] : a;
+        const voutput *o = &w->out[k];
+        if (o->quantity == OUT_ACC) {
+            const unsigned char *row = w->oacc + (size_t)k * stride;
+            for (int g = 0; g < ng; g++)
+                mark[g] |= row[g] ? GRP_FULL : 0;
+            *acc = 1;
+        } else if (o->quantity == OUT_DEFL || o->quantity == OUT_FORCE) {
+            mark[w->egrp[o->elem]] |= GRP_KIN;
+            *kin = 1;
+        }
+    }
+}
+
 /* w->oacc: for each acceleration output, the groups whose kinematic vector shares a coordinate
  * with the output's (those are the groups whose forces reach the coordinates the output reads:
  * a group writes its forces at its own vector's coordinates only); every group when the model
@@ -397,6 +423,7 @@ static void output_groups(const rc_vehicle *v, rc_vehicle_work *w)
             row[gi] = w->out[o].quantity == OUT_ACC && hit;
         }
     }
+    mark_groups(v, w, NULL, v->no, w->gall, &w->all_acc, &w->all_kin);
 }
 
 /* The group and member tables of eval_core from the groups (gstart, gmem): what depends on
@@ -1333,22 +1360,11 @@ static double element_force(const rc_vehicle *v, const rc_vehicle_work *w, int k
 static void outputs_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u,
                          const int *sel, int nsel, double *y)
 {
-    int ng = w->ngroup, nq = v->nq, acc = 0, kin = 0;
-    size_t stride = (size_t)v->ne + 1;
-    memset(w->gmark, 0, (size_t)ng);
-    for (int a = 0; a < nsel; a++) {
-        int k = sel ? sel[a] : a;
-        const voutput *o = &w->out[k];
-        if (o->quantity == OUT_ACC) {
-            const unsigned char *row = w->oacc + (size_t)k * stride;
-            for (int g = 0; g < ng; g++)
-                w->gmark[g] |= row[g] ? GRP_FULL : 0;
-            acc = 1;
-        } else if (o->quantity == OUT_DEFL || o->quantity == OUT_FORCE) {
-            w->gmark[w->egrp[o->elem]] |= GRP_KIN;
-            kin = 1;
-        }
-    }
+    int ng = w->ngroup, nq = v->nq, acc = w->all_acc, kin = w->all_kin;
+    if (sel)
+        mark_groups(v, w, sel, nsel, w->gmark, &acc, &kin);
+    else
+        memcpy(w->gmark, w->gall, (size_t)ng);
     if (acc || kin)
         outputs_core(v, w, t, u, w->ftmp, acc);
     const double *src[3] = {u, u + nq, w->ftmp + nq};

@@ -189,10 +189,11 @@ struct rc_vehicle_work {
     /* the outputs' evaluation of a selection (sys_outputs_select), built with the groups:
      * egrp[k], emem[k] the group and member-table index of element k; oacc[o * (ne + 1) + g]
      * 1 when group g acts on a coordinate of acceleration output o (every group when the model
-     * has a flexible body); per evaluation gmark[g] (GRP_* of vehicle.c) and the group's
-     * deflection and rate gs[g], gsd[g] */
-    int *egrp, *emem;
-    unsigned char *oacc, *gmark;
+     * has a flexible body); gall[g] the marks of the selection of every output (GRP_* of
+     * vehicle.c), all_acc and all_kin whether it has an acceleration and a deflection or
+     * force; per evaluation gmark[g] and the group's deflection and rate gs[g], gsd[g] */
+    int *egrp, *emem, all_acc, all_kin;
+    unsigned char *oacc, *gmark, *gall;
     double *gs, *gsd;
 };
 
