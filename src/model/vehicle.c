@@ -1331,8 +1331,8 @@ static int sys_period(const double *p, double *T, void *ctx)
     return 0;
 }
 
-/* The force of element k at its group's deflection and rate w->gs, w->gsd (eval_core in
- * MODE_SELECT with the group marked): the value eval_core's full evaluation puts into w->Fe,
+/* The force of element k at its group's deflection and rate w->gs, w->gsd (outputs_core with
+ * the group marked): the value eval_core's full evaluation puts into w->Fe,
  * by the same operations (its law alone; the other members of the group are not evaluated). */
 static double element_force(const rc_vehicle *v, const rc_vehicle_work *w, int k, const double *u)
 {
