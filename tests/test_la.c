@@ -660,6 +660,72 @@ static void test_cyclic_sizes_and_sign(void **state)
     }
 }
 
+/* The cyclic reduction's fused kernels (n a literal up to 8: merges, forward pass, back
+ * substitution) against its calls of the library's routines (cy->fused = 0) on the same
+ * systems, for n = 1..17 (above 8 both are the calls), with 0, 1 and 2 borders, mixed
+ * closure signs, and blocks with exact zeros (the substitutions skip zero multipliers): the
+ * determinant's sign and log, the final relation, the solution and the null vector bit for
+ * bit. */
+static void test_cyclic_fused_bit_for_bit(void **state)
+{
+    (void)state;
+    for (int n = 1; n <= 17; n++)
+        for (int nq = 0; nq <= 2; nq++) {
+            int N = 9, M = N * n + nq, sg[17];
+            for (int c = 0; c < n; c++)
+                sg[c] = c % 3 == 1 ? -1 : 1;
+            rc_cyclic *cy[2] = {rc_cyclic_create(N, n, nq, nq), rc_cyclic_create(N, n, nq, nq)};
+            assert_non_null(cy[0]);
+            assert_non_null(cy[1]);
+            assert_int_equal(cy[0]->fused, n <= 8);
+            cy[1]->fused = 0;
+            double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
+            double *r = calloc((size_t)N * n, sizeof(double)), rho[2], q[2][2];
+            double *x[2] = {calloc((size_t)N * n, sizeof(double)), calloc((size_t)N * n, sizeof(double))};
+            for (int v = 0; v < 2; v++) {
+                unsigned seed = 100 + (unsigned)(n * 3 + nq);
+                fill_cyclic(cy[v], sg, 0, &seed, J, b, r, rho);
+                memset(J, 0, sizeof(double) * (size_t)M * M);
+                /* exact zeros: a third of the off-diagonal entries of the A and B blocks, half
+                 * the right-hand side */
+                for (int j = 0; j < N; j++)
+                    for (int c = 0; c < n; c++)
+                        for (int i = 0; i < n; i++)
+                            if (i != c && (i + c + j) % 3 == 0) {
+                                cy[v]->A[(size_t)j * n * n + i + n * c] = 0;
+                                cy[v]->B[(size_t)j * n * n + c + n * i] = 0;
+                            }
+                for (int k = 0; k < N * n; k += 2)
+                    r[k] = 0;
+                assert_int_equal(rc_cyclic_factor(cy[v], sg), 0);
+                assert_int_equal(rc_cyclic_solve(cy[v], r, rho, x[v], q[v]), 0);
+            }
+            assert_int_equal(cy[0]->sign, cy[1]->sign);
+            assert_memory_equal(&cy[0]->logabs, &cy[1]->logabs, sizeof(double));
+            int nf = n + nq;
+            assert_memory_equal(cy[0]->Fm, cy[1]->Fm, sizeof(double) * (size_t)nf * nf);
+            assert_memory_equal(x[0], x[1], sizeof(double) * (size_t)N * n);
+            if (nq)
+                assert_memory_equal(q[0], q[1], sizeof(double) * (size_t)nq);
+            if (nq == 0) { /* the null vector's back substitution */
+                for (int v = 0; v < 2; v++) {
+                    unsigned seed = 7;
+                    fill_cyclic(cy[v], sg, 0, &seed, J, b, r, rho);
+                    assert_int_equal(rc_cyclic_reduce(cy[v], sg), 0);
+                    assert_int_equal(rc_cyclic_nullvec(cy[v], x[v], NULL), 0);
+                }
+                assert_memory_equal(x[0], x[1], sizeof(double) * (size_t)N * n);
+            }
+            for (int v = 0; v < 2; v++) {
+                free(x[v]);
+                rc_cyclic_free(cy[v]);
+            }
+            free(J);
+            free(b);
+            free(r);
+        }
+}
+
 /* FFTW's planner keeps global tables: two threads planning at once corrupted the heap before
  * rc_la_fft_create/free took a lock. Each thread plans, runs and frees transforms of many
  * lengths and checks every coefficient of a cosine against its exact value len/2. */
@@ -716,6 +782,7 @@ int main(void)
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),
+        cmocka_unit_test(test_cyclic_fused_bit_for_bit),
         cmocka_unit_test(test_fft_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -44,6 +44,9 @@ typedef struct rc_cyclic {
     double *v, *rho, *fr, *rr, *tr, *x;
     int *list;
     int *closure; /* n signs: the diagonal of S in x_N = S x_0 */
+    int fused;    /* 1: the merges and substitutions by cyclic.c's fused kernels with n a
+                   * literal (set by rc_cyclic_create for n <= RC_CYCLIC_FUSED_MAX; the same
+                   * values bit for bit as the calls of the library's routines, 0) */
 } rc_cyclic;
 
 rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb);

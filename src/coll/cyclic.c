@@ -14,9 +14,31 @@
 #include <string.h>
 
 #include "../la/la.h"
+#include "../la/la_impl.h"
 #include "coll_impl.h"
 
 enum { MG_A, MG_B, MG_L, MG_MID, MG_R, MG_LEN };
+
+/* Up to this block order the merges, the forward pass and the back substitution are fused
+ * kernels with n a literal (RC_CYCLIC_FUSED_ORDERS): the library's inline loops (la_impl.h)
+ * that rc_la_lu_panel, rc_la_lu_apply_linv, rc_la_trsm_upper, rc_la_gemm and rc_la_gemv run on
+ * their small paths, in the same order, so the same values bit for bit, without a call and
+ * the loops' set-up for unknown lengths per 2 x 2 product (Duffing: 130 instructions per 2 x 2
+ * rc_la_gemv, three of them per merge and solve). The panel LU is inline up to order 4 (one
+ * panel of four columns, no trailing update), a call above. */
+#define RC_CYCLIC_FUSED_MAX 8
+#define RC_CYCLIC_FUSED_ORDERS(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8)
+#define RC_CYCLIC_PANEL_INLINE 4
+
+/* Whether the library's small paths serve every product of the reduction for these sizes (the
+ * thresholds of la.c: m n <= 1024 for rc_la_gemv, m n k <= 8192 for rc_la_gemm,
+ * rc_la_trsm_upper and rc_la_lu_apply_linv), so that the fused kernels are those paths. */
+static int fused_sizes(int n, int nq, int nb)
+{
+    long n2 = (long)n * n;
+    return n <= RC_CYCLIC_FUSED_MAX && n2 * (2 * n + nq) <= 8192 && n2 * nb <= 8192 &&
+           (long)n * nq * nb <= 8192 && (long)n * nq <= 1024 && (long)n * nb <= 1024;
+}
 
 rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
 {
@@ -30,6 +52,7 @@ rc_cyclic *rc_cyclic_create(int N, int n, int nq, int nb)
     cy->nq = nq;
     cy->nb = nb;
     cy->ldT = 2 * n;
+    cy->fused = fused_sizes(n, nq, nb);
     size_t nn = (size_t)n * n, M = (size_t)(N > 1 ? N - 1 : 1);
     int ncolT = 2 * n + nq;
     cy->A = rc_calloc((size_t)N * nn, sizeof(double));
@@ -92,10 +115,11 @@ void rc_cyclic_free(rc_cyclic *cy)
     free(cy);
 }
 
-/* One merge: eliminate the unknown shared by the relations in slots a and b. */
-static int merge(rc_cyclic *cy, int g, int a, int b)
+/* One merge: eliminate the unknown shared by the relations in slots a and b. fused: by the
+ * library's inline loops (n a literal at the calls from merge_fused), else by its calls. */
+static inline int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
 {
-    int n = cy->n, nq = cy->nq, nb = cy->nb, ld = 2 * n, ncolT = 2 * n + nq;
+    int nq = cy->nq, nb = cy->nb, ld = 2 * n, ncolT = 2 * n + nq;
     size_t nn = (size_t)n * n;
     int *mg = cy->mg + (size_t)g * MG_LEN;
     int L = cy->slot_left[a], mid = cy->slot_right[a], R = cy->slot_right[b];
@@ -123,9 +147,17 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
             T[i + ld * (2 * n + k)] = Pa[i + n * k];
             T[n + i + ld * (2 * n + k)] = Pb[i + n * k];
         }
-    if (rc_la_lu_panel(ld, n, lu, ld, ipiv))
+    int info = 0;
+    if (fused && n <= RC_CYCLIC_PANEL_INLINE)
+        rc_la_k_lu_panel(ld, 0, n, lu, (size_t)ld, ipiv, &info);
+    else
+        info = rc_la_lu_panel(ld, n, lu, ld, ipiv);
+    if (info)
         return 1; /* rank-deficient block column: the system is singular */
-    rc_la_lu_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
+    if (fused)
+        rc_la_k_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
+    else
+        rc_la_lu_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
     /* det(P L) = +-1: the merge multiplies the determinant by det(U) and the swaps' sign */
     double lg = 0;
     cy->sign *= rc_la_lu_det_sign(n, lu, ld, ipiv, &lg);
@@ -147,16 +179,39 @@ static int merge(rc_cyclic *cy, int g, int a, int b)
         for (int i = 0; i < nb; i++)
             for (int j = 0; j < n; j++)
                 w[j + n * i] = Cm[i + nb * j];
-        rc_la_trsm_upper('T', n, nb, lu, ld, w, n);
         double *CL = cy->Cb + (size_t)L * nb * n, *CR = cy->Cb + (size_t)R * nb * n;
-        rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
-        rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
-        if (nq > 0)
-            rc_la_gemm('T', 'N', nb, nq, n, -1.0, w, n, T + (size_t)ld * 2 * n, ld, 1.0, cy->Dq,
-                       nb);
+        if (fused) {
+            rc_la_k_trsm_upper(1, n, nb, lu, ld, w, n);
+            rc_la_k_gemm_t(0, nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
+            rc_la_k_gemm_t(0, nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
+            if (nq > 0)
+                rc_la_k_gemm_t(0, nb, nq, n, -1.0, w, n, T + (size_t)ld * 2 * n, ld, 1.0, cy->Dq,
+                               nb);
+        } else {
+            rc_la_trsm_upper('T', n, nb, lu, ld, w, n);
+            rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
+            rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
+            if (nq > 0)
+                rc_la_gemm('T', 'N', nb, nq, n, -1.0, w, n, T + (size_t)ld * 2 * n, ld, 1.0,
+                           cy->Dq, nb);
+        }
         memset(Cm, 0, sizeof(double) * (size_t)nb * n);
     }
     return 0;
+}
+
+/* merge_n with n a literal up to RC_CYCLIC_FUSED_MAX when cy->fused, else by the calls. */
+static int merge(rc_cyclic *cy, int g, int a, int b)
+{
+#define RC_CYCLIC_MERGE_CASE(K)                                                                    \
+    case K:                                                                                        \
+        return merge_n(K, 1, cy, g, a, b);
+    switch (cy->fused ? cy->n : 0) {
+        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_MERGE_CASE)
+    default:
+        return merge_n(cy->n, 0, cy, g, a, b);
+    }
+#undef RC_CYCLIC_MERGE_CASE
 }
 
 int rc_cyclic_reduce(rc_cyclic *cy, const int *sigma)
@@ -232,44 +287,89 @@ int rc_cyclic_factor(rc_cyclic *cy, const int *sigma)
     return (info > 0 || sg == 0) ? 1 : 0;
 }
 
-/* Forward pass over the merges for a right-hand side in cy->rr and rho (both updated). */
-static void forward(rc_cyclic *cy, double *rho)
+/* Forward pass over the merges for a right-hand side in cy->rr and rho (both updated); fused
+ * as in merge_n. */
+static inline void forward_n(int n, int fused, rc_cyclic *cy, double *rho)
 {
-    int n = cy->n, nb = cy->nb, ld = 2 * n;
+    int nb = cy->nb, ld = 2 * n;
     size_t nn = (size_t)n * n;
     double *v = cy->v;
     for (int g = 0; g < cy->nmerge; g++) {
         const int *mg = cy->mg + (size_t)g * MG_LEN;
         double *ra = cy->rr + (size_t)mg[MG_A] * n, *rb = cy->rr + (size_t)mg[MG_B] * n;
+        const double *lu = cy->lu + (size_t)g * 2 * nn, *w = cy->w + (size_t)g * n * nb;
+        const int *ipiv = cy->ipiv + (size_t)g * n;
         memcpy(v, ra, sizeof(double) * n);
         memcpy(v + n, rb, sizeof(double) * n);
-        rc_la_lu_apply_linv(ld, 1, n, cy->lu + (size_t)g * 2 * nn, ld, cy->ipiv + (size_t)g * n,
-                            v, ld);
+        if (fused)
+            rc_la_k_apply_linv(ld, 1, n, lu, ld, ipiv, v, ld);
+        else
+            rc_la_lu_apply_linv(ld, 1, n, lu, ld, ipiv, v, ld);
         double *tr = cy->tr + (size_t)g * n;
         memcpy(tr, v, sizeof(double) * n);
         memcpy(ra, v + n, sizeof(double) * n);
-        if (nb > 0)
-            rc_la_gemv('T', n, nb, -1.0, cy->w + (size_t)g * n * nb, n, tr, 1.0, rho);
+        if (nb > 0 && fused)
+            rc_la_k_gemv_t(n, nb, -1.0, w, n, tr, 1.0, rho);
+        else if (nb > 0)
+            rc_la_gemv('T', n, nb, -1.0, w, n, tr, 1.0, rho);
     }
 }
 
-/* Back substitution: x (N+1 blocks) with x_0 and x_N set; q known. */
-static void backward(rc_cyclic *cy, const double *q)
+/* Back substitution: x (N+1 blocks) with x_0 and x_N set; q known (NULL when nq = 0); fused as
+ * in merge_n. */
+static inline void backward_n(int n, int fused, rc_cyclic *cy, const double *q)
 {
-    int n = cy->n, nq = cy->nq, ld = 2 * n, ncolT = 2 * n + nq;
+    int nq = cy->nq, ld = 2 * n, ncolT = 2 * n + nq;
     size_t nn = (size_t)n * n;
     for (int g = cy->nmerge - 1; g >= 0; g--) {
         const int *mg = cy->mg + (size_t)g * MG_LEN;
-        const double *T = cy->T + (size_t)g * ld * ncolT;
+        const double *T = cy->T + (size_t)g * ld * ncolT, *lu = cy->lu + (size_t)g * 2 * nn;
         double *xm = cy->x + (size_t)mg[MG_MID] * n;
         const double *xl = cy->x + (size_t)mg[MG_L] * n, *xr = cy->x + (size_t)mg[MG_R] * n;
         memcpy(xm, cy->tr + (size_t)g * n, sizeof(double) * n);
-        rc_la_gemv('N', n, n, -1.0, T, ld, xl, 1.0, xm);
-        rc_la_gemv('N', n, n, -1.0, T + (size_t)ld * n, ld, xr, 1.0, xm);
-        if (nq > 0)
-            rc_la_gemv('N', n, nq, -1.0, T + (size_t)ld * 2 * n, ld, q, 1.0, xm);
-        rc_la_trsm_upper('N', n, 1, cy->lu + (size_t)g * 2 * nn, ld, xm, n);
+        if (fused) {
+            rc_la_k_gemv_n(n, n, -1.0, T, ld, xl, 1.0, xm);
+            rc_la_k_gemv_n(n, n, -1.0, T + (size_t)ld * n, ld, xr, 1.0, xm);
+            if (nq > 0)
+                rc_la_k_gemv_n(n, nq, -1.0, T + (size_t)ld * 2 * n, ld, q, 1.0, xm);
+            rc_la_k_trsm_upper(0, n, 1, lu, ld, xm, n);
+        } else {
+            rc_la_gemv('N', n, n, -1.0, T, ld, xl, 1.0, xm);
+            rc_la_gemv('N', n, n, -1.0, T + (size_t)ld * n, ld, xr, 1.0, xm);
+            if (nq > 0)
+                rc_la_gemv('N', n, nq, -1.0, T + (size_t)ld * 2 * n, ld, q, 1.0, xm);
+            rc_la_trsm_upper('N', n, 1, lu, ld, xm, n);
+        }
     }
+}
+
+/* forward_n and backward_n with n a literal when cy->fused. */
+static void forward(rc_cyclic *cy, double *rho)
+{
+#define RC_CYCLIC_FORWARD_CASE(K)                                                                  \
+    case K:                                                                                        \
+        forward_n(K, 1, cy, rho);                                                                  \
+        return;
+    switch (cy->fused ? cy->n : 0) {
+        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_FORWARD_CASE)
+    default:
+        forward_n(cy->n, 0, cy, rho);
+    }
+#undef RC_CYCLIC_FORWARD_CASE
+}
+
+static void backward(rc_cyclic *cy, const double *q)
+{
+#define RC_CYCLIC_BACKWARD_CASE(K)                                                                 \
+    case K:                                                                                        \
+        backward_n(K, 1, cy, q);                                                                   \
+        return;
+    switch (cy->fused ? cy->n : 0) {
+        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_BACKWARD_CASE)
+    default:
+        backward_n(cy->n, 0, cy, q);
+    }
+#undef RC_CYCLIC_BACKWARD_CASE
 }
 
 int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho_in, double *x, double *q)

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "../base/base.h"
+#include "la_impl.h"
 
 /* LAPACK */
 extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
@@ -133,17 +134,7 @@ void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const doubl
             gemm_small_n(bt, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
             return;
         }
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < m; i++) {
-                double acc = 0;
-                for (int l = 0; l < k; l++) {
-                    double a = at ? A[l + (size_t)lda * i] : A[i + (size_t)lda * l];
-                    double b = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
-                    acc += a * b;
-                }
-                double *cij = &C[i + (size_t)ldc * j];
-                *cij = alpha * acc + (beta == 0 ? 0 : beta * *cij);
-            }
+        rc_la_k_gemm_t(bt, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
         return;
     }
     cblas_dgemm(CblasColMajor, tr(ta), tr(tb), m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
@@ -159,45 +150,10 @@ RC_LA_KERNEL void rc_la_gemv(char ta, int m, int n, double alpha, const double *
         return;
     }
     if ((long)m * n <= RC_LA_SMALL2) {
-        if (is_t(ta)) {
-            for (int j = 0; j < n; j++) {
-                double acc = 0;
-                const double *a = A + (size_t)lda * j;
-                for (int i = 0; i < m; i++)
-                    acc += a[i] * x[i];
-                y[j] = alpha * acc + (beta == 0 ? 0 : beta * y[j]);
-            }
-        } else {
-            if (beta == 0)
-                for (int i = 0; i < m; i++)
-                    y[i] = 0;
-            else if (beta != 1)
-                for (int i = 0; i < m; i++)
-                    y[i] *= beta;
-            /* four columns per pass over y, each y[i] taking them in ascending order as
-             * column by column (the same rounding) */
-            int j = 0;
-            for (; j + 4 <= n; j += 4) {
-                const double *restrict a0 = A + (size_t)lda * j, *restrict a1 = a0 + lda;
-                const double *restrict a2 = a1 + lda, *restrict a3 = a2 + lda;
-                double x0 = alpha * x[j], x1 = alpha * x[j + 1], x2 = alpha * x[j + 2];
-                double x3 = alpha * x[j + 3];
-                for (int i = 0; i < m; i++) {
-                    double v = y[i];
-                    v += a0[i] * x0;
-                    v += a1[i] * x1;
-                    v += a2[i] * x2;
-                    v += a3[i] * x3;
-                    y[i] = v;
-                }
-            }
-            for (; j < n; j++) {
-                double xj = alpha * x[j];
-                const double *a = A + (size_t)lda * j;
-                for (int i = 0; i < m; i++)
-                    y[i] += a[i] * xj;
-            }
-        }
+        if (is_t(ta))
+            rc_la_k_gemv_t(m, n, alpha, A, lda, x, beta, y);
+        else
+            rc_la_k_gemv_n(m, n, alpha, A, lda, x, beta, y);
         return;
     }
     cblas_dgemv(CblasColMajor, tr(ta), m, n, alpha, A, lda, x, 1, beta, y, 1);
@@ -208,24 +164,7 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
     if (n <= 0 || nrhs <= 0)
         return;
     if ((long)n * n * nrhs <= RC_LA_SMALL3) {
-        for (int c = 0; c < nrhs; c++) {
-            double *b = B + (size_t)ldb * c;
-            if (!is_t(ta)) {
-                for (int i = n - 1; i >= 0; i--) {
-                    double acc = b[i];
-                    for (int k = i + 1; k < n; k++)
-                        acc -= R[i + (size_t)ldr * k] * b[k];
-                    b[i] = acc / R[i + (size_t)ldr * i];
-                }
-            } else {
-                for (int i = 0; i < n; i++) {
-                    double acc = b[i];
-                    for (int k = 0; k < i; k++)
-                        acc -= R[k + (size_t)ldr * i] * b[k];
-                    b[i] = acc / R[i + (size_t)ldr * i];
-                }
-            }
-        }
+        rc_la_k_trsm_upper(is_t(ta), n, nrhs, R, ldr, B, ldb);
         return;
     }
     cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, tr(ta), CblasNonUnit, n, nrhs, 1.0, R, ldr,
@@ -240,30 +179,11 @@ void rc_la_trsm_upper(char ta, int n, int nrhs, const double *R, int ldr, double
  * 84 against 100 us, best of 5 series, one thread; doc/validation.md). */
 #define RC_LA_SMALL_LU 100
 
-/* C_bot -= L21 C_top for column-major L21 ((m - k) x k, leading dimension lda) and C (ncol
- * columns, leading dimension ldc; C_top its first k rows, C_bot the next m - k): four columns
- * of L21 per pass over C_bot, so each entry of C_bot is loaded and stored k/4 times instead
- * of k times. */
-RC_LA_KERNEL static void lower_update(int mb, int ncol, int k, const double *L21, int lda, double *C, int ldc)
+/* rc_la_k_lower_update and rc_la_k_lower_apply compiled for the processor (RC_LA_KERNEL). */
+RC_LA_KERNEL static void lower_update(int mb, int ncol, int k, const double *L21, int lda,
+                                      double *C, int ldc)
 {
-    for (int c = 0; c < ncol; c++) {
-        const double *t = C + (size_t)ldc * c;
-        double *restrict b = C + (size_t)ldc * c + k;
-        int j = 0;
-        for (; j + 4 <= k; j += 4) {
-            const double *restrict l0 = L21 + (size_t)lda * j, *restrict l1 = l0 + lda;
-            const double *restrict l2 = l1 + lda, *restrict l3 = l2 + lda;
-            double t0 = t[j], t1 = t[j + 1], t2 = t[j + 2], t3 = t[j + 3];
-            for (int i = 0; i < mb; i++)
-                b[i] -= (l0[i] * t0 + l1[i] * t1) + (l2[i] * t2 + l3[i] * t3);
-        }
-        for (; j < k; j++) {
-            const double *restrict l0 = L21 + (size_t)lda * j;
-            double t0 = t[j];
-            for (int i = 0; i < mb; i++)
-                b[i] -= l0[i] * t0;
-        }
-    }
+    rc_la_k_lower_update(mb, ncol, k, L21, lda, C, ldc);
 }
 
 RC_LA_KERNEL static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int nc,
@@ -275,15 +195,7 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
     int mb = m - k, big = (long)(mb > 0 ? mb : 1) * ncol * k > RC_LA_SMALL3;
     /* the interchanges row by row across the columns (each column takes them in the same
      * order as alone; one test of ipiv per row instead of per row and column) */
-    for (int i = 0; i < k; i++) {
-        int p = ipiv[i] - 1;
-        if (p != i)
-            for (int c = 0; c < ncol; c++) {
-                double *b = C + (size_t)ldc * c, t = b[i];
-                b[i] = b[p];
-                b[p] = t;
-            }
-    }
+    rc_la_k_pivot_cols(0, k, ipiv, ncol, C, (size_t)ldc);
     if (big) { /* the top rows by dtrsm on all columns at once (BLAS 3) */
         cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, k, ncol, 1.0,
                     LU, lda, C, ldc);
@@ -298,112 +210,23 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
         lower_update(mb, ncol, k, LU + k, lda, C, ldc);
 }
 
-/* x[i] := (((x[i] - l0[i] t0) - l1[i] t1) - l2[i] t2) - l3[i] t3 for i in [i0, i1): four
- * columns of a triangular factor applied to x in the order given, so that every x[i] gets the
- * operations of four single-column updates in their order (the same rounding), with x[i]
- * loaded and stored once instead of four times. */
-static inline void sub4_seq(int i0, int i1, const double *restrict l0, const double *restrict l1,
-                            const double *restrict l2, const double *restrict l3, double t0,
-                            double t1, double t2, double t3, double *restrict x)
-{
-    for (int i = i0; i < i1; i++) {
-        double v = x[i];
-        v -= l0[i] * t0;
-        v -= l1[i] * t1;
-        v -= l2[i] * t2;
-        v -= l3[i] * t3;
-        x[i] = v;
-    }
-}
-
-/* x[i] -= l[i] t for i in [i0, i1) (nothing when t == 0, as dgetf2 and dgetrs skip). */
-static inline void sub1(int i0, int i1, const double *restrict l, double t, double *restrict x)
-{
-    if (t != 0)
-        for (int i = i0; i < i1; i++)
-            x[i] -= l[i] * t;
-}
-
-/* Columns kb..ke-1 of the unit lower trapezoidal L of an LU with n rows (leading dimension
- * lda) applied to the nc columns of X (leading dimension ldx, n rows each): x[i] -= L(i, k)
- * x[k] for i > k, k = kb..ke-1 in turn. Four columns of L per pass over x, each x[i] updated
- * by them in turn, as by the column-by-column substitution (the same results up to the sign
- * of zeros); the columns of X interleaved in each pass, so that their dependency chains
- * overlap. kb = 0, ke = n is the forward substitution of a solve. */
 RC_LA_KERNEL static void lower_apply(int kb, int ke, int n, const double *LU, size_t lda, int nc,
                                      double *X, size_t ldx)
 {
-    int k = kb;
-    for (; k + 4 <= ke; k += 4) {
-        const double *l0 = LU + lda * k, *l1 = l0 + lda, *l2 = l1 + lda, *l3 = l2 + lda;
-        for (int c = 0; c < nc; c++) {
-            double *x = X + ldx * c;
-            double t0 = x[k];
-            x[k + 1] -= l0[k + 1] * t0;
-            x[k + 2] -= l0[k + 2] * t0;
-            x[k + 3] -= l0[k + 3] * t0;
-            double t1 = x[k + 1];
-            x[k + 2] -= l1[k + 2] * t1;
-            x[k + 3] -= l1[k + 3] * t1;
-            double t2 = x[k + 2];
-            x[k + 3] -= l2[k + 3] * t2;
-            double t3 = x[k + 3];
-            if (t0 != 0 || t1 != 0 || t2 != 0 || t3 != 0)
-                sub4_seq(k + 4, n, l0, l1, l2, l3, t0, t1, t2, t3, x);
-        }
-    }
-    for (; k < ke; k++)
-        for (int c = 0; c < nc; c++) {
-            double *x = X + ldx * c;
-            sub1(k + 1, n, LU + lda * k, x[k], x);
-        }
+    rc_la_k_lower_apply(kb, ke, n, LU, lda, nc, X, ldx);
 }
 
-/* X := U^{-1} X for the upper triangular U of an n x n LU and the nc columns of X: four
- * columns of U per pass, from the last, each x[i] updated by columns n-1, n-2, .. in turn, as
- * by the column-by-column back substitution (the same results up to the sign of zeros), the
- * columns of X interleaved. */
-RC_LA_KERNEL static void upper_solve(int n, const double *LU, size_t lda, int nc, double *X, size_t ldx)
+/* rc_la_k_upper_solve compiled for the processor. */
+RC_LA_KERNEL static void upper_solve(int n, const double *LU, size_t lda, int nc, double *X,
+                                     size_t ldx)
 {
-    int k = n - 1;
-    for (; k >= 3; k -= 4) {
-        const double *u3 = LU + lda * k, *u2 = u3 - lda, *u1 = u2 - lda, *u0 = u1 - lda;
-        for (int c = 0; c < nc; c++) {
-            double *x = X + ldx * c;
-            x[k] /= u3[k];
-            double t3 = x[k];
-            x[k - 1] -= u3[k - 1] * t3;
-            x[k - 2] -= u3[k - 2] * t3;
-            x[k - 3] -= u3[k - 3] * t3;
-            x[k - 1] /= u2[k - 1];
-            double t2 = x[k - 1];
-            x[k - 2] -= u2[k - 2] * t2;
-            x[k - 3] -= u2[k - 3] * t2;
-            x[k - 2] /= u1[k - 2];
-            double t1 = x[k - 2];
-            x[k - 3] -= u1[k - 3] * t1;
-            x[k - 3] /= u0[k - 3];
-            double t0 = x[k - 3];
-            if (t0 != 0 || t1 != 0 || t2 != 0 || t3 != 0)
-                sub4_seq(0, k - 3, u3, u2, u1, u0, t3, t2, t1, t0, x);
-        }
-    }
-    for (; k >= 0; k--) {
-        const double *u = LU + lda * k;
-        for (int c = 0; c < nc; c++) {
-            double *x = X + ldx * c;
-            x[k] /= u[k];
-            sub1(0, k, u, x[k], x);
-        }
-    }
+    rc_la_k_upper_solve(n, LU, lda, nc, X, ldx);
 }
 
-/* LU with partial pivoting of an m x n matrix, m >= n, by dgetf2's elimination (pivot the
- * first entry of largest modulus, interchange whole rows, scale by the pivot's reciprocal,
- * rank-1 update, skipped for a zero multiplier) with the trailing update delayed over panels
- * of four columns: each panel is eliminated column by column (its interchanges applied to the
- * columns up to its last), then every column to its right takes the panel's four interchanges
- * and its four columns of L in one pass (lower_apply). Each entry gets dgetf2's operations in
+/* LU with partial pivoting of an m x n matrix, m >= n, by dgetf2's elimination with the
+ * trailing update delayed over panels of four columns: each panel eliminated column by column
+ * (rc_la_k_lu_panel), then every column to its right takes the panel's four interchanges and
+ * its four columns of L in one pass (lower_apply). Each entry gets dgetf2's operations in
  * dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
  * trailing entries are loaded and stored once per panel instead of once per column, and the
  * trailing columns are independent of each other. Contract of rc_la_lu_panel. */
@@ -413,52 +236,9 @@ RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
     size_t ld = (size_t)lda;
     for (int k0 = 0; k0 < n; k0 += 4) {
         int ke = n - k0 < 4 ? n : k0 + 4;
-        for (int k = k0; k < ke; k++) {
-            double *ck = A + ld * k;
-            int p = k;
-            double amax = fabs(ck[k]);
-            for (int i = k + 1; i < m; i++) { /* selects, no branch to mispredict */
-                double v = fabs(ck[i]);
-                p = v > amax ? i : p;
-                amax = v > amax ? v : amax;
-            }
-            ipiv[k] = p + 1;
-            if (ck[p] == 0) {
-                if (!info)
-                    info = k + 1;
-                continue;
-            }
-            if (p != k)
-                for (int j = 0; j < ke; j++) {
-                    double *cj = A + ld * j, t = cj[k];
-                    cj[k] = cj[p];
-                    cj[p] = t;
-                }
-            double piv = ck[k];
-            if (fabs(piv) >= DBL_MIN) {
-                double r = 1.0 / piv;
-                for (int i = k + 1; i < m; i++)
-                    ck[i] *= r;
-            } else {
-                for (int i = k + 1; i < m; i++)
-                    ck[i] /= piv;
-            }
-            for (int j = k + 1; j < ke; j++) {
-                double *cj = A + ld * j;
-                sub1(k + 1, m, ck, cj[k], cj);
-            }
-        }
-        for (int j = ke; j < n; j++) {
-            double *cj = A + ld * j;
-            for (int k = k0; k < ke; k++) {
-                int p = ipiv[k] - 1;
-                if (p != k) {
-                    double t = cj[k];
-                    cj[k] = cj[p];
-                    cj[p] = t;
-                }
-            }
-        }
+        rc_la_k_lu_panel(m, k0, ke, A, ld, ipiv, &info);
+        for (int j = ke; j < n; j++)
+            rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
         if (ke < n)
             lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
     }

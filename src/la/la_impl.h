@@ -1,0 +1,319 @@
+/*
+ * la — the library's small dense kernels as inline functions, private to the library.
+ *
+ * Contract: each kernel is the one copy of a loop that la.c's small paths run (rc_la_gemm
+ * with A transposed, rc_la_gemv, rc_la_trsm_upper, rc_la_lu, rc_la_lu_panel, rc_la_lu_solve,
+ * rc_la_lu_apply_linv), and that the cyclic reduction's fused merges and substitutions for
+ * small blocks (src/coll/cyclic.c) instantiate with the block order as a literal, so that the
+ * compiler unrolls the loops of 1..8-state blocks without a call per 2 x 2 product. A literal
+ * size changes which instructions run, never the operations or their order (no reassociation,
+ * no contraction into FMA under -std=c11), so every instantiation gives the same values bit
+ * for bit. Matrices are column-major with explicit leading dimensions; nothing allocates.
+ */
+#ifndef RC_LA_IMPL_H
+#define RC_LA_IMPL_H
+
+#include <float.h>
+#include <math.h>
+#include <stddef.h>
+
+/* x[i] := (((x[i] - l0[i] t0) - l1[i] t1) - l2[i] t2) - l3[i] t3 for i in [i0, i1): four
+ * columns of a triangular factor applied to x in the order given, so that every x[i] gets the
+ * operations of four single-column updates in their order (the same rounding), with x[i]
+ * loaded and stored once instead of four times. */
+static inline void rc_la_k_sub4_seq(int i0, int i1, const double *restrict l0,
+                                    const double *restrict l1, const double *restrict l2,
+                                    const double *restrict l3, double t0, double t1, double t2,
+                                    double t3, double *restrict x)
+{
+    for (int i = i0; i < i1; i++) {
+        double v = x[i];
+        v -= l0[i] * t0;
+        v -= l1[i] * t1;
+        v -= l2[i] * t2;
+        v -= l3[i] * t3;
+        x[i] = v;
+    }
+}
+
+/* x[i] -= l[i] t for i in [i0, i1) (nothing when t == 0, as dgetf2 and dgetrs skip). */
+static inline void rc_la_k_sub1(int i0, int i1, const double *restrict l, double t,
+                                double *restrict x)
+{
+    if (t != 0)
+        for (int i = i0; i < i1; i++)
+            x[i] -= l[i] * t;
+}
+
+/* C_bot -= L21 C_top for column-major L21 ((m - k) x k, leading dimension lda, mb = m - k
+ * rows) and C (ncol columns, leading dimension ldc; C_top its first k rows, C_bot the next
+ * mb): four columns of L21 per pass over C_bot, the four products summed pairwise before they
+ * are subtracted, so each entry of C_bot is loaded and stored k/4 times instead of k times. */
+static inline void rc_la_k_lower_update(int mb, int ncol, int k, const double *L21, int lda,
+                                        double *C, int ldc)
+{
+    for (int c = 0; c < ncol; c++) {
+        const double *t = C + (size_t)ldc * c;
+        double *restrict b = C + (size_t)ldc * c + k;
+        int j = 0;
+        for (; j + 4 <= k; j += 4) {
+            const double *restrict l0 = L21 + (size_t)lda * j, *restrict l1 = l0 + lda;
+            const double *restrict l2 = l1 + lda, *restrict l3 = l2 + lda;
+            double t0 = t[j], t1 = t[j + 1], t2 = t[j + 2], t3 = t[j + 3];
+            for (int i = 0; i < mb; i++)
+                b[i] -= (l0[i] * t0 + l1[i] * t1) + (l2[i] * t2 + l3[i] * t3);
+        }
+        for (; j < k; j++) {
+            const double *restrict l0 = L21 + (size_t)lda * j;
+            double t0 = t[j];
+            for (int i = 0; i < mb; i++)
+                b[i] -= l0[i] * t0;
+        }
+    }
+}
+
+/* Columns kb..ke-1 of the unit lower trapezoidal L of an LU with n rows (leading dimension
+ * lda) applied to the nc columns of X (leading dimension ldx, n rows each): x[i] -= L(i, k)
+ * x[k] for i > k, k = kb..ke-1 in turn. Four columns of L per pass over x, each x[i] updated
+ * by them in turn, as by the column-by-column substitution (the same results up to the sign
+ * of zeros); the columns of X interleaved in each pass, so that their dependency chains
+ * overlap. kb = 0, ke = n is the forward substitution of a solve. */
+static inline void rc_la_k_lower_apply(int kb, int ke, int n, const double *LU, size_t lda,
+                                       int nc, double *X, size_t ldx)
+{
+    int k4 = ke - kb < 4 ? kb : kb + ((ke - kb) / 4) * 4; /* the end of the four-column passes */
+    for (int k = kb; k < k4; k += 4) {
+        const double *l0 = LU + lda * k, *l1 = l0 + lda, *l2 = l1 + lda, *l3 = l2 + lda;
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            double t0 = x[k];
+            x[k + 1] -= l0[k + 1] * t0;
+            x[k + 2] -= l0[k + 2] * t0;
+            x[k + 3] -= l0[k + 3] * t0;
+            double t1 = x[k + 1];
+            x[k + 2] -= l1[k + 2] * t1;
+            x[k + 3] -= l1[k + 3] * t1;
+            double t2 = x[k + 2];
+            x[k + 3] -= l2[k + 3] * t2;
+            double t3 = x[k + 3];
+            if (t0 != 0 || t1 != 0 || t2 != 0 || t3 != 0)
+                rc_la_k_sub4_seq(k + 4, n, l0, l1, l2, l3, t0, t1, t2, t3, x);
+        }
+    }
+    for (int k = k4; k < ke; k++)
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            rc_la_k_sub1(k + 1, n, LU + lda * k, x[k], x);
+        }
+}
+
+/* X := U^{-1} X for the upper triangular U of an n x n LU and the nc columns of X: four
+ * columns of U per pass, from the last, each x[i] updated by columns n-1, n-2, .. in turn, as
+ * by the column-by-column back substitution (the same results up to the sign of zeros), the
+ * columns of X interleaved. */
+static inline void rc_la_k_upper_solve(int n, const double *LU, size_t lda, int nc, double *X,
+                                       size_t ldx)
+{
+    int k = n - 1;
+    for (; k >= 3; k -= 4) {
+        const double *u3 = LU + lda * k, *u2 = u3 - lda, *u1 = u2 - lda, *u0 = u1 - lda;
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            x[k] /= u3[k];
+            double t3 = x[k];
+            x[k - 1] -= u3[k - 1] * t3;
+            x[k - 2] -= u3[k - 2] * t3;
+            x[k - 3] -= u3[k - 3] * t3;
+            x[k - 1] /= u2[k - 1];
+            double t2 = x[k - 1];
+            x[k - 2] -= u2[k - 2] * t2;
+            x[k - 3] -= u2[k - 3] * t2;
+            x[k - 2] /= u1[k - 2];
+            double t1 = x[k - 2];
+            x[k - 3] -= u1[k - 3] * t1;
+            x[k - 3] /= u0[k - 3];
+            double t0 = x[k - 3];
+            if (t0 != 0 || t1 != 0 || t2 != 0 || t3 != 0)
+                rc_la_k_sub4_seq(0, k - 3, u3, u2, u1, u0, t3, t2, t1, t0, x);
+        }
+    }
+    for (; k >= 0; k--) {
+        const double *u = LU + lda * k;
+        for (int c = 0; c < nc; c++) {
+            double *x = X + ldx * c;
+            x[k] /= u[k];
+            rc_la_k_sub1(0, k, u, x[k], x);
+        }
+    }
+}
+
+/* The panel of columns k0..ke-1 (at most four) of an LU with partial pivoting of an m-row
+ * matrix, by dgetf2's elimination: for each column, pivot on the first entry of largest
+ * modulus, interchange the rows of columns 0..ke-1, scale by the pivot's reciprocal (divide
+ * below DBL_MIN), then update the panel's columns to its right, skipped for a zero multiplier.
+ * The columns from ke on take the panel's interchanges and its columns of L afterwards
+ * (la.c's lu_panels). Sets ipiv[k0..ke-1] (1-based) and *info to the first zero pivot
+ * (1-based) if it is still 0. */
+static inline void rc_la_k_lu_panel(int m, int k0, int ke, double *A, size_t ld, int *ipiv,
+                                    int *info)
+{
+    for (int k = k0; k < ke; k++) {
+        double *ck = A + ld * k;
+        int p = k;
+        double amax = fabs(ck[k]);
+        for (int i = k + 1; i < m; i++) { /* selects, no branch to mispredict */
+            double v = fabs(ck[i]);
+            p = v > amax ? i : p;
+            amax = v > amax ? v : amax;
+        }
+        ipiv[k] = p + 1;
+        if (ck[p] == 0) {
+            if (!*info)
+                *info = k + 1;
+            continue;
+        }
+        if (p != k)
+            for (int j = 0; j < ke; j++) {
+                double *cj = A + ld * j, t = cj[k];
+                cj[k] = cj[p];
+                cj[p] = t;
+            }
+        double piv = ck[k];
+        if (fabs(piv) >= DBL_MIN) {
+            double r = 1.0 / piv;
+            for (int i = k + 1; i < m; i++)
+                ck[i] *= r;
+        } else {
+            for (int i = k + 1; i < m; i++)
+                ck[i] /= piv;
+        }
+        for (int j = k + 1; j < ke; j++) {
+            double *cj = A + ld * j;
+            rc_la_k_sub1(k + 1, m, ck, cj[k], cj);
+        }
+    }
+}
+
+/* Rows i = k0..ke-1 interchanged with rows ipiv[i] - 1 in the ncol columns of C, row by row
+ * across the columns (each column takes them in the same order as alone). */
+static inline void rc_la_k_pivot_cols(int k0, int ke, const int *ipiv, int ncol, double *C,
+                                      size_t ldc)
+{
+    for (int i = k0; i < ke; i++) {
+        int p = ipiv[i] - 1;
+        if (p != i)
+            for (int c = 0; c < ncol; c++) {
+                double *b = C + ldc * c, t = b[i];
+                b[i] = b[p];
+                b[p] = t;
+            }
+    }
+}
+
+/* rc_la_lu_apply_linv's small path: C := L^{-1} P C for the factors of the first k columns of
+ * an m-row LU, the k interchanges (rc_la_k_pivot_cols), then L11 solved in place
+ * (rc_la_k_lower_apply) and the bottom rows updated (rc_la_k_lower_update). */
+static inline void rc_la_k_apply_linv(int m, int ncol, int k, const double *LU, int lda,
+                                      const int *ipiv, double *C, int ldc)
+{
+    rc_la_k_pivot_cols(0, k, ipiv, ncol, C, (size_t)ldc);
+    rc_la_k_lower_apply(0, k, k, LU, (size_t)lda, ncol, C, (size_t)ldc);
+    if (m > k)
+        rc_la_k_lower_update(m - k, ncol, k, LU + k, lda, C, ldc);
+}
+
+/* rc_la_gemv's small path for 'N', m, n >= 1: y = beta y (y untouched when beta is 1, zeroed
+ * when it is 0), then y[i] += A(i, j) (alpha x[j]) for j = 0..n-1 in turn, four columns per
+ * pass over y (each y[i] taking them in ascending order, the same rounding as column by
+ * column). */
+static inline void rc_la_k_gemv_n(int m, int n, double alpha, const double *A, int lda,
+                                  const double *x, double beta, double *y)
+{
+    if (beta == 0)
+        for (int i = 0; i < m; i++)
+            y[i] = 0;
+    else if (beta != 1)
+        for (int i = 0; i < m; i++)
+            y[i] *= beta;
+    int j = 0;
+    for (; j + 4 <= n; j += 4) {
+        const double *restrict a0 = A + (size_t)lda * j, *restrict a1 = a0 + lda;
+        const double *restrict a2 = a1 + lda, *restrict a3 = a2 + lda;
+        double x0 = alpha * x[j], x1 = alpha * x[j + 1], x2 = alpha * x[j + 2];
+        double x3 = alpha * x[j + 3];
+        for (int i = 0; i < m; i++) {
+            double v = y[i];
+            v += a0[i] * x0;
+            v += a1[i] * x1;
+            v += a2[i] * x2;
+            v += a3[i] * x3;
+            y[i] = v;
+        }
+    }
+    for (; j < n; j++) {
+        double xj = alpha * x[j];
+        const double *a = A + (size_t)lda * j;
+        for (int i = 0; i < m; i++)
+            y[i] += a[i] * xj;
+    }
+}
+
+/* rc_la_gemv's small path for 'T', m, n >= 1: y[j] = alpha (sum_i A(i, j) x[i], in ascending
+ * i from 0) + beta y[j] (0 for beta 0). */
+static inline void rc_la_k_gemv_t(int m, int n, double alpha, const double *A, int lda,
+                                  const double *x, double beta, double *y)
+{
+    for (int j = 0; j < n; j++) {
+        double acc = 0;
+        const double *a = A + (size_t)lda * j;
+        for (int i = 0; i < m; i++)
+            acc += a[i] * x[i];
+        y[j] = alpha * acc + (beta == 0 ? 0 : beta * y[j]);
+    }
+}
+
+/* rc_la_trsm_upper's small path: op(R) X = B in place by column substitution, each entry
+ * b[i] = (b[i] - sum_k R(i, k) b[k]) / R(i, i), the sum in ascending k (trans: R^T, the rows
+ * from the first). */
+static inline void rc_la_k_trsm_upper(int trans, int n, int nrhs, const double *R, int ldr,
+                                      double *B, int ldb)
+{
+    for (int c = 0; c < nrhs; c++) {
+        double *b = B + (size_t)ldb * c;
+        if (!trans) {
+            for (int i = n - 1; i >= 0; i--) {
+                double acc = b[i];
+                for (int k = i + 1; k < n; k++)
+                    acc -= R[i + (size_t)ldr * k] * b[k];
+                b[i] = acc / R[i + (size_t)ldr * i];
+            }
+        } else {
+            for (int i = 0; i < n; i++) {
+                double acc = b[i];
+                for (int k = 0; k < i; k++)
+                    acc -= R[k + (size_t)ldr * i] * b[k];
+                b[i] = acc / R[i + (size_t)ldr * i];
+            }
+        }
+    }
+}
+
+/* rc_la_gemm's small path with A transposed: C(i, j) = alpha acc + beta C(i, j) (0 for beta
+ * 0), acc = sum_l A(l, i) op(B)(l, j) in ascending l from 0 (bt: B transposed). */
+static inline void rc_la_k_gemm_t(int bt, int m, int n, int k, double alpha, const double *A,
+                                  int lda, const double *B, int ldb, double beta, double *C,
+                                  int ldc)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) {
+            double acc = 0;
+            for (int l = 0; l < k; l++) {
+                double b = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
+                acc += A[l + (size_t)lda * i] * b;
+            }
+            double *cij = &C[i + (size_t)ldc * j];
+            *cij = alpha * acc + (beta == 0 ? 0 : beta * *cij);
+        }
+}
+
+#endif
