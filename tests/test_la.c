@@ -7,6 +7,7 @@
 #include <pthread.h>
 
 #include "../src/coll/coll_impl.h"
+#include "../src/floquet/floquet_impl.h"
 
 static double frand(unsigned *s)
 {
@@ -726,6 +727,43 @@ static void test_cyclic_fused_bit_for_bit(void **state)
         }
 }
 
+/* The Floquet grouping's fused loops (n a literal up to 8: the products, the LUs and the
+ * condition estimates) against its calls of the library's routines (f->fused = 0), for
+ * n = 1..17 (above 8 both are the calls): transfer matrices near the identity (the whole
+ * period one group) and stiff ones (entries 20 and 0.05 on the diagonal: the extensions stop
+ * at the condition bound from n = 2 on), the same number of groups and the same multipliers bit for bit. */
+static void test_floquet_fused_bit_for_bit(void **state)
+{
+    (void)state;
+    unsigned seed = 77;
+    for (int n = 1; n <= 17; n++)
+        for (int stiff = 0; stiff < 2; stiff++) {
+            int N = 23;
+            double *Phi = malloc(sizeof(double) * (size_t)N * n * n);
+            double mr[2][17], mi[2][17];
+            for (int j = 0; j < N; j++)
+                for (int c = 0; c < n; c++)
+                    for (int i = 0; i < n; i++) {
+                        double d = i != c ? 0 : !stiff ? 1.0 : (i % 2 ? 0.05 : 20.0);
+                        Phi[(size_t)j * n * n + i + n * c] = d + 0.02 * frand(&seed);
+                    }
+            rc_floquet *f[2] = {rc_floquet_create(n, N), rc_floquet_create(n, N)};
+            assert_non_null(f[0]);
+            assert_non_null(f[1]);
+            assert_int_equal(f[0]->fused, n <= 8);
+            f[1]->fused = 0;
+            for (int v = 0; v < 2; v++)
+                assert_int_equal(rc_floquet_multipliers(f[v], Phi, mr[v], mi[v]), 0);
+            assert_int_equal(rc_floquet_groups(f[0]), rc_floquet_groups(f[1]));
+            assert_true(stiff && n > 1 ? rc_floquet_groups(f[0]) > 1 : rc_floquet_groups(f[0]) == 1);
+            assert_memory_equal(mr[0], mr[1], sizeof(double) * (size_t)n);
+            assert_memory_equal(mi[0], mi[1], sizeof(double) * (size_t)n);
+            rc_floquet_free(f[0]);
+            rc_floquet_free(f[1]);
+            free(Phi);
+        }
+}
+
 /* FFTW's planner keeps global tables: two threads planning at once corrupted the heap before
  * rc_la_fft_create/free took a lock. Each thread plans, runs and frees transforms of many
  * lengths and checks every coefficient of a cosine against its exact value len/2. */
@@ -783,6 +821,7 @@ int main(void)
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),
         cmocka_unit_test(test_cyclic_fused_bit_for_bit),
+        cmocka_unit_test(test_floquet_fused_bit_for_bit),
         cmocka_unit_test(test_fft_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -8,6 +8,18 @@
 #include <string.h>
 
 #include "../la/la.h"
+#include "../la/la_impl.h"
+#include "floquet_impl.h"
+
+/* Up to this order the grouping's products, LUs and condition estimates are the library's
+ * inline loops (la_impl.h) with n a literal (RC_FLOQUET_FUSED_ORDERS): the operations of
+ * rc_la_gemm's, rc_la_lu's and rc_la_lu_inv_norm1's small paths in their order, so the same
+ * groups and multipliers bit for bit, without the calls and the loops' set-up for unknown
+ * lengths per 2 x 2 product (Duffing: 540 instructions per rc_la_gemm). The LU is inline up to
+ * order 4 (one panel of four columns), a call above. */
+#define RC_FLOQUET_FUSED_MAX 8
+#define RC_FLOQUET_FUSED_ORDERS(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8)
+#define RC_FLOQUET_LU_INLINE 4
 
 /* Consecutive transfer matrices are multiplied into groups before the periodic QZ method,
  * whose cost is proportional to the number of factors: RC_FLOQUET_MIN intervals always (a
@@ -22,15 +34,6 @@
 #define RC_FLOQUET_MIN 4
 #define RC_FLOQUET_KAPPA 1e4
 
-struct rc_floquet {
-    rc_error err;
-    int n, ntst, p; /* p: the groups of the last computation */
-    rc_la_periodic *per;
-    double *prod, *tmp, *work, *lu, *cwork;
-    int *ipiv;
-    int fallback;
-};
-
 RC_ERROR_ACCESSORS(floquet)
 
 rc_floquet *rc_floquet_create(int n, int ntst)
@@ -42,6 +45,7 @@ rc_floquet *rc_floquet_create(int n, int ntst)
         return NULL;
     f->n = n;
     f->ntst = ntst;
+    f->fused = n <= RC_FLOQUET_FUSED_MAX;
     /* room for the most groups, each of RC_FLOQUET_MIN intervals but the last */
     f->per = rc_la_periodic_create(n, (ntst + RC_FLOQUET_MIN - 1) / RC_FLOQUET_MIN);
     f->prod = rc_calloc((size_t)n * n, sizeof(double));
@@ -76,10 +80,10 @@ int rc_floquet_used_fallback(const rc_floquet *f) { return f ? f->fallback : 0; 
 int rc_floquet_groups(const rc_floquet *f) { return f ? f->p : 0; }
 
 /* 1 when the n x n matrix A is well conditioned enough to be a group: its estimated 1-norm
- * condition number at most RC_FLOQUET_KAPPA (a singular A is not). */
-static int well_conditioned(rc_floquet *f, const double *A)
+ * condition number at most RC_FLOQUET_KAPPA (a singular A is not). fused: by the library's
+ * inline loops (n a literal at the calls from group), else by its calls. */
+static inline int well_conditioned_n(int n, int fused, rc_floquet *f, const double *A)
 {
-    int n = f->n;
     double anorm = 0;
     for (int j = 0; j < n; j++) {
         double c = 0;
@@ -88,9 +92,16 @@ static int well_conditioned(rc_floquet *f, const double *A)
         anorm = c > anorm ? c : anorm;
     }
     memcpy(f->lu, A, sizeof(double) * (size_t)n * n);
-    if (rc_la_lu(n, n, f->lu, n, f->ipiv))
+    int info = 0;
+    if (fused && n <= RC_FLOQUET_LU_INLINE)
+        rc_la_k_lu_panel(n, 0, n, f->lu, (size_t)n, f->ipiv, &info);
+    else
+        info = rc_la_lu(n, n, f->lu, n, f->ipiv);
+    if (info)
         return 0;
-    return anorm * rc_la_lu_inv_norm1(n, f->lu, n, f->ipiv, f->cwork) <= RC_FLOQUET_KAPPA;
+    double inv = fused ? rc_la_k_inv_norm1(n, f->lu, n, f->ipiv, f->cwork)
+                       : rc_la_lu_inv_norm1(n, f->lu, n, f->ipiv, f->cwork);
+    return anorm * inv <= RC_FLOQUET_KAPPA;
 }
 
 /* The groups of the ntst transfer matrices Phi in time order into the periodic solver's
@@ -100,10 +111,10 @@ static int well_conditioned(rc_floquet *f, const double *A)
  * keep RC_FLOQUET_MIN intervals untried: where one fails the period is stiff throughout as a
  * rule (rail-full at every frequency, the vehicles at low ones), and each try costs a product
  * and an LU (on rail-full, 34 states, trying every group cost 0.8 % of all instructions).
- * Returns the number of groups. */
-static int group(rc_floquet *f, const double *Phi)
+ * Returns the number of groups. fused as in well_conditioned_n. */
+static inline int group_n(int n, int fused, rc_floquet *f, const double *Phi)
 {
-    int n = f->n, N = f->ntst, p = 0;
+    int N = f->ntst, p = 0;
     size_t nn = (size_t)n * n;
     double *mats = rc_la_periodic_mats(f->per);
     int extend = 1; /* 0 once an extension failed: the others are not tried in this call */
@@ -113,8 +124,11 @@ static int group(rc_floquet *f, const double *Phi)
         for (int len = 1; ++j < N; len++) {
             if (len >= RC_FLOQUET_MIN && !extend)
                 break;
-            rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
-            if (len >= RC_FLOQUET_MIN && !(extend = well_conditioned(f, f->tmp)))
+            if (fused)
+                rc_la_k_gemm_n(0, n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
+            else
+                rc_la_gemm('N', 'N', n, n, n, 1.0, Phi + (size_t)j * nn, n, A, n, 0.0, f->tmp, n);
+            if (len >= RC_FLOQUET_MIN && !(extend = well_conditioned_n(n, fused, f, f->tmp)))
                 break;
             memcpy(A, f->tmp, sizeof(double) * nn);
         }
@@ -128,6 +142,20 @@ static int group(rc_floquet *f, const double *Phi)
         }
     }
     return p;
+}
+
+/* group_n with n a literal up to RC_FLOQUET_FUSED_MAX when f->fused, else by the calls. */
+static int group(rc_floquet *f, const double *Phi)
+{
+#define RC_FLOQUET_GROUP_CASE(K)                                                                   \
+    case K:                                                                                        \
+        return group_n(K, 1, f, Phi);
+    switch (f->fused ? f->n : 0) {
+        RC_FLOQUET_FUSED_ORDERS(RC_FLOQUET_GROUP_CASE)
+    default:
+        return group_n(f->n, 0, f, Phi);
+    }
+#undef RC_FLOQUET_GROUP_CASE
 }
 
 /* Explicit product with the scale factored out per step; eigenvalues by dgeev, then scaled

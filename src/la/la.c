@@ -65,56 +65,12 @@ static int is_t(char t) { return t == 'T' || t == 't'; }
 #define RC_LA_SMALL2 1024 /* m*n for level-2 */
 #define RC_LA_SMALL3 8192 /* m*n*k for level-3 */
 
-/* The rows of C that gemm_small_n accumulates at a time (a buffer on the stack). */
-#define RC_LA_GEMM_ROWS 64
-
-/* The small product C = alpha A op(B) + beta C for A not transposed (bt: B transposed), each
- * entry by the operations of the dot product column i of A^T times column j of op(B): acc = 0,
- * acc += A(i, l) B(l, j) for l = 0..k-1 in turn, then alpha acc + beta C(i, j) (0 when beta is
- * 0), so the same values bit for bit. The sum runs over up to RC_LA_GEMM_ROWS entries of a
- * column of C at once, four columns of A per pass, so that the compiler vectorizes it over i
- * (the dot product's order forbids that within one entry). */
-RC_LA_KERNEL static void gemm_small_n(int bt, int m, int n, int k, double alpha, const double *A, int lda,
-                         const double *B, int ldb, double beta, double *C, int ldc)
+/* rc_la_k_gemm_n compiled for the processor (RC_LA_KERNEL). */
+RC_LA_KERNEL static void gemm_small_n(int bt, int m, int n, int k, double alpha, const double *A,
+                                      int lda, const double *B, int ldb, double beta, double *C,
+                                      int ldc)
 {
-    double acc[RC_LA_GEMM_ROWS];
-    for (int j = 0; j < n; j++)
-        for (int i0 = 0; i0 < m; i0 += RC_LA_GEMM_ROWS) {
-            int mb = m - i0 < RC_LA_GEMM_ROWS ? m - i0 : RC_LA_GEMM_ROWS;
-            const double *Ai = A + i0;
-            for (int i = 0; i < mb; i++)
-                acc[i] = 0;
-            int l = 0;
-            for (; l + 4 <= k; l += 4) {
-                const double *restrict a0 = Ai + (size_t)lda * l, *restrict a1 = a0 + lda;
-                const double *restrict a2 = a1 + lda, *restrict a3 = a2 + lda;
-                double b0 = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
-                double b1 = bt ? B[j + (size_t)ldb * (l + 1)] : B[l + 1 + (size_t)ldb * j];
-                double b2 = bt ? B[j + (size_t)ldb * (l + 2)] : B[l + 2 + (size_t)ldb * j];
-                double b3 = bt ? B[j + (size_t)ldb * (l + 3)] : B[l + 3 + (size_t)ldb * j];
-                for (int i = 0; i < mb; i++) {
-                    double v = acc[i];
-                    v += a0[i] * b0;
-                    v += a1[i] * b1;
-                    v += a2[i] * b2;
-                    v += a3[i] * b3;
-                    acc[i] = v;
-                }
-            }
-            for (; l < k; l++) {
-                const double *restrict a0 = Ai + (size_t)lda * l;
-                double b0 = bt ? B[j + (size_t)ldb * l] : B[l + (size_t)ldb * j];
-                for (int i = 0; i < mb; i++)
-                    acc[i] += a0[i] * b0;
-            }
-            double *c = C + i0 + (size_t)ldc * j;
-            if (beta == 0)
-                for (int i = 0; i < mb; i++)
-                    c[i] = alpha * acc[i] + 0;
-            else
-                for (int i = 0; i < mb; i++)
-                    c[i] = alpha * acc[i] + beta * c[i];
-        }
+    rc_la_k_gemm_n(bt, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
 }
 
 void rc_la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
@@ -440,73 +396,9 @@ int rc_la_periodic_set_count(rc_la_periodic *w, int p)
     return 0;
 }
 
-/* x := A^-1 x (trans 0) or A^-T x (trans 1) from P A = L U (unit L below U in LU). */
-static void lu_solve_vec(int n, const double *LU, int lda, const int *ipiv, int trans, double *x)
-{
-    if (!trans) {
-        rc_la_pivot_rows(n, ipiv, x);
-        for (int k = 0; k < n; k++)
-            for (int i = k + 1; i < n; i++)
-                x[i] -= LU[i + (size_t)lda * k] * x[k];
-        for (int k = n - 1; k >= 0; k--) {
-            x[k] /= LU[k + (size_t)lda * k];
-            for (int i = 0; i < k; i++)
-                x[i] -= LU[i + (size_t)lda * k] * x[k];
-        }
-        return;
-    }
-    /* A^T = (P^T L U)^T = U^T L^T P: U^T w = x, L^T v = w, then x = P^T v */
-    for (int k = 0; k < n; k++) {
-        double v = x[k];
-        for (int i = 0; i < k; i++)
-            v -= LU[i + (size_t)lda * k] * x[i];
-        x[k] = v / LU[k + (size_t)lda * k];
-    }
-    for (int k = n - 1; k >= 0; k--) {
-        double v = x[k];
-        for (int i = k + 1; i < n; i++)
-            v -= LU[i + (size_t)lda * k] * x[i];
-        x[k] = v;
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        int p = ipiv[i] - 1;
-        double t = x[i];
-        x[i] = x[p];
-        x[p] = t;
-    }
-}
-
 double rc_la_lu_inv_norm1(int n, const double *LU, int lda, const int *ipiv, double *work)
 {
-    double *x = work, *z = work + n, est = 0;
-    for (int i = 0; i < n; i++)
-        if (LU[i + (size_t)lda * i] == 0)
-            return INFINITY;
-    for (int i = 0; i < n; i++)
-        x[i] = 1.0 / n;
-    /* maximize |A^-1 x|_1 over |x|_1 = 1: x the uniform vector, then vertices e_j */
-    for (int it = 0, jprev = -1; it < 5; it++) {
-        lu_solve_vec(n, LU, lda, ipiv, 0, x); /* y = A^-1 x, into x */
-        est = 0;
-        for (int i = 0; i < n; i++) {
-            est += fabs(x[i]);
-            z[i] = x[i] >= 0 ? 1.0 : -1.0;
-        }
-        lu_solve_vec(n, LU, lda, ipiv, 1, z); /* the gradient z = A^-T sign(y) */
-        int j = 0;
-        double ztx = 0; /* z^T x of this iteration's x: the uniform vector or e_jprev */
-        for (int i = 0; i < n; i++) {
-            j = fabs(z[i]) > fabs(z[j]) ? i : j;
-            ztx += z[i];
-        }
-        ztx = jprev < 0 ? ztx / n : z[jprev];
-        if (fabs(z[j]) <= ztx || j == jprev)
-            break; /* no vertex is better: a local maximum */
-        memset(x, 0, sizeof(double) * (size_t)n);
-        x[j] = 1;
-        jprev = j;
-    }
-    return est;
+    return rc_la_k_inv_norm1(n, LU, lda, ipiv, work);
 }
 
 int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi)
