@@ -117,7 +117,7 @@ void rc_cyclic_free(rc_cyclic *cy)
 
 /* One merge: eliminate the unknown shared by the relations in slots a and b. fused: by the
  * library's inline loops (n a literal at the calls from merge_fused), else by its calls. */
-static inline int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
+RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
 {
     int nq = cy->nq, nb = cy->nb, ld = 2 * n, ncolT = 2 * n + nq;
     size_t nn = (size_t)n * n;
@@ -289,7 +289,7 @@ int rc_cyclic_factor(rc_cyclic *cy, const int *sigma)
 
 /* Forward pass over the merges for a right-hand side in cy->rr and rho (both updated); fused
  * as in merge_n. */
-static inline void forward_n(int n, int fused, rc_cyclic *cy, double *rho)
+RC_LA_INLINE void forward_n(int n, int fused, rc_cyclic *cy, double *rho)
 {
     int nb = cy->nb, ld = 2 * n;
     size_t nn = (size_t)n * n;
@@ -317,7 +317,7 @@ static inline void forward_n(int n, int fused, rc_cyclic *cy, double *rho)
 
 /* Back substitution: x (N+1 blocks) with x_0 and x_N set; q known (NULL when nq = 0); fused as
  * in merge_n. */
-static inline void backward_n(int n, int fused, rc_cyclic *cy, const double *q)
+RC_LA_INLINE void backward_n(int n, int fused, rc_cyclic *cy, const double *q)
 {
     int nq = cy->nq, ld = 2 * n, ncolT = 2 * n + nq;
     size_t nn = (size_t)n * n;

@@ -82,7 +82,7 @@ int rc_floquet_groups(const rc_floquet *f) { return f ? f->p : 0; }
 /* 1 when the n x n matrix A is well conditioned enough to be a group: its estimated 1-norm
  * condition number at most RC_FLOQUET_KAPPA (a singular A is not). fused: by the library's
  * inline loops (n a literal at the calls from group), else by its calls. */
-static inline int well_conditioned_n(int n, int fused, rc_floquet *f, const double *A)
+RC_LA_INLINE int well_conditioned_n(int n, int fused, rc_floquet *f, const double *A)
 {
     double anorm = 0;
     for (int j = 0; j < n; j++) {
@@ -112,7 +112,7 @@ static inline int well_conditioned_n(int n, int fused, rc_floquet *f, const doub
  * rule (rail-full at every frequency, the vehicles at low ones), and each try costs a product
  * and an LU (on rail-full, 34 states, trying every group cost 0.8 % of all instructions).
  * Returns the number of groups. fused as in well_conditioned_n. */
-static inline int group_n(int n, int fused, rc_floquet *f, const double *Phi)
+RC_LA_INLINE int group_n(int n, int fused, rc_floquet *f, const double *Phi)
 {
     int N = f->ntst, p = 0;
     size_t nn = (size_t)n * n;

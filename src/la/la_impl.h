@@ -20,11 +20,20 @@
 
 #include "la.h"
 
+/* Every kernel is inlined where it is called, also into the processor-specific clones of la.c
+ * (which GCC otherwise leaves calling a baseline copy of a large kernel) and into the callers'
+ * fixed-size instantiations (which would otherwise share one copy of unknown sizes). */
+#if defined(__GNUC__)
+#define RC_LA_INLINE static inline __attribute__((always_inline))
+#else
+#define RC_LA_INLINE static inline
+#endif
+
 /* x[i] := (((x[i] - l0[i] t0) - l1[i] t1) - l2[i] t2) - l3[i] t3 for i in [i0, i1): four
  * columns of a triangular factor applied to x in the order given, so that every x[i] gets the
  * operations of four single-column updates in their order (the same rounding), with x[i]
  * loaded and stored once instead of four times. */
-static inline void rc_la_k_sub4_seq(int i0, int i1, const double *restrict l0,
+RC_LA_INLINE void rc_la_k_sub4_seq(int i0, int i1, const double *restrict l0,
                                     const double *restrict l1, const double *restrict l2,
                                     const double *restrict l3, double t0, double t1, double t2,
                                     double t3, double *restrict x)
@@ -40,7 +49,7 @@ static inline void rc_la_k_sub4_seq(int i0, int i1, const double *restrict l0,
 }
 
 /* x[i] -= l[i] t for i in [i0, i1) (nothing when t == 0, as dgetf2 and dgetrs skip). */
-static inline void rc_la_k_sub1(int i0, int i1, const double *restrict l, double t,
+RC_LA_INLINE void rc_la_k_sub1(int i0, int i1, const double *restrict l, double t,
                                 double *restrict x)
 {
     if (t != 0)
@@ -52,7 +61,7 @@ static inline void rc_la_k_sub1(int i0, int i1, const double *restrict l, double
  * rows) and C (ncol columns, leading dimension ldc; C_top its first k rows, C_bot the next
  * mb): four columns of L21 per pass over C_bot, the four products summed pairwise before they
  * are subtracted, so each entry of C_bot is loaded and stored k/4 times instead of k times. */
-static inline void rc_la_k_lower_update(int mb, int ncol, int k, const double *L21, int lda,
+RC_LA_INLINE void rc_la_k_lower_update(int mb, int ncol, int k, const double *L21, int lda,
                                         double *C, int ldc)
 {
     for (int c = 0; c < ncol; c++) {
@@ -81,7 +90,7 @@ static inline void rc_la_k_lower_update(int mb, int ncol, int k, const double *L
  * by them in turn, as by the column-by-column substitution (the same results up to the sign
  * of zeros); the columns of X interleaved in each pass, so that their dependency chains
  * overlap. kb = 0, ke = n is the forward substitution of a solve. */
-static inline void rc_la_k_lower_apply(int kb, int ke, int n, const double *LU, size_t lda,
+RC_LA_INLINE void rc_la_k_lower_apply(int kb, int ke, int n, const double *LU, size_t lda,
                                        int nc, double *X, size_t ldx)
 {
     int k4 = ke - kb < 4 ? kb : kb + ((ke - kb) / 4) * 4; /* the end of the four-column passes */
@@ -114,7 +123,7 @@ static inline void rc_la_k_lower_apply(int kb, int ke, int n, const double *LU, 
  * columns of U per pass, from the last, each x[i] updated by columns n-1, n-2, .. in turn, as
  * by the column-by-column back substitution (the same results up to the sign of zeros), the
  * columns of X interleaved. */
-static inline void rc_la_k_upper_solve(int n, const double *LU, size_t lda, int nc, double *X,
+RC_LA_INLINE void rc_la_k_upper_solve(int n, const double *LU, size_t lda, int nc, double *X,
                                        size_t ldx)
 {
     int k = n - 1;
@@ -157,7 +166,7 @@ static inline void rc_la_k_upper_solve(int n, const double *LU, size_t lda, int 
  * The columns from ke on take the panel's interchanges and its columns of L afterwards
  * (la.c's lu_panels). Sets ipiv[k0..ke-1] (1-based) and *info to the first zero pivot
  * (1-based) if it is still 0. */
-static inline void rc_la_k_lu_panel(int m, int k0, int ke, double *A, size_t ld, int *ipiv,
+RC_LA_INLINE void rc_la_k_lu_panel(int m, int k0, int ke, double *A, size_t ld, int *ipiv,
                                     int *info)
 {
     for (int k = k0; k < ke; k++) {
@@ -199,7 +208,7 @@ static inline void rc_la_k_lu_panel(int m, int k0, int ke, double *A, size_t ld,
 
 /* Rows i = k0..ke-1 interchanged with rows ipiv[i] - 1 in the ncol columns of C, row by row
  * across the columns (each column takes them in the same order as alone). */
-static inline void rc_la_k_pivot_cols(int k0, int ke, const int *ipiv, int ncol, double *C,
+RC_LA_INLINE void rc_la_k_pivot_cols(int k0, int ke, const int *ipiv, int ncol, double *C,
                                       size_t ldc)
 {
     for (int i = k0; i < ke; i++) {
@@ -216,7 +225,7 @@ static inline void rc_la_k_pivot_cols(int k0, int ke, const int *ipiv, int ncol,
 /* rc_la_lu_apply_linv's small path: C := L^{-1} P C for the factors of the first k columns of
  * an m-row LU, the k interchanges (rc_la_k_pivot_cols), then L11 solved in place
  * (rc_la_k_lower_apply) and the bottom rows updated (rc_la_k_lower_update). */
-static inline void rc_la_k_apply_linv(int m, int ncol, int k, const double *LU, int lda,
+RC_LA_INLINE void rc_la_k_apply_linv(int m, int ncol, int k, const double *LU, int lda,
                                       const int *ipiv, double *C, int ldc)
 {
     rc_la_k_pivot_cols(0, k, ipiv, ncol, C, (size_t)ldc);
@@ -229,7 +238,7 @@ static inline void rc_la_k_apply_linv(int m, int ncol, int k, const double *LU, 
  * when it is 0), then y[i] += A(i, j) (alpha x[j]) for j = 0..n-1 in turn, four columns per
  * pass over y (each y[i] taking them in ascending order, the same rounding as column by
  * column). */
-static inline void rc_la_k_gemv_n(int m, int n, double alpha, const double *A, int lda,
+RC_LA_INLINE void rc_la_k_gemv_n(int m, int n, double alpha, const double *A, int lda,
                                   const double *x, double beta, double *y)
 {
     if (beta == 0)
@@ -263,7 +272,7 @@ static inline void rc_la_k_gemv_n(int m, int n, double alpha, const double *A, i
 
 /* rc_la_gemv's small path for 'T', m, n >= 1: y[j] = alpha (sum_i A(i, j) x[i], in ascending
  * i from 0) + beta y[j] (0 for beta 0). */
-static inline void rc_la_k_gemv_t(int m, int n, double alpha, const double *A, int lda,
+RC_LA_INLINE void rc_la_k_gemv_t(int m, int n, double alpha, const double *A, int lda,
                                   const double *x, double beta, double *y)
 {
     for (int j = 0; j < n; j++) {
@@ -278,7 +287,7 @@ static inline void rc_la_k_gemv_t(int m, int n, double alpha, const double *A, i
 /* rc_la_trsm_upper's small path: op(R) X = B in place by column substitution, each entry
  * b[i] = (b[i] - sum_k R(i, k) b[k]) / R(i, i), the sum in ascending k (trans: R^T, the rows
  * from the first). */
-static inline void rc_la_k_trsm_upper(int trans, int n, int nrhs, const double *R, int ldr,
+RC_LA_INLINE void rc_la_k_trsm_upper(int trans, int n, int nrhs, const double *R, int ldr,
                                       double *B, int ldb)
 {
     for (int c = 0; c < nrhs; c++) {
@@ -303,7 +312,7 @@ static inline void rc_la_k_trsm_upper(int trans, int n, int nrhs, const double *
 
 /* rc_la_gemm's small path with A transposed: C(i, j) = alpha acc + beta C(i, j) (0 for beta
  * 0), acc = sum_l A(l, i) op(B)(l, j) in ascending l from 0 (bt: B transposed). */
-static inline void rc_la_k_gemm_t(int bt, int m, int n, int k, double alpha, const double *A,
+RC_LA_INLINE void rc_la_k_gemm_t(int bt, int m, int n, int k, double alpha, const double *A,
                                   int lda, const double *B, int ldb, double beta, double *C,
                                   int ldc)
 {
@@ -328,7 +337,7 @@ static inline void rc_la_k_gemm_t(int bt, int m, int n, int k, double alpha, con
  * 0), so the same values bit for bit. The sum runs over up to RC_LA_GEMM_ROWS entries of a
  * column of C at once, four columns of A per pass, so that the compiler vectorizes it over i
  * (the dot product's order forbids that within one entry). */
-static inline void rc_la_k_gemm_n(int bt, int m, int n, int k, double alpha, const double *A,
+RC_LA_INLINE void rc_la_k_gemm_n(int bt, int m, int n, int k, double alpha, const double *A,
                                   int lda, const double *B, int ldb, double beta, double *C,
                                   int ldc)
 {
@@ -373,7 +382,8 @@ static inline void rc_la_k_gemm_n(int bt, int m, int n, int k, double alpha, con
 }
 
 /* x := A^-1 x (trans 0) or A^-T x (trans 1) from P A = L U (unit L below U in LU). */
-static inline void rc_la_k_lu_solve_vec(int n, const double *LU, int lda, const int *ipiv, int trans, double *x)
+RC_LA_INLINE void rc_la_k_lu_solve_vec(int n, const double *LU, int lda, const int *ipiv,
+                                       int trans, double *x)
 {
     if (!trans) {
         rc_la_pivot_rows(n, ipiv, x);
@@ -409,7 +419,7 @@ static inline void rc_la_k_lu_solve_vec(int n, const double *LU, int lda, const 
 }
 
 /* rc_la_lu_inv_norm1 (its contract in la.h). */
-static inline double rc_la_k_inv_norm1(int n, const double *LU, int lda, const int *ipiv,
+RC_LA_INLINE double rc_la_k_inv_norm1(int n, const double *LU, int lda, const int *ipiv,
                                         double *work)
 {
     double *x = work, *z = work + n, est = 0;
