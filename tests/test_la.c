@@ -661,8 +661,8 @@ static void test_cyclic_sizes_and_sign(void **state)
     }
 }
 
-/* The cyclic reduction's fused kernels (n a literal up to 8: merges, forward pass, back
- * substitution) against its calls of the library's routines (cy->fused = 0) on the same
+/* The cyclic reduction's fused kernels (n a literal: merges up to 4, forward pass and back
+ * substitution up to 8) against its calls of the library's routines (cy->fused = 0) on the same
  * systems, for n = 1..17 (above 8 both are the calls), with 0, 1 and 2 borders, mixed
  * closure signs, and blocks with exact zeros (the substitutions skip zero multipliers): the
  * determinant's sign and log, the final relation, the solution and the null vector bit for

@@ -24,11 +24,13 @@ enum { MG_A, MG_B, MG_L, MG_MID, MG_R, MG_LEN };
  * that rc_la_lu_panel, rc_la_lu_apply_linv, rc_la_trsm_upper, rc_la_gemm and rc_la_gemv run on
  * their small paths, in the same order, so the same values bit for bit, without a call and
  * the loops' set-up for unknown lengths per 2 x 2 product (Duffing: 130 instructions per 2 x 2
- * rc_la_gemv, three of them per merge and solve). The panel LU is inline up to order 4 (one
- * panel of four columns, no trailing update), a call above. */
+ * rc_la_gemv, three of them per merge and solve). The merges are fused up to order 4 (their
+ * panel LU one panel of four columns, no trailing update); from 5 on their L^{-1}P over
+ * 2n + nq columns is arithmetic enough for la.c's AVX2 loops to win over this file's baseline
+ * build (bus-half, n = 8: 159 -> 169 million instructions fused). */
 #define RC_CYCLIC_FUSED_MAX 8
 #define RC_CYCLIC_FUSED_ORDERS(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8)
-#define RC_CYCLIC_PANEL_INLINE 4
+#define RC_CYCLIC_MERGE_ORDERS(X) X(1) X(2) X(3) X(4)
 
 /* Whether the library's small paths serve every product of the reduction for these sizes (the
  * thresholds of la.c: m n <= 1024 for rc_la_gemv, m n k <= 8192 for rc_la_gemm,
@@ -116,7 +118,7 @@ void rc_cyclic_free(rc_cyclic *cy)
 }
 
 /* One merge: eliminate the unknown shared by the relations in slots a and b. fused: by the
- * library's inline loops (n a literal at the calls from merge_fused), else by its calls. */
+ * library's inline loops (n <= 4 a literal at the calls from merge), else by its calls. */
 RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
 {
     int nq = cy->nq, nb = cy->nb, ld = 2 * n, ncolT = 2 * n + nq;
@@ -148,7 +150,7 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
             T[n + i + ld * (2 * n + k)] = Pb[i + n * k];
         }
     int info = 0;
-    if (fused && n <= RC_CYCLIC_PANEL_INLINE)
+    if (fused)
         rc_la_k_lu_panel(ld, 0, n, lu, (size_t)ld, ipiv, &info);
     else
         info = rc_la_lu_panel(ld, n, lu, ld, ipiv);
@@ -200,14 +202,14 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
     return 0;
 }
 
-/* merge_n with n a literal up to RC_CYCLIC_FUSED_MAX when cy->fused, else by the calls. */
+/* merge_n with n a literal up to 4 when cy->fused, else by the calls. */
 static int merge(rc_cyclic *cy, int g, int a, int b)
 {
 #define RC_CYCLIC_MERGE_CASE(K)                                                                    \
     case K:                                                                                        \
         return merge_n(K, 1, cy, g, a, b);
     switch (cy->fused ? cy->n : 0) {
-        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_MERGE_CASE)
+        RC_CYCLIC_MERGE_ORDERS(RC_CYCLIC_MERGE_CASE)
     default:
         return merge_n(cy->n, 0, cy, g, a, b);
     }
