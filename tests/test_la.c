@@ -8,6 +8,7 @@
 
 #include "../src/coll/coll_impl.h"
 #include "../src/floquet/floquet_impl.h"
+#include "../src/la/la_impl.h"
 
 static double frand(unsigned *s)
 {
@@ -661,6 +662,51 @@ static void test_cyclic_sizes_and_sign(void **state)
     }
 }
 
+/* The library's panel elimination with run-time sizes, from the same inline kernels as la.c's
+ * lu_panels (the generic instantiation the fixed orders must reproduce). */
+static int generic_lu_panels(int n, double *A, int lda, int *ipiv)
+{
+    int info = 0;
+    size_t ld = (size_t)lda;
+    for (int k0 = 0; k0 < n; k0 += 4) {
+        int ke = n - k0 < 4 ? n : k0 + 4;
+        rc_la_k_lu_panel(n, k0, ke, A, ld, ipiv, &info);
+        for (int j = ke; j < n; j++)
+            rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
+        if (ke < n)
+            rc_la_k_lower_apply(k0, ke, n, A, ld, n - ke, A + ld * ke, ld);
+    }
+    return info;
+}
+
+/* rc_la_lu at every order 1..17 (8, 12 and 16 by the elimination with the order a literal)
+ * against the generic instantiation of the same kernels: general matrices, matrices with exact
+ * zeros (a third of the entries: the zero multipliers' skips) and singular ones (a zero
+ * column), the same return value, pivots and factors bit for bit (signs of zeros too). */
+static void test_lu_fixed_orders_bit_for_bit(void **state)
+{
+    (void)state;
+    unsigned seed = 91;
+    for (int n = 1; n <= 17; n++)
+        for (int kind = 0; kind < 3; kind++) {
+            int lda = n + 2, piv[17], gpiv[17];
+            double A[19 * 17], G[19 * 17];
+            for (int i = 0; i < lda * n; i++) {
+                double v = frand(&seed);
+                A[i] = G[i] = kind == 1 && i % 3 == 0 ? 0 : v;
+            }
+            if (kind == 2)
+                for (int i = 0; i < n; i++)
+                    A[i + lda * (n / 2)] = G[i + lda * (n / 2)] = 0;
+            int st = rc_la_lu(n, n, A, lda, piv);
+            assert_int_equal(st, generic_lu_panels(n, G, lda, gpiv));
+            if (kind == 2)
+                assert_true(st > 0);
+            assert_memory_equal(piv, gpiv, sizeof(int) * (size_t)n);
+            assert_memory_equal(A, G, sizeof(double) * (size_t)lda * n);
+        }
+}
+
 /* The cyclic reduction's fused kernels (n a literal: merges up to 4, forward pass and back
  * substitution up to 8) against its calls of the library's routines (cy->fused = 0) on the same
  * systems, for n = 1..17 (above 8 both are the calls), with 0, 1 and 2 borders, mixed
@@ -820,6 +866,7 @@ int main(void)
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),
+        cmocka_unit_test(test_lu_fixed_orders_bit_for_bit),
         cmocka_unit_test(test_cyclic_fused_bit_for_bit),
         cmocka_unit_test(test_floquet_fused_bit_for_bit),
         cmocka_unit_test(test_fft_threads),

@@ -185,8 +185,9 @@ RC_LA_KERNEL static void upper_solve(int n, const double *LU, size_t lda, int nc
  * its four columns of L in one pass (lower_apply). Each entry gets dgetf2's operations in
  * dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
  * trailing entries are loaded and stored once per panel instead of once per column, and the
- * trailing columns are independent of each other. Contract of rc_la_lu_panel. */
-RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
+ * trailing columns are independent of each other. Contract of rc_la_lu_panel. fixed: the
+ * trailing update inline (m and n literals at the call), else by lower_apply. */
+RC_LA_INLINE int lu_panels_n(int m, int n, int fixed, double *A, int lda, int *ipiv)
 {
     int info = 0;
     size_t ld = (size_t)lda;
@@ -195,10 +196,32 @@ RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
         rc_la_k_lu_panel(m, k0, ke, A, ld, ipiv, &info);
         for (int j = ke; j < n; j++)
             rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
-        if (ke < n)
+        if (ke < n && fixed)
+            rc_la_k_lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
+        else if (ke < n)
             lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
     }
     return info;
+}
+
+/* The square orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states:
+ * Duffing and the quarter car 8, bus-half 16), eliminated with the order a literal: every loop
+ * of the elimination then has a known length, 2202 instead of 2732 instructions for order 8
+ * (12: 4821 against 5567, 16: 8635 against 9900; callgrind, one LU with its call). */
+#define RC_LA_LU_ORDERS(X) X(8) X(12) X(16)
+
+/* lu_panels_n, with the order a literal for RC_LA_LU_ORDERS. */
+RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
+{
+#define RC_LA_LU_CASE(K)                                                                           \
+    case K:                                                                                        \
+        return lu_panels_n(K, K, 1, A, lda, ipiv);
+    switch (m == n ? n : 0) {
+        RC_LA_LU_ORDERS(RC_LA_LU_CASE)
+    default:
+        return lu_panels_n(m, n, 0, A, lda, ipiv);
+    }
+#undef RC_LA_LU_CASE
 }
 
 int rc_la_lu_panel(int m, int n, double *A, int lda, int *ipiv)
