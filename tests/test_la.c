@@ -662,27 +662,11 @@ static void test_cyclic_sizes_and_sign(void **state)
     }
 }
 
-/* The library's panel elimination with run-time sizes, from the same inline kernels as la.c's
- * lu_panels (the generic instantiation the fixed orders must reproduce). */
-static int generic_lu_panels(int n, double *A, int lda, int *ipiv)
-{
-    int info = 0;
-    size_t ld = (size_t)lda;
-    for (int k0 = 0; k0 < n; k0 += 4) {
-        int ke = n - k0 < 4 ? n : k0 + 4;
-        rc_la_k_lu_panel(n, k0, ke, A, ld, ipiv, &info);
-        for (int j = ke; j < n; j++)
-            rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
-        if (ke < n)
-            rc_la_k_lower_apply(k0, ke, n, A, ld, n - ke, A + ld * ke, ld);
-    }
-    return info;
-}
-
 /* rc_la_lu at every order 1..17 (8, 12 and 16 by the elimination with the order a literal)
- * against the generic instantiation of the same kernels: general matrices, matrices with exact
- * zeros (a third of the entries: the zero multipliers' skips) and singular ones (a zero
- * column), the same return value, pivots and factors bit for bit (signs of zeros too). */
+ * against the same elimination with run-time sizes (rc_la_lu_generic): general matrices,
+ * matrices with exact zeros (a third of the entries: the zero multipliers' skips) and singular
+ * ones (a zero column), the same return value, pivots and factors bit for bit (signs of zeros
+ * too). */
 static void test_lu_fixed_orders_bit_for_bit(void **state)
 {
     (void)state;
@@ -699,7 +683,7 @@ static void test_lu_fixed_orders_bit_for_bit(void **state)
                 for (int i = 0; i < n; i++)
                     A[i + lda * (n / 2)] = G[i + lda * (n / 2)] = 0;
             int st = rc_la_lu(n, n, A, lda, piv);
-            assert_int_equal(st, generic_lu_panels(n, G, lda, gpiv));
+            assert_int_equal(st, rc_la_lu_generic(n, n, G, lda, gpiv));
             if (kind == 2)
                 assert_true(st > 0);
             assert_memory_equal(piv, gpiv, sizeof(int) * (size_t)n);

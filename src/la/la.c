@@ -210,6 +210,11 @@ RC_LA_INLINE int lu_panels_n(int m, int n, int fixed, double *A, int lda, int *i
  * (12: 4821 against 5567, 16: 8635 against 9900; callgrind, one LU with its call). */
 #define RC_LA_LU_ORDERS(X) X(8) X(12) X(16)
 
+int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv)
+{
+    return lu_panels_n(m, n, 0, A, lda, ipiv);
+}
+
 /* lu_panels_n, with the order a literal for RC_LA_LU_ORDERS. */
 RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
 {

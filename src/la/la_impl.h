@@ -23,6 +23,10 @@
 /* Every kernel is inlined where it is called, also into the processor-specific clones of la.c
  * (which GCC otherwise leaves calling a baseline copy of a large kernel) and into the callers'
  * fixed-size instantiations (which would otherwise share one copy of unknown sizes). */
+/* rc_la_lu_panel's elimination with the sizes unknown at compile time, whatever m and n (the
+ * reference of the fixed orders, for the tests; m >= n >= 1). */
+int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv);
+
 #if defined(__GNUC__)
 #define RC_LA_INLINE static inline __attribute__((always_inline))
 #else
