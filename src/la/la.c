@@ -204,16 +204,17 @@ RC_LA_INLINE int lu_panels_n(int m, int n, int fixed, double *A, int lda, int *i
     return info;
 }
 
-/* The square orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states:
- * Duffing and the quarter car 8, bus-half 16), eliminated with the order a literal: every loop
- * of the elimination then has a known length, 2202 instead of 2732 instructions for order 8
- * (12: 4821 against 5567, 16: 8635 against 9900; callgrind, one LU with its call). */
-#define RC_LA_LU_ORDERS(X) X(8) X(12) X(16)
-
 int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv)
 {
     return lu_panels_n(m, n, 0, A, lda, ipiv);
 }
+
+/* The square orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states:
+ * Duffing and the quarter car 8, bus-half 16), eliminated with the order a literal: every loop
+ * of the elimination then has a known length, 2202 instead of 2732 instructions for order 8
+ * (12: 4821 against 5567, 16: 8635 against 9900; callgrind, per call with the copy of the
+ * matrix before it). */
+#define RC_LA_LU_ORDERS(X) X(8) X(12) X(16)
 
 /* lu_panels_n, with the order a literal for RC_LA_LU_ORDERS. */
 RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)

@@ -1,11 +1,12 @@
 /*
  * la — the library's small dense kernels as inline functions, private to the library.
  *
- * Contract: each kernel is the one copy of a loop that la.c's small paths run (rc_la_gemm
- * with A transposed, rc_la_gemv, rc_la_trsm_upper, rc_la_lu, rc_la_lu_panel, rc_la_lu_solve,
- * rc_la_lu_apply_linv), and that the cyclic reduction's fused merges and substitutions for
- * small blocks (src/coll/cyclic.c) instantiate with the block order as a literal, so that the
- * compiler unrolls the loops of 1..8-state blocks without a call per 2 x 2 product. A literal
+ * Contract: each kernel is the one copy of a loop that la.c's small paths run (rc_la_gemm,
+ * rc_la_gemv, rc_la_trsm_upper, rc_la_lu, rc_la_lu_panel, rc_la_lu_solve,
+ * rc_la_lu_apply_linv, rc_la_lu_inv_norm1), and that the cyclic reduction's fused merges and
+ * substitutions (src/coll/cyclic.c) and the Floquet grouping (src/floquet/floquet.c)
+ * instantiate with the block order as a literal, so that the compiler unrolls the loops of
+ * 1..8-state blocks without a call per 2 x 2 product. A literal
  * size changes which instructions run, never the operations or their order (no reassociation,
  * no contraction into FMA under -std=c11), so every instantiation gives the same values bit
  * for bit. Matrices are column-major with explicit leading dimensions; nothing allocates.
