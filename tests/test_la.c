@@ -7,6 +7,8 @@
 #include <pthread.h>
 
 #include "../src/coll/coll_impl.h"
+#include "../src/floquet/floquet_impl.h"
+#include "../src/la/la_impl.h"
 
 static double frand(unsigned *s)
 {
@@ -660,6 +662,138 @@ static void test_cyclic_sizes_and_sign(void **state)
     }
 }
 
+/* rc_la_lu at every order 1..17 (8, 12 and 16 by the elimination with the order a literal)
+ * against the same elimination with run-time sizes (rc_la_lu_generic): general matrices,
+ * matrices with exact zeros (a third of the entries: the zero multipliers' skips) and singular
+ * ones (a zero column), the same return value, pivots and factors bit for bit (signs of zeros
+ * too). */
+static void test_lu_fixed_orders_bit_for_bit(void **state)
+{
+    (void)state;
+    unsigned seed = 91;
+    for (int n = 1; n <= 17; n++)
+        for (int kind = 0; kind < 3; kind++) {
+            int lda = n + 2, piv[17], gpiv[17];
+            double A[19 * 17], G[19 * 17];
+            for (int i = 0; i < lda * n; i++) {
+                double v = frand(&seed);
+                A[i] = G[i] = kind == 1 && i % 3 == 0 ? 0 : v;
+            }
+            if (kind == 2)
+                for (int i = 0; i < n; i++)
+                    A[i + lda * (n / 2)] = G[i + lda * (n / 2)] = 0;
+            int st = rc_la_lu(n, n, A, lda, piv);
+            assert_int_equal(st, rc_la_lu_generic(n, n, G, lda, gpiv));
+            if (kind == 2)
+                assert_true(st > 0);
+            assert_memory_equal(piv, gpiv, sizeof(int) * (size_t)n);
+            assert_memory_equal(A, G, sizeof(double) * (size_t)lda * n);
+        }
+}
+
+/* The cyclic reduction's fused kernels (n a literal: merges up to 4, forward pass and back
+ * substitution up to 8) against its calls of the library's routines (cy->fused = 0) on the same
+ * systems, for n = 1..17 (above 8 both are the calls), with 0, 1 and 2 borders, mixed
+ * closure signs, and blocks with exact zeros (the substitutions skip zero multipliers): the
+ * determinant's sign and log, the final relation, the solution and the null vector bit for
+ * bit. */
+static void test_cyclic_fused_bit_for_bit(void **state)
+{
+    (void)state;
+    for (int n = 1; n <= 17; n++)
+        for (int nq = 0; nq <= 2; nq++) {
+            int N = 9, M = N * n + nq, sg[17];
+            for (int c = 0; c < n; c++)
+                sg[c] = c % 3 == 1 ? -1 : 1;
+            rc_cyclic *cy[2] = {rc_cyclic_create(N, n, nq, nq), rc_cyclic_create(N, n, nq, nq)};
+            assert_non_null(cy[0]);
+            assert_non_null(cy[1]);
+            assert_int_equal(cy[0]->fused, n <= 8);
+            cy[1]->fused = 0;
+            double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
+            double *r = calloc((size_t)N * n, sizeof(double)), rho[2], q[2][2];
+            double *x[2] = {calloc((size_t)N * n, sizeof(double)), calloc((size_t)N * n, sizeof(double))};
+            for (int v = 0; v < 2; v++) {
+                unsigned seed = 100 + (unsigned)(n * 3 + nq);
+                fill_cyclic(cy[v], sg, 0, &seed, J, b, r, rho);
+                memset(J, 0, sizeof(double) * (size_t)M * M);
+                /* exact zeros: a third of the off-diagonal entries of the A and B blocks, half
+                 * the right-hand side */
+                for (int j = 0; j < N; j++)
+                    for (int c = 0; c < n; c++)
+                        for (int i = 0; i < n; i++)
+                            if (i != c && (i + c + j) % 3 == 0) {
+                                cy[v]->A[(size_t)j * n * n + i + n * c] = 0;
+                                cy[v]->B[(size_t)j * n * n + c + n * i] = 0;
+                            }
+                for (int k = 0; k < N * n; k += 2)
+                    r[k] = 0;
+                assert_int_equal(rc_cyclic_factor(cy[v], sg), 0);
+                assert_int_equal(rc_cyclic_solve(cy[v], r, rho, x[v], q[v]), 0);
+            }
+            assert_int_equal(cy[0]->sign, cy[1]->sign);
+            assert_memory_equal(&cy[0]->logabs, &cy[1]->logabs, sizeof(double));
+            int nf = n + nq;
+            assert_memory_equal(cy[0]->Fm, cy[1]->Fm, sizeof(double) * (size_t)nf * nf);
+            assert_memory_equal(x[0], x[1], sizeof(double) * (size_t)N * n);
+            if (nq)
+                assert_memory_equal(q[0], q[1], sizeof(double) * (size_t)nq);
+            if (nq == 0) { /* the null vector's back substitution */
+                for (int v = 0; v < 2; v++) {
+                    unsigned seed = 7;
+                    fill_cyclic(cy[v], sg, 0, &seed, J, b, r, rho);
+                    assert_int_equal(rc_cyclic_reduce(cy[v], sg), 0);
+                    assert_int_equal(rc_cyclic_nullvec(cy[v], x[v], NULL), 0);
+                }
+                assert_memory_equal(x[0], x[1], sizeof(double) * (size_t)N * n);
+            }
+            for (int v = 0; v < 2; v++) {
+                free(x[v]);
+                rc_cyclic_free(cy[v]);
+            }
+            free(J);
+            free(b);
+            free(r);
+        }
+}
+
+/* The Floquet grouping's fused loops (n a literal up to 8: the products, the LUs and the
+ * condition estimates) against its calls of the library's routines (f->fused = 0), for
+ * n = 1..17 (above 8 both are the calls): transfer matrices near the identity (the whole
+ * period one group) and stiff ones (entries 20 and 0.05 on the diagonal: the extensions stop
+ * at the condition bound from n = 2 on), the same number of groups and the same multipliers bit for bit. */
+static void test_floquet_fused_bit_for_bit(void **state)
+{
+    (void)state;
+    unsigned seed = 77;
+    for (int n = 1; n <= 17; n++)
+        for (int stiff = 0; stiff < 2; stiff++) {
+            int N = 23;
+            double *Phi = malloc(sizeof(double) * (size_t)N * n * n);
+            double mr[2][17], mi[2][17];
+            for (int j = 0; j < N; j++)
+                for (int c = 0; c < n; c++)
+                    for (int i = 0; i < n; i++) {
+                        double d = i != c ? 0 : !stiff ? 1.0 : (i % 2 ? 0.05 : 20.0);
+                        Phi[(size_t)j * n * n + i + n * c] = d + 0.02 * frand(&seed);
+                    }
+            rc_floquet *f[2] = {rc_floquet_create(n, N), rc_floquet_create(n, N)};
+            assert_non_null(f[0]);
+            assert_non_null(f[1]);
+            assert_int_equal(f[0]->fused, n <= 8);
+            f[1]->fused = 0;
+            for (int v = 0; v < 2; v++)
+                assert_int_equal(rc_floquet_multipliers(f[v], Phi, mr[v], mi[v]), 0);
+            assert_int_equal(rc_floquet_groups(f[0]), rc_floquet_groups(f[1]));
+            assert_true(stiff && n > 1 ? rc_floquet_groups(f[0]) > 1 : rc_floquet_groups(f[0]) == 1);
+            assert_memory_equal(mr[0], mr[1], sizeof(double) * (size_t)n);
+            assert_memory_equal(mi[0], mi[1], sizeof(double) * (size_t)n);
+            rc_floquet_free(f[0]);
+            rc_floquet_free(f[1]);
+            free(Phi);
+        }
+}
+
 /* FFTW's planner keeps global tables: two threads planning at once corrupted the heap before
  * rc_la_fft_create/free took a lock. Each thread plans, runs and frees transforms of many
  * lengths and checks every coefficient of a cosine against its exact value len/2. */
@@ -716,6 +850,9 @@ int main(void)
         cmocka_unit_test(test_gauss_tables),
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),
+        cmocka_unit_test(test_lu_fixed_orders_bit_for_bit),
+        cmocka_unit_test(test_cyclic_fused_bit_for_bit),
+        cmocka_unit_test(test_floquet_fused_bit_for_bit),
         cmocka_unit_test(test_fft_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
