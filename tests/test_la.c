@@ -662,7 +662,7 @@ static void test_cyclic_sizes_and_sign(void **state)
     }
 }
 
-/* rc_la_lu at every order 1..17 (8, 12 and 16 by the elimination with the order a literal)
+/* rc_la_lu at every order 1..29 (8, 12, 16 and 28 by the elimination with the order a literal)
  * against the same elimination with run-time sizes (rc_la_lu_generic): general matrices,
  * matrices with exact zeros (a third of the entries: the zero multipliers' skips) and singular
  * ones (a zero column), the same return value, pivots and factors bit for bit (signs of zeros
@@ -671,10 +671,10 @@ static void test_lu_fixed_orders_bit_for_bit(void **state)
 {
     (void)state;
     unsigned seed = 91;
-    for (int n = 1; n <= 17; n++)
+    for (int n = 1; n <= 29; n++)
         for (int kind = 0; kind < 3; kind++) {
-            int lda = n + 2, piv[17], gpiv[17];
-            double A[19 * 17], G[19 * 17];
+            int lda = n + 2, piv[29], gpiv[29];
+            double A[31 * 29], G[31 * 29];
             for (int i = 0; i < lda * n; i++) {
                 double v = frand(&seed);
                 A[i] = G[i] = kind == 1 && i % 3 == 0 ? 0 : v;
@@ -691,9 +691,10 @@ static void test_lu_fixed_orders_bit_for_bit(void **state)
         }
 }
 
-/* The cyclic reduction's fused kernels (n a literal: merges up to 4, forward pass and back
- * substitution up to 8) against its calls of the library's routines (cy->fused = 0) on the same
- * systems, for n = 1..17 (above 8 both are the calls), with 0, 1 and 2 borders, mixed
+/* The cyclic reduction's fused kernels (n a literal: 1 and 2 in the baseline build, 3 to 16 in
+ * the processor clones, as far as the library's small paths reach: n <= 15, and 16 without
+ * borders) against its calls of the library's routines (cy->fused = 0) on the same systems,
+ * for n = 1..17 (where not fused both are the calls), with 0, 1 and 2 borders, mixed
  * closure signs, and blocks with exact zeros (the substitutions skip zero multipliers): the
  * determinant's sign and log, the final relation, the solution and the null vector bit for
  * bit. */
@@ -708,7 +709,7 @@ static void test_cyclic_fused_bit_for_bit(void **state)
             rc_cyclic *cy[2] = {rc_cyclic_create(N, n, nq, nq), rc_cyclic_create(N, n, nq, nq)};
             assert_non_null(cy[0]);
             assert_non_null(cy[1]);
-            assert_int_equal(cy[0]->fused, n <= 8);
+            assert_int_equal(cy[0]->fused, n <= 15 || (n == 16 && nq == 0));
             cy[1]->fused = 0;
             double *J = calloc((size_t)M * M, sizeof(double)), *b = calloc((size_t)M, sizeof(double));
             double *r = calloc((size_t)N * n, sizeof(double)), rho[2], q[2][2];

@@ -20,17 +20,25 @@
 enum { MG_A, MG_B, MG_L, MG_MID, MG_R, MG_LEN };
 
 /* Up to this block order the merges, the forward pass and the back substitution are fused
- * kernels with n a literal (RC_CYCLIC_FUSED_ORDERS): the library's inline loops (la_impl.h)
- * that rc_la_lu_panel, rc_la_lu_apply_linv, rc_la_trsm_upper, rc_la_gemm and rc_la_gemv run on
- * their small paths, in the same order, so the same values bit for bit, without a call and
- * the loops' set-up for unknown lengths per 2 x 2 product (Duffing: 130 instructions per 2 x 2
- * rc_la_gemv, three of them per merge and solve). The merges are fused up to order 4 (their
- * panel LU one panel of four columns, no trailing update); from 5 on their L^{-1}P over
- * 2n + nq columns is arithmetic enough for la.c's AVX2 loops to win over this file's baseline
- * build (bus-half, n = 8: 159 -> 169 million instructions fused). */
-#define RC_CYCLIC_FUSED_MAX 8
-#define RC_CYCLIC_FUSED_ORDERS(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8)
-#define RC_CYCLIC_MERGE_ORDERS(X) X(1) X(2) X(3) X(4)
+ * kernels with n a literal: the library's inline loops (la_impl.h) that rc_la_lu_panel,
+ * rc_la_lu_apply_linv, rc_la_trsm_upper, rc_la_gemm and rc_la_gemv run on their small paths,
+ * in the same order, so the same values bit for bit, without a call and the loops' set-up for
+ * unknown lengths per product (Duffing: 130 instructions per 2 x 2 rc_la_gemv, three of them
+ * per merge and solve). Orders 1 and 2 (RC_CYCLIC_FUSED_ORDERS) are built with this file's
+ * -O2 for the baseline processor; orders 3 to 16 (RC_CYCLIC_WIDE_ORDERS) at -O3 in processor
+ * clones (RC_CYCLIC_WIDE), as la.c's kernels are: -O2 leaves their element-wise loops scalar
+ * (the merges of n = 8 built so: 159 -> 169 million instructions of bus-half's factorizations,
+ * of n = 14: 485 -> 634 million of bus-full's), while at n = 2 -O3 costs more than it saves
+ * (Duffing's factorizations 37.7 instead of 33.9 million instructions). */
+#define RC_CYCLIC_FUSED_MAX 16
+#define RC_CYCLIC_FUSED_ORDERS(X) X(1) X(2)
+#define RC_CYCLIC_WIDE_ORDERS(X)                                                                   \
+    X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) X(12) X(13) X(14) X(15) X(16)
+#if defined(__GNUC__) && !defined(__clang__)
+#define RC_CYCLIC_WIDE RC_LA_KERNEL __attribute__((optimize("O3")))
+#else
+#define RC_CYCLIC_WIDE RC_LA_KERNEL
+#endif
 
 /* Whether the library's small paths serve every product of the reduction for these sizes (the
  * thresholds of la.c: m n <= 1024 for rc_la_gemv, m n k <= 8192 for rc_la_gemm,
@@ -118,7 +126,7 @@ void rc_cyclic_free(rc_cyclic *cy)
 }
 
 /* One merge: eliminate the unknown shared by the relations in slots a and b. fused: by the
- * library's inline loops (n <= 4 a literal at the calls from merge), else by its calls. */
+ * library's inline loops (n a literal at the calls from merge), else by its calls. */
 RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
 {
     int nq = cy->nq, nb = cy->nb, ld = 2 * n, ncolT = 2 * n + nq;
@@ -151,7 +159,7 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
         }
     int info = 0;
     if (fused)
-        rc_la_k_lu_panel(ld, 0, n, lu, (size_t)ld, ipiv, &info);
+        info = rc_la_k_lu_panels(ld, n, lu, (size_t)ld, ipiv);
     else
         info = rc_la_lu_panel(ld, n, lu, ld, ipiv);
     if (info)
@@ -202,16 +210,28 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
     return 0;
 }
 
-/* merge_n with n a literal up to 4 when cy->fused, else by the calls. */
-static int merge(rc_cyclic *cy, int g, int a, int b)
+/* merge_n with n a literal from 3 to 16 (cy->fused), compiled for the processor. */
+RC_CYCLIC_WIDE static int merge_wide(rc_cyclic *cy, int g, int a, int b)
 {
 #define RC_CYCLIC_MERGE_CASE(K)                                                                    \
     case K:                                                                                        \
         return merge_n(K, 1, cy, g, a, b);
-    switch (cy->fused ? cy->n : 0) {
-        RC_CYCLIC_MERGE_ORDERS(RC_CYCLIC_MERGE_CASE)
+    switch (cy->n) {
+        RC_CYCLIC_WIDE_ORDERS(RC_CYCLIC_MERGE_CASE)
     default:
         return merge_n(cy->n, 0, cy, g, a, b);
+    }
+}
+
+/* merge_n with n a literal up to 16 when cy->fused, else by the calls. */
+static int merge(rc_cyclic *cy, int g, int a, int b)
+{
+    switch (cy->fused ? cy->n : 0) {
+        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_MERGE_CASE)
+    case 0:
+        return merge_n(cy->n, 0, cy, g, a, b);
+    default:
+        return merge_wide(cy, g, a, b);
     }
 #undef RC_CYCLIC_MERGE_CASE
 }
@@ -345,34 +365,60 @@ RC_LA_INLINE void backward_n(int n, int fused, rc_cyclic *cy, const double *q)
     }
 }
 
-/* forward_n and backward_n with n a literal when cy->fused. */
-static void forward(rc_cyclic *cy, double *rho)
-{
+/* forward_n and backward_n with n a literal from 3 to 16 (cy->fused), compiled for the
+ * processor. */
 #define RC_CYCLIC_FORWARD_CASE(K)                                                                  \
     case K:                                                                                        \
         forward_n(K, 1, cy, rho);                                                                  \
         return;
-    switch (cy->fused ? cy->n : 0) {
-        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_FORWARD_CASE)
-    default:
-        forward_n(cy->n, 0, cy, rho);
-    }
-#undef RC_CYCLIC_FORWARD_CASE
-}
-
-static void backward(rc_cyclic *cy, const double *q)
-{
 #define RC_CYCLIC_BACKWARD_CASE(K)                                                                 \
     case K:                                                                                        \
         backward_n(K, 1, cy, q);                                                                   \
         return;
-    switch (cy->fused ? cy->n : 0) {
-        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_BACKWARD_CASE)
+RC_CYCLIC_WIDE static void forward_wide(rc_cyclic *cy, double *rho)
+{
+    switch (cy->n) {
+        RC_CYCLIC_WIDE_ORDERS(RC_CYCLIC_FORWARD_CASE)
+    default:
+        forward_n(cy->n, 0, cy, rho);
+    }
+}
+
+RC_CYCLIC_WIDE static void backward_wide(rc_cyclic *cy, const double *q)
+{
+    switch (cy->n) {
+        RC_CYCLIC_WIDE_ORDERS(RC_CYCLIC_BACKWARD_CASE)
     default:
         backward_n(cy->n, 0, cy, q);
     }
-#undef RC_CYCLIC_BACKWARD_CASE
 }
+
+/* forward_n and backward_n with n a literal when cy->fused. */
+static void forward(rc_cyclic *cy, double *rho)
+{
+    switch (cy->fused ? cy->n : 0) {
+        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_FORWARD_CASE)
+    case 0:
+        forward_n(cy->n, 0, cy, rho);
+        return;
+    default:
+        forward_wide(cy, rho);
+    }
+}
+
+static void backward(rc_cyclic *cy, const double *q)
+{
+    switch (cy->fused ? cy->n : 0) {
+        RC_CYCLIC_FUSED_ORDERS(RC_CYCLIC_BACKWARD_CASE)
+    case 0:
+        backward_n(cy->n, 0, cy, q);
+        return;
+    default:
+        backward_wide(cy, q);
+    }
+}
+#undef RC_CYCLIC_FORWARD_CASE
+#undef RC_CYCLIC_BACKWARD_CASE
 
 int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho_in, double *x, double *q)
 {

@@ -45,19 +45,8 @@ extern void mb03bd_(const char *job, const char *defl, const char *compq, const 
 static CBLAS_TRANSPOSE tr(char t) { return (t == 'T' || t == 't') ? CblasTrans : CblasNoTrans; }
 static int is_t(char t) { return t == 'T' || t == 't'; }
 
-/* The small kernels below are compiled twice where the compiler can dispatch at run time (GCC
- * on x86-64, glibc's ifunc; not Clang 14, whose clones of an external function leave its
- * plain symbol undefined in a static library): for AVX2 and for the baseline x86-64 (SSE2), the
- * processor choosing at the first call. The loops are vectorized over independent entries
- * only (no reassociation; -std=c11 contracts no multiply-add into an FMA), so both versions
- * give the same values bit for bit; AVX2's four-wide vectors halve the instructions of the
- * stage blocks' and the cyclic reduction's loops (orders 14 to 100). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
-    !defined(RC_LA_NO_CLONES)
-#define RC_LA_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define RC_LA_KERNEL
-#endif
+/* The small kernels below are compiled for AVX2 and the baseline x86-64 (RC_LA_KERNEL,
+ * la_impl.h). */
 
 /* Below these sizes the wrappers use plain loops: the call overhead of the optimized BLAS
  * (argument checks, buffer allocation under a lock) exceeds the arithmetic for the 2..16-state
@@ -179,53 +168,29 @@ RC_LA_KERNEL static void upper_solve(int n, const double *LU, size_t lda, int nc
     rc_la_k_upper_solve(n, LU, lda, nc, X, ldx);
 }
 
-/* LU with partial pivoting of an m x n matrix, m >= n, by dgetf2's elimination with the
- * trailing update delayed over panels of four columns: each panel eliminated column by column
- * (rc_la_k_lu_panel), then every column to its right takes the panel's four interchanges and
- * its four columns of L in one pass (lower_apply). Each entry gets dgetf2's operations in
- * dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
- * trailing entries are loaded and stored once per panel instead of once per column, and the
- * trailing columns are independent of each other. Contract of rc_la_lu_panel. fixed: the
- * trailing update inline (m and n literals at the call), else by lower_apply. */
-RC_LA_INLINE int lu_panels_n(int m, int n, int fixed, double *A, int lda, int *ipiv)
-{
-    int info = 0;
-    size_t ld = (size_t)lda;
-    for (int k0 = 0; k0 < n; k0 += 4) {
-        int ke = n - k0 < 4 ? n : k0 + 4;
-        rc_la_k_lu_panel(m, k0, ke, A, ld, ipiv, &info);
-        for (int j = ke; j < n; j++)
-            rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
-        if (ke < n && fixed)
-            rc_la_k_lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
-        else if (ke < n)
-            lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
-    }
-    return info;
-}
-
 int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv)
 {
-    return lu_panels_n(m, n, 0, A, lda, ipiv);
+    return rc_la_k_lu_panels(m, n, A, (size_t)lda, ipiv);
 }
 
-/* The square orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states:
- * Duffing and the quarter car 8, bus-half 16), eliminated with the order a literal: every loop
- * of the elimination then has a known length, 2202 instead of 2732 instructions for order 8
- * (12: 4821 against 5567, 16: 8635 against 9900; callgrind, per call with the copy of the
- * matrix before it). */
-#define RC_LA_LU_ORDERS(X) X(8) X(12) X(16)
+/* The square orders of the stage blocks at NCOL 4 with 2, 3, 4 and 7 states (or rest states:
+ * Duffing and the quarter car 8, bus-half 16, bus-full 28), eliminated with the order a
+ * literal: every loop of the elimination then has a known length, 2202 instead of 2732
+ * instructions for order 8 (12: 4821 against 5567, 16: 8635 against 9900; callgrind, per call
+ * with the copy of the matrix before it; 28: 21.0 instead of 23.6 thousand, bus-full's 10 500
+ * stage LUs). */
+#define RC_LA_LU_ORDERS(X) X(8) X(12) X(16) X(28)
 
-/* lu_panels_n, with the order a literal for RC_LA_LU_ORDERS. */
+/* rc_la_k_lu_panels, with the order a literal for RC_LA_LU_ORDERS. */
 RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
 {
 #define RC_LA_LU_CASE(K)                                                                           \
     case K:                                                                                        \
-        return lu_panels_n(K, K, 1, A, lda, ipiv);
+        return rc_la_k_lu_panels(K, K, A, (size_t)lda, ipiv);
     switch (m == n ? n : 0) {
         RC_LA_LU_ORDERS(RC_LA_LU_CASE)
     default:
-        return lu_panels_n(m, n, 0, A, lda, ipiv);
+        return rc_la_k_lu_panels(m, n, A, (size_t)lda, ipiv);
     }
 #undef RC_LA_LU_CASE
 }

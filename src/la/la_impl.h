@@ -5,8 +5,9 @@
  * rc_la_gemv, rc_la_trsm_upper, rc_la_lu, rc_la_lu_panel, rc_la_lu_solve,
  * rc_la_lu_apply_linv, rc_la_lu_inv_norm1), and that the cyclic reduction's fused merges and
  * substitutions (src/coll/cyclic.c) and the Floquet grouping (src/floquet/floquet.c)
- * instantiate with the block order as a literal, so that the compiler unrolls the loops of
- * 1..8-state blocks without a call per 2 x 2 product. A literal
+ * instantiate with the block order as a literal (1..16 states in the cyclic reduction, 1..8 in
+ * the grouping), so that the compiler unrolls the loops of small blocks without a call per
+ * 2 x 2 product. A literal
  * size changes which instructions run, never the operations or their order (no reassociation,
  * no contraction into FMA under -std=c11), so every instantiation gives the same values bit
  * for bit. Matrices are column-major with explicit leading dimensions; nothing allocates.
@@ -32,6 +33,21 @@ int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv);
 #define RC_LA_INLINE static inline __attribute__((always_inline))
 #else
 #define RC_LA_INLINE static inline
+#endif
+
+/* Functions marked RC_LA_KERNEL are compiled twice where the compiler can dispatch at run time
+ * (GCC on x86-64, glibc's ifunc; not Clang 14, whose clones of an external function leave its
+ * plain symbol undefined in a static library): for AVX2 and for the baseline x86-64 (SSE2),
+ * the processor choosing at the first call. The loops are vectorized over independent entries
+ * only (no reassociation; -std=c11 contracts no multiply-add into an FMA), so both versions
+ * give the same values bit for bit; AVX2's four-wide vectors halve the instructions of the
+ * stage blocks' and the cyclic reduction's loops (orders 14 to 100). Used by la.c and by the
+ * cyclic reduction's fused kernels of 5 to 16 states (src/coll/cyclic.c). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
+    !defined(RC_LA_NO_CLONES)
+#define RC_LA_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define RC_LA_KERNEL
 #endif
 
 /* x[i] := (((x[i] - l0[i] t0) - l1[i] t1) - l2[i] t2) - l3[i] t3 for i in [i0, i1): four
@@ -225,6 +241,28 @@ RC_LA_INLINE void rc_la_k_pivot_cols(int k0, int ke, const int *ipiv, int ncol, 
                 b[p] = t;
             }
     }
+}
+
+/* LU with partial pivoting of an m x n matrix, m >= n, by dgetf2's elimination with the
+ * trailing update delayed over panels of four columns: each panel eliminated column by column
+ * (rc_la_k_lu_panel), then every column to its right takes the panel's four interchanges and
+ * its four columns of L in one pass (rc_la_k_lower_apply). Each entry gets dgetf2's operations
+ * in dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
+ * trailing entries are loaded and stored once per panel instead of once per column, and the
+ * trailing columns are independent of each other. Contract of rc_la_lu_panel (leading
+ * dimension ld); returns its info. */
+RC_LA_INLINE int rc_la_k_lu_panels(int m, int n, double *A, size_t ld, int *ipiv)
+{
+    int info = 0;
+    for (int k0 = 0; k0 < n; k0 += 4) {
+        int ke = n - k0 < 4 ? n : k0 + 4;
+        rc_la_k_lu_panel(m, k0, ke, A, ld, ipiv, &info);
+        for (int j = ke; j < n; j++)
+            rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
+        if (ke < n)
+            rc_la_k_lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
+    }
+    return info;
 }
 
 /* rc_la_lu_apply_linv's small path: C := L^{-1} P C for the factors of the first k columns of
