@@ -177,7 +177,7 @@ int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv)
  * Duffing and the quarter car 8, bus-half 16, bus-full 28), eliminated with the order a
  * literal: every loop of the elimination then has a known length, 2202 instead of 2732
  * instructions for order 8 (12: 4821 against 5567, 16: 8635 against 9900; callgrind, per call
- * with the copy of the matrix before it; 28: 21.0 instead of 23.6 thousand, bus-full's 10 500
+ * with the copy of the matrix before it; 28: 20.7 instead of 23.6 thousand, bus-full's 10 500
  * stage LUs). */
 #define RC_LA_LU_ORDERS(X) X(8) X(12) X(16) X(28)
 
