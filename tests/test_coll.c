@@ -539,8 +539,10 @@ static void coll_residual(const rc_coll *c, double *F)
  * function itself: (F(X + e dX) - F(X - e dX)) / 2e = J dX must equal -F(X) (to O(e^2) and
  * rounding, 1e-6 of max|F| asserted) for the chain with n = 2, 4, 8, 14 and 34 states, NCOL 2
  * to 5, forced and autonomous (period and parameter free): the stage blocks and solves with
- * the state counts as literals (2 to 4 states, 2 + 2 and 4 + 4 rest and kinematic states) and
- * the general ones. A wrong reduction gives errors of order 1. */
+ * the state counts as literals (2 to 4 states, 2 + 2, 4 + 4 and 7 + 7 rest and kinematic
+ * states) and the general ones, each literal one also against the general loops on the same
+ * system (c->literal = 0: the same step bit for bit). A wrong reduction gives errors of order
+ * 1. */
 static void test_newton_step_sizes(void **state)
 {
     (void)state;
@@ -578,6 +580,14 @@ static void test_newton_step_sizes(void **state)
             assert_int_equal(rc_coll_eval(c, X, 1), 0);
             coll_residual(c, F0);
             assert_int_equal(rc_coll_solve(c, dX), 0);
+            /* the generic stage loops (c->literal = 0) give the same step bit for bit */
+            double *dG = calloc((size_t)N, sizeof(double));
+            c->literal = 0;
+            assert_int_equal(rc_coll_eval(c, X, 1), 0);
+            assert_int_equal(rc_coll_solve(c, dG), 0);
+            assert_memory_equal(dX, dG, sizeof(double) * (size_t)N);
+            c->literal = 1;
+            free(dG);
             double e = 1e-5, fs = 0, err = 0;
             for (int sgn = -1; sgn <= 1; sgn += 2) {
                 for (int i = 0; i < N; i++)

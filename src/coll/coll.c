@@ -110,6 +110,7 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->npar = npar;
     c->ntst = orbit ? ntst : 1;
     c->s = orbit ? ncol : 1;
+    c->literal = 1;
     c->mult = kind == RC_PROBLEM_FORCED ? mult : 1;
     c->nfree = nfree;
     c->nq = nfree + (kind == RC_PROBLEM_AUTONOMOUS);
@@ -977,24 +978,27 @@ static inline void stage_block_reduced(int nr, int nk, const rc_coll *c, int j, 
 }
 
 /* stage_block_reduced, or stage_block_full without kinematic rows, with the state counts as
- * literals for the usual sizes (2 to 4 states; 2 + 2 and 4 + 4 rest and kinematic states). */
+ * literals for the usual sizes (2 to 4 states; 2 + 2, 4 + 4 and 7 + 7 rest and kinematic
+ * states: the quarter, half and full bus), unless c->literal is 0. */
 static void stage_block(const rc_coll *c, int j, double *D, double *work)
 {
-    int n = c->n, s = c->s, nr = c->nr, nk = n - nr;
+    int n = c->n, s = c->s, nr = c->nr, nk = n - nr, lit = c->literal;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
     const double *J = c->Jst + (size_t)j * s * n * n;
-    if (nr == n && n == 2)
+    if (lit && nr == n && n == 2)
         stage_block_full(2, s, th, c->g.a, J, D);
-    else if (nr == n && n == 3)
+    else if (lit && nr == n && n == 3)
         stage_block_full(3, s, th, c->g.a, J, D);
-    else if (nr == n && n == 4)
+    else if (lit && nr == n && n == 4)
         stage_block_full(4, s, th, c->g.a, J, D);
     else if (nr == n)
         stage_block_full(n, s, th, c->g.a, J, D);
-    else if (nr == 2 && nk == 2)
+    else if (lit && nr == 2 && nk == 2)
         stage_block_reduced(2, 2, c, j, D, work);
-    else if (nr == 4 && nk == 4)
+    else if (lit && nr == 4 && nk == 4)
         stage_block_reduced(4, 4, c, j, D, work);
+    else if (lit && nr == 7 && nk == 7)
+        stage_block_reduced(7, 7, c, j, D, work);
     else
         stage_block_reduced(nr, nk, c, j, D, work);
 }
@@ -1083,17 +1087,20 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
 }
 
 /* stage_solve_reduced with the rest and kinematic state counts as literals for the usual
- * mechanical models (2 + 2: the quarter car; 4 + 4: the half car), so that its gathers and
- * scatters are unrolled; without kinematic rows the LU solve alone. */
+ * mechanical models (2 + 2: the quarter car; 4 + 4: the half car; 7 + 7: the full bus), so
+ * that its gathers and scatters are unrolled, unless c->literal is 0; without kinematic rows
+ * the LU solve alone. */
 static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
 {
-    int n = c->n, sn = c->s * n, nr = c->nr, nk = n - nr;
+    int n = c->n, sn = c->s * n, nr = c->nr, nk = n - nr, lit = c->literal;
     if (nr == n)
         stage_lu_solve(sn, nrhs, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn, B, sn);
-    else if (nr == 2 && nk == 2)
+    else if (lit && nr == 2 && nk == 2)
         stage_solve_reduced(2, 2, c, j, nrhs, B, work);
-    else if (nr == 4 && nk == 4)
+    else if (lit && nr == 4 && nk == 4)
         stage_solve_reduced(4, 4, c, j, nrhs, B, work);
+    else if (lit && nr == 7 && nk == 7)
+        stage_solve_reduced(7, 7, c, j, nrhs, B, work);
     else
         stage_solve_reduced(nr, nk, c, j, nrhs, B, work);
 }

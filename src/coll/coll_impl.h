@@ -118,6 +118,8 @@ struct rc_coll {
     int *rpos;   /* n: position of a state in rest, -1 for a kinematic state */
     int *tpos;   /* n - nr: position in rest of the target of kinematic state kl[a] */
     int nr;      /* n - (number of kinematic rows); n: nothing is eliminated */
+    int literal; /* 1: stage_block and stage_solve run their instantiations with the state
+                  * counts literal where there is one; 0 (set by the tests): the generic loops */
     double a2[RC_NCOL_MAX * RC_NCOL_MAX]; /* (A^2)_kl of the collocation matrix */
     double *D;   /* per interval: LU of the (reduced) stage block, order s nr, then (nr < n)
                   * the s blocks J_k[R, K] of the reduced solves; sn^2 allotted */
