@@ -753,6 +753,20 @@ int rc_system_eval_dpar(const rc_system *s, double t, double dtdp, const double 
     return 0;
 }
 
+/* The checks after an output evaluation at t that returned st: its status, then the finiteness
+ * of y[sel[i]] for i < nsel (sel NULL: of y[0..nsel-1]). */
+static int outputs_checked(int st, double t, const double *y, const int *sel, int nsel,
+                           rc_error *err)
+{
+    if (st)
+        return RC_ERR(err, RC_ERR_USER, "the output function failed (status %d) at t = %g", st,
+                      t);
+    for (int i = 0; i < nsel; i++)
+        if (!isfinite(y[sel ? sel[i] : i]))
+            return RC_ERR(err, RC_ERR_NAN, "an output is not finite at t = %g", t);
+    return 0;
+}
+
 int rc_system_eval_outputs(const rc_system *s, double t, const double *u, const double *p,
                            double *y, rc_error *err)
 {
@@ -760,13 +774,7 @@ int rc_system_eval_outputs(const rc_system *s, double t, const double *u, const 
         memcpy(y, u, (size_t)s->n * sizeof *y);
         return 0;
     }
-    int st = s->out_fn(t, u, p, y, s->ctx);
-    if (st)
-        return RC_ERR(err, RC_ERR_USER, "the output function failed (status %d) at t = %g", st,
-                      t);
-    if (!rc_all_finite(y, (size_t)s->nout))
-        return RC_ERR(err, RC_ERR_NAN, "an output is not finite at t = %g", t);
-    return 0;
+    return outputs_checked(s->out_fn(t, u, p, y, s->ctx), t, y, NULL, s->nout, err);
 }
 
 int rc_system_eval_outputs_select(const rc_system *s, double t, const double *u, const double *p,
@@ -774,14 +782,7 @@ int rc_system_eval_outputs_select(const rc_system *s, double t, const double *u,
 {
     if (!s->out_sel)
         return rc_system_eval_outputs(s, t, u, p, y, err);
-    int st = s->out_sel(t, u, p, sel, nsel, y, s->ctx);
-    if (st)
-        return RC_ERR(err, RC_ERR_USER, "the output function failed (status %d) at t = %g", st,
-                      t);
-    for (int i = 0; i < nsel; i++)
-        if (!isfinite(y[sel[i]]))
-            return RC_ERR(err, RC_ERR_NAN, "an output is not finite at t = %g", t);
-    return 0;
+    return outputs_checked(s->out_sel(t, u, p, sel, nsel, y, s->ctx), t, y, sel, nsel, err);
 }
 
 int rc_system_eval_period(const rc_system *s, const double *p, double *period, rc_error *err)
