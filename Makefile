@@ -56,6 +56,8 @@ FUZZ_BIN := $(patsubst %,$(FUZZ_BUILD)/fuzz/fuzz_%,$(FUZZ_NAMES))
 TEST_BIN += $(patsubst %,$(BUILD)/tests/test_fuzz_%,$(FUZZ_NAMES))
 BENCH_SRC := $(wildcard tests/bench/*.c)
 BENCH_BIN := $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+# the bench's timer: a command's CPU time to the microsecond (run.sh's cpu)
+BENCH_TIMER := $(BUILD)/bench-tools/cputime
 
 # the commands a newcomer types first install what is missing
 DEPS_OK = ./tools/deps.sh --check >/dev/null 2>&1 || $(MAKE) --no-print-directory deps
@@ -72,7 +74,7 @@ help:
 	@echo "make check-peers  every AUTO-07p peer demo against AUTO's reference output (doc/validation.md)"
 	@echo "make demo         the city-bus frequency-response diagram (files and PNG)"
 	@echo "make bench        speed measurements (ratios against a baseline in the same run)"
-	@echo "make deps-bench   gfortran and time for the AUTO-07p runs of make bench"
+	@echo "make deps-bench   gfortran for the AUTO-07p runs of make bench"
 	@echo "make stress       60 bus-full runs killed at random moments (SIGINT/SIGTERM/SIGKILL)"
 	@echo "make sanitize     the test suite under AddressSanitizer and UBSan"
 	@echo "make fuzz         each libFuzzer harness for FUZZ_SECONDS=$(FUZZ_SECONDS) s (clang-14)"
@@ -83,7 +85,7 @@ help:
 deps:
 	./tools/deps.sh
 
-# AUTO-07p, gfortran and /usr/bin/time for make bench (optional; tools/deps.sh --bench)
+# gfortran for the AUTO-07p runs of make bench (optional; tools/deps.sh --bench)
 deps-bench:
 	./tools/deps.sh --bench
 
@@ -172,6 +174,10 @@ $(BUILD)/bench/%: tests/bench/%.c $(BUILD)/libridecont.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(RC_CFLAGS) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(BUILD)/libridecont.a $(LIBS)
 
+$(BENCH_TIMER): tests/bench/tools/cputime.c
+	@mkdir -p $(dir $@)
+	$(CC) $(RC_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $<
+
 tests: all $(TEST_BIN) $(BUILD)/peers/orbit_max
 
 check:
@@ -206,7 +212,7 @@ demo:
 
 bench:
 	@$(DEPS_OK)
-	@$(MAKE) --no-print-directory all $(BENCH_BIN)
+	@$(MAKE) --no-print-directory all $(BENCH_BIN) $(BENCH_TIMER)
 	@./tools/deps.sh --bench --check || echo "bench: packages missing for the AUTO-07p runs (make deps-bench)"
 	@BUILD=$(BUILD) ./tests/bench/run.sh
 

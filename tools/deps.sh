@@ -2,8 +2,8 @@
 # Installs the Debian packages ridecont needs to build, test and plot (idempotent: only what
 # is missing is installed). With --check it only reports and exits 1 when something is missing;
 # --fuzz (first) adds what `make fuzz` needs, --bench (first) what `make bench` adds for its
-# side-by-side runs: the Fortran compiler AUTO-07p builds its executables with, and /usr/bin/time
-# (`make deps-bench` calls it; optional: build, tests and demos never need them, and the bench
+# side-by-side runs: the Fortran compiler AUTO-07p builds its executables with (`make deps-bench`
+# calls it; optional: build, tests and demos never need them, and the bench
 # says what it left out).
 set -eu
 PKGS="gcc make libc6-dev pkg-config libopenblas-dev liblapack-dev libslicot-dev libfftw3-dev
@@ -15,7 +15,7 @@ if [ "${1:-}" = --fuzz ]; then
     shift
 fi
 if [ "${1:-}" = --bench ]; then
-    PKGS="$PKGS gfortran time"
+    PKGS="$PKGS gfortran"
     shift
 fi
 missing=""

@@ -1,7 +1,7 @@
 #!/bin/sh
 # make bench: speed measurements, printed; nothing here is asserted (a timing is never a test).
-# Every time below is the CPU time (user + system, from getrusage of the finished child as
-# /usr/bin/time reports it) of one whole process, one thread (OMP_NUM_THREADS=1,
+# Every time below is the CPU time (user + system, from wait4's rusage of the finished child,
+# to the microsecond: tests/bench/tools/cputime.c) of one whole process, one thread (OMP_NUM_THREADS=1,
 # OPENBLAS_NUM_THREADS=1): the machine is shared, so wall times would measure the load. Runs
 # of the programs compared are interleaved (A B A B ...) and each figure is the median of
 # BENCH_RUNS runs (default 5). AUTO-07p (Debian's auto-07p; gfortran from `make deps-bench`) runs the same
@@ -13,6 +13,7 @@ cd "$(dirname "$0")/../.."
 BUILD=${BUILD:-build}
 RUNS=${BENCH_RUNS:-5}
 RC=bin/ridecont
+CPUTIME=${CPUTIME:-$BUILD/bench-tools/cputime}
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 TMPB=$(mktemp -d "${TMPDIR:-/tmp}/ridecont-bench.XXXXXX")
 trap 'rm -rf "$TMPB"' EXIT
@@ -27,8 +28,8 @@ PART=${BENCH_PART:-all}
 done
 
 cpu() { # CMD...: CPU seconds (user + sys) of the process; "fail" when it did not exit 0
-    if /usr/bin/time -f '%U %S' -o "$TMPB/time" "$@" >/dev/null 2>"$TMPB/err"; then
-        awk '{ printf "%.3f\n", $1 + $2 }' "$TMPB/time"
+    if "$CPUTIME" "$TMPB/time" "$@" >/dev/null 2>"$TMPB/err"; then
+        awk '{ printf "%.4f\n", $1 + $2 }' "$TMPB/time"
     else
         echo fail
     fi
@@ -36,7 +37,7 @@ cpu() { # CMD...: CPU seconds (user + sys) of the process; "fail" when it did no
 median() { # the median of the numbers on stdin ("fail" when any run failed)
     sort -g | awk '/fail/ { f = 1 } { a[NR] = $1 } END {
         if (f || !NR) print "fail"; else if (NR % 2) print a[(NR + 1) / 2];
-        else printf "%.3f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2 }'
+        else printf "%.4f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2 }'
 }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (a + 0 > 0 && b + 0 > 0) printf "%.2f", a / b; else print "-" }'; }
 # interleaved A B A B ...: ONE-COMMAND and TWO-COMMAND as strings; medians into MA, MB
