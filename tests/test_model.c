@@ -1499,6 +1499,17 @@ static void test_iso2631(void **state)
     assert_true(re2 == re && im2 == -im && im != 0);
     assert_rel(rc_iso2631_wk(5, NULL), rc_iso2631_gain(RC_ISO_WK, 5), 1e-15);
     assert_rel(rc_iso2631_wd(5, NULL), rc_iso2631_gain(RC_ISO_WD, 5), 1e-15);
+    /* the gain (|W|^2 in real arithmetic) is the complex response's modulus to rounding, from
+     * far below the 0.4 Hz high-pass to far above the 100 Hz low-pass, and 0 at f = 0 */
+    const rc_iso_weighting ws[] = {RC_ISO_WK, RC_ISO_WD, RC_ISO_WB};
+    for (int k = 0; k < 3; k++) {
+        for (double f = 1.3e-3; f < 3e4; f *= 1.0717) {
+            rc_iso2631_response(ws[k], f, &re, &im);
+            assert_rel(rc_iso2631_gain(ws[k], f), hypot(re, im), 4e-15);
+            assert_rel(rc_iso2631_gain(ws[k], -f), hypot(re, im), 4e-15);
+        }
+        assert_true(rc_iso2631_gain(ws[k], 0.0) == 0.0);
+    }
 }
 
 /* The whole band table of iso2631_weightings.json read from the file (the "bands" object:

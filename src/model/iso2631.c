@@ -47,9 +47,51 @@ static double complex response(const wdef *d, double f)
     return h;
 }
 
+/* |D|^2 of the second-order factor D = s^2 + s w/q + w^2 at s = i om, x = om^2:
+ * (w^2 - x)^2 + x (w/q)^2. */
+static double quad_sq(double w, double q, double x)
+{
+    double r = w * w - x, b = w / q;
+    return r * r + x * b * b;
+}
+
+/* |W(i 2 pi f)|^2 of a filter definition, f >= 0, in real arithmetic: on the imaginary axis
+ * the squared modulus of each factor of iso2631.h is a rational function of x = (2 pi f)^2
+ * (with D(w, q) = s^2 + s w/q + w^2, |D|^2 = quad_sq):
+ *   |Hh|^2 = x^2 / |D(w1, Q1)|^2          |Hl|^2 = w2^4 / |D(w2, Q2)|^2
+ *   |Ht|^2 = w4^4 (1 + x/w3^2) / |D(w4, Q4)|^2   (Ht = w4^2 (1 + s/w3) / D(w4, Q4))
+ *   |Hs|^2 = |D(w5, Q5)|^2 / |D(w6, Q6)|^2
+ * so that the gain needs neither complex divisions nor a modulus: about 40 operations against
+ * the complex product's four complex divisions (the monitors weight ns/2 + 1 harmonics of
+ * every wrms column on every point). Equal to |response(d, f)|^2 to rounding
+ * (tests/test_model.c compares them from 1e-3 Hz to 3e4 Hz). */
+static double gain_sq(const wdef *d, double f)
+{
+    const double tp = 2 * 3.14159265358979323846;
+    const double q12 = 1 / sqrt(2.0);
+    double om = tp * f, x = om * om, g = d->k * d->k;
+    if (d->f1 > 0)
+        g *= x * x / quad_sq(tp * d->f1, q12, x);
+    if (d->f2 > 0) {
+        double w2 = tp * d->f2, w22 = w2 * w2;
+        g *= w22 * w22 / quad_sq(w2, q12, x);
+    }
+    if (d->f4 > 0) {
+        double w4 = tp * d->f4, w42 = w4 * w4, num = 1;
+        if (d->f3 > 0) {
+            double w3 = tp * d->f3;
+            num += x / (w3 * w3);
+        }
+        g *= num * (w42 * w42) / quad_sq(w4, d->q4, x);
+    }
+    if (d->f5 > 0 && d->f6 > 0)
+        g *= quad_sq(tp * d->f5, d->q5, x) / quad_sq(tp * d->f6, d->q6, x);
+    return g;
+}
+
 double rc_iso2631_gain(rc_iso_weighting w, double f)
 {
-    return cabs(response(def_of(w), fabs(f)));
+    return sqrt(gain_sq(def_of(w), fabs(f)));
 }
 
 void rc_iso2631_response(rc_iso_weighting w, double f, double *re, double *im)
