@@ -126,6 +126,18 @@ side "the same, NTST 200" qcar c.q200 constants/bus-quarter.ini --set DSMAX=0.25
 echo "  target: rc/AUTO <= 0.2 at the same NTST, NCOL, DSMAX"
 . tests/bench/accuracy.sh
 
+# the floor under every time above: what a process costs before it computes anything
+echo
+echo "## the fixed cost of a process (CPU s, median of $RUNS)"
+interleave "env -C / true" "$RC --version"
+printf '  a process that does nothing (env -C / true): %s s; ridecont --version: %s s\n' "$MA" "$MB"
+if [ -n "$AUTOV" ]; then
+    auto_c duf c.nmx1 NMX 1
+    cp "$TMPB/auto-duf/c.nmx1" "$TMPB/auto-duf/fort.2"
+    interleave "$(auto_cmd duf)" "true"
+    printf '  AUTO-07p'"'"'s Duffing executable ending after its first point (NMX=1): %s s\n' "$MA"
+fi
+
 echo
 echo "## ridecont against its own time-domain sweep (ridecont sweep --tol 1e-5), quarter car"
 echo "## 0.5-30 Hz, 60 frequencies (CPU s, median of $RUNS, interleaved)"
