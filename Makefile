@@ -27,6 +27,20 @@ RC_CFLAGS := -std=c11 -Wall -Wextra -pedantic $(WERROR) -fPIC -fopenmp -D_POSIX_
 # "The fixed cost of a process")
 LIBS := -fopenmp -lopenblas -lslicot -llapack -lsundials_cvode -lsundials_nvecserial -lnlopt -linih \
         -lfftw3 -lcholmod -larpack -lgfortran -ldl -lm
+# The command's link, LINK=static (the default) or LINK=dynamic. Static: OpenBLAS (with its
+# LAPACK), SLICOT, ARPACK, CHOLMOD with its orderings, SUNDIALS, FFTW and inih from their .a
+# files, which halves the fixed cost of a process (`ridecont --version` 10-16 -> 6-8 ms of CPU,
+# 326 -> 207 page faults: the dynamic OpenBLAS's relocations and pages; doc/architecture.md).
+# Every library that calls BLAS or LAPACK is in the static group: a dynamic one would load
+# libopenblas.so.0 beside the static copy. NLopt and METIS, which call neither, stay dynamic
+# (Debian ships no .a of either; libmetis5 has no unversioned link name without libmetis-dev).
+# libridecont.a's and libridecont.so's users, the tests and the benches link with $(LIBS).
+LINK ?= static
+STATIC_LIBS := -fopenmp -Wl,-Bstatic -lslicot -larpack -lcholmod -lamd -lcamd -lcolamd -lccolamd \
+        -lsuitesparseconfig -lopenblas -lsundials_cvode -lsundials_nvecserial -linih -lfftw3 \
+        -Wl,-Bdynamic -lnlopt -l:libmetis.so.5 -lgfortran -lpthread -ldl -lm
+CLI_LIBS := $(if $(filter static,$(LINK)),$(STATIC_LIBS),$(if $(filter dynamic,$(LINK)),$(LIBS),\
+        $(error LINK=$(LINK): use LINK=static or LINK=dynamic)))
 
 # MPI for `ridecont family` under mpirun: src/cli/family_mpi.c alone includes mpi.h and is built
 # as a module, $(MPI_MOD), that the command loads only under mpirun (the command itself is not
@@ -60,13 +74,14 @@ BENCH_BIN := $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 # the commands a newcomer types first install what is missing
 DEPS_OK = ./tools/deps.sh --check >/dev/null 2>&1 || $(MAKE) --no-print-directory deps
 
-.PHONY: all deps deps-bench check check-only check-peers sanitize demo bench stress install uninstall clean \
+.PHONY: FORCE all deps deps-bench check check-only check-peers sanitize demo bench stress install uninstall clean \
         help tests fuzz fuzz-build fuzz-merge
 
 all: $(BINDIR)/ridecont $(BUILD)/libridecont.a $(BUILD)/libridecont.so $(MPI_MOD)
 
 help:
 	@echo "make              build bin/ridecont, libridecont.a, libridecont.so and the MPI module"
+	@echo "make LINK=dynamic the same with bin/ridecont linked to the shared BLAS/LAPACK (default static)"
 	@echo "make deps         install the Debian packages ridecont needs (apt-get; sudo if not root)"
 	@echo "make check        run the test suite"
 	@echo "make check-peers  every AUTO-07p peer demo against AUTO's reference output (doc/validation.md)"
@@ -111,10 +126,16 @@ $(BUILD)/lib/ridecont/family_mpi.so: $(BUILD)/cli/family_mpi.o
 # element-wise loops, which -O2 leaves scalar; no reassociation, so the results are the same
 $(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
 
-$(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a
+# rewritten when LINK differs from the last build's, so that switching relinks the command
+$(BUILD)/link-mode: FORCE
+	@mkdir -p $(BUILD)
+	@echo $(LINK) | cmp -s - $@ || echo $(LINK) > $@
+FORCE:
+
+$(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a $(BUILD)/link-mode
 	@mkdir -p $(BINDIR)
 	$(CC) -rdynamic $(LDFLAGS) -o $@ $(CLI_OBJ) -Wl,--whole-archive $(BUILD)/libridecont.a \
-	    -Wl,--no-whole-archive $(LIBS)
+	    -Wl,--no-whole-archive $(CLI_LIBS)
 
 $(BUILD)/tests/%: tests/%.c tests/*.h $(BUILD)/libridecont.a $(HDRS)
 	@mkdir -p $(dir $@)

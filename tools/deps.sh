@@ -6,9 +6,14 @@
 # (`make deps-bench` calls it; optional: build, tests and demos never need them, and the bench
 # says what it left out).
 set -eu
-PKGS="gcc make libc6-dev pkg-config libopenblas-dev liblapack-dev libslicot-dev libfftw3-dev
-libsundials-dev libnlopt-dev libinih-dev libcmocka-dev gnuplot-nox openmpi-bin libopenmpi-dev
-libsuitesparse-dev libarpack2-dev calculix-ccx auto-07p"
+# The command links the static archives (Makefile LINK=static): libopenblas.a from
+# libopenblas-pthread-dev (named here: libopenblas-dev accepts the openmp and serial variants too,
+# and the build's include path is openblas-pthread's), libslicot.a, libarpack.a, libfftw3.a,
+# libinih.a, the SUNDIALS and SuiteSparse .a files from their -dev packages below; libmetis.so.5
+# (libmetis5) comes with libsuitesparse-dev.
+PKGS="gcc make libc6-dev pkg-config libopenblas-dev libopenblas-pthread-dev liblapack-dev
+libslicot-dev libfftw3-dev libsundials-dev libnlopt-dev libinih-dev libcmocka-dev gnuplot-nox
+openmpi-bin libopenmpi-dev libsuitesparse-dev libarpack2-dev calculix-ccx auto-07p"
 # make fuzz also needs clang and its libFuzzer runtime
 if [ "${1:-}" = --fuzz ]; then
     PKGS="$PKGS clang-14 libclang-rt-14-dev"

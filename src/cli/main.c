@@ -320,7 +320,8 @@ rc_conf *rc_cli_read_conf(const char *path)
  * - OPENBLAS_NUM_THREADS: 1. The matrices are small, and OpenBLAS's thread pool, started in its
  *   constructor, spins for a while on an idle core in every process.
  * The executable comes first in the dynamic linker's lookup order, so libgomp's and OpenBLAS's
- * calls reach this definition (the C library's internal calls do not); it is what lets the
+ * calls reach this definition (the C library's internal calls do not; a static OpenBLAS, the
+ * Makefile's LINK=static, has its calls bound here by the static linker); it is what lets the
  * command set both without starting itself a second time, and it leaves the environment its
  * children inherit as it was. It reads environ as the C library's does, and is as safe to call
  * from threads. */

@@ -10,6 +10,22 @@ CLEAN="env -u OMP_NUM_THREADS -u OPENBLAS_NUM_THREADS -u OMP_WAIT_POLICY"
 n=$($CLEAN LD_DEBUG=files "$RC" --version 2>&1 | grep -c "transferring control")
 [ "$n" = 1 ] && ok "one start" || notok "one start" "$n images started"
 
+# one OpenBLAS in the process. The default build (LINK=static, the mode $BUILD/link-mode records)
+# links it, with its LAPACK, into the executable together with every library that calls BLAS
+# or LAPACK: none of those may then be a shared object, which would load libopenblas.so.0
+# beside the static copy. LINK=dynamic loads libopenblas.so.0 once.
+mode=$(cat "${BUILD:-build}/link-mode" 2>/dev/null || echo static)
+deps=$(ldd "$RC" 2>&1)
+nso=$(echo "$deps" | grep -c 'libopenblas')
+if nm "$RC" 2>/dev/null | grep -q ' T openblas_set_num_threads$'; then nin=1; else nin=0; fi
+[ $((nso + nin)) = 1 ] && ok "one OpenBLAS" || notok "one OpenBLAS" "$nin in the executable, $nso shared"
+if [ "$mode" = static ]; then
+    dyn=$(echo "$deps" | grep -E 'lib(openblas|lapack|blas|slicot|arpack|cholmod|amd|camd|colamd|ccolamd|suitesparseconfig|sundials_[a-z]*|fftw3|inih)\.so' |
+        awk '{print $1}' | tr '\n' ' ')
+    [ "$nin" = 1 ] && [ -z "$dyn" ] && ok "static link: BLAS, LAPACK and their users in the executable" ||
+        notok "static link: BLAS, LAPACK and their users in the executable" "shared: ${dyn:-none}; OpenBLAS in the executable: $nin"
+fi
+
 # libgomp's own report of the policy it read in its constructor
 out=$($CLEAN OMP_DISPLAY_ENV=TRUE "$RC" --version 2>&1)
 echo "$out" | grep -q "OMP_WAIT_POLICY = 'PASSIVE'" && ok "wait policy passive" ||
