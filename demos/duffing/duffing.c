@@ -1,7 +1,8 @@
 /*
  * The forced Duffing oscillator
  *     x'' + 2 zeta x' + x + gamma x^3 = F cos(omega t)
- * as a user system for ridecont: the state is u = (x, v), the forcing period 2 pi / omega.
+ * as a user system for ridecont: the state is u = (x, v), the forcing period 2 pi / omega, with
+ * analytic df/du, df/dp and df/dt.
  * `ridecont run duffing.ini` compiles this file and continues its periodic response in omega.
  */
 #include <math.h>
@@ -13,9 +14,9 @@ static int rhs(double t, const double *u, const double *p, double *f, double *df
                double *dfdp, void *ctx)
 {
     (void)ctx;
-    double x = u[0], v = u[1];
+    double x = u[0], v = u[1], c = cos(p[OMEGA] * t); /* once: f and df/dF both use it */
     f[0] = v;
-    f[1] = -2 * p[ZETA] * v - x - p[GAMMA] * x * x * x + p[FORCE] * cos(p[OMEGA] * t);
+    f[1] = -2 * p[ZETA] * v - x - p[GAMMA] * x * x * x + p[FORCE] * c;
     if (dfdu) { /* column-major: dfdu[i + 2*j] = df_i/du_j */
         dfdu[0] = 0;
         dfdu[1] = -1 - 3 * p[GAMMA] * x * x;
@@ -27,9 +28,21 @@ static int rhs(double t, const double *u, const double *p, double *f, double *df
             dfdp[k] = 0;
         dfdp[1 + 2 * ZETA] = -2 * v;
         dfdp[1 + 2 * GAMMA] = -x * x * x;
-        dfdp[1 + 2 * FORCE] = cos(p[OMEGA] * t);
+        dfdp[1 + 2 * FORCE] = c;
         dfdp[1 + 2 * OMEGA] = -p[FORCE] * t * sin(p[OMEGA] * t);
     }
+    return 0;
+}
+
+/* df/dt at fixed (x, v): the forcing's rate. The collocation Jacobian needs it because the
+ * forcing period 2 pi / omega moves with omega; given, it saves two right-hand-side calls a
+ * collocation point that central differences in t would take. */
+static int dfdt(double t, const double *u, const double *p, double *ft, void *ctx)
+{
+    (void)u;
+    (void)ctx;
+    ft[0] = 0;
+    ft[1] = -p[FORCE] * p[OMEGA] * sin(p[OMEGA] * t);
     return 0;
 }
 
@@ -57,6 +70,7 @@ rc_system *ridecont_system(void)
     static const char *const out[] = {"x"};
     rc_system_set_name(sys, "forced Duffing oscillator");
     rc_system_set_rhs(sys, rhs, RC_DERIV_DFDU | RC_DERIV_DFDP);
+    rc_system_set_dfdt(sys, dfdt);
     rc_system_set_par(sys, ZETA, "zeta", 0.05);
     rc_system_set_par(sys, GAMMA, "gamma", 1.0);
     rc_system_set_par(sys, FORCE, "F", 0.5);

@@ -159,6 +159,13 @@ typedef int (*rc_period_fn)(const double *p, double *period, void *ctx);
 typedef int (*rc_dpar_fn)(double t, double dtdp, const double *u, const double *p, int ip,
                           double *col, void *ctx);
 
+/* Partial time derivative of the right-hand side: ft[n] = df/dt (t, u, p), the forcing's rate
+ * of change (u and p held fixed). A forced orbit's Jacobian needs it at every collocation point
+ * when the forcing period depends on a free parameter (T = 2 pi / omega); without it the engine
+ * takes central differences in t (two more right-hand-side calls a point). Returns 0; > 0
+ * recoverable; < 0 to abort. */
+typedef int (*rc_dfdt_fn)(double t, const double *u, const double *p, double *ft, void *ctx);
+
 /* Starting guess: u(t) for t in [0, T) at the starting parameters (T = response period for
  * forced systems, the guessed period for autonomous ones; for equilibria t = 0). */
 typedef int (*rc_start_fn)(double t, const double *p, double *u, void *ctx);
@@ -251,6 +258,22 @@ int rc_system_set_rhs(rc_system *sys, rc_rhs_fn f, unsigned derivs);
 int rc_system_set_dpar(rc_system *sys, rc_dpar_fn fn, const unsigned char *which);
 /* 1 when parameter `index` has the total derivative of rc_system_set_dpar. */
 int rc_system_has_dpar(const rc_system *sys, int index);
+/* The analytic time derivative df/dt (rc_dfdt_fn; NULL removes it: central differences in t
+ * again). Kept apart from the right-hand side so that its signature, and every system written
+ * for it, stays as it is; only a forced system whose period moves with a free parameter needs
+ * it. */
+int rc_system_set_dfdt(rc_system *sys, rc_dfdt_fn fn);
+/* 1 when the system has the time derivative of rc_system_set_dfdt. */
+int rc_system_has_dfdt(const rc_system *sys);
+/* Compares the system's df/dt (rc_system_set_dfdt) with central differences in t at (t, u, p):
+ * RC_OK when every component agrees within tol * max(|df/dt|_inf) plus the differences' own
+ * rounding (1e3 eps max(|f|_inf, 1) / h), and at once when the system has no df/dt;
+ * RC_ERR_CONFIG, naming the worst component and both values, when not; 1 when f or df/dt
+ * failed recoverably or was not finite at that point (nothing compared); < 0 when a callback
+ * asked to abort; RC_ERR_NOMEM. The reason is recorded in err. `ridecont run` checks a loaded C
+ * system this way (rc_usersys_load). */
+int rc_system_check_dfdt(const rc_system *sys, double t, const double *u, const double *p,
+                         double tol, rc_error *err);
 /* Name and value of parameter `index` (0-based). The name is copied. */
 int rc_system_set_par(rc_system *sys, int index, const char *name, double value);
 /* Name of state `index` (0-based; default u1..un). The name is copied. */
@@ -348,10 +371,10 @@ rc_syswork *rc_syswork_create(const rc_system *sys);
 void rc_syswork_free(rc_syswork *w);
 
 /* f(t,u,p) and, where non-NULL, J = df/du (n x n), Jp = df/dp for the nip parameters listed in
- * ip (n x nip) and ft = df/dt. Analytic derivatives are used where the system declared them,
- * central differences otherwise. Returns 0; 1 for a recoverable failure (the callback returned
- * > 0 or produced a non-finite value); a negative status when the callback asked to abort. The
- * reason is recorded in err. */
+ * ip (n x nip) and ft = df/dt. Analytic derivatives are used where the system declared them
+ * (RC_DERIV_* flags; rc_system_set_dfdt for ft), central differences otherwise. Returns 0; 1
+ * for a recoverable failure (a callback returned > 0 or produced a non-finite value); a
+ * negative status when a callback asked to abort. The reason is recorded in err. */
 int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *u,
                    const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
                    double *ft, rc_error *err);

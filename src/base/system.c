@@ -19,6 +19,7 @@ struct rc_system {
     unsigned derivs;
     rc_dpar_fn dpar;
     unsigned char *dpar_which; /* npar flags: the parameters dpar serves */
+    rc_dfdt_fn dfdt;           /* NULL: df/dt by central differences */
     rc_period_fn period;
     rc_start_fn start;
     int nout;
@@ -546,6 +547,16 @@ int rc_system_has_dpar(const rc_system *s, int i)
     return s && s->dpar && i >= 0 && i < s->npar && s->dpar_which[i];
 }
 
+int rc_system_set_dfdt(rc_system *s, rc_dfdt_fn fn)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    s->dfdt = fn;
+    return RC_OK;
+}
+
+int rc_system_has_dfdt(const rc_system *s) { return s && s->dfdt; }
+
 unsigned rc_system_derivs(const rc_system *s) { return s ? s->derivs : 0; }
 int rc_system_excitation_par(const rc_system *s) { return s ? s->excitation : -1; }
 int rc_system_has_start(const rc_system *s) { return s && s->start; }
@@ -645,23 +656,38 @@ static double fd_step(double x)
     return cbrt_eps * fmax(fabs(x), 1.0);
 }
 
-static int call_rhs(const rc_system *s, double t, const double *u, const double *p, double *f,
-                    double *J, double *Jp, rc_error *err)
+/* The checks after a user callback `what` ("the right-hand side") at t returned st and filled
+ * v[n]: 0; 1 for a recoverable failure (st > 0) or a non-finite value (said as `nonfinite`);
+ * RC_ERR_USER when it asked to abort (st < 0). The reason is recorded in err. */
+static int user_checked(int st, const char *what, const char *nonfinite, double t,
+                        const double *v, int n, rc_error *err)
 {
-    int st = s->rhs(t, u, p, f, J, Jp, s->ctx);
     if (st < 0)
-        return RC_ERR(err, RC_ERR_USER, "the right-hand side asked to stop (status %d) at t = %g",
-                      st, t);
+        return RC_ERR(err, RC_ERR_USER, "%s asked to stop (status %d) at t = %g", what, st, t);
     if (st > 0) {
-        RC_ERR(err, RC_ERR_USER, "the right-hand side reported a failure (status %d) at t = %g",
-               st, t);
+        RC_ERR(err, RC_ERR_USER, "%s reported a failure (status %d) at t = %g", what, st, t);
         return 1;
     }
-    if (!rc_all_finite(f, (size_t)s->n)) {
-        RC_ERR(err, RC_ERR_NAN, "the right-hand side returned a non-finite value at t = %g", t);
+    if (!rc_all_finite(v, (size_t)n)) {
+        RC_ERR(err, RC_ERR_NAN, "%s %s at t = %g", what, nonfinite, t);
         return 1;
     }
     return 0;
+}
+
+static int call_rhs(const rc_system *s, double t, const double *u, const double *p, double *f,
+                    double *J, double *Jp, rc_error *err)
+{
+    return user_checked(s->rhs(t, u, p, f, J, Jp, s->ctx), "the right-hand side",
+                        "returned a non-finite value", t, f, s->n, err);
+}
+
+/* The user's df/dt into ft[n] (user_checked). */
+static int call_dfdt(const rc_system *s, double t, const double *u, const double *p, double *ft,
+                     rc_error *err)
+{
+    return user_checked(s->dfdt(t, u, p, ft, s->ctx), "the time derivative df/dt", "is not finite",
+                        t, ft, s->n, err);
 }
 
 /* Central difference of f along one perturbed scalar: col = (f(x+h) - f(x-h)) / 2h, where the
@@ -724,12 +750,47 @@ int rc_system_eval(const rc_system *s, rc_syswork *w, double t, const double *u,
                     return st;
         }
     }
-    if (ft) {
-        double tt = t;
-        if ((st = fd_column(s, w, &tt, &tt, u, p, ft, err)))
-            return st;
-    }
+    if (ft)
+        return s->dfdt ? call_dfdt(s, t, u, p, ft, err) : fd_column(s, w, &t, &t, u, p, ft, err);
     return 0;
+}
+
+int rc_system_check_dfdt(const rc_system *s, double t, const double *u, const double *p,
+                         double tol, rc_error *err)
+{
+    if (!s->dfdt)
+        return RC_OK;
+    if (!s->rhs)
+        return RC_ERR(err, RC_ERR_STATE, "the system has no right-hand side");
+    int n = s->n, at = 0;
+    rc_syswork *w = rc_syswork_create(s);
+    double *buf = rc_calloc(3 * (size_t)n, sizeof *buf);
+    int st = !w || !buf ? RC_ERR(err, RC_ERR_NOMEM, "out of memory") : 0;
+    double *f = buf, *an = buf + n, *fd = buf + 2 * (size_t)n;
+    if (!st)
+        st = rc_system_eval(s, w, t, u, p, f, NULL, 0, NULL, NULL, an, err);
+    if (!st)
+        st = fd_column(s, w, &t, &t, u, p, fd, err);
+    if (!st) {
+        double d = -1, scale = 0, fsize = 1; /* the worst difference, |df/dt|_inf, |f|_inf */
+        for (int i = 0; i < n; i++) {
+            if (fabs(an[i] - fd[i]) > d) {
+                d = fabs(an[i] - fd[i]);
+                at = i;
+            }
+            scale = fmax(scale, fmax(fabs(an[i]), fabs(fd[i])));
+            fsize = fmax(fsize, fabs(f[i]));
+        }
+        double allowed = tol * scale + 1e3 * DBL_EPSILON * fsize / fd_step(t);
+        if (!(d <= allowed))
+            st = RC_ERR(err, RC_ERR_CONFIG,
+                        "the time derivative df/dt disagrees with central differences in t: at "
+                        "t = %g, d%s/dt is %.9g and the differences give %.9g (tolerance %.3g)",
+                        t, s->state_names[at], an[at], fd[at], allowed);
+    }
+    free(buf);
+    rc_syswork_free(w);
+    return st;
 }
 
 int rc_system_eval_dpar(const rc_system *s, double t, double dtdp, const double *u, const double *p,
@@ -737,20 +798,8 @@ int rc_system_eval_dpar(const rc_system *s, double t, double dtdp, const double 
 {
     if (!rc_system_has_dpar(s, ip))
         return RC_ERR(err, RC_ERR_STATE, "parameter %d has no total derivative", ip + 1);
-    int st = s->dpar(t, dtdp, u, p, ip, col, s->ctx);
-    if (st < 0)
-        return RC_ERR(err, RC_ERR_USER,
-                      "the parameter derivative asked to stop (status %d) at t = %g", st, t);
-    if (st > 0) {
-        RC_ERR(err, RC_ERR_USER,
-               "the parameter derivative reported a failure (status %d) at t = %g", st, t);
-        return 1;
-    }
-    if (!rc_all_finite(col, (size_t)s->n)) {
-        RC_ERR(err, RC_ERR_NAN, "the parameter derivative is not finite at t = %g", t);
-        return 1;
-    }
-    return 0;
+    return user_checked(s->dpar(t, dtdp, u, p, ip, col, s->ctx), "the parameter derivative",
+                        "is not finite", t, col, s->n, err);
 }
 
 /* The checks after an output evaluation at t that returned st: its status, then the finiteness

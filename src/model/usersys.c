@@ -272,6 +272,34 @@ static char *list_dependencies(const char *dir, const char *stem, const char *cc
     return rule;
 }
 
+/* A system's df/dt (rc_system_set_dfdt) against central differences in t, once, at its own
+ * parameters, t = 0.37 of the forcing period (an arbitrary phase where a forcing is seldom at
+ * an extremum) and the starting guess there (without one, u = 0): a wrong one would slow or stop
+ * the corrector and move or hide folds. 0, or RC_ERR_CONFIG with the comparison in err. A
+ * point where the system cannot be evaluated checks nothing (the run reports it). */
+static int check_dfdt(const rc_system *sys, const char *source, rc_error *err)
+{
+    if (!rc_system_has_dfdt(sys))
+        return 0;
+    int n = rc_system_dim(sys), npar = rc_system_npar(sys);
+    double *u = rc_calloc((size_t)n, sizeof *u), *p = rc_calloc((size_t)(npar + 1), sizeof *p);
+    double T = 1;
+    rc_error e = {0};
+    int st = !u || !p ? RC_ERR(err, RC_ERR_NOMEM, "out of memory") : 0;
+    if (!st) {
+        rc_system_get_pars(sys, p);
+        if (rc_system_is_forced(sys) && rc_system_eval_period(sys, p, &T, &e))
+            T = 1;
+        if (rc_system_has_start(sys) && rc_system_eval_start(sys, 0.37 * T, p, u, &e))
+            memset(u, 0, (size_t)n * sizeof *u);
+        if (rc_system_check_dfdt(sys, 0.37 * T, u, p, 1e-4, &e) == RC_ERR_CONFIG)
+            st = RC_ERR(err, RC_ERR_CONFIG, "%s: %s", source, e.msg);
+    }
+    free(u);
+    free(p);
+    return st;
+}
+
 rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, rc_error *err)
 {
     if (log)
@@ -366,6 +394,11 @@ rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, 
     if (rc_errstatus(sys) != RC_OK) {
         RC_ERR(err, RC_ERR_CONFIG, "%s: the system reported an error: %s", source,
                rc_errmsg(sys));
+        rc_system_free(sys);
+        dlclose(dl);
+        return NULL;
+    }
+    if (check_dfdt(sys, source, err)) {
         rc_system_free(sys);
         dlclose(dl);
         return NULL;

@@ -26,7 +26,9 @@ typedef struct rc_usersys rc_usersys;
 
 /* Compiles (unless cached) and loads `source`; incdir is the directory holding ridecont.h.
  * On a compilation failure err holds a one-line message with the first compiler error and
- * *log (if non-NULL) the whole compiler output (caller frees). */
+ * *log (if non-NULL) the whole compiler output (caller frees). A system that gives df/dt
+ * (rc_system_set_dfdt) has it compared once with central differences in t
+ * (rc_system_check_dfdt, tolerance 1e-4): a disagreement is RC_ERR_CONFIG and no system. */
 rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, rc_error *err);
 /* The system it defined (owned by the rc_usersys). */
 rc_system *rc_usersys_system(rc_usersys *u);

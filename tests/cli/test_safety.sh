@@ -137,7 +137,7 @@ fi
 # --- the compiled-system cache ---------------------------------------------------------------
 # a header the source includes is part of the key: editing it recompiles
 mkdir -p "$TMP/hdr"
-sed -e 's/p\[FORCE\]/(FORCE_SCALE * p[FORCE])/g' -e 's/= cos(p\[OMEGA\] \* t);/= FORCE_SCALE * cos(p[OMEGA] * t);/' \
+sed -e 's/p\[FORCE\]/(FORCE_SCALE * p[FORCE])/g' -e 's/ = c;/ = FORCE_SCALE * c;/' \
     -e 's/#include <ridecont.h>/#include <ridecont.h>\n#include "scale.h"/' demos/duffing/duffing.c > "$TMP/hdr/duffing.c"
 cp "$DEMO" "$TMP/hdr/"
 echo '#define FORCE_SCALE 1.0' > "$TMP/hdr/scale.h"

@@ -1,0 +1,197 @@
+/* The user system's analytic time derivative (rc_system_set_dfdt): rc_system_eval uses it
+ * instead of central differences in t (no further right-hand-side calls), it agrees with those
+ * differences, its failures are reported as the right-hand side's are, rc_system_check_dfdt
+ * refuses a wrong one, and the Duffing demo's branch is the same with and without it to the
+ * corrector's tolerance. */
+#include "test_util.h"
+
+#include "../demos/duffing/duffing.c"
+
+static const char *const duffing_keys[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.5",
+                                           "NTST=40",         "NCOL=4",     "DSMAX=0.02",
+                                           NULL};
+
+/* The demo's right-hand side, counting its calls in *(int *)ctx. */
+static int counted_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
+                       double *dfdp, void *ctx)
+{
+    ++*(int *)ctx;
+    return rhs(t, u, p, f, dfdu, dfdp, NULL);
+}
+
+/* With the time derivative, an evaluation of f, df/du, df/domega and df/dt calls the
+ * right-hand side once and gives the demo's df/dt bit for bit; without it (NULL removes it),
+ * three times (central differences in t), and the two agree to the differences' accuracy. */
+static void test_dfdt_used_and_agrees(void **state)
+{
+    (void)state;
+    rc_system *s = ridecont_system();
+    int calls = 0;
+    assert_int_equal(rc_system_set_rhs(s, counted_rhs, RC_DERIV_DFDU | RC_DERIV_DFDP), RC_OK);
+    assert_int_equal(rc_system_set_context(s, &calls, NULL), RC_OK);
+    assert_true(rc_system_has_dfdt(s));
+    rc_syswork *w = rc_syswork_create(s);
+    double p[NPAR], f[2], J[4], Jp[2], ft[2], fd[2], exact[2];
+    rc_system_get_pars(s, p);
+    p[OMEGA] = 1.7319;
+    const double ts[] = {0.0, 0.4137, 2.9081, 17.23};
+    const double us[][2] = {{0.7313, -1.2417}, {-0.2219, 0.0871}, {1.9034, 0.6651}, {0, 0}};
+    int ip = OMEGA;
+    rc_error e;
+    for (int c = 0; c < 4; c++) {
+        calls = 0;
+        assert_int_equal(rc_system_eval(s, w, ts[c], us[c], p, f, J, 1, &ip, Jp, ft, &e), 0);
+        assert_int_equal(calls, 1);
+        assert_int_equal(dfdt(ts[c], us[c], p, exact, NULL), 0);
+        assert_true(ft[0] == exact[0] && ft[1] == exact[1]);
+    }
+    assert_int_equal(rc_system_set_dfdt(s, NULL), RC_OK);
+    assert_false(rc_system_has_dfdt(s));
+    for (int c = 0; c < 4; c++) {
+        calls = 0;
+        assert_int_equal(rc_system_eval(s, w, ts[c], us[c], p, f, J, 1, &ip, Jp, fd, &e), 0);
+        assert_int_equal(calls, 3);
+        assert_int_equal(dfdt(ts[c], us[c], p, exact, NULL), 0);
+        /* relative to |F omega| = 0.87 (the size of df/dt's second component): truncation
+         * (h omega)^2 / 6 of the step h = eps^(1/3) max(|t|, 1) (5.4e-9 at t = 17.23), twice
+         * that allowed, plus the rounding eps^(2/3) ~ 4e-11 */
+        double h = 6.0554544523933395e-06 * fmax(fabs(ts[c]), 1.0);
+        double tol = (h * p[OMEGA]) * (h * p[OMEGA]) / 3 + 1e-10;
+        for (int i = 0; i < 2; i++)
+            assert_rel_floor(fd[i], exact[i], tol, p[FORCE] * p[OMEGA]);
+    }
+    rc_syswork_free(w);
+    rc_system_free(s);
+}
+
+/* A time derivative that fails or is not finite: *(int *)ctx selects which. */
+static int bad_dfdt(double t, const double *u, const double *p, double *ft, void *ctx)
+{
+    (void)t, (void)u, (void)p;
+    int how = *(int *)ctx;
+    ft[0] = 0;
+    ft[1] = how == 0 ? NAN : 1.0;
+    return how;
+}
+
+static void test_dfdt_failures(void **state)
+{
+    (void)state;
+    rc_system *s = ridecont_system();
+    int how = 0;
+    rc_system_set_context(s, &how, NULL);
+    assert_int_equal(rc_system_set_dfdt(s, bad_dfdt), RC_OK);
+    assert_int_equal(rc_system_set_dfdt(NULL, bad_dfdt), RC_ERR_ARG);
+    assert_false(rc_system_has_dfdt(NULL));
+    rc_syswork *w = rc_syswork_create(s);
+    double p[NPAR], u[2] = {0.31, -0.62}, f[2], ft[2];
+    rc_system_get_pars(s, p);
+    rc_error e;
+    const struct {
+        int how, status, code;
+        const char *msg;
+    } cases[] = {
+        {0, 1, RC_ERR_NAN, "the time derivative df/dt is not finite at t = 0.25"},
+        {3, 1, RC_ERR_USER, "the time derivative df/dt reported a failure (status 3) at t = 0.25"},
+        {-2, RC_ERR_USER, RC_ERR_USER,
+         "the time derivative df/dt asked to stop (status -2) at t = 0.25"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        how = cases[c].how;
+        rc_error_clear(&e);
+        assert_int_equal(rc_system_eval(s, w, 0.25, u, p, f, NULL, 0, NULL, NULL, ft, &e),
+                         cases[c].status);
+        assert_int_equal(e.status, cases[c].code);
+        assert_string_equal(e.msg, cases[c].msg);
+    }
+    /* without ft the callback is not called */
+    how = -2;
+    assert_int_equal(rc_system_eval(s, w, 0.25, u, p, f, NULL, 0, NULL, NULL, NULL, &e), 0);
+    rc_syswork_free(w);
+    rc_system_free(s);
+}
+
+/* The demo's df/dt scaled by *(double *)ctx. */
+static int scaled_dfdt(double t, const double *u, const double *p, double *ft, void *ctx)
+{
+    int st = dfdt(t, u, p, ft, NULL);
+    ft[1] *= *(double *)ctx;
+    return st;
+}
+
+/* rc_system_check_dfdt: the demo's df/dt and one 1e-6 off pass, 1e-3 off is refused with both
+ * values named, no df/dt passes at once, a failing one checks nothing (1). At t = 11.6239
+ * (0.37 of the forcing period at omega = 0.2, where `ridecont run` checks) df/dt is -0.0729. */
+static void test_check_dfdt(void **state)
+{
+    (void)state;
+    rc_system *s = ridecont_system();
+    double scale = 1, p[NPAR], u[2] = {0, 0}, t = 0.37 * 2 * M_PI / 0.2;
+    rc_system_get_pars(s, p);
+    rc_system_set_context(s, &scale, NULL);
+    rc_error e;
+    assert_int_equal(rc_system_check_dfdt(s, t, u, p, 1e-4, &e), RC_OK);
+    assert_int_equal(rc_system_set_dfdt(s, scaled_dfdt), RC_OK);
+    const double ok[] = {1, 1 + 1e-6, 1 - 1e-6}, bad[] = {1 + 1e-3, 1.1, -1, 0};
+    for (int k = 0; k < 3; k++) {
+        scale = ok[k];
+        assert_int_equal(rc_system_check_dfdt(s, t, u, p, 1e-4, &e), RC_OK);
+    }
+    for (int k = 0; k < 4; k++) {
+        scale = bad[k];
+        rc_error_clear(&e);
+        assert_int_equal(rc_system_check_dfdt(s, t, u, p, 1e-4, &e), RC_ERR_CONFIG);
+        assert_non_null(strstr(e.msg, "the time derivative df/dt disagrees with central "
+                                      "differences in t: at t = 11.6239, dv/dt is "));
+    }
+    scale = 1.1;
+    rc_error_clear(&e);
+    rc_system_check_dfdt(s, t, u, p, 1e-4, &e);
+    assert_string_equal(e.msg, "the time derivative df/dt disagrees with central differences in "
+                               "t: at t = 11.6239, dv/dt is -0.080186549 and the differences "
+                               "give -0.0728968627 (tolerance 8.02e-06)");
+    scale = NAN;
+    assert_int_equal(rc_system_check_dfdt(s, t, u, p, 1e-4, &e), 1);
+    assert_int_equal(rc_system_set_dfdt(s, NULL), RC_OK);
+    scale = 1.1;
+    assert_int_equal(rc_system_check_dfdt(s, t, u, p, 1e-4, &e), RC_OK);
+    rc_system_free(s);
+}
+
+/* The Duffing branch (551 points under the CLI's oscillator arclength, here the default one)
+ * with the analytic df/dt and with central differences in t: the same points and special
+ * points, omega and L2 of every point to 1e-8 relative (EPSL, the corrector's tolerance; the
+ * CLI run differs by at most 1e-11). */
+static void test_branch_with_and_without_dfdt(void **state)
+{
+    (void)state;
+    rc_system *a = ridecont_system(), *b = ridecont_system();
+    rc_system_set_dfdt(b, NULL);
+    recorder ra = {0}, rb = {0};
+    assert_int_equal(run_branch(a, duffing_keys, &ra, NULL, 0), RC_DONE);
+    assert_int_equal(run_branch(b, duffing_keys, &rb, NULL, 0), RC_DONE);
+    assert_int_equal(ra.n, rb.n);
+    assert_int_equal(rec_count(&ra, RC_PT_LP), 2);
+    assert_int_equal(rec_count(&ra, RC_PT_UZ), 3);
+    for (int k = 0; k < ra.n; k++) {
+        assert_int_equal(ra.p[k].type, rb.p[k].type);
+        assert_int_equal(ra.p[k].stable, rb.p[k].stable);
+        assert_rel(ra.p[k].par[OMEGA], rb.p[k].par[OMEGA], 1e-8);
+        assert_rel(ra.p[k].l2, rb.p[k].l2, 1e-8);
+    }
+    rec_free(&ra);
+    rec_free(&rb);
+    rc_system_free(a);
+    rc_system_free(b);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dfdt_used_and_agrees),
+        cmocka_unit_test(test_dfdt_failures),
+        cmocka_unit_test(test_check_dfdt),
+        cmocka_unit_test(test_branch_with_and_without_dfdt),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
