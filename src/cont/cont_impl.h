@@ -101,6 +101,9 @@ struct rc_cont {
     rc_sol *restart, *restart_tan; /* restart point and its branch direction (may be NULL) */
     char restart_note[96];         /* d-file note of a locus point's restart ("" otherwise) */
     int restart_type;
+    int start_zero; /* 1 + the test function that vanishes at the start, a point of a locus of
+                     * its kind (TF_LP, TF_PD, TF_TR, TF_HB; locus_point_orbit); 0: none.
+                     * Read by the first step's specials, then cleared */
     /* resolved at start */
     int kind, icp, n, npar, ntf;
     int ifold;                /* fold curve: index of the second free parameter, else -1 */

@@ -671,8 +671,9 @@ static const char *locus_kind(const rc_cont *c, const rc_sol *r)
  * an autonomous LP locus's extra parameter dropped), on the stored mesh and period. The
  * stored direction is the locus's and is dropped: the start computes its own, as for a point
  * without one (at a fold of the new branch, restart_at_fold's null vector). The restart
- * type becomes EP (the point is an ordinary start, no switching point), and restart_note
- * names the locus for the first point's d-file note. RC_ERR_CONFIG for a layout that is no
+ * type becomes EP (the point is an ordinary start, no switching point), restart_note
+ * names the locus for the first point's d-file note, and start_zero the test function of the
+ * locus's kind, which vanishes at the start. RC_ERR_CONFIG for a layout that is no
  * locus of this model. */
 static int locus_point_orbit(rc_cont *c)
 {
@@ -698,6 +699,8 @@ static int locus_point_orbit(rc_cont *c)
              "restart from a point of %s %s locus of %s: its %s",
              kind[0] == 'P' || kind[0] == 'T' ? "a" : "an", kind, eq ? "equilibria" : "orbits",
              eq ? "equilibrium" : "orbit");
+    c->start_zero = 1 + (kind[0] == 'P' ? TF_PD : kind[0] == 'T' ? TF_TR : kind[0] == 'H' ? TF_HB
+                                                                                : TF_LP);
     rc_sol_free(c->restart); /* r and kind are not used below */
     rc_sol_free(c->restart_tan);
     c->restart = o;

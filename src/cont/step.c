@@ -1,5 +1,6 @@
 /* cont — continuation steps: predictor-corrector with step control, location and confirmation
  * of special points, mesh adaptation, reporting. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1113,6 +1114,21 @@ static void hid_remember(rc_cont *c)
     c->hid_step = c->steps + 1;
 }
 
+/* The value a of test function k at the start of the first step from a point of a locus of
+ * k's kind (c->start_zero), b its value at the step's end. The start is a zero of k to the
+ * locus's accuracy, and the sign of its rounding-level value decides whether the step's
+ * crossing is seen: a value within START_ZERO_REL of b's magnitude with b's sign is taken
+ * with the opposite sign, so that the point is located at the start, as the locus put it
+ * there. Any other value, and every other test function, is returned as it is. */
+#define START_ZERO_REL 1e-6
+static double start_value(const rc_cont *c, int k, double a, double b)
+{
+    if (c->steps != 0 || k != c->start_zero - 1 || !(fabs(a) <= START_ZERO_REL * fabs(b)) ||
+        a * b < 0)
+        return a;
+    return a == 0 ? -copysign(DBL_MIN, b) : -a;
+}
+
 static int specials(rc_cont *c, char *note, size_t notelen)
 {
     int cap = 0, nl = 0, ret = 0;
@@ -1123,7 +1139,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
      * near-Jordan pair, both off +1) */
     int guard = c->mguard || mult_untrusted(c, &c->nxt);
     for (int k = 0; k < c->ntf && !ret; k++) {
-        double a = c->cur.tf[k], b = c->nxt.tf[k];
+        double b = c->nxt.tf[k], a = start_value(c, k, c->cur.tf[k], b);
         if (guard && (k == TF_PD || k == TF_TR))
             continue;
         if (isfinite(a) && isfinite(b) && a * b < 0 && !tf_noise(c, k, a, b))
@@ -1537,6 +1553,7 @@ int rc_cont_step(rc_cont *c)
     c->first_step_ref = 0;
     char note[512] = "";
     int st = specials(c, note, sizeof note);
+    c->start_zero = 0;
     if (st == RC_DONE || st == RC_STOPPED)
         return st;
     if (st < 0)

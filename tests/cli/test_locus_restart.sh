@@ -9,15 +9,7 @@
 # HB there. The LP locus of autonomous cycles of AUTO-07p's plp in (s0, rho): a branch in rho at
 # s0 = 111 has its LP there.
 . "$(dirname "$0")/lib.sh"
-# The Duffing demo with df/dt by central differences in t, as before it gave its own: the
-# branch in F starts exactly at its fold, and whether the LP is labelled at that first point
-# depends on the rounding-level sign of the fold test function there (with the demo's analytic
-# df/dt it has the next point's sign, and no LP is located)
-mkdir -p "$TMP/duf"
-cp demos/duffing/duffing.ini "$TMP/duf/"
-sed 's/^ *rc_system_set_dfdt(sys, dfdt);$/    (void)dfdt;/' demos/duffing/duffing.c > "$TMP/duf/duffing.c"
-grep -q 'rc_system_set_dfdt' "$TMP/duf/duffing.c" && notok "the demo without df/dt" "sed missed"
-DUF=$TMP/duf/duffing.ini
+DUF=demos/duffing/duffing.ini
 MAT=demos/mathieu/mathieu-damped.ini
 ABC=tests/peers/auto07p/abc/abc1.ini
 rows() { grep -v '^#' "$1" | grep .; }
