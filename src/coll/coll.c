@@ -1105,24 +1105,37 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         stage_solve_reduced(nr, nk, c, j, nrhs, B, work);
 }
 
-/* The dense part of interval j's condensation: independent of the other intervals (it writes
- * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
- * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
-static int factor_interval(rc_coll *c, int j)
+/* Calls F(n, s, ...) with the state count n and the stage count s as literals for NCOL 4 and
+ * 2 to 4 states, so that the inlined F has its loops over the states and the collocation points
+ * unrolled; other sizes take the same code with n and s unknown (the same operations in the
+ * same order either way). */
+#define NS_DISPATCH(n, s, F, ...)                                                                  \
+    do {                                                                                           \
+        switch ((s) == 4 ? (n) : 0) {                                                              \
+        case 2:                                                                                    \
+            F(2, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        case 3:                                                                                    \
+            F(3, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        case 4:                                                                                    \
+            F(4, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        default:                                                                                   \
+            F(n, s, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        }                                                                                          \
+    } while (0)
+
+/* Interval j's rows of the reduced cyclic system from its condensed block W = D_j^-1 [E g]
+ * (sn x (n + nq), already solved): the transfer matrix Phi_j, the cyclic blocks A_j = -Phi_j,
+ * B_j = I and the parameter columns P_j, then the border rows' pieces z, Cb_j and Dq's part.
+ * n = c->n and s = c->s, literals at the call (NS_DISPATCH). Writes only interval j's blocks. */
+static inline void relation_ns(int n, int s, rc_coll *c, int j)
 {
-    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
+    int nq = c->nq, sn = s * n;
     double h = c->mesh[j + 1] - c->mesh[j];
-    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
-    int *piv = c->piv + (size_t)j * sn;
-    double *work = c->tscr + (size_t)thread_num() * c->tscr_len;
-    stage_block(c, j, D, work);
-    int info = rc_la_lu(ns, ns, D, ns, piv);
-    if (info < 0)
-        return -1;
-    if (info > 0)
-        return 1;
-    c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
-    stage_solve(c, j, n + nq, W, work);
+    const double *W = c->W + (size_t)j * sn * (n + nq);
     /* transfer matrix and parameter columns of the relation */
     double *Phi = c->Phi + (size_t)j * n * n;
     double *A = c->cy->A + (size_t)j * n * n, *B = c->cy->B + (size_t)j * n * n;
@@ -1144,7 +1157,7 @@ static int factor_interval(rc_coll *c, int j)
     }
     /* border rows: z_i = h (A^T (x) I) wY_i; Cb_j = sum_k wY_ik - z_i^T W_E; Dq -= z_i^T W_g
      * (the Dq part is summed over the intervals afterwards) */
-    int nst = rc_coll_nstage(c);
+    size_t nst = (size_t)c->ntst * sn;
     double *Z = c->Z + (size_t)j * sn * nq;
     double *Cb = c->cy->Cb + (size_t)j * nq * n;
     double *dq = c->dqpart + (size_t)j * nq * nq;
@@ -1175,7 +1188,43 @@ static int factor_interval(rc_coll *c, int j)
             dq[ib + (size_t)nq * p] = acc;
         }
     }
+}
+
+/* The dense part of interval j's condensation: independent of the other intervals (it writes
+ * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
+ * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
+static int factor_interval(rc_coll *c, int j)
+{
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
+    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
+    int *piv = c->piv + (size_t)j * sn;
+    double *work = c->tscr + (size_t)thread_num() * c->tscr_len;
+    stage_block(c, j, D, work);
+    int info = rc_la_lu(ns, ns, D, ns, piv);
+    if (info < 0)
+        return -1;
+    if (info > 0)
+        return 1;
+    c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
+    stage_solve(c, j, n + nq, W, work);
+    NS_DISPATCH(n, s, relation_ns, c, j);
     return 0;
+}
+
+/* factor_interval(c, j) with a failure recorded in *bad and *badj (shared by the threads): the
+ * first failure found, replaced by a LAPACK argument error (-1) found later. */
+static void factor_record(rc_coll *c, int j, int *bad, int *badj)
+{
+    int r = factor_interval(c, j);
+    if (r) {
+#pragma omp critical
+        {
+            if (!*bad || r < 0) {
+                *bad = r;
+                *badj = j;
+            }
+        }
+    }
 }
 
 int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
@@ -1219,18 +1268,15 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
         c->Tfac = c->T;
         find_kinematic(c);
         int N = c->ntst, bad = 0, badj = 0;
-#pragma omp parallel for schedule(static) num_threads(c->nthr) if (factor_work(c) > RC_PAR_FACTOR)
-        for (int j = 0; j < N; j++) {
-            int r = factor_interval(c, j);
-            if (r) {
-#pragma omp critical
-                {
-                    if (!bad || r < 0) {
-                        bad = r;
-                        badj = j;
-                    }
-                }
-            }
+        /* a parallel region only where threads pay: entering one with if(false) costs a few
+         * thousand instructions a call, as much as a small interval's factorization */
+        if (factor_work(c) > RC_PAR_FACTOR) {
+#pragma omp parallel for schedule(static) num_threads(c->nthr)
+            for (int j = 0; j < N; j++)
+                factor_record(c, j, &bad, &badj);
+        } else {
+            for (int j = 0; j < N; j++)
+                factor_record(c, j, &bad, &badj);
         }
         if (bad < 0)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of a collocation block failed");
@@ -1325,6 +1371,69 @@ void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const d
     }
 }
 
+/* Interval j's part of a solve's right-hand side: WG_j = D_j^-1 G_j (zero without G), the
+ * reduced cyclic system's r_j = -C_j - h sum_k b_k WG_jk (C_j zero without C) and the border
+ * rows' parts z_i^T WG_j. n = c->n and s = c->s, literals at the call (NS_DISPATCH). */
+static inline void rhs_interval_ns(int n, int s, rc_coll *c, const double *G, const double *C,
+                                   int j)
+{
+    int sn = s * n, nq = c->nq;
+    double h = c->mesh[j + 1] - c->mesh[j];
+    double *WG = c->WG + (size_t)j * sn;
+    if (G) {
+        memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
+        stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
+    } else {
+        memset(WG, 0, sizeof(double) * (size_t)sn);
+    }
+    double *rj = c->r + (size_t)j * n;
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int k = 0; k < s; k++)
+            acc += c->g.b[k] * WG[(size_t)k * n + i];
+        rj[i] = -(C ? C[(size_t)j * n + i] : 0) - h * acc;
+    }
+    const double *Z = c->Z + (size_t)j * sn * nq;
+    for (int ib = 0; ib < nq; ib++) {
+        double acc = 0;
+        for (int r = 0; r < sn; r++)
+            acc += Z[(size_t)ib * sn + r] * WG[r];
+        c->rhopart[(size_t)j * nq + ib] = acc;
+    }
+}
+
+/* rhs_interval_ns with the sizes dispatched. */
+static void rhs_interval(rc_coll *c, const double *G, const double *C, int j)
+{
+    NS_DISPATCH(c->n, c->s, rhs_interval_ns, c, G, C, j);
+}
+
+/* Interval j's unknowns of a solve from the reduced system's mesh values c->xs and border
+ * unknowns c->qs: dU_j = x_j, dK_j = -WG_j - W_j [x_j; q]. n = c->n and s = c->s, literals at
+ * the call (NS_DISPATCH). */
+static inline void back_interval_ns(int n, int s, rc_coll *c, double *dX, int j)
+{
+    int sn = s * n, nq = c->nq;
+    memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
+    const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;
+    double *dK = Kof(c, dX, j);
+    if ((long)sn * (n > nq ? n : nq) <= RC_COLL_SMALL_BACK) {
+        stage_back_sn(sn, n, nq, W, c->xs + (size_t)j * n, c->qs, WG, dK);
+        return;
+    }
+    for (int r = 0; r < sn; r++)
+        dK[r] = -WG[r];
+    rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 1.0, dK);
+    if (nq > 0)
+        rc_la_gemv('N', sn, nq, -1.0, W + (size_t)sn * n, sn, c->qs, 1.0, dK);
+}
+
+/* back_interval_ns with the sizes dispatched. */
+static void back_interval(rc_coll *c, double *dX, int j)
+{
+    NS_DISPATCH(c->n, c->s, back_interval_ns, c, dX, j);
+}
+
 /* J dX = -(G, C, bres) with the stored factorization and the given residual pieces. */
 static int solve_with(rc_coll *c, const double *G, const double *C, const double *bres,
                       double *dX)
@@ -1342,32 +1451,16 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
             return RC_ERR(&c->err, RC_ERR_LAPACK, "equilibrium solve failed");
         return 0;
     }
-    int s = c->s, sn = s * n, N = c->ntst, ns = s * c->nr;
-    int par = (long)ns * ns * N > 200000L; /* threads for the larger models only */
-#pragma omp parallel for schedule(static) num_threads(c->nthr) if (par)
-    for (int j = 0; j < N; j++) {
-        double h = c->mesh[j + 1] - c->mesh[j];
-        double *WG = c->WG + (size_t)j * sn;
-        if (G) {
-            memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
-            stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
-        } else {
-            memset(WG, 0, sizeof(double) * (size_t)sn);
-        }
-        double *rj = c->r + (size_t)j * n;
-        for (int i = 0; i < n; i++) {
-            double acc = 0;
-            for (int k = 0; k < s; k++)
-                acc += c->g.b[k] * WG[(size_t)k * n + i];
-            rj[i] = -(C ? C[(size_t)j * n + i] : 0) - h * acc;
-        }
-        const double *Z = c->Z + (size_t)j * sn * nq;
-        for (int ib = 0; ib < nq; ib++) {
-            double acc = 0;
-            for (int r = 0; r < sn; r++)
-                acc += Z[(size_t)ib * sn + r] * WG[r];
-            c->rhopart[(size_t)j * nq + ib] = acc;
-        }
+    int s = c->s, N = c->ntst, ns = s * c->nr;
+    /* threads for the larger models only; no parallel region otherwise (factor_record) */
+    int par = (long)ns * ns * N > 200000L;
+    if (par) {
+#pragma omp parallel for schedule(static) num_threads(c->nthr)
+        for (int j = 0; j < N; j++)
+            rhs_interval(c, G, C, j);
+    } else {
+        for (int j = 0; j < N; j++)
+            rhs_interval(c, G, C, j);
     }
     for (int i = 0; i < nq; i++) {
         double acc = -bres[i];
@@ -1380,20 +1473,13 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
     double *dq = qof(c, dX);
     for (int k = 0; k < nq; k++)
         dq[k] = c->qs[k];
-#pragma omp parallel for schedule(static) if (par)
-    for (int j = 0; j < N; j++) {
-        memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
-        const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;
-        double *dK = Kof(c, dX, j);
-        if ((long)sn * (n > nq ? n : nq) <= RC_COLL_SMALL_BACK) {
-            rc_coll_stage_back(sn, n, nq, W, c->xs + (size_t)j * n, c->qs, WG, dK);
-            continue;
-        }
-        for (int r = 0; r < sn; r++)
-            dK[r] = -WG[r];
-        rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 1.0, dK);
-        if (nq > 0)
-            rc_la_gemv('N', sn, nq, -1.0, W + (size_t)sn * n, sn, c->qs, 1.0, dK);
+    if (par) {
+#pragma omp parallel for schedule(static)
+        for (int j = 0; j < N; j++)
+            back_interval(c, dX, j);
+    } else {
+        for (int j = 0; j < N; j++)
+            back_interval(c, dX, j);
     }
     return 0;
 }
