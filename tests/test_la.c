@@ -605,6 +605,44 @@ static int cyclic_vs_dense(int N, int n, int nq, const int *sg, int dich, unsign
     return prod;
 }
 
+/* rc_la_lu_det_sign's log|det| (one log of the pivots' product, rescaled by powers of 2)
+ * against the sum of the pivots' logs: pivots whose product overflows (1e200 four times),
+ * underflows (1e-200), a subnormal pivot, large and small alternating, and ordinary values
+ * near 1; the sign counts the negative pivots and the interchanges. */
+static void test_det_sign_extreme_pivots(void **state)
+{
+    (void)state;
+    enum { M = 9 };
+    const double sets[][M] = {
+        {1e200, 1e200, -1e200, 1e200, 1e200, 2.5, 1e200, 3e-7, 1e250},
+        {1e-200, 1e-200, 1e-200, -1e-200, 1e-200, 0.75, 1e-300, 1e-200, 4e-310},
+        {1e300, 1e-300, 1e300, 1e-300, -1e300, 1e-300, 7.25e-320, 1e300, 1.0},
+        {1.0625, -0.9375, 1.125, 0.875, 1.0000001, -3.5, 0.3, 2.75, 1.5},
+    };
+    const int ipiv[M] = {3, 2, 3, 5, 5, 6, 9, 8, 9}; /* interchanges at rows 0, 3 and 6 */
+    for (size_t t = 0; t < sizeof sets / sizeof sets[0]; t++) {
+        double LU[M * M] = {0}, sum = 0;
+        int neg = 0;
+        for (int i = 0; i < M; i++) {
+            LU[i + M * i] = sets[t][i];
+            for (int k = i + 1; k < M; k++)
+                LU[i + M * k] = 0.5 * (k - i); /* U above the diagonal does not matter */
+            sum += log(fabs(sets[t][i]));
+            neg += sets[t][i] < 0;
+        }
+        double la = 0;
+        int sign = rc_la_lu_det_sign(M, LU, M, ipiv, &la);
+        assert_int_equal(sign, (neg + 3) % 2 ? -1 : 1);
+        assert_true(isfinite(la));
+        assert_true(fabs(la - sum) <= 1e-13 * fmax(1.0, fabs(sum)));
+    }
+    /* a zero pivot: sign 0, log -inf */
+    double Z[4] = {2.0, 0.0, 1.0, 0.0}, lz = 0;
+    int one[2] = {1, 2};
+    assert_int_equal(rc_la_lu_det_sign(2, Z, 2, one, &lz), 0);
+    assert_true(isinf(lz) && lz < 0);
+}
+
 /* The cyclic reduction with borders against a dense LU of the same system, S periodic,
  * mixed (+1, -1, +1, -1: a PD locus's closure) and antiperiodic. */
 static void test_cyclic_against_dense(void **state)
@@ -849,6 +887,7 @@ int main(void)
         cmocka_unit_test(test_periodic_eigenvalues),
         cmocka_unit_test(test_inv_norm1),
         cmocka_unit_test(test_gauss_tables),
+        cmocka_unit_test(test_det_sign_extreme_pivots),
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),
         cmocka_unit_test(test_lu_fixed_orders_bit_for_bit),

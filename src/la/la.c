@@ -240,10 +240,18 @@ int rc_la_lu_solve(char trans, int n, int nrhs, const double *LU, int lda, const
     return info;
 }
 
+/* The pivots' moduli are multiplied within [2^-RC_LA_DET_EXP, 2^RC_LA_DET_EXP]: a factor
+ * outside it, or a product leaving it, has its binary exponent split off (frexp, exact), so
+ * that no product overflows or underflows (2^(2 RC_LA_DET_EXP) stays in the normal range) and
+ * one log of the product replaces a log per pivot. */
+#define RC_LA_DET_EXP 500
+
 int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs)
 {
+    const double hi = ldexp(1.0, RC_LA_DET_EXP), lo = ldexp(1.0, -RC_LA_DET_EXP);
     int sign = 1;
-    double la = 0;
+    long e2 = 0; /* the exponents split off: |det| = prod 2^e2 */
+    double prod = 1;
     for (int i = 0; i < n; i++) {
         double d = LU[i + (size_t)lda * i];
         if (d == 0) {
@@ -255,10 +263,20 @@ int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double 
             sign = -sign;
         if (ipiv[i] != i + 1)
             sign = -sign;
-        la += log(fabs(d));
+        double a = fabs(d);
+        int e;
+        if (a > hi || a < lo) {
+            a = frexp(a, &e);
+            e2 += e;
+        }
+        prod *= a;
+        if (prod > hi || prod < lo) {
+            prod = frexp(prod, &e);
+            e2 += e;
+        }
     }
     if (logabs)
-        *logabs = la;
+        *logabs = log(prod) + (double)e2 * M_LN2;
     return sign;
 }
 

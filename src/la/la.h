@@ -67,7 +67,9 @@ int rc_la_lu_panel(int m, int n, double *A, int lda, int *ipiv);
 void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, const int *ipiv,
                          double *C, int ldc);
 /* Sign of det(A) and log|det(A)| from an LU of a square matrix (or of P L U's n x n U and
- * n interchanges of a panel). Sign 0 when singular. */
+ * n interchanges of a panel). Sign 0 when singular. log|det| is one log of the pivots'
+ * product (rescaled by powers of 2 against overflow and underflow), not a sum of logs: it
+ * agrees with the sum to rounding, relative 1e-16 times a few n. */
 int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs);
 
 /* Eigenvalues (and optionally right eigenvectors, VR n x n) of a general n x n matrix
