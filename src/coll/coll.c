@@ -9,6 +9,7 @@
 #endif
 
 #include "../la/la.h"
+#include "../la/la_impl.h"
 #include "coll_impl.h"
 
 /* The threads a parallel region of the condensation may use (OMP_NUM_THREADS at creation)
@@ -776,10 +777,37 @@ static long factor_work(const rc_coll *c)
 #define RC_COLL_SMALL_LU    16
 #define RC_COLL_SMALL_SOLVE 32768L
 
+/* x := U^-1 L^-1 x for rc_la_lu's factors of an order-m matrix (the interchanges already
+ * applied): the column-by-column forward and back substitutions, each x[i] taking the columns'
+ * products in ascending (forward) and descending (back) order, the operations of
+ * rc_la_lu_solve's loops in their order. A zero x[k] is not skipped: x[i] - l[i] 0 is x[i] for
+ * finite factors, up to the sign of a zero. */
+static inline void small_lu_subst(int m, const double *restrict LU, size_t ld, double *restrict x)
+{
+#pragma GCC unroll 16
+    for (int k = 0; k < m; k++) {
+        const double *restrict l = LU + ld * k;
+        double tk = x[k];
+#pragma GCC unroll 16
+        for (int i = k + 1; i < m; i++)
+            x[i] -= l[i] * tk;
+    }
+#pragma GCC unroll 16
+    for (int k = m - 1; k >= 0; k--) {
+        const double *restrict u = LU + ld * k;
+        x[k] /= u[k];
+        double tk = x[k];
+#pragma GCC unroll 16
+        for (int i = 0; i < k; i++)
+            x[i] -= u[i] * tk;
+    }
+}
+
 /* Solves A X = B for the nrhs columns of B (leading dimension ldb) with rc_la_lu's factors of
- * the order-m A: the interchanges, then the column-by-column forward and back substitutions (a
- * zero component skipped), the operations of rc_la_lu_solve's loops in their order (the same
- * results up to the sign of zeros). */
+ * the order-m A: the interchanges, then small_lu_subst (the same results as rc_la_lu_solve up
+ * to the sign of zeros). Up to order RC_COLL_SMALL_LU each column is substituted in a local
+ * copy, which the compiler keeps in registers where m is a literal (its indices are constants
+ * once the loops are unrolled) instead of loading and storing b[i] for every product. */
 static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, int lda,
                                     const int *restrict ipiv, double *restrict B, int ldb)
 {
@@ -787,31 +815,22 @@ static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, 
     for (int c = 0; c < nrhs; c++) {
         double *restrict b = B + (size_t)ldb * c;
         rc_la_pivot_rows(m, ipiv, b);
-#pragma GCC unroll 16
-        for (int k = 0; k < m; k++) {
-            const double *restrict l = LU + ld * k;
-            double tk = b[k];
-            if (tk != 0)
-#pragma GCC unroll 16
-                for (int i = k + 1; i < m; i++)
-                    b[i] -= l[i] * tk;
-        }
-#pragma GCC unroll 16
-        for (int k = m - 1; k >= 0; k--) {
-            const double *restrict u = LU + ld * k;
-            b[k] /= u[k];
-            double tk = b[k];
-            if (tk != 0)
-#pragma GCC unroll 16
-                for (int i = 0; i < k; i++)
-                    b[i] -= u[i] * tk;
+        if (m <= RC_COLL_SMALL_LU) {
+            double x[RC_COLL_SMALL_LU];
+            for (int i = 0; i < m; i++)
+                x[i] = b[i];
+            small_lu_subst(m, LU, ld, x);
+            for (int i = 0; i < m; i++)
+                b[i] = x[i];
+        } else {
+            small_lu_subst(m, LU, ld, b);
         }
     }
 }
 
 /* The orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states) as literals,
  * so that small_lu_solve_m has its loops unrolled. */
-void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
+RC_LA_KERNEL void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
                             const int *restrict ipiv, double *restrict B, int ldb)
 {
     switch (m) {
