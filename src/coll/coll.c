@@ -1045,15 +1045,26 @@ void rc_coll_stage_combine(int s, const double *a, int nk, double th, const doub
     NCOL_DISPATCH(s, stage_combine_s, a, nk, th, in, out);
 }
 
+/* rc_coll_stage_combine inlined where s is the literal 4 (the callers' NCOL 4 instantiations),
+ * dispatched on s otherwise. */
+static inline void stage_combine(int s, const double *a, int nk, double th, const double *in,
+                                 double *out)
+{
+    if (s == 4)
+        stage_combine_s(4, a, nk, th, in, out);
+    else
+        rc_coll_stage_combine(s, a, nk, th, in, out);
+}
+
 /* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
  * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
  * (used only when kinematic rows were eliminated). The kinematic stage values of all columns
  * are gathered into one array, so that the collocation sums over them (rc_coll_stage_combine) run
  * over nrhs (n - nr) values at a time. */
-static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, int nrhs, double *B,
-                                       double *work)
+static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
+                                       double *B, double *work)
 {
-    int n = nr + nk, s = c->s, sn = s * n, ld = s * nr;
+    int n = nr + nk, sn = s * n, ld = s * nr;
     const double *LU = c->D + (size_t)j * sn * sn;
     const int *piv = c->piv + (size_t)j * sn;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
@@ -1066,7 +1077,7 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
         for (int l = 0; l < s; l++)
             for (int a = 0; a < nk; a++)
                 g[(size_t)l * mk + (size_t)q * nk + a] = B[(size_t)sn * q + (size_t)l * n + kl[a]];
-    rc_coll_stage_combine(s, c->g.a, mk, th, g, v);
+    stage_combine(s, c->g.a, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         const double *b = B + (size_t)sn * q;
         double *w = work + (size_t)ld * q;
@@ -1091,7 +1102,7 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
             for (int a = 0; a < nk; a++)
                 g[(size_t)l * mk + (size_t)q * nk + a] =
                     work[(size_t)ld * q + (size_t)l * nr + c->tpos[a]];
-    rc_coll_stage_combine(s, c->g.a, mk, th, g, v);
+    stage_combine(s, c->g.a, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         double *b = B + (size_t)sn * q;
         const double *w = work + (size_t)ld * q;
@@ -1105,23 +1116,33 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
     }
 }
 
+/* stage_solve_reduced for NCOL 4 and nr + nk states, with one right-hand side (the Newton
+ * solves) as a literal too. */
+#define STAGE_SOLVE_LIT(nr, nk, nrhs, ...)                                                         \
+    do {                                                                                           \
+        if ((nrhs) == 1)                                                                           \
+            stage_solve_reduced(nr, nk, 4, 1, __VA_ARGS__);                                        \
+        else                                                                                       \
+            stage_solve_reduced(nr, nk, 4, nrhs, __VA_ARGS__);                                     \
+    } while (0)
+
 /* stage_solve_reduced with the rest and kinematic state counts as literals for the usual
- * mechanical models (2 + 2: the quarter car; 4 + 4: the half car; 7 + 7: the full bus), so
- * that its gathers and scatters are unrolled, unless c->literal is 0; without kinematic rows
- * the LU solve alone. */
+ * mechanical models (2 + 2: the quarter car; 4 + 4: the half car; 7 + 7: the full bus) at
+ * NCOL 4, so that its gathers, scatters and collocation sums are unrolled, unless c->literal is
+ * 0; without kinematic rows the LU solve alone. */
 static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
 {
-    int n = c->n, sn = c->s * n, nr = c->nr, nk = n - nr, lit = c->literal;
+    int n = c->n, s = c->s, sn = s * n, nr = c->nr, nk = n - nr, lit = c->literal && s == 4;
     if (nr == n)
         stage_lu_solve(sn, nrhs, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn, B, sn);
     else if (lit && nr == 2 && nk == 2)
-        stage_solve_reduced(2, 2, c, j, nrhs, B, work);
+        STAGE_SOLVE_LIT(2, 2, nrhs, c, j, B, work);
     else if (lit && nr == 4 && nk == 4)
-        stage_solve_reduced(4, 4, c, j, nrhs, B, work);
+        STAGE_SOLVE_LIT(4, 4, nrhs, c, j, B, work);
     else if (lit && nr == 7 && nk == 7)
-        stage_solve_reduced(7, 7, c, j, nrhs, B, work);
+        STAGE_SOLVE_LIT(7, 7, nrhs, c, j, B, work);
     else
-        stage_solve_reduced(nr, nk, c, j, nrhs, B, work);
+        stage_solve_reduced(nr, nk, s, nrhs, c, j, B, work);
 }
 
 /* Calls F(n, s, ...) with the state count n and the stage count s as literals for NCOL 4 and
