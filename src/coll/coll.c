@@ -951,10 +951,10 @@ static inline void stage_block_full(int n, int s, double th, const double *restr
  * (nr x (n - nr), column-major) of the reduced solves (stage_solve) after D's s nr x s nr
  * entries. work: 2 nr^2 doubles (J_k's rows R gathered once per stage instead of once per
  * block). */
-static inline void stage_block_reduced(int nr, int nk, const rc_coll *c, int j, double *D,
+static inline void stage_block_reduced(int nr, int nk, int s, const rc_coll *c, int j, double *D,
                                        double *work)
 {
-    int n = nr + nk, s = c->s, ld = s * nr;
+    int n = nr + nk, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
     double *JRK = D + (size_t)ld * ld;
     const int *rest = c->rest;
@@ -998,28 +998,37 @@ static inline void stage_block_reduced(int nr, int nk, const rc_coll *c, int j, 
 
 /* stage_block_reduced, or stage_block_full without kinematic rows, with the state counts as
  * literals for the usual sizes (2 to 4 states; 2 + 2, 4 + 4 and 7 + 7 rest and kinematic
- * states: the quarter, half and full bus), unless c->literal is 0. */
+ * states: the quarter, half and full bus) and NCOL 4 a literal with them, unless c->literal
+ * is 0. */
 static void stage_block(const rc_coll *c, int j, double *D, double *work)
 {
     int n = c->n, s = c->s, nr = c->nr, nk = n - nr, lit = c->literal;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
     const double *J = c->Jst + (size_t)j * s * n * n;
+    /* the literal state counts with NCOL 4 a literal too */
+#define RC_BLOCK_FULL(nn)                                                                          \
+    (s == 4 ? stage_block_full(nn, 4, th, c->g.a, J, D) : stage_block_full(nn, s, th, c->g.a, J, D))
+#define RC_BLOCK_RED(a, b)                                                                         \
+    (s == 4 ? stage_block_reduced(a, b, 4, c, j, D, work)                                         \
+            : stage_block_reduced(a, b, s, c, j, D, work))
     if (lit && nr == n && n == 2)
-        stage_block_full(2, s, th, c->g.a, J, D);
+        RC_BLOCK_FULL(2);
     else if (lit && nr == n && n == 3)
-        stage_block_full(3, s, th, c->g.a, J, D);
+        RC_BLOCK_FULL(3);
     else if (lit && nr == n && n == 4)
-        stage_block_full(4, s, th, c->g.a, J, D);
+        RC_BLOCK_FULL(4);
     else if (nr == n)
         stage_block_full(n, s, th, c->g.a, J, D);
     else if (lit && nr == 2 && nk == 2)
-        stage_block_reduced(2, 2, c, j, D, work);
+        RC_BLOCK_RED(2, 2);
     else if (lit && nr == 4 && nk == 4)
-        stage_block_reduced(4, 4, c, j, D, work);
+        RC_BLOCK_RED(4, 4);
     else if (lit && nr == 7 && nk == 7)
-        stage_block_reduced(7, 7, c, j, D, work);
+        RC_BLOCK_RED(7, 7);
     else
-        stage_block_reduced(nr, nk, c, j, D, work);
+        stage_block_reduced(nr, nk, s, c, j, D, work);
+#undef RC_BLOCK_FULL
+#undef RC_BLOCK_RED
 }
 
 /* out[k nk + a] = th sum_l a_kl in[l nk + a] (k, l < s, a < nk): the collocation matrix a
