@@ -9,6 +9,7 @@
 #endif
 
 #include "../la/la.h"
+#include "../la/la_impl.h"
 #include "coll_impl.h"
 
 /* The threads a parallel region of the condensation may use (OMP_NUM_THREADS at creation)
@@ -776,10 +777,37 @@ static long factor_work(const rc_coll *c)
 #define RC_COLL_SMALL_LU    16
 #define RC_COLL_SMALL_SOLVE 32768L
 
+/* x := U^-1 L^-1 x for rc_la_lu's factors of an order-m matrix (the interchanges already
+ * applied): the column-by-column forward and back substitutions, each x[i] taking the columns'
+ * products in ascending (forward) and descending (back) order, the operations of
+ * rc_la_lu_solve's loops in their order. A zero x[k] is not skipped: x[i] - l[i] 0 is x[i] for
+ * finite factors, up to the sign of a zero. */
+static inline void small_lu_subst(int m, const double *restrict LU, size_t ld, double *restrict x)
+{
+#pragma GCC unroll 16
+    for (int k = 0; k < m; k++) {
+        const double *restrict l = LU + ld * k;
+        double tk = x[k];
+#pragma GCC unroll 16
+        for (int i = k + 1; i < m; i++)
+            x[i] -= l[i] * tk;
+    }
+#pragma GCC unroll 16
+    for (int k = m - 1; k >= 0; k--) {
+        const double *restrict u = LU + ld * k;
+        x[k] /= u[k];
+        double tk = x[k];
+#pragma GCC unroll 16
+        for (int i = 0; i < k; i++)
+            x[i] -= u[i] * tk;
+    }
+}
+
 /* Solves A X = B for the nrhs columns of B (leading dimension ldb) with rc_la_lu's factors of
- * the order-m A: the interchanges, then the column-by-column forward and back substitutions (a
- * zero component skipped), the operations of rc_la_lu_solve's loops in their order (the same
- * results up to the sign of zeros). */
+ * the order-m A: the interchanges, then small_lu_subst (the same results as rc_la_lu_solve up
+ * to the sign of zeros). Up to order RC_COLL_SMALL_LU each column is substituted in a local
+ * copy, which the compiler keeps in registers where m is a literal (its indices are constants
+ * once the loops are unrolled) instead of loading and storing b[i] for every product. */
 static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, int lda,
                                     const int *restrict ipiv, double *restrict B, int ldb)
 {
@@ -787,31 +815,22 @@ static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, 
     for (int c = 0; c < nrhs; c++) {
         double *restrict b = B + (size_t)ldb * c;
         rc_la_pivot_rows(m, ipiv, b);
-#pragma GCC unroll 16
-        for (int k = 0; k < m; k++) {
-            const double *restrict l = LU + ld * k;
-            double tk = b[k];
-            if (tk != 0)
-#pragma GCC unroll 16
-                for (int i = k + 1; i < m; i++)
-                    b[i] -= l[i] * tk;
-        }
-#pragma GCC unroll 16
-        for (int k = m - 1; k >= 0; k--) {
-            const double *restrict u = LU + ld * k;
-            b[k] /= u[k];
-            double tk = b[k];
-            if (tk != 0)
-#pragma GCC unroll 16
-                for (int i = 0; i < k; i++)
-                    b[i] -= u[i] * tk;
+        if (m <= RC_COLL_SMALL_LU) {
+            double x[RC_COLL_SMALL_LU];
+            for (int i = 0; i < m; i++)
+                x[i] = b[i];
+            small_lu_subst(m, LU, ld, x);
+            for (int i = 0; i < m; i++)
+                b[i] = x[i];
+        } else {
+            small_lu_subst(m, LU, ld, b);
         }
     }
 }
 
 /* The orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states) as literals,
  * so that small_lu_solve_m has its loops unrolled. */
-void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
+RC_LA_KERNEL void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
                             const int *restrict ipiv, double *restrict B, int ldb)
 {
     switch (m) {
@@ -932,10 +951,10 @@ static inline void stage_block_full(int n, int s, double th, const double *restr
  * (nr x (n - nr), column-major) of the reduced solves (stage_solve) after D's s nr x s nr
  * entries. work: 2 nr^2 doubles (J_k's rows R gathered once per stage instead of once per
  * block). */
-static inline void stage_block_reduced(int nr, int nk, const rc_coll *c, int j, double *D,
+static inline void stage_block_reduced(int nr, int nk, int s, const rc_coll *c, int j, double *D,
                                        double *work)
 {
-    int n = nr + nk, s = c->s, ld = s * nr;
+    int n = nr + nk, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
     double *JRK = D + (size_t)ld * ld;
     const int *rest = c->rest;
@@ -979,28 +998,37 @@ static inline void stage_block_reduced(int nr, int nk, const rc_coll *c, int j, 
 
 /* stage_block_reduced, or stage_block_full without kinematic rows, with the state counts as
  * literals for the usual sizes (2 to 4 states; 2 + 2, 4 + 4 and 7 + 7 rest and kinematic
- * states: the quarter, half and full bus), unless c->literal is 0. */
+ * states: the quarter, half and full bus) and NCOL 4 a literal with them, unless c->literal
+ * is 0. */
 static void stage_block(const rc_coll *c, int j, double *D, double *work)
 {
     int n = c->n, s = c->s, nr = c->nr, nk = n - nr, lit = c->literal;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
     const double *J = c->Jst + (size_t)j * s * n * n;
+    /* the literal state counts with NCOL 4 a literal too */
+#define RC_BLOCK_FULL(nn)                                                                          \
+    (s == 4 ? stage_block_full(nn, 4, th, c->g.a, J, D) : stage_block_full(nn, s, th, c->g.a, J, D))
+#define RC_BLOCK_RED(a, b)                                                                         \
+    (s == 4 ? stage_block_reduced(a, b, 4, c, j, D, work)                                         \
+            : stage_block_reduced(a, b, s, c, j, D, work))
     if (lit && nr == n && n == 2)
-        stage_block_full(2, s, th, c->g.a, J, D);
+        RC_BLOCK_FULL(2);
     else if (lit && nr == n && n == 3)
-        stage_block_full(3, s, th, c->g.a, J, D);
+        RC_BLOCK_FULL(3);
     else if (lit && nr == n && n == 4)
-        stage_block_full(4, s, th, c->g.a, J, D);
+        RC_BLOCK_FULL(4);
     else if (nr == n)
         stage_block_full(n, s, th, c->g.a, J, D);
     else if (lit && nr == 2 && nk == 2)
-        stage_block_reduced(2, 2, c, j, D, work);
+        RC_BLOCK_RED(2, 2);
     else if (lit && nr == 4 && nk == 4)
-        stage_block_reduced(4, 4, c, j, D, work);
+        RC_BLOCK_RED(4, 4);
     else if (lit && nr == 7 && nk == 7)
-        stage_block_reduced(7, 7, c, j, D, work);
+        RC_BLOCK_RED(7, 7);
     else
-        stage_block_reduced(nr, nk, c, j, D, work);
+        stage_block_reduced(nr, nk, s, c, j, D, work);
+#undef RC_BLOCK_FULL
+#undef RC_BLOCK_RED
 }
 
 /* out[k nk + a] = th sum_l a_kl in[l nk + a] (k, l < s, a < nk): the collocation matrix a
@@ -1026,15 +1054,26 @@ void rc_coll_stage_combine(int s, const double *a, int nk, double th, const doub
     NCOL_DISPATCH(s, stage_combine_s, a, nk, th, in, out);
 }
 
+/* rc_coll_stage_combine inlined where s is the literal 4 (the callers' NCOL 4 instantiations),
+ * dispatched on s otherwise. */
+static inline void stage_combine(int s, const double *a, int nk, double th, const double *in,
+                                 double *out)
+{
+    if (s == 4)
+        stage_combine_s(4, a, nk, th, in, out);
+    else
+        rc_coll_stage_combine(s, a, nk, th, in, out);
+}
+
 /* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
  * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
  * (used only when kinematic rows were eliminated). The kinematic stage values of all columns
  * are gathered into one array, so that the collocation sums over them (rc_coll_stage_combine) run
  * over nrhs (n - nr) values at a time. */
-static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, int nrhs, double *B,
-                                       double *work)
+static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
+                                       double *B, double *work)
 {
-    int n = nr + nk, s = c->s, sn = s * n, ld = s * nr;
+    int n = nr + nk, sn = s * n, ld = s * nr;
     const double *LU = c->D + (size_t)j * sn * sn;
     const int *piv = c->piv + (size_t)j * sn;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
@@ -1047,7 +1086,7 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
         for (int l = 0; l < s; l++)
             for (int a = 0; a < nk; a++)
                 g[(size_t)l * mk + (size_t)q * nk + a] = B[(size_t)sn * q + (size_t)l * n + kl[a]];
-    rc_coll_stage_combine(s, c->g.a, mk, th, g, v);
+    stage_combine(s, c->g.a, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         const double *b = B + (size_t)sn * q;
         double *w = work + (size_t)ld * q;
@@ -1072,7 +1111,7 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
             for (int a = 0; a < nk; a++)
                 g[(size_t)l * mk + (size_t)q * nk + a] =
                     work[(size_t)ld * q + (size_t)l * nr + c->tpos[a]];
-    rc_coll_stage_combine(s, c->g.a, mk, th, g, v);
+    stage_combine(s, c->g.a, mk, th, g, v);
     for (int q = 0; q < nrhs; q++) {
         double *b = B + (size_t)sn * q;
         const double *w = work + (size_t)ld * q;
@@ -1086,43 +1125,66 @@ static inline void stage_solve_reduced(int nr, int nk, const rc_coll *c, int j, 
     }
 }
 
+/* stage_solve_reduced for NCOL 4 and nr + nk states, with one right-hand side (the Newton
+ * solves) as a literal too. */
+#define STAGE_SOLVE_LIT(nr, nk, nrhs, ...)                                                         \
+    do {                                                                                           \
+        if ((nrhs) == 1)                                                                           \
+            stage_solve_reduced(nr, nk, 4, 1, __VA_ARGS__);                                        \
+        else                                                                                       \
+            stage_solve_reduced(nr, nk, 4, nrhs, __VA_ARGS__);                                     \
+    } while (0)
+
 /* stage_solve_reduced with the rest and kinematic state counts as literals for the usual
- * mechanical models (2 + 2: the quarter car; 4 + 4: the half car; 7 + 7: the full bus), so
- * that its gathers and scatters are unrolled, unless c->literal is 0; without kinematic rows
- * the LU solve alone. */
+ * mechanical models (2 + 2: the quarter car; 4 + 4: the half car; 7 + 7: the full bus) at
+ * NCOL 4, so that its gathers, scatters and collocation sums are unrolled, unless c->literal is
+ * 0; without kinematic rows the LU solve alone. */
 static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *work)
 {
-    int n = c->n, sn = c->s * n, nr = c->nr, nk = n - nr, lit = c->literal;
+    int n = c->n, s = c->s, sn = s * n, nr = c->nr, nk = n - nr, lit = c->literal && s == 4;
     if (nr == n)
         stage_lu_solve(sn, nrhs, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn, B, sn);
     else if (lit && nr == 2 && nk == 2)
-        stage_solve_reduced(2, 2, c, j, nrhs, B, work);
+        STAGE_SOLVE_LIT(2, 2, nrhs, c, j, B, work);
     else if (lit && nr == 4 && nk == 4)
-        stage_solve_reduced(4, 4, c, j, nrhs, B, work);
+        STAGE_SOLVE_LIT(4, 4, nrhs, c, j, B, work);
     else if (lit && nr == 7 && nk == 7)
-        stage_solve_reduced(7, 7, c, j, nrhs, B, work);
+        STAGE_SOLVE_LIT(7, 7, nrhs, c, j, B, work);
     else
-        stage_solve_reduced(nr, nk, c, j, nrhs, B, work);
+        stage_solve_reduced(nr, nk, s, nrhs, c, j, B, work);
 }
 
-/* The dense part of interval j's condensation: independent of the other intervals (it writes
- * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
- * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
-static int factor_interval(rc_coll *c, int j)
+/* Calls F(n, s, ...) with the state count n and the stage count s as literals for NCOL 4 and
+ * 2 to 4 states, so that the inlined F has its loops over the states and the collocation points
+ * unrolled; other sizes take the same code with n and s unknown (the same operations in the
+ * same order either way). */
+#define NS_DISPATCH(n, s, F, ...)                                                                  \
+    do {                                                                                           \
+        switch ((s) == 4 ? (n) : 0) {                                                              \
+        case 2:                                                                                    \
+            F(2, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        case 3:                                                                                    \
+            F(3, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        case 4:                                                                                    \
+            F(4, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        default:                                                                                   \
+            F(n, s, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        }                                                                                          \
+    } while (0)
+
+/* Interval j's rows of the reduced cyclic system from its condensed block W = D_j^-1 [E g]
+ * (sn x (n + nq), already solved): the transfer matrix Phi_j, the cyclic blocks A_j = -Phi_j,
+ * B_j = I and the parameter columns P_j, then the border rows' pieces z, Cb_j and Dq's part.
+ * n = c->n and s = c->s, literals at the call (NS_DISPATCH). Writes only interval j's blocks. */
+static inline void relation_ns(int n, int s, rc_coll *c, int j)
 {
-    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
+    int nq = c->nq, sn = s * n;
     double h = c->mesh[j + 1] - c->mesh[j];
-    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
-    int *piv = c->piv + (size_t)j * sn;
-    double *work = c->tscr + (size_t)thread_num() * c->tscr_len;
-    stage_block(c, j, D, work);
-    int info = rc_la_lu(ns, ns, D, ns, piv);
-    if (info < 0)
-        return -1;
-    if (info > 0)
-        return 1;
-    c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
-    stage_solve(c, j, n + nq, W, work);
+    const double *W = c->W + (size_t)j * sn * (n + nq);
     /* transfer matrix and parameter columns of the relation */
     double *Phi = c->Phi + (size_t)j * n * n;
     double *A = c->cy->A + (size_t)j * n * n, *B = c->cy->B + (size_t)j * n * n;
@@ -1144,7 +1206,7 @@ static int factor_interval(rc_coll *c, int j)
     }
     /* border rows: z_i = h (A^T (x) I) wY_i; Cb_j = sum_k wY_ik - z_i^T W_E; Dq -= z_i^T W_g
      * (the Dq part is summed over the intervals afterwards) */
-    int nst = rc_coll_nstage(c);
+    size_t nst = (size_t)c->ntst * sn;
     double *Z = c->Z + (size_t)j * sn * nq;
     double *Cb = c->cy->Cb + (size_t)j * nq * n;
     double *dq = c->dqpart + (size_t)j * nq * nq;
@@ -1175,7 +1237,43 @@ static int factor_interval(rc_coll *c, int j)
             dq[ib + (size_t)nq * p] = acc;
         }
     }
+}
+
+/* The dense part of interval j's condensation: independent of the other intervals (it writes
+ * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
+ * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
+static int factor_interval(rc_coll *c, int j)
+{
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
+    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
+    int *piv = c->piv + (size_t)j * sn;
+    double *work = c->tscr + (size_t)thread_num() * c->tscr_len;
+    stage_block(c, j, D, work);
+    int info = rc_la_lu(ns, ns, D, ns, piv);
+    if (info < 0)
+        return -1;
+    if (info > 0)
+        return 1;
+    c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
+    stage_solve(c, j, n + nq, W, work);
+    NS_DISPATCH(n, s, relation_ns, c, j);
     return 0;
+}
+
+/* factor_interval(c, j) with a failure recorded in *bad and *badj (shared by the threads): the
+ * first failure found, replaced by a LAPACK argument error (-1) found later. */
+static void factor_record(rc_coll *c, int j, int *bad, int *badj)
+{
+    int r = factor_interval(c, j);
+    if (r) {
+#pragma omp critical
+        {
+            if (!*bad || r < 0) {
+                *bad = r;
+                *badj = j;
+            }
+        }
+    }
 }
 
 int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
@@ -1219,18 +1317,15 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
         c->Tfac = c->T;
         find_kinematic(c);
         int N = c->ntst, bad = 0, badj = 0;
-#pragma omp parallel for schedule(static) num_threads(c->nthr) if (factor_work(c) > RC_PAR_FACTOR)
-        for (int j = 0; j < N; j++) {
-            int r = factor_interval(c, j);
-            if (r) {
-#pragma omp critical
-                {
-                    if (!bad || r < 0) {
-                        bad = r;
-                        badj = j;
-                    }
-                }
-            }
+        /* a parallel region only where threads pay: entering one with if(false) costs a few
+         * thousand instructions a call, as much as a small interval's factorization */
+        if (factor_work(c) > RC_PAR_FACTOR) {
+#pragma omp parallel for schedule(static) num_threads(c->nthr)
+            for (int j = 0; j < N; j++)
+                factor_record(c, j, &bad, &badj);
+        } else {
+            for (int j = 0; j < N; j++)
+                factor_record(c, j, &bad, &badj);
         }
         if (bad < 0)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of a collocation block failed");
@@ -1325,6 +1420,69 @@ void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const d
     }
 }
 
+/* Interval j's part of a solve's right-hand side: WG_j = D_j^-1 G_j (zero without G), the
+ * reduced cyclic system's r_j = -C_j - h sum_k b_k WG_jk (C_j zero without C) and the border
+ * rows' parts z_i^T WG_j. n = c->n and s = c->s, literals at the call (NS_DISPATCH). */
+static inline void rhs_interval_ns(int n, int s, rc_coll *c, const double *G, const double *C,
+                                   int j)
+{
+    int sn = s * n, nq = c->nq;
+    double h = c->mesh[j + 1] - c->mesh[j];
+    double *WG = c->WG + (size_t)j * sn;
+    if (G) {
+        memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
+        stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
+    } else {
+        memset(WG, 0, sizeof(double) * (size_t)sn);
+    }
+    double *rj = c->r + (size_t)j * n;
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int k = 0; k < s; k++)
+            acc += c->g.b[k] * WG[(size_t)k * n + i];
+        rj[i] = -(C ? C[(size_t)j * n + i] : 0) - h * acc;
+    }
+    const double *Z = c->Z + (size_t)j * sn * nq;
+    for (int ib = 0; ib < nq; ib++) {
+        double acc = 0;
+        for (int r = 0; r < sn; r++)
+            acc += Z[(size_t)ib * sn + r] * WG[r];
+        c->rhopart[(size_t)j * nq + ib] = acc;
+    }
+}
+
+/* rhs_interval_ns with the sizes dispatched. */
+static void rhs_interval(rc_coll *c, const double *G, const double *C, int j)
+{
+    NS_DISPATCH(c->n, c->s, rhs_interval_ns, c, G, C, j);
+}
+
+/* Interval j's unknowns of a solve from the reduced system's mesh values c->xs and border
+ * unknowns c->qs: dU_j = x_j, dK_j = -WG_j - W_j [x_j; q]. n = c->n and s = c->s, literals at
+ * the call (NS_DISPATCH). */
+static inline void back_interval_ns(int n, int s, rc_coll *c, double *dX, int j)
+{
+    int sn = s * n, nq = c->nq;
+    memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
+    const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;
+    double *dK = Kof(c, dX, j);
+    if ((long)sn * (n > nq ? n : nq) <= RC_COLL_SMALL_BACK) {
+        stage_back_sn(sn, n, nq, W, c->xs + (size_t)j * n, c->qs, WG, dK);
+        return;
+    }
+    for (int r = 0; r < sn; r++)
+        dK[r] = -WG[r];
+    rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 1.0, dK);
+    if (nq > 0)
+        rc_la_gemv('N', sn, nq, -1.0, W + (size_t)sn * n, sn, c->qs, 1.0, dK);
+}
+
+/* back_interval_ns with the sizes dispatched. */
+static void back_interval(rc_coll *c, double *dX, int j)
+{
+    NS_DISPATCH(c->n, c->s, back_interval_ns, c, dX, j);
+}
+
 /* J dX = -(G, C, bres) with the stored factorization and the given residual pieces. */
 static int solve_with(rc_coll *c, const double *G, const double *C, const double *bres,
                       double *dX)
@@ -1342,32 +1500,16 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
             return RC_ERR(&c->err, RC_ERR_LAPACK, "equilibrium solve failed");
         return 0;
     }
-    int s = c->s, sn = s * n, N = c->ntst, ns = s * c->nr;
-    int par = (long)ns * ns * N > 200000L; /* threads for the larger models only */
-#pragma omp parallel for schedule(static) num_threads(c->nthr) if (par)
-    for (int j = 0; j < N; j++) {
-        double h = c->mesh[j + 1] - c->mesh[j];
-        double *WG = c->WG + (size_t)j * sn;
-        if (G) {
-            memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
-            stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
-        } else {
-            memset(WG, 0, sizeof(double) * (size_t)sn);
-        }
-        double *rj = c->r + (size_t)j * n;
-        for (int i = 0; i < n; i++) {
-            double acc = 0;
-            for (int k = 0; k < s; k++)
-                acc += c->g.b[k] * WG[(size_t)k * n + i];
-            rj[i] = -(C ? C[(size_t)j * n + i] : 0) - h * acc;
-        }
-        const double *Z = c->Z + (size_t)j * sn * nq;
-        for (int ib = 0; ib < nq; ib++) {
-            double acc = 0;
-            for (int r = 0; r < sn; r++)
-                acc += Z[(size_t)ib * sn + r] * WG[r];
-            c->rhopart[(size_t)j * nq + ib] = acc;
-        }
+    int s = c->s, N = c->ntst, ns = s * c->nr;
+    /* threads for the larger models only; no parallel region otherwise (factor_record) */
+    int par = (long)ns * ns * N > 200000L;
+    if (par) {
+#pragma omp parallel for schedule(static) num_threads(c->nthr)
+        for (int j = 0; j < N; j++)
+            rhs_interval(c, G, C, j);
+    } else {
+        for (int j = 0; j < N; j++)
+            rhs_interval(c, G, C, j);
     }
     for (int i = 0; i < nq; i++) {
         double acc = -bres[i];
@@ -1380,20 +1522,13 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
     double *dq = qof(c, dX);
     for (int k = 0; k < nq; k++)
         dq[k] = c->qs[k];
-#pragma omp parallel for schedule(static) if (par)
-    for (int j = 0; j < N; j++) {
-        memcpy(Uof(c, dX, j), c->xs + (size_t)j * n, sizeof(double) * (size_t)n);
-        const double *W = c->W + (size_t)j * sn * (n + nq), *WG = c->WG + (size_t)j * sn;
-        double *dK = Kof(c, dX, j);
-        if ((long)sn * (n > nq ? n : nq) <= RC_COLL_SMALL_BACK) {
-            rc_coll_stage_back(sn, n, nq, W, c->xs + (size_t)j * n, c->qs, WG, dK);
-            continue;
-        }
-        for (int r = 0; r < sn; r++)
-            dK[r] = -WG[r];
-        rc_la_gemv('N', sn, n, -1.0, W, sn, c->xs + (size_t)j * n, 1.0, dK);
-        if (nq > 0)
-            rc_la_gemv('N', sn, nq, -1.0, W + (size_t)sn * n, sn, c->qs, 1.0, dK);
+    if (par) {
+#pragma omp parallel for schedule(static)
+        for (int j = 0; j < N; j++)
+            back_interval(c, dX, j);
+    } else {
+        for (int j = 0; j < N; j++)
+            back_interval(c, dX, j);
     }
     return 0;
 }
