@@ -70,6 +70,18 @@ static void test_newton_floquet_no_alloc(void **state)
     counting = 0;
     assert_true(rc_coll_resnorm(c) < 1e-10); /* converged: the loop did real work */
     assert_int_equal(n_alloc, 0);
+    /* a mesh adaptation with the same NTST (every IAD points): the error estimate, the
+     * equidistributed mesh, the point and the tangent moved to it in place, the new mesh (the
+     * adapted mesh allocated three arrays a call before it used the engine's workspace) */
+    double mesh[41], err, err2;
+    counting = 1;
+    rc_coll_error_estimate(c, X, &err);
+    assert_int_equal(rc_coll_adapted_mesh(c, X, 40, mesh, &err2), 0);
+    assert_int_equal(rc_coll_remesh(c, X, dX, c, mesh, X, dX), 0);
+    assert_int_equal(rc_coll_set_mesh(c, mesh), 0);
+    counting = 0;
+    assert_int_equal(n_alloc, 0);
+    assert_true(err > 0 && err == err2 && mesh[20] != 0.5); /* a real, nonuniform mesh */
     free(X);
     free(dX);
     free(wY);

@@ -535,6 +535,107 @@ static void coll_residual(const rc_coll *c, double *F)
     memcpy(F + nst + nc, c->bres, sizeof(double) * (size_t)c->nq);
 }
 
+/* The chain of n / 2 masses (chain_rhs) with w 1.3, eps 0.02 and the forcing amplitude a. */
+static rc_system *chain_system(int n, double a)
+{
+    rc_system *sys = rc_system_create(n, 4);
+    rc_system_set_rhs(sys, chain_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(sys, 0, "w", 1.3);
+    rc_system_set_par(sys, 1, "eps", 0.02);
+    rc_system_set_par(sys, 2, "m", n / 2);
+    rc_system_set_par(sys, 3, "a", a);
+    rc_system_set_forcing_period(sys, kin_period);
+    return sys;
+}
+
+/* rc_coll_remesh against the round trip through rc_sol rows that it replaces (rc_coll_to_sol
+ * and rc_coll_vec_to_sol, the new mesh, rc_coll_from_sol and rc_coll_vec_from_sol): the same
+ * vectors bit for bit, for NCOL 2 to 5 (literal) and 6, 2 (literal) and 6 states, forced and
+ * autonomous, in place on the same NTST and into an engine with another NTST (which also gets
+ * the parameters and a rotation d), for a point whose intervals do not join (not converged: the
+ * rows' last value is the next interval's start, not the interval's own end). And the errors:
+ * another NCOL, no mesh. */
+static void test_remesh_matches_rows(void **state)
+{
+    (void)state;
+    const int ns[2] = {2, 6};
+    for (int in = 0; in < 2; in++)
+        for (int ncol = 2; ncol <= 6; ncol++)
+            for (int other = 0; other < 2; other++) {
+                int n = ns[in], kind = ncol % 2 ? RC_PROBLEM_AUTONOMOUS : RC_PROBLEM_FORCED;
+                rc_system *sys = chain_system(n, 1.0);
+                int ifree = 1, ntst = 7, ntst2 = other ? 11 : ntst, npar = 4;
+                rc_coll *c = rc_coll_create(sys, kind, ntst, ncol, 1, 1, &ifree);
+                rc_coll *d = rc_coll_create(sys, kind, ntst2, ncol, 1, 1, &ifree);
+                rc_coll *e = other ? rc_coll_create(sys, kind, ntst2, ncol, 1, 1, &ifree) : c;
+                rc_sol *sx = rc_sol_create(kind, n, npar, ntst, ncol);
+                rc_sol *sd = rc_sol_create(kind, n, npar, ntst, ncol);
+                assert_true(c && d && e && sx && sd);
+                int N = rc_coll_size(c), N2 = rc_coll_size(d), nq = rc_coll_nq(c);
+                double mesh[8] = {0, 0.05, 0.21, 0.3, 0.52, 0.6, 0.83, 1}, mesh2[12];
+                for (int j = 0; j <= ntst2; j++) /* graded; through the old 0.3 exactly */
+                    mesh2[j] = other ? pow((double)j / ntst2, 1.3) : mesh[j] + 0.01 * sin(j);
+                mesh2[other ? 5 : 3] = 0.3;
+                mesh2[ntst2] = 1;
+                assert_int_equal(rc_coll_set_mesh(c, mesh), RC_OK);
+                c->shift[0] = other ? 2 * M_PI : 0; /* a rotating first state */
+                double *X = calloc((size_t)N, 8), *dX = calloc((size_t)N, 8);
+                double *Y = calloc((size_t)N2, 8), *dY = calloc((size_t)N2, 8);
+                double *Z = calloc((size_t)N2, 8), *dZ = calloc((size_t)N2, 8);
+                for (int i = 0; i < N; i++) {
+                    X[i] = 0.4 * sin(0.37 * i + 0.2) + 0.1 * cos(1.9 * i);
+                    dX[i] = 0.3 * cos(0.53 * i) - 0.05 * i / N;
+                }
+                X[N - nq] = 4.1; /* the period (autonomous) or w */
+                X[N - 1] = 0.023;
+                /* the reference: through the rows onto d's mesh */
+                assert_int_equal(rc_coll_to_sol(c, X, sx), RC_OK);
+                assert_int_equal(rc_coll_tangent_to_sol(c, dX, sd), RC_OK);
+                assert_int_equal(rc_coll_set_mesh(d, mesh2), RC_OK);
+                assert_int_equal(rc_coll_from_sol(d, sx, Y), RC_OK);
+                assert_int_equal(rc_coll_vec_from_sol(d, sd, dY), RC_OK);
+                memcpy(dY + N2 - nq, dX + N - nq, sizeof(double) * (size_t)nq);
+                /* in place (same NTST) or into e */
+                double *Xn = other ? Z : X, *dXn = other ? dZ : dX;
+                assert_int_equal(rc_coll_remesh(c, X, dX, e, mesh2, Xn, dXn), RC_OK);
+                assert_memory_equal(Xn, Y, sizeof(double) * (size_t)N2);
+                assert_memory_equal(dXn, dY, sizeof(double) * (size_t)N2);
+                assert_memory_equal(e->par, d->par, sizeof(double) * (size_t)npar);
+                assert_memory_equal(e->shift, d->shift, sizeof(double) * (size_t)n);
+                assert_true(d->shift[0] == (other ? 2 * M_PI : 0));
+                /* without a direction */
+                if (other) {
+                    memset(Z, 0, sizeof(double) * (size_t)N2);
+                    assert_int_equal(rc_coll_remesh(c, X, NULL, e, mesh2, Z, NULL), RC_OK);
+                    assert_memory_equal(Z, Y, sizeof(double) * (size_t)N2);
+                }
+                /* another NCOL; a mesh that does not increase */
+                rc_coll *f = rc_coll_create(sys, kind, ntst2, ncol == 2 ? 3 : 2, 1, 1, &ifree);
+                assert_non_null(f);
+                assert_int_equal(rc_coll_remesh(c, X, dX, f, mesh2, Z, dZ), RC_ERR_ARG);
+                assert_non_null(strstr(rc_errmsg(c), "same NCOL"));
+                double swap = mesh2[1];
+                mesh2[1] = mesh2[2];
+                mesh2[2] = swap;
+                assert_int_equal(rc_coll_remesh(c, X, dX, d, mesh2, Z, dZ), RC_ERR_ARG);
+                assert_non_null(strstr(rc_errmsg(c), "must increase"));
+                rc_coll_free(f);
+                free(X);
+                free(dX);
+                free(Y);
+                free(dY);
+                free(Z);
+                free(dZ);
+                rc_sol_free(sx);
+                rc_sol_free(sd);
+                if (other)
+                    rc_coll_free(e);
+                rc_coll_free(d);
+                rc_coll_free(c);
+                rc_system_free(sys);
+            }
+}
+
 /* The Newton step of the condensation and the cyclic reduction, checked against the residual
  * function itself: (F(X + e dX) - F(X - e dX)) / 2e = J dX must equal -F(X) (to O(e^2) and
  * rounding, 1e-6 of max|F| asserted) for the chain with n = 2, 4, 8, 14 and 34 states, NCOL 2
@@ -550,13 +651,7 @@ static void test_newton_step_sizes(void **state)
     for (int in = 0; in < 5; in++)
         for (int ncol = 2; ncol <= 5; ncol++) {
             int n = ns[in], kind = ncol % 2 ? RC_PROBLEM_AUTONOMOUS : RC_PROBLEM_FORCED;
-            rc_system *sys = rc_system_create(n, 4);
-            rc_system_set_rhs(sys, chain_rhs, RC_DERIV_DFDU);
-            rc_system_set_par(sys, 0, "w", 1.3);
-            rc_system_set_par(sys, 1, "eps", 0.02);
-            rc_system_set_par(sys, 2, "m", n / 2);
-            rc_system_set_par(sys, 3, "a", kind == RC_PROBLEM_FORCED ? 1.0 : 0.0);
-            rc_system_set_forcing_period(sys, kin_period);
+            rc_system *sys = chain_system(n, kind == RC_PROBLEM_FORCED ? 1.0 : 0.0);
             int ifree = 1, ntst = 9;
             rc_coll *c = rc_coll_create(sys, kind, ntst, ncol, 1, 1, &ifree);
             assert_non_null(c);
@@ -857,6 +952,7 @@ int main(void)
         cmocka_unit_test(test_newton_step_sizes),
         cmocka_unit_test(test_small_kernels),
         cmocka_unit_test(test_stage_blocks),
+        cmocka_unit_test(test_remesh_matches_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

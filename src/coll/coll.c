@@ -82,6 +82,22 @@ static double *qof(const rc_coll *c, const double *X)
     return (double *)X + (rc_coll_size(c) - c->nq);
 }
 
+/* The powers of the interval lengths that error_density scales with, once a mesh (it runs at
+ * every point, the mesh changes at an adaptation): hpw[j] = h_j^(1-s) (s-1)!, hpw[N + j] =
+ * h_j^(s+1). Orbits only. */
+static void mesh_powers(rc_coll *c)
+{
+    int N = c->ntst, s = c->s;
+    double fact = 1; /* (s-1)! */
+    for (int k = 2; k < s; k++)
+        fact *= k;
+    for (int j = 0; j < N; j++) {
+        double h = c->mesh[j + 1] - c->mesh[j];
+        c->hpw[j] = pow(h, 1 - s) * fact;
+        c->hpw[N + j] = pow(h, s + 1);
+    }
+}
+
 rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int mult, int nfree,
                         const int *ifree)
 {
@@ -183,13 +199,16 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->dqpart = rc_calloc((size_t)N * nqa * nqa, sizeof(double));
         c->rhopart = rc_calloc((size_t)N * nqa, sizeof(double));
         c->errwork = rc_calloc((size_t)N * n, sizeof(double));
+        c->adw = rc_calloc(2 * (size_t)N + 1, sizeof(double));
+        c->hpw = rc_calloc(2 * (size_t)N, sizeof(double));
+        c->rows = rc_calloc(2 * ((size_t)N * s + 1) * n, sizeof(double));
         c->closure = rc_calloc((size_t)n, sizeof(int));
         c->shift = rc_calloc((size_t)n, sizeof(double));
         c->anti = rc_calloc((size_t)n, sizeof(int));
         ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tpos && c->tscr &&
              c->closure && c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
-             c->errwork && c->shift;
+             c->errwork && c->shift && c->adw && c->hpw && c->rows;
     } else if (ok) {
         c->Je = rc_calloc((size_t)n * n, sizeof(double));
         c->Jfull = rc_calloc((size_t)(n + nq) * (n + nq), sizeof(double));
@@ -205,6 +224,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->ifree[k] = ifree[k];
     for (int j = 0; j <= N; j++)
         c->mesh[j] = (double)j / N;
+    if (orbit)
+        mesh_powers(c);
     for (int i = 0; orbit && i < n; i++)
         c->closure[i] = 1;
     rc_system_get_pars(sys, c->par);
@@ -257,6 +278,9 @@ void rc_coll_free(rc_coll *c)
     free(c->rho);
     free(c->xs);
     free(c->errwork);
+    free(c->adw);
+    free(c->hpw);
+    free(c->rows);
     rc_cyclic_free(c->cy);
     rc_cyclic_free(c->cy_anti);
     free(c->closure);
@@ -272,17 +296,27 @@ void rc_coll_free(rc_coll *c)
     free(c);
 }
 
+/* Why mesh (N intervals) is no mesh, NULL when it is one. */
+static const char *mesh_fault(const double *mesh, int N)
+{
+    if (mesh[0] != 0 || mesh[N] != 1)
+        return "a mesh must run from 0 to 1";
+    for (int j = 0; j < N; j++)
+        if (!(mesh[j + 1] > mesh[j]))
+            return "mesh points must increase";
+    return NULL;
+}
+
 int rc_coll_set_mesh(rc_coll *c, const double *mesh)
 {
     if (!is_orbit(c))
         return RC_OK;
     int N = c->ntst;
-    if (mesh[0] != 0 || mesh[N] != 1)
-        return RC_ERR(&c->err, RC_ERR_ARG, "a mesh must run from 0 to 1");
-    for (int j = 0; j < N; j++)
-        if (!(mesh[j + 1] > mesh[j]))
-            return RC_ERR(&c->err, RC_ERR_ARG, "mesh points must increase");
+    const char *why = mesh_fault(mesh, N);
+    if (why)
+        return RC_ERR(&c->err, RC_ERR_ARG, "%s", why);
     memcpy(c->mesh, mesh, sizeof(double) * (size_t)(N + 1));
+    mesh_powers(c);
     c->have_factor = 0;
     return RC_OK;
 }
@@ -1498,20 +1532,27 @@ void rc_coll_eval_u(const rc_coll *c, const double *X, double tau, double *u)
     }
 }
 
+/* The rows of X, (ntst ncol + 1) n values: row r of interval j at tau = mesh[j] + r h / ncol,
+ * U_j + h sum_l Lrow[r s + l] K_jl, and the last row S U_0 (a solution's own last row adds its
+ * rotation d). Orbits only. */
+static void rows_of(const rc_coll *c, const double *X, double *rows)
+{
+    int n = c->n;
+    NCOL_DISPATCH(c->s, interval_values_all, c, c->Lrow, X, rows);
+    const double *U0 = Uof(c, X, 0);
+    double *last = rows + (size_t)c->ntst * c->s * n;
+    for (int i = 0; i < n; i++)
+        last[i] = c->closure[i] * U0[i];
+}
+
 static void vec_to_rows(const rc_coll *c, const double *X, rc_sol *s)
 {
-    int n = c->n, sc = c->s;
     if (!is_orbit(c)) {
-        memcpy(s->u, X, sizeof(double) * (size_t)n);
+        memcpy(s->u, X, sizeof(double) * (size_t)c->n);
         return;
     }
     memcpy(s->mesh, c->mesh, sizeof(double) * (size_t)(c->ntst + 1));
-    /* row r of interval j: U_j + h sum_l Lrow[r s + l] K_jl */
-    NCOL_DISPATCH(sc, interval_values_all, c, c->Lrow, X, s->u);
-    const double *U0 = Uof(c, X, 0);
-    double *last = s->u + (size_t)c->ntst * sc * n;
-    for (int i = 0; i < n; i++)
-        last[i] = c->closure[i] * U0[i];
+    rows_of(c, X, s->u);
 }
 
 static int check_shape(rc_coll *c, const rc_sol *s)
@@ -1569,6 +1610,94 @@ int rc_coll_tangent_to_sol(rc_coll *c, const double *dX, rc_sol *s)
     return RC_OK;
 }
 
+/* out[q] = (sum_l wt[l] r[l n + q], ascending l) / div for q < n: a point's value or
+ * derivative from its m + 1 rows, n a literal for 2 to 4 states as in interval_values_all. */
+static inline void rows_combine_n(int m, int n, const double *restrict wt,
+                                  const double *restrict r, double div, double *restrict out)
+{
+    for (int q = 0; q < n; q++) {
+        double acc = 0;
+        for (int l = 0; l <= m; l++)
+            acc += wt[l] * r[(size_t)l * n + q];
+        out[q] = acc / div;
+    }
+}
+static inline void rows_combine(int m, int n, const double *wt, const double *r, double div,
+                                double *out)
+{
+    switch (n) {
+    case 2:
+        rows_combine_n(m, 2, wt, r, div, out);
+        break;
+    case 3:
+        rows_combine_n(m, 3, wt, r, div, out);
+        break;
+    case 4:
+        rows_combine_n(m, 4, wt, r, div, out);
+        break;
+    default:
+        rows_combine_n(m, n, wt, r, div, out);
+        break;
+    }
+}
+
+/* The collocation vectors of nv functions given by rows, on the mesh mesh_new of `to`'s NTST
+ * with its Gauss nodes: function v's rows rows[v] are on the mesh `mesh` of N intervals, m + 1
+ * equally spaced nodes to an interval (interval j's from row j m on, its last the next
+ * interval's first), and out[v] receives U_i = u(mesh_new[i]) and K_ik = u'(mesh_new[i] + c_k
+ * h_i), h_i = mesh_new[i + 1] - mesh_new[i]: the values of rc_sol_eval at those tau bit for
+ * bit (the same reduction modulo 1, interval, weights and sums). The weights of a point serve
+ * all nv functions, and the interval is found by a walk from the last one (the points
+ * increase). out[v] must not overlap the rows. */
+static inline void rows_to_stage_m(int m, const rc_coll *to, int N, const double *mesh, int nv,
+                                   const double *const *rows, const double *mesh_new,
+                                   double *const *out)
+{
+    int n = to->n, s = to->s, Nn = to->ntst, j = 0;
+    double dnm[RC_NCOL_MAX + 1], w[RC_NCOL_MAX + 1] = {0}, dw[RC_NCOL_MAX + 1];
+    rc_sol_node_products(m, dnm);
+    for (int i = 0; i < Nn; i++) {
+        double hn = mesh_new[i + 1] - mesh_new[i];
+        for (int k = -1; k < s; k++) {
+            double tau = k < 0 ? mesh_new[i] : mesh_new[i] + to->g.c[k] * hn;
+            if (!(tau >= 0 && tau < 1)) { /* else floor(tau) = 0 */
+                tau -= floor(tau);
+                if (tau >= 1)
+                    tau = 0;
+            }
+            while (j > 0 && mesh[j] > tau)
+                j--;
+            while (j < N - 1 && mesh[j + 1] <= tau)
+                j++;
+            double h = mesh[j + 1] - mesh[j], x = (tau - mesh[j]) / h;
+            size_t r0 = (size_t)j * m * n;
+            if (k >= 0) {
+                rc_sol_deriv_weights(m, x, dnm, w, dw);
+                for (int v = 0; v < nv; v++)
+                    rows_combine(m, n, dw, rows[v] + r0, h,
+                                 out[v] + (size_t)Nn * n + ((size_t)i * s + k) * n);
+                continue;
+            }
+            double den = 1;
+            int node = rc_sol_value_weights(m, x, w, &den);
+            for (int v = 0; v < nv; v++) {
+                const double *r = rows[v] + r0;
+                double *U = out[v] + (size_t)i * n;
+                if (node >= 0)
+                    memcpy(U, r + (size_t)node * n, sizeof(double) * (size_t)n);
+                else
+                    rows_combine(m, n, w, r, den, U);
+            }
+        }
+    }
+}
+
+static void rows_to_stage(const rc_coll *to, int N, int m, const double *mesh, int nv,
+                          const double *const *rows, const double *mesh_new, double *const *out)
+{
+    NCOL_DISPATCH(m, rows_to_stage_m, to, N, mesh, nv, rows, mesh_new, out);
+}
+
 static void rows_to_vec(rc_coll *c, const rc_sol *s, double *dX)
 {
     int n = c->n, sc = c->s;
@@ -1579,19 +1708,15 @@ static void rows_to_vec(rc_coll *c, const rc_sol *s, double *dX)
             rc_sol_eval(s, 0.0, dX, NULL);
         return;
     }
-    int constant = s->ntst == 0;
-    for (int j = 0; j < c->ntst; j++) {
-        double h = c->mesh[j + 1] - c->mesh[j];
-        double *U = Uof(c, dX, j), *K = Kof(c, dX, j);
-        if (constant) {
-            memcpy(U, s->u, sizeof(double) * (size_t)n);
-            memset(K, 0, sizeof(double) * (size_t)sc * n);
-            continue;
+    if (s->ntst == 0) {
+        for (int j = 0; j < c->ntst; j++) {
+            memcpy(Uof(c, dX, j), s->u, sizeof(double) * (size_t)n);
+            memset(Kof(c, dX, j), 0, sizeof(double) * (size_t)sc * n);
         }
-        rc_sol_eval(s, c->mesh[j], U, NULL);
-        for (int k = 0; k < sc; k++)
-            rc_sol_eval(s, c->mesh[j] + c->g.c[k] * h, NULL, K + (size_t)k * n);
+        return;
     }
+    const double *rows = s->u;
+    rows_to_stage(c, s->ntst, s->ncol, s->mesh, 1, &rows, c->mesh, &dX);
 }
 
 int rc_coll_vec_from_sol(rc_coll *c, const rc_sol *s, double *dX)
@@ -1629,6 +1754,39 @@ int rc_coll_from_sol(rc_coll *c, const rc_sol *s, double *X)
     return RC_OK;
 }
 
+int rc_coll_remesh(rc_coll *c, const double *X, const double *dX, rc_coll *to,
+                   const double *mesh_new, double *Xn, double *dXn)
+{
+    if (!is_orbit(c) || !to || to->kind != c->kind || to->n != c->n || to->s != c->s ||
+        to->npar != c->npar || to->nq != c->nq || to->mult != c->mult)
+        return RC_ERR(&c->err, RC_ERR_ARG, "remeshing needs two orbit discretizations of one "
+                                           "problem with the same NCOL");
+    const char *why = mesh_fault(mesh_new, to->ntst);
+    if (why)
+        return RC_ERR(&c->err, RC_ERR_ARG, "%s", why);
+    int n = c->n, nq = c->nq;
+    size_t nrow = ((size_t)c->ntst * c->s + 1) * n;
+    /* the rows first: Xn may be X */
+    const double *rows[2] = {c->rows, c->rows + nrow};
+    double *out[2] = {Xn, dXn};
+    rows_of(c, X, c->rows);
+    double *last = c->rows + nrow - n;
+    for (int i = 0; i < n; i++)
+        last[i] += c->shift[i];
+    if (dX)
+        rows_of(c, dX, c->rows + nrow);
+    load_pars(c, X);
+    rows_to_stage(to, c->ntst, c->s, c->mesh, dX ? 2 : 1, rows, mesh_new, out);
+    memmove(qof(to, Xn), qof(c, X), sizeof(double) * (size_t)nq);
+    if (dX)
+        memmove(qof(to, dXn), qof(c, dX), sizeof(double) * (size_t)nq);
+    if (to != c) {
+        memcpy(to->par, c->par, sizeof(double) * (size_t)c->npar);
+        memcpy(to->shift, c->shift, sizeof(double) * (size_t)n);
+    }
+    return RC_OK;
+}
+
 /* ---------------------------------------------------------------------------------------------
  * Mesh adaptation
  * ------------------------------------------------------------------------------------------- */
@@ -1645,13 +1803,12 @@ static void error_density(const rc_coll *c, const double *X, double *Dv, double 
         fact *= k;
     double umax = 0;
     for (int j = 0; j < N; j++) {
-        double h = c->mesh[j + 1] - c->mesh[j];
         const double *K = Kof(c, X, j), *U = Uof(c, X, j);
         for (int i = 0; i < n; i++) {
             double acc = 0;
             for (int l = 0; l < s; l++)
                 acc += c->g.lead[l] * K[(size_t)l * n + i];
-            Dv[(size_t)j * n + i] = pow(h, 1 - s) * fact * acc;
+            Dv[(size_t)j * n + i] = c->hpw[j] * acc;
             if (fabs(U[i]) > umax)
                 umax = fabs(U[i]);
         }
@@ -1676,7 +1833,7 @@ static void error_density(const rc_coll *c, const double *X, double *Dv, double 
         double d = 0.5 * (dl + dr);
         if (dens)
             dens[j] = pow(d, 1.0 / (s + 1));
-        double e = pow(h, s + 1) * d / sfact;
+        double e = c->hpw[N + j] * d / sfact;
         if (e > errmax)
             errmax = e;
     }
@@ -1696,17 +1853,9 @@ int rc_coll_adapted_mesh(rc_coll *c, const double *X, int ntst_new, double *mesh
 {
     if (!is_orbit(c) || ntst_new < 1)
         return RC_ERR(&c->err, RC_ERR_ARG, "mesh adaptation needs an orbit and NTST >= 1");
-    int N = c->ntst, n = c->n;
-    double *Dv = malloc(sizeof(double) * (size_t)N * n);
-    double *dens = malloc(sizeof(double) * (size_t)N);
-    double *cum = malloc(sizeof(double) * (size_t)(N + 1));
-    if (!Dv || !dens || !cum) {
-        free(Dv);
-        free(dens);
-        free(cum);
-        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-    }
-    error_density(c, X, Dv, dens, err_est);
+    int N = c->ntst;
+    double *dens = c->adw, *cum = c->adw + N;
+    error_density(c, X, c->errwork, dens, err_est);
     double total = 0, mean;
     for (int j = 0; j < N; j++)
         total += dens[j] * (c->mesh[j + 1] - c->mesh[j]);
@@ -1739,9 +1888,6 @@ int rc_coll_adapted_mesh(rc_coll *c, const double *X, int ntst_new, double *mesh
                 break;
             }
     }
-    free(Dv);
-    free(dens);
-    free(cum);
     return RC_OK;
 }
 

@@ -201,13 +201,28 @@ int rc_coll_vec_from_sol(rc_coll *c, const rc_sol *s, double *dX);
 int rc_coll_tangent_to_sol(rc_coll *c, const double *dX, rc_sol *s);
 int rc_coll_tangent_from_sol(rc_coll *c, const rc_sol *s, double *dX);
 
+/* A point X of the orbit discretization c and a direction dX (NULL: none) moved to another
+ * mesh: Xn (and dXn) receive the collocation vectors on the mesh mesh_new (to's NTST + 1
+ * increasing points from 0 to 1) of the functions that rc_coll_to_sol (rc_coll_vec_to_sol for
+ * dX) makes of them, on each interval of c's mesh the polynomial of degree NCOL through its
+ * rows, and their q parts (the period, the free parameters) unchanged: the vectors
+ * rc_coll_from_sol (rc_coll_vec_from_sol) would read from those rows after to's mesh became
+ * mesh_new, bit for bit, without the rc_sol (c's own workspace holds the rows). `to` is c itself
+ * (the same NTST; the caller sets mesh_new afterwards, as the mesh of Xn) or another engine of
+ * the same problem and NCOL with mesh_new's NTST, which receives X's parameters and c's
+ * rotation d. Xn may be X and dXn dX (the rows are taken first); X's free parameters are
+ * loaded into c. Allocates nothing. RC_ERR_ARG for engines that differ otherwise or no mesh. */
+int rc_coll_remesh(rc_coll *c, const double *X, const double *dX, rc_coll *to,
+                   const double *mesh_new, double *Xn, double *dXn);
+
 /* u(tau) of X (for orbits; equilibria return u). */
 void rc_coll_eval_u(const rc_coll *c, const double *X, double tau, double *u);
 
 /* The equidistributed mesh for X: the error density |u^(NCOL+1)|^(1/(NCOL+1)) estimated from
  * differences of the piecewise-constant NCOL-th derivative (AUTO's IAD) is equidistributed over
  * ntst_new intervals. err_est (may be NULL) receives the estimated maximum local error
- * max_j h_j^(NCOL+1) |u^(NCOL+1)|_j / (NCOL+1)!, relative to 1 + max|u|. */
+ * max_j h_j^(NCOL+1) |u^(NCOL+1)|_j / (NCOL+1)!, relative to 1 + max|u|. Allocates nothing
+ * (the engine's workspace). */
 int rc_coll_adapted_mesh(rc_coll *c, const double *X, int ntst_new, double *mesh_new,
                          double *err_est);
 

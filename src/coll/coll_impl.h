@@ -21,6 +21,106 @@ int rc_gauss_init(rc_gauss *g, int s);
  * may be NULL). */
 void rc_gauss_basis(const rc_gauss *g, double sigma, double *l, double *L);
 
+/* The interpolation of a solution's rows: on [0, 1] the polynomial of degree m through values
+ * at the m + 1 equally spaced nodes i/m, in the arithmetic of rc_sol_eval (which calls these),
+ * so that a caller that tabulates the weights gets its values bit for bit; inline, so that a
+ * caller with m a literal has the loops unrolled. m = 1..RC_NCOL_MAX throughout. */
+/* Barycentric weights of the nodes i/m, (-1)^i binom(m, i), row m (exact in double). */
+static const double rc_kbary[RC_NCOL_MAX + 1][RC_NCOL_MAX + 1] = {
+    {1},
+    {1, -1},
+    {1, -2, 1},
+    {1, -3, 3, -1},
+    {1, -4, 6, -4, 1},
+    {1, -5, 10, -10, 5, -1},
+    {1, -6, 15, -20, 15, -6, 1},
+    {1, -7, 21, -35, 35, -21, 7, -1},
+};
+
+/* The weights of the value at x by the second barycentric formula, u = sum_i w[i] r_i / *den:
+ * returns -1, or the node i that x equals (u = r_i; w and *den then unset). */
+static inline int rc_sol_value_weights(int m, double x, double *w, double *den)
+{
+    const double *bw = rc_kbary[m];
+    double sum = 0;
+    for (int i = 0; i <= m; i++) {
+        double d = x - (double)i / m;
+        if (d == 0)
+            return i;
+        w[i] = bw[i] / d;
+        sum += w[i];
+    }
+    *den = sum;
+    return -1;
+}
+
+/* dnm[i] = prod_{k != i} (i/m - k/m), ascending k: the denominators of the Lagrange basis (m + 1
+ * values, the same for every x). */
+static inline void rc_sol_node_products(int m, double *dnm)
+{
+    for (int i = 0; i <= m; i++) {
+        double den = 1;
+        for (int k = 0; k <= m; k++)
+            if (k != i)
+                den *= (double)i / m - (double)k / m;
+        dnm[i] = den;
+    }
+}
+
+/* The Lagrange basis l_i(x) into w and its derivative l_i'(x) into dw (m + 1 each; per unit x,
+ * so du/dtau divides by the interval's length) with dnm from rc_sol_node_products; x may sit on
+ * a node. The distances to the nodes and their reciprocals are formed once, not once per basis
+ * function. */
+static inline void rc_sol_deriv_weights(int m, double x, const double *dnm, double *w, double *dw)
+{
+    double dk[RC_NCOL_MAX + 1], ik[RC_NCOL_MAX + 1];
+    int on = -1; /* the node x sits on, if any */
+    for (int k = 0; k <= m; k++) {
+        dk[k] = x - (double)k / m;
+        ik[k] = 0; /* the node x sits on has none, and the sums skip it */
+        if (dk[k] == 0)
+            on = k;
+        else
+            ik[k] = 1 / dk[k];
+    }
+    if (on < 0) {
+        /* off the nodes (the rule): the loops below without their tests, unrolled for m a
+         * literal */
+        for (int i = 0; i <= m; i++) {
+            double num = 1, dsum = 0;
+            for (int k = 0; k <= m; k++)
+                if (k != i) {
+                    dsum += ik[k];
+                    num *= dk[k];
+                }
+            w[i] = num / dnm[i];
+            dw[i] = w[i] * dsum;
+        }
+        return;
+    }
+    for (int i = 0; i <= m; i++) {
+        double num = 1, dsum = 0;
+        for (int k = 0; k <= m; k++) {
+            if (k == i)
+                continue;
+            if (k != on)
+                dsum += ik[k];
+            num *= dk[k];
+        }
+        w[i] = num / dnm[i];
+        if (on < 0 || on == i) {
+            dw[i] = w[i] * dsum;
+        } else {
+            /* x sits on another node: the derivative is the product of the other factors */
+            double p = 1;
+            for (int k = 0; k <= m; k++)
+                if (k != i && k != on)
+                    p *= dk[k];
+            dw[i] = p / dnm[i];
+        }
+    }
+}
+
 /* Cyclic block system
  *     A_j x_j + B_j x_{j+1} + P_j q = r_j     j = 0..N-1,   x_N = S x_0
  *     sum_j Cb_j x_j + Dq q = rho             (nb border rows)
@@ -145,6 +245,9 @@ struct rc_coll {
     /* scratch */
     double *Jpk, *ftk, *r, *rho, *xs, *qs;
     double *errwork; /* N x n: the NCOL-th derivatives of the error estimate */
+    double *adw;     /* 2 N + 1: the error density and its running integral (adapted mesh) */
+    double *hpw;     /* 2 N: the mesh's h_j^(1-NCOL) (NCOL-1)! and h_j^(NCOL+1) (error_density) */
+    double *rows;    /* 2 (N NCOL + 1) n: a point's and a direction's rows (rc_coll_remesh) */
     int *closure;    /* n signs: U_N = S U_0 + shift, S = diag(closure) (all +1: periodic) */
     double *shift;   /* n: 2 pi k_i on the angles of a rotation (rc_coll_from_sol), else 0 */
     int *anti;       /* n: -closure, the antiperiodic mode's closure */

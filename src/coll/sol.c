@@ -68,19 +68,6 @@ double rc_sol_tau(const rc_sol *s, int r)
     return s->mesh[j] + (double)i / s->ncol * (s->mesh[j + 1] - s->mesh[j]);
 }
 
-/* Barycentric weights of the equally spaced nodes i/m, (-1)^i binom(m, i), row m (exact in
- * double: rc_sol_eval reads them at every evaluation). */
-static const double kBary[RC_NCOL_MAX + 1][RC_NCOL_MAX + 1] = {
-    {1},
-    {1, -1},
-    {1, -2, 1},
-    {1, -3, 3, -1},
-    {1, -4, 6, -4, 1},
-    {1, -5, 10, -10, 5, -1},
-    {1, -6, 15, -20, 15, -6, 1},
-    {1, -7, 21, -35, 35, -21, 7, -1},
-};
-
 void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
 {
     int n = s->n;
@@ -105,21 +92,11 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
     int j = lo, m = s->ncol;
     double h = s->mesh[j + 1] - s->mesh[j], x = (tau - s->mesh[j]) / h;
     const double *rows = s->u + (size_t)j * m * n;
-    const double *bw = kBary[m];
     double w[RC_NCOL_MAX + 1];
     if (!du) {
         /* second barycentric formula; exact at the nodes */
-        int node = -1;
-        double den = 0;
-        for (int i = 0; i <= m; i++) {
-            double d = x - (double)i / m;
-            if (d == 0) {
-                node = i;
-                break;
-            }
-            w[i] = bw[i] / d;
-            den += w[i];
-        }
+        double den;
+        int node = rc_sol_value_weights(m, x, w, &den);
         if (node >= 0) {
             memcpy(u, rows + (size_t)node * n, sizeof(double) * (size_t)n);
             return;
@@ -132,40 +109,10 @@ void rc_sol_eval(const rc_sol *s, double tau, double *u, double *du)
         }
         return;
     }
-    /* value and derivative from the Lagrange basis and its derivative; the distances to the
-     * nodes and their reciprocals once, not once per basis function */
-    double dw[RC_NCOL_MAX + 1], xs[RC_NCOL_MAX + 1], dk[RC_NCOL_MAX + 1], ik[RC_NCOL_MAX + 1];
-    int on = -1; /* the node x sits on, if any */
-    for (int k = 0; k <= m; k++) {
-        xs[k] = (double)k / m;
-        dk[k] = x - xs[k];
-        if (dk[k] == 0)
-            on = k;
-        else
-            ik[k] = 1 / dk[k];
-    }
-    for (int i = 0; i <= m; i++) {
-        double num = 1, den = 1, dsum = 0;
-        for (int k = 0; k <= m; k++) {
-            if (k == i)
-                continue;
-            den *= xs[i] - xs[k];
-            if (k != on)
-                dsum += ik[k];
-            num *= dk[k];
-        }
-        w[i] = num / den;
-        if (on < 0 || on == i) {
-            dw[i] = w[i] * dsum;
-        } else {
-            /* x sits on another node: the derivative is the product of the other factors */
-            double p = 1;
-            for (int k = 0; k <= m; k++)
-                if (k != i && k != on)
-                    p *= dk[k];
-            dw[i] = p / den;
-        }
-    }
+    /* value and derivative from the Lagrange basis and its derivative */
+    double dw[RC_NCOL_MAX + 1], dnm[RC_NCOL_MAX + 1];
+    rc_sol_node_products(m, dnm);
+    rc_sol_deriv_weights(m, x, dnm, w, dw);
     for (int c = 0; c < n; c++) {
         double v = 0, dv = 0;
         for (int i = 0; i <= m; i++) {
@@ -185,7 +132,7 @@ static int newton_cotes(int m, double *W)
     rc_gauss g;
     if (rc_gauss_init(&g, m / 2 + 1))
         return -1;
-    const double *bw = kBary[m];
+    const double *bw = rc_kbary[m];
     for (int l = 0; l <= m; l++)
         W[l] = 0;
     for (int q = 0; q < g.s; q++) {

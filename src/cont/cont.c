@@ -117,7 +117,8 @@ static void free_engine(rc_cont *c)
     free(c->Xprev);
     free(c->X0);
     free(c->brd);
-    c->X0 = c->brd = NULL;
+    free(c->mesh_new);
+    c->X0 = c->brd = c->mesh_new = NULL;
     rc_state_free(&c->bra);
     rc_state_free(&c->brb);
     c->Xa = c->dira = c->Yb = c->Yd = c->wst = c->Kref = c->Kosc = c->bw = c->dX = c->Xprev = NULL;
@@ -389,6 +390,7 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->Xprev = rc_calloc((size_t)c->nX, sizeof(double));
     c->X0 = rc_calloc((size_t)c->nX, sizeof(double));
     c->brd = rc_calloc((size_t)c->nX, sizeof(double));
+    c->mesh_new = rc_calloc((size_t)ntst + 1, sizeof(double));
     c->Yb = rc_calloc((size_t)nst, sizeof(double));
     c->Yd = rc_calloc((size_t)nst, sizeof(double));
     c->wst = rc_calloc((size_t)nst, sizeof(double));
@@ -401,6 +403,7 @@ int rc_cont_engine(rc_cont *c, int ntst, int ncol, int mult)
     c->colsol = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
     c->eigwork = rc_calloc((size_t)c->n * c->n + (size_t)rc_la_eig_lwork(c->n), sizeof(double));
     if (!c->eigwork || !c->Xa || !c->dira || !c->dX || !c->Xprev || !c->X0 || !c->brd ||
+        !c->mesh_new ||
         !c->Yb || !c->Yd || !c->wst || !c->Kref || !c->Kosc || !c->bw || !c->sol || !c->tan ||
         !c->colsol ||
         rc_state_alloc(c, &c->cur) || rc_state_alloc(c, &c->nxt) ||

@@ -129,6 +129,7 @@ struct rc_cont {
     double *Xa, *dira;        /* base point and direction of the current step */
     double *Yb, *Yd, *wst, *Kref, *bw, *dX, *Xprev, *eigwork;
     double *X0;               /* the corrector's starting point (its Newton fallback) */
+    double *mesh_new;         /* mesh adaptation with the same NTST: the next mesh (NTST + 1) */
     rc_state bra, brb;        /* location: the bracket's ends */
     double *brd;              /* location: a trial's border row; differences of points */
     double *thq;              /* weight per q entry of the inner product */

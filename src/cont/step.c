@@ -1403,48 +1403,47 @@ static int next_ntst(const rc_cont *c, int ntst, int ncol, double err)
 }
 
 /* Mesh adaptation: the current point, whose error estimate is err, moves to the mesh that
- * equidistributes its error density (with MESH_TOL, over a new NTST). Everything the next step derives from the point moves with
- * it: the orbit and the tangent are interpolated as functions of tau, the inner product's
- * quadrature weights are the new mesh's (set_phase_ref rebuilds the phase reference and the
- * borders from them), the tangent is renormalized in that inner product, and the secant's
- * previous point, which lives on the old mesh, is dropped. */
+ * equidistributes its error density (with MESH_TOL, over a new NTST). Everything the next step
+ * derives from the point moves with it: the orbit and the tangent are interpolated as
+ * functions of tau (rc_coll_remesh, in place with the same NTST, into the new engine's point
+ * otherwise), the inner product's quadrature weights are the new mesh's (set_phase_ref
+ * rebuilds the phase reference and the borders from them), the tangent is renormalized in
+ * that inner product, and the secant's previous point, which lives on the old mesh, is
+ * dropped. With the same NTST nothing is allocated. */
 static int adapt_mesh(rc_cont *c, double err)
 {
     if (c->kind == RC_PROBLEM_EQUILIBRIUM)
         return 0;
     rc_coll *co = c->coll;
-    int ntst = rc_coll_ntst(co), ncol = rc_coll_ncol(co), nq = rc_coll_nq(co);
-    int ntst_new = next_ntst(c, ntst, ncol, err);
-    double *mesh = malloc(sizeof(double) * (size_t)(ntst_new + 1));
-    rc_sol *sx = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
-    rc_sol *sd = rc_sol_create(c->kind, c->n, c->npar, ntst, ncol);
-    double qd[4];
-    int st = 0;
-    if (!mesh || !sx || !sd || nq > 4) {
-        st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
-        goto out;
-    }
-    if (rc_coll_adapted_mesh(co, c->cur.X, ntst_new, mesh, NULL) ||
-        rc_coll_to_sol(co, c->cur.X, sx) || rc_coll_vec_to_sol(co, c->cur.Xdot, sd)) {
+    int ntst = rc_coll_ntst(co), ncol = rc_coll_ncol(co);
+    int ntst_new = next_ntst(c, ntst, ncol, err), iters = c->cur.iters, st = 0;
+    int same = ntst_new == ntst;
+    double *mesh = same ? c->mesh_new : malloc(sizeof(double) * (size_t)(ntst_new + 1));
+    double *X = c->cur.X, *Xdot = c->cur.Xdot; /* the old engine's, until remeshed */
+    c->have_prev = 0;
+    c->since_adapt = 0;
+    if (!mesh)
+        return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+    if (rc_coll_adapted_mesh(co, X, ntst_new, mesh, NULL)) {
         st = rc_error_copy(&c->err, (const rc_error *)co);
         goto out;
     }
-    memcpy(qd, c->cur.Xdot + c->nX - nq, sizeof(double) * (size_t)nq);
-    int iters = c->cur.iters;
-    c->have_prev = 0;
-    if (ntst_new != ntst && (st = rc_cont_engine(c, ntst_new, ncol, rc_coll_mult(co))))
-        goto out;
-    /* co is freed when the engine was recreated */
-    if ((st = rc_cont_set_mesh(c, mesh)))
-        goto out;
-    if (rc_coll_from_sol(c->coll, sx, c->cur.X) ||
-        rc_coll_vec_from_sol(c->coll, sd, c->cur.Xdot)) {
-        st = rc_error_copy(&c->err, (const rc_error *)c->coll);
+    if (!same) {
+        /* a new engine: the old discretization and point stay out of its teardown until the
+         * point is interpolated into the new one */
+        c->coll = NULL;
+        c->cur.X = c->cur.Xdot = NULL;
+        if ((st = rc_cont_engine(c, ntst_new, ncol, rc_coll_mult(co))))
+            goto out;
+    }
+    if (rc_coll_remesh(co, X, Xdot, c->coll, mesh, c->cur.X, c->cur.Xdot)) {
+        st = rc_error_copy(&c->err, (const rc_error *)co);
         goto out;
     }
-    memcpy(c->cur.Xdot + c->nX - nq, qd, sizeof(double) * (size_t)nq);
+    if ((st = rc_cont_set_mesh(c, mesh)))
+        goto out;
     rc_cont_normalize(c, c->cur.Xdot);
-    if (ntst_new != ntst) {
+    if (!same) {
         /* a new discretization: converge the point on it (its test functions, the BP sign
          * above all, must come from the new one) */
         memcpy(c->Xa, c->cur.X, sizeof(double) * (size_t)c->nX);
@@ -1456,10 +1455,12 @@ static int adapt_mesh(rc_cont *c, double err)
     /* with the same NTST the interpolated point is the next step's base: its corrector
      * converges the new point on the new mesh, which saves a factorization here */
 out:
-    free(mesh);
-    rc_sol_free(sx);
-    rc_sol_free(sd);
-    c->since_adapt = 0;
+    if (!same) {
+        free(mesh);
+        rc_coll_free(co);
+        free(X);
+        free(Xdot);
+    }
     return st;
 }
 
