@@ -1425,8 +1425,9 @@ static int adapt_mesh(rc_cont *c, double err)
     if (!mesh)
         return RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
     if (rc_coll_adapted_mesh(co, X, ntst_new, mesh, NULL)) {
-        st = rc_error_copy(&c->err, (const rc_error *)co);
-        goto out;
+        if (!same) /* the engine is still the old one */
+            free(mesh);
+        return rc_error_copy(&c->err, (const rc_error *)co);
     }
     if (!same) {
         /* a new engine: the old discretization and point stay out of its teardown until the
