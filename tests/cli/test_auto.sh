@@ -71,10 +71,19 @@ fi
 lab=$(awk '!/^#/ && $3 == "UZ" { print $4; exit }' "$TMP/b.duf")
 "$RC" run demos/duffing/duffing.ini --out "$TMP" --name ra --from "$TMP/auto/s.duf" --restart "$lab" --set NMX=4 --quiet >/dev/null 2>&1
 "$RC" run demos/duffing/duffing.ini --out "$TMP" --name rr --from "$TMP/s.duf" --restart "$lab" --set NMX=4 --quiet >/dev/null 2>&1
-# the first point is the stored one (AUTO-07p's file has ten digits: equal to 1e-9), the rest
-# the same to the last digit
-a=$(grep -v '^#' "$TMP/b.ra" | awk 'NR > 1 { $NF = ""; print }') r=$(grep -v '^#' "$TMP/b.rr" | awk 'NR > 1 { $NF = ""; print }')
-[ -n "$a" ] && [ "$a" = "$r" ] && ok "restart from the AUTO s-file = from ridecont's" || notok "restart from the AUTO s-file" "$(echo "$a" | head -2) / $(echo "$r" | head -2)"
+# the first point is the stored one (AUTO-07p's file has ten digits: equal to 1e-9); the rest
+# are the same points, to 1e-12 relative in every column: the corrector removes the ten-digit
+# start's difference, and what is left is rounding, which can turn a 14th printed digit
+grep -v '^#' "$TMP/b.ra" | awk 'NR > 1 { $NF = ""; print }' > "$TMP/ra.rows"
+grep -v '^#' "$TMP/b.rr" | awk 'NR > 1 { $NF = ""; print }' > "$TMP/rr.rows"
+d=$(paste -d' ' "$TMP/ra.rows" "$TMP/rr.rows" | awk '{ h = NF / 2; if (NF % 2 || h < 5) bad = 1
+    for (i = 1; i <= h; i++) { if ($i ~ /^[A-Z-]+$/) { if ($i != $(i + h)) bad = 1; continue }
+        e = $i - $(i + h); e = e < 0 ? -e : e; a = $i < 0 ? -$i : $i; e /= (a > 1 ? a : 1)
+        if (e > m) m = e } }
+    END { if (bad || !NR) print "differ"; else printf "%.3g", m }')
+[ -s "$TMP/ra.rows" ] && [ "$(wc -l < "$TMP/ra.rows")" -eq "$(wc -l < "$TMP/rr.rows")" ] &&
+    awk -v d="$d" 'BEGIN { exit !(d + 0 == d && d < 1e-12) }' && ok "restart from the AUTO s-file = from ridecont's ($d)" ||
+    notok "restart from the AUTO s-file" "$d: $(head -2 "$TMP/ra.rows") / $(head -2 "$TMP/rr.rows")"
 d=$(paste "$TMP/b.ra" "$TMP/b.rr" | awk '!/^#/ { n = NF / 2; m = 0; for (i = 5; i < n; i++) { x = $i - $(i + n); if (x < 0) x = -x; s = $(i + n) < 0 ? -$(i + n) : $(i + n); if (x > m * (1 + s)) m = x / (1 + s) } print m; exit }')
 awk -v d="$d" 'BEGIN { exit !(d != "" && d < 1e-9) }' && ok "first point equal to 1e-9 ($d)" || notok "first point" "largest difference $d"
 # errors
