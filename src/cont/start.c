@@ -207,7 +207,8 @@ static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
     double pe = ie >= 0 ? c->par[ie] : 0;
     double complex *uh = calloc((size_t)K * n, sizeof(double complex));
     double complex *M = calloc((size_t)n * n, sizeof(double complex));
-    if (!w || !u || !f || !J || !A || !g || !b || !piv || !uh || !M) {
+    double complex *tw = malloc(sizeof(double complex) * (size_t)ns);
+    if (!w || !u || !f || !J || !A || !g || !b || !piv || !uh || !M || !tw) {
         st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
         goto out;
     }
@@ -250,10 +251,13 @@ static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
                                  NULL, NULL, &c->err)))
             goto out;
     double W = 2 * kPi / T;
+    /* the DFT's factors e^(-2 pi i k i' / ns) / ns, k i' taken modulo ns */
+    for (int j = 0; j < ns; j++)
+        tw[j] = cexp(-I * 2 * kPi * (double)j / ns) / ns;
     for (int k = 1; k <= K; k++) {
         double complex *bk = uh + (size_t)(k - 1) * n;
         for (int i = 0; i < ns; i++) {
-            double complex e = cexp(-I * 2 * kPi * (double)k * i / ns) / ns;
+            double complex e = tw[(int)(((long)k * i) % ns)];
             for (int m = 0; m < n; m++)
                 bk[m] += b[(size_t)i * n + m] * e;
         }
@@ -269,11 +273,12 @@ static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
         double tau = rc_sol_tau(s, r), *row = s->u + (size_t)r * n;
         for (int m = 0; m < n; m++)
             row[m] = u[m];
-        for (int k = 1; k <= K; k++) {
-            double complex e = cexp(I * 2 * kPi * k * tau);
+        /* e^(2 pi i k tau) by powers of the first: the rounding grows as k ulps, far below
+         * what the corrector removes from this guess */
+        double complex e1 = cexp(I * 2 * kPi * tau), e = e1;
+        for (int k = 1; k <= K; k++, e *= e1)
             for (int m = 0; m < n; m++)
                 row[m] += 2 * creal(uh[(size_t)(k - 1) * n + m] * e);
-        }
     }
     s->period = T;
 out:
@@ -289,6 +294,7 @@ out:
     free(piv);
     free(uh);
     free(M);
+    free(tw);
     return st;
 }
 
