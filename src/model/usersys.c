@@ -30,6 +30,25 @@ static uint64_t fnv1a(uint64_t h, const void *data, size_t len)
     return h;
 }
 
+/* h extended by the len bytes at data, eight at a time: each word is xored into the state,
+ * which is then multiplied by an odd constant and xor-shifted, both bijections, so that a
+ * change of any one word always changes the result; the last len % 8 bytes and the length by
+ * fnv1a. For the contents of the files a cached object depends on (about 800 kB of headers for
+ * a system including math.h), about eight times fewer instructions than fnv1a byte by byte. */
+static uint64_t hash_words(uint64_t h, const void *data, size_t len)
+{
+    const unsigned char *p = data;
+    size_t i = 0;
+    for (; i + 8 <= len; i += 8) {
+        uint64_t w;
+        memcpy(&w, p + i, sizeof w);
+        h = (h ^ w) * 0x9e3779b97f4a7c15ull;
+        h ^= h >> 29;
+    }
+    h = fnv1a(h, p + i, len - i);
+    return fnv1a(h, &len, sizeof len);
+}
+
 /* The contents of path (malloc'ed, NUL-terminated: the dependency lists are parsed as strings)
  * and their length in *len (may be NULL); NULL when it cannot be read. */
 static char *slurp(const char *path, size_t *len)
@@ -163,7 +182,7 @@ static uint64_t hash_rule(uint64_t h, const char *rule)
                 char *text = slurp(name, &len);
                 h = fnv1a(h, name, n + 1);
                 if (text)
-                    h = fnv1a(h, text, len);
+                    h = hash_words(h, text, len);
                 free(text);
             }
             n = 0;
