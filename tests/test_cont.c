@@ -503,7 +503,10 @@ static int hid_period(const double *p, double *T, void *ctx)
  * the same sign of the test, and none was found. The multiplier nearest the unit circle
  * (the torus pair's modulus V-shaped, the real one's smooth) predicts the hidden zeros, the
  * step is sampled there and all four are located (EPSS 1e-7: to 1e-8), with the curve control
- * and with the iteration count alone. */
+ * and with the iteration count alone. The quadratic predictor's steps put the end of one step
+ * 0.011 past the PD pair (at 0.93 of the step) and the first sample on the pair's other flank,
+ * at 0.83: the smallest sample is then the step's end, where the search gave up and lost both
+ * points; the vertex between the end and its neighbour finds them. */
 static void test_pairs_within_one_step(void **state)
 {
     (void)state;
@@ -514,9 +517,10 @@ static void test_pairs_within_one_step(void **state)
     for (int i = 0; i < 5; i++)
         rc_system_set_par(s, i, names[i], p[i]);
     rc_system_set_forcing_period(s, hid_period);
-    for (int k = 0; k < 2; k++) {
+    const char *const pred[] = {"predictor=tangent", "predictor=tangent", "predictor=quadratic"};
+    for (int k = 0; k < 3; k++) {
         const char *const kv[] = {"parameter=p", "NTST=20", "DS=0.05", "DSMAX=0.5", "STOP=1.1",
-                                  "EPSS=1e-7", k ? "CURVE_TOL=0" : "CURVE_TOL=0.01", NULL};
+                                  "EPSS=1e-7", k ? "CURVE_TOL=0" : "CURVE_TOL=0.01", pred[k], NULL};
         recorder r = {0};
         assert_int_equal(run_branch(s, kv, &r, NULL, 0), RC_DONE);
         print_message("%d points, %d TR, %d PD\n", r.n, rec_count(&r, RC_PT_TR),

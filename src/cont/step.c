@@ -974,6 +974,27 @@ static int hid_sample(rc_cont *c, int k, double t, rc_state *M)
     return probe(c, k, t * c->ds, &b, M, 0);
 }
 
+/* The next sample when the smallest of the ns + 1 sorted samples (t, g) is the end j (0 or
+ * ns) of the step: the dip of a narrow V may lie between that end and its neighbour, the first
+ * sample having landed on its far flank (the pair of test_pairs_within_one_step at 0.93 of a
+ * step, sampled at 0.83). The parabola through the end and its two neighbours has its minimum
+ * (times sigma) strictly between the end and its neighbour: *tn is that vertex, returns 1.
+ * Returns 0 when it has none there, so that a signal that falls to the end and beyond (its
+ * dip in the next step) gives up as before. */
+static int hid_end_vertex(const double *t, const double *g, int ns, int j, double sigma,
+                          double *tn)
+{
+    int e = j == 0 ? 0 : ns - 2; /* the first of the three samples at that end */
+    double tv, qv;
+    if (ns < 2 || !hid_vertex(t + e, g + e, sigma, &tv, &qv))
+        return 0;
+    double lo = j == 0 ? t[0] : t[ns - 1], hi = j == 0 ? t[1] : t[ns];
+    if (!(tv > lo && tv < hi) || fmin(tv - lo, hi - tv) <= 1e-12)
+        return 0;
+    *tn = tv;
+    return 1;
+}
+
 /* Seeks, from the fraction t0 of the step on, a point M inside the step where test function k
  * has the sign opposite to its sign at both ends, by sampling the signal (hid_signal) towards
  * its smallest value times the ends' sign sigma, up to HID_SAMPLES times. With the smallest
@@ -981,8 +1002,9 @@ static int hid_sample(rc_cont *c, int k, double t, rc_state *M)
  * predicts none but the neighbours are farther than HID_LOCAL, points HID_LOCAL / 2 (or half
  * the distance) on either side of j first, so that the parabola that decides is local (the
  * three-point parabola through distant points misjudges a narrow dip); the midpoint of the
- * wider side when the three have no minimum (a V-shaped dip). Gives up when the smallest
- * value is at an end of the step or a local parabola predicts no zero. Returns 1 with M, 0
+ * wider side when the three have no minimum (a V-shaped dip). When the smallest value is at
+ * an end of the step, the vertex between that end and its neighbour (hid_end_vertex). Gives
+ * up when there is none or a local parabola predicts no zero. Returns 1 with M, 0
  * when none was found, < 0 on fatal errors. */
 static int hid_search(rc_cont *c, int k, double t0, rc_state *M)
 {
@@ -1006,12 +1028,15 @@ static int hid_search(rc_cont *c, int k, double t0, rc_state *M)
         }
         t[i] = tn;
         g[i] = gm;
-        int j = 0; /* the smallest sample, which must lie inside */
+        int j = 0; /* the smallest sample */
         for (int m = 1; m <= ns; m++)
             if (sigma * g[m] < sigma * g[j])
                 j = m;
-        if (j == 0 || j == ns)
-            return 0;
+        if (j == 0 || j == ns) {
+            if (!hid_end_vertex(t, g, ns, j, sigma, &tn))
+                return 0;
+            continue;
+        }
         double tv, qv, left = t[j] - t[j - 1], right = t[j + 1] - t[j];
         double h = 0.5 * fmin(HID_LOCAL, fmin(left, right));
         if (!hid_vertex(t + j - 1, g + j - 1, sigma, &tv, &qv) || !(tv > t[j - 1] && tv < t[j + 1]))
