@@ -37,7 +37,7 @@
  *              a type: "LP2" ends the branch at its second LP (LP, BP, HB, PD, TR, UZ)
  *   detect (all)  special points to detect: all|none or a list of LP BP PD TR HB
  *   predictor (tangent)  tangent|secant|quadratic (the parabola through the previous point,
- *              tangent to the branch at the current one)
+ *              tangent to the branch at the current one; on loci the tangent)
  *   CURVE_TOL (0.01) step control from the drawn curve: the polyline through the points stays
  *              within CURVE_TOL of each watched column's range (parameters, L2, the outputs'
  *              max/min/rms/wrms), besides the corrector's iterations; 0 = AUTO's rule alone

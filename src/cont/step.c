@@ -226,10 +226,13 @@ static int point_at(rc_cont *c, double s, rc_state *S)
 
 /* The distance h0 of the previous point from the step's base along dira, <Xa - Xprev, dira>
  * (the scale of the quadratic predictor; c->brd is overwritten), or 0 when there is no
- * previous point or it does not lie behind the base. */
+ * previous point or it does not lie behind the base, and on a locus (nl2 > 0): a fold curve's
+ * staircase of turns whose arms lie 1e-3 apart (tests/cli/test_locus_smooth_laws.sh) had two
+ * turns taken within one step from the parabola's guess, which the orientation test cannot
+ * see (an even number), and the locus retraced itself. */
 static double prev_behind(rc_cont *c)
 {
-    if (c->o.predictor != RC_PRED_QUADRATIC || !c->have_prev)
+    if (c->o.predictor != RC_PRED_QUADRATIC || !c->have_prev || c->nl2 > 0)
         return 0;
     for (int i = 0; i < c->nX; i++)
         c->brd[i] = c->Xa[i] - c->Xprev[i];

@@ -21,6 +21,9 @@ expect_exit "frequency response at eps = 0.6" 0 "" "$RC" run "$QC" --out "$TMP" 
     --quiet --set eps=0.6 --set NTST=120 --set IAD=0 --set DSMAX=0.05 --set CURVE_TOL=0
 lab=$(rows "$TMP/b.q" | awk '$3 == "LP" && $5 > 1.46 && $5 < 1.48 { print $4; exit }')
 [ -n "$lab" ] && ok "the fold near 1.4701 Hz (label $lab)" || notok "the fold near 1.4701 Hz" none
+# `predictor = quadratic` is the tangent on a locus: from the parabola's guess the upward curve
+# took the turns at 0.613757 and 0.613711 (4.6e-5 apart) within one step, which the orientation
+# test cannot see (two turns), and returned to its point 219 at point 238.
 # the turns of the upward fold curve with DS = DSMAX = 0.001 (5000 steps, this version), the
 # first 24 (to point 284 of the run below; 290 steps give 27)
 TURNS="0.601517 0.592341 0.606127 0.598043 0.611417 0.603753 0.616805 0.612491 0.612604 0.608012
@@ -31,7 +34,7 @@ for d in up down; do
     expect_exit "fold curve $d: no MX" 0 "" "$RC" run "$QC" --out "$TMP" --name "lp-$d" \
         --quiet --from "$TMP/s.q" --restart "${lab:-3}" --set NTST=120 --set IAD=0 \
         --set parameter=eps --set free=freq --set DS=$ds --set DSMAX=0.01 --set CURVE_TOL=0 \
-        --set STOP=0.1,0.75 --set NMX=$([ $d = up ] && echo 290 || echo 160)
+        --set STOP=0.1,0.75 --set NMX=$([ $d = up ] && echo 290 || echo 160) --set predictor=quadratic
     # (the point numbers count the located LP rows too)
     last=$(rows "$TMP/b.lp-$d" | tail -1 | awk '{ print $2, $3 }')
     if [ $d = down ]; then
