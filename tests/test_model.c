@@ -782,6 +782,69 @@ static void test_road_shared_phases(void **state)
     rc_conf_free(conf);
 }
 
+/* The sines and cosines of the inputs' phases come from a memo in the vehicle's workspace
+ * (2^12 slots chosen by the phase's bits): every value must be that of a first evaluation,
+ * whatever was evaluated before. One model evaluates 6 000 times once each in order (more
+ * times than slots, so that slots are shared), the other the same times three times in a
+ * scrambled order; the outputs, f, df/du and the frequency column (sine and harmonic roads,
+ * a damper on the road's rate) must agree bit for bit, and the deflections with the profile.
+ * Fails when a hit is taken on the slot without comparing the whole phase (stale values). */
+static void test_road_trig_memo(void **state)
+{
+    (void)state;
+    const char *ini =
+        "[parameter f]\nvalue = 2.37\nunit = Hz\n"
+        "[body b]\nmass = 10\ndofs = z\n"
+        "[element t1]\nlaw = spring\nfrom = b\nto = road r\ndirection = z\nk = 1e4\n"
+        "[element t2]\nlaw = spring\nfrom = b\nto = road h\ndirection = z\nk = 1e4\n"
+        "[element t3]\nlaw = damper\nfrom = b\nto = road r\ndirection = z\nc = 30\n"
+        "[input r]\ntype = road\nprofile = sine\namplitude = 0.02\nfrequency = f\n"
+        "[input h]\ntype = road\nprofile = harmonics\namplitudes = 0.01, 0.003\n"
+        "phases = 0.3, -1.2\nfrequency = f\n"
+        "[output d1]\nquantity = deflection\nelement = t1\n"
+        "[output d2]\nquantity = deflection\nelement = t2\n"
+        "[output F3]\nquantity = force\nelement = t3\n";
+    enum { NT = 6000, NV = 3 + 2 + 4 + 2 };
+    rc_conf *ca, *cb;
+    rc_model *ma = load_text(ini, "memo-a.ini", 0, &ca), *mb = load_text(ini, "memo-b.ini", 0, &cb);
+    rc_system *sa = rc_model_system(ma), *sb = rc_model_system(mb);
+    rc_syswork *wa = rc_syswork_create(sa), *wb = rc_syswork_create(sb);
+    double p[4], u[2] = {0.004, -0.03};
+    assert_true(rc_system_npar(sa) <= 4);
+    rc_system_get_pars(sa, p);
+    double *ref = calloc((size_t)NT * NV, sizeof *ref), got[NV];
+    assert_non_null(ref);
+    rc_error err;
+    for (int pass = 0; pass < 4; pass++)
+        for (int i = 0; i < NT; i++) {
+            /* pass 0: model b in order; passes 1-3: model a, scrambled (7919 is prime) */
+            int k = pass == 0 ? i : (int)(((long)i * 7919 + pass * 1013) % NT);
+            double t = 0.4219 * k / NT * (1 + k % 3);
+            rc_system *s = pass == 0 ? sb : sa;
+            double *v = pass == 0 ? ref + (size_t)k * NV : got;
+            assert_int_equal(rc_system_eval_outputs(s, t, u, p, v, &err), 0);
+            assert_int_equal(rc_system_eval(s, pass == 0 ? wb : wa, t, u, p, v + 3, v + 5, 0,
+                                            NULL, NULL, NULL, &err),
+                             0);
+            assert_int_equal(rc_system_eval_dpar(s, t, -t / p[0], u, p, 0, v + 9, &err), 0);
+            if (pass == 0) {
+                double th = 2 * M_PI * p[0] * t;
+                double r = 0.01 * sin(th + 0.3) + 0.003 * sin(2 * th - 1.2);
+                assert_rel_floor(v[0], u[0] - 0.02 * sin(th), 1e-12, 0.02);
+                assert_rel_floor(v[1], u[0] - r, 1e-12, 0.02);
+            } else {
+                assert_memory_equal(got, ref + (size_t)k * NV, sizeof got);
+            }
+        }
+    free(ref);
+    rc_syswork_free(wa);
+    rc_syswork_free(wb);
+    rc_model_free(ma);
+    rc_model_free(mb);
+    rc_conf_free(ca);
+    rc_conf_free(cb);
+}
+
 static void test_road_profiles(void **state)
 {
     (void)state;
@@ -2100,6 +2163,7 @@ int main(void)
         cmocka_unit_test(test_maxwell_limits),
         cmocka_unit_test(test_road_delays),
         cmocka_unit_test(test_road_shared_phases),
+        cmocka_unit_test(test_road_trig_memo),
         cmocka_unit_test(test_road_profiles),
         cmocka_unit_test(test_frequency_vs_speed),
         cmocka_unit_test(test_bus_half_delay),
