@@ -845,6 +845,60 @@ static void test_road_trig_memo(void **state)
     rc_conf_free(cb);
 }
 
+/* The column of parameter ip of the model text ini at (t, dtdp, u, p) from a model loaded for
+ * it alone (nothing evaluated before). */
+static void dpar_fresh(const char *ini, double t, double dtdp, const double *u, const double *p,
+                       int ip, double *col)
+{
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "rates-fresh.ini", 0, &conf);
+    rc_error err;
+    assert_int_equal(rc_system_eval_dpar(rc_model_system(m), t, dtdp, u, p, ip, col, &err), 0);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* sys_dpar keeps the inputs' rates (d omega/dp, dA/dp, the delays' phase rates) from one call
+ * to the next while the parameter and the prepared parameters stay: columns of the frequency
+ * and the amplitude, alternating and at two speeds (the rear wheel's delay, and with it the
+ * rate of its phase in the frequency, depends on the speed), must equal those of a model that
+ * evaluates nothing else, bit for bit. Fails when the kept rates ignore the parameter or
+ * survive a new preparation. */
+static void test_dpar_rates_follow(void **state)
+{
+    (void)state;
+    const char *ini =
+        "[parameter f]\nvalue = 3.1\nunit = Hz\n[parameter V]\nvalue = 36\nunit = km/h\n"
+        "[parameter A]\nvalue = 0.02\n"
+        "[body b]\nmass = 1000\ndofs = z, pitch\nIyy = 900\n"
+        "[element front]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, 0, 0\n"
+        "direction = z\nk = 1e5\n"
+        "[element rear]\nlaw = damper\nfrom = b\nto = road r\npoint = -1.7, 0, 0\n"
+        "direction = z\nc = 3e3\n"
+        "[input r]\ntype = road\nprofile = sine\namplitude = A\nfrequency = f\nspeed = V\n";
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "rates.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    int iv = rc_system_find_par(sys, "V"), ia = rc_system_find_par(sys, "A");
+    int iff = rc_system_find_par(sys, "f");
+    assert_true(iv >= 0 && ia >= 0 && iff >= 0 && rc_system_npar(sys) <= 4);
+    assert_true(rc_system_has_dpar(sys, iff) && rc_system_has_dpar(sys, ia));
+    double p[4], u[4] = {0.01, -0.002, 0.03, 0.1}, col[4], ref[4];
+    rc_system_get_pars(sys, p);
+    rc_error err;
+    const int seq[6] = {iff, ia, iff, iff, ia, iff};
+    for (int k = 0; k < 6; k++) {
+        if (k == 3)
+            p[iv] = 61.7; /* a new preparation with other delays */
+        double t = 0.071 + 0.05 * k, dtdp = -0.003 * k;
+        assert_int_equal(rc_system_eval_dpar(sys, t, dtdp, u, p, seq[k], col, &err), 0);
+        dpar_fresh(ini, t, dtdp, u, p, seq[k], ref);
+        assert_memory_equal(col, ref, sizeof col);
+    }
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 static void test_road_profiles(void **state)
 {
     (void)state;
@@ -2164,6 +2218,7 @@ int main(void)
         cmocka_unit_test(test_road_delays),
         cmocka_unit_test(test_road_shared_phases),
         cmocka_unit_test(test_road_trig_memo),
+        cmocka_unit_test(test_dpar_rates_follow),
         cmocka_unit_test(test_road_profiles),
         cmocka_unit_test(test_frequency_vs_speed),
         cmocka_unit_test(test_bus_half_delay),

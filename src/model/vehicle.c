@@ -88,6 +88,7 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->dom);
     free(w->dA);
     free(w->dV);
+    free(w->gdph);
     free(w->Minv);
     free(w->gstart);
     free(w->gmem);
@@ -129,6 +130,8 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->dom = rc_calloc((size_t)v->ni + 1, sizeof(double));
     w->dA = rc_calloc((size_t)v->ni + 1, sizeof(double));
     w->dV = rc_calloc((size_t)v->ni + 1, sizeof(double));
+    w->gdph = rc_calloc((size_t)v->ne + 1, sizeof(double));
+    w->rates_ip = -1;
     w->Minv = rc_calloc((size_t)v->nb * 36, sizeof(double));
     w->el = rc_calloc((size_t)v->ne + 1, sizeof *w->el);
     w->in = rc_calloc((size_t)v->ni + 1, sizeof *w->in);
@@ -149,7 +152,7 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     for (size_t i = 0; w->trig && i < (size_t)1 << RC_TRIG_BITS; i++)
         w->trig[i].c = 1; /* (0, sin 0, cos 0) */
     int ok = w->trig && w->egrp && w->emem && w->oacc && w->gmark && w->gall && w->gs && w->gsd && w->gstart &&
-             w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->pc &&
+             w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->gdph && w->pc &&
              w->pe && w->u && w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 && w->ftmp &&
              w->se && w->Fe && w->Minv && w->el && w->in && w->out;
     if (ok) {
@@ -568,6 +571,7 @@ int rc_veh_prepare(const rc_vehicle *v, rc_vehicle_work *w, const double *p)
         geo = v->geo_par[i] && p[i] != w->pc[i];
     memcpy(w->pc, p, sizeof(double) * np);
     w->prepared = 0;
+    w->rates_ip = -1;
     if (rc_vehicle_check_parameters(v, p, &w->err))
         return 1;
     if (geo) {
@@ -1224,7 +1228,10 @@ static int input_only_par(const rc_vehicle *v, int ip)
 }
 
 /* d omega/dp, dA/dp and dV/dp (the speed that sets the delays) of every input into w->dom,
- * w->dA, w->dV at the prepared parameters p: the derivatives of rc_veh_prepare's formulas. */
+ * w->dA, w->dV, and the rate of each road group's phase road_ph = ph - omega tau (tau = dx / V)
+ * into w->gdph, at the prepared parameters p: the derivatives of rc_veh_prepare's formulas.
+ * They depend on p and ip only, so sys_dpar computes them once per parameter and preparation
+ * (w->rates_ip; rc_veh_prepare resets it). */
 static void input_rates(const rc_vehicle *v, rc_vehicle_work *w, const double *p, int ip)
 {
     double exc = p[v->exc_par];
@@ -1245,6 +1252,17 @@ static void input_rates(const rc_vehicle *v, rc_vehicle_work *w, const double *p
         double da = in->amp.par == ip ? (in->amp.neg ? -1.0 : 1.0) : 0.0;
         w->dA[i] = da * exc + (ip == v->exc_par ? vref_eval(&in->amp, p) : 0);
     }
+    for (int gi = 0; gi < w->ngroup; gi++) {
+        const vgrp *gr = &w->grp[gi];
+        if (gr->input < 0)
+            continue;
+        const int i = gr->input;
+        const vinput *in = &w->in[i];
+        const velem *e = &w->el[gr->lead];
+        double dtau = in->V > 0 ? -e->road_tau * w->dV[i] / in->V : 0;
+        w->gdph[gi] = -w->dom[i] * e->road_tau - in->omega * dtau;
+    }
+    w->rates_ip = ip;
 }
 
 /* sine or harmonic profile R(theta) with its first and second derivatives, the sines and
@@ -1283,9 +1301,9 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
     const int nq = v->nq;
     const double *q = u, *qd = u + nq;
     double *cv = col + nq, *ce = col + 2 * nq;
-    const double *dV = w->dV;
     memset(col, 0, sizeof(double) * (size_t)v->n);
-    input_rates(v, w, p, ip);
+    if (w->rates_ip != ip)
+        input_rates(v, w, p, ip);
     for (int i = 0; i < v->ni; i++) {
         const vinput *in = &w->in[i];
         if (in->type != INPUT_FORCE)
@@ -1312,10 +1330,7 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
         double dR, d2R, R = profile2(in, w->trig, in->omega * t + gr->road_ph, &dR, &d2R);
         s -= gr->road_c * in->A * R;
         sd -= gr->road_c * in->A * in->omega * dR;
-        /* road_ph = ph - omega tau with tau = dx / V */
-        double dtau = in->V > 0 ? -e->road_tau * dV[i] / in->V : 0;
-        double dph = -w->dom[i] * e->road_tau - in->omega * dtau;
-        double dth = w->dom[i] * t + in->omega * dtdp + dph, dA = w->dA[i];
+        double dth = w->dom[i] * t + in->omega * dtdp + w->gdph[gi], dA = w->dA[i];
         double ds = -gr->road_c * (dA * R + in->A * dR * dth);
         double dsd = -gr->road_c *
                      (dA * in->omega * dR + in->A * w->dom[i] * dR + in->A * in->omega * d2R * dth);

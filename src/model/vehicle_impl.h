@@ -183,8 +183,10 @@ struct rc_vehicle_work {
     double *rho, *rhod; /* road signal per element (value, rate) */
     double *Fe;         /* element forces (outputs) */
     double *se;         /* element deflections */
-    /* the total parameter derivative (sys_dpar): d omega/dp, dA/dp, dV/dp per input */
-    double *dom, *dA, *dV;
+    /* the total parameter derivative (sys_dpar): d omega/dp, dA/dp, dV/dp per input and the
+     * rate of each road group's phase, gdph[g], for parameter rates_ip at pc (-1: none yet) */
+    double *dom, *dA, *dV, *gdph;
+    int rates_ip;
     /* element data prepared at pc; separate copies per workspace */
     velem *el;
     vinput *in;
