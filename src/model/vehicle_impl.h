@@ -157,8 +157,8 @@ typedef struct vtrig {
     double th, s, c;
 } vtrig;
 
-/* The memo's slots: 2^RC_TRIG_BITS (96 KiB; a forced orbit of NTST x NCOL stages keeps about
- * two arguments per stage and input phase, see trig in vehicle.c). */
+/* The memo's slots: 2^RC_TRIG_BITS (96 KiB; between 2^11 and 2^13 the count measured best on
+ * the quarter car, doc/validation.md; see trig in vehicle.c). */
 #define RC_TRIG_BITS 12
 
 typedef struct vmem {
