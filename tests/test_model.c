@@ -782,6 +782,123 @@ static void test_road_shared_phases(void **state)
     rc_conf_free(conf);
 }
 
+/* The sines and cosines of the inputs' phases come from a memo in the vehicle's workspace
+ * (2^12 slots chosen by the phase's bits): every value must be that of a first evaluation,
+ * whatever was evaluated before. One model evaluates 6 000 times once each in order (more
+ * times than slots, so that slots are shared), the other the same times three times in a
+ * scrambled order; the outputs, f, df/du and the frequency column (sine and harmonic roads,
+ * a damper on the road's rate) must agree bit for bit, and the deflections with the profile.
+ * Fails when a hit is taken on the slot without comparing the whole phase (stale values). */
+static void test_road_trig_memo(void **state)
+{
+    (void)state;
+    const char *ini =
+        "[parameter f]\nvalue = 2.37\nunit = Hz\n"
+        "[body b]\nmass = 10\ndofs = z\n"
+        "[element t1]\nlaw = spring\nfrom = b\nto = road r\ndirection = z\nk = 1e4\n"
+        "[element t2]\nlaw = spring\nfrom = b\nto = road h\ndirection = z\nk = 1e4\n"
+        "[element t3]\nlaw = damper\nfrom = b\nto = road r\ndirection = z\nc = 30\n"
+        "[input r]\ntype = road\nprofile = sine\namplitude = 0.02\nfrequency = f\n"
+        "[input h]\ntype = road\nprofile = harmonics\namplitudes = 0.01, 0.003\n"
+        "phases = 0.3, -1.2\nfrequency = f\n"
+        "[output d1]\nquantity = deflection\nelement = t1\n"
+        "[output d2]\nquantity = deflection\nelement = t2\n"
+        "[output F3]\nquantity = force\nelement = t3\n";
+    enum { NT = 6000, NV = 3 + 2 + 4 + 2 };
+    rc_conf *ca, *cb;
+    rc_model *ma = load_text(ini, "memo-a.ini", 0, &ca), *mb = load_text(ini, "memo-b.ini", 0, &cb);
+    rc_system *sa = rc_model_system(ma), *sb = rc_model_system(mb);
+    rc_syswork *wa = rc_syswork_create(sa), *wb = rc_syswork_create(sb);
+    double p[4], u[2] = {0.004, -0.03};
+    assert_true(rc_system_npar(sa) <= 4);
+    rc_system_get_pars(sa, p);
+    double *ref = calloc((size_t)NT * NV, sizeof *ref), got[NV];
+    assert_non_null(ref);
+    rc_error err;
+    for (int pass = 0; pass < 4; pass++)
+        for (int i = 0; i < NT; i++) {
+            /* pass 0: model b in order; passes 1-3: model a, scrambled (7919 is prime) */
+            int k = pass == 0 ? i : (int)(((long)i * 7919 + pass * 1013) % NT);
+            double t = 0.4219 * k / NT * (1 + k % 3);
+            rc_system *s = pass == 0 ? sb : sa;
+            double *v = pass == 0 ? ref + (size_t)k * NV : got;
+            assert_int_equal(rc_system_eval_outputs(s, t, u, p, v, &err), 0);
+            assert_int_equal(rc_system_eval(s, pass == 0 ? wb : wa, t, u, p, v + 3, v + 5, 0,
+                                            NULL, NULL, NULL, &err),
+                             0);
+            assert_int_equal(rc_system_eval_dpar(s, t, -t / p[0], u, p, 0, v + 9, &err), 0);
+            if (pass == 0) {
+                double th = 2 * M_PI * p[0] * t;
+                double r = 0.01 * sin(th + 0.3) + 0.003 * sin(2 * th - 1.2);
+                assert_rel_floor(v[0], u[0] - 0.02 * sin(th), 1e-12, 0.02);
+                assert_rel_floor(v[1], u[0] - r, 1e-12, 0.02);
+            } else {
+                assert_memory_equal(got, ref + (size_t)k * NV, sizeof got);
+            }
+        }
+    free(ref);
+    rc_syswork_free(wa);
+    rc_syswork_free(wb);
+    rc_model_free(ma);
+    rc_model_free(mb);
+    rc_conf_free(ca);
+    rc_conf_free(cb);
+}
+
+/* The column of parameter ip of the model text ini at (t, dtdp, u, p) from a model loaded for
+ * it alone (nothing evaluated before). */
+static void dpar_fresh(const char *ini, double t, double dtdp, const double *u, const double *p,
+                       int ip, double *col)
+{
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "rates-fresh.ini", 0, &conf);
+    rc_error err;
+    assert_int_equal(rc_system_eval_dpar(rc_model_system(m), t, dtdp, u, p, ip, col, &err), 0);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
+/* sys_dpar keeps the inputs' rates (d omega/dp, dA/dp, the delays' phase rates) from one call
+ * to the next while the parameter and the prepared parameters stay: columns of the frequency
+ * and the amplitude, alternating and at two speeds (the rear wheel's delay, and with it the
+ * rate of its phase in the frequency, depends on the speed), must equal those of a model that
+ * evaluates nothing else, bit for bit. Fails when the kept rates ignore the parameter or
+ * survive a new preparation. */
+static void test_dpar_rates_follow(void **state)
+{
+    (void)state;
+    const char *ini =
+        "[parameter f]\nvalue = 3.1\nunit = Hz\n[parameter V]\nvalue = 36\nunit = km/h\n"
+        "[parameter A]\nvalue = 0.02\n"
+        "[body b]\nmass = 1000\ndofs = z, pitch\nIyy = 900\n"
+        "[element front]\nlaw = spring\nfrom = b\nto = road r\npoint = 1.3, 0, 0\n"
+        "direction = z\nk = 1e5\n"
+        "[element rear]\nlaw = damper\nfrom = b\nto = road r\npoint = -1.7, 0, 0\n"
+        "direction = z\nc = 3e3\n"
+        "[input r]\ntype = road\nprofile = sine\namplitude = A\nfrequency = f\nspeed = V\n";
+    rc_conf *conf;
+    rc_model *m = load_text(ini, "rates.ini", 0, &conf);
+    rc_system *sys = rc_model_system(m);
+    int iv = rc_system_find_par(sys, "V"), ia = rc_system_find_par(sys, "A");
+    int iff = rc_system_find_par(sys, "f");
+    assert_true(iv >= 0 && ia >= 0 && iff >= 0 && rc_system_npar(sys) <= 4);
+    assert_true(rc_system_has_dpar(sys, iff) && rc_system_has_dpar(sys, ia));
+    double p[4], u[4] = {0.01, -0.002, 0.03, 0.1}, col[4], ref[4];
+    rc_system_get_pars(sys, p);
+    rc_error err;
+    const int seq[6] = {iff, ia, iff, iff, ia, iff};
+    for (int k = 0; k < 6; k++) {
+        if (k == 3)
+            p[iv] = 61.7; /* a new preparation with other delays */
+        double t = 0.071 + 0.05 * k, dtdp = -0.003 * k;
+        assert_int_equal(rc_system_eval_dpar(sys, t, dtdp, u, p, seq[k], col, &err), 0);
+        dpar_fresh(ini, t, dtdp, u, p, seq[k], ref);
+        assert_memory_equal(col, ref, sizeof col);
+    }
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 static void test_road_profiles(void **state)
 {
     (void)state;
@@ -2100,6 +2217,8 @@ int main(void)
         cmocka_unit_test(test_maxwell_limits),
         cmocka_unit_test(test_road_delays),
         cmocka_unit_test(test_road_shared_phases),
+        cmocka_unit_test(test_road_trig_memo),
+        cmocka_unit_test(test_dpar_rates_follow),
         cmocka_unit_test(test_road_profiles),
         cmocka_unit_test(test_frequency_vs_speed),
         cmocka_unit_test(test_bus_half_delay),
