@@ -729,6 +729,69 @@ static void test_lu_fixed_orders_bit_for_bit(void **state)
         }
 }
 
+/* rc_la_k_lu_fixed instantiated with m and n literal, as la.c's stage LUs (m = n) and the
+ * cyclic reduction's merges (m = 2n) call it. */
+#define LU_FIXED_FN(M, N)                                                                          \
+    static int lu_fixed_##M##_##N(double *A, size_t ld, int *ipiv)                                 \
+    {                                                                                              \
+        return rc_la_k_lu_fixed(M, N, A, ld, ipiv);                                                \
+    }
+#define LU_FIXED_SQUARE(X)                                                                         \
+    X(1, 1) X(2, 2) X(3, 3) X(4, 4) X(5, 5) X(6, 6) X(7, 7) X(8, 8) X(9, 9) X(10, 10) X(11, 11)   \
+    X(12, 12) X(13, 13) X(14, 14) X(15, 15) X(16, 16) X(17, 17) X(18, 18) X(19, 19) X(20, 20)     \
+    X(21, 21) X(22, 22) X(23, 23) X(24, 24) X(25, 25) X(26, 26) X(27, 27) X(28, 28) X(29, 29)     \
+    X(30, 30) X(31, 31) X(32, 32)
+#define LU_FIXED_TALL(X)                                                                           \
+    X(2, 1) X(4, 2) X(6, 3) X(8, 4) X(10, 5) X(12, 6) X(14, 7) X(16, 8) X(18, 9) X(20, 10)        \
+    X(22, 11) X(24, 12) X(26, 13) X(28, 14) X(30, 15) X(32, 16)
+LU_FIXED_SQUARE(LU_FIXED_FN)
+LU_FIXED_TALL(LU_FIXED_FN)
+
+/* rc_la_k_lu_fixed (the panels and columns written out, m and n literal) against the same
+ * elimination with run-time sizes (rc_la_lu_generic), at every square order 1..32 and every
+ * 2n x n panel of the cyclic reduction to n = 16: general matrices, a third of the entries
+ * zero (the zero multipliers' skips), entries from {-2, -1, 0, 1, 2} (tied pivots: the first of
+ * largest modulus), a zero column (singular: the same info), and a pivot below DBL_MIN (the
+ * division instead of the reciprocal): the same return value, pivots and factors bit for bit
+ * (signs of zeros too). */
+static void test_lu_fixed_kernel_bit_for_bit(void **state)
+{
+    (void)state;
+    struct {
+        int m, n, (*f)(double *, size_t, int *);
+    } cases[] = {
+#define LU_FIXED_ROW(M, N) {M, N, lu_fixed_##M##_##N},
+        LU_FIXED_SQUARE(LU_FIXED_ROW) LU_FIXED_TALL(LU_FIXED_ROW)
+#undef LU_FIXED_ROW
+    };
+    unsigned seed = 517;
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++)
+        for (int kind = 0; kind < 5; kind++) {
+            int m = cases[c].m, n = cases[c].n, ld = m + 1, piv[32], gpiv[32];
+            double A[33 * 32], G[33 * 32];
+            for (int i = 0; i < ld * n; i++) {
+                double v = frand(&seed);
+                if (kind == 1 && i % 3 == 0)
+                    v = 0;
+                if (kind == 2)
+                    v = (double)((int)(5 * (v + 1)) % 5 - 2);
+                A[i] = G[i] = v;
+            }
+            if (kind == 3)
+                for (int i = 0; i < m; i++)
+                    A[i + ld * (n / 2)] = G[i + ld * (n / 2)] = 0;
+            if (kind == 4) /* column 0 tiny: its pivot is below DBL_MIN */
+                for (int i = 0; i < m; i++)
+                    A[i] = G[i] = A[i] * 1e-310;
+            int st = cases[c].f(A, (size_t)ld, piv);
+            assert_int_equal(st, rc_la_lu_generic(m, n, G, ld, gpiv));
+            if (kind == 3)
+                assert_true(st > 0);
+            assert_memory_equal(piv, gpiv, sizeof(int) * (size_t)n);
+            assert_memory_equal(A, G, sizeof(double) * (size_t)ld * n);
+        }
+}
+
 /* The cyclic reduction's fused kernels (n a literal: 1 and 2 in the baseline build, 3 to 16 in
  * the processor clones, as far as the library's small paths reach: n <= 15, and 16 without
  * borders) against its calls of the library's routines (cy->fused = 0) on the same systems,
@@ -891,6 +954,7 @@ int main(void)
         cmocka_unit_test(test_cyclic_against_dense),
         cmocka_unit_test(test_cyclic_sizes_and_sign),
         cmocka_unit_test(test_lu_fixed_orders_bit_for_bit),
+        cmocka_unit_test(test_lu_fixed_kernel_bit_for_bit),
         cmocka_unit_test(test_cyclic_fused_bit_for_bit),
         cmocka_unit_test(test_floquet_fused_bit_for_bit),
         cmocka_unit_test(test_fft_threads),

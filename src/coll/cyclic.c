@@ -159,7 +159,7 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
         }
     int info = 0;
     if (fused)
-        info = rc_la_k_lu_panels(ld, n, lu, (size_t)ld, ipiv);
+        info = rc_la_k_lu_fixed(ld, n, lu, (size_t)ld, ipiv);
     else
         info = rc_la_lu_panel(ld, n, lu, ld, ipiv);
     if (info)

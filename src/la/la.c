@@ -186,7 +186,7 @@ RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
 {
 #define RC_LA_LU_CASE(K)                                                                           \
     case K:                                                                                        \
-        return rc_la_k_lu_panels(K, K, A, (size_t)lda, ipiv);
+        return rc_la_k_lu_fixed(K, K, A, (size_t)lda, ipiv);
     switch (m == n ? n : 0) {
         RC_LA_LU_ORDERS(RC_LA_LU_CASE)
     default:

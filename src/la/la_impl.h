@@ -180,51 +180,58 @@ RC_LA_INLINE void rc_la_k_upper_solve(int n, const double *LU, size_t lda, int n
     }
 }
 
-/* The panel of columns k0..ke-1 (at most four) of an LU with partial pivoting of an m-row
- * matrix, by dgetf2's elimination: for each column, pivot on the first entry of largest
+/* Column k of the panel of columns k0..ke-1 (k0 <= k < ke, at most four) of an LU with partial
+ * pivoting of an m-row matrix, by dgetf2's elimination: pivot on the first entry of largest
  * modulus, interchange the rows of columns 0..ke-1, scale by the pivot's reciprocal (divide
  * below DBL_MIN), then update the panel's columns to its right, skipped for a zero multiplier.
- * The columns from ke on take the panel's interchanges and its columns of L afterwards
- * (la.c's lu_panels). Sets ipiv[k0..ke-1] (1-based) and *info to the first zero pivot
- * (1-based) if it is still 0. */
+ * Sets ipiv[k] (1-based), and *info to k + 1 for a zero pivot if it is still 0. */
+RC_LA_INLINE void rc_la_k_lu_col(int m, int k, int ke, double *A, size_t ld, int *ipiv,
+                                  int *info)
+{
+    double *ck = A + ld * k;
+    int p = k;
+    double amax = fabs(ck[k]);
+    for (int i = k + 1; i < m; i++) { /* selects, no branch to mispredict */
+        double v = fabs(ck[i]);
+        p = v > amax ? i : p;
+        amax = v > amax ? v : amax;
+    }
+    ipiv[k] = p + 1;
+    if (ck[p] == 0) {
+        if (!*info)
+            *info = k + 1;
+        return;
+    }
+    if (p != k)
+        for (int j = 0; j < ke; j++) {
+            double *cj = A + ld * j, t = cj[k];
+            cj[k] = cj[p];
+            cj[p] = t;
+        }
+    double piv = ck[k];
+    if (fabs(piv) >= DBL_MIN) {
+        double r = 1.0 / piv;
+        for (int i = k + 1; i < m; i++)
+            ck[i] *= r;
+    } else {
+        for (int i = k + 1; i < m; i++)
+            ck[i] /= piv;
+    }
+    for (int j = k + 1; j < ke; j++) {
+        double *cj = A + ld * j;
+        rc_la_k_sub1(k + 1, m, ck, cj[k], cj);
+    }
+}
+
+/* The panel of columns k0..ke-1 (at most four) of an LU with partial pivoting of an m-row
+ * matrix, its columns eliminated in turn (rc_la_k_lu_col); the columns from ke on take the
+ * panel's interchanges and its columns of L afterwards (rc_la_k_lu_trail). Sets
+ * ipiv[k0..ke-1] (1-based) and *info to the first zero pivot (1-based) if it is still 0. */
 RC_LA_INLINE void rc_la_k_lu_panel(int m, int k0, int ke, double *A, size_t ld, int *ipiv,
                                     int *info)
 {
-    for (int k = k0; k < ke; k++) {
-        double *ck = A + ld * k;
-        int p = k;
-        double amax = fabs(ck[k]);
-        for (int i = k + 1; i < m; i++) { /* selects, no branch to mispredict */
-            double v = fabs(ck[i]);
-            p = v > amax ? i : p;
-            amax = v > amax ? v : amax;
-        }
-        ipiv[k] = p + 1;
-        if (ck[p] == 0) {
-            if (!*info)
-                *info = k + 1;
-            continue;
-        }
-        if (p != k)
-            for (int j = 0; j < ke; j++) {
-                double *cj = A + ld * j, t = cj[k];
-                cj[k] = cj[p];
-                cj[p] = t;
-            }
-        double piv = ck[k];
-        if (fabs(piv) >= DBL_MIN) {
-            double r = 1.0 / piv;
-            for (int i = k + 1; i < m; i++)
-                ck[i] *= r;
-        } else {
-            for (int i = k + 1; i < m; i++)
-                ck[i] /= piv;
-        }
-        for (int j = k + 1; j < ke; j++) {
-            double *cj = A + ld * j;
-            rc_la_k_sub1(k + 1, m, ck, cj[k], cj);
-        }
-    }
+    for (int k = k0; k < ke; k++)
+        rc_la_k_lu_col(m, k, ke, A, ld, ipiv, info);
 }
 
 /* Rows i = k0..ke-1 interchanged with rows ipiv[i] - 1 in the ncol columns of C, row by row
@@ -243,10 +250,21 @@ RC_LA_INLINE void rc_la_k_pivot_cols(int k0, int ke, const int *ipiv, int ncol, 
     }
 }
 
+/* After the panel k0..ke-1 of an m x n LU: the columns ke..n-1 take the panel's interchanges
+ * and then its columns of L in one pass (rc_la_k_lower_apply). */
+RC_LA_INLINE void rc_la_k_lu_trail(int m, int n, int k0, int ke, double *A, size_t ld,
+                                    const int *ipiv)
+{
+    for (int j = ke; j < n; j++)
+        rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
+    if (ke < n)
+        rc_la_k_lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
+}
+
 /* LU with partial pivoting of an m x n matrix, m >= n, by dgetf2's elimination with the
  * trailing update delayed over panels of four columns: each panel eliminated column by column
  * (rc_la_k_lu_panel), then every column to its right takes the panel's four interchanges and
- * its four columns of L in one pass (rc_la_k_lower_apply). Each entry gets dgetf2's operations
+ * its four columns of L in one pass (rc_la_k_lu_trail). Each entry gets dgetf2's operations
  * in dgetf2's order, so the factors and pivots are the same (up to the sign of zeros); the
  * trailing entries are loaded and stored once per panel instead of once per column, and the
  * trailing columns are independent of each other. Contract of rc_la_lu_panel (leading
@@ -257,11 +275,52 @@ RC_LA_INLINE int rc_la_k_lu_panels(int m, int n, double *A, size_t ld, int *ipiv
     for (int k0 = 0; k0 < n; k0 += 4) {
         int ke = n - k0 < 4 ? n : k0 + 4;
         rc_la_k_lu_panel(m, k0, ke, A, ld, ipiv, &info);
-        for (int j = ke; j < n; j++)
-            rc_la_k_pivot_cols(k0, ke, ipiv, 1, A + ld * j, ld);
-        if (ke < n)
-            rc_la_k_lower_apply(k0, ke, m, A, ld, n - ke, A + ld * ke, ld);
+        rc_la_k_lu_trail(m, n, k0, ke, A, ld, ipiv);
     }
+    return info;
+}
+
+/* The panel from column k0 < n of rc_la_k_lu_fixed: its columns as up to four calls instead
+ * of a loop, so that k is a literal in each where m, n and k0 are. */
+RC_LA_INLINE void rc_la_k_lu_panel_fixed(int m, int n, int k0, double *A, size_t ld, int *ipiv,
+                                          int *info)
+{
+    int ke = n - k0 < 4 ? n : k0 + 4;
+    rc_la_k_lu_col(m, k0, ke, A, ld, ipiv, info);
+    if (k0 + 1 < ke)
+        rc_la_k_lu_col(m, k0 + 1, ke, A, ld, ipiv, info);
+    if (k0 + 2 < ke)
+        rc_la_k_lu_col(m, k0 + 2, ke, A, ld, ipiv, info);
+    if (k0 + 3 < ke)
+        rc_la_k_lu_col(m, k0 + 3, ke, A, ld, ipiv, info);
+    rc_la_k_lu_trail(m, n, k0, ke, A, ld, ipiv);
+}
+
+/* The largest n of rc_la_k_lu_fixed. */
+#define RC_LA_LU_FIXED_MAX 32
+
+/* rc_la_k_lu_panels for m >= n, 1 <= n <= RC_LA_LU_FIXED_MAX, meant for m and n literal at the
+ * call: the panels and their columns written out as calls instead of loops (GCC's unroll
+ * pragma on the loops reports undefined behaviour in the copies past n under
+ * -Waggressive-loop-optimizations), so that every loop of the elimination (the pivot search,
+ * the scaling, the updates, the trailing columns) has a literal start and length. The same
+ * calls in the same order as rc_la_k_lu_panels: the same factors, pivots and info bit for
+ * bit. */
+RC_LA_INLINE int rc_la_k_lu_fixed(int m, int n, double *A, size_t ld, int *ipiv)
+{
+    int info = 0;
+#define RC_LA_LU_FIXED_PANEL(K0)                                                                   \
+    if (K0 < n)                                                                                    \
+        rc_la_k_lu_panel_fixed(m, n, K0, A, ld, ipiv, &info);
+    RC_LA_LU_FIXED_PANEL(0)
+    RC_LA_LU_FIXED_PANEL(4)
+    RC_LA_LU_FIXED_PANEL(8)
+    RC_LA_LU_FIXED_PANEL(12)
+    RC_LA_LU_FIXED_PANEL(16)
+    RC_LA_LU_FIXED_PANEL(20)
+    RC_LA_LU_FIXED_PANEL(24)
+    RC_LA_LU_FIXED_PANEL(28)
+#undef RC_LA_LU_FIXED_PANEL
     return info;
 }
 
