@@ -816,7 +816,7 @@ static long factor_work(const rc_coll *c)
  * products in ascending (forward) and descending (back) order, the operations of
  * rc_la_lu_solve's loops in their order. A zero x[k] is not skipped: x[i] - l[i] 0 is x[i] for
  * finite factors, up to the sign of a zero. */
-static inline void small_lu_subst(int m, const double *restrict LU, size_t ld, double *restrict x)
+RC_LA_INLINE void small_lu_subst(int m, const double *restrict LU, size_t ld, double *restrict x)
 {
 #pragma GCC unroll 16
     for (int k = 0; k < m; k++) {
@@ -837,29 +837,40 @@ static inline void small_lu_subst(int m, const double *restrict LU, size_t ld, d
     }
 }
 
+/* small_lu_subst of one column b of order m <= RC_COLL_SMALL_LU in a local copy, which the
+ * compiler keeps in registers where m is a literal (its indices are constants once the loops
+ * are unrolled) instead of loading and storing b[i] for every product. */
+RC_LA_INLINE void small_lu_subst_copy(int m, const double *restrict LU, size_t ld,
+                                      double *restrict b)
+{
+    double x[RC_COLL_SMALL_LU];
+    for (int i = 0; i < m; i++)
+        x[i] = b[i];
+    small_lu_subst(m, LU, ld, x);
+    for (int i = 0; i < m; i++)
+        b[i] = x[i];
+}
+
 /* Solves A X = B for the nrhs columns of B (leading dimension ldb) with rc_la_lu's factors of
  * the order-m A: the interchanges, then small_lu_subst (the same results as rc_la_lu_solve up
- * to the sign of zeros). Up to order RC_COLL_SMALL_LU each column is substituted in a local
- * copy, which the compiler keeps in registers where m is a literal (its indices are constants
- * once the loops are unrolled) instead of loading and storing b[i] for every product. */
-static inline void small_lu_solve_m(int m, int nrhs, const double *restrict LU, int lda,
-                                    const int *restrict ipiv, double *restrict B, int ldb)
+ * to the sign of zeros), up to order RC_COLL_SMALL_LU in a local copy (small_lu_subst_copy).
+ * Every function here is inlined (RC_LA_INLINE) so that m stays a literal in the clones of
+ * rc_coll_small_lu_solve, and one right-hand side (the Newton steps' solves) has its own copy
+ * without the loop over the columns: 278 instead of 386 instructions a solve of order 8. */
+RC_LA_INLINE void small_lu_solve_m(int m, int nrhs, const double *restrict LU, int lda,
+                                   const int *restrict ipiv, double *restrict B, int ldb)
 {
     size_t ld = (size_t)lda;
-    for (int c = 0; c < nrhs; c++) {
-        double *restrict b = B + (size_t)ldb * c;
-        rc_la_pivot_rows(m, ipiv, b);
-        if (m <= RC_COLL_SMALL_LU) {
-            double x[RC_COLL_SMALL_LU];
-            for (int i = 0; i < m; i++)
-                x[i] = b[i];
-            small_lu_subst(m, LU, ld, x);
-            for (int i = 0; i < m; i++)
-                b[i] = x[i];
-        } else {
-            small_lu_subst(m, LU, ld, b);
-        }
-    }
+    for (int c = 0; c < nrhs; c++)
+        rc_la_pivot_rows(m, ipiv, B + (size_t)ldb * c);
+    if (m > RC_COLL_SMALL_LU)
+        for (int c = 0; c < nrhs; c++)
+            small_lu_subst(m, LU, ld, B + (size_t)ldb * c);
+    else if (nrhs == 1)
+        small_lu_subst_copy(m, LU, ld, B);
+    else
+        for (int c = 0; c < nrhs; c++)
+            small_lu_subst_copy(m, LU, ld, B + (size_t)ldb * c);
 }
 
 /* The orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states) as literals,
