@@ -494,9 +494,9 @@ int rc_coll_set_border(rc_coll *c, int i, const double *wY, const double *wq, do
  * in ascending l from 0. The callers pass s as a constant (ncol_dispatch), so that the sum over
  * l is unrolled and the loop over the states is the only loop left: the same operations in the
  * same order for every s. */
-static inline void stage_values_interval(int s, int n, const double *restrict a, double h,
-                                         const double *restrict U, const double *restrict K,
-                                         double *restrict y)
+RC_LA_INLINE void stage_values_interval(int s, int n, const double *restrict a, double h,
+                                        const double *restrict U, const double *restrict K,
+                                        double *restrict y)
 {
     for (int k = 0; k < s; k++) {
         const double *ak = a + k * s;
@@ -514,8 +514,8 @@ static inline void stage_values_interval(int s, int n, const double *restrict a,
  * collocation matrix for the stage values, Lrow for a solution's rows) into Y (s n per
  * interval): s a literal in each case of NCOL_DISPATCH, the states a literal too for 2 to 4 of
  * them. */
-static inline void interval_values_all(int s, const rc_coll *c, const double *a, const double *X,
-                                       double *Y)
+RC_LA_INLINE void interval_values_all(int s, const rc_coll *c, const double *a, const double *X,
+                                      double *Y)
 {
     for (int j = 0; j < c->ntst; j++) {
         double h = c->mesh[j + 1] - c->mesh[j], *y = Y + (size_t)j * s * c->n;
@@ -537,7 +537,10 @@ static inline void interval_values_all(int s, const rc_coll *c, const double *a,
     }
 }
 
-void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
+/* Compiled for AVX2 and the baseline (RC_LA_KERNEL), the kernels inlined with s and n literal:
+ * the sums over the states four wide instead of two (Duffing: 30.0 -> 21.6 million
+ * instructions, the quarter car 20.8 -> 11.2), the same operations per entry. */
+RC_LA_KERNEL void rc_coll_stage_values(const rc_coll *c, const double *X, double *Y)
 {
     if (!is_orbit(c)) {
         memcpy(Y, X, sizeof(double) * (size_t)c->n);
