@@ -174,14 +174,15 @@ int rc_la_lu_generic(int m, int n, double *A, int lda, int *ipiv)
 }
 
 /* The square orders of the stage blocks at NCOL 4 with 2, 3, 4 and 7 states (or rest states:
- * Duffing and the quarter car 8, bus-half 16, bus-full 28), eliminated with the order a
- * literal: every loop of the elimination then has a known length, 2202 instead of 2732
- * instructions for order 8 (12: 4821 against 5567, 16: 8635 against 9900; callgrind, per call
- * with the copy of the matrix before it; 28: 20.7 instead of 23.6 thousand, bus-full's 10 500
- * stage LUs). */
+ * Duffing and the quarter car 8, bus-half 16, bus-full 28), eliminated by rc_la_k_lu_fixed
+ * with the order a literal: the panels and columns written out, every loop of the elimination
+ * with a literal start and length, 757 instead of 1716 instructions a call of order 8
+ * (Duffing's 36 286 stage LUs; the loops with the order literal but the panels and columns
+ * looped over before) and 11.8 instead of 18.0 thousand of order 28 (bus-full's 13 260;
+ * callgrind, inclusive). */
 #define RC_LA_LU_ORDERS(X) X(8) X(12) X(16) X(28)
 
-/* rc_la_k_lu_panels, with the order a literal for RC_LA_LU_ORDERS. */
+/* rc_la_k_lu_panels, by rc_la_k_lu_fixed with the order a literal for RC_LA_LU_ORDERS. */
 RC_LA_KERNEL static int lu_panels(int m, int n, double *A, int lda, int *ipiv)
 {
 #define RC_LA_LU_CASE(K)                                                                           \
