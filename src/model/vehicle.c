@@ -83,7 +83,6 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->ipiv);
     free(w->q0);
     free(w->ftmp);
-    free(w->se);
     free(w->Fe);
     free(w->dom);
     free(w->dA);
@@ -125,7 +124,6 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->ipiv = rc_calloc(n, sizeof(int));
     w->q0 = rc_calloc(n, sizeof(double));
     w->ftmp = rc_calloc(n, sizeof(double));
-    w->se = rc_calloc((size_t)v->ne + 1, sizeof(double));
     w->Fe = rc_calloc((size_t)v->ne + 1, sizeof(double));
     w->dom = rc_calloc((size_t)v->ni + 1, sizeof(double));
     w->dA = rc_calloc((size_t)v->ni + 1, sizeof(double));
@@ -154,7 +152,7 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     int ok = w->trig && w->egrp && w->emem && w->oacc && w->gmark && w->gall && w->gs && w->gsd && w->gstart &&
              w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->gdph && w->pc &&
              w->pe && w->u && w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 && w->ftmp &&
-             w->se && w->Fe && w->Minv && w->el && w->in && w->out;
+             w->Fe && w->Minv && w->el && w->in && w->out;
     if (ok) {
         memcpy(w->el, v->e, sizeof *w->el * (size_t)v->ne);
         memcpy(w->in, v->in, sizeof *w->in * (size_t)v->ni);
@@ -814,12 +812,13 @@ RC_LAW_INLINE void member_law(const vmem *m, double s, double sd, double *F, dou
 }
 
 /* The summed scaled force of the members of group gr at deflection s and rate sd by their
- * laws, each member's deflection and force into w->se, w->Fe; with deriv = 1 also the summed
- * scaled dF/ds, dF/ds' into *Fst, *Fvt (which must then be non-NULL). deriv is a constant at
- * each call, so the f-only call drops the derivatives' arithmetic; the sums are those of the
- * same operations in member order either way. */
+ * laws; with keep = 1 each member's scaled force into w->Fe (what the outputs read); with
+ * deriv = 1 also the summed scaled dF/ds, dF/ds' into *Fst, *Fvt (which must then be
+ * non-NULL). deriv and keep are constants at each call, so the f-only call drops the
+ * derivatives' arithmetic and the right-hand side and the frequency column the stores; the sums
+ * are those of the same operations in member order either way. */
 RC_LAW_INLINE double law_members(rc_vehicle_work *w, const vgrp *gr, double s, double sd,
-                                 double *Fst, double *Fvt, int deriv)
+                                 double *Fst, double *Fvt, int deriv, int keep)
 {
     double Ft = 0, St = 0, Vt = 0;
     for (int mi = gr->m0; mi < gr->m1; mi++) {
@@ -827,8 +826,8 @@ RC_LAW_INLINE double law_members(rc_vehicle_work *w, const vgrp *gr, double s, d
         double F, Fs, Fv;
         member_law(m, s, sd, &F, &Fs, &Fv);
         double Fsc = F * m->sc;
-        w->se[m->k] = s;
-        w->Fe[m->k] = Fsc;
+        if (keep)
+            w->Fe[m->k] = Fsc;
         Ft += Fsc;
         if (deriv) {
             St += Fs * m->sc;
@@ -843,17 +842,17 @@ RC_LAW_INLINE double law_members(rc_vehicle_work *w, const vgrp *gr, double s, d
 }
 
 /* The same for the linear model: each law's Taylor expansion about the static equilibrium;
- * the derivatives always (they are the coefficients). */
+ * the derivatives always (they are the coefficients); the forces into w->Fe with keep = 1. */
 static double linear_members(rc_vehicle_work *w, const vgrp *gr, double s, double sd, double *Fst,
-                             double *Fvt)
+                             double *Fvt, int keep)
 {
     double Ft = 0, St = 0, Vt = 0;
     for (int mi = gr->m0; mi < gr->m1; mi++) {
         const vmem *m = &w->mem[mi];
         const velem *el = &w->el[m->k];
         double F = el->F0 + el->Ks * (s - el->s0) + el->Kv * sd;
-        w->se[m->k] = s;
-        w->Fe[m->k] = F * el->sc;
+        if (keep)
+            w->Fe[m->k] = F * el->sc;
         Ft += F * el->sc;
         St += el->Ks * el->sc;
         Vt += el->Kv * el->sc;
@@ -863,18 +862,17 @@ static double linear_members(rc_vehicle_work *w, const vgrp *gr, double s, doubl
     return Ft;
 }
 
-/* A Maxwell element (group gr of one member) at bushing-end deflection s and rate sd: its
- * force on the bodies, the rate of its internal state e into f and, when J is non-NULL, its
- * Jacobian entries. */
-static void maxwell_group(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *gr, double s,
-                          double sd, const double *ee, double *f, double *J, int lin)
+/* A Maxwell element (group gr of one member) at bushing-end rate sd (its force depends on the
+ * internal state alone): its force on the bodies and into w->Fe, the rate of its internal state
+ * e into f and, when J is non-NULL, its Jacobian entries. */
+static void maxwell_group(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *gr, double sd,
+                          const double *ee, double *f, double *J, int lin)
 {
     const int nq = v->nq, n = v->n;
     double *fv = f + nq, *fe = f + 2 * nq;
     const velem *e = &w->el[gr->lead];
     const gvec *g = &e->gv;
     int k = gr->lead;
-    w->se[k] = s;
     int m = e->state;
     double Fi = e->ks * ee[m], vd, dphi;
     if (lin) {
@@ -932,26 +930,28 @@ RC_LAW_INLINE void group_kinematics(const rc_vehicle_work *w, const vgrp *gr, co
     *sd_out = sd;
 }
 
-/* Group gr's forces at deflection s and rate sd on the bodies (into f's velocity part), its
- * members' deflections and forces into w->se, w->Fe, and with J its Jacobian entries. */
+/* Group gr's forces at deflection s and rate sd on the bodies (into f's velocity part), with J
+ * its Jacobian entries, and with keep = 1 (a constant at each call: the outputs) its members'
+ * forces into w->Fe (a Maxwell element's always). */
 RC_LAW_INLINE void group_forces(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *gr, double s,
-                                double sd, const double *ee, double *f, double *J, int lin)
+                                double sd, const double *ee, double *f, double *J, int lin,
+                                int keep)
 {
     const int nq = v->nq, n = v->n, nz = gr->nz, *gix = gr->i;
     const double *gg = gr->g, *gh = gr->h;
     double *fv = f + nq;
     if (gr->maxwell) {
-        maxwell_group(v, w, gr, s, sd, ee, f, J, lin);
+        maxwell_group(v, w, gr, sd, ee, f, J, lin);
         return;
     }
     /* the elements of the group act in parallel: their forces and rates add */
     double Ft, Fst = 0, Fvt = 0;
     if (lin)
-        Ft = linear_members(w, gr, s, sd, &Fst, &Fvt);
+        Ft = linear_members(w, gr, s, sd, &Fst, &Fvt, keep);
     else if (J)
-        Ft = law_members(w, gr, s, sd, &Fst, &Fvt, 1);
+        Ft = law_members(w, gr, s, sd, &Fst, &Fvt, 1, keep);
     else
-        Ft = law_members(w, gr, s, sd, NULL, NULL, 0);
+        Ft = law_members(w, gr, s, sd, NULL, NULL, 0, keep);
     for (int a = 0; a < nz; a++)
         fv[gix[a]] -= Ft * gh[a];
     if (J) {
@@ -1008,7 +1008,7 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
         const vgrp *gr = &w->grp[gi];
         double s, sd;
         group_kinematics(w, gr, q, qd, t, inputs, &rm, &s, &sd);
-        group_forces(v, w, gr, s, sd, ee, f, J, lin);
+        group_forces(v, w, gr, s, sd, ee, f, J, lin, 0);
     }
     if (v->nflex)
         rc_veh_flex_forces(v, q, qd, f + nq, J);
@@ -1036,7 +1036,7 @@ static void outputs_core(const rc_vehicle *v, rc_vehicle_work *w, double t, cons
         w->gs[gi] = s;
         w->gsd[gi] = sd;
         if (w->gmark[gi] & GRP_FULL)
-            group_forces(v, w, gr, s, sd, ee, f, NULL, v->linear);
+            group_forces(v, w, gr, s, sd, ee, f, NULL, v->linear, 1);
     }
     if (v->nflex && accel)
         rc_veh_flex_forces(v, q, qd, f + nq, NULL);
@@ -1340,9 +1340,9 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
         }
         double Fst = 0, Fvt = 0;
         if (v->linear)
-            linear_members(w, gr, s, sd, &Fst, &Fvt);
+            linear_members(w, gr, s, sd, &Fst, &Fvt, 0);
         else
-            law_members(w, gr, s, sd, &Fst, &Fvt, 1);
+            law_members(w, gr, s, sd, &Fst, &Fvt, 1, 0);
         for (int a = 0; a < nz; a++)
             cv[gix[a]] -= (Fst * ds + Fvt * dsd) * gr->h[a];
     }

@@ -181,8 +181,7 @@ struct rc_vehicle_work {
     double *q0;         /* static equilibrium state */
     double *ftmp;       /* outputs: accelerations */
     double *rho, *rhod; /* road signal per element (value, rate) */
-    double *Fe;         /* element forces (outputs) */
-    double *se;         /* element deflections */
+    double *Fe;         /* element forces of the groups the outputs evaluated (outputs_core) */
     /* the total parameter derivative (sys_dpar): d omega/dp, dA/dp, dV/dp per input and the
      * rate of each road group's phase, gdph[g], for parameter rates_ip at pc (-1: none yet) */
     double *dom, *dA, *dV, *gdph;
