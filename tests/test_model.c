@@ -2107,6 +2107,56 @@ static void test_monitor_selected_outputs(void **state)
  * non-uniform mesh, NCOL 3 ... 7: rms and L2 are the Gauss rule of the squares, exact for
  * these polynomials, against their integrals in closed form (1e-14); max and min of the cubic
  * against its critical points (1e-13). A wrong basis weight or node gives neither. */
+/* f = 0 for the *(int *)ctx states */
+static int zero_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                    void *ctx)
+{
+    (void)t, (void)u, (void)p, (void)J, (void)Jp;
+    for (int i = 0; i < *(const int *)ctx; i++)
+        f[i] = 0;
+    return 0;
+}
+
+/* The states at the quadrature nodes for every state count of the monitors' fixed-size kernels
+ * (NCOL 4, n = 1 .. 8) and beyond them (n 9, 10; NCOL 3 and 5): the rms of each state (the
+ * default outputs) that of u_c = (1 + c) t^(c % 5) - 0.3 c, which the solution's polynomials
+ * of degree NCOL >= 4 reproduce (NCOL 3: c % 5 <= 3 only), and the L2 norm their root-sum. */
+static void test_monitor_node_kernels(void **state)
+{
+    (void)state;
+    for (int n = 1; n <= 10; n++)
+        for (int ncol = 3; ncol <= 5; ncol++) {
+            rc_system *sys = rc_system_create(n, 1);
+            assert_int_equal(rc_system_set_rhs(sys, zero_rhs, 0), RC_OK);
+            assert_int_equal(rc_system_set_context(sys, &n, NULL), RC_OK);
+            rc_monitor *m = rc_monitor_create(sys);
+            assert_non_null(m);
+            assert_int_equal(rc_monitor_count(m), 3 * n);
+            int N = 7;
+            rc_sol *s = rc_sol_create(RC_PROBLEM_FORCED, n, 1, N, ncol);
+            assert_non_null(s);
+            s->period = 2.1;
+            for (int j = 1; j < N; j++)
+                s->mesh[j] = (j + 0.3 * sin(3.0 * j)) / N;
+            int deg = ncol < 4 ? 4 : 5;
+            for (int r = 0; r < rc_sol_rows(s); r++)
+                for (int c = 0; c < n; c++)
+                    s->u[(size_t)r * n + c] = (1 + c) * pow(rc_sol_tau(s, r), c % deg) - 0.3 * c;
+            double v[30], l2, sum = 0;
+            assert_int_equal(rc_monitor_eval_sol(m, s, v, &l2), 0);
+            for (int c = 0; c < n; c++) {
+                double a = 1 + c, b = -0.3 * c, q = c % deg;
+                double i2 = a * a / (2 * q + 1) + 2 * a * b / (q + 1) + b * b;
+                assert_rel(v[3 * c + 2], sqrt(i2), 1e-13);
+                sum += i2;
+            }
+            assert_rel(l2, sqrt(sum), 1e-13);
+            rc_sol_free(s);
+            rc_monitor_free(m);
+            rc_system_free(sys);
+        }
+}
+
 static void test_monitor_states_at_nodes(void **state)
 {
     (void)state;
@@ -2210,6 +2260,7 @@ int main(void)
         cmocka_unit_test(test_every_law_direct),
         cmocka_unit_test(test_extrema_refinement),
         cmocka_unit_test(test_monitor_states_at_nodes),
+        cmocka_unit_test(test_monitor_node_kernels),
         cmocka_unit_test(test_uniform_samples_of_weighted_outputs),
         cmocka_unit_test(test_input_par_derivative),
         cmocka_unit_test(test_duffing_model),

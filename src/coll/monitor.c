@@ -10,6 +10,11 @@
 #include "../la/la.h"
 #include "coll_impl.h"
 
+/* The state u (n entries) at one quadrature node of an interval from the interval's ncol + 1
+ * rows (rows, n apart) and the node's Lagrange basis l (ncol + 1 values): u[c] = sum_i l[i]
+ * rows[i n + c], each sum from 0 in increasing i. */
+typedef void (*node_state_fn)(const double *l, const double *rows, int n, int ncol, double *u);
+
 struct rc_monitor {
     rc_error err;
     const rc_system *sys;
@@ -33,6 +38,8 @@ struct rc_monitor {
     /* lag[k * (ncol + 1) + i]: the Lagrange basis of the solution's ncol + 1 equidistant rows
      * of an interval at its quadrature node c_k (the same for every interval) */
     double lag[RC_GAUSS_MAX * (RC_NCOL_MAX + 1)];
+    node_state_fn node_state; /* the node states' kernel for m->n and node_ncol (node_kernel) */
+    int node_ncol;
     int nuo;         /* the outputs the uniform samples are for (weighted, or in a measure) */
     int *uo;         /* their indices (nuo) */
     double *rng;     /* per output: its range over the mesh points and nodes (nout) */
@@ -416,17 +423,80 @@ static void node_basis(rc_monitor *m, int ncol, int qs)
     }
 }
 
-/* The state at quadrature node k of interval j of s (m->lag set for s->ncol) into u. */
-static void state_at_node(const rc_monitor *m, const rc_sol *s, int j, int k, double *u)
+/* node_state_fn's sums, inlined into each kernel below so that literal n and ncol unroll them
+ * (the same operations in the same order at every size: the states are bit for bit the same
+ * whichever kernel computes them). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define MON_INLINE static inline __attribute__((always_inline))
+#define MON_UNROLL _Pragma("GCC unroll 8")
+#elif defined(__GNUC__)
+#define MON_INLINE static inline __attribute__((always_inline))
+#define MON_UNROLL _Pragma("unroll 8")
+#else
+#define MON_UNROLL
+#define MON_INLINE static inline
+#endif
+MON_INLINE void node_sums(const double *l, const double *rows, int n, int ncol, double *u)
 {
-    int n = s->n, nc = s->ncol;
-    const double *rows = s->u + (size_t)j * nc * n, *l = m->lag + k * (nc + 1);
+    MON_UNROLL
     for (int c = 0; c < n; c++) {
         double v = 0;
-        for (int i = 0; i <= nc; i++)
+        MON_UNROLL
+        for (int i = 0; i <= ncol; i++)
             v += l[i] * rows[(size_t)i * n + c];
         u[c] = v;
     }
+}
+
+/* node_state_fn for any n and ncol */
+static void node_state_any(const double *l, const double *rows, int n, int ncol, double *u)
+{
+    node_sums(l, rows, n, ncol, u);
+}
+
+/* node_state_fn for NCOL 4 (AUTO's default) and any n */
+static void node_state_c4(const double *l, const double *rows, int n, int ncol, double *u)
+{
+    (void)ncol;
+    node_sums(l, rows, n, 4, u);
+}
+
+/* node_state_fn for NCOL 4 and n = N (its arguments n and ncol are these) */
+#define NODE_STATE_C4(N)                                                                       \
+    static void node_state_c4_n##N(const double *l, const double *rows, int n, int ncol,       \
+                                   double *u)                                                  \
+    {                                                                                          \
+        (void)n;                                                                               \
+        (void)ncol;                                                                            \
+        node_sums(l, rows, N, 4, u);                                                           \
+    }
+NODE_STATE_C4(1)
+NODE_STATE_C4(2)
+NODE_STATE_C4(3)
+NODE_STATE_C4(4)
+NODE_STATE_C4(5)
+NODE_STATE_C4(6)
+NODE_STATE_C4(7)
+NODE_STATE_C4(8)
+
+/* The node states' kernel for n states and ncol: literal sizes for NCOL 4 and n <= 8. */
+static node_state_fn node_kernel(int n, int ncol)
+{
+    static const node_state_fn c4[] = {node_state_c4_n1, node_state_c4_n2, node_state_c4_n3,
+                                       node_state_c4_n4, node_state_c4_n5, node_state_c4_n6,
+                                       node_state_c4_n7, node_state_c4_n8};
+    if (ncol != 4)
+        return node_state_any;
+    return n >= 1 && n <= 8 ? c4[n - 1] : node_state_c4;
+}
+
+/* The state at quadrature node k of interval j of s (s->n = m->n; m->lag and m->node_state
+ * set for s->ncol) into u. */
+static void state_at_node(const rc_monitor *m, const rc_sol *s, int j, int k, double *u)
+{
+    int n = m->n, nc = s->ncol;
+    const double *rows = s->u + (size_t)j * nc * n, *l = m->lag + k * (nc + 1);
+    m->node_state(l, rows, n, nc, u);
 }
 
 /* The barycentric factors at x of the interpolants through the np nodes (l, sums into *den)
@@ -747,12 +817,14 @@ int rc_monitor_eval_sol(rc_monitor *m, const rc_sol *s, double *values, double *
     }
     /* quadrature exact for squares of the degree-NCOL polynomials */
     int qs = s->ncol + 1 > RC_GAUSS_MAX ? RC_GAUSS_MAX : s->ncol + 1;
-    if (m->quad_s != qs) {
+    if (m->quad_s != qs || m->node_ncol != s->ncol) {
         if (rc_gauss_init(&m->quad, qs))
             return RC_ERR(&m->err, RC_ERR_LAPACK, "quadrature rule failed");
         m->quad_s = qs;
         interp_nodes(m, qs);
         node_basis(m, s->ncol, qs);
+        m->node_state = node_kernel(m->n, s->ncol);
+        m->node_ncol = s->ncol;
     }
     /* One pass over the mesh points and the quadrature nodes of every interval: the squares
      * integrate by the Gauss rule, and the samples seed the search for the extrema. */
