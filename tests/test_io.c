@@ -376,6 +376,22 @@ static void test_format_e_as_printf(void **state)
                    format_differs(nextafter(x, INFINITY), prec);
         }
     }
+    /* subnormals, the largest binades, values next to the powers of ten from both sides (the
+     * last digit rounding up to a new power), and values whose exponent estimate from the
+     * binary exponent is one too small (just above a power of ten) */
+    for (int i = 0; i < 20000; i++) {
+        z ^= z << 13;
+        z ^= z >> 7;
+        z ^= z << 17;
+        uint64_t sub = z & 0x800fffffffffffffu, big = sub | (uint64_t)(0x7e0 + z % 31) << 52;
+        double xs, xb, u = (double)(z >> 11) * 0x1p-53, p = pow(10, (int)(z % 601) - 300);
+        memcpy(&xs, &sub, sizeof xs);
+        memcpy(&xb, &big, sizeof xb);
+        const double v[] = {xs, xb, p * (1 - u * 1e-13), p * (1 + u * 1e-13), -p * (1 - u * 1e-3),
+                            p * (1 + u * 1e-3)};
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++)
+            bad += format_differs(v[j], precs[(i + j) % 3]);
+    }
     const double edge[] = {0.0, -0.0, 1e-290, nextafter(1e-290, 0), 1e300,
                            nextafter(1e300, INFINITY), DBL_MAX, -DBL_MIN,
                            4.9406564584124654e-324, 1.5, 2.5, 0.125, 1e23, 9007199254740993.0};

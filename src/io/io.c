@@ -195,8 +195,9 @@ static void text_int(rc_text *t, int width, int v)
 /* ---- decimal digits of a double, printf's %.Pe without printf -------------------------------
  * x is scaled by a power of ten into [10^P, 10^(P+1)) in double-double arithmetic (a pair hi
  * + lo, about 106 bits; T. J. Dekker, A floating-point technique for extending the available
- * precision, Numer. Math. 18, 1971), whose relative error after the at most 20 operations is
- * below 2^-96; the integer nearest to the scaled value is the digits. When the scaled value
+ * precision, Numer. Math. 18, 1971): one product with, or quotient by, 10^k from a table of
+ * pairs, whose relative error is below 2^-96; the integer nearest to the scaled value is the
+ * digits. When the scaled value
  * lies within that error of a half-way point (or |x| is outside 1e-290 .. 1e300, not 0) the
  * rounding is not decided and the caller converts with strfromd, which is exact: the result
  * is always printf's. */
@@ -222,21 +223,331 @@ static dd dd_div(dd a, dd b)
     return q;
 }
 
-/* 10^k, 0 <= k <= 340, by binary powering (10^1 .. 10^16 exact, then within 2^-100). */
-static dd dd_pow10(int k)
+/* 10^k for k = 0 .. 308 as pairs hi + lo: hi the double nearest to 10^k, lo the double
+ * nearest to 10^k - hi (exact for k <= 22; otherwise within 2^-106 relative). Computed in exact
+ * rational arithmetic. */
+static const dd kPow10[309] = {
+    {0x1.0000000000000p+0, 0}, {0x1.4000000000000p+3, 0}, {0x1.9000000000000p+6, 0},
+    {0x1.f400000000000p+9, 0}, {0x1.3880000000000p+13, 0}, {0x1.86a0000000000p+16, 0},
+    {0x1.e848000000000p+19, 0}, {0x1.312d000000000p+23, 0}, {0x1.7d78400000000p+26, 0},
+    {0x1.dcd6500000000p+29, 0}, {0x1.2a05f20000000p+33, 0}, {0x1.74876e8000000p+36, 0},
+    {0x1.d1a94a2000000p+39, 0}, {0x1.2309ce5400000p+43, 0}, {0x1.6bcc41e900000p+46, 0},
+    {0x1.c6bf526340000p+49, 0}, {0x1.1c37937e08000p+53, 0}, {0x1.6345785d8a000p+56, 0},
+    {0x1.bc16d674ec800p+59, 0}, {0x1.158e460913d00p+63, 0}, {0x1.5af1d78b58c40p+66, 0},
+    {0x1.b1ae4d6e2ef50p+69, 0}, {0x1.0f0cf064dd592p+73, 0},
+    {0x1.52d02c7e14af6p+76, 0x1.0000000000000p+23},
+    {0x1.a784379d99db4p+79, 0x1.0000000000000p+24},
+    {0x1.08b2a2c280291p+83, -0x1.b000000000000p+29},
+    {0x1.4adf4b7320335p+86, -0x1.1c00000000000p+32},
+    {0x1.9d971e4fe8402p+89, -0x1.8c00000000000p+33},
+    {0x1.027e72f1f1281p+93, 0x1.8440000000000p+38},
+    {0x1.431e0fae6d721p+96, 0x1.f2a8000000000p+42},
+    {0x1.93e5939a08ceap+99, -0x1.215c000000000p+44},
+    {0x1.f8def8808b024p+102, 0x1.4b26800000000p+48},
+    {0x1.3b8b5b5056e17p+106, -0x1.3107f00000000p+52},
+    {0x1.8a6e32246c99cp+109, 0x1.82b6140000000p+55},
+    {0x1.ed09bead87c03p+112, 0x1.e363990000000p+58},
+    {0x1.3426172c74d82p+116, 0x1.5c3c7f4000000p+61},
+    {0x1.812f9cf7920e3p+119, -0x1.265a307800000p+65},
+    {0x1.e17b84357691bp+122, 0x1.900f436a00000p+68},
+    {0x1.2ced32a16a1b1p+126, 0x1.e826288900000p+70},
+    {0x1.78287f49c4a1dp+129, 0x1.988becaad0000p+75},
+    {0x1.d6329f1c35ca5p+132, -0x1.0151182a7c000p+78},
+    {0x1.25dfa371a19e7p+136, -0x1.069578d46c000p+79},
+    {0x1.6f578c4e0a061p+139, -0x1.29075ae130e00p+85},
+    {0x1.cb2d6f618c879p+142, -0x1.cd24c665f4600p+86},
+    {0x1.1efc659cf7d4cp+146, -0x1.c80dbeffee2f0p+92},
+    {0x1.66bb7f0435c9ep+149, 0x1.c5eed14016454p+95},
+    {0x1.c06a5ec5433c6p+152, 0x1.bb542c80deb48p+95},
+    {0x1.18427b3b4a05cp+156, -0x1.babad90bdd33dp+101},
+    {0x1.5e531a0a1c873p+159, -0x1.14b4c7a76a406p+105},
+    {0x1.b5e7e08ca3a8fp+162, 0x1.a61e066ebb2f9p+108},
+    {0x1.11b0ec57e649ap+166, -0x1.782d3bfacb025p+112},
+    {0x1.561d276ddfdc0p+169, 0x1.4e3ba83411e91p+112},
+    {0x1.aba4714957d30p+172, 0x1.a1ca924116636p+115},
+    {0x1.0b46c6cdd6e3ep+176, 0x1.051e9b68adfe2p+119},
+    {0x1.4e1878814c9cep+179, -0x1.d73337b7a4d05p+125},
+    {0x1.a19e96a19fc41p+182, -0x1.3400169638118p+126},
+    {0x1.05031e2503da9p+186, -0x1.b020038778c2cp+132},
+    {0x1.4643e5ae44d13p+189, -0x1.1c28046956f37p+135},
+    {0x1.97d4df19d6057p+192, 0x1.9ccdfa7c534fcp+138},
+    {0x1.fdca16e04b86dp+195, 0x1.0401791b6823bp+141},
+    {0x1.3e9e4e4c2f344p+199, 0x1.2280ebb121165p+145},
+    {0x1.8e45e1df3b015p+202, 0x1.6b21269d695bep+148},
+    {0x1.f1d75a5709c1bp+205, -0x1.3a168fbb3c4d3p+151},
+    {0x1.3726987666191p+209, -0x1.444e19d505b04p+155},
+    {0x1.84f03e93ff9f5p+212, -0x1.2ac340948e389p+157},
+    {0x1.e62c4e38ff872p+215, 0x1.1517de8c9c729p+159},
+    {0x1.2fdbb0e39fb47p+219, 0x1.2b4bbac5f871ep+165},
+    {0x1.7bd29d1c87a19p+222, 0x1.d87aa5ddda398p+166},
+    {0x1.dac74463a989fp+225, 0x1.93a653d55431fp+171},
+    {0x1.28bc8abe49f64p+229, -0x1.83b80b9aab60cp+175},
+    {0x1.72ebad6ddc73dp+232, -0x1.e4a60e815638fp+178},
+    {0x1.cfa698c95390cp+235, -0x1.5dcf9221abc73p+181},
+    {0x1.21c81f7dd43a7p+239, 0x1.255e44aaf4a38p+185},
+    {0x1.6a3a275d49491p+242, 0x1.bad75756c7318p+186},
+    {0x1.c4c8b1349b9b5p+245, 0x1.8a634b4b1e3f7p+191},
+    {0x1.1afd6ec0e1411p+249, 0x1.767e0f0ef2e7bp+195},
+    {0x1.61bcca7119916p+252, -0x1.2be26d2d505e7p+198},
+    {0x1.ba2bfd0d5ff5bp+255, 0x1.1249ef0eb713fp+200},
+    {0x1.145b7e285bf99p+259, -0x1.52472a5b364e2p+202},
+    {0x1.59725db272f7fp+262, 0x1.9649c2c37f079p+207},
+    {0x1.afcef51f0fb5fp+265, -0x1.08f322e84da10p+204},
+    {0x1.0de1593369d1bp+269, 0x1.7eb4d0145d9efp+215},
+    {0x1.5159af8044462p+272, 0x1.bcc40832ea0d7p+217},
+    {0x1.a5b01b605557bp+275, -0x1.d40af5c05b6f4p+220},
+    {0x1.078e111c3556dp+279, -0x1.12436ccc1c92cp+225},
+    {0x1.4971956342ac8p+282, -0x1.5b511ffc8edddp+226},
+    {0x1.9bcdfabc1357ap+285, -0x1.b22567fbb2954p+229},
+    {0x1.0160bcb58c16cp+289, 0x1.78544f8158316p+234},
+    {0x1.41b8ebe2ef1c7p+292, 0x1.d6696361ae3dbp+237},
+    {0x1.922726dbaae39p+295, 0x1.300ef0e867348p+238},
+    {0x1.f6b0f092959c7p+298, 0x1.2f8255a450203p+244},
+    {0x1.3a2e965b9d81dp+302, -0x1.c24e8a794debep+248},
+    {0x1.88ba3bf284e24p+305, -0x1.32e22d17a166ep+251},
+    {0x1.eae8caef261adp+308, -0x1.7f9ab85d89c09p+254},
+    {0x1.32d17ed577d0cp+312, -0x1.bf02cce9d8616p+256},
+    {0x1.7f85de8ad5c4fp+315, -0x1.1761c012273cep+260},
+    {0x1.df67562d8b363p+318, -0x1.ae9d180b58861p+264},
+    {0x1.2ba095dc7701ep+322, -0x1.8d222f071753cp+268},
+    {0x1.7688bb5394c25p+325, 0x1.f2a8a6e45ae8fp+266},
+    {0x1.d42aea2879f2ep+328, 0x1.137a9684eb8d2p+274},
+    {0x1.249ad2594c37dp+332, -0x1.4f4d87b3b31f4p+276},
+    {0x1.6dc186ef9f45cp+335, 0x1.2e6f8b2fb00c7p+280},
+    {0x1.c931e8ab87173p+338, 0x1.7a0b6dfb9c0f9p+283},
+    {0x1.1dbf316b346e8p+342, -0x1.3b8db42be7643p+283},
+    {0x1.652efdc6018a2p+345, -0x1.8a712136e13d3p+286},
+    {0x1.be7abd3781ecap+348, 0x1.f09794b3db33ap+294},
+    {0x1.170cb642b133fp+352, -0x1.c9a1430f96ffcp+298},
+    {0x1.5ccfe3d35d80ep+355, 0x1.87ecd8590680ap+300},
+    {0x1.b403dcc834e12p+358, -0x1.0b0bf8c85befap+304},
+    {0x1.108269fd210cbp+362, 0x1.6462120b1a290p+306},
+    {0x1.54a3047c694fep+365, -0x1.2142b4b90fa66p+310},
+    {0x1.a9cbc59b83a3dp+368, 0x1.4b364f0c56380p+314},
+    {0x1.0a1f5b8132466p+372, 0x1.4f01f167b5e30p+318},
+    {0x1.4ca732617ed80p+375, -0x1.74f648f97290fp+319},
+    {0x1.9fd0fef9de8e0p+378, -0x1.d233db37cf353p+322},
+    {0x1.03e29f5c2b18cp+382, -0x1.23606902e1814p+326},
+    {0x1.44db473335defp+385, -0x1.6c38834399e19p+329},
+    {0x1.961219000356bp+388, -0x1.71d1a90520168p+334},
+    {0x1.fb969f40042c5p+391, 0x1.31b9ecb997e3ep+337},
+    {0x1.3d3e2388029bbp+395, 0x1.3f1433f3feee7p+341},
+    {0x1.8c8dac6a0342ap+398, 0x1.1db281e1fd541p+343},
+    {0x1.efb1178484135p+401, -0x1.4d706ed2c1ab7p+347},
+    {0x1.35ceaeb2d28c1p+405, -0x1.4199150ee42cap+349},
+    {0x1.83425a5f872f1p+408, 0x1.370052d6b1642p+353},
+    {0x1.e412f0f768fadp+411, 0x1.c26033c62ede9p+357},
+    {0x1.2e8bd69aa19ccp+415, 0x1.997c205bdd4b2p+361},
+    {0x1.7a2ecc414a03fp+418, 0x1.ffdb2872d49dep+364},
+    {0x1.d8ba7f519c84fp+421, 0x1.7fd1f28f89c56p+367},
+    {0x1.27748f9301d32p+425, -0x1.901cc86649e4ap+371},
+    {0x1.7151b377c247ep+428, 0x1.7b80b0047445dp+369},
+    {0x1.cda62055b2d9ep+431, -0x1.f12cf91fd3754p+377},
+    {0x1.2087d4358fc82p+435, 0x1.c943e44c1bd6bp+381},
+    {0x1.68a9c942f3ba3p+438, 0x1.dca6eaf916631p+381},
+    {0x1.c2d43b93b0a8cp+441, -0x1.6b0bd69229011p+386},
+    {0x1.19c4a53c4e697p+445, 0x1.8e8c4cf2532fbp+391},
+    {0x1.6035ce8b6203dp+448, 0x1.e45ec05dcff73p+393},
+    {0x1.b843422e3a84dp+451, -0x1.d144c7c55e058p+397},
+    {0x1.132a095ce4930p+455, -0x1.4595f9b6b586ep+400},
+    {0x1.57f48bb41db7cp+458, -0x1.96fb782462e8ap+403},
+    {0x1.adf1aea12525bp+461, -0x1.fcba562d7ba2cp+406},
+    {0x1.0cb70d24b7379p+465, -0x1.1efa3aee36a2ep+411},
+    {0x1.4fe4d06de5057p+468, -0x1.9ae326a7112e5p+412},
+    {0x1.a3de04895e46dp+471, -0x1.8066fc14355e8p+417},
+    {0x1.066ac2d5daec4p+475, -0x1.c1017632856c3p+419},
+    {0x1.4805738b51a75p+478, -0x1.18a0e9df9363ap+423},
+    {0x1.9a06d06e26112p+481, 0x1.426db7510f86fp+425},
+    {0x1.00444244d7cabp+485, 0x1.326124a4aa6d1p+431},
+    {0x1.405552d60dbd6p+488, 0x1.fbe5b73754217p+432},
+    {0x1.906aa78b912ccp+491, -0x1.614836beb5b59p+437},
+    {0x1.f485516e7577fp+494, -0x1.b99a446e6322fp+440},
+    {0x1.38d352e5096afp+498, 0x1.affe54ec0828ap+442},
+    {0x1.8708279e4bc5bp+501, -0x1.e40215d8f5cd3p+445},
+    {0x1.e8ca3185deb72p+504, -0x1.9740a6d3ccd02p+450},
+    {0x1.317e5ef3ab327p+508, 0x1.7797bb9ffdeccp+446},
+    {0x1.7dddf6b095ff1p+511, -0x1.fc5504aaf0053p+456},
+    {0x1.dd55745cbb7edp+514, -0x1.eda91756b019fp+457},
+    {0x1.2a5568b9f52f4p+518, 0x1.65bb28b4e8f7ep+462},
+    {0x1.74eac2e8727b1p+521, 0x1.bf29f2e22335ep+465},
+    {0x1.d22573a28f19dp+524, 0x1.8bbd1be6ab00dp+470},
+    {0x1.2357684599702p+528, 0x1.775631702ae08p+474},
+    {0x1.6c2d4256ffcc3p+531, -0x1.56a2119e533adp+474},
+    {0x1.c73892ecbfbf4p+534, -0x1.358952c0bd013p+480},
+    {0x1.1c835bd3f7d78p+538, 0x1.3e8a2c4789df4p+484},
+    {0x1.63a432c8f5cd6p+541, 0x1.8e2cb7596c571p+487},
+    {0x1.bc8d3f7b3340cp+544, -0x1.c9035a0712651p+485},
+    {0x1.15d847ad00087p+548, 0x1.f712ef3ddca40p+494},
+    {0x1.5b4e5998400a9p+551, 0x1.74d7ab0d53cd1p+497},
+    {0x1.b221effe500d4p+554, -0x1.2df26a2f573fbp+500},
+    {0x1.0f5535fef2084p+558, 0x1.43487da269783p+504},
+    {0x1.532a837eae8a5p+561, 0x1.941a9d0b03d64p+507},
+    {0x1.a7f5245e5a2cfp+564, -0x1.06debbb23b343p+510},
+    {0x1.08f936baf85c1p+568, 0x1.b769956135fecp+513},
+    {0x1.4b378469b6732p+571, -0x1.ed5e02a33e40dp+517},
+    {0x1.9e056584240fep+574, -0x1.a2d60d3037440p+518},
+    {0x1.02c35f729689fp+578, -0x1.4171720f88a2ap+524},
+    {0x1.4374374f3c2c6p+581, 0x1.6e32316c9534cp+527},
+    {0x1.945145230b378p+584, -0x1.b20a11c22bf0cp+527},
+    {0x1.f965966bce056p+587, -0x1.0f464b195b768p+531},
+    {0x1.3bdf7e0360c36p+591, -0x1.2a62fbbbf64a8p+537},
+    {0x1.8ad75d8438f43p+594, 0x1.16088aaa1845cp+539},
+    {0x1.ed8d34e547314p+597, -0x1.48eaa556c351bp+541},
+    {0x1.3478410f4c7ecp+601, 0x1.cc9b562a717b4p+547},
+    {0x1.819651531f9e8p+604, -0x1.c03dd44af225fp+550},
+    {0x1.e1fbe5a7e7861p+607, 0x1.cfb2b6a251509p+553},
+    {0x1.2d3d6f88f0b3dp+611, -0x1.78c1376a34b6ap+555},
+    {0x1.788ccb6b2ce0cp+614, 0x1.14873d5d9f0dep+559},
+    {0x1.d6affe45f818fp+617, 0x1.59a90cb506d15p+562},
+    {0x1.262dfeebbb0f9p+621, 0x1.ec04d3f892217p+567},
+    {0x1.6fb97ea6a9d38p+624, -0x1.31f3ee1292ac7p+569},
+    {0x1.cba7de5054486p+627, -0x1.7e70e99737579p+572},
+    {0x1.1f48eaf234ad4p+631, -0x1.778348ff414b6p+577},
+    {0x1.671b25aec1d89p+634, -0x1.d5641b3f119e3p+580},
+    {0x1.c0e1ef1a724ebp+637, -0x1.4abd220ed605cp+583},
+    {0x1.188d357087713p+641, -0x1.4eb6354945c3ap+587},
+    {0x1.5eb082cca94d7p+644, 0x1.5d9c3d6468cb8p+590},
+    {0x1.b65ca37fd3a0dp+647, 0x1.6a06997b05fccp+592},
+    {0x1.11f9e62fe4448p+651, 0x1.e2441fece3be0p+596},
+    {0x1.56785fbbdd55ap+654, 0x1.2d6a93f40e56cp+600},
+    {0x1.ac1677aad4ab1p+657, -0x1.0e758e1ddc273p+602},
+    {0x1.0b8e0acac4eafp+661, -0x1.d484bc6954cc4p+607},
+    {0x1.4e718d7d7625ap+664, 0x1.6cb428f8ac016p+609},
+    {0x1.a20df0dcd3af1p+667, -0x1.1c0f6664947f2p+613},
+    {0x1.0548b68a044d6p+671, 0x1.ce76600123309p+617},
+    {0x1.469ae42c8560cp+674, 0x1.084fe005aff2cp+618},
+    {0x1.98419d37a6b8fp+677, 0x1.4a63d8071bef7p+621},
+    {0x1.fe52048590673p+680, -0x1.318198fb8e8a6p+625},
+    {0x1.3ef342d37a408p+684, -0x1.bef0ff9d39168p+629},
+    {0x1.8eb0138858d0ap+687, -0x1.17569fc243ae1p+633},
+    {0x1.f25c186a6f04cp+690, 0x1.45a7709a56ccep+635},
+    {0x1.37798f4285630p+694, -0x1.9a3baccfc4e00p+640},
+    {0x1.8557f31326bbbp+697, 0x1.ff3567fc49e80p+643},
+    {0x1.e6adefd7f06aap+700, 0x1.7f02c1fb5c621p+646},
+    {0x1.302cb5e6f642ap+704, 0x1.ef61b93d19bd4p+650},
+    {0x1.7c37e360b3d35p+707, 0x1.ace89e3180b26p+651},
+    {0x1.db45dc38e0c82p+710, 0x1.8608b16f7837cp+656},
+    {0x1.290ba9a38c7d1p+714, 0x1.f3c56ee5ab22dp+660},
+    {0x1.734e940c6f9c6p+717, -0x1.1e926ac1d428fp+662},
+    {0x1.d022390f8b837p+720, 0x1.4ce47d46db667p+666},
+    {0x1.221563a9b7323p+724, -0x1.aff131b3b6e00p+670},
+    {0x1.6a9abc9424febp+727, 0x1.c82503beb6d01p+672},
+    {0x1.c5416bb92e3e6p+730, 0x1.d172257324208p+672},
+    {0x1.1b48e353bce70p+734, -0x1.dba31513012d7p+679},
+    {0x1.621b1c28ac20cp+737, -0x1.2945ed2be0bc7p+683},
+    {0x1.baa1e332d728fp+740, -0x1.73976876d8eb8p+686},
+    {0x1.14a52dffc6799p+744, 0x1.2f82bd6b70d9ap+689},
+    {0x1.59ce797fb817fp+747, 0x1.bdb1b66326880p+693},
+    {0x1.b04217dfa61dfp+750, 0x1.2d1e23fbf02a0p+696},
+    {0x1.0e294eebc7d2cp+754, -0x1.c3cd298289e5cp+700},
+    {0x1.51b3a2a6b9c76p+757, 0x1.cb3f8c1cd3a0dp+703},
+    {0x1.a6208b5068394p+760, 0x1.f07b792044482p+703},
+    {0x1.07d457124123dp+764, -0x1.d9365a897aaa6p+710},
+    {0x1.49c96cd6d16ccp+767, -0x1.4f83f12bd954fp+713},
+    {0x1.9c3bc80c85c7fp+770, -0x1.a364ed76cfaa3p+716},
+    {0x1.01a55d07d39cfp+774, 0x1.e783ae56f8d68p+718},
+    {0x1.420eb449c8843p+777, -0x1.9e9b661348f3ep+721},
+    {0x1.9292615c3aa54p+780, -0x1.81908fe606cc3p+726},
+    {0x1.f736f9b3494e9p+783, -0x1.e1f4b3df887f4p+729},
+    {0x1.3a825c100dd11p+787, 0x1.52c70f944ab07p+733},
+    {0x1.8922f31411456p+790, -0x1.58872c86a2a37p+736},
+    {0x1.eb6bafd91596bp+793, 0x1.455c215ed2cefp+737},
+    {0x1.33234de7ad7e3p+797, -0x1.34a66b24bc3ebp+741},
+    {0x1.7fec216198ddcp+800, -0x1.6074017b7ad39p+746},
+    {0x1.dfe729b9ff153p+803, -0x1.b89101da59888p+749},
+    {0x1.2bf07a143f6d4p+807, -0x1.935aa12877f55p+753},
+    {0x1.76ec98994f489p+810, -0x1.f831497295f2ap+756},
+    {0x1.d4a7bebfa31abp+813, -0x1.763d9bcf3b6f5p+759},
+    {0x1.24e8d737c5f0bp+817, -0x1.69e6816185259p+763},
+    {0x1.6e230d05b76cdp+820, 0x1.3b9fde4619911p+766},
+    {0x1.c9abd04725481p+823, -0x1.75782a28600abp+769},
+    {0x1.1e0b622c774d0p+827, 0x1.9694e5a6c3f95p+773},
+    {0x1.658e3ab795204p+830, 0x1.fc3a1f1074f7bp+776},
+    {0x1.bef1c9657a686p+833, -0x1.84b7592b6dca7p+779},
+    {0x1.17571ddf6c814p+837, -0x1.f2f297bb249e8p+783},
+    {0x1.5d2ce55747a18p+840, 0x1.9050c2561239ep+786},
+    {0x1.b4781ead1989ep+843, 0x1.f464f2eb96c85p+789},
+    {0x1.10cb132c2ff63p+847, 0x1.c5f8be99f1e99p+790},
+    {0x1.54fdd7f73bf3cp+850, -0x1.7222446fe4670p+795},
+    {0x1.aa3d4df50af0bp+853, -0x1.ceaad58bdd80cp+798},
+    {0x1.0a6650b926d67p+857, -0x1.109562bbb5384p+803},
+    {0x1.4cffe4e7708c0p+860, 0x1.ab4544955d79bp+806},
+    {0x1.a03fde214caf1p+863, -0x1.e9e96a454b27ep+809},
+    {0x1.0427ead4cfed6p+867, 0x1.4dce1d94b1071p+813},
+    {0x1.4531e58a03e8cp+870, -0x1.7af96c188adc9p+814},
+    {0x1.967e5eec84e2fp+873, -0x1.d9b7c71ead93cp+817},
+    {0x1.fc1df6a7a61bbp+876, -0x1.94096e39963e3p+822},
+    {0x1.3d92ba28c7d15p+880, -0x1.7c85e4e3fde6ep+826},
+    {0x1.8cf768b2f9c5ap+883, -0x1.b74ebc39fac12p+828},
+    {0x1.f03542dfb8370p+886, 0x1.dadd94b7868e9p+831},
+    {0x1.362149cbd3226p+890, 0x1.28ca7cf2b4192p+835},
+    {0x1.83a99c3ec7eb0p+893, -0x1.468171e84f705p+839},
+    {0x1.e494034e79e5cp+896, -0x1.9821ce62634c6p+842},
+    {0x1.2edc82110c2f9p+900, 0x1.00eadf0281f04p+846},
+    {0x1.7a93a2954f3b8p+903, -0x1.beda693cdd93bp+849},
+    {0x1.d9388b3aa30a5p+906, 0x1.d16efc73eb077p+852},
+    {0x1.27c35704a5e67p+910, 0x1.a2e55dc872e4ap+856},
+    {0x1.71b42cc5cf601p+913, 0x1.0b9eb53a8f9ddp+859},
+    {0x1.ce2137f743382p+916, -0x1.b1799d76cc7acp+862},
+    {0x1.20d4c2fa8a031p+920, -0x1.dd804d47f9975p+861},
+    {0x1.6909f3b92c83dp+923, 0x1.dab1f9f660803p+868},
+    {0x1.c34c70a777a4dp+926, -0x1.d750c3c603afep+872},
+    {0x1.1a0fc668aac70p+930, -0x1.4d24f4b7849bep+875},
+    {0x1.6093b802d578cp+933, -0x1.a06e31e565c2dp+878},
+    {0x1.b8b8a6038ad6fp+936, -0x1.0444df2f5f99cp+882},
+    {0x1.137367c236c65p+940, 0x1.baa9e904c87fdp+885},
+    {0x1.585041b2c477fp+943, -0x1.eb55ce5d02b02p+889},
+    {0x1.ae64521f7595ep+946, 0x1.33a97c177947bp+891},
+    {0x1.0cfeb353a97dbp+950, -0x1.3fb6127154333p+895},
+    {0x1.503e602893dd2p+953, -0x1.c7d1cb86d4a00p+899},
+    {0x1.a44df832b8d46p+956, -0x1.ce31f3444e400p+899},
+    {0x1.06b0bb1fb384cp+960, -0x1.241be701561d0p+906},
+    {0x1.485ce9e7a065fp+963, -0x1.6d22e0c1aba44p+909},
+    {0x1.9a742461887f6p+966, 0x1.3794670de972bp+912},
+    {0x1.008896bcf54fap+970, -0x1.ea19fcba70c29p+913},
+    {0x1.40aabc6c32a38p+973, 0x1.b36bf082de61ap+919},
+    {0x1.90d56b873f4c7p+976, -0x1.dfb9135c6a060p+922},
+    {0x1.f50ac6690f1f8p+979, 0x1.50b14f98f6f10p+924},
+    {0x1.3926bc01a973bp+983, 0x1.a4dda37f34ad4p+927},
+    {0x1.87706b0213d0ap+986, -0x1.f1eaf3a0fe277p+930},
+    {0x1.e94c85c298c4cp+989, 0x1.646693ddb093bp+935},
+    {0x1.31cfd3999f7b0p+993, -0x1.213fe39571a3bp+939},
+    {0x1.7e43c8800759cp+996, -0x1.698fdc7ace0cap+942},
+    {0x1.ddd4baa009303p+999, -0x1.c3f3d399818fdp+945},
+    {0x1.2aa4f4a405be2p+1003, -0x1.9a78643ff0f9ep+949},
+    {0x1.754e31cd072dap+1006, -0x1.167d4fed38559p+944},
+    {0x1.d2a1be4048f90p+1009, 0x1.fea3e35c17799p+955},
+    {0x1.23a516e82d9bap+1013, 0x1.3f266e198eac0p+959},
+    {0x1.6c8e5ca239029p+1016, -0x1.c43fd98036a41p+960},
+    {0x1.c7b1f3cac7433p+1019, 0x1.cab0301fbbb2fp+963},
+    {0x1.1ccf385ebc8a0p+1023, -0x1.c2a3c3d855605p+966}
+};
+
+/* The "%02d" digits of 0 .. 99, two characters each. */
+static const char kDigits2[] = "00010203040506070809101112131415161718192021222324252627282930313233"
+                               "34353637383940414243444546474849505152535455565758596061626364656667"
+                               "6869707172737475767778798081828384858687888990919293949596979899";
+
+/* An estimate of floor(log10 a) for a normal a > 0 from its binary exponent e, a in [2^e,
+ * 2^(e+1)): floor(e log10 2), plus one when a reaches the next power of ten as the table's
+ * doubles compare (the estimate is exact or one too small near a power of ten; digits_e
+ * corrects it). The products e log10 2 lie at least 4e-4 from an integer for |e| <= 1100. */
+static int decimal_exponent(double a)
 {
-    dd r = {1, 0}, b = {10, 0};
-    while (k) {
-        if (k & 1)
-            r = dd_mul(r, b);
-        b = dd_mul(b, b);
-        k >>= 1;
-    }
-    return r;
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    int e = (int)((bits >> 52) & 0x7ff) - 1023;
+    double t = e * 0.30102999566398120;
+    int E = (int)t;
+    E -= t < E; /* floor for negative t */
+    int k = E + 1;
+    if (k >= 0 ? a >= kPow10[k].hi : a * kPow10[-k].hi >= 1)
+        E++;
+    return E;
 }
 
-/* The digits of a finite x as printf's "%.{prec}e" (prec 2 .. 17) into d: 0, or -1 when the
- * rounding is not decided here (then nothing is written). */
+/* The digits of a finite x as printf's "%.{prec}e" (prec 2 .. 17) into d (NUL-terminated):
+ * their number, or -1 when the rounding is not decided here (then nothing is written). */
 static int digits_e(double x, int prec, char *d)
 {
     double a = fabs(x);
@@ -244,11 +555,11 @@ static int digits_e(double x, int prec, char *d)
         return -1;
     static const double kTen[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
                                   1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18};
-    int E = a > 0 ? (int)floor(log10(a)) : 0;
+    int E = a > 0 ? decimal_exponent(a) : 0;
     uint64_t D = 0;
     for (int tries = 0; tries < 3 && a > 0; tries++) {
         int k = prec - E;
-        dd y = k >= 0 ? dd_mul((dd){a, 0}, dd_pow10(k)) : dd_div((dd){a, 0}, dd_pow10(-k));
+        dd y = k >= 0 ? dd_mul((dd){a, 0}, kPow10[k]) : dd_div((dd){a, 0}, kPow10[-k]);
         /* y against the powers of ten as the pair's value (hi may round up to one) */
         double lo10 = kTen[prec], hi10 = kTen[prec + 1];
         if (y.hi < lo10 || (y.hi == lo10 && y.lo < 0)) {
@@ -279,10 +590,15 @@ static int digits_e(double x, int prec, char *d)
     if (a > 0 && (D < (uint64_t)kTen[prec] || D >= (uint64_t)kTen[prec + 1]))
         return -1; /* the decimal exponent was not found: left to the exact conversion */
     char m[24];
-    for (int i = prec; i >= 0; i--) {
-        m[i] = (char)('0' + D % 10);
-        D /= 10;
+    int i = prec;
+    for (; i >= 1; i -= 2) { /* two digits a division */
+        unsigned q = (unsigned)(D % 100);
+        D /= 100;
+        m[i - 1] = kDigits2[2 * q];
+        m[i] = kDigits2[2 * q + 1];
     }
+    if (i == 0)
+        m[0] = (char)('0' + D % 10);
     int n = 0;
     if (signbit(x))
         d[n++] = '-';
@@ -298,7 +614,23 @@ static int digits_e(double x, int prec, char *d)
     d[n++] = (char)('0' + ae / 10 % 10);
     d[n++] = (char)('0' + ae % 10);
     d[n] = '\0';
-    return 0;
+    return n;
+}
+
+/* printf's "%.{prec}e" of x into d (room for 48 characters): the number of characters. */
+static size_t format_e(char *d, double x, int prec)
+{
+    int n = digits_e(x, prec, d);
+    if (n >= 0)
+        return (size_t)n;
+#ifdef RC_IO_STRFROMD
+    const char *f = prec == 17 ? "%.17e" : prec == 13 ? "%.13e" : prec == 2 ? "%.2e" : NULL;
+    if (f)
+        strfromd(d, 48, f, x);
+    else
+#endif
+        snprintf(d, 48, "%.*e", prec, x);
+    return strlen(d);
 }
 
 void rc_io_format_e(char *buf, size_t len, double x, int prec)
@@ -306,16 +638,7 @@ void rc_io_format_e(char *buf, size_t len, double x, int prec)
     char d[48];
     if (len == 0)
         return;
-    if (digits_e(x, prec, d) != 0) {
-#ifdef RC_IO_STRFROMD
-        const char *f = prec == 17 ? "%.17e" : prec == 13 ? "%.13e" : prec == 2 ? "%.2e" : NULL;
-        if (f)
-            strfromd(d, sizeof d, f, x);
-        else
-#endif
-            snprintf(d, sizeof d, "%.*e", prec, x);
-    }
-    size_t n = strlen(d);
+    size_t n = format_e(d, x, prec);
     if (n >= len)
         n = len - 1;
     memcpy(buf, d, n);
@@ -330,9 +653,16 @@ void rc_io_format_e(char *buf, size_t len, double x, int prec)
 static void text_e(rc_text *t, int width, int prec, double x)
 {
     char d[48];
-    rc_io_format_e(d, sizeof d, x, prec);
-    text_pad(t, 0, " ");
-    text_pad(t, width, d);
+    size_t n = format_e(d, x, prec), w = width > 0 ? (size_t)width : 0;
+    size_t pad = w > n ? w - n : 0;
+    if (text_reserve(t, 1 + pad + n))
+        return;
+    char *o = t->buf + t->len;
+    *o++ = ' ';
+    memset(o, ' ', pad);
+    memcpy(o + pad, d, n);
+    t->len += 1 + pad + n;
+    t->buf[t->len] = '\0';
 }
 
 /* Control characters (a newline in a name would start a new row) written as \n, \t, \r or
