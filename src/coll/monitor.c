@@ -426,14 +426,10 @@ static void node_basis(rc_monitor *m, int ncol, int qs)
 /* node_state_fn's sums, inlined into each kernel below so that literal n and ncol unroll them
  * (the same operations in the same order at every size: the states are bit for bit the same
  * whichever kernel computes them). */
-#if defined(__GNUC__) && !defined(__clang__)
-#define MON_INLINE static inline __attribute__((always_inline))
 #define MON_UNROLL _Pragma("GCC unroll 8")
-#elif defined(__GNUC__)
+#if defined(__GNUC__)
 #define MON_INLINE static inline __attribute__((always_inline))
-#define MON_UNROLL _Pragma("unroll 8")
 #else
-#define MON_UNROLL
 #define MON_INLINE static inline
 #endif
 MON_INLINE void node_sums(const double *l, const double *rows, int n, int ncol, double *u)

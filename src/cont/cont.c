@@ -463,7 +463,8 @@ static double osc_proj(const rc_cont *c, const double *Y)
     return a;
 }
 
-/* The inner product of two vectors from their stage values Y1, Y2 and their q parts. */
+/* The inner product of two vectors from their stage values Y1, Y2 and their q parts (the
+ * stage loops unrolled four times: each sum still in increasing k, the same bits). */
 static double dot_parts(rc_cont *c, const double *Y1, const double *Y2, const double *q1,
                         const double *q2)
 {
@@ -476,12 +477,14 @@ static double dot_parts(rc_cont *c, const double *Y1, const double *Y2, const do
         double a1 = 0, a2 = 0;
         const double *w = c->wst, *kos = c->Kosc;
         if (Y2 == Y1)
+#pragma GCC unroll 4
             for (int k = 0; k < nst; k++) {
                 double w1 = w[k] * Y1[k];
                 acc += w1 * Y2[k];
                 a1 += w1 * kos[k];
             }
         else
+#pragma GCC unroll 4
             for (int k = 0; k < nst; k++) {
                 double w1 = w[k] * Y1[k];
                 acc += w1 * Y2[k];
@@ -490,6 +493,7 @@ static double dot_parts(rc_cont *c, const double *Y1, const double *Y2, const do
             }
         acc -= a1 * (Y2 == Y1 ? a1 : a2) * c->kosc_inv;
     } else {
+#pragma GCC unroll 4
         for (int k = 0; k < nst; k++)
             acc += c->wst[k] * Y1[k] * Y2[k];
     }
