@@ -2230,21 +2230,26 @@ static void test_uniform_samples_of_weighted_outputs(void **state)
     assert_non_null(m);
     assert_int_equal(rc_monitor_count(m), 7);
     assert_string_equal(rc_monitor_name(m, 6), "wrms(s)");
-    rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 1, 1, 64, 4);
-    assert_non_null(sol);
-    sol->period = T;
-    double v[7], l2;
-    assert_int_equal(rc_monitor_eval_sol(m, sol, v, &l2), 0);
-    int total = cc.calls; /* the samples at the nodes are 64 x 6, the interval end 1 */
-    print_message("uniform samples: %d output evaluations for NTST 64 (%d beyond the samples "
-                  "at the nodes and the end)\n",
-                  total, total - 64 * 6 - 1);
-    assert_rel(v[6], 1.7 * rc_iso2631_gain(RC_ISO_WK, cc.f) / sqrt(2.0), 1e-9);
-    /* the refinements alone: 4 extrema, the kink's minimum (0) by golden sections (measured
-     * 26 in all; 96 when the kinky output's intervals were evaluated) */
-    assert_true(total - 64 * 6 - 1 <= 40);
-    assert_true(fabs(v[1]) <= 2e-8);
-    rc_sol_free(sol);
+    /* NCOL 4 (the unrolled interpolants) and 3, 5 (the general ones) */
+    for (int ncol = 3; ncol <= 5; ncol++) {
+        rc_sol *sol = rc_sol_create(RC_PROBLEM_FORCED, 1, 1, 64, ncol);
+        assert_non_null(sol);
+        sol->period = T;
+        double v[7], l2;
+        cc.calls = 0;
+        assert_int_equal(rc_monitor_eval_sol(m, sol, v, &l2), 0);
+        /* the samples at the nodes are 64 x (NCOL + 2), the interval end 1 */
+        int total = cc.calls, beyond = total - 64 * (ncol + 2) - 1;
+        print_message("uniform samples, NCOL %d: %d output evaluations for NTST 64 (%d beyond the "
+                      "samples at the nodes and the end)\n",
+                      ncol, total, beyond);
+        assert_rel(v[6], 1.7 * rc_iso2631_gain(RC_ISO_WK, cc.f) / sqrt(2.0), 1e-9);
+        /* the refinements alone: 4 extrema, the kink's minimum (0) by golden sections (measured
+         * 26 in all at NCOL 4; 96 when the kinky output's intervals were evaluated) */
+        assert_true(beyond <= 40);
+        assert_true(fabs(v[1]) <= 2e-8);
+        rc_sol_free(sol);
+    }
     rc_monitor_free(m);
     rc_system_free(sys);
 }

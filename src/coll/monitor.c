@@ -498,10 +498,11 @@ static void state_at_node(const rc_monitor *m, const rc_sol *s, int j, int k, do
 /* The barycentric factors at x of the interpolants through the np nodes (l, sums into *den)
  * and through the first np - 1 (l5, *den5). Returns the index of the node x equals, if any
  * (the factors are then not set), else -1. */
-static int interp_factors(const rc_monitor *m, int np, double x, double *l, double *l5,
-                          double *den, double *den5)
+MON_INLINE int interp_factors(const rc_monitor *m, int np, double x, double *l, double *l5,
+                              double *den, double *den5)
 {
     double d0 = 0, d5 = 0;
+    MON_UNROLL
     for (int i = 0; i < np; i++) {
         if (x == m->bx[i])
             return i;
@@ -533,7 +534,7 @@ static int interp_factors(const rc_monitor *m, int np, double x, double *l, doub
  * deflection beside a weighted acceleration) neither costs its interpolation nor sends an
  * interval to evaluation. Returns 0 or an output evaluation's status. */
 #define INTERP_TOL 1e-8
-static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
+MON_INLINE int uniform_samples_np(rc_monitor *m, const rc_sol *s, int qs, int ns)
 {
     int per = qs + 1, np = qs + 2, nuo = m->nuo, r0 = 0, st;
     const int *uo = m->uo;
@@ -564,6 +565,7 @@ static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
                 if (at >= 0) {
                     v = at < np - 1 ? y[at] : yl;
                 } else {
+                    MON_UNROLL
                     for (int i = 0; i < np - 1; i++) {
                         v += l[i] * y[i];
                         v5 += l5[i] * y[i];
@@ -586,6 +588,13 @@ static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
         r0 = r1;
     }
     return 0;
+}
+
+/* uniform_samples_np, with the literal rule size of NCOL 4 (qs = 5: the interpolants' loops
+ * unrolled) or any other. */
+static int uniform_samples(rc_monitor *m, const rc_sol *s, int qs, int ns)
+{
+    return qs == 5 ? uniform_samples_np(m, s, 5, ns) : uniform_samples_np(m, s, qs, ns);
 }
 
 /* W(f) of weighting i of measure d (1 when it has none). */
