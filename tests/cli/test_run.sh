@@ -14,7 +14,7 @@ last=$(grep -v '^#' "$B" | grep . | tail -1 | awk '{print $3}')
 [ "$last" = EP ] && ok "last row EP" || notok "last row EP" "$last"
 nlp=$(grep -v '^#' "$B" | awk '$3 == "LP"' | wc -l)
 [ "$nlp" -eq 2 ] && ok "two folds" || notok "two folds" "$nlp"
-grep -qi 'nan\|inf' "$B" && notok "no NaN" "found" || ok "no NaN"
+grep -v '^#' "$B" | grep -qi 'nan\|inf' && notok "no NaN" "found" || ok "no NaN" # the rows: the header's command line holds mktemp's random name
 # every row has the same number of columns as the header
 ncol=$(echo "$hdr" | awk '{print NF - 1}')
 bad=$(grep -v '^#' "$B" | grep . | awk -v n="$ncol" 'NF != n' | wc -l)
