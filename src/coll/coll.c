@@ -814,6 +814,64 @@ static long factor_work(const rc_coll *c)
 #define RC_COLL_SMALL_LU    16
 #define RC_COLL_SMALL_SOLVE 32768L
 
+/* y[i] -= a[i] t for i in [i0, i1): one column of a triangular factor on the rows past a block
+ * of small_lu_subst, four rows at a time as one vector operation of GCC's vector extension
+ * where the rows come in whole groups of four (each lane the scalar x - a t: the same
+ * rounding), the scalar loop otherwise. */
+#if defined(__GNUC__)
+typedef double small_v4 __attribute__((vector_size(32), aligned(8)));
+#endif
+RC_LA_INLINE void small_col_update(int i0, int i1, const double *restrict a, double t,
+                                   double *restrict y)
+{
+#if defined(__GNUC__)
+    if ((i1 - i0) % 4 == 0) {
+#pragma GCC unroll 4
+        for (int i = i0; i < i1; i += 4) {
+            small_v4 v = *(small_v4 *)(y + i), w = *(const small_v4 *)(a + i);
+            *(small_v4 *)(y + i) = v - w * t;
+        }
+        return;
+    }
+#endif
+#pragma GCC unroll 16
+    for (int i = i0; i < i1; i++)
+        y[i] -= a[i] * t;
+}
+
+/* The forward substitution of small_lu_subst on the rows k0 .. k1 - 1 alone: x[i] -= L(i, k)
+ * x[k] for k0 <= k < i < k1, in ascending k for every row (the whole of it for k0 = 0,
+ * k1 = m; a block's own triangle in small_lu_fwd4). */
+RC_LA_INLINE void small_lu_fwd_rows(int k0, int k1, const double *restrict LU, size_t ld,
+                                    double *restrict x)
+{
+#pragma GCC unroll 16
+    for (int k = k0; k < k1; k++) {
+        const double *restrict l = LU + ld * k;
+        double tk = x[k];
+#pragma GCC unroll 16
+        for (int i = k + 1; i < k1; i++)
+            x[i] -= l[i] * tk;
+    }
+}
+
+/* The back substitution of small_lu_subst on the rows k0 .. k1 - 1 alone: for k = k1 - 1 down
+ * to k0, x[k] /= U(k, k), then x[i] -= U(i, k) x[k] for k0 <= i < k (the whole of it for
+ * k0 = 0, k1 = m; a block's own triangle in small_lu_back4). */
+RC_LA_INLINE void small_lu_back_rows(int k0, int k1, const double *restrict LU, size_t ld,
+                                     double *restrict x)
+{
+#pragma GCC unroll 16
+    for (int k = k1 - 1; k >= k0; k--) {
+        const double *restrict u = LU + ld * k;
+        x[k] /= u[k];
+        double tk = x[k];
+#pragma GCC unroll 16
+        for (int i = k0; i < k; i++)
+            x[i] -= u[i] * tk;
+    }
+}
+
 /* x := U^-1 L^-1 x for rc_la_lu's factors of an order-m matrix (the interchanges already
  * applied): the column-by-column forward and back substitutions, each x[i] taking the columns'
  * products in ascending (forward) and descending (back) order, the operations of
@@ -821,35 +879,66 @@ static long factor_work(const rc_coll *c)
  * finite factors, up to the sign of a zero. */
 RC_LA_INLINE void small_lu_subst(int m, const double *restrict LU, size_t ld, double *restrict x)
 {
-#pragma GCC unroll 16
-    for (int k = 0; k < m; k++) {
-        const double *restrict l = LU + ld * k;
-        double tk = x[k];
-#pragma GCC unroll 16
-        for (int i = k + 1; i < m; i++)
-            x[i] -= l[i] * tk;
-    }
-#pragma GCC unroll 16
-    for (int k = m - 1; k >= 0; k--) {
-        const double *restrict u = LU + ld * k;
-        x[k] /= u[k];
-        double tk = x[k];
-#pragma GCC unroll 16
-        for (int i = 0; i < k; i++)
-            x[i] -= u[i] * tk;
-    }
+    small_lu_fwd_rows(0, m, LU, ld, x);
+    small_lu_back_rows(0, m, LU, ld, x);
+}
+
+/* The forward substitution's rows kb .. kb + 3 of small_lu_subst4 (m a multiple of 4): the
+ * block's own triangle (small_lu_fwd_rows), then each of its columns in ascending order on the
+ * rows kb + 4 .. m - 1, so that every x[i] takes the columns in ascending order as column by
+ * column. */
+RC_LA_INLINE void small_lu_fwd4(int m, int kb, const double *restrict LU, size_t ld,
+                                double *restrict x)
+{
+    small_lu_fwd_rows(kb, kb + 4, LU, ld, x);
+#pragma GCC unroll 4
+    for (int k = kb; k < kb + 4; k++)
+        small_col_update(kb + 4, m, LU + ld * k, x[k], x);
+}
+
+/* The back substitution's rows kb .. kb + 3 of small_lu_subst4 (blocks taken from the last):
+ * the block's own triangle (small_lu_back_rows), then each of its columns in descending order
+ * on the rows 0 .. kb - 1, so that every x[i] takes the columns in descending order as column
+ * by column. */
+RC_LA_INLINE void small_lu_back4(int kb, const double *restrict LU, size_t ld,
+                                 double *restrict x)
+{
+    small_lu_back_rows(kb, kb + 4, LU, ld, x);
+#pragma GCC unroll 4
+    for (int k = kb + 3; k >= kb; k--)
+        small_col_update(0, kb, LU + ld * k, x[k], x);
+}
+
+/* small_lu_subst for m a literal multiple of 4 (8, 12, 16): the same products in the same
+ * order for every x[i], with the rows in blocks of four (small_lu_fwd4, small_lu_back4): a
+ * block's own triangle column by column, then the rows past it take each of the block's
+ * columns as whole groups of four (small_col_update), where column by column the rows start
+ * at k + 1, one past the groups. */
+RC_LA_INLINE void small_lu_subst4(int m, const double *restrict LU, size_t ld,
+                                  double *restrict x)
+{
+#pragma GCC unroll 4
+    for (int kb = 0; kb < m; kb += 4)
+        small_lu_fwd4(m, kb, LU, ld, x);
+#pragma GCC unroll 4
+    for (int kb = m - 4; kb >= 0; kb -= 4)
+        small_lu_back4(kb, LU, ld, x);
 }
 
 /* small_lu_subst of one column b of order m <= RC_COLL_SMALL_LU in a local copy, which the
  * compiler keeps in registers where m is a literal (its indices are constants once the loops
- * are unrolled) instead of loading and storing b[i] for every product. */
-RC_LA_INLINE void small_lu_subst_copy(int m, const double *restrict LU, size_t ld,
+ * are unrolled) instead of loading and storing b[i] for every product; by4 (a literal, set
+ * only where m is a literal multiple of 4): by small_lu_subst4. */
+RC_LA_INLINE void small_lu_subst_copy(int m, int by4, const double *restrict LU, size_t ld,
                                       double *restrict b)
 {
     double x[RC_COLL_SMALL_LU];
     for (int i = 0; i < m; i++)
         x[i] = b[i];
-    small_lu_subst(m, LU, ld, x);
+    if (by4)
+        small_lu_subst4(m, LU, ld, x);
+    else
+        small_lu_subst(m, LU, ld, x);
     for (int i = 0; i < m; i++)
         b[i] = x[i];
 }
@@ -859,8 +948,9 @@ RC_LA_INLINE void small_lu_subst_copy(int m, const double *restrict LU, size_t l
  * to the sign of zeros), up to order RC_COLL_SMALL_LU in a local copy (small_lu_subst_copy).
  * Every function here is inlined (RC_LA_INLINE) so that m stays a literal in the clones of
  * rc_coll_small_lu_solve, and one right-hand side (the Newton steps' solves) has its own copy
- * without the loop over the columns: 278 instead of 386 instructions a solve of order 8. */
-RC_LA_INLINE void small_lu_solve_m(int m, int nrhs, const double *restrict LU, int lda,
+ * without the loop over the columns: 278 instead of 386 instructions a solve of order 8. by4:
+ * as small_lu_subst_copy's. */
+RC_LA_INLINE void small_lu_solve_m(int m, int by4, int nrhs, const double *restrict LU, int lda,
                                    const int *restrict ipiv, double *restrict B, int ldb)
 {
     size_t ld = (size_t)lda;
@@ -870,10 +960,10 @@ RC_LA_INLINE void small_lu_solve_m(int m, int nrhs, const double *restrict LU, i
         for (int c = 0; c < nrhs; c++)
             small_lu_subst(m, LU, ld, B + (size_t)ldb * c);
     else if (nrhs == 1)
-        small_lu_subst_copy(m, LU, ld, B);
+        small_lu_subst_copy(m, by4, LU, ld, B);
     else
         for (int c = 0; c < nrhs; c++)
-            small_lu_subst_copy(m, LU, ld, B + (size_t)ldb * c);
+            small_lu_subst_copy(m, by4, LU, ld, B + (size_t)ldb * c);
 }
 
 /* The orders of the stage blocks at NCOL 4 with 2, 3 and 4 states (or rest states) as literals,
@@ -883,16 +973,16 @@ RC_LA_KERNEL void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict
 {
     switch (m) {
     case 8:
-        small_lu_solve_m(8, nrhs, LU, lda, ipiv, B, ldb);
+        small_lu_solve_m(8, 1, nrhs, LU, lda, ipiv, B, ldb);
         break;
     case 12:
-        small_lu_solve_m(12, nrhs, LU, lda, ipiv, B, ldb);
+        small_lu_solve_m(12, 1, nrhs, LU, lda, ipiv, B, ldb);
         break;
     case 16:
-        small_lu_solve_m(16, nrhs, LU, lda, ipiv, B, ldb);
+        small_lu_solve_m(16, 1, nrhs, LU, lda, ipiv, B, ldb);
         break;
     default:
-        small_lu_solve_m(m, nrhs, LU, lda, ipiv, B, ldb);
+        small_lu_solve_m(m, 0, nrhs, LU, lda, ipiv, B, ldb);
         break;
     }
 }
