@@ -1264,11 +1264,15 @@ static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc
 }
 
 /* stage_solve_reduced for NCOL 4 and nr + nk states, with one right-hand side (the Newton
- * solves) as a literal too. */
+ * solves) and n + 1 (a condensation with one free parameter: the blocks W of factor_interval)
+ * as literals too, so that the collocation sums over the kinematic values of all columns have
+ * a literal length. */
 #define STAGE_SOLVE_LIT(nr, nk, nrhs, ...)                                                         \
     do {                                                                                           \
         if ((nrhs) == 1)                                                                           \
             stage_solve_reduced(nr, nk, 4, 1, __VA_ARGS__);                                        \
+        else if ((nrhs) == (nr) + (nk) + 1)                                                        \
+            stage_solve_reduced(nr, nk, 4, (nr) + (nk) + 1, __VA_ARGS__);                          \
         else                                                                                       \
             stage_solve_reduced(nr, nk, 4, nrhs, __VA_ARGS__);                                     \
     } while (0)
