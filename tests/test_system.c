@@ -2,7 +2,7 @@
  * instead of central differences in t (no further right-hand-side calls), it agrees with those
  * differences, its failures are reported as the right-hand side's are, rc_system_check_dfdt
  * refuses a wrong one, and the Duffing demo's branch is the same with and without it to the
- * corrector's tolerance. */
+ * corrector's tolerance; rc_system_eval_points gives what rc_system_eval gives point by point. */
 #include "test_util.h"
 
 #include "../demos/duffing/duffing.c"
@@ -185,11 +185,123 @@ static void test_branch_with_and_without_dfdt(void **state)
     rc_system_free(b);
 }
 
+/* A right-hand side and df/dt that fail on purpose: at call nan_call the result `what` selects
+ * (0 f, 1 df/du, 2 df/dp, 3 df/dt) gets a NaN or an infinity, at call stat_call the callback
+ * (the right-hand side, or df/dt with stat_dfdt) returns status; calls counted from 0. */
+typedef struct {
+    int calls, dcalls, nan_call, what, stat_call, status, stat_dfdt;
+} faulty;
+
+static int faulty_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
+                      double *dfdp, void *ctx)
+{
+    faulty *q = ctx;
+    int k = q->calls++;
+    rhs(t, u, p, f, dfdu, dfdp, NULL);
+    if (k == q->nan_call && q->what == 0)
+        f[1] = NAN;
+    if (k == q->nan_call && q->what == 1 && dfdu)
+        dfdu[2] = INFINITY;
+    if (k == q->nan_call && q->what == 2 && dfdp)
+        dfdp[2 * OMEGA] = -INFINITY;
+    return k == q->stat_call && !q->stat_dfdt ? q->status : 0;
+}
+
+static int faulty_dfdt(double t, const double *u, const double *p, double *ft, void *ctx)
+{
+    faulty *q = ctx;
+    int k = q->dcalls++;
+    dfdt(t, u, p, ft, NULL);
+    if (k == q->nan_call && q->what == 3)
+        ft[0] = NAN;
+    return k == q->stat_call && q->stat_dfdt ? q->status : 0;
+}
+
+/* rc_system_eval_points at four points against four calls of rc_system_eval in turn: the same
+ * values bit for bit, and with a non-finite value or a failing callback at some point the same
+ * status and the same message (the first failure in the order of the calls: a NaN at point 1
+ * is reported before a status at point 2, a status at point 1 before a NaN at point 2), with
+ * analytic derivatives (one finiteness check for the block) and with df/dp by differences. */
+static void test_eval_points(void **state)
+{
+    (void)state;
+    rc_system *s = ridecont_system();
+    faulty q = {0};
+    assert_int_equal(rc_system_set_context(s, &q, NULL), RC_OK);
+    assert_int_equal(rc_system_set_dfdt(s, faulty_dfdt), RC_OK);
+    rc_syswork *w = rc_syswork_create(s);
+    double p[NPAR];
+    rc_system_get_pars(s, p);
+    p[OMEGA] = 1.3171;
+    const double t[4] = {0.1173, 0.9021, 1.7718, 3.0409};
+    const double y[8] = {0.7313, -1.2417, -0.2219, 0.0871, 1.9034, 0.6651, -0.5127, 0.3309};
+    int ip = OMEGA;
+    const struct {
+        int nan_call, what, stat_call, status, stat_dfdt;
+    } cases[] = {
+        {-1, 0, -1, 0, 0}, {2, 0, -1, 0, 0}, {1, 1, -1, 0, 0},  {3, 2, -1, 0, 0},
+        {2, 3, -1, 0, 0},  {-1, 0, 2, 3, 0}, {-1, 0, 1, -4, 0}, {-1, 0, 3, 2, 1},
+        {1, 0, 2, 3, 0},   {2, 2, 1, 5, 0},  {2, 0, 2, 3, 1},   {0, 3, 0, -1, 0},
+    };
+    for (int derivs = 0; derivs < 2; derivs++) {
+        unsigned flags = derivs ? RC_DERIV_DFDU | RC_DERIV_DFDP : RC_DERIV_DFDU;
+        assert_int_equal(rc_system_set_rhs(s, faulty_rhs, flags), RC_OK);
+        for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+            double f[2][8], J[2][16], Jp[2][8], ft[2][8];
+            rc_error e[2];
+            int st[2];
+            for (int way = 0; way < 2; way++) {
+                q = (faulty){0, 0, cases[c].nan_call, cases[c].what, cases[c].stat_call,
+                             cases[c].status, cases[c].stat_dfdt};
+                rc_error_clear(&e[way]);
+                if (way == 0) {
+                    st[0] = 0;
+                    for (int k = 0; k < 4 && !st[0]; k++)
+                        st[0] = rc_system_eval(s, w, t[k], y + 2 * k, p, f[0] + 2 * k,
+                                               J[0] + 4 * k, 1, &ip, Jp[0] + 2 * k,
+                                               ft[0] + 2 * k, &e[0]);
+                } else {
+                    st[1] = rc_system_eval_points(s, w, 4, t, y, p, f[1], J[1], 1, &ip, Jp[1],
+                                                  ft[1], &e[1]);
+                }
+            }
+            assert_int_equal(st[1], st[0]);
+            assert_int_equal(e[1].status, e[0].status);
+            assert_string_equal(e[1].msg, e[0].msg);
+            if (c == 0) {
+                assert_int_equal(st[0], 0);
+                assert_memory_equal(f[0], f[1], sizeof f[0]);
+                assert_memory_equal(J[0], J[1], sizeof J[0]);
+                assert_memory_equal(Jp[0], Jp[1], sizeof Jp[0]);
+                assert_memory_equal(ft[0], ft[1], sizeof ft[0]);
+            } else if (derivs) { /* by differences the calls are counted otherwise */
+                assert_int_not_equal(st[0], 0);
+            }
+        }
+    }
+    /* the messages themselves: f not finite at point 2, whose df/dt then fails too; df/dt
+     * asking to stop at point 3 */
+    q = (faulty){0, 0, 2, 0, 2, 3, 1};
+    rc_error e;
+    double f[8], ft[8];
+    rc_error_clear(&e);
+    assert_int_equal(rc_system_eval_points(s, w, 4, t, y, p, f, NULL, 0, NULL, NULL, ft, &e), 1);
+    assert_string_equal(e.msg, "the right-hand side returned a non-finite value at t = 1.7718");
+    q = (faulty){0, 0, -1, 0, 3, -2, 1};
+    rc_error_clear(&e);
+    assert_int_equal(rc_system_eval_points(s, w, 4, t, y, p, f, NULL, 0, NULL, NULL, ft, &e),
+                     RC_ERR_USER);
+    assert_string_equal(e.msg, "the time derivative df/dt asked to stop (status -2) at t = 3.0409");
+    rc_syswork_free(w);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dfdt_used_and_agrees),
         cmocka_unit_test(test_dfdt_failures),
+        cmocka_unit_test(test_eval_points),
         cmocka_unit_test(test_check_dfdt),
         cmocka_unit_test(test_branch_with_and_without_dfdt),
     };

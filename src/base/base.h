@@ -378,6 +378,14 @@ void rc_syswork_free(rc_syswork *w);
 int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *u,
                    const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
                    double *ft, rc_error *err);
+/* rc_system_eval at the m points t[k], u = y + k n (k < m), into f + k n and, where non-NULL,
+ * J + k n n, Jp + k n nip and ft + k n: the same values, the same callbacks in the same order
+ * and the same status and error as m calls of rc_system_eval in turn, but with analytic
+ * derivatives the finiteness of the m points' results is checked once (a point after one that
+ * gave a non-finite value is then evaluated too, and its results are not used). */
+int rc_system_eval_points(const rc_system *sys, rc_syswork *w, int m, const double *t,
+                          const double *y, const double *p, double *f, double *J, int nip,
+                          const int *ip, double *Jp, double *ft, rc_error *err);
 /* The total parameter derivative col[n] of rc_dpar_fn for parameter ip (which must have one,
  * rc_system_has_dpar): 0; 1 for a recoverable failure or a non-finite value; < 0 when the
  * callback asked to abort. The reason is recorded in err. */

@@ -712,22 +712,123 @@ static int fd_column(const rc_system *s, rc_syswork *w, double *t, double *slot,
     return 0;
 }
 
+/* 1 when every value of v[len] is finite: x * 0 is 0 for a finite x and NaN for an infinite
+ * or NaN one, so one sum without branches tells, at any length. */
+static int block_finite(const double *v, size_t len)
+{
+    double z = 0;
+    for (size_t i = 0; i < len; i++)
+        z += v[i] * 0.0;
+    return z == 0;
+}
+
+/* The finiteness checks of one point's analytic results in the order rc_system_eval makes them
+ * (f, df/du, df/dp, df/dt; NULL ones skipped), the first failure recorded in err: 0, or 1. */
+static int point_checked(const rc_system *s, double t, const double *f, const double *J,
+                         const double *Jp, int nip, const double *ft, rc_error *err)
+{
+    size_t n = (size_t)s->n;
+    if (f && !rc_all_finite(f, n)) {
+        RC_ERR(err, RC_ERR_NAN, "the right-hand side returned a non-finite value at t = %g", t);
+        return 1;
+    }
+    if (J && !rc_all_finite(J, n * n)) {
+        RC_ERR(err, RC_ERR_NAN, "the Jacobian df/du is not finite at t = %g", t);
+        return 1;
+    }
+    if (Jp && !rc_all_finite(Jp, n * (size_t)nip)) {
+        RC_ERR(err, RC_ERR_NAN, "the Jacobian df/dp is not finite at t = %g", t);
+        return 1;
+    }
+    if (ft && !rc_all_finite(ft, n)) {
+        RC_ERR(err, RC_ERR_NAN, "the time derivative df/dt is not finite at t = %g", t);
+        return 1;
+    }
+    return 0;
+}
+
+/* 1 when rc_system_eval needs no differences for what the pointers ask. */
+static int all_analytic(const rc_system *s, const double *J, int nip, const double *Jp,
+                        const double *ft)
+{
+    return (!J || (s->derivs & RC_DERIV_DFDU)) &&
+           (!Jp || nip <= 0 || (s->derivs & RC_DERIV_DFDP)) && (!ft || s->dfdt);
+}
+
+/* The analytic evaluation of rc_system_eval_points: the callbacks at the m points in turn
+ * (stopping at the first status other than 0), the finiteness of all results checked by one
+ * branch-free sum, and only when that finds a non-finite value or a callback failed, the
+ * points rechecked in order so that the error recorded is the one m calls of rc_system_eval
+ * would give. */
+static int points_analytic(const rc_system *s, rc_syswork *w, int m, const double *t,
+                           const double *y, const double *p, double *f, double *J, int nip,
+                           const int *ip, double *Jp, double *ft, rc_error *err)
+{
+    size_t n = (size_t)s->n, nn = J ? n * n : 0, np = Jp && nip > 0 ? n * (size_t)nip : 0;
+    int k = 0, st = 0, in_dfdt = 0;
+    for (; k < m; k++) {
+        double *Jk = J ? J + nn * k : NULL, *Jpk = np ? Jp + np * k : NULL;
+        st = s->rhs(t[k], y + n * k, p, f + n * k, Jk, Jpk ? w->jp_all : NULL, s->ctx);
+        if (st)
+            break;
+        for (int c = 0; c < (np ? nip : 0); c++) /* the selected columns, read once */
+            for (size_t i = 0; i < n; i++)
+                Jpk[n * c + i] = w->jp_all[n * ip[c] + i];
+        if (ft && (st = s->dfdt(t[k], y + n * k, p, ft + n * k, s->ctx))) {
+            in_dfdt = 1;
+            break;
+        }
+    }
+    /* the points done, and at a failing df/dt its point's f and derivatives */
+    int done = k + in_dfdt;
+    if (block_finite(f, n * (size_t)done) && block_finite(J, nn * (size_t)done) &&
+        block_finite(Jp, np * (size_t)done) && block_finite(ft, (ft ? n : 0) * (size_t)k)) {
+        if (!st)
+            return 0;
+    } else {
+        for (int i = 0; i < done; i++)
+            if (point_checked(s, t[i], f + n * i, J ? J + nn * i : NULL, np ? Jp + np * i : NULL,
+                              nip, ft && i < k ? ft + n * i : NULL, err))
+                return 1;
+    }
+    return user_checked(st, in_dfdt ? "the time derivative df/dt" : "the right-hand side", "",
+                        t[k], NULL, 0, err);
+}
+
+int rc_system_eval_points(const rc_system *s, rc_syswork *w, int m, const double *t,
+                          const double *y, const double *p, double *f, double *J, int nip,
+                          const int *ip, double *Jp, double *ft, rc_error *err)
+{
+    if (!s->rhs)
+        return RC_ERR(err, RC_ERR_STATE, "the system has no right-hand side");
+    if (all_analytic(s, J, nip, Jp, ft))
+        return points_analytic(s, w, m, t, y, p, f, J, nip, ip, Jp, ft, err);
+    size_t n = (size_t)s->n, np = n * (size_t)(nip > 0 ? nip : 0);
+    for (int k = 0; k < m; k++) {
+        int st = rc_system_eval(s, w, t[k], y + n * k, p, f + n * k, J ? J + n * n * k : NULL,
+                                nip, ip, Jp ? Jp + np * k : NULL, ft ? ft + n * k : NULL, err);
+        if (st)
+            return st;
+    }
+    return 0;
+}
+
 int rc_system_eval(const rc_system *s, rc_syswork *w, double t, const double *u,
                    const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
                    double *ft, rc_error *err)
 {
     if (!s->rhs)
         return RC_ERR(err, RC_ERR_STATE, "the system has no right-hand side");
+    if (all_analytic(s, J, nip, Jp, ft))
+        return points_analytic(s, w, 1, &t, u, p, f, J, nip, ip, Jp, ft, err);
     int n = s->n;
     int want_jp_analytic = Jp && nip > 0 && (s->derivs & RC_DERIV_DFDP);
     double *Ja = (J && (s->derivs & RC_DERIV_DFDU)) ? J : NULL;
     int st = call_rhs(s, t, u, p, f, Ja, want_jp_analytic ? w->jp_all : NULL, err);
     if (st)
         return st;
-    if (Ja && !rc_all_finite(Ja, (size_t)n * (size_t)n)) {
-        RC_ERR(err, RC_ERR_NAN, "the Jacobian df/du is not finite at t = %g", t);
+    if (point_checked(s, t, NULL, Ja, NULL, 0, NULL, err))
         return 1;
-    }
     if (J && !Ja) {
         memcpy(w->u, u, (size_t)n * sizeof *u);
         for (int j = 0; j < n; j++)
@@ -738,10 +839,8 @@ int rc_system_eval(const rc_system *s, rc_syswork *w, double t, const double *u,
         if (want_jp_analytic) {
             for (int k = 0; k < nip; k++)
                 memcpy(Jp + (size_t)n * k, w->jp_all + (size_t)n * ip[k], (size_t)n * sizeof *Jp);
-            if (!rc_all_finite(Jp, (size_t)n * (size_t)nip)) {
-                RC_ERR(err, RC_ERR_NAN, "the Jacobian df/dp is not finite at t = %g", t);
+            if (point_checked(s, t, NULL, NULL, Jp, nip, NULL, err))
                 return 1;
-            }
         } else {
             if (s->npar)
                 memcpy(w->p, p, (size_t)s->npar * sizeof *p);

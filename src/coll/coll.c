@@ -160,20 +160,21 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->G = rc_calloc((size_t)nst, sizeof(double));
     c->C = rc_calloc((size_t)N * n, sizeof(double));
     c->bres = rc_calloc(nqa, sizeof(double));
-    c->Jpk = rc_calloc((size_t)n * (nfree ? nfree : 1), sizeof(double));
-    c->ftk = rc_calloc((size_t)n, sizeof(double));
+    c->Jpk = rc_calloc((size_t)sn * (nfree ? nfree : 1), sizeof(double));
+    c->ftk = rc_calloc((size_t)sn, sizeof(double));
+    c->tstage = rc_calloc(2 * (size_t)s, sizeof(double));
     c->qs = rc_calloc(nqa, sizeof(double));
     size_t nfa = (size_t)(nfree ? nfree : 1);
     c->Tpl = rc_calloc(nfa, sizeof(double));
     c->Tmi = rc_calloc(nfa, sizeof(double));
     c->ppl = rc_calloc(nfa, sizeof(double));
     c->pmi = rc_calloc(nfa, sizeof(double));
-    c->fa = rc_calloc((size_t)n, sizeof(double));
+    c->fa = rc_calloc((size_t)sn, sizeof(double));
     c->fb = rc_calloc((size_t)n, sizeof(double));
     c->pwork = rc_calloc((size_t)(npar ? npar : 1), sizeof(double));
     c->Jpall = rc_calloc((size_t)nst * nfa, sizeof(double));
     int ok = c->Jpall && c->Tpl && c->Tmi && c->ppl && c->pmi && c->fa && c->fb && c->pwork && c->sw && c->ifree && c->mesh && c->par && c->bwY && c->bwq && c->brhs && c->Tp &&
-             c->Y && c->Fv && c->G && c->C && c->bres && c->Jpk && c->ftk && c->qs;
+             c->Y && c->Fv && c->G && c->C && c->bres && c->Jpk && c->ftk && c->tstage && c->qs;
     if (ok && orbit) {
         c->Jst = rc_calloc((size_t)N * sn * n, sizeof(double));
         c->kin = rc_calloc((size_t)n, sizeof(int));
@@ -252,6 +253,7 @@ void rc_coll_free(rc_coll *c)
     free(c->bres);
     free(c->Jpk);
     free(c->ftk);
+    free(c->tstage);
     free(c->qs);
     free(c->Tpl);
     free(c->Tmi);
@@ -490,6 +492,28 @@ int rc_coll_set_border(rc_coll *c, int i, const double *wY, const double *wq, do
         }                                                                                          \
     } while (0)
 
+/* Calls F(n, s, ...) with the state count n and the stage count s as literals for NCOL 4 and
+ * 2 to 4 states, so that the inlined F has its loops over the states and the collocation points
+ * unrolled; other sizes take the same code with n and s unknown (the same operations in the
+ * same order either way). */
+#define NS_DISPATCH(n, s, F, ...)                                                                  \
+    do {                                                                                           \
+        switch ((s) == 4 ? (n) : 0) {                                                              \
+        case 2:                                                                                    \
+            F(2, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        case 3:                                                                                    \
+            F(3, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        case 4:                                                                                    \
+            F(4, 4, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        default:                                                                                   \
+            F(n, s, __VA_ARGS__);                                                                  \
+            break;                                                                                 \
+        }                                                                                          \
+    } while (0)
+
 /* The stage values of one interval, y[k n + i] = U[i] + h sum_l a[k s + l] K[l n + i], each sum
  * in ascending l from 0. The callers pass s as a constant (ncol_dispatch), so that the sum over
  * l is unrolled and the loop over the states is the only loop left: the same operations in the
@@ -714,28 +738,36 @@ static int combined_dp(rc_coll *c)
     return 0;
 }
 
-/* Residual and (optionally) condensed Jacobian of interval j for n = c->n states (a literal at
- * the calls for 2 to 4 states, so that the loops over the states are unrolled). */
-static inline int eval_interval_n(int n, rc_coll *c, const double *X, int j, int want_jac,
-                                  int want_ft)
+/* Residual and (optionally) condensed Jacobian of interval j for n = c->n states and s = c->s
+ * stages (literals at the calls for NCOL 4 and 2 to 4 states, NS_DISPATCH, so that the loops
+ * over the states and the stages are unrolled). The system is evaluated at the s stages by one
+ * call (rc_system_eval_points), its results then read in place: f into c->Fv, df/du into
+ * c->Jst, df/dp and df/dt of the s stages into c->Jpk and c->ftk. */
+static inline int eval_interval_ns(int n, int s, rc_coll *c, const double *X, int j,
+                                   int want_jac, int want_ft)
 {
-    int s = c->s, nq = c->nq, sn = s * n, nfree = c->nfree;
+    int nq = c->nq, sn = s * n, nfree = c->nfree;
     double h = c->mesh[j + 1] - c->mesh[j], T = c->T;
     const double *U = Uof(c, X, j), *K = Kof(c, X, j);
     double *Yj = c->Y + (size_t)j * sn, *Fj = c->Fv + (size_t)j * sn, *Gj = c->G + (size_t)j * sn;
-    double *W = c->W + (size_t)j * sn * (n + nq);
+    double *W = c->W + (size_t)j * sn * (n + nq), *Jj = c->Jst + (size_t)j * s * n * n;
+    double *tk = c->tstage, *tauk = c->tstage + s;
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS, off = qpar_offset(c);
+    int comb = want_jac && c->combined;
+    for (int k = 0; k < s; k++) {
+        tauk[k] = c->mesh[j] + c->g.c[k] * h;
+        tk[k] = T * tauk[k];
+    }
+    int st = rc_system_eval_points(c->sys, c->sw, s, tk, Yj, c->par, Fj, want_jac ? Jj : NULL,
+                                   comb ? 0 : nfree, c->ifree, want_jac && !comb ? c->Jpk : NULL,
+                                   want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
+    if (st)
+        return st;
     double tr = 0;
     for (int k = 0; k < s; k++) {
-        double tau = c->mesh[j] + c->g.c[k] * h;
-        double *y = Yj + (size_t)k * n, *f = Fj + (size_t)k * n;
-        double *Jk = c->Jst + ((size_t)j * s + k) * n * n;
-        int comb = want_jac && c->combined;
-        int st = rc_system_eval(c->sys, c->sw, T * tau, y, c->par, f, want_jac ? Jk : NULL,
-                                comb ? 0 : nfree, c->ifree, want_jac && !comb ? c->Jpk : NULL,
-                                want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
-        if (st)
-            return st;
+        const double *f = Fj + (size_t)k * n, *Jk = Jj + (size_t)k * n * n;
+        const double *ftk = c->ftk + (size_t)k * n;
+        double tau = tauk[k];
         for (int i = 0; i < n; i++)
             Gj[(size_t)k * n + i] = K[(size_t)k * n + i] - T * f[i];
         if (!want_jac)
@@ -755,12 +787,12 @@ static inline int eval_interval_n(int n, rc_coll *c, const double *X, int j, int
             double Tp = aut ? 0 : c->Tp[p];
             const double *jp = comb ? c->Jpall + (size_t)rc_coll_nstage(c) * p +
                                           ((size_t)j * s + k) * n
-                                    : c->Jpk + (size_t)n * p;
+                                    : c->Jpk + ((size_t)nfree * k + p) * n;
             for (int i = 0; i < n; i++) {
                 /* df/dp, or with comb the total d/dp f(T(p) tau, u, p) */
                 double v = T * jp[i];
                 if (Tp != 0)
-                    v += Tp * f[i] + (comb ? 0 : T * c->ftk[i] * tau * Tp);
+                    v += Tp * f[i] + (comb ? 0 : T * ftk[i] * tau * Tp);
                 col[i] = -v;
             }
         }
@@ -781,19 +813,16 @@ static inline int eval_interval_n(int n, rc_coll *c, const double *X, int j, int
     return 0;
 }
 
-/* Residual and (optionally) condensed Jacobian of interval j (eval_interval_n). */
+/* eval_interval_ns's status into *st (a statement for NS_DISPATCH). */
+#define EVAL_INTERVAL_NS(n, s, st, c, X, j, want_jac, want_ft)                                    \
+    (*(st) = eval_interval_ns(n, s, c, X, j, want_jac, want_ft))
+
+/* Residual and (optionally) condensed Jacobian of interval j (eval_interval_ns). */
 static int eval_interval(rc_coll *c, const double *X, int j, int want_jac, int want_ft)
 {
-    switch (c->n) {
-    case 2:
-        return eval_interval_n(2, c, X, j, want_jac, want_ft);
-    case 3:
-        return eval_interval_n(3, c, X, j, want_jac, want_ft);
-    case 4:
-        return eval_interval_n(4, c, X, j, want_jac, want_ft);
-    default:
-        return eval_interval_n(c->n, c, X, j, want_jac, want_ft);
-    }
+    int st = 0;
+    NS_DISPATCH(c->n, c->s, EVAL_INTERVAL_NS, &st, c, X, j, want_jac, want_ft);
+    return st;
 }
 
 /* Threads pay off when the condensation's arithmetic is well above the cost of waking them
@@ -1202,27 +1231,6 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         stage_solve_reduced(nr, nk, s, nrhs, c, j, B, work);
 }
 
-/* Calls F(n, s, ...) with the state count n and the stage count s as literals for NCOL 4 and
- * 2 to 4 states, so that the inlined F has its loops over the states and the collocation points
- * unrolled; other sizes take the same code with n and s unknown (the same operations in the
- * same order either way). */
-#define NS_DISPATCH(n, s, F, ...)                                                                  \
-    do {                                                                                           \
-        switch ((s) == 4 ? (n) : 0) {                                                              \
-        case 2:                                                                                    \
-            F(2, 4, __VA_ARGS__);                                                                  \
-            break;                                                                                 \
-        case 3:                                                                                    \
-            F(3, 4, __VA_ARGS__);                                                                  \
-            break;                                                                                 \
-        case 4:                                                                                    \
-            F(4, 4, __VA_ARGS__);                                                                  \
-            break;                                                                                 \
-        default:                                                                                   \
-            F(n, s, __VA_ARGS__);                                                                  \
-            break;                                                                                 \
-        }                                                                                          \
-    } while (0)
 
 /* Interval j's rows of the reduced cyclic system from its condensed block W = D_j^-1 [E g]
  * (sn x (n + nq), already solved): the transfer matrix Phi_j, the cyclic blocks A_j = -Phi_j,
