@@ -125,10 +125,12 @@ int rc_contains_ci(const char *hay, const char *needle);
  * more than the test. */
 inline int rc_all_finite(const double *x, size_t count)
 {
+    /* x * 0 is 0 for a finite x and NaN for an infinite or NaN one: one sum without a branch
+     * per value (fewer instructions than a test and exit per value at every length) */
+    double z = 0;
     for (size_t i = 0; i < count; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
+        z += x[i] * 0.0;
+    return z == 0;
 }
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);

@@ -712,16 +712,6 @@ static int fd_column(const rc_system *s, rc_syswork *w, double *t, double *slot,
     return 0;
 }
 
-/* 1 when every value of v[len] is finite: x * 0 is 0 for a finite x and NaN for an infinite
- * or NaN one, so one sum without branches tells, at any length. */
-static int block_finite(const double *v, size_t len)
-{
-    double z = 0;
-    for (size_t i = 0; i < len; i++)
-        z += v[i] * 0.0;
-    return z == 0;
-}
-
 /* The finiteness checks of one point's analytic results in the order rc_system_eval makes them
  * (f, df/du, df/dp, df/dt; NULL ones skipped), the first failure recorded in err: 0, or 1. */
 static int point_checked(const rc_system *s, double t, const double *f, const double *J,
@@ -756,10 +746,10 @@ static int all_analytic(const rc_system *s, const double *J, int nip, const doub
 }
 
 /* The analytic evaluation of rc_system_eval_points: the callbacks at the m points in turn
- * (stopping at the first status other than 0), the finiteness of all results checked by one
- * branch-free sum, and only when that finds a non-finite value or a callback failed, the
- * points rechecked in order so that the error recorded is the one m calls of rc_system_eval
- * would give. */
+ * (stopping at the first status other than 0), the finiteness of all results tested once per
+ * array (rc_all_finite: a sum without a branch per value), and only when that finds a
+ * non-finite value or a callback failed, the points rechecked in order so that the error
+ * recorded is the one m calls of rc_system_eval would give. */
 static int points_analytic(const rc_system *s, rc_syswork *w, int m, const double *t,
                            const double *y, const double *p, double *f, double *J, int nip,
                            const int *ip, double *Jp, double *ft, rc_error *err)
@@ -781,8 +771,8 @@ static int points_analytic(const rc_system *s, rc_syswork *w, int m, const doubl
     }
     /* the points done, and at a failing df/dt its point's f and derivatives */
     int done = k + in_dfdt;
-    if (block_finite(f, n * (size_t)done) && block_finite(J, nn * (size_t)done) &&
-        block_finite(Jp, np * (size_t)done) && block_finite(ft, (ft ? n : 0) * (size_t)k)) {
+    if (rc_all_finite(f, n * (size_t)done) && rc_all_finite(J, nn * (size_t)done) &&
+        rc_all_finite(Jp, np * (size_t)done) && rc_all_finite(ft, (ft ? n : 0) * (size_t)k)) {
         if (!st)
             return 0;
     } else {
