@@ -125,10 +125,12 @@ int rc_contains_ci(const char *hay, const char *needle);
  * more than the test. */
 inline int rc_all_finite(const double *x, size_t count)
 {
+    /* x * 0 is 0 for a finite x and NaN for an infinite or NaN one: one sum without a branch
+     * per value (fewer instructions than a test and exit per value at every length) */
+    double z = 0;
     for (size_t i = 0; i < count; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
+        z += x[i] * 0.0;
+    return z == 0;
 }
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);
@@ -378,6 +380,14 @@ void rc_syswork_free(rc_syswork *w);
 int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *u,
                    const double *p, double *f, double *J, int nip, const int *ip, double *Jp,
                    double *ft, rc_error *err);
+/* rc_system_eval at the m points t[k], u = y + k n (k < m), into f + k n and, where non-NULL,
+ * J + k n n, Jp + k n nip and ft + k n: the same values, the same callbacks in the same order
+ * and the same status and error as m calls of rc_system_eval in turn, but with analytic
+ * derivatives the finiteness of the m points' results is checked once (a point after one that
+ * gave a non-finite value is then evaluated too, and its results are not used). */
+int rc_system_eval_points(const rc_system *sys, rc_syswork *w, int m, const double *t,
+                          const double *y, const double *p, double *f, double *J, int nip,
+                          const int *ip, double *Jp, double *ft, rc_error *err);
 /* The total parameter derivative col[n] of rc_dpar_fn for parameter ip (which must have one,
  * rc_system_has_dpar): 0; 1 for a recoverable failure or a non-finite value; < 0 when the
  * callback asked to abort. The reason is recorded in err. */
