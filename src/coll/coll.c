@@ -1325,7 +1325,6 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         stage_solve_reduced(nr, nk, s, nrhs, c, j, B, work);
 }
 
-
 /* Interval j's rows of the reduced cyclic system from its condensed block W = D_j^-1 [E g]
  * (sn x (n + nq), already solved): the transfer matrix Phi_j, the cyclic blocks A_j = -Phi_j,
  * B_j = I and the parameter columns P_j, then the border rows' pieces z, Cb_j and Dq's part.

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../la/la.h"
+#include "../la/la_impl.h"
 #include "coll_impl.h"
 
 /* The state u (n entries) at one quadrature node of an interval from the interval's ncol + 1
@@ -427,12 +427,7 @@ static void node_basis(rc_monitor *m, int ncol, int qs)
  * (the same operations in the same order at every size: the states are bit for bit the same
  * whichever kernel computes them). */
 #define MON_UNROLL _Pragma("GCC unroll 8")
-#if defined(__GNUC__)
-#define MON_INLINE static inline __attribute__((always_inline))
-#else
-#define MON_INLINE static inline
-#endif
-MON_INLINE void node_sums(const double *l, const double *rows, int n, int ncol, double *u)
+RC_LA_INLINE void node_sums(const double *l, const double *rows, int n, int ncol, double *u)
 {
     MON_UNROLL
     for (int c = 0; c < n; c++) {
@@ -498,7 +493,7 @@ static void state_at_node(const rc_monitor *m, const rc_sol *s, int j, int k, do
 /* The barycentric factors at x of the interpolants through the np nodes (l, sums into *den)
  * and through the first np - 1 (l5, *den5). Returns the index of the node x equals, if any
  * (the factors are then not set), else -1. */
-MON_INLINE int interp_factors(const rc_monitor *m, int np, double x, double *l, double *l5,
+RC_LA_INLINE int interp_factors(const rc_monitor *m, int np, double x, double *l, double *l5,
                               double *den, double *den5)
 {
     double d0 = 0, d5 = 0;
@@ -534,7 +529,7 @@ MON_INLINE int interp_factors(const rc_monitor *m, int np, double x, double *l, 
  * deflection beside a weighted acceleration) neither costs its interpolation nor sends an
  * interval to evaluation. Returns 0 or an output evaluation's status. */
 #define INTERP_TOL 1e-8
-MON_INLINE int uniform_samples_np(rc_monitor *m, const rc_sol *s, int qs, int ns)
+RC_LA_INLINE int uniform_samples_np(rc_monitor *m, const rc_sol *s, int qs, int ns)
 {
     int per = qs + 1, np = qs + 2, nuo = m->nuo, r0 = 0, st;
     const int *uo = m->uo;
