@@ -6,6 +6,9 @@
 #include <stdint.h>
 
 #include <float.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 
 #include "../demos/duffing/duffing.c"
 
@@ -128,22 +131,44 @@ static rc_cont *first_point(rc_system *sys, rc_point *p)
     return c;
 }
 
+/* Duffing's system, its first point in p (without its solution, so no s block) and an output
+ * NAME replacing files in dir: the three handles a test of the writer frees. */
+typedef struct {
+    rc_system *sys;
+    rc_cont *c;
+    rc_output *o;
+} first_out;
+
+static first_out open_first(const char *name, rc_point *p)
+{
+    first_out f;
+    rc_error e;
+    f.sys = ridecont_system();
+    f.c = first_point(f.sys, p);
+    f.o = rc_output_open(dir, name, f.sys, f.c, RC_OUTPUT_REPLACE, &e);
+    assert_non_null(f.o);
+    p->sol = NULL;
+    return f;
+}
+
+static void close_first(first_out *f)
+{
+    rc_output_close(f->o);
+    rc_cont_free(f->c);
+    rc_system_free(f->sys);
+}
+
 static void test_refuses_non_finite(void **state)
 {
     (void)state;
-    rc_system *sys = ridecont_system();
     rc_point p;
-    rc_cont *c = first_point(sys, &p);
-    rc_error e;
-    rc_output *o = rc_output_open(dir, "nan", sys, c, RC_OUTPUT_REPLACE, &e);
-    assert_non_null(o);
+    first_out fo = open_first("nan", &p);
     double mon[8];
     memcpy(mon, p.mon, sizeof(double) * (size_t)p.nmon);
     mon[1] = NAN;
     p.mon = mon;
-    p.sol = NULL;
-    assert_int_equal(rc_output_point(o, &p), RC_ERR_NAN);
-    rc_output_close(o);
+    assert_int_equal(rc_output_point(fo.o, &p), RC_ERR_NAN);
+    close_first(&fo);
     /* nothing but headers in the file */
     char b[300];
     snprintf(b, sizeof b, "%s/b.nan", dir);
@@ -155,8 +180,40 @@ static void test_refuses_non_finite(void **state)
     if (f)
         fclose(f);
     assert_int_equal(data, 0);
-    rc_cont_free(c);
-    rc_system_free(sys);
+}
+
+/* A write cut short (here by the file-size limit, as by a full disk) leaves the file as it was
+ * before the point: the part written is removed again and the error says so. */
+static void test_cut_write_removed(void **state)
+{
+    (void)state;
+    rc_point p;
+    first_out fo = open_first("cut", &p);
+    rc_output *o = fo.o;
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    char b[300];
+    snprintf(b, sizeof b, "%s/b.cut", dir);
+    struct stat st;
+    assert_int_equal(stat(b, &st), 0);
+    off_t before = st.st_size;
+    struct rlimit old, lim;
+    assert_int_equal(getrlimit(RLIMIT_FSIZE, &old), 0);
+    lim = old;
+    lim.rlim_cur = (rlim_t)before + 40; /* the next b row is longer: 40 of its bytes fit */
+    void (*h)(int) = signal(SIGXFSZ, SIG_IGN);
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    int rc = rc_output_point(o, &p);
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &old), 0);
+    signal(SIGXFSZ, h);
+    assert_int_equal(rc, RC_ERR_IO);
+    assert_non_null(strstr(rc_output_errmsg(o), "its incomplete last entry was removed"));
+    assert_int_equal(stat(b, &st), 0);
+    assert_int_equal(st.st_size, before);
+    /* and the next point is written whole after it */
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(stat(b, &st), 0);
+    assert_true(st.st_size > before + 40);
+    close_first(&fo);
 }
 
 /* The next data line (not a comment, not empty) of f into line; 0 at the end. */
@@ -717,6 +774,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_branch_and_solutions),
         cmocka_unit_test(test_refuses_non_finite),
+        cmocka_unit_test(test_cut_write_removed),
         cmocka_unit_test(test_rows_as_printf),
         cmocka_unit_test(test_format_e_as_printf),
         cmocka_unit_test(test_bad_solution_files),

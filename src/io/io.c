@@ -92,10 +92,12 @@ static int lock_run(int fd, const char *path, rc_error *err)
 
 /* Writes one formatted row or block with a single write (a signal or a kill between two
  * points never leaves half of it); when the disk is full or the write fails part way, the
- * part written is cut off again, so the file ends with the last whole row or block. */
+ * part written is cut off again, so the file ends with the last whole row or block. The files
+ * are opened O_APPEND and the run's lock keeps other writers out, so the entry began `done`
+ * bytes before the end: its start is asked for only on that failure, not before every write
+ * (a system call a point and file saved). */
 static int emit(rc_output *o, int fd, const char *path, const char *buf, size_t len)
 {
-    off_t start = lseek(fd, 0, SEEK_END);
     size_t done = 0;
     while (done < len) {
         ssize_t n = write(fd, buf + done, len - done);
@@ -103,7 +105,8 @@ static int emit(rc_output *o, int fd, const char *path, const char *buf, size_t 
             continue;
         if (n <= 0) {
             int e = n < 0 ? errno : ENOSPC;
-            if (done > 0 && start >= 0 && ftruncate(fd, start) == 0)
+            off_t end = done > 0 ? lseek(fd, 0, SEEK_END) : -1;
+            if (end >= (off_t)done && ftruncate(fd, end - (off_t)done) == 0)
                 return RC_ERR(&o->err, RC_ERR_IO,
                               "writing %s failed: %s (its incomplete last entry was removed)",
                               path, strerror(e));
