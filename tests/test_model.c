@@ -6,6 +6,7 @@
  * wheelbase delay against a closed-form response, static equilibrium with gravity, outputs
  * and ISO 2631 weightings. Tolerances are stated next to each assertion. */
 #include <complex.h>
+#include <float.h>
 #include <pthread.h>
 
 #include "test_util.h"
@@ -193,6 +194,59 @@ static void test_law_formulas(void **state)
     assert_rel(F, 1.2e4 * 0.3 + 3e3 * 0.2, 1e-14);
     rc_law_digressive.eval(0, -0.1, cd, &F, &Fs, &Fv);
     assert_rel(F, -1.2e3, 1e-14);
+}
+
+/* rc_tanh_sech2, the smooth asymmetric dampers' tanh (doc/models.md, "Force laws"): against
+ * long-double tanhl and 1/coshl^2 over |y| in [0, 40] (a dense grid, tiny y down to 1e-300,
+ * glibc's crossovers near 0.55 and 22, the point |y| = 19 where 1 - tanh^2 would cancel),
+ * tanh to 4 ulp(1) absolute and 1 - tanh^2 to 8 ulp relative; odd, |th| <= 1, and finite with
+ * th = +-1, sech2 = 0 far out (sech2 may round to 1 ulp above 1 at tiny y). The asymmetric digressive law then equals its contract formula
+ * with libm's tanh to 1e-14 of its force. */
+static void test_tanh_accuracy(void **state)
+{
+    (void)state;
+    double worst_t = 0, worst_s = 0;
+    for (int i = 0; i <= 400000; i++) {
+        double y = i < 200000 ? 40.0 * i / 200000 + 1.3e-7 * (i % 11)
+                              : pow(10.0, -300.0 + 300.0 * (i - 200000) / 200000.0);
+        const double special[] = {0.5493, 0.5494, 0.55, 19, 21.99, 22, 22.01, 40};
+        if (i < (int)(sizeof special / sizeof special[0]))
+            y = special[i];
+        for (int sg = -1; sg <= 1; sg += 2) {
+            double x = sg * y, th, s2;
+            rc_tanh_sech2(x, &th, &s2);
+            long double c = coshl((long double)x);
+            double et = (double)fabsl((long double)th - tanhl((long double)x)) / DBL_EPSILON;
+            double es = (double)(fabsl((long double)s2 - 1 / (c * c)) * (c * c)) / DBL_EPSILON;
+            worst_t = fmax(worst_t, et);
+            worst_s = fmax(worst_s, es);
+            assert_true(fabs(th) <= 1 && s2 >= 0 && s2 <= 1 + 2 * DBL_EPSILON);
+            double tm, sm;
+            rc_tanh_sech2(-x, &tm, &sm);
+            assert_true(tm == -th && sm == s2);
+        }
+    }
+    if (!(worst_t <= 4 && worst_s <= 8))
+        fail_msg("tanh: %.2f ulp(1) absolute, 1 - tanh^2: %.2f ulp relative", worst_t, worst_s);
+    const double far[] = {400, 1e10, 1e300};
+    for (size_t i = 0; i < sizeof far / sizeof far[0]; i++) {
+        double th, s2;
+        rc_tanh_sech2(far[i], &th, &s2);
+        assert_true(th == 1 && s2 == 0);
+    }
+    const double c[6] = {1.83e4, 7.1e3, 6.3e3, 2.4e3, 0.29, 0.047};
+    for (int i = -20; i <= 20; i++) {
+        double v = 0.0371 * i, F, Fs, Fv;
+        rc_law_asym_digressive.eval(0, v, c, &F, &Fs, &Fv);
+        /* the ramps with their corners rounded (R of doc/models.md) */
+        double h = 0.5 * c[5], x1 = v - c[4], x2 = -v - c[4];
+        double r1 = x1 >= h ? x1 : x1 <= -h ? 0 : h * pow(1 + x1 / h, 3) * (3 - x1 / h) / 16;
+        double r2 = x2 >= h ? x2 : x2 <= -h ? 0 : h * pow(1 + x2 / h, 3) * (3 - x2 / h) / 16;
+        double b = 0.5 * (1 + tanh(v / c[5]));
+        double Fc = b * (c[0] * v + (c[2] - c[0]) * r1) + (1 - b) * (c[1] * v - (c[3] - c[1]) * r2);
+        if (!(fabs(F - Fc) <= 1e-14 * (fabs(Fc) + c[0] * 0.0371)))
+            fail_msg("asymmetric digressive at v = %g: %.17g, formula %.17g", v, F, Fc);
+    }
 }
 
 /* The rounded corner (tables, digressive knees) is C2 and exact outside [x_i - w/2, x_i + w/2]:
@@ -2259,6 +2313,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_law_derivatives),
         cmocka_unit_test(test_law_formulas),
+        cmocka_unit_test(test_tanh_accuracy),
         cmocka_unit_test(test_rounded_corner_c2),
         cmocka_unit_test(test_stop_converges),
         cmocka_unit_test(test_model_jacobians),

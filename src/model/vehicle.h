@@ -95,6 +95,10 @@ const rc_law_type *const *rc_law_all(void);
 double rc_softplus(double y);
 double rc_sigmoid(double y);
 
+/* tanh(y) into *th (within 4 ulp(1) absolute) and 1 - tanh(y)^2 into *sech2 (to a few ulp
+ * relative), from one exponential: the evaluation the smooth asymmetric dampers use. */
+void rc_tanh_sech2(double y, double *th, double *sech2);
+
 /* ---------------------------------------------------------------------------------------------
  * Vehicle models
  * ------------------------------------------------------------------------------------------- */

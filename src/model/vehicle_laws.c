@@ -20,6 +20,11 @@ double rc_sigmoid(double y)
     return e / (1.0 + e);
 }
 
+void rc_tanh_sech2(double y, double *th, double *sech2)
+{
+    tanh_sech2(y, th, sech2);
+}
+
 const rc_law_type rc_law_spring = {"spring", RC_LAW_OF_S, 2, spring_eval};
 const rc_law_type rc_law_poly = {"poly", RC_LAW_OF_S, 3, poly_eval};
 const rc_law_type rc_law_table = {"table", RC_LAW_OF_S, 0, table_eval};

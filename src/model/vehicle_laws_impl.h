@@ -51,6 +51,21 @@ RC_LAW_INLINE void softplus_sigmoid(double y, double *sp, double *sg)
     *sg = y >= 0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
 }
 
+/* tanh(y) into *th and 1 - tanh(y)^2 into *sech2 from one exponential, e = e^-2|y|:
+ * tanh |y| = (1 - e)/(1 + e) and 1 - tanh^2 y = 4 e/(1 + e)^2. The laws use tanh only as
+ * 1 +- tanh, c tanh and 1 - tanh^2, where an absolute error of a few ulp(1) is all they need:
+ * this is within 4 ulp(1) = 8.9e-16 of tanh over the whole line (tests/test_model.c), and the
+ * second value keeps its relative accuracy for large |y| (1 - th * th would cancel to 0 from
+ * |y| = 19). It costs one exp and one division, less than half the instructions of glibc's
+ * tanh, which calls expm1, and a shorter dependency chain. Finite for every finite y (e underflows to 0 beyond
+ * |y| = 372: th = +-1, sech2 = 0); tiny y give th = 0 (absolute error |y|). */
+RC_LAW_INLINE void tanh_sech2(double y, double *th, double *sech2)
+{
+    double e = exp(-2 * fabs(y)), r = 1 / (1 + e), t = (1 - e) * r;
+    *th = y < 0 ? -t : t;
+    *sech2 = 4 * e * r * r;
+}
+
 /* max(x, 0) with its corner rounded over [-w/2, w/2], and its derivative into *d; w <= 0: the
  * sharp ramp. With h = w/2 and t = x/h inside the interval the rounding is the quartic
  *   R(x) = h (1 + t)^3 (3 - t) / 16,   R'(x) = (1 + t)^2 (2 - t) / 4   (the smoothstep),
@@ -180,9 +195,10 @@ RC_LAW_INLINE void asym_eval(double s, double v, const double *c, double *F, dou
         *Fv = cv;
         return;
     }
-    double th = tanh(v / v0);
+    double th, s2;
+    tanh_sech2(v / v0, &th, &s2);
     *F = (cm + cd * th) * v;
-    *Fv = cm + cd * th + cd * (v / v0) * (1 - th * th);
+    *Fv = cm + cd * th + cd * (v / v0) * s2;
 }
 
 RC_LAW_INLINE void digressive_eval(double s, double v, const double *c, double *F, double *Fs,
@@ -214,9 +230,10 @@ RC_LAW_INLINE void asym_digressive_eval(double s, double v, const double *c, dou
         b = v > 0 ? 1.0 : (v < 0 ? 0.0 : 0.5);
         bp = 0;
     } else {
-        double th = tanh(v / w);
+        double th, s2;
+        tanh_sech2(v / w, &th, &s2);
         b = 0.5 * (1 + th);
-        bp = 0.5 * (1 - th * th) / w;
+        bp = 0.5 * s2 / w;
     }
     *F = b * Dr + (1 - b) * Dj;
     *Fv = bp * (Dr - Dj) + b * Drp + (1 - b) * Djp;
