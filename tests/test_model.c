@@ -198,7 +198,8 @@ static void test_law_formulas(void **state)
 
 /* rc_tanh_sech2, the smooth asymmetric dampers' tanh (doc/models.md, "Force laws"): against
  * long-double tanhl and 1/coshl^2 over |y| in [0, 40] (a dense grid, tiny y down to 1e-300,
- * glibc's crossovers near 0.55 and 22, the point |y| = 19 where 1 - tanh^2 would cancel),
+ * tanh = 1/2 at 0.5493, glibc's changes of formula at 1 and 22, |y| = 19 where 1 - tanh^2 would
+ * cancel),
  * tanh to 4 ulp(1) absolute and 1 - tanh^2 to 8 ulp relative; odd, |th| <= 1, and finite with
  * th = +-1, sech2 = 0 far out (sech2 may round to 1 ulp above 1 at tiny y). The asymmetric digressive law then equals its contract formula
  * with libm's tanh to 1e-14 of its force. */
@@ -209,7 +210,7 @@ static void test_tanh_accuracy(void **state)
     for (int i = 0; i <= 400000; i++) {
         double y = i < 200000 ? 40.0 * i / 200000 + 1.3e-7 * (i % 11)
                               : pow(10.0, -300.0 + 300.0 * (i - 200000) / 200000.0);
-        const double special[] = {0.5493, 0.5494, 0.55, 19, 21.99, 22, 22.01, 40};
+        const double special[] = {0.5493, 0.5494, 0.9999, 1, 1.0001, 19, 21.99, 22, 22.01, 40};
         if (i < (int)(sizeof special / sizeof special[0]))
             y = special[i];
         for (int sg = -1; sg <= 1; sg += 2) {
