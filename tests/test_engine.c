@@ -11,6 +11,7 @@
 #include "../src/coll/coll_impl.h"
 #include "../src/cont/cont_impl.h"
 #include "../src/floquet/floquet.h"
+#include "../src/floquet/floquet_impl.h"
 #include "../src/la/la.h"
 
 static const char *const duffing_keys[] = {"parameter=omega", "STOP=0.2,3", "UZR=1.5",
@@ -365,6 +366,78 @@ static void test_grouped_multipliers(void **state)
     grouped_case(40, stiff_re, stiff_im, 10, 2);
     const double calm_re[6] = {pr, pr, 1.4, 0.6, 0.8, 1.1};
     grouped_case(40, calm_re, stiff_im, 1, 1);
+}
+
+/* The fused grouping accepts a product by the exact 1-norm of its inverse where that is
+ * RC_FLOQUET_SURE below the bound (src/floquet/floquet.c), the calls by the estimate alone: the
+ * same groups and multipliers bit for bit also at the bound. Five intervals, Phi_0 = M(t) =
+ * B diag(t, 1, .., 1) (B = I + 0.3 noise) and the identity after it, so the one test (at four
+ * intervals) is of M(t): t bisected in its logarithm to where the calls' test turns (52
+ * halvings), then the two paths compared at the turn and 3 and 30 ulps and 1e-9, 1e-7 and 1e-5
+ * relative on either side, for n = 2 (the adjugate), 3, 4, 6 and 8 (the inverse from the LU),
+ * three matrices B each. */
+static int one_group(rc_floquet *f, double *Phi, int n, const double *B, double t, double *mr,
+                     double *mi)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            Phi[i + n * j] = B[i + n * j] * (j == 0 ? t : 1.0);
+    assert_int_equal(rc_floquet_multipliers(f, Phi, mr, mi), 0);
+    assert_true(rc_floquet_groups(f) <= 2);
+    return rc_floquet_groups(f) == 1;
+}
+
+static void test_group_exact_norm(void **state)
+{
+    (void)state;
+    enum { N = 5, NMAX = 8 };
+    const int orders[] = {2, 3, 4, 6, 8};
+    unsigned seed = 4242;
+    for (size_t o = 0; o < sizeof orders / sizeof *orders; o++)
+        for (int rep = 0; rep < 3; rep++) {
+            int n = orders[o];
+            double B[NMAX * NMAX], Phi[2][N * NMAX * NMAX];
+            for (int j = 0; j < n * n; j++)
+                B[j] = (j % (n + 1) == 0) + 0.3 * (2.0 * rand_r(&seed) / RAND_MAX - 1);
+            for (int v = 0; v < 2; v++)
+                for (int k = 1; k < N; k++)
+                    for (int j = 0; j < n * n; j++)
+                        Phi[v][(size_t)k * n * n + j] = j % (n + 1) == 0;
+            rc_floquet *f[2] = {rc_floquet_create(n, N), rc_floquet_create(n, N)};
+            assert_non_null(f[0]);
+            assert_non_null(f[1]);
+            assert_int_equal(f[0]->fused, 1);
+            f[1]->fused = 0;
+            double mr[2][NMAX], mi[2][NMAX];
+            /* the calls accept t = 1 (B is well conditioned) and refuse t = 1e6 */
+            double lo = 0, hi = log(1e6);
+            assert_true(one_group(f[1], Phi[1], n, B, exp(lo), mr[1], mi[1]));
+            assert_false(one_group(f[1], Phi[1], n, B, exp(hi), mr[1], mi[1]));
+            for (int it = 0; it < 52; it++) {
+                double mid = 0.5 * (lo + hi);
+                if (one_group(f[1], Phi[1], n, B, exp(mid), mr[1], mi[1]))
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double t0 = exp(lo);
+            const double rel[] = {0, 3 * DBL_EPSILON, 30 * DBL_EPSILON, 1e-9, 1e-7, 1e-5};
+            int turned = 0;
+            for (size_t r = 0; r < sizeof rel / sizeof *rel; r++)
+                for (int sgn = -1; sgn <= 1; sgn += 2) {
+                    double t = t0 * (1 + sgn * rel[r]);
+                    int acc[2];
+                    for (int v = 0; v < 2; v++)
+                        acc[v] = one_group(f[v], Phi[v], n, B, t, mr[v], mi[v]);
+                    assert_int_equal(acc[0], acc[1]);
+                    assert_memory_equal(mr[0], mr[1], sizeof(double) * (size_t)n);
+                    assert_memory_equal(mi[0], mi[1], sizeof(double) * (size_t)n);
+                    turned += acc[1] != (sgn < 0);
+                }
+            assert_true(turned <= 2); /* the turn is where the bisection put it */
+            rc_floquet_free(f[0]);
+            rc_floquet_free(f[1]);
+        }
 }
 
 /* Mathieu: the trivial solution loses stability through a multiplier -1 on the boundaries of
@@ -1376,6 +1449,7 @@ int main(void)
         cmocka_unit_test(test_linear_multipliers),
         cmocka_unit_test(test_stiff_multipliers),
         cmocka_unit_test(test_grouped_multipliers),
+        cmocka_unit_test(test_group_exact_norm),
         cmocka_unit_test(test_mathieu_pd),
         cmocka_unit_test(test_steep_pd),
         cmocka_unit_test(test_mathieu_damped),

@@ -50,11 +50,12 @@ rc_floquet *rc_floquet_create(int n, int ntst)
     f->per = rc_la_periodic_create(n, (ntst + RC_FLOQUET_MIN - 1) / RC_FLOQUET_MIN);
     f->prod = rc_calloc((size_t)n * n, sizeof(double));
     f->tmp = rc_calloc((size_t)n * n, sizeof(double));
+    f->tmp2 = rc_calloc((size_t)n * n, sizeof(double));
     f->work = rc_calloc((size_t)rc_la_eig_lwork(n), sizeof(double));
     f->lu = rc_calloc((size_t)n * n, sizeof(double));
     f->cwork = rc_calloc((size_t)2 * n, sizeof(double));
     f->ipiv = rc_calloc((size_t)n, sizeof(int));
-    if (!f->per || !f->prod || !f->tmp || !f->work || !f->lu || !f->cwork || !f->ipiv) {
+    if (!f->per || !f->prod || !f->tmp || !f->tmp2 || !f->work || !f->lu || !f->cwork || !f->ipiv) {
         rc_floquet_free(f);
         return NULL;
     }
@@ -68,6 +69,7 @@ void rc_floquet_free(rc_floquet *f)
     rc_la_periodic_free(f->per);
     free(f->prod);
     free(f->tmp);
+    free(f->tmp2);
     free(f->work);
     free(f->lu);
     free(f->cwork);
@@ -79,18 +81,60 @@ int rc_floquet_used_fallback(const rc_floquet *f) { return f ? f->fallback : 0; 
 
 int rc_floquet_groups(const rc_floquet *f) { return f ? f->p : 0; }
 
-/* 1 when the n x n matrix A is well conditioned enough to be a group: its estimated 1-norm
- * condition number at most RC_FLOQUET_KAPPA (a singular A is not). fused: by the library's
- * inline loops (n a literal at the calls from group), else by its calls. */
-RC_LA_INLINE int well_conditioned_n(int n, int fused, rc_floquet *f, const double *A)
+/* The fused grouping accepts a product without the condition estimate when the exact 1-norm
+ * of its inverse, times |A|_1, is at most RC_FLOQUET_KAPPA (1 - RC_FLOQUET_SURE): the estimate
+ * is a lower bound of that norm (|A^-1 x|_1 for one x of |x|_1 = 1) up to rounding, relative
+ * about eps kappa <= 1e-11 here, as is the computed exact norm, so the estimate's test accepts
+ * it too and the groups are the same. The estimate's solves (two per iteration, each a chain of
+ * n divisions) are the cost it saves; a product the exact norm does not accept goes to the
+ * estimate as before (once per grouping at most, as the first failure ends the extensions). */
+#define RC_FLOQUET_SURE 1e-6
+
+/* |A|_1 of an n x n A: the largest column sum of moduli. */
+RC_LA_INLINE double norm1_n(int n, const double *A)
 {
-    double anorm = 0;
+    double mx = 0;
     for (int j = 0; j < n; j++) {
         double c = 0;
         for (int i = 0; i < n; i++)
             c += fabs(A[i + (size_t)n * j]);
-        anorm = c > anorm ? c : anorm;
+        mx = c > mx ? c : mx;
     }
+    return mx;
+}
+
+/* |A^-1|_1 of a 2 x 2 A from its adjugate (NaN or infinite for a singular A). */
+static inline double inv_norm1_2(const double *A)
+{
+    double det = A[0] * A[3] - A[2] * A[1];
+    double c0 = fabs(A[3]) + fabs(A[1]), c1 = fabs(A[2]) + fabs(A[0]);
+    return (c0 > c1 ? c0 : c1) / fabs(det);
+}
+
+/* |A^-1|_1 from the LU (P A = L U) of an n x n A: the inverse's columns solved together (their
+ * substitutions interleaved; n divisions a column, the columns' chains independent) into X
+ * (n x n workspace). */
+RC_LA_INLINE double inv_norm1_lu(int n, const double *LU, const int *ipiv, double *X)
+{
+    memset(X, 0, sizeof(double) * (size_t)n * n);
+    for (int i = 0; i < n; i++)
+        X[i + (size_t)n * i] = 1;
+    rc_la_k_pivot_cols(0, n, ipiv, n, X, (size_t)n);
+    rc_la_k_lower_apply(0, n, n, LU, (size_t)n, n, X, (size_t)n);
+    rc_la_k_upper_solve(n, LU, (size_t)n, n, X, (size_t)n);
+    return norm1_n(n, X);
+}
+
+/* 1 when the n x n matrix A is well conditioned enough to be a group: its estimated 1-norm
+ * condition number at most RC_FLOQUET_KAPPA (a singular A is not). fused: by the library's
+ * inline loops (n a literal at the calls from group), a product that the exact norm of its
+ * inverse accepts (RC_FLOQUET_SURE) without the estimate; else by the library's calls. */
+RC_LA_INLINE int well_conditioned_n(int n, int fused, rc_floquet *f, const double *A)
+{
+    const double sure = RC_FLOQUET_KAPPA * (1 - RC_FLOQUET_SURE);
+    double anorm = norm1_n(n, A);
+    if (fused && n == 2 && anorm * inv_norm1_2(A) <= sure)
+        return 1;
     memcpy(f->lu, A, sizeof(double) * (size_t)n * n);
     int info = 0;
     if (fused && n <= RC_FLOQUET_LU_INLINE)
@@ -99,6 +143,8 @@ RC_LA_INLINE int well_conditioned_n(int n, int fused, rc_floquet *f, const doubl
         info = rc_la_lu(n, n, f->lu, n, f->ipiv);
     if (info)
         return 0;
+    if (fused && n > 2 && anorm * inv_norm1_lu(n, f->lu, f->ipiv, f->tmp2) <= sure)
+        return 1;
     double inv = fused ? rc_la_k_inv_norm1(n, f->lu, n, f->ipiv, f->cwork)
                        : rc_la_lu_inv_norm1(n, f->lu, n, f->ipiv, f->cwork);
     return anorm * inv <= RC_FLOQUET_KAPPA;

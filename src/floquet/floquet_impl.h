@@ -10,7 +10,7 @@ struct rc_floquet {
     rc_error err;
     int n, ntst, p; /* p: the groups of the last computation */
     rc_la_periodic *per;
-    double *prod, *tmp, *work, *lu, *cwork;
+    double *prod, *tmp, *tmp2, *work, *lu, *cwork; /* tmp2: the inverse of a group's product */
     int *ipiv;
     int fallback;
     int fused; /* 1: the grouping by floquet.c's fused loops with n a literal (set by
