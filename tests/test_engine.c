@@ -440,6 +440,57 @@ static void test_group_exact_norm(void **state)
         }
 }
 
+/* rc_cyclic_det (src/coll/cyclic.c) computes the determinant at its first call after a
+ * factorization from the merges' U factors and keeps it: the same sign and log|det| bit for
+ * bit as a fresh reduction object's of the same system, at every call, also after the object
+ * factored another system before (the cache is the last factorization's), and sign 0 with
+ * log -inf after a singular reduction. Seven intervals of three states, one border. */
+static void fill_cyclic_system(rc_cyclic *cy, unsigned seed, int singular)
+{
+    int N = cy->N, n = cy->n;
+    for (int j = 0; j < N * n * n; j++) {
+        cy->A[j] = singular ? 0 : (j % (n + 1) == 0) + 0.4 * (2.0 * rand_r(&seed) / RAND_MAX - 1);
+        cy->B[j] = singular ? 0 : -(j % (n + 1) == 0) + 0.3 * (2.0 * rand_r(&seed) / RAND_MAX - 1);
+    }
+    for (int j = 0; j < N * n; j++) {
+        cy->P[j] = 2.0 * rand_r(&seed) / RAND_MAX - 1;
+        cy->Cb[j] = 2.0 * rand_r(&seed) / RAND_MAX - 1;
+    }
+    cy->Dq[0] = 0.7;
+}
+
+static void test_cyclic_det_on_request(void **state)
+{
+    (void)state;
+    enum { N = 7, n = 3 };
+    rc_cyclic *cy = rc_cyclic_create(N, n, 1, 1), *fresh = rc_cyclic_create(N, n, 1, 1);
+    assert_non_null(cy);
+    assert_non_null(fresh);
+    fill_cyclic_system(cy, 11, 0);
+    assert_int_equal(rc_cyclic_factor(cy, NULL), 0);
+    double l1 = 0, l1b = 0;
+    int s1 = rc_cyclic_det(cy, &l1);
+    assert_int_equal(rc_cyclic_det(cy, &l1b), s1);
+    assert_memory_equal(&l1, &l1b, sizeof l1);
+    assert_true(s1 != 0 && isfinite(l1));
+    fill_cyclic_system(cy, 12, 0);
+    fill_cyclic_system(fresh, 12, 0);
+    assert_int_equal(rc_cyclic_factor(cy, NULL), 0);
+    assert_int_equal(rc_cyclic_factor(fresh, NULL), 0);
+    double l2 = 0, lf = 0;
+    int s2 = rc_cyclic_det(cy, &l2);
+    assert_int_equal(rc_cyclic_det(fresh, &lf), s2);
+    assert_memory_equal(&l2, &lf, sizeof l2);
+    assert_true(l2 != l1); /* not the first system's */
+    assert_int_equal(rc_cyclic_det(cy, NULL), s2);
+    fill_cyclic_system(cy, 13, 1);
+    assert_int_equal(rc_cyclic_factor(cy, NULL), 1);
+    assert_int_equal(rc_cyclic_det(cy, &l2), 0);
+    assert_true(isinf(l2) && l2 < 0);
+    rc_cyclic_free(cy);
+    rc_cyclic_free(fresh);
+}
+
 /* Mathieu: the trivial solution loses stability through a multiplier -1 on the boundaries of
  * the first tongue (mathieu.json, pd_tongue: delta_lo/hi_floquet) — located to 1e-7. */
 static void test_mathieu_pd(void **state)
@@ -1450,6 +1501,7 @@ int main(void)
         cmocka_unit_test(test_stiff_multipliers),
         cmocka_unit_test(test_grouped_multipliers),
         cmocka_unit_test(test_group_exact_norm),
+        cmocka_unit_test(test_cyclic_det_on_request),
         cmocka_unit_test(test_mathieu_pd),
         cmocka_unit_test(test_steep_pd),
         cmocka_unit_test(test_mathieu_damped),

@@ -582,9 +582,11 @@ static int cyclic_vs_dense(int N, int n, int nq, const int *sg, int dich, unsign
     assert_int_equal(rc_la_lu(M, M, J, M, piv), 0);
     double ld = 0;
     int sd = rc_la_lu_det_sign(M, J, M, piv, &ld);
-    assert_true(cy->sign != 0 && sd != 0);
+    double lc = 0;
+    int sc = rc_cyclic_det(cy, &lc);
+    assert_true(sc != 0 && sd != 0);
     /* the merges' and the final LU's factors have determinant +-1 apart from U: |det| agrees */
-    assert_true(fabs(cy->logabs - ld) <= 1e-9 * (1 + fabs(ld)));
+    assert_true(fabs(lc - ld) <= 1e-9 * (1 + fabs(ld)));
     rc_la_lu_solve('N', M, 1, J, M, piv, b, M);
     double xs = 0;
     for (int i = 0; i < N * n; i++)
@@ -595,7 +597,7 @@ static int cyclic_vs_dense(int N, int n, int nq, const int *sg, int dich, unsign
         assert_rel_floor(q[k], b[N * n + k], 1e-10, fmax(xs, 1.0));
     *logdet = ld;
     *sdense = sd;
-    int prod = cy->sign * sd;
+    int prod = sc * sd;
     free(piv);
     free(J);
     free(b);
@@ -833,8 +835,10 @@ static void test_cyclic_fused_bit_for_bit(void **state)
                 assert_int_equal(rc_cyclic_factor(cy[v], sg), 0);
                 assert_int_equal(rc_cyclic_solve(cy[v], r, rho, x[v], q[v]), 0);
             }
-            assert_int_equal(cy[0]->sign, cy[1]->sign);
-            assert_memory_equal(&cy[0]->logabs, &cy[1]->logabs, sizeof(double));
+            double lc[2];
+            int sc[2] = {rc_cyclic_det(cy[0], &lc[0]), rc_cyclic_det(cy[1], &lc[1])};
+            assert_int_equal(sc[0], sc[1]);
+            assert_memory_equal(&lc[0], &lc[1], sizeof(double));
             int nf = n + nq;
             assert_memory_equal(cy[0]->Fm, cy[1]->Fm, sizeof(double) * (size_t)nf * nf);
             assert_memory_equal(x[0], x[1], sizeof(double) * (size_t)N * n);

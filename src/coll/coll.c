@@ -1518,14 +1518,15 @@ int rc_coll_det_sign(const rc_coll *c)
 {
     if (!c->have_factor)
         return 0;
-    return is_orbit(c) ? c->sign_D * c->cy->sign : c->sign_D;
+    return is_orbit(c) ? c->sign_D * rc_cyclic_det(c->cy, NULL) : c->sign_D;
 }
 
 double rc_coll_det_log(const rc_coll *c)
 {
     if (!c->have_factor)
         return -INFINITY;
-    return is_orbit(c) ? c->logdet_D + c->cy->logabs : c->logdet_D;
+    double lc = 0;
+    return is_orbit(c) ? (rc_cyclic_det(c->cy, &lc), c->logdet_D + lc) : c->logdet_D;
 }
 
 /* Up to this sn * max(n, nq) the stage unknowns' back substitution is rc_coll_stage_back, in one

@@ -139,6 +139,8 @@ typedef struct rc_cyclic {
     int *fpiv;
     int *slot_left, *slot_right;
     int root;          /* slot holding the final relation */
+    int factored;      /* 1 after a successful rc_cyclic_factor, 0 from the next reduction on */
+    int det_ready;     /* sign and logabs hold the factorization's (rc_cyclic_det) */
     int sign;          /* sign of the determinant (up to a sign fixed by N, n, nq) */
     double logabs;     /* log|det| of the reduced system (U diagonals and the final LU) */
     double *v, *rho, *fr, *rr, *tr, *x;
@@ -158,6 +160,12 @@ int rc_cyclic_factor(rc_cyclic *cy, const int *sigma);
 /* The same reduction without the final LU, for rc_cyclic_nullvec (nq = nb = 0): 0, 1 when a
  * merged block column is rank deficient, < 0 on errors. */
 int rc_cyclic_reduce(rc_cyclic *cy, const int *sigma);
+/* The sign of the determinant of the system of the last rc_cyclic_factor (up to a sign fixed
+ * by N, n, nq) and, when logabs is not NULL, log|det|: 0 and -inf when the last reduction was
+ * not factored or was singular. Computed at the first call after a factorization from the
+ * merges' and the final LU's U diagonals, which stay until the next reduction (the Newton
+ * iterations that do not ask for it skip a log per merge), and kept for the later calls. */
+int rc_cyclic_det(rc_cyclic *cy, double *logabs);
 /* Solves for right-hand sides r (N blocks of n) and rho (nb); x receives N blocks, q nq. */
 int rc_cyclic_solve(rc_cyclic *cy, const double *r, const double *rho, double *x, double *q);
 /* For nq = nb = 0, after rc_cyclic_reduce: the null vector of the (singular) system, x (N blocks), and the

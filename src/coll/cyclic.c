@@ -164,14 +164,22 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
         info = rc_la_lu_panel(ld, n, lu, ld, ipiv);
     if (info)
         return 1; /* rank-deficient block column: the system is singular */
+    /* the border's w = R^{-T} Cb_mid^T first: it needs only R, and its chain of divisions
+     * overlaps with the elimination of T below, which does not need it */
+    if (nb > 0) {
+        double *w = cy->w + (size_t)g * n * nb, *Cm = cy->Cb + (size_t)mid * nb * n;
+        for (int i = 0; i < nb; i++)
+            for (int j = 0; j < n; j++)
+                w[j + n * i] = Cm[i + nb * j];
+        if (fused)
+            rc_la_k_trsm_upper(1, n, nb, lu, ld, w, n);
+        else
+            rc_la_trsm_upper('T', n, nb, lu, ld, w, n);
+    }
     if (fused)
         rc_la_k_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
     else
         rc_la_lu_apply_linv(ld, ncolT, n, lu, ld, ipiv, T, ld);
-    /* det(P L) = +-1: the merge multiplies the determinant by det(U) and the swaps' sign */
-    double lg = 0;
-    cy->sign *= rc_la_lu_det_sign(n, lu, ld, ipiv, &lg);
-    cy->logabs += lg;
     /* the new relation (bottom rows) goes to slot a */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
@@ -182,23 +190,18 @@ RC_LA_INLINE int merge_n(int n, int fused, rc_cyclic *cy, int g, int a, int b)
         for (int i = 0; i < n; i++)
             Pa[i + n * k] = T[n + i + ld * (2 * n + k)];
     cy->slot_right[a] = R;
-    /* border rows: w = R^{-T} Cb_mid^T, then Cb_L -= w^T T_L, Cb_R -= w^T T_R, Dq -= w^T T_P */
+    /* border rows: Cb_L -= w^T T_L, Cb_R -= w^T T_R, Dq -= w^T T_P (w from above) */
     if (nb > 0) {
         double *w = cy->w + (size_t)g * n * nb;
         double *Cm = cy->Cb + (size_t)mid * nb * n;
-        for (int i = 0; i < nb; i++)
-            for (int j = 0; j < n; j++)
-                w[j + n * i] = Cm[i + nb * j];
         double *CL = cy->Cb + (size_t)L * nb * n, *CR = cy->Cb + (size_t)R * nb * n;
         if (fused) {
-            rc_la_k_trsm_upper(1, n, nb, lu, ld, w, n);
             rc_la_k_gemm_t(0, nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
             rc_la_k_gemm_t(0, nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
             if (nq > 0)
                 rc_la_k_gemm_t(0, nb, nq, n, -1.0, w, n, T + (size_t)ld * 2 * n, ld, 1.0, cy->Dq,
                                nb);
         } else {
-            rc_la_trsm_upper('T', n, nb, lu, ld, w, n);
             rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T, ld, 1.0, CL, nb);
             rc_la_gemm('T', 'N', nb, n, n, -1.0, w, n, T + (size_t)ld * n, ld, 1.0, CR, nb);
             if (nq > 0)
@@ -242,8 +245,8 @@ int rc_cyclic_reduce(rc_cyclic *cy, const int *sigma)
     size_t nn = (size_t)n * n;
     for (int i = 0; i < n; i++)
         cy->closure[i] = sigma ? sigma[i] : 1;
-    cy->sign = 1;
-    cy->logabs = 0;
+    cy->factored = 0;
+    cy->det_ready = 0;
     if (nb > 0)
         memset(cy->Cb + (size_t)N * nb * n, 0, sizeof(double) * (size_t)nb * n);
     int *list = cy->list; /* slots of the live relations, in order */
@@ -267,12 +270,8 @@ int rc_cyclic_reduce(rc_cyclic *cy, const int *sigma)
     }
     cy->nmerge = g;
     cy->root = list[0];
-    if (st < 0)
-        return st;
-    if (st > 0) {
-        cy->sign = 0;
-        return 1;
-    }
+    if (st)
+        return st < 0 ? st : 1;
     /* final bordered system [A + B S, P; Cb_0 + Cb_N S, Dq] */
     int nf = n + nb, ldf = nf;
     double *Ar = cy->A + (size_t)cy->root * nn, *Br = cy->B + (size_t)cy->root * nn;
@@ -302,11 +301,37 @@ int rc_cyclic_factor(rc_cyclic *cy, const int *sigma)
     int info = rc_la_lu(nf, nf, cy->Fm, ldf, cy->fpiv);
     if (info < 0)
         return -1;
-    double lf = 0;
-    int sg = rc_la_lu_det_sign(nf, cy->Fm, ldf, cy->fpiv, &lf);
-    cy->sign *= sg;
-    cy->logabs += lf;
-    return (info > 0 || sg == 0) ? 1 : 0;
+    int zero = info > 0; /* a zero on U's diagonal: the determinant's sign 0 */
+    for (int i = 0; i < nf; i++)
+        zero |= cy->Fm[i + (size_t)ldf * i] == 0;
+    cy->factored = !zero;
+    return zero;
+}
+
+int rc_cyclic_det(rc_cyclic *cy, double *logabs)
+{
+    if (!cy->det_ready) {
+        int n = cy->n, nf = n + cy->nb;
+        size_t nn = (size_t)n * n;
+        cy->sign = cy->factored;
+        cy->logabs = cy->factored ? 0 : -INFINITY;
+        /* det(P L) = +-1: each merge multiplies the determinant by det(U) and its swaps' sign */
+        for (int g = 0; g < cy->nmerge && cy->factored; g++) {
+            double lg = 0;
+            cy->sign *= rc_la_lu_det_sign(n, cy->lu + (size_t)g * 2 * nn, 2 * n,
+                                          cy->ipiv + (size_t)g * n, &lg);
+            cy->logabs += lg;
+        }
+        if (cy->factored) {
+            double lf = 0;
+            cy->sign *= rc_la_lu_det_sign(nf, cy->Fm, nf, cy->fpiv, &lf);
+            cy->logabs += lf;
+        }
+        cy->det_ready = 1;
+    }
+    if (logabs)
+        *logabs = cy->logabs;
+    return cy->sign;
 }
 
 /* Forward pass over the merges for a right-hand side in cy->rr and rho (both updated); fused
