@@ -374,8 +374,8 @@ static void test_grouped_multipliers(void **state)
  * B diag(t, 1, .., 1) (B = I + 0.3 noise) and the identity after it, so the one test (at four
  * intervals) is of M(t): t bisected in its logarithm to where the calls' test turns (52
  * halvings), then the two paths compared at the turn and 3 and 30 ulps and 1e-9, 1e-7 and 1e-5
- * relative on either side, for n = 2 (the adjugate), 3, 4, 6 and 8 (the inverse from the LU),
- * three matrices B each. */
+ * relative on either side, for n = 2 (the adjugate), 3 and 4 (the inverse from the LU), 6, 8
+ * and 14 (the estimate alone), three matrices B each. */
 static int one_group(rc_floquet *f, double *Phi, int n, const double *B, double t, double *mr,
                      double *mi)
 {
@@ -390,8 +390,8 @@ static int one_group(rc_floquet *f, double *Phi, int n, const double *B, double 
 static void test_group_exact_norm(void **state)
 {
     (void)state;
-    enum { N = 5, NMAX = 8 };
-    const int orders[] = {2, 3, 4, 6, 8};
+    enum { N = 5, NMAX = 14 };
+    const int orders[] = {2, 3, 4, 6, 8, 14};
     unsigned seed = 4242;
     for (size_t o = 0; o < sizeof orders / sizeof *orders; o++)
         for (int rep = 0; rep < 3; rep++) {

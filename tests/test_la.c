@@ -863,9 +863,9 @@ static void test_cyclic_fused_bit_for_bit(void **state)
         }
 }
 
-/* The Floquet grouping's fused loops (n a literal up to 8: the products, the LUs and the
+/* The Floquet grouping's fused loops (n a literal up to 16: the products, the LUs and the
  * condition estimates) against its calls of the library's routines (f->fused = 0), for
- * n = 1..17 (above 8 both are the calls): transfer matrices near the identity (the whole
+ * n = 1..17 (above 16 both are the calls): transfer matrices near the identity (the whole
  * period one group) and stiff ones (entries 20 and 0.05 on the diagonal: the extensions stop
  * at the condition bound from n = 2 on), the same number of groups and the same multipliers bit for bit. */
 static void test_floquet_fused_bit_for_bit(void **state)
@@ -886,7 +886,7 @@ static void test_floquet_fused_bit_for_bit(void **state)
             rc_floquet *f[2] = {rc_floquet_create(n, N), rc_floquet_create(n, N)};
             assert_non_null(f[0]);
             assert_non_null(f[1]);
-            assert_int_equal(f[0]->fused, n <= 8);
+            assert_int_equal(f[0]->fused, n <= 16);
             f[1]->fused = 0;
             for (int v = 0; v < 2; v++)
                 assert_int_equal(rc_floquet_multipliers(f[v], Phi, mr[v], mi[v]), 0);

@@ -15,10 +15,12 @@
  * inline loops (la_impl.h) with n a literal (RC_FLOQUET_FUSED_ORDERS): the operations of
  * rc_la_gemm's, rc_la_lu's and rc_la_lu_inv_norm1's small paths in their order, so the same
  * groups and multipliers bit for bit, without the calls and the loops' set-up for unknown
- * lengths per 2 x 2 product (Duffing: 540 instructions per rc_la_gemm). The LU is inline up to
- * order 4 (one panel of four columns), a call above. */
-#define RC_FLOQUET_FUSED_MAX 8
-#define RC_FLOQUET_FUSED_ORDERS(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8)
+ * lengths per 2 x 2 product (Duffing: 540 instructions per rc_la_gemm; bus-full, 14 states:
+ * the grouping 102.6 -> 81.5 million instructions with orders 9 to 16 added). The LU is inline
+ * up to order 4 (one panel of four columns), a call above. */
+#define RC_FLOQUET_FUSED_MAX 16
+#define RC_FLOQUET_FUSED_ORDERS(X)                                                                 \
+    X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) X(12) X(13) X(14) X(15) X(16)
 #define RC_FLOQUET_LU_INLINE 4
 
 /* Consecutive transfer matrices are multiplied into groups before the periodic QZ method,
@@ -87,8 +89,13 @@ int rc_floquet_groups(const rc_floquet *f) { return f ? f->p : 0; }
  * about eps kappa <= 1e-11 here, as is the computed exact norm, so the estimate's test accepts
  * it too and the groups are the same. The estimate's solves (two per iteration, each a chain of
  * n divisions) are the cost it saves; a product the exact norm does not accept goes to the
- * estimate as before (once per grouping at most, as the first failure ends the extensions). */
+ * estimate as before (once per grouping at most, as the first failure ends the extensions).
+ * Up to RC_FLOQUET_EXACT_MAX states. */
 #define RC_FLOQUET_SURE 1e-6
+/* The largest order tested by the exact norm: above it the n columns of the inverse cost more
+ * than the estimate's few solves (bus-half, 8 states: the grouping 30.8 -> 32.0 million
+ * instructions with the exact norm; bus-full, 14: 81.5 -> 90.8 million). */
+#define RC_FLOQUET_EXACT_MAX 4
 
 /* |A|_1 of an n x n A: the largest column sum of moduli. */
 RC_LA_INLINE double norm1_n(int n, const double *A)
@@ -127,8 +134,9 @@ RC_LA_INLINE double inv_norm1_lu(int n, const double *LU, const int *ipiv, doubl
 
 /* 1 when the n x n matrix A is well conditioned enough to be a group: its estimated 1-norm
  * condition number at most RC_FLOQUET_KAPPA (a singular A is not). fused: by the library's
- * inline loops (n a literal at the calls from group), a product that the exact norm of its
- * inverse accepts (RC_FLOQUET_SURE) without the estimate; else by the library's calls. */
+ * inline loops (n a literal at the calls from group), up to RC_FLOQUET_EXACT_MAX a product
+ * that the exact norm of its inverse accepts (RC_FLOQUET_SURE) without the estimate; else by
+ * the library's calls. */
 RC_LA_INLINE int well_conditioned_n(int n, int fused, rc_floquet *f, const double *A)
 {
     const double sure = RC_FLOQUET_KAPPA * (1 - RC_FLOQUET_SURE);
@@ -143,7 +151,8 @@ RC_LA_INLINE int well_conditioned_n(int n, int fused, rc_floquet *f, const doubl
         info = rc_la_lu(n, n, f->lu, n, f->ipiv);
     if (info)
         return 0;
-    if (fused && n > 2 && anorm * inv_norm1_lu(n, f->lu, f->ipiv, f->tmp2) <= sure)
+    if (fused && n > 2 && n <= RC_FLOQUET_EXACT_MAX &&
+        anorm * inv_norm1_lu(n, f->lu, f->ipiv, f->tmp2) <= sure)
         return 1;
     double inv = fused ? rc_la_k_inv_norm1(n, f->lu, n, f->ipiv, f->cwork)
                        : rc_la_lu_inv_norm1(n, f->lu, n, f->ipiv, f->cwork);

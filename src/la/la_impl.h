@@ -5,7 +5,7 @@
  * rc_la_gemv, rc_la_trsm_upper, rc_la_lu, rc_la_lu_panel, rc_la_lu_solve,
  * rc_la_lu_apply_linv, rc_la_lu_inv_norm1), and that the cyclic reduction's fused merges and
  * substitutions (src/coll/cyclic.c) and the Floquet grouping (src/floquet/floquet.c)
- * instantiate with the block order as a literal (1..16 states in the cyclic reduction, 1..8 in
+ * instantiate with the block order as a literal (1..16 states in the cyclic reduction and in
  * the grouping), so that the compiler unrolls the loops of small blocks without a call per
  * 2 x 2 product. A literal
  * size changes which instructions run, never the operations or their order (no reassociation,
