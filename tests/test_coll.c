@@ -758,6 +758,71 @@ static void check_small_lu(int m, int shape, unsigned long long *seed)
     free(B2);
 }
 
+/* ---- the stage solves of four intervals in lanes (issue 12) ----
+ * rc_coll_lane_lu_solve, four intervals a call from rc_coll_lane_pack's copy of their factors,
+ * the remainder of 1 to 3 intervals by rc_coll_small_lu_solve, must give rc_la_lu_solve's
+ * solutions bit for bit (memcmp) for random well-conditioned blocks of the orders unrolled (8,
+ * 12, 16) and others (7, 13), for 1 to 7 intervals, 1 and 3 right-hand sides, with pivots
+ * that differ between the four intervals (a permutation, shifted by the interval, dominant in
+ * each block: well conditioned). */
+static void check_lanes(int m, int N, int nrhs, unsigned long long *seed)
+{
+    int lda = m + 1, ldb = m + 2;
+    double *A = calloc((size_t)N * lda * m, 8), *B1 = calloc((size_t)N * ldb * nrhs, 8);
+    double *B2 = calloc((size_t)N * ldb * nrhs, 8), *Lp = calloc((size_t)4 * m * m, 8);
+    int *piv = calloc((size_t)N * m, sizeof(int)), npiv = 0;
+    for (int j = 0; j < N; j++) {
+        double *Aj = A + (size_t)j * lda * m;
+        for (int k = 0; k < m; k++)
+            for (int i = 0; i < m; i++)
+                Aj[i + (size_t)lda * k] = kern_rand(seed) + (i == (k + j + 1) % m ? 1.5 : 0);
+        assert_int_equal(rc_la_lu(m, m, Aj, lda, piv + (size_t)j * m), 0);
+        for (int i = 0; i < m; i++)
+            npiv += piv[(size_t)j * m + i] != i + 1;
+    }
+    assert_true(npiv > 0); /* the interchanges are exercised */
+    for (size_t k = 0; k < (size_t)N * ldb * nrhs; k++)
+        B1[k] = B2[k] = kern_rand(seed);
+    int j = 0;
+    for (; j + 4 <= N; j += 4) {
+        const double *LU[4];
+        const int *ip[4];
+        double *b[4];
+        for (int l = 0; l < 4; l++) {
+            LU[l] = A + (size_t)(j + l) * lda * m;
+            ip[l] = piv + (size_t)(j + l) * m;
+            b[l] = B1 + (size_t)(j + l) * ldb * nrhs;
+        }
+        rc_coll_lane_pack(m, LU, lda, Lp);
+        rc_coll_lane_lu_solve(m, nrhs, Lp, ip, b, ldb);
+    }
+    for (; j < N; j++)
+        rc_coll_small_lu_solve(m, nrhs, A + (size_t)j * lda * m, lda, piv + (size_t)j * m,
+                               B1 + (size_t)j * ldb * nrhs, ldb);
+    for (j = 0; j < N; j++)
+        assert_int_equal(rc_la_lu_solve('N', m, nrhs, A + (size_t)j * lda * m, lda,
+                                        piv + (size_t)j * m, B2 + (size_t)j * ldb * nrhs, ldb),
+                         0);
+    if (memcmp(B1, B2, sizeof(double) * (size_t)N * ldb * nrhs) != 0)
+        fail_msg("lanes: order %d, %d intervals, %d right-hand sides differ", m, N, nrhs);
+    free(A);
+    free(B1);
+    free(B2);
+    free(Lp);
+    free(piv);
+}
+
+static void test_lane_solves(void **state)
+{
+    (void)state;
+    unsigned long long seed = 424242;
+    const int orders[5] = {8, 12, 16, 7, 13};
+    for (int t = 0; t < 5; t++)
+        for (int N = 1; N <= 7; N++)
+            for (int nrhs = 1; nrhs <= 3; nrhs += 2)
+                check_lanes(orders[t], N, nrhs, &seed);
+}
+
 static void test_small_kernels(void **state)
 {
     (void)state;
@@ -951,6 +1016,7 @@ int main(void)
         cmocka_unit_test(test_kinematic_elimination),
         cmocka_unit_test(test_newton_step_sizes),
         cmocka_unit_test(test_small_kernels),
+        cmocka_unit_test(test_lane_solves),
         cmocka_unit_test(test_stage_blocks),
         cmocka_unit_test(test_remesh_matches_rows),
     };

@@ -184,10 +184,19 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         c->rpos = rc_calloc((size_t)n, sizeof(int));
         c->tpos = rc_calloc((size_t)n, sizeof(int));
         c->nthr = max_threads();
+        /* the lane copy: the stage order s nr is at most 16 for some nr in [ceil(n/2), n]
+         * (kinematic rows have distinct targets that are not kinematic) */
+        int nrl = n < 16 / s ? n : 16 / s;
+        c->lane_max = nrl >= (n + 1) / 2 ? s * nrl : 0;
+        /* with lanes, at least 8 sn (n + nq): four intervals' reduced solves (stage_solve4) */
         c->tscr_len = 3 * (size_t)sn * (n + nq) + 2 * (size_t)n * n;
+        if (c->lane_max > 0 && c->tscr_len < 8 * (size_t)sn * (n + nq))
+            c->tscr_len = 8 * (size_t)sn * (n + nq);
         c->tscr = rc_calloc((size_t)c->nthr * c->tscr_len, sizeof(double));
         c->D = rc_calloc((size_t)N * sn * sn, sizeof(double));
         c->piv = rc_calloc((size_t)N * sn, sizeof(int));
+        if (c->lane_max > 0 && N >= 4)
+            c->Dl = rc_calloc((size_t)(N / 4) * 4 * c->lane_max * c->lane_max, sizeof(double));
         c->W = rc_calloc((size_t)N * sn * (n + nq), sizeof(double));
         c->WG = rc_calloc((size_t)N * sn, sizeof(double));
         c->Z = rc_calloc((size_t)N * sn * nqa, sizeof(double));
@@ -210,7 +219,8 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
         ok = c->Jst && c->kin && c->kin_of && c->rest && c->kl && c->rpos && c->tpos && c->tscr &&
              c->closure && c->anti && c->D && c->piv && c->W && c->WG && c->Z && c->Phi && c->r &&
              c->rho && c->xs && c->cy && c->sgn && c->lgd && c->dqpart && c->rhopart &&
-             c->errwork && c->shift && c->adw && c->hpw && c->rows;
+             c->errwork && c->shift && c->adw && c->hpw && c->rows &&
+             (c->Dl || c->lane_max == 0 || N < 4);
     } else if (ok) {
         c->Je = rc_calloc((size_t)n * n, sizeof(double));
         c->Jfull = rc_calloc((size_t)(n + nq) * (n + nq), sizeof(double));
@@ -273,6 +283,7 @@ void rc_coll_free(rc_coll *c)
     free(c->tscr);
     free(c->D);
     free(c->piv);
+    free(c->Dl);
     free(c->W);
     free(c->WG);
     free(c->Z);
@@ -1016,6 +1027,158 @@ RC_LA_KERNEL void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict
     }
 }
 
+/* ---- the stage solves of four intervals side by side (issue 12) ----
+ * One interval's substitution of order m is a chain of m dependent divisions and of products
+ * each waiting for the last: few instructions, a long latency. The intervals are independent,
+ * so four of them run in the four lanes of one vector (GCC's vector extension; AVX2 in the
+ * RC_LA_KERNEL clone): the lane copy of their factors holds element (i, k) of the four
+ * intervals side by side, Lp[4 (k m + i) + lane], so that one vector load takes the same
+ * element of all four. Each lane takes small_lu_subst's operations in its order (x - l t and
+ * x / u round in a lane as in the scalar code; -std=c11 contracts nothing into an FMA), so the
+ * results are small_lu_subst's bit for bit. */
+#if defined(__GNUC__)
+typedef double lane_v4 __attribute__((vector_size(32))); /* a local: 32-byte aligned */
+#endif
+
+/* rc_coll_lane_pack for one m (a literal at the calls that unroll it): each element's four
+ * lanes built and stored as one vector. */
+RC_LA_INLINE void lane_pack_m(int m, const double *const *LU, int lda, double *restrict Lp)
+{
+    for (int k = 0; k < m; k++) {
+        const double *c0 = LU[0] + (size_t)lda * k, *c1 = LU[1] + (size_t)lda * k;
+        const double *c2 = LU[2] + (size_t)lda * k, *c3 = LU[3] + (size_t)lda * k;
+        double *restrict o = Lp + (size_t)4 * m * k;
+#pragma GCC unroll 16
+        for (int i = 0; i < m; i++) {
+#if defined(__GNUC__)
+            *(small_v4 *)(o + 4 * i) = (lane_v4){c0[i], c1[i], c2[i], c3[i]};
+#else
+            o[4 * i] = c0[i];
+            o[4 * i + 1] = c1[i];
+            o[4 * i + 2] = c2[i];
+            o[4 * i + 3] = c3[i];
+#endif
+        }
+    }
+}
+
+RC_LA_KERNEL void rc_coll_lane_pack(int m, const double *const *LU, int lda, double *Lp)
+{
+    switch (m) {
+    case 8:
+        lane_pack_m(8, LU, lda, Lp);
+        break;
+    case 12:
+        lane_pack_m(12, LU, lda, Lp);
+        break;
+    case 16:
+        lane_pack_m(16, LU, lda, Lp);
+        break;
+    default:
+        lane_pack_m(m, LU, lda, Lp);
+        break;
+    }
+}
+
+#if defined(__GNUC__)
+/* small_lu_subst in the four lanes of x (m vectors) with the lane copy Lp of the factors. */
+RC_LA_INLINE void lane_subst(int m, const double *restrict Lp, lane_v4 *restrict x)
+{
+#pragma GCC unroll 16
+    for (int k = 0; k < m; k++) {
+        const double *restrict l = Lp + (size_t)4 * m * k;
+        lane_v4 tk = x[k];
+#pragma GCC unroll 16
+        for (int i = k + 1; i < m; i++)
+            x[i] -= *(const small_v4 *)(l + 4 * i) * tk;
+    }
+#pragma GCC unroll 16
+    for (int k = m - 1; k >= 0; k--) {
+        const double *restrict u = Lp + (size_t)4 * m * k;
+        x[k] /= *(const small_v4 *)(u + 4 * k);
+        lane_v4 tk = x[k];
+#pragma GCC unroll 16
+        for (int i = 0; i < k; i++)
+            x[i] -= *(const small_v4 *)(u + 4 * i) * tk;
+    }
+}
+#endif
+
+/* One column of rc_coll_lane_lu_solve, b[l] + off for every lane l (m a literal at the calls
+ * that unroll it). GCC 12 warns that x[m - 1] "may be used uninitialized" where it unrolls the
+ * loop over the columns at m = 16, although every x[i] read is written first in the same
+ * column: the warning is off here alone. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+RC_LA_INLINE void lane_solve_col(int m, const double *restrict Lp, const int *const *ipiv,
+                                 double *const *b, size_t off)
+{
+    double *bq[4];
+    for (int l = 0; l < 4; l++) {
+        bq[l] = b[l] + off;
+        rc_la_pivot_rows(m, ipiv[l], bq[l]);
+    }
+#if defined(__GNUC__)
+    lane_v4 x[RC_COLL_SMALL_LU];
+    for (int i = 0; i < m; i++)
+        x[i] = (lane_v4){bq[0][i], bq[1][i], bq[2][i], bq[3][i]};
+    lane_subst(m, Lp, x);
+    for (int i = 0; i < m; i++)
+        for (int l = 0; l < 4; l++)
+            bq[l][i] = x[i][l];
+#else
+    for (int l = 0; l < 4; l++) {
+        double *x = bq[l];
+        for (int k = 0; k < m; k++)
+            for (int i = k + 1; i < m; i++)
+                x[i] -= Lp[4 * ((size_t)k * m + i) + l] * x[k];
+        for (int k = m - 1; k >= 0; k--) {
+            x[k] /= Lp[4 * ((size_t)k * m + k) + l];
+            for (int i = 0; i < k; i++)
+                x[i] -= Lp[4 * ((size_t)k * m + i) + l] * x[k];
+        }
+    }
+#endif
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+/* rc_coll_lane_lu_solve for one m, column by column. */
+RC_LA_INLINE void lane_solve_m(int m, int nrhs, const double *restrict Lp, const int *const *ipiv,
+                               double *const *b, int ldb)
+{
+    for (int q = 0; q < nrhs; q++)
+        lane_solve_col(m, Lp, ipiv, b, (size_t)ldb * q);
+}
+
+/* The orders 8, 12 and 16 as literals (NCOL 4 with 2, 3 and 4 states or rest states), and one
+ * right-hand side (the Newton solves) as a literal with them. */
+RC_LA_KERNEL void rc_coll_lane_lu_solve(int m, int nrhs, const double *restrict Lp,
+                                        const int *const *ipiv, double *const *b, int ldb)
+{
+#define RC_LANE_M(mm)                                                                              \
+    (nrhs == 1 ? lane_solve_col(mm, Lp, ipiv, b, 0) : lane_solve_m(mm, nrhs, Lp, ipiv, b, ldb))
+    switch (m) {
+    case 8:
+        RC_LANE_M(8);
+        break;
+    case 12:
+        RC_LANE_M(12);
+        break;
+    case 16:
+        RC_LANE_M(16);
+        break;
+    default:
+        lane_solve_m(m, nrhs, Lp, ipiv, b, ldb);
+        break;
+    }
+#undef RC_LANE_M
+}
+
 /* rc_la_lu_solve('N', ...) through rc_coll_small_lu_solve where it gives the same results. */
 static void stage_lu_solve(int m, int nrhs, const double *LU, int lda, const int *ipiv, double *B,
                            int ldb)
@@ -1090,8 +1253,8 @@ static void find_kinematic(rc_coll *c)
  * for the s stage Jacobians J (n x n each), the same operations as the general loop (f1 =
  * -th a_kl times each entry, then 1 added on the diagonal). n is a literal at the calls for
  * 2 to 4 states, so that the loops over the block's entries are unrolled. */
-static inline void stage_block_full(int n, int s, double th, const double *restrict a,
-                                    const double *restrict J, double *restrict D)
+RC_LA_INLINE void stage_block_full(int n, int s, double th, const double *restrict a,
+                                   const double *restrict J, double *restrict D)
 {
     size_t ld = (size_t)s * n;
     for (int k = 0; k < s; k++) {
@@ -1118,8 +1281,8 @@ static inline void stage_block_full(int n, int s, double th, const double *restr
  * (nr x (n - nr), column-major) of the reduced solves (stage_solve) after D's s nr x s nr
  * entries. work: 2 nr^2 doubles (J_k's rows R gathered once per stage instead of once per
  * block). */
-static inline void stage_block_reduced(int nr, int nk, int s, const rc_coll *c, int j, double *D,
-                                       double *work)
+RC_LA_INLINE void stage_block_reduced(int nr, int nk, int s, const rc_coll *c, int j, double *D,
+                                      double *work)
 {
     int n = nr + nk, ld = s * nr;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
@@ -1232,23 +1395,20 @@ static inline void stage_combine(int s, const double *a, int nk, double th, cons
         rc_coll_stage_combine(s, a, nk, th, in, out);
 }
 
-/* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
- * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
- * (used only when kinematic rows were eliminated). The kinematic stage values of all columns
- * are gathered into one array, so that the collocation sums over them (rc_coll_stage_combine) run
+/* The first half of stage_solve_reduced: into work[0 .. s nr nrhs) the rest rows' right-hand
+ * sides b_R - D_RK b_K (D_RK = -T h a_kl J_k[R, K]) of the nrhs columns of B (leading
+ * dimension sn); work as stage_solve_reduced's. The kinematic stage values of all columns are
+ * gathered into one array, so that the collocation sums over them (rc_coll_stage_combine) run
  * over nrhs (n - nr) values at a time. */
-static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
-                                       double *B, double *work)
+RC_LA_INLINE void reduced_rhs(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
+                               const double *B, double *work)
 {
     int n = nr + nk, sn = s * n, ld = s * nr;
-    const double *LU = c->D + (size_t)j * sn * sn;
-    const int *piv = c->piv + (size_t)j * sn;
+    const double *JRK = c->D + (size_t)j * sn * sn + (size_t)ld * ld;
     double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
     int mk = nk * nrhs;
     const int *rest = c->rest, *kl = c->kl;
-    const double *JRK = LU + (size_t)ld * ld;
     double *g = work + (size_t)ld * nrhs, *v = g + (size_t)s * mk;
-    /* the rest rows' right-hand side, b_R - D_RK b_K with D_RK = -T h a_kl J_k[R, K] */
     for (int q = 0; q < nrhs; q++)
         for (int l = 0; l < s; l++)
             for (int a = 0; a < nk; a++)
@@ -1271,8 +1431,18 @@ static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc
             }
         }
     }
-    stage_lu_solve(ld, nrhs, LU, ld, piv, work, ld);
-    /* back: the rest unknowns, then the kinematic ones from them */
+}
+
+/* The second half of stage_solve_reduced, after the LU solve of work's s nr nrhs rest values:
+ * the rest unknowns into B, then the kinematic ones from them. */
+RC_LA_INLINE void reduced_back(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
+                                double *B, double *work)
+{
+    int n = nr + nk, sn = s * n, ld = s * nr;
+    double th = c->Tfac * (c->mesh[j + 1] - c->mesh[j]);
+    int mk = nk * nrhs;
+    const int *rest = c->rest, *kl = c->kl;
+    double *g = work + (size_t)ld * nrhs, *v = g + (size_t)s * mk;
     for (int q = 0; q < nrhs; q++)
         for (int l = 0; l < s; l++)
             for (int a = 0; a < nk; a++)
@@ -1292,18 +1462,30 @@ static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc
     }
 }
 
-/* stage_solve_reduced for NCOL 4 and nr + nk states, with one right-hand side (the Newton
- * solves) and n + 1 (a condensation with one free parameter: the blocks W of factor_interval)
- * as literals too, so that the collocation sums over the kinematic values of all columns have
- * a literal length. */
-#define STAGE_SOLVE_LIT(nr, nk, nrhs, ...)                                                         \
+/* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
+ * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
+ * (used only when kinematic rows were eliminated). */
+static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
+                                       double *B, double *work)
+{
+    int sn = s * (nr + nk), ld = s * nr;
+    reduced_rhs(nr, nk, s, nrhs, c, j, B, work);
+    stage_lu_solve(ld, nrhs, c->D + (size_t)j * sn * sn, ld, c->piv + (size_t)j * sn, work, ld);
+    reduced_back(nr, nk, s, nrhs, c, j, B, work);
+}
+
+/* F (stage_solve_reduced or reduced_solve4) for NCOL 4 and nr + nk states, with one
+ * right-hand side (the Newton solves) and n + 1 (a condensation with one free parameter: the
+ * blocks W of factor_interval) as literals too, so that the collocation sums over the
+ * kinematic values of all columns have a literal length. */
+#define STAGE_SOLVE_LIT(F, nr, nk, nrhs, ...)                                                      \
     do {                                                                                           \
         if ((nrhs) == 1)                                                                           \
-            stage_solve_reduced(nr, nk, 4, 1, __VA_ARGS__);                                        \
+            F(nr, nk, 4, 1, __VA_ARGS__);                                                          \
         else if ((nrhs) == (nr) + (nk) + 1)                                                        \
-            stage_solve_reduced(nr, nk, 4, (nr) + (nk) + 1, __VA_ARGS__);                          \
+            F(nr, nk, 4, (nr) + (nk) + 1, __VA_ARGS__);                                            \
         else                                                                                       \
-            stage_solve_reduced(nr, nk, 4, nrhs, __VA_ARGS__);                                     \
+            F(nr, nk, 4, nrhs, __VA_ARGS__);                                                       \
     } while (0)
 
 /* stage_solve_reduced with the rest and kinematic state counts as literals for the usual
@@ -1316,13 +1498,71 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
     if (nr == n)
         stage_lu_solve(sn, nrhs, c->D + (size_t)j * sn * sn, sn, c->piv + (size_t)j * sn, B, sn);
     else if (lit && nr == 2 && nk == 2)
-        STAGE_SOLVE_LIT(2, 2, nrhs, c, j, B, work);
+        STAGE_SOLVE_LIT(stage_solve_reduced, 2, 2, nrhs, c, j, B, work);
     else if (lit && nr == 4 && nk == 4)
-        STAGE_SOLVE_LIT(4, 4, nrhs, c, j, B, work);
+        STAGE_SOLVE_LIT(stage_solve_reduced, 4, 4, nrhs, c, j, B, work);
     else if (lit && nr == 7 && nk == 7)
-        STAGE_SOLVE_LIT(7, 7, nrhs, c, j, B, work);
+        STAGE_SOLVE_LIT(stage_solve_reduced, 7, 7, nrhs, c, j, B, work);
     else
         stage_solve_reduced(nr, nk, s, nrhs, c, j, B, work);
+}
+
+/* Whether whole groups of four intervals have their stage solves in lanes (factor_group,
+ * rhs_group): set with each factorization (rc_coll_eval), as the lane copy is written. */
+static int lanes_on(const rc_coll *c)
+{
+    return c->lanes;
+}
+
+/* The lane copy of group j0 / 4 (j0 a multiple of 4). */
+static const double *lane_group(const rc_coll *c, int j0)
+{
+    int ns = c->s * c->nr;
+    return c->Dl + (size_t)j0 * ns * ns;
+}
+
+/* stage_solve_reduced of intervals j0 .. j0 + 3 for nrhs columns each (interval j0 + l's at
+ * B + bstride l, leading dimension sn), their LU solves in lanes (rc_coll_lane_lu_solve; the
+ * same values as four stage_solve_reduced). work: 4 (s nr + 2 s (n - nr)) nrhs doubles. */
+RC_LA_INLINE void reduced_solve4(int nr, int nk, int s, int nrhs, const rc_coll *c, int j0,
+                                  double *B, size_t bstride, double *work)
+{
+    int sn = s * (nr + nk), ld = s * nr;
+    size_t wl = ((size_t)ld + 2 * (size_t)s * nk) * nrhs;
+    double *b[4];
+    const int *ip[4];
+    for (int l = 0; l < 4; l++) {
+        b[l] = work + wl * l;
+        ip[l] = c->piv + (size_t)(j0 + l) * sn;
+        reduced_rhs(nr, nk, s, nrhs, c, j0 + l, B + bstride * l, b[l]);
+    }
+    rc_coll_lane_lu_solve(ld, nrhs, lane_group(c, j0), ip, b, ld);
+    for (int l = 0; l < 4; l++)
+        reduced_back(nr, nk, s, nrhs, c, j0 + l, B + bstride * l, b[l]);
+}
+
+/* stage_solve(c, j, nrhs, B_j, ...) for j = j0 .. j0 + 3 (j0 a multiple of 4, lanes_on), with
+ * interval j0 + l's columns at B + bstride l, in lanes: the same values bit for bit. The rest
+ * and kinematic state counts as literals as in stage_solve. work: 8 s n nrhs doubles. */
+static void stage_solve4(const rc_coll *c, int j0, int nrhs, double *B, size_t bstride,
+                         double *work)
+{
+    int n = c->n, s = c->s, sn = s * n, nr = c->nr, nk = n - nr, lit = c->literal && s == 4;
+    if (nr == n) {
+        double *b[4];
+        const int *ip[4];
+        for (int l = 0; l < 4; l++) {
+            b[l] = B + bstride * l;
+            ip[l] = c->piv + (size_t)(j0 + l) * sn;
+        }
+        rc_coll_lane_lu_solve(sn, nrhs, lane_group(c, j0), ip, b, sn);
+    } else if (lit && nr == 2 && nk == 2) {
+        STAGE_SOLVE_LIT(reduced_solve4, 2, 2, nrhs, c, j0, B, bstride, work);
+    } else if (lit && nr == 4 && nk == 4) {
+        STAGE_SOLVE_LIT(reduced_solve4, 4, 4, nrhs, c, j0, B, bstride, work);
+    } else {
+        reduced_solve4(nr, nk, s, nrhs, c, j0, B, bstride, work);
+    }
 }
 
 /* Interval j's rows of the reduced cyclic system from its condensed block W = D_j^-1 [E g]
@@ -1388,41 +1628,82 @@ static inline void relation_ns(int n, int s, rc_coll *c, int j)
     }
 }
 
-/* The dense part of interval j's condensation: independent of the other intervals (it writes
- * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
- * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
-static int factor_interval(rc_coll *c, int j)
+/* Interval j's stage block and its LU (with the determinant's sign and log): 0, 1 when the block is singular, -1 on a LAPACK
+ * argument error. Writes only interval j's blocks and the calling thread's scratch. */
+static int factor_lu(rc_coll *c, int j)
 {
-    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
-    double *D = c->D + (size_t)j * sn * sn, *W = c->W + (size_t)j * sn * (n + nq);
+    int n = c->n, s = c->s, sn = s * n, ns = s * c->nr;
+    double *D = c->D + (size_t)j * sn * sn;
     int *piv = c->piv + (size_t)j * sn;
-    double *work = c->tscr + (size_t)thread_num() * c->tscr_len;
-    stage_block(c, j, D, work);
+    stage_block(c, j, D, c->tscr + (size_t)thread_num() * c->tscr_len);
     int info = rc_la_lu(ns, ns, D, ns, piv);
     if (info < 0)
         return -1;
     if (info > 0)
         return 1;
     c->sgn[j] = rc_la_lu_det_sign(ns, D, ns, piv, &c->lgd[j]);
-    stage_solve(c, j, n + nq, W, work);
+    return 0;
+}
+
+/* The dense part of interval j's condensation: independent of the other intervals (it writes
+ * only interval j's blocks and the calling thread's scratch), so intervals run in parallel.
+ * Returns 0, 1 when the stage block is singular, -1 on a LAPACK argument error. */
+static int factor_interval(rc_coll *c, int j)
+{
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n;
+    int r = factor_lu(c, j);
+    if (r)
+        return r;
+    stage_solve(c, j, n + nq, c->W + (size_t)j * sn * (n + nq),
+                c->tscr + (size_t)thread_num() * c->tscr_len);
     NS_DISPATCH(n, s, relation_ns, c, j);
     return 0;
 }
 
-/* factor_interval(c, j) with a failure recorded in *bad and *badj (shared by the threads): the
- * first failure found, replaced by a LAPACK argument error (-1) found later. */
-static void factor_record(rc_coll *c, int j, int *bad, int *badj)
+/* A failure r of interval j recorded in *bad and *badj (shared by the threads): the first
+ * failure found, replaced by a LAPACK argument error (-1) found later. */
+static void factor_fail(int r, int j, int *bad, int *badj)
 {
-    int r = factor_interval(c, j);
-    if (r) {
 #pragma omp critical
-        {
-            if (!*bad || r < 0) {
-                *bad = r;
-                *badj = j;
-            }
+    {
+        if (!*bad || r < 0) {
+            *bad = r;
+            *badj = j;
         }
     }
+}
+
+/* factor_interval for the intervals 4 g .. 4 g + 3 (those below N), failures recorded by
+ * factor_fail: a whole group with lanes has its four LU first and their lane copy, then the
+ * condensed blocks
+ * W_j = D_j^-1 [E g] of all four side by side (stage_solve4), then each relation; one interval
+ * after the other otherwise. The same values either way. */
+static void factor_group(rc_coll *c, int g, int *bad, int *badj)
+{
+    int j0 = 4 * g, j1 = j0 + 4 < c->ntst ? j0 + 4 : c->ntst, r, failed = 0;
+    if (j1 - j0 < 4 || !lanes_on(c)) {
+        for (int j = j0; j < j1; j++)
+            if ((r = factor_interval(c, j)))
+                factor_fail(r, j, bad, badj);
+        return;
+    }
+    for (int j = j0; j < j1; j++)
+        if ((r = factor_lu(c, j))) {
+            factor_fail(r, j, bad, badj);
+            failed = 1;
+        }
+    if (failed)
+        return;
+    int n = c->n, s = c->s, nq = c->nq, sn = s * n, ns = s * c->nr;
+    const double *LU[4];
+    for (int l = 0; l < 4; l++)
+        LU[l] = c->D + (size_t)(j0 + l) * sn * sn;
+    rc_coll_lane_pack(ns, LU, ns, c->Dl + (size_t)j0 * ns * ns);
+    size_t wsz = (size_t)s * n * (n + nq);
+    stage_solve4(c, j0, n + nq, c->W + (size_t)j0 * wsz, wsz,
+                 c->tscr + (size_t)thread_num() * c->tscr_len);
+    for (int j = j0; j < j1; j++)
+        NS_DISPATCH(n, s, relation_ns, c, j);
 }
 
 int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
@@ -1465,16 +1746,19 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     if (want_jac) {
         c->Tfac = c->T;
         find_kinematic(c);
-        int N = c->ntst, bad = 0, badj = 0;
+        /* lanes where the stage order s nr fits the lane copy, unless the tests ask for the
+         * generic loops (c->literal = 0: then one interval after the other) */
+        c->lanes = c->Dl && c->literal && c->s * c->nr <= c->lane_max;
+        int N = c->ntst, ng = (N + 3) / 4, bad = 0, badj = 0;
         /* a parallel region only where threads pay: entering one with if(false) costs a few
          * thousand instructions a call, as much as a small interval's factorization */
         if (factor_work(c) > RC_PAR_FACTOR) {
 #pragma omp parallel for schedule(static) num_threads(c->nthr)
-            for (int j = 0; j < N; j++)
-                factor_record(c, j, &bad, &badj);
+            for (int g = 0; g < ng; g++)
+                factor_group(c, g, &bad, &badj);
         } else {
-            for (int j = 0; j < N; j++)
-                factor_record(c, j, &bad, &badj);
+            for (int g = 0; g < ng; g++)
+                factor_group(c, g, &bad, &badj);
         }
         if (bad < 0)
             return RC_ERR(&c->err, RC_ERR_LAPACK, "LU of a collocation block failed");
@@ -1569,21 +1853,14 @@ void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const d
     }
 }
 
-/* Interval j's part of a solve's right-hand side: WG_j = D_j^-1 G_j (zero without G), the
- * reduced cyclic system's r_j = -C_j - h sum_k b_k WG_jk (C_j zero without C) and the border
- * rows' parts z_i^T WG_j. n = c->n and s = c->s, literals at the call (NS_DISPATCH). */
-static inline void rhs_interval_ns(int n, int s, rc_coll *c, const double *G, const double *C,
-                                   int j)
+/* The reduced cyclic system's r_j = -C_j - h sum_k b_k WG_jk (C_j zero without C) and the
+ * border rows' parts z_i^T WG_j from interval j's WG_j = D_j^-1 G_j. n = c->n and s = c->s,
+ * literals at the call (NS_DISPATCH). */
+static inline void rhs_parts_ns(int n, int s, rc_coll *c, const double *C, int j)
 {
     int sn = s * n, nq = c->nq;
     double h = c->mesh[j + 1] - c->mesh[j];
-    double *WG = c->WG + (size_t)j * sn;
-    if (G) {
-        memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
-        stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
-    } else {
-        memset(WG, 0, sizeof(double) * (size_t)sn);
-    }
+    const double *WG = c->WG + (size_t)j * sn;
     double *rj = c->r + (size_t)j * n;
     for (int i = 0; i < n; i++) {
         double acc = 0;
@@ -1600,10 +1877,37 @@ static inline void rhs_interval_ns(int n, int s, rc_coll *c, const double *G, co
     }
 }
 
-/* rhs_interval_ns with the sizes dispatched. */
+/* Interval j's part of a solve's right-hand side: WG_j = D_j^-1 G_j (zero without G), then
+ * rhs_parts_ns. */
 static void rhs_interval(rc_coll *c, const double *G, const double *C, int j)
 {
-    NS_DISPATCH(c->n, c->s, rhs_interval_ns, c, G, C, j);
+    int sn = c->s * c->n;
+    double *WG = c->WG + (size_t)j * sn;
+    if (G) {
+        memcpy(WG, G + (size_t)j * sn, sizeof(double) * (size_t)sn);
+        stage_solve(c, j, 1, WG, c->tscr + (size_t)thread_num() * c->tscr_len);
+    } else {
+        memset(WG, 0, sizeof(double) * (size_t)sn);
+    }
+    NS_DISPATCH(c->n, c->s, rhs_parts_ns, c, C, j);
+}
+
+/* rhs_interval for the intervals 4 g .. 4 g + 3 (those below N): a whole group's stage solves
+ * side by side in lanes where the lane copy holds its factors (stage_solve4), one by one
+ * otherwise; the same values either way. */
+static void rhs_group(rc_coll *c, const double *G, const double *C, int g)
+{
+    int j0 = 4 * g, j1 = j0 + 4 < c->ntst ? j0 + 4 : c->ntst, sn = c->s * c->n;
+    if (!G || j1 - j0 < 4 || !lanes_on(c)) {
+        for (int j = j0; j < j1; j++)
+            rhs_interval(c, G, C, j);
+        return;
+    }
+    memcpy(c->WG + (size_t)j0 * sn, G + (size_t)j0 * sn, sizeof(double) * 4 * (size_t)sn);
+    stage_solve4(c, j0, 1, c->WG + (size_t)j0 * sn, (size_t)sn,
+                 c->tscr + (size_t)thread_num() * c->tscr_len);
+    for (int j = j0; j < j1; j++)
+        NS_DISPATCH(c->n, c->s, rhs_parts_ns, c, C, j);
 }
 
 /* Interval j's unknowns of a solve from the reduced system's mesh values c->xs and border
@@ -1652,13 +1956,14 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
     int s = c->s, N = c->ntst, ns = s * c->nr;
     /* threads for the larger models only; no parallel region otherwise (factor_record) */
     int par = (long)ns * ns * N > 200000L;
+    int ng = (N + 3) / 4; /* groups of four intervals (rhs_group) */
     if (par) {
 #pragma omp parallel for schedule(static) num_threads(c->nthr)
-        for (int j = 0; j < N; j++)
-            rhs_interval(c, G, C, j);
+        for (int g = 0; g < ng; g++)
+            rhs_group(c, G, C, g);
     } else {
-        for (int j = 0; j < N; j++)
-            rhs_interval(c, G, C, j);
+        for (int g = 0; g < ng; g++)
+            rhs_group(c, G, C, g);
     }
     for (int i = 0; i < nq; i++) {
         double acc = -bres[i];

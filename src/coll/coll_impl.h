@@ -178,6 +178,16 @@ void rc_coll_stage_back(int sn, int n, int nq, const double *restrict W, const d
  * the sign of zeros where that runs its own loops (m^2 nrhs <= 32 768; used to order 16). */
 void rc_coll_small_lu_solve(int m, int nrhs, const double *restrict LU, int lda,
                             const int *restrict ipiv, double *restrict B, int ldb);
+/* The lane copy Lp (4 m^2 doubles) of four order-m LU factors LU[l] (rc_la_lu's, leading
+ * dimension lda): Lp[4 (k m + i) + l] = LU[l](i, k), every entry. */
+void rc_coll_lane_pack(int m, const double *const *LU, int lda, double *Lp);
+/* Four systems A_l X_l = B_l at once (l = 0..3, m <= RC_COLL_SMALL_LU = 16), each for nrhs
+ * columns b[l] + ldb q, in place, with the factors of lane l of Lp (rc_coll_lane_pack) and
+ * their pivots ipiv[l]: the interchanges, then in each lane small_lu_subst's operations in its
+ * order, so that every X_l is what rc_coll_small_lu_solve(m, nrhs, ...) gives, bit for bit.
+ * The B_l must not overlap. */
+void rc_coll_lane_lu_solve(int m, int nrhs, const double *restrict Lp, const int *const *ipiv,
+                           double *const *b, int ldb);
 
 struct rc_coll {
     rc_error err;
@@ -219,11 +229,19 @@ struct rc_coll {
     int *tpos;   /* n - nr: position in rest of the target of kinematic state kl[a] */
     int nr;      /* n - (number of kinematic rows); n: nothing is eliminated */
     int literal; /* 1: stage_block and stage_solve run their instantiations with the state
-                  * counts literal where there is one; 0 (set by the tests): the generic loops */
+                  * counts literal where there is one, and whole groups of four intervals their
+                  * stage solves in lanes; 0 (set by the tests): the generic loops, one
+                  * interval after the other */
     double a2[RC_NCOL_MAX * RC_NCOL_MAX]; /* (A^2)_kl of the collocation matrix */
     double *D;   /* per interval: LU of the (reduced) stage block, order s nr, then (nr < n)
                   * the s blocks J_k[R, K] of the reduced solves; sn^2 allotted */
     int *piv;
+    /* the lane copy of the stage LU factors (rc_coll_lane_pack), lane_max^2 doubles an interval
+     * for the whole groups of four intervals, written by factor_group, for its condensation
+     * and the Newton solves of rhs_group; NULL when no stage order s nr can be small enough */
+    double *Dl;
+    int lane_max; /* the largest stage order s nr <= RC_COLL_SMALL_LU possible (nr >= n/2) */
+    int lanes;    /* 1: the last factorization wrote the lane copy (rc_coll_eval) */
     int nthr;       /* threads of the condensation: scratch blocks below */
     double *tscr;   /* nthr blocks of tscr_len doubles (the reduced solves' gather/scatter) */
     size_t tscr_len;
