@@ -1465,8 +1465,8 @@ RC_LA_INLINE void reduced_back(int nr, int nk, int s, int nrhs, const rc_coll *c
 /* Solves D_j X = B in place for the nrhs columns of B (leading dimension sn) with interval
  * j's factorization from stage_block and rc_la_lu. work: (s nr + 2 s (n - nr)) nrhs doubles
  * (used only when kinematic rows were eliminated). */
-static inline void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
-                                       double *B, double *work)
+RC_LA_INLINE void stage_solve_reduced(int nr, int nk, int s, int nrhs, const rc_coll *c, int j,
+                                      double *B, double *work)
 {
     int sn = s * (nr + nk), ld = s * nr;
     reduced_rhs(nr, nk, s, nrhs, c, j, B, work);
