@@ -1507,13 +1507,6 @@ static void stage_solve(const rc_coll *c, int j, int nrhs, double *B, double *wo
         stage_solve_reduced(nr, nk, s, nrhs, c, j, B, work);
 }
 
-/* Whether whole groups of four intervals have their stage solves in lanes (factor_group,
- * rhs_group): set with each factorization (rc_coll_eval), as the lane copy is written. */
-static int lanes_on(const rc_coll *c)
-{
-    return c->lanes;
-}
-
 /* The lane copy of group j0 / 4 (j0 a multiple of 4). */
 static const double *lane_group(const rc_coll *c, int j0)
 {
@@ -1541,7 +1534,7 @@ RC_LA_INLINE void reduced_solve4(int nr, int nk, int s, int nrhs, const rc_coll 
         reduced_back(nr, nk, s, nrhs, c, j0 + l, B + bstride * l, b[l]);
 }
 
-/* stage_solve(c, j, nrhs, B_j, ...) for j = j0 .. j0 + 3 (j0 a multiple of 4, lanes_on), with
+/* stage_solve(c, j, nrhs, B_j, ...) for j = j0 .. j0 + 3 (j0 a multiple of 4, c->lanes), with
  * interval j0 + l's columns at B + bstride l, in lanes: the same values bit for bit. The rest
  * and kinematic state counts as literals as in stage_solve. work: 8 s n nrhs doubles. */
 static void stage_solve4(const rc_coll *c, int j0, int nrhs, double *B, size_t bstride,
@@ -1628,8 +1621,9 @@ static inline void relation_ns(int n, int s, rc_coll *c, int j)
     }
 }
 
-/* Interval j's stage block and its LU (with the determinant's sign and log): 0, 1 when the block is singular, -1 on a LAPACK
- * argument error. Writes only interval j's blocks and the calling thread's scratch. */
+/* Interval j's stage block and its LU (with the determinant's sign and log): 0, 1 when the
+ * block is singular, -1 on a LAPACK argument error. Writes only interval j's blocks and the
+ * calling thread's scratch. */
 static int factor_lu(rc_coll *c, int j)
 {
     int n = c->n, s = c->s, sn = s * n, ns = s * c->nr;
@@ -1675,13 +1669,12 @@ static void factor_fail(int r, int j, int *bad, int *badj)
 
 /* factor_interval for the intervals 4 g .. 4 g + 3 (those below N), failures recorded by
  * factor_fail: a whole group with lanes has its four LU first and their lane copy, then the
- * condensed blocks
- * W_j = D_j^-1 [E g] of all four side by side (stage_solve4), then each relation; one interval
- * after the other otherwise. The same values either way. */
+ * condensed blocks W_j = D_j^-1 [E g] of all four side by side (stage_solve4), then each
+ * relation; one interval after the other otherwise. The same values either way. */
 static void factor_group(rc_coll *c, int g, int *bad, int *badj)
 {
     int j0 = 4 * g, j1 = j0 + 4 < c->ntst ? j0 + 4 : c->ntst, r, failed = 0;
-    if (j1 - j0 < 4 || !lanes_on(c)) {
+    if (j1 - j0 < 4 || !c->lanes) {
         for (int j = j0; j < j1; j++)
             if ((r = factor_interval(c, j)))
                 factor_fail(r, j, bad, badj);
@@ -1899,7 +1892,7 @@ static void rhs_interval(rc_coll *c, const double *G, const double *C, int j)
 static void rhs_group(rc_coll *c, const double *G, const double *C, int g)
 {
     int j0 = 4 * g, j1 = j0 + 4 < c->ntst ? j0 + 4 : c->ntst, sn = c->s * c->n;
-    if (!G || j1 - j0 < 4 || !lanes_on(c)) {
+    if (!G || j1 - j0 < 4 || !c->lanes) {
         for (int j = j0; j < j1; j++)
             rhs_interval(c, G, C, j);
         return;
@@ -1955,7 +1948,7 @@ static int solve_with(rc_coll *c, const double *G, const double *C, const double
         return 0;
     }
     int s = c->s, N = c->ntst, ns = s * c->nr;
-    /* threads for the larger models only; no parallel region otherwise (factor_record) */
+    /* threads for the larger models only; no parallel region otherwise (as in rc_coll_eval) */
     int par = (long)ns * ns * N > 200000L;
     int ng = (N + 3) / 4; /* groups of four intervals (rhs_group) */
     if (par) {
