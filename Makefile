@@ -132,6 +132,12 @@ $(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
 $(BUILD)/link-mode: FORCE
 	@mkdir -p $(BUILD)
 	@echo $(LINK) | cmp -s - $@ || echo $(LINK) > $@
+# rewritten when mpicc appears or goes (make deps installs OpenMPI after a first build), so that
+# the command's module loader is compiled again with or without RC_NO_MPI
+$(BUILD)/mpi-mode: FORCE
+	@mkdir -p $(BUILD)
+	@echo "mpi=$(HAVE_MPI)" | cmp -s - $@ || echo "mpi=$(HAVE_MPI)" > $@
+$(BUILD)/cli/family_module.o: $(BUILD)/mpi-mode
 FORCE:
 
 $(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a $(BUILD)/link-mode
