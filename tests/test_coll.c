@@ -321,6 +321,32 @@ static void test_error_guard(void **state)
     rc_system_free(s);
 }
 
+/* The d-file's ERR (h^(NCOL+1) |u^(NCOL+1)| / (NCOL+1)! relative to 1 + max|u|) against the
+ * orbits' true discretization error: Duffing's orbits at omega 0.8, 1.5 (all three) and 2.5 on
+ * the demo's NTST 40, against the same orbits on NTST 320, whose own error is (40/320)^5 =
+ * 3e-5 of theirs. The estimate bounds the error, by a wide margin for Gauss collocation: the
+ * leading term of the error between mesh points is h^(s+1) |u^(s+1)| max|psi| / s!, psi the
+ * integral of the nodes' polynomial prod (x - c_k), max|psi| = 5.9e-4 for s = NCOL = 4, a
+ * factor 340 below the estimate's 1/(s+1)!; measured 313-338 here. Fails when the estimate no
+ * longer bounds the error, or exceeds it by more than a factor 1000. */
+static void test_err_estimate_against_error(void **state)
+{
+    (void)state;
+    rc_system *s = ridecont_system();
+    recorder r[2] = {{0}, {0}};
+    const char *ntst[2] = {"NTST=40", "NTST=320"};
+    for (int k = 0; k < 2; k++) {
+        const char *const kv[] = {"parameter=omega", "STOP=0.2,3", ntst[k], "DS=0.01",
+                                  "DSMAX=0.02",      "UZR=0.8,1.5,2.5", NULL};
+        r[k].keep_sols = 1;
+        assert_int_equal(run_branch(s, kv, &r[k], NULL, 0), RC_DONE);
+    }
+    assert_int_equal(check_err_estimate(&r[0], &r[1], OMEGA, 1, 1000), 5);
+    rec_free(&r[0]);
+    rec_free(&r[1]);
+    rc_system_free(s);
+}
+
 /* ---- kinematic rows: the stage unknowns of u_i' = u_m eliminated before the LU ----
  * A forced system with seven states whose Jacobian has the row shapes the elimination sorts
  * out: u0' = u1 (its target is itself kinematic: kept in the LU), u1' = u2 and u5' = u4
@@ -1011,6 +1037,7 @@ int main(void)
         cmocka_unit_test(test_plp_cycles_adapted),
         cmocka_unit_test(test_tor_long_period_fold),
         cmocka_unit_test(test_error_guard),
+        cmocka_unit_test(test_err_estimate_against_error),
         cmocka_unit_test(test_restart_exact),
         cmocka_unit_test(test_restart_fold_other_parameter),
         cmocka_unit_test(test_kinematic_elimination),

@@ -389,6 +389,33 @@ static void check_model_jacobian(const char *path, int linear)
     rc_conf_free(conf);
 }
 
+/* The d-file's ERR on the quarter car at its defaults (NTST 60), where the run warns of points
+ * above ERR_TOL = 1e-3 at the wheel-hop resonance (the stops and the tyre's lift-off give the
+ * orbit sharp corners), against the orbits' true error, measured against NTST 480 at the same
+ * frequencies: the estimate bounds it there too, by factors 83-536 (test_coll's Duffing:
+ * 313-338, the leading-order constant 340): the points flagged have errors of 6e-6 to 3e-5.
+ * Fails when the estimate no longer bounds the error, or exceeds it by more than 2000. */
+static void test_err_estimate_quarter_car(void **state)
+{
+    (void)state;
+    rc_conf *conf;
+    rc_model *m = load_file("constants/bus-quarter.ini", 0, &conf);
+    int ifreq = rc_system_find_par(rc_model_system(m), "freq");
+    recorder r[2] = {{0}, {0}};
+    const char *ntst[2] = {"NTST=60", "NTST=480"};
+    for (int k = 0; k < 2; k++) {
+        const char *const extra[] = {ntst[k], "UZR=6.94219287,8.03055214,8.34451983,9.17383350",
+                                     NULL};
+        r[k].keep_sols = 1;
+        assert_int_equal(run_conf(m, conf, extra, &r[k]), RC_DONE);
+    }
+    assert_int_equal(check_err_estimate(&r[0], &r[1], ifreq, 1, 2000), 4);
+    rec_free(&r[0]);
+    rec_free(&r[1]);
+    rc_model_free(m);
+    rc_conf_free(conf);
+}
+
 static void test_model_jacobians(void **state)
 {
     (void)state;
@@ -2318,6 +2345,7 @@ int main(void)
         cmocka_unit_test(test_rounded_corner_c2),
         cmocka_unit_test(test_stop_converges),
         cmocka_unit_test(test_model_jacobians),
+        cmocka_unit_test(test_err_estimate_quarter_car),
         cmocka_unit_test(test_every_law_direct),
         cmocka_unit_test(test_extrema_refinement),
         cmocka_unit_test(test_monitor_states_at_nodes),

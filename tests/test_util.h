@@ -290,4 +290,53 @@ static inline int test_dir_remove(const char *dir)
     return system(cmd);
 }
 
+/* The discretization error of orbit a against b, the same orbit of a forced system on a much
+ * finer mesh: the largest state difference over 4000 equally spaced tau, relative to 1 + the
+ * largest state magnitude of a there (the scale of the d-file's ERR column). */
+static inline double orbit_error(const rc_sol *a, const rc_sol *b)
+{
+    int n = a->n;
+    double *ua = malloc(sizeof(double) * 2 * (size_t)n), *ub = ua + n, dmax = 0, umax = 0;
+    assert_non_null(ua);
+    for (int k = 0; k < 4000; k++) {
+        rc_sol_eval(a, k / 4000.0, ua, NULL);
+        rc_sol_eval(b, k / 4000.0, ub, NULL);
+        for (int i = 0; i < n; i++) {
+            dmax = fmax(dmax, fabs(ua[i] - ub[i]));
+            umax = fmax(umax, fabs(ua[i]));
+        }
+    }
+    free(ua);
+    return dmax / (1 + umax);
+}
+
+/* The error estimate (rc_point.err, the d-file's ERR) of every UZ point of `coarse` against its
+ * orbit's error, measured on the UZ point of `fine` (a much finer mesh) at the same value of
+ * parameter ipar with the nearest L2 (the same orbit where several coexist): each ratio ERR /
+ * error is printed and must lie in [lo, hi]. Returns the number of points compared. */
+static inline int check_err_estimate(const recorder *coarse, const recorder *fine, int ipar,
+                                     double lo, double hi)
+{
+    int compared = 0;
+    for (int a = 0; a < coarse->n; a++) {
+        const rec_point *P = &coarse->p[a], *Q = NULL;
+        if (P->type != RC_PT_UZ)
+            continue;
+        for (int b = 0; b < fine->n; b++) {
+            const rec_point *R = &fine->p[b];
+            int same = fabs(R->par[ipar] - P->par[ipar]) <= 1e-9 * fabs(P->par[ipar]);
+            if (R->type == RC_PT_UZ && same && (!Q || fabs(R->l2 - P->l2) < fabs(Q->l2 - P->l2)))
+                Q = R;
+        }
+        assert_non_null(Q);
+        assert_rel(Q->l2, P->l2, 1e-3);
+        double e = orbit_error(P->sol, Q->sol), ratio = P->err / e;
+        print_message("  at %.6g: ERR %.3g, the error against NTST %d %.3g, ratio %.0f\n",
+                      P->par[ipar], P->err, Q->ntst, e, ratio);
+        assert_true(ratio >= lo && ratio <= hi);
+        compared++;
+    }
+    return compared;
+}
+
 #endif
