@@ -2,7 +2,8 @@
 # make bench: speed measurements, printed; nothing here is asserted (a timing is never a test).
 # Every time below is the CPU time (user + system, from wait4's rusage of the finished child,
 # to the microsecond: tests/bench/tools/cputime.c) of one whole process, one thread (OMP_NUM_THREADS=1,
-# OPENBLAS_NUM_THREADS=1): the machine is shared, so wall times would measure the load. Runs
+# OPENBLAS_NUM_THREADS=1), on one processor (BENCH_CPU, below): the machine is shared, so wall
+# times would measure the load. Runs
 # of the programs compared are interleaved (A B A B ...) and each figure is the median of
 # BENCH_RUNS runs (default 5). AUTO-07p (Debian's auto-07p; gfortran from `make deps-bench`) runs the same
 # equations (tests/bench/auto: Duffing in C, the quarter car of constants/bus-quarter.ini in
@@ -14,6 +15,13 @@ BUILD=${BUILD:-build}
 RUNS=${BENCH_RUNS:-5}
 RC=bin/ridecont
 CPUTIME=${CPUTIME:-$BUILD/bench-tools/cputime}
+# every timed process runs on one processor, the same for all (cputime -c): the two cores of
+# the virtual machine this was measured on differ by up to a third in speed, and by a different
+# factor for each program (doc/validation.md, "Side by side"); BENCH_CPU=none leaves the placing
+# to the scheduler
+BENCH_CPU=${BENCH_CPU:-$(($(getconf _NPROCESSORS_ONLN) - 1))}
+PIN=
+[ "$BENCH_CPU" = none ] || PIN="-c $BENCH_CPU"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 TMPB=$(mktemp -d "${TMPDIR:-/tmp}/ridecont-bench.XXXXXX")
 trap 'rm -rf "$TMPB"' EXIT
@@ -28,7 +36,7 @@ PART=${BENCH_PART:-all}
 done
 
 cpu() { # CMD...: CPU seconds (user + sys) of the process; "fail" when it did not exit 0
-    if "$CPUTIME" "$TMPB/time" "$@" >/dev/null 2>"$TMPB/err"; then
+    if "$CPUTIME" $PIN "$TMPB/time" "$@" >/dev/null 2>"$TMPB/err"; then
         awk '{ printf "%.4f\n", $1 + $2 }' "$TMPB/time"
     else
         echo fail
@@ -57,6 +65,15 @@ points() { grep -v '^#' "$1" | grep -c .; }
 
 echo "## machine"
 echo "  $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(getconf _NPROCESSORS_ONLN) cores; load at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
+if [ -n "$PIN" ]; then
+    if ! "$CPUTIME" $PIN "$TMPB/time" true 2>"$TMPB/err"; then
+        echo "bench: BENCH_CPU=$BENCH_CPU: $(cat "$TMPB/err")" >&2
+        exit 2
+    fi
+    echo "  every timed process on processor $BENCH_CPU (BENCH_CPU=N chooses another, none the scheduler)"
+else
+    echo "  the timed processes wherever the scheduler puts them (BENCH_CPU=none)"
+fi
 AUTOV=""
 if command -v auto-07p >/dev/null 2>&1 && command -v gfortran >/dev/null 2>&1; then
     AUTOV=$(dpkg-query -W -f='${Version}' auto-07p 2>/dev/null || echo "?")
