@@ -19,7 +19,9 @@ CPUTIME=${CPUTIME:-$BUILD/bench-tools/cputime}
 # the virtual machine this was measured on differ by up to a third in speed, and by a different
 # factor for each program (doc/validation.md, "Side by side"); BENCH_CPU=none leaves the placing
 # to the scheduler
-BENCH_CPU=${BENCH_CPU:-$(($(getconf _NPROCESSORS_ONLN) - 1))}
+# (the default: the last processor this process may run on)
+last_cpu=$(awk '/^Cpus_allowed_list/ { n = split($2, a, /[,-]/); print a[n] }' /proc/self/status 2>/dev/null)
+BENCH_CPU=${BENCH_CPU:-${last_cpu:-$(($(getconf _NPROCESSORS_ONLN) - 1))}}
 PIN=
 [ "$BENCH_CPU" = none ] || PIN="-c $BENCH_CPU"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
