@@ -128,15 +128,15 @@ $(BUILD)/lib/ridecont/family_mpi.so: $(BUILD)/cli/family_mpi.o
 # element-wise loops, which -O2 leaves scalar; no reassociation, so the results are the same
 $(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
 
-# rewritten when LINK differs from the last build's, so that switching relinks the command
+# a stamp file holding TEXT, rewritten (so newer than its dependents) only when TEXT changes
+stamp = @mkdir -p $(dir $@); echo "$(1)" | cmp -s - $@ || echo "$(1)" > $@
+# LINK differs from the last build's: switching relinks the command
 $(BUILD)/link-mode: FORCE
-	@mkdir -p $(BUILD)
-	@echo $(LINK) | cmp -s - $@ || echo $(LINK) > $@
-# rewritten when mpicc appears or goes (make deps installs OpenMPI after a first build), so that
-# the command's module loader is compiled again with or without RC_NO_MPI
+	$(call stamp,$(LINK))
+# mpicc appeared or went (make deps installs OpenMPI after a first build): the command's module
+# loader is compiled again with or without RC_NO_MPI
 $(BUILD)/mpi-mode: FORCE
-	@mkdir -p $(BUILD)
-	@echo "mpi=$(HAVE_MPI)" | cmp -s - $@ || echo "mpi=$(HAVE_MPI)" > $@
+	$(call stamp,mpi=$(HAVE_MPI))
 $(BUILD)/cli/family_module.o: $(BUILD)/mpi-mode
 FORCE:
 

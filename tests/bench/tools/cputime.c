@@ -66,13 +66,14 @@ int main(int argc, char **argv)
         return 2;
     }
     if (pid == 0) {
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        if (cpu >= 0)
+        if (cpu >= 0) {
+            cpu_set_t set;
+            CPU_ZERO(&set);
             CPU_SET(cpu, &set);
-        if (cpu >= 0 && sched_setaffinity(0, sizeof set, &set)) {
-            fprintf(stderr, "cputime: processor %d: %s\n", cpu, strerror(errno));
-            _exit(127);
+            if (sched_setaffinity(0, sizeof set, &set)) {
+                fprintf(stderr, "cputime: processor %d: %s\n", cpu, strerror(errno));
+                _exit(127);
+            }
         }
         execvp(cmd[0], cmd);
         fprintf(stderr, "cputime: %s: %s\n", cmd[0], strerror(errno));
