@@ -34,11 +34,16 @@ LIBS := -fopenmp -lopenblas -lslicot -llapack -lsundials_cvode -lsundials_nvecse
 # Every library that calls BLAS or LAPACK is in the static group: a dynamic one would load
 # libopenblas.so.0 beside the static copy. NLopt and METIS, which call neither, stay dynamic
 # (Debian ships no .a of either; libmetis5 has no unversioned link name without libmetis-dev).
+# libgfortran and libquadmath are static too, and the command is linked -no-pie: a
+# position-independent executable had 15 000 relocations of the static libraries' pointer
+# tables to apply, and their pages to copy, at every start (--version 0.85 -> 0.58 million
+# instructions, 210 -> 152 page faults).
 # libridecont.a's and libridecont.so's users, the tests and the benches link with $(LIBS).
 LINK ?= static
 STATIC_LIBS := -fopenmp -Wl,-Bstatic -lslicot -larpack -lcholmod -lamd -lcamd -lcolamd -lccolamd \
         -lsuitesparseconfig -lopenblas -lsundials_cvode -lsundials_nvecserial -linih -lfftw3 \
-        -Wl,-Bdynamic -lnlopt -l:libmetis.so.5 -lgfortran -lpthread -ldl -lm
+        -lgfortran -lquadmath -Wl,-Bdynamic -lnlopt -l:libmetis.so.5 -lpthread -ldl -lm
+CLI_LDFLAGS := $(if $(filter static,$(LINK)),-no-pie)
 CLI_LIBS := $(if $(filter static,$(LINK)),$(STATIC_LIBS),$(if $(filter dynamic,$(LINK)),$(LIBS),\
         $(error LINK=$(LINK): use LINK=static or LINK=dynamic)))
 
@@ -130,9 +135,9 @@ $(BUILD)/la/la.o $(BUILD)/coll/coll.o: RC_CFLAGS += -O3
 
 # a stamp file holding TEXT, rewritten (so newer than its dependents) only when TEXT changes
 stamp = @mkdir -p $(dir $@); echo "$(1)" | cmp -s - $@ || echo "$(1)" > $@
-# LINK differs from the last build's: switching relinks the command
+# LINK or the link line differs from the last build's: a change relinks the command
 $(BUILD)/link-mode: FORCE
-	$(call stamp,$(LINK))
+	$(call stamp,$(LINK) $(CLI_LDFLAGS) $(CLI_LIBS))
 # mpicc appeared or went (make deps installs OpenMPI after a first build): the command's module
 # loader is compiled again with or without RC_NO_MPI
 $(BUILD)/mpi-mode: FORCE
@@ -142,7 +147,7 @@ FORCE:
 
 $(BINDIR)/ridecont: $(CLI_OBJ) $(BUILD)/libridecont.a $(BUILD)/link-mode
 	@mkdir -p $(BINDIR)
-	$(CC) -rdynamic $(LDFLAGS) -o $@ $(CLI_OBJ) -Wl,--whole-archive $(BUILD)/libridecont.a \
+	$(CC) -rdynamic $(CLI_LDFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) -Wl,--whole-archive $(BUILD)/libridecont.a \
 	    -Wl,--no-whole-archive $(CLI_LIBS)
 
 $(BUILD)/tests/%: tests/%.c tests/*.h $(BUILD)/libridecont.a $(HDRS)
