@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "../demos/duffing/duffing.c"
 
@@ -191,6 +192,7 @@ static void test_cut_write_removed(void **state)
     first_out fo = open_first("cut", &p);
     rc_output *o = fo.o;
     assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(rc_output_flush(o), RC_OK);
     char b[300];
     snprintf(b, sizeof b, "%s/b.cut", dir);
     struct stat st;
@@ -202,15 +204,17 @@ static void test_cut_write_removed(void **state)
     lim.rlim_cur = (rlim_t)before + 40; /* the next b row is longer: 40 of its bytes fit */
     void (*h)(int) = signal(SIGXFSZ, SIG_IGN);
     assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
-    int rc = rc_output_point(o, &p);
+    assert_int_equal(rc_output_point(o, &p), RC_OK); /* held back: nothing written yet */
+    int rc = rc_output_flush(o);
     assert_int_equal(setrlimit(RLIMIT_FSIZE, &old), 0);
     signal(SIGXFSZ, h);
     assert_int_equal(rc, RC_ERR_IO);
     assert_non_null(strstr(rc_output_errmsg(o), "its incomplete last entry was removed"));
     assert_int_equal(stat(b, &st), 0);
     assert_int_equal(st.st_size, before);
-    /* and the next point is written whole after it */
+    /* and the next point is written whole after it (the failed rows are not repeated) */
     assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(rc_output_flush(o), RC_OK);
     assert_int_equal(stat(b, &st), 0);
     assert_true(st.st_size > before + 40);
     close_first(&fo);
@@ -223,6 +227,80 @@ static int next_data_line(FILE *f, char *line, size_t len)
         if (line[0] != '#' && line[0] != '\n')
             return 1;
     return 0;
+}
+
+/* Data rows of a file (neither comments nor empty lines); -1 when it cannot be read. */
+static int data_rows(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    char line[4096];
+    int n = 0;
+    while (next_data_line(f, line, sizeof line))
+        n++;
+    fclose(f);
+    return n;
+}
+
+/* Rows are held back and written together: by rc_output_flush, after the hold time (0.1 s
+ * unless set), with a labelled
+ * point's s block (so that every s label is in the b-file), by a d-file comment (which
+ * follows them) and at close; the b and d files always hold the same rows. */
+static void test_rows_held_back(void **state)
+{
+    (void)state;
+    rc_point p;
+    first_out fo = open_first("held", &p);
+    rc_output *o = fo.o;
+    char b[300], d[300], sf[300];
+    snprintf(b, sizeof b, "%s/b.held", dir);
+    snprintf(d, sizeof d, "%s/d.held", dir);
+    snprintf(sf, sizeof sf, "%s/s.held", dir);
+    rc_output_set_hold(o, 1e9); /* held until written for one of the other reasons */
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(data_rows(b), 0);
+    assert_int_equal(rc_output_flush(o), RC_OK);
+    assert_int_equal(data_rows(b), 2);
+    assert_int_equal(data_rows(d), 2);
+    assert_int_equal(rc_output_flush(o), RC_OK); /* nothing held: nothing written */
+    assert_int_equal(data_rows(b), 2);
+    /* held no longer than the hold time: the next point takes the one before it out */
+    rc_output_set_hold(o, 0.05);
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    struct timespec nap = {0, 120000000};
+    nanosleep(&nap, NULL);
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(data_rows(b), 4);
+    rc_output_set_hold(o, 1e9);
+    /* a comment in the d-file comes after the rows held */
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(rc_output_comment(o, "after five points"), RC_OK);
+    assert_int_equal(data_rows(d), 5);
+    assert_int_equal(data_rows(b), 5);
+    /* a labelled point with its solution: its rows go out with its block */
+    rc_point q;
+    rc_cont *c2 = first_point(fo.sys, &q);
+    assert_true(q.label > 0 && q.sol);
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(rc_output_point(o, &q), RC_OK);
+    assert_int_equal(data_rows(b), 7);
+    assert_int_equal(data_rows(d), 7);
+    /* a hold of 0 writes every point at once */
+    rc_output_set_hold(o, 0);
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(data_rows(b), 8);
+    rc_output_set_hold(o, 1e9);
+    /* and close writes what is held */
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    close_first(&fo);
+    rc_cont_free(c2);
+    assert_int_equal(data_rows(b), 9);
+    assert_int_equal(data_rows(d), 9);
+    FILE *f = fopen(sf, "r");
+    assert_non_null(f);
+    fclose(f);
 }
 
 /* The b row printf's formats give for p (doc/files.md), into want. */
@@ -775,6 +853,7 @@ int main(void)
         cmocka_unit_test(test_branch_and_solutions),
         cmocka_unit_test(test_refuses_non_finite),
         cmocka_unit_test(test_cut_write_removed),
+        cmocka_unit_test(test_rows_held_back),
         cmocka_unit_test(test_rows_as_printf),
         cmocka_unit_test(test_format_e_as_printf),
         cmocka_unit_test(test_bad_solution_files),

@@ -635,6 +635,11 @@ static int run_command(int argc, char **argv, const char **sets)
     catch_signals(old_actions);
     int st = run_branches(r, c, tree);
     restore_signals(old_actions);
+    /* the rows the output still holds back: a failure to write them fails the run */
+    if (!r->failed && r->out && rc_output_flush(r->out)) {
+        rc_error_copy(&r->err, (const rc_error *)r->out);
+        r->failed = 1;
+    }
     if (stop_signal && st == RC_STOPPED && !r->failed) {
         code = interrupted(r);
     } else if (r->failed) {

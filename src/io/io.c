@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #define RC_IO_VERSION "ridecont 0.1"
@@ -40,7 +41,10 @@ struct rc_output {
     char **monnames, **monunits;
 
     double *ybuf;
-    rc_text text[3]; /* the b row, the d row, the s block of a point */
+    /* the b and d rows held back since the last write (output_rows), and a point's s block */
+    rc_text text[3];
+    double written_at; /* when the rows were last written (CLOCK_MONOTONIC, s) */
+    double hold;       /* how long rows may be held back (s; rc_output_set_hold) */
     char note[1024];
     char notice[RC_ERRMSG_MAX]; /* what opening repaired, "" when nothing */
 };
@@ -115,6 +119,19 @@ static int emit(rc_output *o, int fd, const char *path, const char *buf, size_t 
         done += (size_t)n;
     }
     return RC_OK;
+}
+
+/* The rows are held back at most this many bytes a file, and by default this long (seconds):
+ * written a point at a time they took two system calls a point (4 % of a 550-point Duffing
+ * run). */
+static const double kRowsHold = 0.1;
+static const size_t kRowsBytes = 1 << 16;
+
+static double monotonic_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Room for `more` characters and the terminating NUL at the end of t; 0, or -1 (t->failed
@@ -719,6 +736,8 @@ rc_output *rc_output_open(const char *dir, const char *name, const rc_system *sy
         return NULL;
     }
     o->sys = sys;
+    o->written_at = monotonic_now();
+    o->hold = kRowsHold;
     snprintf(o->path_b, sizeof o->path_b, "%s/b.%s", dir, name);
     snprintf(o->path_s, sizeof o->path_s, "%s/s.%s", dir, name);
     snprintf(o->path_d, sizeof o->path_d, "%s/d.%s", dir, name);
@@ -801,8 +820,37 @@ void rc_output_set_note(rc_output *o, const char *note)
         escape_text(o->note, sizeof o->note, note);
 }
 
+/* Writes the rows held back, the b-file's and then the d-file's, each with one write (emit);
+ * after a failure neither is kept, so the next attempt does not repeat rows. */
+static int output_rows(rc_output *o)
+{
+    rc_text *fb = &o->text[0], *fd = &o->text[1];
+    int st = RC_OK;
+    if (fb->len)
+        st = emit(o, o->fd_b, o->path_b, fb->buf, fb->len);
+    if (st == RC_OK && fd->len)
+        st = emit(o, o->fd_d, o->path_d, fd->buf, fd->len);
+    fb->len = fd->len = 0;
+    o->written_at = monotonic_now();
+    return st;
+}
+
+int rc_output_flush(rc_output *o)
+{
+    return o ? output_rows(o) : RC_OK;
+}
+
+void rc_output_set_hold(rc_output *o, double seconds)
+{
+    if (o)
+        o->hold = seconds > 0 ? seconds : 0;
+}
+
 int rc_output_comment(rc_output *o, const char *text)
 {
+    int st = output_rows(o); /* the line follows the rows before it */
+    if (st)
+        return st;
     char line[1100];
     escape_text(line + 3, sizeof line - 4, text);
     memcpy(line, "#! ", 3);
@@ -815,6 +863,10 @@ void rc_output_close(rc_output *o)
 {
     if (!o)
         return;
+    /* rows still held back (an error here has no one to go to: a caller that wants it calls
+     * rc_output_flush first) */
+    if (o->fd_b >= 0 && o->fd_d >= 0)
+        output_rows(o);
     /* closing the b-file releases the run's lock, so it goes last */
     if (o->fd_s >= 0)
         close(o->fd_s);
@@ -1007,17 +1059,18 @@ static void text_row_start(rc_text *t, int branch, int pt, const char *ty, int l
     text_int(t, 5, label);
 }
 
-/* The b and d rows go out before the s block: when the disk fills up, every completed row
- * is kept (an s block is the largest write). Each is formatted into its text of the handle. */
+/* The point's b and d rows are added to those held back, which go out before its s block:
+ * when the disk fills up, every completed row is kept (an s block is the largest write). */
 int rc_output_point(rc_output *o, const rc_point *p)
 {
     if (!finite_point(p))
         return RC_ERR(&o->err, RC_ERR_NAN,
                       "point %d has a non-finite value; it was not written", p->pt);
     rc_text *fb = &o->text[0], *fd = &o->text[1], *fs = &o->text[2];
-    for (int i = 0; i < 3; i++)
-        o->text[i].len = 0;
-    if (!o->header_done)
+    size_t held_b = fb->len, held_d = fd->len;
+    int headers = !o->header_done;
+    fs->len = 0;
+    if (headers)
         write_headers(o, p, fb, fd);
     int label = rc_output_label(o, p->label), branch = p->br + o->branch_offset;
     int orbit = p->kind != RC_PROBLEM_EQUILIBRIUM;
@@ -1063,10 +1116,18 @@ int rc_output_point(rc_output *o, const rc_point *p)
             if (st == RC_OK)
                 st = RC_ERR(&o->err, RC_ERR_NOMEM, "out of memory");
         }
-    if (st == RC_OK)
-        st = emit(o, o->fd_b, o->path_b, fb->buf, fb->len);
-    if (st == RC_OK)
-        st = emit(o, o->fd_d, o->path_d, fd->buf, fd->len);
+    if (st != RC_OK) { /* the point's incomplete rows go; those before it stay held */
+        fb->len = held_b;
+        fd->len = held_d;
+        if (headers)
+            o->header_done = 0;
+        return st;
+    }
+    /* a labelled point's rows go out with its block, so that every s-file label is in the
+     * b-file whenever the run stops */
+    if (fs->len || fb->len >= kRowsBytes || fd->len >= kRowsBytes ||
+        !(monotonic_now() - o->written_at < o->hold))
+        st = output_rows(o);
     if (st == RC_OK && fs->len)
         st = emit(o, o->fd_s, o->path_s, fs->buf, fs->len);
     return st;

@@ -47,9 +47,19 @@ enum {
  * Returns NULL on failure with the reason in err. */
 rc_output *rc_output_open(const char *dir, const char *name, const rc_system *sys,
                           const rc_cont *c, int mode, rc_error *err);
-/* Writes one point to the three files (s only when labelled) and flushes them. */
+/* Adds one point to the three files (s only when labelled). Its b and d rows may be held
+ * back: they are written with a labelled point's s block, once the hold time (0.1 s unless
+ * set) has passed since the last write or 64 KiB are held, and by rc_output_flush,
+ * rc_output_comment and rc_output_close; so a run killed outright (SIGKILL) loses at most
+ * its last 0.1 s. */
 int rc_output_point(rc_output *o, const rc_point *p);
-/* Closes the files. NULL is a no-op. */
+/* Writes the rows held back; RC_OK, or the write's error (both files' held rows are then
+ * dropped, and what part of them was written is cut off again). NULL is a no-op. */
+int rc_output_flush(rc_output *o);
+/* How long rows may be held back, in seconds (0: every point is written at once). */
+void rc_output_set_hold(rc_output *o, double seconds);
+/* Writes the rows held back (ignoring a failure: call rc_output_flush first to see it) and
+ * closes the files. NULL is a no-op. */
 void rc_output_close(rc_output *o);
 /* The label written for the point's label (labels continue across appended branches). */
 int rc_output_label(const rc_output *o, int label);
