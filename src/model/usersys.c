@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 struct rc_usersys {
@@ -152,9 +153,10 @@ static void first_error(const char *log, char *buf, size_t len)
     buf[n] = '\0';
 }
 
-/* Adds the names and contents of the files in a make rule "target: dep dep \\\n dep ..." (the
- * output of cc -M) to the hash. */
-static uint64_t hash_rule(uint64_t h, const char *rule)
+/* Calls fn(name, ctx) for each file a make rule "target: dep dep \\\n dep ..." (the output
+ * of cc -M) names after its target, in order; stops at the first non-zero return of fn and
+ * returns it (0 when every call returned 0). */
+static int for_each_dep(const char *rule, int (*fn)(const char *name, void *ctx), void *ctx)
 {
     char name[4096];
     size_t n = 0;
@@ -175,22 +177,59 @@ static uint64_t hash_rule(uint64_t h, const char *rule)
         }
         if (n > 0) {
             name[n] = '\0';
-            if (first || name[n - 1] == ':') {
+            int st = 0;
+            if (first || name[n - 1] == ':')
                 first = 0;
-            } else {
-                size_t len = 0;
-                char *text = slurp(name, &len);
-                h = fnv1a(h, name, n + 1);
-                if (text)
-                    h = hash_words(h, text, len);
-                free(text);
-            }
+            else
+                st = fn(name, ctx);
+            if (st)
+                return st;
             n = 0;
         }
         if (!*p)
             break;
     }
-    return h;
+    return 0;
+}
+
+/* for_each_dep: the name and the contents of one file into the hash at ctx. */
+static int hash_contents(const char *name, void *ctx)
+{
+    uint64_t *h = ctx;
+    size_t len = 0;
+    char *text = slurp(name, &len);
+    *h = fnv1a(*h, name, strlen(name) + 1);
+    if (text)
+        *h = hash_words(*h, text, len);
+    free(text);
+    return 0;
+}
+
+/* The key of the files' identities: what stat says of each, the newest change among them. */
+typedef struct {
+    uint64_t h;
+    double newest; /* the latest st_ctim of the files (s since the epoch) */
+} stat_key;
+
+/* for_each_dep: the name and the identity of one file (device, inode, size, mode, modification
+ * and change times to the nanosecond) into the key at ctx; 1 when it cannot be stat'ed. Any
+ * write or replacement of a file changes its change time, which no user can set. */
+static int key_stat(const char *name, void *ctx)
+{
+    stat_key *k = ctx;
+    struct stat st;
+    if (stat(name, &st))
+        return 1;
+    uint64_t v[8] = {(uint64_t)st.st_dev,          (uint64_t)st.st_ino,
+                     (uint64_t)st.st_size,         (uint64_t)st.st_mode,
+                     (uint64_t)st.st_mtim.tv_sec,  (uint64_t)st.st_mtim.tv_nsec,
+                     (uint64_t)st.st_ctim.tv_sec,  (uint64_t)st.st_ctim.tv_nsec};
+    k->h = fnv1a(k->h, name, strlen(name) + 1);
+    k->h = hash_words(k->h, v, sizeof v);
+    double changed = (double)st.st_ctim.tv_sec + 1e-9 * (double)st.st_ctim.tv_nsec;
+    if (changed > k->newest)
+        k->newest = changed;
+    return 0;
 }
 
 /* Runs the compiler; on failure sets err (and *log) from its messages. */
@@ -253,16 +292,89 @@ static int read_manifest(const char *path, char **rule, rc_error *err)
     return *rule ? RC_OK : RC_ERR(err, RC_ERR_IO, "cannot read the dependency list %s", path);
 }
 
-/* The cached object's path for the dependency list `rule`: a hash of the compiler, its include
+/* The cached object's hash for the dependency list `rule`: of the compiler, its include
  * directory and the names and current contents of the files the list names. */
-static void object_path(char *so, size_t len, const char *dir, const char *stem, const char *cc,
-                        const char *incdir, const char *rule)
+static uint64_t object_hash(const char *cc, const char *incdir, const char *rule)
 {
     uint64_t h = 1469598103934665603ull;
     h = fnv1a(h, cc, strlen(cc) + 1);
     h = fnv1a(h, incdir, strlen(incdir) + 1);
-    h = hash_rule(h, rule);
+    for_each_dep(rule, hash_contents, &h);
+    return h;
+}
+
+static void object_path(char *so, size_t len, const char *dir, const char *stem, uint64_t h)
+{
     snprintf(so, len, "%s/%s-%016llx.so", dir, stem, (unsigned long long)h);
+}
+
+/* The contents of the files a system includes are about 800 kB (math.h and ridecont.h's
+ * headers), and reading and hashing them at every start took 1.7 ms of a 12 ms Duffing run
+ * to its first point. So the cache also records, beside the dependency list (dmf), the files'
+ * identities (key_stat) and the object hash their contents gave: while every file is the one
+ * it was, the record gives the object without reading them. A record is written only when the
+ * newest change of the files is kRecordSettled seconds old, so that on a file system whose
+ * times are coarse (a second) a later edit within the same tick cannot match it. */
+static const double kRecordSettled = 2.0;
+
+static void record_path(char *path, size_t len, const char *dmf)
+{
+    size_t n = strlen(dmf), k = n > 5 && !strcmp(dmf + n - 5, ".deps") ? n - 5 : n;
+    snprintf(path, len, "%.*s.key", (int)k, dmf);
+}
+
+/* The identity key of the files `rule` names (with the compiler and its include directory);
+ * 0, or 1 when a file cannot be stat'ed (no record then). */
+static int files_key(const char *cc, const char *incdir, const char *rule, stat_key *k)
+{
+    k->h = 1469598103934665603ull;
+    k->newest = 0;
+    k->h = fnv1a(k->h, cc, strlen(cc) + 1);
+    k->h = fnv1a(k->h, incdir, strlen(incdir) + 1);
+    return for_each_dep(rule, key_stat, k);
+}
+
+/* The object hash recorded at path for the identity key `key` into *h: 1 when the record is
+ * there, the user's alone (rc_model_cache_open) and for this key, else 0 (the contents are
+ * hashed instead; a record that is not the user's is refused as such in err, RC_ERR_IO). */
+static int read_record(const char *path, uint64_t key, uint64_t *h, rc_error *err)
+{
+    struct stat sb;
+    if (lstat(path, &sb) != 0)
+        return 0;
+    int fd = rc_model_cache_open(path, "the cache record", err);
+    if (fd < 0)
+        return -1;
+    char buf[64];
+    ssize_t got = read(fd, buf, sizeof buf - 1);
+    close(fd);
+    if (got <= 0)
+        return 0;
+    buf[got] = '\0';
+    unsigned long long k = 0, v = 0;
+    return sscanf(buf, "%16llx %16llx", &k, &v) == 2 && k == key ? (*h = v, 1) : 0;
+}
+
+/* Records (key, h) at path (mode 0600, replaced atomically) when the files are settled. A
+ * record that cannot be written costs the next run a hash of the contents, nothing else. */
+static void write_record(const char *path, const stat_key *key, uint64_t h)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    if ((double)now.tv_sec + 1e-9 * (double)now.tv_nsec - key->newest < kRecordSettled)
+        return;
+    char tmp[4700];
+    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid());
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0)
+        return;
+    char line[64];
+    int n = snprintf(line, sizeof line, "%016llx %016llx\n", (unsigned long long)key->h,
+                     (unsigned long long)h);
+    int bad = write(fd, line, (size_t)n) != n;
+    bad |= close(fd) != 0;
+    if (bad || rename(tmp, path))
+        unlink(tmp);
 }
 
 /* Runs cc -M on source and records its output as the manifest at dmf (mode 0600, replaced
@@ -361,14 +473,29 @@ rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, 
     int fresh = !rule;
     if (fresh && !(rule = list_dependencies(dir, stem, cc, inc, source, dmf, log, err)))
         return NULL;
-    object_path(so, sizeof so, dir, stem, cc, incdir, rule);
-    free(rule);
+    char rec[4600];
+    record_path(rec, sizeof rec, dmf);
+    stat_key key;
+    int keyed = !files_key(cc, incdir, rule, &key);
+    uint64_t h = 0;
+    int recorded = keyed ? read_record(rec, key.h, &h, err) : 0;
+    if (recorded < 0) {
+        free(rule);
+        return NULL;
+    }
+    if (!recorded)
+        h = object_hash(cc, incdir, rule);
+    object_path(so, sizeof so, dir, stem, h);
     if (!fresh && lstat(so, &stt) != 0) {
+        free(rule);
         if (!(rule = list_dependencies(dir, stem, cc, inc, source, dmf, log, err)))
             return NULL;
-        object_path(so, sizeof so, dir, stem, cc, incdir, rule);
-        free(rule);
+        keyed = !files_key(cc, incdir, rule, &key);
+        recorded = 0;
+        h = object_hash(cc, incdir, rule);
+        object_path(so, sizeof so, dir, stem, h);
     }
+    free(rule);
     if (lstat(so, &stt) != 0) {
         snprintf(tmp, sizeof tmp, "%s.%ld.tmp", so, (long)getpid());
         char *argv[] = {(char *)cc, "-std=c11", "-D_DEFAULT_SOURCE", "-O2", "-fPIC",
@@ -385,6 +512,8 @@ rc_usersys *rc_usersys_load(const char *source, const char *incdir, char **log, 
             return NULL;
         }
     }
+    if (keyed && !recorded)
+        write_record(rec, &key, h);
     int fd = rc_model_cache_open(so, "the compiled system", err);
     if (fd < 0)
         return NULL;

@@ -172,7 +172,7 @@ elif command -v valgrind >/dev/null 2>&1; then
     RIDECONT_CACHE="$C" OMP_NUM_THREADS=1 valgrind --error-exitcode=9 "$RC" run "$TMP/hdr/duffing.ini" \
         --out "$TMP/hv" --quiet --set STOP=0.2,0.21 >"$TMP/vg.log" 2>&1
     vg=$?
-    [ $vg -eq 0 ] && ! grep -q "hash_rule\|slurp" "$TMP/vg.log" && ok "the cache key reads only the list (valgrind)" ||
+    [ $vg -eq 0 ] && ! grep -q "for_each_dep\|hash_contents\|key_stat\|slurp" "$TMP/vg.log" && ok "the cache key reads only the list (valgrind)" ||
         notok "the cache key reads only the list (valgrind)" "exit $vg; $(grep -m3 -A2 'uninitialised\|Invalid' "$TMP/vg.log")"
 else
     echo "ok the cache key reads only the list # skip: no valgrind"
@@ -211,5 +211,34 @@ if [ "$(id -u)" = 0 ] && chown nobody "$so" 2>/dev/null; then
 else
     echo "ok owner checks # skip: not root"
 fi
+# the record of the files' identities (STEM-HASH.key): written once the files are 2 s old; while
+# they are the same files it names the object without reading them, and an edit of the same
+# size made right after it is still seen
+K="$TMP/cache-key"
+mkdir -p "$TMP/key"
+cp "$TMP/hdr/duffing.c" "$DEMO" "$TMP/key/"
+echo '#define FORCE_SCALE 1.0' > "$TMP/key/scale.h"
+sleep 2.1
+RIDECONT_CACHE="$K" expect_exit "record: first build" 0 "" "$RC" run "$TMP/key/duffing.ini" --out "$TMP/k1" --quiet --set STOP=0.2,0.3
+rec=$(ls "$K"/duffing-*.key 2>/dev/null | head -1)
+[ -n "$rec" ] && [ "$(stat -c %a "$rec")" = 600 ] && ok "record written (mode 600)" || notok "record written" "$(ls -l "$K")"
+if command -v strace >/dev/null 2>&1; then
+    RIDECONT_CACHE="$K" strace -f -e trace=open,openat -o "$TMP/k2.trace" "$RC" run "$TMP/key/duffing.ini" \
+        --out "$TMP/k2" --quiet --set STOP=0.2,0.3 >/dev/null 2>&1
+    ! grep -q 'scale.h\|math.h' "$TMP/k2.trace" && grep -q 'duffing-.*\.so' "$TMP/k2.trace" &&
+        ok "with the record no included file is read" || notok "with the record no included file is read" "$(grep -c include "$TMP/k2.trace") opens"
+else
+    echo "ok with the record no included file is read # skip: no strace"
+fi
+echo '#define FORCE_SCALE 2.0' > "$TMP/key/scale.h"
+RIDECONT_CACHE="$K" expect_exit "record: header edited" 0 "" "$RC" run "$TMP/key/duffing.ini" --out "$TMP/k3" --quiet --set STOP=0.2,0.3
+a=$(l2 "$TMP/k1/b.duffing") b=$(l2 "$TMP/k3/b.duffing")
+[ -n "$a" ] && [ "$a" != "$b" ] && [ "$(ls "$K"/duffing-*.so | wc -l)" = 2 ] &&
+    ok "an edit of the same size right after the record recompiles (L2 $a -> $b)" ||
+    notok "an edit after the record recompiles" "L2 $a and $b; $(ls "$K")"
+chmod g+w "$rec"
+RIDECONT_CACHE="$K" expect_exit "record writable by others refused" 1 "cache record .* is writable by other users" \
+    "$RC" run "$TMP/key/duffing.ini" --out "$TMP/k4" --quiet --set STOP=0.2,0.3
+chmod g-w "$rec"
 
 finish
