@@ -105,6 +105,27 @@ auto_c() { # NAME OUT KEY VALUE ...
     done
 }
 
+# The machine's speed now: the Duffing branch of both programs (the side-by-side case, median of
+# 3 each), at the start and again at the end. A virtual machine's processors change speed for
+# minutes at a time, and not by the same factor for each program (doc/validation.md, "Side by
+# side"): when the two measurements differ, the seconds of different sections are not
+# comparable, the ratios of one section are.
+SPEED_RC="$RC run demos/duffing/duffing.ini --set arclength=oscillator --out $TMPB/rc --name speed --force --quiet"
+speed_check() { # LABEL: the medians into SA (AUTO-07p, "-" without it) and SR (ridecont)
+    if [ -n "$AUTOV" ]; then
+        cp "$TMPB/auto-duf/c.duf" "$TMPB/auto-duf/fort.2"
+        SA=$(for i in 1 2 3; do eval cpu "$(auto_cmd duf)"; done | median)
+    else
+        SA=-
+    fi
+    SR=$(for i in 1 2 3; do eval cpu "$SPEED_RC"; done | median)
+    printf '  the machine %s: AUTO-07p'"'"'s Duffing %s s, ridecont'"'"'s %s s\n' "$1" "$SA" "$SR"
+}
+echo
+echo "## the machine's speed (Duffing, NTST 40, DSMAX 0.02; CPU s, median of 3)"
+speed_check "at the start"
+SA0=$SA SR0=$SR
+
 if [ "$PART" = accuracy ]; then
     . tests/bench/accuracy.sh
     exit 0
@@ -210,4 +231,14 @@ if command -v mpirun >/dev/null 2>&1; then
     printf '  mpirun -np 1: %.2f s wall; -np 2: %.2f s, speedup %.2f\n' "$tm1" "$tm2" "$(echo "$tm1 / $tm2" | bc -l)"
 fi
 echo
+echo "## the machine's speed again"
+speed_check "at the end"
+printf '  end / start: AUTO-07p %s, ridecont %s' "$(ratio "$SA" "$SA0")" "$(ratio "$SR" "$SR0")"
+moved() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 > 0 && b + 0 > 0 && (a / b > 1.1 || b / a > 1.1)) }'; }
+if moved "$SR" "$SR0" || moved "$SA" "$SA0"; then
+    printf '\n  the machine changed speed during the run: compare the ratios within a section, not\n'
+    printf '  the seconds across sections\n'
+else
+    printf '\n'
+fi
 echo "load at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
