@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 const char *rc_status_str(int status)
 {
@@ -119,6 +120,13 @@ int rc_contains_ci(const char *hay, const char *needle)
             return 1;
     }
     return ln == 0;
+}
+
+double rc_monotonic_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int rc_mkdirs(const char *path)

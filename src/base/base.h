@@ -134,6 +134,8 @@ inline int rc_all_finite(const double *x, size_t count)
 }
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);
+/* Seconds on the monotonic clock (CLOCK_MONOTONIC): for intervals, not dates. */
+double rc_monotonic_seconds(void);
 
 /* ---------------------------------------------------------------------------------------------
  * User systems

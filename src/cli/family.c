@@ -11,20 +11,12 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "family.h"
 
 #define MAX_ARGS 160
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* the last non-empty line of a file (a member's log: its error), or "" */
 static void last_line(const char *path, char *buf, size_t len)
@@ -99,7 +91,7 @@ int rc_family_run_member(family *fm, int k)
     char dir[4096], log[4200];
     rc_study_member_dir(fm->study, fm->out, k, dir, sizeof dir);
     snprintf(log, sizeof log, "%s/log", dir);
-    double t0 = now();
+    double t0 = rc_monotonic_seconds();
     int fd = rc_mkdirs(dir) ? -1 : open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) {
         rc_cli_error("family: cannot write %s", log);
@@ -132,7 +124,7 @@ int rc_family_run_member(family *fm, int k)
         last_line(log, reason, sizeof reason);
     rc_error err;
     rc_error_clear(&err);
-    if (rc_study_record(fm->study, fm->out, k, code, reason, now() - t0, &err)) {
+    if (rc_study_record(fm->study, fm->out, k, code, reason, rc_monotonic_seconds() - t0, &err)) {
         rc_cli_error("family: %s", err.msg);
         return RC_EXIT_FAIL;
     }

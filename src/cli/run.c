@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <time.h>
 #include <unistd.h>
 #include <limits.h>
 
@@ -107,13 +106,6 @@ static int check_name(const char *what, const char *v)
     return 0;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static void clear_progress(run_ctx *r)
 {
     if (r->progress_shown) {
@@ -126,7 +118,7 @@ static void progress(run_ctx *r, const rc_point *p)
 {
     if (!r->tty || r->quiet)
         return;
-    double t = now();
+    double t = rc_monotonic_seconds();
     if (t - r->last < 0.1 && p->type == RC_PT_NONE)
         return;
     r->last = t;
@@ -374,7 +366,7 @@ static void summary(run_ctx *r)
     printf("ridecont: %s, %s, continued in %s%s%s%s: %d points in %.2f s\n",
            rc_system_name(r->sys), rc_problem_name(rc_cont_problem(r->c)), pn,
            ifold >= 0 ? " (locus, " : "", fn, ifold >= 0 ? " free)" : "", r->npts,
-           now() - r->t0);
+           rc_monotonic_seconds() - r->t0);
     if (r->out)
         printf("  files: %s %s %s\n", rc_output_path(r->out, 'b'), rc_output_path(r->out, 's'),
                rc_output_path(r->out, 'd'));
@@ -610,7 +602,7 @@ static int run_command(int argc, char **argv, const char **sets)
     r->quiet = quiet;
     r->verbose = verbose;
     r->tty = isatty(2);
-    r->t0 = now();
+    r->t0 = rc_monotonic_seconds();
     if (test_signal_hook(r)) {
         code = RC_EXIT_INPUT;
         goto out;

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -33,13 +32,6 @@ typedef struct sweep_ctx {
     double t0, last;
     const double *values;
 } sweep_ctx;
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static int parse_double(const char *opt, const char *s, double *x)
 {
@@ -186,7 +178,7 @@ static void clear_progress(sweep_ctx *s)
 
 static void progress(sweep_ctx *s, double value)
 {
-    double t = now();
+    double t = rc_monotonic_seconds();
     if (!s->tty || s->quiet || (t - s->last < 0.1 && s->done < s->total))
         return;
     s->last = t;
@@ -363,7 +355,7 @@ static int sweep_model(rc_system *sys, int ipar, const sweep_opts *o, const char
     s.tty = isatty(2);
     s.quiet = o->quiet;
     s.total = o->points * (o->up + o->down);
-    s.t0 = now();
+    s.t0 = rc_monotonic_seconds();
     s.w = rc_sweep_create(sys, ipar);
     double *values = rc_calloc((size_t)o->points, sizeof(double));
     double *u0 = rc_calloc((size_t)s.n, sizeof(double));
@@ -403,8 +395,8 @@ static int sweep_model(rc_system *sys, int ipar, const sweep_opts *o, const char
         printf("ridecont: %s, swept in %s from %g to %g: %d points %s in %.2f s (%ld CVODE "
                "steps, %ld rhs evaluations)\n  file: %s\n",
                rc_system_name(sys), rc_system_par_name(sys, ipar), o->from, o->to, o->points,
-               o->up && o->down ? "up and down" : o->up ? "up" : "down", now() - s.t0, steps,
-               nrhs, path);
+               o->up && o->down ? "up and down" : o->up ? "up" : "down",
+               rc_monotonic_seconds() - s.t0, steps, nrhs, path);
         if (o->up && o->down)
             report_jumps(&s, &d[0], &d[1], o->jump_tol);
     }

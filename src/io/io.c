@@ -12,7 +12,6 @@
 #include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #define RC_IO_VERSION "ridecont 0.1"
@@ -126,13 +125,6 @@ static int emit(rc_output *o, int fd, const char *path, const char *buf, size_t 
  * run). */
 static const double kRowsHold = 0.1;
 static const size_t kRowsBytes = 1 << 16;
-
-static double monotonic_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Room for `more` characters and the terminating NUL at the end of t; 0, or -1 (t->failed
  * set) when the buffer cannot grow. */
@@ -736,7 +728,7 @@ rc_output *rc_output_open(const char *dir, const char *name, const rc_system *sy
         return NULL;
     }
     o->sys = sys;
-    o->written_at = monotonic_now();
+    o->written_at = rc_monotonic_seconds();
     o->hold = kRowsHold;
     snprintf(o->path_b, sizeof o->path_b, "%s/b.%s", dir, name);
     snprintf(o->path_s, sizeof o->path_s, "%s/s.%s", dir, name);
@@ -831,7 +823,7 @@ static int output_rows(rc_output *o)
     if (st == RC_OK && fd->len)
         st = emit(o, o->fd_d, o->path_d, fd->buf, fd->len);
     fb->len = fd->len = 0;
-    o->written_at = monotonic_now();
+    o->written_at = rc_monotonic_seconds();
     return st;
 }
 
@@ -1126,7 +1118,7 @@ int rc_output_point(rc_output *o, const rc_point *p)
     /* a labelled point's rows go out with its block, so that every s-file label is in the
      * b-file whenever the run stops */
     if (fs->len || fb->len >= kRowsBytes || fd->len >= kRowsBytes ||
-        !(monotonic_now() - o->written_at < o->hold))
+        !(rc_monotonic_seconds() - o->written_at < o->hold))
         st = output_rows(o);
     if (st == RC_OK && fs->len)
         st = emit(o, o->fd_s, o->path_s, fs->buf, fs->len);

@@ -335,8 +335,9 @@ static int files_key(const char *cc, const char *incdir, const char *rule, stat_
 }
 
 /* The object hash recorded at path for the identity key `key` into *h: 1 when the record is
- * there, the user's alone (rc_model_cache_open) and for this key, else 0 (the contents are
- * hashed instead; a record that is not the user's is refused as such in err, RC_ERR_IO). */
+ * there, the user's alone (rc_model_cache_open) and for this key; 0 when there is none or it
+ * is for other files (the contents are hashed instead); -1 with the reason in err when it is
+ * not the user's alone (refused, as an object or a dependency list would be). */
 static int read_record(const char *path, uint64_t key, uint64_t *h, rc_error *err)
 {
     struct stat sb;
