@@ -206,6 +206,38 @@ interleave "demos/bus-frequency-response/run.sh $TMPB/demo" true
 printf '  %-52s %5s        %8s s   (goal <= 3 s)\n' "make demo (5 branches, summary, gnuplot images)" "" "$MA"
 
 echo
+echo "## threads: whole models, one and two threads (wall s, median of $RUNS, interleaved, not pinned)"
+# what a user sees with the default thread count of a 2-core machine: the condensation's
+# intervals in parallel (doc/architecture.md); wall time, so the load is printed with it
+wall() { # CMD...: wall seconds of the process; "fail" when it did not exit 0
+    t0=$(date +%s.%N)
+    if "$@" >/dev/null 2>&1; then
+        t1=$(date +%s.%N)
+        echo "$t1 - $t0" | bc -l | awk '{ printf "%.4f\n", $1 }'
+    else
+        echo fail
+    fi
+}
+threads() { # LABEL RIDECONT-ARGS...
+    label=$1
+    shift
+    : >"$TMPB/a"
+    : >"$TMPB/b"
+    i=0
+    while [ $i -lt "$RUNS" ]; do
+        OMP_NUM_THREADS=1 wall $RC run "$@" --out "$TMPB/rc" --name t --force --quiet >>"$TMPB/a"
+        OMP_NUM_THREADS=2 wall $RC run "$@" --out "$TMPB/rc" --name t --force --quiet >>"$TMPB/b"
+        i=$((i + 1))
+    done
+    t1=$(median <"$TMPB/a") t2=$(median <"$TMPB/b")
+    printf '  %-40s 1 thread %7s s, 2 threads %7s s, speedup %s\n' "$label" "$t1" "$t2" \
+        "$(ratio "$t1" "$t2")"
+}
+echo "  load at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
+threads "bus-full (n = 14), its defaults" constants/bus-full.ini
+threads "rail-full (n = 34), its defaults" constants/rail-full.ini
+
+echo
 echo "## family: 8 members of bus-full (eps 0.4-1.0 x amp 0.01, 0.02), one thread each"
 fam=$TMPB/fam
 mkdir -p "$fam"
