@@ -225,8 +225,8 @@ threads() { # LABEL RIDECONT-ARGS...
     : >"$TMPB/b"
     i=0
     while [ $i -lt "$RUNS" ]; do
-        OMP_NUM_THREADS=1 wall $RC run "$@" --out "$TMPB/rc" --name t --force --quiet >>"$TMPB/a"
-        OMP_NUM_THREADS=2 wall $RC run "$@" --out "$TMPB/rc" --name t --force --quiet >>"$TMPB/b"
+        wall env OMP_NUM_THREADS=1 $RC run "$@" --out "$TMPB/rc" --name t --force --quiet >>"$TMPB/a"
+        wall env OMP_NUM_THREADS=2 $RC run "$@" --out "$TMPB/rc" --name t --force --quiet >>"$TMPB/b"
         i=$((i + 1))
     done
     t1=$(median <"$TMPB/a") t2=$(median <"$TMPB/b")
