@@ -292,13 +292,18 @@ static int read_manifest(const char *path, char **rule, rc_error *err)
     return *rule ? RC_OK : RC_ERR(err, RC_ERR_IO, "cannot read the dependency list %s", path);
 }
 
+/* Both keys' start: the hash of the compiler and its include directory. */
+static uint64_t compiler_hash(const char *cc, const char *incdir)
+{
+    uint64_t h = fnv1a(1469598103934665603ull, cc, strlen(cc) + 1);
+    return fnv1a(h, incdir, strlen(incdir) + 1);
+}
+
 /* The cached object's hash for the dependency list `rule`: of the compiler, its include
  * directory and the names and current contents of the files the list names. */
 static uint64_t object_hash(const char *cc, const char *incdir, const char *rule)
 {
-    uint64_t h = 1469598103934665603ull;
-    h = fnv1a(h, cc, strlen(cc) + 1);
-    h = fnv1a(h, incdir, strlen(incdir) + 1);
+    uint64_t h = compiler_hash(cc, incdir);
     for_each_dep(rule, hash_contents, &h);
     return h;
 }
@@ -327,10 +332,8 @@ static void record_path(char *path, size_t len, const char *dmf)
  * 0, or 1 when a file cannot be stat'ed (no record then). */
 static int files_key(const char *cc, const char *incdir, const char *rule, stat_key *k)
 {
-    k->h = 1469598103934665603ull;
+    k->h = compiler_hash(cc, incdir);
     k->newest = 0;
-    k->h = fnv1a(k->h, cc, strlen(cc) + 1);
-    k->h = fnv1a(k->h, incdir, strlen(incdir) + 1);
     return for_each_dep(rule, key_stat, k);
 }
 

@@ -64,6 +64,15 @@ interleave() {
     MB=$(median <"$TMPB/b")
 }
 points() { grep -v '^#' "$1" | grep -c .; }
+# CMD...: runs it (its output discarded) and prints its wall seconds; returns its status
+elapsed() {
+    t0=$(date +%s.%N)
+    "$@" >/dev/null 2>&1
+    st=$?
+    t1=$(date +%s.%N)
+    echo "$t1 - $t0" | bc -l
+    return $st
+}
 
 echo "## machine"
 echo "  $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(getconf _NPROCESSORS_ONLN) cores; load at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -209,14 +218,8 @@ echo
 echo "## threads: whole models, one and two threads (wall s, median of $RUNS, interleaved, not pinned)"
 # what a user sees with the default thread count of a 2-core machine: the condensation's
 # intervals in parallel (doc/architecture.md); wall time, so the load is printed with it
-wall() { # CMD...: wall seconds of the process; "fail" when it did not exit 0
-    t0=$(date +%s.%N)
-    if "$@" >/dev/null 2>&1; then
-        t1=$(date +%s.%N)
-        echo "$t1 - $t0" | bc -l | awk '{ printf "%.4f\n", $1 }'
-    else
-        echo fail
-    fi
+wall() { # CMD...: wall seconds of the process (elapsed); "fail" when it did not exit 0
+    if t=$(elapsed "$@"); then printf '%.4f\n' "$t"; else echo fail; fi
 }
 threads() { # LABEL RIDECONT-ARGS...
     label=$1
@@ -244,10 +247,7 @@ mkdir -p "$fam"
 printf '[family]\nmodel = %s/constants/bus-full.ini\neps = 0.4:0.2:1\namp = 0.01, 0.02\n' "$(pwd)" > "$fam/f.ini"
 fam_time() { # ENGINE-COMMAND...: wall time of the whole family from scratch
     rm -rf "$fam/out"
-    t0=$(date +%s.%N)
-    OMP_NUM_THREADS=1 "$@" --out "$fam/out" --quiet >/dev/null 2>&1
-    t1=$(date +%s.%N)
-    echo "$t1 - $t0" | bc -l
+    elapsed env OMP_NUM_THREADS=1 "$@" --out "$fam/out" --quiet
 }
 tj1=$(fam_time $RC family "$fam/f.ini" -j 1)
 [ -f "$fam/out/index.csv" ] || echo "  the family did not run ($RC family $fam/f.ini)"
