@@ -154,6 +154,7 @@ side() { # LABEL AUTONAME CFILE RIDECONT-ARGS...
         interleave "$(auto_cmd "$an")" "$RC run $rcargs --out $TMPB/rc --name side --force --quiet"
         ap=$(auto_points "$an")
         printf '  %-58s %7s %7s %8s %8s %7s\n' "$label" "$ap" "$rp" "$MA" "$MB" "$(ratio "$MB" "$MA")"
+        SIDE="$ap $rp $MA $MB" # for the cost per point (per_point below)
     else
         interleave "true" "$RC run $rcargs --out $TMPB/rc --name side --force --quiet"
         printf '  %-58s %7s %7s %8s %8s %7s\n' "$label" - "$rp" - "$MB" -
@@ -168,8 +169,12 @@ fi
 # formulation's arclength (arclength = oscillator, doc/methods.md section 5), so that the same
 # DSMAX means the same steps
 OSC="--set arclength=oscillator"
+SIDE=
 side "Duffing omega 0.2-3, NTST 40, NCOL 4, DSMAX 0.02" duf c.duf demos/duffing/duffing.ini $OSC
+SIDE_DUF=$SIDE
+SIDE=
 side "quarter car 0.5-30 Hz, NTST 60, NCOL 4, DSMAX 0.25" qcar c.q025 constants/bus-quarter.ini --set DSMAX=0.25 $OSC
+SIDE_QCAR=$SIDE
 side "the same, DSMAX 0.05" qcar c.q005 constants/bus-quarter.ini --set DSMAX=0.05 $OSC
 side "the same, NTST 200" qcar c.q200 constants/bus-quarter.ini --set DSMAX=0.25 --set NTST=200 $OSC
 echo "  target: rc/AUTO <= 0.2 at the same NTST, NCOL, DSMAX"
@@ -180,11 +185,26 @@ echo
 echo "## the fixed cost of a process (CPU s, median of $RUNS)"
 interleave "env -C / true" "$RC --version"
 printf '  a process that does nothing (env -C / true): %s s; ridecont --version: %s s\n' "$MA" "$MB"
-if [ -n "$AUTOV" ]; then
-    auto_c duf c.nmx1 NMX 1
-    cp "$TMPB/auto-duf/c.nmx1" "$TMPB/auto-duf/fort.2"
-    interleave "$(auto_cmd duf)" "true"
-    printf '  AUTO-07p'"'"'s Duffing executable ending after its first point (NMX=1): %s s\n' "$MA"
+# Each program ending after its first point (NMX=1) against its whole branch of the side-by-side
+# table: the start (the process, the model, the first orbit) apart from the cost of each further
+# point, (whole - first) / (points - 1), which a longer branch multiplies
+per_point() { # LABEL AUTONAME "AUTO-PTS RC-PTS AUTO-S RC-S" RIDECONT-ARGS...
+    label=$1 an=$2
+    set -- $3 "$@"
+    ap=$1 rp=$2 as=$3 rs=$4
+    shift 7
+    auto_c "$an" c.nmx1 NMX 1
+    cp "$TMPB/auto-$an/c.nmx1" "$TMPB/auto-$an/fort.2"
+    interleave "$(auto_cmd "$an")" "$RC run $* --set NMX=1 --out $TMPB/rc --name first --force --quiet"
+    each() { awk -v w="$1" -v f="$2" -v n="$3" 'BEGIN {
+        if (w + 0 > 0 && f + 0 > 0 && n > 1) printf "%.4f", 1000 * (w - f) / (n - 1); else print "-" }'; }
+    pa=$(each "$as" "$MA" "$ap") pr=$(each "$rs" "$MB" "$rp")
+    printf '  %-12s first point: AUTO-07p %s s, ridecont %s s; each further point: %s ms, %s ms; rc/AUTO %s\n' \
+        "$label" "$MA" "$MB" "$pa" "$pr" "$(ratio "$pr" "$pa")"
+}
+if [ -n "$AUTOV" ] && [ -n "$SIDE_DUF" ] && [ -n "$SIDE_QCAR" ]; then
+    per_point Duffing duf "$SIDE_DUF" demos/duffing/duffing.ini $OSC
+    per_point "quarter car" qcar "$SIDE_QCAR" constants/bus-quarter.ini --set DSMAX=0.25 $OSC
 fi
 
 echo
