@@ -220,6 +220,78 @@ static void test_cut_write_removed(void **state)
     close_first(&fo);
 }
 
+/* The outputs of test_solution_outputs: x, counted, and failing from t = fail_t on. */
+typedef struct {
+    int calls;
+    double fail_t;
+} out_probe;
+
+static int probe_outputs(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)p;
+    out_probe *q = ctx;
+    q->calls++;
+    y[0] = u[0];
+    return t >= q->fail_t;
+}
+
+/* Whether the "#@ columns" lines of the s-file name outputs (has[k] for the k-th block, at most
+ * max) and the numbers of each block's first data row (cols[k]); the count of blocks. */
+static int block_columns(const char *path, int *has, int *cols, int max)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[16384];
+    int k = -1, first = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (!strncmp(line, "#@ columns", 10) && k + 1 < max) {
+            has[++k] = strstr(line, " outputs=") != NULL;
+            first = 1;
+        } else if (first && line[0] != '#' && line[0] != '\n') {
+            int n = 0;
+            for (char *t = strtok(line, " \n"); t; t = strtok(NULL, " \n"))
+                n++;
+            cols[k] = n;
+            first = 0;
+        }
+    }
+    fclose(f);
+    return k + 1;
+}
+
+/* An s block evaluates the outputs once a row and writes those values after the states; when
+ * one of them cannot be evaluated, the block has no output columns (its header says so). */
+static void test_solution_outputs(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    out_probe q = {0, INFINITY};
+    static const char *const names[] = {"xo"};
+    assert_int_equal(rc_system_set_context(sys, &q, NULL), RC_OK);
+    assert_int_equal(rc_system_set_outputs(sys, 1, names, probe_outputs), RC_OK);
+    rc_point p;
+    rc_cont *c = first_point(sys, &p);
+    assert_true(p.label > 0 && p.sol);
+    rc_error e;
+    rc_output *o = rc_output_open(dir, "outs", sys, c, RC_OUTPUT_REPLACE, &e);
+    assert_non_null(o);
+    q.calls = 0;
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    assert_int_equal(q.calls, rc_sol_rows(p.sol));
+    q.fail_t = 0.5 * p.sol->period;
+    assert_int_equal(rc_output_point(o, &p), RC_OK);
+    rc_output_close(o);
+    char sf[300];
+    snprintf(sf, sizeof sf, "%s/s.outs", dir);
+    int has[4], cols[4];
+    assert_int_equal(block_columns(sf, has, cols, 4), 2);
+    assert_true(has[0] && !has[1]);
+    assert_int_equal(cols[0], 1 + 2 + 1 + 2); /* tau, x, v, xo, the tangent's d(x), d(v) */
+    assert_int_equal(cols[1], 1 + 2 + 2);
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
 /* The next data line (not a comment, not empty) of f into line; 0 at the end. */
 static int next_data_line(FILE *f, char *line, size_t len)
 {
@@ -854,6 +926,7 @@ int main(void)
         cmocka_unit_test(test_refuses_non_finite),
         cmocka_unit_test(test_cut_write_removed),
         cmocka_unit_test(test_rows_held_back),
+        cmocka_unit_test(test_solution_outputs),
         cmocka_unit_test(test_rows_as_printf),
         cmocka_unit_test(test_format_e_as_printf),
         cmocka_unit_test(test_bad_solution_files),

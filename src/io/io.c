@@ -39,7 +39,8 @@ struct rc_output {
     int kind, icp, nmon;
     char **monnames, **monunits;
 
-    double *ybuf;
+    double *yrows;    /* an s block's outputs, a row of nout per row of the solution */
+    size_t yrows_cap; /* doubles allocated at yrows */
     /* the b and d rows held back since the last write (output_rows), and a point's s block */
     rc_text text[3];
     double written_at; /* when the rows were last written (CLOCK_MONOTONIC, s) */
@@ -786,8 +787,7 @@ rc_output *rc_output_open(const char *dir, const char *name, const rc_system *sy
     o->nmon = rc_cont_monitor_count(c);
     o->monnames = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(char *));
     o->monunits = rc_calloc((size_t)(o->nmon ? o->nmon : 1), sizeof(char *));
-    o->ybuf = rc_calloc((size_t)rc_system_nout(sys) + 1, sizeof(double));
-    if (!o->monnames || !o->monunits || !o->ybuf) {
+    if (!o->monnames || !o->monunits) {
         rc_output_close(o);
         RC_ERR(err, RC_ERR_NOMEM, "out of memory");
         return NULL;
@@ -872,7 +872,7 @@ void rc_output_close(rc_output *o)
     }
     free(o->monnames);
     free(o->monunits);
-    free(o->ybuf);
+    free(o->yrows);
     for (int i = 0; i < 3; i++)
         free(o->text[i].buf);
     free(o);
@@ -974,6 +974,29 @@ static int finite_point(const rc_point *p)
 }
 
 /* The s-file block of a labelled point, into f. */
+/* The outputs of solution s at each of its rows into o->yrows (row r at r nout), or NULL when
+ * the system has none, one of them cannot be evaluated, or there is no memory for them. */
+static double *solution_outputs(rc_output *o, const rc_sol *s)
+{
+    int nout = rc_system_nout(o->sys), rows = rc_sol_rows(s);
+    size_t need = (size_t)rows * (size_t)nout;
+    if (nout <= 0 || rows <= 0)
+        return NULL;
+    if (need > o->yrows_cap) {
+        double *b = realloc(o->yrows, need * sizeof(double));
+        if (!b)
+            return NULL;
+        o->yrows = b;
+        o->yrows_cap = need;
+    }
+    rc_error e;
+    for (int r = 0; r < rows; r++)
+        if (rc_system_eval_outputs(o->sys, s->period * rc_sol_tau(s, r), s->u + (size_t)r * s->n,
+                                   s->par, o->yrows + (size_t)r * nout, &e))
+            return NULL;
+    return o->yrows;
+}
+
 static void write_solution(rc_output *o, const rc_point *p, int label, int branch, rc_text *f)
 {
     const rc_sol *s = p->sol;
@@ -997,14 +1020,11 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
         for (int k = 0; k < tg->npar; k++)
             text_printf(f, " %s=%.17g", rc_system_par_name(sys, k), tg->par[k]);
     }
-    /* the outputs at each row, when they can all be evaluated, follow the states */
-    int nout = rc_system_nout(sys), with_out = 1;
-    double *y = o->ybuf;
-    rc_error e;
-    for (int r = 0; r < rc_sol_rows(s) && with_out; r++)
-        if (rc_system_eval_outputs(sys, s->period * rc_sol_tau(s, r), s->u + (size_t)r * s->n,
-                                   s->par, y, &e))
-            with_out = 0;
+    /* the outputs at each row, when they can all be evaluated, follow the states: evaluated
+     * once, into o->yrows, and written from there */
+    int nout = rc_system_nout(sys), rows = rc_sol_rows(s);
+    double *y = solution_outputs(o, s);
+    int with_out = y != NULL;
     text_printf(f, "\n#@ columns tau=1 states=2-%d", s->n + 1);
     int tcol = s->n + 2 + (with_out ? nout : 0);
     if (with_out)
@@ -1022,16 +1042,18 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
         text_printf(f, " %24s", h);
     }
     text_printf(f, "\n");
-    for (int r = 0; r < rc_sol_rows(s); r++) {
+    /* the rows' room at once (25 characters a number, a space and the newline a row), so that
+     * the buffer does not grow through every size up to the block's */
+    int ncols = 1 + s->n + (with_out ? nout : 0) + (tg ? s->n : 0);
+    text_reserve(f, (size_t)rows * (25 * (size_t)ncols + 2));
+    for (int r = 0; r < rows; r++) {
         const double *u = s->u + (size_t)r * s->n;
-        double tau = rc_sol_tau(s, r);
         text_pad(f, 0, " ");
-        text_e(f, 24, 17, tau);
+        text_e(f, 24, 17, rc_sol_tau(s, r));
         for (int i = 0; i < s->n; i++)
             text_e(f, 24, 17, u[i]);
-        if (with_out && !rc_system_eval_outputs(sys, s->period * tau, u, s->par, y, &e))
-            for (int i = 0; i < nout; i++)
-                text_e(f, 24, 17, y[i]);
+        for (int i = 0; with_out && i < nout; i++)
+            text_e(f, 24, 17, y[(size_t)r * nout + i]);
         for (int i = 0; tg && i < s->n; i++)
             text_e(f, 24, 17, tg->u[(size_t)r * s->n + i]);
         text_pad(f, 0, "\n");
