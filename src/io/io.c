@@ -973,19 +973,16 @@ static int finite_point(const rc_point *p)
     return 1;
 }
 
-/* The s-file block of a labelled point, into f. */
-/* The outputs of solution s at each of its rows into o->yrows (row r at r nout), or NULL when
- * the system has none, one of them cannot be evaluated, or there is no memory for them. */
-static double *solution_outputs(rc_output *o, const rc_sol *s)
+/* The outputs of solution s at each of its rows into o->yrows (row r at r nout): 0; 1 when one
+ * of them cannot be evaluated; -1 when there is no memory for them. */
+static int solution_outputs(rc_output *o, const rc_sol *s)
 {
     int nout = rc_system_nout(o->sys), rows = rc_sol_rows(s);
     size_t need = (size_t)rows * (size_t)nout;
-    if (nout <= 0 || rows <= 0)
-        return NULL;
     if (need > o->yrows_cap) {
         double *b = realloc(o->yrows, need * sizeof(double));
         if (!b)
-            return NULL;
+            return -1;
         o->yrows = b;
         o->yrows_cap = need;
     }
@@ -993,10 +990,11 @@ static double *solution_outputs(rc_output *o, const rc_sol *s)
     for (int r = 0; r < rows; r++)
         if (rc_system_eval_outputs(o->sys, s->period * rc_sol_tau(s, r), s->u + (size_t)r * s->n,
                                    s->par, o->yrows + (size_t)r * nout, &e))
-            return NULL;
-    return o->yrows;
+            return 1;
+    return 0;
 }
 
+/* The s-file block of a labelled point, into f. */
 static void write_solution(rc_output *o, const rc_point *p, int label, int branch, rc_text *f)
 {
     const rc_sol *s = p->sol;
@@ -1022,9 +1020,11 @@ static void write_solution(rc_output *o, const rc_point *p, int label, int branc
     }
     /* the outputs at each row, when they can all be evaluated, follow the states: evaluated
      * once, into o->yrows, and written from there */
-    int nout = rc_system_nout(sys), rows = rc_sol_rows(s);
-    double *y = solution_outputs(o, s);
-    int with_out = y != NULL;
+    int nout = rc_system_nout(sys), rows = rc_sol_rows(s), got = solution_outputs(o, s);
+    const double *y = o->yrows;
+    int with_out = got == 0;
+    if (got < 0)
+        f->failed = 1; /* the block is incomplete: the write says so (out of memory) */
     text_printf(f, "\n#@ columns tau=1 states=2-%d", s->n + 1);
     int tcol = s->n + 2 + (with_out ? nout : 0);
     if (with_out)
