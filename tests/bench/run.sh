@@ -169,12 +169,27 @@ fi
 # formulation's arclength (arclength = oscillator, doc/methods.md section 5), so that the same
 # DSMAX means the same steps
 OSC="--set arclength=oscillator"
+# Each program ending after its first point (NMX=1), timed right after its whole branch (the
+# machine's speed drifts: doc/validation.md, "Side by side"): "AUTO-S RC-S" of the first points
+# into FIRST, printed with the cost of each further point in the section on the fixed cost below
+first_point() { # AUTONAME RIDECONT-ARGS...
+    an=$1
+    shift
+    FIRST=
+    [ -n "$AUTOV" ] || return 0
+    auto_c "$an" c.nmx1 NMX 1
+    cp "$TMPB/auto-$an/c.nmx1" "$TMPB/auto-$an/fort.2"
+    interleave "$(auto_cmd "$an")" "$RC run $* --set NMX=1 --out $TMPB/rc --name first --force --quiet"
+    FIRST="$MA $MB"
+}
 SIDE=
 side "Duffing omega 0.2-3, NTST 40, NCOL 4, DSMAX 0.02" duf c.duf demos/duffing/duffing.ini $OSC
-SIDE_DUF=$SIDE
+first_point duf demos/duffing/duffing.ini $OSC
+SIDE_DUF="$SIDE $FIRST"
 SIDE=
 side "quarter car 0.5-30 Hz, NTST 60, NCOL 4, DSMAX 0.25" qcar c.q025 constants/bus-quarter.ini --set DSMAX=0.25 $OSC
-SIDE_QCAR=$SIDE
+first_point qcar constants/bus-quarter.ini --set DSMAX=0.25 $OSC
+SIDE_QCAR="$SIDE $FIRST"
 side "the same, DSMAX 0.05" qcar c.q005 constants/bus-quarter.ini --set DSMAX=0.05 $OSC
 side "the same, NTST 200" qcar c.q200 constants/bus-quarter.ini --set DSMAX=0.25 --set NTST=200 $OSC
 echo "  target: rc/AUTO <= 0.2 at the same NTST, NCOL, DSMAX"
@@ -185,27 +200,19 @@ echo
 echo "## the fixed cost of a process (CPU s, median of $RUNS)"
 interleave "env -C / true" "$RC --version"
 printf '  a process that does nothing (env -C / true): %s s; ridecont --version: %s s\n' "$MA" "$MB"
-# Each program ending after its first point (NMX=1) against its whole branch of the side-by-side
-# table: the start (the process, the model, the first orbit) apart from the cost of each further
-# point, (whole - first) / (points - 1), which a longer branch multiplies
-per_point() { # LABEL AUTONAME "AUTO-PTS RC-PTS AUTO-S RC-S" RIDECONT-ARGS...
-    label=$1 an=$2
-    set -- $3 "$@"
-    ap=$1 rp=$2 as=$3 rs=$4
-    shift 7
-    auto_c "$an" c.nmx1 NMX 1
-    cp "$TMPB/auto-$an/c.nmx1" "$TMPB/auto-$an/fort.2"
-    interleave "$(auto_cmd "$an")" "$RC run $* --set NMX=1 --out $TMPB/rc --name first --force --quiet"
+# the side-by-side branches' start (the process, the model, the first orbit) apart from the cost
+# of each further point, (whole - first) / (points - 1), which a longer branch multiplies
+per_point() { # LABEL "AUTO-PTS RC-PTS AUTO-S RC-S AUTO-FIRST-S RC-FIRST-S"
+    set -- "$1" $2
+    [ $# -eq 7 ] || return 0
     each() { awk -v w="$1" -v f="$2" -v n="$3" 'BEGIN {
         if (w + 0 > 0 && f + 0 > 0 && n > 1) printf "%.4f", 1000 * (w - f) / (n - 1); else print "-" }'; }
-    pa=$(each "$as" "$MA" "$ap") pr=$(each "$rs" "$MB" "$rp")
+    pa=$(each "$4" "$6" "$2") pr=$(each "$5" "$7" "$3")
     printf '  %-12s first point: AUTO-07p %s s, ridecont %s s; each further point: %s ms, %s ms; rc/AUTO %s\n' \
-        "$label" "$MA" "$MB" "$pa" "$pr" "$(ratio "$pr" "$pa")"
+        "$1" "$6" "$7" "$pa" "$pr" "$(ratio "$pr" "$pa")"
 }
-if [ -n "$AUTOV" ] && [ -n "$SIDE_DUF" ] && [ -n "$SIDE_QCAR" ]; then
-    per_point Duffing duf "$SIDE_DUF" demos/duffing/duffing.ini $OSC
-    per_point "quarter car" qcar "$SIDE_QCAR" constants/bus-quarter.ini --set DSMAX=0.25 $OSC
-fi
+per_point Duffing "$SIDE_DUF"
+per_point "quarter car" "$SIDE_QCAR"
 
 echo
 echo "## ridecont against its own time-domain sweep (ridecont sweep --tol 1e-5), quarter car"
