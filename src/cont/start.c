@@ -208,7 +208,8 @@ static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
     double complex *uh = calloc((size_t)K * n, sizeof(double complex));
     double complex *M = calloc((size_t)n * n, sizeof(double complex));
     double complex *tw = malloc(sizeof(double complex) * (size_t)ns);
-    if (!w || !u || !f || !J || !A || !g || !b || !piv || !uh || !M || !tw) {
+    double *sre = malloc(sizeof(double) * 2 * (size_t)n), *sim = sre ? sre + n : NULL;
+    if (!w || !u || !f || !J || !A || !g || !b || !piv || !uh || !M || !tw || !sre) {
         st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
         goto out;
     }
@@ -251,16 +252,26 @@ static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
                                  NULL, NULL, &c->err)))
             goto out;
     double W = 2 * kPi / T;
-    /* the DFT's factors e^(-2 pi i k i' / ns) / ns, k i' taken modulo ns */
+    /* the DFT's factors e^(-2 pi i k i' / ns) / ns, k i' taken modulo ns (stepped by k: an
+     * integer division per sample would cost more than its product) */
     for (int j = 0; j < ns; j++)
         tw[j] = cexp(-I * 2 * kPi * (double)j / ns) / ns;
     for (int k = 1; k <= K; k++) {
         double complex *bk = uh + (size_t)(k - 1) * n;
-        for (int i = 0; i < ns; i++) {
-            double complex e = tw[(int)(((long)k * i) % ns)];
-            for (int m = 0; m < n; m++)
-                bk[m] += b[(size_t)i * n + m] * e;
+        /* the components' sums side by side (each over the samples in order) */
+        memset(sre, 0, sizeof(double) * (size_t)n);
+        memset(sim, 0, sizeof(double) * (size_t)n);
+        for (int i = 0, r = 0; i < ns; i++, r = r + k < ns ? r + k : r + k - ns) {
+            const double *bi = b + (size_t)i * n;
+            double er = creal(tw[r]), ei = cimag(tw[r]);
+#pragma omp simd
+            for (int m = 0; m < n; m++) {
+                sre[m] += bi[m] * er;
+                sim[m] += bi[m] * ei;
+            }
         }
+        for (int m = 0; m < n; m++)
+            bk[m] = CMPLX(sre[m], sim[m]);
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++)
                 M[i + (size_t)n * j] = (i == j ? I * k * W : 0) - A[i + (size_t)n * j];
@@ -275,10 +286,18 @@ static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
             row[m] = u[m];
         /* e^(2 pi i k tau) by powers of the first: the rounding grows as k ulps, far below
          * what the corrector removes from this guess */
-        double complex e1 = cexp(I * 2 * kPi * tau), e = e1;
-        for (int k = 1; k <= K; k++, e *= e1)
+        double complex e1 = cexp(I * 2 * kPi * tau);
+        double c1 = creal(e1), s1 = cimag(e1), er = c1, ei = s1;
+        /* the products written out as the complex ones form them (ac - bd, ad + bc), without
+         * their checks for infinities, which finite factors never need: the same bits */
+        for (int k = 1; k <= K; k++) {
+            const double *h = (const double *)(uh + (size_t)(k - 1) * n);
             for (int m = 0; m < n; m++)
-                row[m] += 2 * creal(uh[(size_t)(k - 1) * n + m] * e);
+                row[m] += 2 * (h[2 * m] * er - h[2 * m + 1] * ei); /* Re(uh_k e) */
+            double nr = er * c1 - ei * s1;
+            ei = er * s1 + ei * c1;
+            er = nr;
+        }
     }
     s->period = T;
 out:
@@ -295,6 +314,7 @@ out:
     free(uh);
     free(M);
     free(tw);
+    free(sre);
     return st;
 }
 
