@@ -4,6 +4,7 @@
  * paths. Tolerances are stated (and justified) next to each assertion. */
 #include "test_util.h"
 
+#include <complex.h>
 #include <float.h>
 
 #include "systems.h"
@@ -1491,6 +1492,98 @@ static void test_typed_accessors(void **state)
 #undef NULL_SAME
 }
 
+/* ---- the first orbit's guess (rc_cont_linear_response) against the closed form ----
+ * x'' + 2 zeta x' + x = a0 + F (cos W t + 0.3 sin 3 W t + 0.1 cos 40 W t), y' = -2 y + x: a
+ * linear system, so the linear response is its periodic solution, with x_k = f_k H(k W),
+ * H(w) = 1 / (1 - w^2 + 2 i zeta w), v_k = i k W x_k, y_k = x_k / (2 + i k W), and the averages
+ * x = a0, v = 0, y = a0 / 2. */
+enum { LG_ZETA, LG_A0, LG_F, LG_W, LG_NPAR };
+static int lg_rhs(double t, const double *u, const double *p, double *f, double *J, double *Jp,
+                  void *ctx)
+{
+    (void)Jp;
+    (void)ctx;
+    double w = p[LG_W];
+    double g = cos(w * t) + 0.3 * sin(3 * w * t) + 0.1 * cos(40 * w * t);
+    f[0] = u[1];
+    f[1] = -2 * p[LG_ZETA] * u[1] - u[0] + p[LG_A0] + p[LG_F] * g;
+    f[2] = -2 * u[2] + u[0];
+    if (J) {
+        memset(J, 0, 9 * sizeof *J); /* J[i + 3 j] = df_i / du_j */
+        J[1] = -1;
+        J[2] = 1;
+        J[3] = 1;
+        J[4] = -2 * p[LG_ZETA];
+        J[8] = -2;
+    }
+    return 0;
+}
+static int lg_period(const double *p, double *T, void *ctx)
+{
+    (void)ctx;
+    *T = 2 * M_PI / p[LG_W];
+    return 0;
+}
+/* the exact (x, v, y) at time t */
+static void lg_exact(const double *p, double t, double *u)
+{
+    static const int k[3] = {1, 3, 40};
+    /* the forcing's harmonics as f_k e^(i k W t) + conjugate: cos = (e + e*)/2,
+     * sin = (e - e*)/(2i) */
+    const double complex fk[3] = {0.5, 0.3 / (2 * I), 0.1 * 0.5};
+    double w = p[LG_W], z = p[LG_ZETA];
+    u[0] = p[LG_A0];
+    u[1] = 0;
+    u[2] = p[LG_A0] / 2;
+    for (int j = 0; j < 3; j++) {
+        double wk = k[j] * w;
+        double complex x = p[LG_F] * fk[j] / (1 - wk * wk + 2 * I * z * wk), e = cexp(I * wk * t);
+        u[0] += 2 * creal(x * e);
+        u[1] += 2 * creal(I * wk * x * e);
+        u[2] += 2 * creal(x / (2 + I * wk) * e);
+    }
+}
+static void test_linear_response_guess(void **state)
+{
+    (void)state;
+    rc_system *sys = rc_system_create(3, LG_NPAR);
+    rc_system_set_rhs(sys, lg_rhs, RC_DERIV_DFDU);
+    rc_system_set_par(sys, LG_ZETA, "zeta", 0.05);
+    rc_system_set_par(sys, LG_A0, "a0", 0.2);
+    rc_system_set_par(sys, LG_F, "F", 0.7);
+    rc_system_set_par(sys, LG_W, "W", 0.9);
+    rc_system_set_forcing_period(sys, lg_period);
+    assert_int_equal(rc_system_set_excitation_par(sys, LG_F), RC_OK);
+    rc_cont *c = rc_cont_create(sys);
+    assert_non_null(c);
+    const int ntst = 30, ncol = 4;
+    for (int mult = 1; mult <= 2; mult++)
+        for (int at_rest = 0; at_rest <= 1; at_rest++) {
+            rc_sol *s = rc_sol_create(RC_PROBLEM_FORCED, 3, LG_NPAR, ntst, ncol);
+            assert_non_null(s);
+            s->mult = mult;
+            for (int j = 0; j <= ntst; j++) /* a graded mesh */
+                s->mesh[j] = pow((double)j / ntst, 1.5);
+            assert_int_equal(rc_cont_linear_response(c, s, at_rest), RC_OK);
+            double T = 2 * M_PI / 0.9;
+            assert_rel(s->period, mult * T, 1e-15);
+            /* every row, every state: the sums' rounding (the phasor's powers gain an ulp a
+             * harmonic, 127 mult of them) against amplitudes of order 1 */
+            double worst = 0, ue[3];
+            for (int r = 0; r < rc_sol_rows(s); r++) {
+                lg_exact(c->par, s->period * rc_sol_tau(s, r), ue);
+                for (int i = 0; i < 3; i++)
+                    worst = fmax(worst, fabs(s->u[(size_t)r * 3 + i] - ue[i]));
+            }
+            print_message("linear response, mult %d, at rest %d: largest error %.2e\n", mult,
+                          at_rest, worst);
+            assert_true(worst < 1e-12);
+            rc_sol_free(s);
+        }
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1525,6 +1618,7 @@ int main(void)
         cmocka_unit_test(test_dsmin_failure),
         cmocka_unit_test(test_end_status),
         cmocka_unit_test(test_typed_accessors),
+        cmocka_unit_test(test_linear_response_guess),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -364,6 +364,11 @@ int rc_cont_retrace_seen(rc_cont *c, const rc_state *S, int type, char *note, si
 int rc_cont_report(rc_cont *c, rc_state *S, int type, const char *reason);
 /* start.c */
 int rc_cont_first_point(rc_cont *c);
+/* The first orbit's guess of a forced system without a user's start, the linear response (its
+ * comment in start.c), on the rows of s (mesh, ntst, ncol and mult set) at c->par, with
+ * s->period = mult T_F: exact for a linear system whose forcing has no harmonic above
+ * 127 mult. 0, or an error status with the reason in c->err. */
+int rc_cont_linear_response(rc_cont *c, rc_sol *s, int at_rest);
 
 /* columns.c: UZR and STOP on any b-file column, and stops at the n-th point of a type */
 /* The column `name` as the target of a UZR or STOP value (key names the list in messages): a

@@ -188,7 +188,7 @@ static int restart_at_fold(rc_cont *c, double *X)
  * and A are those of the system at rest (the excitation parameter at 0): the linearization
  * about the static equilibrium, which a strong input (a road that engages stops or lifts a
  * wheel) does not distort. */
-static int linear_response(rc_cont *c, rc_sol *s, int at_rest)
+int rc_cont_linear_response(rc_cont *c, rc_sol *s, int at_rest)
 {
     const rc_system *sys = c->sys;
     int n = c->n, ns = 256 * s->mult;
@@ -888,7 +888,7 @@ int rc_cont_first_point(rc_cont *c)
             if (!(st = rc_system_eval_period(c->sys, c->par, &TF, &c->err)))
                 st = user_guess(c, s, mult * TF);
         } else {
-            st = linear_response(c, s, 0);
+            st = rc_cont_linear_response(c, s, 0);
         }
         if (!st)
             st = rc_coll_from_sol(c->coll, s, X);
@@ -898,7 +898,7 @@ int rc_cont_first_point(rc_cont *c)
              * one); then the homotopy from zero excitation */
             if (st > 0 && c->kind == RC_PROBLEM_FORCED && !rc_system_has_start(c->sys) &&
                 rc_system_excitation_par(c->sys) >= 0) {
-                int st2 = linear_response(c, s, 1);
+                int st2 = rc_cont_linear_response(c, s, 1);
                 if (!st2)
                     st2 = rc_coll_from_sol(c->coll, s, X);
                 if (!st2)
