@@ -864,14 +864,63 @@ static void test_road_shared_phases(void **state)
     rc_conf_free(conf);
 }
 
-/* The sines and cosines of the inputs' phases come from a memo in the vehicle's workspace
- * (2^12 slots chosen by the phase's bits): every value must be that of a first evaluation,
- * whatever was evaluated before. One model evaluates 6 000 times once each in order (more
- * times than slots, so that slots are shared), the other the same times three times in a
- * scrambled order; the outputs, f, df/du and the frequency column (sine and harmonic roads,
- * a damper on the road's rate) must agree bit for bit, and the deflections with the profile.
- * Fails when a hit is taken on the slot without comparing the whole phase (stale values). */
-static void test_road_trig_memo(void **state)
+/* rc_sincos (base.h), the inputs' sines and cosines, against libm's sin and cos: 4 million
+ * arguments (uniform in |x| < 8 and < 1e6, and near multiples of pi/2 up to 3e5 pi, where the
+ * reduction cancels most), within 1.2e-16 absolute and 2 units in the last place; exact at 0,
+ * odd in x for sin and even for cos bit for bit, libm's values from |x| = 1e6 and NaN for NaN
+ * and infinities. Fails with the last part of pi/2 dropped from the reduction (1.3e-15), a
+ * coefficient's tenth digit changed (3e-13) or a quadrant's sign or swap wrong. */
+static void test_sincos(void **state)
+{
+    (void)state;
+    unsigned long long seed = 88172645463325252ull;
+    double worst_abs = 0, worst_ulp = 0;
+    for (long i = 0; i < 4000000; i++) {
+        seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17; /* xorshift64 */
+        double r = (double)(seed >> 11) / 9007199254740992.0, x;   /* [0, 1) */
+        if (i % 3 == 0)
+            x = (2 * r - 1) * 8;
+        else if (i % 3 == 1)
+            x = (2 * r - 1) * 1e6 * 0.999999;
+        else
+            x = (double)(seed % 600000) * (M_PI / 2) + (r - 0.5) * 1e-6;
+        double sn, cs, rs = sin(x), rcos = cos(x);
+        rc_sincos(x, &sn, &cs);
+        double es = fabs(sn - rs), ec = fabs(cs - rcos);
+        worst_abs = fmax(worst_abs, fmax(es, ec));
+        double us = es / (nextafter(fabs(rs), INFINITY) - fabs(rs));
+        double uc = ec / (nextafter(fabs(rcos), INFINITY) - fabs(rcos));
+        worst_ulp = fmax(worst_ulp, fmax(us, uc));
+        double sm, cm;
+        rc_sincos(-x, &sm, &cm);
+        assert_true(sm == -sn && cm == cs);
+    }
+    printf("    rc_sincos against libm: largest error %.3g absolute, %.3g ulp\n", worst_abs,
+           worst_ulp);
+    assert_true(worst_abs <= 1.2e-16);
+    assert_true(worst_ulp <= 2.0);
+    double sn, cs;
+    rc_sincos(0.0, &sn, &cs);
+    assert_true(sn == 0 && cs == 1);
+    const double big[] = {1e6, -1e6, 3.7e9, 1e300};
+    for (int k = 0; k < 4; k++) {
+        rc_sincos(big[k], &sn, &cs);
+        assert_true(sn == sin(big[k]) && cs == cos(big[k]));
+    }
+    const double bad[] = {NAN, INFINITY, -INFINITY};
+    for (int k = 0; k < 3; k++) {
+        rc_sincos(bad[k], &sn, &cs);
+        assert_true(isnan(sn) && isnan(cs));
+    }
+}
+
+/* The inputs' sines and cosines are a function of the phase alone: every value must be that
+ * of a first evaluation, whatever was evaluated before. One model evaluates 6 000 times once
+ * each in order, the other the same times three times in a scrambled order; the outputs, f,
+ * df/du and the frequency column (sine and harmonic roads, a damper on the road's rate) must
+ * agree bit for bit, and the deflections with the profile. Fails when an evaluation keeps
+ * state from the one before (a memo that returns a stale value). */
+static void test_road_trig_order(void **state)
 {
     (void)state;
     const char *ini =
@@ -2357,7 +2406,8 @@ int main(void)
         cmocka_unit_test(test_maxwell_limits),
         cmocka_unit_test(test_road_delays),
         cmocka_unit_test(test_road_shared_phases),
-        cmocka_unit_test(test_road_trig_memo),
+        cmocka_unit_test(test_sincos),
+        cmocka_unit_test(test_road_trig_order),
         cmocka_unit_test(test_dpar_rates_follow),
         cmocka_unit_test(test_road_profiles),
         cmocka_unit_test(test_frequency_vs_speed),

@@ -163,5 +163,6 @@ int rc_strcasecmp(const char *a, const char *b)
     }
 }
 
-/* the external definition of the inline function in base.h */
+/* the external definitions of the inline functions in base.h */
 extern inline int rc_all_finite(const double *x, size_t count);
+extern inline void rc_sincos(double x, double *sn, double *cs);

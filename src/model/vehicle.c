@@ -101,7 +101,6 @@ void rc_vehicle_work_free(rc_vehicle_work *w)
     free(w->gall);
     free(w->gs);
     free(w->gsd);
-    free(w->trig);
     free(w);
 }
 
@@ -146,10 +145,7 @@ rc_vehicle_work *rc_vehicle_work_create(const rc_vehicle *v)
     w->gall = rc_calloc((size_t)v->ne + 1, 1);
     w->gs = rc_calloc((size_t)v->ne + 1, sizeof(double));
     w->gsd = rc_calloc((size_t)v->ne + 1, sizeof(double));
-    w->trig = rc_calloc((size_t)1 << RC_TRIG_BITS, sizeof *w->trig);
-    for (size_t i = 0; w->trig && i < (size_t)1 << RC_TRIG_BITS; i++)
-        w->trig[i].c = 1; /* (0, sin 0, cos 0) */
-    int ok = w->trig && w->egrp && w->emem && w->oacc && w->gmark && w->gall && w->gs && w->gsd && w->gstart &&
+    int ok = w->egrp && w->emem && w->oacc && w->gmark && w->gall && w->gs && w->gsd && w->gstart &&
              w->gmem && w->glead && w->grp && w->mem && w->dom && w->dA && w->dV && w->gdph && w->pc &&
              w->pe && w->u && w->f && w->J && w->du && w->Jt && w->ipiv && w->q0 && w->ftmp &&
              w->Fe && w->Minv && w->el && w->in && w->out;
@@ -711,40 +707,19 @@ static inline double table_slope(const vinput *in, int j)
     return (in->hvp[imod(j + 1, n)] - in->hvp[imod(j, n)]) / (table_x(in, j + 1) - table_x(in, j));
 }
 
-/* sin(th) into *sn and cos(th) into *cs through the memo tab (2^RC_TRIG_BITS slots, each a
- * correct (th, sin th, cos th) triple), the slot chosen by th's bits. A forced orbit's phases
- * repeat: omega t = 2 pi f (tau / f) is 2 pi tau up to its last bits at every frequency, so
- * the Newton iterations, the Jacobian's stages and the frequency column (sys_dpar) meet the
- * same few arguments at each stage until the mesh moves. The key is compared as bits (-0 is
- * not 0) and sin, cos are pure functions: a hit gives the values of the call bit for bit. */
-RC_LAW_INLINE void trig(vtrig *tab, double th, double *sn, double *cs)
-{
-    uint64_t b, k;
-    memcpy(&b, &th, sizeof b);
-    vtrig *e = &tab[(b * UINT64_C(0x9E3779B97F4A7C15)) >> (64 - RC_TRIG_BITS)];
-    memcpy(&k, &e->th, sizeof k);
-    if (k != b) {
-        e->th = th;
-        e->s = sin(th);
-        e->c = cos(th);
-    }
-    *sn = e->s;
-    *cs = e->c;
-}
-
-/* road profile R(theta) and dR/dtheta, the sines and cosines through the memo tab */
-RC_LAW_INLINE double profile(const vinput *in, vtrig *tab, double th, double *dR)
+/* road profile R(theta) and dR/dtheta */
+RC_LAW_INLINE double profile(const vinput *in, double th, double *dR)
 {
     double sn, cs;
     if (in->prof == PROF_SINE) {
-        trig(tab, th, &sn, &cs);
+        rc_sincos(th, &sn, &cs);
         *dR = cs;
         return sn;
     }
     if (in->prof == PROF_HARMONICS) {
         double R = 0, D = 0;
         for (int k = 0; k < in->nh; k++) {
-            trig(tab, (k + 1) * th + in->hvp[k], &sn, &cs);
+            rc_sincos((k + 1) * th + in->hvp[k], &sn, &cs);
             R += in->hva[k] * sn;
             D += (k + 1) * in->hva[k] * cs;
         }
@@ -919,7 +894,7 @@ RC_LAW_INLINE void group_kinematics(const rc_vehicle_work *w, const vgrp *gr, co
     if (gr->input >= 0 && inputs) {
         const vinput *in = &w->in[gr->input];
         if (in != rm->in || gr->road_ph != rm->ph) {
-            rm->R = profile(in, w->trig, in->omega * t + gr->road_ph, &rm->dR);
+            rm->R = profile(in, in->omega * t + gr->road_ph, &rm->dR);
             rm->in = in;
             rm->ph = gr->road_ph;
         }
@@ -983,7 +958,7 @@ RC_LAW_INLINE void body_loads(const rc_vehicle *v, const rc_vehicle_work *w, dou
             if (in->type != INPUT_FORCE)
                 continue;
             double sn, cs;
-            trig(w->trig, in->omega * t + in->ph, &sn, &cs);
+            rc_sincos(in->omega * t + in->ph, &sn, &cs);
             double F = in->A * cs;
             for (int j = 0; j < in->gv.nz; j++)
                 fv[in->gv.i[j]] += F * in->gv.h[j];
@@ -1265,20 +1240,19 @@ static void input_rates(const rc_vehicle *v, rc_vehicle_work *w, const double *p
     w->rates_ip = ip;
 }
 
-/* sine or harmonic profile R(theta) with its first and second derivatives, the sines and
- * cosines through the memo tab */
-static double profile2(const vinput *in, vtrig *tab, double th, double *dR, double *d2R)
+/* sine or harmonic profile R(theta) with its first and second derivatives */
+static double profile2(const vinput *in, double th, double *dR, double *d2R)
 {
     double sn, cs;
     if (in->prof == PROF_SINE) {
-        trig(tab, th, &sn, &cs);
+        rc_sincos(th, &sn, &cs);
         *dR = cs;
         *d2R = -sn;
         return sn;
     }
     double R = 0, D = 0, D2 = 0;
     for (int k = 0; k < in->nh; k++) {
-        trig(tab, (k + 1) * th + in->hvp[k], &sn, &cs);
+        rc_sincos((k + 1) * th + in->hvp[k], &sn, &cs);
         R += in->hva[k] * sn;
         D += (k + 1) * in->hva[k] * cs;
         D2 -= (k + 1) * (k + 1) * in->hva[k] * sn;
@@ -1310,7 +1284,7 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
             continue;
         double th = in->omega * t + in->ph, dth = w->dom[i] * t + in->omega * dtdp;
         double sn, cs;
-        trig(w->trig, th, &sn, &cs);
+        rc_sincos(th, &sn, &cs);
         double dF = w->dA[i] * cs - in->A * sn * dth;
         for (int j = 0; j < in->gv.nz; j++)
             cv[in->gv.i[j]] += dF * in->gv.h[j];
@@ -1327,7 +1301,7 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
             s += gr->g[j] * q[gix[j]];
             sd += gr->g[j] * qd[gix[j]];
         }
-        double dR, d2R, R = profile2(in, w->trig, in->omega * t + gr->road_ph, &dR, &d2R);
+        double dR, d2R, R = profile2(in, in->omega * t + gr->road_ph, &dR, &d2R);
         s -= gr->road_c * in->A * R;
         sd -= gr->road_c * in->A * in->omega * dR;
         double dth = w->dom[i] * t + in->omega * dtdp + w->gdph[gi], dA = w->dA[i];

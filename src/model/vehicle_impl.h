@@ -151,16 +151,6 @@ typedef struct vgrp {
     double road_c, road_ph; /* the first member's */
 } vgrp;
 
-/* One slot of the workspace's memo of sin and cos (vehicle.c, trig): the argument's bits as
- * the key and its sine and cosine. */
-typedef struct vtrig {
-    double th, s, c;
-} vtrig;
-
-/* The memo's slots: 2^RC_TRIG_BITS (96 KiB; between 2^11 and 2^13 the count measured best on
- * the quarter car, doc/validation.md; see trig in vehicle.c). */
-#define RC_TRIG_BITS 12
-
 typedef struct vmem {
     int law;               /* LAW_* (vehicle_laws_impl.h), -1: call lt->eval */
     int k;                 /* element index */
@@ -206,9 +196,6 @@ struct rc_vehicle_work {
     int *egrp, *emem, all_acc, all_kin;
     unsigned char *oacc, *gmark, *gall;
     double *gs, *gsd;
-    /* sin and cos of the road and force inputs' phases by the phase's bits (trig in vehicle.c):
-     * 2^RC_TRIG_BITS slots, each holding a correct triple at every time (0, 0, 1 at creation) */
-    vtrig *trig;
 };
 
 /* A sign condition on a value the file gives by a parameter (mass = m, smooth = w_stop): the
