@@ -1348,6 +1348,47 @@ static void test_nan_rhs_ends_with_mx(void **state)
     rc_system_free(sys);
 }
 
+/* A Jacobian that is finite but overflows in the collocation's blocks beyond omega = 1 (df/du
+ * entries of 1e308, times the period): the corrector must not take a correction of NaNs for a
+ * converged one (the last full iteration's correction was applied unchecked, and the
+ * multipliers' LAPACK calls then met NaNs: the branch ended at omega 0.996 with "eigenvalues
+ * of the monodromy matrix failed" and LAPACK's own messages on the output). The steps are
+ * refused up to omega = 1 and the branch ends there with MX and the reason; no point
+ * non-finite. */
+static int overflow_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
+                        double *dfdp, void *ctx)
+{
+    rhs(t, u, p, f, dfdu, dfdp, ctx);
+    if (dfdu && p[OMEGA] > 1.0) {
+        dfdu[1] = 1e308;
+        dfdu[3] = -1e308;
+    }
+    return 0;
+}
+
+static void test_overflowing_jacobian_ends_with_mx(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_system_set_rhs(sys, overflow_rhs, RC_DERIV_DFDU);
+    recorder r = {0};
+    char err[1024];
+    assert_int_equal(run_branch(sys, duffing_keys, &r, err, sizeof err), RC_ENDED_MX);
+    printf("    overflowing Jacobian: %d points, last omega %.4f: %s\n", r.n,
+           r.p[r.n - 1].par[OMEGA], err);
+    rec_point *last = &r.p[r.n - 1];
+    assert_int_equal(last->type, RC_PT_MX);
+    assert_true(last->par[OMEGA] <= 1.0 + 1e-12 && last->par[OMEGA] > 0.9999);
+    assert_true(strstr(err, "non-finite") || strstr(err, "singular"));
+    for (int i = 0; i < r.n; i++) {
+        assert_true(isfinite(r.p[i].l2) && isfinite(r.p[i].mu));
+        for (int k = 0; k < r.p[i].nmon; k++)
+            assert_true(isfinite(r.p[i].mon[k]));
+    }
+    rec_free(&r);
+    rc_system_free(sys);
+}
+
 /* A forcing-period function that has no period below omega = 0.15 (returns 1, recoverable, as
  * a vehicle model does for a non-positive frequency): steps that overshoot are halved and the
  * branch reaches STOP; returning < 0 stops the run. */
@@ -1614,6 +1655,7 @@ int main(void)
         cmocka_unit_test(test_oscillator_arclength),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),
+        cmocka_unit_test(test_overflowing_jacobian_ends_with_mx),
         cmocka_unit_test(test_period_failure_recoverable),
         cmocka_unit_test(test_dsmin_failure),
         cmocka_unit_test(test_end_status),

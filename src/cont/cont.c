@@ -617,22 +617,32 @@ void rc_cont_border_phase(rc_cont *c, const double *ref)
  * Newton corrector and point evaluation
  * ------------------------------------------------------------------------------------------- */
 
-/* Relative size of a correction: states (mesh values) and free scalars. */
+/* Relative size of a correction: states (mesh values) and free scalars; NaN for a correction
+ * that is not finite (fmax would pass over a NaN, and a correction of NaNs would look like
+ * convergence: the maxima are taken by comparisons, and the correction's finiteness is
+ * tested as rc_all_finite does, in the same pass). */
 static void correction_size(rc_cont *c, const double *X, const double *dX, double *du,
                             double *dq)
 {
     int nu = c->kind == RC_PROBLEM_EQUILIBRIUM ? c->n : rc_coll_ntst(c->coll) * c->n;
-    double mx = 0, mu = 0;
+    double mx = 0, mu = 0, z = 0;
     for (int i = 0; i < nu; i++) {
-        mx = fmax(mx, fabs(X[i]));
-        mu = fmax(mu, fabs(dX[i]));
+        double a = fabs(X[i]), d = fabs(dX[i]);
+        mx = a > mx ? a : mx;
+        mu = d > mu ? d : mu;
+        z += dX[i] * 0.0;
     }
-    *du = mu / (1 + mx);
+    *du = z == 0 ? mu / (1 + mx) : NAN;
     int nq = rc_coll_nq(c->coll);
     const double *q = qpart(c, X), *d = qpart(c, dX);
-    *dq = 0;
-    for (int k = 0; k < nq; k++)
-        *dq = fmax(*dq, fabs(d[k]) / (1 + fabs(q[k])));
+    double m = 0;
+    z = 0;
+    for (int k = 0; k < nq; k++) {
+        double r = fabs(d[k]) / (1 + fabs(q[k]));
+        m = r > m ? r : m;
+        z += d[k] * 0.0;
+    }
+    *dq = z == 0 ? m : NAN;
 }
 
 /* One Newton step at X with a fresh (full) or the last factorization; X += dX. */
@@ -693,8 +703,17 @@ static int correct_pass(rc_cont *c, double *X, int *iters, int mode, int itmax)
                 *iters = it;
             if (full && size < 1e-10)
                 return 0;
-            /* one more full iteration puts the factorization at the solution */
-            return newton_update(c, X, 1);
+            /* one more full iteration puts the factorization at the solution; its correction
+             * is applied unmeasured, but a factorization that overflowed there (a Jacobian of
+             * finite entries whose blocks are not) gives a correction of NaNs */
+            if ((st = newton_update(c, X, 1)))
+                return st;
+            if (!rc_all_finite(c->dX, (size_t)c->nX)) {
+                RC_ERR(&c->err, RC_ERR_NAN, "the corrector produced a non-finite correction "
+                                            "(the Jacobian at the solution overflows?)");
+                return 1;
+            }
+            return 0;
         }
         /* a fresh Newton step that does not contract: diverging */
         if (it >= 3 && size > 2 * prev && full) {

@@ -234,6 +234,8 @@ static int fallback(rc_floquet *f, const double *Phi, double *mr, double *mi)
         memcpy(f->prod, f->tmp, sizeof(double) * nn);
     }
     int info = rc_la_eig(n, f->prod, n, mr, mi, NULL, 0, f->work, rc_la_eig_lwork(n));
+    if (info == -4)
+        return RC_ERR(&f->err, RC_ERR_NAN, "the monodromy matrix is not finite");
     if (info)
         return RC_ERR(&f->err, RC_ERR_LAPACK, "eigenvalues of the monodromy matrix failed");
     double sc = exp(logscale);
@@ -249,6 +251,10 @@ int rc_floquet_multipliers(rc_floquet *f, const double *Phi, double *mr, double 
     int n = f->n;
     rc_error_clear(&f->err);
     f->fallback = 0;
+    /* SLICOT's and LAPACK's routines are not for NaNs (newer LAPACKs reject them through
+     * xerbla, which prints) */
+    if (!rc_all_finite(Phi, (size_t)f->ntst * (size_t)n * (size_t)n))
+        return RC_ERR(&f->err, RC_ERR_NAN, "the monodromy matrix's factors are not finite");
     f->p = group(f, Phi);
     rc_la_periodic_set_count(f->per, f->p);
     int info = rc_la_periodic_eig(f->per, mr, mi);

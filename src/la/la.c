@@ -289,6 +289,9 @@ int rc_la_eig(int n, double *A, int lda, double *wr, double *wi, double *VR, int
     int info = 0, one = 1;
     if (n <= 0)
         return 0;
+    for (int j = 0; j < n; j++)
+        if (!rc_all_finite(A + (size_t)lda * j, (size_t)n))
+            return -4;
     double dummy = 0;
     dgeev_("N", VR ? "V" : "N", &n, A, &lda, wr, wi, &dummy, &one, VR ? VR : &dummy,
            VR ? &ldvr : &one, work, &lwork, &info, 1, 1);

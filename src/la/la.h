@@ -73,7 +73,9 @@ void rc_la_lu_apply_linv(int m, int ncol, int k, const double *LU, int lda, cons
 int rc_la_lu_det_sign(int n, const double *LU, int lda, const int *ipiv, double *logabs);
 
 /* Eigenvalues (and optionally right eigenvectors, VR n x n) of a general n x n matrix
- * (dgeev). A is overwritten. work needs rc_la_eig_lwork(n) doubles. */
+ * (dgeev). A is overwritten. work needs rc_la_eig_lwork(n) doubles. Returns dgeev's info, or
+ * -4 (dgeev's code for A) without calling it when A has an entry that is not finite: newer
+ * LAPACKs reject such an A through xerbla, which prints, and a library must not. */
 int rc_la_eig_lwork(int n);
 int rc_la_eig(int n, double *A, int lda, double *wr, double *wi, double *VR, int ldvr,
               double *work, int lwork);
