@@ -1326,26 +1326,35 @@ static int nan_rhs(double t, const double *u, const double *p, double *f, double
     return 0;
 }
 
-static void test_nan_rhs_ends_with_mx(void **state)
+/* The Duffing demo's branch with the right-hand side fn: it must end with MX (its last point
+ * into *last, the reason into err) and no point may carry a value that is not finite. */
+static void branch_ends_with_mx(rc_rhs_fn fn, rec_point *last, char *err, size_t len)
 {
-    (void)state;
     rc_system *sys = ridecont_system();
-    rc_system_set_rhs(sys, nan_rhs, RC_DERIV_DFDU);
+    rc_system_set_rhs(sys, fn, RC_DERIV_DFDU);
     recorder r = {0};
-    char err[1024];
-    assert_int_equal(run_branch(sys, duffing_keys, &r, err, sizeof err), RC_ENDED_MX);
+    assert_int_equal(run_branch(sys, duffing_keys, &r, err, len), RC_ENDED_MX);
     assert_true(r.n > 10);
-    rec_point *last = &r.p[r.n - 1];
-    assert_int_equal(last->type, RC_PT_MX);
-    assert_true(last->par[OMEGA] <= 1.0);
-    assert_non_null(strstr(err, "non-finite"));
+    assert_int_equal(r.p[r.n - 1].type, RC_PT_MX);
     for (int i = 0; i < r.n; i++) {
         assert_true(isfinite(r.p[i].l2) && isfinite(r.p[i].mu));
         for (int k = 0; k < r.p[i].nmon; k++)
             assert_true(isfinite(r.p[i].mon[k]));
     }
+    *last = r.p[r.n - 1];
+    last->sol = last->tan = NULL; /* freed with the recorder */
     rec_free(&r);
     rc_system_free(sys);
+}
+
+static void test_nan_rhs_ends_with_mx(void **state)
+{
+    (void)state;
+    rec_point last;
+    char err[1024];
+    branch_ends_with_mx(nan_rhs, &last, err, sizeof err);
+    assert_true(last.par[OMEGA] <= 1.0);
+    assert_non_null(strstr(err, "non-finite"));
 }
 
 /* A Jacobian that is finite but overflows in the collocation's blocks beyond omega = 1 (df/du
@@ -1369,24 +1378,12 @@ static int overflow_rhs(double t, const double *u, const double *p, double *f, d
 static void test_overflowing_jacobian_ends_with_mx(void **state)
 {
     (void)state;
-    rc_system *sys = ridecont_system();
-    rc_system_set_rhs(sys, overflow_rhs, RC_DERIV_DFDU);
-    recorder r = {0};
+    rec_point last;
     char err[1024];
-    assert_int_equal(run_branch(sys, duffing_keys, &r, err, sizeof err), RC_ENDED_MX);
-    printf("    overflowing Jacobian: %d points, last omega %.4f: %s\n", r.n,
-           r.p[r.n - 1].par[OMEGA], err);
-    rec_point *last = &r.p[r.n - 1];
-    assert_int_equal(last->type, RC_PT_MX);
-    assert_true(last->par[OMEGA] <= 1.0 + 1e-12 && last->par[OMEGA] > 0.9999);
+    branch_ends_with_mx(overflow_rhs, &last, err, sizeof err);
+    printf("    overflowing Jacobian: last omega %.4f: %s\n", last.par[OMEGA], err);
+    assert_true(last.par[OMEGA] <= 1.0 + 1e-12 && last.par[OMEGA] > 0.9999);
     assert_true(strstr(err, "non-finite") || strstr(err, "singular"));
-    for (int i = 0; i < r.n; i++) {
-        assert_true(isfinite(r.p[i].l2) && isfinite(r.p[i].mu));
-        for (int k = 0; k < r.p[i].nmon; k++)
-            assert_true(isfinite(r.p[i].mon[k]));
-    }
-    rec_free(&r);
-    rc_system_free(sys);
 }
 
 /* A forcing-period function that has no period below omega = 0.15 (returns 1, recoverable, as
