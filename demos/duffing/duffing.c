@@ -2,7 +2,8 @@
  * The forced Duffing oscillator
  *     x'' + 2 zeta x' + x + gamma x^3 = F cos(omega t)
  * as a user system for ridecont: the state is u = (x, v), the forcing period 2 pi / omega, with
- * analytic df/du, df/dp and df/dt.
+ * analytic df/du, df/dp and df/dt, the forcing's sine and cosine by rc_sincos (ridecont.h: both
+ * in one call, half the time of libm's).
  * `ridecont run duffing.ini` compiles this file and continues its periodic response in omega.
  */
 #include <math.h>
@@ -14,7 +15,9 @@ static int rhs(double t, const double *u, const double *p, double *f, double *df
                double *dfdp, void *ctx)
 {
     (void)ctx;
-    double x = u[0], v = u[1], c = cos(p[OMEGA] * t); /* once: f and df/dF both use it */
+    /* the forcing's sine and cosine in one call: f, df/dF and df/domega use them */
+    double x = u[0], v = u[1], sn, c;
+    rc_sincos(p[OMEGA] * t, &sn, &c);
     f[0] = v;
     f[1] = -2 * p[ZETA] * v - x - p[GAMMA] * x * x * x + p[FORCE] * c;
     if (dfdu) { /* column-major: dfdu[i + 2*j] = df_i/du_j */
@@ -29,7 +32,7 @@ static int rhs(double t, const double *u, const double *p, double *f, double *df
         dfdp[1 + 2 * ZETA] = -2 * v;
         dfdp[1 + 2 * GAMMA] = -x * x * x;
         dfdp[1 + 2 * FORCE] = c;
-        dfdp[1 + 2 * OMEGA] = -p[FORCE] * t * sin(p[OMEGA] * t);
+        dfdp[1 + 2 * OMEGA] = -p[FORCE] * t * sn;
     }
     return 0;
 }
@@ -41,8 +44,10 @@ static int dfdt(double t, const double *u, const double *p, double *ft, void *ct
 {
     (void)u;
     (void)ctx;
+    double sn, cs;
+    rc_sincos(p[OMEGA] * t, &sn, &cs);
     ft[0] = 0;
-    ft[1] = -p[FORCE] * p[OMEGA] * sin(p[OMEGA] * t);
+    ft[1] = -p[FORCE] * p[OMEGA] * sn;
     return 0;
 }
 
