@@ -868,8 +868,9 @@ static void test_road_shared_phases(void **state)
  * arguments (uniform in |x| < 8 and < 1e6, and near multiples of pi/2 up to 3e5 pi, where the
  * reduction cancels most), within 1.2e-16 absolute and 2 units in the last place; exact at 0,
  * odd in x for sin and even for cos bit for bit, libm's values from |x| = 1e6 and NaN for NaN
- * and infinities. Fails with the last part of pi/2 dropped from the reduction (1.3e-15), a
- * coefficient's tenth digit changed (3e-13) or a quadrant's sign or swap wrong. */
+ * and infinities, x and 1 below 2^-27 (-0 included). Fails with the last part of pi/2 dropped
+ * from the reduction (1.3e-15), a coefficient's tenth digit changed (3e-13), a quadrant's sign
+ * or swap wrong, or sin(-0) = +0. */
 static void test_sincos(void **state)
 {
     (void)state;
@@ -891,9 +892,10 @@ static void test_sincos(void **state)
         double us = es / (nextafter(fabs(rs), INFINITY) - fabs(rs));
         double uc = ec / (nextafter(fabs(rcos), INFINITY) - fabs(rcos));
         worst_ulp = fmax(worst_ulp, fmax(us, uc));
-        double sm, cm;
+        double sm, cm, msn = -sn;
         rc_sincos(-x, &sm, &cm);
-        assert_true(sm == -sn && cm == cs);
+        assert_memory_equal(&sm, &msn, sizeof sm);
+        assert_memory_equal(&cm, &cs, sizeof cm);
     }
     printf("    rc_sincos against libm: largest error %.3g absolute, %.3g ulp\n", worst_abs,
            worst_ulp);
@@ -901,7 +903,16 @@ static void test_sincos(void **state)
     assert_true(worst_ulp <= 2.0);
     double sn, cs;
     rc_sincos(0.0, &sn, &cs);
-    assert_true(sn == 0 && cs == 1);
+    assert_true(sn == 0 && !signbit(sn) && cs == 1);
+    rc_sincos(-0.0, &sn, &cs); /* sin is odd at 0 too, as libm's */
+    assert_true(sn == 0 && signbit(sn) && cs == 1);
+    const double tiny[] = {1e-300, -3e-9, 7.4e-9, 0x1p-27, -0x1p-27};
+    for (int k = 0; k < 5; k++) { /* below 2^-27 and at it: libm's values bit for bit */
+        rc_sincos(tiny[k], &sn, &cs);
+        double rs = sin(tiny[k]), rcos = cos(tiny[k]);
+        assert_memory_equal(&sn, &rs, sizeof sn);
+        assert_memory_equal(&cs, &rcos, sizeof cs);
+    }
     const double big[] = {1e6, -1e6, 3.7e9, 1e300};
     for (int k = 0; k < 4; k++) {
         rc_sincos(big[k], &sn, &cs);
@@ -918,8 +929,9 @@ static void test_sincos(void **state)
  * of a first evaluation, whatever was evaluated before. One model evaluates 6 000 times once
  * each in order, the other the same times three times in a scrambled order; the outputs, f,
  * df/du and the frequency column (sine and harmonic roads, a damper on the road's rate) must
- * agree bit for bit, and the deflections with the profile. Fails when an evaluation keeps
- * state from the one before (a memo that returns a stale value). */
+ * agree bit for bit, and the deflections with the profile. rc_sincos keeps nothing between
+ * calls, so this guards the model's evaluation against any state it may come to keep (a memo
+ * that returns a stale value fails it). */
 static void test_road_trig_order(void **state)
 {
     (void)state;

@@ -1,5 +1,6 @@
 /* base — status strings, error records, small helpers. */
 #include "base.h"
+#include "sincos_impl.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -163,6 +164,7 @@ int rc_strcasecmp(const char *a, const char *b)
     }
 }
 
-/* the external definitions of the inline functions in base.h */
+/* the external definition of the inline function in base.h */
 extern inline int rc_all_finite(const double *x, size_t count);
-extern inline void rc_sincos(double x, double *sn, double *cs);
+
+void rc_sincos(double x, double *sn, double *cs) { rc_sincos_inline(x, sn, cs); }

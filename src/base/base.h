@@ -22,8 +22,6 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <stdint.h>
-#include <string.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -368,50 +366,15 @@ int rc_system_find_par(const rc_system *sys, const char *name);
 void rc_system_get_pars(const rc_system *sys, double *p);
 
 /* sin x into *sn and cos x into *cs in one call, for the forcing terms of user systems (a
- * right-hand side's cos(omega t), its df/dp's and df/dt's sin(omega t)) and the vehicle
- * models' inputs: a pure function of x, within 2 units in the last place of libm's sin and cos
- * and 1.2e-16 absolute for |x| < 1e6 (test_model, test_sincos), libm's own values beyond that
+ * right-hand side's cos(omega t), its df/dp's and df/dt's sin(omega t)); the vehicle models
+ * use it for their inputs. A pure function of x: in the default rounding mode (to nearest)
+ * within 2 units in the last place of libm's sin and cos and 1.2e-16 absolute for |x| < 1e6
+ * (test_model, test_sincos), x itself and 1 for |x| < 2^-27, libm's own values for larger |x|
  * and for x not finite; 7 ns a call against libm's sincos 13 ns on the machine of
- * doc/validation.md (libm guards the rounding mode and reduces any x). x is reduced to
- * r = x - k pi/2, |r| <= pi/4, with pi/2 in three parts (33 + 33 + 53 bits: k pi/2's first two
- * parts exact for |k| < 2^20, and r the difference of nearly equal numbers without
- * cancellation error); sin r and cos r are the degree-13 and degree-14 minimax polynomials of
- * fdlibm's kernels (their published coefficients), cos r with 1 - r^2/2's rounding error
- * carried; k mod 4 picks the signs and the swap without a branch. Inline (base.c holds the
- * external definition). */
-inline void rc_sincos(double x, double *sn, double *cs)
-{
-    if (!(fabs(x) < 1e6)) {
-        *sn = sin(x);
-        *cs = cos(x);
-        return;
-    }
-    const double pio2_1 = 1.57079632673412561417e+00, pio2_2 = 6.07710050630396597660e-11,
-                 pio2_3 = 2.02226624879595063154e-21, two_over_pi = 6.36619772367581382433e-01;
-    /* 1.5 * 2^52 added rounds to the nearest integer, whose last bits are k's */
-    const double shift = 6755399441055744.0;
-    double kd = x * two_over_pi + shift;
-    uint64_t kb;
-    memcpy(&kb, &kd, sizeof kb);
-    double k = kd - shift;
-    double r = ((x - k * pio2_1) - k * pio2_2) - k * pio2_3, z = r * r;
-    double ps = -1.66666666666666324348e-01 +
-                z * (8.33333333332248946124e-03 +
-                     z * (-1.98412698298579493134e-04 +
-                          z * (2.75573137070700676789e-06 +
-                               z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10))));
-    double pc = 4.16666666666666019037e-02 +
-                z * (-1.38888888888741095749e-03 +
-                     z * (2.48015872894767294178e-05 +
-                          z * (-2.75573143513906633035e-07 +
-                               z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
-    double sr = r + r * z * ps, hz = 0.5 * z, w = 1 - hz;
-    double cr = w + (((1 - w) - hz) + z * z * pc);
-    unsigned q = (unsigned)kb & 3;
-    double a = q & 1 ? cr : sr, b = q & 1 ? sr : cr;
-    *sn = q & 2 ? -a : a;
-    *cs = (q + 1) & 2 ? -b : b;
-}
+ * doc/validation.md (libm guards the rounding mode and reduces any x). Compiled in the
+ * library (base/sincos_impl.h), so that the caller's floating-point flags (-ffast-math would
+ * undo the reduction's rounding) cannot change it. */
+void rc_sincos(double x, double *sn, double *cs);
 
 /* ---------------------------------------------------------------------------------------------
  * Evaluation (used by the engine; users normally do not call these)

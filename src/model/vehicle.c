@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../base/sincos_impl.h"
 #include "../la/la.h"
 #include "iso2631.h"
 #include "vehicle_impl.h"
@@ -712,14 +713,14 @@ RC_LAW_INLINE double profile(const vinput *in, double th, double *dR)
 {
     double sn, cs;
     if (in->prof == PROF_SINE) {
-        rc_sincos(th, &sn, &cs);
+        rc_sincos_inline(th, &sn, &cs);
         *dR = cs;
         return sn;
     }
     if (in->prof == PROF_HARMONICS) {
         double R = 0, D = 0;
         for (int k = 0; k < in->nh; k++) {
-            rc_sincos((k + 1) * th + in->hvp[k], &sn, &cs);
+            rc_sincos_inline((k + 1) * th + in->hvp[k], &sn, &cs);
             R += in->hva[k] * sn;
             D += (k + 1) * in->hva[k] * cs;
         }
@@ -958,7 +959,7 @@ RC_LAW_INLINE void body_loads(const rc_vehicle *v, const rc_vehicle_work *w, dou
             if (in->type != INPUT_FORCE)
                 continue;
             double sn, cs;
-            rc_sincos(in->omega * t + in->ph, &sn, &cs);
+            rc_sincos_inline(in->omega * t + in->ph, &sn, &cs);
             double F = in->A * cs;
             for (int j = 0; j < in->gv.nz; j++)
                 fv[in->gv.i[j]] += F * in->gv.h[j];
@@ -1245,14 +1246,14 @@ static double profile2(const vinput *in, double th, double *dR, double *d2R)
 {
     double sn, cs;
     if (in->prof == PROF_SINE) {
-        rc_sincos(th, &sn, &cs);
+        rc_sincos_inline(th, &sn, &cs);
         *dR = cs;
         *d2R = -sn;
         return sn;
     }
     double R = 0, D = 0, D2 = 0;
     for (int k = 0; k < in->nh; k++) {
-        rc_sincos((k + 1) * th + in->hvp[k], &sn, &cs);
+        rc_sincos_inline((k + 1) * th + in->hvp[k], &sn, &cs);
         R += in->hva[k] * sn;
         D += (k + 1) * in->hva[k] * cs;
         D2 -= (k + 1) * (k + 1) * in->hva[k] * sn;
@@ -1284,7 +1285,7 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
             continue;
         double th = in->omega * t + in->ph, dth = w->dom[i] * t + in->omega * dtdp;
         double sn, cs;
-        rc_sincos(th, &sn, &cs);
+        rc_sincos_inline(th, &sn, &cs);
         double dF = w->dA[i] * cs - in->A * sn * dth;
         for (int j = 0; j < in->gv.nz; j++)
             cv[in->gv.i[j]] += dF * in->gv.h[j];
