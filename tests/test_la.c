@@ -944,6 +944,35 @@ static void test_fft_threads(void **state)
     assert_int_equal(jobs[1].failures, 0);
 }
 
+/* A matrix with an entry that is not finite never reaches LAPACK or SLICOT (newer LAPACKs
+ * reject a NaN through xerbla, which prints): rc_la_eig returns -4 without calling dgeev, and
+ * rc_floquet_multipliers refuses transfer matrices with an infinity as RC_ERR_NAN with its
+ * reason; the same matrices made finite give their eigenvalues. */
+static void test_not_finite_refused(void **state)
+{
+    (void)state;
+    enum { n = 3, N = 8 };
+    double A[n * n] = {2, 0, 0, 1, 3, 0, 0, 1, 5}, wr[n], wi[n];
+    double work[256];
+    assert_true(rc_la_eig_lwork(n) <= 256);
+    A[4] = NAN;
+    assert_int_equal(rc_la_eig(n, A, n, wr, wi, NULL, 0, work, rc_la_eig_lwork(n)), -4);
+    A[4] = 3;
+    assert_int_equal(rc_la_eig(n, A, n, wr, wi, NULL, 0, work, rc_la_eig_lwork(n)), 0);
+    double Phi[N * n * n];
+    for (int j = 0; j < N; j++)
+        for (int k = 0; k < n * n; k++)
+            Phi[j * n * n + k] = k % (n + 1) == 0 ? 0.9 : 0.01 * (k + 1);
+    rc_floquet *f = rc_floquet_create(n, N);
+    assert_non_null(f);
+    double mr[n], mi[n];
+    assert_int_equal(rc_floquet_multipliers(f, Phi, mr, mi), 0);
+    Phi[5 * n * n + 2] = INFINITY;
+    assert_int_equal(rc_floquet_multipliers(f, Phi, mr, mi), RC_ERR_NAN);
+    assert_non_null(strstr(rc_floquet_errmsg(f), "not finite"));
+    rc_floquet_free(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -962,6 +991,7 @@ int main(void)
         cmocka_unit_test(test_cyclic_fused_bit_for_bit),
         cmocka_unit_test(test_floquet_fused_bit_for_bit),
         cmocka_unit_test(test_fft_threads),
+        cmocka_unit_test(test_not_finite_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
