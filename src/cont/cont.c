@@ -619,30 +619,26 @@ void rc_cont_border_phase(rc_cont *c, const double *ref)
 
 /* Relative size of a correction: states (mesh values) and free scalars; NaN for a correction
  * that is not finite (fmax would pass over a NaN, and a correction of NaNs would look like
- * convergence: the maxima are taken by comparisons, and the correction's finiteness is
- * tested as rc_all_finite does, in the same pass). */
+ * convergence: the maxima are taken by comparisons, the finiteness by rc_all_finite). */
 static void correction_size(rc_cont *c, const double *X, const double *dX, double *du,
                             double *dq)
 {
     int nu = c->kind == RC_PROBLEM_EQUILIBRIUM ? c->n : rc_coll_ntst(c->coll) * c->n;
-    double mx = 0, mu = 0, z = 0;
+    double mx = 0, mu = 0;
     for (int i = 0; i < nu; i++) {
         double a = fabs(X[i]), d = fabs(dX[i]);
         mx = a > mx ? a : mx;
         mu = d > mu ? d : mu;
-        z += dX[i] * 0.0;
     }
-    *du = z == 0 ? mu / (1 + mx) : NAN;
+    *du = rc_all_finite(dX, (size_t)nu) ? mu / (1 + mx) : NAN;
     int nq = rc_coll_nq(c->coll);
     const double *q = qpart(c, X), *d = qpart(c, dX);
     double m = 0;
-    z = 0;
     for (int k = 0; k < nq; k++) {
         double r = fabs(d[k]) / (1 + fabs(q[k]));
         m = r > m ? r : m;
-        z += d[k] * 0.0;
     }
-    *dq = z == 0 ? m : NAN;
+    *dq = rc_all_finite(d, (size_t)nq) ? m : NAN;
 }
 
 /* One Newton step at X with a fresh (full) or the last factorization; X += dX. */
