@@ -1093,13 +1093,38 @@ static void test_road_profiles(void **state)
     rc_conf_free(conf);
 }
 
+/* The vehicle's combined evaluation (rc_system_eval_points_dpar by its rc_rhs_dpar_fn) gives
+ * f, df/du and the column `col` of sys_dpar bit for bit as the separate calls do. */
+static void fused_same(rc_system *sys, rc_syswork *sw, double t, double dtdp, const double *u,
+                       const double *p, int ip, const double *col)
+{
+    int n = rc_system_dim(sys);
+    double *f = calloc((size_t)n, sizeof *f), *J = calloc((size_t)n * n, sizeof *J);
+    double *f1 = calloc((size_t)n, sizeof *f1), *J1 = calloc((size_t)n * n, sizeof *J1);
+    double *c1 = calloc((size_t)n, sizeof *c1);
+    rc_error err;
+    assert_true(rc_system_has_rhs_dpar(sys));
+    assert_int_equal(rc_system_eval(sys, sw, t, u, p, f, J, 0, NULL, NULL, NULL, &err), 0);
+    assert_int_equal(rc_system_eval_points_dpar(sys, sw, 1, &t, &dtdp, u, p, f1, J1, ip, c1, &err),
+                     0);
+    assert_memory_equal(f1, f, sizeof(double) * (size_t)n);
+    assert_memory_equal(J1, J, sizeof(double) * (size_t)n * n);
+    assert_memory_equal(c1, col, sizeof(double) * (size_t)n);
+    free(f);
+    free(J);
+    free(f1);
+    free(J1);
+    free(c1);
+}
+
 /* The total parameter derivative of the input parameters (rc_system_eval_dpar: frequency,
  * speed, amplitude, excitation) against central differences of f along (t + dtdp h, p + h),
  * on models with road inputs of every kind of frequency (Hz, rad/s, a speed with a
  * wavelength), delays, a right-wheel phase, harmonic profiles, a force input and the linear
  * model; and only those parameters have it. Fails when a rate of rc_veh_prepare's formulas
  * (omega, A, V, the delays' phases) or of the profile is wrong, or a parameter used elsewhere
- * is taken for an input's. */
+ * is taken for an input's; and the combined evaluation (fused_same) gives the same column, f
+ * and df/du as the separate calls. */
 static void check_dpar(const char *name, rc_model *m, int expect)
 {
     rc_system *sys = rc_model_system(m);
@@ -1120,6 +1145,7 @@ static void check_dpar(const char *name, rc_model *m, int expect)
                 u[i] = 0.03 * sin(1.3 * i + 2.1 * trial + 0.3) * (i < nq ? 1 : 4);
             double t = 0.093 + 0.217 * trial, dtdp = trial == 0 ? 0 : -0.41 * trial;
             assert_int_equal(rc_system_eval_dpar(sys, t, dtdp, u, p, ip, col, &err), 0);
+            fused_same(sys, sw, t, dtdp, u, p, ip, col);
             double p0 = p[ip], h = 1e-6 * fmax(fabs(p0), 1.0);
             p[ip] = p0 + h;
             assert_int_equal(

@@ -2,7 +2,8 @@
  * instead of central differences in t (no further right-hand-side calls), it agrees with those
  * differences, its failures are reported as the right-hand side's are, rc_system_check_dfdt
  * refuses a wrong one, and the Duffing demo's branch is the same with and without it to the
- * corrector's tolerance; rc_system_eval_points gives what rc_system_eval gives point by point. */
+ * corrector's tolerance; rc_system_eval_points gives what rc_system_eval gives point by point,
+ * and rc_system_eval_points_dpar what rc_system_eval and rc_system_eval_dpar give. */
 #include "test_util.h"
 
 #include "../demos/duffing/duffing.c"
@@ -217,6 +218,14 @@ static int faulty_dfdt(double t, const double *u, const double *p, double *ft, v
     return k == q->stat_call && q->stat_dfdt ? q->status : 0;
 }
 
+/* The two ways' statuses and recorded errors are the same. */
+static void same_report(const int st[2], const rc_error e[2])
+{
+    assert_int_equal(st[1], st[0]);
+    assert_int_equal(e[1].status, e[0].status);
+    assert_string_equal(e[1].msg, e[0].msg);
+}
+
 /* rc_system_eval_points at four points against four calls of rc_system_eval in turn: the same
  * values bit for bit, and with a non-finite value or a failing callback at some point the same
  * status and the same message (the first failure in the order of the calls: a NaN at point 1
@@ -265,9 +274,7 @@ static void test_eval_points(void **state)
                                                   ft[1], &e[1]);
                 }
             }
-            assert_int_equal(st[1], st[0]);
-            assert_int_equal(e[1].status, e[0].status);
-            assert_string_equal(e[1].msg, e[0].msg);
+            same_report(st, e);
             if (c == 0) {
                 assert_int_equal(st[0], 0);
                 assert_memory_equal(f[0], f[1], sizeof f[0]);
@@ -296,12 +303,162 @@ static void test_eval_points(void **state)
     rc_system_free(s);
 }
 
+/* A total derivative in omega and a combined right-hand side for the demo (rc_system_set_dpar,
+ * rc_system_set_rhs_dpar): each call counted, and at call nan_call of its kind a non-finite f
+ * (what 0), df/du (1) or column (2), at call stat_call of the right-hand side (or of the
+ * combined function) the status `status`. */
+typedef struct {
+    int rcalls, dcalls, ccalls, nan_call, what, stat_call, status;
+} fusedq;
+
+static void omega_column(double t, double dtdp, const double *u, const double *p, int ip,
+                         double *col)
+{
+    double f[2], fp[2 * NPAR], ft[2];
+    rhs(t, u, p, f, NULL, fp, NULL);
+    dfdt(t, u, p, ft, NULL);
+    for (int i = 0; i < 2; i++)
+        col[i] = fp[i + 2 * ip] + dtdp * ft[i];
+}
+
+static void fused_faults(const fusedq *q, int k, double *f, double *dfdu, double *col)
+{
+    if (k != q->nan_call)
+        return;
+    if (q->what == 0 && f)
+        f[1] = NAN;
+    if (q->what == 1 && dfdu)
+        dfdu[2] = INFINITY;
+    if (q->what == 2 && col)
+        col[0] = NAN;
+}
+
+static int fq_rhs(double t, const double *u, const double *p, double *f, double *dfdu,
+                  double *dfdp, void *ctx)
+{
+    fusedq *q = ctx;
+    int k = q->rcalls++;
+    rhs(t, u, p, f, dfdu, dfdp, NULL);
+    fused_faults(q, k, f, dfdu, NULL);
+    return k == q->stat_call ? q->status : 0;
+}
+
+static int fq_dpar(double t, double dtdp, const double *u, const double *p, int ip, double *col,
+                   void *ctx)
+{
+    fusedq *q = ctx;
+    int k = q->dcalls++;
+    omega_column(t, dtdp, u, p, ip, col);
+    fused_faults(q, k, NULL, NULL, col);
+    return 0;
+}
+
+static int fq_combined(double t, double dtdp, const double *u, const double *p, int ip,
+                       double *f, double *dfdu, double *col, void *ctx)
+{
+    fusedq *q = ctx;
+    int k = q->ccalls++;
+    rhs(t, u, p, f, dfdu, NULL, NULL);
+    omega_column(t, dtdp, u, p, ip, col);
+    fused_faults(q, k, f, dfdu, col);
+    return k == q->stat_call ? q->status : 0;
+}
+
+/* rc_system_eval_points_dpar at four points against rc_system_eval (f, df/du) and
+ * rc_system_eval_dpar in turn: with the combined function (called once a point, the others not
+ * at all) and without it (rc_system_set_rhs_dpar(NULL), and rc_system_set_rhs removes it: the
+ * two in turn), the same values bit for bit, and with a non-finite f, df/du or column or a
+ * failing call at some point the same status and message. Fails when the combined function is
+ * not used, a failure goes unreported, or the order of the reports differs from the calls'. */
+static void test_eval_points_dpar(void **state)
+{
+    (void)state;
+    rc_system *s = ridecont_system();
+    fusedq q = {0};
+    unsigned char which[NPAR] = {0};
+    which[OMEGA] = 1;
+    assert_int_equal(rc_system_set_context(s, &q, NULL), RC_OK);
+    assert_int_equal(rc_system_set_rhs(s, fq_rhs, RC_DERIV_DFDU | RC_DERIV_DFDP), RC_OK);
+    assert_int_equal(rc_system_set_dpar(s, fq_dpar, which), RC_OK);
+    rc_syswork *w = rc_syswork_create(s);
+    double p[NPAR];
+    rc_system_get_pars(s, p);
+    p[OMEGA] = 1.3171;
+    const double t[4] = {0.1173, 0.9021, 1.7718, 3.0409}, dtdp[4] = {-0.07, -0.55, -1.1, -1.9};
+    const double y[8] = {0.7313, -1.2417, -0.2219, 0.0871, 1.9034, 0.6651, -0.5127, 0.3309};
+    const struct {
+        int nan_call, what, stat_call, status;
+    } cases[] = {{-1, 0, -1, 0}, {2, 0, -1, 0}, {1, 1, -1, 0}, {1, 2, -1, 0}, {3, 2, -1, 0},
+                 {-1, 0, 2, 3},  {-1, 0, 1, -4}, {1, 2, 2, 3}, {2, 0, 1, 5}};
+    for (int fused = 0; fused < 3; fused++) {
+        /* 0: the combined function; 1: removed by NULL; 2: removed by rc_system_set_rhs */
+        assert_int_equal(rc_system_set_rhs_dpar(s, fq_combined), RC_OK);
+        assert_true(rc_system_has_rhs_dpar(s));
+        if (fused == 1)
+            assert_int_equal(rc_system_set_rhs_dpar(s, NULL), RC_OK);
+        if (fused == 2)
+            assert_int_equal(rc_system_set_rhs(s, fq_rhs, RC_DERIV_DFDU | RC_DERIV_DFDP), RC_OK);
+        assert_int_equal(rc_system_has_rhs_dpar(s), fused == 0);
+        for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+            double f[2][8], J[2][16], col[2][8];
+            rc_error e[2];
+            int st[2];
+            for (int way = 0; way < 2; way++) {
+                q = (fusedq){0, 0, 0, cases[c].nan_call, cases[c].what, cases[c].stat_call,
+                             cases[c].status};
+                rc_error_clear(&e[way]);
+                if (way == 0) {
+                    st[0] = 0;
+                    for (int k = 0; k < 4 && !st[0]; k++) {
+                        st[0] = rc_system_eval(s, w, t[k], y + 2 * k, p, f[0] + 2 * k,
+                                               J[0] + 4 * k, 0, NULL, NULL, NULL, &e[0]);
+                        if (!st[0])
+                            st[0] = rc_system_eval_dpar(s, t[k], dtdp[k], y + 2 * k, p, OMEGA,
+                                                        col[0] + 2 * k, &e[0]);
+                    }
+                } else {
+                    st[1] = rc_system_eval_points_dpar(s, w, 4, t, dtdp, y, p, f[1], J[1], OMEGA,
+                                                       col[1], &e[1]);
+                    if (c == 0) {
+                        assert_int_equal(q.ccalls, fused == 0 ? 4 : 0);
+                        assert_int_equal(q.rcalls + q.dcalls, fused == 0 ? 0 : 8);
+                    }
+                }
+            }
+            same_report(st, e);
+            if (c == 0) {
+                assert_int_equal(st[0], 0);
+                assert_memory_equal(f[0], f[1], sizeof f[0]);
+                assert_memory_equal(J[0], J[1], sizeof J[0]);
+                assert_memory_equal(col[0], col[1], sizeof col[0]);
+            } else {
+                assert_int_not_equal(st[0], 0);
+            }
+        }
+    }
+    /* the column's message, at the combined function's second point */
+    assert_int_equal(rc_system_set_rhs_dpar(s, fq_combined), RC_OK);
+    q = (fusedq){0, 0, 0, 1, 2, -1, 0};
+    rc_error e;
+    double f[8], J[16], col[8];
+    rc_error_clear(&e);
+    assert_int_equal(rc_system_eval_points_dpar(s, w, 4, t, dtdp, y, p, f, J, OMEGA, col, &e), 1);
+    assert_string_equal(e.msg, "the parameter derivative is not finite at t = 0.9021");
+    /* a parameter without a total derivative is refused */
+    rc_error_clear(&e);
+    assert_int_equal(rc_system_eval_points_dpar(s, w, 4, t, dtdp, y, p, f, J, ZETA, col, &e),
+                     RC_ERR_STATE);
+    rc_syswork_free(w);
+    rc_system_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dfdt_used_and_agrees),
         cmocka_unit_test(test_dfdt_failures),
         cmocka_unit_test(test_eval_points),
+        cmocka_unit_test(test_eval_points_dpar),
         cmocka_unit_test(test_check_dfdt),
         cmocka_unit_test(test_branch_with_and_without_dfdt),
     };

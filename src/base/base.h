@@ -163,6 +163,15 @@ typedef int (*rc_period_fn)(const double *p, double *period, void *ctx);
 typedef int (*rc_dpar_fn)(double t, double dtdp, const double *u, const double *p, int ip,
                           double *col, void *ctx);
 
+/* The right-hand side f[n] and df/du (dfdu[n*n], column-major) with the total parameter
+ * derivative col[n] of rc_dpar_fn for parameter ip, the time moving at dtdp, from one call:
+ * the values rc_rhs_fn and rc_dpar_fn give at (t, u, p), for a model whose laws' derivatives
+ * serve both (evaluated once instead of twice). Called only for a parameter of
+ * rc_system_set_dpar and only for a system that declared RC_DERIV_DFDU. Returns 0; > 0
+ * recoverable; < 0 to abort. */
+typedef int (*rc_rhs_dpar_fn)(double t, double dtdp, const double *u, const double *p, int ip,
+                              double *f, double *dfdu, double *col, void *ctx);
+
 /* Partial time derivative of the right-hand side: ft[n] = df/dt (t, u, p), the forcing's rate
  * of change (u and p held fixed). A forced orbit's Jacobian needs it at every collocation point
  * when the forcing period depends on a free parameter (T = 2 pi / omega); without it the engine
@@ -260,6 +269,12 @@ int rc_system_set_rhs(rc_system *sys, rc_rhs_fn f, unsigned derivs);
  * flags, copied; which = NULL: none, which also removes fn). The other parameters' columns stay
  * central differences. */
 int rc_system_set_dpar(rc_system *sys, rc_dpar_fn fn, const unsigned char *which);
+/* The right-hand side with one parameter's total derivative (rc_rhs_dpar_fn; NULL removes it,
+ * and so does rc_system_set_rhs): a forced orbit's Jacobian then takes the column of its first
+ * free parameter with a total derivative from it, one call per collocation point. */
+int rc_system_set_rhs_dpar(rc_system *sys, rc_rhs_dpar_fn fn);
+/* 1 when the system has the combined function of rc_system_set_rhs_dpar. */
+int rc_system_has_rhs_dpar(const rc_system *sys);
 /* 1 when parameter `index` has the total derivative of rc_system_set_dpar. */
 int rc_system_has_dpar(const rc_system *sys, int index);
 /* The analytic time derivative df/dt (rc_dfdt_fn; NULL removes it: central differences in t
@@ -400,6 +415,14 @@ int rc_system_eval(const rc_system *sys, rc_syswork *w, double t, const double *
 int rc_system_eval_points(const rc_system *sys, rc_syswork *w, int m, const double *t,
                           const double *y, const double *p, double *f, double *J, int nip,
                           const int *ip, double *Jp, double *ft, rc_error *err);
+/* rc_system_eval_points with df/du into J (non-NULL) and, instead of df/dp and df/dt, the total
+ * derivative of parameter ip (rc_system_has_dpar) at the rates dtdp[k] into col + k n: from the
+ * combined function (rc_system_set_rhs_dpar) when the system has one and declared
+ * RC_DERIV_DFDU, else rc_system_eval and rc_system_eval_dpar in turn at each point. The status
+ * and error are those of these calls in turn. */
+int rc_system_eval_points_dpar(const rc_system *sys, rc_syswork *w, int m, const double *t,
+                               const double *dtdp, const double *y, const double *p, double *f,
+                               double *J, int ip, double *col, rc_error *err);
 /* The total parameter derivative col[n] of rc_dpar_fn for parameter ip (which must have one,
  * rc_system_has_dpar): 0; 1 for a recoverable failure or a non-finite value; < 0 when the
  * callback asked to abort. The reason is recorded in err. */

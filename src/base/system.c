@@ -19,6 +19,7 @@ struct rc_system {
     unsigned derivs;
     rc_dpar_fn dpar;
     unsigned char *dpar_which; /* npar flags: the parameters dpar serves */
+    rc_rhs_dpar_fn rhs_dpar;   /* NULL: rhs and dpar in turn */
     rc_dfdt_fn dfdt;           /* NULL: df/dt by central differences */
     rc_period_fn period;
     rc_start_fn start;
@@ -168,6 +169,7 @@ int rc_system_set_rhs(rc_system *s, rc_rhs_fn f, unsigned derivs)
     if (derivs & ~(unsigned)(RC_DERIV_DFDU | RC_DERIV_DFDP))
         return RC_ERR(&s->err, RC_ERR_ARG, "unknown derivative flags 0x%x", derivs);
     s->rhs = f;
+    s->rhs_dpar = NULL;
     s->derivs = derivs;
     return RC_OK;
 }
@@ -542,6 +544,16 @@ int rc_system_set_dpar(rc_system *s, rc_dpar_fn fn, const unsigned char *which)
     return RC_OK;
 }
 
+int rc_system_set_rhs_dpar(rc_system *s, rc_rhs_dpar_fn fn)
+{
+    if (!s)
+        return RC_ERR_ARG;
+    s->rhs_dpar = fn;
+    return RC_OK;
+}
+
+int rc_system_has_rhs_dpar(const rc_system *s) { return s && s->rhs_dpar; }
+
 int rc_system_has_dpar(const rc_system *s, int i)
 {
     return s && s->dpar && i >= 0 && i < s->npar && s->dpar_which[i];
@@ -889,6 +901,47 @@ int rc_system_eval_dpar(const rc_system *s, double t, double dtdp, const double 
         return RC_ERR(err, RC_ERR_STATE, "parameter %d has no total derivative", ip + 1);
     return user_checked(s->dpar(t, dtdp, u, p, ip, col, s->ctx), "the parameter derivative",
                         "is not finite", t, col, s->n, err);
+}
+
+int rc_system_eval_points_dpar(const rc_system *s, rc_syswork *w, int m, const double *t,
+                               const double *dtdp, const double *y, const double *p, double *f,
+                               double *J, int ip, double *col, rc_error *err)
+{
+    if (!rc_system_has_dpar(s, ip))
+        return RC_ERR(err, RC_ERR_STATE, "parameter %d has no total derivative", ip + 1);
+    size_t n = (size_t)s->n, nn = n * n;
+    if (!s->rhs_dpar || !(s->derivs & RC_DERIV_DFDU)) {
+        for (int k = 0; k < m; k++) {
+            int st = rc_system_eval(s, w, t[k], y + n * k, p, f + n * k, J + nn * k, 0, NULL,
+                                    NULL, NULL, err);
+            if (!st)
+                st = rc_system_eval_dpar(s, t[k], dtdp[k], y + n * k, p, ip, col + n * k, err);
+            if (st)
+                return st;
+        }
+        return 0;
+    }
+    /* the callbacks in turn, the results' finiteness tested once per array (as
+     * points_analytic), and the points rechecked in order only when that fails */
+    int k = 0, st = 0;
+    for (; k < m; k++)
+        if ((st = s->rhs_dpar(t[k], dtdp[k], y + n * k, p, ip, f + n * k, J + nn * k,
+                              col + n * k, s->ctx)))
+            break;
+    if (rc_all_finite(f, n * (size_t)k) && rc_all_finite(J, nn * (size_t)k) &&
+        rc_all_finite(col, n * (size_t)k)) {
+        if (!st)
+            return 0;
+    } else {
+        for (int i = 0; i < k; i++) {
+            if (point_checked(s, t[i], f + n * i, J + nn * i, NULL, 0, NULL, err))
+                return 1;
+            if (user_checked(0, "the parameter derivative", "is not finite", t[i], col + n * i,
+                             s->n, err))
+                return 1;
+        }
+    }
+    return user_checked(st, "the right-hand side", "", t[k], NULL, 0, err);
 }
 
 /* The checks after an output evaluation at t that returned st: its status, then the finiteness

@@ -162,7 +162,7 @@ rc_coll *rc_coll_create(const rc_system *sys, int kind, int ntst, int ncol, int 
     c->bres = rc_calloc(nqa, sizeof(double));
     c->Jpk = rc_calloc((size_t)sn * (nfree ? nfree : 1), sizeof(double));
     c->ftk = rc_calloc((size_t)sn, sizeof(double));
-    c->tstage = rc_calloc(2 * (size_t)s, sizeof(double));
+    c->tstage = rc_calloc(3 * (size_t)s, sizeof(double));
     c->qs = rc_calloc(nqa, sizeof(double));
     size_t nfa = (size_t)(nfree ? nfree : 1);
     c->Tpl = rc_calloc(nfa, sizeof(double));
@@ -708,14 +708,14 @@ static int analytic_dp(rc_coll *c, int p, double *col)
 /* Without analytic df/dp: the columns of the free parameters by central differences, the
  * ones that change the forcing period as the total derivative d/dp f(T(p) tau, u, p), at every
  * stage (c->Y) into c->Jpall (a parameter with the system's total derivative takes that
- * instead). The stages are swept once per perturbed parameter set: a model
+ * instead; with c->fused the first parameter's columns are left to eval_interval_ns). The stages are swept once per perturbed parameter set: a model
  * that caches what it derives from the parameters (the vehicle) then derives it 2 nfree times
  * per Jacobian, not 2 nfree times per stage. */
 static int combined_dp(rc_coll *c)
 {
     int n = c->n, s = c->s, nst = rc_coll_nstage(c);
     memcpy(c->pwork, c->par, sizeof(double) * (size_t)c->npar);
-    for (int p = 0; p < c->nfree; p++) {
+    for (int p = c->fused; p < c->nfree; p++) {
         int ip = c->ifree[p];
         double Ta = c->Tp[p] != 0 ? c->Tpl[p] : c->T, Tb = c->Tp[p] != 0 ? c->Tmi[p] : c->T;
         double *col = c->Jpall + (size_t)nst * p, inv = 1.0 / (c->ppl[p] - c->pmi[p]);
@@ -762,16 +762,23 @@ static inline int eval_interval_ns(int n, int s, rc_coll *c, const double *X, in
     const double *U = Uof(c, X, j), *K = Kof(c, X, j);
     double *Yj = c->Y + (size_t)j * sn, *Fj = c->Fv + (size_t)j * sn, *Gj = c->G + (size_t)j * sn;
     double *W = c->W + (size_t)j * sn * (n + nq), *Jj = c->Jst + (size_t)j * s * n * n;
-    double *tk = c->tstage, *tauk = c->tstage + s;
+    double *tk = c->tstage, *tauk = c->tstage + s, *dtk = c->tstage + 2 * s;
     int aut = c->kind == RC_PROBLEM_AUTONOMOUS, off = qpar_offset(c);
-    int comb = want_jac && c->combined;
+    int comb = want_jac && c->combined, fused = comb && c->fused;
     for (int k = 0; k < s; k++) {
         tauk[k] = c->mesh[j] + c->g.c[k] * h;
         tk[k] = T * tauk[k];
+        if (fused)
+            dtk[k] = c->Tp[0] * tauk[k];
     }
-    int st = rc_system_eval_points(c->sys, c->sw, s, tk, Yj, c->par, Fj, want_jac ? Jj : NULL,
-                                   comb ? 0 : nfree, c->ifree, want_jac && !comb ? c->Jpk : NULL,
-                                   want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
+    /* with `fused`, the first free parameter's total derivative beside f and df/du (into its
+     * columns of c->Jpall, where combined_dp puts the others') */
+    int st = fused ? rc_system_eval_points_dpar(c->sys, c->sw, s, tk, dtk, Yj, c->par, Fj, Jj,
+                                                c->ifree[0], c->Jpall + (size_t)j * sn, &c->err)
+                   : rc_system_eval_points(c->sys, c->sw, s, tk, Yj, c->par, Fj,
+                                           want_jac ? Jj : NULL, comb ? 0 : nfree, c->ifree,
+                                           want_jac && !comb ? c->Jpk : NULL,
+                                           want_jac && want_ft && !comb ? c->ftk : NULL, &c->err);
     if (st)
         return st;
     double tr = 0;
@@ -1721,6 +1728,7 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
                 want_ft = 1;
     c->combined = c->kind == RC_PROBLEM_FORCED && c->nfree > 0 &&
                   !(rc_system_derivs(c->sys) & RC_DERIV_DFDP);
+    c->fused = c->combined && rc_system_has_dpar(c->sys, c->ifree[0]);
     rc_coll_stage_values(c, X, c->Y);
     if (want_jac && c->combined && (st = combined_dp(c)))
         return st;

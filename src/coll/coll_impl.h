@@ -217,6 +217,9 @@ struct rc_coll {
      * between the two) */
     double *Tpl, *Tmi, *ppl, *pmi, *fa, *fb, *pwork;
     int combined;
+    /* with `combined`: 1 when the first free parameter has the system's total derivative, which
+     * the stages' evaluations then give beside f and df/du (rc_system_eval_points_dpar) */
+    int fused;
     /* with `combined`: the total derivatives at every stage, nst x nfree (one pass over the
      * stages per perturbed parameter set, so that a model that prepares per parameter set,
      * as the vehicle does, prepares 2 nfree times per evaluation instead of at every stage) */

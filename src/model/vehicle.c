@@ -318,8 +318,9 @@ static void point_arm(const vbody *b, const vref *pt, const double *p, double *r
         r[k] = vref_eval(&pt[k], p) - vref_eval(&b->cg[k], p);
 }
 
+typedef struct vdcol vdcol;
 static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
-                     double *J, int mode);
+                     double *J, int mode, const vdcol *dc);
 static int equilibrium_solve(const rc_vehicle *v, rc_vehicle_work *w, double *u0);
 static int ensure_equilibrium(const rc_vehicle *v, rc_vehicle_work *w);
 
@@ -746,6 +747,28 @@ RC_LAW_INLINE double profile(const vinput *in, double th, double *dR)
     return R;
 }
 
+/* sine or harmonic profile R(theta) with its first and second derivatives */
+RC_LAW_INLINE double profile2(const vinput *in, double th, double *dR, double *d2R)
+{
+    double sn, cs;
+    if (in->prof == PROF_SINE) {
+        rc_sincos_inline(th, &sn, &cs);
+        *dR = cs;
+        *d2R = -sn;
+        return sn;
+    }
+    double R = 0, D = 0, D2 = 0;
+    for (int k = 0; k < in->nh; k++) {
+        rc_sincos_inline((k + 1) * th + in->hvp[k], &sn, &cs);
+        R += in->hva[k] * sn;
+        D += (k + 1) * in->hva[k] * cs;
+        D2 -= (k + 1) * (k + 1) * in->hva[k] * sn;
+    }
+    *dR = D;
+    *d2R = D2;
+    return R;
+}
+
 /* Force of one member's law at (s, sd), with the derivatives (all three non-NULL): the law
  * functions called directly, so that they inline here (an unknown descriptor through its
  * pointer). */
@@ -876,14 +899,16 @@ static void maxwell_group(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *g
  * wheel, share the input and the phase: its profile is reused, bit for bit). */
 typedef struct road_memo {
     const vinput *in;
-    double ph, R, dR;
+    double ph, R, dR, d2R;
 } road_memo;
 
 /* The deflection *s and rate *sd of group gr at q, qd (with its road input at t when
- * `inputs`). */
+ * `inputs`); with d2 (a constant at each call: the frequency column) the profile's second
+ * derivative too, into rm->d2R (profile2, whose R and dR are profile's bit for bit; 0 for a
+ * table, whose column is 0: the parameters of a total derivative move no table input). */
 RC_LAW_INLINE void group_kinematics(const rc_vehicle_work *w, const vgrp *gr, const double *q,
-                                    const double *qd, double t, int inputs, road_memo *rm,
-                                    double *s_out, double *sd_out)
+                                    const double *qd, double t, int inputs, int d2,
+                                    road_memo *rm, double *s_out, double *sd_out)
 {
     const int nz = gr->nz, *gix = gr->i;
     const double *gg = gr->g;
@@ -895,7 +920,10 @@ RC_LAW_INLINE void group_kinematics(const rc_vehicle_work *w, const vgrp *gr, co
     if (gr->input >= 0 && inputs) {
         const vinput *in = &w->in[gr->input];
         if (in != rm->in || gr->road_ph != rm->ph) {
-            rm->R = profile(in, in->omega * t + gr->road_ph, &rm->dR);
+            double th = in->omega * t + gr->road_ph;
+            rm->d2R = 0;
+            rm->R = d2 && in->prof != PROF_TABLE ? profile2(in, th, &rm->dR, &rm->d2R)
+                                                 : profile(in, th, &rm->dR);
             rm->in = in;
             rm->ph = gr->road_ph;
         }
@@ -908,26 +936,33 @@ RC_LAW_INLINE void group_kinematics(const rc_vehicle_work *w, const vgrp *gr, co
 
 /* Group gr's forces at deflection s and rate sd on the bodies (into f's velocity part), with J
  * its Jacobian entries, and with keep = 1 (a constant at each call: the outputs) its members'
- * forces into w->Fe (a Maxwell element's always). */
+ * forces into w->Fe (a Maxwell element's always). With st (a pointer constant at each call)
+ * the summed dF/ds and dF/ds' into st[0], st[1] (0 for a Maxwell element). */
 RC_LAW_INLINE void group_forces(const rc_vehicle *v, rc_vehicle_work *w, const vgrp *gr, double s,
                                 double sd, const double *ee, double *f, double *J, int lin,
-                                int keep)
+                                int keep, double *st)
 {
     const int nq = v->nq, n = v->n, nz = gr->nz, *gix = gr->i;
     const double *gg = gr->g, *gh = gr->h;
     double *fv = f + nq;
     if (gr->maxwell) {
         maxwell_group(v, w, gr, sd, ee, f, J, lin);
+        if (st)
+            st[0] = st[1] = 0;
         return;
     }
     /* the elements of the group act in parallel: their forces and rates add */
     double Ft, Fst = 0, Fvt = 0;
     if (lin)
         Ft = linear_members(w, gr, s, sd, &Fst, &Fvt, keep);
-    else if (J)
+    else if (J || st)
         Ft = law_members(w, gr, s, sd, &Fst, &Fvt, 1, keep);
     else
         Ft = law_members(w, gr, s, sd, NULL, NULL, 0, keep);
+    if (st) {
+        st[0] = Fst;
+        st[1] = Fvt;
+    }
     for (int a = 0; a < nz; a++)
         fv[gix[a]] -= Ft * gh[a];
     if (J) {
@@ -966,8 +1001,59 @@ RC_LAW_INLINE void body_loads(const rc_vehicle *v, const rc_vehicle_work *w, dou
         }
 }
 
+/* The column of the total parameter derivative (rc_dpar_fn) that eval_core forms beside f and J
+ * (sys_rhs_dpar): at the parameter of w's input rates (input_rates), the time moving at dtdp;
+ * col has n entries. */
+struct vdcol {
+    double dtdp;
+    double *col;
+};
+
+/* The force inputs' part of the column: the rates of their forces into the velocity rows cv. */
+static void dcol_force_inputs(const rc_vehicle *v, const rc_vehicle_work *w, double t,
+                              double dtdp, double *cv)
+{
+    for (int i = 0; i < v->ni; i++) {
+        const vinput *in = &w->in[i];
+        if (in->type != INPUT_FORCE)
+            continue;
+        double th = in->omega * t + in->ph, dth = w->dom[i] * t + in->omega * dtdp;
+        double sn, cs;
+        rc_sincos_inline(th, &sn, &cs);
+        double dF = w->dA[i] * cs - in->A * sn * dth;
+        for (int j = 0; j < in->gv.nz; j++)
+            cv[in->gv.i[j]] += dF * in->gv.h[j];
+    }
+}
+
+/* Road group gi's part of the column, from its profile R, dR, d2R at t and its members' summed
+ * stiffness Fst and damping Fvt there: the rates of its deflection and deflection rate through
+ * them into the velocity rows (a Maxwell element's rate into its internal state's row). */
+RC_LAW_INLINE void dcol_road_group(const rc_vehicle *v, const rc_vehicle_work *w, int gi,
+                                   double t, double dtdp, const road_memo *rm, double Fst,
+                                   double Fvt, double *col)
+{
+    const vgrp *gr = &w->grp[gi];
+    const int i = gr->input, nq = v->nq;
+    const vinput *in = &w->in[i];
+    double R = rm->R, dR = rm->dR, d2R = rm->d2R;
+    double dth = w->dom[i] * t + in->omega * dtdp + w->gdph[gi], dA = w->dA[i];
+    double ds = -gr->road_c * (dA * R + in->A * dR * dth);
+    double dsd = -gr->road_c *
+                 (dA * in->omega * dR + in->A * w->dom[i] * dR + in->A * in->omega * d2R * dth);
+    if (gr->maxwell) {
+        col[2 * nq + w->el[gr->lead].state] += dsd;
+        return;
+    }
+    for (int a = 0; a < gr->nz; a++)
+        col[nq + gr->i[a]] -= (Fst * ds + Fvt * dsd) * gr->h[a];
+}
+
+/* f (and J when non-NULL) at (t, u); with dc also the column dc->col, whose road groups take
+ * the stiffness and damping of the laws evaluated for f and J (the same values sys_dpar
+ * evaluates them to: the same operations at the same deflections). */
 static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const double *u, double *f,
-                     double *J, int mode)
+                     double *J, int mode, const vdcol *dc)
 {
     const int nq = v->nq, n = v->n;
     const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
@@ -979,12 +1065,24 @@ static int eval_core(const rc_vehicle *v, rc_vehicle_work *w, double t, const do
             J[i + (size_t)n * (size_t)(nq + i)] = 1;
     }
     body_loads(v, w, t, inputs, f + nq);
-    road_memo rm = {NULL, 0, 0, 0};
+    if (dc) {
+        memset(dc->col, 0, sizeof(double) * (size_t)n);
+        if (inputs)
+            dcol_force_inputs(v, w, t, dc->dtdp, dc->col + nq);
+    }
+    road_memo rm = {NULL, 0, 0, 0, 0};
     for (int gi = 0; gi < w->ngroup; gi++) {
         const vgrp *gr = &w->grp[gi];
-        double s, sd;
-        group_kinematics(w, gr, q, qd, t, inputs, &rm, &s, &sd);
-        group_forces(v, w, gr, s, sd, ee, f, J, lin, 0);
+        double s, sd, st[2];
+        if (!dc) {
+            group_kinematics(w, gr, q, qd, t, inputs, 0, &rm, &s, &sd);
+            group_forces(v, w, gr, s, sd, ee, f, J, lin, 0, NULL);
+            continue;
+        }
+        group_kinematics(w, gr, q, qd, t, inputs, 1, &rm, &s, &sd);
+        group_forces(v, w, gr, s, sd, ee, f, J, lin, 0, st);
+        if (gr->input >= 0 && inputs)
+            dcol_road_group(v, w, gi, t, dc->dtdp, &rm, st[0], st[1], dc->col);
     }
     if (v->nflex)
         rc_veh_flex_forces(v, q, qd, f + nq, J);
@@ -1002,17 +1100,17 @@ static void outputs_core(const rc_vehicle *v, rc_vehicle_work *w, double t, cons
     const double *q = u, *qd = u + nq, *ee = u + 2 * nq;
     if (accel)
         body_loads(v, w, t, 1, f + nq);
-    road_memo rm = {NULL, 0, 0, 0};
+    road_memo rm = {NULL, 0, 0, 0, 0};
     for (int gi = 0; gi < w->ngroup; gi++) {
         if (!w->gmark[gi])
             continue;
         const vgrp *gr = &w->grp[gi];
         double s, sd;
-        group_kinematics(w, gr, q, qd, t, 1, &rm, &s, &sd);
+        group_kinematics(w, gr, q, qd, t, 1, 0, &rm, &s, &sd);
         w->gs[gi] = s;
         w->gsd[gi] = sd;
         if (w->gmark[gi] & GRP_FULL)
-            group_forces(v, w, gr, s, sd, ee, f, NULL, v->linear, 1);
+            group_forces(v, w, gr, s, sd, ee, f, NULL, v->linear, 1, NULL);
     }
     if (v->nflex && accel)
         rc_veh_flex_forces(v, q, qd, f + nq, NULL);
@@ -1025,7 +1123,7 @@ int rc_vehicle_eval(const rc_vehicle *v, rc_vehicle_work *w, double t, const dou
         return RC_ERR_ARG;
     if (rc_veh_prepare(v, w, p))
         return 1;
-    eval_core(v, w, t, u, f, J, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
+    eval_core(v, w, t, u, f, J, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0), NULL);
     return 0;
 }
 
@@ -1036,7 +1134,7 @@ int rc_vehicle_eval_unforced(const rc_vehicle *v, rc_vehicle_work *w, const doub
         return RC_ERR_ARG;
     if (rc_veh_prepare(v, w, p))
         return 1;
-    eval_core(v, w, 0, u, f, J, v->linear ? MODE_LINEAR : 0);
+    eval_core(v, w, 0, u, f, J, v->linear ? MODE_LINEAR : 0, NULL);
     return 0;
 }
 
@@ -1046,7 +1144,7 @@ static int equilibrium_solve(const rc_vehicle *v, rc_vehicle_work *w, double *u0
     int n = v->n;
     double *u = w->u, *f = w->f, *J = w->J, *du = w->du;
     memset(u, 0, sizeof(double) * (size_t)n);
-    eval_core(v, w, 0, u, f, J, 0);
+    eval_core(v, w, 0, u, f, J, 0, NULL);
     double res = 0;
     for (int i = 0; i < n; i++)
         res = fmax(res, fabs(f[i]));
@@ -1074,7 +1172,7 @@ static int equilibrium_solve(const rc_vehicle *v, rc_vehicle_work *w, double *u0
         for (;;) {
             for (int i = 0; i < n; i++)
                 u0[i] = u[i] + lam * du[i];
-            eval_core(v, w, 0, u0, f, J, 0);
+            eval_core(v, w, 0, u0, f, J, 0, NULL);
             r1 = 0;
             for (int i = 0; i < n; i++)
                 r1 = fmax(r1, fabs(f[i]));
@@ -1241,28 +1339,6 @@ static void input_rates(const rc_vehicle *v, rc_vehicle_work *w, const double *p
     w->rates_ip = ip;
 }
 
-/* sine or harmonic profile R(theta) with its first and second derivatives */
-static double profile2(const vinput *in, double th, double *dR, double *d2R)
-{
-    double sn, cs;
-    if (in->prof == PROF_SINE) {
-        rc_sincos_inline(th, &sn, &cs);
-        *dR = cs;
-        *d2R = -sn;
-        return sn;
-    }
-    double R = 0, D = 0, D2 = 0;
-    for (int k = 0; k < in->nh; k++) {
-        rc_sincos_inline((k + 1) * th + in->hvp[k], &sn, &cs);
-        R += in->hva[k] * sn;
-        D += (k + 1) * in->hva[k] * cs;
-        D2 -= (k + 1) * (k + 1) * in->hva[k] * sn;
-    }
-    *dR = D;
-    *d2R = D2;
-    return R;
-}
-
 /* col = d/dp_ip f(t(p), u, p) with dt/dp = dtdp, for a parameter of input_only_par: only the
  * inputs move, so only the road groups and the force inputs contribute, through the rates of
  * their deflections and forces times the laws' stiffness and damping at (t, u). */
@@ -1275,51 +1351,24 @@ static int sys_dpar(double t, double dtdp, const double *u, const double *p, int
         return 1;
     const int nq = v->nq;
     const double *q = u, *qd = u + nq;
-    double *cv = col + nq, *ce = col + 2 * nq;
     memset(col, 0, sizeof(double) * (size_t)v->n);
     if (w->rates_ip != ip)
         input_rates(v, w, p, ip);
-    for (int i = 0; i < v->ni; i++) {
-        const vinput *in = &w->in[i];
-        if (in->type != INPUT_FORCE)
-            continue;
-        double th = in->omega * t + in->ph, dth = w->dom[i] * t + in->omega * dtdp;
-        double sn, cs;
-        rc_sincos_inline(th, &sn, &cs);
-        double dF = w->dA[i] * cs - in->A * sn * dth;
-        for (int j = 0; j < in->gv.nz; j++)
-            cv[in->gv.i[j]] += dF * in->gv.h[j];
-    }
+    dcol_force_inputs(v, w, t, dtdp, col + nq);
+    road_memo rm = {NULL, 0, 0, 0, 0};
     for (int gi = 0; gi < w->ngroup; gi++) {
         const vgrp *gr = &w->grp[gi];
         if (gr->input < 0)
             continue;
-        const int i = gr->input, nz = gr->nz, *gix = gr->i;
-        const vinput *in = &w->in[i];
-        const velem *e = &w->el[gr->lead];
-        double s = 0, sd = 0;
-        for (int j = 0; j < nz; j++) {
-            s += gr->g[j] * q[gix[j]];
-            sd += gr->g[j] * qd[gix[j]];
-        }
-        double dR, d2R, R = profile2(in, in->omega * t + gr->road_ph, &dR, &d2R);
-        s -= gr->road_c * in->A * R;
-        sd -= gr->road_c * in->A * in->omega * dR;
-        double dth = w->dom[i] * t + in->omega * dtdp + w->gdph[gi], dA = w->dA[i];
-        double ds = -gr->road_c * (dA * R + in->A * dR * dth);
-        double dsd = -gr->road_c *
-                     (dA * in->omega * dR + in->A * w->dom[i] * dR + in->A * in->omega * d2R * dth);
-        if (gr->maxwell) {
-            ce[e->state] += dsd;
-            continue;
-        }
-        double Fst = 0, Fvt = 0;
-        if (v->linear)
+        double s, sd, Fst = 0, Fvt = 0;
+        group_kinematics(w, gr, q, qd, t, 1, 1, &rm, &s, &sd);
+        if (gr->maxwell)
+            ;
+        else if (v->linear)
             linear_members(w, gr, s, sd, &Fst, &Fvt, 0);
         else
             law_members(w, gr, s, sd, &Fst, &Fvt, 1, 0);
-        for (int a = 0; a < nz; a++)
-            cv[gix[a]] -= (Fst * ds + Fvt * dsd) * gr->h[a];
+        dcol_road_group(v, w, gi, t, dtdp, &rm, Fst, Fvt, col);
     }
     return 0;
 }
@@ -1334,7 +1383,22 @@ static int sys_rhs(double t, const double *u, const double *p, double *f, double
     const rc_vehicle *v = ctx;
     if (!prepared_at(v, v->w, p) && rc_veh_prepare(v, v->w, p))
         return 1;
-    eval_core(v, v->w, t, u, f, dfdu, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0));
+    eval_core(v, v->w, t, u, f, dfdu, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0), NULL);
+    return 0;
+}
+
+/* rc_rhs_dpar_fn: f, df/du and sys_dpar's column in one evaluation of the laws. */
+static int sys_rhs_dpar(double t, double dtdp, const double *u, const double *p, int ip,
+                        double *f, double *dfdu, double *col, void *ctx)
+{
+    const rc_vehicle *v = ctx;
+    rc_vehicle_work *w = v->w;
+    if (!prepared_at(v, w, p) && rc_veh_prepare(v, w, p))
+        return 1;
+    if (w->rates_ip != ip)
+        input_rates(v, w, p, ip);
+    vdcol dc = {dtdp, col};
+    eval_core(v, w, t, u, f, dfdu, MODE_INPUTS | (v->linear ? MODE_LINEAR : 0), &dc);
     return 0;
 }
 
@@ -1491,6 +1555,8 @@ static int build_system(rc_vehicle *v, rc_error *err)
             which[ip] = (unsigned char)input_only_par(v, ip);
         int st = rc_system_set_dpar(s, sys_dpar, which);
         free(which);
+        if (!st)
+            st = rc_system_set_rhs_dpar(s, sys_rhs_dpar);
         if (st)
             return rc_error_copy(err, (const rc_error *)s);
     }
