@@ -1262,13 +1262,14 @@ static void test_dot_shortcuts(void **state)
 }
 
 /* rc_all_finite (inline in base.h, its external definition in base.c): every finite value,
- * the largest and the subnormal ones included, passes; an infinity or a NaN anywhere fails. */
+ * the largest and the subnormal ones included, passes; an infinity or a NaN anywhere fails (11
+ * values: in each of its four sums' blocks and in the tail after them). */
 static void test_all_finite(void **state)
 {
     (void)state;
     int (*ext)(const double *, size_t) = rc_all_finite; /* the external definition */
     const double fin[] = {0.0, -0.0, DBL_MAX, -DBL_MAX, DBL_MIN, 4.9406564584124654e-324,
-                          -1.5, 3e300};
+                          -1.5, 3e300, 1.0, -2.5e-300, 7.0};
     const double bad[] = {INFINITY, -INFINITY, NAN, -NAN};
     size_t n = sizeof fin / sizeof fin[0];
     double x[sizeof fin / sizeof fin[0]];

@@ -125,12 +125,21 @@ int rc_contains_ci(const char *hay, const char *needle);
  * more than the test. */
 inline int rc_all_finite(const double *x, size_t count)
 {
-    /* x * 0 is 0 for a finite x and NaN for an infinite or NaN one: one sum without a branch
-     * per value (fewer instructions than a test and exit per value at every length) */
-    double z = 0;
-    for (size_t i = 0; i < count; i++)
-        z += x[i] * 0.0;
-    return z == 0;
+    /* x * 0 is 0 for a finite x and NaN for an infinite or NaN one: sums without a branch per
+     * value (fewer instructions than a test and exit per value at every length), four of them
+     * side by side so that their additions do not wait for each other (one sum's chain of
+     * dependent additions took four cycles a value) */
+    double z0 = 0, z1 = 0, z2 = 0, z3 = 0;
+    size_t i = 0;
+    for (; i + 4 <= count; i += 4) {
+        z0 += x[i] * 0.0;
+        z1 += x[i + 1] * 0.0;
+        z2 += x[i + 2] * 0.0;
+        z3 += x[i + 3] * 0.0;
+    }
+    for (; i < count; i++)
+        z0 += x[i] * 0.0;
+    return (z0 + z1) + (z2 + z3) == 0;
 }
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);
