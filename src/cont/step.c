@@ -772,6 +772,18 @@ static int before(const located *P, const located *Q)
     return a < b || (a == b && is_end(P) && !is_end(Q));
 }
 
+/* L[0..nl-1] in their order along the step (insertion sort by `before`): an end point first
+ * among points at one place. */
+static void sort_located(located *L, int nl)
+{
+    for (int i = 1; i < nl; i++)
+        for (int j = i; j > 0 && before(&L[j], &L[j - 1]); j--) {
+            located t = L[j];
+            L[j] = L[j - 1];
+            L[j - 1] = t;
+        }
+}
+
 /* Finds, confirms, sorts and reports the special points between cur and nxt, in their order
  * along the step; a STOP ends the branch there, and what lies beyond it is not reported.
  * Rejected candidates are described in `note` (for the step's end point).
@@ -1195,13 +1207,7 @@ static int specials(rc_cont *c, char *note, size_t notelen)
     }
     if (!ret) {
         merge_fold_into_bp(c, L, &nl);
-        /* order along the step; an end point first among points at one place */
-        for (int i = 1; i < nl; i++)
-            for (int j = i; j > 0 && before(&L[j], &L[j - 1]); j--) {
-                located t = L[j];
-                L[j] = L[j - 1];
-                L[j - 1] = t;
-            }
+        sort_located(L, nl);
         for (int i = 0; i < nl; i++) {
             /* the branch ends at a STOP: the step's notes go with it */
             char tstop[128];
@@ -1446,6 +1452,93 @@ static int next_ntst(const rc_cont *c, int ntst, int ncol, double err)
     return ntst_new;
 }
 
+/* After the mesh adaptation at the current point P (c->cur, re-converged on the new mesh
+ * from Xa = P along dira = its tangent): the fold, branch-point, period-doubling and torus
+ * tests whose sign the new discretization changed at P (`old`, P's values on the old mesh, the
+ * ones its step compared). The zero of such a test lies within the change of discretization
+ * of P, behind it on the new mesh: the step that ended at P saw the old sign at both ends, and
+ * the next one starts from the new sign, so neither would report it. It is sought between P
+ * and a point Q behind it on the new mesh (a step back of |DS|/16, doubled up to |DS|, until
+ * Q has the old sign), located as within a step from Q to P and reported after P with a note
+ * (its arclength is its own, a little less than P's). A test whose old sign no point within
+ * |DS| behind P has is reported at P, unlocated, with the reason. Returns 0, or
+ * rc_cont_report's or a fatal status. */
+static int remesh_specials(rc_cont *c, const double *old, int ntst_old)
+{
+    int flip[TF_HB] = {0}, any = 0;
+    int guard = c->mguard || mult_untrusted(c, &c->cur);
+    for (int k = TF_LP; k < TF_HB; k++) {
+        double a = old[k], b = c->cur.tf[k];
+        flip[k] = (c->o.detect & (1u << tf_type(c, k))) && isfinite(a) && isfinite(b) &&
+                  a * b < 0 && !tf_noise(c, k, a, b) && !(guard && (k == TF_PD || k == TF_TR));
+        any |= flip[k];
+    }
+    if (!any)
+        return 0;
+    double ds = c->ds, dir = ds < 0 ? -1 : 1, hmax = fabs(ds), h = hmax / 16, arc = c->arclength;
+    rc_state *P = &c->cur, *Q = &c->nxt;
+    int found = 0, st = 0;
+    for (; h <= hmax * (1 + 1e-12) && !found; h *= 2) {
+        if ((st = point_at(c, -dir * h, Q)) < 0)
+            return st;
+        if (st > 0) { /* no point there: the test is reported at P, unlocated */
+            st = 0;
+            break;
+        }
+        for (int k = TF_LP; k < TF_HB; k++)
+            found |= flip[k] && Q->tf[k] * old[k] > 0;
+        if (found)
+            break;
+    }
+    char note[200];
+    int cap = 0, nl = 0;
+    located *L = NULL;
+    if (found) {
+        /* the step from Q to P: Q at 0, P at h along the direction of travel */
+        memcpy(c->Xa, Q->X, sizeof(double) * (size_t)c->nX);
+        Q->s = 0;
+        P->s = dir * h;
+        c->ds = dir * h;
+        c->arclength = arc - h;
+    }
+    for (int k = TF_LP; k < TF_HB && !st; k++) {
+        if (!flip[k])
+            continue;
+        snprintf(note, sizeof note,
+                 "the mesh adaptation at point %d (NTST %d to %d) changed the sign of the %s "
+                 "test there",
+                 c->pt, ntst_old, rc_coll_ntst(c->coll), rc_point_type_str(tf_type(c, k)));
+        if (found && Q->tf[k] * old[k] > 0) {
+            int n0 = nl;
+            st = add_special(c, k, Q, Q->tf[k], P, P->tf[k], &L, &cap, &nl, note, sizeof note);
+            if (!st && nl > n0)
+                note_add(L[n0].note, sizeof L[n0].note, note);
+        } else if (realloc_located(&L, &cap, nl) && !rc_state_alloc(c, &L[nl].S)) {
+            state_copy(c, &L[nl].S, P);
+            L[nl].k = k;
+            L[nl].type = tf_type(c, k) + RC_PT_UNLOCATED;
+            snprintf(L[nl].note, sizeof L[nl].note, "%s", note);
+            note_add(L[nl].note, sizeof L[nl].note,
+                     "not located (no point within DS behind it has the old sign)");
+            nl++;
+        } else {
+            st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
+        }
+    }
+    sort_located(L, nl);
+    for (int i = 0; i < nl && !st; i++)
+        st = rc_cont_report(c, &L[i].S, L[i].type, L[i].note);
+    /* back to P as the next step's base */
+    c->ds = ds;
+    c->arclength = arc;
+    P->s = 0;
+    memcpy(c->Xa, P->X, sizeof(double) * (size_t)c->nX);
+    for (int i = 0; i < cap; i++)
+        rc_state_free(&L[i].S);
+    free(L);
+    return st;
+}
+
 /* Mesh adaptation: the current point, whose error estimate is err, moves to the mesh that
  * equidistributes its error density (with MESH_TOL, over a new NTST). Everything the next step
  * derives from the point moves with it: the orbit and the tangent are interpolated as
@@ -1461,6 +1554,8 @@ static int adapt_mesh(rc_cont *c, double err)
     rc_coll *co = c->coll;
     int ntst = rc_coll_ntst(co), ncol = rc_coll_ncol(co);
     int ntst_new = next_ntst(c, ntst, ncol, err), iters = c->cur.iters, st = 0;
+    double told[TF_HB];
+    memcpy(told, c->cur.tf, sizeof told);
     int same = ntst_new == ntst;
     double *mesh = same ? c->mesh_new : malloc(sizeof(double) * (size_t)(ntst_new + 1));
     double *X = c->cur.X, *Xdot = c->cur.Xdot; /* the old engine's, until remeshed */
@@ -1496,6 +1591,8 @@ static int adapt_mesh(rc_cont *c, double err)
         set_phase_ref(c);
         if (!(st = point_at(c, 0.0, &c->cur)))
             c->cur.iters = iters;
+        if (!st)
+            st = remesh_specials(c, told, ntst);
     }
     /* with the same NTST the interpolated point is the next step's base: its corrector
      * converges the new point on the new mesh, which saves a factorization here */
