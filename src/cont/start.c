@@ -180,6 +180,18 @@ static int restart_at_fold(rc_cont *c, double *X)
  * Starting guesses
  * ------------------------------------------------------------------------------------------- */
 
+/* The largest |re| or |im| of v[n]. */
+static double cmaxabs(const double complex *v, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++) {
+        double a = fabs(creal(v[i])), b = fabs(cimag(v[i]));
+        m = a > m ? a : m;
+        m = b > m ? b : m;
+    }
+    return m;
+}
+
 /* The periodic response of the linearization about the equilibrium of the period-averaged
  * system, computed in the frequency domain:
  *     u(t) = ubar + 2 Re sum_k uh_k exp(i k W t),   (i k W I - A) uh_k = bh_k
@@ -256,6 +268,7 @@ int rc_cont_linear_response(rc_cont *c, rc_sol *s, int at_rest)
      * integer division per sample would cost more than its product) */
     for (int j = 0; j < ns; j++)
         tw[j] = cexp(-I * 2 * kPi * (double)j / ns) / ns;
+    double bmax = 0;
     for (int k = 1; k <= K; k++) {
         double complex *bk = uh + (size_t)(k - 1) * n;
         /* the components' sums side by side (each over the samples in order) */
@@ -272,6 +285,21 @@ int rc_cont_linear_response(rc_cont *c, rc_sol *s, int at_rest)
         }
         for (int m = 0; m < n; m++)
             bk[m] = CMPLX(sre[m], sim[m]);
+        double bk_max = cmaxabs(bk, n);
+        bmax = bk_max > bmax ? bk_max : bmax;
+    }
+    /* the harmonics whose forcing is at the samples' rounding (below 1e-13 of the largest, as
+     * all but the first of a sine forcing) are left out: their responses are below what the
+     * corrector removes from this guess, and each would cost a complex solve and a pass of the
+     * synthesis below; kmax is the last one kept */
+    int kmax = 0;
+    for (int k = 1; k <= K; k++) {
+        double complex *bk = uh + (size_t)(k - 1) * n;
+        if (!(cmaxabs(bk, n) > 1e-13 * bmax)) {
+            memset(bk, 0, sizeof(double complex) * (size_t)n);
+            continue;
+        }
+        kmax = k;
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++)
                 M[i + (size_t)n * j] = (i == j ? I * k * W : 0) - A[i + (size_t)n * j];
@@ -290,7 +318,7 @@ int rc_cont_linear_response(rc_cont *c, rc_sol *s, int at_rest)
         double c1 = creal(e1), s1 = cimag(e1), er = c1, ei = s1;
         /* the products written out as the complex ones form them (ac - bd, ad + bc), without
          * their checks for infinities, which finite factors never need: the same bits */
-        for (int k = 1; k <= K; k++) {
+        for (int k = 1; k <= kmax; k++) {
             const double *h = (const double *)(uh + (size_t)(k - 1) * n);
             for (int m = 0; m < n; m++)
                 row[m] += 2 * (h[2 * m] * er - h[2 * m + 1] * ei); /* Re(uh_k e) */
