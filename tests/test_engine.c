@@ -1261,6 +1261,31 @@ static void test_dot_shortcuts(void **state)
     rc_system_free(sys);
 }
 
+/* A point callback that asks to stop at the first fold, counting the points it saw. */
+static int stop_at_lp(const rc_point *p, void *ctx)
+{
+    ++*(int *)ctx;
+    return p->type == RC_PT_LP;
+}
+
+/* A callback that asks to stop at a located special point (reported from inside the step)
+ * stops the run with RC_STOPPED, as at any other point, the fold its last point; the step
+ * returned RC_DONE there, as if the branch had reached its end. */
+static void test_stop_at_special_point(void **state)
+{
+    (void)state;
+    rc_system *sys = ridecont_system();
+    rc_cont *c = rc_cont_create(sys);
+    set_keys(c, duffing_keys);
+    int seen = 0;
+    rc_cont_set_callback(c, stop_at_lp, &seen);
+    assert_int_equal(rc_cont_run(c), RC_STOPPED);
+    assert_int_equal(rc_cont_points(c), seen);
+    assert_true(seen > 2);
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
 /* rc_all_finite (inline in base.h, its external definition in base.c): every finite value,
  * the largest and the subnormal ones included, passes; an infinity or a NaN anywhere fails (11
  * values: in each of its four sums' blocks and in the tail after them). */
@@ -1650,6 +1675,7 @@ int main(void)
         cmocka_unit_test(test_several_specials_in_one_step),
         cmocka_unit_test(test_dot_shortcuts),
         cmocka_unit_test(test_all_finite),
+        cmocka_unit_test(test_stop_at_special_point),
         cmocka_unit_test(test_oscillator_arclength),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),

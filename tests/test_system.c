@@ -366,8 +366,8 @@ static int fq_combined(double t, double dtdp, const double *u, const double *p, 
 
 /* rc_system_eval_points_dpar at four points against rc_system_eval (f, df/du) and
  * rc_system_eval_dpar in turn: with the combined function (called once a point, the others not
- * at all) and without it (rc_system_set_rhs_dpar(NULL), and rc_system_set_rhs removes it: the
- * two in turn), the same values bit for bit, and with a non-finite f, df/du or column or a
+ * at all) and without it (rc_system_set_rhs_dpar(NULL); rc_system_set_rhs and
+ * rc_system_set_dpar remove it: the two in turn), the same values bit for bit, and with a non-finite f, df/du or column or a
  * failing call at some point the same status and message. Fails when the combined function is
  * not used, a failure goes unreported, or the order of the reports differs from the calls'. */
 static void test_eval_points_dpar(void **state)
@@ -390,14 +390,17 @@ static void test_eval_points_dpar(void **state)
         int nan_call, what, stat_call, status;
     } cases[] = {{-1, 0, -1, 0}, {2, 0, -1, 0}, {1, 1, -1, 0}, {1, 2, -1, 0}, {3, 2, -1, 0},
                  {-1, 0, 2, 3},  {-1, 0, 1, -4}, {1, 2, 2, 3}, {2, 0, 1, 5}};
-    for (int fused = 0; fused < 3; fused++) {
-        /* 0: the combined function; 1: removed by NULL; 2: removed by rc_system_set_rhs */
+    for (int fused = 0; fused < 4; fused++) {
+        /* 0: the combined function; 1: removed by NULL; 2: removed by rc_system_set_rhs; 3:
+         * by rc_system_set_dpar (a new total derivative) */
         assert_int_equal(rc_system_set_rhs_dpar(s, fq_combined), RC_OK);
         assert_true(rc_system_has_rhs_dpar(s));
         if (fused == 1)
             assert_int_equal(rc_system_set_rhs_dpar(s, NULL), RC_OK);
         if (fused == 2)
             assert_int_equal(rc_system_set_rhs(s, fq_rhs, RC_DERIV_DFDU | RC_DERIV_DFDP), RC_OK);
+        if (fused == 3)
+            assert_int_equal(rc_system_set_dpar(s, fq_dpar, which), RC_OK);
         assert_int_equal(rc_system_has_rhs_dpar(s), fused == 0);
         for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
             double f[2][8], J[2][16], col[2][8];

@@ -279,8 +279,9 @@ int rc_system_set_rhs(rc_system *sys, rc_rhs_fn f, unsigned derivs);
  * central differences. */
 int rc_system_set_dpar(rc_system *sys, rc_dpar_fn fn, const unsigned char *which);
 /* The right-hand side with one parameter's total derivative (rc_rhs_dpar_fn; NULL removes it,
- * and so does rc_system_set_rhs): a forced orbit's Jacobian then takes the column of its first
- * free parameter with a total derivative from it, one call per collocation point. */
+ * and so do rc_system_set_rhs and rc_system_set_dpar): a forced orbit's Jacobian then takes
+ * the column of its first free parameter, when that one has a total derivative, from it, one
+ * call per collocation point. */
 int rc_system_set_rhs_dpar(rc_system *sys, rc_rhs_dpar_fn fn);
 /* 1 when the system has the combined function of rc_system_set_rhs_dpar. */
 int rc_system_has_rhs_dpar(const rc_system *sys);

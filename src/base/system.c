@@ -534,6 +534,7 @@ int rc_system_set_dpar(rc_system *s, rc_dpar_fn fn, const unsigned char *which)
     free(s->dpar_which);
     s->dpar_which = NULL;
     s->dpar = NULL;
+    s->rhs_dpar = NULL; /* it served the total derivative replaced here */
     if (!fn || !which || s->npar == 0)
         return RC_OK;
     s->dpar_which = rc_calloc((size_t)s->npar, 1);

@@ -273,7 +273,8 @@ struct rc_coll {
     int *jpiv;
     /* scratch */
     double *Jpk, *ftk, *r, *rho, *xs, *qs; /* Jpk and ftk: for an interval's s stages */
-    double *tstage; /* 2 s: an interval's stage times t_k, then their tau_k (eval_interval) */
+    double *tstage; /* 3 s: an interval's stage times t_k, their tau_k, then the first free
+                     * parameter's rates dt_k/dp (eval_interval, with `fused`) */
     double *errwork; /* N x n: the NCOL-th derivatives of the error estimate */
     double *adw;     /* 2 N + 1: the error density and its running integral (adapted mesh) */
     double *hpw;     /* 2 N: the mesh's h_j^(1-NCOL) (NCOL-1)! and h_j^(NCOL+1) (error_density) */

@@ -1169,6 +1169,43 @@ static double start_value(const rc_cont *c, int k, double a, double b)
     return a == 0 ? -copysign(DBL_MIN, b) : -a;
 }
 
+/* Reports the located points L[0..*nl) of a step: a fold that is a branch point merged into
+ * it, then in their order along the step. A STOP value or STOP = TYPEn, or a point located
+ * before (the branch would go round again), ends the branch there: c->cur becomes that point,
+ * c->done is set, and the points after it are not reported; `note` (the step's) goes with an
+ * end that has no note of its own. Returns 0, RC_DONE when the branch ended, RC_STOPPED when
+ * the point callback asked to stop, 1 when a report failed, or a fatal status. */
+static int report_located(rc_cont *c, located *L, int *nl, const char *note)
+{
+    merge_fold_into_bp(c, L, nl);
+    sort_located(L, *nl);
+    for (int i = 0; i < *nl; i++) {
+        /* the branch ends at a STOP: the step's notes go with it */
+        char tstop[128];
+        int nth = rc_columns_type_stop(c, L[i].type, tstop, sizeof tstop);
+        /* a point located before: the branch would go round or back again */
+        if (!nth && !is_end(&L[i]))
+            nth = rc_cont_retrace_seen(c, &L[i].S, L[i].type, tstop, sizeof tstop);
+        const char *why = (is_end(&L[i]) || nth) && !L[i].note[0] ? note : L[i].note;
+        char both[1024];
+        if (nth) {
+            snprintf(both, sizeof both, "%s%s%s", tstop, why[0] ? "; " : "", why);
+            why = both;
+        }
+        int st = rc_cont_report(c, &L[i].S, L[i].type, why);
+        if (st)
+            return st == RC_STOPPED ? st : st > 0 ? 1 : st;
+        if (is_end(&L[i]) || nth) {
+            /* a STOP value or STOP = TYPEn: the branch ends here */
+            state_copy(c, &c->cur, &L[i].S);
+            c->arclength += fabs(L[i].S.s);
+            c->done = 1;
+            return RC_DONE;
+        }
+    }
+    return 0;
+}
+
 static int specials(rc_cont *c, char *note, size_t notelen)
 {
     int cap = 0, nl = 0, ret = 0;
@@ -1205,37 +1242,8 @@ static int specials(rc_cont *c, char *note, size_t notelen)
                 ret = add_special(c, k, &c->loc, fl, &c->nxt, fb, &L, &cap, &nl, note, notelen);
         }
     }
-    if (!ret) {
-        merge_fold_into_bp(c, L, &nl);
-        sort_located(L, nl);
-        for (int i = 0; i < nl; i++) {
-            /* the branch ends at a STOP: the step's notes go with it */
-            char tstop[128];
-            int nth = rc_columns_type_stop(c, L[i].type, tstop, sizeof tstop);
-            /* a point located before: the branch would go round or back again */
-            if (!nth && !is_end(&L[i]))
-                nth = rc_cont_retrace_seen(c, &L[i].S, L[i].type, tstop, sizeof tstop);
-            const char *why = (is_end(&L[i]) || nth) && !L[i].note[0] ? note : L[i].note;
-            char both[1024];
-            if (nth) {
-                snprintf(both, sizeof both, "%s%s%s", tstop, why[0] ? "; " : "", why);
-                why = both;
-            }
-            int st = rc_cont_report(c, &L[i].S, L[i].type, why);
-            if (st) {
-                ret = st > 0 ? 1 : st;
-                break;
-            }
-            if (is_end(&L[i]) || nth) {
-                /* a STOP value or STOP = TYPEn: the branch ends here */
-                state_copy(c, &c->cur, &L[i].S);
-                c->arclength += fabs(L[i].S.s);
-                c->done = 1;
-                ret = RC_DONE;
-                break;
-            }
-        }
-    }
+    if (!ret)
+        ret = report_located(c, L, &nl, note);
     if (!ret)
         hid_remember(c);
     for (int i = 0; i < cap; i++)
@@ -1458,11 +1466,13 @@ static int next_ntst(const rc_cont *c, int ntst, int ncol, double err)
  * ones its step compared). The zero of such a test lies within the change of discretization
  * of P, behind it on the new mesh: the step that ended at P saw the old sign at both ends, and
  * the next one starts from the new sign, so neither would report it. It is sought between P
- * and a point Q behind it on the new mesh (a step back of |DS|/16, doubled up to |DS|, until
- * Q has the old sign), located as within a step from Q to P and reported after P with a note
- * (its arclength is its own, a little less than P's). A test whose old sign no point within
- * |DS| behind P has is reported at P, unlocated, with the reason. Returns 0, or
- * rc_cont_report's or a fatal status. */
+ * and a point Q behind it on the new mesh (a step back of |ds|/16, ds the next step's, doubled
+ * up to |ds|, until Q has the old sign of one of them), located as within a step from Q to P
+ * and reported after P as a step's points are (report_located: a STOP = TYPEn counts it), with
+ * a note; its arclength is its own, a little less than P's. A test without the old sign at Q
+ * is reported at P, unlocated, with the reason; a candidate the confirmation rejects is not
+ * reported. Returns 0 (c->done set when a STOP ended the branch at such a point),
+ * RC_STOPPED, 1 when a report failed, or a fatal status. */
 static int remesh_specials(rc_cont *c, const double *old, int ntst_old)
 {
     int flip[TF_HB] = {0}, any = 0;
@@ -1477,12 +1487,13 @@ static int remesh_specials(rc_cont *c, const double *old, int ntst_old)
         return 0;
     double ds = c->ds, dir = ds < 0 ? -1 : 1, hmax = fabs(ds), h = hmax / 16, arc = c->arclength;
     rc_state *P = &c->cur, *Q = &c->nxt;
-    int found = 0, st = 0;
+    int found = 0, failed = 0, st = 0;
     for (; h <= hmax * (1 + 1e-12) && !found; h *= 2) {
         if ((st = point_at(c, -dir * h, Q)) < 0)
             return st;
-        if (st > 0) { /* no point there: the test is reported at P, unlocated */
+        if (st > 0) { /* no point there: the tests are reported at P, unlocated */
             st = 0;
+            failed = 1;
             break;
         }
         for (int k = TF_LP; k < TF_HB; k++)
@@ -1490,6 +1501,11 @@ static int remesh_specials(rc_cont *c, const double *old, int ntst_old)
         if (found)
             break;
     }
+    const char *why = failed  ? "not located (no point behind it converged)"
+                      : found ? "not located (the point behind it that has another test's old "
+                                "sign does not have this one's)"
+                              : "not located (no point within the step size behind it has the "
+                                "old sign)";
     char note[200];
     int cap = 0, nl = 0;
     located *L = NULL;
@@ -1518,21 +1534,22 @@ static int remesh_specials(rc_cont *c, const double *old, int ntst_old)
             L[nl].k = k;
             L[nl].type = tf_type(c, k) + RC_PT_UNLOCATED;
             snprintf(L[nl].note, sizeof L[nl].note, "%s", note);
-            note_add(L[nl].note, sizeof L[nl].note,
-                     "not located (no point within DS behind it has the old sign)");
+            note_add(L[nl].note, sizeof L[nl].note, why);
             nl++;
         } else {
             st = RC_ERR(&c->err, RC_ERR_NOMEM, "out of memory");
         }
     }
-    sort_located(L, nl);
-    for (int i = 0; i < nl && !st; i++)
-        st = rc_cont_report(c, &L[i].S, L[i].type, L[i].note);
-    /* back to P as the next step's base */
+    if (!st)
+        st = report_located(c, L, &nl, "");
     c->ds = ds;
-    c->arclength = arc;
-    P->s = 0;
-    memcpy(c->Xa, P->X, sizeof(double) * (size_t)c->nX);
+    if (c->done) { /* a STOP at one of them: the branch ended there (c->cur) */
+        st = 0;
+    } else { /* back to P as the next step's base */
+        c->arclength = arc;
+        P->s = 0;
+        memcpy(c->Xa, P->X, sizeof(double) * (size_t)c->nX);
+    }
     for (int i = 0; i < cap; i++)
         rc_state_free(&L[i].S);
     free(L);
@@ -1712,7 +1729,12 @@ int rc_cont_step(rc_cont *c)
     double err = c->report_err; /* cur's, from its report just above */
     int refine = err > c->o.mesh_tol && can_refine(c);
     if (c->o.iad > 0 && (++c->since_adapt >= c->o.iad || refine)) {
-        if ((st = adapt_mesh(c, err)))
+        st = adapt_mesh(c, err);
+        if (c->done) /* a STOP at a point located after the adaptation */
+            return RC_DONE;
+        if (st == RC_STOPPED)
+            return st;
+        if (st)
             return end_mx(c, rc_errmsg(c));
     }
     return RC_OK;
