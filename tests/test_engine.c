@@ -1286,6 +1286,38 @@ static void test_stop_at_special_point(void **state)
     rc_system_free(sys);
 }
 
+/* The demo's output x, but NaN within 1e-9 of *(double *)ctx in omega (the upper fold's). */
+static int nan_at_fold(double t, const double *u, const double *p, double *y, void *ctx)
+{
+    (void)t;
+    y[0] = fabs(p[OMEGA] - *(const double *)ctx) < 1e-9 ? NAN : u[0];
+    return 0;
+}
+
+/* A located special point whose report fails (its output not finite, at the upper fold alone)
+ * ends the branch with an MX row and the reason, not as if the branch had reached its end: the
+ * report's failure (1) is RC_DONE's value, and the step returned RC_DONE there. */
+static void test_failed_special_report_is_mx(void **state)
+{
+    (void)state;
+    recorder r = {0};
+    rc_system *sys = ridecont_system();
+    assert_int_equal(run_branch(sys, duffing_keys, &r, NULL, 0), RC_DONE);
+    rec_point *up = rec_find(&r, RC_PT_LP, 0);
+    assert_non_null(up);
+    double fold = up->par[OMEGA];
+    rec_free(&r);
+    static const char *const out[] = {"x"};
+    assert_int_equal(rc_system_set_outputs(sys, 1, out, nan_at_fold), RC_OK);
+    assert_int_equal(rc_system_set_context(sys, &fold, NULL), RC_OK);
+    rc_cont *c = rc_cont_create(sys);
+    set_keys(c, duffing_keys);
+    assert_int_equal(rc_cont_run(c), RC_ENDED_MX);
+    assert_non_null(strstr(rc_errmsg(c), "not finite"));
+    rc_cont_free(c);
+    rc_system_free(sys);
+}
+
 /* rc_all_finite (inline in base.h, its external definition in base.c): every finite value,
  * the largest and the subnormal ones included, passes; an infinity or a NaN anywhere fails (11
  * values: in each of its four sums' blocks and in the tail after them). */
@@ -1676,6 +1708,7 @@ int main(void)
         cmocka_unit_test(test_dot_shortcuts),
         cmocka_unit_test(test_all_finite),
         cmocka_unit_test(test_stop_at_special_point),
+        cmocka_unit_test(test_failed_special_report_is_mx),
         cmocka_unit_test(test_oscillator_arclength),
         cmocka_unit_test(test_bad_keys),
         cmocka_unit_test(test_nan_rhs_ends_with_mx),

@@ -1174,7 +1174,8 @@ static double start_value(const rc_cont *c, int k, double a, double b)
  * before (the branch would go round again), ends the branch there: c->cur becomes that point,
  * c->done is set, and the points after it are not reported; `note` (the step's) goes with an
  * end that has no note of its own. Returns 0, RC_DONE when the branch ended, RC_STOPPED when
- * the point callback asked to stop, 1 when a report failed, or a fatal status. */
+ * the point callback asked to stop, RC_ENDED_MX when a report failed (the step then ends the
+ * branch with an MX row and the reason), or a fatal status. */
 static int report_located(rc_cont *c, located *L, int *nl, const char *note)
 {
     merge_fold_into_bp(c, L, nl);
@@ -1193,8 +1194,8 @@ static int report_located(rc_cont *c, located *L, int *nl, const char *note)
             why = both;
         }
         int st = rc_cont_report(c, &L[i].S, L[i].type, why);
-        if (st)
-            return st == RC_STOPPED ? st : st > 0 ? 1 : st;
+        if (st) /* a report that failed (1) is not the end of the branch (RC_DONE, also 1) */
+            return st == RC_STOPPED ? st : st > 0 ? RC_ENDED_MX : st;
         if (is_end(&L[i]) || nth) {
             /* a STOP value or STOP = TYPEn: the branch ends here */
             state_copy(c, &c->cur, &L[i].S);
@@ -1472,7 +1473,7 @@ static int next_ntst(const rc_cont *c, int ntst, int ncol, double err)
  * a note; its arclength is its own, a little less than P's. A test without the old sign at Q
  * is reported at P, unlocated, with the reason; a candidate the confirmation rejects is not
  * reported. Returns 0 (c->done set when a STOP ended the branch at such a point),
- * RC_STOPPED, 1 when a report failed, or a fatal status. */
+ * RC_STOPPED, RC_ENDED_MX when a report failed, or a fatal status. */
 static int remesh_specials(rc_cont *c, const double *old, int ntst_old)
 {
     int flip[TF_HB] = {0}, any = 0;
