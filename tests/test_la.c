@@ -900,6 +900,42 @@ static void test_floquet_fused_bit_for_bit(void **state)
         }
 }
 
+/* rc_la_fft against the direct sum X_k = sum_j x_j e^(-2 pi i j k / len) of a signal with
+ * every harmonic, for powers of two from 4 (SLICOT's DG01ND) and other lengths (FFTW): the
+ * same sign, scale and layout (k = 0 .. len/2, re and im interleaved) within 1e-13 of the
+ * largest coefficient. Fails when a path conjugates, scales, shifts or swaps the halves. */
+static void test_fft_against_dft(void **state)
+{
+    (void)state;
+    const int lens[] = {4, 8, 16, 64, 256, 512, 1024, 6, 10, 96, 250, 257};
+    for (size_t c = 0; c < sizeof lens / sizeof lens[0]; c++) {
+        int len = lens[c];
+        rc_la_fft *f = rc_la_fft_create(len);
+        assert_non_null(f);
+        assert_int_equal(rc_la_fft_len(f), len);
+        double *in = rc_la_fft_in(f), *x = malloc(sizeof(double) * (size_t)len);
+        assert_non_null(x);
+        for (int j = 0; j < len; j++)
+            x[j] = in[j] = sin(0.37 * j + 0.2) + 0.3 * cos(1.9 * j * j / len) + 0.01 * j;
+        const double *X = rc_la_fft_exec(f);
+        double err = 0, big = 0;
+        for (int k = 0; k <= len / 2; k++) {
+            long double re = 0, im = 0;
+            for (int j = 0; j < len; j++) {
+                long double a = -2 * (long double)M_PI * (long double)((long)j * k % len) / len;
+                re += x[j] * cosl(a);
+                im += x[j] * sinl(a);
+            }
+            err = fmax(err, fmax(fabs(X[2 * k] - (double)re), fabs(X[2 * k + 1] - (double)im)));
+            big = fmax(big, fabs((double)re) + fabs((double)im));
+        }
+        if (!(err <= 1e-13 * big))
+            fail_msg("length %d: largest difference %.3g of %.3g", len, err, big);
+        free(x);
+        rc_la_fft_free(f);
+    }
+}
+
 /* FFTW's planner keeps global tables: two threads planning at once corrupted the heap before
  * rc_la_fft_create/free took a lock. Each thread plans, runs and frees transforms of many
  * lengths and checks every coefficient of a cosine against its exact value len/2. */
@@ -990,6 +1026,7 @@ int main(void)
         cmocka_unit_test(test_lu_fixed_kernel_bit_for_bit),
         cmocka_unit_test(test_cyclic_fused_bit_for_bit),
         cmocka_unit_test(test_floquet_fused_bit_for_bit),
+        cmocka_unit_test(test_fft_against_dft),
         cmocka_unit_test(test_fft_threads),
         cmocka_unit_test(test_not_finite_refused),
     };
