@@ -1312,8 +1312,16 @@ static void test_failed_special_report_is_mx(void **state)
     assert_int_equal(rc_system_set_context(sys, &fold, NULL), RC_OK);
     rc_cont *c = rc_cont_create(sys);
     set_keys(c, duffing_keys);
+    recorder q = {0};
+    rc_cont_set_callback(c, rec_cb, &q);
     assert_int_equal(rc_cont_run(c), RC_ENDED_MX);
+    /* the located fold's report failed, no other: no LP row, the MX row last, and the reason
+     * names it */
+    assert_null(rec_find(&q, RC_PT_LP, 0));
+    assert_int_equal(q.p[q.n - 1].type, RC_PT_MX);
+    assert_non_null(strstr(rc_errmsg(c), "the LP located in this step"));
     assert_non_null(strstr(rc_errmsg(c), "not finite"));
+    rec_free(&q);
     rc_cont_free(c);
     rc_system_free(sys);
 }

@@ -901,13 +901,14 @@ static void test_floquet_fused_bit_for_bit(void **state)
 }
 
 /* rc_la_fft against the direct sum X_k = sum_j x_j e^(-2 pi i j k / len) of a signal with
- * every harmonic, for powers of two from 4 (SLICOT's DG01ND) and other lengths (FFTW): the
+ * every harmonic, for powers of two from 4 to 1 024 (SLICOT's DG01ND) and other lengths
+ * (FFTW, 2 048 among them): the
  * same sign, scale and layout (k = 0 .. len/2, re and im interleaved) within 1e-13 of the
  * largest coefficient. Fails when a path conjugates, scales, shifts or swaps the halves. */
 static void test_fft_against_dft(void **state)
 {
     (void)state;
-    const int lens[] = {4, 8, 16, 64, 256, 512, 1024, 6, 10, 96, 250, 257};
+    const int lens[] = {4, 8, 16, 64, 256, 512, 1024, 2048, 6, 10, 96, 250, 257};
     for (size_t c = 0; c < sizeof lens / sizeof lens[0]; c++) {
         int len = lens[c];
         rc_la_fft *f = rc_la_fft_create(len);
@@ -916,7 +917,7 @@ static void test_fft_against_dft(void **state)
         double *in = rc_la_fft_in(f), *x = malloc(sizeof(double) * (size_t)len);
         assert_non_null(x);
         for (int j = 0; j < len; j++)
-            x[j] = in[j] = sin(0.37 * j + 0.2) + 0.3 * cos(1.9 * j * j / len) + 0.01 * j;
+            x[j] = in[j] = sin(0.37 * j + 0.2) + 0.3 * cos(1.9 * j * j / len);
         const double *X = rc_la_fft_exec(f);
         double err = 0, big = 0;
         for (int k = 0; k <= len / 2; k++) {

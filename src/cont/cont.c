@@ -523,11 +523,17 @@ double rc_cont_dot(rc_cont *c, const double *X1, const double *X2)
 void rc_cont_normalize(rc_cont *c, double *V)
 {
     double nv = sqrt(fabs(rc_cont_dot(c, V, V)));
-    /* by the reciprocal: a product a value instead of a division (within an ulp of V / nv) */
-    double r = 1 / nv;
-    if (nv > 0)
-        for (int i = 0; i < c->nX; i++)
-            V[i] *= r;
+    /* by the reciprocal: a product a value instead of a division (within an ulp of V / nv;
+     * a norm too small for its reciprocal to be finite keeps the divisions) */
+    if (nv > 0) {
+        double r = 1 / nv;
+        if (isfinite(r))
+            for (int i = 0; i < c->nX; i++)
+                V[i] *= r;
+        else
+            for (int i = 0; i < c->nX; i++)
+                V[i] /= nv;
+    }
 }
 
 static int arclength_row(rc_cont *c) { return c->kind == RC_PROBLEM_AUTONOMOUS ? 1 : 0; }

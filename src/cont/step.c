@@ -784,10 +784,6 @@ static void sort_located(located *L, int nl)
         }
 }
 
-/* Finds, confirms, sorts and reports the special points between cur and nxt, in their order
- * along the step; a STOP ends the branch there, and what lies beyond it is not reported.
- * Rejected candidates are described in `note` (for the step's end point).
- * Returns 0, RC_DONE when a STOP point ended the branch, RC_STOPPED, or an error. */
 /* Two folds within the step leave the fold test with the same sign at both ends. The cubic
  * through the parameter's values and rates (the tangents' parameter components) at the ends
  * tells: when its rate changes sign twice within the step, p(s) probably turns twice there.
@@ -1194,8 +1190,13 @@ static int report_located(rc_cont *c, located *L, int *nl, const char *note)
             why = both;
         }
         int st = rc_cont_report(c, &L[i].S, L[i].type, why);
-        if (st) /* a report that failed (1) is not the end of the branch (RC_DONE, also 1) */
-            return st == RC_STOPPED ? st : st > 0 ? RC_ENDED_MX : st;
+        if (st == RC_STOPPED)
+            return st;
+        if (st) { /* a report that failed (1) is not the end of the branch (RC_DONE, also 1) */
+            rc_error_prefix(&c->err, "the %s located in this step: ",
+                            rc_point_type_str(L[i].type));
+            return st > 0 ? RC_ENDED_MX : st;
+        }
         if (is_end(&L[i]) || nth) {
             /* a STOP value or STOP = TYPEn: the branch ends here */
             state_copy(c, &c->cur, &L[i].S);
@@ -1207,6 +1208,11 @@ static int report_located(rc_cont *c, located *L, int *nl, const char *note)
     return 0;
 }
 
+/* Finds, confirms, sorts and reports the special points between cur and nxt, in their order
+ * along the step; a STOP ends the branch there, and what lies beyond it is not reported.
+ * Rejected candidates are described in `note` (for the step's end point). Returns 0, RC_DONE
+ * when a STOP point ended the branch, RC_STOPPED, RC_ENDED_MX when a report failed, or a
+ * fatal error. */
 static int specials(rc_cont *c, char *note, size_t notelen)
 {
     int cap = 0, nl = 0, ret = 0;

@@ -472,12 +472,18 @@ struct rc_la_fft {
     double *xr, *xi;
 };
 
-/* 1 when len is a power of two from 4 up: SLICOT's DG01ND takes those without a plan. FFTW's
- * first plan in a process costs about 2 ms (the registration of its solvers, 1.3 ms, then the
- * plan, with FFTW_ESTIMATE): more than the monitors' weighted columns of a whole quarter-car
- * branch spend in their transforms, for which DG01ND's 3 us a transform of 256 values (FFTW's:
- * 0.9 us) is as good. */
-static int fft_slicot(int len) { return len >= 4 && (len & (len - 1)) == 0; }
+/* 1 when len is a power of two from 4 to 1 024: SLICOT's DG01ND takes those without a plan.
+ * FFTW's first plan in a process costs about 2 ms (the registration of its solvers, 1.3 ms,
+ * then the plan, with FFTW_ESTIMATE): more than the monitors' weighted columns of a whole
+ * quarter-car branch spend in their transforms, for which DG01ND's 3 us a transform of 256
+ * values (FFTW's: 0.9 us) is as good. Its radix-2 loops fall behind FFTW's codelets with the
+ * length (6 times at 4 096, 30 times at 65 536): longer transforms, whose plan their cost
+ * amortizes, are FFTW's. */
+#define FFT_SLICOT_MAX 1024
+static int fft_slicot(int len)
+{
+    return len >= 4 && len <= FFT_SLICOT_MAX && (len & (len - 1)) == 0;
+}
 
 rc_la_fft *rc_la_fft_create(int len)
 {

@@ -123,8 +123,8 @@ int rc_la_periodic_eig(rc_la_periodic *w, double *wr, double *wi);
 double rc_la_lu_inv_norm1(int n, const double *LU, int lda, const int *ipiv, double *work);
 
 /* ---------------------------------------------------------------------------------------------
- * Real FFT of a fixed length: SLICOT's DG01ND for a power of two from 4 up (no plan), FFTW
- * otherwise. Creating and freeing an FFTW transform take a process-wide lock around FFTW's
+ * Real FFT of a fixed length: SLICOT's DG01ND for a power of two from 4 to 1 024 (no plan),
+ * FFTW otherwise. Creating and freeing an FFTW transform take a process-wide lock around FFTW's
  * planner (which is not thread-safe), so threads may create, run and free their own
  * transforms at the same time; one transform is used by one thread at a time.
  * ------------------------------------------------------------------------------------------- */
