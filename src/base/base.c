@@ -166,5 +166,6 @@ int rc_strcasecmp(const char *a, const char *b)
 
 /* the external definition of the inline function in base.h */
 extern inline int rc_all_finite(const double *x, size_t count);
+extern inline double rc_max_abs(const double *x, size_t count);
 
 void rc_sincos(double x, double *sn, double *cs) { rc_sincos_inline(x, sn, cs); }

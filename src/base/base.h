@@ -141,6 +141,29 @@ inline int rc_all_finite(const double *x, size_t count)
         z0 += x[i] * 0.0;
     return (z0 + z1) + (z2 + z3) == 0;
 }
+/* max |x_i| over count values (0 for none; a NaN is passed over). Inline (base.c holds the
+ * external definition): four maxima side by side, since one maximum's chain of dependent
+ * comparisons takes three cycles a value (the corrector's residuals and corrections); the
+ * largest of the four is the same value in any order. */
+inline double rc_max_abs(const double *x, size_t count)
+{
+    double m0 = 0, m1 = 0, m2 = 0, m3 = 0;
+    size_t i = 0;
+    for (; i + 4 <= count; i += 4) {
+        double a0 = fabs(x[i]), a1 = fabs(x[i + 1]), a2 = fabs(x[i + 2]), a3 = fabs(x[i + 3]);
+        m0 = a0 > m0 ? a0 : m0;
+        m1 = a1 > m1 ? a1 : m1;
+        m2 = a2 > m2 ? a2 : m2;
+        m3 = a3 > m3 ? a3 : m3;
+    }
+    for (; i < count; i++) {
+        double a = fabs(x[i]);
+        m0 = a > m0 ? a : m0;
+    }
+    m0 = m1 > m0 ? m1 : m0;
+    m2 = m3 > m2 ? m3 : m2;
+    return m2 > m0 ? m2 : m0;
+}
 /* mkdir -p with mode 0755: 0, or -1 with errno set. */
 int rc_mkdirs(const char *path);
 /* Seconds on the monotonic clock (CLOCK_MONOTONIC): for intervals, not dates. */

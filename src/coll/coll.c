@@ -612,29 +612,6 @@ void rc_coll_stage_derivs(const rc_coll *c, const double *X, double *dY)
 double rc_coll_resnorm(const rc_coll *c) { return c->resnorm; }
 int rc_coll_has_factor(const rc_coll *c) { return c->have_factor; }
 
-/* max |v_i| over len values (0 for none; a NaN is passed over). */
-static double maxabs(const double *v, size_t len)
-{
-    /* four maxima side by side: one maximum's chain of dependent comparisons took three cycles
-     * a value (the residual's 1 200 values of the quarter car at every evaluation); the largest
-     * of the four is the same value, and a NaN passes over each as it passed over the one */
-    double m0 = 0, m1 = 0, m2 = 0, m3 = 0;
-    size_t i = 0;
-    for (; i + 4 <= len; i += 4) {
-        double a0 = fabs(v[i]), a1 = fabs(v[i + 1]), a2 = fabs(v[i + 2]), a3 = fabs(v[i + 3]);
-        m0 = a0 > m0 ? a0 : m0;
-        m1 = a1 > m1 ? a1 : m1;
-        m2 = a2 > m2 ? a2 : m2;
-        m3 = a3 > m3 ? a3 : m3;
-    }
-    for (; i < len; i++) {
-        double a = fabs(v[i]);
-        m0 = a > m0 ? a : m0;
-    }
-    m0 = m1 > m0 ? m1 : m0;
-    m2 = m3 > m2 ? m3 : m2;
-    return m2 > m0 ? m2 : m0;
-}
 
 static void border_residuals(rc_coll *c, const double *X)
 {
@@ -665,7 +642,7 @@ static int eval_equilibrium(rc_coll *c, const double *X, int want_jac)
     if (st)
         return st;
     border_residuals(c, X);
-    c->resnorm = fmax(maxabs(c->Fv, (size_t)n), maxabs(c->bres, (size_t)nq));
+    c->resnorm = fmax(rc_max_abs(c->Fv, (size_t)n), rc_max_abs(c->bres, (size_t)nq));
     if (!want_jac)
         return 0;
     double *J = c->Jfull;
@@ -1795,8 +1772,8 @@ int rc_coll_eval(rc_coll *c, const double *X, int want_jac)
     }
     border_residuals(c, X);
     size_t nst = (size_t)rc_coll_nstage(c);
-    c->resnorm = fmax(fmax(maxabs(c->G, nst), maxabs(c->C, (size_t)c->ntst * c->n)),
-                      maxabs(c->bres, (size_t)nq));
+    c->resnorm = fmax(fmax(rc_max_abs(c->G, nst), rc_max_abs(c->C, (size_t)c->ntst * c->n)),
+                      rc_max_abs(c->bres, (size_t)nq));
     if (!isfinite(c->resnorm)) {
         RC_ERR(&c->err, RC_ERR_NAN, "the residual is not finite");
         return 1;

@@ -632,24 +632,7 @@ static void correction_size(rc_cont *c, const double *X, const double *dX, doubl
                             double *dq)
 {
     int nu = c->kind == RC_PROBLEM_EQUILIBRIUM ? c->n : rc_coll_ntst(c->coll) * c->n;
-    /* two maxima of each side by side (one's chain of dependent comparisons took three cycles
-     * a value): the same values */
-    double mx = 0, mu = 0, mx1 = 0, mu1 = 0;
-    int i = 0;
-    for (; i + 2 <= nu; i += 2) {
-        double a = fabs(X[i]), d = fabs(dX[i]), a1 = fabs(X[i + 1]), d1 = fabs(dX[i + 1]);
-        mx = a > mx ? a : mx;
-        mu = d > mu ? d : mu;
-        mx1 = a1 > mx1 ? a1 : mx1;
-        mu1 = d1 > mu1 ? d1 : mu1;
-    }
-    for (; i < nu; i++) {
-        double a = fabs(X[i]), d = fabs(dX[i]);
-        mx = a > mx ? a : mx;
-        mu = d > mu ? d : mu;
-    }
-    mx = mx1 > mx ? mx1 : mx;
-    mu = mu1 > mu ? mu1 : mu;
+    double mx = rc_max_abs(X, (size_t)nu), mu = rc_max_abs(dX, (size_t)nu);
     *du = rc_all_finite(dX, (size_t)nu) ? mu / (1 + mx) : NAN;
     int nq = rc_coll_nq(c->coll);
     const double *q = qpart(c, X), *d = qpart(c, dX);

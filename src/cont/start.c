@@ -180,16 +180,10 @@ static int restart_at_fold(rc_cont *c, double *X)
  * Starting guesses
  * ------------------------------------------------------------------------------------------- */
 
-/* The largest |re| or |im| of v[n]. */
+/* The largest |re| or |im| of v[n] (a complex is its real and imaginary parts in turn). */
 static double cmaxabs(const double complex *v, int n)
 {
-    double m = 0;
-    for (int i = 0; i < n; i++) {
-        double a = fabs(creal(v[i])), b = fabs(cimag(v[i]));
-        m = a > m ? a : m;
-        m = b > m ? b : m;
-    }
-    return m;
+    return rc_max_abs((const double *)v, 2 * (size_t)n);
 }
 
 /* The periodic response of the linearization about the equilibrium of the period-averaged
